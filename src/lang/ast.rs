@@ -1,0 +1,223 @@
+//! The syntax tree of a `.shade` file, exactly as written (no name resolution, no types).
+//!
+//! Every node carries the [`Span`] it was parsed from, so errors found later still point at
+//! `file.shade:12:9`.
+
+use super::source::Span;
+
+/// An identifier with its location.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Ident {
+    pub name: String,
+    pub span: Span,
+}
+
+/// One parsed file.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct Module {
+    pub items: Vec<Item>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum Item {
+    Import(Import),
+    Shader(Shader),
+    Test(Test),
+}
+
+/// `import "lib/paper.shade"` — the shaders of that file become usable as nodes here.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Import {
+    pub path: String,
+    /// The span of the string literal.
+    pub span: Span,
+}
+
+/// `shader NAME(params) { body }`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Shader {
+    pub name: Ident,
+    pub params: Vec<Param>,
+    pub body: Vec<Stmt>,
+    pub span: Span,
+    /// Doc comment lines (`///`) directly above the shader, without the slashes.
+    pub doc: Vec<String>,
+}
+
+/// `float scale = 3.0` — a typed parameter with an optional default.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Param {
+    /// The type keyword as written (checked later, so a typo gets a "did you mean").
+    pub ty: Ident,
+    pub name: Ident,
+    pub default: Option<Expr>,
+    pub span: Span,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum Stmt {
+    /// `let NAME = EXPR`
+    Let {
+        name: Ident,
+        value: Expr,
+        span: Span,
+    },
+    /// `out TYPE NAME = EXPR`
+    Out {
+        ty: Ident,
+        name: Ident,
+        value: Expr,
+        span: Span,
+    },
+}
+
+/// `test "name" { given k = v, ...; expect a == b within tol; ... }`
+#[derive(Clone, Debug, PartialEq)]
+pub struct Test {
+    pub name: String,
+    pub name_span: Span,
+    pub givens: Vec<Given>,
+    pub expects: Vec<Expect>,
+    pub span: Span,
+}
+
+/// `given luminance = 0.3` — a context value (or a parameter) fixed for the test.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Given {
+    pub name: Ident,
+    pub value: Expr,
+    pub span: Span,
+}
+
+/// `expect LHS == RHS within TOL` (`within` optional: exact up to 1e-5).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Expect {
+    pub actual: Expr,
+    pub expected: Expr,
+    pub within: Option<Expr>,
+    pub span: Span,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Expr {
+    pub kind: ExprKind,
+    pub span: Span,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum ExprKind {
+    Float(f64),
+    Int(i64),
+    Bool(bool),
+    Str(String),
+    /// `#rrggbb` (or `#rgb`): sRGB-encoded bytes as written; decoded to linear by the builder.
+    Hex([u8; 3]),
+    /// A name: a `let` binding, a parameter, an enum value (`none`), or a shader/node used
+    /// without arguments.
+    Ident(Ident),
+    /// `base.outAlpha`, `charcoal.Ci`
+    Member {
+        base: Box<Expr>,
+        member: Ident,
+    },
+    /// `node(args) { stops }`; `rgb(..)`, `vec2(..)`, `vec3(..)` are calls too.
+    Call {
+        callee: Ident,
+        args: Vec<Arg>,
+        /// The trailing `{ position: value, ... }` block of a ramp-like node, if written.
+        stops: Option<Vec<Stop>>,
+    },
+    Unary {
+        op: UnaryOp,
+        operand: Box<Expr>,
+    },
+    Binary {
+        op: BinaryOp,
+        lhs: Box<Expr>,
+        rhs: Box<Expr>,
+    },
+}
+
+/// A call argument: positional (`name: None`) or named.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Arg {
+    pub name: Option<Ident>,
+    pub value: Expr,
+    pub span: Span,
+}
+
+/// `0.111: triplanar(...)` — one entry of a stops block.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Stop {
+    pub position: Expr,
+    pub value: Expr,
+    pub span: Span,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum UnaryOp {
+    Neg,
+    Not,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BinaryOp {
+    Add,
+    Sub,
+    Mul,
+    Div,
+    Lt,
+    Le,
+    Gt,
+    Ge,
+    Eq,
+    Ne,
+    And,
+    Or,
+}
+
+impl BinaryOp {
+    /// The registry node an operator becomes.
+    pub fn node_name(self) -> &'static str {
+        match self {
+            BinaryOp::Add => "add",
+            BinaryOp::Sub => "sub",
+            BinaryOp::Mul => "mul",
+            BinaryOp::Div => "div",
+            BinaryOp::Lt => "lt",
+            BinaryOp::Le => "le",
+            BinaryOp::Gt => "gt",
+            BinaryOp::Ge => "ge",
+            BinaryOp::Eq => "eq",
+            BinaryOp::Ne => "ne",
+            BinaryOp::And => "and",
+            BinaryOp::Or => "or",
+        }
+    }
+
+    pub fn symbol(self) -> &'static str {
+        match self {
+            BinaryOp::Add => "+",
+            BinaryOp::Sub => "-",
+            BinaryOp::Mul => "*",
+            BinaryOp::Div => "/",
+            BinaryOp::Lt => "<",
+            BinaryOp::Le => "<=",
+            BinaryOp::Gt => ">",
+            BinaryOp::Ge => ">=",
+            BinaryOp::Eq => "==",
+            BinaryOp::Ne => "!=",
+            BinaryOp::And => "&&",
+            BinaryOp::Or => "||",
+        }
+    }
+}
+
+impl UnaryOp {
+    pub fn node_name(self) -> &'static str {
+        match self {
+            UnaryOp::Neg => "neg",
+            UnaryOp::Not => "not",
+        }
+    }
+}
