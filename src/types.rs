@@ -25,17 +25,12 @@ pub enum Type {
     Texture,
     /// One of a fixed set of names, e.g. a ramp's interpolation. Compile-time.
     Enum,
-    /// A layer of a `layeredTexture`: colour, alpha, blend mode and visibility.
-    Layer,
 }
 
 impl Type {
     /// Types whose values exist only while compiling (they never occupy a register at run time).
     pub fn is_compile_time(self) -> bool {
-        matches!(
-            self,
-            Type::String | Type::Texture | Type::Enum | Type::Layer
-        )
+        matches!(self, Type::String | Type::Texture | Type::Enum)
     }
 
     /// Whether a value of type `self` may be passed where `to` is expected.
@@ -66,7 +61,6 @@ impl Type {
             Type::String => "string",
             Type::Texture => "texture",
             Type::Enum => "enum",
-            Type::Layer => "layer",
         }
     }
 

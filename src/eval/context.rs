@@ -1,0 +1,306 @@
+//! What a graph can ask about the point being shaded.
+//!
+//! Geometric quantities ([`Geom`]) are plain data filled per hit. Quantities that need rays
+//! (luminance with shadows, ambient occlusion, reflections, outlines, the O'Keeffe border,
+//! specular terms over the scene's lights) are *services*: the compiler records which ones a
+//! graph uses ([`ServiceSet`]) so a render traces only those rays. A render backs the trait
+//! with the tracer; tests and `shadetree eval` back it with given values ([`GivenContext`]).
+
+use crate::types::{Type, Value};
+use glam::{Mat4, Vec2, Vec3, Vec4};
+
+/// A ray-traced shading quantity.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Service {
+    Luminance,
+    Shadow,
+    Ao,
+    Reflect,
+    Outline,
+    Border,
+    Specular,
+}
+
+impl Service {
+    pub const ALL: [Service; 7] = [
+        Service::Luminance,
+        Service::Shadow,
+        Service::Ao,
+        Service::Reflect,
+        Service::Outline,
+        Service::Border,
+        Service::Specular,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Service::Luminance => "luminance",
+            Service::Shadow => "shadow",
+            Service::Ao => "ao",
+            Service::Reflect => "reflect",
+            Service::Outline => "outline",
+            Service::Border => "border",
+            Service::Specular => "specular",
+        }
+    }
+}
+
+/// A set of [`Service`]s, as a bit mask.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub struct ServiceSet(u16);
+
+impl ServiceSet {
+    pub fn insert(&mut self, s: Service) {
+        self.0 |= 1 << s as u16;
+    }
+
+    pub fn contains(self, s: Service) -> bool {
+        self.0 & (1 << s as u16) != 0
+    }
+
+    pub fn union(self, other: ServiceSet) -> ServiceSet {
+        ServiceSet(self.0 | other.0)
+    }
+
+    pub fn iter(self) -> impl Iterator<Item = Service> {
+        Service::ALL.into_iter().filter(move |s| self.contains(*s))
+    }
+}
+
+/// Specular term used as a Barycentric parameter (NODES.md §13).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SpecularModel {
+    Phong,
+    BlinnPhong,
+    /// Blinn (1977) Trowbridge-Reitz distribution; `exponent` is Maya's eccentricity.
+    Blinn,
+}
+
+/// Per-hit geometric quantities. World space unless named otherwise; camera space is Maya's
+/// (camera at the origin looking down -Z, +Y up).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Geom {
+    /// Hit point.
+    pub p: Vec3,
+    /// Hit point in the object's own space (textures stick to moving objects).
+    pub p_object: Vec3,
+    /// Unit shading normal, face-forwarded towards the viewer.
+    pub n: Vec3,
+    /// Unit geometric normal, face-forwarded.
+    pub ng: Vec3,
+    /// Shading normal in object space.
+    pub n_object: Vec3,
+    /// Unit vector from the hit towards the eye.
+    pub view: Vec3,
+    /// `abs(dot(n, view))` (NODES.md §12).
+    pub facing: f32,
+    /// The ray hit the back face (the normals above were flipped).
+    pub flipped: bool,
+    /// Surface UV (Maya convention, bottom-left origin) and its per-pixel footprint.
+    pub uv: Vec2,
+    pub uv_footprint: Vec2,
+    pub uv1: Vec2,
+    /// World-space width of one pixel at the hit, for projected texture lookups.
+    pub footprint: f32,
+    /// Distance from the eye along the ray.
+    pub depth: f32,
+    pub world_to_camera: Mat4,
+    /// Raster pixel centre, origin bottom-left (Maya `pixelCenter`).
+    pub pixel: Vec2,
+    pub time: f32,
+    pub frame: f32,
+    pub object_id: u32,
+    /// Vertex colour (COLOR_0), white when the mesh has none.
+    pub vertex_color: Vec4,
+    /// The material's base colour factor times its texture, white when absent.
+    pub base_color: Vec4,
+}
+
+impl Default for Geom {
+    fn default() -> Geom {
+        Geom {
+            p: Vec3::ZERO,
+            p_object: Vec3::ZERO,
+            n: Vec3::Z,
+            ng: Vec3::Z,
+            n_object: Vec3::Z,
+            view: Vec3::Z,
+            facing: 1.0,
+            flipped: false,
+            uv: Vec2::ZERO,
+            uv_footprint: Vec2::ZERO,
+            uv1: Vec2::ZERO,
+            footprint: 0.0,
+            depth: 0.0,
+            world_to_camera: Mat4::IDENTITY,
+            pixel: Vec2::ZERO,
+            time: 0.0,
+            frame: 0.0,
+            object_id: 0,
+            vertex_color: Vec4::ONE,
+            base_color: Vec4::ONE,
+        }
+    }
+}
+
+/// The interface between a compiled graph and whoever shades: the tracer or given values.
+///
+/// Conventions: every "layer" parameter is 1 where its effect applies (`shadow` = fraction in
+/// shadow, `ao` = fraction occluded, `outline` = on a line), except `border`, which is the
+/// visibility of the eye light (1 = fully visible, NODES.md §15).
+pub trait ShadingContext: Sync {
+    fn geom(&self) -> &Geom;
+    /// Maya surfaceLuminance: `lumMaya` of the incident light, unclamped (NODES.md §11).
+    /// `light = None` sums every light.
+    fn luminance(&self, shadows: bool, light: Option<u32>) -> f32;
+    /// Fraction of the light(s) blocked at the hit (0 lit, 1 in full shadow).
+    fn shadow(&self, light: Option<u32>) -> f32;
+    /// Fraction of the hemisphere occluded within `radius` (cosine-weighted).
+    fn ao(&self, samples: u32, radius: f32) -> f32;
+    /// Colour of the mirror-reflected hit, shaded by its own graph.
+    fn reflect(&self) -> Vec3;
+    /// 1 on a silhouette, crease or object-boundary line of `width` pixels, else 0.
+    fn outline(&self, width: f32) -> f32;
+    /// Visibility of a disk light of `radius` at the eye (NODES.md §15).
+    fn border(&self, radius: f32, samples: u32) -> f32;
+    /// Strongest specular term over the lights (NODES.md §13), in [0, 1].
+    fn specular(&self, model: SpecularModel, exponent: f32) -> f32;
+}
+
+/// A context of fixed values: `given luminance = 0.3` in a test, `--given` on the CLI.
+#[derive(Clone, Debug)]
+pub struct GivenContext {
+    pub geom: Geom,
+    pub luminance: f32,
+    pub shadow: f32,
+    pub ao: f32,
+    pub reflect: Vec3,
+    pub outline: f32,
+    pub border: f32,
+    pub specular: f32,
+}
+
+impl Default for GivenContext {
+    fn default() -> GivenContext {
+        GivenContext {
+            geom: Geom::default(),
+            luminance: 0.0,
+            shadow: 0.0,
+            ao: 0.0,
+            reflect: Vec3::ZERO,
+            outline: 0.0,
+            border: 1.0,
+            specular: 0.0,
+        }
+    }
+}
+
+/// The names a `given` may set, their types and what they mean; the one list the checker, the
+/// CLI's `--given` and its help read.
+pub const GIVEN_KEYS: &[(&str, Type, &str)] = &[
+    (
+        "luminance",
+        Type::Float,
+        "surface luminance of the lights (0 dark .. 1 lit, may exceed 1)",
+    ),
+    (
+        "shadow",
+        Type::Float,
+        "fraction in shadow (0 lit, 1 fully shadowed)",
+    ),
+    ("ao", Type::Float, "ambient occlusion (0 open, 1 occluded)"),
+    (
+        "reflect",
+        Type::Color,
+        "colour seen in the mirror direction",
+    ),
+    ("outline", Type::Float, "1 on an outline, 0 elsewhere"),
+    (
+        "border",
+        Type::Float,
+        "visibility of the eye light (1 visible)",
+    ),
+    ("specular", Type::Float, "specular term (0..1)"),
+    ("facing", Type::Float, "facing ratio abs(N.V)"),
+    ("uv", Type::Vec2, "surface uv (bottom-left origin)"),
+    ("uv1", Type::Vec2, "second uv set"),
+    ("normal", Type::Vec3, "world shading normal"),
+    ("position", Type::Vec3, "world hit point"),
+    ("pobject", Type::Vec3, "object-space hit point"),
+    ("nobject", Type::Vec3, "object-space normal"),
+    ("view", Type::Vec3, "unit vector towards the eye"),
+    ("depth", Type::Float, "distance from the eye"),
+    ("time", Type::Float, "time in seconds"),
+    ("frame", Type::Float, "frame number"),
+    ("pixel", Type::Vec2, "pixel centre, bottom-left origin"),
+    ("objectid", Type::Int, "object index"),
+    ("vertexcolor", Type::Color, "vertex colour"),
+    ("basecolor", Type::Color, "material base colour"),
+];
+
+impl GivenContext {
+    /// Sets a named value; the error says what went wrong in the user's words.
+    pub fn set(&mut self, name: &str, value: &Value) -> Result<(), String> {
+        let Some(&(_, ty, _)) = GIVEN_KEYS.iter().find(|k| k.0 == name) else {
+            return Err(format!("`{name}` is not a context value"));
+        };
+        let v = value
+            .coerce(ty)
+            .ok_or_else(|| format!("`{name}` takes a {ty}, not a {}", value.ty()))?;
+        let r = v.to_register().expect("given keys are runtime types");
+        let g = &mut self.geom;
+        match name {
+            "luminance" => self.luminance = r.x,
+            "shadow" => self.shadow = r.x,
+            "ao" => self.ao = r.x,
+            "reflect" => self.reflect = r.truncate(),
+            "outline" => self.outline = r.x,
+            "border" => self.border = r.x,
+            "specular" => self.specular = r.x,
+            "facing" => g.facing = r.x,
+            "uv" => g.uv = Vec2::new(r.x, r.y),
+            "uv1" => g.uv1 = Vec2::new(r.x, r.y),
+            "normal" => g.n = r.truncate(),
+            "position" => g.p = r.truncate(),
+            "pobject" => g.p_object = r.truncate(),
+            "nobject" => g.n_object = r.truncate(),
+            "view" => g.view = r.truncate(),
+            "depth" => g.depth = r.x,
+            "time" => g.time = r.x,
+            "frame" => g.frame = r.x,
+            "pixel" => g.pixel = Vec2::new(r.x, r.y),
+            "objectid" => g.object_id = r.x.max(0.0) as u32,
+            "vertexcolor" => g.vertex_color = r.truncate().extend(1.0),
+            "basecolor" => g.base_color = r.truncate().extend(1.0),
+            _ => unreachable!("every GIVEN_KEYS entry is matched"),
+        }
+        Ok(())
+    }
+}
+
+impl ShadingContext for GivenContext {
+    fn geom(&self) -> &Geom {
+        &self.geom
+    }
+    fn luminance(&self, _shadows: bool, _light: Option<u32>) -> f32 {
+        self.luminance
+    }
+    fn shadow(&self, _light: Option<u32>) -> f32 {
+        self.shadow
+    }
+    fn ao(&self, _samples: u32, _radius: f32) -> f32 {
+        self.ao
+    }
+    fn reflect(&self) -> Vec3 {
+        self.reflect
+    }
+    fn outline(&self, _width: f32) -> f32 {
+        self.outline
+    }
+    fn border(&self, _radius: f32, _samples: u32) -> f32 {
+        self.border
+    }
+    fn specular(&self, _model: SpecularModel, _exponent: f32) -> f32 {
+        self.specular
+    }
+}
