@@ -10,6 +10,9 @@ use crate::types::{Type, Value};
 use glam::{Vec2, Vec3};
 
 pub mod math;
+// -- nodes: values, interpolation, context (helper N1) --
+// -- nodes: ramps and Barycentric bases (helper N2) --
+// -- nodes: texture library --
 
 /// The type of a port.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
