@@ -280,6 +280,9 @@ pub static ALL: &[&NodeDef] = &[
     &math::MOD,
     &math::SIN,
     &math::COS,
+    // values, interpolation, context (helper N1)
+    // ramps and Barycentric bases (helper N2)
+    // texture library
 ];
 
 /// The registry: lookup by name or alias.
