@@ -232,3 +232,110 @@ mod tests {
         );
     }
 }
+
+/// Parses a literal as written on the command line (`--set scale=2.5`, `--given uv=vec2(0.5,0.5)`):
+/// numbers, `true`/`false`, `#rrggbb` (sRGB, decoded), `rgb(r,g,b)` (linear), `vec2(..)`,
+/// `vec3(..)`, quoted strings, or a bare name (an enum value). Coerced to `ty` when given.
+pub fn parse_literal(text: &str, ty: Option<Type>) -> Result<Value, String> {
+    let t = text.trim();
+    let v = parse_literal_raw(t)?;
+    match ty {
+        None => Ok(v),
+        Some(Type::String) => match v {
+            Value::Enum(s) => Ok(Value::String(s)),
+            v => v
+                .coerce(Type::String)
+                .ok_or_else(|| format!("expected a string, found `{t}`")),
+        },
+        Some(Type::Enum) => match v {
+            Value::Enum(_) | Value::String(_) => Ok(Value::Enum(t.trim_matches('"').to_string())),
+            _ => Err(format!("expected a name, found `{t}`")),
+        },
+        Some(want) => v
+            .coerce(want)
+            .ok_or_else(|| format!("expected a {want}, found {} `{t}`", v.ty())),
+    }
+}
+
+fn parse_literal_raw(t: &str) -> Result<Value, String> {
+    let num = |s: &str| -> Result<f32, String> {
+        s.trim()
+            .parse::<f32>()
+            .ok()
+            .filter(|x| x.is_finite())
+            .ok_or_else(|| format!("`{}` is not a number", s.trim()))
+    };
+    if t == "true" || t == "false" {
+        return Ok(Value::Bool(t == "true"));
+    }
+    if let Ok(i) = t.parse::<i64>() {
+        return Ok(Value::Int(i));
+    }
+    if let Ok(x) = num(t) {
+        return Ok(Value::Float(x));
+    }
+    if let Some(hex) = t.strip_prefix('#') {
+        let bytes = match hex.len() {
+            6 => (0..3)
+                .map(|i| u8::from_str_radix(&hex[2 * i..2 * i + 2], 16))
+                .collect::<Result<Vec<u8>, _>>(),
+            3 => hex
+                .chars()
+                .map(|c| u8::from_str_radix(&format!("{c}{c}"), 16))
+                .collect::<Result<Vec<u8>, _>>(),
+            _ => return Err(format!("`{t}` is not a colour: write #rrggbb or #rgb")),
+        }
+        .map_err(|_| format!("`{t}` is not a colour: write #rrggbb or #rgb"))?;
+        let lin = |b: u8| crate::graph::build::srgb_byte_to_linear(b);
+        return Ok(Value::Color(Vec3::new(lin(bytes[0]), lin(bytes[1]), lin(bytes[2]))));
+    }
+    if let Some(s) = t.strip_prefix('"').and_then(|s| s.strip_suffix('"')) {
+        return Ok(Value::String(s.to_string()));
+    }
+    for (name, n) in [("rgb", 3), ("vec3", 3), ("vec2", 2)] {
+        if let Some(inner) = t
+            .strip_prefix(name)
+            .map(str::trim_start)
+            .and_then(|s| s.strip_prefix('('))
+            .and_then(|s| s.strip_suffix(')'))
+        {
+            let parts: Vec<f32> = inner.split(',').map(num).collect::<Result<_, _>>()?;
+            if parts.len() != n {
+                return Err(format!("`{name}` takes {n} numbers"));
+            }
+            return Ok(match name {
+                "rgb" => Value::Color(Vec3::new(parts[0], parts[1], parts[2])),
+                "vec3" => Value::Vec3(Vec3::new(parts[0], parts[1], parts[2])),
+                _ => Value::Vec2(Vec2::new(parts[0], parts[1])),
+            });
+        }
+    }
+    if !t.is_empty() && t.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
+        return Ok(Value::Enum(t.to_string()));
+    }
+    Err(format!("cannot read `{t}` as a value (numbers, #rrggbb, rgb(r,g,b), vec2(x,y), vec3(x,y,z), true/false, \"text\")"))
+}
+
+#[cfg(test)]
+mod literal_tests {
+    use super::*;
+
+    #[test]
+    fn literals() {
+        assert_eq!(parse_literal("2.5", Some(Type::Float)), Ok(Value::Float(2.5)));
+        assert_eq!(parse_literal("2", Some(Type::Float)), Ok(Value::Float(2.0)));
+        assert_eq!(
+            parse_literal("rgb(1, 0.5, 0)", Some(Type::Color)),
+            Ok(Value::Color(Vec3::new(1.0, 0.5, 0.0)))
+        );
+        assert_eq!(
+            parse_literal("#ffffff", None),
+            Ok(Value::Color(Vec3::ONE))
+        );
+        assert_eq!(parse_literal("none", Some(Type::Enum)), Ok(Value::Enum("none".into())));
+        assert!(parse_literal("rgb(1,2)", None).is_err());
+        assert!(parse_literal("#12g", None).is_err());
+        assert!(parse_literal("0.5", Some(Type::Vec2)).is_ok());
+        assert!(parse_literal("rgb(1,0,0)", Some(Type::Float)).is_err());
+    }
+}

@@ -1,1 +1,190 @@
-//! (in progress)
+//! The shading graph: a petgraph DAG of typed node instances built from the AST.
+//!
+//! Parameters stay nodes ([`NodeKind::Param`]) so a graph can be exported, shared as a preset
+//! and re-compiled with other values; [`compile`] substitutes them, folds constants and lays
+//! out the flat [`Program`](crate::eval::Program).
+//!
+//! Invariant: a `Graph` is well typed. Every input is either a constant of the port's type or
+//! connected by exactly one edge from an output whose type coerces to it.
+
+pub mod build;
+pub mod compile;
+pub mod dot;
+pub mod json;
+pub mod library;
+pub mod preset;
+pub mod test;
+
+use crate::lang::Span;
+use crate::nodes::NodeDef;
+use crate::types::{Type, Value};
+use petgraph::stable_graph::{NodeIndex, StableDiGraph};
+use petgraph::visit::{EdgeRef, IntoEdgeReferences};
+use petgraph::Direction;
+
+pub use build::build_shader;
+pub use compile::{compile, CompileOptions};
+pub use library::Library;
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum NodeKind {
+    Op(&'static NodeDef),
+    /// The graph's exposed input number `i` ([`Graph::params`]).
+    Param(usize),
+}
+
+/// One input of a node: a constant, or connected by an edge (see [`Graph::source`]).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Input {
+    Const(Value),
+    Connected,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Node {
+    pub kind: NodeKind,
+    /// Inputs in flattened port order (fixed ports, then variadic entries' fields).
+    pub inputs: Vec<Input>,
+    /// Resolved type of each input.
+    pub input_types: Vec<Type>,
+    /// Number of variadic entries.
+    pub entries: usize,
+    /// The type the node's generic ports resolved to.
+    pub generic: Type,
+    pub output_types: Vec<Type>,
+    /// Where the node was written, and where each argument was (for compile-time errors).
+    pub span: Option<Span>,
+    pub input_spans: Vec<Option<Span>>,
+    /// The `let` name that bound it, for pictures and debugging.
+    pub label: Option<String>,
+}
+
+impl Node {
+    pub fn name(&self) -> &'static str {
+        match &self.kind {
+            NodeKind::Op(d) => d.name,
+            NodeKind::Param(_) => "param",
+        }
+    }
+}
+
+/// Which output feeds which input.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Edge {
+    pub output: u16,
+    pub input: u16,
+}
+
+/// A value in the graph: a node's output or a constant.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Source {
+    Node(NodeIndex, u16),
+    Const(Value),
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Param {
+    pub name: String,
+    pub ty: Type,
+    pub default: Value,
+    pub span: Option<Span>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct GraphOutput {
+    pub name: String,
+    pub ty: Type,
+    pub source: Source,
+    pub span: Option<Span>,
+}
+
+#[derive(Clone, Debug, Default)]
+pub struct Graph {
+    /// The shader's name.
+    pub name: String,
+    pub dag: StableDiGraph<Node, Edge>,
+    pub params: Vec<Param>,
+    pub outputs: Vec<GraphOutput>,
+}
+
+impl Graph {
+    /// The output feeding input `input` of `node`, if connected.
+    pub fn source(&self, node: NodeIndex, input: usize) -> Option<(NodeIndex, u16)> {
+        self.dag
+            .edges_directed(node, Direction::Incoming)
+            .find(|e| e.weight().input as usize == input)
+            .map(|e| (e.source(), e.weight().output))
+    }
+
+    /// The value at input `input` of `node`.
+    pub fn input(&self, node: NodeIndex, input: usize) -> Source {
+        match &self.dag[node].inputs[input] {
+            Input::Const(v) => Source::Const(v.clone()),
+            Input::Connected => {
+                let (n, o) = self
+                    .source(node, input)
+                    .expect("a connected input has an edge (graph invariant)");
+                Source::Node(n, o)
+            }
+        }
+    }
+
+    pub fn param(&self, name: &str) -> Option<usize> {
+        self.params.iter().position(|p| p.name == name)
+    }
+
+    /// Number of operation nodes (parameters excluded).
+    pub fn op_count(&self) -> usize {
+        self.dag
+            .node_weights()
+            .filter(|n| matches!(n.kind, NodeKind::Op(_)))
+            .count()
+    }
+}
+
+/// Structural equality: same nodes in the same order with the same connections. Spans are
+/// ignored (a graph read back from JSON has none).
+impl PartialEq for Graph {
+    fn eq(&self, other: &Graph) -> bool {
+        let strip = |n: &Node| Node {
+            span: None,
+            input_spans: Vec::new(),
+            ..n.clone()
+        };
+        let nodes = |g: &Graph| -> Vec<(NodeIndex, Node)> {
+            g.dag.node_indices().map(|i| (i, strip(&g.dag[i]))).collect()
+        };
+        let edges = |g: &Graph| -> Vec<(NodeIndex, NodeIndex, Edge)> {
+            let mut e: Vec<_> = g
+                .dag
+                .edge_references()
+                .map(|e| (e.source(), e.target(), *e.weight()))
+                .collect();
+            e.sort_by_key(|(s, t, w)| (t.index(), w.input, s.index()));
+            e
+        };
+        let params = |g: &Graph| -> Vec<Param> {
+            g.params
+                .iter()
+                .map(|p| Param {
+                    span: None,
+                    ..p.clone()
+                })
+                .collect()
+        };
+        let outputs = |g: &Graph| -> Vec<GraphOutput> {
+            g.outputs
+                .iter()
+                .map(|o| GraphOutput {
+                    span: None,
+                    ..o.clone()
+                })
+                .collect()
+        };
+        self.name == other.name
+            && nodes(self) == nodes(other)
+            && edges(self) == edges(other)
+            && params(self) == params(other)
+            && outputs(self) == outputs(other)
+    }
+}

@@ -5,6 +5,7 @@
 
 pub mod ast;
 pub mod diag;
+pub mod load;
 pub mod parse;
 pub mod source;
 

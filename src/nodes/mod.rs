@@ -238,6 +238,13 @@ impl std::fmt::Debug for NodeDef {
     }
 }
 
+/// Node definitions are unique statics: two are the same node when their names agree.
+impl PartialEq for NodeDef {
+    fn eq(&self, other: &NodeDef) -> bool {
+        self.name == other.name
+    }
+}
+
 impl NodeDef {
     pub fn output(&self, name: &str) -> Option<usize> {
         self.outputs.iter().position(|o| o.name == name)

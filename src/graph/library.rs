@@ -1,0 +1,124 @@
+//! Loading a `.shade` file with everything it imports.
+//!
+//! A file sees its own shaders and those of the files it imports directly; a shader of an
+//! imported file is used like a node (a node group). Imports resolve relative to the
+//! importing file; loops are reported with the whole chain.
+
+use crate::lang::ast::{Item, Module, Shader, Test};
+use crate::lang::{parse::parse, Diagnostic, Diagnostics, FileId, Sources, Span};
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+pub struct LoadedFile {
+    pub module: Module,
+    /// Files imported by this one, in order.
+    pub imports: Vec<FileId>,
+}
+
+#[derive(Default)]
+pub struct Library {
+    pub sources: Sources,
+    files: HashMap<FileId, LoadedFile>,
+    by_path: HashMap<PathBuf, FileId>,
+}
+
+impl Library {
+    /// Loads `path` and its imports. Returns the file's id (if it could be read at all) and
+    /// every diagnostic found on the way.
+    pub fn load(&mut self, path: &Path) -> (Option<FileId>, Diagnostics) {
+        let mut diags = Diagnostics::default();
+        let mut stack = Vec::new();
+        let id = self.load_file(path, None, &mut stack, &mut diags);
+        (id, diags)
+    }
+
+    fn load_file(
+        &mut self,
+        path: &Path,
+        from: Option<Span>,
+        stack: &mut Vec<FileId>,
+        diags: &mut Diagnostics,
+    ) -> Option<FileId> {
+        let key = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
+        if let Some(&id) = self.by_path.get(&key) {
+            if let Some(pos) = stack.iter().position(|&f| f == id) {
+                let chain: Vec<String> = stack[pos..]
+                    .iter()
+                    .chain(std::iter::once(&id))
+                    .map(|f| self.sources.get(*f).path.display().to_string())
+                    .collect();
+                let mut d = Diagnostic::error("E0302", "import cycle")
+                    .hint(format!("the chain is {}; move the shared shaders into a file that both import", chain.join(" -> ")));
+                if let Some(span) = from {
+                    d = d.at(span, "this import leads back to itself");
+                }
+                diags.push(d);
+                return None;
+            }
+            return Some(id);
+        }
+        let id = match crate::lang::load::load(&mut self.sources, path) {
+            Ok(id) => id,
+            Err(mut d) => {
+                if let Some(span) = from {
+                    d.code = "E0301";
+                    d = d
+                        .at(span, "imported here")
+                        .hint("import paths are relative to the importing file");
+                }
+                diags.push(d);
+                return None;
+            }
+        };
+        self.by_path.insert(key, id);
+        let (module, parse_diags) = parse(id, &self.sources.get(id).text);
+        diags.extend(parse_diags);
+        stack.push(id);
+        let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+        let mut imports = Vec::new();
+        for item in &module.items {
+            if let Item::Import(imp) = item {
+                let target = dir.join(&imp.path);
+                if let Some(f) = self.load_file(&target, Some(imp.span), stack, diags) {
+                    imports.push(f);
+                }
+            }
+        }
+        stack.pop();
+        self.files.insert(id, LoadedFile { module, imports });
+        Some(id)
+    }
+
+    pub fn module(&self, file: FileId) -> &Module {
+        &self.files[&file].module
+    }
+
+    /// Shaders defined in `file`.
+    pub fn shaders(&self, file: FileId) -> impl Iterator<Item = &Shader> {
+        self.module(file).items.iter().filter_map(|i| match i {
+            Item::Shader(s) => Some(s),
+            _ => None,
+        })
+    }
+
+    pub fn tests(&self, file: FileId) -> impl Iterator<Item = &Test> {
+        self.module(file).items.iter().filter_map(|i| match i {
+            Item::Test(t) => Some(t),
+            _ => None,
+        })
+    }
+
+    /// The shaders visible in `file`: its own, then those of its direct imports.
+    pub fn visible(&self, file: FileId) -> Vec<(FileId, &Shader)> {
+        let mut out: Vec<(FileId, &Shader)> = self.shaders(file).map(|s| (file, s)).collect();
+        for &imp in &self.files[&file].imports {
+            out.extend(self.shaders(imp).map(|s| (imp, s)));
+        }
+        out
+    }
+
+    /// The shader called `name` as seen from `file`.
+    pub fn find_shader(&self, file: FileId, name: &str) -> Option<(FileId, &Shader)> {
+        self.visible(file).into_iter().find(|(_, s)| s.name.name == name)
+    }
+}
