@@ -1,1 +1,173 @@
-//! (in progress)
+//! Scenes: glTF 2.0 files and procedural objects, sampled at a time into world-space frames.
+//!
+//! [`Scene`] is the loaded, time-independent description (meshes, node hierarchy, materials,
+//! cameras, lights, animations). [`Scene::frame`] samples it at a time `t` and flattens it into a
+//! [`Frame`]: world-space triangle soup with per-vertex attributes, plus cameras and lights, which
+//! is what the tracer builds its BVH over. Procedural generators ([`procedural`]) produce the same
+//! [`Primitive`] type glTF primitives become, so recipes can assemble scenes with
+//! [`Scene::add_object`].
+//!
+//! Conventions: right-handed, +Y up, cameras look down -Z; UVs have a bottom-left origin
+//! (NODES.md §10: glTF v is flipped once at import); triangles are counter-clockwise seen from
+//! outside; colours are linear.
+
+mod animation;
+mod camera;
+mod error;
+mod frame;
+mod gltf_load;
+mod light;
+mod material;
+mod mesh;
+mod node;
+pub mod procedural;
+
+pub use animation::{slerp, Animation, Channel, Interpolation, Property, Sampler};
+pub use camera::{Camera, CameraDef, CameraSelect, Projection};
+pub use error::SceneError;
+pub use frame::{Bounds, Frame, Object};
+pub use light::{default_lights, Light, LightDef, LightKind, LightShape};
+pub use light::{DEFAULT_FILL_LUX, DEFAULT_KEY_LUX};
+pub use material::{ImageSource, Material, TextureRef, Wrap};
+pub use mesh::{Mesh, MorphTarget, Primitive};
+pub use node::{Node, Transform};
+
+use std::path::PathBuf;
+
+use glam::Mat4;
+
+/// A loaded (or assembled) scene, independent of time.
+///
+/// Invariants the loader and the `add_*` methods keep, and [`Scene::frame`] relies on: every
+/// index (node, mesh, material, camera, light) is in range, the nodes form a forest whose roots
+/// are `roots`, primitives satisfy the [`Primitive`] invariants, and animation channels target
+/// TRS nodes with matching value widths.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Scene {
+    /// The file the scene came from (`None` for assembled scenes).
+    pub source: Option<PathBuf>,
+    /// Meshes, instanced by nodes.
+    pub meshes: Vec<Mesh>,
+    /// All nodes of the file (also those outside the rendered scene).
+    pub nodes: Vec<Node>,
+    /// Root nodes of the rendered scene (glTF default scene, or scene 0).
+    pub roots: Vec<u32>,
+    /// Materials, referenced by primitives.
+    pub materials: Vec<Material>,
+    /// Camera definitions, placed by nodes.
+    pub cameras: Vec<CameraDef>,
+    /// Light definitions, placed by nodes.
+    pub lights: Vec<LightDef>,
+    /// Animations; they all play together on one clock.
+    pub animations: Vec<Animation>,
+    /// Things the loader ignored or repaired, one line each, for the CLI to print.
+    pub warnings: Vec<String>,
+}
+
+impl Scene {
+    /// An empty scene to assemble procedural objects into.
+    pub fn new() -> Scene {
+        Scene::default()
+    }
+
+    /// The time of the last animation key (0 for a static scene).
+    pub fn duration(&self) -> f32 {
+        self.animations
+            .iter()
+            .map(Animation::end_time)
+            .fold(0.0, f32::max)
+    }
+
+    /// Index of the material called `name`.
+    pub fn material_index(&self, name: &str) -> Option<u32> {
+        self.materials
+            .iter()
+            .position(|m| m.name == name)
+            .map(|i| i as u32)
+    }
+
+    /// Adds a material, replacing one with the same name; returns its index.
+    pub fn add_material(&mut self, material: Material) -> u32 {
+        match self.material_index(&material.name) {
+            Some(i) => {
+                self.materials[i as usize] = material;
+                i
+            }
+            None => {
+                self.materials.push(material);
+                (self.materials.len() - 1) as u32
+            }
+        }
+    }
+
+    /// Adds `primitive` as a new root object called `name` under `transform`, using the
+    /// material called `material` (`None`: the renderer's default material). Returns the new
+    /// node's index. Fails when the material name is unknown.
+    pub fn add_object(
+        &mut self,
+        name: &str,
+        mut primitive: Primitive,
+        transform: Mat4,
+        material: Option<&str>,
+    ) -> Result<u32, SceneError> {
+        primitive.material = match material {
+            Some(m) => Some(
+                self.material_index(m)
+                    .ok_or_else(|| SceneError::NoSuchMaterial {
+                        name: m.to_string(),
+                        available: list_or_none(self.materials.iter().map(|m| m.name.as_str())),
+                    })?,
+            ),
+            None => None,
+        };
+        self.meshes.push(Mesh {
+            name: name.to_string(),
+            primitives: vec![primitive],
+            weights: Vec::new(),
+        });
+        let mut node = Node::new(name, Transform::Matrix(transform));
+        node.mesh = Some((self.meshes.len() - 1) as u32);
+        Ok(self.push_root(node))
+    }
+
+    /// Adds a camera at `world_from_camera` (looking down its -Z); returns the node index.
+    pub fn add_camera(
+        &mut self,
+        name: &str,
+        projection: Projection,
+        world_from_camera: Mat4,
+    ) -> u32 {
+        self.cameras.push(CameraDef {
+            name: name.to_string(),
+            projection,
+        });
+        let mut node = Node::new(name, Transform::Matrix(world_from_camera));
+        node.camera = Some((self.cameras.len() - 1) as u32);
+        self.push_root(node)
+    }
+
+    /// Adds a light placed by `transform` (it shines along the transform's -Z); returns the
+    /// node index.
+    pub fn add_light(&mut self, light: LightDef, transform: Mat4) -> u32 {
+        let mut node = Node::new(light.name.clone(), Transform::Matrix(transform));
+        self.lights.push(light);
+        node.light = Some((self.lights.len() - 1) as u32);
+        self.push_root(node)
+    }
+
+    fn push_root(&mut self, node: Node) -> u32 {
+        self.nodes.push(node);
+        let i = (self.nodes.len() - 1) as u32;
+        self.roots.push(i);
+        i
+    }
+}
+
+fn list_or_none<'a>(names: impl Iterator<Item = &'a str>) -> String {
+    let v: Vec<String> = names.map(|n| format!("'{n}'")).collect();
+    if v.is_empty() {
+        "none".into()
+    } else {
+        v.join(", ")
+    }
+}

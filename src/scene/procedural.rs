@@ -1,0 +1,206 @@
+//! Procedural meshes for examples and tests: the same [`Primitive`] type glTF primitives become.
+//!
+//! All generators produce counter-clockwise outward triangles, unit normals and UVs with a
+//! bottom-left origin; they have no material (set one with `Scene::add_object`).
+
+use glam::{Vec2, Vec3};
+
+use super::mesh::Primitive;
+
+fn primitive(
+    positions: Vec<Vec3>,
+    normals: Vec<Vec3>,
+    uv: Vec<Vec2>,
+    triangles: Vec<[u32; 3]>,
+) -> Primitive {
+    Primitive {
+        positions,
+        normals: Some(normals),
+        uv0: Some(uv),
+        triangles,
+        ..Default::default()
+    }
+}
+
+/// Grid triangles for a `(cols + 1) x (rows + 1)` vertex grid stored row-major, with the
+/// winding chosen so that `(u+1 along a row) x (v+1 across rows)` is the front.
+fn grid_triangles(cols: u32, rows: u32) -> Vec<[u32; 3]> {
+    let stride = cols + 1;
+    let mut t = Vec::with_capacity((cols * rows * 2) as usize);
+    for r in 0..rows {
+        for c in 0..cols {
+            let a = r * stride + c;
+            let b = a + 1;
+            let d = a + stride;
+            let e = d + 1;
+            t.push([a, b, e]);
+            t.push([a, e, d]);
+        }
+    }
+    t
+}
+
+/// A square in the XZ plane centred at the origin, facing +Y, `size` wide, split into
+/// `subdivisions` x `subdivisions` quads (at least 1). `(subdivisions + 1)^2` vertices;
+/// uv (0, 0) at (-x, +z) so u follows +X and v follows -Z.
+pub fn plane(size: f32, subdivisions: u32) -> Primitive {
+    let n = subdivisions.max(1);
+    let mut p = Vec::new();
+    let mut uv = Vec::new();
+    for r in 0..=n {
+        for c in 0..=n {
+            let (u, v) = (c as f32 / n as f32, r as f32 / n as f32);
+            p.push(Vec3::new((u - 0.5) * size, 0.0, (0.5 - v) * size));
+            uv.push(Vec2::new(u, v));
+        }
+    }
+    let count = p.len();
+    primitive(p, vec![Vec3::Y; count], uv, grid_triangles(n, n))
+}
+
+/// An axis-aligned box centred at the origin with edge lengths `size`: 24 vertices (4 per face,
+/// so normals are flat), 12 triangles, each face's uv spanning [0, 1]^2.
+pub fn cuboid(size: Vec3) -> Primitive {
+    let h = 0.5 * size;
+    // (normal, u axis, v axis): u x v = normal keeps the winding outward.
+    let faces = [
+        (Vec3::X, Vec3::NEG_Z, Vec3::Y),
+        (Vec3::NEG_X, Vec3::Z, Vec3::Y),
+        (Vec3::Y, Vec3::X, Vec3::NEG_Z),
+        (Vec3::NEG_Y, Vec3::X, Vec3::Z),
+        (Vec3::Z, Vec3::X, Vec3::Y),
+        (Vec3::NEG_Z, Vec3::NEG_X, Vec3::Y),
+    ];
+    let (mut p, mut n, mut uv, mut t) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    for (normal, u, v) in faces {
+        let base = p.len() as u32;
+        for (su, sv) in [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)] {
+            let local = normal + (2.0 * su - 1.0) * u + (2.0 * sv - 1.0) * v;
+            p.push(local * h);
+            n.push(normal);
+            uv.push(Vec2::new(su, sv));
+        }
+        t.push([base, base + 1, base + 2]);
+        t.push([base, base + 2, base + 3]);
+    }
+    primitive(p, n, uv, t)
+}
+
+/// A UV sphere of `radius` around the origin: `segments` around Y (at least 3) and `rings`
+/// from pole to pole (at least 2). `(segments + 1) * (rings + 1)` vertices (the seam and the
+/// poles are duplicated so uv is continuous); u runs around +Y, v from the south pole (0) to
+/// the north pole (1). Triangles at the poles with zero area are dropped.
+pub fn uv_sphere(radius: f32, segments: u32, rings: u32) -> Primitive {
+    let rings = rings.max(2);
+    let profile: Vec<Vec2> = (0..=rings)
+        .map(|i| {
+            let a = std::f32::consts::PI * (i as f32 / rings as f32 - 0.5);
+            // cos(+-pi/2) is not exactly 0 in f32: pin the poles onto the axis.
+            let r = if i == 0 || i == rings {
+                0.0
+            } else {
+                radius * a.cos()
+            };
+            Vec2::new(r, radius * a.sin())
+        })
+        .collect();
+    lathe(&profile, segments)
+}
+
+/// A surface of revolution around +Y: each profile point is `(radius, height)`, listed from
+/// bottom to top (a point with radius 0 closes the surface there). `segments` (at least 3)
+/// around; `(segments + 1) * profile.len()` vertices with the seam duplicated.
+/// uv: u = angle / 2pi, v = arc length along the profile / total length.
+/// Normals are smooth: the profile's 2-D normal (averaged at interior points) rotated around
+/// the axis, facing outward for a bottom-to-top profile. Triangles collapsed at the axis are
+/// dropped. Profiles with fewer than 2 points give an empty mesh.
+pub fn lathe(profile: &[Vec2], segments: u32) -> Primitive {
+    let segs = segments.max(3);
+    let m = profile.len();
+    if m < 2 {
+        return primitive(Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    }
+    let mut arc = vec![0.0f32; m];
+    for i in 1..m {
+        arc[i] = arc[i - 1] + (profile[i] - profile[i - 1]).length();
+    }
+    let total = arc[m - 1].max(f32::MIN_POSITIVE);
+    // 2-D outward normal of a bottom-to-top segment d = (dr, dh) is (dh, -dr).
+    let seg_normal = |i: usize| {
+        let d = profile[i + 1] - profile[i];
+        Vec2::new(d.y, -d.x).normalize_or_zero()
+    };
+    let normals2: Vec<Vec2> = (0..m)
+        .map(|i| {
+            let before = if i > 0 { seg_normal(i - 1) } else { Vec2::ZERO };
+            let after = if i + 1 < m { seg_normal(i) } else { Vec2::ZERO };
+            let n = before + after;
+            // At the axis the surface normal is the axis direction itself.
+            if profile[i].x.abs() < 1e-7 {
+                Vec2::new(0.0, n.y.signum())
+            } else {
+                n.normalize_or(Vec2::X)
+            }
+        })
+        .collect();
+    let (mut p, mut n, mut uv) = (Vec::new(), Vec::new(), Vec::new());
+    for i in 0..m {
+        for s in 0..=segs {
+            let u = s as f32 / segs as f32;
+            let a = std::f32::consts::TAU * u;
+            // Angle measured from +Z towards +X, so u increases counter-clockwise seen from +Y.
+            let (sin, cos) = a.sin_cos();
+            let r = profile[i].x;
+            p.push(Vec3::new(r * sin, profile[i].y, r * cos));
+            let nn = normals2[i];
+            n.push(Vec3::new(nn.x * sin, nn.y, nn.x * cos).normalize_or(Vec3::Y));
+            uv.push(Vec2::new(u, arc[i] / total));
+        }
+    }
+    let mut t = grid_triangles(segs, m as u32 - 1);
+    t.retain(|&[a, b, c]| {
+        let area = (p[b as usize] - p[a as usize]).cross(p[c as usize] - p[a as usize]);
+        area.length_squared() > 1e-20
+    });
+    primitive(p, n, uv, t)
+}
+
+/// The height-field proxy of a dynamic painting: a `size.x` by `size.y` grid in the XZ plane
+/// (centred, facing +Y) with one vertex per sample of the `width` x `height` grey image
+/// `heights` (row 0 = top of the image = far edge, -Z), raised by `depth * height`.
+/// uv matches the image (bottom-left origin: row 0 has v = 1). Normals are smooth (from the
+/// surface). Returns `None` when `heights.len() != width * height`, a side has fewer than
+/// 2 samples, or a height is not finite.
+pub fn height_field(
+    heights: &[f32],
+    width: usize,
+    height: usize,
+    size: Vec2,
+    depth: f32,
+) -> Option<Primitive> {
+    if width < 2
+        || height < 2
+        || heights.len() != width * height
+        || !heights.iter().all(|h| h.is_finite())
+    {
+        return None;
+    }
+    let mut p = Vec::with_capacity(heights.len());
+    let mut uv = Vec::with_capacity(heights.len());
+    // Build rows bottom (v = 0, +Z) to top so grid_triangles' winding faces +Y.
+    for r in 0..height {
+        let row = height - 1 - r;
+        for c in 0..width {
+            let (u, v) = (
+                c as f32 / (width - 1) as f32,
+                r as f32 / (height - 1) as f32,
+            );
+            let h = heights[row * width + c];
+            p.push(Vec3::new((u - 0.5) * size.x, depth * h, (0.5 - v) * size.y));
+            uv.push(Vec2::new(u, v));
+        }
+    }
+    let t = grid_triangles(width as u32 - 1, height as u32 - 1);
+    let n = Primitive::smooth_normals(&p, &t);
+    Some(primitive(p, n, uv, t))
+}
