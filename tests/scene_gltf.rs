@@ -335,7 +335,7 @@ fn punctual_lights_are_read_with_kinds_and_values() {
     let l = &f.lights[0];
     assert_eq!(l.name, "Point");
     assert_eq!(l.intensity, 15.0);
-    assert!(close(l.color, Vec3::new(1.0, 0.631_874_97, 0.239_099_76)));
+    assert!(close(l.color, Vec3::new(1.0, 0.631_875, 0.239_1)));
     match l.kind {
         LightKind::Point { pos } => assert!(close(
             pos,
