@@ -287,7 +287,11 @@ fn parse_literal_raw(t: &str) -> Result<Value, String> {
         }
         .map_err(|_| format!("`{t}` is not a colour: write #rrggbb or #rgb"))?;
         let lin = |b: u8| crate::graph::build::srgb_byte_to_linear(b);
-        return Ok(Value::Color(Vec3::new(lin(bytes[0]), lin(bytes[1]), lin(bytes[2]))));
+        return Ok(Value::Color(Vec3::new(
+            lin(bytes[0]),
+            lin(bytes[1]),
+            lin(bytes[2]),
+        )));
     }
     if let Some(s) = t.strip_prefix('"').and_then(|s| s.strip_suffix('"')) {
         return Ok(Value::String(s.to_string()));
@@ -322,17 +326,20 @@ mod literal_tests {
 
     #[test]
     fn literals() {
-        assert_eq!(parse_literal("2.5", Some(Type::Float)), Ok(Value::Float(2.5)));
+        assert_eq!(
+            parse_literal("2.5", Some(Type::Float)),
+            Ok(Value::Float(2.5))
+        );
         assert_eq!(parse_literal("2", Some(Type::Float)), Ok(Value::Float(2.0)));
         assert_eq!(
             parse_literal("rgb(1, 0.5, 0)", Some(Type::Color)),
             Ok(Value::Color(Vec3::new(1.0, 0.5, 0.0)))
         );
+        assert_eq!(parse_literal("#ffffff", None), Ok(Value::Color(Vec3::ONE)));
         assert_eq!(
-            parse_literal("#ffffff", None),
-            Ok(Value::Color(Vec3::ONE))
+            parse_literal("none", Some(Type::Enum)),
+            Ok(Value::Enum("none".into()))
         );
-        assert_eq!(parse_literal("none", Some(Type::Enum)), Ok(Value::Enum("none".into())));
         assert!(parse_literal("rgb(1,2)", None).is_err());
         assert!(parse_literal("#12g", None).is_err());
         assert!(parse_literal("0.5", Some(Type::Vec2)).is_ok());

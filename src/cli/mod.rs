@@ -1,1 +1,97 @@
-//! (in progress)
+//! The `shadetree` command line. `main.rs` only calls [`main`]; each command lives in its own
+//! file and returns an exit code: 0 success, 1 input error (bad file, bad graph, failed test),
+//! 2 usage error (clap), 3 render failure.
+
+mod check;
+mod eval;
+mod graph;
+mod input;
+mod nodes;
+mod test;
+
+use clap::{Parser, Subcommand, ValueEnum};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(
+    name = "shadetree",
+    version,
+    about = "Art-directed non-photorealistic rendering: shade-tree graphs, node library, CPU ray tracer"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+/// Options shared by commands that build one graph.
+#[derive(clap::Args, Clone, Debug, Default)]
+pub struct GraphArgs {
+    /// Override a shader parameter: NAME=VALUE (e.g. scale=2.5, chalk=#f4f1ea, tint=rgb(1,0,0))
+    #[arg(long = "set", value_name = "PARAM=VALUE")]
+    pub set: Vec<String>,
+    /// Which shader of the file (default: the first)
+    #[arg(long)]
+    pub shader: Option<String>,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Check .shade files: syntax, names, types, cycles, imports. Exit 1 on any error.
+    Check {
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+    },
+    /// Evaluate a shader once with given context values and print every output
+    Eval {
+        /// A .shade file, a preset .toml or a graph .json
+        file: PathBuf,
+        /// Fix a context value: NAME=VALUE (luminance, shadow, ao, uv, normal, facing, time, ...)
+        #[arg(long = "given", value_name = "NAME=VALUE")]
+        given: Vec<String>,
+        #[command(flatten)]
+        graph: GraphArgs,
+        /// Print one JSON object keyed by output name
+        #[arg(long)]
+        json: bool,
+    },
+    /// Run the `test` blocks of .shade files (default: graphs/)
+    Test { paths: Vec<PathBuf> },
+    /// Print the graph of a shader as Graphviz dot or as a JSON preset
+    Graph {
+        file: PathBuf,
+        #[arg(long, value_enum, default_value_t = GraphFormat::Dot)]
+        format: GraphFormat,
+        #[command(flatten)]
+        graph: GraphArgs,
+    },
+    /// The node reference: every node, or the full entry of one
+    Nodes { name: Option<String> },
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum GraphFormat {
+    Dot,
+    Json,
+}
+
+pub fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let code = match cli.command {
+        Command::Check { files } => check::run(&files),
+        Command::Eval {
+            file,
+            given,
+            graph,
+            json,
+        } => eval::run(&file, &given, &graph, json),
+        Command::Test { paths } => test::run(&paths),
+        Command::Graph {
+            file,
+            format,
+            graph: g,
+        } => graph::run(&file, matches!(format, GraphFormat::Json), &g),
+        Command::Nodes { name } => nodes::run(name.as_deref()),
+    };
+    ExitCode::from(code)
+}

@@ -325,10 +325,10 @@ impl<'l> Builder<'l> {
                 }
             }
         }
-        let order = petgraph::algo::toposort(&petgraph::visit::NodeFiltered::from_fn(
-            &deps,
-            |n| !in_cycle[deps[n]],
-        ), None)
+        let order = petgraph::algo::toposort(
+            &petgraph::visit::NodeFiltered::from_fn(&deps, |n| !in_cycle[deps[n]]),
+            None,
+        )
         .unwrap_or_default();
         for (i, _) in lets.iter().enumerate() {
             if in_cycle[i] {
@@ -352,7 +352,10 @@ impl<'l> Builder<'l> {
         let mut outs = Vec::new();
         let mut out_names: HashMap<&str, Span> = HashMap::new();
         for stmt in &shader.body {
-            let Stmt::Out { ty, name, value, .. } = stmt else {
+            let Stmt::Out {
+                ty, name, value, ..
+            } = stmt
+            else {
                 continue;
             };
             if let Some(&prev) = out_names.get(name.name.as_str()) {
@@ -397,7 +400,12 @@ impl<'l> Builder<'l> {
     }
 
     /// Resolves a build-time value to one output, preferring one that fits `want`.
-    pub(crate) fn single(&mut self, v: Val, want: Option<Type>, span: Span) -> Option<(Source, Type)> {
+    pub(crate) fn single(
+        &mut self,
+        v: Val,
+        want: Option<Type>,
+        span: Span,
+    ) -> Option<(Source, Type)> {
         match v {
             Val::One(s, t) => Some((s, t)),
             Val::Many(outs) => {
@@ -439,9 +447,12 @@ impl<'l> Builder<'l> {
             _ => format!("{what} must be a {want}"),
         };
         self.diags.push(
-            Diagnostic::error("E0230", format!("type mismatch: expected {want}, found {got}"))
-                .at(span, format!("this is a {got}"))
-                .hint(hint),
+            Diagnostic::error(
+                "E0230",
+                format!("type mismatch: expected {want}, found {got}"),
+            )
+            .at(span, format!("this is a {got}"))
+            .hint(hint),
         );
     }
 
@@ -472,7 +483,10 @@ impl<'l> Builder<'l> {
                     return self.call(file, id, &[], None, e.span, scope);
                 }
                 if let Some(def) = nodes::find(&id.name) {
-                    if def.inputs.iter().all(|p| p.default != PortDefault::Required)
+                    if def
+                        .inputs
+                        .iter()
+                        .all(|p| p.default != PortDefault::Required)
                         && def.variadic.is_none_or(|v| v.min == 0)
                     {
                         return self.node_call(file, def, &[], None, e.span, scope);
@@ -486,12 +500,11 @@ impl<'l> Builder<'l> {
                     Val::Many(outs) => match outs.iter().find(|(n, _, _)| *n == member.name) {
                         Some((_, s, t)) => Val::One(s.clone(), *t),
                         None => {
-                            let names: Vec<&str> = outs.iter().map(|(n, _, _)| n.as_str()).collect();
-                            let mut d = Diagnostic::error(
-                                "E0202",
-                                format!("no output `{}`", member.name),
-                            )
-                            .at(member.span, "not an output of this node");
+                            let names: Vec<&str> =
+                                outs.iter().map(|(n, _, _)| n.as_str()).collect();
+                            let mut d =
+                                Diagnostic::error("E0202", format!("no output `{}`", member.name))
+                                    .at(member.span, "not an output of this node");
                             d = match nodes::closest(&member.name, names.iter().copied()) {
                                 Some(s) => d.hint(format!("did you mean `{s}`?")),
                                 None => d.hint(format!("its outputs are {}", names.join(", "))),
@@ -502,9 +515,12 @@ impl<'l> Builder<'l> {
                     },
                     Val::One(_, t) => {
                         self.diags.push(
-                            Diagnostic::error("E0203", format!("a {t} has no output `{}`", member.name))
-                                .at(member.span, "no such output")
-                                .hint("member access picks one output of a node with several outputs"),
+                            Diagnostic::error(
+                                "E0203",
+                                format!("a {t} has no output `{}`", member.name),
+                            )
+                            .at(member.span, "no such output")
+                            .hint("member access picks one output of a node with several outputs"),
                         );
                         Val::Error
                     }
@@ -612,9 +628,12 @@ impl<'l> Builder<'l> {
                 .chain(std::iter::once(shader.name.name.as_str()))
                 .collect();
             self.diags.push(
-                Diagnostic::error("E0223", format!("shader `{}` uses itself", shader.name.name))
-                    .at(span, "this use makes a cycle")
-                    .hint(format!("the chain is {}", chain.join(" -> "))),
+                Diagnostic::error(
+                    "E0223",
+                    format!("shader `{}` uses itself", shader.name.name),
+                )
+                .at(span, "this use makes a cycle")
+                .hint(format!("the chain is {}", chain.join(" -> "))),
             );
             return Val::Error;
         }
@@ -646,16 +665,23 @@ impl<'l> Builder<'l> {
                 Some(n) => match shader.params.iter().position(|p| p.name.name == n.name) {
                     Some(s) => s,
                     None => {
-                        self.unknown_argument(n, shader.params.iter().map(|p| p.name.name.as_str()), &shader.name.name);
+                        self.unknown_argument(
+                            n,
+                            shader.params.iter().map(|p| p.name.name.as_str()),
+                            &shader.name.name,
+                        );
                         continue;
                     }
                 },
             };
             if given[slot].is_some() {
                 self.diags.push(
-                    Diagnostic::error("E0242", format!("`{}` is given twice", shader.params[slot].name.name))
-                        .at(a.span, "given again here")
-                        .hint("give each argument once"),
+                    Diagnostic::error(
+                        "E0242",
+                        format!("`{}` is given twice", shader.params[slot].name.name),
+                    )
+                    .at(a.span, "given again here")
+                    .hint("give each argument once"),
                 );
                 continue;
             }
@@ -673,7 +699,12 @@ impl<'l> Builder<'l> {
                     match self.single(v, Some(ty), a.span) {
                         Some((s, t)) if t.coerces_to(ty) => Val::One(s, ty),
                         Some((_, t)) => {
-                            self.type_mismatch(a.value.span, ty, t, &format!("parameter `{}`", p.name.name));
+                            self.type_mismatch(
+                                a.value.span,
+                                ty,
+                                t,
+                                &format!("parameter `{}`", p.name.name),
+                            );
                             Val::Error
                         }
                         None => Val::Error,
@@ -702,7 +733,12 @@ impl<'l> Builder<'l> {
         ))
     }
 
-    fn unknown_argument<'a>(&mut self, name: &Ident, ports: impl Iterator<Item = &'a str> + Clone, node: &str) {
+    fn unknown_argument<'a>(
+        &mut self,
+        name: &Ident,
+        ports: impl Iterator<Item = &'a str> + Clone,
+        node: &str,
+    ) {
         let list: Vec<&str> = ports.clone().collect();
         let hint = match nodes::closest(&name.name, ports) {
             Some(s) => format!("did you mean `{s}`?"),
@@ -737,7 +773,10 @@ impl<'l> Builder<'l> {
                     if positional < fixed {
                         slots[positional] = Some((&a.value, a.span));
                         positional += 1;
-                    } else if def.variadic.is_some_and(|v| v.syntax != VariadicSyntax::Stops) {
+                    } else if def
+                        .variadic
+                        .is_some_and(|v| v.syntax != VariadicSyntax::Stops)
+                    {
                         extra.push(a);
                     } else {
                         self.diags.push(
@@ -773,7 +812,10 @@ impl<'l> Builder<'l> {
         match (def.variadic, stops) {
             (Some(v), Some(stops)) if v.syntax == VariadicSyntax::Stops => {
                 for s in stops {
-                    entries.push(vec![Some((&s.position, s.position.span)), Some((&s.value, s.value.span))]);
+                    entries.push(vec![
+                        Some((&s.position, s.position.span)),
+                        Some((&s.value, s.value.span)),
+                    ]);
                 }
             }
             (_, Some(stops)) => {
@@ -797,8 +839,13 @@ impl<'l> Builder<'l> {
                 VariadicSyntax::Record(record) => {
                     for a in &extra {
                         match &a.value.kind {
-                            ExprKind::Call { callee, args: rargs, stops: None } if callee.name == record => {
-                                let mut fields: Vec<Option<(&Expr, Span)>> = vec![None; v.fields.len()];
+                            ExprKind::Call {
+                                callee,
+                                args: rargs,
+                                stops: None,
+                            } if callee.name == record => {
+                                let mut fields: Vec<Option<(&Expr, Span)>> =
+                                    vec![None; v.fields.len()];
                                 let mut pos = 0;
                                 for ra in rargs {
                                     let slot = match &ra.name {
@@ -815,14 +862,20 @@ impl<'l> Builder<'l> {
                                             }
                                             pos - 1
                                         }
-                                        Some(n) => match v.fields.iter().position(|f| f.name == n.name) {
-                                            Some(i) => i,
-                                            None => {
-                                                self.unknown_argument(n, v.fields.iter().map(|f| f.name), record);
-                                                ok = false;
-                                                continue;
+                                        Some(n) => {
+                                            match v.fields.iter().position(|f| f.name == n.name) {
+                                                Some(i) => i,
+                                                None => {
+                                                    self.unknown_argument(
+                                                        n,
+                                                        v.fields.iter().map(|f| f.name),
+                                                        record,
+                                                    );
+                                                    ok = false;
+                                                    continue;
+                                                }
                                             }
-                                        },
+                                        }
                                     };
                                     fields[slot] = Some((&ra.value, ra.span));
                                 }
@@ -830,9 +883,12 @@ impl<'l> Builder<'l> {
                             }
                             _ => {
                                 self.diags.push(
-                                    Diagnostic::error("E0244", format!("`{}` takes `{record}(...)` entries", def.name))
-                                        .at(a.value.span, format!("expected `{record}(...)`"))
-                                        .hint(record_signature(record, v.fields)),
+                                    Diagnostic::error(
+                                        "E0244",
+                                        format!("`{}` takes `{record}(...)` entries", def.name),
+                                    )
+                                    .at(a.value.span, format!("expected `{record}(...)`"))
+                                    .hint(record_signature(record, v.fields)),
                                 );
                                 ok = false;
                             }
@@ -857,9 +913,16 @@ impl<'l> Builder<'l> {
         let ports: Vec<&Port> = def
             .inputs
             .iter()
-            .chain(entries.iter().flat_map(|_| def.variadic.map_or(&[][..], |v| v.fields).iter()))
+            .chain(
+                entries
+                    .iter()
+                    .flat_map(|_| def.variadic.map_or(&[][..], |v| v.fields).iter()),
+            )
             .collect();
-        let flat: Vec<Option<(&Expr, Span)>> = slots.into_iter().chain(entries.iter().flatten().copied()).collect();
+        let flat: Vec<Option<(&Expr, Span)>> = slots
+            .into_iter()
+            .chain(entries.iter().flatten().copied())
+            .collect();
         let mut built: Vec<Option<(Source, Type, Option<Span>)>> = Vec::with_capacity(ports.len());
         for (port, slot) in ports.iter().zip(&flat) {
             let b = match slot {
@@ -877,7 +940,8 @@ impl<'l> Builder<'l> {
                         None
                     }
                     PortDefault::Context(name) => {
-                        let ctx_def = nodes::find(name).expect("context defaults name registered nodes");
+                        let ctx_def =
+                            nodes::find(name).expect("context defaults name registered nodes");
                         match self.node_call(file, ctx_def, &[], None, span, scope) {
                             Val::One(s, t) => Some((s, t, None)),
                             Val::Many(o) => o.first().map(|(_, s, t)| (s.clone(), *t, None)),
@@ -898,7 +962,8 @@ impl<'l> Builder<'l> {
         if !ok {
             return Val::Error;
         }
-        let built: Vec<(Source, Type, Option<Span>)> = built.into_iter().map(Option::unwrap).collect();
+        let built: Vec<(Source, Type, Option<Span>)> =
+            built.into_iter().map(Option::unwrap).collect();
         // Generic type and type checks.
         let generic = generic_of(
             ports
@@ -928,7 +993,13 @@ impl<'l> Builder<'l> {
                 Source::Const(v) => inputs.push(Input::Const(v.coerce(want).unwrap_or(v))),
                 Source::Node(n, o) => {
                     inputs.push(Input::Connected);
-                    edges.push((n, Edge { output: o, input: i as u16 }));
+                    edges.push((
+                        n,
+                        Edge {
+                            output: o,
+                            input: i as u16,
+                        },
+                    ));
                 }
             }
         }
@@ -965,7 +1036,13 @@ impl<'l> Builder<'l> {
                 def.outputs
                     .iter()
                     .enumerate()
-                    .map(|(i, o)| (o.name.to_string(), Source::Node(node, i as u16), output_types[i]))
+                    .map(|(i, o)| {
+                        (
+                            o.name.to_string(),
+                            Source::Node(node, i as u16),
+                            output_types[i],
+                        )
+                    })
                     .collect(),
             ))
         }
@@ -988,7 +1065,11 @@ impl<'l> Builder<'l> {
                 _ => None,
             };
             return match name {
-                Some(n) if names.contains(&n) => Some((Source::Const(Value::Enum(n.to_string())), Type::Enum, Some(e.span))),
+                Some(n) if names.contains(&n) => Some((
+                    Source::Const(Value::Enum(n.to_string())),
+                    Type::Enum,
+                    Some(e.span),
+                )),
                 _ => {
                     let written = name.map_or_else(|| "this".to_string(), |n| format!("`{n}`"));
                     let hint = name
@@ -998,7 +1079,10 @@ impl<'l> Builder<'l> {
                     self.diags.push(
                         Diagnostic::error(
                             "E0231",
-                            format!("{written} is not a valid `{}` for `{}`", port.name, def.name),
+                            format!(
+                                "{written} is not a valid `{}` for `{}`",
+                                port.name, def.name
+                            ),
                         )
                         .at(e.span, format!("expected one of {}", names.join(", ")))
                         .hint(hint),
@@ -1013,7 +1097,8 @@ impl<'l> Builder<'l> {
         };
         let v = self.expr(file, e, scope, Some(port.ty));
         let _ = span;
-        self.single(v, want, e.span).map(|(s, t)| (s, t, Some(e.span)))
+        self.single(v, want, e.span)
+            .map(|(s, t)| (s, t, Some(e.span)))
     }
 }
 
@@ -1068,7 +1153,10 @@ pub fn signature(def: &NodeDef) -> String {
 }
 
 fn record_signature(name: &str, fields: &[Port]) -> String {
-    format!("{name}({})", fields.iter().map(port_text).collect::<Vec<_>>().join(", "))
+    format!(
+        "{name}({})",
+        fields.iter().map(port_text).collect::<Vec<_>>().join(", ")
+    )
 }
 
 fn port_text(p: &Port) -> String {
@@ -1084,6 +1172,10 @@ fn port_text(p: &Port) -> String {
 }
 
 fn signature_of_shader(s: &Shader) -> String {
-    let ps: Vec<String> = s.params.iter().map(|p| format!("{} {}", p.ty.name, p.name.name)).collect();
+    let ps: Vec<String> = s
+        .params
+        .iter()
+        .map(|p| format!("{} {}", p.ty.name, p.name.name))
+        .collect();
     format!("usage: {}({})", s.name.name, ps.join(", "))
 }

@@ -63,15 +63,16 @@ pub fn compile(g: &Graph, opts: &CompileOptions) -> Result<Program, Diagnostics>
     let order = petgraph::algo::toposort(&g.dag, None)
         .expect("graphs are acyclic by construction (cycles are build errors)");
     let mut done: HashMap<NodeIndex, Done> = HashMap::new();
-    let const_of = |done: &HashMap<NodeIndex, Done>, g: &Graph, n: NodeIndex, i: usize| {
-        match &g.dag[n].inputs[i] {
-            Input::Const(v) => Some(v.clone()),
-            Input::Connected => {
-                let (src, o) = g.source(n, i)?;
-                match &done[&src] {
-                    Done::Const(vs) => Some(vs[o as usize].clone()),
-                    Done::Runtime => None,
-                }
+    let const_of = |done: &HashMap<NodeIndex, Done>, g: &Graph, n: NodeIndex, i: usize| match &g.dag
+        [n]
+        .inputs[i]
+    {
+        Input::Const(v) => Some(v.clone()),
+        Input::Connected => {
+            let (src, o) = g.source(n, i)?;
+            match &done[&src] {
+                Done::Const(vs) => Some(vs[o as usize].clone()),
+                Done::Runtime => None,
             }
         }
     };
@@ -319,12 +320,23 @@ pub fn compile(g: &Graph, opts: &CompileOptions) -> Result<Program, Diagnostics>
                 super::Source::Node(n, i) => match &done[n] {
                     Done::Runtime => out_reg[n] + *i as u32,
                     Done::Const(vs) => {
-                        regs.push(vs[*i as usize].coerce(o.ty).unwrap_or_else(|| vs[*i as usize].clone()).to_register().unwrap_or(Vec4::ZERO));
+                        regs.push(
+                            vs[*i as usize]
+                                .coerce(o.ty)
+                                .unwrap_or_else(|| vs[*i as usize].clone())
+                                .to_register()
+                                .unwrap_or(Vec4::ZERO),
+                        );
                         regs.len() as u32 - 1
                     }
                 },
                 super::Source::Const(v) => {
-                    regs.push(v.coerce(o.ty).unwrap_or_else(|| v.clone()).to_register().unwrap_or(Vec4::ZERO));
+                    regs.push(
+                        v.coerce(o.ty)
+                            .unwrap_or_else(|| v.clone())
+                            .to_register()
+                            .unwrap_or(Vec4::ZERO),
+                    );
                     regs.len() as u32 - 1
                 }
             };
@@ -351,7 +363,9 @@ fn port_of<'d>(def: &'d NodeDef, node: &super::Node, i: usize) -> &'d nodes::Por
     if i < fixed {
         &def.inputs[i]
     } else {
-        let v = def.variadic.expect("inputs past the fixed ports are variadic");
+        let v = def
+            .variadic
+            .expect("inputs past the fixed ports are variadic");
         &v.fields[(i - fixed) % v.fields.len()]
     }
 }

@@ -7,7 +7,10 @@ use std::fmt::Write;
 pub fn to_dot(g: &Graph) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "digraph {:?} {{", g.name);
-    let _ = writeln!(s, "  rankdir=LR;\n  node [shape=record, fontname=\"Helvetica\"];");
+    let _ = writeln!(
+        s,
+        "  rankdir=LR;\n  node [shape=record, fontname=\"Helvetica\"];"
+    );
     for n in g.dag.node_indices() {
         let node = &g.dag[n];
         let title = match &node.kind {
@@ -48,7 +51,11 @@ pub fn to_dot(g: &Graph) -> String {
             "  n{} -> n{} [label=\"{}{}\"];",
             e.source().index(),
             e.target().index(),
-            if out.is_empty() { String::new() } else { format!("{out} -> ") },
+            if out.is_empty() {
+                String::new()
+            } else {
+                format!("{out} -> ")
+            },
             escape(&port_label(g, e.target(), e.weight().input as usize))
         );
     }
@@ -64,7 +71,11 @@ pub fn to_dot(g: &Graph) -> String {
                 let _ = writeln!(s, "  n{} -> out{i};", n.index());
             }
             Source::Const(v) => {
-                let _ = writeln!(s, "  c{i} [label=\"{}\", shape=plaintext];\n  c{i} -> out{i};", escape(&v.to_string()));
+                let _ = writeln!(
+                    s,
+                    "  c{i} [label=\"{}\", shape=plaintext];\n  c{i} -> out{i};",
+                    escape(&v.to_string())
+                );
             }
         }
     }
@@ -80,9 +91,16 @@ pub fn port_label(g: &Graph, n: petgraph::stable_graph::NodeIndex, i: usize) -> 
     if i < def.inputs.len() {
         return def.inputs[i].name.to_string();
     }
-    let v = def.variadic.expect("inputs past the fixed ports are variadic");
+    let v = def
+        .variadic
+        .expect("inputs past the fixed ports are variadic");
     let k = i - def.inputs.len();
-    format!("{}[{}].{}", v.name, k / v.fields.len(), v.fields[k % v.fields.len()].name)
+    format!(
+        "{}[{}].{}",
+        v.name,
+        k / v.fields.len(),
+        v.fields[k % v.fields.len()].name
+    )
 }
 
 fn escape(s: &str) -> String {

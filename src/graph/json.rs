@@ -33,7 +33,9 @@ struct JsonParam {
 #[derive(Serialize, Deserialize)]
 #[serde(untagged)]
 enum JsonNode {
-    Param { param: String },
+    Param {
+        param: String,
+    },
     Op {
         node: String,
         #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -87,7 +89,9 @@ pub fn to_json(g: &Graph) -> String {
                     label: node.label.clone(),
                     generic: node.generic,
                     entries: node.entries,
-                    inputs: (0..node.inputs.len()).map(|i| src(&g.input(n, i))).collect(),
+                    inputs: (0..node.inputs.len())
+                        .map(|i| src(&g.input(n, i)))
+                        .collect(),
                 },
             }
         })
@@ -122,7 +126,10 @@ pub fn to_json(g: &Graph) -> String {
 pub fn from_json(text: &str) -> Result<Graph, String> {
     let j: JsonGraph = serde_json::from_str(text).map_err(|e| e.to_string())?;
     if j.shadetree != FORMAT {
-        return Err(format!("graph format {} is not supported (expected {FORMAT})", j.shadetree));
+        return Err(format!(
+            "graph format {} is not supported (expected {FORMAT})",
+            j.shadetree
+        ));
     }
     let mut g = Graph {
         name: j.name,
@@ -168,32 +175,36 @@ pub fn from_json(text: &str) -> Result<Graph, String> {
                 entries,
                 inputs,
             } => {
-                let def = nodes::find(node).ok_or_else(|| format!("node {k}: unknown node `{node}`"))?;
+                let def =
+                    nodes::find(node).ok_or_else(|| format!("node {k}: unknown node `{node}`"))?;
                 let fields = def.variadic.map_or(0, |v| v.fields.len());
                 if def.variadic.is_none() && *entries > 0 {
                     return Err(format!("node {k}: `{node}` takes no entries"));
                 }
                 let want = def.inputs.len() + entries * fields;
                 if inputs.len() != want {
-                    return Err(format!("node {k}: `{node}` has {want} inputs, found {}", inputs.len()));
+                    return Err(format!(
+                        "node {k}: `{node}` has {want} inputs, found {}",
+                        inputs.len()
+                    ));
                 }
                 let resolve = |t: PortType| match t {
                     PortType::Fixed(t) => t,
                     PortType::Generic => *generic,
                     PortType::Enum(_) => Type::Enum,
                 };
-                let ports = def
-                    .inputs
-                    .iter()
-                    .chain((0..*entries).flat_map(|_| def.variadic.map_or(&[][..], |v| v.fields).iter()));
+                let ports = def.inputs.iter().chain(
+                    (0..*entries).flat_map(|_| def.variadic.map_or(&[][..], |v| v.fields).iter()),
+                );
                 let input_types: Vec<Type> = ports.map(|p| resolve(p.ty)).collect();
                 let mut node_inputs = Vec::new();
                 for (i, inp) in inputs.iter().enumerate() {
                     match inp {
-                        JsonInput::Const(v) => node_inputs.push(Input::Const(
-                            v.coerce(input_types[i])
-                                .ok_or_else(|| format!("node {k} input {i}: expected a {}", input_types[i]))?,
-                        )),
+                        JsonInput::Const(v) => {
+                            node_inputs.push(Input::Const(v.coerce(input_types[i]).ok_or_else(
+                                || format!("node {k} input {i}: expected a {}", input_types[i]),
+                            )?))
+                        }
                         JsonInput::From([src, out]) => {
                             node_inputs.push(Input::Connected);
                             pending.push((k, i, *src, *out));
@@ -216,15 +227,27 @@ pub fn from_json(text: &str) -> Result<Graph, String> {
         ids.push(g.dag.add_node(node));
     }
     for (k, i, src, out) in pending {
-        let &s = ids.get(src).ok_or_else(|| format!("node {k} input {i}: no node {src}"))?;
+        let &s = ids
+            .get(src)
+            .ok_or_else(|| format!("node {k} input {i}: no node {src}"))?;
         let ty = *g.dag[s]
             .output_types
             .get(out)
             .ok_or_else(|| format!("node {k} input {i}: node {src} has no output {out}"))?;
         if !ty.coerces_to(g.dag[ids[k]].input_types[i]) {
-            return Err(format!("node {k} input {i}: a {ty} does not fit a {}", g.dag[ids[k]].input_types[i]));
+            return Err(format!(
+                "node {k} input {i}: a {ty} does not fit a {}",
+                g.dag[ids[k]].input_types[i]
+            ));
         }
-        g.dag.add_edge(s, ids[k], Edge { output: out as u16, input: i as u16 });
+        g.dag.add_edge(
+            s,
+            ids[k],
+            Edge {
+                output: out as u16,
+                input: i as u16,
+            },
+        );
     }
     if petgraph::algo::is_cyclic_directed(&g.dag) {
         return Err("the graph has a cycle".into());
@@ -233,7 +256,9 @@ pub fn from_json(text: &str) -> Result<Graph, String> {
         let source = match o.source {
             JsonInput::Const(v) => Source::Const(v),
             JsonInput::From([n, out]) => {
-                let &s = ids.get(n).ok_or_else(|| format!("output `{}`: no node {n}", o.name))?;
+                let &s = ids
+                    .get(n)
+                    .ok_or_else(|| format!("output `{}`: no node {n}", o.name))?;
                 if out >= g.dag[s].output_types.len() {
                     return Err(format!("output `{}`: node {n} has no output {out}", o.name));
                 }

@@ -47,8 +47,10 @@ impl Library {
                     .chain(std::iter::once(&id))
                     .map(|f| self.sources.get(*f).path.display().to_string())
                     .collect();
-                let mut d = Diagnostic::error("E0302", "import cycle")
-                    .hint(format!("the chain is {}; move the shared shaders into a file that both import", chain.join(" -> ")));
+                let mut d = Diagnostic::error("E0302", "import cycle").hint(format!(
+                    "the chain is {}; move the shared shaders into a file that both import",
+                    chain.join(" -> ")
+                ));
                 if let Some(span) = from {
                     d = d.at(span, "this import leads back to itself");
                 }
@@ -117,8 +119,65 @@ impl Library {
         out
     }
 
+    /// File-level rules: something to check, unique shader names, no shader hiding a node.
+    pub fn validate(&self, file: FileId) -> Diagnostics {
+        let mut diags = Diagnostics::default();
+        let module = self.module(file);
+        if !module.items.iter().any(|i| !matches!(i, Item::Import(_))) {
+            let path = self.sources.get(file).path.display().to_string();
+            let text = &self.sources.get(file).text;
+            let mut d = Diagnostic::error(
+                "E0200",
+                format!("`{path}` defines no shader and no test"),
+            )
+            .hint(
+                "a .shade file holds `shader NAME(...) { ... }` and `test \"...\" { ... }` blocks",
+            );
+            if !text.is_empty() {
+                d = d.at(
+                    Span::new(file, 0, text.len().min(1)),
+                    "nothing to build in this file",
+                );
+            }
+            diags.push(d);
+        }
+        let mut seen: HashMap<&str, Span> = HashMap::new();
+        for (f, s) in self.visible(file) {
+            if let Some(&prev) = seen.get(s.name.name.as_str()) {
+                let here = if f == file { s.name.span } else { prev };
+                diags.push(
+                    Diagnostic::error(
+                        "E0216",
+                        format!("shader `{}` is defined twice", s.name.name),
+                    )
+                    .at(here, "defined again here")
+                    .also(
+                        if f == file { prev } else { s.name.span },
+                        "first defined here",
+                    )
+                    .hint("shader names must be unique among a file and its imports"),
+                );
+                continue;
+            }
+            seen.insert(&s.name.name, s.name.span);
+            if f == file && crate::nodes::find(&s.name.name).is_some() {
+                diags.push(
+                    Diagnostic::error(
+                        "E0215",
+                        format!("shader `{}` has the name of a built-in node", s.name.name),
+                    )
+                    .at(s.name.span, "hides the node")
+                    .hint("rename the shader"),
+                );
+            }
+        }
+        diags
+    }
+
     /// The shader called `name` as seen from `file`.
     pub fn find_shader(&self, file: FileId, name: &str) -> Option<(FileId, &Shader)> {
-        self.visible(file).into_iter().find(|(_, s)| s.name.name == name)
+        self.visible(file)
+            .into_iter()
+            .find(|(_, s)| s.name.name == name)
     }
 }

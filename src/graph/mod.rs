@@ -152,7 +152,10 @@ impl PartialEq for Graph {
             ..n.clone()
         };
         let nodes = |g: &Graph| -> Vec<(NodeIndex, Node)> {
-            g.dag.node_indices().map(|i| (i, strip(&g.dag[i]))).collect()
+            g.dag
+                .node_indices()
+                .map(|i| (i, strip(&g.dag[i])))
+                .collect()
         };
         let edges = |g: &Graph| -> Vec<(NodeIndex, NodeIndex, Edge)> {
             let mut e: Vec<_> = g

@@ -30,20 +30,13 @@ pub struct Outcome {
     pub failures: Vec<Failure>,
 }
 
-/// Runs every test of `file`. Tests that do not build are reported as diagnostics.
-pub fn run_file(lib: &Library, file: FileId) -> (Vec<Outcome>, Diagnostics) {
-    let mut outcomes = Vec::new();
-    let mut diags = Diagnostics::default();
-    for t in lib.tests(file) {
-        match run_test(lib, file, t) {
-            Ok(o) => outcomes.push(o),
-            Err(d) => diags.extend(d),
-        }
-    }
-    (outcomes, diags)
+/// Runs every test of `file`. A test that does not build gives its diagnostics instead.
+pub fn run_file(lib: &Library, file: FileId) -> Vec<Result<Outcome, Diagnostics>> {
+    lib.tests(file).map(|t| run_test(lib, file, t)).collect()
 }
 
-fn run_test(lib: &Library, file: FileId, t: &Test) -> Result<Outcome, Diagnostics> {
+/// Builds and runs one test.
+pub fn run_test(lib: &Library, file: FileId, t: &Test) -> Result<Outcome, Diagnostics> {
     let mut b = Builder::new(lib);
     let mut ctx = GivenContext::default();
     for g in &t.givens {
@@ -51,7 +44,10 @@ fn run_test(lib: &Library, file: FileId, t: &Test) -> Result<Outcome, Diagnostic
             let names = GIVEN_KEYS.iter().map(|k| k.0);
             let hint = match nodes::closest(&g.name.name, names.clone()) {
                 Some(s) => format!("did you mean `{s}`?"),
-                None => format!("context values are {}", names.collect::<Vec<_>>().join(", ")),
+                None => format!(
+                    "context values are {}",
+                    names.collect::<Vec<_>>().join(", ")
+                ),
             };
             b.diags.push(
                 Diagnostic::error("E0270", format!("`{}` is not a context value", g.name.name))
@@ -62,7 +58,8 @@ fn run_test(lib: &Library, file: FileId, t: &Test) -> Result<Outcome, Diagnostic
         };
         if let Some(v) = b.constant(file, &g.value, ty) {
             if let Err(m) = ctx.set(&g.name.name, &v) {
-                b.diags.push(Diagnostic::error("E0271", m).at(g.value.span, "here"));
+                b.diags
+                    .push(Diagnostic::error("E0271", m).at(g.value.span, "here"));
             }
         }
     }
@@ -84,12 +81,9 @@ fn run_test(lib: &Library, file: FileId, t: &Test) -> Result<Outcome, Diagnostic
             xt
         } else {
             b.diags.push(
-                Diagnostic::error(
-                    "E0272",
-                    format!("cannot compare a {at} with a {xt}"),
-                )
-                .at(e.expected.span, format!("this is a {xt}"))
-                .hint(format!("expect a {at} here")),
+                Diagnostic::error("E0272", format!("cannot compare a {at} with a {xt}"))
+                    .at(e.expected.span, format!("this is a {xt}"))
+                    .hint(format!("expect a {at} here")),
             );
             continue;
         };
@@ -112,7 +106,8 @@ fn run_test(lib: &Library, file: FileId, t: &Test) -> Result<Outcome, Diagnostic
     let mut failures = Vec::new();
     for (k, (i, tol)) in tolerances.into_iter().enumerate() {
         let ty = b.graph.outputs[2 * k].ty;
-        let read = |j: usize| Value::from_register(ty, m.output(j)).unwrap_or(Value::Float(f32::NAN));
+        let read =
+            |j: usize| Value::from_register(ty, m.output(j)).unwrap_or(Value::Float(f32::NAN));
         let (actual, expected) = (read(2 * k), read(2 * k + 1));
         if !within(&actual, &expected, tol) {
             failures.push(Failure {

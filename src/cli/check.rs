@@ -1,0 +1,43 @@
+//! `shadetree check FILE...`
+
+use super::input::report;
+use crate::graph::{self, test, CompileOptions, Library};
+use std::path::PathBuf;
+
+pub fn run(files: &[PathBuf]) -> u8 {
+    let (mut errors, mut warnings) = (0, 0);
+    for path in files {
+        let mut lib = Library::default();
+        let (file, mut diags) = lib.load(path);
+        if let Some(file) = file {
+            diags.extend(lib.validate(file));
+            let names: Vec<String> = lib.shaders(file).map(|s| s.name.name.clone()).collect();
+            for name in names {
+                let (g, d) = graph::build_shader(&lib, file, &name);
+                let built = !d.has_errors();
+                diags.extend(d);
+                if built {
+                    if let Err(d) = graph::compile(&g, &CompileOptions::default()) {
+                        diags.extend(d);
+                    }
+                }
+            }
+            for t in lib.tests(file) {
+                if let Err(d) = test::run_test(&lib, file, t) {
+                    diags.extend(d);
+                }
+            }
+        }
+        report(&diags, &lib);
+        errors += diags.iter().filter(|d| d.is_error()).count();
+        warnings += diags.iter().filter(|d| !d.is_error()).count();
+    }
+    eprintln!(
+        "checked {} file{}: {errors} error{}, {warnings} warning{}",
+        files.len(),
+        if files.len() == 1 { "" } else { "s" },
+        if errors == 1 { "" } else { "s" },
+        if warnings == 1 { "" } else { "s" },
+    );
+    u8::from(errors > 0)
+}

@@ -1,0 +1,27 @@
+//! `shadetree graph FILE --format dot|json`
+
+use super::input::load;
+use super::GraphArgs;
+use crate::graph::{dot, json};
+use std::path::Path;
+
+pub fn run(path: &Path, as_json: bool, args: &GraphArgs) -> u8 {
+    let mut loaded = match load(path, args) {
+        Ok(l) => l,
+        Err(code) => return code,
+    };
+    // `--set` changes the exported defaults, so a tweaked look can be saved as a new preset.
+    for (name, v) in &loaded.options.params {
+        if let Some(i) = loaded.graph.param(name) {
+            if let Some(v) = v.coerce(loaded.graph.params[i].ty) {
+                loaded.graph.params[i].default = v;
+            }
+        }
+    }
+    if as_json {
+        print!("{}", json::to_json(&loaded.graph));
+    } else {
+        print!("{}", dot::to_dot(&loaded.graph));
+    }
+    0
+}

@@ -1,0 +1,101 @@
+//! Reading the graph a command works on: a `.shade` file, a preset `.toml` or a graph `.json`.
+
+use super::GraphArgs;
+use crate::graph::{self, preset::Preset, CompileOptions, Graph, Library};
+use crate::lang::{diag, Diagnostics};
+use crate::types::parse_literal;
+use std::path::Path;
+
+/// A graph ready to compile, with the sources its diagnostics point into.
+pub struct Loaded {
+    pub graph: Graph,
+    pub options: CompileOptions,
+    pub lib: Library,
+}
+
+/// Prints diagnostics to stderr; returns whether any was an error.
+pub fn report(diags: &Diagnostics, lib: &Library) -> bool {
+    for d in diags.iter() {
+        eprint!("{}", diag::render(d, &lib.sources));
+    }
+    diags.has_errors()
+}
+
+/// Prints a plain error (no source location) to stderr.
+pub fn fail(message: impl std::fmt::Display) -> u8 {
+    eprintln!("error: {message}");
+    1
+}
+
+/// Loads the graph of `path` with the command's overrides. Errors are printed; `Err` carries
+/// the exit code.
+pub fn load(path: &Path, args: &GraphArgs) -> Result<Loaded, u8> {
+    let mut loaded = load_any(path, args.shader.as_deref())?;
+    for s in &args.set {
+        let Some((name, value)) = s.split_once('=') else {
+            return Err(fail(format!("--set `{s}`: write NAME=VALUE")));
+        };
+        let ty = loaded
+            .graph
+            .param(name.trim())
+            .map(|i| loaded.graph.params[i].ty);
+        let v = parse_literal(value, ty).map_err(|e| fail(format!("--set {name}: {e}")))?;
+        loaded.options.params.push((name.trim().to_string(), v));
+    }
+    Ok(loaded)
+}
+
+fn load_any(path: &Path, shader: Option<&str>) -> Result<Loaded, u8> {
+    match path.extension().and_then(|e| e.to_str()) {
+        Some("toml") => {
+            let preset = Preset::load(path).map_err(fail)?;
+            let mut loaded = load_any(&preset.graph, shader.or(preset.shader.as_deref()))?;
+            let g = &loaded.graph;
+            let values = preset
+                .values(|n| g.param(n).map(|i| g.params[i].ty))
+                .map_err(fail)?;
+            loaded.options.params.splice(0..0, values);
+            Ok(loaded)
+        }
+        Some("json") => {
+            let text = std::fs::read_to_string(path)
+                .map_err(|e| fail(format!("cannot read `{}`: {e}", path.display())))?;
+            let graph = graph::json::from_json(&text)
+                .map_err(|e| fail(format!("`{}`: {e}", path.display())))?;
+            Ok(Loaded {
+                graph,
+                options: CompileOptions::default(),
+                lib: Library::default(),
+            })
+        }
+        _ => {
+            let mut lib = Library::default();
+            let (file, mut diags) = lib.load(path);
+            let Some(file) = file else {
+                report(&diags, &lib);
+                return Err(1);
+            };
+            diags.extend(lib.validate(file));
+            let name = match shader {
+                Some(s) => s.to_string(),
+                None => match lib.shaders(file).next() {
+                    Some(s) => s.name.name.clone(),
+                    None => {
+                        report(&diags, &lib);
+                        return Err(fail(format!("`{}` defines no shader", path.display())));
+                    }
+                },
+            };
+            let (graph, build_diags) = graph::build_shader(&lib, file, &name);
+            diags.extend(build_diags);
+            if report(&diags, &lib) {
+                return Err(1);
+            }
+            Ok(Loaded {
+                graph,
+                options: CompileOptions::default(),
+                lib,
+            })
+        }
+    }
+}

@@ -1,0 +1,85 @@
+//! `shadetree test [PATH...]`: runs `test` blocks, ends with `N passed, N failed`.
+
+use super::input::report;
+use crate::graph::{test, Library};
+use std::path::{Path, PathBuf};
+
+pub fn run(paths: &[PathBuf]) -> u8 {
+    let default = [PathBuf::from("graphs")];
+    let paths = if paths.is_empty() {
+        &default[..]
+    } else {
+        paths
+    };
+    let mut files = Vec::new();
+    for p in paths {
+        if let Err(e) = collect(p, &mut files) {
+            eprintln!("error: {e}");
+            return 1;
+        }
+    }
+    let (mut passed, mut failed) = (0usize, 0usize);
+    for path in &files {
+        let mut lib = Library::default();
+        let (file, diags) = lib.load(path);
+        let Some(file) = file else {
+            report(&diags, &lib);
+            failed += 1;
+            continue;
+        };
+        if report(&diags, &lib) {
+            failed += lib.tests(file).count().max(1);
+            continue;
+        }
+        for (t, result) in lib.tests(file).zip(test::run_file(&lib, file)) {
+            match result {
+                Ok(o) if o.failures.is_empty() => passed += 1,
+                Ok(o) => {
+                    failed += 1;
+                    for f in &o.failures {
+                        let src = lib.sources.get(f.span.file);
+                        let (line, col) = src.line_col(f.span.start as usize);
+                        eprintln!(
+                            "FAIL {}:{line}:{col} test \"{}\"\n     {}\n     expected {}\n       actual {}\n       within {}",
+                            src.path.display(),
+                            o.name,
+                            src.line_text(line).trim(),
+                            f.expected,
+                            f.actual,
+                            f.tolerance
+                        );
+                    }
+                }
+                Err(d) => {
+                    eprintln!("FAIL test \"{}\" does not build:", t.name);
+                    report(&d, &lib);
+                    failed += 1;
+                }
+            }
+        }
+    }
+    println!("{passed} passed, {failed} failed");
+    u8::from(failed > 0)
+}
+
+/// `.shade` files under `p` (a file or a folder, recursively), sorted for a stable order.
+fn collect(p: &Path, out: &mut Vec<PathBuf>) -> Result<(), String> {
+    if p.is_dir() {
+        let mut entries: Vec<PathBuf> = std::fs::read_dir(p)
+            .map_err(|e| format!("cannot read `{}`: {e}", p.display()))?
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .collect();
+        entries.sort();
+        for e in entries {
+            if e.is_dir() || e.extension().is_some_and(|x| x == "shade") {
+                collect(&e, out)?;
+            }
+        }
+        Ok(())
+    } else if p.exists() {
+        out.push(p.to_path_buf());
+        Ok(())
+    } else {
+        Err(format!("`{}` does not exist", p.display()))
+    }
+}
