@@ -3,6 +3,8 @@
 //! Every stage (parse, build, check) reports through [`Diagnostic`]; rendering to the user
 //! (file:line:col, the quoted line, a caret under the span, a hint) happens in one place.
 
+use std::fmt;
+
 use super::source::{Sources, Span};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
@@ -103,27 +105,197 @@ impl Diagnostics {
     }
 }
 
-/// Renders one diagnostic for a terminal without colour (stable text, used by snapshot tests).
-/// Implemented in `render` (miette-based) by the front-end module.
+/// Width the renderer wraps at: fixed, so output does not depend on the terminal.
+const WIDTH: usize = 100;
+/// Quoted lines longer than this (in bytes) are cut to a window around the caret.
+const LONG_LINE: usize = 200;
+/// How much of a long line is shown before and after the caret.
+const WINDOW_BEFORE: usize = 60;
+const WINDOW_AFTER: usize = 100;
+
+/// Renders one diagnostic as plain text (no colour, ASCII only, fixed width), the same on every
+/// terminal, so snapshot tests can compare it byte for byte:
+///
+/// ```text
+/// error[E0011]: expected an expression
+///  --> graphs/a.shade:3:12
+///   ,-[graphs/a.shade:3:12]
+/// 3 |     let x =
+///   :            ^ found end of line
+///   `----
+///   help: write a value ...
+/// ```
 pub fn render(d: &Diagnostic, sources: &Sources) -> String {
-    let mut s = format!(
-        "{}[{}]: {}\n",
-        match d.severity {
-            Severity::Error => "error",
-            Severity::Warning => "warning",
+    let severity = match d.severity {
+        Severity::Error => "error",
+        Severity::Warning => "warning",
+    };
+    let mut out = format!("{severity}[{}]: {}\n", d.code, d.message);
+    let Some(primary) = &d.primary else {
+        if let Some(h) = &d.hint {
+            out += &format!("  help: {h}\n");
+        }
+        return out;
+    };
+    let file = sources.get(primary.span.file);
+    let (line, col) = file.line_col(primary.span.start as usize);
+    let path = file.path.display().to_string();
+    out += &format!(" --> {path}:{line}:{col}\n");
+
+    // Labels in other files cannot be drawn on this snippet; they get a line of their own.
+    let (here, elsewhere): (Vec<&Label>, Vec<&Label>) = std::iter::once(primary)
+        .chain(&d.secondary)
+        .partition(|l| l.span.file == primary.span.file);
+    let spans: Vec<(usize, usize)> = here
+        .iter()
+        .map(|l| (l.span.start as usize, l.span.end as usize))
+        .collect();
+    let (text, mapped) = windowed(&file.text, &spans);
+    let labels = here
+        .iter()
+        .zip(mapped)
+        .filter_map(|(l, m)| {
+            let (s, e) = m?;
+            Some(miette::LabeledSpan::new(Some(l.text.clone()), s, e - s))
+        })
+        .collect();
+    let report = Report {
+        message: String::new(),
+        source: miette::NamedSource::new(path, text),
+        labels,
+        help: d.hint.clone(),
+    };
+    let mut snippet = String::new();
+    // ASCII without colour; `^` also under the column the label hangs from, so a one-character
+    // span still gets a caret.
+    let theme = miette::GraphicalTheme {
+        characters: miette::ThemeCharacters {
+            underbar: '^',
+            ..miette::ThemeCharacters::ascii()
         },
-        d.code,
-        d.message
-    );
-    if let Some(l) = &d.primary {
+        styles: miette::ThemeStyles::none(),
+    };
+    let handler = miette::GraphicalReportHandler::new_themed(theme)
+        .with_width(WIDTH)
+        .with_links(false)
+        .tab_width(4)
+        .with_context_lines(1);
+    if handler.render_report(&mut snippet, &report).is_err() {
+        snippet.clear();
+    }
+    // miette starts with the (empty) message line; our header replaces it.
+    let body = snippet.split_once('\n').map_or("", |(_, rest)| rest);
+    for line in body.lines() {
+        out += line.trim_end();
+        out += "\n";
+    }
+    for l in elsewhere {
         let f = sources.get(l.span.file);
         let (line, col) = f.line_col(l.span.start as usize);
-        s += &format!("  --> {}:{}:{}\n", f.path.display(), line, col);
-        s += &format!("   | {}\n", f.line_text(line));
-        s += &format!("   | {}^ {}\n", " ".repeat(col - 1), l.text);
+        out += &format!("  note: {}:{line}:{col}: {}\n", f.path.display(), l.text);
     }
-    if let Some(h) = &d.hint {
-        s += &format!("   = hint: {h}\n");
+    out
+}
+
+/// Renders every diagnostic, separated by blank lines.
+pub fn render_all(diags: &Diagnostics, sources: &Sources) -> String {
+    diags
+        .iter()
+        .map(|d| render(d, sources))
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+/// `text` with every line longer than [`LONG_LINE`] cut to a window (around the first span that
+/// starts on it) marked with `...`, and `spans` moved to match (`None`: outside its window).
+fn windowed(text: &str, spans: &[(usize, usize)]) -> (String, Vec<Option<(usize, usize)>>) {
+    if !text.split('\n').any(|l| l.len() > LONG_LINE) {
+        return (text.to_string(), spans.iter().map(|&s| Some(s)).collect());
     }
-    s
+    let mut out = String::with_capacity(text.len().min(1 << 16));
+    let mut mapped = vec![None; spans.len()];
+    let mut line_start = 0;
+    for line in text.split_inclusive('\n') {
+        let body = line.strip_suffix('\n').unwrap_or(line);
+        let line_end = line_start + body.len();
+        let (from, to) = if body.len() <= LONG_LINE {
+            (0, body.len())
+        } else {
+            let anchor = spans
+                .iter()
+                .map(|s| s.0)
+                .find(|&s| (line_start..=line_end).contains(&s))
+                .map_or(0, |s| s - line_start);
+            let from = floor_char(body, anchor.saturating_sub(WINDOW_BEFORE));
+            let to = floor_char(body, (anchor + WINDOW_AFTER).min(body.len()));
+            (from, to)
+        };
+        let prefix = if from > 0 { "..." } else { "" };
+        let new_start = out.len() + prefix.len();
+        out += prefix;
+        out += &body[from..to];
+        for (m, &(s, e)) in mapped.iter_mut().zip(spans) {
+            if (line_start + from..=line_start + to).contains(&s) {
+                let e = e.min(line_start + to).max(s);
+                *m = Some((
+                    new_start + s - line_start - from,
+                    new_start + e - line_start - from,
+                ));
+            }
+        }
+        if to < body.len() {
+            out += "...";
+        }
+        if line.ends_with('\n') {
+            out.push('\n');
+        }
+        line_start += line.len();
+    }
+    (out, mapped)
+}
+
+/// The largest char boundary of `s` at or below `i`.
+fn floor_char(s: &str, mut i: usize) -> usize {
+    while !s.is_char_boundary(i) {
+        i -= 1;
+    }
+    i
+}
+
+/// Our diagnostic in the shape miette draws.
+struct Report {
+    message: String,
+    source: miette::NamedSource<String>,
+    labels: Vec<miette::LabeledSpan>,
+    help: Option<String>,
+}
+
+impl fmt::Debug for Report {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+impl fmt::Display for Report {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+impl std::error::Error for Report {}
+
+impl miette::Diagnostic for Report {
+    fn source_code(&self) -> Option<&dyn miette::SourceCode> {
+        Some(&self.source)
+    }
+
+    fn labels(&self) -> Option<Box<dyn Iterator<Item = miette::LabeledSpan> + '_>> {
+        Some(Box::new(self.labels.iter().cloned()))
+    }
+
+    fn help<'a>(&'a self) -> Option<Box<dyn fmt::Display + 'a>> {
+        self.help
+            .as_ref()
+            .map(|h| Box::new(h) as Box<dyn fmt::Display>)
+    }
 }

@@ -5,8 +5,9 @@
 
 pub mod ast;
 pub mod diag;
+pub mod load;
 pub mod parse;
 pub mod source;
 
-pub use diag::{Diagnostic, Diagnostics, Severity};
+pub use diag::{render, render_all, Diagnostic, Diagnostics, Severity};
 pub use source::{FileId, SourceFile, Sources, Span};
