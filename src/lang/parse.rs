@@ -397,6 +397,7 @@ impl Parse<'_> {
                 if t.line_head
                     && (t.kind == Tok::Keyword
                         || positives.iter().any(|r| EXPRESSION.contains(r)))
+                    && !positives.iter().any(|r| STATEMENT.contains(r))
                     && found_k.is_some_and(|k| k > 0) =>
             {
                 let before = tokens[..found_k.unwrap_or(0)].iter().rev().find(|p| {
@@ -483,6 +484,27 @@ impl Parse<'_> {
             return Diagnostic::error("E0011", message)
                 .at(span, label)
                 .hint(hint);
+        }
+        // At the end of the item, a missing `}` says more than "expected a statement".
+        let unclosed = found.is_none() && has(Rule::close_brace);
+        if STATEMENT.iter().any(|&r| has(r)) && !unclosed {
+            let (what_stmt, hint) = if has(Rule::kw_let) {
+                (
+                    "a statement (`let` or `out`)",
+                    "a shader body holds `let NAME = EXPR` and `out TYPE NAME = EXPR` lines",
+                )
+            } else {
+                (
+                    "`given` or `expect`",
+                    "a test holds `given NAME = VALUE, ...` and `expect ACTUAL == EXPECTED` lines",
+                )
+            };
+            return Diagnostic::error(
+                "E0001",
+                format!("expected {what_stmt} or `}}`, found {what}"),
+            )
+            .at(span, label)
+            .hint(hint);
         }
         if has(Rule::sep) {
             return Diagnostic::error(
@@ -641,6 +663,9 @@ const EXPRESSION: [Rule; 6] = [
     Rule::stop,
     Rule::named,
 ];
+
+/// Rules whose failure means "a statement was wanted here".
+const STATEMENT: [Rule; 4] = [Rule::kw_let, Rule::kw_out, Rule::kw_given, Rule::kw_expect];
 
 /// A grammar rule in the user's words, for "expected ..." lists (`None`: not worth naming).
 fn describe(rule: Rule) -> Option<&'static str> {

@@ -308,7 +308,7 @@ fn comments_anywhere() {
 
 #[test]
 fn newline_before_an_operator_ends_the_statement() {
-    assert_eq!(errs("shader s() {\n let a = b\n - c\n}"), [("E0013", 3, 2)]);
+    assert_eq!(errs("shader s() {\n let a = b\n - c\n}"), [("E0001", 3, 2)]);
 }
 
 #[test]
