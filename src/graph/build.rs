@@ -726,8 +726,12 @@ impl<'l> Builder<'l> {
             bound.push((p.name.name.clone(), v));
         }
         self.stack.push(key);
+        let errors = self.diags.iter().filter(|d| d.is_error()).count();
         let outs = self.body(target_file, shader, bound);
         self.stack.pop();
+        if self.diags.iter().filter(|d| d.is_error()).count() > errors {
+            return Val::Error;
+        }
         Val::Many(Rc::new(
             outs.into_iter().map(|(n, s, t, _)| (n, s, t)).collect(),
         ))

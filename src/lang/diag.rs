@@ -84,8 +84,12 @@ impl Diagnostic {
 pub struct Diagnostics(pub Vec<Diagnostic>);
 
 impl Diagnostics {
+    /// Adds a diagnostic unless the same one is already there (a shader used by several
+    /// tests would otherwise report its own mistakes once per use).
     pub fn push(&mut self, d: Diagnostic) {
-        self.0.push(d);
+        if !self.0.contains(&d) {
+            self.0.push(d);
+        }
     }
 
     pub fn has_errors(&self) -> bool {
@@ -93,7 +97,9 @@ impl Diagnostics {
     }
 
     pub fn extend(&mut self, other: Diagnostics) {
-        self.0.extend(other.0);
+        for d in other.0 {
+            self.push(d);
+        }
     }
 
     pub fn iter(&self) -> impl Iterator<Item = &Diagnostic> {
