@@ -1,0 +1,134 @@
+//! Brightness measurements and tone-preserving remaps shared by the generators and the filter.
+//!
+//! All values are the sRGB-encoded numbers stored in the image, in `[0, 1]`; see the module
+//! documentation of [`crate::synth`] for why brightness is measured there.
+
+use super::Image;
+
+/// Rec. 709 luma of an encoded RGB triple (exactly `r` for greys, so grey images round-trip).
+pub fn luma(rgb: [f32; 3]) -> f32 {
+    let [r, g, b] = rgb;
+    if r == g && g == b {
+        r
+    } else {
+        0.2126 * r + 0.7152 * g + 0.0722 * b
+    }
+}
+
+/// Displayed brightness of one pixel: its luma composited over white paper by its alpha, so a
+/// transparent stroke texture measures the tone it shows on the page.
+pub fn brightness(p: &image::Rgba<f32>) -> f32 {
+    let a = p.0[3];
+    a * luma([p.0[0], p.0[1], p.0[2]]) + (1.0 - a)
+}
+
+/// Per-pixel brightness plane, row-major.
+pub fn brightness_plane(img: &Image) -> Vec<f32> {
+    img.pixels().map(brightness).collect()
+}
+
+/// Mean of a plane (accumulated in f64 so large images do not drift).
+pub fn mean(values: &[f32]) -> f32 {
+    if values.is_empty() {
+        return 0.0;
+    }
+    (values.iter().map(|&v| v as f64).sum::<f64>() / values.len() as f64) as f32
+}
+
+/// Population standard deviation of a plane: the "contrast" of a texture.
+pub fn std_dev(values: &[f32]) -> f32 {
+    if values.is_empty() {
+        return 0.0;
+    }
+    let m = mean(values) as f64;
+    let var = values.iter().map(|&v| (v as f64 - m).powi(2)).sum::<f64>() / values.len() as f64;
+    var.sqrt() as f32
+}
+
+/// Mean displayed brightness of an image.
+pub fn mean_brightness(img: &Image) -> f32 {
+    mean(&brightness_plane(img))
+}
+
+/// Mean displayed brightness after quantising to 8 bits as [`super::save_png`] does, i.e. the
+/// tone a renderer will actually see from the written file.
+pub fn mean_brightness_8bit(img: &Image) -> f32 {
+    let q = |v: f32| (v.clamp(0.0, 1.0) * 255.0).round() / 255.0;
+    let plane: Vec<f32> = img
+        .pixels()
+        .map(|p| brightness(&image::Rgba(p.0.map(q))))
+        .collect();
+    mean(&plane)
+}
+
+/// Applies the tone curve `v -> v^gamma` to the colour channels (alpha untouched).
+fn apply_gamma(img: &Image, gamma: f32) -> Image {
+    let mut out = img.clone();
+    for p in out.pixels_mut() {
+        for c in &mut p.0[..3] {
+            *c = c.clamp(0.0, 1.0).powf(gamma);
+        }
+    }
+    out
+}
+
+/// Remaps an image to mean displayed brightness `target` with a power curve `v^gamma`.
+///
+/// A power curve keeps black and white where they are and never reorders two pixels, so the
+/// grain, the strokes and the histogram's shape survive; only the mid-tones move. The mean is
+/// monotone in `gamma`, found by bisection on `ln gamma` to within `1e-5`. Returns `None` when
+/// the target lies outside what the curve can reach (e.g. a pure black-and-white image).
+pub fn remap_to_mean(img: &Image, target: f32) -> Option<Image> {
+    let (mut lo, mut hi) = (-6.0f32, 6.0f32); // ln gamma; brightness falls as gamma grows
+    let mut best = None;
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        let candidate = apply_gamma(img, mid.exp());
+        let m = mean_brightness(&candidate);
+        let err = (m - target).abs();
+        if best.as_ref().is_none_or(|(e, _)| err < *e) {
+            best = Some((err, candidate));
+        }
+        if err < 1e-5 {
+            break;
+        }
+        if m > target {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    best.filter(|(e, _)| *e < 1e-4).map(|(_, img)| img)
+}
+
+/// Mean absolute brightness difference across each vertical and horizontal pixel boundary
+/// on the torus: `(seam_x, interior_x, seam_y, interior_y)`, where the seam is the wrap-around
+/// boundary (last column to first column) and interior is the mean over all other boundaries.
+/// A seamless tile has a seam value no larger than its interior value (up to noise).
+pub fn seam_report(img: &Image) -> (f32, f32, f32, f32) {
+    let (w, h) = img.dimensions();
+    if w < 2 || h < 2 {
+        return (0.0, 0.0, 0.0, 0.0);
+    }
+    let b = brightness_plane(img);
+    let at = |x: u32, y: u32| b[(y * w + x) as usize];
+    let col = |x0: u32, x1: u32| {
+        mean(
+            &(0..h)
+                .map(|y| (at(x0, y) - at(x1, y)).abs())
+                .collect::<Vec<_>>(),
+        )
+    };
+    let row = |y0: u32, y1: u32| {
+        mean(
+            &(0..w)
+                .map(|x| (at(x, y0) - at(x, y1)).abs())
+                .collect::<Vec<_>>(),
+        )
+    };
+    let seam_x = col(w - 1, 0);
+    let interior_x = mean(&(0..w - 1).map(|x| col(x, x + 1)).collect::<Vec<_>>());
+    let seam_y = row(h - 1, 0);
+    let interior_y = mean(&(0..h - 1).map(|y| row(y, y + 1)).collect::<Vec<_>>());
+    (seam_x, interior_x, seam_y, interior_y)
+}
