@@ -37,11 +37,16 @@
 //!   user sees it on screen (the thesis's goals 58 and 127 are 8-bit encoded values; pass
 //!   `58.0 / 255.0`).
 //!
-//! Behaviour under iteration (measured, and pinned by tests): the correction of one pass is a
-//! local contrast (`max - avg` or `avg - min`), not the distance to the goal, so one pass moves
-//! the mean towards the goal by up to the texture's local contrast and can overshoot it; later
-//! passes then flip branch and the mean oscillates around the goal while the contrast decays,
-//! ending in the "completely grey and aesthetically-bland texture" §5.3 warns about.
+//! Behaviour under iteration (measured on generated hatching and on the pencil hatching
+//! scans in `shared/assets`, pinned by tests in `tests/synth_filter.rs`): the correction of a
+//! pass is a local contrast (`max - avg` or `avg - min`), not the distance to the goal, so one
+//! pass moves the mean towards the goal by up to the texture's local contrast and with a 5x5
+//! kernel typically *overshoots* it; the next pass flips branch and the mean oscillates around
+//! the goal without converging. §5.3 says many iterations end in "a completely gray" texture;
+//! with the equation as stated and clamping, the measured trend beyond a few passes is the
+//! opposite: contrast grows as pixels saturate at 0 and 1 (without the clamp the values
+//! diverge, reaching +-50 after 8 passes on the pencil scan). Few passes (1–4) are the useful
+//! range.
 
 use super::measure::{luma, mean, std_dev};
 use super::{Image, SynthError};

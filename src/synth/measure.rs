@@ -101,14 +101,45 @@ pub fn remap_to_mean(img: &Image, target: f32) -> Option<Image> {
     best.filter(|(e, _)| *e < 1e-4).map(|(_, img)| img)
 }
 
-/// Mean absolute brightness difference across each vertical and horizontal pixel boundary
-/// on the torus: `(seam_x, interior_x, seam_y, interior_y)`, where the seam is the wrap-around
-/// boundary (last column to first column) and interior is the mean over all other boundaries.
-/// A seamless tile has a seam value no larger than its interior value (up to noise).
-pub fn seam_report(img: &Image) -> (f32, f32, f32, f32) {
+/// How visible the wrap-around seams of a tile are, as mean absolute brightness differences
+/// across a pixel boundary (averaged along the boundary).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SeamReport {
+    /// Across the wrap-around boundary from the last column to the first.
+    pub seam_x: f32,
+    /// Mean over the interior column boundaries.
+    pub interior_x_mean: f32,
+    /// Largest interior column boundary.
+    pub interior_x_max: f32,
+    /// Across the wrap-around boundary from the last row to the first.
+    pub seam_y: f32,
+    /// Mean over the interior row boundaries.
+    pub interior_y_mean: f32,
+    /// Largest interior row boundary.
+    pub interior_y_max: f32,
+}
+
+impl SeamReport {
+    /// True when neither seam stands out more than `margin` above the most visible interior
+    /// boundary. (A single interior boundary varies a lot: a vertical stroke edge can fall on
+    /// it; a real seam cuts every mark and exceeds them all.)
+    pub fn is_seamless(&self, margin: f32) -> bool {
+        self.seam_x <= self.interior_x_max + margin && self.seam_y <= self.interior_y_max + margin
+    }
+}
+
+/// Measures the seams of `img` on the torus; images narrower than 2 pixels report zeros.
+pub fn seam_report(img: &Image) -> SeamReport {
     let (w, h) = img.dimensions();
     if w < 2 || h < 2 {
-        return (0.0, 0.0, 0.0, 0.0);
+        return SeamReport {
+            seam_x: 0.0,
+            interior_x_mean: 0.0,
+            interior_x_max: 0.0,
+            seam_y: 0.0,
+            interior_y_mean: 0.0,
+            interior_y_max: 0.0,
+        };
     }
     let b = brightness_plane(img);
     let at = |x: u32, y: u32| b[(y * w + x) as usize];
@@ -126,9 +157,14 @@ pub fn seam_report(img: &Image) -> (f32, f32, f32, f32) {
                 .collect::<Vec<_>>(),
         )
     };
-    let seam_x = col(w - 1, 0);
-    let interior_x = mean(&(0..w - 1).map(|x| col(x, x + 1)).collect::<Vec<_>>());
-    let seam_y = row(h - 1, 0);
-    let interior_y = mean(&(0..h - 1).map(|y| row(y, y + 1)).collect::<Vec<_>>());
-    (seam_x, interior_x, seam_y, interior_y)
+    let cols: Vec<f32> = (0..w - 1).map(|x| col(x, x + 1)).collect();
+    let rows: Vec<f32> = (0..h - 1).map(|y| row(y, y + 1)).collect();
+    SeamReport {
+        seam_x: col(w - 1, 0),
+        interior_x_mean: mean(&cols),
+        interior_x_max: cols.iter().copied().fold(0.0, f32::max),
+        seam_y: row(h - 1, 0),
+        interior_y_mean: mean(&rows),
+        interior_y_max: rows.iter().copied().fold(0.0, f32::max),
+    }
 }

@@ -1,0 +1,197 @@
+//! Generated tone sets: equal brightness steps, seamlessness, stroke uniformity, TAM nesting.
+
+use shadetree::synth::measure::{
+    brightness_plane, mean, mean_brightness, mean_brightness_8bit, seam_report, std_dev,
+};
+use shadetree::synth::tones::{CHARCOAL_DARKEST, CHARCOAL_LIGHTEST, STROKE_COVERAGE};
+use shadetree::synth::{
+    generate_charcoal, generate_strokes, generate_tam, make_tileable, normalize_tones, Image,
+    SynthError,
+};
+
+/// The wrap-around seam is no more visible than an interior pixel boundary: its mean
+/// absolute brightness difference is at most the largest interior one plus 1/255.
+fn assert_seamless(img: &Image, what: &str) {
+    let r = seam_report(img);
+    assert!(r.is_seamless(1.0 / 255.0), "{what}: {r:?}");
+}
+
+fn assert_equal_steps(means: &[f32], what: &str) {
+    let steps: Vec<f32> = means.windows(2).map(|w| w[1] - w[0]).collect();
+    let ideal = (means[means.len() - 1] - means[0]) / steps.len() as f32;
+    for (k, s) in steps.iter().enumerate() {
+        assert!(
+            ((s - ideal) / ideal).abs() <= 0.01,
+            "{what}: step {k} is {s}, ideal {ideal} (means {means:?})"
+        );
+    }
+}
+
+#[test]
+fn nine_charcoal_tones_have_equal_steps_and_tile() {
+    let tones = generate_charcoal(9, 64, 1).expect("generate");
+    assert_eq!(tones.len(), 9);
+    let means: Vec<f32> = tones.iter().map(mean_brightness).collect();
+    let means8: Vec<f32> = tones.iter().map(mean_brightness_8bit).collect();
+    println!("charcoal means (f32): {means:?}");
+    println!("charcoal means (8-bit): {means8:?}");
+    assert!((means[0] - CHARCOAL_DARKEST).abs() < 1e-4, "darkest first");
+    assert!((means[8] - CHARCOAL_LIGHTEST).abs() < 1e-4);
+    assert_equal_steps(&means, "f32");
+    // What the renderer will load from the PNGs holds the same property.
+    assert_equal_steps(&means8, "8-bit");
+    for (k, t) in tones.iter().enumerate() {
+        assert_seamless(t, &format!("tone {k}"));
+        // Charcoal grain, not flat grey.
+        let c = std_dev(&brightness_plane(t));
+        println!("tone {k}: contrast {c:.4}");
+        assert!(c > 0.02, "tone {k} contrast {c}");
+    }
+}
+
+#[test]
+fn charcoal_is_deterministic_and_seeded() {
+    let a = generate_charcoal(3, 32, 7).expect("a");
+    let b = generate_charcoal(3, 32, 7).expect("b");
+    let c = generate_charcoal(3, 32, 8).expect("c");
+    assert!(a.iter().zip(&b).all(|(x, y)| x.as_raw() == y.as_raw()));
+    assert!(a.iter().zip(&c).any(|(x, y)| x.as_raw() != y.as_raw()));
+}
+
+#[test]
+fn generators_reject_bad_sizes() {
+    assert!(matches!(
+        generate_charcoal(1, 64, 0),
+        Err(SynthError::TooFewTones(1))
+    ));
+    assert!(matches!(
+        generate_charcoal(9, 8, 0),
+        Err(SynthError::SizeTooSmall { got: 8, .. })
+    ));
+    assert!(matches!(
+        generate_strokes(4, 0),
+        Err(SynthError::SizeTooSmall { .. })
+    ));
+    assert!(matches!(
+        generate_tam(0, 64, 0),
+        Err(SynthError::TooFewTones(0))
+    ));
+}
+
+#[test]
+fn stroke_texture_is_uniform_transparent_and_seamless() {
+    let img = generate_strokes(128, 3).expect("strokes");
+    let alpha: Vec<f32> = img.pixels().map(|p| p.0[3]).collect();
+    let total = mean(&alpha);
+    println!("stroke coverage {total}");
+    assert!(total >= STROKE_COVERAGE && total < STROKE_COVERAGE + 0.01);
+    // Bare paper is transparent, strokes are dark.
+    assert!(alpha.iter().filter(|&&a| a == 0.0).count() > alpha.len() / 4);
+    assert!(img.pixels().all(|p| p.0[0] < 0.2));
+    // Density is even: each quadrant's coverage is within 20 % of the whole.
+    for (qx, qy) in [(0, 0), (64, 0), (0, 64), (64, 64)] {
+        let q: Vec<f32> = (qy..qy + 64)
+            .flat_map(|y| (qx..qx + 64).map(move |x| (x, y)))
+            .map(|(x, y)| img.get_pixel(x, y).0[3])
+            .collect();
+        let m = mean(&q);
+        println!("quadrant ({qx},{qy}) coverage {m}");
+        assert!(
+            (m - total).abs() <= 0.2 * total,
+            "quadrant {qx},{qy}: {m} vs {total}"
+        );
+    }
+    assert_seamless(&img, "stroke texture");
+}
+
+#[test]
+fn tam_tones_nest_and_every_level_reaches_its_tone() {
+    let tam = generate_tam(6, 64, 5).expect("tam");
+    assert_eq!(tam.len(), 6);
+    let sizes: Vec<u32> = tam[0].levels.iter().map(|l| l.width()).collect();
+    assert_eq!(sizes, [64, 32, 16]);
+    for (k, tone) in tam.iter().enumerate() {
+        let means: Vec<f32> = tone.levels.iter().map(mean_brightness).collect();
+        println!(
+            "TAM tone {k} target {:.4}: level means {means:?}",
+            tone.target_mean
+        );
+        for (l, m) in means.iter().enumerate() {
+            // Each level reaches its tone, overshooting by at most a few strokes' worth.
+            assert!(*m <= tone.target_mean + 1e-6, "tone {k} level {l}: {m}");
+            assert!(*m > tone.target_mean - 0.06, "tone {k} level {l}: {m}");
+        }
+        for (l, img) in tone.levels.iter().enumerate() {
+            assert_seamless(img, &format!("TAM tone {k} level {l}"));
+        }
+    }
+    for k in 0..tam.len() - 1 {
+        let (dark, light) = (&tam[k], &tam[k + 1]);
+        for l in 0..dark.levels.len() {
+            // Nesting: every mark of the lighter tone is in the darker one, at every level.
+            for (d, li) in dark.levels[l].pixels().zip(light.levels[l].pixels()) {
+                assert!(
+                    d.0[0] <= li.0[0] + 1e-6,
+                    "tone {k} lighter than {} at level {l}",
+                    k + 1
+                );
+            }
+            // Ordering on every mip level: no popping when blending tones at a distance.
+            let (md, ml) = (
+                mean_brightness(&dark.levels[l]),
+                mean_brightness(&light.levels[l]),
+            );
+            assert!(md < ml, "level {l}: tone {k} {md} vs tone {} {ml}", k + 1);
+        }
+    }
+}
+
+#[test]
+fn normalize_tones_sorts_equalises_and_tiles() {
+    // Three "scans": non-tileable gradients with grain at different brightness, given out of
+    // order and with unequal steps.
+    let scan = |base: f32, seed: u32| {
+        Image::from_fn(48, 40, |x, y| {
+            let grain = shadetree::synth::noise::value2(
+                glam::Vec2::new(x as f32 * 0.7, y as f32 * 0.7),
+                seed,
+            );
+            let v = (base + 0.2 * x as f32 / 48.0 + 0.15 * (grain - 0.5)).clamp(0.0, 1.0);
+            image::Rgba([v, v, v, 1.0])
+        })
+    };
+    let inputs = vec![scan(0.6, 1), scan(0.1, 2), scan(0.5, 3)];
+    let r = seam_report(&inputs[0]);
+    assert!(
+        r.seam_x > 2.0 * r.interior_x_max,
+        "the test scan has a seam: {r:?}"
+    );
+    let set = normalize_tones(inputs, true, true).expect("normalize");
+    assert_eq!(set.source_index, [1, 2, 0]);
+    println!("normalised means {:?}", set.means);
+    assert_equal_steps(&set.means, "normalised");
+    for (k, img) in set.images.iter().enumerate() {
+        assert_seamless(img, &format!("normalised tone {k}"));
+        assert_eq!(img.dimensions(), (48, 40));
+    }
+    assert!(matches!(
+        normalize_tones(vec![scan(0.5, 1)], false, true),
+        Err(SynthError::TooFewTones(1))
+    ));
+    assert!(normalize_tones(vec![scan(0.5, 1)], true, false).is_ok());
+}
+
+#[test]
+fn make_tileable_keeps_contrast() {
+    let img = Image::from_fn(64, 64, |x, y| {
+        let v = shadetree::synth::noise::value2(glam::Vec2::new(x as f32, y as f32) * 0.5, 4);
+        image::Rgba([v, v, v, 1.0])
+    });
+    let before = std_dev(&brightness_plane(&img));
+    let after = std_dev(&brightness_plane(&make_tileable(&img)));
+    println!("contrast before {before}, after {after}");
+    assert!(
+        (after - before).abs() < 0.15 * before,
+        "{before} -> {after}"
+    );
+}
