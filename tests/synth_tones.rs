@@ -84,7 +84,7 @@ fn stroke_texture_is_uniform_transparent_and_seamless() {
     let alpha: Vec<f32> = img.pixels().map(|p| p.0[3]).collect();
     let total = mean(&alpha);
     println!("stroke coverage {total}");
-    assert!(total >= STROKE_COVERAGE && total < STROKE_COVERAGE + 0.01);
+    assert!((STROKE_COVERAGE..STROKE_COVERAGE + 0.01).contains(&total));
     // Bare paper is transparent, strokes are dark.
     assert!(alpha.iter().filter(|&&a| a == 0.0).count() > alpha.len() / 4);
     assert!(img.pixels().all(|p| p.0[0] < 0.2));

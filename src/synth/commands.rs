@@ -5,7 +5,7 @@
 //! leaves no partial tone set behind.
 
 use super::file::save_all;
-use super::measure::{brightness_plane, mean, std_dev};
+use super::measure::{brightness_plane, mean, quantize_8bit, std_dev};
 use super::{
     filter, generate_charcoal, generate_strokes, generate_tam, load_image, normalize_tones,
     KernelShape, SynthError, SynthReport,
@@ -18,15 +18,17 @@ use std::path::{Path, PathBuf};
 pub struct TextureSummary {
     /// Where it was written.
     pub path: PathBuf,
-    /// Mean displayed brightness (sRGB-encoded, over white for transparent textures).
+    /// Mean displayed brightness of the written 8-bit file (sRGB-encoded, over white for
+    /// transparent textures).
     pub mean: f32,
     /// Standard deviation of the brightness.
     pub contrast: f32,
 }
 
 impl TextureSummary {
+    /// Statistics of `img` as written (8-bit), not of the float image it came from.
     fn of(path: PathBuf, img: &super::Image) -> TextureSummary {
-        let plane = brightness_plane(img);
+        let plane = brightness_plane(&quantize_8bit(img));
         TextureSummary {
             path,
             mean: mean(&plane),

@@ -50,15 +50,19 @@ pub fn mean_brightness(img: &Image) -> f32 {
     mean(&brightness_plane(img))
 }
 
-/// Mean displayed brightness after quantising to 8 bits as [`super::save_png`] does, i.e. the
-/// tone a renderer will actually see from the written file.
+/// The image as [`super::save_png`] stores it: every channel rounded to 8 bits.
+pub fn quantize_8bit(img: &Image) -> Image {
+    let mut out = img.clone();
+    for p in out.pixels_mut() {
+        p.0 = p.0.map(|v| (v.clamp(0.0, 1.0) * 255.0).round() / 255.0);
+    }
+    out
+}
+
+/// Mean displayed brightness after 8-bit quantisation, i.e. the tone a renderer will
+/// actually see from the written file.
 pub fn mean_brightness_8bit(img: &Image) -> f32 {
-    let q = |v: f32| (v.clamp(0.0, 1.0) * 255.0).round() / 255.0;
-    let plane: Vec<f32> = img
-        .pixels()
-        .map(|p| brightness(&image::Rgba(p.0.map(q))))
-        .collect();
-    mean(&plane)
+    mean_brightness(&quantize_8bit(img))
 }
 
 /// Applies the tone curve `v -> v^gamma` to the colour channels (alpha untouched).

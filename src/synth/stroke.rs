@@ -27,6 +27,9 @@ pub(crate) struct Stroke {
     pub pressure: f32,
     /// How much the pressure fades and returns along the stroke, `[0, 1]`.
     pub grain: f32,
+    /// Fraction of the length over which each end fades in/out (a pen lands crisply, a
+    /// charcoal stick gradually).
+    pub taper: f32,
     /// Seed of this stroke's wobble/pressure noise.
     pub seed: u32,
 }
@@ -89,7 +92,7 @@ impl Stroke {
                 if edge <= 0.0 {
                     continue;
                 }
-                let taper = smoothstep(0.0, 0.06, u) * smoothstep(0.0, 0.06, 1.0 - u);
+                let taper = smoothstep(0.0, self.taper, u) * smoothstep(0.0, self.taper, 1.0 - u);
                 let fade = 0.5 + 0.5 * perlin2(Vec2::new(u * 3.0, 7.5), seed);
                 let pressure = self.pressure * (1.0 - self.grain * fade);
                 let c = edge * taper * pressure;
@@ -165,6 +168,7 @@ mod tests {
             wobble: 0.0,
             pressure: 1.0,
             grain: 0.0,
+            taper: 0.06,
             seed: 0,
         }
     }

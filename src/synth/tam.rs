@@ -62,6 +62,7 @@ fn tam_stroke(tone: u32, step: u32, candidate: u32, build_fraction: f32, seed: u
         wobble: 0.003,
         pressure: 0.85 + 0.15 * r(5),
         grain: 0.15,
+        taper: 0.06,
         seed: hash2(id as i32, 9, tone_seed),
     }
 }

@@ -82,6 +82,7 @@ fn charcoal_stroke(i: u32, cross: bool, size: u32, seed: u32) -> Stroke {
         wobble: 0.015,
         pressure: 0.45 + 0.4 * r(5),
         grain: 0.5,
+        taper: 0.3,
         seed: hash2(i as i32, 6, seed),
     }
 }
@@ -103,7 +104,7 @@ impl Paper {
             .into_iter()
             .map(|n| 0.975 - 0.06 * n)
             .collect();
-        let tooth = tile_noise(size, (size / 3).max(2), seed ^ 0x70, 2)
+        let tooth = tile_noise(size, (size / 5).max(2), seed ^ 0x70, 3)
             .into_iter()
             .map(|n| smoothstep(0.2, 0.8, n))
             .collect();
@@ -184,7 +185,7 @@ fn charcoal_tone(
 /// Generates `tones` seamless charcoal tone textures of `size x size` pixels, darkest first.
 ///
 /// Each tone is charcoal grain on one shared sheet of paper: a tooth height field (periodic
-/// value-noise fBm, ~3 px cells) catches charcoal from broad, soft, directional strokes laid
+/// value-noise fBm, ~5 px cells) catches charcoal from broad, soft, directional strokes laid
 /// with best-of-candidates spacing; dark tones add a crossing direction and smudge. Mean
 /// brightness runs from [`CHARCOAL_DARKEST`] to [`CHARCOAL_LIGHTEST`] in equal steps: the
 /// deposit strength of each tone is bisected until its mean is within `2e-6` of its target.
@@ -220,6 +221,7 @@ pub fn generate_strokes(size: u32, seed: u32) -> Result<Image, SynthError> {
             wobble: 0.004,
             pressure: 0.75 + 0.2 * r(5),
             grain: 0.3,
+            taper: 0.06,
             seed: hash2(i as i32, 7, seed),
         }
     };
@@ -265,8 +267,8 @@ pub fn make_tileable(img: &Image) -> Image {
         let count = (w as f64) * (h as f64);
         let mut m = [0.0f64; 4];
         for p in src.pixels() {
-            for c in 0..4 {
-                m[c] += p.0[c] as f64 / count;
+            for (mc, &v) in m.iter_mut().zip(&p.0) {
+                *mc += v as f64 / count;
             }
         }
         Image::from_fn(w, h, |x, y| {
