@@ -34,8 +34,9 @@ pub enum SynthError {
         #[source]
         source: image::ImageError,
     },
-    /// A kernel size must be an odd pixel width >= 1 so the region is centred on its pixel.
-    #[error("kernel size {0} is invalid: use an odd width >= 1 (3 means 3x3 pixels)")]
+    /// A kernel size must be an odd pixel width in 1..=1025 so the region is centred on its
+    /// pixel.
+    #[error("kernel size {0} is invalid: use an odd width from 1 to 1025 (3 means 3x3 pixels)")]
     InvalidKernel(usize),
     /// The goal brightness is outside `[0, 1]` (8-bit goals such as the thesis's 58 or 127
     /// must be divided by 255).
