@@ -1,1 +1,19 @@
-//! (in progress)
+//! Textures: sRGB conversion, file loading, mip-maps, filtered lookup with wrap modes, and a
+//! shared cache (NODES.md §1 and §10).
+//!
+//! All texel data is scene-linear f32 RGBA with straight alpha; sRGB files are decoded once at
+//! load, before mip-mapping and filtering.
+
+mod cache;
+pub mod color;
+mod error;
+mod load;
+mod mip;
+mod sample;
+
+pub use cache::TextureCache;
+pub use color::{linear_to_srgb, srgb_to_linear};
+pub use error::TextureError;
+pub use load::ColorSpace;
+pub use mip::Texture;
+pub use sample::{Filter, Wrap, MAX_ANISOTROPY};
