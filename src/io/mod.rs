@@ -1,1 +1,11 @@
-//! (in progress)
+//! Image output: atomic file replacement, 8-bit sRGB PNG and multi-layer f32 OpenEXR.
+
+mod atomic;
+mod error;
+mod exr;
+mod png;
+
+pub use atomic::write_atomic;
+pub use error::IoError;
+pub use exr::{write_exr, ExrLayer};
+pub use png::{write_png, write_png8, PngLayout};
