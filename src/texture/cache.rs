@@ -57,3 +57,63 @@ impl TextureCache {
         self.loads.load(Ordering::Relaxed)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn write_png(path: &Path) {
+        crate::io::write_png(path, 2, 1, &[[0.5, 0.5, 0.5, 1.0], [1.0; 4]], true).unwrap();
+    }
+
+    #[test]
+    fn second_get_does_not_reload() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("a.png");
+        write_png(&path);
+        let cache = TextureCache::new();
+        let first = cache.get(&path, ColorSpace::Auto).unwrap();
+        let again = cache.get(&path, ColorSpace::Auto).unwrap();
+        // A different spelling of the same file shares the entry too.
+        let dotted = cache
+            .get(&dir.path().join(".").join("a.png"), ColorSpace::Auto)
+            .unwrap();
+        assert!(Arc::ptr_eq(&first, &again) && Arc::ptr_eq(&first, &dotted));
+        assert_eq!(cache.loads(), 1);
+        // The colour space is part of the key.
+        let raw = cache.get(&path, ColorSpace::Linear).unwrap();
+        assert!(!Arc::ptr_eq(&first, &raw));
+        assert_eq!(cache.loads(), 2);
+    }
+
+    #[test]
+    fn concurrent_gets_load_once() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("shared.png");
+        write_png(&path);
+        let cache = TextureCache::new();
+        std::thread::scope(|s| {
+            for _ in 0..4 {
+                s.spawn(|| cache.get(&path, ColorSpace::Srgb).unwrap());
+            }
+        });
+        assert_eq!(cache.loads(), 1);
+    }
+
+    #[test]
+    fn failures_are_reported_and_not_cached() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("later.png");
+        let cache = TextureCache::new();
+        let err = cache.get(&path, ColorSpace::Auto).unwrap_err();
+        assert!(matches!(err, TextureError::Missing { .. }));
+        std::fs::write(&path, "garbage").unwrap();
+        assert!(matches!(
+            cache.get(&path, ColorSpace::Auto),
+            Err(TextureError::Unsupported { .. })
+        ));
+        write_png(&path);
+        assert!(cache.get(&path, ColorSpace::Auto).is_ok());
+        assert_eq!(cache.loads(), 1);
+    }
+}
