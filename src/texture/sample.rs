@@ -37,9 +37,9 @@ impl Wrap {
     #[inline(always)]
     fn fold(self, x: f32) -> f32 {
         match self {
-            Wrap::Periodic => x - x.floor(),
+            Wrap::Periodic => x - floor(x),
             Wrap::Mirror => {
-                let m = x - 2.0 * (x * 0.5).floor();
+                let m = x - 2.0 * floor(x * 0.5);
                 if m > 1.0 {
                     2.0 - m
                 } else {
@@ -75,6 +75,21 @@ pub enum Filter {
     /// Mip-mapped: bilinear on two levels chosen by the footprint and blended, with up to
     /// [`MAX_ANISOTROPY`] taps along the major axis of an anisotropic footprint.
     Trilinear,
+}
+
+/// `x.floor()` for finite `x`, without the libm call that baseline x86-64 (no SSE4.1) makes.
+#[inline(always)]
+fn floor(x: f32) -> f32 {
+    // Every f32 of magnitude >= 2^23 is an integer already.
+    if x.abs() >= 8_388_608.0 {
+        return x;
+    }
+    let t = x as i32 as f32;
+    if t > x {
+        t - 1.0
+    } else {
+        t
+    }
 }
 
 /// Most trilinear taps one anisotropic lookup takes; beyond this ratio the level is raised.
@@ -118,8 +133,8 @@ impl Texture {
 
     #[inline(always)]
     fn nearest(&self, l: &Level, p: Vec2, wrap: [Wrap; 2]) -> Vec4 {
-        let x = (wrap[0].fold(p.x) * l.size.x).floor() as i32;
-        let y = (wrap[1].fold(p.y) * l.size.y).floor() as i32;
+        let x = floor(wrap[0].fold(p.x) * l.size.x) as i32;
+        let y = floor(wrap[1].fold(p.y) * l.size.y) as i32;
         let (w, h) = (l.width as i32, l.height as i32);
         self.at(l, wrap[0].index(x, w), wrap[1].index(y, h))
     }
@@ -127,7 +142,7 @@ impl Texture {
     #[inline(always)]
     fn bilinear(&self, l: &Level, p: Vec2, wrap: [Wrap; 2]) -> Vec4 {
         let s = Vec2::new(wrap[0].fold(p.x), wrap[1].fold(p.y)) * l.size - 0.5;
-        let s0 = s.floor();
+        let s0 = Vec2::new(floor(s.x), floor(s.y));
         let f = s - s0;
         let (x0, y0) = (s0.x as i32, s0.y as i32);
         let (w, h) = (l.width as i32, l.height as i32);
@@ -142,7 +157,7 @@ impl Texture {
     #[inline(always)]
     fn at_lod(&self, p: Vec2, lod: f32, wrap: [Wrap; 2]) -> Vec4 {
         let last = self.levels.len() - 1;
-        let base = lod.floor();
+        let base = floor(lod);
         let i = base as usize;
         if i >= last {
             return self.bilinear(&self.levels[last], p, wrap);
@@ -305,6 +320,27 @@ mod tests {
         for filter in [Filter::Nearest, Filter::Bilinear, Filter::Trilinear] {
             assert_eq!(at(&t, f32::NAN, 0.5, filter, Wrap::Periodic), None);
             assert_eq!(at(&t, 0.5, f32::INFINITY, filter, Wrap::Clamp), None);
+        }
+    }
+
+    #[test]
+    fn fast_floor_matches_std() {
+        for x in [
+            -2.5f32,
+            -1.0,
+            -0.25,
+            -0.0,
+            0.0,
+            0.999_999_9,
+            1.0,
+            3.7,
+            -1e-30,
+            8_388_607.5,
+            -8_388_609.0,
+            1e30,
+            -1e30,
+        ] {
+            assert_eq!(floor(x), x.floor(), "x = {x}");
         }
     }
 
