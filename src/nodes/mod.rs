@@ -11,6 +11,16 @@ use glam::{Vec2, Vec3};
 
 pub mod math;
 // -- nodes: values, interpolation, context (helper N1) --
+pub mod clamp;
+pub mod constructors;
+pub mod lerp;
+pub mod luma;
+pub mod remap;
+pub mod smoothstep;
+pub mod split;
+pub mod srgb;
+#[cfg(test)]
+pub(crate) mod util_regs;
 // -- nodes: ramps and Barycentric bases (helper N2) --
 // -- nodes: texture library --
 
@@ -281,6 +291,21 @@ pub static ALL: &[&NodeDef] = &[
     &math::SIN,
     &math::COS,
     // values, interpolation, context (helper N1)
+    &lerp::LERP,
+    &clamp::CLAMP,
+    &clamp::SATURATE,
+    &smoothstep::SMOOTHSTEP,
+    &remap::REMAP,
+    &constructors::RGB,
+    &constructors::VEC2,
+    &constructors::VEC3,
+    &constructors::CONSTANT,
+    &split::SPLIT,
+    &split::SPLIT_VEC3,
+    &split::SPLIT_VEC2,
+    &luma::LUMA,
+    &srgb::SRGB_TO_LINEAR,
+    &srgb::LINEAR_TO_SRGB,
     // ramps and Barycentric bases (helper N2)
     // texture library
 ];

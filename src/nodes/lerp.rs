@@ -1,0 +1,134 @@
+//! `lerp(a, b, t)` (alias `mix`): linear interpolation, MaterialX `mix` / Maya blendColors.
+//! Reference text: [`DOC`].
+
+use super::{BuildArgs, BuildError, Default, NodeDef, Output, Port, PortType};
+use crate::eval::{Frame, Kernel};
+use crate::types::Type;
+use glam::Vec4;
+
+/// The reference shown by `shadetree nodes lerp`.
+pub const DOC: &str = "\
+Linear interpolation between `a` and `b` (MaterialX `mix`, Maya `blendColors`; NODES.md §0, §5).
+
+Ports: `a`, `b` (float, vec2, vec3 or color, required), `t` (float, required).
+Output `out`: the type of `a` and `b`.
+
+    out = a·(1 − t) + b·t        (component-wise, t NOT clamped)
+
+`t = 0` gives exactly `a` and `t = 1` exactly `b` (this form, rather than `a + (b − a)·t`, keeps
+the end points bit-exact, so `lerp(x, ink, outline())` is exactly `ink` on a line).
+`t` outside [0, 1] extrapolates: `lerp(0, 1, 1.5) = 1.5`.
+
+Edge cases (shadetree choice): a NaN `t` is treated as 0 (gives `a`), as ramps treat a NaN
+coordinate. For vec2 inputs the screen-space footprint is blended with the weights' magnitudes,
+`|1 − t|·fa + |t|·fb`, so it never becomes negative.";
+
+const G: PortType = PortType::Generic;
+
+pub static LERP: NodeDef = NodeDef {
+    name: "lerp",
+    aliases: &["mix"],
+    category: "math",
+    summary: "a·(1 − t) + b·t, no clamping of t",
+    doc: DOC,
+    inputs: &[
+        Port::new("a", G, Default::Required, "value at t = 0"),
+        Port::new("b", G, Default::Required, "value at t = 1"),
+        Port::new(
+            "t",
+            PortType::Fixed(Type::Float),
+            Default::Required,
+            "blend weight of b (not clamped; NaN reads as 0)",
+        ),
+    ],
+    variadic: None,
+    outputs: &[Output {
+        name: "out",
+        ty: G,
+        doc: "the blend",
+    }],
+    services: &[],
+    context: false,
+    build: |args: &BuildArgs| -> Result<Box<dyn Kernel>, BuildError> {
+        Ok(Box::new(Lerp {
+            footprint: args.generic == Type::Vec2,
+        }))
+    },
+};
+
+/// `lerp` of two registers; public so other nodes blend exactly like this one.
+#[inline]
+pub fn lerp4(a: Vec4, b: Vec4, t: f32) -> Vec4 {
+    let t = if t.is_nan() { 0.0 } else { t };
+    a * (1.0 - t) + b * t
+}
+
+struct Lerp {
+    /// The zw lanes hold a vec2 footprint rather than values.
+    footprint: bool,
+}
+
+impl Kernel for Lerp {
+    fn eval(&self, f: &mut Frame<'_>) {
+        let (a, b, t) = (f.get(0), f.get(1), f.float(2));
+        let mut r = lerp4(a, b, t);
+        if self.footprint {
+            let t = if t.is_nan() { 0.0 } else { t };
+            r.z = (1.0 - t).abs() * a.z + t.abs() * b.z;
+            r.w = (1.0 - t).abs() * a.w + t.abs() * b.w;
+        }
+        f.set(0, r);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::nodes::testing::{c, close, close3, eval, f};
+    use crate::nodes::util_regs::run_regs;
+    use crate::types::Type;
+    use glam::{Vec3, Vec4};
+
+    #[test]
+    fn nodes_md_vectors() {
+        close(eval("lerp", &[f(0.2), f(0.6), f(0.25)])[0].x, 0.3, 1e-6);
+        close(eval("lerp", &[f(0.0), f(1.0), f(1.5)])[0].x, 1.5, 0.0);
+        close(eval("lerp", &[f(0.0), f(1.0), f(-0.5)])[0].x, -0.5, 0.0);
+    }
+
+    #[test]
+    fn end_points_are_exact() {
+        let (a, b) = (c(0.1, 0.7, 0.3), c(0.9, 0.2, 0.6));
+        assert_eq!(
+            eval("lerp", &[a.clone(), b.clone(), f(0.0)])[0].truncate(),
+            Vec3::new(0.1, 0.7, 0.3)
+        );
+        assert_eq!(
+            eval("lerp", &[a, b, f(1.0)])[0].truncate(),
+            Vec3::new(0.9, 0.2, 0.6)
+        );
+    }
+
+    #[test]
+    fn colours_and_broadcast_floats() {
+        let r = eval("mix", &[c(1.0, 0.0, 0.5), f(0.0), f(0.5)]);
+        close3(r[0], Vec3::new(0.5, 0.0, 0.25));
+    }
+
+    #[test]
+    fn nan_t_gives_a() {
+        close(eval("lerp", &[f(0.2), f(0.6), f(f32::NAN)])[0].x, 0.2, 0.0);
+    }
+
+    #[test]
+    fn vec2_footprint_blends_by_weight_magnitude() {
+        let a = Vec4::new(0.0, 0.0, 0.01, 0.02);
+        let b = Vec4::new(1.0, 2.0, 0.03, 0.04);
+        let t = Vec4::splat(-1.0);
+        let r = run_regs("lerp", &[a, b, t], &[None, None, None], Type::Vec2)[0];
+        // values extrapolate: 2a - b; footprints: 2·fa + 1·fb
+        close(r.x, -1.0, 0.0);
+        close(r.y, -2.0, 0.0);
+        close(r.z, 0.05, 1e-7);
+        close(r.w, 0.08, 1e-7);
+    }
+}
