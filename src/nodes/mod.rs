@@ -11,16 +11,25 @@ use glam::{Vec2, Vec3};
 
 pub mod math;
 // -- nodes: values, interpolation, context (helper N1) --
+pub mod ao;
+pub mod border;
 pub mod clamp;
 pub mod constructors;
+pub mod geom;
 pub mod lerp;
 pub mod luma;
+pub mod luminance;
+pub mod outline;
+pub mod reflect;
 pub mod remap;
+pub mod shadow;
 pub mod smoothstep;
+pub mod specular;
 pub mod split;
 pub mod srgb;
+pub mod util_ports;
 #[cfg(test)]
-pub(crate) mod util_regs;
+pub(crate) mod util_test;
 // -- nodes: ramps and Barycentric bases (helper N2) --
 // -- nodes: texture library --
 
@@ -306,6 +315,28 @@ pub static ALL: &[&NodeDef] = &[
     &luma::LUMA,
     &srgb::SRGB_TO_LINEAR,
     &srgb::LINEAR_TO_SRGB,
+    &luminance::LUMINANCE,
+    &shadow::SHADOW,
+    &ao::AO,
+    &reflect::REFLECT,
+    &outline::OUTLINE,
+    &border::BORDER,
+    &specular::SPECULAR,
+    &geom::FACING_RATIO,
+    &geom::UV,
+    &geom::UV1,
+    &geom::NORMAL,
+    &geom::POSITION,
+    &geom::POBJECT,
+    &geom::NOBJECT,
+    &geom::VIEW,
+    &geom::DEPTH,
+    &geom::PIXEL,
+    &geom::TIME,
+    &geom::FRAME,
+    &geom::OBJECT_ID,
+    &geom::VERTEX_COLOR,
+    &geom::BASE_COLOR,
     // ramps and Barycentric bases (helper N2)
     // texture library
 ];

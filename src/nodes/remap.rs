@@ -94,7 +94,7 @@ impl Kernel for Remap {
 #[cfg(test)]
 mod tests {
     use crate::nodes::testing::{c, close, close3, eval, f};
-    use crate::nodes::util_regs::run_regs;
+    use crate::nodes::util_test::run_regs;
     use crate::types::Type;
     use glam::{Vec3, Vec4};
 
