@@ -19,6 +19,10 @@ Output `out`: the type of `a` and `b`.
 the end points bit-exact, so `lerp(x, ink, outline())` is exactly `ink` on a line).
 `t` outside [0, 1] extrapolates: `lerp(0, 1, 1.5) = 1.5`.
 
+`a` and `b` are lazy: where `t` is exactly 0 only `a` is computed, where it is exactly 1 only
+`b`. Layering a style as `lerp(base, dark, ao())`, `lerp(x, ink, outline())` therefore costs
+the upper layer only where its parameter is non-zero (the chain rule of NODES.md §3.4).
+
 Edge cases (shadetree choice): a NaN `t` is treated as 0 (gives `a`), as ramps treat a NaN
 coordinate. For vec2 inputs the screen-space footprint is blended with the weights' magnitudes,
 `|1 − t|·fa + |t|·fb`, so it never becomes negative.";
@@ -32,8 +36,20 @@ pub static LERP: NodeDef = NodeDef {
     summary: "a·(1 − t) + b·t, no clamping of t",
     doc: DOC,
     inputs: &[
-        Port::new("a", G, Default::Required, "value at t = 0"),
-        Port::new("b", G, Default::Required, "value at t = 1"),
+        Port::new(
+            "a",
+            G,
+            Default::Required,
+            "value at t = 0 (not computed where t = 1)",
+        )
+        .lazy(),
+        Port::new(
+            "b",
+            G,
+            Default::Required,
+            "value at t = 1 (not computed where t = 0)",
+        )
+        .lazy(),
         Port::new(
             "t",
             PortType::Fixed(Type::Float),
@@ -70,10 +86,20 @@ struct Lerp {
 
 impl Kernel for Lerp {
     fn eval(&self, f: &mut Frame<'_>) {
-        let (a, b, t) = (f.get(0), f.get(1), f.float(2));
+        let t = f.float(2);
+        let t = if t.is_nan() { 0.0 } else { t };
+        // The end points copy one input whole (footprint included) without running the other.
+        if t == 0.0 {
+            let a = f.get(0);
+            return f.set(0, a);
+        }
+        if t == 1.0 {
+            let b = f.get(1);
+            return f.set(0, b);
+        }
+        let (a, b) = (f.get(0), f.get(1));
         let mut r = lerp4(a, b, t);
         if self.footprint {
-            let t = if t.is_nan() { 0.0 } else { t };
             r.z = (1.0 - t).abs() * a.z + t.abs() * b.z;
             r.w = (1.0 - t).abs() * a.w + t.abs() * b.w;
         }
@@ -83,10 +109,17 @@ impl Kernel for Lerp {
 
 #[cfg(test)]
 mod tests {
+    use super::LERP;
+    use crate::eval::{
+        Arg, Frame, GivenContext, Instr, Kernel, Program, ProgramOutput, ServiceSet, NO_BLOCK,
+    };
     use crate::nodes::testing::{c, close, close3, eval, f};
     use crate::nodes::util_test::run_regs;
+    use crate::nodes::BuildArgs;
     use crate::types::Type;
     use glam::{Vec3, Vec4};
+    use std::sync::atomic::{AtomicU32, Ordering};
+    use std::sync::Arc;
 
     #[test]
     fn nodes_md_vectors() {
@@ -117,6 +150,75 @@ mod tests {
     #[test]
     fn nan_t_gives_a() {
         close(eval("lerp", &[f(0.2), f(0.6), f(f32::NAN)])[0].x, 0.2, 0.0);
+    }
+
+    /// A kernel that counts its runs and writes a constant.
+    struct Counted(Arc<AtomicU32>, f32);
+
+    impl Kernel for Counted {
+        fn eval(&self, f: &mut Frame<'_>) {
+            self.0.fetch_add(1, Ordering::Relaxed);
+            f.set_float(0, self.1);
+        }
+    }
+
+    /// Runs `lerp(A, B, t)` where A and B are counted lazy blocks; returns (result, runs of A,
+    /// runs of B).
+    fn lazy_lerp(t: f32) -> (f32, u32, u32) {
+        let (na, nb) = (Arc::new(AtomicU32::new(0)), Arc::new(AtomicU32::new(0)));
+        let instr = |kernel: Box<dyn Kernel>, args: std::ops::Range<u32>, out| Instr {
+            kernel,
+            args,
+            out,
+            node: "test",
+        };
+        // registers: 0 = t, 1 = A, 2 = B, 3 = lerp
+        let program = Program {
+            instrs: vec![
+                instr(Box::new(Counted(na.clone(), 0.2)), 0..0, 1),
+                instr(Box::new(Counted(nb.clone(), 0.6)), 0..0, 2),
+                instr((LERP.build)(&args()).unwrap(), 0..3, 3),
+            ],
+            args: vec![
+                Arg { reg: 1, block: 1 },
+                Arg { reg: 2, block: 2 },
+                Arg {
+                    reg: 0,
+                    block: NO_BLOCK,
+                },
+            ],
+            blocks: vec![2..3, 0..1, 1..2],
+            init: vec![Vec4::splat(t), Vec4::ZERO, Vec4::ZERO, Vec4::ZERO],
+            outputs: vec![ProgramOutput {
+                name: "out".into(),
+                ty: Type::Float,
+                reg: 3,
+            }],
+            services: ServiceSet::default(),
+        };
+        let mut m = program.machine();
+        m.run(&GivenContext::default());
+        let r = m.output(0).x;
+        (r, na.load(Ordering::Relaxed), nb.load(Ordering::Relaxed))
+    }
+
+    fn args() -> BuildArgs<'static> {
+        BuildArgs {
+            consts: &[None, None, None],
+            entries: 0,
+            types: &[Type::Float, Type::Float, Type::Float],
+            generic: Type::Float,
+        }
+    }
+
+    #[test]
+    fn only_the_needed_side_runs() {
+        assert_eq!(lazy_lerp(0.0), (0.2, 1, 0));
+        assert_eq!(lazy_lerp(1.0), (0.6, 0, 1));
+        assert_eq!(lazy_lerp(f32::NAN), (0.2, 1, 0));
+        let (r, na, nb) = lazy_lerp(0.25);
+        close(r, 0.3, 1e-6);
+        assert_eq!((na, nb), (1, 1));
     }
 
     #[test]
