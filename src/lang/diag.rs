@@ -151,6 +151,8 @@ pub fn render(d: &Diagnostic, sources: &Sources) -> String {
         .map(|l| (l.span.start as usize, l.span.end as usize))
         .collect();
     let (text, mapped) = windowed(&file.text, &spans);
+    // Columns miette computes on a cut line are wrong: its location lines then keep the line only.
+    let cut = text.len() != file.text.len();
     let labels = here
         .iter()
         .zip(mapped)
@@ -186,7 +188,19 @@ pub fn render(d: &Diagnostic, sources: &Sources) -> String {
     // miette starts with the (empty) message line; our header replaces it.
     let body = snippet.split_once('\n').map_or("", |(_, rest)| rest);
     for line in body.lines() {
-        out += line.trim_end();
+        let line = line.trim_end();
+        match line
+            .trim_start()
+            .strip_prefix(",-[")
+            .and_then(|l| l.strip_suffix(']'))
+        {
+            Some(loc) if cut => {
+                let indent = &line[..line.len() - line.trim_start().len()];
+                let loc = loc.rsplit_once(':').map_or(loc, |(l, _)| l);
+                out += &format!("{indent},-[{loc}]");
+            }
+            _ => out += line,
+        }
         out += "\n";
     }
     for l in elsewhere {

@@ -396,7 +396,8 @@ impl Parse<'_> {
             Some(t)
                 if t.line_head
                     && (t.kind == Tok::Keyword
-                        || positives.iter().any(|r| EXPRESSION.contains(r)))
+                        || (matches!(t.text(text), ")" | "}")
+                            && positives.iter().any(|r| EXPRESSION.contains(r))))
                     && !positives.iter().any(|r| STATEMENT.contains(r))
                     && found_k.is_some_and(|k| k > 0) =>
             {
