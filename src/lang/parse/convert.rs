@@ -26,6 +26,9 @@ pub struct Convert {
 /// An expression with the depth of its tree.
 type Deep = (Expr, usize);
 
+/// The operands and the operators between them, in source order.
+type Flat = (Vec<Deep>, Vec<(BinaryOp, Span)>);
+
 impl Convert {
     fn span(&self, p: &Pair<Rule>) -> Span {
         let s = p.as_span();
@@ -225,7 +228,7 @@ impl Convert {
     }
 
     /// The operands and operators of an `expr`, in order.
-    fn flat(&mut self, p: Pair<Rule>) -> Option<(Vec<Deep>, Vec<(BinaryOp, Span)>)> {
+    fn flat(&mut self, p: Pair<Rule>) -> Option<Flat> {
         let mut operands = Vec::new();
         let mut ops = Vec::new();
         for q in p.into_inner() {
