@@ -12,6 +12,10 @@ use glam::{Vec2, Vec3};
 pub mod math;
 // -- nodes: values, interpolation, context (helper N1) --
 // -- nodes: ramps and Barycentric bases (helper N2) --
+#[cfg(test)]
+pub(crate) mod lazy_probe;
+pub mod ramp;
+pub mod uv_ramp;
 // -- nodes: texture library --
 
 /// The type of a port.
@@ -282,6 +286,8 @@ pub static ALL: &[&NodeDef] = &[
     &math::COS,
     // values, interpolation, context (helper N1)
     // ramps and Barycentric bases (helper N2)
+    &ramp::RAMP,
+    &uv_ramp::UV_RAMP,
     // texture library
 ];
 

@@ -1,0 +1,799 @@
+//! `ramp` — Maya's ramp texture driven by a scalar, the workhorse of Barycentric shading
+//! (NODES.md §2). The full reference is [`DOC`]; `uvRamp` (uv_ramp.rs) is the same lookup
+//! driven by a uv coordinate and a ramp type.
+//!
+//! This file also owns the pieces both ramps share: the sorted-stops lookup [`Lookup`] (one
+//! implementation of every interpolation mode) and the texture2d colour balance [`Balance`].
+
+use super::{
+    BuildArgs, BuildError, Default, NodeDef, Output, Port, PortType, Variadic, VariadicSyntax,
+};
+use crate::eval::{Frame, Kernel};
+use crate::types::Type;
+use glam::{Vec3, Vec4};
+use std::f32::consts::{FRAC_PI_2, PI};
+
+const DOC: &str = "\
+Maya `ramp` driven by a scalar: maps `t` through a sorted list of `position: color` stops.
+With `interpolation: none` and n stops at `i/n` it is the zero-degree B-spline basis
+(`Ci = T_k`, `k = min(floor(n t), n-1)`, the charcoal wiring); with `linear` the hat basis.
+
+    ramp(lum, interpolation: none) { 0.0: dark, 0.5: mid, 0.8: light }
+
+**Ports.** `t` float (required): the driver, clamped to [0, 1], NaN reads as 0 (shadetree
+choice: Maya/appleseed wrap with fmod, which turns an over-bright 1.2 into the tone of 0.2).
+`interpolation` (constant, default `linear`), colour balance `colorGain` (1,1,1),
+`colorOffset` (0,0,0), `alphaGain` 1, `alphaOffset` 0, `invert` false, `alphaIsLuminance`
+true (constant switches). Stops: `position` (a constant, any finite number, any order) and
+`color` (a colour or any colour node — a control image; computed only when the lookup needs
+it). Outputs `outColor`, `outAlpha`.
+
+**Lookup** (stops sorted by position, ties keep their written order): no stops gives black;
+one stop gives its colour. Maya-style modes: `t <= p_0` gives `C_0`, `t >= p_last` gives the
+last colour, otherwise the span `p_k <= t < p_k+1` gives `C_k + (C_k+1 - C_k) w(d)`,
+`d = (t - p_k) / (p_k+1 - p_k)`:
+
+| interpolation | w(d) |
+|---|---|
+| `none` (Blender Constant) | 0: `C_k`, piecewise constant, right-continuous |
+| `linear` | d |
+| `exponentialUp` | d^2 |
+| `exponentialDown` | 1 - (1-d)^2 |
+| `smooth` | (1 - cos(pi d)) / 2 |
+| `bump` | sin(pi d/2) if lumMaya(C_k) < lumMaya(C_k+1), else 1 - cos(pi d/2) |
+| `spike` | sin(pi d/2) if lumMaya(C_k) > lumMaya(C_k+1), else 1 - cos(pi d/2) |
+| `ease` (Blender) | 3d^2 - 2d^3 |
+
+Coincident stops make a step: exactly at the shared position the later stop wins; no span
+of zero length is ever used. lumMaya = 0.3 r + 0.59 g + 0.11 b.
+
+Blender ColorRamp modes `bspline` and `cardinal` blend four stops `P_-1, L, R, P_2` around
+the span (`R` = first stop after t, missing neighbours duplicated, a missing left end a copy
+of the first stop at 0, a missing right end a copy of the last at 1), with no hold beyond
+the end stops; uniform cubic B-spline weights `(1-s)^3/6, (3s^3-6s^2+4)/6,
+(-3s^3+3s^2+3s+1)/6, s^3/6`, or a cardinal spline with tension c = 0.71; the result is
+clamped to [0, 1] as Blender does.
+
+Only the stops a lookup needs are computed: `none` one, the Maya modes two, the Blender
+splines at most four.
+
+**Colour balance** (appleseed `maya_colorBalance` order): alpha starts at 1 (a ramp has no
+alpha of its own); `invert` flips colour and alpha; `alphaIsLuminance` sets alpha to
+lumMaya(colour); then `colour * colorGain + colorOffset`, `alpha * alphaGain + alphaOffset`.";
+
+/// The interpolation names, in the order of Maya's enum followed by Blender's extra modes.
+pub(crate) const INTERPOLATIONS: &[&str] = &[
+    "none",
+    "linear",
+    "exponentialUp",
+    "exponentialDown",
+    "smooth",
+    "bump",
+    "spike",
+    "ease",
+    "bspline",
+    "cardinal",
+];
+
+const F: PortType = PortType::Fixed(Type::Float);
+const C: PortType = PortType::Fixed(Type::Color);
+const B: PortType = PortType::Fixed(Type::Bool);
+
+pub(crate) const INTERPOLATION: Port = Port::new(
+    "interpolation",
+    PortType::Enum(INTERPOLATIONS),
+    Default::Enum("linear"),
+    "how colours blend between stops: none, linear, exponentialUp, exponentialDown, smooth, \
+     bump, spike (Maya); ease, bspline, cardinal (Blender)",
+)
+.constant();
+pub(crate) const COLOR_GAIN: Port = Port::new(
+    "colorGain",
+    C,
+    Default::Color(1.0, 1.0, 1.0),
+    "multiplies the colour (after invert)",
+);
+pub(crate) const COLOR_OFFSET: Port = Port::new(
+    "colorOffset",
+    C,
+    Default::Color(0.0, 0.0, 0.0),
+    "added to the colour after the gain",
+);
+pub(crate) const ALPHA_GAIN: Port =
+    Port::new("alphaGain", F, Default::Float(1.0), "multiplies the alpha");
+pub(crate) const ALPHA_OFFSET: Port = Port::new(
+    "alphaOffset",
+    F,
+    Default::Float(0.0),
+    "added to the alpha after the gain",
+);
+pub(crate) const INVERT: Port = Port::new(
+    "invert",
+    B,
+    Default::Bool(false),
+    "use 1 - colour and 1 - alpha",
+)
+.constant();
+pub(crate) const ALPHA_IS_LUMINANCE: Port = Port::new(
+    "alphaIsLuminance",
+    B,
+    Default::Bool(true),
+    "alpha = lumMaya(colour) (else 1: a ramp has no alpha of its own)",
+)
+.constant();
+
+const ENTRY_FIELDS: &[Port] = &[
+    Port::new(
+        "position",
+        F,
+        Default::Required,
+        "where the stop sits (a constant; any finite number, any order)",
+    )
+    .constant(),
+    Port::new(
+        "color",
+        C,
+        Default::Required,
+        "the stop's colour or control image, computed only when the lookup needs it",
+    )
+    .lazy(),
+];
+
+/// The stops of both ramps.
+pub(crate) const ENTRIES: Variadic = Variadic {
+    name: "entries",
+    syntax: VariadicSyntax::Stops,
+    fields: ENTRY_FIELDS,
+    min: 0,
+};
+
+pub(crate) const OUTPUTS: &[Output] = &[
+    Output {
+        name: "outColor",
+        ty: C,
+        doc: "the looked-up colour after colour balance",
+    },
+    Output {
+        name: "outAlpha",
+        ty: F,
+        doc: "alpha after colour balance (lumMaya of the colour by default)",
+    },
+];
+
+pub static RAMP: NodeDef = NodeDef {
+    name: "ramp",
+    aliases: &[],
+    category: "barycentric",
+    summary: "Maya ramp driven by a scalar: sorted colour stops, lazily evaluated",
+    doc: DOC,
+    inputs: &[
+        Port::new(
+            "t",
+            F,
+            Default::Required,
+            "the driver (luminance, facing ratio, ...), clamped to [0, 1]; NaN reads as 0",
+        ),
+        INTERPOLATION,
+        COLOR_GAIN,
+        COLOR_OFFSET,
+        ALPHA_GAIN,
+        ALPHA_OFFSET,
+        INVERT,
+        ALPHA_IS_LUMINANCE,
+    ],
+    variadic: Some(ENTRIES),
+    outputs: OUTPUTS,
+    services: &[],
+    context: false,
+    build: build_ramp,
+};
+
+/// Input index of `interpolation` and the first colour-balance port of `ramp`.
+const RAMP_INTERP: usize = 1;
+const RAMP_BALANCE: usize = 2;
+const RAMP_FIXED: usize = 8;
+
+fn build_ramp(args: &BuildArgs) -> Result<Box<dyn Kernel>, BuildError> {
+    Ok(Box::new(RampKernel {
+        lookup: Lookup::build(args, RAMP_FIXED, RAMP_INTERP)?,
+        balance: Balance::build(args, RAMP_BALANCE)?,
+    }))
+}
+
+struct RampKernel {
+    lookup: Lookup,
+    balance: Balance,
+}
+
+impl Kernel for RampKernel {
+    fn eval(&self, f: &mut Frame<'_>) {
+        let t = f.float(0);
+        let c = self.lookup.eval(t, &mut |i| f.get(i)).truncate();
+        let (c, a) = self.balance.apply(f, c);
+        f.set_color(0, c);
+        f.set_float(1, a);
+    }
+}
+
+/// Maya's luminance weights (NODES.md §0). A private copy on purpose: the ramp's Bump/Spike
+/// and alpha must not change if the shared luminance helper grows other weightings.
+pub(crate) fn lum_maya(c: Vec3) -> f32 {
+    0.3 * c.x + 0.59 * c.y + 0.11 * c.z
+}
+
+/// A ramp parameter made safe: NaN reads as 0, everything else is clamped to [0, 1].
+pub(crate) fn unit(t: f32) -> f32 {
+    if t.is_nan() {
+        0.0
+    } else {
+        t.clamp(0.0, 1.0)
+    }
+}
+
+/// Weight function of a two-stop blend.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Weight {
+    Linear,
+    ExponentialUp,
+    ExponentialDown,
+    Smooth,
+    Bump,
+    Spike,
+    Ease,
+}
+
+impl Weight {
+    fn at(self, d: f32, a: Vec4, b: Vec4) -> f32 {
+        let ease_out = || (d * FRAC_PI_2).sin();
+        let ease_in = || 1.0 - (d * FRAC_PI_2).cos();
+        match self {
+            Weight::Linear => d,
+            Weight::ExponentialUp => d * d,
+            Weight::ExponentialDown => 1.0 - (1.0 - d) * (1.0 - d),
+            Weight::Smooth => (1.0 - (PI * d).cos()) / 2.0,
+            Weight::Bump if lum_maya(a.truncate()) < lum_maya(b.truncate()) => ease_out(),
+            Weight::Spike if lum_maya(a.truncate()) > lum_maya(b.truncate()) => ease_out(),
+            Weight::Bump | Weight::Spike => ease_in(),
+            Weight::Ease => d * d * (3.0 - 2.0 * d),
+        }
+    }
+}
+
+/// Blender's four-stop curves.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Spline {
+    BSpline,
+    Cardinal,
+}
+
+impl Spline {
+    /// Weights of `P_-1, L, R, P_2` at local parameter `s` in [0, 1].
+    fn weights(self, s: f32) -> [f32; 4] {
+        let (s2, s3) = (s * s, s * s * s);
+        match self {
+            Spline::BSpline => [
+                (1.0 - s) * (1.0 - s) * (1.0 - s) / 6.0,
+                (3.0 * s3 - 6.0 * s2 + 4.0) / 6.0,
+                (-3.0 * s3 + 3.0 * s2 + 3.0 * s + 1.0) / 6.0,
+                s3 / 6.0,
+            ],
+            Spline::Cardinal => {
+                // Blender's KEY_CARDINAL tension (Catmull-Rom would be 0.5).
+                const T: f32 = 0.71;
+                [
+                    -T * s * (1.0 - s) * (1.0 - s),
+                    1.0 + (T - 3.0) * s2 + (2.0 - T) * s3,
+                    T * s + (3.0 - 2.0 * T) * s2 + (T - 2.0) * s3,
+                    -T * s2 * (1.0 - s),
+                ]
+            }
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Interp {
+    /// Maya None / Blender Constant: the left stop of the span.
+    Step,
+    /// The Maya modes and Blender Linear/Ease: two stops and a weight.
+    Blend(Weight),
+    /// Blender B-Spline/Cardinal: four stops.
+    Curve(Spline),
+}
+
+impl Interp {
+    fn from_name(name: &str) -> Option<Interp> {
+        Some(match name {
+            "none" => Interp::Step,
+            "linear" => Interp::Blend(Weight::Linear),
+            "exponentialUp" => Interp::Blend(Weight::ExponentialUp),
+            "exponentialDown" => Interp::Blend(Weight::ExponentialDown),
+            "smooth" => Interp::Blend(Weight::Smooth),
+            "bump" => Interp::Blend(Weight::Bump),
+            "spike" => Interp::Blend(Weight::Spike),
+            "ease" => Interp::Blend(Weight::Ease),
+            "bspline" => Interp::Curve(Spline::BSpline),
+            "cardinal" => Interp::Curve(Spline::Cardinal),
+            _ => return None,
+        })
+    }
+}
+
+/// The sorted stops of a ramp and its interpolation: the one 1D lookup `R(t)` of NODES.md §2.2
+/// and Appendix A.
+pub(crate) struct Lookup {
+    /// Positions, ascending.
+    pos: Box<[f32]>,
+    /// For each sorted stop, the flattened input index of its colour.
+    color: Box<[usize]>,
+    interp: Interp,
+}
+
+impl Lookup {
+    /// Reads the constant stops that follow the `fixed` ports and the interpolation at input
+    /// `interp`, and sorts the stops (stable, so ties keep the written order).
+    pub(crate) fn build(
+        args: &BuildArgs,
+        fixed: usize,
+        interp: usize,
+    ) -> Result<Lookup, BuildError> {
+        let name = args.name(interp).unwrap_or("linear");
+        let interp_mode = Interp::from_name(name).ok_or_else(|| {
+            BuildError::at(interp, format!("unknown interpolation `{name}`"))
+                .hint(format!("use one of: {}", INTERPOLATIONS.join(", ")))
+        })?;
+        let mut stops = Vec::with_capacity(args.entries);
+        for k in 0..args.entries {
+            let at = fixed + 2 * k;
+            let p = args.float(at).ok_or_else(|| {
+                BuildError::at(at, "a ramp stop position must be a constant number")
+                    .hint("positions are fixed when the graph is built; drive `t` instead")
+            })?;
+            if !p.is_finite() {
+                return Err(BuildError::at(
+                    at,
+                    format!("ramp stop position {p} is not finite"),
+                ));
+            }
+            stops.push((p, at + 1));
+        }
+        stops.sort_by(|a, b| a.0.total_cmp(&b.0));
+        Ok(Lookup {
+            pos: stops.iter().map(|s| s.0).collect(),
+            color: stops.iter().map(|s| s.1).collect(),
+            interp: interp_mode,
+        })
+    }
+
+    /// Number of stops.
+    pub(crate) fn len(&self) -> usize {
+        self.pos.len()
+    }
+
+    /// The colour input of sorted stop `k`, clamped to the last stop.
+    pub(crate) fn color_input(&self, k: usize) -> usize {
+        self.color[k.min(self.color.len() - 1)]
+    }
+
+    /// `R(t)`. `fetch` evaluates a colour input (by flattened index) and is called only for
+    /// the stops the result depends on, at most once each.
+    pub(crate) fn eval(&self, t: f32, fetch: &mut impl FnMut(usize) -> Vec4) -> Vec4 {
+        let n = self.pos.len();
+        if n == 0 {
+            return Vec4::ZERO;
+        }
+        if n == 1 {
+            return fetch(self.color[0]);
+        }
+        let t = unit(t);
+        let pos = &self.pos;
+        match self.interp {
+            Interp::Step | Interp::Blend(_) => {
+                if t <= pos[0] {
+                    return fetch(self.color[0]);
+                }
+                if t >= pos[n - 1] {
+                    return fetch(self.color[n - 1]);
+                }
+                // First stop strictly after t; p_0 < t < p_last puts it in 1..n-1, so the
+                // span [k, r] has positive length even with coincident stops.
+                let r = pos.partition_point(|&p| p <= t);
+                let k = r - 1;
+                let d = (t - pos[k]) / (pos[r] - pos[k]);
+                match self.interp {
+                    // Every weight is 0 at d = 0: the right stop is not needed there.
+                    Interp::Blend(w) if d > 0.0 => {
+                        let a = fetch(self.color[k]);
+                        let b = fetch(self.color[r]);
+                        a + (b - a) * w.at(d, a, b)
+                    }
+                    _ => fetch(self.color[k]),
+                }
+            }
+            Interp::Curve(spline) => {
+                let r = pos.partition_point(|&p| p <= t);
+                let left = if r == 0 { 0.0 } else { pos[r - 1] };
+                let right = if r == n { 1.0 } else { pos[r] };
+                let l = r.saturating_sub(1);
+                let rr = r.min(n - 1);
+                let prev = if r >= 2 { r - 2 } else { l };
+                let next = if r + 1 < n { r + 1 } else { rr };
+                let s = if right != left {
+                    ((t - left) / (right - left)).clamp(0.0, 1.0)
+                } else if r == n {
+                    0.0
+                } else {
+                    1.0
+                };
+                let idx = [prev, l, rr, next].map(|k| self.color[k]);
+                let c = weighted_sum(&idx, &spline.weights(s), fetch);
+                c.clamp(Vec4::ZERO, Vec4::ONE)
+            }
+        }
+    }
+}
+
+/// `Σ w_j · value(idx_j)`, fetching each distinct input once and skipping zero total weights.
+pub(crate) fn weighted_sum(
+    idx: &[usize; 4],
+    w: &[f32; 4],
+    fetch: &mut impl FnMut(usize) -> Vec4,
+) -> Vec4 {
+    let mut acc = Vec4::ZERO;
+    for j in 0..4 {
+        if idx[..j].contains(&idx[j]) {
+            continue;
+        }
+        let total: f32 = (j..4).filter(|&m| idx[m] == idx[j]).map(|m| w[m]).sum();
+        if total != 0.0 {
+            acc += fetch(idx[j]) * total;
+        }
+    }
+    acc
+}
+
+/// Texture2d colour balance (NODES.md §2.6) over the six ports starting at `first`:
+/// colorGain, colorOffset, alphaGain, alphaOffset, invert, alphaIsLuminance.
+pub(crate) struct Balance {
+    first: usize,
+    invert: bool,
+    alpha_is_luminance: bool,
+}
+
+impl Balance {
+    pub(crate) fn build(args: &BuildArgs, first: usize) -> Result<Balance, BuildError> {
+        let switch = |i: usize, default: bool| match args.consts[i] {
+            None => Ok(default),
+            Some(_) => args
+                .bool(i)
+                .ok_or_else(|| BuildError::at(i, "expected a constant true or false")),
+        };
+        Ok(Balance {
+            first,
+            invert: switch(first + 4, false)?,
+            alpha_is_luminance: switch(first + 5, true)?,
+        })
+    }
+
+    /// The balanced colour and alpha of a looked-up colour.
+    pub(crate) fn apply(&self, f: &mut Frame<'_>, c: Vec3) -> (Vec3, f32) {
+        let (mut c, mut a) = (c, 1.0);
+        if self.invert {
+            c = Vec3::ONE - c;
+            a = 1.0 - a;
+        }
+        if self.alpha_is_luminance {
+            a = lum_maya(c);
+        }
+        let gain = f.color(self.first);
+        let offset = f.color(self.first + 1);
+        let alpha_gain = f.float(self.first + 2);
+        let alpha_offset = f.float(self.first + 3);
+        (c * gain + offset, a * alpha_gain + alpha_offset)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::nodes::lazy_probe::{self, Input};
+    use crate::nodes::testing::{c, close, close3, e, eval, f};
+    use crate::types::Value;
+
+    fn b(x: bool) -> Value {
+        Value::Bool(x)
+    }
+
+    /// `ramp(t, interpolation: mode) { stops }` with default colour balance.
+    fn ramp(t: f32, mode: &str, stops: &[(f32, Value)]) -> Vec<Vec4> {
+        let mut inputs = vec![
+            f(t),
+            e(mode),
+            c(1.0, 1.0, 1.0),
+            c(0.0, 0.0, 0.0),
+            f(1.0),
+            f(0.0),
+            b(false),
+            b(true),
+        ];
+        for (p, v) in stops {
+            inputs.push(f(*p));
+            inputs.push(v.clone());
+        }
+        eval("ramp", &inputs)
+    }
+
+    fn grey(x: f32) -> Value {
+        c(x, x, x)
+    }
+
+    fn level(t: f32, mode: &str, stops: &[(f32, f32)]) -> f32 {
+        let stops: Vec<(f32, Value)> = stops.iter().map(|&(p, x)| (p, grey(x))).collect();
+        let out = ramp(t, mode, &stops);
+        // grey in, grey out: every channel must agree.
+        close(out[0].y, out[0].x, 1e-6);
+        close(out[0].z, out[0].x, 1e-6);
+        out[0].x
+    }
+
+    #[test]
+    fn maya_modes_match_the_table() {
+        let stops = [(0.2, 0.1), (0.8, 0.9)];
+        let ts = [0.0, 0.35, 0.5, 0.65, 1.0];
+        let table: [(&str, [f32; 5]); 7] = [
+            ("none", [0.1, 0.1, 0.1, 0.1, 0.9]),
+            ("linear", [0.1, 0.3, 0.5, 0.7, 0.9]),
+            ("exponentialUp", [0.1, 0.15, 0.3, 0.55, 0.9]),
+            ("exponentialDown", [0.1, 0.45, 0.7, 0.85, 0.9]),
+            ("smooth", [0.1, 0.217157, 0.5, 0.782843, 0.9]),
+            ("bump", [0.1, 0.406147, 0.665685, 0.839104, 0.9]),
+            ("spike", [0.1, 0.160896, 0.334315, 0.593853, 0.9]),
+        ];
+        for (mode, row) in table {
+            for (t, want) in ts.iter().zip(row) {
+                let got = level(*t, mode, &stops);
+                assert!((got - want).abs() <= 1e-5, "{mode} at {t}: {got} != {want}");
+            }
+        }
+    }
+
+    #[test]
+    fn bump_and_spike_swap_on_descending_stops() {
+        // Descending: lum(C_k) > lum(C_k+1), so bump eases in and spike eases out.
+        let stops = [(0.2, 0.9), (0.8, 0.1)];
+        close(level(0.35, "bump", &stops), 0.9 - 0.8 * 0.076120, 1e-5);
+        close(level(0.35, "spike", &stops), 0.9 - 0.8 * 0.382683, 1e-5);
+    }
+
+    #[test]
+    fn none_at_an_exact_stop_takes_that_stop() {
+        close(
+            level(0.5, "none", &[(0.0, 0.0), (0.5, 0.5), (1.0, 1.0)]),
+            0.5,
+            1e-6,
+        );
+    }
+
+    #[test]
+    fn coincident_stops_step_to_the_later_one() {
+        let stops = [(0.0, 0.0), (0.5, 0.2), (0.5, 0.8), (1.0, 1.0)];
+        for (t, want) in [(0.25, 0.1), (0.4999, 0.19996), (0.5, 0.8), (0.75, 0.9)] {
+            close(level(t, "linear", &stops), want, 1e-5);
+        }
+        // Every mode stays finite at the shared position.
+        for mode in INTERPOLATIONS {
+            assert!(level(0.5, mode, &stops).is_finite(), "{mode}");
+        }
+    }
+
+    #[test]
+    fn stops_are_sorted_and_ties_keep_written_order() {
+        // Written out of order; the tie at 0.5 keeps 0.2 before 0.8.
+        let stops = [(1.0, 1.0), (0.5, 0.2), (0.0, 0.0), (0.5, 0.8)];
+        close(level(0.25, "linear", &stops), 0.1, 1e-6);
+        close(level(0.5, "linear", &stops), 0.8, 1e-6);
+    }
+
+    #[test]
+    fn charcoal_nine_tones() {
+        let stops: Vec<(f32, f32)> = (0..9).map(|i| (i as f32 / 9.0, i as f32)).collect();
+        for (t, k) in [
+            (0.0, 0.0),
+            (0.1, 0.0),
+            (0.1112, 1.0),
+            (0.5, 4.0),
+            (0.999, 8.0),
+        ] {
+            close(level(t, "none", &stops), k, 0.0);
+        }
+        close(level(1.0, "none", &stops), 8.0, 0.0);
+    }
+
+    #[test]
+    fn t_outside_unit_range_and_nan() {
+        let stops = [(0.2, 0.1), (0.8, 0.9)];
+        close(level(-3.0, "linear", &stops), 0.1, 0.0);
+        close(level(7.0, "linear", &stops), 0.9, 0.0);
+        close(level(f32::NAN, "linear", &stops), 0.1, 0.0);
+        // Clamped, not wrapped: an over-bright 1.2 is the light end, not the tone of 0.2.
+        let wide = [(0.0, 0.0), (1.0, 1.0)];
+        close(level(1.2, "linear", &wide), 1.0, 0.0);
+        close(level(f32::NAN, "linear", &wide), 0.0, 0.0);
+    }
+
+    #[test]
+    fn degenerate_stop_counts() {
+        assert_eq!(ramp(0.5, "linear", &[])[0], Vec4::ZERO);
+        for mode in INTERPOLATIONS {
+            close3(
+                ramp(0.9, mode, &[(0.3, c(0.2, 0.4, 0.6))])[0],
+                Vec3::new(0.2, 0.4, 0.6),
+            );
+        }
+    }
+
+    #[test]
+    fn colours_interpolate_per_channel() {
+        let out = ramp(
+            0.25,
+            "linear",
+            &[(0.0, c(1.0, 0.0, 0.0)), (1.0, c(0.0, 0.0, 1.0))],
+        );
+        close3(out[0], Vec3::new(0.75, 0.0, 0.25));
+        close(out[1].x, lum_maya(Vec3::new(0.75, 0.0, 0.25)), 1e-6);
+    }
+
+    #[test]
+    fn blender_two_stop_table() {
+        let stops = [(0.25, 0.0), (0.75, 1.0)];
+        let xs = [0.1, 0.25, 0.375, 0.5, 0.625, 0.75, 0.9];
+        let table: [(&str, [f32; 7]); 4] = [
+            ("none", [0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 1.0]),
+            ("linear", [0.0, 0.0, 0.25, 0.5, 0.75, 1.0, 1.0]),
+            ("ease", [0.0, 0.0, 0.15625, 0.5, 0.84375, 1.0, 1.0]),
+            (
+                "bspline",
+                [
+                    0.010667, 0.166667, 0.317708, 0.5, 0.682292, 0.833333, 0.989333,
+                ],
+            ),
+        ];
+        for (mode, row) in table {
+            for (x, want) in xs.iter().zip(row) {
+                let got = level(*x, mode, &stops);
+                assert!((got - want).abs() <= 1e-5, "{mode} at {x}: {got} != {want}");
+            }
+        }
+        let cardinal = [0.0, 0.0, 0.222813, 0.5, 0.777188, 1.0, 1.0];
+        for (x, want) in xs.iter().zip(cardinal) {
+            // Appendix A rounds the cardinal values to 6 digits.
+            close(level(*x, "cardinal", &stops), want, 2e-6);
+        }
+    }
+
+    #[test]
+    fn blender_three_stop_table() {
+        let stops = [(0.0, 0.0), (0.5, 1.0), (1.0, 0.0)];
+        let xs = [0.0, 0.25, 0.5, 0.75, 1.0];
+        let table: [(&str, [f32; 5]); 5] = [
+            ("none", [0.0, 0.0, 1.0, 1.0, 0.0]),
+            ("linear", [0.0, 0.5, 1.0, 0.5, 0.0]),
+            ("ease", [0.0, 0.5, 1.0, 0.5, 0.0]),
+            (
+                "bspline",
+                [0.166667, 0.479167, 0.666667, 0.479167, 0.166667],
+            ),
+            ("cardinal", [0.0, 0.58875, 1.0, 0.58875, 0.0]),
+        ];
+        for (mode, row) in table {
+            for (x, want) in xs.iter().zip(row) {
+                let got = level(*x, mode, &stops);
+                assert!((got - want).abs() <= 1e-5, "{mode} at {x}: {got} != {want}");
+            }
+        }
+    }
+
+    #[test]
+    fn colour_balance_order() {
+        let mut inputs = vec![
+            f(0.0),
+            e("none"),
+            c(2.0, 1.0, 0.5),
+            c(0.1, 0.0, 0.0),
+            f(0.5),
+            f(0.25),
+            b(true),
+            b(true),
+        ];
+        inputs.extend([f(0.0), c(0.2, 0.4, 0.6)]);
+        let out = eval("ramp", &inputs);
+        // invert -> (0.8, 0.6, 0.4); alpha = lumMaya = 0.24 + 0.354 + 0.044 = 0.638;
+        // gain/offset -> (1.7, 0.6, 0.2); alpha 0.638 * 0.5 + 0.25 = 0.569.
+        close3(out[0], Vec3::new(1.7, 0.6, 0.2));
+        close(out[1].x, 0.569, 1e-5);
+        // Without alphaIsLuminance the ramp is opaque (and inverted, transparent).
+        inputs[7] = b(false);
+        close(eval("ramp", &inputs)[1].x, 0.25, 1e-6);
+        inputs[6] = b(false);
+        close(eval("ramp", &inputs)[1].x, 0.75, 1e-6);
+    }
+
+    #[test]
+    fn bad_constants_are_build_errors() {
+        let def = &RAMP;
+        let consts = [
+            Some(f(0.5)),
+            Some(e("cubic")),
+            None,
+            None,
+            None,
+            None,
+            None,
+            None,
+        ];
+        let types = [Type::Float; 8];
+        let err = (def.build)(&BuildArgs {
+            consts: &consts,
+            entries: 0,
+            types: &types,
+            generic: Type::Float,
+        })
+        .err()
+        .expect("unknown interpolation");
+        assert_eq!(err.input, Some(1));
+        let mut consts = consts.to_vec();
+        consts[1] = Some(e("linear"));
+        consts.extend([None, Some(c(1.0, 0.0, 0.0))]);
+        let types = [Type::Float; 10];
+        let err = (def.build)(&BuildArgs {
+            consts: &consts,
+            entries: 1,
+            types: &types,
+            generic: Type::Float,
+        })
+        .err()
+        .expect("position not constant");
+        assert_eq!(err.input, Some(8));
+    }
+
+    /// Runs the ramp in a real program where every stop colour is a counting block.
+    fn runs(t: f32, mode: &str, stops: &[(f32, f32)]) -> (f32, Vec<usize>) {
+        let mut inputs = vec![
+            Input::Value(f(t)),
+            Input::Value(e(mode)),
+            Input::Value(c(1.0, 1.0, 1.0)),
+            Input::Value(c(0.0, 0.0, 0.0)),
+            Input::Value(f(1.0)),
+            Input::Value(f(0.0)),
+            Input::Value(b(false)),
+            Input::Value(b(true)),
+        ];
+        for &(p, x) in stops {
+            inputs.push(Input::Value(f(p)));
+            inputs.push(Input::Counted(grey(x)));
+        }
+        let (out, runs) = lazy_probe::run(&RAMP, &inputs, stops.len(), Type::Color);
+        (out[0].x, runs)
+    }
+
+    #[test]
+    fn none_evaluates_only_the_selected_stop() {
+        // Written out of order to check the sorted index maps back to the right block.
+        let stops = [(1.0, 1.0), (0.0, 0.0), (0.5, 0.5)];
+        assert_eq!(runs(0.6, "none", &stops), (0.5, vec![0, 0, 1]));
+        assert_eq!(runs(0.2, "none", &stops), (0.0, vec![0, 1, 0]));
+        assert_eq!(runs(1.0, "none", &stops), (1.0, vec![1, 0, 0]));
+    }
+
+    #[test]
+    fn blends_evaluate_only_the_span_ends() {
+        let stops: Vec<(f32, f32)> = (0..6).map(|i| (i as f32 / 5.0, i as f32)).collect();
+        let (v, r) = runs(0.5, "linear", &stops);
+        close(v, 2.5, 1e-5);
+        assert_eq!(r, vec![0, 0, 1, 1, 0, 0]);
+        // On a stop only that stop is needed.
+        assert_eq!(runs(0.4, "smooth", &stops).1, vec![0, 0, 1, 0, 0, 0]);
+        let (_, r) = runs(0.5, "bspline", &stops);
+        assert_eq!(r, vec![0, 1, 1, 1, 1, 0]);
+    }
+}
