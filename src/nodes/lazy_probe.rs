@@ -64,7 +64,9 @@ pub fn run(
     let mut init: Vec<Vec4> = Vec::new();
     let mut args = Vec::new();
     let mut instrs = vec![];
-    let mut blocks = vec![0..1];
+    // Block 0 is the node under test; each counted input adds one.
+    let mut blocks: Vec<std::ops::Range<u32>> = Vec::new();
+    blocks.push(0..1);
     let mut counters = Vec::new();
     for (i, input) in inputs.iter().enumerate() {
         match input {

@@ -91,7 +91,7 @@ pub static UV_RAMP: NodeDef = NodeDef {
     outputs: OUTPUTS,
     services: &[],
     context: false,
-    build: build,
+    build,
 };
 
 const TYPE: usize = 1;
@@ -283,7 +283,11 @@ mod tests {
         close(param(0.5, 0.5, "radial"), 0.0, 0.0);
         close(param(0.5, 0.5, "circular"), 0.0, 0.0);
         close(param(0.0, 0.0, "circular"), 1.0, 1e-6);
-        close(param(1.0, 0.5, "circular"), 0.707107, 1e-5);
+        close(
+            param(1.0, 0.5, "circular"),
+            std::f32::consts::FRAC_1_SQRT_2,
+            1e-5,
+        );
     }
 
     #[test]
