@@ -12,8 +12,12 @@ use glam::{Vec2, Vec3};
 pub mod math;
 // -- nodes: values, interpolation, context (helper N1) --
 // -- nodes: ramps and Barycentric bases (helper N2) --
+pub mod bezier;
+pub mod bspline;
+pub mod chain;
 #[cfg(test)]
 pub(crate) mod lazy_probe;
+pub mod nlinear;
 pub mod ramp;
 pub mod uv_ramp;
 // -- nodes: texture library --
@@ -288,6 +292,11 @@ pub static ALL: &[&NodeDef] = &[
     // ramps and Barycentric bases (helper N2)
     &ramp::RAMP,
     &uv_ramp::UV_RAMP,
+    &bezier::BEZIER,
+    &bspline::BSPLINE,
+    &nlinear::BILINEAR,
+    &nlinear::NLINEAR,
+    &chain::CHAIN,
     // texture library
 ];
 
