@@ -31,6 +31,14 @@ pub mod util_ports;
 #[cfg(test)]
 pub(crate) mod util_test;
 // -- nodes: ramps and Barycentric bases (helper N2) --
+pub mod bezier;
+pub mod bspline;
+pub mod chain;
+#[cfg(test)]
+pub(crate) mod lazy_probe;
+pub mod nlinear;
+pub mod ramp;
+pub mod uv_ramp;
 // -- nodes: texture library --
 
 /// The type of a port.
@@ -345,6 +353,13 @@ pub static ALL: &[&NodeDef] = &[
     &geom::VERTEX_COLOR,
     &geom::BASE_COLOR,
     // ramps and Barycentric bases (helper N2)
+    &ramp::RAMP,
+    &uv_ramp::UV_RAMP,
+    &bezier::BEZIER,
+    &bspline::BSPLINE,
+    &nlinear::BILINEAR,
+    &nlinear::NLINEAR,
+    &chain::CHAIN,
     // texture library
 ];
 
