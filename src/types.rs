@@ -46,6 +46,7 @@ impl Type {
                     | (Color, Vec3)
                     | (Vec3, Color)
                     | (Float | Int, Bool)
+                    | (String, Texture)
             )
     }
 
@@ -102,6 +103,8 @@ pub enum Value {
     Vec3(Vec3),
     String(String),
     Enum(String),
+    /// A texture file, already resolved against the `.shade` file that named it.
+    Texture(String),
 }
 
 impl Value {
@@ -115,6 +118,7 @@ impl Value {
             Value::Vec3(_) => Type::Vec3,
             Value::String(_) => Type::String,
             Value::Enum(_) => Type::Enum,
+            Value::Texture(_) => Type::Texture,
         }
     }
 
@@ -126,7 +130,7 @@ impl Value {
             Value::Bool(b) => Vec4::splat(if *b { 1.0 } else { 0.0 }),
             Value::Color(c) | Value::Vec3(c) => c.extend(0.0),
             Value::Vec2(v) => Vec4::new(v.x, v.y, 0.0, 0.0),
-            Value::String(_) | Value::Enum(_) => return None,
+            Value::String(_) | Value::Enum(_) | Value::Texture(_) => return None,
         })
     }
 
@@ -148,6 +152,9 @@ impl Value {
         if self.ty() == to {
             return Some(self.clone());
         }
+        if let (Value::String(path), Type::Texture) = (self, to) {
+            return Some(Value::Texture(path.clone()));
+        }
         if !self.ty().coerces_to(to) {
             return None;
         }
@@ -163,7 +170,7 @@ impl Value {
             Value::Bool(b) => vec![if *b { 1.0 } else { 0.0 }],
             Value::Color(c) | Value::Vec3(c) => c.to_array().to_vec(),
             Value::Vec2(v) => v.to_array().to_vec(),
-            Value::String(_) | Value::Enum(_) => return None,
+            Value::String(_) | Value::Enum(_) | Value::Texture(_) => return None,
         })
     }
 }
@@ -192,6 +199,7 @@ impl fmt::Display for Value {
             ),
             Value::String(s) => write!(f, "{s:?}"),
             Value::Enum(s) => f.write_str(s),
+            Value::Texture(p) => write!(f, "image({p:?})"),
         }
     }
 }

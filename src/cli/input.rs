@@ -3,8 +3,9 @@
 use super::GraphArgs;
 use crate::graph::{self, preset::Preset, CompileOptions, Graph, Library};
 use crate::lang::{diag, Diagnostics};
+use crate::nodes::BuildEnv;
 use crate::types::parse_literal;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// A graph ready to compile, with the sources its diagnostics point into.
 pub struct Loaded {
@@ -31,6 +32,16 @@ pub fn fail(message: impl std::fmt::Display) -> u8 {
 /// the exit code.
 pub fn load(path: &Path, args: &GraphArgs) -> Result<Loaded, u8> {
     let mut loaded = load_any(path, args.shader.as_deref())?;
+    let own = path
+        .parent()
+        .map_or_else(|| PathBuf::from("."), Path::to_path_buf);
+    let own = if own.as_os_str().is_empty() {
+        PathBuf::from(".")
+    } else {
+        own
+    };
+    loaded.options.env =
+        BuildEnv::allowing(std::iter::once(own).chain(args.allow_path.iter().cloned()));
     for s in &args.set {
         let Some((name, value)) = s.split_once('=') else {
             return Err(fail(format!("--set `{s}`: write NAME=VALUE")));

@@ -33,6 +33,9 @@ pub struct GraphArgs {
     /// Which shader of the file (default: the first)
     #[arg(long)]
     pub shader: Option<String>,
+    /// Let the graph read textures under DIR too (by default only under its own folder)
+    #[arg(long = "allow-path", value_name = "DIR")]
+    pub allow_path: Vec<PathBuf>,
 }
 
 #[derive(Subcommand)]

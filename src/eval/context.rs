@@ -148,7 +148,7 @@ impl Default for Geom {
 /// Conventions: every "layer" parameter is 1 where its effect applies (`shadow` = fraction in
 /// shadow, `ao` = fraction occluded, `outline` = on a line), except `border`, which is the
 /// visibility of the eye light (1 = fully visible, NODES.md §15).
-pub trait ShadingContext: Sync {
+pub trait ShadingContext {
     fn geom(&self) -> &Geom;
     /// Maya surfaceLuminance: `lumMaya` of the incident light, unclamped (NODES.md §11).
     /// `light = None` sums every light.

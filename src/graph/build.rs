@@ -199,6 +199,22 @@ impl<'l> Builder<'l> {
 
     /// An expression that must be a constant (parameter defaults, stop positions).
     pub(crate) fn constant(&mut self, file: FileId, e: &Expr, ty: Type) -> Option<Value> {
+        let before: std::collections::HashSet<NodeIndex> = self.graph.dag.node_indices().collect();
+        let v = self.constant_value(file, e, ty);
+        // The nodes built to compute the constant are not part of the graph.
+        let added: Vec<NodeIndex> = self
+            .graph
+            .dag
+            .node_indices()
+            .filter(|n| !before.contains(n))
+            .collect();
+        for n in added {
+            self.graph.dag.remove_node(n);
+        }
+        v
+    }
+
+    fn constant_value(&mut self, file: FileId, e: &Expr, ty: Type) -> Option<Value> {
         let mut scope = Scope::default();
         let v = self.expr(file, e, &mut scope, Some(PortType::Fixed(ty)));
         match self.single(v, Some(ty), e.span) {
@@ -1099,10 +1115,59 @@ impl<'l> Builder<'l> {
             PortType::Fixed(t) => Some(t),
             _ => None,
         };
+        // In a texture port, `image("t.png")` names the file to sample, not a colour.
+        let e = match (&e.kind, want) {
+            (
+                ExprKind::Call {
+                    callee,
+                    args,
+                    stops: None,
+                },
+                Some(Type::Texture),
+            ) if matches!(callee.name.as_str(), "image" | "file") => match args.as_slice() {
+                [a] if a.name.as_ref().is_none_or(|n| n.name == "file") => &a.value,
+                _ => {
+                    self.diags.push(
+                            Diagnostic::error(
+                                "E0232",
+                                format!("`{}` samples the texture itself: give `image` only its file", def.name),
+                            )
+                            .at(e.span, "options of `image` have no effect here")
+                            .hint(format!("write `image(\"file.png\")` and set filter, wrap or colorspace on `{}`", def.name)),
+                        );
+                    return None;
+                }
+            },
+            _ => e,
+        };
         let v = self.expr(file, e, scope, Some(port.ty));
         let _ = span;
-        self.single(v, want, e.span)
-            .map(|(s, t)| (s, t, Some(e.span)))
+        let (src, mut ty) = self.single(v, want, e.span)?;
+        // File names resolve against the folder of the file that wrote them.
+        let src = match src {
+            Source::Const(Value::String(path)) if want == Some(Type::Texture) => {
+                ty = Type::Texture;
+                Source::Const(Value::Texture(self.resolve_path(e.span.file, &path)))
+            }
+            s => s,
+        };
+        Some((src, ty, Some(e.span)))
+    }
+
+    /// `path` as written in `file`, joined to that file's folder (absolute paths stay).
+    fn resolve_path(&self, file: FileId, path: &str) -> String {
+        let p = std::path::Path::new(path);
+        if p.is_absolute() {
+            return path.to_string();
+        }
+        let dir = self
+            .lib
+            .sources
+            .get(file)
+            .path
+            .parent()
+            .unwrap_or(std::path::Path::new(""));
+        dir.join(p).to_string_lossy().into_owned()
     }
 }
 

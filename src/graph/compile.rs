@@ -14,6 +14,8 @@ use std::collections::HashMap;
 #[derive(Clone, Debug, Default)]
 pub struct CompileOptions {
     pub params: Vec<(String, Value)>,
+    /// Texture cache and the folders textures may come from.
+    pub env: nodes::BuildEnv,
 }
 
 /// What each node became: known constants, or an instruction's first output register.
@@ -88,12 +90,13 @@ pub fn compile(g: &Graph, opts: &CompileOptions) -> Result<Program, Diagnostics>
                     .collect();
                 if def.is_pure() && consts.iter().all(Option::is_some) {
                     let vals: Vec<Value> = consts.into_iter().map(Option::unwrap).collect();
-                    match nodes::evaluate(
+                    match nodes::evaluate_in(
                         def,
                         &vals,
                         node.entries,
                         node.generic,
                         &crate::eval::GivenContext::default(),
+                        &opts.env,
                     ) {
                         Ok(regs) => Done::Const(
                             regs.iter()
@@ -291,6 +294,7 @@ pub fn compile(g: &Graph, opts: &CompileOptions) -> Result<Program, Diagnostics>
                 entries: node.entries,
                 types: &node.input_types,
                 generic: node.generic,
+                env: &opts.env,
             });
             match kernel {
                 Ok(kernel) => instrs.push(Instr {

@@ -184,6 +184,7 @@ mod tests {
             entries: MAX_CONTROLS + 1,
             types: &types,
             generic: Type::Float,
+            env: crate::nodes::BuildEnv::unrestricted(),
         })
         .err()
         .expect("too many controls");

@@ -245,6 +245,7 @@ mod tests {
                 entries: m,
                 types: &types,
                 generic: Type::Float,
+                env: crate::nodes::BuildEnv::unrestricted(),
             })
             .err()
         };

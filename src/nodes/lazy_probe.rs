@@ -57,6 +57,7 @@ pub fn run(
         entries,
         types: &types,
         generic,
+        env: crate::nodes::BuildEnv::unrestricted(),
     })
     .unwrap_or_else(|e| panic!("{}: {e:?}", def.name));
 

@@ -208,6 +208,7 @@ mod tests {
             entries: 0,
             types: &[Type::Float, Type::Float, Type::Float],
             generic: Type::Float,
+            env: crate::nodes::BuildEnv::unrestricted(),
         }
     }
 

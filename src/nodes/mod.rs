@@ -7,8 +7,10 @@
 
 use crate::eval::{Kernel, Service};
 use crate::types::{Type, Value};
+pub use env::BuildEnv;
 use glam::{Vec2, Vec3};
 
+pub mod env;
 pub mod math;
 // -- nodes: values, interpolation, context (helper N1) --
 pub mod ao;
@@ -178,9 +180,26 @@ pub struct BuildArgs<'a> {
     /// The resolved type of each input and of the node's generic type.
     pub types: &'a [Type],
     pub generic: Type,
+    /// Where kernels load their textures from.
+    pub env: &'a BuildEnv,
 }
 
 impl BuildArgs<'_> {
+    /// The texture file at input `i` (a `texture` port), loaded through the environment.
+    pub fn texture(
+        &self,
+        i: usize,
+        colorspace: crate::texture::ColorSpace,
+    ) -> Result<std::sync::Arc<crate::texture::Texture>, BuildError> {
+        match self.consts[i].as_ref() {
+            Some(Value::Texture(path)) => self
+                .env
+                .texture(std::path::Path::new(path), colorspace)
+                .map_err(|(message, hint)| BuildError::at(i, message).hint(hint)),
+            _ => Err(BuildError::at(i, "expected a texture file")),
+        }
+    }
+
     pub fn float(&self, i: usize) -> Option<f32> {
         match self.consts[i].as_ref()?.coerce(Type::Float)? {
             Value::Float(x) => Some(x),
@@ -458,13 +477,25 @@ mod tests {
 }
 
 /// Evaluates one node on constant inputs: constant folding, and unit tests of single nodes.
-/// `inputs` follows the flattened port order; `types` are the inputs' types.
+/// `inputs` follows the flattened port order.
 pub fn evaluate(
     def: &NodeDef,
     inputs: &[Value],
     entries: usize,
     generic: Type,
     ctx: &dyn crate::eval::ShadingContext,
+) -> Result<Vec<glam::Vec4>, BuildError> {
+    evaluate_in(def, inputs, entries, generic, ctx, BuildEnv::unrestricted())
+}
+
+/// [`evaluate`] with textures loaded through `env`.
+pub fn evaluate_in(
+    def: &NodeDef,
+    inputs: &[Value],
+    entries: usize,
+    generic: Type,
+    ctx: &dyn crate::eval::ShadingContext,
+    env: &BuildEnv,
 ) -> Result<Vec<glam::Vec4>, BuildError> {
     use crate::eval::{Arg, Frame, Program, NO_BLOCK};
     let consts: Vec<Option<Value>> = inputs.iter().cloned().map(Some).collect();
@@ -474,6 +505,7 @@ pub fn evaluate(
         entries,
         types: &types,
         generic,
+        env,
     })?;
     let mut regs: Vec<glam::Vec4> = inputs
         .iter()

@@ -251,6 +251,7 @@ mod tests {
             entries: 7,
             types: &types,
             generic: Type::Float,
+            env: crate::nodes::BuildEnv::unrestricted(),
         })
         .err()
         .expect("7 is not d + 2^d");

@@ -737,6 +737,7 @@ mod tests {
             entries: 0,
             types: &types,
             generic: Type::Float,
+            env: crate::nodes::BuildEnv::unrestricted(),
         })
         .err()
         .expect("unknown interpolation");
@@ -750,6 +751,7 @@ mod tests {
             entries: 1,
             types: &types,
             generic: Type::Float,
+            env: crate::nodes::BuildEnv::unrestricted(),
         })
         .err()
         .expect("position not constant");

@@ -19,6 +19,7 @@ pub fn run_regs(name: &str, regs: &[Vec4], consts: &[Option<Value>], generic: Ty
         entries: 0,
         types: &types,
         generic,
+        env: crate::nodes::BuildEnv::unrestricted(),
     })
     .unwrap_or_else(|e| panic!("{name}: {e:?}"));
     let mut file = regs.to_vec();

@@ -1,0 +1,64 @@
+//! What kernels may reach outside the graph while they are built: texture files, through a
+//! shared cache, inside the folders the user allows.
+
+use crate::texture::{ColorSpace, Texture, TextureCache};
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, LazyLock};
+
+/// Texture access for one compilation (shared by every graph of a render, so nine tones used
+/// by many materials load once).
+#[derive(Clone, Debug, Default)]
+pub struct BuildEnv {
+    pub cache: Arc<TextureCache>,
+    /// Folders textures may come from; empty = anywhere (library use and unit tests). The CLI
+    /// sets the folder of the file it was given plus every `--allow-path`, so a preset from
+    /// someone else cannot read files outside its own tree.
+    pub roots: Vec<PathBuf>,
+}
+
+static UNRESTRICTED: LazyLock<BuildEnv> = LazyLock::new(BuildEnv::default);
+
+impl BuildEnv {
+    /// An environment with no folder restriction and its own cache.
+    pub fn unrestricted() -> &'static BuildEnv {
+        &UNRESTRICTED
+    }
+
+    /// An environment that allows `roots` (made absolute) only.
+    pub fn allowing(roots: impl IntoIterator<Item = PathBuf>) -> BuildEnv {
+        BuildEnv {
+            cache: Arc::default(),
+            roots: roots
+                .into_iter()
+                .map(|r| std::fs::canonicalize(&r).unwrap_or(r))
+                .collect(),
+        }
+    }
+
+    /// Loads a texture, or says why not: `(message, hint)`.
+    pub fn texture(&self, path: &Path, cs: ColorSpace) -> Result<Arc<Texture>, (String, String)> {
+        if !self.roots.is_empty() {
+            let full = std::fs::canonicalize(path).map_err(|_| {
+                (
+                    format!("texture `{}` does not exist", path.display()),
+                    "texture paths are relative to the .shade file that names them".to_string(),
+                )
+            })?;
+            if !self.roots.iter().any(|r| full.starts_with(r)) {
+                return Err((
+                    format!("texture `{}` is outside the folders this graph may read", path.display()),
+                    format!(
+                        "a shared graph reads only files under its own folder; pass `--allow-path {}` to allow it",
+                        full.parent().unwrap_or(&full).display()
+                    ),
+                ));
+            }
+        }
+        self.cache.get(path, cs).map_err(|e| {
+            (
+                e.to_string(),
+                "texture paths are relative to the .shade file that names them".to_string(),
+            )
+        })
+    }
+}
