@@ -12,6 +12,8 @@ pub struct Loaded {
     pub graph: Graph,
     pub options: CompileOptions,
     pub lib: Library,
+    /// Folders of the files read (the preset's and its graph's): textures may come from these.
+    pub roots: Vec<PathBuf>,
 }
 
 /// Prints diagnostics to stderr; returns whether any was an error.
@@ -56,6 +58,14 @@ pub fn load(path: &Path, args: &GraphArgs) -> Result<Loaded, u8> {
     Ok(loaded)
 }
 
+/// The folder a file is in (`.` for a bare file name).
+fn folder(path: &Path) -> PathBuf {
+    match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    }
+}
+
 fn load_any(path: &Path, shader: Option<&str>) -> Result<Loaded, u8> {
     match path.extension().and_then(|e| e.to_str()) {
         Some("toml") => {
@@ -66,6 +76,7 @@ fn load_any(path: &Path, shader: Option<&str>) -> Result<Loaded, u8> {
                 .values(|n| g.param(n).map(|i| g.params[i].ty))
                 .map_err(fail)?;
             loaded.options.params.splice(0..0, values);
+            loaded.roots.push(folder(path));
             Ok(loaded)
         }
         Some("json") => {
@@ -77,6 +88,7 @@ fn load_any(path: &Path, shader: Option<&str>) -> Result<Loaded, u8> {
                 graph,
                 options: CompileOptions::default(),
                 lib: Library::default(),
+                roots: vec![folder(path)],
             })
         }
         _ => {
@@ -106,6 +118,7 @@ fn load_any(path: &Path, shader: Option<&str>) -> Result<Loaded, u8> {
                 graph,
                 options: CompileOptions::default(),
                 lib,
+                roots: vec![folder(path)],
             })
         }
     }
