@@ -1,1 +1,61 @@
-//! (in progress)
+//! Ray queries over world-space triangles: a BVH2 built by obvhs, flattened into our own
+//! two-boxes-per-node layout with triangles stored in leaf order, traversed with 4-wide SIMD.
+//!
+//! Entry points: [`Accel::build`], [`Accel::closest`], [`Accel::occluded`] (early exit, for
+//! shadow and AO rays), [`offset_origin`] for every secondary ray, and [`sampling`] for
+//! deterministic random numbers and sample warps.
+
+mod accel;
+mod bvh;
+mod offset;
+pub mod sampling;
+mod traverse;
+mod triangle;
+
+pub use accel::{Accel, BuildPreset};
+pub use offset::offset_origin;
+
+use glam::Vec3;
+
+/// A ray segment: points `origin + t * dir` for `t` in `[tmin, tmax)`. `dir` need not be
+/// normalised; `t` is measured in units of `dir`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Ray {
+    pub origin: Vec3,
+    pub dir: Vec3,
+    pub tmin: f32,
+    pub tmax: f32,
+}
+
+impl Ray {
+    /// A ray from `origin` along `dir` over `[0, inf)`.
+    pub fn new(origin: Vec3, dir: Vec3) -> Self {
+        Self {
+            origin,
+            dir,
+            tmin: 0.0,
+            tmax: f32::INFINITY,
+        }
+    }
+
+    /// The point at parameter `t`.
+    pub fn at(&self, t: f32) -> Vec3 {
+        self.origin + self.dir * t
+    }
+}
+
+/// The closest intersection found along a ray.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Hit {
+    /// Ray parameter of the hit point.
+    pub t: f32,
+    /// Index into the ORIGINAL `triangles` slice given to [`Accel::build`].
+    pub triangle: u32,
+    /// Barycentric weight of the triangle's vertex 1.
+    pub u: f32,
+    /// Barycentric weight of the triangle's vertex 2 (vertex 0 has `1 - u - v`).
+    pub v: f32,
+}
+
+#[cfg(test)]
+mod tests;

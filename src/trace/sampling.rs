@@ -1,0 +1,191 @@
+//! Deterministic, index-derived random numbers and the sample warps the renderer needs.
+//!
+//! Every random number is a pure function of (pixel, sample, dimension, seed), so images are
+//! identical at any thread count and any tile order; there is no generator state to share.
+
+use glam::{Vec2, Vec3};
+
+/// One round of the PCG-RXS-M-XS 32-bit output permutation (Jarzynski & Olano, "Hash
+/// Functions for GPU Rendering", JCGT 2020: the best quality/speed trade-off among the 32-bit
+/// hashes they tested).
+#[inline]
+fn pcg_hash(x: u32) -> u32 {
+    let state = x.wrapping_mul(747_796_405).wrapping_add(2_891_336_453);
+    let word = ((state >> ((state >> 28) + 4)) ^ state).wrapping_mul(277_803_737);
+    (word >> 22) ^ word
+}
+
+/// A uniform number in `[0, 1)` derived only from its indices.
+///
+/// The four inputs are chained through [`pcg_hash`] (each input is XORed into the hash of
+/// the previous ones, the scheme of nested hashing in Jarzynski & Olano), so changing any one
+/// of them decorrelates the result. The top 24 bits become the mantissa, which keeps the
+/// result exactly representable and strictly below 1.
+pub fn hash_rand(pixel: u32, sample: u32, dimension: u32, seed: u32) -> f32 {
+    let h = pcg_hash(pixel ^ pcg_hash(sample ^ pcg_hash(dimension ^ pcg_hash(seed))));
+    (h >> 8) as f32 * (1.0 / 16_777_216.0)
+}
+
+/// Sample `index` of `count` jittered-stratified points in the unit square: the square is cut
+/// into a `cols x rows` grid (`cols = ceil(sqrt(count))`), sample `index` takes cell
+/// `index` in row-major order and is placed inside it by `jitter` (in `[0,1)^2`). With
+/// `count` a perfect square every cell holds exactly one sample.
+pub fn stratified_2d(index: u32, count: u32, jitter: Vec2) -> Vec2 {
+    let count = count.max(1);
+    let cols = (count as f32).sqrt().ceil().max(1.0) as u32;
+    let rows = count.div_ceil(cols);
+    let cell = index % count;
+    let (cx, cy) = (cell % cols, cell / cols);
+    Vec2::new(
+        (cx as f32 + jitter.x) / cols as f32,
+        (cy as f32 + jitter.y) / rows as f32,
+    )
+}
+
+/// Two unit vectors `(t, b)` with `(t, b, n)` a right-handed orthonormal frame, for a unit `n`.
+/// Branch-free and continuous except across `n.z = 0`'s sign flip: Duff et al., "Building an
+/// Orthonormal Basis, Revisited", JCGT 2017 (glam implements exactly that method).
+pub fn orthonormal_basis(n: Vec3) -> (Vec3, Vec3) {
+    n.any_orthonormal_pair()
+}
+
+/// Shirley-Chiu concentric map of `u` in `[0,1)^2` onto the unit disk: area-preserving and
+/// low-distortion, so stratification of `u` survives.
+pub fn concentric_disk(u: Vec2) -> Vec2 {
+    let a = 2.0 * u - Vec2::ONE;
+    if a == Vec2::ZERO {
+        return Vec2::ZERO;
+    }
+    let (r, phi) = if a.x.abs() > a.y.abs() {
+        (a.x, std::f32::consts::FRAC_PI_4 * (a.y / a.x))
+    } else {
+        (
+            a.y,
+            std::f32::consts::FRAC_PI_2 - std::f32::consts::FRAC_PI_4 * (a.x / a.y),
+        )
+    };
+    r * Vec2::new(phi.cos(), phi.sin())
+}
+
+/// A point on the disk of `radius` centred at `center` with unit normal `normal`, uniform in
+/// area (disk area lights, the O'Keeffe eye disk).
+pub fn disk_point(center: Vec3, normal: Vec3, radius: f32, u: Vec2) -> Vec3 {
+    let d = concentric_disk(u) * radius;
+    let (t, b) = orthonormal_basis(normal);
+    center + t * d.x + b * d.y
+}
+
+/// A unit direction in the hemisphere around the unit normal `n`, with density
+/// `cos(theta) / pi` (Malley's method: lift a concentric disk sample). Never below the
+/// tangent plane: the normal component is at least 0.
+pub fn cosine_hemisphere(n: Vec3, u: Vec2) -> Vec3 {
+    let d = concentric_disk(u);
+    let z = (1.0 - d.length_squared()).max(0.0).sqrt();
+    let (t, b) = orthonormal_basis(n);
+    (t * d.x + b * d.y + n * z).normalize()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn u2(i: u32, dim: u32) -> Vec2 {
+        Vec2::new(hash_rand(i, 0, dim, 7), hash_rand(i, 0, dim + 1, 7))
+    }
+
+    #[test]
+    fn hash_is_in_range_deterministic_and_input_sensitive() {
+        let mut sum = 0.0f64;
+        let n = 100_000;
+        for i in 0..n {
+            let x = hash_rand(i, i / 3, i % 5, 11);
+            assert!((0.0..1.0).contains(&x), "{x}");
+            assert_eq!(x, hash_rand(i, i / 3, i % 5, 11));
+            sum += x as f64;
+        }
+        assert!(
+            (sum / n as f64 - 0.5).abs() < 0.005,
+            "mean {}",
+            sum / n as f64
+        );
+        assert_ne!(hash_rand(1, 2, 3, 4), hash_rand(1, 2, 3, 5));
+        assert_ne!(hash_rand(1, 2, 3, 4), hash_rand(1, 2, 4, 4));
+        assert_ne!(hash_rand(1, 2, 3, 4), hash_rand(1, 3, 3, 4));
+        assert_ne!(hash_rand(1, 2, 3, 4), hash_rand(2, 2, 3, 4));
+    }
+
+    #[test]
+    fn stratified_samples_fill_one_cell_each() {
+        let mut cells = [0u32; 16];
+        for i in 0..16 {
+            let p = stratified_2d(i, 16, u2(i, 0));
+            assert!(p.cmpge(Vec2::ZERO).all() && p.cmplt(Vec2::ONE).all(), "{p}");
+            let cell = (p.y * 4.0) as usize * 4 + (p.x * 4.0) as usize;
+            cells[cell] += 1;
+        }
+        assert_eq!(cells, [1; 16]);
+        assert_eq!(stratified_2d(0, 4, Vec2::splat(0.5)), Vec2::new(0.25, 0.25));
+        assert_eq!(stratified_2d(3, 4, Vec2::ZERO), Vec2::new(0.5, 0.5));
+    }
+
+    #[test]
+    fn basis_is_orthonormal_for_awkward_normals() {
+        for n in [
+            Vec3::Z,
+            -Vec3::Z,
+            Vec3::X,
+            Vec3::new(0.0, -1e-8, -1.0).normalize(),
+            Vec3::new(1.0, 2.0, -3.0).normalize(),
+        ] {
+            let (t, b) = orthonormal_basis(n);
+            for (a, c) in [(t, b), (t, n), (b, n)] {
+                assert!(a.dot(c).abs() < 1e-6);
+            }
+            assert!((t.length() - 1.0).abs() < 1e-6 && (b.length() - 1.0).abs() < 1e-6);
+            assert!((t.cross(b) - n).length() < 1e-5, "right-handed");
+        }
+    }
+
+    #[test]
+    fn cosine_samples_stay_in_hemisphere_with_mean_cosine_two_thirds() {
+        let n = Vec3::new(0.3, -0.5, 0.8).normalize();
+        let count = 200_000;
+        let mut sum = 0.0f64;
+        for i in 0..count {
+            let d = cosine_hemisphere(n, u2(i, 0));
+            assert!((d.length() - 1.0).abs() < 1e-5);
+            let c = d.dot(n);
+            assert!(c >= 0.0, "{c}");
+            sum += c as f64;
+        }
+        // E[cos] = 2/3 under cos/pi; std of cos is sqrt(1/2 - 4/9) = 0.236, so 5 sigma of the
+        // mean over 200k samples is 0.0026.
+        let mean = sum / count as f64;
+        assert!((mean - 2.0 / 3.0).abs() < 0.0026, "mean {mean}");
+    }
+
+    #[test]
+    fn disk_samples_inside_and_uniform() {
+        let count = 100_000;
+        let mut inner = 0;
+        for i in 0..count {
+            let d = concentric_disk(u2(i, 2));
+            assert!(d.length() <= 1.0 + 1e-6, "{d}");
+            if d.length() < 0.5 {
+                inner += 1;
+            }
+        }
+        // Uniform in area: a quarter of the points fall inside radius 1/2.
+        let frac = inner as f64 / count as f64;
+        assert!((frac - 0.25).abs() < 0.007, "{frac}");
+        assert_eq!(concentric_disk(Vec2::splat(0.5)), Vec2::ZERO);
+        assert!((concentric_disk(Vec2::new(1.0, 0.5)) - Vec2::X).length() < 1e-6);
+
+        let (c, nrm) = (Vec3::new(1.0, 2.0, 3.0), Vec3::Y);
+        for i in 0..1000 {
+            let p = disk_point(c, nrm, 0.25, u2(i, 4));
+            assert!((p - c).dot(nrm).abs() < 1e-6);
+            assert!((p - c).length() <= 0.25 + 1e-6);
+        }
+    }
+}

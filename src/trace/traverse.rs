@@ -1,0 +1,201 @@
+//! Stack traversal of the flattened BVH2: closest hit and early-exit occlusion.
+
+use glam::{Vec3A, Vec4, Vec4Swizzles};
+
+use super::bvh::{FlatBvh, Node};
+use super::triangle::TriangleHit;
+use super::Ray;
+
+/// Per-ray constants for the two-box slab test, splatted once per ray.
+struct SlabRay {
+    origin: Vec3A,
+    dir: Vec3A,
+    ox: Vec4,
+    oy: Vec4,
+    oz: Vec4,
+    ix: Vec4,
+    iy: Vec4,
+    iz: Vec4,
+    tmin: f32,
+}
+
+impl SlabRay {
+    fn new(ray: &Ray) -> Self {
+        let dir = Vec3A::from(ray.dir);
+        // A zero component would give 0 * inf = NaN in the slab test; a tiny stand-in keeps
+        // every product finite and the box test conservative.
+        const TINY: f32 = 1e-20;
+        let safe = Vec3A::select(
+            dir.abs().cmplt(Vec3A::splat(TINY)),
+            Vec3A::splat(TINY).copysign(dir),
+            dir,
+        );
+        let inv = safe.recip();
+        let origin = Vec3A::from(ray.origin);
+        Self {
+            origin,
+            dir,
+            ox: Vec4::splat(origin.x),
+            oy: Vec4::splat(origin.y),
+            oz: Vec4::splat(origin.z),
+            ix: Vec4::splat(inv.x),
+            iy: Vec4::splat(inv.y),
+            iz: Vec4::splat(inv.z),
+            tmin: ray.tmin,
+        }
+    }
+
+    /// Entry distances (lanes 0 and 1) and a 2-bit mask of the children whose box the ray
+    /// overlaps within `[tmin, tmax]`.
+    #[inline(always)]
+    fn hit_children(&self, node: &Node, tmax: f32) -> (Vec4, u32) {
+        let tx = (node.x - self.ox) * self.ix;
+        let ty = (node.y - self.oy) * self.iy;
+        let tz = (node.z - self.oz) * self.iz;
+        // Swapping halves pairs each child's min-plane t with its max-plane t, so min/max
+        // sorts them whatever the ray's direction signs.
+        let (sx, sy, sz) = (tx.zwxy(), ty.zwxy(), tz.zwxy());
+        let near = tx
+            .min(sx)
+            .max(ty.min(sy))
+            .max(tz.min(sz))
+            .max(Vec4::splat(self.tmin));
+        let far = tx
+            .max(sx)
+            .min(ty.max(sy))
+            .min(tz.max(sz))
+            .min(Vec4::splat(tmax));
+        (near, near.cmple(far).bitmask() & 3)
+    }
+}
+
+/// Deepest tree whose traversal stack lives on the machine stack; deeper (pathological)
+/// trees use a heap stack.
+const INLINE_DEPTH: usize = 64;
+
+/// Closest hit: returns the index into `bvh.triangles` and the hit.
+pub(crate) fn closest(bvh: &FlatBvh, ray: &Ray) -> Option<(usize, TriangleHit)> {
+    if bvh.nodes.is_empty() {
+        return None;
+    }
+    if bvh.depth <= INLINE_DEPTH {
+        closest_with(bvh, ray, &mut [(0, 0.0); INLINE_DEPTH])
+    } else {
+        closest_with(bvh, ray, &mut vec![(0, 0.0); bvh.depth])
+    }
+}
+
+fn closest_with(
+    bvh: &FlatBvh,
+    ray: &Ray,
+    stack: &mut [(u32, f32)],
+) -> Option<(usize, TriangleHit)> {
+    let slab = SlabRay::new(ray);
+    let mut tmax = ray.tmax;
+    let mut best = None;
+    let mut sp = 0usize;
+    let mut index = 0usize;
+    loop {
+        let node = &bvh.nodes[index];
+        let (near, mask) = slab.hit_children(node, tmax);
+        let mut inner = [false; 2];
+        for side in 0..2 {
+            if mask & (1 << side) == 0 {
+                continue;
+            }
+            let count = node.count[side] as usize;
+            if count == 0 {
+                inner[side] = true;
+                continue;
+            }
+            let first = node.child[side] as usize;
+            for (k, tri) in bvh.triangles[first..first + count].iter().enumerate() {
+                if let Some(hit) = tri.intersect(slab.origin, slab.dir, slab.tmin, tmax) {
+                    tmax = hit.t;
+                    best = Some((first + k, hit));
+                }
+            }
+        }
+        index = match inner {
+            [true, true] => {
+                let (l, r) = (near.x, near.y);
+                let (first, second, t_second) = if l <= r { (0, 1, r) } else { (1, 0, l) };
+                stack[sp] = (node.child[second], t_second);
+                sp += 1;
+                node.child[first] as usize
+            }
+            [true, false] => node.child[0] as usize,
+            [false, true] => node.child[1] as usize,
+            [false, false] => loop {
+                if sp == 0 {
+                    return best;
+                }
+                sp -= 1;
+                let (next, t_near) = stack[sp];
+                // Skip subtrees entered beyond a hit found after they were pushed.
+                if t_near <= tmax {
+                    break next as usize;
+                }
+            },
+        };
+    }
+}
+
+/// True when any triangle is hit with `t` in `[tmin, tmax)`; stops at the first one found.
+pub(crate) fn occluded(bvh: &FlatBvh, ray: &Ray) -> bool {
+    if bvh.nodes.is_empty() {
+        return false;
+    }
+    if bvh.depth <= INLINE_DEPTH {
+        occluded_with(bvh, ray, &mut [0; INLINE_DEPTH])
+    } else {
+        occluded_with(bvh, ray, &mut vec![0; bvh.depth])
+    }
+}
+
+fn occluded_with(bvh: &FlatBvh, ray: &Ray, stack: &mut [u32]) -> bool {
+    let slab = SlabRay::new(ray);
+    let mut sp = 0usize;
+    let mut index = 0usize;
+    loop {
+        let node = &bvh.nodes[index];
+        let (near, mask) = slab.hit_children(node, ray.tmax);
+        let mut inner = [false; 2];
+        for side in 0..2 {
+            if mask & (1 << side) == 0 {
+                continue;
+            }
+            let count = node.count[side] as usize;
+            if count == 0 {
+                inner[side] = true;
+                continue;
+            }
+            let first = node.child[side] as usize;
+            let leaf = &bvh.triangles[first..first + count];
+            if leaf.iter().any(|tri| {
+                tri.intersect(slab.origin, slab.dir, slab.tmin, ray.tmax)
+                    .is_some()
+            }) {
+                return true;
+            }
+        }
+        index = match inner {
+            [true, true] => {
+                // Near-first order still pays off: close blockers end the search sooner.
+                let (first, second) = if near.x <= near.y { (0, 1) } else { (1, 0) };
+                stack[sp] = node.child[second];
+                sp += 1;
+                node.child[first] as usize
+            }
+            [true, false] => node.child[0] as usize,
+            [false, true] => node.child[1] as usize,
+            [false, false] => {
+                if sp == 0 {
+                    return false;
+                }
+                sp -= 1;
+                stack[sp] as usize
+            }
+        };
+    }
+}
