@@ -120,6 +120,14 @@ impl Accel {
         traverse::occluded(&self.bvh, ray)
     }
 
+    /// [`Accel::closest`] for each ray of `rays`, written to the same index of `out`
+    /// (`out` longer than `rays` keeps its tail).
+    pub fn closest_many(&self, rays: &[Ray], out: &mut [Option<Hit>]) {
+        for (ray, slot) in rays.iter().zip(out) {
+            *slot = self.closest(ray);
+        }
+    }
+
     /// Axis-aligned bounds `(min, max)` of the triangles that can be hit; `None` if none.
     pub fn bounds(&self) -> Option<(Vec3, Vec3)> {
         self.bounds
@@ -133,7 +141,7 @@ impl Accel {
     /// Triangle copies in leaves (more than the valid triangles when a split preset split).
     #[cfg(test)]
     pub(crate) fn leaf_references(&self) -> usize {
-        self.bvh.original.len()
+        self.bvh.original.iter().filter(|&&i| i != u32::MAX).count()
     }
 
     /// Heap bytes used by traversal data (nodes, leaf-ordered triangles, index map).

@@ -5,7 +5,7 @@
 use glam::{Vec3A, Vec4};
 use obvhs::bvh2::Bvh2;
 
-use super::triangle::PreparedTriangle;
+use super::triangle::{PreparedTriangle, TrianglePack};
 
 /// Two child boxes in SoA form: per axis `[left.min, right.min, left.max, right.max]`.
 #[derive(Clone, Copy, Debug)]
@@ -14,7 +14,7 @@ pub(crate) struct Node {
     pub x: Vec4,
     pub y: Vec4,
     pub z: Vec4,
-    /// Per child: an inner node index (count 0), or the first leaf triangle (count > 0).
+    /// Per child: an inner node index (count 0), or the first of `count` leaf triangle packs.
     pub child: [u32; 2],
     pub count: [u32; 2],
 }
@@ -24,8 +24,9 @@ pub(crate) struct Node {
 pub(crate) struct FlatBvh {
     /// Empty when there is nothing to hit; otherwise `nodes[0]` is the root.
     pub nodes: Vec<Node>,
-    pub triangles: Vec<PreparedTriangle>,
-    /// Original triangle index of each entry of `triangles` (splits may repeat one).
+    pub packs: Vec<TrianglePack>,
+    /// Original triangle index of lane `i % 4` of pack `i / 4` (splits may repeat one; unused
+    /// lanes hold `u32::MAX`).
     pub original: Vec<u32>,
     /// Longest root-to-node path in nodes: the traversal stack never needs more.
     pub depth: usize,
@@ -50,8 +51,6 @@ impl FlatBvh {
         if prepared.is_empty() {
             return flat;
         }
-        flat.triangles.reserve(bvh.primitive_indices.len());
-        flat.original.reserve(bvh.primitive_indices.len());
         if root.is_leaf() {
             // A one-leaf tree: reference the leaf from both slots (an empty box would read as
             // an infinite one under min/max slab tests); hitting it twice is harmless.
@@ -102,17 +101,20 @@ impl FlatBvh {
                 count: 0,
             };
         }
-        let start = self.triangles.len() as u32;
+        let start = self.packs.len() as u32;
         let first = node.first_index as usize;
-        for &prim in &bvh.primitive_indices[first..first + node.prim_count as usize] {
-            self.triangles.push(prepared[prim as usize]);
-            self.original.push(original[prim as usize]);
+        let prims = &bvh.primitive_indices[first..first + node.prim_count as usize];
+        for chunk in prims.chunks(4) {
+            let tris: Vec<PreparedTriangle> = chunk.iter().map(|&p| prepared[p as usize]).collect();
+            self.packs.push(TrianglePack::new(&tris));
+            self.original
+                .extend((0..4).map(|l| chunk.get(l).map_or(u32::MAX, |&p| original[p as usize])));
         }
         ChildRef {
             min,
             max,
             child: start,
-            count: node.prim_count,
+            count: self.packs.len() as u32 - start,
         }
     }
 
@@ -139,7 +141,7 @@ impl FlatBvh {
     /// Heap bytes of the traversal data.
     pub fn bytes(&self) -> usize {
         self.nodes.len() * size_of::<Node>()
-            + self.triangles.len() * size_of::<PreparedTriangle>()
+            + self.packs.len() * size_of::<TrianglePack>()
             + self.original.len() * size_of::<u32>()
     }
 }

@@ -3,13 +3,12 @@
 use glam::{Vec3A, Vec4, Vec4Swizzles};
 
 use super::bvh::{FlatBvh, Node};
-use super::triangle::TriangleHit;
+use super::triangle::{PackRay, TriangleHit};
 use super::Ray;
 
 /// Per-ray constants for the two-box slab test, splatted once per ray.
 struct SlabRay {
-    origin: Vec3A,
-    dir: Vec3A,
+    pack: PackRay,
     ox: Vec4,
     oy: Vec4,
     oz: Vec4,
@@ -33,8 +32,7 @@ impl SlabRay {
         let inv = safe.recip();
         let origin = Vec3A::from(ray.origin);
         Self {
-            origin,
-            dir,
+            pack: PackRay::new(origin, dir, ray.tmin),
             ox: Vec4::splat(origin.x),
             oy: Vec4::splat(origin.y),
             oz: Vec4::splat(origin.z),
@@ -73,7 +71,7 @@ impl SlabRay {
 /// trees use a heap stack.
 const INLINE_DEPTH: usize = 64;
 
-/// Closest hit: returns the index into `bvh.triangles` and the hit.
+/// Closest hit: returns the lane index (`pack * 4 + lane`, see `FlatBvh::original`) and the hit.
 pub(crate) fn closest(bvh: &FlatBvh, ray: &Ray) -> Option<(usize, TriangleHit)> {
     if bvh.nodes.is_empty() {
         return None;
@@ -109,10 +107,18 @@ fn closest_with(
                 continue;
             }
             let first = node.child[side] as usize;
-            for (k, tri) in bvh.triangles[first..first + count].iter().enumerate() {
-                if let Some(hit) = tri.intersect(slab.origin, slab.dir, slab.tmin, tmax) {
-                    tmax = hit.t;
-                    best = Some((first + k, hit));
+            for (k, pack) in bvh.packs[first..first + count].iter().enumerate() {
+                let (mask, t, u, v) = pack.intersect(&slab.pack, tmax);
+                if mask != 0 {
+                    let nearest = t.min_element();
+                    let lane = t.cmpeq(Vec4::splat(nearest)).bitmask().trailing_zeros() as usize;
+                    tmax = nearest;
+                    let hit = TriangleHit {
+                        t: nearest,
+                        u: u[lane],
+                        v: v[lane],
+                    };
+                    best = Some(((first + k) * 4 + lane, hit));
                 }
             }
         }
@@ -171,11 +177,11 @@ fn occluded_with(bvh: &FlatBvh, ray: &Ray, stack: &mut [u32]) -> bool {
                 continue;
             }
             let first = node.child[side] as usize;
-            let leaf = &bvh.triangles[first..first + count];
-            if leaf.iter().any(|tri| {
-                tri.intersect(slab.origin, slab.dir, slab.tmin, ray.tmax)
-                    .is_some()
-            }) {
+            let leaf = &bvh.packs[first..first + count];
+            if leaf
+                .iter()
+                .any(|pack| pack.intersect(&slab.pack, ray.tmax).0 != 0)
+            {
                 return true;
             }
         }

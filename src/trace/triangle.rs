@@ -1,10 +1,10 @@
-//! Precomputed triangle data for the intersection test, stored in BVH leaf order.
+//! Precomputed triangle data for the intersection test, stored in BVH leaf order as
+//! 4-wide packs.
 
-use glam::{Vec3, Vec3A};
+use glam::{Vec3, Vec3A, Vec4};
 
 /// A triangle prepared for ray tests: base vertex, two edges and the (unnormalised) geometric
-/// normal `e2 x e1`, so a test costs one cross product and no index lookups. 64 bytes, one cache
-/// line when the array is 64-byte aligned in practice (Vec3A is 16-byte aligned).
+/// normal `e2 x e1`, so a test costs one cross product and no index lookups.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct PreparedTriangle {
     v0: Vec3A,
@@ -37,27 +37,88 @@ impl PreparedTriangle {
     pub fn vertices(&self) -> [Vec3A; 3] {
         [self.v0, self.v0 + self.e1, self.v0 + self.e2]
     }
+}
 
-    /// Moller-Trumbore in the form of Ingo Wald / madmann91 (normal precomputed). Not
-    /// watertight: callers offset secondary origins (see `offset_origin`). Hits with `t` in
-    /// `[tmin, tmax)` count; both faces are hit.
+/// Four triangles of one leaf in SoA form, tested together with 4-wide SIMD. Unused lanes
+/// hold NaN vertices, which fail every comparison and so are never hit.
+#[derive(Clone, Copy, Debug)]
+#[repr(C, align(64))]
+pub(crate) struct TrianglePack {
+    v0: [Vec4; 3],
+    e1: [Vec4; 3],
+    e2: [Vec4; 3],
+    ng: [Vec4; 3],
+}
+
+/// Ray constants splatted once per ray for pack tests.
+pub(crate) struct PackRay {
+    o: [Vec4; 3],
+    d: [Vec4; 3],
+    tmin: Vec4,
+}
+
+impl PackRay {
+    pub fn new(origin: Vec3A, dir: Vec3A, tmin: f32) -> Self {
+        let s = |v: Vec3A| [Vec4::splat(v.x), Vec4::splat(v.y), Vec4::splat(v.z)];
+        Self {
+            o: s(origin),
+            d: s(dir),
+            tmin: Vec4::splat(tmin),
+        }
+    }
+}
+
+#[inline(always)]
+fn cross4(a: [Vec4; 3], b: [Vec4; 3]) -> [Vec4; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+#[inline(always)]
+fn dot4(a: [Vec4; 3], b: [Vec4; 3]) -> Vec4 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+impl TrianglePack {
+    /// Packs up to four triangles (more are ignored by the caller's chunking).
+    pub fn new(tris: &[PreparedTriangle]) -> Self {
+        let lane = |i: usize, f: fn(&PreparedTriangle) -> Vec3A, pad: f32| -> [f32; 4] {
+            [0, 1, 2, 3].map(|l| tris.get(l).map_or(pad, |t| f(t)[i]))
+        };
+        let soa = |f: fn(&PreparedTriangle) -> Vec3A, pad: f32| {
+            [0, 1, 2].map(|i| Vec4::from_array(lane(i, f, pad)))
+        };
+        Self {
+            v0: soa(|t| t.v0, f32::NAN),
+            e1: soa(|t| t.e1, 0.0),
+            e2: soa(|t| t.e2, 0.0),
+            ng: soa(|t| t.ng, 0.0),
+        }
+    }
+
+    /// Lane mask of hits with `t` in `[tmin, tmax)`, plus per-lane `t` (infinite where
+    /// missed), `u` and `v`.
+    /// Moller-Trumbore in the form of Ingo Wald / madmann91 (normal precomputed), both faces.
+    /// Not watertight: callers offset secondary origins (see `offset_origin`). A parallel ray
+    /// (det = 0) yields NaN or infinities that fail the comparisons.
     #[inline(always)]
-    pub fn intersect(
-        &self,
-        origin: Vec3A,
-        dir: Vec3A,
-        tmin: f32,
-        tmax: f32,
-    ) -> Option<TriangleHit> {
-        let c = self.v0 - origin;
-        let r = dir.cross(c);
-        let det = self.ng.dot(dir);
-        let inv_det = 1.0 / det;
-        let u = r.dot(self.e2) * inv_det;
-        let v = -r.dot(self.e1) * inv_det;
-        let t = self.ng.dot(c) * inv_det;
-        // Written so that NaN (det == 0, parallel ray) fails every comparison.
-        let inside = u >= 0.0 && v >= 0.0 && u + v <= 1.0;
-        (inside && t >= tmin && t < tmax).then_some(TriangleHit { t, u, v })
+    pub fn intersect(&self, ray: &PackRay, tmax: f32) -> (u32, Vec4, Vec4, Vec4) {
+        let c = [
+            self.v0[0] - ray.o[0],
+            self.v0[1] - ray.o[1],
+            self.v0[2] - ray.o[2],
+        ];
+        let r = cross4(ray.d, c);
+        let inv_det = dot4(self.ng, ray.d).recip();
+        let u = dot4(r, self.e2) * inv_det;
+        let v = -dot4(r, self.e1) * inv_det;
+        let t = dot4(self.ng, c) * inv_det;
+        let inside = u.cmpge(Vec4::ZERO) & v.cmpge(Vec4::ZERO) & (u + v).cmple(Vec4::ONE);
+        let in_range = t.cmpge(ray.tmin) & t.cmplt(Vec4::splat(tmax));
+        let hits = inside & in_range;
+        (hits.bitmask(), Vec4::select(hits, t, Vec4::INFINITY), u, v)
     }
 }
