@@ -17,7 +17,7 @@ use obvhs::triangle::Triangle;
 use obvhs::BvhBuildParams;
 use rayon::prelude::*;
 use shadetree::trace::sampling::{cosine_hemisphere, hash_rand};
-use shadetree::trace::{offset_origin, Accel, BuildPreset, Hit, Ray};
+use shadetree::trace::{offset_origin, Accel, BuildPreset, Ray};
 
 const RES: u32 = 1024;
 const TILE: u32 = 8;
@@ -130,11 +130,6 @@ fn load_gltf(path: &Path) -> Result<Mesh, gltf::Error> {
 trait Tracer: Sync {
     fn closest(&self, ray: &Ray) -> Option<(f32, u32)>;
     fn occluded(&self, ray: &Ray) -> bool;
-    fn closest_batch(&self, rays: &[Ray], out: &mut [Option<(f32, u32)>]) {
-        for (r, o) in rays.iter().zip(out) {
-            *o = self.closest(r);
-        }
-    }
 }
 
 impl Tracer for Accel {
@@ -143,25 +138,6 @@ impl Tracer for Accel {
     }
     fn occluded(&self, ray: &Ray) -> bool {
         Accel::occluded(self, ray)
-    }
-}
-
-/// Accel queried through `closest_many`.
-struct Batched(Accel);
-
-impl Tracer for Batched {
-    fn closest(&self, ray: &Ray) -> Option<(f32, u32)> {
-        self.0.closest(ray).map(|h| (h.t, h.triangle))
-    }
-    fn occluded(&self, ray: &Ray) -> bool {
-        self.0.occluded(ray)
-    }
-    fn closest_batch(&self, rays: &[Ray], out: &mut [Option<(f32, u32)>]) {
-        let mut hits: Vec<Option<Hit>> = vec![None; rays.len()];
-        self.0.closest_many(rays, &mut hits);
-        for (o, h) in out.iter_mut().zip(hits) {
-            *o = h.map(|h| (h.t, h.triangle));
-        }
     }
 }
 
@@ -348,7 +324,7 @@ fn mrays_closest(t: &dyn Tracer, rays: &[Ray]) -> Rate {
     measure(rays.len(), || {
         out.par_chunks_mut(CHUNK)
             .zip(rays.par_chunks(CHUNK))
-            .for_each(|(o, r)| t.closest_batch(r, o))
+            .for_each(|(o, r)| r.iter().zip(o).for_each(|(r, o)| *o = t.closest(r)))
     })
 }
 
@@ -393,14 +369,6 @@ fn bench_mesh(mesh: &Mesh) {
         let bytes = accel.memory_bytes() as f64 / n;
         variants.push((format!("shadetree {preset:?}"), Box::new(accel), ms, bytes));
     }
-    let (accel, ms) = build_median(|| Accel::build(&mesh.positions, &mesh.triangles));
-    let bytes = accel.memory_bytes() as f64 / n;
-    variants.push((
-        "shadetree default, closest_many".into(),
-        Box::new(Batched(accel)),
-        ms,
-        bytes,
-    ));
     for (name, params) in [
         ("medium", BvhBuildParams::medium_build()),
         ("slow", BvhBuildParams::slow_build()),
@@ -448,11 +416,15 @@ fn bench_mesh(mesh: &Mesh) {
     let light = (lo + hi) * 0.5 + Vec3::new(-0.6, 1.0, 0.7).normalize() * diag;
     let tiled = primary_rays(lo, hi, true);
     let scan = primary_rays(lo, hi, false);
-    let reference = &variants[3].1;
+    let reference = &variants
+        .iter()
+        .find(|v| v.0 == "shadetree Medium")
+        .expect("the default preset is benchmarked")
+        .1;
     let mut hits = vec![None; tiled.len()];
     hits.par_chunks_mut(CHUNK)
         .zip(tiled.par_chunks(CHUNK))
-        .for_each(|(o, r)| reference.closest_batch(r, o));
+        .for_each(|(o, r)| r.iter().zip(o).for_each(|(r, o)| *o = reference.closest(r)));
     let (shadow, ao) = secondary_rays(mesh, &tiled, &hits, light, 0.1 * diag);
     println!(
         "{} primary rays ({:.0}% hit), {} shadow, {} AO rays; rayon threads: {}\n",

@@ -120,14 +120,6 @@ impl Accel {
         traverse::occluded(&self.bvh, ray)
     }
 
-    /// [`Accel::closest`] for each ray of `rays`, written to the same index of `out`
-    /// (`out` longer than `rays` keeps its tail).
-    pub fn closest_many(&self, rays: &[Ray], out: &mut [Option<Hit>]) {
-        for (ray, slot) in rays.iter().zip(out) {
-            *slot = self.closest(ray);
-        }
-    }
-
     /// Axis-aligned bounds `(min, max)` of the triangles that can be hit; `None` if none.
     pub fn bounds(&self) -> Option<(Vec3, Vec3)> {
         self.bounds

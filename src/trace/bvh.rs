@@ -105,10 +105,11 @@ impl FlatBvh {
         let first = node.first_index as usize;
         let prims = &bvh.primitive_indices[first..first + node.prim_count as usize];
         for chunk in prims.chunks(4) {
-            let tris: Vec<PreparedTriangle> = chunk.iter().map(|&p| prepared[p as usize]).collect();
-            self.packs.push(TrianglePack::new(&tris));
+            let lanes = [0, 1, 2, 3].map(|l| chunk.get(l).map(|&p| p as usize));
+            self.packs
+                .push(TrianglePack::new(lanes.map(|l| l.map(|p| &prepared[p]))));
             self.original
-                .extend((0..4).map(|l| chunk.get(l).map_or(u32::MAX, |&p| original[p as usize])));
+                .extend(lanes.map(|l| l.map_or(u32::MAX, |p| original[p])));
         }
         ChildRef {
             min,

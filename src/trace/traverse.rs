@@ -97,13 +97,13 @@ fn closest_with(
         let node = &bvh.nodes[index];
         let (near, mask) = slab.hit_children(node, tmax);
         let mut inner = [false; 2];
-        for side in 0..2 {
+        for (side, is_inner) in inner.iter_mut().enumerate() {
             if mask & (1 << side) == 0 {
                 continue;
             }
             let count = node.count[side] as usize;
             if count == 0 {
-                inner[side] = true;
+                *is_inner = true;
                 continue;
             }
             let first = node.child[side] as usize;
@@ -167,13 +167,13 @@ fn occluded_with(bvh: &FlatBvh, ray: &Ray, stack: &mut [u32]) -> bool {
         let node = &bvh.nodes[index];
         let (near, mask) = slab.hit_children(node, ray.tmax);
         let mut inner = [false; 2];
-        for side in 0..2 {
+        for (side, is_inner) in inner.iter_mut().enumerate() {
             if mask & (1 << side) == 0 {
                 continue;
             }
             let count = node.count[side] as usize;
             if count == 0 {
-                inner[side] = true;
+                *is_inner = true;
                 continue;
             }
             let first = node.child[side] as usize;

@@ -83,13 +83,10 @@ fn dot4(a: [Vec4; 3], b: [Vec4; 3]) -> Vec4 {
 }
 
 impl TrianglePack {
-    /// Packs up to four triangles (more are ignored by the caller's chunking).
-    pub fn new(tris: &[PreparedTriangle]) -> Self {
-        let lane = |i: usize, f: fn(&PreparedTriangle) -> Vec3A, pad: f32| -> [f32; 4] {
-            [0, 1, 2, 3].map(|l| tris.get(l).map_or(pad, |t| f(t)[i]))
-        };
+    /// Packs up to four triangles; `None` lanes are never hit.
+    pub fn new(lanes: [Option<&PreparedTriangle>; 4]) -> Self {
         let soa = |f: fn(&PreparedTriangle) -> Vec3A, pad: f32| {
-            [0, 1, 2].map(|i| Vec4::from_array(lane(i, f, pad)))
+            [0, 1, 2].map(|axis| Vec4::from_array(lanes.map(|t| t.map_or(pad, |t| f(t)[axis]))))
         };
         Self {
             v0: soa(|t| t.v0, f32::NAN),
