@@ -8,6 +8,7 @@ mod graph;
 mod input;
 mod nodes;
 mod test;
+mod textures;
 
 use clap::{Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
@@ -70,6 +71,38 @@ enum Command {
     },
     /// The node reference: every node, or the full entry of one
     Nodes { name: Option<String> },
+    /// Make tone textures: charcoal tones, a stroke texture, a tonal art map
+    #[command(subcommand)]
+    Gen(textures::Gen),
+    /// Turn your own scans into a tone set: sort by brightness, equalise steps, make tileable
+    Tones {
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        #[arg(short = 'o', long = "out", value_name = "DIR")]
+        dir: PathBuf,
+        /// Equalise the mean-brightness steps between the darkest and lightest scan
+        #[arg(long)]
+        normalize: bool,
+        /// Make each image tile seamlessly
+        #[arg(long)]
+        tileable: bool,
+    },
+    /// The texture-synthesis filter of the thesis (ch. 5): move an image's grain towards a goal brightness
+    Synth {
+        input: PathBuf,
+        #[arg(short = 'o', long = "out")]
+        output: PathBuf,
+        /// Goal brightness, 0..1 or an 8-bit level (58, 127)
+        #[arg(long)]
+        goal: f32,
+        /// Odd kernel width in pixels
+        #[arg(long, default_value_t = 5)]
+        kernel: usize,
+        #[arg(long, default_value_t = 1)]
+        iterations: u32,
+        #[arg(long = "kernel-shape", value_enum, default_value_t = textures::Shape::Box)]
+        shape: textures::Shape,
+    },
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
@@ -95,6 +128,28 @@ pub fn main() -> ExitCode {
             graph: g,
         } => graph::run(&file, matches!(format, GraphFormat::Json), &g),
         Command::Nodes { name } => nodes::run(name.as_deref()),
+        Command::Gen(g) => textures::gen(&g),
+        Command::Tones {
+            files,
+            dir,
+            normalize,
+            tileable,
+        } => textures::tones(&files, &dir, normalize, tileable),
+        Command::Synth {
+            input,
+            output,
+            goal,
+            kernel,
+            iterations,
+            shape,
+        } => textures::synth(&textures::SynthArgs {
+            input: &input,
+            output: &output,
+            goal,
+            kernel,
+            iterations,
+            shape,
+        }),
     };
     ExitCode::from(code)
 }

@@ -1,0 +1,191 @@
+//! `shadetree gen charcoal|strokes|tam`, `shadetree tones`, `shadetree synth`: the tone
+//! textures of the thesis, made by the project or from the user's own scans.
+
+use super::input::fail;
+use crate::synth::commands::{self, TextureSummary, ToneSetSummary};
+use crate::synth::KernelShape;
+use clap::{Subcommand, ValueEnum};
+use std::path::PathBuf;
+
+#[derive(Subcommand)]
+pub enum Gen {
+    /// Seamless charcoal-grain tones with equal mean-brightness steps (tone_0 darkest)
+    Charcoal {
+        #[arg(short = 'o', long = "out", value_name = "DIR")]
+        dir: PathBuf,
+        #[arg(long, default_value_t = 9)]
+        tones: usize,
+        #[arg(long, default_value_t = 512)]
+        size: u32,
+        #[arg(long, default_value_t = 1)]
+        seed: u32,
+    },
+    /// One seamless transparent stroke texture for layered cross-hatching
+    Strokes {
+        #[arg(short = 'o', long = "out", value_name = "FILE")]
+        file: PathBuf,
+        #[arg(long, default_value_t = 512)]
+        size: u32,
+        #[arg(long, default_value_t = 1)]
+        seed: u32,
+    },
+    /// A tonal art map (Praun et al. 2001): nested strokes, consistent across mip levels
+    Tam {
+        #[arg(short = 'o', long = "out", value_name = "DIR")]
+        dir: PathBuf,
+        #[arg(long, default_value_t = 6)]
+        tones: usize,
+        #[arg(long, default_value_t = 256)]
+        size: u32,
+        #[arg(long, default_value_t = 1)]
+        seed: u32,
+    },
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+pub enum Shape {
+    Box,
+    Disk,
+    Gauss,
+}
+
+pub fn gen(g: &Gen) -> u8 {
+    let result = match g {
+        Gen::Charcoal {
+            dir,
+            tones,
+            size,
+            seed,
+        } => commands::gen_charcoal(&commands::CharcoalOptions {
+            dir: dir.clone(),
+            tones: *tones,
+            size: *size,
+            seed: *seed,
+        })
+        .map(|s| print_set(&s)),
+        Gen::Strokes { file, size, seed } => commands::gen_strokes(&commands::StrokesOptions {
+            out: file.clone(),
+            size: *size,
+            seed: *seed,
+        })
+        .map(|s| {
+            print_texture(&s.texture);
+            println!("ink coverage {:.3}", s.coverage);
+        }),
+        Gen::Tam {
+            dir,
+            tones,
+            size,
+            seed,
+        } => commands::gen_tam(&commands::TamOptions {
+            dir: dir.clone(),
+            tones: *tones,
+            size: *size,
+            seed: *seed,
+        })
+        .map(|s| {
+            for (k, levels) in s.levels.iter().enumerate() {
+                let means: Vec<String> = levels.iter().map(|l| format!("{:.3}", l.mean)).collect();
+                println!(
+                    "tone {k}: target {:.3}, levels {}",
+                    s.targets[k],
+                    means.join(" ")
+                );
+            }
+        }),
+    };
+    match result {
+        Ok(()) => 0,
+        Err(e) => fail(e),
+    }
+}
+
+pub fn tones(inputs: &[PathBuf], dir: &std::path::Path, normalize: bool, tileable: bool) -> u8 {
+    match commands::tones(&commands::TonesOptions {
+        inputs: inputs.to_vec(),
+        dir: dir.to_path_buf(),
+        tileable,
+        normalize,
+    }) {
+        Ok(s) => {
+            for (t, src) in s.set.tones.iter().zip(&s.sources) {
+                println!("{} <- {}", summary(t), src.display());
+            }
+            print_steps(&s.set);
+            0
+        }
+        Err(e) => fail(e),
+    }
+}
+
+pub struct SynthArgs<'a> {
+    pub input: &'a std::path::Path,
+    pub output: &'a std::path::Path,
+    pub goal: f32,
+    pub kernel: usize,
+    pub iterations: u32,
+    pub shape: Shape,
+}
+
+pub fn synth(a: &SynthArgs) -> u8 {
+    let shape = match a.shape {
+        Shape::Box => KernelShape::Box,
+        Shape::Disk => KernelShape::Disk,
+        Shape::Gauss => KernelShape::Gauss,
+    };
+    // Goals above 1 are read as 8-bit levels, as the thesis writes them (58, 127).
+    let goal = if a.goal > 1.0 { a.goal / 255.0 } else { a.goal };
+    match commands::synth(&commands::SynthOptions {
+        input: a.input.to_path_buf(),
+        output: a.output.to_path_buf(),
+        goal,
+        kernel: a.kernel,
+        iterations: a.iterations,
+        shape,
+    }) {
+        Ok(r) => {
+            let means: Vec<String> = r
+                .iteration_means
+                .iter()
+                .map(|m| format!("{m:.3}"))
+                .collect();
+            println!("mean per pass: {}", means.join(" -> "));
+            println!(
+                "result: mean {:.3}, contrast {:.3} (goal {goal:.3})",
+                r.mean, r.contrast
+            );
+            if r.contrast > 0.3 {
+                println!(
+                    "note: many passes push pixels to black and white; fewer passes keep the grain"
+                );
+            }
+            0
+        }
+        Err(e) => fail(e),
+    }
+}
+
+fn summary(t: &TextureSummary) -> String {
+    format!(
+        "{}: mean {:.4}, contrast {:.4}",
+        t.path.display(),
+        t.mean,
+        t.contrast
+    )
+}
+
+fn print_texture(t: &TextureSummary) {
+    println!("{}", summary(t));
+}
+
+fn print_set(s: &ToneSetSummary) {
+    for t in &s.tones {
+        print_texture(t);
+    }
+    print_steps(s);
+}
+
+fn print_steps(s: &ToneSetSummary) {
+    let steps: Vec<String> = s.steps().iter().map(|d| format!("{d:.4}")).collect();
+    println!("mean steps: {}", steps.join(" "));
+}
