@@ -52,6 +52,18 @@ pub struct Program {
 }
 
 impl Program {
+    /// A program with no instructions (the frame of a single kernel run on its own).
+    pub fn empty() -> Program {
+        Program {
+            instrs: Vec::new(),
+            args: Vec::new(),
+            blocks: Vec::new(),
+            init: Vec::new(),
+            outputs: Vec::new(),
+            services: ServiceSet::default(),
+        }
+    }
+
     /// Runs one block's instructions in order.
     pub(crate) fn run_block(&self, block: u32, regs: &mut [Vec4], ctx: &dyn ShadingContext) {
         let range = self.blocks[block as usize].clone();

@@ -497,36 +497,42 @@ pub fn evaluate_in(
     ctx: &dyn crate::eval::ShadingContext,
     env: &BuildEnv,
 ) -> Result<Vec<glam::Vec4>, BuildError> {
-    use crate::eval::{Arg, Frame, Program, NO_BLOCK};
     let consts: Vec<Option<Value>> = inputs.iter().cloned().map(Some).collect();
     let types: Vec<Type> = inputs.iter().map(Value::ty).collect();
-    let kernel = (def.build)(&BuildArgs {
+    let regs: Vec<glam::Vec4> = inputs
+        .iter()
+        .map(|v| v.to_register().unwrap_or(glam::Vec4::ZERO))
+        .collect();
+    let args = BuildArgs {
         consts: &consts,
         entries,
         types: &types,
         generic,
         env,
-    })?;
-    let mut regs: Vec<glam::Vec4> = inputs
-        .iter()
-        .map(|v| v.to_register().unwrap_or(glam::Vec4::ZERO))
-        .collect();
-    let out = regs.len();
-    regs.resize(out + def.outputs.len(), glam::Vec4::ZERO);
-    let args: Vec<Arg> = (0..inputs.len())
-        .map(|i| Arg {
-            reg: i as u32,
+    };
+    run_once(def, &args, &regs, ctx)
+}
+
+/// Builds `def`'s kernel from `args` and runs it once on input registers `regs` (one per
+/// input, flattened order); returns the output registers.
+pub fn run_once(
+    def: &NodeDef,
+    args: &BuildArgs,
+    regs: &[glam::Vec4],
+    ctx: &dyn crate::eval::ShadingContext,
+) -> Result<Vec<glam::Vec4>, BuildError> {
+    use crate::eval::{Arg, Frame, Program, NO_BLOCK};
+    let kernel = (def.build)(args)?;
+    let mut file = regs.to_vec();
+    let out = file.len();
+    file.resize(out + def.outputs.len(), glam::Vec4::ZERO);
+    let inputs: Vec<Arg> = (0..regs.len() as u32)
+        .map(|reg| Arg {
+            reg,
             block: NO_BLOCK,
         })
         .collect();
-    let program = Program {
-        instrs: Vec::new(),
-        args: Vec::new(),
-        blocks: Vec::new(),
-        init: Vec::new(),
-        outputs: Vec::new(),
-        services: crate::eval::ServiceSet::default(),
-    };
-    kernel.eval(&mut Frame::new(&program, &mut regs, ctx, &args, out));
-    Ok(regs[out..].to_vec())
+    let program = Program::empty();
+    kernel.eval(&mut Frame::new(&program, &mut file, ctx, &inputs, out));
+    Ok(file[out..].to_vec())
 }

@@ -2,7 +2,7 @@
 //! with constant ports given as values.
 
 use super::{find, BuildArgs};
-use crate::eval::{Arg, Frame, GivenContext, Program, ServiceSet, NO_BLOCK};
+use crate::eval::GivenContext;
 use crate::types::{Type, Value};
 use glam::Vec4;
 
@@ -14,34 +14,15 @@ pub fn run_regs(name: &str, regs: &[Vec4], consts: &[Option<Value>], generic: Ty
         .iter()
         .map(|c| c.as_ref().map_or(generic, Value::ty))
         .collect();
-    let kernel = (def.build)(&BuildArgs {
+    let args = BuildArgs {
         consts,
         entries: 0,
         types: &types,
         generic,
         env: crate::nodes::BuildEnv::unrestricted(),
-    })
-    .unwrap_or_else(|e| panic!("{name}: {e:?}"));
-    let mut file = regs.to_vec();
-    let out = file.len();
-    file.resize(out + def.outputs.len(), Vec4::ZERO);
-    let args: Vec<Arg> = (0..regs.len() as u32)
-        .map(|reg| Arg {
-            reg,
-            block: NO_BLOCK,
-        })
-        .collect();
-    let program = Program {
-        instrs: Vec::new(),
-        args: Vec::new(),
-        blocks: Vec::new(),
-        init: Vec::new(),
-        outputs: Vec::new(),
-        services: ServiceSet::default(),
     };
-    let ctx = GivenContext::default();
-    kernel.eval(&mut Frame::new(&program, &mut file, &ctx, &args, out));
-    file[out..].to_vec()
+    super::run_once(def, &args, regs, &GivenContext::default())
+        .unwrap_or_else(|e| panic!("{name}: {e:?}"))
 }
 
 /// A context whose services echo their parameters, so tests see what a node asked for.
