@@ -165,7 +165,7 @@ fn occluded_with(bvh: &FlatBvh, ray: &Ray, stack: &mut [u32]) -> bool {
     let mut index = 0usize;
     loop {
         let node = &bvh.nodes[index];
-        let (near, mask) = slab.hit_children(node, ray.tmax);
+        let (_, mask) = slab.hit_children(node, ray.tmax);
         let mut inner = [false; 2];
         for (side, is_inner) in inner.iter_mut().enumerate() {
             if mask & (1 << side) == 0 {
@@ -187,11 +187,11 @@ fn occluded_with(bvh: &FlatBvh, ray: &Ray, stack: &mut [u32]) -> bool {
         }
         index = match inner {
             [true, true] => {
-                // Near-first order still pays off: close blockers end the search sooner.
-                let (first, second) = if near.x <= near.y { (0, 1) } else { (1, 0) };
-                stack[sp] = node.child[second];
+                // Fixed order: sorting by entry distance measured 5-25% slower for shadow
+                // and AO rays (any blocker ends the search, the nearest is not needed).
+                stack[sp] = node.child[1];
                 sp += 1;
-                node.child[first] as usize
+                node.child[0] as usize
             }
             [true, false] => node.child[0] as usize,
             [false, true] => node.child[1] as usize,
