@@ -42,6 +42,12 @@ pub mod nlinear;
 pub mod ramp;
 pub mod uv_ramp;
 // -- nodes: texture library --
+pub mod image;
+pub mod place3d;
+pub mod projection;
+pub mod sampler_info;
+pub mod triplanar;
+pub mod util_texture;
 
 /// The type of a port.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -380,6 +386,11 @@ pub static ALL: &[&NodeDef] = &[
     &nlinear::NLINEAR,
     &chain::CHAIN,
     // texture library
+    &image::IMAGE,
+    &triplanar::TRIPLANAR,
+    &place3d::PLACE3D,
+    &projection::PROJECTION,
+    &sampler_info::SAMPLER_INFO,
 ];
 
 /// The registry: lookup by name or alias.

@@ -1,0 +1,566 @@
+//! `projection` — Maya's projection node: uvs for an image from a 3D point (NODES.md §9.1).
+//! Reference: [`DOC`].
+
+use super::util_texture::{self, Balance, BALANCE_PORTS, COLORSPACE, DEFAULT_COLOR, FILTER};
+use super::{BuildArgs, BuildError, Default, NodeDef, Output, Port, PortType};
+use crate::eval::{Frame, Kernel};
+use crate::texture::{Filter, Texture, Wrap};
+use crate::types::Type;
+use glam::{Vec2, Vec3};
+use std::sync::Arc;
+
+const DOC: &str = "\
+Maya `projection`: computes the uv of an image from a 3D point in texture space and returns
+the image's colour. Place it with `place3d` (Maya wires `place3dTexture.worldInverseMatrix`
+into `placementMatrix`; shadetree transforms the point instead):
+
+    projection(image(\"map.png\"), place3d(scale: vec3(5, 5, 5)), type: spherical)
+
+**Ports.** `file` texture (constant, required). `point` vec3 (default `position`; usually a
+`place3d`). `normal` vec3 (default `normal`; only `type: triplanar` reads it: give it in the
+space of `point`). `uv` vec2 (default the surface uv; only `type: off` reads it). `type`
+(constant, default `planar`): `off planar spherical cylindrical ball cubic triplanar
+concentric perspective` (Maya's enum; `concentric` is Maya's noise-driven rings, not
+reproducible from public sources: a build error). `uAngle` 180, `vAngle` 90 (degrees;
+spherical and cylindrical). `fov` 54.43 (degrees, constant; perspective: the horizontal
+field of view of the projecting camera, Maya's default 35 mm camera). `footprintScale` 1
+(texture-space units per world unit along `point`: 1/s under a `place3d` of uniform scale
+s; it only scales the pixel footprint that picks the mip level). `colorspace`, `filter`
+(default trilinear), `wrap` (default periodic; a perspective projection usually wants
+`constant`), `defaultColor` (0.5 grey) and the colour balance of `image`.
+
+**Outputs.** `outColor`, `outAlpha`, as `image`.
+
+**Math.** `p = point`, `r(x) = (1 + x) / 2`:
+
+| type | (u, v) |
+|---|---|
+| `off` | the `uv` port |
+| `planar` | (r(p.x), r(p.y)): along texture Z |
+| `spherical` | q = normalize(p); (r(atan2(q.x, q.z) / uAngle), r(atan2(q.y, hypot(q.x, q.z)) / vAngle)) |
+| `cylindrical` | q = normalize(p); (r(atan2(q.x, q.z) / uAngle), r(q.y)) (shadetree choice, NODES.md §17.11) |
+| `ball` | q = normalize(normalize(p) + (0,0,1)); (r(q.x), r(q.y)) |
+| `cubic` | the dominant axis of abs(p) (ties X, Y, Z): X (p.z, p.y), Y (p.x, p.z), Z (p.x, p.y), each divided by that abs component, then r |
+| `triplanar` | as cubic but the axis is the normal's dominant one and nothing is divided: a hard switch (Maya's); for a blend use the `triplanar` node |
+| `perspective` | the render camera's view of `point` (world space): `p_c = world_to_camera p`; `p_c.z >= 0` (behind the camera) gives `defaultColor`; else `(r(x / -z / tan(fov/2)), r(y / -z / tan(vfov/2)))` with the image fitted horizontally: `tan(vfov/2) = tan(fov/2) / aspect`, aspect = image width / height |
+
+A point that has no direction (the origin for spherical, cylindrical, ball, cubic) gives a
+NaN uv, hence `defaultColor`, as does any non-finite uv or a `constant` wrap outside [0, 1].
+
+**Filtering.** The uv footprint is the pixel's world-space footprint times `footprintScale`
+times the projection's rate of change of uv at `p` (isotropic estimates: planar 1/2;
+spherical 1/(2 uAngle hypot(p.x, p.z)) by 1/(2 vAngle |p|); cylindrical the same by 1/(2|p|);
+ball 1/(2|p|); cubic 1/(2a); triplanar 1/2; perspective 1/(2 (-z) tan(fov/2)) by
+1/(2 (-z) tan(vfov/2))); `off` uses the uv's own footprint.";
+
+const TYPES: &[&str] = &[
+    "off",
+    "planar",
+    "spherical",
+    "cylindrical",
+    "ball",
+    "cubic",
+    "triplanar",
+    "concentric",
+    "perspective",
+];
+
+const F: PortType = PortType::Fixed(Type::Float);
+
+pub static PROJECTION: NodeDef = NodeDef {
+    name: "projection",
+    aliases: &[],
+    category: "texture",
+    summary: "Maya projection: planar, spherical, cylindrical, ball, cubic, triplanar or camera uvs for an image",
+    doc: DOC,
+    inputs: &[
+        Port::new(
+            "file",
+            PortType::Fixed(Type::Texture),
+            Default::Required,
+            "the image to project",
+        )
+        .constant(),
+        Port::new(
+            "point",
+            PortType::Fixed(Type::Vec3),
+            Default::Context("position"),
+            "the point in texture space (usually a place3d); read unless type is off",
+        )
+        .lazy(),
+        Port::new(
+            "normal",
+            PortType::Fixed(Type::Vec3),
+            Default::Context("normal"),
+            "the normal in the space of point; read by type triplanar only",
+        )
+        .lazy(),
+        Port::new(
+            "uv",
+            PortType::Fixed(Type::Vec2),
+            Default::Context("uv"),
+            "the uv passed through by type off",
+        )
+        .lazy(),
+        Port::new(
+            "type",
+            PortType::Enum(TYPES),
+            Default::Enum("planar"),
+            "off, planar, spherical, cylindrical, ball, cubic, triplanar, perspective",
+        )
+        .constant(),
+        Port::new(
+            "uAngle",
+            F,
+            Default::Float(180.0),
+            "degrees of longitude the image spans (spherical, cylindrical)",
+        ),
+        Port::new(
+            "vAngle",
+            F,
+            Default::Float(90.0),
+            "degrees of latitude the image spans (spherical)",
+        ),
+        Port::new(
+            "fov",
+            F,
+            Default::Float(54.43),
+            "horizontal field of view in degrees of the projecting camera (perspective)",
+        )
+        .constant(),
+        Port::new(
+            "footprintScale",
+            F,
+            Default::Float(1.0),
+            "texture-space units per world unit along point (1/s under a place3d of scale s), for mip selection",
+        ),
+        COLORSPACE,
+        FILTER,
+        util_texture::wrap_port(
+            "wrap",
+            "address mode of both axes: periodic, clamp, mirror, constant",
+        ),
+        DEFAULT_COLOR,
+        BALANCE_PORTS[0],
+        BALANCE_PORTS[1],
+        BALANCE_PORTS[2],
+        BALANCE_PORTS[3],
+        BALANCE_PORTS[4],
+        BALANCE_PORTS[5],
+        BALANCE_PORTS[6],
+    ],
+    variadic: None,
+    outputs: &[
+        Output {
+            name: "outColor",
+            ty: PortType::Fixed(Type::Color),
+            doc: "the projected image's colour after colour balance",
+        },
+        Output {
+            name: "outAlpha",
+            ty: F,
+            doc: "its alpha after colour balance",
+        },
+    ],
+    services: &[],
+    context: true,
+    build,
+};
+
+const FILE: usize = 0;
+const POINT: usize = 1;
+const NORMAL: usize = 2;
+const UV: usize = 3;
+const TYPE: usize = 4;
+const U_ANGLE: usize = 5;
+const V_ANGLE: usize = 6;
+const FOV: usize = 7;
+const FOOTPRINT_SCALE: usize = 8;
+const COLORSPACE_PORT: usize = 9;
+const FILTER_PORT: usize = 10;
+const WRAP: usize = 11;
+const DEFAULT: usize = 12;
+const BALANCE: usize = 13;
+
+/// How the point becomes a uv.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Projection {
+    Off,
+    Planar,
+    Spherical,
+    Cylindrical,
+    Ball,
+    Cubic,
+    Triplanar,
+    /// `tan(hfov/2)` and `tan(vfov/2)`.
+    Perspective {
+        tan_h: f32,
+        tan_v: f32,
+    },
+}
+
+/// `[-1, 1] -> [0, 1]`.
+#[inline]
+fn r(x: f32) -> f32 {
+    (1.0 + x) * 0.5
+}
+
+/// The plane coordinates `(s, t)` of the dominant axis of `d` (ties: X, then Y, then Z) and
+/// the absolute value of that component.
+#[inline]
+fn dominant(d: Vec3, p: Vec3) -> (Vec2, f32) {
+    let a = d.abs();
+    if a.x >= a.y && a.x >= a.z {
+        (Vec2::new(p.z, p.y), a.x)
+    } else if a.y >= a.z {
+        (Vec2::new(p.x, p.z), a.y)
+    } else {
+        (Vec2::new(p.x, p.y), a.z)
+    }
+}
+
+impl Projection {
+    /// The uv of texture-space point `p` (camera-space for perspective) and the rate of change
+    /// of uv per unit of `p`, for the footprint. `angles` are `(uAngle, vAngle)` in radians;
+    /// `n` is the normal (triplanar only).
+    pub(crate) fn uv(self, p: Vec3, n: Vec3, angles: Vec2) -> (Vec2, Vec2) {
+        match self {
+            Projection::Off => (Vec2::ZERO, Vec2::ZERO),
+            Projection::Planar => (Vec2::new(r(p.x), r(p.y)), Vec2::splat(0.5)),
+            Projection::Spherical | Projection::Cylindrical => {
+                let len = p.length();
+                let q = p / len;
+                let rho = q.x.hypot(q.z);
+                let u = r(q.x.atan2(q.z) / angles.x);
+                let du = 0.5 / (angles.x * rho * len);
+                if self == Projection::Spherical {
+                    let v = r(q.y.atan2(rho) / angles.y);
+                    (Vec2::new(u, v), Vec2::new(du, 0.5 / (angles.y * len)))
+                } else {
+                    (Vec2::new(u, r(q.y)), Vec2::new(du, 0.5 / len))
+                }
+            }
+            Projection::Ball => {
+                let len = p.length();
+                let q = (p / len + Vec3::Z).normalize();
+                (Vec2::new(r(q.x), r(q.y)), Vec2::splat(0.5 / len))
+            }
+            Projection::Cubic => {
+                let (st, a) = dominant(p, p);
+                let uv = st / a;
+                (Vec2::new(r(uv.x), r(uv.y)), Vec2::splat(0.5 / a))
+            }
+            Projection::Triplanar => {
+                let (st, _) = dominant(n, p);
+                (Vec2::new(r(st.x), r(st.y)), Vec2::splat(0.5))
+            }
+            Projection::Perspective { tan_h, tan_v } => {
+                if !(p.z < 0.0) {
+                    return (Vec2::NAN, Vec2::ZERO);
+                }
+                let depth = -p.z;
+                let uv = Vec2::new(r(p.x / depth / tan_h), r(p.y / depth / tan_v));
+                (uv, Vec2::new(0.5 / (depth * tan_h), 0.5 / (depth * tan_v)))
+            }
+        }
+    }
+}
+
+fn build(args: &BuildArgs) -> Result<Box<dyn Kernel>, BuildError> {
+    let cs = util_texture::colorspace(args, COLORSPACE_PORT)?;
+    let texture = args.texture(FILE, cs)?;
+    let projection = match args.name(TYPE).unwrap_or("planar") {
+        "off" => Projection::Off,
+        "planar" => Projection::Planar,
+        "spherical" => Projection::Spherical,
+        "cylindrical" => Projection::Cylindrical,
+        "ball" => Projection::Ball,
+        "cubic" => Projection::Cubic,
+        "triplanar" => Projection::Triplanar,
+        "perspective" => {
+            let fov = args.float(FOV).unwrap_or(54.43);
+            if !(fov > 0.0 && fov < 180.0) {
+                return Err(BuildError::at(
+                    FOV,
+                    format!("`fov` is {fov}, but must be between 0 and 180 degrees"),
+                )
+                .hint("the horizontal field of view of the projecting camera, e.g. `fov: 54.43`"));
+            }
+            let tan_h = (fov.to_radians() * 0.5).tan();
+            let aspect = texture.width() as f32 / texture.height() as f32;
+            Projection::Perspective {
+                tan_h,
+                tan_v: tan_h / aspect,
+            }
+        }
+        "concentric" => return Err(BuildError::at(
+            TYPE,
+            "`concentric` projection is not supported: Maya's noise-driven rings are not published",
+        )
+        .hint("use spherical or cylindrical, or build rings with a ramp of the distance")),
+        other => {
+            return Err(
+                BuildError::at(TYPE, format!("`{other}` is not a valid `type`"))
+                    .hint(format!("choose one of {}", TYPES.join(", "))),
+            )
+        }
+    };
+    Ok(Box::new(ProjectionKernel {
+        projection,
+        filter: util_texture::filter(args, FILTER_PORT)?,
+        wrap: [util_texture::wrap(args, WRAP)?; 2],
+        balance: Balance::build(args, BALANCE)?,
+        texture,
+    }))
+}
+
+struct ProjectionKernel {
+    texture: Arc<Texture>,
+    projection: Projection,
+    filter: Filter,
+    wrap: [Wrap; 2],
+    balance: Balance,
+}
+
+impl Kernel for ProjectionKernel {
+    fn eval(&self, f: &mut Frame<'_>) {
+        let (uv, footprint) = match self.projection {
+            Projection::Off => {
+                let r = f.get(UV);
+                (Vec2::new(r.x, r.y), Vec2::new(r.z, r.w))
+            }
+            projection => {
+                let mut p = f.get(POINT).truncate();
+                let geom = f.ctx().geom();
+                if let Projection::Perspective { .. } = projection {
+                    p = geom.world_to_camera.transform_point3(p);
+                }
+                let n = match projection {
+                    Projection::Triplanar => f.get(NORMAL).truncate(),
+                    _ => Vec3::ZERO,
+                };
+                let angles =
+                    Vec2::new(f.float(U_ANGLE), f.float(V_ANGLE)) * (std::f32::consts::PI / 180.0);
+                let (uv, rate) = projection.uv(p, n, angles);
+                let world = geom.footprint * f.float(FOOTPRINT_SCALE);
+                (uv, (rate * world).abs())
+            }
+        };
+        match self.texture.sample(uv, footprint, self.filter, self.wrap) {
+            Some(t) => {
+                let balanced = self.balance.apply(f, t);
+                util_texture::write(f, balanced);
+            }
+            None => util_texture::write_default(f, DEFAULT),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::eval::GivenContext;
+    use crate::nodes::testing::{c, e, f};
+    use crate::nodes::util_texture::test::{abcd, close4, run, try_run, In};
+    use crate::types::Value;
+    use glam::{Mat4, Vec4};
+    use std::f32::consts::{FRAC_PI_2, PI};
+
+    const ANGLES: Vec2 = Vec2::new(PI, FRAC_PI_2);
+
+    #[track_caller]
+    fn uv(p: Projection, point: [f32; 3], want: [f32; 2]) {
+        let got = p.uv(Vec3::from_array(point), Vec3::ZERO, ANGLES).0;
+        assert!(
+            (got - Vec2::from_array(want)).abs().max_element() <= 1e-5,
+            "{p:?} at {point:?}: expected {want:?}, got {got}"
+        );
+    }
+
+    #[test]
+    fn planar_vectors() {
+        uv(Projection::Planar, [0.0, 0.0, 0.0], [0.5, 0.5]);
+        uv(Projection::Planar, [1.0, -1.0, 5.0], [1.0, 0.0]);
+    }
+
+    #[test]
+    fn spherical_vectors() {
+        uv(Projection::Spherical, [0.0, 0.0, 1.0], [0.5, 0.5]);
+        uv(Projection::Spherical, [1.0, 0.0, 0.0], [0.75, 0.5]);
+        let v = Projection::Spherical.uv(Vec3::Y, Vec3::ZERO, ANGLES).0;
+        assert!((v.y - 1.0).abs() <= 1e-6, "{v}");
+        let back = Projection::Spherical.uv(Vec3::NEG_Z, Vec3::ZERO, ANGLES).0;
+        assert!((back.x - 1.0).abs() <= 1e-6, "{back}");
+        // the length of p does not matter
+        uv(Projection::Spherical, [4.0, 0.0, 0.0], [0.75, 0.5]);
+    }
+
+    #[test]
+    fn cylindrical_vectors() {
+        uv(Projection::Cylindrical, [1.0, 0.0, 0.0], [0.75, 0.5]);
+        // q = normalize(0, 1, 1) -> v = r(0.707107) = 0.853553, u = r(0) = 0.5
+        uv(Projection::Cylindrical, [0.0, 1.0, 1.0], [0.5, 0.853553]);
+    }
+
+    #[test]
+    fn ball_vectors() {
+        uv(Projection::Ball, [0.0, 0.0, 1.0], [0.5, 0.5]);
+        uv(Projection::Ball, [1.0, 0.0, 0.0], [0.853553, 0.5]);
+    }
+
+    #[test]
+    fn cubic_vectors() {
+        uv(Projection::Cubic, [2.0, 1.0, 0.5], [0.625, 0.75]);
+        // ties go to X: (1, 1, 0.5) -> X plane (p.z, p.y) / 1
+        uv(Projection::Cubic, [1.0, 1.0, 0.5], [0.75, 1.0]);
+        // Y dominant: (p.x, p.z) / |p.y|
+        uv(Projection::Cubic, [0.5, -2.0, 1.0], [0.625, 0.75]);
+    }
+
+    #[test]
+    fn maya_triplanar_switches_on_the_normal() {
+        let p = Vec3::new(0.2, 0.4, 0.6);
+        let got = Projection::Triplanar
+            .uv(p, Vec3::new(0.1, 0.9, 0.3), ANGLES)
+            .0;
+        // Y dominant: (p.x, p.z) not divided -> (r(0.2), r(0.6))
+        assert!(
+            (got - Vec2::new(0.6, 0.8)).abs().max_element() <= 1e-6,
+            "{got}"
+        );
+    }
+
+    #[test]
+    fn perspective_vectors() {
+        let t = (45f32).to_radians().tan();
+        let p = Projection::Perspective { tan_h: t, tan_v: t };
+        uv(p, [1.0, 0.5, -2.0], [0.75, 0.625]);
+        let behind = p.uv(Vec3::new(0.0, 0.0, 1.0), Vec3::ZERO, ANGLES).0;
+        assert!(behind.is_nan());
+        let on_plane = p.uv(Vec3::new(1.0, 0.0, 0.0), Vec3::ZERO, ANGLES).0;
+        assert!(on_plane.is_nan());
+    }
+
+    #[test]
+    fn directionless_points_give_nan() {
+        for p in [
+            Projection::Spherical,
+            Projection::Cylindrical,
+            Projection::Ball,
+            Projection::Cubic,
+        ] {
+            assert!(!p.uv(Vec3::ZERO, Vec3::ZERO, ANGLES).0.is_finite(), "{p:?}");
+        }
+    }
+
+    fn inputs(file: Value, point: Vec3, ty: &str, fov: f32) -> Vec<In> {
+        vec![
+            file.into(),
+            In::R(point.extend(0.0)),
+            In::R(Vec4::Z),
+            In::R(Vec4::new(0.25, 0.75, 0.0, 0.0)),
+            e(ty).into(),
+            f(180.0).into(),
+            f(90.0).into(),
+            f(fov).into(),
+            f(1.0).into(),
+            e("linear").into(),
+            e("nearest").into(),
+            e("periodic").into(),
+            c(0.5, 0.5, 0.5).into(),
+            c(1.0, 1.0, 1.0).into(),
+            c(0.0, 0.0, 0.0).into(),
+            f(1.0).into(),
+            f(0.0).into(),
+            Value::Bool(false).into(),
+            Value::Bool(false).into(),
+            f(0.0).into(),
+        ]
+    }
+
+    const A: Vec4 = Vec4::new(1.0, 0.0, 0.0, 0.0);
+    const D: Vec4 = Vec4::new(1.0, 1.0, 1.0, 0.0);
+    const GREY: Vec4 = Vec4::new(0.5, 0.5, 0.5, 0.0);
+
+    #[test]
+    fn the_node_reads_the_image_at_the_projected_uv() {
+        let dir = tempfile::tempdir().unwrap();
+        let t = abcd(dir.path());
+        let ctx = GivenContext::default();
+        // planar (-0.5, 0.5, 3) -> uv (0.25, 0.75) -> A
+        let out = run(
+            "projection",
+            inputs(t.clone(), Vec3::new(-0.5, 0.5, 3.0), "planar", 90.0),
+            &ctx,
+        );
+        assert_eq!(out, [A, Vec4::ONE]);
+        // off passes the uv port: (0.25, 0.75) -> A
+        let out = run(
+            "projection",
+            inputs(t.clone(), Vec3::NAN, "off", 90.0),
+            &ctx,
+        );
+        assert_eq!(out[0], A);
+        // cubic at the origin has no direction: default
+        let out = run("projection", inputs(t, Vec3::ZERO, "cubic", 90.0), &ctx);
+        assert_eq!(out, [GREY, Vec4::splat(0.5)]);
+    }
+
+    #[test]
+    fn perspective_uses_the_render_camera() {
+        let dir = tempfile::tempdir().unwrap();
+        let t = abcd(dir.path());
+        let mut ctx = GivenContext::default();
+        // camera at world (0, 0, 5) looking down -Z: world (1, -1, 3) -> camera (1, -1, -2)
+        // -> with fov 90 and a square image: uv (r(0.5), r(-0.5)) = (0.75, 0.25) -> D
+        ctx.geom.world_to_camera = Mat4::from_translation(Vec3::new(0.0, 0.0, -5.0));
+        let out = run(
+            "projection",
+            inputs(t.clone(), Vec3::new(1.0, -1.0, 3.0), "perspective", 90.0),
+            &ctx,
+        );
+        assert_eq!(out[0], D);
+        // behind the camera: default colour
+        let out = run(
+            "projection",
+            inputs(t, Vec3::new(0.0, 0.0, 6.0), "perspective", 90.0),
+            &ctx,
+        );
+        assert_eq!(out, [GREY, Vec4::splat(0.5)]);
+    }
+
+    #[test]
+    fn footprint_follows_the_projection() {
+        let dir = tempfile::tempdir().unwrap();
+        let t = abcd(dir.path());
+        let mut ctx = GivenContext::default();
+        // planar: uv rate 1/2; world footprint 2 -> uv footprint 1 = two texels -> the 1x1
+        // mip, the average grey.
+        ctx.geom.footprint = 2.0;
+        let mut ins = inputs(t, Vec3::new(-0.5, 0.5, 0.0), "planar", 90.0);
+        ins[10] = e("trilinear").into();
+        close4(run("projection", ins, &ctx)[0], GREY, 1e-6);
+    }
+
+    #[test]
+    fn concentric_and_bad_fov_are_build_errors() {
+        let dir = tempfile::tempdir().unwrap();
+        let t = abcd(dir.path());
+        let ctx = GivenContext::default();
+        let err = try_run(
+            "projection",
+            inputs(t.clone(), Vec3::ZERO, "concentric", 90.0),
+            &ctx,
+        )
+        .unwrap_err();
+        assert_eq!(err.input, Some(TYPE));
+        assert!(err.message.contains("concentric"), "{}", err.message);
+        let err = try_run(
+            "projection",
+            inputs(t, Vec3::ZERO, "perspective", 180.0),
+            &ctx,
+        )
+        .unwrap_err();
+        assert_eq!(err.input, Some(FOV));
+    }
+}

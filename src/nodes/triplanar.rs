@@ -1,0 +1,426 @@
+//! `triplanar` — one image blended over three axis-aligned planar projections weighted by the
+//! normal (MaterialX `triplanarprojection`, NODES.md §9.2). Reference: [`DOC`].
+
+use super::ramp::lum_maya;
+use super::util_texture::{self, COLORSPACE, FILTER};
+use super::{BuildArgs, BuildError, Default, NodeDef, Output, Port, PortType};
+use crate::eval::{Frame, Kernel};
+use crate::texture::{Filter, Texture, Wrap};
+use crate::types::Type;
+use glam::{Vec2, Vec3, Vec4};
+use std::sync::Arc;
+
+const DOC: &str = "\
+Texture a surface without uvs: one image projected along X, Y and Z and blended by the normal
+(MaterialX `triplanarprojection`). The charcoal tones use it:
+
+    triplanar(image(\"textures/tone_3.png\"), scale: 4, blend: 0.5)
+
+**Ports.** `file` texture (constant, required; one image for all three planes, the common NPR
+case; shadetree choice: no per-axis images). `position` vec3 (default `pobject`, the
+object-space hit point) and `normal` vec3 (default `nobject`): object space so the texture
+sticks to a moving object; pass `position: position(), normal: normal()` for world space.
+`scale` float 1 (the position is multiplied by it: 4 repeats the image four times per unit).
+`blend` float 1 (0.03..1, higher = softer; NODES.md's `sharpness` k is `blend = 1/k`).
+`upaxis` `x|y|z` (constant, default z). `colorspace`, `filter` (default trilinear), `wrap`
+(default periodic) as `image`. `defaultColor` (0, 0, 0; MaterialX's default) for a plane
+whose lookup finds no image (NaN position, constant wrap outside [0, 1]).
+
+**Outputs.** `outColor`, `outAlpha`: the weighted sums of the three lookups' colour and alpha.
+
+**Plane coordinates** (u, v of the X, Y and Z images) by `upaxis`:
+
+| upaxis | X image | Y image | Z image |
+|---|---|---|---|
+| z | (P.y, P.z) | (P.x, P.z) | (P.x, P.y) |
+| y | (P.z, P.y) | (P.x, P.z) | (P.x, P.y) |
+| x | (P.z, P.y) | (P.z, P.x) | (-P.y, P.x) |
+
+**Weights.** `a = abs(N)`, `w0 = a / (a.x + a.y + a.z)`, `k = 1 / clamp(blend, 0.03, 1)`,
+`w = w0^k / sum(w0^k)`. A zero or non-finite normal gives (1/3, 1/3, 1/3) (shadetree choice;
+NaN blend reads as 1). Weights below 1e-4 skip their lookup and the others are renormalised.
+
+**Filtering.** Each plane is read with the footprint `footprint * |scale|` in both axes, where
+`footprint` is the world-space width of the pixel at the hit: the plane coordinates are scaled
+positions, and projecting a surface patch onto an axis plane never enlarges it, so this is the
+largest extent the pixel can cover on any plane. (With object-space positions on a scaled
+object the footprint is off by the object's scale.)";
+
+const UPAXES: &[&str] = &["x", "y", "z"];
+
+pub static TRIPLANAR: NodeDef = NodeDef {
+    name: "triplanar",
+    aliases: &["triplanarProjection"],
+    category: "texture",
+    summary: "one image projected along X, Y, Z and blended by the normal (no uvs needed)",
+    doc: DOC,
+    inputs: &[
+        Port::new(
+            "file",
+            PortType::Fixed(Type::Texture),
+            Default::Required,
+            "the image for all three planes",
+        )
+        .constant(),
+        Port::new(
+            "position",
+            PortType::Fixed(Type::Vec3),
+            Default::Context("pobject"),
+            "the point to project (object space by default)",
+        ),
+        Port::new(
+            "normal",
+            PortType::Fixed(Type::Vec3),
+            Default::Context("nobject"),
+            "the normal that weights the planes (object space by default)",
+        ),
+        Port::new(
+            "scale",
+            PortType::Fixed(Type::Float),
+            Default::Float(1.0),
+            "repeats per unit: the position is multiplied by it",
+        ),
+        Port::new(
+            "blend",
+            PortType::Fixed(Type::Float),
+            Default::Float(1.0),
+            "softness of the transitions, 0.03 (hard) .. 1 (linear in |n|)",
+        ),
+        Port::new(
+            "upaxis",
+            PortType::Enum(UPAXES),
+            Default::Enum("z"),
+            "which axis is up: x, y, z (MaterialX upaxis)",
+        )
+        .constant(),
+        COLORSPACE,
+        FILTER,
+        util_texture::wrap_port(
+            "wrap",
+            "address mode of every plane: periodic, clamp, mirror, constant",
+        ),
+        Port::new(
+            "defaultColor",
+            PortType::Fixed(Type::Color),
+            Default::Color(0.0, 0.0, 0.0),
+            "a plane's colour where it finds no image (alpha lumMaya of it)",
+        ),
+    ],
+    variadic: None,
+    outputs: &[
+        Output {
+            name: "outColor",
+            ty: PortType::Fixed(Type::Color),
+            doc: "the blended colour (linear)",
+        },
+        Output {
+            name: "outAlpha",
+            ty: PortType::Fixed(Type::Float),
+            doc: "the blended alpha",
+        },
+    ],
+    services: &[],
+    context: true,
+    build,
+};
+
+const FILE: usize = 0;
+const POSITION: usize = 1;
+const NORMAL: usize = 2;
+const SCALE: usize = 3;
+const BLEND: usize = 4;
+const UPAXIS: usize = 5;
+const COLORSPACE_PORT: usize = 6;
+const FILTER_PORT: usize = 7;
+const WRAP: usize = 8;
+const DEFAULT: usize = 9;
+
+/// Which world axis is up; decides how each plane's (u, v) is read from the point.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum UpAxis {
+    X,
+    Y,
+    Z,
+}
+
+/// The (u, v) of the X, Y and Z images for point `p` (NODES.md §9.2 table).
+pub(crate) fn plane_coords(p: Vec3, up: UpAxis) -> [Vec2; 3] {
+    match up {
+        UpAxis::Z => [
+            Vec2::new(p.y, p.z),
+            Vec2::new(p.x, p.z),
+            Vec2::new(p.x, p.y),
+        ],
+        UpAxis::Y => [
+            Vec2::new(p.z, p.y),
+            Vec2::new(p.x, p.z),
+            Vec2::new(p.x, p.y),
+        ],
+        UpAxis::X => [
+            Vec2::new(p.z, p.y),
+            Vec2::new(p.z, p.x),
+            Vec2::new(-p.y, p.x),
+        ],
+    }
+}
+
+/// Weights below this skip their lookup.
+const SKIP: f32 = 1e-4;
+
+/// The blend weights of the three planes for normal `n` (NODES.md §9.2), after dropping those
+/// below [`SKIP`]; they sum to 1.
+pub(crate) fn weights(n: Vec3, blend: f32) -> Vec3 {
+    let a = n.abs();
+    let sum = a.x + a.y + a.z;
+    if !(sum.is_finite() && sum > 0.0) {
+        return Vec3::splat(1.0 / 3.0);
+    }
+    let w0 = a / sum;
+    let blend = if blend.is_nan() { 1.0 } else { blend };
+    let k = 1.0 / blend.clamp(0.03, 1.0);
+    let w = if k == 1.0 {
+        w0
+    } else {
+        Vec3::new(w0.x.powf(k), w0.y.powf(k), w0.z.powf(k))
+    };
+    let w = w / (w.x + w.y + w.z);
+    // The largest weight is at least 1/3, so something always survives.
+    let kept = Vec3::select(w.cmpge(Vec3::splat(SKIP)), w, Vec3::ZERO);
+    kept / (kept.x + kept.y + kept.z)
+}
+
+fn build(args: &BuildArgs) -> Result<Box<dyn Kernel>, BuildError> {
+    let up = match args.name(UPAXIS).unwrap_or("z") {
+        "x" => UpAxis::X,
+        "y" => UpAxis::Y,
+        "z" => UpAxis::Z,
+        other => {
+            return Err(
+                BuildError::at(UPAXIS, format!("`{other}` is not a valid `upaxis`"))
+                    .hint("choose one of x, y, z"),
+            )
+        }
+    };
+    let cs = util_texture::colorspace(args, COLORSPACE_PORT)?;
+    Ok(Box::new(Triplanar {
+        up,
+        filter: util_texture::filter(args, FILTER_PORT)?,
+        wrap: [util_texture::wrap(args, WRAP)?; 2],
+        texture: args.texture(FILE, cs)?,
+    }))
+}
+
+struct Triplanar {
+    texture: Arc<Texture>,
+    up: UpAxis,
+    filter: Filter,
+    wrap: [Wrap; 2],
+}
+
+impl Kernel for Triplanar {
+    fn eval(&self, f: &mut Frame<'_>) {
+        let scale = f.float(SCALE);
+        let p = f.get(POSITION).truncate() * scale;
+        let n = f.get(NORMAL).truncate();
+        let w = weights(n, f.float(BLEND));
+        let footprint = Vec2::splat(f.ctx().geom().footprint * scale.abs());
+        let coords = plane_coords(p, self.up);
+        let mut default = None;
+        let mut sum = Vec4::ZERO;
+        for (uv, w) in coords.into_iter().zip(w.to_array()) {
+            if w == 0.0 {
+                continue;
+            }
+            let texel = match self.texture.sample(uv, footprint, self.filter, self.wrap) {
+                Some(t) => t,
+                None => *default.get_or_insert_with(|| {
+                    let c = f.color(DEFAULT);
+                    c.extend(lum_maya(c))
+                }),
+            };
+            sum += texel * w;
+        }
+        f.set_color(0, sum.truncate());
+        f.set_float(1, sum.w);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::eval::GivenContext;
+    use crate::nodes::testing::{c, e, f};
+    use crate::nodes::util_texture::test::{close4, png, run, In};
+    use crate::types::Value;
+
+    #[track_caller]
+    fn w(n: [f32; 3], blend: f32, want: [f32; 3], tol: f32) {
+        let got = weights(Vec3::from_array(n), blend);
+        assert!(
+            (got - Vec3::from_array(want)).abs().max_element() <= tol,
+            "N = {n:?}, blend {blend}: expected {want:?}, got {got}"
+        );
+    }
+
+    #[test]
+    fn weight_vectors() {
+        w([1.0, 1.0, 0.0], 1.0, [0.5, 0.5, 0.0], 1e-6);
+        w([3.0, 1.0, 0.0], 1.0, [0.75, 0.25, 0.0], 1e-6);
+        w([3.0, 1.0, 0.0], 0.5, [0.9, 0.1, 0.0], 1e-6);
+        w([3.0, 1.0, 0.0], 0.01, [1.0, 0.0, 0.0], 1e-6);
+        w([0.0, 0.0, -2.0], 1.0, [0.0, 0.0, 1.0], 0.0);
+        w([1.0, 2.0, 2.0], 1.0, [0.2, 0.4, 0.4], 1e-6);
+        w([1.0, 2.0, 2.0], 0.25, [0.030303, 0.484848, 0.484848], 1e-6);
+    }
+
+    #[test]
+    fn degenerate_normals_weigh_equally() {
+        let third = 1.0 / 3.0;
+        w([0.0, 0.0, 0.0], 1.0, [third; 3], 0.0);
+        w([f32::NAN, 0.0, 1.0], 1.0, [third; 3], 0.0);
+        w([f32::INFINITY, 0.0, 1.0], 1.0, [third; 3], 0.0);
+        // NaN blend reads as 1
+        w([3.0, 1.0, 0.0], f32::NAN, [0.75, 0.25, 0.0], 1e-6);
+        // blend above 1 is clamped to 1
+        w([3.0, 1.0, 0.0], 4.0, [0.75, 0.25, 0.0], 1e-6);
+    }
+
+    #[test]
+    fn tiny_weights_are_dropped_and_the_rest_renormalised() {
+        // (1, 0.00005, 0) under k = 1: w = (0.99995, 0.00005, 0); the 0.00005 goes
+        w([1.0, 0.00005, 0.0], 1.0, [1.0, 0.0, 0.0], 0.0);
+    }
+
+    #[test]
+    fn coordinate_vectors() {
+        let p = Vec3::new(0.25, 0.5, 0.75);
+        let v = Vec2::new;
+        assert_eq!(
+            plane_coords(p, UpAxis::Z),
+            [v(0.5, 0.75), v(0.25, 0.75), v(0.25, 0.5)]
+        );
+        assert_eq!(
+            plane_coords(p, UpAxis::Y),
+            [v(0.75, 0.5), v(0.25, 0.75), v(0.25, 0.5)]
+        );
+        assert_eq!(
+            plane_coords(p, UpAxis::X),
+            [v(0.75, 0.5), v(0.75, 0.25), v(-0.5, 0.25)]
+        );
+    }
+
+    /// A 2x1 linear image: left texel black, right texel white, alpha 1 / 0.
+    fn halves(dir: &std::path::Path) -> Value {
+        png(dir, "h.png", 2, 1, &[[0, 0, 0, 255], [255, 255, 255, 0]])
+    }
+
+    fn inputs(file: Value, p: Vec3, n: Vec3, scale: f32, blend: f32, wrap: &str) -> Vec<In> {
+        vec![
+            file.into(),
+            In::R(p.extend(0.0)),
+            In::R(n.extend(0.0)),
+            f(scale).into(),
+            f(blend).into(),
+            e("z").into(),
+            e("linear").into(),
+            e("nearest").into(),
+            e(wrap).into(),
+            c(0.2, 0.2, 0.2).into(),
+        ]
+    }
+
+    #[test]
+    fn blends_the_planes_lookups() {
+        let dir = tempfile::tempdir().unwrap();
+        let t = halves(dir.path());
+        let ctx = GivenContext::default();
+        // P = (0.25, 0.75, 0.5): X image at (0.75, 0.5) -> white (alpha 0),
+        // Y image at (0.25, 0.5) -> black (alpha 1), Z image at (0.25, 0.75) -> black.
+        let p = Vec3::new(0.25, 0.75, 0.5);
+        let out = run(
+            "triplanar",
+            inputs(t.clone(), p, Vec3::X, 1.0, 1.0, "periodic"),
+            &ctx,
+        );
+        assert_eq!(out, [Vec4::new(1.0, 1.0, 1.0, 0.0), Vec4::ZERO]);
+        let out = run(
+            "triplanar",
+            inputs(t.clone(), p, Vec3::Y, 1.0, 1.0, "periodic"),
+            &ctx,
+        );
+        assert_eq!(out, [Vec4::new(0.0, 0.0, 0.0, 0.0), Vec4::ONE]);
+        // N = (3, 1, 0): 0.75 white + 0.25 black; alpha 0.75 * 0 + 0.25 * 1
+        let n = Vec3::new(3.0, 1.0, 0.0);
+        let out = run(
+            "triplanar",
+            inputs(t.clone(), p, n, 1.0, 1.0, "periodic"),
+            &ctx,
+        );
+        close4(out[0], Vec4::new(0.75, 0.75, 0.75, 0.0), 1e-6);
+        close4(out[1], Vec4::splat(0.25), 1e-6);
+        // scale 2 doubles P: X image at (1.5, 1.0) -> periodic (0.5, 0) -> the right texel
+        let p = Vec3::new(0.25, 0.75, 0.5);
+        let out = run(
+            "triplanar",
+            inputs(t, p, Vec3::X, 2.0, 1.0, "periodic"),
+            &ctx,
+        );
+        assert_eq!(out[0], Vec4::new(1.0, 1.0, 1.0, 0.0));
+    }
+
+    #[test]
+    fn missing_lookups_use_the_default_colour() {
+        let dir = tempfile::tempdir().unwrap();
+        let t = halves(dir.path());
+        let ctx = GivenContext::default();
+        // constant wrap, X image at (1.5, 0.5) is outside: default 0.2 grey, alpha
+        // lumMaya = 0.2; the Y image at (0.25, 0.5) is black, alpha 1; weights (0.5, 0.5, 0)
+        let p = Vec3::new(0.25, 1.5, 0.5);
+        let n = Vec3::new(1.0, 1.0, 0.0);
+        let out = run(
+            "triplanar",
+            inputs(t.clone(), p, n, 1.0, 1.0, "constant"),
+            &ctx,
+        );
+        close4(out[0], Vec4::new(0.1, 0.1, 0.1, 0.0), 1e-6);
+        close4(out[1], Vec4::splat(0.6), 1e-6);
+        // a NaN point finds no image anywhere
+        let p = Vec3::NAN;
+        let out = run("triplanar", inputs(t, p, n, 1.0, 1.0, "periodic"), &ctx);
+        close4(out[0], Vec4::new(0.2, 0.2, 0.2, 0.0), 1e-6);
+    }
+
+    #[test]
+    fn footprint_is_the_world_footprint_times_scale() {
+        let dir = tempfile::tempdir().unwrap();
+        // 2x2: rows [black, white], [white, black]; its 1x1 mip is 0.5 grey.
+        let t = png(
+            dir.path(),
+            "checker.png",
+            2,
+            2,
+            &[
+                [0, 0, 0, 255],
+                [255, 255, 255, 255],
+                [255, 255, 255, 255],
+                [0, 0, 0, 255],
+            ],
+        );
+        let mut ctx = GivenContext::default();
+        let p = Vec3::new(0.25, 0.75, 0.0);
+        let mut ins = inputs(t.clone(), p, Vec3::Z, 1.0, 1.0, "periodic");
+        ins[7] = e("trilinear").into();
+        // no footprint: the Z image at (0.25, 0.75), the black top-left texel centre
+        assert_eq!(run("triplanar", ins, &ctx)[0], Vec4::ZERO);
+        // footprint 0.5 world units, scale 2 -> 1.0 in uv = two texels -> level 1
+        ctx.geom.footprint = 0.5;
+        let p = Vec3::new(0.125, 0.375, 0.0);
+        let mut ins = inputs(t, p, Vec3::Z, 2.0, 1.0, "periodic");
+        ins[7] = e("trilinear").into();
+        close4(
+            run("triplanar", ins, &ctx)[0],
+            Vec4::new(0.5, 0.5, 0.5, 0.0),
+            1e-6,
+        );
+    }
+}
