@@ -267,9 +267,8 @@ impl Projection {
 }
 
 fn build(args: &BuildArgs) -> Result<Box<dyn Kernel>, BuildError> {
-    let cs = util_texture::colorspace(args, COLORSPACE_PORT)?;
-    let texture = args.texture(FILE, cs)?;
-    let projection = match args.name(TYPE).unwrap_or("planar") {
+    // The type is checked before the file loads: it is wrong whatever the file holds.
+    let mut projection = match args.name(TYPE).unwrap_or("planar") {
         "off" => Projection::Off,
         "planar" => Projection::Planar,
         "spherical" => Projection::Spherical,
@@ -287,10 +286,10 @@ fn build(args: &BuildArgs) -> Result<Box<dyn Kernel>, BuildError> {
                 .hint("the horizontal field of view of the projecting camera, e.g. `fov: 54.43`"));
             }
             let tan_h = (fov.to_radians() * 0.5).tan();
-            let aspect = texture.width() as f32 / texture.height() as f32;
+            // tan_v follows from the image's aspect once it is loaded.
             Projection::Perspective {
                 tan_h,
-                tan_v: tan_h / aspect,
+                tan_v: tan_h,
             }
         }
         "concentric" => return Err(BuildError::at(
@@ -305,6 +304,12 @@ fn build(args: &BuildArgs) -> Result<Box<dyn Kernel>, BuildError> {
             )
         }
     };
+    let cs = util_texture::colorspace(args, COLORSPACE_PORT)?;
+    let texture = args.texture(FILE, cs)?;
+    if let Projection::Perspective { tan_h, tan_v } = &mut projection {
+        // Fitted horizontally: the image's aspect sets the vertical field of view.
+        *tan_v = *tan_h * texture.height() as f32 / texture.width() as f32;
+    }
     Ok(Box::new(ProjectionKernel {
         projection,
         filter: util_texture::filter(args, FILTER_PORT)?,
@@ -361,7 +366,7 @@ mod tests {
     use super::*;
     use crate::eval::GivenContext;
     use crate::nodes::testing::{c, e, f};
-    use crate::nodes::util_texture::test::{abcd, close4, run, try_run, In};
+    use crate::nodes::util_texture::test::{abcd, close4, png, run, try_run, In};
     use crate::types::Value;
     use glam::{Mat4, Vec4};
     use std::f32::consts::{FRAC_PI_2, PI};
@@ -527,6 +532,23 @@ mod tests {
             &ctx,
         );
         assert_eq!(out, [GREY, Vec4::splat(0.5)]);
+    }
+
+    #[test]
+    fn perspective_fits_the_image_horizontally() {
+        let dir = tempfile::tempdir().unwrap();
+        // 2 wide, 4 high: the top row white, the rest black; aspect 0.5 -> tan(vfov/2) = 2
+        let (w, b) = ([255, 255, 255, 255], [0, 0, 0, 255]);
+        let t = png(dir.path(), "tall.png", 2, 4, &[w, w, b, b, b, b, b, b]);
+        let ctx = GivenContext::default();
+        // camera space (0, 1.2, -1): y / -z / 2 = 0.6 -> v = 0.8, the top row (a square fit
+        // would give v = r(1.2) = 1.1, wrapping to the bottom row)
+        let out = run(
+            "projection",
+            inputs(t, Vec3::new(0.0, 1.2, -1.0), "perspective", 90.0),
+            &ctx,
+        );
+        assert_eq!(out[0], D);
     }
 
     #[test]
