@@ -255,7 +255,8 @@ impl Projection {
                 (Vec2::new(r(st.x), r(st.y)), Vec2::splat(0.5))
             }
             Projection::Perspective { tan_h, tan_v } => {
-                if !(p.z < 0.0) {
+                // On or behind the camera plane (NaN falls through to a NaN uv anyway).
+                if p.z >= 0.0 {
                     return (Vec2::NAN, Vec2::ZERO);
                 }
                 let depth = -p.z;
