@@ -422,6 +422,18 @@ impl<'l> Builder<'l> {
         want: Option<Type>,
         span: Span,
     ) -> Option<(Source, Type)> {
+        let one = self.pick(v, want, span)?;
+        // A file name where a texture is wanted resolves against the file that wrote it.
+        Some(match one {
+            (Source::Const(Value::String(path)), _) if want == Some(Type::Texture) => (
+                Source::Const(Value::Texture(self.resolve_path(span.file, &path))),
+                Type::Texture,
+            ),
+            one => one,
+        })
+    }
+
+    fn pick(&mut self, v: Val, want: Option<Type>, span: Span) -> Option<(Source, Type)> {
         match v {
             Val::One(s, t) => Some((s, t)),
             Val::Many(outs) => {
@@ -1142,15 +1154,7 @@ impl<'l> Builder<'l> {
         };
         let v = self.expr(file, e, scope, Some(port.ty));
         let _ = span;
-        let (src, mut ty) = self.single(v, want, e.span)?;
-        // File names resolve against the folder of the file that wrote them.
-        let src = match src {
-            Source::Const(Value::String(path)) if want == Some(Type::Texture) => {
-                ty = Type::Texture;
-                Source::Const(Value::Texture(self.resolve_path(e.span.file, &path)))
-            }
-            s => s,
-        };
+        let (src, ty) = self.single(v, want, e.span)?;
         Some((src, ty, Some(e.span)))
     }
 
