@@ -1,6 +1,6 @@
 //! `shadetree nodes [NAME]`: the node reference, generated from the registry.
 
-use crate::graph::build::signature;
+use crate::graph::build::{did_you_mean, node_names, signature};
 use crate::nodes::{self, Default as D, Mode, NodeDef, PortType, VariadicSyntax};
 
 pub fn run(name: Option<&str>) -> u8 {
@@ -27,8 +27,8 @@ pub fn run(name: Option<&str>) -> u8 {
                 0
             }
             None => {
-                let hint = nodes::suggest(n)
-                    .map(|s| format!("; did you mean `{s}`?"))
+                let hint = did_you_mean(n, node_names())
+                    .map(|s| format!("; {s}"))
                     .unwrap_or_default();
                 eprintln!("error: no node `{n}`{hint}");
                 1

@@ -402,13 +402,13 @@ impl<'l> Builder<'l> {
         }
         // Unused bindings.
         for (name, _) in &lets {
-            if scope.used.get(name.name.as_str()) == Some(&false) {
+            if scope.used.get(name.name.as_str()) == Some(&false) && !name.name.starts_with('_') {
                 self.diags.push(
                     Diagnostic::warning("W0001", format!("`{}` is never used", name.name))
                         .at(name.span, "unused binding")
-                        .hint(format!(
-                            "use it in an `out`, or remove it (prefix with `_` to keep it quiet)"
-                        )),
+                        .hint(
+                            "use it in an `out`, or remove it (prefix with `_` to keep it quiet)",
+                        ),
                 );
             }
         }
@@ -432,7 +432,7 @@ impl<'l> Builder<'l> {
                 pick.map(|(_, s, t)| (s.clone(), *t))
             }
             Val::Name(id) => {
-                self.unknown_name(&id);
+                self.unknown_name(&id, std::iter::empty());
                 let _ = span;
                 None
             }
@@ -440,10 +440,15 @@ impl<'l> Builder<'l> {
         }
     }
 
-    fn unknown_name(&mut self, id: &Ident) {
+    /// `id` names nothing; `in_scope` are the bindings and parameters it may be a typo of.
+    fn unknown_name<'a>(&mut self, id: &Ident, in_scope: impl Iterator<Item = &'a str>) {
         let mut d = Diagnostic::error("E0201", format!("unknown name `{}`", id.name))
             .at(id.span, "not defined");
-        if let Some(s) = self.suggest_value(&id.name) {
+        let mut local: Vec<&str> = in_scope.collect();
+        local.sort_unstable();
+        let s =
+            nodes::closest(&id.name, local.iter().copied()).or_else(|| nodes::suggest(&id.name));
+        if let Some(s) = s {
             d = d.hint(format!("did you mean `{s}`?"));
         } else {
             d = d.hint("define it with `let`, declare it as a parameter, or import the shader that defines it");
@@ -451,16 +456,11 @@ impl<'l> Builder<'l> {
         self.diags.push(d);
     }
 
-    fn suggest_value(&self, name: &str) -> Option<String> {
-        let _ = self;
-        nodes::suggest(name).map(str::to_string)
-    }
-
     fn type_mismatch(&mut self, span: Span, want: Type, got: Type, what: &str) {
         let hint = match (got, want) {
             (Type::Color, Type::Float) => "use `luma(c)` to turn a colour into a float".to_string(),
             (Type::String, _) => "remove the quotes".to_string(),
-            _ => format!("{what} must be a {want}"),
+            _ => format!("{what} must be {}", with_article(want)),
         };
         self.diags.push(
             Diagnostic::error(
@@ -508,7 +508,10 @@ impl<'l> Builder<'l> {
                         return self.node_call(file, def, &[], None, e.span, scope);
                     }
                 }
-                Val::Name(id.clone())
+                // Not an enum port, so the name must be a value: report it here, where the
+                // names in scope are known for the suggestion.
+                self.unknown_name(id, scope.vals.keys().map(String::as_str));
+                Val::Error
             }
             ExprKind::Member { base, member } => {
                 let b = self.expr(file, base, scope, None);
@@ -541,7 +544,7 @@ impl<'l> Builder<'l> {
                         Val::Error
                     }
                     Val::Name(id) => {
-                        self.unknown_name(&id);
+                        self.unknown_name(&id, std::iter::empty());
                         Val::Error
                     }
                     Val::Error => Val::Error,
@@ -604,9 +607,8 @@ impl<'l> Builder<'l> {
                     .into_iter()
                     .map(|(_, s)| s.name.name.as_str())
                     .collect();
-                let hint = nodes::closest(&callee.name, shaders.iter().copied())
-                    .or_else(|| nodes::suggest(&callee.name))
-                    .map(|s| format!("did you mean `{s}`?"))
+                let hint = did_you_mean(&callee.name, shaders.iter().copied())
+                    .or_else(|| did_you_mean(&callee.name, node_names()))
                     .unwrap_or_else(|| {
                         "`shadetree nodes` lists every node; shaders from other files need an `import`".into()
                     });
@@ -782,6 +784,19 @@ impl<'l> Builder<'l> {
         scope: &mut Scope,
     ) -> Val {
         let fixed = def.inputs.len();
+        // With positional variadic entries (`bspline(t, c0, c1, ..., degree: 2)`), positional
+        // arguments fill only the leading required ports; optional ones are given by name.
+        let positional_fixed = if def
+            .variadic
+            .is_some_and(|v| v.syntax == VariadicSyntax::Positional)
+        {
+            def.inputs
+                .iter()
+                .take_while(|p| p.default == PortDefault::Required)
+                .count()
+        } else {
+            fixed
+        };
         // Each flattened input: (port, expression or default, span).
         let mut slots: Vec<Option<(&Expr, Span)>> = vec![None; fixed];
         let mut extra: Vec<&Arg> = Vec::new();
@@ -790,7 +805,7 @@ impl<'l> Builder<'l> {
         for a in args {
             match &a.name {
                 None => {
-                    if positional < fixed {
+                    if positional < positional_fixed {
                         slots[positional] = Some((&a.value, a.span));
                         positional += 1;
                     } else if def
@@ -1201,6 +1216,38 @@ fn cycle_text(names: &[&str]) -> String {
     let mut s: Vec<String> = names.iter().map(|n| format!("`{n}`")).collect();
     s.push(format!("`{}`", names[0]));
     s.join(" -> ")
+}
+
+/// Every registry node name and alias.
+pub fn node_names() -> impl Iterator<Item = &'static str> + Clone {
+    nodes::registry()
+        .iter()
+        .flat_map(|d| std::iter::once(d.name).chain(d.aliases.iter().copied()))
+}
+
+/// `did you mean `ramp`?` for a likely typo of one of `candidates`. Candidates tied for the
+/// closest are all named, the same length first (`rmap`: `ramp` or `remap`), since picking
+/// one by list order would hide the other.
+pub fn did_you_mean<'a>(
+    name: &str,
+    candidates: impl Iterator<Item = &'a str> + Clone,
+) -> Option<String> {
+    let best = nodes::closest(name, candidates.clone())?;
+    let lower = name.to_ascii_lowercase();
+    let dist = |c: &str| nodes::edit_distance(&lower, &c.to_ascii_lowercase());
+    let d = dist(best);
+    let mut tied: Vec<&str> = candidates.filter(|c| dist(c) == d).collect();
+    tied.sort_by_key(|c| (c.len().abs_diff(name.len()), *c));
+    tied.dedup();
+    let list: Vec<String> = tied.iter().map(|c| format!("`{c}`")).collect();
+    Some(format!("did you mean {}?", list.join(" or ")))
+}
+
+/// `a float`, `an int`.
+fn with_article(t: Type) -> String {
+    let name = t.keyword();
+    let an = name.starts_with(['a', 'e', 'i', 'o', 'u']);
+    format!("{} {name}", if an { "an" } else { "a" })
 }
 
 /// The zero value of a runtime type (parameters without a default).

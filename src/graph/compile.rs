@@ -252,6 +252,7 @@ pub fn compile(g: &Graph, opts: &CompileOptions) -> Result<Program, Diagnostics>
                 .map(|i| const_of(&done, g, n, i))
                 .collect();
             let a0 = args.len() as u32;
+            let mut not_constant = false;
             for (i, c) in consts.iter().enumerate() {
                 let mode = port_mode(def, node, i);
                 let arg = match c {
@@ -261,6 +262,7 @@ pub fn compile(g: &Graph, opts: &CompileOptions) -> Result<Program, Diagnostics>
                     },
                     None => {
                         if mode == Mode::Const {
+                            not_constant = true;
                             let mut d = Diagnostic::error(
                                 "E0250",
                                 format!(
@@ -288,6 +290,11 @@ pub fn compile(g: &Graph, opts: &CompileOptions) -> Result<Program, Diagnostics>
                     }
                 };
                 args.push(arg);
+            }
+            if not_constant {
+                // Reported above; the kernel would only repeat it in its own words.
+                args.truncate(a0 as usize);
+                continue;
             }
             let kernel = (def.build)(&BuildArgs {
                 consts: &consts,

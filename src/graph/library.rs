@@ -13,6 +13,8 @@ pub struct LoadedFile {
     pub module: Module,
     /// Files imported by this one, in order.
     pub imports: Vec<FileId>,
+    /// Whether parsing dropped items with mistakes (so an empty module is not "nothing here").
+    pub syntax_errors: bool,
 }
 
 #[derive(Default)]
@@ -74,6 +76,7 @@ impl Library {
         };
         self.by_path.insert(key, id);
         let (module, parse_diags) = parse(id, &self.sources.get(id).text);
+        let syntax_errors = parse_diags.has_errors();
         diags.extend(parse_diags);
         stack.push(id);
         let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
@@ -87,7 +90,14 @@ impl Library {
             }
         }
         stack.pop();
-        self.files.insert(id, LoadedFile { module, imports });
+        self.files.insert(
+            id,
+            LoadedFile {
+                module,
+                imports,
+                syntax_errors,
+            },
+        );
         Some(id)
     }
 
@@ -123,7 +133,8 @@ impl Library {
     pub fn validate(&self, file: FileId) -> Diagnostics {
         let mut diags = Diagnostics::default();
         let module = self.module(file);
-        if !module.items.iter().any(|i| !matches!(i, Item::Import(_))) {
+        let nothing = !module.items.iter().any(|i| !matches!(i, Item::Import(_)));
+        if nothing && !self.files[&file].syntax_errors {
             let path = self.sources.get(file).path.display().to_string();
             let text = &self.sources.get(file).text;
             let mut d = Diagnostic::error(
@@ -133,12 +144,14 @@ impl Library {
             .hint(
                 "a .shade file holds `shader NAME(...) { ... }` and `test \"...\" { ... }` blocks",
             );
-            if !text.is_empty() {
-                d = d.at(
-                    Span::new(file, 0, text.len().min(1)),
-                    "nothing to build in this file",
-                );
-            }
+            d = d.at(
+                Span::new(file, 0, text.len().min(1)),
+                if text.is_empty() {
+                    "the file is empty"
+                } else {
+                    "nothing to build in this file"
+                },
+            );
             diags.push(d);
         }
         let mut seen: HashMap<&str, Span> = HashMap::new();

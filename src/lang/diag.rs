@@ -156,9 +156,13 @@ pub fn render(d: &Diagnostic, sources: &Sources) -> String {
         .iter()
         .map(|l| (l.span.start as usize, l.span.end as usize))
         .collect();
-    let (text, mapped) = windowed(&file.text, &spans);
+    let (mut text, mapped) = windowed(&file.text, &spans);
+    if text.is_empty() {
+        // An empty file is drawn as one empty line, so the caret has a line to sit on.
+        text.push('\n');
+    }
     // Columns miette computes on a cut line are wrong: its location lines then keep the line only.
-    let cut = text.len() != file.text.len();
+    let cut = text.len() != file.text.len() && !file.text.is_empty();
     let labels = here
         .iter()
         .zip(mapped)

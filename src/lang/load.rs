@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use super::diag::Diagnostic;
-use super::source::{FileId, Sources};
+use super::source::{FileId, Sources, Span};
 
 /// Reads `path` into `sources` (once: a path already loaded returns its id). A UTF-8 byte order
 /// mark is dropped. Errors: `E0020` the file cannot be read (the OS error is named), `E0021` the
@@ -19,12 +19,17 @@ pub fn load(sources: &mut Sources, path: &Path) -> Result<FileId, Diagnostic> {
     })?;
     let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(&bytes);
     let text = std::str::from_utf8(bytes).map_err(|e| {
+        // The lossy text lets the diagnostic quote the line; the file itself is not used.
+        let lossy = String::from_utf8_lossy(bytes).into_owned();
         let at = e.valid_up_to();
         let before = &bytes[..at];
         let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
         let line_start = before.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
         // Columns count characters; the bytes before `at` on this line are valid UTF-8.
         let col = String::from_utf8_lossy(&before[line_start..]).chars().count() + 1;
+        // Valid bytes decode to themselves, so the bad byte's offset is unchanged.
+        let lossy_at = at;
+        let quoted = sources.add_quote_only(path.to_path_buf(), lossy);
         Diagnostic::error(
             "E0021",
             format!(
@@ -34,6 +39,10 @@ pub fn load(sources: &mut Sources, path: &Path) -> Result<FileId, Diagnostic> {
             ),
         )
         .hint("save the file as UTF-8")
+        .at(
+            Span::new(quoted, lossy_at, lossy_at + '\u{fffd}'.len_utf8()),
+            "not UTF-8 (shown as \u{fffd})",
+        )
     })?;
     Ok(sources.add(path.to_path_buf(), text.to_string()))
 }

@@ -45,6 +45,9 @@ pub struct SourceFile {
     pub text: String,
     /// Byte offset of the start of each line.
     line_starts: Vec<usize>,
+    /// Kept only to quote in a diagnostic (a file that is not UTF-8, decoded lossily): never
+    /// found again by [`Sources::find`], so it is never parsed.
+    quote_only: bool,
 }
 
 impl SourceFile {
@@ -56,6 +59,7 @@ impl SourceFile {
             path,
             text,
             line_starts,
+            quote_only: false,
         }
     }
 
@@ -91,6 +95,14 @@ impl Sources {
         FileId(self.files.len() as u32 - 1)
     }
 
+    /// Adds a file that diagnostics may quote but that is not to be parsed (see
+    /// [`Sources::find`]).
+    pub fn add_quote_only(&mut self, path: PathBuf, text: String) -> FileId {
+        let id = self.add(path, text);
+        self.files[id.0 as usize].quote_only = true;
+        id
+    }
+
     pub fn get(&self, id: FileId) -> &SourceFile {
         &self.files[id.0 as usize]
     }
@@ -99,7 +111,7 @@ impl Sources {
     pub fn find(&self, path: &Path) -> Option<FileId> {
         self.files
             .iter()
-            .position(|f| f.path == path)
+            .position(|f| f.path == path && !f.quote_only)
             .map(|i| FileId(i as u32))
     }
 
