@@ -55,7 +55,13 @@ pub fn run(path: &Path, given: &[String], args: &GraphArgs, json: bool) -> u8 {
         let obj: serde_json::Map<String, serde_json::Value> = values
             .iter()
             .map(|(n, v)| {
-                let c = v.components().unwrap_or_default();
+                // Shortest decimal of the f32 (0.2, not 0.20000000298023224).
+                let c: Vec<f64> = v
+                    .components()
+                    .unwrap_or_default()
+                    .iter()
+                    .map(|x| x.to_string().parse().unwrap_or(f64::NAN))
+                    .collect();
                 let j = if c.len() == 1 {
                     serde_json::json!(c[0])
                 } else {

@@ -78,7 +78,7 @@ fn load_any(path: &Path, shader: Option<&str>) -> Result<Loaded, u8> {
             let g = &loaded.graph;
             let values = preset
                 .values(|n| g.param(n).map(|i| g.params[i].ty))
-                .map_err(fail)?;
+                .map_err(|e| fail(format!("`{}`: {e}", path.display())))?;
             loaded.options.params.splice(0..0, values);
             loaded.roots.push(folder(path));
             Ok(loaded)

@@ -1,0 +1,186 @@
+//! `check`, `test`, `nodes` and `graph --format dot` on real files, through the real binary.
+
+use std::path::Path;
+use std::process::Command;
+
+/// Runs `shadetree ARGS` from the package root: exit code, stdout, stderr.
+fn run(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_shadetree"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("run shadetree");
+    let text = |b: &[u8]| String::from_utf8_lossy(b).into_owned();
+    let (stdout, stderr) = (text(&out.stdout), text(&out.stderr));
+    assert!(!stderr.contains("panicked"), "{args:?} panicked:\n{stderr}");
+    (out.status.code().unwrap_or(-1), stdout, stderr)
+}
+
+/// The shipped graphs, sorted.
+fn shipped() -> Vec<String> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("graphs");
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .expect("graphs/")
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".shade"))
+        .map(|n| format!("graphs/{n}"))
+        .collect();
+    v.sort();
+    assert!(v.len() >= 3, "shipped graphs: {v:?}");
+    v
+}
+
+#[test]
+fn every_shipped_graph_checks_clean() {
+    for g in shipped() {
+        let (code, _, stderr) = run(&["check", &g]);
+        assert_eq!(code, 0, "{g}:\n{stderr}");
+        assert_eq!(stderr, "checked 1 file: 0 errors, 0 warnings\n", "{g}");
+    }
+}
+
+#[test]
+fn check_counts_files_and_errors() {
+    let (code, _, stderr) = run(&[
+        "check",
+        "graphs/toon.shade",
+        "tests/bad/sem_unknown_name.shade",
+        "tests/bad/sem_cycle.shade",
+    ]);
+    assert_eq!(code, 1);
+    assert!(
+        stderr.ends_with("checked 3 files: 2 errors, 0 warnings\n"),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn shipped_tests_pass() {
+    let tests: usize = shipped()
+        .iter()
+        .map(|g| {
+            let text = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join(g))
+                .expect("read graph");
+            text.lines().filter(|l| l.starts_with("test \"")).count()
+        })
+        .sum();
+    let (code, stdout, stderr) = run(&["test", "graphs/"]);
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    assert_eq!(
+        stdout.lines().last(),
+        Some(format!("{tests} passed, 0 failed").as_str()),
+        "{stdout}"
+    );
+    // The default path is graphs/.
+    let (code, default_out, _) = run(&["test"]);
+    assert_eq!(code, 0);
+    assert_eq!(default_out, stdout);
+}
+
+#[test]
+fn a_failing_expectation_shows_expected_and_actual() {
+    let (code, stdout, stderr) = run(&["test", "tests/fixtures/failing.shade"]);
+    assert_eq!(code, 1);
+    assert_eq!(stdout, "0 passed, 1 failed\n");
+    // luminance 0.8 * k 0.5 = 0.4, not 0.5.
+    assert_eq!(
+        stderr,
+        "FAIL tests/fixtures/failing.shade:8:5 test \"half of the light\"\n     \
+         expect half.x == 0.5 within 1e-5\n     \
+         expected 0.5\n       \
+         actual 0.4\n       \
+         within 0.00001\n"
+    );
+}
+
+#[test]
+fn a_broken_file_fails_its_tests() {
+    let (code, stdout, stderr) = run(&["test", "tests/bad/sem_test_unknown_given.shade"]);
+    assert_eq!(code, 1);
+    assert_eq!(stdout, "0 passed, 1 failed\n");
+    assert!(stderr.contains("error[E0270]"), "{stderr}");
+    let (code, _, stderr) = run(&["test", "tests/no/such/dir"]);
+    assert_eq!(code, 1);
+    assert_eq!(stderr, "error: `tests/no/such/dir` does not exist\n");
+}
+
+#[test]
+fn nodes_lists_the_whole_registry() {
+    let (code, stdout, _) = run(&["nodes"]);
+    assert_eq!(code, 0);
+    let listed: Vec<&str> = stdout
+        .lines()
+        .filter(|l| l.starts_with("  ") && !l.starts_with("   "))
+        .filter_map(|l| l.split_whitespace().next())
+        .collect();
+    for d in shadetree::nodes::registry() {
+        assert!(listed.contains(&d.name), "`{}` is not listed", d.name);
+    }
+    assert_eq!(listed.len(), shadetree::nodes::registry().len());
+}
+
+#[test]
+fn nodes_ramp_shows_its_ports() {
+    let (code, stdout, _) = run(&["nodes", "ramp"]);
+    assert_eq!(code, 0);
+    assert!(stdout.starts_with("ramp — "), "{stdout}");
+    for port in [
+        "t",
+        "interpolation",
+        "colorGain",
+        "position",
+        "color",
+        "outColor",
+        "outAlpha",
+    ] {
+        assert!(
+            stdout
+                .lines()
+                .any(|l| l.trim_start().starts_with(&format!("{port} "))),
+            "no port `{port}`:\n{stdout}"
+        );
+    }
+    assert!(stdout.contains("usage: ramp(t: float, "), "{stdout}");
+}
+
+#[test]
+fn nodes_with_a_typo_suggests() {
+    let (code, stdout, stderr) = run(&["nodes", "rmap"]);
+    assert_eq!(code, 1);
+    assert_eq!(stdout, "");
+    assert_eq!(
+        stderr,
+        "error: no node `rmap`; did you mean `ramp` or `remap`?\n"
+    );
+    let (code, _, stderr) = run(&["nodes", "bezeir"]);
+    assert_eq!(code, 1);
+    assert_eq!(stderr, "error: no node `bezeir`; did you mean `bezier`?\n");
+}
+
+#[test]
+fn dot_output_is_a_digraph_with_edges() {
+    for g in shipped() {
+        let (code, stdout, stderr) = run(&["graph", &g, "--format", "dot"]);
+        assert_eq!(code, 0, "{stderr}");
+        assert!(stdout.starts_with("digraph "), "{g}:\n{stdout}");
+        assert!(
+            stdout
+                .lines()
+                .any(|l| l.trim_start().starts_with('n') && l.contains(" -> n")),
+            "{g}: no edge line:\n{stdout}"
+        );
+        assert!(stdout.trim_end().ends_with('}'), "{g}");
+    }
+}
+
+#[test]
+fn graph_of_a_broken_file_fails_with_its_diagnostics() {
+    let (code, stdout, stderr) = run(&["graph", "tests/bad/sem_cycle.shade"]);
+    assert_eq!(code, 1);
+    assert_eq!(stdout, "");
+    assert!(
+        stderr.starts_with("error[E0221]: cycle between bindings"),
+        "{stderr}"
+    );
+}
