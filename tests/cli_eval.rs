@@ -296,3 +296,20 @@ fn eval_of_a_missing_file_names_it() {
         "{stderr}"
     );
 }
+
+#[test]
+fn bspline_takes_positional_controls_and_a_named_degree() {
+    // Degree 1 over 3 controls is the linear ramp with stops at 0, 0.5, 1: at 0.25, 0.5.
+    let m = eval_json(&[
+        "tests/fixtures/bspline_named_degree.shade",
+        "--given",
+        "luminance=0.25",
+    ]);
+    assert_close(&m["x"], &[0.5], "bspline degree 1");
+    let m = eval_json(&[
+        "tests/fixtures/bspline_named_degree.shade",
+        "--given",
+        "luminance=0.5",
+    ]);
+    assert_close(&m["x"], &[1.0], "bspline at the middle control");
+}
