@@ -18,7 +18,11 @@ pub struct Loaded {
 
 /// Prints diagnostics to stderr; returns whether any was an error.
 pub fn report(diags: &Diagnostics, lib: &Library) -> bool {
-    for d in diags.iter() {
+    for (i, d) in diags.iter().enumerate() {
+        // A blank line between diagnostics, as `render_all` does.
+        if i > 0 {
+            eprintln!();
+        }
         eprint!("{}", diag::render(d, &lib.sources));
     }
     diags.has_errors()
@@ -74,7 +78,7 @@ fn load_any(path: &Path, shader: Option<&str>) -> Result<Loaded, u8> {
             let g = &loaded.graph;
             let values = preset
                 .values(|n| g.param(n).map(|i| g.params[i].ty))
-                .map_err(fail)?;
+                .map_err(|e| fail(format!("`{}`: {e}", path.display())))?;
             loaded.options.params.splice(0..0, values);
             loaded.roots.push(folder(path));
             Ok(loaded)
