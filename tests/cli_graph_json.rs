@@ -75,7 +75,9 @@ fn exported_json_evaluates_like_the_source() {
         let path = path.to_str().expect("utf-8 temp path");
         for ctx in CONTEXTS {
             let eval = |file: &str| {
-                let mut args = vec!["eval", file, "--json"];
+                // The exported graph names its textures by absolute path, outside the temp
+                // folder it was saved to: allow the shipped graphs' folder explicitly.
+                let mut args = vec!["eval", file, "--json", "--allow-path", "graphs"];
                 args.extend_from_slice(ctx);
                 let (code, stdout, stderr) = run(&args);
                 assert_eq!(code, 0, "{args:?}: {stderr}");

@@ -1173,12 +1173,9 @@ impl<'l> Builder<'l> {
         Some((src, ty, Some(e.span)))
     }
 
-    /// `path` as written in `file`, joined to that file's folder (absolute paths stay).
+    /// `path` as written in `file`, joined to that file's folder and made absolute, so the
+    /// graph means the same file wherever it is exported or compiled from.
     fn resolve_path(&self, file: FileId, path: &str) -> String {
-        let p = std::path::Path::new(path);
-        if p.is_absolute() {
-            return path.to_string();
-        }
         let dir = self
             .lib
             .sources
@@ -1186,7 +1183,11 @@ impl<'l> Builder<'l> {
             .path
             .parent()
             .unwrap_or(std::path::Path::new(""));
-        dir.join(p).to_string_lossy().into_owned()
+        let joined = dir.join(path);
+        std::path::absolute(&joined)
+            .unwrap_or(joined)
+            .to_string_lossy()
+            .into_owned()
     }
 }
 
