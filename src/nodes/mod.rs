@@ -42,6 +42,7 @@ pub mod nlinear;
 pub mod ramp;
 pub mod uv_ramp;
 // -- nodes: texture library --
+pub mod layered;
 
 /// The type of a port.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -380,6 +381,7 @@ pub static ALL: &[&NodeDef] = &[
     &nlinear::NLINEAR,
     &chain::CHAIN,
     // texture library
+    &layered::LAYERED_TEXTURE,
 ];
 
 /// The registry: lookup by name or alias.
