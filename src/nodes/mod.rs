@@ -43,6 +43,7 @@ pub mod ramp;
 pub mod uv_ramp;
 // -- nodes: texture library --
 pub mod layered;
+pub mod place2d;
 
 /// The type of a port.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -382,6 +383,7 @@ pub static ALL: &[&NodeDef] = &[
     &chain::CHAIN,
     // texture library
     &layered::LAYERED_TEXTURE,
+    &place2d::PLACE2D,
 ];
 
 /// The registry: lookup by name or alias.
