@@ -44,6 +44,7 @@ pub mod uv_ramp;
 // -- nodes: texture library --
 pub mod layered;
 pub mod place2d;
+pub mod place2d_mx;
 
 /// The type of a port.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -384,6 +385,7 @@ pub static ALL: &[&NodeDef] = &[
     // texture library
     &layered::LAYERED_TEXTURE,
     &place2d::PLACE2D,
+    &place2d_mx::PLACE2D_MX,
 ];
 
 /// The registry: lookup by name or alias.
