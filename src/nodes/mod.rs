@@ -43,6 +43,7 @@ pub mod ramp;
 pub mod uv_ramp;
 // -- nodes: texture library --
 pub mod layered;
+pub mod noise;
 pub mod place2d;
 pub mod place2d_mx;
 
@@ -386,6 +387,7 @@ pub static ALL: &[&NodeDef] = &[
     &layered::LAYERED_TEXTURE,
     &place2d::PLACE2D,
     &place2d_mx::PLACE2D_MX,
+    &noise::NOISE,
 ];
 
 /// The registry: lookup by name or alias.
