@@ -42,6 +42,7 @@ pub mod nlinear;
 pub mod ramp;
 pub mod uv_ramp;
 // -- nodes: texture library --
+pub mod hsv;
 pub mod layered;
 pub mod noise;
 pub mod place2d;
@@ -388,6 +389,9 @@ pub static ALL: &[&NodeDef] = &[
     &place2d::PLACE2D,
     &place2d_mx::PLACE2D_MX,
     &noise::NOISE,
+    &hsv::RGB_TO_HSV,
+    &hsv::HSV_TO_RGB,
+    &hsv::HSV_ADJUST,
 ];
 
 /// The registry: lookup by name or alias.
