@@ -6,7 +6,6 @@ use super::{BuildArgs, BuildError, Default, NodeDef, Output, Port, PortType};
 use crate::eval::{Frame, Kernel};
 use crate::synth::noise::{fbm2, NoiseBasis};
 use crate::types::Type;
-use glam::Vec2;
 
 const DOC: &str = "\
 Seeded fractal (fBm) lattice noise over a 2-D coordinate, in [0, 1]: a cheap irregularity
@@ -167,6 +166,7 @@ mod tests {
     use crate::nodes::testing::{e, eval};
     use crate::nodes::util_test::build_error;
     use crate::types::Value;
+    use glam::Vec2;
 
     /// The uv at which a `noise` of `frequency` reads lattice point `(i, j)`.
     fn lattice(i: f32, j: f32, frequency: f32) -> Vec2 {
