@@ -43,10 +43,16 @@ pub mod ramp;
 pub mod uv_ramp;
 // -- nodes: texture library --
 pub mod hsv;
+pub mod image;
 pub mod layered;
 pub mod noise;
 pub mod place2d;
 pub mod place2d_mx;
+pub mod place3d;
+pub mod projection;
+pub mod sampler_info;
+pub mod triplanar;
+pub mod util_texture;
 
 /// The type of a port.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -385,6 +391,11 @@ pub static ALL: &[&NodeDef] = &[
     &nlinear::NLINEAR,
     &chain::CHAIN,
     // texture library
+    &image::IMAGE,
+    &triplanar::TRIPLANAR,
+    &place3d::PLACE3D,
+    &projection::PROJECTION,
+    &sampler_info::SAMPLER_INFO,
     &layered::LAYERED_TEXTURE,
     &place2d::PLACE2D,
     &place2d_mx::PLACE2D_MX,
