@@ -42,7 +42,12 @@ pub mod nlinear;
 pub mod ramp;
 pub mod uv_ramp;
 // -- nodes: texture library --
+pub mod hsv;
 pub mod image;
+pub mod layered;
+pub mod noise;
+pub mod place2d;
+pub mod place2d_mx;
 pub mod place3d;
 pub mod projection;
 pub mod sampler_info;
@@ -391,6 +396,13 @@ pub static ALL: &[&NodeDef] = &[
     &place3d::PLACE3D,
     &projection::PROJECTION,
     &sampler_info::SAMPLER_INFO,
+    &layered::LAYERED_TEXTURE,
+    &place2d::PLACE2D,
+    &place2d_mx::PLACE2D_MX,
+    &noise::NOISE,
+    &hsv::RGB_TO_HSV,
+    &hsv::HSV_TO_RGB,
+    &hsv::HSV_ADJUST,
 ];
 
 /// The registry: lookup by name or alias.
