@@ -796,11 +796,12 @@ impl<'l> Builder<'l> {
         scope: &mut Scope,
     ) -> Val {
         let fixed = def.inputs.len();
-        // With positional variadic entries (`bspline(t, c0, c1, ..., degree: 2)`), positional
-        // arguments fill only the leading required ports; optional ones are given by name.
+        // With positional or record entries (`bspline(t, c0, c1, ..., degree: 2)`,
+        // `layeredTexture(layer(a), layer(b))`), positional arguments fill only the leading
+        // required ports; optional ones are given by name.
         let positional_fixed = if def
             .variadic
-            .is_some_and(|v| v.syntax == VariadicSyntax::Positional)
+            .is_some_and(|v| v.syntax != VariadicSyntax::Stops)
         {
             def.inputs
                 .iter()
