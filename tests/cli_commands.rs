@@ -18,14 +18,26 @@ fn run(args: &[&str]) -> (i32, String, String) {
 
 /// The shipped graphs, sorted.
 fn shipped() -> Vec<String> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("graphs");
-    let mut v: Vec<String> = std::fs::read_dir(dir)
-        .expect("graphs/")
-        .filter_map(|e| e.ok())
-        .map(|e| e.file_name().to_string_lossy().into_owned())
-        .filter(|n| n.ends_with(".shade"))
-        .map(|n| format!("graphs/{n}"))
-        .collect();
+    fn walk(dir: &Path, rel: &str, out: &mut Vec<String>) {
+        for e in std::fs::read_dir(dir)
+            .expect("graphs/")
+            .filter_map(|e| e.ok())
+        {
+            let name = e.file_name().to_string_lossy().into_owned();
+            let path = e.path();
+            if path.is_dir() {
+                walk(&path, &format!("{rel}/{name}"), out);
+            } else if name.ends_with(".shade") {
+                out.push(format!("{rel}/{name}"));
+            }
+        }
+    }
+    let mut v = Vec::new();
+    walk(
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("graphs"),
+        "graphs",
+        &mut v,
+    );
     v.sort();
     assert!(v.len() >= 3, "shipped graphs: {v:?}");
     v
