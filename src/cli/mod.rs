@@ -7,6 +7,8 @@ mod eval;
 mod graph;
 mod input;
 mod nodes;
+mod render;
+mod swatch;
 mod test;
 
 use clap::{Parser, Subcommand, ValueEnum};
@@ -70,6 +72,19 @@ enum Command {
     },
     /// The node reference: every node, or the full entry of one
     Nodes { name: Option<String> },
+    /// Render a glTF (.gltf/.glb) or a recipe (.toml) with shade-tree graphs
+    Render {
+        scene: PathBuf,
+        #[command(flatten)]
+        args: render::RenderArgs,
+    },
+    /// Render a graph on a sphere over a ground plane (a material swatch)
+    Swatch {
+        /// The .shade file
+        file: PathBuf,
+        #[command(flatten)]
+        args: render::RenderArgs,
+    },
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
@@ -95,6 +110,8 @@ pub fn main() -> ExitCode {
             graph: g,
         } => graph::run(&file, matches!(format, GraphFormat::Json), &g),
         Command::Nodes { name } => nodes::run(name.as_deref()),
+        Command::Render { scene, args } => render::run(&scene, &args),
+        Command::Swatch { file, args } => swatch::run(&file, &args),
     };
     ExitCode::from(code)
 }

@@ -1,1 +1,31 @@
-//! (in progress)
+//! The renderer: compiled shade trees evaluated at every hit of the CPU ray tracer.
+//!
+//! [`Renderer::new`] takes a [`Frame`](crate::scene::Frame) (the scene at one time), a
+//! [`Shading`] table (which compiled graph shades which material or object) and
+//! [`RenderSettings`]; [`Renderer::render`] returns an [`Image`] with the beauty, one layer per
+//! graph output and the requested [`Aov`]s, which [`output`] writes as PNG and EXR.
+//!
+//! Determinism: every random number is a hash of (pixel, sample, dimension, seed) and every
+//! sample stays inside its pixel (filter importance sampling), so tiles are independent and
+//! the bytes are identical at any thread count.
+
+mod camera;
+mod context;
+mod error;
+mod film;
+mod lights;
+mod outline;
+pub mod output;
+pub mod recipe;
+mod renderer;
+mod shading;
+mod textures;
+
+pub use camera::{RasterCamera, RayDiff};
+pub use context::{Machines, TraceContext};
+pub use error::RenderError;
+pub use film::{film_offset, Image, Layer};
+pub use lights::{AreaLight, AreaShape, SceneLight};
+pub use renderer::{Aov, RenderSettings, Renderer};
+pub use shading::{load_graph, Shading, DEFAULT_GRAPH};
+pub use textures::{texture_from_encoded, MaterialTextures};

@@ -1,0 +1,80 @@
+//! `shadetree swatch FILE.shade -o OUT.png`: the shader on a sphere over a ground plane with
+//! a key light, like Maya's material swatch.
+
+use std::path::Path;
+
+use glam::{Mat4, Vec3, Vec4};
+
+use super::render::{apply_flags, env_for, run_job, RenderArgs};
+use crate::render::recipe::{CameraChoice, ExtraKind, ExtraLight, Job};
+use crate::render::{load_graph, RenderSettings, Shading};
+use crate::scene::{procedural, Material, Scene};
+
+/// The swatch scene: a unit sphere resting on a plane, grey materials.
+pub fn swatch_scene() -> Scene {
+    let mut scene = Scene::new();
+    scene.add_material(Material::new("swatch", Vec4::new(0.8, 0.8, 0.8, 1.0)));
+    scene.add_material(Material::new("ground", Vec4::new(0.6, 0.6, 0.6, 1.0)));
+    let _ = scene.add_object(
+        "sphere",
+        procedural::uv_sphere(1.0, 64, 32),
+        Mat4::from_translation(Vec3::new(0.0, 1.0, 0.0)),
+        Some("swatch"),
+    );
+    let _ = scene.add_object(
+        "ground",
+        procedural::plane(40.0, 1),
+        Mat4::IDENTITY,
+        Some("ground"),
+    );
+    scene
+}
+
+pub fn run(graph: &Path, args: &RenderArgs) -> u8 {
+    let sets: Vec<(String, String)> = args
+        .set
+        .iter()
+        .filter_map(|s| {
+            s.split_once('=')
+                .map(|(k, v)| (k.trim().into(), v.trim().into()))
+        })
+        .collect();
+    if sets.len() != args.set.len() {
+        eprintln!("error: --set: write NAME=VALUE");
+        return 2;
+    }
+    let env = env_for(Some(graph), &args.allow_path, graph);
+    let program = match load_graph(Some(graph), &sets, &env) {
+        Ok(p) => p,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return 1;
+        }
+    };
+    let settings = RenderSettings {
+        width: 256,
+        height: 256,
+        spp: 4,
+        background: Some(Vec3::splat(0.18)),
+        ..RenderSettings::default()
+    };
+    let mut job = Job::new(swatch_scene(), Shading::single(program), settings);
+    job.camera = CameraChoice::LookAt {
+        position: Vec3::new(0.0, 1.6, 4.2),
+        look_at: Vec3::new(0.0, 0.9, 0.0),
+        up: Vec3::Y,
+        fov: 40.0,
+    };
+    job.lights = vec![ExtraLight {
+        name: "key".into(),
+        kind: ExtraKind::Directional,
+        position: Vec3::ZERO,
+        direction: Vec3::new(-0.6, -1.0, -0.5),
+        color: Vec3::ONE,
+        intensity: 1.2,
+    }];
+    if let Err(c) = apply_flags(&mut job, args) {
+        return c;
+    }
+    run_job(&job, None, args.quiet)
+}

@@ -1,0 +1,103 @@
+//! Camera rays with ray differentials (Igehy 1999): every ray carries how its origin and unit
+//! direction change per pixel in x and y, so hits know their pixel footprint.
+
+use glam::{Mat4, Vec3};
+
+use crate::scene::{Camera, Projection};
+
+/// A ray and its per-pixel differentials. `dir` is unit length.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RayDiff {
+    pub origin: Vec3,
+    pub dir: Vec3,
+    pub dodx: Vec3,
+    pub dody: Vec3,
+    pub dddx: Vec3,
+    pub dddy: Vec3,
+}
+
+impl RayDiff {
+    /// The ray displaced by `(ox, oy)` pixels, to first order (outline probes).
+    pub fn shifted(&self, ox: f32, oy: f32) -> (Vec3, Vec3) {
+        let o = self.origin + self.dodx * ox + self.dody * oy;
+        let d = (self.dir + self.dddx * ox + self.dddy * oy).normalize_or(self.dir);
+        (o, d)
+    }
+}
+
+/// A camera set up for one image size: raster `(x, y)` (y down, pixel centres at `+0.5`) to
+/// world rays.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RasterCamera {
+    pub eye: Vec3,
+    pub right: Vec3,
+    pub up: Vec3,
+    pub forward: Vec3,
+    /// Half extents of the image plane: tangents of the half angles (perspective) or world
+    /// half sizes (orthographic).
+    pub half: (f32, f32),
+    pub orthographic: bool,
+    pub width: u32,
+    pub height: u32,
+    pub world_to_camera: Mat4,
+}
+
+impl RasterCamera {
+    /// Sets `camera` up for a `width x height` image. The vertical extent follows the camera
+    /// (yfov or ymag); the horizontal follows the image's aspect ratio.
+    pub fn new(camera: &Camera, width: u32, height: u32) -> RasterCamera {
+        let m = camera.world_from_camera;
+        let aspect = width as f32 / height.max(1) as f32;
+        let (half, orthographic) = match camera.projection {
+            Projection::Perspective { yfov, .. } => {
+                let t = (0.5 * yfov).tan();
+                ((t * aspect, t), false)
+            }
+            Projection::Orthographic { ymag, .. } => ((ymag * aspect, ymag), true),
+        };
+        RasterCamera {
+            eye: m.w_axis.truncate(),
+            right: m.x_axis.truncate().normalize_or(Vec3::X),
+            up: m.y_axis.truncate().normalize_or(Vec3::Y),
+            forward: camera.forward(),
+            half,
+            orthographic,
+            width,
+            height,
+            world_to_camera: m.inverse(),
+        }
+    }
+
+    /// The ray through raster position `(x, y)`.
+    pub fn ray(&self, x: f32, y: f32) -> RayDiff {
+        let (w, h) = (self.width as f32, self.height as f32);
+        let sx = 2.0 * x / w - 1.0;
+        let sy = 1.0 - 2.0 * y / h;
+        let dx = self.right * (2.0 * self.half.0 / w);
+        let dy = -self.up * (2.0 * self.half.1 / h);
+        if self.orthographic {
+            RayDiff {
+                origin: self.eye + self.right * (sx * self.half.0) + self.up * (sy * self.half.1),
+                dir: self.forward,
+                dodx: dx,
+                dody: dy,
+                dddx: Vec3::ZERO,
+                dddy: Vec3::ZERO,
+            }
+        } else {
+            let d = self.forward + self.right * (sx * self.half.0) + self.up * (sy * self.half.1);
+            let len = d.length();
+            let dir = d / len;
+            // d(d/|d|) = (dd - dir (dir . dd)) / |d|
+            let unit = |dd: Vec3| (dd - dir * dir.dot(dd)) / len;
+            RayDiff {
+                origin: self.eye,
+                dir,
+                dodx: Vec3::ZERO,
+                dody: Vec3::ZERO,
+                dddx: unit(dx),
+                dddy: unit(dy),
+            }
+        }
+    }
+}

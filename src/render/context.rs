@@ -1,0 +1,429 @@
+//! The tracer-backed [`ShadingContext`] of one hit: services trace only when a graph asks,
+//! and each value is cached for the hit (a graph that calls `shadow()` twice traces once).
+
+use std::cell::{Cell, RefCell};
+
+use glam::{Vec2, Vec3};
+
+use crate::eval::{Geom, Machine, ShadingContext, SpecularModel};
+use crate::nodes::luma::lum_maya;
+use crate::nodes::luminance::{surface_luminance, IncidentLight};
+use crate::nodes::specular::specular_term;
+use crate::scene::LightKind;
+use crate::trace::sampling::{concentric_disk, cosine_hemisphere, hash_rand, stratified_2d};
+use crate::trace::{offset_origin, Ray};
+
+use super::camera::RayDiff;
+use super::lights::{Incident, SceneLight};
+use super::outline;
+use super::renderer::Renderer;
+use super::shading::Shading;
+
+/// Per-thread register files, one set per reflection depth, so a reflected hit can run its
+/// own graph while the graph that asked for the reflection is still running.
+pub struct Machines<'a> {
+    shading: &'a Shading,
+    levels: Vec<RefCell<Vec<Option<Machine<'a>>>>>,
+}
+
+impl<'a> Machines<'a> {
+    /// Register files for `shading`'s programs at depths `0..=max_depth` (made on first use).
+    pub fn new(shading: &'a Shading, max_depth: u32) -> Machines<'a> {
+        let n = shading.programs().len();
+        Machines {
+            shading,
+            levels: (0..=max_depth)
+                .map(|_| RefCell::new((0..n).map(|_| None).collect()))
+                .collect(),
+        }
+    }
+
+    /// Runs program `program` at reflection depth `depth` against `ctx`, then hands the
+    /// machine (its outputs) to `f`.
+    pub fn run<R>(
+        &self,
+        depth: u32,
+        program: usize,
+        ctx: &dyn ShadingContext,
+        f: impl FnOnce(&Machine<'a>) -> R,
+    ) -> R {
+        let mut level = self.levels[depth as usize].borrow_mut();
+        let m = level[program].get_or_insert_with(|| self.shading.program(program).machine());
+        m.run(ctx);
+        f(m)
+    }
+}
+
+/// Which camera sample a hit belongs to: the key of every random number it draws.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct SampleId {
+    /// Row-major raster pixel index.
+    pub pixel: u32,
+    /// Sample index within the pixel.
+    pub sample: u32,
+    /// Raster pixel, top-left origin.
+    pub raster: (u32, u32),
+}
+
+/// Random-number dimensions of each service (they never overlap; depth shifts them all).
+mod dim {
+    pub const SHADOW: u32 = 1 << 16;
+    pub const AO: u32 = 2 << 16;
+    pub const BORDER: u32 = 3 << 16;
+    pub const OUTLINE: u32 = 4 << 16;
+    pub const PER_LIGHT: u32 = 1 << 10;
+    pub const PER_DEPTH: u32 = 1 << 20;
+}
+
+/// Lights whose shadow fraction is cached per hit; further lights are traced on every ask.
+const CACHED_LIGHTS: usize = 16;
+
+/// The shading context of one hit.
+pub struct TraceContext<'r, 'a> {
+    pub(crate) r: &'r Renderer<'a>,
+    pub(crate) machines: &'r Machines<'a>,
+    pub(crate) geom: Geom,
+    pub(crate) ray: RayDiff,
+    /// Surface derivatives per pixel (for reflected ray differentials).
+    pub(crate) dpdx: Vec3,
+    pub(crate) dpdy: Vec3,
+    pub(crate) depth: u32,
+    pub(crate) id: SampleId,
+    /// `Some(v)`: `outline()` returns `v` without tracing (background samples next to a
+    /// silhouette are shaded as the line of the object beside them).
+    pub(crate) forced_outline: Option<f32>,
+    shadows: RefCell<[f32; CACHED_LIGHTS]>,
+    ao: Cell<Option<(u32, f32, f32)>>,
+    outline: Cell<Option<(f32, f32)>>,
+    border: Cell<Option<(f32, u32, f32)>>,
+    reflect: Cell<Option<Vec3>>,
+}
+
+impl<'r, 'a> TraceContext<'r, 'a> {
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn new(
+        r: &'r Renderer<'a>,
+        machines: &'r Machines<'a>,
+        geom: Geom,
+        ray: RayDiff,
+        (dpdx, dpdy): (Vec3, Vec3),
+        depth: u32,
+        id: SampleId,
+        forced_outline: Option<f32>,
+    ) -> Self {
+        TraceContext {
+            r,
+            machines,
+            geom,
+            ray,
+            dpdx,
+            dpdy,
+            depth,
+            id,
+            forced_outline,
+            shadows: RefCell::new([f32::NAN; CACHED_LIGHTS]),
+            ao: Cell::new(None),
+            outline: Cell::new(None),
+            border: Cell::new(None),
+            reflect: Cell::new(None),
+        }
+    }
+
+    fn rand2(&self, dimension: u32) -> Vec2 {
+        let d = dimension.wrapping_add(self.depth * dim::PER_DEPTH);
+        let s = self.r.settings.seed;
+        Vec2::new(
+            hash_rand(self.id.pixel, self.id.sample, d, s),
+            hash_rand(self.id.pixel, self.id.sample, d + 1, s),
+        )
+    }
+
+    /// Rays this camera sample traces for a service asking for `total` samples per pixel:
+    /// the pixel's samples share the strata, so `ao(samples: 8)` at 4 spp traces 2 rays per
+    /// camera sample and 8 per pixel. Returns the first stratum and the count.
+    fn share(&self, total: u32) -> (u32, u32) {
+        let spp = self.r.spp;
+        let k = total.div_ceil(spp).max(1);
+        ((self.id.sample * k) % total.max(1), k)
+    }
+
+    fn origin(&self) -> Vec3 {
+        offset_origin(self.geom.p, self.geom.ng)
+    }
+
+    fn incident(&self, l: &SceneLight) -> Incident {
+        l.incident(self.geom.p)
+    }
+
+    /// Fraction of light `index` blocked at the hit (cached).
+    fn light_shadow(&self, index: usize) -> f32 {
+        if index < CACHED_LIGHTS {
+            let v = self.shadows.borrow()[index];
+            if !v.is_nan() {
+                return v;
+            }
+        }
+        let v = self.trace_shadow(index);
+        if index < CACHED_LIGHTS {
+            self.shadows.borrow_mut()[index] = v;
+        }
+        v
+    }
+
+    fn trace_shadow(&self, index: usize) -> f32 {
+        let light = &self.r.lights[index];
+        let inc = self.incident(light);
+        let g = &self.geom;
+        if inc.intensity == Vec3::ZERO || g.n.dot(inc.to_light) <= 0.0 {
+            return 0.0;
+        }
+        if g.ng.dot(inc.to_light) <= 0.0 {
+            // The light is behind the true surface: the surface itself blocks it.
+            return 1.0;
+        }
+        let o = self.origin();
+        let accel = &self.r.accel;
+        if let SceneLight::Punctual(p) = light {
+            if let LightKind::Directional { .. } = p.kind {
+                return accel.occluded(&Ray::new(o, inc.to_light)) as u32 as f32;
+            }
+        }
+        let total = light.samples();
+        if total == 1 {
+            let Some(q) = light.sample_point(Vec2::splat(0.5)) else {
+                return 0.0;
+            };
+            return self.segment_blocked(o, q) as u32 as f32;
+        }
+        let (first, k) = self.share(total);
+        let base = dim::SHADOW + index as u32 * dim::PER_LIGHT;
+        let mut blocked = 0;
+        for j in 0..k {
+            let jitter = self.rand2(base + 2 * j);
+            let u = stratified_2d(first + j, total, jitter);
+            if let Some(q) = light.sample_point(u) {
+                blocked += self.segment_blocked(o, q) as u32;
+            }
+        }
+        blocked as f32 / k as f32
+    }
+
+    fn segment_blocked(&self, o: Vec3, q: Vec3) -> bool {
+        let ray = Ray {
+            origin: o,
+            dir: q - o,
+            tmin: 0.0,
+            tmax: 1.0 - 1e-4,
+        };
+        self.r.accel.occluded(&ray)
+    }
+
+    fn lights_in(&self, light: Option<u32>) -> std::ops::Range<usize> {
+        let n = self.r.lights.len();
+        match light {
+            None => 0..n,
+            Some(i) if (i as usize) < n => i as usize..i as usize + 1,
+            Some(_) => 0..0,
+        }
+    }
+
+    fn trace_ao(&self, samples: u32, radius: f32) -> f32 {
+        let g = &self.geom;
+        let o = self.origin();
+        let (first, k) = self.share(samples);
+        let mut hit = 0;
+        for j in 0..k {
+            let jitter = self.rand2(dim::AO + 2 * j);
+            let d = cosine_hemisphere(g.n, stratified_2d(first + j, samples, jitter));
+            let blocked = d.dot(g.ng) <= 0.0 || {
+                let ray = Ray {
+                    origin: o,
+                    dir: d,
+                    tmin: 0.0,
+                    tmax: radius,
+                };
+                self.r.accel.occluded(&ray)
+            };
+            hit += blocked as u32;
+        }
+        hit as f32 / k as f32
+    }
+
+    fn trace_border(&self, radius: f32, samples: u32) -> f32 {
+        let cam = &self.r.camera;
+        let o = self.origin();
+        let (first, k) = self.share(samples);
+        let mut visible = 0;
+        for j in 0..k {
+            let jitter = self.rand2(dim::BORDER + 2 * j);
+            let d = concentric_disk(stratified_2d(first + j, samples, jitter)) * radius;
+            let x = cam.eye + cam.right * d.x + cam.up * d.y;
+            visible += !self.segment_blocked(o, x) as u32;
+        }
+        visible as f32 / k as f32
+    }
+
+    fn trace_reflect(&self) -> Vec3 {
+        let background = self.r.background();
+        if self.depth >= self.r.settings.max_depth {
+            return background;
+        }
+        let g = &self.geom;
+        let d = self.ray.dir;
+        let mut n = g.n;
+        let mut r = d - 2.0 * d.dot(n) * n;
+        if r.dot(g.ng) <= 0.0 {
+            n = g.ng;
+            r = d - 2.0 * d.dot(n) * n;
+        }
+        let mirror = |dd: Vec3| dd - 2.0 * dd.dot(n) * n;
+        let ray = RayDiff {
+            origin: self.origin(),
+            dir: r.normalize_or(n),
+            dodx: self.dpdx,
+            dody: self.dpdy,
+            dddx: mirror(self.ray.dddx),
+            dddy: mirror(self.ray.dddy),
+        };
+        self.r
+            .shade_ray(
+                &ray,
+                self.depth + 1,
+                self.id,
+                self.machines,
+                None,
+                |_, m, beauty| beauty.map_or(Vec3::ZERO, |b| m.output(b).truncate()),
+            )
+            .unwrap_or(background)
+    }
+
+    fn trace_outline(&self, width: f32) -> f32 {
+        let radius = 0.5 * width;
+        let spin = hash_rand(
+            self.id.pixel,
+            self.id.sample,
+            dim::OUTLINE + self.depth * dim::PER_DEPTH,
+            self.r.settings.seed,
+        );
+        let centre = outline::Centre {
+            object: self.geom.object_id,
+            p: self.geom.p,
+            n: self.geom.n,
+            ng: self.geom.ng,
+        };
+        let on = outline::probes(&self.ray, radius, spin).any(|(o, d)| {
+            let hit = self.r.probe(o, d);
+            outline::differs(&centre, o, d, hit.as_ref())
+        });
+        on as u32 as f32
+    }
+}
+
+impl ShadingContext for TraceContext<'_, '_> {
+    fn geom(&self) -> &Geom {
+        &self.geom
+    }
+
+    fn luminance(&self, shadows: bool, light: Option<u32>) -> f32 {
+        let n = self.geom.n;
+        let lights = self.lights_in(light).map(|i| {
+            let inc = self.incident(&self.r.lights[i]);
+            IncidentLight {
+                intensity: inc.intensity,
+                to_light: inc.to_light,
+                shadow: if shadows { self.light_shadow(i) } else { 0.0 },
+                ambient: false,
+                diffuse: true,
+            }
+        });
+        surface_luminance(lights, n, shadows)
+    }
+
+    fn shadow(&self, light: Option<u32>) -> f32 {
+        let n = self.geom.n;
+        let (mut sum, mut weight) = (0.0, 0.0);
+        for i in self.lights_in(light) {
+            let inc = self.incident(&self.r.lights[i]);
+            let w = lum_maya(inc.intensity) * n.dot(inc.to_light).max(0.0);
+            if w > 0.0 {
+                sum += w * self.light_shadow(i);
+                weight += w;
+            }
+        }
+        if weight > 0.0 {
+            sum / weight
+        } else {
+            0.0
+        }
+    }
+
+    fn ao(&self, samples: u32, radius: f32) -> f32 {
+        if samples == 0 {
+            return 0.0;
+        }
+        if let Some((s, r, v)) = self.ao.get() {
+            if s == samples && r == radius {
+                return v;
+            }
+        }
+        let v = self.trace_ao(samples, radius);
+        self.ao.set(Some((samples, radius, v)));
+        v
+    }
+
+    fn reflect(&self) -> Vec3 {
+        if let Some(v) = self.reflect.get() {
+            return v;
+        }
+        let v = self.trace_reflect();
+        self.reflect.set(Some(v));
+        v
+    }
+
+    fn outline(&self, width: f32) -> f32 {
+        if let Some(v) = self.forced_outline {
+            return v;
+        }
+        if width <= 0.0 {
+            return 0.0;
+        }
+        if let Some((w, v)) = self.outline.get() {
+            if w == width {
+                return v;
+            }
+        }
+        let v = self.trace_outline(width);
+        self.outline.set(Some((width, v)));
+        v
+    }
+
+    fn border(&self, radius: f32, samples: u32) -> f32 {
+        if samples == 0 {
+            return 1.0;
+        }
+        if let Some((r, s, v)) = self.border.get() {
+            if r == radius && s == samples {
+                return v;
+            }
+        }
+        let v = self.trace_border(radius, samples);
+        self.border.set(Some((radius, samples, v)));
+        v
+    }
+
+    fn specular(&self, model: SpecularModel, exponent: f32) -> f32 {
+        let g = &self.geom;
+        let mut best = 0.0f32;
+        for i in 0..self.r.lights.len() {
+            let inc = self.incident(&self.r.lights[i]);
+            if inc.intensity == Vec3::ZERO {
+                continue;
+            }
+            let t = specular_term(model, g.n, inc.to_light, g.view, exponent);
+            if t > best {
+                best = best.max(t * (1.0 - self.light_shadow(i)));
+            }
+        }
+        best.clamp(0.0, 1.0)
+    }
+}

@@ -1,0 +1,33 @@
+//! Why a render could not be set up or written.
+
+use std::path::PathBuf;
+
+/// Errors of the renderer and its recipe; each names the file or the setting at fault.
+#[derive(Debug, thiserror::Error)]
+pub enum RenderError {
+    /// The scene could not be loaded or a camera was not found.
+    #[error(transparent)]
+    Scene(#[from] crate::scene::SceneError),
+    /// A graph did not load or compile; `diagnostics` is the rendered report.
+    #[error("{file}: the graph has errors:\n{diagnostics}")]
+    Graph {
+        /// The `.shade` file.
+        file: PathBuf,
+        /// The diagnostics, rendered with source excerpts.
+        diagnostics: String,
+    },
+    /// A recipe file is invalid.
+    #[error("{file}: {problem}")]
+    Recipe {
+        /// The recipe file.
+        file: PathBuf,
+        /// What is wrong.
+        problem: String,
+    },
+    /// A setting is out of range (zero size, bad thread count, ...).
+    #[error("{0}")]
+    Settings(String),
+    /// Writing an output failed.
+    #[error(transparent)]
+    Io(#[from] crate::io::IoError),
+}

@@ -1,0 +1,65 @@
+//! Writing a rendered [`Image`]: PNG (8-bit sRGB beauty) and EXR (linear f32, the beauty
+//! first, then one layer per graph output and AOV). Both are written atomically.
+
+use std::path::Path;
+
+use crate::io::{write_exr as write_exr_layers, write_png as write_png_pixels, ExrLayer, IoError};
+use crate::types::Type;
+
+use super::film::{Image, Layer};
+
+/// Writes the beauty as an 8-bit sRGB PNG, with alpha when `alpha` (transparent background).
+pub fn write_png(path: &Path, image: &Image, alpha: bool) -> Result<(), IoError> {
+    write_png_pixels(
+        path,
+        image.width,
+        image.height,
+        &image.beauty_straight(),
+        alpha,
+    )
+}
+
+fn channel_names(ty: Type, name: &str) -> &'static [&'static str] {
+    match (ty, name) {
+        (_, "depth") => &["Z"],
+        (_, "objectid") => &["id"],
+        (Type::Color, _) => &["R", "G", "B"],
+        (Type::Vec2, _) => &["X", "Y"],
+        (Type::Vec3, _) => &["X", "Y", "Z"],
+        _ => &["Y"],
+    }
+}
+
+fn exr_layer(layer: &Layer) -> ExrLayer {
+    let names = channel_names(layer.ty, &layer.name);
+    ExrLayer {
+        name: layer.name.clone(),
+        channels: names
+            .iter()
+            .enumerate()
+            .map(|(c, n)| (n.to_string(), layer.pixels.iter().map(|p| p[c]).collect()))
+            .collect(),
+    }
+}
+
+/// Writes a linear f32 EXR: the beauty as the default layer (premultiplied R, G, B, A, named
+/// after its graph output), then every other layer as `layer.channel` (`lum.Y`, `depth.Z`,
+/// `normal.X`...).
+pub fn write_exr(path: &Path, image: &Image) -> Result<(), IoError> {
+    let mut layers = vec![ExrLayer {
+        name: image.beauty_name.clone(),
+        channels: ["R", "G", "B", "A"]
+            .iter()
+            .enumerate()
+            .map(|(c, n)| (n.to_string(), image.beauty.iter().map(|p| p[c]).collect()))
+            .collect(),
+    }];
+    layers.extend(
+        image
+            .layers
+            .iter()
+            .filter(|l| l.name != image.beauty_name)
+            .map(exr_layer),
+    );
+    write_exr_layers(path, image.width, image.height, &layers)
+}
