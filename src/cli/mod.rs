@@ -73,12 +73,14 @@ enum Command {
     /// The node reference: every node, or the full entry of one
     Nodes { name: Option<String> },
     /// Render a glTF (.gltf/.glb) or a recipe (.toml) with shade-tree graphs
+    #[command(args_override_self = true)]
     Render {
         scene: PathBuf,
         #[command(flatten)]
         args: render::RenderArgs,
     },
     /// Render a graph on a sphere over a ground plane (a material swatch)
+    #[command(args_override_self = true)]
     Swatch {
         /// The .shade file
         file: PathBuf,
