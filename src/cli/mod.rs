@@ -7,6 +7,8 @@ mod eval;
 mod graph;
 mod input;
 mod nodes;
+mod render;
+mod swatch;
 mod test;
 mod textures;
 
@@ -103,6 +105,21 @@ enum Command {
         #[arg(long = "kernel-shape", value_enum, default_value_t = textures::Shape::Box)]
         shape: textures::Shape,
     },
+    /// Render a glTF (.gltf/.glb) or a recipe (.toml) with shade-tree graphs
+    #[command(args_override_self = true)]
+    Render {
+        scene: PathBuf,
+        #[command(flatten)]
+        args: render::RenderArgs,
+    },
+    /// Render a graph on a sphere over a ground plane (a material swatch)
+    #[command(args_override_self = true)]
+    Swatch {
+        /// The .shade file
+        file: PathBuf,
+        #[command(flatten)]
+        args: render::RenderArgs,
+    },
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
@@ -150,6 +167,8 @@ pub fn main() -> ExitCode {
             iterations,
             shape,
         }),
+        Command::Render { scene, args } => render::run(&scene, &args),
+        Command::Swatch { file, args } => swatch::run(&file, &args),
     };
     ExitCode::from(code)
 }
