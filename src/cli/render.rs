@@ -185,7 +185,7 @@ pub(crate) fn apply_flags(job: &mut Job, args: &RenderArgs) -> Result<(), u8> {
         );
     }
     if let Some(fps) = args.fps {
-        if !(fps > 0.0) {
+        if fps.is_nan() || fps <= 0.0 {
             return Err(usage("--fps must be positive"));
         }
         job.fps = fps;

@@ -298,7 +298,7 @@ impl<'r, 'a> TraceContext<'r, 'a> {
     }
 
     fn trace_outline(&self, width: f32) -> f32 {
-        let radius = 0.5 * width;
+        let radius = outline::stencil_radius(width);
         let spin = hash_rand(
             self.id.pixel,
             self.id.sample,

@@ -13,6 +13,16 @@ use super::camera::RayDiff;
 /// cover more directions.
 pub const PROBES: u32 = 4;
 
+/// The line width background samples use (the `outline` node's default, in pixels).
+pub const DEFAULT_WIDTH: f32 = 1.5;
+
+/// Probe distance in pixels for a line `width` pixels wide. Four probes a quarter turn apart
+/// reach at least `radius / sqrt(2)` across any edge, so `radius = width / sqrt(2)` finds
+/// every edge within `width / 2` on both sides: a line `width` pixels wide.
+pub fn stencil_radius(width: f32) -> f32 {
+    width * std::f32::consts::FRAC_1_SQRT_2
+}
+
 /// Normals closer than this cosine (about 45 degrees) are on the same side of a crease.
 pub const CREASE_COS: f32 = 0.7;
 
@@ -63,7 +73,7 @@ pub fn differs(centre: &Centre, o: Vec3, d: Vec3, hit: Option<&ProbeHit>) -> boo
         return true;
     }
     let t_plane = (centre.p - o).dot(centre.ng) / denom;
-    !(t_plane > 0.0) || (h.t - t_plane).abs() > DEPTH_JUMP * t_plane
+    t_plane.is_nan() || t_plane <= 0.0 || (h.t - t_plane).abs() > DEPTH_JUMP * t_plane
 }
 
 #[cfg(test)]

@@ -702,7 +702,7 @@ fn extra_light(l: &LightSpec) -> Result<ExtraLight, String> {
             needs_position()?;
             let outer = l.outer.unwrap_or(45.0).to_radians();
             let inner = l.inner.unwrap_or(0.0).to_radians();
-            if !(inner < outer) {
+            if inner >= outer || inner.is_nan() || outer.is_nan() {
                 return Err("spot `inner` must be below `outer` (degrees)".into());
             }
             ExtraKind::Spot { inner, outer }

@@ -120,6 +120,9 @@ impl RenderSettings {
 
 const TILE: u32 = 16;
 
+/// A tile's beauty and its other layers, row-major within the tile.
+type TilePixels = (Vec<[f32; 4]>, Vec<Vec<[f32; 4]>>);
+
 /// A frame ready to render. Plain data shared by `&` across the worker threads.
 pub struct Renderer<'a> {
     pub(crate) frame: Frame,
@@ -370,7 +373,7 @@ impl<'a> Renderer<'a> {
         // default width (1.5 px) is the stencil for background samples.
         let spin =
             crate::trace::sampling::hash_rand(id.pixel, id.sample, 4 << 16, self.settings.seed);
-        let best = outline::probes(ray, 0.75, spin)
+        let best = outline::probes(ray, outline::stencil_radius(outline::DEFAULT_WIDTH), spin)
             .filter_map(|(o, d)| self.accel.closest(&Ray::new(o, d)).map(|h| (h, o, d)))
             .min_by(|a, b| a.0.t.total_cmp(&b.0.t))?;
         let (hit, o, d) = best;
@@ -419,7 +422,7 @@ impl<'a> Renderer<'a> {
             b
         });
         let nlayers = self.layers.len() + self.settings.aovs.len();
-        let tiles: Vec<(u32, u32, Vec<[f32; 4]>, Vec<Vec<[f32; 4]>>)> = (0..tx * ty)
+        let tiles: Vec<(u32, u32, TilePixels)> = (0..tx * ty)
             .into_par_iter()
             .map_init(
                 || Machines::new(self.shading, self.settings.max_depth),
@@ -429,7 +432,7 @@ impl<'a> Renderer<'a> {
                     if let Some(b) = &bar {
                         b.inc(1);
                     }
-                    (x0, y0, beauty, layers)
+                    (x0, y0, (beauty, layers))
                 },
             )
             .collect();
@@ -439,7 +442,7 @@ impl<'a> Renderer<'a> {
         let area = (w * h) as usize;
         let mut beauty = vec![[0.0; 4]; area];
         let mut planes = vec![vec![[0.0; 4]; area]; nlayers];
-        for (x0, y0, tb, tl) in tiles {
+        for (x0, y0, (tb, tl)) in tiles {
             let tw = TILE.min(w - x0);
             let th = TILE.min(h - y0);
             for j in 0..th {
@@ -480,13 +483,7 @@ impl<'a> Renderer<'a> {
         }
     }
 
-    fn render_tile(
-        &self,
-        machines: &Machines<'a>,
-        x0: u32,
-        y0: u32,
-        nlayers: usize,
-    ) -> (Vec<[f32; 4]>, Vec<Vec<[f32; 4]>>) {
+    fn render_tile(&self, machines: &Machines<'a>, x0: u32, y0: u32, nlayers: usize) -> TilePixels {
         let (w, h) = (self.settings.width, self.settings.height);
         let tw = TILE.min(w - x0);
         let th = TILE.min(h - y0);
@@ -517,24 +514,21 @@ impl<'a> Renderer<'a> {
                     let ray = self
                         .camera
                         .ray(x as f32 + 0.5 + off.x, y as f32 + 0.5 + off.y);
+                    let (outs_ref, aovs_ref) = (&mut outs, &mut aov_sum);
                     let shade = |ctx: &TraceContext<'_, 'a>, m: &Machine<'a>, b: Option<usize>| {
                         let prog = m.program();
                         let index = self.object_program[ctx.geom.object_id as usize];
-                        let mut o = vec![Vec4::ZERO; nl];
-                        for (oi, _) in prog.outputs.iter().enumerate() {
-                            o[self.layer_of[index][oi]] = m.output(oi);
+                        for oi in 0..prog.outputs.len() {
+                            outs_ref[self.layer_of[index][oi]] += m.output(oi);
+                        }
+                        for (sum, a) in aovs_ref.iter_mut().zip(&self.settings.aovs) {
+                            *sum += self.aov(*a, ctx);
                         }
                         let colour = b.map_or(Vec3::ZERO, |b| match prog.outputs[b].ty {
                             Type::Color => m.output(b).truncate(),
                             _ => Vec3::splat(m.output(b).x),
                         });
-                        let aovs: Vec<Vec4> = self
-                            .settings
-                            .aovs
-                            .iter()
-                            .map(|a| self.aov(*a, ctx))
-                            .collect();
-                        (colour, o, aovs, ctx.geom.object_id)
+                        (colour, ctx.geom.object_id)
                     };
                     let result = match self.accel.closest(&Ray::new(ray.origin, ray.dir)) {
                         Some(hit) => Some(self.shade_hit(&ray, &hit, 0, id, machines, None, shade)),
@@ -544,15 +538,9 @@ impl<'a> Renderer<'a> {
                         None => None,
                     };
                     match result {
-                        Some((colour, o, aovs, object)) => {
+                        Some((colour, object)) => {
                             acc += colour.extend(1.0);
                             hits += 1;
-                            for (sum, v) in outs.iter_mut().zip(&o) {
-                                *sum += *v;
-                            }
-                            for (sum, v) in aov_sum.iter_mut().zip(&aovs) {
-                                *sum += *v;
-                            }
                             first_object.get_or_insert(object);
                         }
                         None => {
