@@ -1289,7 +1289,11 @@ fn port_text(p: &Port) -> String {
     };
     match p.default {
         PortDefault::Required => format!("{}: {ty}", p.name),
-        _ => format!("{}: {ty} = ...", p.name),
+        PortDefault::Context(node) => format!("{}: {ty} = {node}()", p.name),
+        d => match d.value() {
+            Some(v) => format!("{}: {ty} = {v}", p.name),
+            None => format!("{}: {ty}", p.name),
+        },
     }
 }
 
