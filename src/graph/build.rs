@@ -544,17 +544,25 @@ impl<'l> Builder<'l> {
                             Val::Error
                         }
                     },
-                    Val::One(_, t) => {
-                        self.diags.push(
-                            Diagnostic::error(
-                                "E0203",
-                                format!("a {t} has no output `{}`", member.name),
-                            )
-                            .at(member.span, "no such output")
-                            .hint("member access picks one output of a node with several outputs"),
-                        );
-                        Val::Error
-                    }
+                    Val::One(src, t) => match self.component(src, t, member, e.span) {
+                        Some(v) => v,
+                        None => {
+                            self.diags.push(
+                                Diagnostic::error(
+                                    "E0203",
+                                    format!("a {t} has no output `{}`", member.name),
+                                )
+                                .at(member.span, "no such output")
+                                .hint(match t {
+                                    Type::Color => "a colour's components are .r, .g, .b",
+                                    Type::Vec3 => "a vec3's components are .x, .y, .z",
+                                    Type::Vec2 => "a vec2's components are .x, .y",
+                                    _ => "member access picks one output of a node with several outputs",
+                                }),
+                            );
+                            Val::Error
+                        }
+                    },
                     Val::Name(id) => {
                         self.unknown_name(&id, std::iter::empty());
                         Val::Error
@@ -1094,6 +1102,37 @@ impl<'l> Builder<'l> {
                     .collect(),
             ))
         }
+    }
+
+    /// `c.g`, `p.x`, `uv().y`: one component of a colour or vector, through its split node.
+    fn component(&mut self, src: Source, ty: Type, member: &Ident, span: Span) -> Option<Val> {
+        let (node, names): (&str, &[&str]) = match ty {
+            Type::Color => ("split", &["r", "g", "b"]),
+            Type::Vec3 => ("splitVec3", &["x", "y", "z"]),
+            Type::Vec2 => ("splitVec2", &["x", "y"]),
+            _ => return None,
+        };
+        let index = names.iter().position(|n| *n == member.name)? as u16;
+        let def = nodes::find(node).expect("split nodes are registered");
+        let (input, edge) = match src {
+            Source::Const(v) => (Input::Const(v), None),
+            Source::Node(n, o) => (Input::Connected, Some((n, o))),
+        };
+        let n = self.graph.dag.add_node(Node {
+            kind: NodeKind::Op(def),
+            inputs: vec![input],
+            input_types: vec![ty],
+            entries: 0,
+            generic: ty,
+            output_types: vec![Type::Float; def.outputs.len()],
+            span: Some(span),
+            input_spans: vec![Some(span)],
+            label: None,
+        });
+        if let Some((from, output)) = edge {
+            self.graph.dag.add_edge(from, n, Edge { output, input: 0 });
+        }
+        Some(Val::One(Source::Node(n, index), Type::Float))
     }
 
     /// The value for one port from its argument expression.
