@@ -4,6 +4,7 @@
 
 mod check;
 mod eval;
+mod gif;
 mod graph;
 mod input;
 mod nodes;
@@ -112,6 +113,16 @@ enum Command {
         #[command(flatten)]
         args: render::RenderArgs,
     },
+    /// Join rendered frames (PNG, in the order given) into a looping animated GIF
+    Gif {
+        #[arg(required = true)]
+        frames: Vec<PathBuf>,
+        #[arg(short = 'o', long = "out", value_name = "OUT.gif")]
+        output: PathBuf,
+        /// Frames per second (1 to 100)
+        #[arg(long, default_value_t = 12)]
+        fps: u32,
+    },
     /// Render a graph on a sphere over a ground plane (a material swatch)
     #[command(args_override_self = true)]
     Swatch {
@@ -169,6 +180,11 @@ pub fn main() -> ExitCode {
         }),
         Command::Render { scene, args } => render::run(&scene, &args),
         Command::Swatch { file, args } => swatch::run(&file, &args),
+        Command::Gif {
+            frames,
+            output,
+            fps,
+        } => gif::run(&frames, &output, fps),
     };
     ExitCode::from(code)
 }
