@@ -246,15 +246,22 @@ mod tests {
 /// `vec3(..)`, quoted strings, or a bare name (an enum value). Coerced to `ty` when given.
 pub fn parse_literal(text: &str, ty: Option<Type>) -> Result<Value, String> {
     let t = text.trim();
+    // Where text is wanted (a file name), the text itself is the value; quotes are optional.
+    if let Some(want @ (Type::String | Type::Texture)) = ty {
+        let s = t
+            .strip_prefix('"')
+            .and_then(|s| s.strip_suffix('"'))
+            .unwrap_or(t)
+            .to_string();
+        return Ok(if want == Type::Texture {
+            Value::Texture(s)
+        } else {
+            Value::String(s)
+        });
+    }
     let v = parse_literal_raw(t)?;
     match ty {
         None => Ok(v),
-        Some(Type::String) => match v {
-            Value::Enum(s) => Ok(Value::String(s)),
-            v => v
-                .coerce(Type::String)
-                .ok_or_else(|| format!("expected a string, found `{t}`")),
-        },
         Some(Type::Enum) => match v {
             Value::Enum(_) | Value::String(_) => Ok(Value::Enum(t.trim_matches('"').to_string())),
             _ => Err(format!("expected a name, found `{t}`")),

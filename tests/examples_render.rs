@@ -73,7 +73,7 @@ fn every_example_recipe_renders_at_a_tiny_size() {
             format!("{name}.png")
         });
         let out_s = out.to_str().unwrap();
-        let mut args = vec!["render", rel_s, "--allow-path", "graphs", "-o", out_s];
+        let mut args = vec!["render", rel_s, "-o", out_s];
         args.extend(TINY);
         args.push("--quiet");
         if animated {
@@ -113,7 +113,7 @@ fn golden(case: &str, recipe: &str) {
     let tmp = tempfile::tempdir().unwrap();
     let got = tmp.path().join("got.png");
     let got_s = got.to_str().unwrap();
-    let mut args = vec!["render", recipe, "--allow-path", "graphs", "-o", got_s];
+    let mut args = vec!["render", recipe, "-o", got_s];
     args.extend(["--width", "96", "--height", "72", "--spp", "1", "--quiet"]);
     ok(&shadetree_in(root, &args));
     if std::env::var_os("SHADETREE_BLESS").is_some() {
@@ -201,8 +201,6 @@ fn synthesis_pipeline_renders_with_its_own_tones() {
     let mut args = vec![
         "render",
         "examples/synthesis/render.toml",
-        "--allow-path",
-        "graphs",
         "-o",
         "synth.png",
         "--quiet",

@@ -31,4 +31,4 @@ for goal in 20 48 76 104 132 160 188 216 240; do
     i=$((i + 1))
 done
 "$BIN" tones "$OUT"/synth/synth_*.png -o "$OUT/tones" --normalize --tileable
-"$BIN" render examples/synthesis/render.toml --allow-path graphs -o "$OUT/still-life-synth.png"
+"$BIN" render examples/synthesis/render.toml -o "$OUT/still-life-synth.png"

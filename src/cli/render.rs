@@ -265,7 +265,7 @@ pub fn run(scene_path: &Path, args: &RenderArgs) -> u8 {
         match Job::from_recipe(scene_path, &env) {
             Ok(mut j) => {
                 if args.graph.is_some() || !sets.is_empty() {
-                    match load_graph(args.graph.as_deref(), &sets, &env) {
+                    match load_graph(args.graph.as_deref(), &sets, Path::new("."), &env) {
                         Ok(p) => j.shading = Shading::single(p),
                         Err(e) => return input(e),
                     }
@@ -284,7 +284,7 @@ pub fn run(scene_path: &Path, args: &RenderArgs) -> u8 {
                 eprintln!("note: {w}");
             }
         }
-        let program = match load_graph(args.graph.as_deref(), &sets, &env) {
+        let program = match load_graph(args.graph.as_deref(), &sets, Path::new("."), &env) {
             Ok(p) => p,
             Err(e) => return input(e),
         };

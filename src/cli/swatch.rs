@@ -44,7 +44,7 @@ pub fn run(graph: &Path, args: &RenderArgs) -> u8 {
         return 2;
     }
     let env = env_for(Some(graph), &args.allow_path, graph);
-    let program = match load_graph(Some(graph), &sets, &env) {
+    let program = match load_graph(Some(graph), &sets, Path::new("."), &env) {
         Ok(p) => p,
         Err(e) => {
             eprintln!("error: {e}");

@@ -409,7 +409,7 @@ impl Job {
         let graph = |g: &Option<PathBuf>, sets: &Sets| -> Result<_, RenderError> {
             let sets: Vec<(String, String)> =
                 sets.iter().map(|(k, v)| (k.clone(), v.text())).collect();
-            load_graph(g.as_ref().map(|p| rel(p)).as_deref(), &sets, env)
+            load_graph(g.as_ref().map(|p| rel(p)).as_deref(), &sets, &dir, env)
         };
         let mut shading = Shading::single(graph(&spec.shading.graph, &spec.shading.set)?);
         for m in spec.material.iter().filter(|m| m.graph.is_some()) {

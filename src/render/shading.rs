@@ -22,9 +22,13 @@ const DEFAULT_PATH: &str = "<built-in>/default.shade";
 
 /// Loads the first shader of `path` (or of the built-in default graph when `path` is `None`),
 /// applies `NAME=VALUE` overrides and compiles it. Errors carry the rendered diagnostics.
+/// Loads and compiles one graph. `sets` are parameter overrides; a texture file among them
+/// resolves against `base` (the recipe's folder, or `.` for the command line). The graph may
+/// read textures under its own folder as well as those `env` allows.
 pub fn load_graph(
     path: Option<&Path>,
     sets: &[(String, String)],
+    base: &Path,
     env: &BuildEnv,
 ) -> Result<Program, RenderError> {
     let mut lib = Library::default();
@@ -49,9 +53,18 @@ pub fn load_graph(
     if diags.has_errors() {
         return Err(fail(&lib, &diags, ""));
     }
+    let mut env = env.clone();
+    if let (Some(p), false) = (path, env.roots.is_empty()) {
+        let dir = p
+            .parent()
+            .filter(|d| !d.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
+        env.roots
+            .push(std::fs::canonicalize(dir).unwrap_or_else(|_| dir.to_path_buf()));
+    }
     let mut options = CompileOptions {
         params: Vec::new(),
-        env: env.clone(),
+        env,
     };
     for (k, v) in sets {
         let ty = g.param(k).map(|i| g.params[i].ty);
@@ -59,6 +72,14 @@ pub fn load_graph(
             file: shown.clone(),
             diagnostics: format!("parameter `{k}` = `{v}`: {e}"),
         })?;
+        let value = match value {
+            crate::types::Value::Texture(f) if Path::new(&f).is_relative() => {
+                let joined = base.join(&f);
+                let full = std::path::absolute(&joined).unwrap_or(joined);
+                crate::types::Value::Texture(full.to_string_lossy().into_owned())
+            }
+            v => v,
+        };
         options.params.push((k.clone(), value));
     }
     graph::compile(&g, &options).map_err(|d| fail(&lib, &d, ""))
