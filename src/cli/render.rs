@@ -264,7 +264,14 @@ pub fn run(scene_path: &Path, args: &RenderArgs) -> u8 {
     let mut job = if is_recipe {
         match Job::from_recipe(scene_path, &env) {
             Ok(mut j) => {
-                if args.graph.is_some() || !sets.is_empty() {
+                if args.graph.is_none() && !sets.is_empty() {
+                    return usage(
+                        "--set with a recipe needs --graph; to tune the recipe's own graphs, \
+                         put the values in its `set = { ... }` tables"
+                            .to_string(),
+                    );
+                }
+                if args.graph.is_some() {
                     match load_graph(args.graph.as_deref(), &sets, Path::new("."), &env) {
                         Ok(p) => j.shading = Shading::single(p),
                         Err(e) => return input(e),
