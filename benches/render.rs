@@ -48,6 +48,18 @@ fn bumpy_scene() -> Scene {
     s
 }
 
+/// This process's user + system CPU seconds so far (Linux `/proc/self/stat`, 100 ticks/s);
+/// `None` elsewhere. CPU time over the core count projects the wall time of an unloaded
+/// machine when other jobs share the cores.
+fn cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // Fields after the parenthesised command name; utime and stime are fields 14 and 15.
+    let rest = &stat[stat.rfind(')')? + 2..];
+    let f: Vec<&str> = rest.split(' ').collect();
+    let ticks = f.get(11)?.parse::<f64>().ok()? + f.get(12)?.parse::<f64>().ok()?;
+    Some(ticks / 100.0)
+}
+
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(|a, b| a.total_cmp(b));
     v[v.len() / 2]
@@ -191,21 +203,23 @@ fn main() {
         intensity: 1.0,
     }];
     let cache = TextureCache::new();
-    let times: Vec<f64> = (0..3)
+    let (times, cpu): (Vec<f64>, Vec<f64>) = (0..3)
         .map(|_| {
-            let t = Instant::now();
+            let (t, c) = (Instant::now(), cpu_seconds());
             let (img, _) = job.render(0.0, 0.0, &cache).unwrap();
             std::hint::black_box(img);
-            t.elapsed().as_secs_f64()
+            let cpu = c.zip(cpu_seconds()).map_or(f64::NAN, |(a, b)| b - a);
+            (t.elapsed().as_secs_f64(), cpu)
         })
-        .collect();
+        .unzip();
+    let threads = rayon::current_num_threads();
     println!();
-    println!("| frame | time s (median of 3) |");
-    println!("| --- | --- |");
+    println!("| frame | wall s (median of 3) | CPU s / {threads} threads (median of 3) |");
+    println!("| --- | --- | --- |");
     println!(
-        "| 1920x1080 charcoal (luminance+shadows, ao 8/px, outline, 4 spp), {} threads | {:.2} |",
-        rayon::current_num_threads(),
-        median(times)
+        "| 1920x1080 charcoal (luminance+shadows, ao 8/px, outline, 4 spp), {threads} threads | {:.2} | {:.2} |",
+        median(times),
+        median(cpu) / threads as f64
     );
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -24,6 +24,43 @@ use super::shading::Shading;
 pub struct Machines<'a> {
     shading: &'a Shading,
     levels: Vec<RefCell<Vec<Option<Machine<'a>>>>>,
+    /// The outline probes of the pixel being rendered (see [`PixelProbes`]).
+    pub(crate) probes: RefCell<PixelProbes>,
+}
+
+/// One outline probe ray and its closest hit.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Probe {
+    pub o: Vec3,
+    pub d: Vec3,
+    pub hit: Option<outline::ProbeHit>,
+}
+
+/// The outline probe stencil of one pixel, traced once from the pixel centre and shared by
+/// the pixel's camera samples as a gate: only samples of pixels whose stencil sees a line
+/// trace their own stencil, so most pixels trace 4 probes instead of 4 per sample.
+/// Keyed by pixel and probe radius.
+#[derive(Default)]
+pub(crate) struct PixelProbes {
+    key: Option<(u32, u32)>,
+    probes: [Option<Probe>; outline::PROBES as usize],
+}
+
+impl PixelProbes {
+    /// The probes of `pixel` at `radius` pixels, traced by `trace` unless already known.
+    pub(crate) fn get(
+        &mut self,
+        pixel: u32,
+        radius: f32,
+        trace: impl FnOnce() -> [Probe; outline::PROBES as usize],
+    ) -> &[Option<Probe>; outline::PROBES as usize] {
+        let key = Some((pixel, radius.to_bits()));
+        if self.key != key {
+            self.probes = trace().map(Some);
+            self.key = key;
+        }
+        &self.probes
+    }
 }
 
 impl<'a> Machines<'a> {
@@ -35,6 +72,7 @@ impl<'a> Machines<'a> {
             levels: (0..=max_depth)
                 .map(|_| RefCell::new((0..n).map(|_| None).collect()))
                 .collect(),
+            probes: RefCell::new(PixelProbes::default()),
         }
     }
 
@@ -70,7 +108,7 @@ mod dim {
     pub const SHADOW: u32 = 1 << 16;
     pub const AO: u32 = 2 << 16;
     pub const BORDER: u32 = 3 << 16;
-    pub const OUTLINE: u32 = 4 << 16;
+    pub const OUTLINE: u32 = super::outline::SPIN_DIMENSION;
     pub const PER_LIGHT: u32 = 1 << 10;
     pub const PER_DEPTH: u32 = 1 << 20;
 }
@@ -299,22 +337,36 @@ impl<'r, 'a> TraceContext<'r, 'a> {
 
     fn trace_outline(&self, width: f32) -> f32 {
         let radius = outline::stencil_radius(width);
-        let spin = hash_rand(
-            self.id.pixel,
-            self.id.sample,
-            dim::OUTLINE + self.depth * dim::PER_DEPTH,
-            self.r.settings.seed,
-        );
         let centre = outline::Centre {
             object: self.geom.object_id,
             p: self.geom.p,
             n: self.geom.n,
             ng: self.geom.ng,
         };
-        let on = outline::probes(&self.ray, radius, spin).any(|(o, d)| {
-            let hit = self.r.probe(o, d);
-            outline::differs(&centre, o, d, hit.as_ref())
-        });
+        // At the camera, a pixel's shared stencil (wide enough to cover every sample's)
+        // rules out lines for most pixels with a quarter of the probe rays.
+        let near_line = self.depth != 0 || {
+            let mut cache = self.machines.probes.borrow_mut();
+            let probes = self
+                .r
+                .pixel_probes(&mut cache, self.id, outline::gate_radius(radius));
+            probes
+                .iter()
+                .flatten()
+                .any(|p| outline::differs(&centre, p.o, p.d, p.hit.as_ref()))
+        };
+        let on = near_line && {
+            let spin = hash_rand(
+                self.id.pixel,
+                self.id.sample,
+                dim::OUTLINE + self.depth * dim::PER_DEPTH,
+                self.r.settings.seed,
+            );
+            outline::probes(&self.ray, radius, spin).any(|(o, d)| {
+                let hit = self.r.probe(o, d);
+                outline::differs(&centre, o, d, hit.as_ref())
+            })
+        };
         on as u32 as f32
     }
 }

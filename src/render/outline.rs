@@ -23,6 +23,15 @@ pub fn stencil_radius(width: f32) -> f32 {
     width * std::f32::consts::FRAC_1_SQRT_2
 }
 
+/// Probe distance of a pixel-centre stencil that sees what any sample's stencil of `radius`
+/// would: samples lie within half a pixel diagonal of the centre.
+pub fn gate_radius(radius: f32) -> f32 {
+    radius + std::f32::consts::FRAC_1_SQRT_2
+}
+
+/// Random-number dimension of the stencil rotation (shared with the shading context's).
+pub const SPIN_DIMENSION: u32 = 4 << 16;
+
 /// Normals closer than this cosine (about 45 degrees) are on the same side of a crease.
 pub const CREASE_COS: f32 = 0.7;
 

@@ -13,7 +13,7 @@ use crate::trace::{Accel, Hit, Ray};
 use crate::types::Type;
 
 use super::camera::{RasterCamera, RayDiff};
-use super::context::{Machines, SampleId, TraceContext};
+use super::context::{Machines, PixelProbes, Probe, SampleId, TraceContext};
 use super::film::{film_offset, Image, Layer};
 use super::lights::SceneLight;
 use super::outline::{self, ProbeHit};
@@ -315,17 +315,50 @@ impl<'a> Renderer<'a> {
     /// The closest hit of an outline probe.
     pub(crate) fn probe(&self, o: Vec3, d: Vec3) -> Option<ProbeHit> {
         let hit = self.accel.closest(&Ray::new(o, d))?;
+        Some(self.probe_hit(&hit, d))
+    }
+
+    /// The outline probes of sample `id`'s pixel at `radius` pixels: a stencil around the
+    /// pixel centre's camera ray, with a rotation hashed from the pixel.
+    pub(crate) fn pixel_probes<'c>(
+        &self,
+        cache: &'c mut PixelProbes,
+        id: SampleId,
+        radius: f32,
+    ) -> &'c [Option<Probe>; outline::PROBES as usize] {
+        cache.get(id.pixel, radius, || {
+            let (x, y) = id.raster;
+            let ray = self.camera.ray(x as f32 + 0.5, y as f32 + 0.5);
+            let spin = crate::trace::sampling::hash_rand(
+                id.pixel,
+                0,
+                outline::SPIN_DIMENSION,
+                self.settings.seed,
+            );
+            let mut it = outline::probes(&ray, radius, spin);
+            std::array::from_fn(|_| {
+                let (o, d) = it.next().unwrap_or((ray.origin, ray.dir));
+                Probe {
+                    o,
+                    d,
+                    hit: self.probe(o, d),
+                }
+            })
+        })
+    }
+
+    fn probe_hit(&self, hit: &Hit, d: Vec3) -> ProbeHit {
         let f = &self.frame;
         let [i0, i1, i2] = f.triangles[hit.triangle as usize].map(|i| i as usize);
         let n =
             (f.normals[i0] * (1.0 - hit.u - hit.v) + f.normals[i1] * hit.u + f.normals[i2] * hit.v)
                 .normalize_or(Vec3::Z);
         let ng = (f.positions[i1] - f.positions[i0]).cross(f.positions[i2] - f.positions[i0]);
-        Some(ProbeHit {
+        ProbeHit {
             t: hit.t,
             object: f.triangle_object[hit.triangle as usize],
             n: if ng.dot(d) > 0.0 { -n } else { n },
-        })
+        }
     }
 
     /// Traces `ray`; on a hit, runs the hit object's graph at `depth` and hands the context,
@@ -371,12 +404,26 @@ impl<'a> Renderer<'a> {
     ) -> Option<R> {
         // Width of the widest line any program asks for is not known before it runs; the
         // default width (1.5 px) is the stencil for background samples.
-        let spin =
-            crate::trace::sampling::hash_rand(id.pixel, id.sample, 4 << 16, self.settings.seed);
-        let best = outline::probes(ray, outline::stencil_radius(outline::DEFAULT_WIDTH), spin)
+        let radius = outline::stencil_radius(outline::DEFAULT_WIDTH);
+        // Most background pixels are far from any object: the pixel's shared stencil (wide
+        // enough to cover every sample's) misses everything and no sample probes on its own.
+        let near = {
+            let mut cache = machines.probes.borrow_mut();
+            let probes = self.pixel_probes(&mut cache, id, outline::gate_radius(radius));
+            probes.iter().flatten().any(|p| p.hit.is_some())
+        };
+        if !near {
+            return None;
+        }
+        let spin = crate::trace::sampling::hash_rand(
+            id.pixel,
+            id.sample,
+            outline::SPIN_DIMENSION,
+            self.settings.seed,
+        );
+        let (hit, o, d) = outline::probes(ray, radius, spin)
             .filter_map(|(o, d)| self.accel.closest(&Ray::new(o, d)).map(|h| (h, o, d)))
             .min_by(|a, b| a.0.t.total_cmp(&b.0.t))?;
-        let (hit, o, d) = best;
         let object = self.frame.triangle_object[hit.triangle as usize];
         let program = self.object_program[object as usize];
         if !self
