@@ -6,12 +6,14 @@
 //! Re-bless the still-life goldens (after an intended look change):
 //! `SHADETREE_BLESS=1 cargo test --test examples_render`; review them before committing.
 
+#[path = "support/golden.rs"]
+mod golden;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 const BIN: &str = env!("CARGO_BIN_EXE_shadetree");
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
-const THRESHOLD: f32 = 0.02;
 const TINY: [&str; 6] = ["--width", "48", "--height", "36", "--spp", "1"];
 
 /// Runs the CLI in `cwd` (the README's commands run from the repository root).
@@ -116,33 +118,7 @@ fn golden(case: &str, recipe: &str) {
     let mut args = vec!["render", recipe, "-o", got_s];
     args.extend(["--width", "96", "--height", "72", "--spp", "1", "--quiet"]);
     ok(&shadetree_in(root, &args));
-    if std::env::var_os("SHADETREE_BLESS").is_some() {
-        std::fs::create_dir_all(want.parent().unwrap()).unwrap();
-        std::fs::copy(&got, &want).unwrap();
-        return;
-    }
-    let a = image::open(&want)
-        .unwrap_or_else(|e| panic!("{}: {e} (bless with SHADETREE_BLESS=1)", want.display()))
-        .to_rgb8();
-    let b = image::open(&got).unwrap().to_rgb8();
-    assert_eq!(a.dimensions(), b.dimensions());
-    let (w, h) = a.dimensions();
-    let map = nv_flip::flip(
-        nv_flip::FlipImageRgb8::with_data(w, h, a.as_raw()),
-        nv_flip::FlipImageRgb8::with_data(w, h, b.as_raw()),
-        nv_flip::DEFAULT_PIXELS_PER_DEGREE,
-    );
-    let mean = nv_flip::FlipPool::from_image(&map).mean();
-    if mean > THRESHOLD {
-        let dir = want.parent().unwrap();
-        std::fs::copy(&got, dir.join(format!("{case}.actual.png"))).unwrap();
-        let vis = map.apply_color_lut(&nv_flip::magma_lut());
-        image::RgbImage::from_raw(w, h, vis.to_vec())
-            .unwrap()
-            .save(dir.join(format!("{case}.flip.png")))
-            .unwrap();
-        panic!("{case}: mean FLIP {mean} > {THRESHOLD}; see {case}.actual.png / {case}.flip.png");
-    }
+    golden::compare(case, &got, &want);
 }
 
 #[test]

@@ -7,12 +7,14 @@
 //! Re-bless after an intended look change: `SHADETREE_BLESS=1 cargo test --test style_golden`,
 //! then review the PNGs before committing.
 
+#[path = "support/golden.rs"]
+mod golden;
+
 use std::path::PathBuf;
 use std::process::Command;
 
 const BIN: &str = env!("CARGO_BIN_EXE_shadetree");
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
-const THRESHOLD: f32 = 0.02;
 
 fn golden(case: &str, graph: &str) {
     let dir = PathBuf::from(format!("{ROOT}/tests/style"));
@@ -28,31 +30,7 @@ fn golden(case: &str, graph: &str) {
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    if std::env::var_os("SHADETREE_BLESS").is_some() {
-        std::fs::copy(&got, &want).unwrap();
-        return;
-    }
-    let a = image::open(&want)
-        .unwrap_or_else(|e| panic!("{}: {e} (bless with SHADETREE_BLESS=1)", want.display()))
-        .to_rgb8();
-    let b = image::open(&got).unwrap().to_rgb8();
-    assert_eq!(a.dimensions(), b.dimensions());
-    let (w, h) = a.dimensions();
-    let map = nv_flip::flip(
-        nv_flip::FlipImageRgb8::with_data(w, h, a.as_raw()),
-        nv_flip::FlipImageRgb8::with_data(w, h, b.as_raw()),
-        nv_flip::DEFAULT_PIXELS_PER_DEGREE,
-    );
-    let mean = nv_flip::FlipPool::from_image(&map).mean();
-    if mean > THRESHOLD {
-        std::fs::copy(&got, dir.join(format!("{case}.actual.png"))).unwrap();
-        let vis = map.apply_color_lut(&nv_flip::magma_lut());
-        image::RgbImage::from_raw(w, h, vis.to_vec())
-            .unwrap()
-            .save(dir.join(format!("{case}.flip.png")))
-            .unwrap();
-        panic!("{case}: mean FLIP {mean} > {THRESHOLD}; see {case}.actual.png / {case}.flip.png");
-    }
+    golden::compare(case, &got, &want);
 }
 
 #[test]
