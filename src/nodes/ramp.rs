@@ -196,7 +196,7 @@ const RAMP_FIXED: usize = 8;
 fn build_ramp(args: &BuildArgs) -> Result<Box<dyn Kernel>, BuildError> {
     Ok(Box::new(RampKernel {
         lookup: Lookup::build(args, RAMP_FIXED, RAMP_INTERP)?,
-        balance: Balance::build(args, RAMP_BALANCE)?,
+        balance: Balance::build(args, RAMP_BALANCE, true)?,
     }))
 }
 
@@ -209,7 +209,7 @@ impl Kernel for RampKernel {
     fn eval(&self, f: &mut Frame<'_>) {
         let t = f.float(0);
         let c = self.lookup.eval(t, &mut |i| f.get(i)).truncate();
-        let (c, a) = self.balance.apply(f, c);
+        let (c, a) = self.balance.apply(f, c, 1.0);
         f.set_color(0, c);
         f.set_float(1, a);
     }
@@ -454,14 +454,21 @@ pub(crate) fn weighted_sum(
 
 /// Texture2d colour balance (NODES.md §2.6) over the six ports starting at `first`:
 /// colorGain, colorOffset, alphaGain, alphaOffset, invert, alphaIsLuminance.
+#[derive(Clone, Copy, Debug)]
 pub(crate) struct Balance {
-    first: usize,
+    pub(crate) first: usize,
     invert: bool,
     alpha_is_luminance: bool,
 }
 
 impl Balance {
-    pub(crate) fn build(args: &BuildArgs, first: usize) -> Result<Balance, BuildError> {
+    /// `alpha_is_luminance` is the switch's default (on for ramps, which have no alpha of
+    /// their own; off for file textures).
+    pub(crate) fn build(
+        args: &BuildArgs,
+        first: usize,
+        alpha_is_luminance: bool,
+    ) -> Result<Balance, BuildError> {
         let switch = |i: usize, default: bool| match args.consts[i] {
             None => Ok(default),
             Some(_) => args
@@ -471,13 +478,14 @@ impl Balance {
         Ok(Balance {
             first,
             invert: switch(first + 4, false)?,
-            alpha_is_luminance: switch(first + 5, true)?,
+            alpha_is_luminance: switch(first + 5, alpha_is_luminance)?,
         })
     }
 
-    /// The balanced colour and alpha of a looked-up colour.
-    pub(crate) fn apply(&self, f: &mut Frame<'_>, c: Vec3) -> (Vec3, f32) {
-        let (mut c, mut a) = (c, 1.0);
+    /// The balanced colour and alpha of a looked-up colour and alpha.
+    #[inline]
+    pub(crate) fn apply(&self, f: &mut Frame<'_>, c: Vec3, a: f32) -> (Vec3, f32) {
+        let (mut c, mut a) = (c, a);
         if self.invert {
             c = Vec3::ONE - c;
             a = 1.0 - a;

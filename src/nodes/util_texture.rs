@@ -135,51 +135,27 @@ pub(crate) fn const_vec3(
     }
 }
 
-/// Texture2d colour balance of a file texel (NODES.md §2.6, appleseed `maya_colorBalance`
-/// order) over the seven [`BALANCE_PORTS`] starting at input `first`.
+/// Texture2d colour balance of a file texel: Maya's `exposure` (`C * 2^exposure`, port
+/// `first + 6`), then the ramp's balance (NODES.md §2.6) over the seven [`BALANCE_PORTS`]
+/// starting at input `first`.
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct Balance {
-    first: usize,
-    invert: bool,
-    alpha_is_luminance: bool,
-}
+pub(crate) struct Balance(super::ramp::Balance);
 
 impl Balance {
     pub(crate) fn build(args: &BuildArgs, first: usize) -> Result<Balance, BuildError> {
-        let switch = |i: usize, default: bool| match args.consts[i] {
-            None => Ok(default),
-            Some(_) => args
-                .bool(i)
-                .ok_or_else(|| BuildError::at(i, "expected a constant true or false")),
-        };
-        Ok(Balance {
-            first,
-            invert: switch(first + 4, false)?,
-            alpha_is_luminance: switch(first + 5, false)?,
-        })
+        super::ramp::Balance::build(args, first, false).map(Balance)
     }
 
-    /// The balanced colour and alpha of a texel: exposure, invert, alphaIsLuminance, gains.
+    /// The balanced colour and alpha of a texel.
     #[inline]
     pub(crate) fn apply(&self, f: &mut Frame<'_>, texel: Vec4) -> (Vec3, f32) {
-        let mut c = texel.truncate();
-        let mut a = texel.w;
-        let exposure = f.float(self.first + 6);
-        if exposure != 0.0 {
-            c *= exposure.exp2();
-        }
-        if self.invert {
-            c = Vec3::ONE - c;
-            a = 1.0 - a;
-        }
-        if self.alpha_is_luminance {
-            a = lum_maya(c);
-        }
-        let gain = f.color(self.first);
-        let offset = f.color(self.first + 1);
-        let alpha_gain = f.float(self.first + 2);
-        let alpha_offset = f.float(self.first + 3);
-        (c * gain + offset, a * alpha_gain + alpha_offset)
+        let exposure = f.float(self.0.first + 6);
+        let c = if exposure != 0.0 {
+            texel.truncate() * exposure.exp2()
+        } else {
+            texel.truncate()
+        };
+        self.0.apply(f, c, texel.w)
     }
 }
 

@@ -139,7 +139,7 @@ fn build(args: &BuildArgs) -> Result<Box<dyn Kernel>, BuildError> {
     Ok(Box::new(UvRamp {
         ty,
         lookup: Lookup::build(args, FIXED, INTERP)?,
-        balance: Balance::build(args, BALANCE)?,
+        balance: Balance::build(args, BALANCE, true)?,
     }))
 }
 
@@ -221,7 +221,7 @@ impl Kernel for UvRamp {
             return;
         }
         let c: Vec3 = self.color(f, uv.x, uv.y).truncate();
-        let (c, a) = self.balance.apply(f, c);
+        let (c, a) = self.balance.apply(f, c, 1.0);
         f.set_color(0, c);
         f.set_float(1, a);
     }
