@@ -49,13 +49,7 @@ pub static IMAGE: NodeDef = NodeDef {
     summary: "Maya file texture: a PNG/JPEG/EXR sampled at a uv, with wrap, mip filter and colour balance",
     doc: DOC,
     inputs: &[
-        Port::new(
-            "file",
-            PortType::Fixed(Type::Texture),
-            Default::Required,
-            "the image file, relative to the .shade file",
-        )
-        .constant(),
+        util_texture::file_port("the image file, relative to the .shade file"),
         Port::new(
             "uv",
             PortType::Fixed(Type::Vec2),

@@ -74,13 +74,7 @@ pub static PROJECTION: NodeDef = NodeDef {
     summary: "Maya projection: planar, spherical, cylindrical, ball, cubic, triplanar or camera uvs for an image",
     doc: DOC,
     inputs: &[
-        Port::new(
-            "file",
-            PortType::Fixed(Type::Texture),
-            Default::Required,
-            "the image to project",
-        )
-        .constant(),
+        util_texture::file_port("the image to project"),
         Port::new(
             "point",
             PortType::Fixed(Type::Vec3),

@@ -55,13 +55,7 @@ pub static TRIPLANAR: NodeDef = NodeDef {
     summary: "one image projected along X, Y, Z and blended by the normal (no uvs needed)",
     doc: DOC,
     inputs: &[
-        Port::new(
-            "file",
-            PortType::Fixed(Type::Texture),
-            Default::Required,
-            "the image for all three planes",
-        )
-        .constant(),
+        util_texture::file_port("the image for all three planes"),
         Port::new(
             "position",
             PortType::Fixed(Type::Vec3),

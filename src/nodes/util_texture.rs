@@ -31,6 +31,17 @@ pub(crate) const FILTER: Port = Port::new(
 )
 .constant();
 
+/// The `file` port every sampling node starts with: a texture, constant, required.
+pub(crate) const fn file_port(doc: &'static str) -> Port {
+    Port::new(
+        "file",
+        PortType::Fixed(Type::Texture),
+        Default::Required,
+        doc,
+    )
+    .constant()
+}
+
 pub(crate) const fn wrap_port(name: &'static str, doc: &'static str) -> Port {
     Port::new(name, PortType::Enum(WRAPS), Default::Enum("periodic"), doc).constant()
 }
