@@ -179,7 +179,7 @@ fn main() {
     std::fs::create_dir_all(&dir).unwrap();
     let graph = dir.join("charcoal.shade");
     std::fs::write(&graph, CHARCOAL).unwrap();
-    let program = load_graph(Some(&graph), &[], BuildEnv::unrestricted()).unwrap();
+    let program = load_graph(Some(&graph), &[], &dir, BuildEnv::unrestricted()).unwrap();
     let settings = RenderSettings {
         width: 1920,
         height: 1080,

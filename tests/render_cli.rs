@@ -250,3 +250,125 @@ fn swatch_renders_a_graph() {
     assert!(o.status.success(), "{}", stderr(&o));
     assert_eq!(image::open(&out).unwrap().width(), 32);
 }
+
+/// One channel of a single-layer EXR, by name.
+fn exr_channel(img: &exr::prelude::FlatImage, name: &str) -> Vec<f32> {
+    let ch = img.layer_data[0]
+        .channel_data
+        .list
+        .iter()
+        .find(|c| c.name.to_string() == name)
+        .unwrap_or_else(|| panic!("no channel {name}"));
+    ch.sample_data.values_as_f32().collect()
+}
+
+/// Renders the time-lapse graph as a swatch EXR with extra flags; returns (Ci, S, F) of every
+/// pixel the sphere or the ground covers.
+fn timelapse_swatch(dir: &Path, name: &str, extra: &[&str]) -> Vec<([f32; 3], f32, f32)> {
+    let exr = dir.join(format!("{name}.exr"));
+    let mut args = vec![
+        "swatch".to_string(),
+        format!("{ROOT}/graphs/timelapse.shade"),
+        "--exr".into(),
+        exr.to_str().unwrap().into(),
+        "--width".into(),
+        "24".into(),
+        "--height".into(),
+        "24".into(),
+        "--spp".into(),
+        "1".into(),
+        "--aov".into(),
+        "objectid".into(),
+        "--quiet".into(),
+    ];
+    args.extend(extra.iter().map(|s| s.to_string()));
+    let o = Command::new(BIN).args(&args).output().unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let file = if exr.exists() {
+        exr
+    } else {
+        dir.join(name.replace("####", "0001") + ".exr")
+    };
+    let img = exr::prelude::read_all_flat_layers_from_file(&file).unwrap();
+    let (r, g, b) = (
+        exr_channel(&img, "R"),
+        exr_channel(&img, "G"),
+        exr_channel(&img, "B"),
+    );
+    let (s, f) = (exr_channel(&img, "sunlight.Y"), exr_channel(&img, "daytime.Y"));
+    let id = exr_channel(&img, "objectid.id");
+    (0..r.len())
+        .filter(|&i| id[i] >= 0.0)
+        .map(|i| ([r[i], g[i], b[i]], s[i], f[i]))
+        .collect()
+}
+
+/// P(S, F) of `timelapse.shade` with its default colours.
+fn bilinear(s: f32, f: f32) -> [f32; 3] {
+    let (t00, t01, t10, t11) = (
+        [0.3, 0.1, 0.3],
+        [0.2, 0.3, 0.6],
+        [1.0, 0.4, 0.1],
+        [0.9, 0.8, 0.5],
+    );
+    std::array::from_fn(|k| {
+        t00[k] * (1.0 - s) * (1.0 - f)
+            + t01[k] * (1.0 - s) * f
+            + t10[k] * s * (1.0 - f)
+            + t11[k] * s * f
+    })
+}
+
+fn assert_painted(px: &[([f32; 3], f32, f32)], daytime: f32) {
+    let mut sunlit = 0;
+    for (c, s, f) in px {
+        assert!((f - daytime).abs() < 1e-6, "F = {f}, want {daytime}");
+        let want = bilinear(*s, *f);
+        for k in 0..3 {
+            assert!((c[k] - want[k]).abs() < 1e-4, "Ci {c:?} for S {s}, F {f}: want {want:?}");
+        }
+        sunlit += (*s > 0.99) as usize;
+    }
+    assert!(sunlit > 0, "some pixels are in full sun");
+}
+
+#[test]
+fn swatch_time_moves_a_time_driven_graph_to_sunset() {
+    let dir = tempfile::tempdir().unwrap();
+    let noon = timelapse_swatch(dir.path(), "noon", &["--time", "0"]);
+    let sunset = timelapse_swatch(dir.path(), "sunset", &["--time", "10"]);
+    // duration = 10 s: F = 1 at noon and 0 at sunset, so sunlit pixels turn from T11 to T10.
+    assert_painted(&noon, 1.0);
+    assert_painted(&sunset, 0.0);
+    let full_sun = sunset.iter().find(|(_, s, _)| *s >= 1.0).unwrap();
+    assert_eq!(full_sun.0, [1.0, 0.4, 0.1]);
+}
+
+#[test]
+fn swatch_frames_render_a_sequence_at_frame_times() {
+    let dir = tempfile::tempdir().unwrap();
+    // Frame 1 at 0.1 fps is t = 10 s: sunset.
+    let px = timelapse_swatch(dir.path(), "f####", &["--frames", "1..1", "--fps", "0.1"]);
+    assert_painted(&px, 0.0);
+}
+
+#[test]
+fn flags_a_command_would_ignore_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("s.png");
+    let toon = format!("{ROOT}/graphs/toon.shade");
+    let o = out.to_str().unwrap();
+    for (extra, says) in [
+        (vec!["--graph", &toon], "--graph"),
+        (vec!["--camera", "0"], "--camera"),
+        (vec!["--time", "1", "--frames", "1..2"], "--time and --frames"),
+        (vec!["--aov", "depth"], "--exr"),
+    ] {
+        let mut args = vec!["swatch", &toon, "-o", o, "--quiet"];
+        args.extend(extra);
+        let r = shadetree(&args);
+        assert_eq!(r.status.code(), Some(2), "{args:?}");
+        assert!(stderr(&r).contains(says), "{}", stderr(&r));
+        assert!(!out.exists());
+    }
+}

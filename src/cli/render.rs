@@ -178,6 +178,11 @@ pub(crate) fn apply_flags(job: &mut Job, args: &RenderArgs) -> Result<(), u8> {
             Err(_) => CameraSelect::Name(c.clone()),
         });
     }
+    if args.frames.is_some() && args.time.is_some() {
+        return Err(usage(
+            "--time and --frames both set the scene time; give one (frame N is at N / fps seconds)",
+        ));
+    }
     if let Some(f) = &args.frames {
         job.frames = Some(
             parse_frames(f)
@@ -195,6 +200,9 @@ pub(crate) fn apply_flags(job: &mut Job, args: &RenderArgs) -> Result<(), u8> {
     }
     if args.exr.is_some() {
         job.exr = args.exr.clone();
+    }
+    if !args.aov.is_empty() && job.exr.is_none() {
+        return Err(usage("--aov layers are written to the EXR: add --exr OUT.exr"));
     }
     Ok(())
 }

@@ -31,6 +31,14 @@ pub fn swatch_scene() -> Scene {
 }
 
 pub fn run(graph: &Path, args: &RenderArgs) -> u8 {
+    if args.graph.is_some() {
+        eprintln!("error: swatch takes its graph as the FILE argument; --graph is not used here");
+        return 2;
+    }
+    if args.camera.is_some() {
+        eprintln!("error: the swatch scene has no cameras of its own; --camera is not used here");
+        return 2;
+    }
     let sets: Vec<(String, String)> = args
         .set
         .iter()
@@ -76,5 +84,5 @@ pub fn run(graph: &Path, args: &RenderArgs) -> u8 {
     if let Err(c) = apply_flags(&mut job, args) {
         return c;
     }
-    run_job(&job, None, args.quiet)
+    run_job(&job, args.time, args.quiet)
 }
