@@ -3,7 +3,7 @@
 
 use super::input::fail;
 use crate::synth::commands::{self, TextureSummary, ToneSetSummary};
-use crate::synth::KernelShape;
+use crate::synth::{sunset, KernelShape};
 use clap::{Subcommand, ValueEnum};
 use std::path::PathBuf;
 
@@ -39,6 +39,19 @@ pub enum Gen {
         size: u32,
         #[arg(long, default_value_t = 1)]
         seed: u32,
+    },
+    /// A sunset control painting from a noon one: hue/saturation/value shifts, each over the
+    /// region a mask selects (`--mask M.png --hue H --saturation S --value V`, repeatable; a
+    /// shift before any --mask covers the whole image)
+    Sunset {
+        /// The noon painting (PNG/JPEG)
+        input: PathBuf,
+        #[arg(short = 'o', long = "out", value_name = "OUT.png")]
+        output: PathBuf,
+        /// Shift groups, in order: --mask FILE, --hue DEGREES, --saturation S, --value V
+        /// (S and V scale by 1 + S, 1 + V)
+        #[arg(trailing_var_arg = true, allow_hyphen_values = true, num_args = 0..)]
+        shifts: Vec<String>,
     },
 }
 
@@ -93,6 +106,21 @@ pub fn gen(g: &Gen) -> u8 {
                 );
             }
         }),
+        Gen::Sunset {
+            input,
+            output,
+            shifts,
+        } => {
+            let shifts = match sunset::parse_shifts(shifts) {
+                Ok(s) => s,
+                Err(e) => {
+                    eprintln!("error: gen sunset: {e}");
+                    return 2;
+                }
+            };
+            sunset::gen_sunset(input, output, &shifts)
+                .map(|()| println!("wrote {} ({} shifts)", output.display(), shifts.len()))
+        }
     };
     match result {
         Ok(()) => 0,

@@ -67,4 +67,14 @@ pub enum SynthError {
         /// Closest mean reached.
         achieved: f32,
     },
+    /// A mask must cover the painting pixel for pixel.
+    #[error("mask {path} is {}x{} px but the painting is {}x{} px", got.0, got.1, want.0, want.1)]
+    SizeMismatch {
+        /// The mask.
+        path: PathBuf,
+        /// The mask's size.
+        got: (u32, u32),
+        /// The painting's size.
+        want: (u32, u32),
+    },
 }

@@ -20,6 +20,7 @@ pub mod filter;
 pub mod measure;
 pub mod noise;
 mod stroke;
+pub mod sunset;
 pub mod tam;
 pub mod tones;
 
