@@ -9,6 +9,7 @@ pub mod eval;
 pub mod graph;
 pub mod io;
 pub mod lang;
+pub mod math;
 pub mod nodes;
 pub mod render;
 pub mod scene;

@@ -301,7 +301,7 @@ fn parse_literal_raw(t: &str) -> Result<Value, String> {
             _ => return Err(format!("`{t}` is not a colour: write #rrggbb or #rgb")),
         }
         .map_err(|_| format!("`{t}` is not a colour: write #rrggbb or #rgb"))?;
-        let lin = |b: u8| crate::graph::build::srgb_byte_to_linear(b);
+        let lin = crate::math::color::srgb_byte_to_linear;
         return Ok(Value::Color(Vec3::new(
             lin(bytes[0]),
             lin(bytes[1]),

@@ -6,44 +6,9 @@
 //! graph uses ([`ServiceSet`]) so a render traces only those rays. A render backs the trait
 //! with the tracer; tests and `shadetree eval` back it with given values ([`GivenContext`]).
 
+pub use crate::math::shading::SpecularModel;
 use crate::types::{Type, Value};
 use glam::{Mat4, Vec2, Vec3, Vec4};
-
-/// A ray-traced shading quantity.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum Service {
-    Luminance,
-    Shadow,
-    Ao,
-    Reflect,
-    Outline,
-    Border,
-    Specular,
-}
-
-impl Service {
-    pub const ALL: [Service; 7] = [
-        Service::Luminance,
-        Service::Shadow,
-        Service::Ao,
-        Service::Reflect,
-        Service::Outline,
-        Service::Border,
-        Service::Specular,
-    ];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Service::Luminance => "luminance",
-            Service::Shadow => "shadow",
-            Service::Ao => "ao",
-            Service::Reflect => "reflect",
-            Service::Outline => "outline",
-            Service::Border => "border",
-            Service::Specular => "specular",
-        }
-    }
-}
 
 /// A set of [`Service`]s, as a bit mask.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
@@ -65,15 +30,6 @@ impl ServiceSet {
     pub fn iter(self) -> impl Iterator<Item = Service> {
         Service::ALL.into_iter().filter(move |s| self.contains(*s))
     }
-}
-
-/// Specular term used as a Barycentric parameter (NODES.md §13).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum SpecularModel {
-    Phong,
-    BlinnPhong,
-    /// Blinn (1977) Trowbridge-Reitz distribution; `exponent` is Maya's eccentricity.
-    Blinn,
 }
 
 /// Per-hit geometric quantities. World space unless named otherwise; camera space is Maya's
@@ -143,84 +99,141 @@ impl Default for Geom {
     }
 }
 
-/// The interface between a compiled graph and whoever shades: the tracer or given values.
-///
-/// Conventions: every "layer" parameter is 1 where its effect applies (`shadow` = fraction in
-/// shadow, `ao` = fraction occluded, `outline` = on a line), except `border`, which is the
-/// visibility of the eye light (1 = fully visible, NODES.md §15).
-pub trait ShadingContext {
-    fn geom(&self) -> &Geom;
-    /// Maya surfaceLuminance: `lumMaya` of the incident light, unclamped (NODES.md §11).
-    /// `light = None` sums every light.
-    fn luminance(&self, shadows: bool, light: Option<u32>) -> f32;
-    /// Fraction of the light(s) blocked at the hit (0 lit, 1 in full shadow).
-    fn shadow(&self, light: Option<u32>) -> f32;
-    /// Fraction of the hemisphere occluded within `radius` (cosine-weighted).
-    fn ao(&self, samples: u32, radius: f32) -> f32;
-    /// Colour of the mirror-reflected hit, shaded by its own graph.
-    fn reflect(&self) -> Vec3;
-    /// 1 on a silhouette, crease or object-boundary line of `width` pixels, else 0.
-    fn outline(&self, width: f32) -> f32;
-    /// Visibility of a disk light of `radius` at the eye (NODES.md §15).
-    fn border(&self, radius: f32, samples: u32) -> f32;
-    /// Strongest specular term over the lights (NODES.md §13), in [0, 1].
-    fn specular(&self, model: SpecularModel, exponent: f32) -> f32;
+/// Fetches a given value of a service from its register.
+trait GivenValue: Copy {
+    const TYPE: Type;
+    fn from_register(r: Vec4) -> Self;
 }
 
-/// A context of fixed values: `given luminance = 0.3` in a test, `--given` on the CLI.
-#[derive(Clone, Debug)]
-pub struct GivenContext {
-    pub geom: Geom,
-    pub luminance: f32,
-    pub shadow: f32,
-    pub ao: f32,
-    pub reflect: Vec3,
-    pub outline: f32,
-    pub border: f32,
-    pub specular: f32,
-}
-
-impl Default for GivenContext {
-    fn default() -> GivenContext {
-        GivenContext {
-            geom: Geom::default(),
-            luminance: 0.0,
-            shadow: 0.0,
-            ao: 0.0,
-            reflect: Vec3::ZERO,
-            outline: 0.0,
-            border: 1.0,
-            specular: 0.0,
-        }
+impl GivenValue for f32 {
+    const TYPE: Type = Type::Float;
+    fn from_register(r: Vec4) -> f32 {
+        r.x
     }
 }
 
-/// The names a `given` may set, their types and what they mean; the one list the checker, the
-/// CLI's `--given` and its help read.
-pub const GIVEN_KEYS: &[(&str, Type, &str)] = &[
+impl GivenValue for Vec3 {
+    const TYPE: Type = Type::Color;
+    fn from_register(r: Vec4) -> Vec3 {
+        r.truncate()
+    }
+}
+
+/// Declares the ray-traced services from one table (see its one use below): the [`Service`]
+/// enum and names, the [`ShadingContext`] methods, and the [`GivenContext`] field, default and
+/// `given` key of each.
+macro_rules! services {
     (
-        "luminance",
-        Type::Float,
-        "surface luminance of the lights (0 dark .. 1 lit, may exceed 1)",
-    ),
-    (
-        "shadow",
-        Type::Float,
-        "fraction in shadow (0 lit, 1 fully shadowed)",
-    ),
-    ("ao", Type::Float, "ambient occlusion (0 open, 1 occluded)"),
-    (
-        "reflect",
-        Type::Color,
-        "colour seen in the mirror direction",
-    ),
-    ("outline", Type::Float, "1 on an outline, 0 elsewhere"),
-    (
-        "border",
-        Type::Float,
-        "visibility of the eye light (1 visible)",
-    ),
-    ("specular", Type::Float, "specular term (0..1)"),
+        services {$(
+            $(#[$doc:meta])*
+            $variant:ident: fn $name:ident($($arg:ident: $argty:ty),*) -> $ty:ty,
+                given $default:expr, $given_doc:literal;
+        )*}
+        geometry [$($geom_key:tt)*]
+    ) => {
+        /// A ray-traced shading quantity.
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+        pub enum Service {
+            $($variant,)*
+        }
+
+        impl Service {
+            pub const ALL: [Service; [$(Service::$variant),*].len()] = [$(Service::$variant),*];
+
+            /// The service's name: its context method, its `given` key and its AOV name.
+            pub fn name(self) -> &'static str {
+                match self {
+                    $(Service::$variant => stringify!($name),)*
+                }
+            }
+        }
+
+        /// The interface between a compiled graph and whoever shades: the tracer or given
+        /// values.
+        ///
+        /// Conventions: every "layer" parameter is 1 where its effect applies (`shadow` =
+        /// fraction in shadow, `ao` = fraction occluded, `outline` = on a line), except
+        /// `border`, which is the visibility of the eye light (1 = fully visible, NODES.md
+        /// §15).
+        pub trait ShadingContext {
+            fn geom(&self) -> &Geom;
+            $($(#[$doc])* fn $name(&self, $($arg: $argty),*) -> $ty;)*
+        }
+
+        /// A context of fixed values: `given luminance = 0.3` in a test, `--given` on the CLI.
+        #[derive(Clone, Debug)]
+        pub struct GivenContext {
+            pub geom: Geom,
+            $(pub $name: $ty,)*
+        }
+
+        impl Default for GivenContext {
+            fn default() -> GivenContext {
+                GivenContext {
+                    geom: Geom::default(),
+                    $($name: $default,)*
+                }
+            }
+        }
+
+        /// The names a `given` may set, their types and what they mean; the one list the
+        /// checker, the CLI's `--given` and its help read.
+        pub const GIVEN_KEYS: &[(&str, Type, &str)] = &[
+            $((stringify!($name), <$ty as GivenValue>::TYPE, $given_doc),)*
+            $($geom_key)*
+        ];
+
+        impl GivenContext {
+            /// Sets the given value of the service called `name`; false if there is none.
+            fn set_service(&mut self, name: &str, r: Vec4) -> bool {
+                match name {
+                    $(stringify!($name) => self.$name = GivenValue::from_register(r),)*
+                    _ => return false,
+                }
+                true
+            }
+        }
+
+
+        impl ShadingContext for GivenContext {
+            fn geom(&self) -> &Geom {
+                &self.geom
+            }
+            $(fn $name(&self, $(_: $argty),*) -> $ty {
+                self.$name
+            })*
+        }
+    };
+}
+
+// The one table of ray-traced services. A new service is one entry here plus its
+// implementation in the renderer's tracing context (and its node file).
+services! {
+    services {
+        /// Maya surfaceLuminance: `lumMaya` of the incident light, unclamped (NODES.md §11).
+        /// `light = None` sums every light.
+        Luminance: fn luminance(shadows: bool, light: Option<u32>) -> f32,
+            given 0.0, "surface luminance of the lights (0 dark .. 1 lit, may exceed 1)";
+        /// Fraction of the light(s) blocked at the hit (0 lit, 1 in full shadow).
+        Shadow: fn shadow(light: Option<u32>) -> f32,
+            given 0.0, "fraction in shadow (0 lit, 1 fully shadowed)";
+        /// Fraction of the hemisphere occluded within `radius` (cosine-weighted).
+        Ao: fn ao(samples: u32, radius: f32) -> f32,
+            given 0.0, "ambient occlusion (0 open, 1 occluded)";
+        /// Colour of the mirror-reflected hit, shaded by its own graph.
+        Reflect: fn reflect() -> Vec3,
+            given Vec3::ZERO, "colour seen in the mirror direction";
+        /// 1 on a silhouette, crease or object-boundary line of `width` pixels, else 0.
+        Outline: fn outline(width: f32) -> f32,
+            given 0.0, "1 on an outline, 0 elsewhere";
+        /// Visibility of a disk light of `radius` at the eye (NODES.md §15).
+        Border: fn border(radius: f32, samples: u32) -> f32,
+            given 1.0, "visibility of the eye light (1 visible)";
+        /// Strongest specular term over the lights (NODES.md §13), in [0, 1].
+        Specular: fn specular(model: SpecularModel, exponent: f32) -> f32,
+            given 0.0, "specular term (0..1)";
+    }
+    geometry [
     ("facing", Type::Float, "facing ratio abs(N.V)"),
     ("uv", Type::Vec2, "surface uv (bottom-left origin)"),
     ("uv1", Type::Vec2, "second uv set"),
@@ -236,7 +249,8 @@ pub const GIVEN_KEYS: &[(&str, Type, &str)] = &[
     ("objectid", Type::Int, "object index"),
     ("vertexcolor", Type::Color, "vertex colour"),
     ("basecolor", Type::Color, "material base colour"),
-];
+    ]
+}
 
 impl GivenContext {
     /// Sets a named value; the error says what went wrong in the user's words.
@@ -248,15 +262,11 @@ impl GivenContext {
             .coerce(ty)
             .ok_or_else(|| format!("`{name}` takes a {ty}, not a {}", value.ty()))?;
         let r = v.to_register().expect("given keys are runtime types");
+        if self.set_service(name, r) {
+            return Ok(());
+        }
         let g = &mut self.geom;
         match name {
-            "luminance" => self.luminance = r.x,
-            "shadow" => self.shadow = r.x,
-            "ao" => self.ao = r.x,
-            "reflect" => self.reflect = r.truncate(),
-            "outline" => self.outline = r.x,
-            "border" => self.border = r.x,
-            "specular" => self.specular = r.x,
             "facing" => g.facing = r.x,
             "uv" => g.uv = Vec2::new(r.x, r.y),
             "uv1" => g.uv1 = Vec2::new(r.x, r.y),
@@ -275,32 +285,5 @@ impl GivenContext {
             _ => unreachable!("every GIVEN_KEYS entry is matched"),
         }
         Ok(())
-    }
-}
-
-impl ShadingContext for GivenContext {
-    fn geom(&self) -> &Geom {
-        &self.geom
-    }
-    fn luminance(&self, _shadows: bool, _light: Option<u32>) -> f32 {
-        self.luminance
-    }
-    fn shadow(&self, _light: Option<u32>) -> f32 {
-        self.shadow
-    }
-    fn ao(&self, _samples: u32, _radius: f32) -> f32 {
-        self.ao
-    }
-    fn reflect(&self) -> Vec3 {
-        self.reflect
-    }
-    fn outline(&self, _width: f32) -> f32 {
-        self.outline
-    }
-    fn border(&self, _radius: f32, _samples: u32) -> f32 {
-        self.border
-    }
-    fn specular(&self, _model: SpecularModel, _exponent: f32) -> f32 {
-        self.specular
     }
 }

@@ -1,8 +1,66 @@
-//! The interface every node implements to run inside a [`Program`](super::Program).
+//! The interface every node implements to run inside a [`Program`](super::Program), and the
+//! code it runs over: instructions, their argument table and lazy blocks ([`Code`]). A frame
+//! runs a lazy input's block through [`Code`] alone, so this file needs nothing of the
+//! program that owns the code.
 
 use super::context::ShadingContext;
-use super::program::{Arg, Program, NO_BLOCK};
 use glam::{Vec2, Vec3, Vec4};
+use std::ops::Range;
+
+/// Marks an input with no block to run (its value is computed before its consumer).
+pub const NO_BLOCK: u32 = u32::MAX;
+
+/// Where an instruction reads one input: a register, and the block to run first, if lazy.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Arg {
+    pub reg: u32,
+    pub block: u32,
+}
+
+pub struct Instr {
+    pub kernel: Box<dyn Kernel>,
+    /// Range into the argument table ([`Code::args`]).
+    pub args: Range<u32>,
+    /// First output register; a node's outputs are consecutive.
+    pub out: u32,
+    /// The registry name of the node, for profiling and debugging.
+    pub node: &'static str,
+}
+
+/// A view of compiled code: the instructions, the argument table they index and the
+/// instruction ranges of the blocks (block 0 is the main body).
+#[derive(Clone, Copy)]
+pub struct Code<'a> {
+    pub instrs: &'a [Instr],
+    pub args: &'a [Arg],
+    pub blocks: &'a [Range<u32>],
+}
+
+impl Code<'_> {
+    /// Code with no instructions (the frame of a single kernel run on its own).
+    pub const EMPTY: Code<'static> = Code {
+        instrs: &[],
+        args: &[],
+        blocks: &[],
+    };
+
+    /// Runs one block's instructions in order.
+    pub(crate) fn run_block(self, block: u32, regs: &mut [Vec4], ctx: &dyn ShadingContext) {
+        let range = self.blocks[block as usize].clone();
+        let mut frame = Frame {
+            code: self,
+            regs,
+            ctx,
+            args: &[],
+            out: 0,
+        };
+        for instr in &self.instrs[range.start as usize..range.end as usize] {
+            frame.args = &self.args[instr.args.start as usize..instr.args.end as usize];
+            frame.out = instr.out as usize;
+            instr.kernel.eval(&mut frame);
+        }
+    }
+}
 
 /// A node's compiled evaluation: built once per graph (with its constant inputs baked in),
 /// run once per hit. Implementations must not allocate in `eval`.
@@ -13,7 +71,7 @@ pub trait Kernel: Send + Sync {
 /// What one instruction sees while it runs: its inputs (in the order of the node's ports,
 /// variadic entries flattened after the fixed ports), its outputs and the shading context.
 pub struct Frame<'a> {
-    pub(crate) program: &'a Program,
+    pub(crate) code: Code<'a>,
     pub(crate) regs: &'a mut [Vec4],
     pub(crate) ctx: &'a dyn ShadingContext,
     pub(crate) args: &'a [Arg],
@@ -23,14 +81,14 @@ pub struct Frame<'a> {
 impl<'a> Frame<'a> {
     /// Builds a frame over a caller-owned register file (used by constant folding and tests).
     pub fn new(
-        program: &'a Program,
+        code: Code<'a>,
         regs: &'a mut [Vec4],
         ctx: &'a dyn ShadingContext,
         args: &'a [Arg],
         out: usize,
     ) -> Frame<'a> {
         Frame {
-            program,
+            code,
             regs,
             ctx,
             args,
@@ -54,7 +112,7 @@ impl<'a> Frame<'a> {
     pub fn get(&mut self, i: usize) -> Vec4 {
         let a = self.args[i];
         if a.block != NO_BLOCK {
-            self.program.run_block(a.block, self.regs, self.ctx);
+            self.code.run_block(a.block, self.regs, self.ctx);
         }
         self.regs[a.reg as usize]
     }

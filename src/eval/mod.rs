@@ -8,5 +8,5 @@ pub mod kernel;
 pub mod program;
 
 pub use context::{Geom, GivenContext, Service, ServiceSet, ShadingContext, SpecularModel};
-pub use kernel::{Frame, Kernel};
-pub use program::{Arg, Instr, Machine, Program, ProgramOutput, NO_BLOCK};
+pub use kernel::{Arg, Code, Frame, Instr, Kernel, NO_BLOCK};
+pub use program::{Machine, Program, ProgramOutput};

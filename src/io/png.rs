@@ -6,7 +6,7 @@ use image::codecs::png::PngEncoder;
 use image::{ExtendedColorType, ImageEncoder};
 
 use super::{write_atomic, IoError};
-use crate::texture::linear_to_srgb;
+use crate::math::color::linear_to_srgb;
 
 /// Channel layout of the bytes given to [`write_png8`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]

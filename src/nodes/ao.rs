@@ -1,5 +1,6 @@
 //! `ao(samples, radius)`: ambient occlusion as a shading parameter. Reference text: [`DOC`].
 
+use super::ports::ports;
 use super::util_ports::{positive, sample_count};
 use super::{BuildArgs, BuildError, Default, NodeDef, Output, Port, PortType};
 use crate::eval::{Frame, Kernel, Service};
@@ -18,28 +19,33 @@ face-forwarded normal), `radius` (float, default 0.25,
 Edge case (shadetree choice): `samples: 0` gives 0 (nothing is known to occlude) without
 tracing. In tests: `given ao = ...`.";
 
-pub static AO: NodeDef = NodeDef {
-    name: "ao",
-    aliases: &["ambientOcclusion"],
-    category: "context",
-    summary: "ambient occlusion (0 open, 1 occluded)",
-    doc: DOC,
-    inputs: &[
-        Port::new(
+ports! {
+    /// The inputs of `ao`.
+    struct Ao {
+        SAMPLES = Port::new(
             "samples",
             PortType::Fixed(Type::Int),
             Default::Int(8),
             "rays per hit (0..4096)",
         )
         .constant(),
-        Port::new(
+        RADIUS = Port::new(
             "radius",
             PortType::Fixed(Type::Float),
             Default::Float(0.25),
             "farthest occluder that counts, world units (> 0)",
         )
         .constant(),
-    ],
+    }
+}
+
+pub static AO: NodeDef = NodeDef {
+    name: "ao",
+    aliases: &["ambientOcclusion"],
+    category: "context",
+    summary: "ambient occlusion (0 open, 1 occluded)",
+    doc: DOC,
+    inputs: &Ao::PORTS,
     variadic: None,
     outputs: &[Output {
         name: "out",
@@ -49,19 +55,19 @@ pub static AO: NodeDef = NodeDef {
     services: &[Service::Ao],
     context: true,
     build: |args: &BuildArgs| -> Result<Box<dyn Kernel>, BuildError> {
-        Ok(Box::new(Ao {
-            samples: sample_count(args, 0)?,
-            radius: positive(args, 1, "radius")?,
+        Ok(Box::new(AoKernel {
+            samples: sample_count(args, Ao::SAMPLES)?,
+            radius: positive(args, Ao::RADIUS, "radius")?,
         }))
     },
 };
 
-struct Ao {
+struct AoKernel {
     samples: u32,
     radius: f32,
 }
 
-impl Kernel for Ao {
+impl Kernel for AoKernel {
     fn eval(&self, f: &mut Frame<'_>) {
         let a = if self.samples == 0 {
             0.0
@@ -76,7 +82,7 @@ impl Kernel for Ao {
 mod tests {
     use crate::eval::GivenContext;
     use crate::nodes::testing::{close, eval_in, f};
-    use crate::nodes::util_test::{build_error, eval_probe};
+    use crate::nodes::testing::{build_error, eval_probe};
     use crate::types::Value;
 
     #[test]

@@ -1,7 +1,8 @@
 //! `bezier` — a Bernstein (Bézier) curve of any degree over control values or images
 //! (NODES.md §3.1). Reference: [`DOC`].
 
-use super::ramp::unit;
+use super::ports::ports;
+use super::lookup::unit;
 use super::{
     BuildArgs, BuildError, Default, NodeDef, Output, Port, PortType, Variadic, VariadicSyntax,
 };
@@ -30,18 +31,25 @@ last (the others have zero weight there).";
 /// graph is built (use `bspline` for long control lists).
 const MAX_CONTROLS: usize = 64;
 
+ports! {
+    /// The inputs of `bezier`.
+    struct Bezier {
+        T = Port::new(
+            "t",
+            PortType::Fixed(Type::Float),
+            Default::Required,
+            "curve parameter, clamped to [0, 1]; NaN reads as 0",
+        ),
+    }
+}
+
 pub static BEZIER: NodeDef = NodeDef {
     name: "bezier",
     aliases: &[],
     category: "barycentric",
     summary: "Bezier (Bernstein) curve of any degree over controls, by de Casteljau",
     doc: DOC,
-    inputs: &[Port::new(
-        "t",
-        PortType::Fixed(Type::Float),
-        Default::Required,
-        "curve parameter, clamped to [0, 1]; NaN reads as 0",
-    )],
+    inputs: &Bezier::PORTS,
     variadic: Some(Variadic {
         name: "controls",
         syntax: VariadicSyntax::Positional,
@@ -66,11 +74,11 @@ pub static BEZIER: NodeDef = NodeDef {
 
 fn build(args: &BuildArgs) -> Result<Box<dyn Kernel>, BuildError> {
     if args.entries == 0 {
-        return Err(BuildError::at(0, "bezier needs at least one control"));
+        return Err(BuildError::at(Bezier::T, "bezier needs at least one control"));
     }
     if args.entries > MAX_CONTROLS {
         return Err(BuildError::at(
-            1 + MAX_CONTROLS,
+            Bezier::COUNT + MAX_CONTROLS,
             format!(
                 "bezier takes at most {MAX_CONTROLS} controls, got {}",
                 args.entries
@@ -78,33 +86,33 @@ fn build(args: &BuildArgs) -> Result<Box<dyn Kernel>, BuildError> {
         )
         .hint("a long control list is better served by bspline(t, ..., degree: 3)"));
     }
-    Ok(Box::new(Bezier {
+    Ok(Box::new(BezierKernel {
         controls: args.entries,
     }))
 }
 
-struct Bezier {
+struct BezierKernel {
     controls: usize,
 }
 
-impl Kernel for Bezier {
+impl Kernel for BezierKernel {
     fn eval(&self, f: &mut Frame<'_>) {
-        let t = unit(f.float(0));
+        let t = unit(f.float(Bezier::T));
         let n = self.controls;
         // Only an end control has non-zero weight at an end of the curve.
         if t == 0.0 || n == 1 {
-            let c = f.get(1);
+            let c = f.get(Bezier::COUNT);
             f.set(0, c);
             return;
         }
         if t == 1.0 {
-            let c = f.get(n);
+            let c = f.get(Bezier::COUNT + n - 1);
             f.set(0, c);
             return;
         }
         let mut c = [Vec4::ZERO; MAX_CONTROLS];
         for (i, slot) in c.iter_mut().enumerate().take(n) {
-            *slot = f.get(1 + i);
+            *slot = f.get(Bezier::COUNT + i);
         }
         for level in (1..n).rev() {
             for i in 0..level {
@@ -118,7 +126,7 @@ impl Kernel for Bezier {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::nodes::lazy_probe::{self, Input};
+    use crate::nodes::testing::{counted, Input};
     use crate::nodes::testing::{c, close, close3, eval, f};
     use glam::Vec3;
 
@@ -196,7 +204,7 @@ mod tests {
         let run = |t| {
             let mut inputs = vec![Input::Value(f(t))];
             inputs.extend((0..4).map(|i| Input::Counted(f(i as f32))));
-            lazy_probe::run(&BEZIER, &inputs, 4, Type::Float)
+            counted(&BEZIER, &inputs, 4, Type::Float)
         };
         let (out, runs) = run(0.0);
         assert_eq!((out[0].x, runs), (0.0, vec![1, 0, 0, 0]));

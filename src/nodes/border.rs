@@ -1,6 +1,7 @@
 //! `border(radius, samples)`: O'Keeffe border, the visibility of a disk light at the eye
 //! (NODES.md §15). Reference text: [`DOC`].
 
+use super::ports::ports;
 use super::util_ports::{positive, sample_count};
 use super::{BuildArgs, BuildError, Default, NodeDef, Output, Port, PortType};
 use crate::eval::{Frame, Kernel, Service};
@@ -25,28 +26,33 @@ Output `out` (float, in [0, 1]).
 Edge case: `samples: 0` gives 1 (NODES.md §15) without tracing. In tests: `given border = ...`
 (default 1).";
 
-pub static BORDER: NodeDef = NodeDef {
-    name: "border",
-    aliases: &[],
-    category: "context",
-    summary: "visibility of a disk light at the eye (O'Keeffe border; 1 visible)",
-    doc: DOC,
-    inputs: &[
-        Port::new(
+ports! {
+    /// The inputs of `border`.
+    struct Border {
+        RADIUS = Port::new(
             "radius",
             PortType::Fixed(Type::Float),
             Default::Float(0.05),
             "disk radius in world units (> 0)",
         )
         .constant(),
-        Port::new(
+        SAMPLES = Port::new(
             "samples",
             PortType::Fixed(Type::Int),
             Default::Int(16),
             "shadow rays per hit (0..4096)",
         )
         .constant(),
-    ],
+    }
+}
+
+pub static BORDER: NodeDef = NodeDef {
+    name: "border",
+    aliases: &[],
+    category: "context",
+    summary: "visibility of a disk light at the eye (O'Keeffe border; 1 visible)",
+    doc: DOC,
+    inputs: &Border::PORTS,
     variadic: None,
     outputs: &[Output {
         name: "out",
@@ -56,19 +62,19 @@ pub static BORDER: NodeDef = NodeDef {
     services: &[Service::Border],
     context: true,
     build: |args: &BuildArgs| -> Result<Box<dyn Kernel>, BuildError> {
-        Ok(Box::new(Border {
-            radius: positive(args, 0, "radius")?,
-            samples: sample_count(args, 1)?,
+        Ok(Box::new(BorderKernel {
+            radius: positive(args, Border::RADIUS, "radius")?,
+            samples: sample_count(args, Border::SAMPLES)?,
         }))
     },
 };
 
-struct Border {
+struct BorderKernel {
     radius: f32,
     samples: u32,
 }
 
-impl Kernel for Border {
+impl Kernel for BorderKernel {
     fn eval(&self, f: &mut Frame<'_>) {
         let b = if self.samples == 0 {
             1.0
@@ -83,7 +89,7 @@ impl Kernel for Border {
 mod tests {
     use crate::eval::GivenContext;
     use crate::nodes::testing::{close, eval_in, f};
-    use crate::nodes::util_test::{build_error, eval_probe};
+    use crate::nodes::testing::{build_error, eval_probe};
     use crate::types::Value;
 
     #[test]

@@ -1,7 +1,8 @@
 //! `bspline` — an open-uniform (clamped) B-spline of any degree over control values or images
 //! (NODES.md §3.2(a)). Reference: [`DOC`].
 
-use super::ramp::unit;
+use super::ports::ports;
+use super::lookup::unit;
 use super::{
     BuildArgs, BuildError, Default, NodeDef, Output, Port, PortType, Variadic, VariadicSyntax,
 };
@@ -29,7 +30,26 @@ Only the p+1 controls whose basis function is non-zero at t are computed (fewer 
 
 /// Largest degree (the basis scratch lives on the stack).
 const MAX_DEGREE: usize = 32;
-const CONTROLS: usize = 2;
+
+
+ports! {
+    /// The inputs of `bspline`.
+    struct Bspline {
+        T = Port::new(
+            "t",
+            PortType::Fixed(Type::Float),
+            Default::Required,
+            "curve parameter, clamped to [0, 1]; NaN reads as 0",
+        ),
+        DEGREE = Port::new(
+            "degree",
+            PortType::Fixed(Type::Int),
+            Default::Int(3),
+            "polynomial degree p, below the number of controls",
+        )
+        .constant(),
+    }
+}
 
 pub static BSPLINE: NodeDef = NodeDef {
     name: "bspline",
@@ -37,21 +57,7 @@ pub static BSPLINE: NodeDef = NodeDef {
     category: "barycentric",
     summary: "open-uniform B-spline of any degree over controls (Cox-de Boor)",
     doc: DOC,
-    inputs: &[
-        Port::new(
-            "t",
-            PortType::Fixed(Type::Float),
-            Default::Required,
-            "curve parameter, clamped to [0, 1]; NaN reads as 0",
-        ),
-        Port::new(
-            "degree",
-            PortType::Fixed(Type::Int),
-            Default::Int(3),
-            "polynomial degree p, below the number of controls",
-        )
-        .constant(),
-    ],
+    inputs: &Bspline::PORTS,
     variadic: Some(Variadic {
         name: "controls",
         syntax: VariadicSyntax::Positional,
@@ -76,17 +82,17 @@ pub static BSPLINE: NodeDef = NodeDef {
 
 fn build(args: &BuildArgs) -> Result<Box<dyn Kernel>, BuildError> {
     let m = args.entries;
-    let p = args.int(1).unwrap_or(3);
+    let p = args.int(Bspline::DEGREE).unwrap_or(3);
     if p < 0 || p as usize > MAX_DEGREE {
         return Err(BuildError::at(
-            1,
+            Bspline::DEGREE,
             format!("degree {p} is outside 0..={MAX_DEGREE}"),
         ));
     }
     let p = p as usize;
     if p >= m {
         return Err(BuildError::at(
-            1,
+            Bspline::DEGREE,
             format!(
                 "a degree-{p} B-spline needs at least {} controls, got {m}",
                 p + 1
@@ -149,10 +155,10 @@ impl BSpline {
 
 impl Kernel for BSpline {
     fn eval(&self, f: &mut Frame<'_>) {
-        let t = unit(f.float(0));
+        let t = unit(f.float(Bspline::T));
         let mut n = [0.0f32; MAX_DEGREE + 1];
         let k = self.basis(t, &mut n);
-        let first = CONTROLS + k - self.degree;
+        let first = Bspline::COUNT + k - self.degree;
         let mut acc = Vec4::ZERO;
         for (i, &w) in n.iter().enumerate().take(self.degree + 1) {
             if w != 0.0 {
@@ -166,7 +172,7 @@ impl Kernel for BSpline {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::nodes::lazy_probe::{self, Input};
+    use crate::nodes::testing::{counted, Input};
     use crate::nodes::testing::{close, eval, f};
     use crate::types::Value;
 
@@ -260,7 +266,7 @@ mod tests {
         let run = |t: f32, p: i64| {
             let mut inputs = vec![Input::Value(f(t)), Input::Value(Value::Int(p))];
             inputs.extend((0..6).map(|i| Input::Counted(f(i as f32))));
-            lazy_probe::run(&BSPLINE, &inputs, 6, Type::Float).1
+            counted(&BSPLINE, &inputs, 6, Type::Float).1
         };
         assert_eq!(run(0.3, 1), vec![0, 1, 1, 0, 0, 0]);
         assert_eq!(run(0.5, 3), vec![0, 1, 1, 1, 1, 0]);

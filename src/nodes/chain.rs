@@ -1,7 +1,8 @@
 //! `chain` — the higher-dimensional sequential Barycentric chain of the O'Keeffe paintings
 //! (NODES.md §3.4). Reference: [`DOC`].
 
-use super::ramp::unit;
+use super::ports::ports;
+use super::lookup::unit;
 use super::{
     BuildArgs, BuildError, Default, NodeDef, Output, Port, PortType, Variadic, VariadicSyntax,
 };
@@ -22,37 +23,49 @@ colours (the widest wins); output `out`. No terms returns `x0`.
 Work skipped: a term with s = 0 does not compute its `x`; the last term with s = 1 hides
 everything before it, so neither `x0` nor the earlier terms' values are computed.";
 
+ports! {
+    /// The inputs of `chain`.
+    struct Chain {
+        X0 = Port::new(
+            "x0",
+            PortType::Generic,
+            Default::Required,
+            "the base (Y_0), computed only if no later term fully covers it",
+        )
+        .lazy(),
+    }
+}
+
+ports! {
+    /// The fields of one `term(x, s)`.
+    struct Term {
+        X = Port::new(
+            "x",
+            PortType::Generic,
+            Default::Required,
+            "the term's value, computed only where s > 0",
+        )
+        .lazy(),
+        S = Port::new(
+            "s",
+            PortType::Fixed(Type::Float),
+            Default::Required,
+            "how much of x covers the chain so far, clamped to [0, 1]",
+        ),
+    }
+}
+
 pub static CHAIN: NodeDef = NodeDef {
     name: "chain",
     aliases: &[],
     category: "barycentric",
     summary: "sequential Barycentric chain: Y_k = lerp(Y_k-1, X_k, s_k)",
     doc: DOC,
-    inputs: &[Port::new(
-        "x0",
-        PortType::Generic,
-        Default::Required,
-        "the base (Y_0), computed only if no later term fully covers it",
-    )
-    .lazy()],
+    inputs: &Chain::PORTS,
     variadic: Some(Variadic {
         name: "terms",
         syntax: VariadicSyntax::Record("term"),
-        fields: &[
-            Port::new(
-                "x",
-                PortType::Generic,
-                Default::Required,
-                "the term's value, computed only where s > 0",
-            )
-            .lazy(),
-            Port::new(
-                "s",
-                PortType::Fixed(Type::Float),
-                Default::Required,
-                "how much of x covers the chain so far, clamped to [0, 1]",
-            ),
-        ],
+        fields: &Term::PORTS,
         min: 0,
     }),
     outputs: &[Output {
@@ -66,24 +79,24 @@ pub static CHAIN: NodeDef = NodeDef {
 };
 
 fn build(args: &BuildArgs) -> Result<Box<dyn Kernel>, BuildError> {
-    Ok(Box::new(Chain {
+    Ok(Box::new(ChainKernel {
         terms: args.entries,
     }))
 }
 
-struct Chain {
+struct ChainKernel {
     terms: usize,
 }
 
 /// Input indices of term k's value and weight.
 fn x(k: usize) -> usize {
-    1 + 2 * k
+    Chain::COUNT + Term::COUNT * k + Term::X
 }
 fn s(k: usize) -> usize {
-    2 + 2 * k
+    Chain::COUNT + Term::COUNT * k + Term::S
 }
 
-impl Kernel for Chain {
+impl Kernel for ChainKernel {
     fn eval(&self, f: &mut Frame<'_>) {
         // Start at the last fully opaque term: nothing before it shows.
         let start = (0..self.terms)
@@ -91,7 +104,7 @@ impl Kernel for Chain {
             .find(|&k| unit(f.float(s(k))) >= 1.0)
             .map_or(0, |k| k + 1);
         let mut y = if start == 0 {
-            f.get(0)
+            f.get(Chain::X0)
         } else {
             f.get(x(start - 1))
         };
@@ -109,7 +122,7 @@ impl Kernel for Chain {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::nodes::lazy_probe::{self, Input};
+    use crate::nodes::testing::{counted, Input};
     use crate::nodes::testing::{c, close, close3, eval, f};
     use glam::Vec3;
 
@@ -149,7 +162,7 @@ mod tests {
             for (k, sk) in s.iter().enumerate() {
                 inputs.extend([Input::Counted(f(k as f32 + 1.0)), Input::Value(f(*sk))]);
             }
-            lazy_probe::run(&CHAIN, &inputs, 3, Type::Float)
+            counted(&CHAIN, &inputs, 3, Type::Float)
         };
         // Counted inputs in order: x0, x1, x2, x3.
         let (out, runs) = run([0.0, 0.5, 0.0]);

@@ -1,6 +1,7 @@
 //! `clamp(x, lo, hi)` and `saturate(x)`: MaterialX `clamp`, Maya `clamp` utility (per channel).
 //! Reference text: [`CLAMP_DOC`], [`SATURATE_DOC`].
 
+use super::ports::ports;
 use super::{BuildArgs, BuildError, Default, NodeDef, Output, Port, PortType};
 use crate::eval::{Frame, Kernel};
 use crate::types::Type;
@@ -34,23 +35,28 @@ const OUT: &[Output] = &[Output {
     doc: "x limited to the range",
 }];
 
+ports! {
+    /// The inputs of `clamp`.
+    struct Clamp {
+        X = Port::new("x", G, Default::Required, "the value to limit"),
+        LO = Port::new("lo", G, Default::Float(0.0), "lower bound"),
+        HI = Port::new("hi", G, Default::Float(1.0), "upper bound"),
+    }
+}
+
 pub static CLAMP: NodeDef = NodeDef {
     name: "clamp",
     aliases: &[],
     category: "math",
     summary: "min(max(x, lo), hi), component-wise",
     doc: CLAMP_DOC,
-    inputs: &[
-        Port::new("x", G, Default::Required, "the value to limit"),
-        Port::new("lo", G, Default::Float(0.0), "lower bound"),
-        Port::new("hi", G, Default::Float(1.0), "upper bound"),
-    ],
+    inputs: &Clamp::PORTS,
     variadic: None,
     outputs: OUT,
     services: &[],
     context: false,
     build: |args: &BuildArgs| -> Result<Box<dyn Kernel>, BuildError> {
-        Ok(Box::new(Clamp {
+        Ok(Box::new(ClampKernel {
             footprint: args.generic == Type::Vec2,
         }))
     },
@@ -90,13 +96,13 @@ fn keep_footprint(footprint: bool, x: Vec4, mut r: Vec4) -> Vec4 {
     r
 }
 
-struct Clamp {
+struct ClampKernel {
     footprint: bool,
 }
 
-impl Kernel for Clamp {
+impl Kernel for ClampKernel {
     fn eval(&self, f: &mut Frame<'_>) {
-        let (x, lo, hi) = (f.get(0), f.get(1), f.get(2));
+        let (x, lo, hi) = (f.get(Clamp::X), f.get(Clamp::LO), f.get(Clamp::HI));
         f.set(0, keep_footprint(self.footprint, x, clamp4(x, lo, hi)));
     }
 }
@@ -116,7 +122,7 @@ impl Kernel for Saturate {
 #[cfg(test)]
 mod tests {
     use crate::nodes::testing::{c, close, close3, eval, f};
-    use crate::nodes::util_test::run_regs;
+    use crate::nodes::testing::run_regs;
     use crate::types::Type;
     use glam::{Vec3, Vec4};
 

@@ -3,6 +3,7 @@
 //! Hue/Saturation node). References: [`RGB_TO_HSV_DOC`], [`HSV_TO_RGB_DOC`],
 //! [`HSV_ADJUST_DOC`]; the shared conversion is [`rgb_to_hsv`] / [`hsv_to_rgb`].
 
+use super::ports::ports;
 use super::{BuildArgs, BuildError, Default, NodeDef, Output, Port, PortType};
 use crate::eval::{Frame, Kernel};
 use crate::types::Type;
@@ -108,28 +109,33 @@ pub static HSV_TO_RGB: NodeDef = NodeDef {
     build: build_to_rgb,
 };
 
+ports! {
+    /// The inputs of `hsvAdjust`.
+    struct HsvAdjust {
+        COLOR = Port::new("color", C, Default::Required, "the colour to adjust"),
+        HUE = Port::new(
+            "hue",
+            F,
+            Default::Float(0.0),
+            "degrees added to the hue (wraps)",
+        ),
+        SATURATION = Port::new(
+            "saturation",
+            F,
+            Default::Float(1.0),
+            "multiplies the saturation (result clamped to [0, 1])",
+        ),
+        VALUE = Port::new("value", F, Default::Float(1.0), "multiplies the value"),
+    }
+}
+
 pub static HSV_ADJUST: NodeDef = NodeDef {
     name: "hsvAdjust",
     aliases: &[],
     category: "color",
     summary: "shift hue (degrees), scale saturation and value of a colour",
     doc: HSV_ADJUST_DOC,
-    inputs: &[
-        Port::new("color", C, Default::Required, "the colour to adjust"),
-        Port::new(
-            "hue",
-            F,
-            Default::Float(0.0),
-            "degrees added to the hue (wraps)",
-        ),
-        Port::new(
-            "saturation",
-            F,
-            Default::Float(1.0),
-            "multiplies the saturation (result clamped to [0, 1])",
-        ),
-        Port::new("value", F, Default::Float(1.0), "multiplies the value"),
-    ],
+    inputs: &HsvAdjust::PORTS,
     variadic: None,
     outputs: &[Output {
         name: "outColor",
@@ -215,8 +221,12 @@ struct Adjust;
 
 impl Kernel for Adjust {
     fn eval(&self, f: &mut Frame<'_>) {
-        let c = f.color(0);
-        let (hue, sat, val) = (f.float(1), f.float(2), f.float(3));
+        let c = f.color(HsvAdjust::COLOR);
+        let (hue, sat, val) = (
+            f.float(HsvAdjust::HUE),
+            f.float(HsvAdjust::SATURATION),
+            f.float(HsvAdjust::VALUE),
+        );
         let hsv = rgb_to_hsv(c);
         let s = (hsv.y * sat).clamp(0.0, 1.0);
         f.set_color(0, hsv_to_rgb(Vec3::new(hsv.x + hue, s, hsv.z * val)));

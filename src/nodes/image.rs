@@ -1,7 +1,9 @@
 //! `image` — Maya `file` / MaterialX `image`: sample a texture file at a uv (NODES.md §10).
 //! Reference: [`DOC`].
 
-use super::util_texture::{self, Balance, BALANCE_PORTS, COLORSPACE, DEFAULT_COLOR, FILTER};
+use super::ports::ports;
+use super::balance::{FileBalance, FileBalancePorts};
+use super::util_texture::{self, COLORSPACE, DEFAULT_COLOR, FILTER};
 use super::{BuildArgs, BuildError, Default, NodeDef, Output, Port, PortType};
 use crate::eval::{Frame, Kernel};
 use crate::texture::{Filter, Texture, Wrap};
@@ -42,33 +44,32 @@ balance (as `uvRamp`).";
 
 const F: PortType = PortType::Fixed(Type::Float);
 
+ports! {
+    /// The inputs of `image`.
+    struct Image {
+        FILE = util_texture::file_port("the image file, relative to the .shade file"),
+        UV = Port::new(
+            "uv",
+            PortType::Fixed(Type::Vec2),
+            Default::Context("uv"),
+            "where to read (bottom-left origin); its footprint picks the mip level",
+        ),
+        COLORSPACE = COLORSPACE,
+        FILTER = FILTER,
+        WRAP_U = util_texture::wrap_port("wrapU", "address mode along u: periodic, clamp, mirror, constant"),
+        WRAP_V = util_texture::wrap_port("wrapV", "address mode along v: periodic, clamp, mirror, constant"),
+        DEFAULT_COLOR = DEFAULT_COLOR,
+        BALANCE: FileBalancePorts,
+    }
+}
+
 pub static IMAGE: NodeDef = NodeDef {
     name: "image",
     aliases: &["file"],
     category: "texture",
     summary: "Maya file texture: a PNG/JPEG/EXR sampled at a uv, with wrap, mip filter and colour balance",
     doc: DOC,
-    inputs: &[
-        util_texture::file_port("the image file, relative to the .shade file"),
-        Port::new(
-            "uv",
-            PortType::Fixed(Type::Vec2),
-            Default::Context("uv"),
-            "where to read (bottom-left origin); its footprint picks the mip level",
-        ),
-        COLORSPACE,
-        FILTER,
-        util_texture::wrap_port("wrapU", "address mode along u: periodic, clamp, mirror, constant"),
-        util_texture::wrap_port("wrapV", "address mode along v: periodic, clamp, mirror, constant"),
-        DEFAULT_COLOR,
-        BALANCE_PORTS[0],
-        BALANCE_PORTS[1],
-        BALANCE_PORTS[2],
-        BALANCE_PORTS[3],
-        BALANCE_PORTS[4],
-        BALANCE_PORTS[5],
-        BALANCE_PORTS[6],
-    ],
+    inputs: &Image::PORTS,
     variadic: None,
     outputs: &[
         Output {
@@ -87,25 +88,16 @@ pub static IMAGE: NodeDef = NodeDef {
     build,
 };
 
-const FILE: usize = 0;
-const UV: usize = 1;
-const COLORSPACE_PORT: usize = 2;
-const FILTER_PORT: usize = 3;
-const WRAP_U: usize = 4;
-const WRAP_V: usize = 5;
-const DEFAULT: usize = 6;
-const BALANCE: usize = 7;
-
 fn build(args: &BuildArgs) -> Result<Box<dyn Kernel>, BuildError> {
-    let cs = util_texture::colorspace(args, COLORSPACE_PORT)?;
+    let cs = util_texture::colorspace(args, Image::COLORSPACE)?;
     Ok(Box::new(ImageKernel {
-        filter: util_texture::filter(args, FILTER_PORT)?,
+        filter: util_texture::filter(args, Image::FILTER)?,
         wrap: [
-            util_texture::wrap(args, WRAP_U)?,
-            util_texture::wrap(args, WRAP_V)?,
+            util_texture::wrap(args, Image::WRAP_U)?,
+            util_texture::wrap(args, Image::WRAP_V)?,
         ],
-        balance: Balance::build(args, BALANCE)?,
-        texture: args.texture(FILE, cs)?,
+        balance: FileBalance::build(args, Image::BALANCE)?,
+        texture: args.texture(Image::FILE, cs)?,
     }))
 }
 
@@ -113,19 +105,19 @@ struct ImageKernel {
     texture: Arc<Texture>,
     filter: Filter,
     wrap: [Wrap; 2],
-    balance: Balance,
+    balance: FileBalance,
 }
 
 impl Kernel for ImageKernel {
     fn eval(&self, f: &mut Frame<'_>) {
-        let r = f.get(UV);
+        let r = f.get(Image::UV);
         let (uv, footprint) = (Vec2::new(r.x, r.y), Vec2::new(r.z, r.w));
         match self.texture.sample(uv, footprint, self.filter, self.wrap) {
             Some(t) => {
                 let balanced = self.balance.apply(f, t);
                 util_texture::write(f, balanced);
             }
-            None => util_texture::write_default(f, DEFAULT),
+            None => util_texture::write_default(f, Image::DEFAULT_COLOR),
         }
     }
 }
@@ -134,15 +126,15 @@ impl Kernel for ImageKernel {
 mod tests {
     use crate::eval::GivenContext;
     use crate::nodes::testing::{c, e, f};
-    use crate::nodes::util_texture::test::{abcd, close4, png, run, try_run, In};
+    use crate::nodes::testing::{abcd, close4, png, run, try_run, Input};
     use crate::types::Value;
     use glam::Vec4;
 
     /// `image(file, uv, ...)` with the given options and default colour balance.
-    fn inputs(file: Value, uv: Vec4, cs: &str, filter: &str, wu: &str, wv: &str) -> Vec<In> {
+    fn inputs(file: Value, uv: Vec4, cs: &str, filter: &str, wu: &str, wv: &str) -> Vec<Input> {
         vec![
             file.into(),
-            In::R(uv),
+            Input::Reg(uv),
             e(cs).into(),
             e(filter).into(),
             e(wu).into(),

@@ -1,11 +1,12 @@
 //! `layeredTexture` — Maya's layered texture: a stack of colour/alpha layers with per-layer
 //! blend modes (NODES.md §4), the compositor of transparent cross-hatching. Reference: [`DOC`].
 
-use super::ramp::lum_maya;
+use super::ports::ports;
 use super::{
     BuildArgs, BuildError, Default, NodeDef, Output, Port, PortType, Variadic, VariadicSyntax,
 };
 use crate::eval::{Frame, Kernel};
+use crate::math::color::lum_maya;
 use crate::types::Type;
 use glam::Vec3;
 
@@ -71,36 +72,52 @@ const MODES: &[&str] = &[
     "illuminate",
 ];
 
-const LAYER_FIELDS: &[Port] = &[
-    Port::new(
-        "color",
-        PortType::Fixed(Type::Color),
-        Default::Color(0.0, 0.0, 0.0),
-        "the layer's colour (straight, not premultiplied); computed only when it shows",
-    )
-    .lazy(),
-    Port::new(
-        "alpha",
-        PortType::Fixed(Type::Float),
-        Default::Float(1.0),
-        "the layer's alpha, not clamped; computed only when the layer is visible",
-    )
-    .lazy(),
-    Port::new(
-        "mode",
-        PortType::Enum(MODES),
-        Default::Enum("over"),
-        "blend mode: none, over, in, out, add, subtract, multiply, difference, lighten, \
-         darken, saturate, desaturate, illuminate",
-    )
-    .constant(),
-    Port::new(
-        "visible",
-        PortType::Fixed(Type::Bool),
-        Default::Bool(true),
-        "false skips the layer entirely (may be driven at run time, e.g. `lum < 0.4`)",
-    ),
-];
+ports! {
+    /// The fields of one `layer(color, alpha, mode, visible)`.
+    struct Layer {
+        COLOR = Port::new(
+            "color",
+            PortType::Fixed(Type::Color),
+            Default::Color(0.0, 0.0, 0.0),
+            "the layer's colour (straight, not premultiplied); computed only when it shows",
+        )
+        .lazy(),
+        ALPHA = Port::new(
+            "alpha",
+            PortType::Fixed(Type::Float),
+            Default::Float(1.0),
+            "the layer's alpha, not clamped; computed only when the layer is visible",
+        )
+        .lazy(),
+        MODE = Port::new(
+            "mode",
+            PortType::Enum(MODES),
+            Default::Enum("over"),
+            "blend mode: none, over, in, out, add, subtract, multiply, difference, lighten, \
+             darken, saturate, desaturate, illuminate",
+        )
+        .constant(),
+        VISIBLE = Port::new(
+            "visible",
+            PortType::Fixed(Type::Bool),
+            Default::Bool(true),
+            "false skips the layer entirely (may be driven at run time, e.g. `lum < 0.4`)",
+        ),
+    }
+}
+
+ports! {
+    /// The inputs of `layeredTexture`.
+    struct LayeredTexture {
+        ALPHA_IS_LUMINANCE = Port::new(
+            "alphaIsLuminance",
+            PortType::Fixed(Type::Bool),
+            Default::Bool(false),
+            "outAlpha = sat(lumMaya(outColor)) after the stack",
+        )
+        .constant(),
+    }
+}
 
 pub static LAYERED_TEXTURE: NodeDef = NodeDef {
     name: "layeredTexture",
@@ -108,17 +125,11 @@ pub static LAYERED_TEXTURE: NodeDef = NodeDef {
     category: "texture",
     summary: "Maya layeredTexture: a stack of colour/alpha layers with blend modes, top first",
     doc: DOC,
-    inputs: &[Port::new(
-        "alphaIsLuminance",
-        PortType::Fixed(Type::Bool),
-        Default::Bool(false),
-        "outAlpha = sat(lumMaya(outColor)) after the stack",
-    )
-    .constant()],
+    inputs: &LayeredTexture::PORTS,
     variadic: Some(Variadic {
         name: "layers",
         syntax: VariadicSyntax::Record("layer"),
-        fields: LAYER_FIELDS,
+        fields: &Layer::PORTS,
         min: 0,
     }),
     outputs: &[
@@ -202,25 +213,28 @@ impl Mode {
 }
 
 /// Flattened input indices of layer k's fields.
+fn layer(k: usize) -> usize {
+    LayeredTexture::COUNT + Layer::COUNT * k
+}
 fn color(k: usize) -> usize {
-    1 + 4 * k
+    layer(k) + Layer::COLOR
 }
 fn alpha(k: usize) -> usize {
-    2 + 4 * k
+    layer(k) + Layer::ALPHA
 }
 fn mode(k: usize) -> usize {
-    3 + 4 * k
+    layer(k) + Layer::MODE
 }
 fn visible(k: usize) -> usize {
-    4 + 4 * k
+    layer(k) + Layer::VISIBLE
 }
 
 fn build(args: &BuildArgs) -> Result<Box<dyn Kernel>, BuildError> {
-    let alpha_is_luminance = match args.consts[0] {
+    let alpha_is_luminance = match args.consts[LayeredTexture::ALPHA_IS_LUMINANCE] {
         None => false,
         Some(_) => args
-            .bool(0)
-            .ok_or_else(|| BuildError::at(0, "expected a constant true or false"))?,
+            .bool(LayeredTexture::ALPHA_IS_LUMINANCE)
+            .ok_or_else(|| BuildError::at(LayeredTexture::ALPHA_IS_LUMINANCE, "expected a constant true or false"))?,
     };
     let modes = (0..args.entries)
         .map(|k| {
@@ -281,7 +295,7 @@ impl Kernel for Layered {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::nodes::lazy_probe::{self, Input};
+    use crate::nodes::testing::{counted, Input};
     use crate::nodes::testing::{c, close, close3, e, eval, f};
     use crate::types::Value;
     use glam::Vec4;
@@ -456,7 +470,7 @@ mod tests {
                 Input::Value(b(v)),
             ]);
         }
-        let (out, runs) = lazy_probe::run(&LAYERED_TEXTURE, &inputs, layers.len(), Type::Color);
+        let (out, runs) = counted(&LAYERED_TEXTURE, &inputs, layers.len(), Type::Color);
         (out[0], runs)
     }
 

@@ -1,6 +1,7 @@
 //! `lerp(a, b, t)` (alias `mix`): linear interpolation, MaterialX `mix` / Maya blendColors.
 //! Reference text: [`DOC`].
 
+use super::ports::ports;
 use super::{BuildArgs, BuildError, Default, NodeDef, Output, Port, PortType};
 use crate::eval::{Frame, Kernel};
 use crate::types::Type;
@@ -29,34 +30,39 @@ coordinate. For vec2 inputs the screen-space footprint is blended with the weigh
 
 const G: PortType = PortType::Generic;
 
-pub static LERP: NodeDef = NodeDef {
-    name: "lerp",
-    aliases: &["mix"],
-    category: "math",
-    summary: "a·(1 − t) + b·t, no clamping of t",
-    doc: DOC,
-    inputs: &[
-        Port::new(
+ports! {
+    /// The inputs of `lerp`.
+    struct Lerp {
+        A = Port::new(
             "a",
             G,
             Default::Required,
             "value at t = 0 (not computed where t = 1)",
         )
         .lazy(),
-        Port::new(
+        B = Port::new(
             "b",
             G,
             Default::Required,
             "value at t = 1 (not computed where t = 0)",
         )
         .lazy(),
-        Port::new(
+        T = Port::new(
             "t",
             PortType::Fixed(Type::Float),
             Default::Required,
             "blend weight of b (not clamped; NaN reads as 0)",
         ),
-    ],
+    }
+}
+
+pub static LERP: NodeDef = NodeDef {
+    name: "lerp",
+    aliases: &["mix"],
+    category: "math",
+    summary: "a·(1 − t) + b·t, no clamping of t",
+    doc: DOC,
+    inputs: &Lerp::PORTS,
     variadic: None,
     outputs: &[Output {
         name: "out",
@@ -66,7 +72,7 @@ pub static LERP: NodeDef = NodeDef {
     services: &[],
     context: false,
     build: |args: &BuildArgs| -> Result<Box<dyn Kernel>, BuildError> {
-        Ok(Box::new(Lerp {
+        Ok(Box::new(LerpKernel {
             footprint: args.generic == Type::Vec2,
         }))
     },
@@ -79,25 +85,25 @@ pub fn lerp4(a: Vec4, b: Vec4, t: f32) -> Vec4 {
     a * (1.0 - t) + b * t
 }
 
-struct Lerp {
+struct LerpKernel {
     /// The zw lanes hold a vec2 footprint rather than values.
     footprint: bool,
 }
 
-impl Kernel for Lerp {
+impl Kernel for LerpKernel {
     fn eval(&self, f: &mut Frame<'_>) {
-        let t = f.float(2);
+        let t = f.float(Lerp::T);
         let t = if t.is_nan() { 0.0 } else { t };
         // The end points copy one input whole (footprint included) without running the other.
         if t == 0.0 {
-            let a = f.get(0);
+            let a = f.get(Lerp::A);
             return f.set(0, a);
         }
         if t == 1.0 {
-            let b = f.get(1);
+            let b = f.get(Lerp::B);
             return f.set(0, b);
         }
-        let (a, b) = (f.get(0), f.get(1));
+        let (a, b) = (f.get(Lerp::A), f.get(Lerp::B));
         let mut r = lerp4(a, b, t);
         if self.footprint {
             r.z = (1.0 - t).abs() * a.z + t.abs() * b.z;
@@ -110,16 +116,9 @@ impl Kernel for Lerp {
 #[cfg(test)]
 mod tests {
     use super::LERP;
-    use crate::eval::{
-        Arg, Frame, GivenContext, Instr, Kernel, Program, ProgramOutput, ServiceSet, NO_BLOCK,
-    };
-    use crate::nodes::testing::{c, close, close3, eval, f};
-    use crate::nodes::util_test::run_regs;
-    use crate::nodes::BuildArgs;
+    use crate::nodes::testing::{c, close, close3, counted, eval, f, run_regs, Input};
     use crate::types::Type;
     use glam::{Vec3, Vec4};
-    use std::sync::atomic::{AtomicU32, Ordering};
-    use std::sync::Arc;
 
     #[test]
     fn nodes_md_vectors() {
@@ -152,64 +151,16 @@ mod tests {
         close(eval("lerp", &[f(0.2), f(0.6), f(f32::NAN)])[0].x, 0.2, 0.0);
     }
 
-    /// A kernel that counts its runs and writes a constant.
-    struct Counted(Arc<AtomicU32>, f32);
-
-    impl Kernel for Counted {
-        fn eval(&self, f: &mut Frame<'_>) {
-            self.0.fetch_add(1, Ordering::Relaxed);
-            f.set_float(0, self.1);
-        }
-    }
-
     /// Runs `lerp(A, B, t)` where A and B are counted lazy blocks; returns (result, runs of A,
     /// runs of B).
-    fn lazy_lerp(t: f32) -> (f32, u32, u32) {
-        let (na, nb) = (Arc::new(AtomicU32::new(0)), Arc::new(AtomicU32::new(0)));
-        let instr = |kernel: Box<dyn Kernel>, args: std::ops::Range<u32>, out| Instr {
-            kernel,
-            args,
-            out,
-            node: "test",
-        };
-        // registers: 0 = t, 1 = A, 2 = B, 3 = lerp
-        let program = Program {
-            instrs: vec![
-                instr(Box::new(Counted(na.clone(), 0.2)), 0..0, 1),
-                instr(Box::new(Counted(nb.clone(), 0.6)), 0..0, 2),
-                instr((LERP.build)(&args()).unwrap(), 0..3, 3),
-            ],
-            args: vec![
-                Arg { reg: 1, block: 1 },
-                Arg { reg: 2, block: 2 },
-                Arg {
-                    reg: 0,
-                    block: NO_BLOCK,
-                },
-            ],
-            blocks: vec![2..3, 0..1, 1..2],
-            init: vec![Vec4::splat(t), Vec4::ZERO, Vec4::ZERO, Vec4::ZERO],
-            outputs: vec![ProgramOutput {
-                name: "out".into(),
-                ty: Type::Float,
-                reg: 3,
-            }],
-            services: ServiceSet::default(),
-        };
-        let mut m = program.machine();
-        m.run(&GivenContext::default());
-        let r = m.output(0).x;
-        (r, na.load(Ordering::Relaxed), nb.load(Ordering::Relaxed))
-    }
-
-    fn args() -> BuildArgs<'static> {
-        BuildArgs {
-            consts: &[None, None, None],
-            entries: 0,
-            types: &[Type::Float, Type::Float, Type::Float],
-            generic: Type::Float,
-            env: crate::nodes::BuildEnv::unrestricted(),
-        }
+    fn lazy_lerp(t: f32) -> (f32, usize, usize) {
+        let inputs = [
+            Input::Counted(f(0.2)),
+            Input::Counted(f(0.6)),
+            Input::Reg(Vec4::splat(t)),
+        ];
+        let (out, runs) = counted(&LERP, &inputs, 0, Type::Float);
+        (out[0].x, runs[0], runs[1])
     }
 
     #[test]

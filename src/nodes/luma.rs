@@ -1,6 +1,8 @@
 //! `luma(c, weights)`: Maya's Luminance utility node, MaterialX `luminance`.
-//! Owns [`lum_maya`], the weighting every luminance-driven parameter uses. Reference: [`DOC`].
+//! Its `maya` weights are [`crate::math::color::lum_maya`], the weighting every
+//! luminance-driven parameter uses. Reference: [`DOC`].
 
+use super::ports::ports;
 use super::{BuildArgs, BuildError, Default, NodeDef, Output, Port, PortType};
 use crate::eval::{Frame, Kernel};
 use crate::types::Type;
@@ -28,12 +30,6 @@ shadetree uses `maya` for every luminance-driven parameter so ramp positions aut
 reproduce. Not clamped; a NaN channel gives NaN, as arithmetic does.
 Test vectors: maya (1, 0.5, 0.25) → 0.6225; rec601 (0.2, 0.4, 0.6) → 0.363;
 rec709 (0.2, 0.4, 0.6) → 0.37192.";
-
-/// Maya's luminance weights `0.3 r + 0.59 g + 0.11 b` (NODES.md §0 `lumMaya`).
-#[inline]
-pub fn lum_maya(c: Vec3) -> f32 {
-    c.dot(LumaWeights::Maya.coefficients())
-}
 
 /// A set of luminance weights.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -75,27 +71,32 @@ impl LumaWeights {
     }
 }
 
-pub static LUMA: NodeDef = NodeDef {
-    name: "luma",
-    aliases: &[],
-    category: "color",
-    summary: "weighted luminance of a colour (Maya Luminance node)",
-    doc: DOC,
-    inputs: &[
-        Port::new(
+ports! {
+    /// The inputs of `luma`.
+    struct Luma {
+        C = Port::new(
             "c",
             PortType::Fixed(Type::Color),
             Default::Required,
             "the colour (linear)",
         ),
-        Port::new(
+        WEIGHTS = Port::new(
             "weights",
             PortType::Enum(LumaWeights::NAMES),
             Default::Enum("maya"),
             "channel weights: maya (0.3, 0.59, 0.11), rec709, acescg or rec601",
         )
         .constant(),
-    ],
+    }
+}
+
+pub static LUMA: NodeDef = NodeDef {
+    name: "luma",
+    aliases: &[],
+    category: "color",
+    summary: "weighted luminance of a colour (Maya Luminance node)",
+    doc: DOC,
+    inputs: &Luma::PORTS,
     variadic: None,
     outputs: &[Output {
         name: "out",
@@ -108,19 +109,19 @@ pub static LUMA: NodeDef = NodeDef {
 };
 
 fn build_luma(args: &BuildArgs) -> Result<Box<dyn Kernel>, BuildError> {
-    let name = args.name(1).unwrap_or("");
+    let name = args.name(Luma::WEIGHTS).unwrap_or("");
     let weights = LumaWeights::from_name(name).ok_or_else(|| {
-        BuildError::at(1, format!("`{name}` is not a set of luminance weights"))
+        BuildError::at(Luma::WEIGHTS, format!("`{name}` is not a set of luminance weights"))
             .hint("use one of: maya, rec709, acescg, rec601")
     })?;
-    Ok(Box::new(Luma(weights.coefficients())))
+    Ok(Box::new(LumaKernel(weights.coefficients())))
 }
 
-struct Luma(Vec3);
+struct LumaKernel(Vec3);
 
-impl Kernel for Luma {
+impl Kernel for LumaKernel {
     fn eval(&self, f: &mut Frame<'_>) {
-        let c = f.color(0);
+        let c = f.color(Luma::C);
         f.set_float(0, c.dot(self.0));
     }
 }
@@ -134,8 +135,12 @@ mod tests {
 
     #[test]
     fn nodes_md_vectors() {
-        close(lum_maya(Vec3::new(1.0, 0.5, 0.25)), 0.6225, 1e-6);
-        close(lum_maya(Vec3::new(0.5, 0.0, 0.0)), 0.15, 1e-6);
+        let maya = |c: Vec3| crate::math::color::lum_maya(c);
+        close(maya(Vec3::new(1.0, 0.5, 0.25)), 0.6225, 1e-6);
+        close(maya(Vec3::new(0.5, 0.0, 0.0)), 0.15, 1e-6);
+        // The node's `maya` weights are the shared lumMaya, bit for bit.
+        let grey = Vec3::new(0.37, 0.81, 0.13);
+        assert_eq!(LumaWeights::Maya.luminance(grey), maya(grey));
         close(
             eval("luma", &[c(1.0, 0.5, 0.25), e("maya")])[0].x,
             0.6225,

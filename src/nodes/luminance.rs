@@ -1,13 +1,13 @@
 //! `luminance(shadows, light)` (alias `surfaceLuminance`): Maya's surfaceLuminance, the light
-//! arriving at the surface. Owns [`surface_luminance`], the sum the ray tracer evaluates.
+//! arriving at the surface. The sum the ray tracer evaluates is
+//! [`crate::math::shading::surface_luminance`].
 //! Reference text: [`DOC`].
 
-use super::luma::lum_maya;
+use super::ports::ports;
 use super::util_ports::light_index;
 use super::{BuildArgs, BuildError, Default, NodeDef, Output, Port, PortType};
 use crate::eval::{Frame, Kernel, Service};
 use crate::types::Type;
-use glam::Vec3;
 
 /// The reference shown by `shadetree nodes luminance`.
 pub const DOC: &str = "\
@@ -35,46 +35,24 @@ Test vectors (one directional light): white, N·L = 0.5 → 0.5; red, N·L = 0.5
 light behind → 0; N·L = 1 with half shadow → 0.5 (1.0 with `shadows: false`); two white
 lights at N·L = 0.8 → 1.6; ambient-only white light of intensity 0.2 → 0.2.";
 
-/// One light as seen from the shaded point, for [`surface_luminance`].
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct IncidentLight {
-    /// Colour × intensity × distance falloff, before shadowing (Maya `preShadowIntensity`).
-    pub intensity: Vec3,
-    /// Unit direction from the point to the light (ignored by purely ambient lights).
-    pub to_light: Vec3,
-    /// Fraction of the light blocked, in [0, 1] (Maya `lightShadowFraction`).
-    pub shadow: f32,
-    /// Contributes regardless of direction (Maya `lightAmbient`).
-    pub ambient: bool,
-    /// Contributes `max(0, N·L)` (Maya `lightDiffuse`).
-    pub diffuse: bool,
-}
-
-/// NODES.md §11: `lumMaya(Σ [ambient]·I + [diffuse]·I·max(0, N·L))`, with `I` the intensity
-/// times `1 − shadow` when `shadows` is true. `n` is the face-forwarded unit shading normal.
-pub fn surface_luminance(
-    lights: impl IntoIterator<Item = IncidentLight>,
-    n: Vec3,
-    shadows: bool,
-) -> f32 {
-    let e: Vec3 = lights
-        .into_iter()
-        .map(|l| {
-            let i = if shadows {
-                l.intensity * (1.0 - l.shadow)
-            } else {
-                l.intensity
-            };
-            let ambient = if l.ambient { 1.0 } else { 0.0 };
-            let diffuse = if l.diffuse {
-                n.dot(l.to_light).max(0.0)
-            } else {
-                0.0
-            };
-            i * (ambient + diffuse)
-        })
-        .sum();
-    lum_maya(e)
+ports! {
+    /// The inputs of `luminance`.
+    struct Luminance {
+        SHADOWS = Port::new(
+            "shadows",
+            PortType::Fixed(Type::Bool),
+            Default::Bool(true),
+            "whether blocked light is left out",
+        )
+        .constant(),
+        LIGHT = Port::new(
+            "light",
+            PortType::Fixed(Type::Int),
+            Default::Int(-1),
+            "-1 for every light, else the index of one light",
+        )
+        .constant(),
+    }
 }
 
 pub static LUMINANCE: NodeDef = NodeDef {
@@ -83,22 +61,7 @@ pub static LUMINANCE: NodeDef = NodeDef {
     category: "context",
     summary: "luminance of the incident light (Maya surfaceLuminance), unclamped",
     doc: DOC,
-    inputs: &[
-        Port::new(
-            "shadows",
-            PortType::Fixed(Type::Bool),
-            Default::Bool(true),
-            "whether blocked light is left out",
-        )
-        .constant(),
-        Port::new(
-            "light",
-            PortType::Fixed(Type::Int),
-            Default::Int(-1),
-            "-1 for every light, else the index of one light",
-        )
-        .constant(),
-    ],
+    inputs: &Luminance::PORTS,
     variadic: None,
     outputs: &[Output {
         name: "outValue",
@@ -113,19 +76,19 @@ pub static LUMINANCE: NodeDef = NodeDef {
 fn build_luminance(args: &BuildArgs) -> Result<Box<dyn Kernel>, BuildError> {
     let shadows = args
         .bool(0)
-        .ok_or_else(|| BuildError::at(0, "`shadows` must be a constant true or false"))?;
-    Ok(Box::new(Luminance {
+        .ok_or_else(|| BuildError::at(Luminance::SHADOWS, "`shadows` must be a constant true or false"))?;
+    Ok(Box::new(LuminanceKernel {
         shadows,
-        light: light_index(args, 1)?,
+        light: light_index(args, Luminance::LIGHT)?,
     }))
 }
 
-struct Luminance {
+struct LuminanceKernel {
     shadows: bool,
     light: Option<u32>,
 }
 
-impl Kernel for Luminance {
+impl Kernel for LuminanceKernel {
     fn eval(&self, f: &mut Frame<'_>) {
         let l = f.ctx().luminance(self.shadows, self.light);
         f.set_float(0, l);
@@ -134,45 +97,10 @@ impl Kernel for Luminance {
 
 #[cfg(test)]
 mod tests {
-    use super::*;
     use crate::eval::GivenContext;
     use crate::nodes::testing::{close, eval_in, f};
-    use crate::nodes::util_test::{build_error, eval_probe};
+    use crate::nodes::testing::{build_error, eval_probe};
     use crate::types::Value;
-
-    /// A directional light at `N·L = cos` for `N = +Z`.
-    fn directional(rgb: Vec3, cos: f32, shadow: f32) -> IncidentLight {
-        IncidentLight {
-            intensity: rgb,
-            to_light: Vec3::new((1.0 - cos * cos).max(0.0).sqrt(), 0.0, cos),
-            shadow,
-            ambient: false,
-            diffuse: true,
-        }
-    }
-
-    const N: Vec3 = Vec3::Z;
-
-    #[test]
-    fn nodes_md_vectors() {
-        let lum = |ls: &[IncidentLight], s| surface_luminance(ls.iter().copied(), N, s);
-        close(lum(&[directional(Vec3::ONE, 0.5, 0.0)], true), 0.5, 1e-6);
-        close(lum(&[directional(Vec3::X, 0.5, 0.0)], true), 0.15, 1e-6);
-        close(lum(&[directional(Vec3::ONE, -0.3, 0.0)], true), 0.0, 0.0);
-        close(lum(&[directional(Vec3::ONE, 1.0, 0.5)], true), 0.5, 1e-6);
-        close(lum(&[directional(Vec3::ONE, 1.0, 0.5)], false), 1.0, 1e-6);
-        let two = [directional(Vec3::ONE, 0.8, 0.0); 2];
-        close(lum(&two, true), 1.6, 1e-5);
-        let ambient = IncidentLight {
-            intensity: Vec3::splat(0.2),
-            to_light: -Vec3::Z,
-            shadow: 0.0,
-            ambient: true,
-            diffuse: false,
-        };
-        close(lum(&[ambient], true), 0.2, 1e-6);
-        close(lum(&[], true), 0.0, 0.0);
-    }
 
     #[test]
     fn node_reads_the_context() {

@@ -2,56 +2,22 @@
 //! defaults and docs. The checker, `shadetree nodes`, "did you mean" hints and preset
 //! validation all read [`registry`].
 //!
-//! One file per node: doc comment (what Maya node it mirrors, ports, math), the [`NodeDef`],
-//! the kernel, the tests. To add a node, add its file and one line to [`ALL`].
+//! One file per node: doc comment (what Maya node it mirrors, ports, math), its named ports
+//! ([`ports::ports!`]), the [`NodeDef`], the kernel, the tests (through [`testing`]). To add a
+//! node, add its file and one line to [`ALL`]; `docs/adding-a-node.md` walks through it.
 
 use crate::eval::{Kernel, Service};
 use crate::types::{Type, Value};
 pub use env::BuildEnv;
 use glam::{Vec2, Vec3};
 
+// The registry's nodes are found through [`ALL`]; their modules are declared here by
+// `mod_nodes!` (one registry line each, see below). The rest are shared by several nodes.
+pub mod balance;
 pub mod env;
-pub mod math;
-// -- nodes: values, interpolation, context (helper N1) --
-pub mod ao;
-pub mod border;
-pub mod clamp;
-pub mod constructors;
-pub mod geom;
-pub mod lerp;
-pub mod luma;
-pub mod luminance;
-pub mod outline;
-pub mod reflect;
-pub mod remap;
-pub mod shadow;
-pub mod smoothstep;
-pub mod specular;
-pub mod split;
-pub mod srgb;
+pub mod lookup;
+pub mod ports;
 pub mod util_ports;
-#[cfg(test)]
-pub(crate) mod util_test;
-// -- nodes: ramps and Barycentric bases (helper N2) --
-pub mod bezier;
-pub mod bspline;
-pub mod chain;
-#[cfg(test)]
-pub(crate) mod lazy_probe;
-pub mod nlinear;
-pub mod ramp;
-pub mod uv_ramp;
-// -- nodes: texture library --
-pub mod hsv;
-pub mod image;
-pub mod layered;
-pub mod noise;
-pub mod place2d;
-pub mod place2d_mx;
-pub mod place3d;
-pub mod projection;
-pub mod sampler_info;
-pub mod triplanar;
 pub mod util_texture;
 
 /// The type of a port.
@@ -317,93 +283,64 @@ impl NodeDef {
     }
 }
 
-/// Every node, in reference order. The single list the rest of the program reads.
-pub static ALL: &[&NodeDef] = &[
-    // operators and math
-    &math::ADD,
-    &math::SUB,
-    &math::MUL,
-    &math::DIV,
-    &math::NEG,
-    &math::LT,
-    &math::LE,
-    &math::GT,
-    &math::GE,
-    &math::EQ,
-    &math::NE,
-    &math::AND,
-    &math::OR,
-    &math::NOT,
-    &math::MIN,
-    &math::MAX,
-    &math::ABS,
-    &math::FLOOR,
-    &math::FRACT,
-    &math::SQRT,
-    &math::POW,
-    &math::MOD,
-    &math::SIN,
-    &math::COS,
-    // values, interpolation, context (helper N1)
-    &lerp::LERP,
-    &clamp::CLAMP,
-    &clamp::SATURATE,
-    &smoothstep::SMOOTHSTEP,
-    &remap::REMAP,
-    &constructors::RGB,
-    &constructors::VEC2,
-    &constructors::VEC3,
-    &constructors::CONSTANT,
-    &split::SPLIT,
-    &split::SPLIT_VEC3,
-    &split::SPLIT_VEC2,
-    &luma::LUMA,
-    &srgb::SRGB_TO_LINEAR,
-    &srgb::LINEAR_TO_SRGB,
-    &luminance::LUMINANCE,
-    &shadow::SHADOW,
-    &ao::AO,
-    &reflect::REFLECT,
-    &outline::OUTLINE,
-    &border::BORDER,
-    &specular::SPECULAR,
-    &geom::FACING_RATIO,
-    &geom::UV,
-    &geom::UV1,
-    &geom::NORMAL,
-    &geom::POSITION,
-    &geom::POBJECT,
-    &geom::NOBJECT,
-    &geom::VIEW,
-    &geom::DEPTH,
-    &geom::PIXEL,
-    &geom::TIME,
-    &geom::FRAME,
-    &geom::OBJECT_ID,
-    &geom::VERTEX_COLOR,
-    &geom::BASE_COLOR,
-    // ramps and Barycentric bases (helper N2)
-    &ramp::RAMP,
-    &uv_ramp::UV_RAMP,
-    &bezier::BEZIER,
-    &bspline::BSPLINE,
-    &nlinear::BILINEAR,
-    &nlinear::NLINEAR,
-    &chain::CHAIN,
-    // texture library
-    &image::IMAGE,
-    &triplanar::TRIPLANAR,
-    &place3d::PLACE3D,
-    &projection::PROJECTION,
-    &sampler_info::SAMPLER_INFO,
-    &layered::LAYERED_TEXTURE,
-    &place2d::PLACE2D,
-    &place2d_mx::PLACE2D_MX,
-    &noise::NOISE,
-    &hsv::RGB_TO_HSV,
-    &hsv::HSV_TO_RGB,
-    &hsv::HSV_ADJUST,
-];
+/// Declares each node file as a module and lists its node definitions in [`ALL`], in
+/// reference order: one line per file, `file: [STATICS],`.
+macro_rules! nodes {
+    ($($(#[$meta:meta])* $file:ident: [$($def:ident),* $(,)?],)*) => {
+        $($(#[$meta])* pub mod $file;)*
+
+        /// Every node, in reference order. The single list the rest of the program reads.
+        pub static ALL: &[&NodeDef] = &[$($(&$file::$def,)*)*];
+    };
+}
+
+nodes! {
+    /// Operators and math.
+    math: [
+        ADD, SUB, MUL, DIV, NEG, LT, LE, GT, GE, EQ, NE, AND, OR, NOT, MIN, MAX, ABS, FLOOR,
+        FRACT, SQRT, POW, MOD, SIN, COS,
+    ],
+    /// Values and interpolation.
+    lerp: [LERP],
+    clamp: [CLAMP, SATURATE],
+    smoothstep: [SMOOTHSTEP],
+    remap: [REMAP],
+    constructors: [RGB, VEC2, VEC3, CONSTANT],
+    split: [SPLIT, SPLIT_VEC3, SPLIT_VEC2],
+    luma: [LUMA],
+    srgb: [SRGB_TO_LINEAR, LINEAR_TO_SRGB],
+    gamma: [GAMMA],
+    /// The shading context and its ray-traced services.
+    luminance: [LUMINANCE],
+    shadow: [SHADOW],
+    ao: [AO],
+    reflect: [REFLECT],
+    outline: [OUTLINE],
+    border: [BORDER],
+    specular: [SPECULAR],
+    geom: [
+        FACING_RATIO, UV, UV1, NORMAL, POSITION, POBJECT, NOBJECT, VIEW, DEPTH, PIXEL, TIME,
+        FRAME, OBJECT_ID, VERTEX_COLOR, BASE_COLOR,
+    ],
+    /// Ramps and Barycentric bases.
+    ramp: [RAMP],
+    uv_ramp: [UV_RAMP],
+    bezier: [BEZIER],
+    bspline: [BSPLINE],
+    nlinear: [BILINEAR, NLINEAR],
+    chain: [CHAIN],
+    /// The texture library.
+    image: [IMAGE],
+    triplanar: [TRIPLANAR],
+    place3d: [PLACE3D],
+    projection: [PROJECTION],
+    sampler_info: [SAMPLER_INFO],
+    layered: [LAYERED_TEXTURE],
+    place2d: [PLACE2D],
+    place2d_mx: [PLACE2D_MX],
+    noise: [NOISE],
+    hsv: [RGB_TO_HSV, HSV_TO_RGB, HSV_ADJUST],
+}
 
 /// The registry: lookup by name or alias.
 pub fn registry() -> &'static [&'static NodeDef] {
@@ -439,25 +376,7 @@ pub fn closest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) ->
 /// Edit distance over characters where swapping two neighbours counts as one edit
 /// (optimal string alignment), so `rmap` is one typo away from `ramp`.
 pub fn edit_distance(a: &str, b: &str) -> usize {
-    let a: Vec<char> = a.chars().collect();
-    let b: Vec<char> = b.chars().collect();
-    let w = b.len() + 1;
-    let mut d = vec![0usize; (a.len() + 1) * w];
-    for i in 0..=a.len() {
-        for j in 0..=b.len() {
-            d[i * w + j] = if i == 0 || j == 0 {
-                i + j
-            } else {
-                let sub = d[(i - 1) * w + j - 1] + usize::from(a[i - 1] != b[j - 1]);
-                let mut best = sub.min(d[(i - 1) * w + j] + 1).min(d[i * w + j - 1] + 1);
-                if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
-                    best = best.min(d[(i - 2) * w + j - 2] + 1);
-                }
-                best
-            };
-        }
-    }
-    d[a.len() * w + b.len()]
+    strsim::osa_distance(a, b)
 }
 
 #[cfg(test)]
@@ -496,6 +415,9 @@ mod tests {
         assert_eq!(closest("rmap", ["ramp", "lerp", "bezier"]), Some("ramp"));
         assert_eq!(closest("zzzzzz", ["ramp", "lerp"]), None);
         assert_eq!(edit_distance("kitten", "sitting"), 3);
+        assert_eq!(edit_distance("rmap", "ramp"), 1);
+        assert_eq!(edit_distance("ca", "abc"), 3);
+        assert_eq!(edit_distance("", "lerp"), 4);
     }
 }
 
@@ -544,7 +466,7 @@ pub fn run_once(
     regs: &[glam::Vec4],
     ctx: &dyn crate::eval::ShadingContext,
 ) -> Result<Vec<glam::Vec4>, BuildError> {
-    use crate::eval::{Arg, Frame, Program, NO_BLOCK};
+    use crate::eval::{Arg, Code, Frame, NO_BLOCK};
     let kernel = (def.build)(args)?;
     let mut file = regs.to_vec();
     let out = file.len();
@@ -555,7 +477,6 @@ pub fn run_once(
             block: NO_BLOCK,
         })
         .collect();
-    let program = Program::empty();
-    kernel.eval(&mut Frame::new(&program, &mut file, ctx, &inputs, out));
+    kernel.eval(&mut Frame::new(Code::EMPTY, &mut file, ctx, &inputs, out));
     Ok(file[out..].to_vec())
 }

@@ -2,7 +2,8 @@
 //! parameters (NODES.md §3.3); `bilinear` is the time-lapse shader P(S, F). Reference:
 //! [`BILINEAR_DOC`], [`NLINEAR_DOC`]. Both share one kernel.
 
-use super::ramp::unit;
+use super::ports::ports;
+use super::lookup::unit;
 use super::{
     BuildArgs, BuildError, Default, NodeDef, Output, Port, PortType, Variadic, VariadicSyntax,
 };
@@ -53,30 +54,35 @@ const fn corner(name: &'static str, doc: &'static str) -> Port {
     Port::new(name, PortType::Generic, Default::Required, doc).lazy()
 }
 
+ports! {
+    /// The inputs of `bilinear`.
+    struct Bilinear {
+        S = Port::new(
+            "s",
+            PortType::Fixed(Type::Float),
+            Default::Required,
+            "first parameter (time-lapse: sunlight fraction), clamped to [0, 1]",
+        ),
+        F = Port::new(
+            "f",
+            PortType::Fixed(Type::Float),
+            Default::Required,
+            "second parameter (time-lapse: time, noon 1, sunset 0), clamped to [0, 1]",
+        ),
+        T00 = corner("t00", "value at s = 0, f = 0"),
+        T01 = corner("t01", "value at s = 0, f = 1"),
+        T10 = corner("t10", "value at s = 1, f = 0"),
+        T11 = corner("t11", "value at s = 1, f = 1"),
+    }
+}
+
 pub static BILINEAR: NodeDef = NodeDef {
     name: "bilinear",
     aliases: &[],
     category: "barycentric",
     summary: "bilinear Barycentric mix of four controls (time-lapse P(S, F))",
     doc: BILINEAR_DOC,
-    inputs: &[
-        Port::new(
-            "s",
-            PortType::Fixed(Type::Float),
-            Default::Required,
-            "first parameter (time-lapse: sunlight fraction), clamped to [0, 1]",
-        ),
-        Port::new(
-            "f",
-            PortType::Fixed(Type::Float),
-            Default::Required,
-            "second parameter (time-lapse: time, noon 1, sunset 0), clamped to [0, 1]",
-        ),
-        corner("t00", "value at s = 0, f = 0"),
-        corner("t01", "value at s = 0, f = 1"),
-        corner("t10", "value at s = 1, f = 0"),
-        corner("t11", "value at s = 1, f = 1"),
-    ],
+    inputs: &Bilinear::PORTS,
     variadic: None,
     outputs: OUT,
     services: &[],
@@ -84,8 +90,8 @@ pub static BILINEAR: NodeDef = NodeDef {
     build: |_| {
         Ok(Box::new(NLinear {
             dims: 2,
-            params: 0,
-            controls: 2,
+            params: Bilinear::S,
+            controls: Bilinear::T00,
         }))
     },
 };
@@ -172,7 +178,7 @@ impl Kernel for NLinear {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::nodes::lazy_probe::{self, Input};
+    use crate::nodes::testing::{counted, Input};
     use crate::nodes::testing::{c, close, close3, eval, f};
     use glam::Vec3;
 
@@ -263,7 +269,7 @@ mod tests {
         let run = |s: f32, fv: f32| {
             let mut inputs = vec![Input::Value(f(s)), Input::Value(f(fv))];
             inputs.extend(T.iter().map(|&x| Input::Counted(f(x))));
-            lazy_probe::run(&BILINEAR, &inputs, 0, Type::Float)
+            counted(&BILINEAR, &inputs, 0, Type::Float)
         };
         let (out, runs) = run(0.0, 0.5);
         assert_eq!((out[0].x, runs), (0.5, vec![1, 1, 0, 0]));

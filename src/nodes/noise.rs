@@ -2,9 +2,10 @@
 //! noise itself is `crate::synth::noise` (the texture generators' noise), so a graph and a
 //! generated texture with the same seed see the same pattern.
 
+use super::ports::ports;
 use super::{BuildArgs, BuildError, Default, NodeDef, Output, Port, PortType};
 use crate::eval::{Frame, Kernel};
-use crate::synth::noise::{fbm2, NoiseBasis};
+use crate::math::noise::{fbm2, NoiseBasis};
 use crate::types::Type;
 
 const DOC: &str = "\
@@ -31,53 +32,58 @@ const I: PortType = PortType::Fixed(Type::Int);
 /// Most octaves: beyond 16 the finest octave is below f32 resolution of a unit uv.
 const MAX_OCTAVES: i64 = 16;
 
-pub static NOISE: NodeDef = NodeDef {
-    name: "noise",
-    aliases: &[],
-    category: "texture",
-    summary: "seeded 2-D fractal value/Perlin noise in [0, 1]",
-    doc: DOC,
-    inputs: &[
-        Port::new(
+ports! {
+    /// The inputs of `noise`.
+    struct Noise {
+        UV = Port::new(
             "uv",
             PortType::Fixed(Type::Vec2),
             Default::Context("uv"),
             "where to sample (default: the surface uv)",
         ),
-        Port::new(
+        FREQUENCY = Port::new(
             "frequency",
             F,
             Default::Float(1.0),
             "lattice cells per uv unit",
         ),
-        Port::new(
+        OCTAVES = Port::new(
             "octaves",
             I,
             Default::Int(1),
             "number of octaves, 1 to 16 (a constant)",
         )
         .constant(),
-        Port::new(
+        GAIN = Port::new(
             "gain",
             F,
             Default::Float(0.5),
             "amplitude factor from one octave to the next",
         ),
-        Port::new(
+        SEED = Port::new(
             "seed",
             I,
             Default::Int(0),
             "which pattern (a constant whole number)",
         )
         .constant(),
-        Port::new(
+        BASIS = Port::new(
             "basis",
             PortType::Enum(BASES),
             Default::Enum("value"),
             "value (hashed lattice values) or perlin (gradient noise)",
         )
         .constant(),
-    ],
+    }
+}
+
+pub static NOISE: NodeDef = NodeDef {
+    name: "noise",
+    aliases: &[],
+    category: "texture",
+    summary: "seeded 2-D fractal value/Perlin noise in [0, 1]",
+    doc: DOC,
+    inputs: &Noise::PORTS,
     variadic: None,
     outputs: &[Output {
         name: "out",
@@ -92,53 +98,53 @@ pub static NOISE: NodeDef = NodeDef {
 const BASES: &[&str] = &["value", "perlin"];
 
 fn build(args: &BuildArgs) -> Result<Box<dyn Kernel>, BuildError> {
-    let octaves = match args.consts[2] {
+    let octaves = match args.consts[Noise::OCTAVES] {
         None => 1,
-        Some(_) => match args.int(2) {
+        Some(_) => match args.int(Noise::OCTAVES) {
             Some(n @ 1..=MAX_OCTAVES) => n as u32,
             _ => {
                 return Err(BuildError::at(
-                    2,
+                    Noise::OCTAVES,
                     format!("`octaves` must be a whole number from 1 to {MAX_OCTAVES}"),
                 ))
             }
         },
     };
-    let seed = match args.consts[4] {
+    let seed = match args.consts[Noise::SEED] {
         None => 0,
         Some(_) => args
             .int(4)
             .and_then(|s| u32::try_from(s).ok())
             .ok_or_else(|| {
-                BuildError::at(4, "`seed` must be a whole number from 0 to 4294967295")
+                BuildError::at(Noise::SEED, "`seed` must be a whole number from 0 to 4294967295")
             })?,
     };
-    let basis = match args.name(5).unwrap_or("value") {
+    let basis = match args.name(Noise::BASIS).unwrap_or("value") {
         "value" => NoiseBasis::Value,
         "perlin" => NoiseBasis::Perlin,
         other => {
             return Err(
-                BuildError::at(5, format!("unknown basis `{other}`")).hint("use value or perlin")
+                BuildError::at(Noise::BASIS, format!("unknown basis `{other}`")).hint("use value or perlin")
             )
         }
     };
-    Ok(Box::new(Noise {
+    Ok(Box::new(NoiseKernel {
         octaves,
         seed,
         basis,
     }))
 }
 
-struct Noise {
+struct NoiseKernel {
     octaves: u32,
     seed: u32,
     basis: NoiseBasis,
 }
 
-impl Kernel for Noise {
+impl Kernel for NoiseKernel {
     fn eval(&self, f: &mut Frame<'_>) {
-        let p = f.vec2(0) * f.float(1);
-        let gain = f.float(3);
+        let p = f.vec2(Noise::UV) * f.float(Noise::FREQUENCY);
+        let gain = f.float(Noise::GAIN);
         let n = if p.is_finite() {
             let n = fbm2(p, self.seed, self.basis, self.octaves, gain);
             match self.basis {
@@ -164,7 +170,7 @@ impl Kernel for Noise {
 mod tests {
     use super::*;
     use crate::nodes::testing::{e, eval};
-    use crate::nodes::util_test::build_error;
+    use crate::nodes::testing::build_error;
     use crate::types::Value;
     use glam::Vec2;
 

@@ -1,5 +1,6 @@
 //! `outline(width)`: traced silhouette, crease and object-boundary lines. Reference: [`DOC`].
 
+use super::ports::ports;
 use super::util_ports::non_negative;
 use super::{BuildArgs, BuildError, Default, NodeDef, Output, Port, PortType};
 use crate::eval::{Frame, Kernel, Service};
@@ -18,19 +19,26 @@ fractional where the tracer anti-aliases).
 Edge case (shadetree choice): `width: 0` gives 0 (no line) without tracing.
 In tests: `given outline = ...`.";
 
+ports! {
+    /// The inputs of `outline`.
+    struct Outline {
+        WIDTH = Port::new(
+            "width",
+            PortType::Fixed(Type::Float),
+            Default::Float(1.5),
+            "line width in pixels (>= 0)",
+        )
+        .constant(),
+    }
+}
+
 pub static OUTLINE: NodeDef = NodeDef {
     name: "outline",
     aliases: &[],
     category: "context",
     summary: "1 on silhouette/crease/boundary lines of a pixel width (traced)",
     doc: DOC,
-    inputs: &[Port::new(
-        "width",
-        PortType::Fixed(Type::Float),
-        Default::Float(1.5),
-        "line width in pixels (>= 0)",
-    )
-    .constant()],
+    inputs: &Outline::PORTS,
     variadic: None,
     outputs: &[Output {
         name: "out",
@@ -40,13 +48,13 @@ pub static OUTLINE: NodeDef = NodeDef {
     services: &[Service::Outline],
     context: true,
     build: |args: &BuildArgs| -> Result<Box<dyn Kernel>, BuildError> {
-        Ok(Box::new(Outline(non_negative(args, 0, "width")?)))
+        Ok(Box::new(OutlineKernel(non_negative(args, Outline::WIDTH, "width")?)))
     },
 };
 
-struct Outline(f32);
+struct OutlineKernel(f32);
 
-impl Kernel for Outline {
+impl Kernel for OutlineKernel {
     fn eval(&self, f: &mut Frame<'_>) {
         let o = if self.0 == 0.0 {
             0.0
@@ -61,7 +69,7 @@ impl Kernel for Outline {
 mod tests {
     use crate::eval::GivenContext;
     use crate::nodes::testing::{close, eval_in, f};
-    use crate::nodes::util_test::{build_error, eval_probe};
+    use crate::nodes::testing::{build_error, eval_probe};
 
     #[test]
     fn reads_the_context() {

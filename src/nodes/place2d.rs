@@ -2,9 +2,10 @@
 //! and tiles the texture inside it. Reference: [`DOC`]. The MaterialX variant is
 //! `place2dMx` (place2d_mx.rs); both share [`box_footprint`].
 
+use super::ports::ports;
 use super::{BuildArgs, BuildError, Default, NodeDef, Output, Port, PortType};
 use crate::eval::{Frame, Kernel};
-use crate::synth::noise::perlin2;
+use crate::math::noise::perlin2;
 use crate::types::Type;
 use glam::{Mat2, Vec2};
 
@@ -51,89 +52,94 @@ const V2: PortType = PortType::Fixed(Type::Vec2);
 const F: PortType = PortType::Fixed(Type::Float);
 const B: PortType = PortType::Fixed(Type::Bool);
 
-pub static PLACE2D: NodeDef = NodeDef {
-    name: "place2d",
-    aliases: &["place2dTexture"],
-    category: "texture",
-    summary: "Maya place2dTexture: texture frame, repeat, offset, mirror, stagger, rotate, noise",
-    doc: DOC,
-    inputs: &[
-        Port::new(
+ports! {
+    /// The inputs of `place2d`.
+    struct Place2d {
+        UV = Port::new(
             "uv",
             V2,
             Default::Context("uv"),
             "the surface uv with its footprint",
         ),
-        Port::new(
+        COVERAGE = Port::new(
             "coverage",
             V2,
             Default::Vec2(1.0, 1.0),
             "size of the texture frame in uv units (<= 0 reads as 1e-6)",
         ),
-        Port::new(
+        TRANSLATE_FRAME = Port::new(
             "translateFrame",
             V2,
             Default::Vec2(0.0, 0.0),
             "where the frame's corner sits",
         ),
-        Port::new(
+        ROTATE_FRAME = Port::new(
             "rotateFrame",
             F,
             Default::Float(0.0),
             "frame rotation about (0.5, 0.5), degrees, counter-clockwise on the coordinates",
         ),
-        Port::new(
+        MIRROR_U = Port::new(
             "mirrorU",
             B,
             Default::Bool(false),
             "mirror every other tile in u",
         ),
-        Port::new(
+        MIRROR_V = Port::new(
             "mirrorV",
             B,
             Default::Bool(false),
             "mirror every other tile in v",
         ),
-        Port::new(
+        WRAP_U = Port::new(
             "wrapU",
             B,
             Default::Bool(true),
             "repeat the frame in u (else outside it gives the default colour)",
         ),
-        Port::new("wrapV", B, Default::Bool(true), "repeat the frame in v"),
-        Port::new(
+        WRAP_V = Port::new("wrapV", B, Default::Bool(true), "repeat the frame in v"),
+        STAGGER = Port::new(
             "stagger",
             B,
             Default::Bool(false),
             "shift every other row of tiles by half a tile",
         ),
-        Port::new("repeatUV", V2, Default::Vec2(1.0, 1.0), "tiles per frame"),
-        Port::new(
+        REPEAT_UV = Port::new("repeatUV", V2, Default::Vec2(1.0, 1.0), "tiles per frame"),
+        OFFSET = Port::new(
             "offset",
             V2,
             Default::Vec2(0.0, 0.0),
             "added after the repeat, in tiles",
         ),
-        Port::new(
+        ROTATE_UV = Port::new(
             "rotateUV",
             F,
             Default::Float(0.0),
             "tile rotation about (0.5, 0.5), degrees, counter-clockwise on the coordinates",
         ),
-        Port::new(
+        NOISE_UV = Port::new(
             "noiseUV",
             V2,
             Default::Vec2(0.0, 0.0),
             "amplitude of the uv jitter (noise at 15x the uv frequency)",
         ),
-        Port::new(
+        SEED = Port::new(
             "seed",
             PortType::Fixed(Type::Int),
             Default::Int(0),
             "which noise pattern noiseUV uses (a constant whole number)",
         )
         .constant(),
-    ],
+    }
+}
+
+pub static PLACE2D: NodeDef = NodeDef {
+    name: "place2d",
+    aliases: &["place2dTexture"],
+    category: "texture",
+    summary: "Maya place2dTexture: texture frame, repeat, offset, mirror, stagger, rotate, noise",
+    doc: DOC,
+    inputs: &Place2d::PORTS,
     variadic: None,
     outputs: &[Output {
         name: "outUV",
@@ -150,19 +156,19 @@ const EPS: f32 = 1e-6;
 const CENTRE: Vec2 = Vec2::splat(0.5);
 
 fn build(args: &BuildArgs) -> Result<Box<dyn Kernel>, BuildError> {
-    let seed = match args.consts[13] {
+    let seed = match args.consts[Place2d::SEED] {
         None => 0,
         Some(_) => args
             .int(13)
             .and_then(|s| u32::try_from(s).ok())
             .ok_or_else(|| {
-                BuildError::at(13, "`seed` must be a whole number from 0 to 4294967295")
+                BuildError::at(Place2d::SEED, "`seed` must be a whole number from 0 to 4294967295")
             })?,
     };
-    Ok(Box::new(Place2d { seed }))
+    Ok(Box::new(Place2dKernel { seed }))
 }
 
-struct Place2d {
+struct Place2dKernel {
     seed: u32,
 }
 
@@ -197,20 +203,20 @@ pub(crate) fn box_footprint(m: Mat2, fp: Vec2) -> Vec2 {
     a * fp.abs()
 }
 
-impl Kernel for Place2d {
+impl Kernel for Place2dKernel {
     fn eval(&self, f: &mut Frame<'_>) {
-        let r = f.get(0);
+        let r = f.get(Place2d::UV);
         let (uv, fp) = (Vec2::new(r.x, r.y), Vec2::new(r.z, r.w));
-        let coverage = f.vec2(1).max(Vec2::splat(EPS));
-        let translate = f.vec2(2);
-        let frame_rot = rotation(f.float(3));
-        let (mirror_u, mirror_v) = (f.bool(4), f.bool(5));
-        let (wrap_u, wrap_v) = (f.bool(6), f.bool(7));
-        let stagger = f.bool(8);
-        let repeat = f.vec2(9);
-        let offset = f.vec2(10);
-        let uv_rot = rotation(f.float(11));
-        let noise = f.vec2(12);
+        let coverage = f.vec2(Place2d::COVERAGE).max(Vec2::splat(EPS));
+        let translate = f.vec2(Place2d::TRANSLATE_FRAME);
+        let frame_rot = rotation(f.float(Place2d::ROTATE_FRAME));
+        let (mirror_u, mirror_v) = (f.bool(Place2d::MIRROR_U), f.bool(Place2d::MIRROR_V));
+        let (wrap_u, wrap_v) = (f.bool(Place2d::WRAP_U), f.bool(Place2d::WRAP_V));
+        let stagger = f.bool(Place2d::STAGGER);
+        let repeat = f.vec2(Place2d::REPEAT_UV);
+        let offset = f.vec2(Place2d::OFFSET);
+        let uv_rot = rotation(f.float(Place2d::ROTATE_UV));
+        let noise = f.vec2(Place2d::NOISE_UV);
 
         let mut p = uv;
         if noise != Vec2::ZERO {
@@ -251,7 +257,7 @@ impl Kernel for Place2d {
 mod tests {
     use super::*;
     use crate::nodes::testing::{close, eval};
-    use crate::nodes::util_test::run_regs;
+    use crate::nodes::testing::run_regs;
     use crate::types::Value;
     use glam::Vec4;
 
@@ -508,7 +514,7 @@ mod tests {
     fn negative_seed_is_a_build_error() {
         let mut values = inputs(D, Vec2::ZERO);
         values[13] = Value::Int(-1);
-        let e = crate::nodes::util_test::build_error("place2d", &values);
+        let e = crate::nodes::testing::build_error("place2d", &values);
         assert_eq!(e.input, Some(13));
     }
 }

@@ -1,6 +1,7 @@
 //! `place2dMx` — MaterialX `place2d` (NODES.md §7): an affine uv transform about a pivot.
 //! Reference: [`DOC`].
 
+use super::ports::ports;
 use super::place2d::box_footprint;
 use super::{BuildArgs, BuildError, Default, NodeDef, Output, Port, PortType};
 use crate::eval::{Frame, Kernel};
@@ -32,51 +33,56 @@ frame (their default colour). The footprint is carried through the linear part a
 
 const V2: PortType = PortType::Fixed(Type::Vec2);
 
-pub static PLACE2D_MX: NodeDef = NodeDef {
-    name: "place2dMx",
-    aliases: &[],
-    category: "texture",
-    summary: "MaterialX place2d: pivot, scale, clockwise rotate, offset; srt or trs order",
-    doc: DOC,
-    inputs: &[
-        Port::new(
+ports! {
+    /// The inputs of `place2dMx`.
+    struct Place2dMx {
+        TEXCOORD = Port::new(
             "texcoord",
             V2,
             Default::Context("uv"),
             "the coordinate to transform (default: the surface uv)",
         ),
-        Port::new(
+        PIVOT = Port::new(
             "pivot",
             V2,
             Default::Vec2(0.0, 0.0),
             "centre of scale and rotation",
         ),
-        Port::new(
+        SCALE = Port::new(
             "scale",
             V2,
             Default::Vec2(1.0, 1.0),
             "divides the coordinate (2 shows the image twice as large); never 0",
         ),
-        Port::new(
+        ROTATE = Port::new(
             "rotate",
             PortType::Fixed(Type::Float),
             Default::Float(0.0),
             "degrees, clockwise on the coordinates",
         ),
-        Port::new(
+        OFFSET = Port::new(
             "offset",
             V2,
             Default::Vec2(0.0, 0.0),
             "subtracted from the coordinate (moves the image by +offset)",
         ),
-        Port::new(
+        OPERATIONORDER = Port::new(
             "operationorder",
             PortType::Enum(ORDERS),
             Default::Enum("srt"),
             "srt: scale, rotate, then offset; trs: offset, rotate, then scale",
         )
         .constant(),
-    ],
+    }
+}
+
+pub static PLACE2D_MX: NodeDef = NodeDef {
+    name: "place2dMx",
+    aliases: &[],
+    category: "texture",
+    summary: "MaterialX place2d: pivot, scale, clockwise rotate, offset; srt or trs order",
+    doc: DOC,
+    inputs: &Place2dMx::PORTS,
     variadic: None,
     outputs: &[Output {
         name: "out",
@@ -91,10 +97,10 @@ pub static PLACE2D_MX: NodeDef = NodeDef {
 const ORDERS: &[&str] = &["srt", "trs"];
 
 fn build(args: &BuildArgs) -> Result<Box<dyn Kernel>, BuildError> {
-    if let Some(Value::Vec2(s)) = args.consts[2] {
+    if let Some(Value::Vec2(s)) = args.consts[Place2dMx::SCALE] {
         if s.x == 0.0 || s.y == 0.0 {
             return Err(BuildError::at(
-                2,
+                Place2dMx::SCALE,
                 format!(
                     "`scale` is ({}, {}): a zero component divides by zero",
                     s.x, s.y
@@ -103,33 +109,33 @@ fn build(args: &BuildArgs) -> Result<Box<dyn Kernel>, BuildError> {
             .hint("use a small non-zero scale, e.g. 0.001, or leave the axis at 1"));
         }
     }
-    let trs = match args.name(5).unwrap_or("srt") {
+    let trs = match args.name(Place2dMx::OPERATIONORDER).unwrap_or("srt") {
         "srt" => false,
         "trs" => true,
         other => {
             return Err(
-                BuildError::at(5, format!("unknown operationorder `{other}`"))
+                BuildError::at(Place2dMx::OPERATIONORDER, format!("unknown operationorder `{other}`"))
                     .hint("use srt or trs"),
             )
         }
     };
-    Ok(Box::new(Place2dMx { trs }))
+    Ok(Box::new(Place2dMxKernel { trs }))
 }
 
-struct Place2dMx {
+struct Place2dMxKernel {
     /// Offset before rotation and scale (MaterialX operationorder 1).
     trs: bool,
 }
 
-impl Kernel for Place2dMx {
+impl Kernel for Place2dMxKernel {
     fn eval(&self, f: &mut Frame<'_>) {
-        let r = f.get(0);
+        let r = f.get(Place2dMx::TEXCOORD);
         let (t, fp) = (Vec2::new(r.x, r.y), Vec2::new(r.z, r.w));
-        let pivot = f.vec2(1);
-        let scale = f.vec2(2);
+        let pivot = f.vec2(Place2dMx::PIVOT);
+        let scale = f.vec2(Place2dMx::SCALE);
         // Clockwise rotation = counter-clockwise by -θ.
-        let rot = Mat2::from_angle(-f.float(3).to_radians());
-        let offset = f.vec2(4);
+        let rot = Mat2::from_angle(-f.float(Place2dMx::ROTATE).to_radians());
+        let offset = f.vec2(Place2dMx::OFFSET);
         let inv_scale = Mat2::from_diagonal(Vec2::ONE / scale);
         let (out, m) = if self.trs {
             (rot * (t - pivot - offset) / scale + pivot, inv_scale * rot)
@@ -147,7 +153,7 @@ impl Kernel for Place2dMx {
 mod tests {
     use super::*;
     use crate::nodes::testing::{e, eval, f};
-    use crate::nodes::util_test::{build_error, run_regs};
+    use crate::nodes::testing::{build_error, run_regs};
     use glam::Vec4;
 
     fn v(x: f32, y: f32) -> Value {

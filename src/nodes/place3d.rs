@@ -1,6 +1,7 @@
 //! `place3d` — Maya `place3dTexture`: moves a point into texture space (NODES.md §8).
 //! Reference: [`DOC`].
 
+use super::ports::ports;
 use super::util_texture::const_vec3;
 use super::{BuildArgs, BuildError, Default, NodeDef, Output, Port, PortType};
 use crate::eval::{Frame, Kernel};
@@ -28,41 +29,46 @@ placement covers a 2x2x2 region at the origin.
 Normals are not transformed (the output is a point; a projection's `normal` port takes the
 normal in the space of its point).";
 
-pub static PLACE3D: NodeDef = NodeDef {
-    name: "place3d",
-    aliases: &["place3dTexture"],
-    category: "texture",
-    summary: "Maya place3dTexture: the point moved into texture space (inverse of T R S)",
-    doc: DOC,
-    inputs: &[
-        Port::new(
+ports! {
+    /// The inputs of `place3d`.
+    struct Place3d {
+        POINT = Port::new(
             "point",
             PortType::Fixed(Type::Vec3),
             Default::Context("position"),
             "the point to place (world hit point by default)",
         ),
-        Port::new(
+        TRANSLATE = Port::new(
             "translate",
             PortType::Fixed(Type::Vec3),
             Default::Vec3(0.0, 0.0, 0.0),
             "where the texture volume's centre sits (constant)",
         )
         .constant(),
-        Port::new(
+        ROTATE = Port::new(
             "rotate",
             PortType::Fixed(Type::Vec3),
             Default::Vec3(0.0, 0.0, 0.0),
             "rotation of the volume in degrees, xyz order (constant)",
         )
         .constant(),
-        Port::new(
+        SCALE = Port::new(
             "scale",
             PortType::Fixed(Type::Vec3),
             Default::Vec3(1.0, 1.0, 1.0),
             "size of the volume; no component may be 0 (constant)",
         )
         .constant(),
-    ],
+    }
+}
+
+pub static PLACE3D: NodeDef = NodeDef {
+    name: "place3d",
+    aliases: &["place3dTexture"],
+    category: "texture",
+    summary: "Maya place3dTexture: the point moved into texture space (inverse of T R S)",
+    doc: DOC,
+    inputs: &Place3d::PORTS,
     variadic: None,
     outputs: &[Output {
         name: "out",
@@ -74,10 +80,6 @@ pub static PLACE3D: NodeDef = NodeDef {
     build,
 };
 
-const POINT: usize = 0;
-const TRANSLATE: usize = 1;
-const ROTATE: usize = 2;
-const SCALE: usize = 3;
 
 /// The inverse placement `p -> S^-1 R^T (p - T)`, precomputed as one 3x3 and a translation.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -108,24 +110,24 @@ impl Placement {
 }
 
 fn build(args: &BuildArgs) -> Result<Box<dyn Kernel>, BuildError> {
-    let t = const_vec3(args, TRANSLATE, "translate", Vec3::ZERO)?;
-    let r = const_vec3(args, ROTATE, "rotate", Vec3::ZERO)?;
-    let s = const_vec3(args, SCALE, "scale", Vec3::ONE)?;
+    let t = const_vec3(args, Place3d::TRANSLATE, "translate", Vec3::ZERO)?;
+    let r = const_vec3(args, Place3d::ROTATE, "rotate", Vec3::ZERO)?;
+    let s = const_vec3(args, Place3d::SCALE, "scale", Vec3::ONE)?;
     let placement = Placement::new(t, r, s).ok_or_else(|| {
         BuildError::at(
-            SCALE,
+            Place3d::SCALE,
             format!("`scale` is {s}: a zero component flattens the texture volume"),
         )
         .hint("the placement is inverted to map points into texture space; use a small non-zero scale instead")
     })?;
-    Ok(Box::new(Place3d(placement)))
+    Ok(Box::new(Place3dKernel(placement)))
 }
 
-struct Place3d(Placement);
+struct Place3dKernel(Placement);
 
-impl Kernel for Place3d {
+impl Kernel for Place3dKernel {
     fn eval(&self, f: &mut Frame<'_>) {
-        let p = f.get(POINT).truncate();
+        let p = f.get(Place3d::POINT).truncate();
         f.set_color(0, self.0.apply(p));
     }
 }
@@ -133,7 +135,7 @@ impl Kernel for Place3d {
 #[cfg(test)]
 mod tests {
     use crate::nodes::testing::eval;
-    use crate::nodes::util_texture::test::{close4, try_run, In};
+    use crate::nodes::testing::{close4, try_run, Input};
     use crate::types::Value;
     use glam::{Vec3, Vec4};
 
@@ -194,7 +196,7 @@ mod tests {
     fn zero_scale_is_a_build_error_at_scale() {
         let ctx = crate::eval::GivenContext::default();
         let ins = vec![
-            In::R(Vec4::ZERO),
+            Input::Reg(Vec4::ZERO),
             v(0.0, 0.0, 0.0).into(),
             v(0.0, 0.0, 0.0).into(),
             v(1.0, 0.0, 1.0).into(),
@@ -203,7 +205,7 @@ mod tests {
         assert_eq!(err.input, Some(3));
         assert!(err.message.contains("scale"), "{}", err.message);
         let ins = vec![
-            In::R(Vec4::ZERO),
+            Input::Reg(Vec4::ZERO),
             v(f32::NAN, 0.0, 0.0).into(),
             v(0.0, 0.0, 0.0).into(),
             v(1.0, 1.0, 1.0).into(),

@@ -1,7 +1,9 @@
 //! `projection` — Maya's projection node: uvs for an image from a 3D point (NODES.md §9.1).
 //! Reference: [`DOC`].
 
-use super::util_texture::{self, Balance, BALANCE_PORTS, COLORSPACE, DEFAULT_COLOR, FILTER};
+use super::ports::ports;
+use super::balance::{FileBalance, FileBalancePorts};
+use super::util_texture::{self, COLORSPACE, DEFAULT_COLOR, FILTER};
 use super::{BuildArgs, BuildError, Default, NodeDef, Output, Port, PortType};
 use crate::eval::{Frame, Kernel};
 use crate::texture::{Filter, Texture, Wrap};
@@ -67,82 +69,81 @@ const TYPES: &[&str] = &[
 
 const F: PortType = PortType::Fixed(Type::Float);
 
-pub static PROJECTION: NodeDef = NodeDef {
-    name: "projection",
-    aliases: &[],
-    category: "texture",
-    summary: "Maya projection: planar, spherical, cylindrical, ball, cubic, triplanar or camera uvs for an image",
-    doc: DOC,
-    inputs: &[
-        util_texture::file_port("the image to project"),
-        Port::new(
+ports! {
+    /// The inputs of `projection`.
+    struct Projection {
+        FILE = util_texture::file_port("the image to project"),
+        POINT = Port::new(
             "point",
             PortType::Fixed(Type::Vec3),
             Default::Context("position"),
             "the point in texture space (usually a place3d); read unless type is off",
         )
         .lazy(),
-        Port::new(
+        NORMAL = Port::new(
             "normal",
             PortType::Fixed(Type::Vec3),
             Default::Context("normal"),
             "the normal in the space of point; read by type triplanar only",
         )
         .lazy(),
-        Port::new(
+        UV = Port::new(
             "uv",
             PortType::Fixed(Type::Vec2),
             Default::Context("uv"),
             "the uv passed through by type off",
         )
         .lazy(),
-        Port::new(
+        TYPE = Port::new(
             "type",
             PortType::Enum(TYPES),
             Default::Enum("planar"),
             "off, planar, spherical, cylindrical, ball, cubic, triplanar, perspective",
         )
         .constant(),
-        Port::new(
+        U_ANGLE = Port::new(
             "uAngle",
             F,
             Default::Float(180.0),
             "degrees of longitude the image spans (spherical, cylindrical)",
         ),
-        Port::new(
+        V_ANGLE = Port::new(
             "vAngle",
             F,
             Default::Float(90.0),
             "degrees of latitude the image spans (spherical)",
         ),
-        Port::new(
+        FOV = Port::new(
             "fov",
             F,
             Default::Float(54.43),
             "horizontal field of view in degrees of the projecting camera (perspective)",
         )
         .constant(),
-        Port::new(
+        FOOTPRINT_SCALE = Port::new(
             "footprintScale",
             F,
             Default::Float(1.0),
             "texture-space units per world unit along point (1/s under a place3d of scale s), for mip selection",
         ),
-        COLORSPACE,
-        FILTER,
-        util_texture::wrap_port(
+        COLORSPACE = COLORSPACE,
+        FILTER = FILTER,
+        WRAP = util_texture::wrap_port(
             "wrap",
             "address mode of both axes: periodic, clamp, mirror, constant",
         ),
-        DEFAULT_COLOR,
-        BALANCE_PORTS[0],
-        BALANCE_PORTS[1],
-        BALANCE_PORTS[2],
-        BALANCE_PORTS[3],
-        BALANCE_PORTS[4],
-        BALANCE_PORTS[5],
-        BALANCE_PORTS[6],
-    ],
+        DEFAULT_COLOR = DEFAULT_COLOR,
+        BALANCE: FileBalancePorts,
+    }
+}
+
+pub static PROJECTION: NodeDef = NodeDef {
+    name: "projection",
+    aliases: &[],
+    category: "texture",
+    summary: "Maya projection: planar, spherical, cylindrical, ball, cubic, triplanar or camera uvs for an image",
+    doc: DOC,
+    inputs: &Projection::PORTS,
     variadic: None,
     outputs: &[
         Output {
@@ -161,24 +162,10 @@ pub static PROJECTION: NodeDef = NodeDef {
     build,
 };
 
-const FILE: usize = 0;
-const POINT: usize = 1;
-const NORMAL: usize = 2;
-const UV: usize = 3;
-const TYPE: usize = 4;
-const U_ANGLE: usize = 5;
-const V_ANGLE: usize = 6;
-const FOV: usize = 7;
-const FOOTPRINT_SCALE: usize = 8;
-const COLORSPACE_PORT: usize = 9;
-const FILTER_PORT: usize = 10;
-const WRAP: usize = 11;
-const DEFAULT: usize = 12;
-const BALANCE: usize = 13;
 
 /// How the point becomes a uv.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) enum Projection {
+pub(crate) enum Mapping {
     Off,
     Planar,
     Spherical,
@@ -213,42 +200,42 @@ fn dominant(d: Vec3, p: Vec3) -> (Vec2, f32) {
     }
 }
 
-impl Projection {
+impl Mapping {
     /// The uv of texture-space point `p` (camera-space for perspective) and the rate of change
     /// of uv per unit of `p`, for the footprint. `angles` are `(uAngle, vAngle)` in radians;
     /// `n` is the normal (triplanar only).
     pub(crate) fn uv(self, p: Vec3, n: Vec3, angles: Vec2) -> (Vec2, Vec2) {
         match self {
-            Projection::Off => (Vec2::ZERO, Vec2::ZERO),
-            Projection::Planar => (Vec2::new(r(p.x), r(p.y)), Vec2::splat(0.5)),
-            Projection::Spherical | Projection::Cylindrical => {
+            Mapping::Off => (Vec2::ZERO, Vec2::ZERO),
+            Mapping::Planar => (Vec2::new(r(p.x), r(p.y)), Vec2::splat(0.5)),
+            Mapping::Spherical | Mapping::Cylindrical => {
                 let len = p.length();
                 let q = p / len;
                 let rho = q.x.hypot(q.z);
                 let u = r(q.x.atan2(q.z) / angles.x);
                 let du = 0.5 / (angles.x * rho * len);
-                if self == Projection::Spherical {
+                if self == Mapping::Spherical {
                     let v = r(q.y.atan2(rho) / angles.y);
                     (Vec2::new(u, v), Vec2::new(du, 0.5 / (angles.y * len)))
                 } else {
                     (Vec2::new(u, r(q.y)), Vec2::new(du, 0.5 / len))
                 }
             }
-            Projection::Ball => {
+            Mapping::Ball => {
                 let len = p.length();
                 let q = (p / len + Vec3::Z).normalize();
                 (Vec2::new(r(q.x), r(q.y)), Vec2::splat(0.5 / len))
             }
-            Projection::Cubic => {
+            Mapping::Cubic => {
                 let (st, a) = dominant(p, p);
                 let uv = st / a;
                 (Vec2::new(r(uv.x), r(uv.y)), Vec2::splat(0.5 / a))
             }
-            Projection::Triplanar => {
+            Mapping::Triplanar => {
                 let (st, _) = dominant(n, p);
                 (Vec2::new(r(st.x), r(st.y)), Vec2::splat(0.5))
             }
-            Projection::Perspective { tan_h, tan_v } => {
+            Mapping::Perspective { tan_h, tan_v } => {
                 // On or behind the camera plane (NaN falls through to a NaN uv anyway).
                 if p.z >= 0.0 {
                     return (Vec2::NAN, Vec2::ZERO);
@@ -263,86 +250,86 @@ impl Projection {
 
 fn build(args: &BuildArgs) -> Result<Box<dyn Kernel>, BuildError> {
     // The type is checked before the file loads: it is wrong whatever the file holds.
-    let mut projection = match args.name(TYPE).unwrap_or("planar") {
-        "off" => Projection::Off,
-        "planar" => Projection::Planar,
-        "spherical" => Projection::Spherical,
-        "cylindrical" => Projection::Cylindrical,
-        "ball" => Projection::Ball,
-        "cubic" => Projection::Cubic,
-        "triplanar" => Projection::Triplanar,
+    let mut projection = match args.name(Projection::TYPE).unwrap_or("planar") {
+        "off" => Mapping::Off,
+        "planar" => Mapping::Planar,
+        "spherical" => Mapping::Spherical,
+        "cylindrical" => Mapping::Cylindrical,
+        "ball" => Mapping::Ball,
+        "cubic" => Mapping::Cubic,
+        "triplanar" => Mapping::Triplanar,
         "perspective" => {
-            let fov = args.float(FOV).unwrap_or(54.43);
+            let fov = args.float(Projection::FOV).unwrap_or(54.43);
             if !(fov > 0.0 && fov < 180.0) {
                 return Err(BuildError::at(
-                    FOV,
+                    Projection::FOV,
                     format!("`fov` is {fov}, but must be between 0 and 180 degrees"),
                 )
                 .hint("the horizontal field of view of the projecting camera, e.g. `fov: 54.43`"));
             }
             let tan_h = (fov.to_radians() * 0.5).tan();
             // tan_v follows from the image's aspect once it is loaded.
-            Projection::Perspective {
+            Mapping::Perspective {
                 tan_h,
                 tan_v: tan_h,
             }
         }
         "concentric" => return Err(BuildError::at(
-            TYPE,
+            Projection::TYPE,
             "`concentric` projection is not supported: Maya's noise-driven rings are not published",
         )
         .hint("use spherical or cylindrical, or build rings with a ramp of the distance")),
         other => {
             return Err(
-                BuildError::at(TYPE, format!("`{other}` is not a valid `type`"))
+                BuildError::at(Projection::TYPE, format!("`{other}` is not a valid `type`"))
                     .hint(format!("choose one of {}", TYPES.join(", "))),
             )
         }
     };
-    let cs = util_texture::colorspace(args, COLORSPACE_PORT)?;
-    let texture = args.texture(FILE, cs)?;
-    if let Projection::Perspective { tan_h, tan_v } = &mut projection {
+    let cs = util_texture::colorspace(args, Projection::COLORSPACE)?;
+    let texture = args.texture(Projection::FILE, cs)?;
+    if let Mapping::Perspective { tan_h, tan_v } = &mut projection {
         // Fitted horizontally: the image's aspect sets the vertical field of view.
         *tan_v = *tan_h * texture.height() as f32 / texture.width() as f32;
     }
     Ok(Box::new(ProjectionKernel {
         projection,
-        filter: util_texture::filter(args, FILTER_PORT)?,
-        wrap: [util_texture::wrap(args, WRAP)?; 2],
-        balance: Balance::build(args, BALANCE)?,
+        filter: util_texture::filter(args, Projection::FILTER)?,
+        wrap: [util_texture::wrap(args, Projection::WRAP)?; 2],
+        balance: FileBalance::build(args, Projection::BALANCE)?,
         texture,
     }))
 }
 
 struct ProjectionKernel {
     texture: Arc<Texture>,
-    projection: Projection,
+    projection: Mapping,
     filter: Filter,
     wrap: [Wrap; 2],
-    balance: Balance,
+    balance: FileBalance,
 }
 
 impl Kernel for ProjectionKernel {
     fn eval(&self, f: &mut Frame<'_>) {
         let (uv, footprint) = match self.projection {
-            Projection::Off => {
-                let r = f.get(UV);
+            Mapping::Off => {
+                let r = f.get(Projection::UV);
                 (Vec2::new(r.x, r.y), Vec2::new(r.z, r.w))
             }
             projection => {
-                let mut p = f.get(POINT).truncate();
+                let mut p = f.get(Projection::POINT).truncate();
                 let geom = f.ctx().geom();
-                if let Projection::Perspective { .. } = projection {
+                if let Mapping::Perspective { .. } = projection {
                     p = geom.world_to_camera.transform_point3(p);
                 }
                 let n = match projection {
-                    Projection::Triplanar => f.get(NORMAL).truncate(),
+                    Mapping::Triplanar => f.get(Projection::NORMAL).truncate(),
                     _ => Vec3::ZERO,
                 };
                 let angles =
-                    Vec2::new(f.float(U_ANGLE), f.float(V_ANGLE)) * (std::f32::consts::PI / 180.0);
+                    Vec2::new(f.float(Projection::U_ANGLE), f.float(Projection::V_ANGLE)) * (std::f32::consts::PI / 180.0);
                 let (uv, rate) = projection.uv(p, n, angles);
-                let world = geom.footprint * f.float(FOOTPRINT_SCALE);
+                let world = geom.footprint * f.float(Projection::FOOTPRINT_SCALE);
                 (uv, (rate * world).abs())
             }
         };
@@ -351,7 +338,7 @@ impl Kernel for ProjectionKernel {
                 let balanced = self.balance.apply(f, t);
                 util_texture::write(f, balanced);
             }
-            None => util_texture::write_default(f, DEFAULT),
+            None => util_texture::write_default(f, Projection::DEFAULT_COLOR),
         }
     }
 }
@@ -361,7 +348,7 @@ mod tests {
     use super::*;
     use crate::eval::GivenContext;
     use crate::nodes::testing::{c, e, f};
-    use crate::nodes::util_texture::test::{abcd, close4, png, run, try_run, In};
+    use crate::nodes::testing::{abcd, close4, png, run, try_run, Input};
     use crate::types::Value;
     use glam::{Mat4, Vec4};
     use std::f32::consts::{FRAC_PI_2, PI};
@@ -369,7 +356,7 @@ mod tests {
     const ANGLES: Vec2 = Vec2::new(PI, FRAC_PI_2);
 
     #[track_caller]
-    fn uv(p: Projection, point: [f32; 3], want: [f32; 2]) {
+    fn uv(p: Mapping, point: [f32; 3], want: [f32; 2]) {
         let got = p.uv(Vec3::from_array(point), Vec3::ZERO, ANGLES).0;
         assert!(
             (got - Vec2::from_array(want)).abs().max_element() <= 1e-5,
@@ -379,48 +366,48 @@ mod tests {
 
     #[test]
     fn planar_vectors() {
-        uv(Projection::Planar, [0.0, 0.0, 0.0], [0.5, 0.5]);
-        uv(Projection::Planar, [1.0, -1.0, 5.0], [1.0, 0.0]);
+        uv(Mapping::Planar, [0.0, 0.0, 0.0], [0.5, 0.5]);
+        uv(Mapping::Planar, [1.0, -1.0, 5.0], [1.0, 0.0]);
     }
 
     #[test]
     fn spherical_vectors() {
-        uv(Projection::Spherical, [0.0, 0.0, 1.0], [0.5, 0.5]);
-        uv(Projection::Spherical, [1.0, 0.0, 0.0], [0.75, 0.5]);
-        let v = Projection::Spherical.uv(Vec3::Y, Vec3::ZERO, ANGLES).0;
+        uv(Mapping::Spherical, [0.0, 0.0, 1.0], [0.5, 0.5]);
+        uv(Mapping::Spherical, [1.0, 0.0, 0.0], [0.75, 0.5]);
+        let v = Mapping::Spherical.uv(Vec3::Y, Vec3::ZERO, ANGLES).0;
         assert!((v.y - 1.0).abs() <= 1e-6, "{v}");
-        let back = Projection::Spherical.uv(Vec3::NEG_Z, Vec3::ZERO, ANGLES).0;
+        let back = Mapping::Spherical.uv(Vec3::NEG_Z, Vec3::ZERO, ANGLES).0;
         assert!((back.x - 1.0).abs() <= 1e-6, "{back}");
         // the length of p does not matter
-        uv(Projection::Spherical, [4.0, 0.0, 0.0], [0.75, 0.5]);
+        uv(Mapping::Spherical, [4.0, 0.0, 0.0], [0.75, 0.5]);
     }
 
     #[test]
     fn cylindrical_vectors() {
-        uv(Projection::Cylindrical, [1.0, 0.0, 0.0], [0.75, 0.5]);
+        uv(Mapping::Cylindrical, [1.0, 0.0, 0.0], [0.75, 0.5]);
         // q = normalize(0, 1, 1) -> v = r(0.707107) = 0.853553, u = r(0) = 0.5
-        uv(Projection::Cylindrical, [0.0, 1.0, 1.0], [0.5, 0.853553]);
+        uv(Mapping::Cylindrical, [0.0, 1.0, 1.0], [0.5, 0.853553]);
     }
 
     #[test]
     fn ball_vectors() {
-        uv(Projection::Ball, [0.0, 0.0, 1.0], [0.5, 0.5]);
-        uv(Projection::Ball, [1.0, 0.0, 0.0], [0.853553, 0.5]);
+        uv(Mapping::Ball, [0.0, 0.0, 1.0], [0.5, 0.5]);
+        uv(Mapping::Ball, [1.0, 0.0, 0.0], [0.853553, 0.5]);
     }
 
     #[test]
     fn cubic_vectors() {
-        uv(Projection::Cubic, [2.0, 1.0, 0.5], [0.625, 0.75]);
+        uv(Mapping::Cubic, [2.0, 1.0, 0.5], [0.625, 0.75]);
         // ties go to X: (1, 1, 0.5) -> X plane (p.z, p.y) / 1
-        uv(Projection::Cubic, [1.0, 1.0, 0.5], [0.75, 1.0]);
+        uv(Mapping::Cubic, [1.0, 1.0, 0.5], [0.75, 1.0]);
         // Y dominant: (p.x, p.z) / |p.y|
-        uv(Projection::Cubic, [0.5, -2.0, 1.0], [0.625, 0.75]);
+        uv(Mapping::Cubic, [0.5, -2.0, 1.0], [0.625, 0.75]);
     }
 
     #[test]
     fn maya_triplanar_switches_on_the_normal() {
         let p = Vec3::new(0.2, 0.4, 0.6);
-        let got = Projection::Triplanar
+        let got = Mapping::Triplanar
             .uv(p, Vec3::new(0.1, 0.9, 0.3), ANGLES)
             .0;
         // Y dominant: (p.x, p.z) not divided -> (r(0.2), r(0.6))
@@ -433,7 +420,7 @@ mod tests {
     #[test]
     fn perspective_vectors() {
         let t = (45f32).to_radians().tan();
-        let p = Projection::Perspective { tan_h: t, tan_v: t };
+        let p = Mapping::Perspective { tan_h: t, tan_v: t };
         uv(p, [1.0, 0.5, -2.0], [0.75, 0.625]);
         let behind = p.uv(Vec3::new(0.0, 0.0, 1.0), Vec3::ZERO, ANGLES).0;
         assert!(behind.is_nan());
@@ -444,21 +431,21 @@ mod tests {
     #[test]
     fn directionless_points_give_nan() {
         for p in [
-            Projection::Spherical,
-            Projection::Cylindrical,
-            Projection::Ball,
-            Projection::Cubic,
+            Mapping::Spherical,
+            Mapping::Cylindrical,
+            Mapping::Ball,
+            Mapping::Cubic,
         ] {
             assert!(!p.uv(Vec3::ZERO, Vec3::ZERO, ANGLES).0.is_finite(), "{p:?}");
         }
     }
 
-    fn inputs(file: Value, point: Vec3, ty: &str, fov: f32) -> Vec<In> {
+    fn inputs(file: Value, point: Vec3, ty: &str, fov: f32) -> Vec<Input> {
         vec![
             file.into(),
-            In::R(point.extend(0.0)),
-            In::R(Vec4::Z),
-            In::R(Vec4::new(0.25, 0.75, 0.0, 0.0)),
+            Input::Reg(point.extend(0.0)),
+            Input::Reg(Vec4::Z),
+            Input::Reg(Vec4::new(0.25, 0.75, 0.0, 0.0)),
             e(ty).into(),
             f(180.0).into(),
             f(90.0).into(),
@@ -570,7 +557,7 @@ mod tests {
             &ctx,
         )
         .unwrap_err();
-        assert_eq!(err.input, Some(TYPE));
+        assert_eq!(err.input, Some(Projection::TYPE));
         assert!(err.message.contains("concentric"), "{}", err.message);
         let err = try_run(
             "projection",
@@ -578,6 +565,6 @@ mod tests {
             &ctx,
         )
         .unwrap_err();
-        assert_eq!(err.input, Some(FOV));
+        assert_eq!(err.input, Some(Projection::FOV));
     }
 }

@@ -1,6 +1,7 @@
 //! `remap(x, inMin, inMax, outMin, outMax)`: linear range mapping, MaterialX `remap`, Maya
 //! `setRange` without its clamp. Reference text: [`DOC`].
 
+use super::ports::ports;
 use super::{BuildArgs, BuildError, Default, NodeDef, Output, Port, PortType};
 use crate::eval::{Frame, Kernel};
 use crate::types::Type;
@@ -23,29 +24,34 @@ For vec2 inputs (uv remapping) the footprint of `x` is scaled by
 
 const G: PortType = PortType::Generic;
 
+ports! {
+    /// The inputs of `remap`.
+    struct Remap {
+        X = Port::new("x", G, Default::Required, "the value to map"),
+        IN_MIN = Port::new(
+            "inMin",
+            G,
+            Default::Float(0.0),
+            "input value that maps to outMin",
+        ),
+        IN_MAX = Port::new(
+            "inMax",
+            G,
+            Default::Float(1.0),
+            "input value that maps to outMax",
+        ),
+        OUT_MIN = Port::new("outMin", G, Default::Float(0.0), "output at x = inMin"),
+        OUT_MAX = Port::new("outMax", G, Default::Float(1.0), "output at x = inMax"),
+    }
+}
+
 pub static REMAP: NodeDef = NodeDef {
     name: "remap",
     aliases: &[],
     category: "math",
     summary: "map x from [inMin, inMax] to [outMin, outMax], unclamped",
     doc: DOC,
-    inputs: &[
-        Port::new("x", G, Default::Required, "the value to map"),
-        Port::new(
-            "inMin",
-            G,
-            Default::Float(0.0),
-            "input value that maps to outMin",
-        ),
-        Port::new(
-            "inMax",
-            G,
-            Default::Float(1.0),
-            "input value that maps to outMax",
-        ),
-        Port::new("outMin", G, Default::Float(0.0), "output at x = inMin"),
-        Port::new("outMax", G, Default::Float(1.0), "output at x = inMax"),
-    ],
+    inputs: &Remap::PORTS,
     variadic: None,
     outputs: &[Output {
         name: "out",
@@ -55,7 +61,7 @@ pub static REMAP: NodeDef = NodeDef {
     services: &[],
     context: false,
     build: |args: &BuildArgs| -> Result<Box<dyn Kernel>, BuildError> {
-        Ok(Box::new(Remap {
+        Ok(Box::new(RemapKernel {
             footprint: args.generic == Type::Vec2,
         }))
     },
@@ -72,14 +78,14 @@ fn slope(in_min: Vec4, in_max: Vec4, out_min: Vec4, out_max: Vec4) -> Vec4 {
     )
 }
 
-struct Remap {
+struct RemapKernel {
     footprint: bool,
 }
 
-impl Kernel for Remap {
+impl Kernel for RemapKernel {
     fn eval(&self, f: &mut Frame<'_>) {
-        let x = f.get(0);
-        let (in_min, in_max, out_min, out_max) = (f.get(1), f.get(2), f.get(3), f.get(4));
+        let x = f.get(Remap::X);
+        let (in_min, in_max, out_min, out_max) = (f.get(Remap::IN_MIN), f.get(Remap::IN_MAX), f.get(Remap::OUT_MIN), f.get(Remap::OUT_MAX));
         let k = slope(in_min, in_max, out_min, out_max);
         let mapped = out_min + (x - in_min) * k;
         let mut r = Vec4::select(x.is_nan_mask(), out_min, mapped);
@@ -94,7 +100,7 @@ impl Kernel for Remap {
 #[cfg(test)]
 mod tests {
     use crate::nodes::testing::{c, close, close3, eval, f};
-    use crate::nodes::util_test::run_regs;
+    use crate::nodes::testing::run_regs;
     use crate::types::Type;
     use glam::{Vec3, Vec4};
 

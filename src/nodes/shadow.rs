@@ -1,6 +1,7 @@
 //! `shadow(light)`: the fraction of the light blocked at the hit (Maya `lightShadowFraction`,
 //! as a shading parameter). Reference text: [`DOC`].
 
+use super::ports::ports;
 use super::util_ports::light_index;
 use super::{BuildArgs, BuildError, Default, NodeDef, Output, Port, PortType};
 use crate::eval::{Frame, Kernel, Service};
@@ -18,19 +19,26 @@ lights together (each weighted by its luminance contribution `lumMaya(I)·max(0,
 Output `out` (float, in [0, 1]). Points facing away from every light count as unshadowed
 (their darkness is the luminance's business). In tests: `given shadow = ...`.";
 
+ports! {
+    /// The inputs of `shadow`.
+    struct Shadow {
+        LIGHT = Port::new(
+            "light",
+            PortType::Fixed(Type::Int),
+            Default::Int(-1),
+            "-1 for every light, else the index of one light",
+        )
+        .constant(),
+    }
+}
+
 pub static SHADOW: NodeDef = NodeDef {
     name: "shadow",
     aliases: &[],
     category: "context",
     summary: "fraction of the light blocked (0 lit, 1 shadowed)",
     doc: DOC,
-    inputs: &[Port::new(
-        "light",
-        PortType::Fixed(Type::Int),
-        Default::Int(-1),
-        "-1 for every light, else the index of one light",
-    )
-    .constant()],
+    inputs: &Shadow::PORTS,
     variadic: None,
     outputs: &[Output {
         name: "out",
@@ -40,13 +48,13 @@ pub static SHADOW: NodeDef = NodeDef {
     services: &[Service::Shadow],
     context: true,
     build: |args: &BuildArgs| -> Result<Box<dyn Kernel>, BuildError> {
-        Ok(Box::new(Shadow(light_index(args, 0)?)))
+        Ok(Box::new(ShadowKernel(light_index(args, Shadow::LIGHT)?)))
     },
 };
 
-struct Shadow(Option<u32>);
+struct ShadowKernel(Option<u32>);
 
-impl Kernel for Shadow {
+impl Kernel for ShadowKernel {
     fn eval(&self, f: &mut Frame<'_>) {
         let s = f.ctx().shadow(self.0);
         f.set_float(0, s);
@@ -57,7 +65,7 @@ impl Kernel for Shadow {
 mod tests {
     use crate::eval::GivenContext;
     use crate::nodes::testing::{close, eval_in};
-    use crate::nodes::util_test::{build_error, eval_probe};
+    use crate::nodes::testing::{build_error, eval_probe};
     use crate::types::Value;
 
     #[test]

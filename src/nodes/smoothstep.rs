@@ -1,5 +1,6 @@
 //! `smoothstep(lo, hi, x)`: Hermite step, MaterialX `smoothstep`. Reference text: [`DOC`].
 
+use super::ports::ports;
 use super::{BuildArgs, BuildError, Default, NodeDef, Output, Port, PortType};
 use crate::eval::{Frame, Kernel};
 use crate::types::Type;
@@ -28,27 +29,32 @@ Edge cases (shadetree choice): a NaN component of `x` gives 0. For vec2 inputs t
 
 const G: PortType = PortType::Generic;
 
+ports! {
+    /// The inputs of `smoothstep`.
+    struct Smoothstep {
+        LO = Port::new(
+            "lo",
+            G,
+            Default::Float(0.0),
+            "edge where the output leaves 0",
+        ),
+        HI = Port::new(
+            "hi",
+            G,
+            Default::Float(1.0),
+            "edge where the output reaches 1",
+        ),
+        X = Port::new("x", G, Default::Required, "the value to step"),
+    }
+}
+
 pub static SMOOTHSTEP: NodeDef = NodeDef {
     name: "smoothstep",
     aliases: &[],
     category: "math",
     summary: "Hermite step from 0 at lo to 1 at hi",
     doc: DOC,
-    inputs: &[
-        Port::new(
-            "lo",
-            G,
-            Default::Float(0.0),
-            "edge where the output leaves 0",
-        ),
-        Port::new(
-            "hi",
-            G,
-            Default::Float(1.0),
-            "edge where the output reaches 1",
-        ),
-        Port::new("x", G, Default::Required, "the value to step"),
-    ],
+    inputs: &Smoothstep::PORTS,
     variadic: None,
     outputs: &[Output {
         name: "out",
@@ -58,7 +64,7 @@ pub static SMOOTHSTEP: NodeDef = NodeDef {
     services: &[],
     context: false,
     build: |args: &BuildArgs| -> Result<Box<dyn Kernel>, BuildError> {
-        Ok(Box::new(Smoothstep {
+        Ok(Box::new(SmoothstepKernel {
             footprint: args.generic == Type::Vec2,
         }))
     },
@@ -77,13 +83,13 @@ pub fn smoothstep(lo: f32, hi: f32, x: f32) -> f32 {
     }
 }
 
-struct Smoothstep {
+struct SmoothstepKernel {
     footprint: bool,
 }
 
-impl Kernel for Smoothstep {
+impl Kernel for SmoothstepKernel {
     fn eval(&self, f: &mut Frame<'_>) {
-        let (lo, hi, x) = (f.get(0), f.get(1), f.get(2));
+        let (lo, hi, x) = (f.get(Smoothstep::LO), f.get(Smoothstep::HI), f.get(Smoothstep::X));
         let s = |i: usize| smoothstep(lo[i], hi[i], x[i]);
         let r = if self.footprint {
             Vec4::new(s(0), s(1), x.z, x.w)
@@ -97,7 +103,7 @@ impl Kernel for Smoothstep {
 #[cfg(test)]
 mod tests {
     use crate::nodes::testing::{c, close, close3, eval, f};
-    use crate::nodes::util_test::run_regs;
+    use crate::nodes::testing::run_regs;
     use crate::types::Type;
     use glam::{Vec3, Vec4};
 

@@ -3,6 +3,7 @@
 
 use super::{BuildArgs, BuildError, Default, NodeDef, Output, Port, PortType};
 use crate::eval::{Frame, Kernel};
+use crate::math::color;
 use crate::types::Type;
 use glam::Vec3;
 
@@ -35,27 +36,24 @@ Port: `c` (color, required). Output `out` (color). Per channel:
 
 Not clamped; a NaN channel gives 0. Test vectors: enc(0.5) = 0.735357, enc(0.214041) = 0.5.";
 
-/// sRGB decode of one channel.
+/// sRGB decode of one channel; a NaN channel gives 0 (a graph value may be NaN, a texel
+/// never is).
 #[inline]
 pub fn srgb_to_linear(x: f32) -> f32 {
     if x.is_nan() {
         0.0
-    } else if x <= 0.04045 {
-        x / 12.92
     } else {
-        ((x + 0.055) / 1.055).powf(2.4)
+        color::srgb_to_linear(x)
     }
 }
 
-/// sRGB encode of one channel.
+/// sRGB encode of one channel; a NaN channel gives 0.
 #[inline]
 pub fn linear_to_srgb(y: f32) -> f32 {
     if y.is_nan() {
         0.0
-    } else if y <= 0.0031308 {
-        12.92 * y
     } else {
-        1.055 * y.powf(1.0 / 2.4) - 0.055
+        color::linear_to_srgb(y)
     }
 }
 

@@ -1,10 +1,11 @@
 //! `triplanar` — one image blended over three axis-aligned planar projections weighted by the
 //! normal (MaterialX `triplanarprojection`, NODES.md §9.2). Reference: [`DOC`].
 
-use super::ramp::lum_maya;
+use super::ports::ports;
 use super::util_texture::{self, COLORSPACE, FILTER};
 use super::{BuildArgs, BuildError, Default, NodeDef, Output, Port, PortType};
 use crate::eval::{Frame, Kernel};
+use crate::math::color::lum_maya;
 use crate::texture::{Filter, Texture, Wrap};
 use crate::types::Type;
 use glam::{Vec2, Vec3, Vec4};
@@ -48,58 +49,63 @@ object the footprint is off by the object's scale.)";
 
 const UPAXES: &[&str] = &["x", "y", "z"];
 
-pub static TRIPLANAR: NodeDef = NodeDef {
-    name: "triplanar",
-    aliases: &["triplanarProjection"],
-    category: "texture",
-    summary: "one image projected along X, Y, Z and blended by the normal (no uvs needed)",
-    doc: DOC,
-    inputs: &[
-        util_texture::file_port("the image for all three planes"),
-        Port::new(
+ports! {
+    /// The inputs of `triplanar`.
+    struct Triplanar {
+        FILE = util_texture::file_port("the image for all three planes"),
+        POSITION = Port::new(
             "position",
             PortType::Fixed(Type::Vec3),
             Default::Context("pobject"),
             "the point to project (object space by default)",
         ),
-        Port::new(
+        NORMAL = Port::new(
             "normal",
             PortType::Fixed(Type::Vec3),
             Default::Context("nobject"),
             "the normal that weights the planes (object space by default)",
         ),
-        Port::new(
+        SCALE = Port::new(
             "scale",
             PortType::Fixed(Type::Float),
             Default::Float(1.0),
             "repeats per unit: the position is multiplied by it",
         ),
-        Port::new(
+        BLEND = Port::new(
             "blend",
             PortType::Fixed(Type::Float),
             Default::Float(1.0),
             "softness of the transitions, 0.03 (hard) .. 1 (linear in |n|)",
         ),
-        Port::new(
+        UPAXIS = Port::new(
             "upaxis",
             PortType::Enum(UPAXES),
             Default::Enum("z"),
             "which axis is up: x, y, z (MaterialX upaxis)",
         )
         .constant(),
-        COLORSPACE,
-        FILTER,
-        util_texture::wrap_port(
+        COLORSPACE = COLORSPACE,
+        FILTER = FILTER,
+        WRAP = util_texture::wrap_port(
             "wrap",
             "address mode of every plane: periodic, clamp, mirror, constant",
         ),
-        Port::new(
+        DEFAULT_COLOR = Port::new(
             "defaultColor",
             PortType::Fixed(Type::Color),
             Default::Color(0.0, 0.0, 0.0),
             "a plane's colour where it finds no image (alpha lumMaya of it)",
         ),
-    ],
+    }
+}
+
+pub static TRIPLANAR: NodeDef = NodeDef {
+    name: "triplanar",
+    aliases: &["triplanarProjection"],
+    category: "texture",
+    summary: "one image projected along X, Y, Z and blended by the normal (no uvs needed)",
+    doc: DOC,
+    inputs: &Triplanar::PORTS,
     variadic: None,
     outputs: &[
         Output {
@@ -118,16 +124,6 @@ pub static TRIPLANAR: NodeDef = NodeDef {
     build,
 };
 
-const FILE: usize = 0;
-const POSITION: usize = 1;
-const NORMAL: usize = 2;
-const SCALE: usize = 3;
-const BLEND: usize = 4;
-const UPAXIS: usize = 5;
-const COLORSPACE_PORT: usize = 6;
-const FILTER_PORT: usize = 7;
-const WRAP: usize = 8;
-const DEFAULT: usize = 9;
 
 /// Which world axis is up; decides how each plane's (u, v) is read from the point.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -184,39 +180,39 @@ pub(crate) fn weights(n: Vec3, blend: f32) -> Vec3 {
 }
 
 fn build(args: &BuildArgs) -> Result<Box<dyn Kernel>, BuildError> {
-    let up = match args.name(UPAXIS).unwrap_or("z") {
+    let up = match args.name(Triplanar::UPAXIS).unwrap_or("z") {
         "x" => UpAxis::X,
         "y" => UpAxis::Y,
         "z" => UpAxis::Z,
         other => {
             return Err(
-                BuildError::at(UPAXIS, format!("`{other}` is not a valid `upaxis`"))
+                BuildError::at(Triplanar::UPAXIS, format!("`{other}` is not a valid `upaxis`"))
                     .hint("choose one of x, y, z"),
             )
         }
     };
-    let cs = util_texture::colorspace(args, COLORSPACE_PORT)?;
-    Ok(Box::new(Triplanar {
+    let cs = util_texture::colorspace(args, Triplanar::COLORSPACE)?;
+    Ok(Box::new(TriplanarKernel {
         up,
-        filter: util_texture::filter(args, FILTER_PORT)?,
-        wrap: [util_texture::wrap(args, WRAP)?; 2],
-        texture: args.texture(FILE, cs)?,
+        filter: util_texture::filter(args, Triplanar::FILTER)?,
+        wrap: [util_texture::wrap(args, Triplanar::WRAP)?; 2],
+        texture: args.texture(Triplanar::FILE, cs)?,
     }))
 }
 
-struct Triplanar {
+struct TriplanarKernel {
     texture: Arc<Texture>,
     up: UpAxis,
     filter: Filter,
     wrap: [Wrap; 2],
 }
 
-impl Kernel for Triplanar {
+impl Kernel for TriplanarKernel {
     fn eval(&self, f: &mut Frame<'_>) {
-        let scale = f.float(SCALE);
-        let p = f.get(POSITION).truncate() * scale;
-        let n = f.get(NORMAL).truncate();
-        let w = weights(n, f.float(BLEND));
+        let scale = f.float(Triplanar::SCALE);
+        let p = f.get(Triplanar::POSITION).truncate() * scale;
+        let n = f.get(Triplanar::NORMAL).truncate();
+        let w = weights(n, f.float(Triplanar::BLEND));
         let footprint = Vec2::splat(f.ctx().geom().footprint * scale.abs());
         let coords = plane_coords(p, self.up);
         let mut default = None;
@@ -228,7 +224,7 @@ impl Kernel for Triplanar {
             let texel = match self.texture.sample(uv, footprint, self.filter, self.wrap) {
                 Some(t) => t,
                 None => *default.get_or_insert_with(|| {
-                    let c = f.color(DEFAULT);
+                    let c = f.color(Triplanar::DEFAULT_COLOR);
                     c.extend(lum_maya(c))
                 }),
             };
@@ -244,7 +240,7 @@ mod tests {
     use super::*;
     use crate::eval::GivenContext;
     use crate::nodes::testing::{c, e, f};
-    use crate::nodes::util_texture::test::{close4, png, run, In};
+    use crate::nodes::testing::{close4, png, run, Input};
     use crate::types::Value;
 
     #[track_caller]
@@ -308,11 +304,11 @@ mod tests {
         png(dir, "h.png", 2, 1, &[[0, 0, 0, 255], [255, 255, 255, 0]])
     }
 
-    fn inputs(file: Value, p: Vec3, n: Vec3, scale: f32, blend: f32, wrap: &str) -> Vec<In> {
+    fn inputs(file: Value, p: Vec3, n: Vec3, scale: f32, blend: f32, wrap: &str) -> Vec<Input> {
         vec![
             file.into(),
-            In::R(p.extend(0.0)),
-            In::R(n.extend(0.0)),
+            Input::Reg(p.extend(0.0)),
+            Input::Reg(n.extend(0.0)),
             f(scale).into(),
             f(blend).into(),
             e("z").into(),

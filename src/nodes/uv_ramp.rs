@@ -1,11 +1,11 @@
 //! `uvRamp` — Maya's ramp texture read through a uv coordinate and a ramp `type`
-//! (NODES.md §2.1). Reference: [`DOC`]. The lookup itself is `ramp`'s ([`super::ramp::Lookup`]).
+//! (NODES.md §2.1). Reference: [`DOC`]. The lookup itself is `ramp`'s ([`super::lookup::Lookup`]).
 
-use super::ramp::{
-    lum_maya, unit, weighted_sum, Balance, Lookup, ALPHA_GAIN, ALPHA_IS_LUMINANCE, ALPHA_OFFSET,
-    COLOR_GAIN, COLOR_OFFSET, ENTRIES, INTERPOLATION, INVERT, OUTPUTS,
-};
+use super::balance::{Balance, BalancePorts};
+use super::lookup::{unit, weighted_sum, Lookup, ENTRIES, INTERPOLATION, OUTPUTS};
+use super::ports::ports;
 use super::{BuildArgs, BuildError, Default, NodeDef, Port, PortType};
+use crate::math::color::lum_maya;
 use crate::eval::{Frame, Kernel};
 use crate::types::Type;
 use glam::{Vec3, Vec4};
@@ -52,6 +52,33 @@ const TYPES: &[&str] = &[
     "tartan",
 ];
 
+ports! {
+    /// The fixed inputs of `uvRamp`; the stops follow.
+    struct UvRamp {
+        UV = Port::new(
+            "uv",
+            PortType::Fixed(Type::Vec2),
+            Default::Context("uv"),
+            "the coordinate; the surface uv unless connected",
+        ),
+        TYPE = Port::new(
+            "type",
+            PortType::Enum(TYPES),
+            Default::Enum("v"),
+            "how uv becomes the ramp parameter",
+        )
+        .constant(),
+        INTERPOLATION = INTERPOLATION,
+        DEFAULT_COLOR = Port::new(
+            "defaultColor",
+            PortType::Fixed(Type::Color),
+            Default::Color(0.5, 0.5, 0.5),
+            "the colour outside the texture frame (non-finite uv)",
+        ),
+        BALANCE: BalancePorts,
+    }
+}
+
 pub static UV_RAMP: NodeDef = NodeDef {
     name: "uvRamp",
     aliases: &[],
@@ -59,46 +86,13 @@ pub static UV_RAMP: NodeDef = NodeDef {
     summary:
         "Maya ramp texture over uv: v, u, diagonal, radial, circular, box, uv, fourCorner, tartan",
     doc: DOC,
-    inputs: &[
-        Port::new(
-            "uv",
-            PortType::Fixed(Type::Vec2),
-            Default::Context("uv"),
-            "the coordinate; the surface uv unless connected",
-        ),
-        Port::new(
-            "type",
-            PortType::Enum(TYPES),
-            Default::Enum("v"),
-            "how uv becomes the ramp parameter",
-        )
-        .constant(),
-        INTERPOLATION,
-        Port::new(
-            "defaultColor",
-            PortType::Fixed(Type::Color),
-            Default::Color(0.5, 0.5, 0.5),
-            "the colour outside the texture frame (non-finite uv)",
-        ),
-        COLOR_GAIN,
-        COLOR_OFFSET,
-        ALPHA_GAIN,
-        ALPHA_OFFSET,
-        INVERT,
-        ALPHA_IS_LUMINANCE,
-    ],
+    inputs: &UvRamp::PORTS,
     variadic: Some(ENTRIES),
     outputs: OUTPUTS,
     services: &[],
     context: false,
     build,
 };
-
-const TYPE: usize = 1;
-const INTERP: usize = 2;
-const DEFAULT_COLOR: usize = 3;
-const BALANCE: usize = 4;
-const FIXED: usize = 10;
 
 #[derive(Clone, Copy, Debug)]
 enum RampType {
@@ -131,19 +125,19 @@ fn ramp_type(name: &str) -> Option<RampType> {
 }
 
 fn build(args: &BuildArgs) -> Result<Box<dyn Kernel>, BuildError> {
-    let name = args.name(TYPE).unwrap_or("v");
+    let name = args.name(UvRamp::TYPE).unwrap_or("v");
     let ty = ramp_type(name).ok_or_else(|| {
-        BuildError::at(TYPE, format!("unknown ramp type `{name}`"))
+        BuildError::at(UvRamp::TYPE, format!("unknown ramp type `{name}`"))
             .hint(format!("use one of: {}", TYPES.join(", ")))
     })?;
-    Ok(Box::new(UvRamp {
+    Ok(Box::new(UvRampKernel {
         ty,
-        lookup: Lookup::build(args, FIXED, INTERP)?,
-        balance: Balance::build(args, BALANCE, true)?,
+        lookup: Lookup::build(args, UvRamp::COUNT, UvRamp::INTERPOLATION)?,
+        balance: Balance::build(args, UvRamp::BALANCE, true)?,
     }))
 }
 
-struct UvRamp {
+struct UvRampKernel {
     ty: RampType,
     lookup: Lookup,
     balance: Balance,
@@ -182,7 +176,7 @@ impl<'f, 'a> Memo<'f, 'a> {
     }
 }
 
-impl UvRamp {
+impl UvRampKernel {
     fn color(&self, f: &mut Frame<'_>, u: f32, v: f32) -> Vec4 {
         let lookup = &self.lookup;
         let (fu, fv) = (2.0 * (u - 0.5).abs(), 2.0 * (v - 0.5).abs());
@@ -211,11 +205,11 @@ impl UvRamp {
     }
 }
 
-impl Kernel for UvRamp {
+impl Kernel for UvRampKernel {
     fn eval(&self, f: &mut Frame<'_>) {
-        let uv = f.vec2(0);
+        let uv = f.vec2(UvRamp::UV);
         if !uv.is_finite() {
-            let c = f.color(DEFAULT_COLOR);
+            let c = f.color(UvRamp::DEFAULT_COLOR);
             f.set_color(0, c);
             f.set_float(1, lum_maya(c));
             return;
@@ -230,7 +224,7 @@ impl Kernel for UvRamp {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::nodes::lazy_probe::{self, Input};
+    use crate::nodes::testing::{counted, Input};
     use crate::nodes::testing::{c, close, close3, e, eval, f};
     use crate::types::Value;
     use glam::Vec2;
@@ -334,7 +328,7 @@ mod tests {
         for (p, x) in [(0.0, 0.0), (1.0, 1.0)] {
             inputs.extend([Input::Value(f(p)), Input::Counted(c(x, x, x))]);
         }
-        let (out, runs) = lazy_probe::run(&UV_RAMP, &inputs, 2, Type::Color);
+        let (out, runs) = counted(&UV_RAMP, &inputs, 2, Type::Color);
         close(out[0].x, 0.24, 1e-6);
         assert_eq!(runs, vec![1, 1]);
     }

@@ -6,9 +6,8 @@ use std::cell::{Cell, RefCell};
 use glam::{Vec2, Vec3};
 
 use crate::eval::{Geom, Machine, ShadingContext, SpecularModel};
-use crate::nodes::luma::lum_maya;
-use crate::nodes::luminance::{surface_luminance, IncidentLight};
-use crate::nodes::specular::specular_term;
+use crate::math::color::lum_maya;
+use crate::math::shading::{specular_term, surface_luminance, IncidentLight};
 use crate::scene::LightKind;
 use crate::trace::sampling::{concentric_disk, cosine_hemisphere, hash_rand, stratified_2d};
 use crate::trace::{offset_origin, Ray};

@@ -54,9 +54,17 @@ impl Aov {
             Aov::Depth => "depth",
             Aov::Normal => "normal",
             Aov::ObjectId => "objectid",
-            Aov::Luminance => "luminance",
-            Aov::Shadow => "shadow",
-            Aov::Ao => "ao",
+            Aov::Luminance | Aov::Shadow | Aov::Ao => self.service().map_or("", Service::name),
+        }
+    }
+
+    /// The ray-traced service a layer reads (its name is the service's).
+    pub fn service(self) -> Option<Service> {
+        match self {
+            Aov::Depth | Aov::Normal | Aov::ObjectId => None,
+            Aov::Luminance => Some(Service::Luminance),
+            Aov::Shadow => Some(Service::Shadow),
+            Aov::Ao => Some(Service::Ao),
         }
     }
 

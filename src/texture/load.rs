@@ -5,7 +5,7 @@ use std::path::Path;
 
 use image::DynamicImage;
 
-use super::color::srgb_to_linear;
+use crate::math::color::srgb_to_linear;
 use super::{Texture, TextureError};
 
 /// How the colour channels of a file are encoded; alpha is always linear.

@@ -5,14 +5,13 @@
 //! load, before mip-mapping and filtering.
 
 mod cache;
-pub mod color;
 mod error;
 mod load;
 mod mip;
 mod sample;
 
 pub use cache::TextureCache;
-pub use color::{linear_to_srgb, srgb_to_linear};
+pub use crate::math::color::{linear_to_srgb, srgb_to_linear};
 pub use error::TextureError;
 pub use load::ColorSpace;
 pub use mip::Texture;
