@@ -3,7 +3,8 @@
 //! 1. Imports go downward only. Every `use crate::...`, `use super::...` and inline
 //!    `crate::x::` path in `src/` is resolved to the file it names; an import from one
 //!    top-level module into another must go to a lower layer of the order written in
-//!    `ARCHITECTURE.md` (its `layers` block), and never along a forbidden edge.
+//!    `ARCHITECTURE.md` (its `layers` block), never along a forbidden edge, and into the node
+//!    library only through its registry.
 //! 2. No import loops between files. A module's `mod.rs` naming its own children (declaring,
 //!    re-exporting, listing them in a registry) is the module's facade and does not count; any
 //!    other cycle of files importing each other does.
@@ -21,6 +22,11 @@ const FORBIDDEN: &[(&str, &str, &str)] = &[(
     "lang",
     "the renderer loads shaders through the graph's front door, never the parser itself",
 )];
+
+/// Modules other modules may enter only through these files: the node library is its
+/// registry (`nodes/mod.rs`) and build environment; node files are private to it, so shared
+/// math lives below (`math`), not in a node file.
+const FACADES: &[(&str, &[&str])] = &[("nodes", &["nodes/mod.rs", "nodes/env.rs"])];
 
 /// Known violations, each being fixed by a change in flight; the lead empties this list when
 /// those changes merge. An entry is an import (`from.rs -> to.rs`) or an import loop (its
@@ -60,7 +66,10 @@ fn layers() -> BTreeMap<String, usize> {
     let mut out = BTreeMap::new();
     for (i, row) in rows.into_iter().enumerate() {
         for m in row {
-            assert!(out.insert(m.clone(), n - 1 - i).is_none(), "{m} is listed twice");
+            assert!(
+                out.insert(m.clone(), n - 1 - i).is_none(),
+                "{m} is listed twice"
+            );
         }
     }
     out
@@ -94,7 +103,10 @@ fn code_only(src: &str) -> String {
     while i < b.len() {
         let rest = &b[i..];
         if rest.starts_with(b"//") {
-            let end = rest.iter().position(|&c| c == b'\n').map_or(b.len(), |p| i + p);
+            let end = rest
+                .iter()
+                .position(|&c| c == b'\n')
+                .map_or(b.len(), |p| i + p);
             blank(&mut out, i, end);
             i = end;
         } else if rest.starts_with(b"/*") {
@@ -136,7 +148,10 @@ fn code_only(src: &str) -> String {
         } else if b[i] == b'\'' {
             // A char literal ('x', '\n', '\u{..}'); a lifetime has no closing quote.
             let end = if rest.get(1) == Some(&b'\\') {
-                rest[2..].iter().position(|&c| c == b'\'').map(|p| i + 3 + p)
+                rest[2..]
+                    .iter()
+                    .position(|&c| c == b'\'')
+                    .map(|p| i + 3 + p)
             } else {
                 let len = std::str::from_utf8(&rest[1..])
                     .ok()
@@ -166,7 +181,10 @@ fn is_ident(c: u8) -> bool {
 /// The paths of one `use` tree (`a::{b, c::{d, e as f}, self}`), without aliases.
 fn expand_use(tree: &str) -> Vec<String> {
     let tree: String = tree.split_whitespace().collect::<Vec<_>>().join(" ");
-    let tree = tree.replace(" :: ", "::").replace(":: ", "::").replace(" ::", "::");
+    let tree = tree
+        .replace(" :: ", "::")
+        .replace(":: ", "::")
+        .replace(" ::", "::");
     fn go(prefix: &str, t: &str, out: &mut Vec<String>) {
         let t = t.trim();
         if t.is_empty() {
@@ -254,7 +272,10 @@ fn inline_mods(code: &str) -> Vec<(usize, usize, String)> {
         if start > 0 && is_ident(b[start - 1]) {
             continue;
         }
-        let name: String = code[at..].chars().take_while(|&c| c.is_alphanumeric() || c == '_').collect();
+        let name: String = code[at..]
+            .chars()
+            .take_while(|&c| c.is_alphanumeric() || c == '_')
+            .collect();
         let after = code[at + name.len()..].trim_start();
         if name.is_empty() || !after.starts_with('{') {
             continue;
@@ -292,7 +313,9 @@ fn paths(code: &str) -> Vec<(usize, String)> {
         if start > 0 && is_ident(code.as_bytes()[start - 1]) {
             continue;
         }
-        let Some(end) = code[start..].find(';') else { break };
+        let Some(end) = code[start..].find(';') else {
+            break;
+        };
         let tree = &code[start + 4..start + end];
         for path in expand_use(tree) {
             out.push((start, path));
@@ -369,9 +392,7 @@ impl Tree {
                 let here = module.clone();
                 let resolved = match target.first().copied() {
                     Some("crate") => self.descend(Vec::new(), &target[1..], depth + 1),
-                    Some("super") | Some("self") => {
-                        self.resolve(&here, &target.join("::"))
-                    }
+                    Some("super") | Some("self") => self.resolve(&here, &target.join("::")),
                     _ => self.descend(here, &target, depth + 1),
                 };
                 if resolved.is_some() {
@@ -390,7 +411,9 @@ fn reexports(code: &str) -> BTreeMap<String, Vec<String>> {
     while let Some(p) = code[at..].find("pub use ") {
         let start = at + p;
         at = start + 8;
-        let Some(end) = code[start..].find(';') else { break };
+        let Some(end) = code[start..].find(';') else {
+            break;
+        };
         let tree = &code[start + 8..start + end];
         let flat: String = tree.split_whitespace().collect::<Vec<_>>().join(" ");
         for path in expand_use(&flat) {
@@ -402,7 +425,10 @@ fn reexports(code: &str) -> BTreeMap<String, Vec<String>> {
             if let Some((orig, alias)) = part.split_once(" as ") {
                 let orig = orig.trim();
                 if let Some(p) = expand_use(&flat).into_iter().find(|p| p.ends_with(orig)) {
-                    out.insert(alias.trim().to_string(), p.split("::").map(str::to_string).collect());
+                    out.insert(
+                        alias.trim().to_string(),
+                        p.split("::").map(str::to_string).collect(),
+                    );
                 }
             }
         }
@@ -428,7 +454,11 @@ fn load() -> (Vec<File>, Edges) {
         if rel == "main.rs" {
             continue;
         }
-        let mut module: Vec<String> = rel.trim_end_matches(".rs").split('/').map(str::to_string).collect();
+        let mut module: Vec<String> = rel
+            .trim_end_matches(".rs")
+            .split('/')
+            .map(str::to_string)
+            .collect();
         if module.last().is_some_and(|l| l == "mod" || l == "lib") {
             module.pop();
         }
@@ -493,29 +523,52 @@ fn layer_violations(files: &[File], edges: &Edges) -> Vec<(String, String)> {
         }
     }
     for ((from, to), sites) in edges {
-        let (Some(a), Some(b)) = (top_of(from), top_of(to)) else { continue };
+        let (Some(a), Some(b)) = (top_of(from), top_of(to)) else {
+            continue;
+        };
         if a == b {
             continue;
         }
         let why = if let Some(&(_, _, why)) = FORBIDDEN.iter().find(|f| f.0 == a && f.1 == b) {
             format!("`{a}` must not import `{b}`: {why}")
+        } else if let Some((_, open)) = FACADES.iter().find(|f| f.0 == b && !open_to(f.1, to)) {
+            format!(
+                "`{a}` reaches into `{to}`; outside `{b}` use only {}",
+                open.join(", ")
+            )
         } else if layers[b] >= layers[a] {
-            format!("`{a}` (layer {}) imports `{b}` (layer {}), which is not below it", layers[a], layers[b])
+            format!(
+                "`{a}` (layer {}) imports `{b}` (layer {}), which is not below it",
+                layers[a], layers[b]
+            )
         } else {
             continue;
         };
-        out.push((format!("{from} -> {to}"), format!("{why}\n    {}", sites.join("\n    "))));
+        out.push((
+            format!("{from} -> {to}"),
+            format!("{why}\n    {}", sites.join("\n    ")),
+        ));
     }
     out
+}
+
+fn open_to(files: &[&str], to: &str) -> bool {
+    files.contains(&to)
 }
 
 /// Import loops between files (strongly connected sets of more than one file), each as its
 /// sorted files joined by ` <-> `.
 fn loops(files: &[File], edges: &Edges) -> Vec<(String, String)> {
-    let index: BTreeMap<&str, usize> = files.iter().enumerate().map(|(i, f)| (f.rel.as_str(), i)).collect();
+    let index: BTreeMap<&str, usize> = files
+        .iter()
+        .enumerate()
+        .map(|(i, f)| (f.rel.as_str(), i))
+        .collect();
     let mut next: Vec<Vec<usize>> = vec![Vec::new(); files.len()];
     for (from, to) in edges.keys() {
-        let (Some(&a), Some(&b)) = (index.get(from.as_str()), index.get(to.as_str())) else { continue };
+        let (Some(&a), Some(&b)) = (index.get(from.as_str()), index.get(to.as_str())) else {
+            continue;
+        };
         // A module file naming its own descendants is the module's facade.
         let dir = from.trim_end_matches("mod.rs");
         let facade = (from.ends_with("mod.rs") && to.starts_with(dir)) || from == "lib.rs";

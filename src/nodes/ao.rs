@@ -81,8 +81,8 @@ impl Kernel for AoKernel {
 #[cfg(test)]
 mod tests {
     use crate::eval::GivenContext;
-    use crate::nodes::testing::{close, eval_in, f};
     use crate::nodes::testing::{build_error, eval_probe};
+    use crate::nodes::testing::{close, eval_in, f};
     use crate::types::Value;
 
     #[test]

@@ -1,8 +1,8 @@
 //! `bezier` — a Bernstein (Bézier) curve of any degree over control values or images
 //! (NODES.md §3.1). Reference: [`DOC`].
 
-use super::ports::ports;
 use super::lookup::unit;
+use super::ports::ports;
 use super::{
     BuildArgs, BuildError, Default, NodeDef, Output, Port, PortType, Variadic, VariadicSyntax,
 };
@@ -74,7 +74,10 @@ pub static BEZIER: NodeDef = NodeDef {
 
 fn build(args: &BuildArgs) -> Result<Box<dyn Kernel>, BuildError> {
     if args.entries == 0 {
-        return Err(BuildError::at(Bezier::T, "bezier needs at least one control"));
+        return Err(BuildError::at(
+            Bezier::T,
+            "bezier needs at least one control",
+        ));
     }
     if args.entries > MAX_CONTROLS {
         return Err(BuildError::at(
@@ -126,8 +129,8 @@ impl Kernel for BezierKernel {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::nodes::testing::{counted, Input};
     use crate::nodes::testing::{c, close, close3, eval, f};
+    use crate::nodes::testing::{counted, Input};
     use glam::Vec3;
 
     fn scalar(t: f32, controls: &[f32]) -> f32 {

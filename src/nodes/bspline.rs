@@ -1,8 +1,8 @@
 //! `bspline` — an open-uniform (clamped) B-spline of any degree over control values or images
 //! (NODES.md §3.2(a)). Reference: [`DOC`].
 
-use super::ports::ports;
 use super::lookup::unit;
+use super::ports::ports;
 use super::{
     BuildArgs, BuildError, Default, NodeDef, Output, Port, PortType, Variadic, VariadicSyntax,
 };
@@ -30,7 +30,6 @@ Only the p+1 controls whose basis function is non-zero at t are computed (fewer 
 
 /// Largest degree (the basis scratch lives on the stack).
 const MAX_DEGREE: usize = 32;
-
 
 ports! {
     /// The inputs of `bspline`.
@@ -172,8 +171,8 @@ impl Kernel for BSpline {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::nodes::testing::{counted, Input};
     use crate::nodes::testing::{close, eval, f};
+    use crate::nodes::testing::{counted, Input};
     use crate::types::Value;
 
     /// The basis weights at t: the curve of one-hot controls, one control at a time.

@@ -1,8 +1,8 @@
 //! `chain` — the higher-dimensional sequential Barycentric chain of the O'Keeffe paintings
 //! (NODES.md §3.4). Reference: [`DOC`].
 
-use super::ports::ports;
 use super::lookup::unit;
+use super::ports::ports;
 use super::{
     BuildArgs, BuildError, Default, NodeDef, Output, Port, PortType, Variadic, VariadicSyntax,
 };
@@ -122,8 +122,8 @@ impl Kernel for ChainKernel {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::nodes::testing::{counted, Input};
     use crate::nodes::testing::{c, close, close3, eval, f};
+    use crate::nodes::testing::{counted, Input};
     use glam::Vec3;
 
     fn chain(x: &[f32], s: &[f32]) -> f32 {

@@ -121,8 +121,8 @@ impl Kernel for Saturate {
 
 #[cfg(test)]
 mod tests {
-    use crate::nodes::testing::{c, close, close3, eval, f};
     use crate::nodes::testing::run_regs;
+    use crate::nodes::testing::{c, close, close3, eval, f};
     use crate::types::Type;
     use glam::{Vec3, Vec4};
 

@@ -154,8 +154,8 @@ pub static CONSTANT: NodeDef = NodeDef {
 
 #[cfg(test)]
 mod tests {
-    use crate::nodes::testing::{c, eval, f};
     use crate::nodes::testing::run_regs;
+    use crate::nodes::testing::{c, eval, f};
     use crate::types::Type;
     use glam::Vec4;
 

@@ -65,12 +65,15 @@ pub static GAMMA: NodeDef = NodeDef {
 fn build(args: &BuildArgs) -> Result<Box<dyn Kernel>, BuildError> {
     match args.float(Gamma::GAMMA) {
         Some(g) if g.is_finite() && g > 0.0 => Ok(Box::new(GammaKernel { inverse: 1.0 / g })),
-        Some(g) => Err(
-            BuildError::at(Gamma::GAMMA, format!("`gamma` is {g}, but must be finite and > 0"))
-                .hint("1 leaves the colour as it is; 2.2 lifts mid-tones like a display"),
+        Some(g) => Err(BuildError::at(
+            Gamma::GAMMA,
+            format!("`gamma` is {g}, but must be finite and > 0"),
+        )
+        .hint("1 leaves the colour as it is; 2.2 lifts mid-tones like a display")),
+        None => Err(
+            BuildError::at(Gamma::GAMMA, "`gamma` must be a constant number")
+                .hint("the curve is fixed when the graph is built; blend two gammas with `lerp`"),
         ),
-        None => Err(BuildError::at(Gamma::GAMMA, "`gamma` must be a constant number")
-            .hint("the curve is fixed when the graph is built; blend two gammas with `lerp`")),
     }
 }
 

@@ -1,8 +1,8 @@
 //! `image` — Maya `file` / MaterialX `image`: sample a texture file at a uv (NODES.md §10).
 //! Reference: [`DOC`].
 
-use super::ports::ports;
 use super::balance::{FileBalance, FileBalancePorts};
+use super::ports::ports;
 use super::util_texture::{self, COLORSPACE, DEFAULT_COLOR, FILTER};
 use super::{BuildArgs, BuildError, Default, NodeDef, Output, Port, PortType};
 use crate::eval::{Frame, Kernel};
@@ -125,8 +125,8 @@ impl Kernel for ImageKernel {
 #[cfg(test)]
 mod tests {
     use crate::eval::GivenContext;
-    use crate::nodes::testing::{c, e, f};
     use crate::nodes::testing::{abcd, close4, png, run, try_run, Input};
+    use crate::nodes::testing::{c, e, f};
     use crate::types::Value;
     use glam::Vec4;
 

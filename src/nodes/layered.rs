@@ -234,7 +234,12 @@ fn build(args: &BuildArgs) -> Result<Box<dyn Kernel>, BuildError> {
         None => false,
         Some(_) => args
             .bool(LayeredTexture::ALPHA_IS_LUMINANCE)
-            .ok_or_else(|| BuildError::at(LayeredTexture::ALPHA_IS_LUMINANCE, "expected a constant true or false"))?,
+            .ok_or_else(|| {
+                BuildError::at(
+                    LayeredTexture::ALPHA_IS_LUMINANCE,
+                    "expected a constant true or false",
+                )
+            })?,
     };
     let modes = (0..args.entries)
         .map(|k| {
@@ -295,8 +300,8 @@ impl Kernel for Layered {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::nodes::testing::{counted, Input};
     use crate::nodes::testing::{c, close, close3, e, eval, f};
+    use crate::nodes::testing::{counted, Input};
     use crate::types::Value;
     use glam::Vec4;
 

@@ -111,8 +111,11 @@ pub static LUMA: NodeDef = NodeDef {
 fn build_luma(args: &BuildArgs) -> Result<Box<dyn Kernel>, BuildError> {
     let name = args.name(Luma::WEIGHTS).unwrap_or("");
     let weights = LumaWeights::from_name(name).ok_or_else(|| {
-        BuildError::at(Luma::WEIGHTS, format!("`{name}` is not a set of luminance weights"))
-            .hint("use one of: maya, rec709, acescg, rec601")
+        BuildError::at(
+            Luma::WEIGHTS,
+            format!("`{name}` is not a set of luminance weights"),
+        )
+        .hint("use one of: maya, rec709, acescg, rec601")
     })?;
     Ok(Box::new(LumaKernel(weights.coefficients())))
 }

@@ -74,9 +74,12 @@ pub static LUMINANCE: NodeDef = NodeDef {
 };
 
 fn build_luminance(args: &BuildArgs) -> Result<Box<dyn Kernel>, BuildError> {
-    let shadows = args
-        .bool(0)
-        .ok_or_else(|| BuildError::at(Luminance::SHADOWS, "`shadows` must be a constant true or false"))?;
+    let shadows = args.bool(0).ok_or_else(|| {
+        BuildError::at(
+            Luminance::SHADOWS,
+            "`shadows` must be a constant true or false",
+        )
+    })?;
     Ok(Box::new(LuminanceKernel {
         shadows,
         light: light_index(args, Luminance::LIGHT)?,
@@ -98,8 +101,8 @@ impl Kernel for LuminanceKernel {
 #[cfg(test)]
 mod tests {
     use crate::eval::GivenContext;
-    use crate::nodes::testing::{close, eval_in, f};
     use crate::nodes::testing::{build_error, eval_probe};
+    use crate::nodes::testing::{close, eval_in, f};
     use crate::types::Value;
 
     #[test]

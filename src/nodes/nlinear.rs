@@ -2,8 +2,8 @@
 //! parameters (NODES.md §3.3); `bilinear` is the time-lapse shader P(S, F). Reference:
 //! [`BILINEAR_DOC`], [`NLINEAR_DOC`]. Both share one kernel.
 
-use super::ports::ports;
 use super::lookup::unit;
+use super::ports::ports;
 use super::{
     BuildArgs, BuildError, Default, NodeDef, Output, Port, PortType, Variadic, VariadicSyntax,
 };
@@ -178,8 +178,8 @@ impl Kernel for NLinear {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::nodes::testing::{counted, Input};
     use crate::nodes::testing::{c, close, close3, eval, f};
+    use crate::nodes::testing::{counted, Input};
     use glam::Vec3;
 
     const T: [f32; 4] = [0.0, 1.0, 2.0, 4.0];

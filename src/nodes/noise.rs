@@ -116,7 +116,10 @@ fn build(args: &BuildArgs) -> Result<Box<dyn Kernel>, BuildError> {
             .int(4)
             .and_then(|s| u32::try_from(s).ok())
             .ok_or_else(|| {
-                BuildError::at(Noise::SEED, "`seed` must be a whole number from 0 to 4294967295")
+                BuildError::at(
+                    Noise::SEED,
+                    "`seed` must be a whole number from 0 to 4294967295",
+                )
             })?,
     };
     let basis = match args.name(Noise::BASIS).unwrap_or("value") {
@@ -124,7 +127,8 @@ fn build(args: &BuildArgs) -> Result<Box<dyn Kernel>, BuildError> {
         "perlin" => NoiseBasis::Perlin,
         other => {
             return Err(
-                BuildError::at(Noise::BASIS, format!("unknown basis `{other}`")).hint("use value or perlin")
+                BuildError::at(Noise::BASIS, format!("unknown basis `{other}`"))
+                    .hint("use value or perlin"),
             )
         }
     };
@@ -169,8 +173,8 @@ impl Kernel for NoiseKernel {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::nodes::testing::{e, eval};
     use crate::nodes::testing::build_error;
+    use crate::nodes::testing::{e, eval};
     use crate::types::Value;
     use glam::Vec2;
 

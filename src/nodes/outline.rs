@@ -48,7 +48,11 @@ pub static OUTLINE: NodeDef = NodeDef {
     services: &[Service::Outline],
     context: true,
     build: |args: &BuildArgs| -> Result<Box<dyn Kernel>, BuildError> {
-        Ok(Box::new(OutlineKernel(non_negative(args, Outline::WIDTH, "width")?)))
+        Ok(Box::new(OutlineKernel(non_negative(
+            args,
+            Outline::WIDTH,
+            "width",
+        )?)))
     },
 };
 
@@ -68,8 +72,8 @@ impl Kernel for OutlineKernel {
 #[cfg(test)]
 mod tests {
     use crate::eval::GivenContext;
-    use crate::nodes::testing::{close, eval_in, f};
     use crate::nodes::testing::{build_error, eval_probe};
+    use crate::nodes::testing::{close, eval_in, f};
 
     #[test]
     fn reads_the_context() {

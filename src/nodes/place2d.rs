@@ -162,7 +162,10 @@ fn build(args: &BuildArgs) -> Result<Box<dyn Kernel>, BuildError> {
             .int(13)
             .and_then(|s| u32::try_from(s).ok())
             .ok_or_else(|| {
-                BuildError::at(Place2d::SEED, "`seed` must be a whole number from 0 to 4294967295")
+                BuildError::at(
+                    Place2d::SEED,
+                    "`seed` must be a whole number from 0 to 4294967295",
+                )
             })?,
     };
     Ok(Box::new(Place2dKernel { seed }))
@@ -256,8 +259,8 @@ impl Kernel for Place2dKernel {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::nodes::testing::{close, eval};
     use crate::nodes::testing::run_regs;
+    use crate::nodes::testing::{close, eval};
     use crate::types::Value;
     use glam::Vec4;
 

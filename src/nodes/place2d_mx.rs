@@ -1,8 +1,8 @@
 //! `place2dMx` — MaterialX `place2d` (NODES.md §7): an affine uv transform about a pivot.
 //! Reference: [`DOC`].
 
-use super::ports::ports;
 use super::place2d::box_footprint;
+use super::ports::ports;
 use super::{BuildArgs, BuildError, Default, NodeDef, Output, Port, PortType};
 use crate::eval::{Frame, Kernel};
 use crate::types::{Type, Value};
@@ -113,10 +113,11 @@ fn build(args: &BuildArgs) -> Result<Box<dyn Kernel>, BuildError> {
         "srt" => false,
         "trs" => true,
         other => {
-            return Err(
-                BuildError::at(Place2dMx::OPERATIONORDER, format!("unknown operationorder `{other}`"))
-                    .hint("use srt or trs"),
+            return Err(BuildError::at(
+                Place2dMx::OPERATIONORDER,
+                format!("unknown operationorder `{other}`"),
             )
+            .hint("use srt or trs"))
         }
     };
     Ok(Box::new(Place2dMxKernel { trs }))
@@ -152,8 +153,8 @@ impl Kernel for Place2dMxKernel {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::nodes::testing::{e, eval, f};
     use crate::nodes::testing::{build_error, run_regs};
+    use crate::nodes::testing::{e, eval, f};
     use glam::Vec4;
 
     fn v(x: f32, y: f32) -> Value {

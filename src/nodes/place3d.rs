@@ -80,7 +80,6 @@ pub static PLACE3D: NodeDef = NodeDef {
     build,
 };
 
-
 /// The inverse placement `p -> S^-1 R^T (p - T)`, precomputed as one 3x3 and a translation.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct Placement {

@@ -1,8 +1,8 @@
 //! `projection` — Maya's projection node: uvs for an image from a 3D point (NODES.md §9.1).
 //! Reference: [`DOC`].
 
-use super::ports::ports;
 use super::balance::{FileBalance, FileBalancePorts};
+use super::ports::ports;
 use super::util_texture::{self, COLORSPACE, DEFAULT_COLOR, FILTER};
 use super::{BuildArgs, BuildError, Default, NodeDef, Output, Port, PortType};
 use crate::eval::{Frame, Kernel};
@@ -162,7 +162,6 @@ pub static PROJECTION: NodeDef = NodeDef {
     build,
 };
 
-
 /// How the point becomes a uv.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) enum Mapping {
@@ -280,10 +279,11 @@ fn build(args: &BuildArgs) -> Result<Box<dyn Kernel>, BuildError> {
         )
         .hint("use spherical or cylindrical, or build rings with a ramp of the distance")),
         other => {
-            return Err(
-                BuildError::at(Projection::TYPE, format!("`{other}` is not a valid `type`"))
-                    .hint(format!("choose one of {}", TYPES.join(", "))),
+            return Err(BuildError::at(
+                Projection::TYPE,
+                format!("`{other}` is not a valid `type`"),
             )
+            .hint(format!("choose one of {}", TYPES.join(", "))))
         }
     };
     let cs = util_texture::colorspace(args, Projection::COLORSPACE)?;
@@ -326,8 +326,8 @@ impl Kernel for ProjectionKernel {
                     Mapping::Triplanar => f.get(Projection::NORMAL).truncate(),
                     _ => Vec3::ZERO,
                 };
-                let angles =
-                    Vec2::new(f.float(Projection::U_ANGLE), f.float(Projection::V_ANGLE)) * (std::f32::consts::PI / 180.0);
+                let angles = Vec2::new(f.float(Projection::U_ANGLE), f.float(Projection::V_ANGLE))
+                    * (std::f32::consts::PI / 180.0);
                 let (uv, rate) = projection.uv(p, n, angles);
                 let world = geom.footprint * f.float(Projection::FOOTPRINT_SCALE);
                 (uv, (rate * world).abs())
@@ -347,8 +347,8 @@ impl Kernel for ProjectionKernel {
 mod tests {
     use super::*;
     use crate::eval::GivenContext;
-    use crate::nodes::testing::{c, e, f};
     use crate::nodes::testing::{abcd, close4, png, run, try_run, Input};
+    use crate::nodes::testing::{c, e, f};
     use crate::types::Value;
     use glam::{Mat4, Vec4};
     use std::f32::consts::{FRAC_PI_2, PI};
@@ -407,9 +407,7 @@ mod tests {
     #[test]
     fn maya_triplanar_switches_on_the_normal() {
         let p = Vec3::new(0.2, 0.4, 0.6);
-        let got = Mapping::Triplanar
-            .uv(p, Vec3::new(0.1, 0.9, 0.3), ANGLES)
-            .0;
+        let got = Mapping::Triplanar.uv(p, Vec3::new(0.1, 0.9, 0.3), ANGLES).0;
         // Y dominant: (p.x, p.z) not divided -> (r(0.2), r(0.6))
         assert!(
             (got - Vec2::new(0.6, 0.8)).abs().max_element() <= 1e-6,

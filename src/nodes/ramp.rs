@@ -113,11 +113,11 @@ impl Kernel for RampKernel {
 mod tests {
     use super::*;
     use crate::math::color::lum_maya;
-    use glam::{Vec3, Vec4};
     use crate::nodes::lookup::INTERPOLATIONS;
-    use crate::nodes::testing::{counted, Input};
     use crate::nodes::testing::{c, close, close3, e, eval, f};
+    use crate::nodes::testing::{counted, Input};
     use crate::types::Value;
+    use glam::{Vec3, Vec4};
 
     fn b(x: bool) -> Value {
         Value::Bool(x)

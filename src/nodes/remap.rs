@@ -85,7 +85,12 @@ struct RemapKernel {
 impl Kernel for RemapKernel {
     fn eval(&self, f: &mut Frame<'_>) {
         let x = f.get(Remap::X);
-        let (in_min, in_max, out_min, out_max) = (f.get(Remap::IN_MIN), f.get(Remap::IN_MAX), f.get(Remap::OUT_MIN), f.get(Remap::OUT_MAX));
+        let (in_min, in_max, out_min, out_max) = (
+            f.get(Remap::IN_MIN),
+            f.get(Remap::IN_MAX),
+            f.get(Remap::OUT_MIN),
+            f.get(Remap::OUT_MAX),
+        );
         let k = slope(in_min, in_max, out_min, out_max);
         let mapped = out_min + (x - in_min) * k;
         let mut r = Vec4::select(x.is_nan_mask(), out_min, mapped);
@@ -99,8 +104,8 @@ impl Kernel for RemapKernel {
 
 #[cfg(test)]
 mod tests {
-    use crate::nodes::testing::{c, close, close3, eval, f};
     use crate::nodes::testing::run_regs;
+    use crate::nodes::testing::{c, close, close3, eval, f};
     use crate::types::Type;
     use glam::{Vec3, Vec4};
 

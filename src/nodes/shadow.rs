@@ -64,8 +64,8 @@ impl Kernel for ShadowKernel {
 #[cfg(test)]
 mod tests {
     use crate::eval::GivenContext;
-    use crate::nodes::testing::{close, eval_in};
     use crate::nodes::testing::{build_error, eval_probe};
+    use crate::nodes::testing::{close, eval_in};
     use crate::types::Value;
 
     #[test]

@@ -89,7 +89,11 @@ struct SmoothstepKernel {
 
 impl Kernel for SmoothstepKernel {
     fn eval(&self, f: &mut Frame<'_>) {
-        let (lo, hi, x) = (f.get(Smoothstep::LO), f.get(Smoothstep::HI), f.get(Smoothstep::X));
+        let (lo, hi, x) = (
+            f.get(Smoothstep::LO),
+            f.get(Smoothstep::HI),
+            f.get(Smoothstep::X),
+        );
         let s = |i: usize| smoothstep(lo[i], hi[i], x[i]);
         let r = if self.footprint {
             Vec4::new(s(0), s(1), x.z, x.w)
@@ -102,8 +106,8 @@ impl Kernel for SmoothstepKernel {
 
 #[cfg(test)]
 mod tests {
-    use crate::nodes::testing::{c, close, close3, eval, f};
     use crate::nodes::testing::run_regs;
+    use crate::nodes::testing::{c, close, close3, eval, f};
     use crate::types::Type;
     use glam::{Vec3, Vec4};
 

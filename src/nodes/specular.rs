@@ -85,10 +85,11 @@ fn build_specular(args: &BuildArgs) -> Result<Box<dyn Kernel>, BuildError> {
         "blinnphong" => SpecularModel::BlinnPhong,
         "blinn" => SpecularModel::Blinn,
         _ => {
-            return Err(
-                BuildError::at(Specular::MODEL, format!("`{name}` is not a specular model"))
-                    .hint("use one of: phong, blinnphong, blinn"),
+            return Err(BuildError::at(
+                Specular::MODEL,
+                format!("`{name}` is not a specular model"),
             )
+            .hint("use one of: phong, blinnphong, blinn"))
         }
     };
     let exponent = non_negative(args, Specular::EXPONENT, "exponent")?;
@@ -123,8 +124,8 @@ impl Kernel for SpecularKernel {
 #[cfg(test)]
 mod tests {
     use crate::eval::GivenContext;
-    use crate::nodes::testing::{close, e, eval_in, f};
     use crate::nodes::testing::{build_error, eval_probe};
+    use crate::nodes::testing::{close, e, eval_in, f};
 
     #[test]
     fn node_reads_the_context() {

@@ -124,7 +124,6 @@ pub static TRIPLANAR: NodeDef = NodeDef {
     build,
 };
 
-
 /// Which world axis is up; decides how each plane's (u, v) is read from the point.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) enum UpAxis {
@@ -185,10 +184,11 @@ fn build(args: &BuildArgs) -> Result<Box<dyn Kernel>, BuildError> {
         "y" => UpAxis::Y,
         "z" => UpAxis::Z,
         other => {
-            return Err(
-                BuildError::at(Triplanar::UPAXIS, format!("`{other}` is not a valid `upaxis`"))
-                    .hint("choose one of x, y, z"),
+            return Err(BuildError::at(
+                Triplanar::UPAXIS,
+                format!("`{other}` is not a valid `upaxis`"),
             )
+            .hint("choose one of x, y, z"))
         }
     };
     let cs = util_texture::colorspace(args, Triplanar::COLORSPACE)?;

@@ -5,8 +5,8 @@ use super::balance::{Balance, BalancePorts};
 use super::lookup::{unit, weighted_sum, Lookup, ENTRIES, INTERPOLATION, OUTPUTS};
 use super::ports::ports;
 use super::{BuildArgs, BuildError, Default, NodeDef, Port, PortType};
-use crate::math::color::lum_maya;
 use crate::eval::{Frame, Kernel};
+use crate::math::color::lum_maya;
 use crate::types::Type;
 use glam::{Vec3, Vec4};
 use std::f32::consts::{SQRT_2, TAU};
@@ -224,8 +224,8 @@ impl Kernel for UvRampKernel {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::nodes::testing::{counted, Input};
     use crate::nodes::testing::{c, close, close3, e, eval, f};
+    use crate::nodes::testing::{counted, Input};
     use crate::types::Value;
     use glam::Vec2;
 
