@@ -56,8 +56,14 @@ ports! {
         ),
         COLORSPACE = COLORSPACE,
         FILTER = FILTER,
-        WRAP_U = util_texture::wrap_port("wrapU", "address mode along u: periodic, clamp, mirror, constant"),
-        WRAP_V = util_texture::wrap_port("wrapV", "address mode along v: periodic, clamp, mirror, constant"),
+        WRAP_U = util_texture::wrap_port(
+            "wrapU",
+            "address mode along u: periodic, clamp, mirror, constant",
+        ),
+        WRAP_V = util_texture::wrap_port(
+            "wrapV",
+            "address mode along v: periodic, clamp, mirror, constant",
+        ),
         DEFAULT_COLOR = DEFAULT_COLOR,
         BALANCE: FileBalancePorts,
     }
