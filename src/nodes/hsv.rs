@@ -6,6 +6,7 @@
 use super::ports::ports;
 use super::{BuildArgs, BuildError, Default, NodeDef, Output, Port, PortType};
 use crate::eval::{Frame, Kernel};
+use crate::math::color::{hsv_to_rgb, rgb_to_hsv};
 use crate::types::Type;
 use glam::Vec3;
 
@@ -146,46 +147,6 @@ pub static HSV_ADJUST: NodeDef = NodeDef {
     context: false,
     build: build_adjust,
 };
-
-/// `(hue in degrees [0, 360), saturation, value)` of a colour (hexcone model).
-pub fn rgb_to_hsv(c: Vec3) -> Vec3 {
-    let v = c.max_element();
-    let d = v - c.min_element();
-    let s = if v > 0.0 { d / v } else { 0.0 };
-    let h = if d == 0.0 || !d.is_finite() {
-        0.0
-    } else if c.x == v {
-        60.0 * ((c.y - c.z) / d).rem_euclid(6.0)
-    } else if c.y == v {
-        60.0 * ((c.z - c.x) / d + 2.0)
-    } else {
-        60.0 * ((c.x - c.y) / d + 4.0)
-    };
-    // rem_euclid may round up to exactly 360 for tiny negative arguments.
-    Vec3::new(if h >= 360.0 { 0.0 } else { h }, s, v)
-}
-
-/// The colour of `(hue in degrees, saturation, value)`; the hue wraps.
-pub fn hsv_to_rgb(hsv: Vec3) -> Vec3 {
-    let (h, s, v) = (hsv.x, hsv.y, hsv.z);
-    let c = v * s;
-    let hp = if h.is_finite() {
-        h.rem_euclid(360.0) / 60.0
-    } else {
-        0.0
-    };
-    let x = c * (1.0 - ((hp.rem_euclid(2.0)) - 1.0).abs());
-    let m = v - c;
-    let rgb = match hp as u32 {
-        0 => Vec3::new(c, x, 0.0),
-        1 => Vec3::new(x, c, 0.0),
-        2 => Vec3::new(0.0, c, x),
-        3 => Vec3::new(0.0, x, c),
-        4 => Vec3::new(x, 0.0, c),
-        _ => Vec3::new(c, 0.0, x),
-    };
-    rgb + Vec3::splat(m)
-}
 
 fn build_to_hsv(_: &BuildArgs) -> Result<Box<dyn Kernel>, BuildError> {
     Ok(Box::new(ToHsv))

@@ -1,5 +1,5 @@
 //! `noise` — seeded 2-D fractal noise over a uv, in [0, 1]. Reference: [`DOC`]. The lattice
-//! noise itself is `crate::synth::noise` (the texture generators' noise), so a graph and a
+//! noise itself is `crate::math::noise` (the texture generators' noise too), so a graph and a
 //! generated texture with the same seed see the same pattern.
 
 use super::ports::ports;

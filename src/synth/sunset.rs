@@ -10,7 +10,7 @@
 //! the result of the one before; a shift without a mask covers the whole image. Alpha is kept.
 
 use super::{load_image, save_png, Image, SynthError};
-use crate::nodes::hsv::{hsv_to_rgb, rgb_to_hsv};
+use crate::math::color::{hsv_to_rgb, rgb_to_hsv};
 use glam::Vec3;
 use std::path::{Path, PathBuf};
 
