@@ -11,9 +11,10 @@ use std::time::Instant;
 use glam::{Mat4, Vec2, Vec3, Vec4};
 use rayon::prelude::*;
 use shadetree::nodes::BuildEnv;
-use shadetree::render::recipe::{CameraChoice, ExtraKind, ExtraLight, Job};
+use shadetree::render::recipe::Job;
 use shadetree::render::{load_graph, RasterCamera, RenderSettings, Shading};
 use shadetree::scene::{procedural, Camera, Frame, Material, Scene};
+use shadetree::scene::{CameraChoice, Light, LightKind, SceneLight};
 use shadetree::texture::TextureCache;
 use shadetree::trace::sampling::{cosine_hemisphere, hash_rand};
 use shadetree::trace::{offset_origin, Accel, Ray};
@@ -194,19 +195,20 @@ fn main() {
         up: Vec3::Y,
         fov: 40.0,
     };
-    job.lights = vec![ExtraLight {
+    job.lights = vec![SceneLight::Punctual(Light {
         name: "sun".into(),
-        kind: ExtraKind::Directional,
-        position: Vec3::ZERO,
-        direction: Vec3::new(-0.5, -1.0, -0.3),
+        kind: LightKind::Directional {
+            dir: Vec3::new(-0.5, -1.0, -0.3).normalize_or(-Vec3::Y),
+        },
         color: Vec3::ONE,
         intensity: 1.0,
-    }];
+        range: None,
+    })];
     let cache = TextureCache::new();
     let (times, cpu): (Vec<f64>, Vec<f64>) = (0..3)
         .map(|_| {
             let (t, c) = (Instant::now(), cpu_seconds());
-            let (img, _) = job.render(0.0, 0.0, &cache).unwrap();
+            let (img, _) = job.render(0.0, 0.0, &cache, &|_, _| {}).unwrap();
             std::hint::black_box(img);
             let cpu = c.zip(cpu_seconds()).map_or(f64::NAN, |(a, b)| b - a);
             (t.elapsed().as_secs_f64(), cpu)

@@ -4,14 +4,15 @@
 //! fps) into outputs whose `####` is replaced by the zero-padded frame number; existing
 //! frames are overwritten (re-running a range re-renders it).
 
+use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use crate::nodes::BuildEnv;
 use crate::render::output::{write_exr, write_png};
-use crate::render::recipe::{CameraChoice, Job};
+use crate::render::recipe::Job;
 use crate::render::{load_graph, Aov, RenderError, RenderSettings, Shading};
-use crate::scene::{CameraSelect, Scene};
+use crate::scene::{CameraChoice, CameraSelect, Scene};
 use crate::texture::TextureCache;
 
 /// Flags of `render` (and the shared part of `swatch`).
@@ -82,7 +83,7 @@ fn input(msg: impl std::fmt::Display) -> u8 {
 /// Exit code of an error met while rendering: bad input 1, anything else a render failure 3.
 fn code_of(e: &RenderError) -> u8 {
     match e {
-        RenderError::Scene(_) | RenderError::Graph { .. } | RenderError::Recipe { .. } => 1,
+        RenderError::Scene(_) | RenderError::Graph { .. } | RenderError::Recipe(_) => 1,
         RenderError::Settings(_) | RenderError::Io(_) => 3,
     }
 }
@@ -150,7 +151,6 @@ pub(crate) fn apply_flags(job: &mut Job, args: &RenderArgs) -> Result<(), u8> {
         return Err(usage("--threads must be at least 1"));
     }
     s.threads = args.threads.or(s.threads);
-    s.progress = !args.quiet;
     if s.width == 0 || s.height == 0 {
         return Err(usage("--width and --height must be at least 1"));
     }
@@ -202,7 +202,9 @@ pub(crate) fn apply_flags(job: &mut Job, args: &RenderArgs) -> Result<(), u8> {
         job.exr = args.exr.clone();
     }
     if !args.aov.is_empty() && job.exr.is_none() {
-        return Err(usage("--aov layers are written to the EXR: add --exr OUT.exr"));
+        return Err(usage(
+            "--aov layers are written to the EXR: add --exr OUT.exr",
+        ));
     }
     Ok(())
 }
@@ -221,7 +223,10 @@ pub(crate) fn run_job(job: &Job, time: Option<f32>, quiet: bool) -> u8 {
     let cache = TextureCache::new();
     for (frame, t, number) in frames {
         let start = Instant::now();
-        let (image, warnings) = match job.render(frame, t, &cache) {
+        let bar = ProgressBar::new(quiet);
+        let rendered = job.render(frame, t, &cache, &|done, total| bar.show(done, total));
+        bar.finish();
+        let (image, warnings) = match rendered {
             Ok(r) => r,
             Err(e) => {
                 eprintln!("error: {e}");
@@ -260,6 +265,36 @@ pub(crate) fn run_job(job: &Job, time: Option<f32>, quiet: bool) -> u8 {
         }
     }
     0
+}
+
+/// A tile progress bar on stderr, only when it is a terminal and not `--quiet`.
+struct ProgressBar(Option<indicatif::ProgressBar>);
+
+impl ProgressBar {
+    fn new(quiet: bool) -> ProgressBar {
+        ProgressBar((!quiet && std::io::stderr().is_terminal()).then(|| {
+            let b = indicatif::ProgressBar::new(0);
+            if let Ok(style) = indicatif::ProgressStyle::with_template(
+                "{bar:40.cyan/blue} {pos}/{len} tiles  {elapsed_precise}  ETA {eta}",
+            ) {
+                b.set_style(style);
+            }
+            b
+        }))
+    }
+
+    fn show(&self, done: u64, total: u64) {
+        if let Some(b) = &self.0 {
+            b.set_length(total);
+            b.set_position(done);
+        }
+    }
+
+    fn finish(&self) {
+        if let Some(b) = &self.0 {
+            b.finish_and_clear();
+        }
+    }
 }
 
 pub fn run(scene_path: &Path, args: &RenderArgs) -> u8 {

@@ -6,9 +6,10 @@ use std::path::Path;
 use glam::{Mat4, Vec3, Vec4};
 
 use super::render::{apply_flags, env_for, run_job, RenderArgs};
-use crate::render::recipe::{CameraChoice, ExtraKind, ExtraLight, Job};
+use crate::render::recipe::Job;
 use crate::render::{load_graph, RenderSettings, Shading};
 use crate::scene::{procedural, Material, Scene};
+use crate::scene::{CameraChoice, Light, LightKind, SceneLight};
 
 /// The swatch scene: a unit sphere resting on a plane, grey materials.
 pub fn swatch_scene() -> Scene {
@@ -73,14 +74,15 @@ pub fn run(graph: &Path, args: &RenderArgs) -> u8 {
         up: Vec3::Y,
         fov: 40.0,
     };
-    job.lights = vec![ExtraLight {
+    job.lights = vec![SceneLight::Punctual(Light {
         name: "key".into(),
-        kind: ExtraKind::Directional,
-        position: Vec3::ZERO,
-        direction: Vec3::new(-0.6, -1.0, -0.5),
+        kind: LightKind::Directional {
+            dir: Vec3::new(-0.6, -1.0, -0.5).normalize_or(-Vec3::Y),
+        },
+        range: None,
         color: Vec3::ONE,
         intensity: 1.2,
-    }];
+    })];
     if let Err(c) = apply_flags(&mut job, args) {
         return c;
     }

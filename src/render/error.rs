@@ -17,13 +17,8 @@ pub enum RenderError {
         diagnostics: String,
     },
     /// A recipe file is invalid.
-    #[error("{file}: {problem}")]
-    Recipe {
-        /// The recipe file.
-        file: PathBuf,
-        /// What is wrong.
-        problem: String,
-    },
+    #[error(transparent)]
+    Recipe(#[from] crate::scene::recipe::RecipeError),
     /// A setting is out of range (zero size, bad thread count, ...).
     #[error("{0}")]
     Settings(String),

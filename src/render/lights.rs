@@ -1,40 +1,11 @@
-//! Lights as the shading services see them: glTF punctual lights (KHR_lights_punctual units)
-//! and rectangular / disk area lights that cast soft shadows.
+//! How a [`SceneLight`] arrives at a point, as the shading services see it: KHR_lights_punctual
+//! units for punctual lights, and rectangular / disk area lights that cast soft shadows.
 
 use glam::{Vec2, Vec3};
 
-use crate::scene::{Light, LightKind};
+use crate::scene::LightKind;
+pub use crate::scene::{AreaLight, AreaShape, SceneLight};
 use crate::trace::sampling::{concentric_disk, orthonormal_basis};
-
-/// The shape of an area light.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum AreaShape {
-    /// A `size.x` by `size.y` rectangle.
-    Rect { size: Vec2 },
-    /// A disk of `radius`.
-    Disk { radius: f32 },
-}
-
-/// A one-sided Lambertian area light at `center` shining along unit `normal`. For shading it
-/// acts as a point light of `intensity` candela at its centre (times the emitter's cosine);
-/// its shadow is the fraction of `samples` points on its surface that are blocked.
-#[derive(Clone, Debug, PartialEq)]
-pub struct AreaLight {
-    pub name: String,
-    pub center: Vec3,
-    pub normal: Vec3,
-    pub shape: AreaShape,
-    pub color: Vec3,
-    pub intensity: f32,
-    pub samples: u32,
-}
-
-/// Any light of a render.
-#[derive(Clone, Debug, PartialEq)]
-pub enum SceneLight {
-    Punctual(Light),
-    Area(AreaLight),
-}
 
 /// A light as seen from one point: pre-shadow intensity, unit direction to it, distance.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -65,13 +36,6 @@ fn smoothstep(lo: f32, hi: f32, x: f32) -> f32 {
 }
 
 impl SceneLight {
-    pub fn name(&self) -> &str {
-        match self {
-            SceneLight::Punctual(l) => &l.name,
-            SceneLight::Area(a) => &a.name,
-        }
-    }
-
     /// How the light arrives at `p`: colour x intensity x falloff (inverse square for point,
     /// spot and area lights; a smoothstep between the spot's cone angles; none for
     /// directional lights).
@@ -149,6 +113,7 @@ fn point(p: Vec3, pos: Vec3, power: Vec3, range: Option<f32>, factor: f32) -> In
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::scene::Light;
 
     fn punctual(kind: LightKind) -> SceneLight {
         SceneLight::Punctual(Light {

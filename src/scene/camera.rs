@@ -2,7 +2,7 @@
 
 use glam::{Mat4, Vec3, Vec4};
 
-use super::frame::Bounds;
+use super::bounds::Bounds;
 
 /// The projection of a camera (glTF 2.0 §3.10); angles in radians, distances in scene units.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -66,6 +66,24 @@ pub enum CameraSelect {
     Name(String),
 }
 
+/// Which camera a render goes through: one of the scene's, or a look-at camera of its own.
+#[derive(Clone, Debug, PartialEq)]
+pub enum CameraChoice {
+    /// A camera of the scene (or the framing camera).
+    Scene(CameraSelect),
+    /// A look-at camera; `fov` is vertical, in degrees.
+    LookAt {
+        /// Eye position.
+        position: Vec3,
+        /// The point looked at.
+        look_at: Vec3,
+        /// Up direction.
+        up: Vec3,
+        /// Vertical field of view in degrees.
+        fov: f32,
+    },
+}
+
 /// Vertical field of view of the framing camera (40 degrees, a short tele: little distortion).
 const FRAMING_YFOV: f32 = 0.698_131_7;
 
@@ -103,6 +121,30 @@ impl Camera {
                 aspect: Some(aspect),
                 znear: (distance - radius).max(radius * 1e-3) * 0.5,
                 zfar: Some(distance + 2.0 * radius),
+            },
+        }
+    }
+
+    /// A perspective camera at `position` looking at `target`, vertical field of view in
+    /// degrees.
+    pub fn look_at(position: Vec3, target: Vec3, up: Vec3, fov: f32) -> Camera {
+        let z = (position - target).normalize_or(Vec3::Z);
+        let x = up.cross(z).normalize_or(Vec3::X);
+        let y = z.cross(x);
+        Camera {
+            name: "recipe".into(),
+            node: String::new(),
+            world_from_camera: Mat4::from_cols(
+                x.extend(0.0),
+                y.extend(0.0),
+                z.extend(0.0),
+                position.extend(1.0),
+            ),
+            projection: Projection::Perspective {
+                yfov: fov.to_radians(),
+                aspect: None,
+                znear: 0.01,
+                zfar: None,
             },
         }
     }

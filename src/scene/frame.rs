@@ -3,52 +3,13 @@
 use glam::{Mat3, Mat4, Quat, Vec2, Vec3, Vec4};
 
 use super::animation::Property;
+use super::bounds::Bounds;
 use super::camera::{rigid, Camera, CameraSelect};
 use super::error::SceneError;
 use super::light::{default_lights, Light, LightKind, LightShape};
 use super::mesh::Primitive;
 use super::node::Transform;
 use super::Scene;
-
-/// An axis-aligned box.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Bounds {
-    /// Minimum corner (`+inf` when empty).
-    pub min: Vec3,
-    /// Maximum corner (`-inf` when empty).
-    pub max: Vec3,
-}
-
-impl Bounds {
-    /// The empty box (contains nothing; `grow` makes it non-empty).
-    pub const EMPTY: Bounds = Bounds {
-        min: Vec3::INFINITY,
-        max: Vec3::NEG_INFINITY,
-    };
-
-    /// Extends the box to contain `p`.
-    pub fn grow(&mut self, p: Vec3) {
-        self.min = self.min.min(p);
-        self.max = self.max.max(p);
-    }
-
-    /// True when the box contains no point.
-    pub fn is_empty(&self) -> bool {
-        !(self.min.x <= self.max.x && self.min.y <= self.max.y && self.min.z <= self.max.z)
-    }
-
-    /// Centre and radius of the bounding sphere through the box corners. The empty box gives
-    /// the unit sphere at the origin, and a single point gets radius 1, so that framing and
-    /// default lights always have something to work with.
-    pub fn sphere(&self) -> (Vec3, f32) {
-        if self.is_empty() {
-            return (Vec3::ZERO, 1.0);
-        }
-        let center = 0.5 * (self.min + self.max);
-        let radius = 0.5 * (self.max - self.min).length();
-        (center, if radius > 0.0 { radius } else { 1.0 })
-    }
-}
 
 /// One placed primitive of a frame: a mesh primitive under one node (and one GPU instance).
 #[derive(Debug, Clone, PartialEq)]
@@ -228,6 +189,58 @@ impl Frame {
     }
 }
 
+/// Changes to a scene for one frame, applied over its own animations: what recipe tracks key.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct FrameEdits {
+    /// Per node: translation, rotation and scale replacing the posed ones (TRS nodes only).
+    pub trs: Vec<(u32, TrsEdit)>,
+    /// Per node: morph weights replacing the posed ones.
+    pub weights: Vec<(u32, Vec<f32>)>,
+    /// Per mesh: a primitive replacing its first one (animated procedural surfaces); the
+    /// mesh's material is kept.
+    pub primitives: Vec<(u32, Primitive)>,
+}
+
+/// Parts of a node's translation/rotation/scale to replace.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct TrsEdit {
+    pub translation: Option<Vec3>,
+    pub rotation: Option<Quat>,
+    pub scale: Option<Vec3>,
+}
+
+impl FrameEdits {
+    /// The edit of `node`'s transform (added when absent).
+    pub fn trs_mut(&mut self, node: u32) -> &mut TrsEdit {
+        let i = match self.trs.iter().position(|(n, _)| *n == node) {
+            Some(i) => i,
+            None => {
+                self.trs.push((node, TrsEdit::default()));
+                self.trs.len() - 1
+            }
+        };
+        &mut self.trs[i].1
+    }
+
+    fn apply(&self, trs: &mut [Transform], weights: &mut [Vec<f32>]) {
+        for (node, e) in &self.trs {
+            if let Transform::Trs {
+                translation,
+                rotation,
+                scale,
+            } = &mut trs[*node as usize]
+            {
+                *translation = e.translation.unwrap_or(*translation);
+                *rotation = e.rotation.unwrap_or(*rotation);
+                *scale = e.scale.unwrap_or(*scale);
+            }
+        }
+        for (node, w) in &self.weights {
+            weights[*node as usize].clone_from(w);
+        }
+    }
+}
+
 /// Node transforms and morph weights at one time.
 struct Pose {
     local: Vec<Mat4>,
@@ -235,7 +248,7 @@ struct Pose {
 }
 
 impl Scene {
-    fn pose(&self, t: f32) -> Pose {
+    fn pose(&self, t: f32, edits: &FrameEdits) -> Pose {
         let mut trs: Vec<Transform> = self.nodes.iter().map(|n| n.transform).collect();
         let mut weights: Vec<Vec<f32>> = self
             .nodes
@@ -270,6 +283,7 @@ impl Scene {
                 (Transform::Matrix(_), _) => {}
             }
         }
+        edits.apply(&mut trs, &mut weights);
         Pose {
             local: trs.iter().map(Transform::matrix).collect(),
             weights,
@@ -301,7 +315,12 @@ impl Scene {
     /// weights applied, node and GPU-instance transforms composed, mirrored objects re-wound,
     /// smooth normals generated where the file has none, cameras and lights placed.
     pub fn frame(&self, t: f32) -> Frame {
-        let pose = self.pose(t);
+        self.frame_edited(t, &FrameEdits::default())
+    }
+
+    /// [`Scene::frame`] with `edits` applied over the scene's own animations.
+    pub fn frame_edited(&self, t: f32, edits: &FrameEdits) -> Frame {
+        let pose = self.pose(t, edits);
         let mut frame = Frame::empty(t);
         for (i, world) in self.world(&pose) {
             let node = &self.nodes[i as usize];
@@ -313,8 +332,13 @@ impl Scene {
                 } else {
                     &node.instances
                 };
+                let replaced = edits.primitives.iter().find(|(i, _)| *i == m);
                 for (k, inst) in instances.iter().enumerate() {
                     for (p, prim) in mesh.primitives.iter().enumerate() {
+                        let prim = match replaced {
+                            Some((_, r)) if p == 0 => r,
+                            _ => prim,
+                        };
                         let mut name = node.name.clone();
                         if instances.len() > 1 {
                             name.push_str(&format!("[{k}]"));
@@ -324,7 +348,7 @@ impl Scene {
                         }
                         let object = Object {
                             name,
-                            material: prim.material,
+                            material: mesh.primitives[p].material,
                             object_to_world: world * *inst,
                             node: i,
                             mesh: m,

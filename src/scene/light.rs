@@ -1,8 +1,10 @@
-//! KHR_lights_punctual lights and the default key/fill rig for scenes without lights.
+//! The one light model: KHR_lights_punctual lights (from glTF files and recipes), area lights
+//! (from recipes), and the default key/fill rig for scenes without lights. How light arrives at
+//! a point is the renderer's business (`render::lights`).
 
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 
-use super::frame::Bounds;
+use super::bounds::Bounds;
 
 /// The shape of a light as the file defines it.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -74,6 +76,61 @@ pub struct Light {
     pub intensity: f32,
     /// Range (`None`: infinite).
     pub range: Option<f32>,
+}
+
+/// The shape of an area light.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum AreaShape {
+    /// A `size.x` by `size.y` rectangle.
+    Rect {
+        /// Side lengths.
+        size: Vec2,
+    },
+    /// A disk of `radius`.
+    Disk {
+        /// Radius.
+        radius: f32,
+    },
+}
+
+/// A one-sided Lambertian area light at `center` shining along unit `normal`. For shading it
+/// acts as a point light of `intensity` candela at its centre (times the emitter's cosine);
+/// its shadow is the fraction of `samples` points on its surface that are blocked.
+#[derive(Clone, Debug, PartialEq)]
+pub struct AreaLight {
+    /// The light's name.
+    pub name: String,
+    /// World centre.
+    pub center: Vec3,
+    /// Unit direction the light shines along.
+    pub normal: Vec3,
+    /// Its shape.
+    pub shape: AreaShape,
+    /// Linear RGB colour.
+    pub color: Vec3,
+    /// Intensity in candela (at the centre, along the normal).
+    pub intensity: f32,
+    /// Shadow-ray samples per evaluation.
+    pub samples: u32,
+}
+
+/// Any light of a render, placed in the world at one time.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SceneLight {
+    /// A directional, point or spot light.
+    Punctual(Light),
+    /// A rectangle or disk.
+    Area(AreaLight),
+}
+
+impl SceneLight {
+    /// The light's name.
+    pub fn name(&self) -> &str {
+        match self {
+            SceneLight::Punctual(l) => &l.name,
+            SceneLight::Area(a) => &a.name,
+        }
+    }
 }
 
 /// Illuminance (lux) the default key light gives at the centre of the bounds.

@@ -12,6 +12,7 @@
 //! outside; colours are linear.
 
 mod animation;
+mod bounds;
 mod camera;
 mod error;
 mod frame;
@@ -21,12 +22,16 @@ mod material;
 mod mesh;
 mod node;
 pub mod procedural;
+pub mod recipe;
 
 pub use animation::{slerp, Animation, Channel, Interpolation, Property, Sampler};
-pub use camera::{Camera, CameraDef, CameraSelect, Projection};
+pub use bounds::Bounds;
+pub use camera::{Camera, CameraChoice, CameraDef, CameraSelect, Projection};
 pub use error::SceneError;
-pub use frame::{Bounds, Frame, Object};
-pub use light::{default_lights, Light, LightDef, LightKind, LightShape};
+pub use frame::{Frame, FrameEdits, Object, TrsEdit};
+pub use light::{
+    default_lights, AreaLight, AreaShape, Light, LightDef, LightKind, LightShape, SceneLight,
+};
 pub use light::{DEFAULT_FILL_LUX, DEFAULT_KEY_LUX};
 pub use material::{ImageSource, Material, TextureRef, Wrap};
 pub use mesh::{Mesh, MorphTarget, Primitive};

@@ -204,3 +204,86 @@ pub fn height_field(
     let n = Primitive::smooth_normals(&p, &t);
     Some(primitive(p, n, uv, t))
 }
+
+/// One travelling wave of a [`Water`] surface: `amplitude * sin(k (d . (x, z)) - k speed t +
+/// phase)` with `k = 2 pi / wavelength` and `d` the unit travel direction in the XZ plane.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Wave {
+    pub amplitude: f32,
+    pub wavelength: f32,
+    /// Unit travel direction `(x, z)`.
+    pub direction: Vec2,
+    /// Phase speed (scene units per second).
+    pub speed: f32,
+    /// Phase offset (radians).
+    pub phase: f32,
+}
+
+impl Wave {
+    /// The wave's phase at `(x, z)` and time `t`, and its wavenumber.
+    fn phase_at(&self, x: f32, z: f32, t: f32) -> (f32, f32) {
+        let k = std::f32::consts::TAU / self.wavelength;
+        let along = self.direction.x * x + self.direction.y * z;
+        (k * (along - self.speed * t) + self.phase, k)
+    }
+}
+
+/// A procedural animated height field: a `size.x` by `size.y` grid in the XZ plane (centred,
+/// facing +Y, `resolution` quads per side) raised by a sum of travelling waves. Heights and
+/// normals are analytic functions of position and time, so any time gives the same surface on
+/// any machine run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Water {
+    pub size: Vec2,
+    pub resolution: u32,
+    pub waves: Vec<Wave>,
+}
+
+impl Water {
+    /// Height at `(x, z)` (object space) and time `t` seconds.
+    pub fn height(&self, x: f32, z: f32, t: f32) -> f32 {
+        self.waves
+            .iter()
+            .map(|w| w.amplitude * w.phase_at(x, z, t).0.sin())
+            .sum()
+    }
+
+    /// `(dh/dx, dh/dz)` at `(x, z)` and time `t`.
+    pub fn gradient(&self, x: f32, z: f32, t: f32) -> Vec2 {
+        self.waves
+            .iter()
+            .map(|w| {
+                let (p, k) = w.phase_at(x, z, t);
+                w.direction * (w.amplitude * k * p.cos())
+            })
+            .sum()
+    }
+
+    /// The unit surface normal `normalize(-dh/dx, 1, -dh/dz)`.
+    pub fn normal(&self, x: f32, z: f32, t: f32) -> Vec3 {
+        let g = self.gradient(x, z, t);
+        Vec3::new(-g.x, 1.0, -g.y).normalize()
+    }
+
+    /// The surface at time `t`: the vertex layout and uvs of [`plane`], displaced along +Y,
+    /// with analytic normals.
+    pub fn primitive(&self, t: f32) -> Primitive {
+        let n = self.resolution.max(1);
+        let count = ((n + 1) * (n + 1)) as usize;
+        let (mut p, mut normals, mut uv) = (
+            Vec::with_capacity(count),
+            Vec::with_capacity(count),
+            Vec::with_capacity(count),
+        );
+        for r in 0..=n {
+            for c in 0..=n {
+                let (u, v) = (c as f32 / n as f32, r as f32 / n as f32);
+                let (x, z) = ((u - 0.5) * self.size.x, (0.5 - v) * self.size.y);
+                p.push(Vec3::new(x, self.height(x, z, t), z));
+                normals.push(self.normal(x, z, t));
+                uv.push(Vec2::new(u, v));
+            }
+        }
+        primitive(p, normals, uv, grid_triangles(n, n))
+    }
+}

@@ -1,0 +1,143 @@
+//! Tracing one ray and shading its hit with the hit object's graph; outline probes.
+
+use glam::Vec3;
+
+use crate::eval::{Machine, Service};
+use crate::trace::{Hit, Ray};
+
+use super::camera::RayDiff;
+use super::context::{Machines, PixelProbes, Probe, SampleId, TraceContext};
+use super::outline::{self, ProbeHit};
+use super::renderer::Renderer;
+
+impl<'a> Renderer<'a> {
+    /// The closest hit of an outline probe.
+    pub(crate) fn probe(&self, o: Vec3, d: Vec3) -> Option<ProbeHit> {
+        let hit = self.accel.closest(&Ray::new(o, d))?;
+        Some(self.probe_hit(&hit, d))
+    }
+
+    /// The outline probes of sample `id`'s pixel at `radius` pixels: a stencil around the
+    /// pixel centre's camera ray, with a rotation hashed from the pixel.
+    pub(crate) fn pixel_probes<'c>(
+        &self,
+        cache: &'c mut PixelProbes,
+        id: SampleId,
+        radius: f32,
+    ) -> &'c [Option<Probe>; outline::PROBES as usize] {
+        cache.get(id.pixel, radius, || {
+            let (x, y) = id.raster;
+            let ray = self.camera.ray(x as f32 + 0.5, y as f32 + 0.5);
+            let spin = crate::trace::sampling::hash_rand(
+                id.pixel,
+                0,
+                outline::SPIN_DIMENSION,
+                self.settings.seed,
+            );
+            let mut it = outline::probes(&ray, radius, spin);
+            std::array::from_fn(|_| {
+                let (o, d) = it.next().unwrap_or((ray.origin, ray.dir));
+                Probe {
+                    o,
+                    d,
+                    hit: self.probe(o, d),
+                }
+            })
+        })
+    }
+
+    fn probe_hit(&self, hit: &Hit, d: Vec3) -> ProbeHit {
+        let f = &self.frame;
+        let [i0, i1, i2] = f.triangles[hit.triangle as usize].map(|i| i as usize);
+        let n =
+            (f.normals[i0] * (1.0 - hit.u - hit.v) + f.normals[i1] * hit.u + f.normals[i2] * hit.v)
+                .normalize_or(Vec3::Z);
+        let ng = (f.positions[i1] - f.positions[i0]).cross(f.positions[i2] - f.positions[i0]);
+        ProbeHit {
+            t: hit.t,
+            object: f.triangle_object[hit.triangle as usize],
+            n: if ng.dot(d) > 0.0 { -n } else { n },
+        }
+    }
+
+    /// Traces `ray`; on a hit, runs the hit object's graph at `depth` and hands the context,
+    /// the machine and the program's beauty output to `f`. `None` on a miss.
+    pub(crate) fn shade_ray<R>(
+        &self,
+        ray: &RayDiff,
+        depth: u32,
+        id: SampleId,
+        machines: &Machines<'a>,
+        forced_outline: Option<f32>,
+        f: impl FnOnce(&TraceContext<'_, 'a>, &Machine<'a>, Option<usize>) -> R,
+    ) -> Option<R> {
+        let hit = self.accel.closest(&Ray::new(ray.origin, ray.dir))?;
+        Some(self.shade_hit(ray, &hit, depth, id, machines, forced_outline, f))
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn shade_hit<R>(
+        &self,
+        ray: &RayDiff,
+        hit: &Hit,
+        depth: u32,
+        id: SampleId,
+        machines: &Machines<'a>,
+        forced_outline: Option<f32>,
+        f: impl FnOnce(&TraceContext<'_, 'a>, &Machine<'a>, Option<usize>) -> R,
+    ) -> R {
+        let (geom, dp) = self.surface(ray, hit, id.raster);
+        let program = self.object_program[geom.object_id as usize];
+        let ctx = TraceContext::new(self, machines, geom, *ray, dp, depth, id, forced_outline);
+        machines.run(depth, program, &ctx, |m| f(&ctx, m, self.beauty[program]))
+    }
+
+    /// A background sample next to a silhouette: shaded as the line of the object a probe
+    /// sees, so lines extend on both sides of the silhouette.
+    pub(super) fn background_line<R>(
+        &self,
+        ray: &RayDiff,
+        id: SampleId,
+        machines: &Machines<'a>,
+        f: impl FnOnce(&TraceContext<'_, 'a>, &Machine<'a>, Option<usize>) -> R,
+    ) -> Option<R> {
+        // Width of the widest line any program asks for is not known before it runs; the
+        // default width (1.5 px) is the stencil for background samples.
+        let radius = outline::stencil_radius(outline::DEFAULT_WIDTH);
+        // Most background pixels are far from any object: the pixel's shared stencil (wide
+        // enough to cover every sample's) misses everything and no sample probes on its own.
+        let near = {
+            let mut cache = machines.probes.borrow_mut();
+            let probes = self.pixel_probes(&mut cache, id, outline::gate_radius(radius));
+            probes.iter().flatten().any(|p| p.hit.is_some())
+        };
+        if !near {
+            return None;
+        }
+        let spin = crate::trace::sampling::hash_rand(
+            id.pixel,
+            id.sample,
+            outline::SPIN_DIMENSION,
+            self.settings.seed,
+        );
+        let (hit, o, d) = outline::probes(ray, radius, spin)
+            .filter_map(|(o, d)| self.accel.closest(&Ray::new(o, d)).map(|h| (h, o, d)))
+            .min_by(|a, b| a.0.t.total_cmp(&b.0.t))?;
+        let object = self.frame.triangle_object[hit.triangle as usize];
+        let program = self.object_program[object as usize];
+        if !self
+            .shading
+            .program(program)
+            .services
+            .contains(Service::Outline)
+        {
+            return None;
+        }
+        let shifted = RayDiff {
+            origin: o,
+            dir: d,
+            ..*ray
+        };
+        Some(self.shade_hit(&shifted, &hit, 0, id, machines, Some(1.0), f))
+    }
+}

@@ -1,0 +1,117 @@
+//! Surface reconstruction: the shading data of a ray hit (interpolated attributes, ray
+//! differentials transferred to the hit, uv footprints, the material's base colour).
+
+use glam::{Mat3, Vec2, Vec3, Vec4};
+
+use crate::eval::Geom;
+use crate::trace::Hit;
+
+use super::camera::RayDiff;
+use super::renderer::Renderer;
+
+impl Renderer<'_> {
+    /// The hit's shading data, and its surface derivatives per pixel.
+    pub(super) fn surface(
+        &self,
+        ray: &RayDiff,
+        hit: &Hit,
+        raster: (u32, u32),
+    ) -> (Geom, (Vec3, Vec3)) {
+        let f = &self.frame;
+        let tri = hit.triangle as usize;
+        let [i0, i1, i2] = f.triangles[tri].map(|i| i as usize);
+        let (u, v) = (hit.u, hit.v);
+        let w = 1.0 - u - v;
+        let lerp3 = |a: &[Vec3]| a[i0] * w + a[i1] * u + a[i2] * v;
+        let lerp2 = |a: &[Vec2]| a[i0] * w + a[i1] * u + a[i2] * v;
+        let (p0, p1, p2) = (f.positions[i0], f.positions[i1], f.positions[i2]);
+        let (e1, e2) = (p1 - p0, p2 - p0);
+        let mut ng = e1.cross(e2).normalize_or(Vec3::Z);
+        let mut n = lerp3(&f.normals).normalize_or(ng);
+        let mut n_object = lerp3(&f.normals_object).normalize_or(Vec3::Z);
+        let flipped = ng.dot(ray.dir) > 0.0;
+        if flipped {
+            ng = -ng;
+            n = -n;
+            n_object = -n_object;
+        }
+        let p = p0 * w + p1 * u + p2 * v;
+        let view = -ray.dir;
+        // Ray differentials transferred to the hit plane (Igehy 1999).
+        let transfer = |dod: Vec3, ddd: Vec3| {
+            let dp = dod + ddd * hit.t;
+            let denom = ray.dir.dot(ng);
+            let dt = if denom.abs() > 1e-12 {
+                -dp.dot(ng) / denom
+            } else {
+                0.0
+            };
+            dp + ray.dir * dt
+        };
+        let dpdx = transfer(ray.dodx, ray.dddx);
+        let dpdy = transfer(ray.dody, ray.dddy);
+        // Barycentric derivatives: least squares of dp = a e1 + b e2.
+        let gram = Mat3::from_cols(
+            Vec3::new(e1.dot(e1), e1.dot(e2), 0.0),
+            Vec3::new(e1.dot(e2), e2.dot(e2), 0.0),
+            Vec3::Z,
+        );
+        let inv = if gram.determinant().abs() > 1e-30 {
+            gram.inverse()
+        } else {
+            Mat3::ZERO
+        };
+        let bary = |dp: Vec3| {
+            let ab = inv * Vec3::new(e1.dot(dp), e2.dot(dp), 0.0);
+            (ab.x, ab.y)
+        };
+        let (bx, by) = (bary(dpdx), bary(dpdy));
+        let footprint_of = |uv: &[Vec2]| {
+            let (d1, d2) = (uv[i1] - uv[i0], uv[i2] - uv[i0]);
+            let dx = d1 * bx.0 + d2 * bx.1;
+            let dy = d1 * by.0 + d2 * by.1;
+            dx.abs().max(dy.abs())
+        };
+        let uv = lerp2(&f.uv0);
+        let uv1 = lerp2(&f.uv1);
+        let uv_footprint = footprint_of(&f.uv0);
+        let object = f.triangle_object[tri];
+        let material = f.objects[object as usize].material;
+        let base_color = if self.textures.tex_coord(material) == 1 {
+            self.textures
+                .base_color(material, uv1, footprint_of(&f.uv1))
+        } else {
+            self.textures.base_color(material, uv, uv_footprint)
+        };
+        let c = &f.colors;
+        let vertex_color = c[i0] * w + c[i1] * u + c[i2] * v;
+        let (x, y) = raster;
+        let geom = Geom {
+            p,
+            p_object: lerp3(&f.positions_object),
+            n,
+            ng,
+            n_object,
+            view,
+            facing: n.dot(view).abs(),
+            flipped,
+            uv,
+            uv_footprint,
+            uv1,
+            footprint: dpdx.length().max(dpdy.length()),
+            depth: hit.t,
+            world_to_camera: self.camera.world_to_camera,
+            pixel: Vec2::new(x as f32 + 0.5, self.settings.height as f32 - y as f32 - 0.5),
+            time: f.time,
+            frame: self.settings.frame_number,
+            object_id: object,
+            vertex_color,
+            base_color: if base_color.is_finite() {
+                base_color
+            } else {
+                Vec4::ONE
+            },
+        };
+        (geom, (dpdx, dpdy))
+    }
+}

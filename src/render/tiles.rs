@@ -1,0 +1,205 @@
+//! The tiled sample loop: tiles over rayon, samples per pixel, layers and AOVs.
+
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use glam::{Vec3, Vec4};
+use rayon::prelude::*;
+
+use crate::eval::{Machine, ShadingContext};
+use crate::trace::Ray;
+use crate::types::Type;
+
+use super::context::{Machines, SampleId, TraceContext};
+use super::film::{film_offset, Image, Layer};
+use super::renderer::{Aov, Renderer};
+use super::RenderError;
+
+const TILE: u32 = 16;
+
+/// A tile's beauty and its other layers, row-major within the tile.
+type TilePixels = (Vec<[f32; 4]>, Vec<Vec<[f32; 4]>>);
+
+/// Where a render reports `(tiles done, tiles in all)`; called from worker threads.
+pub type Progress<'p> = &'p (dyn Fn(u64, u64) + Sync);
+
+impl<'a> Renderer<'a> {
+    /// Renders the image.
+    pub fn render(&self) -> Result<Image, RenderError> {
+        self.render_with(&|_, _| {})
+    }
+
+    /// Renders the image, reporting `(tiles done, tiles in all)` to `progress` as tiles finish
+    /// (from worker threads, in any order of completion).
+    pub fn render_with(&self, progress: Progress<'_>) -> Result<Image, RenderError> {
+        match self.settings.threads {
+            Some(n) => {
+                let pool = rayon::ThreadPoolBuilder::new()
+                    .num_threads(n)
+                    .build()
+                    .map_err(|e| RenderError::Settings(format!("cannot start {n} threads: {e}")))?;
+                Ok(pool.install(|| self.render_tiles(progress)))
+            }
+            None => Ok(self.render_tiles(progress)),
+        }
+    }
+
+    fn render_tiles(&self, progress: Progress<'_>) -> Image {
+        let (w, h) = (self.settings.width, self.settings.height);
+        let (tx, ty) = (w.div_ceil(TILE), h.div_ceil(TILE));
+        let total = (tx * ty) as u64;
+        let done = AtomicU64::new(0);
+        progress(0, total);
+        let nlayers = self.layers.len() + self.settings.aovs.len();
+        let tiles: Vec<(u32, u32, TilePixels)> = (0..tx * ty)
+            .into_par_iter()
+            .map_init(
+                || Machines::new(self.shading, self.settings.max_depth),
+                |machines, t| {
+                    let (x0, y0) = ((t % tx) * TILE, (t / tx) * TILE);
+                    let (beauty, layers) = self.render_tile(machines, x0, y0, nlayers);
+                    progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
+                    (x0, y0, (beauty, layers))
+                },
+            )
+            .collect();
+        let area = (w * h) as usize;
+        let mut beauty = vec![[0.0; 4]; area];
+        let mut planes = vec![vec![[0.0; 4]; area]; nlayers];
+        for (x0, y0, (tb, tl)) in tiles {
+            let tw = TILE.min(w - x0);
+            let th = TILE.min(h - y0);
+            for j in 0..th {
+                for i in 0..tw {
+                    let src = (j * tw + i) as usize;
+                    let dst = ((y0 + j) * w + x0 + i) as usize;
+                    beauty[dst] = tb[src];
+                    for (plane, tile) in planes.iter_mut().zip(&tl) {
+                        plane[dst] = tile[src];
+                    }
+                }
+            }
+        }
+        let mut names: Vec<(String, Type)> = self.layers.clone();
+        names.extend(
+            self.settings
+                .aovs
+                .iter()
+                .map(|a| (a.name().to_string(), a.ty())),
+        );
+        let beauty_name = self
+            .beauty
+            .first()
+            .copied()
+            .flatten()
+            .map(|b| self.shading.program(0).outputs[b].name.clone())
+            .unwrap_or_else(|| "beauty".into());
+        Image {
+            width: w,
+            height: h,
+            beauty_name,
+            beauty,
+            layers: names
+                .into_iter()
+                .zip(planes)
+                .map(|((name, ty), pixels)| Layer { name, ty, pixels })
+                .collect(),
+        }
+    }
+
+    fn render_tile(&self, machines: &Machines<'a>, x0: u32, y0: u32, nlayers: usize) -> TilePixels {
+        let (w, h) = (self.settings.width, self.settings.height);
+        let tw = TILE.min(w - x0);
+        let th = TILE.min(h - y0);
+        let n = (tw * th) as usize;
+        let mut beauty = vec![[0.0f32; 4]; n];
+        let mut layers = vec![vec![[0.0f32; 4]; n]; nlayers];
+        let spp = self.spp;
+        let inv = 1.0 / spp as f32;
+        let nl = self.layers.len();
+        let mut aov_sum = vec![Vec4::ZERO; self.settings.aovs.len()];
+        let mut outs = vec![Vec4::ZERO; nl];
+        for j in 0..th {
+            for i in 0..tw {
+                let (x, y) = (x0 + i, y0 + j);
+                let k = (j * tw + i) as usize;
+                let pixel = y * w + x;
+                let mut acc = Vec4::ZERO;
+                let mut hits = 0u32;
+                aov_sum.iter_mut().for_each(|a| *a = Vec4::ZERO);
+                let mut first_object: Option<u32> = None;
+                for s in 0..spp {
+                    let id = SampleId {
+                        pixel,
+                        sample: s,
+                        raster: (x, y),
+                    };
+                    let off = film_offset(pixel, s, spp, self.settings.seed);
+                    let ray = self
+                        .camera
+                        .ray(x as f32 + 0.5 + off.x, y as f32 + 0.5 + off.y);
+                    let (outs_ref, aovs_ref) = (&mut outs, &mut aov_sum);
+                    let shade = |ctx: &TraceContext<'_, 'a>, m: &Machine<'a>, b: Option<usize>| {
+                        let prog = m.program();
+                        let index = self.object_program[ctx.geom.object_id as usize];
+                        for oi in 0..prog.outputs.len() {
+                            outs_ref[self.layer_of[index][oi]] += m.output(oi);
+                        }
+                        for (sum, a) in aovs_ref.iter_mut().zip(&self.settings.aovs) {
+                            *sum += self.aov(*a, ctx);
+                        }
+                        let colour = b.map_or(Vec3::ZERO, |b| match prog.outputs[b].ty {
+                            Type::Color => m.output(b).truncate(),
+                            _ => Vec3::splat(m.output(b).x),
+                        });
+                        (colour, ctx.geom.object_id)
+                    };
+                    let result = match self.accel.closest(&Ray::new(ray.origin, ray.dir)) {
+                        Some(hit) => Some(self.shade_hit(&ray, &hit, 0, id, machines, None, shade)),
+                        None if self.outline_anywhere => {
+                            self.background_line(&ray, id, machines, shade)
+                        }
+                        None => None,
+                    };
+                    match result {
+                        Some((colour, object)) => {
+                            acc += colour.extend(1.0);
+                            hits += 1;
+                            first_object.get_or_insert(object);
+                        }
+                        None => {
+                            if let Some(bg) = self.settings.background {
+                                acc += bg.extend(1.0);
+                            }
+                        }
+                    }
+                }
+                beauty[k] = (acc * inv).to_array();
+                for (l, sum) in outs.iter_mut().enumerate() {
+                    layers[l][k] = (*sum * inv).to_array();
+                    *sum = Vec4::ZERO;
+                }
+                for (a, aov) in self.settings.aovs.iter().enumerate() {
+                    let sum = aov_sum[a];
+                    layers[nl + a][k] = match aov {
+                        Aov::Depth if hits == 0 => [f32::INFINITY, 0.0, 0.0, 0.0],
+                        Aov::Depth | Aov::Normal => (sum / hits.max(1) as f32).to_array(),
+                        Aov::ObjectId => [first_object.map_or(-1.0, |o| o as f32), 0.0, 0.0, 0.0],
+                        _ => (sum * inv).to_array(),
+                    };
+                }
+            }
+        }
+        (beauty, layers)
+    }
+
+    fn aov(&self, aov: Aov, ctx: &TraceContext<'_, 'a>) -> Vec4 {
+        match aov {
+            Aov::Depth => Vec4::new(ctx.geom.depth, 0.0, 0.0, 0.0),
+            Aov::Normal => ctx.geom.n.extend(0.0),
+            Aov::ObjectId => Vec4::ZERO,
+            Aov::Luminance => Vec4::new(ctx.luminance(true, None), 0.0, 0.0, 0.0),
+            Aov::Shadow => Vec4::new(ctx.shadow(None), 0.0, 0.0, 0.0),
+            Aov::Ao => Vec4::new(ctx.ao(8, self.ao_radius), 0.0, 0.0, 0.0),
+        }
+    }
+}

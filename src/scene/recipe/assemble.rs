@@ -1,0 +1,350 @@
+//! From a parsed recipe file to a [`Recipe`]: procedural objects into the scene, lights,
+//! camera, graphs and tracks, every name checked with its position in the file.
+
+use std::path::{Path, PathBuf};
+
+use glam::{Mat4, Quat, Vec2, Vec3, Vec4};
+
+use super::error::{RecipeError, Source};
+use super::schema::{
+    Aim, CameraSpec, LightKindSpec, LightSpec, ObjectSpec, RecipeFile, Sets, ShapeSpec,
+};
+use super::target::{track, Names};
+use super::{Binding, GraphSpec, Recipe, Settings};
+use crate::scene::{
+    procedural, AreaLight, AreaShape, CameraChoice, CameraSelect, Light, LightKind, Material,
+    Primitive, Scene, SceneLight,
+};
+use crate::texture::{ColorSpace, Texture};
+
+pub(super) fn assemble(src: Source) -> Result<Recipe, RecipeError> {
+    let spec: RecipeFile = toml::from_str(&src.text).map_err(|e| {
+        let message = e.message().trim_end().to_string();
+        let span = key_span(&src.text, e.span().unwrap_or(0..0), &message);
+        src.error(span, message)
+    })?;
+    let dir = src.dir().to_path_buf();
+    let rel = |p: &Path| dir.join(p);
+    let mut scene = match &spec.gltf {
+        Some(g) => Scene::load(rel(g.get_ref()))?,
+        None => Scene::new(),
+    };
+    for m in &spec.material {
+        let (span, m) = (m.span(), m.get_ref());
+        let c = m.base_color.get_ref();
+        if c.len() != 3 && c.len() != 4 {
+            let at = if m.base_color.span().is_empty() {
+                span
+            } else {
+                m.base_color.span()
+            };
+            return Err(src.error(
+                at,
+                format!("material '{}': base_color takes 3 or 4 numbers", m.name),
+            ));
+        }
+        let a = c.get(3).copied().unwrap_or(1.0);
+        scene.add_material(Material::new(&m.name, Vec4::new(c[0], c[1], c[2], a)));
+    }
+    for (i, o) in spec.object.iter().enumerate() {
+        let (span, o) = (o.span(), o.get_ref());
+        let name = o.name.clone().unwrap_or_else(|| format!("object_{i}"));
+        let prim = primitive(&o.shape, &rel)
+            .map_err(|p| src.error(span.clone(), format!("object '{name}': {p}")))?;
+        let material = o.material.as_ref();
+        scene
+            .add_object(
+                &name,
+                prim,
+                object_matrix(o),
+                material.map(|m| m.get_ref().as_str()),
+            )
+            .map_err(|e| {
+                let at = material.map_or(span.clone(), |m| m.span());
+                src.error(at, format!("object '{name}': {e}"))
+            })?;
+    }
+    let graphs = graphs(&spec, &rel, &src)?;
+    let lights = spec
+        .light
+        .iter()
+        .map(|l| {
+            let (span, l) = (l.span(), l.get_ref());
+            light(l).map_err(|p| src.error(span, format!("light '{}': {p}", l.name)))
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let camera = camera(spec.camera.as_ref(), &src)?;
+    let names = Names {
+        lights: &lights,
+        camera: &camera,
+    };
+    let tracks = spec
+        .animate
+        .iter()
+        .map(|a| track(a, &names, &src))
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(Recipe {
+        settings: Settings {
+            width: spec.width,
+            height: spec.height,
+            spp: spec.spp,
+            seed: spec.seed,
+            depth: spec.depth,
+            background: spec.background,
+            aovs: spec
+                .aov
+                .iter()
+                .map(|a| (a.get_ref().clone(), a.span()))
+                .collect(),
+        },
+        frames: spec.animation.frames.map(|[a, b]| (a, b)),
+        fps: spec.animation.fps,
+        output: spec.output.map(|p| rel(&p)),
+        exr: spec.exr.map(|p| rel(&p)),
+        scene,
+        graphs,
+        lights,
+        camera,
+        tracks,
+        source: src,
+    })
+}
+
+/// Errors of a field checked with its table (shapes, light types) come with the table's span;
+/// an unknown field is pointed at where its key is written inside the table.
+fn key_span(text: &str, span: std::ops::Range<usize>, message: &str) -> std::ops::Range<usize> {
+    let Some(key) = message
+        .strip_prefix("unknown field `")
+        .and_then(|m| m.split('`').next())
+    else {
+        return span;
+    };
+    let end = text[span.end.min(text.len())..]
+        .find("\n[")
+        .map_or(text.len(), |i| span.end + i);
+    let mut at = span.start.min(text.len());
+    for line in text[at..end].split_inclusive('\n') {
+        let trimmed = line.trim_start();
+        if trimmed.strip_prefix(key).is_some_and(|r| r.trim_start().starts_with('=')) {
+            let start = at + line.len() - trimmed.len();
+            return start..start + key.len();
+        }
+        at += line.len();
+    }
+    span
+}
+
+/// The object's placement: scale, then XYZ Euler rotation (degrees), then translation.
+fn object_matrix(o: &ObjectSpec) -> Mat4 {
+    let t = Vec3::from(o.translate.unwrap_or([0.0; 3]));
+    let r = o.rotate.unwrap_or([0.0; 3]).map(f32::to_radians);
+    let s = Vec3::from(o.scale.unwrap_or([1.0; 3]));
+    Mat4::from_scale_rotation_translation(
+        s,
+        Quat::from_euler(glam::EulerRot::XYZ, r[0], r[1], r[2]),
+        t,
+    )
+}
+
+fn sets(sets: &Sets) -> Vec<(String, String)> {
+    sets.iter().map(|(k, v)| (k.clone(), v.text())).collect()
+}
+
+fn graphs(
+    spec: &RecipeFile,
+    rel: &dyn Fn(&Path) -> PathBuf,
+    src: &Source,
+) -> Result<Vec<GraphSpec>, RecipeError> {
+    let path = |g: &Option<PathBuf>| g.as_ref().map(|p| rel(p));
+    let mut out = vec![GraphSpec {
+        path: path(&spec.shading.graph),
+        sets: sets(&spec.shading.set),
+        binding: Binding::Default,
+    }];
+    for m in spec.material.iter().map(|m| m.get_ref()) {
+        if m.graph.is_some() {
+            out.push(GraphSpec {
+                path: path(&m.graph),
+                sets: sets(&m.set),
+                binding: Binding::Material(m.name.clone()),
+            });
+        }
+    }
+    for a in &spec.shading.assign {
+        let (span, a) = (a.span(), a.get_ref());
+        let binding = match (&a.material, &a.object) {
+            (Some(m), None) => Binding::Material(m.clone()),
+            (None, Some(o)) => Binding::Object(o.clone()),
+            _ => {
+                return Err(src.error(
+                    span,
+                    "[[shading.assign]] needs exactly one of `material` or `object`",
+                ))
+            }
+        };
+        out.push(GraphSpec {
+            path: path(&a.graph),
+            sets: sets(&a.set),
+            binding,
+        });
+    }
+    Ok(out)
+}
+
+fn camera(
+    spec: Option<&toml::Spanned<CameraSpec>>,
+    src: &Source,
+) -> Result<CameraChoice, RecipeError> {
+    let Some(spec) = spec else {
+        return Ok(CameraChoice::Scene(CameraSelect::Default));
+    };
+    Ok(match spec.get_ref().clone() {
+        CameraSpec {
+            name: Some(n),
+            position: None,
+            look_at: None,
+            up: None,
+            fov: None,
+        } => CameraChoice::Scene(CameraSelect::Name(n)),
+        CameraSpec { name: Some(_), .. } => {
+            return Err(src.error(
+                spec.span(),
+                "[camera]: give either `name` or position/look_at/up/fov",
+            ))
+        }
+        CameraSpec {
+            position: None,
+            look_at: None,
+            ..
+        } => CameraChoice::Scene(CameraSelect::Default),
+        c => CameraChoice::LookAt {
+            position: Vec3::from(c.position.unwrap_or([0.0, 0.0, 5.0])),
+            look_at: Vec3::from(c.look_at.unwrap_or([0.0; 3])),
+            up: Vec3::from(c.up.unwrap_or([0.0, 1.0, 0.0])),
+            fov: c.fov.unwrap_or(40.0),
+        },
+    })
+}
+
+/// A light's unit direction: `direction`, else from `position` towards `look_at`, else down.
+fn aim(
+    position: Vec3,
+    direction: Option<[f32; 3]>,
+    look_at: Option<[f32; 3]>,
+) -> Result<Vec3, String> {
+    let d = match (direction, look_at) {
+        (Some(d), _) => Vec3::from(d),
+        (None, Some(t)) => Vec3::from(t) - position,
+        (None, None) => -Vec3::Y,
+    };
+    if d.length_squared() == 0.0 || !d.is_finite() {
+        return Err("direction is zero".into());
+    }
+    Ok(d.normalize_or(-Vec3::Y))
+}
+
+fn light(l: &LightSpec) -> Result<SceneLight, String> {
+    let punctual = |kind| {
+        SceneLight::Punctual(Light {
+            name: l.name.clone(),
+            kind,
+            color: Vec3::from(l.color),
+            intensity: l.intensity,
+            range: None,
+        })
+    };
+    let area = |center: [f32; 3], normal, shape, samples| {
+        SceneLight::Area(AreaLight {
+            name: l.name.clone(),
+            center: Vec3::from(center),
+            normal,
+            shape,
+            color: Vec3::from(l.color),
+            intensity: l.intensity,
+            samples,
+        })
+    };
+    Ok(match &l.kind {
+        LightKindSpec::Directional(Aim {
+            position,
+            direction,
+            look_at,
+        }) => {
+            let p = Vec3::from(position.unwrap_or([0.0; 3]));
+            punctual(LightKind::Directional {
+                dir: aim(p, *direction, *look_at)?,
+            })
+        }
+        LightKindSpec::Point(p) => punctual(LightKind::Point {
+            pos: Vec3::from(p.position),
+        }),
+        LightKindSpec::Spot(s) => {
+            let pos = Vec3::from(s.position);
+            let dir = aim(pos, s.direction, s.look_at)?;
+            let outer = s.outer.unwrap_or(45.0).to_radians();
+            let inner = s.inner.unwrap_or(0.0).to_radians();
+            if inner >= outer || inner.is_nan() || outer.is_nan() {
+                return Err("spot `inner` must be below `outer` (degrees)".into());
+            }
+            punctual(LightKind::Spot {
+                pos,
+                dir,
+                inner,
+                outer,
+            })
+        }
+        LightKindSpec::Rect(r) => {
+            let normal = aim(Vec3::from(r.position), r.direction, r.look_at)?;
+            let size = Vec2::from(r.size.unwrap_or([1.0, 1.0]));
+            area(r.position, normal, AreaShape::Rect { size }, r.samples)
+        }
+        LightKindSpec::Disk(d) => {
+            let normal = aim(Vec3::from(d.position), d.direction, d.look_at)?;
+            let radius = d.radius.unwrap_or(0.5);
+            area(d.position, normal, AreaShape::Disk { radius }, d.samples)
+        }
+    })
+}
+
+fn primitive(shape: &ShapeSpec, rel: &dyn Fn(&Path) -> PathBuf) -> Result<Primitive, String> {
+    Ok(match shape {
+        ShapeSpec::Plane(p) => {
+            procedural::plane(p.size.map_or(2.0, |s| s.get()), p.subdivisions.unwrap_or(1))
+        }
+        ShapeSpec::Box(b) => procedural::cuboid(Vec3::from(b.size.unwrap_or([1.0; 3]))),
+        ShapeSpec::Sphere(s) => procedural::uv_sphere(
+            s.radius.unwrap_or(0.5),
+            s.segments.unwrap_or(48),
+            s.rings.unwrap_or(24),
+        ),
+        ShapeSpec::Lathe(l) => {
+            if l.profile.len() < 2 {
+                return Err("a lathe profile needs at least 2 points".into());
+            }
+            let pts: Vec<Vec2> = l.profile.iter().map(|&[r, y]| Vec2::new(r, y)).collect();
+            procedural::lathe(&pts, l.segments.unwrap_or(64))
+        }
+        ShapeSpec::Heightfield(h) => {
+            let path = rel(&h.image);
+            let t = Texture::load(&path, ColorSpace::Linear).map_err(|e| e.to_string())?;
+            let (w, hh) = (t.width(), t.height());
+            let mut heights = Vec::with_capacity((w * hh) as usize);
+            for y in 0..hh {
+                for x in 0..w {
+                    let v = t.texel(0, x, y).unwrap_or(Vec4::ZERO);
+                    heights.push((v.x + v.y + v.z) / 3.0);
+                }
+            }
+            let s = h.size.unwrap_or([2.0, 2.0]);
+            procedural::height_field(
+                &heights,
+                w as usize,
+                hh as usize,
+                Vec2::from(s),
+                h.depth.unwrap_or(0.2),
+            )
+            .ok_or_else(|| format!("`{}` is too small for a height field", path.display()))?
+        }
+        ShapeSpec::Water(_) => return Err("water is not supported yet".into()),
+    })
+}

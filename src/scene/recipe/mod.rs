@@ -1,0 +1,83 @@
+//! Render recipes: a TOML file ([`schema`] documents the format) assembled into a [`Recipe`]:
+//! the scene, its lights and camera, the graphs to load, the settings and the animation tracks.
+//!
+//! The recipe never compiles graphs or renders: it names graph files and their parameter
+//! overrides ([`GraphSpec`]), and the renderer's job runner loads them.
+
+mod assemble;
+mod error;
+pub mod schema;
+mod target;
+
+use std::path::{Path, PathBuf};
+
+pub use error::{RecipeError, Source};
+pub use target::{apply_light_or_camera, sampler, CameraProperty, LightProperty, Target, Track};
+
+use super::{CameraChoice, Scene, SceneLight};
+
+/// Who a graph shades.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Binding {
+    /// Everything no other graph claims.
+    Default,
+    /// Objects with this material.
+    Material(String),
+    /// Objects with this name.
+    Object(String),
+}
+
+/// A graph the recipe asks for: its file (`None`: the built-in graph), `--set` style overrides,
+/// and what it shades.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GraphSpec {
+    pub path: Option<PathBuf>,
+    pub sets: Vec<(String, String)>,
+    pub binding: Binding,
+}
+
+/// Render settings a recipe gives (absent ones keep the renderer's defaults).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Settings {
+    pub width: Option<u32>,
+    pub height: Option<u32>,
+    pub spp: Option<u32>,
+    pub seed: Option<u32>,
+    pub depth: Option<u32>,
+    pub background: Option<[f32; 3]>,
+    /// AOV names with their byte spans (the renderer knows which exist).
+    pub aovs: Vec<(String, std::ops::Range<usize>)>,
+}
+
+/// A recipe, assembled.
+pub struct Recipe {
+    pub source: Source,
+    pub scene: Scene,
+    /// Graphs in load order: the default first.
+    pub graphs: Vec<GraphSpec>,
+    pub settings: Settings,
+    /// Lights the recipe adds (on top of the scene's own).
+    pub lights: Vec<SceneLight>,
+    pub camera: CameraChoice,
+    pub tracks: Vec<Track>,
+    /// Inclusive frame range.
+    pub frames: Option<(i64, i64)>,
+    pub fps: Option<f32>,
+    pub output: Option<PathBuf>,
+    pub exr: Option<PathBuf>,
+}
+
+impl Recipe {
+    /// Reads and assembles the recipe at `path`.
+    pub fn load(path: &Path) -> Result<Recipe, RecipeError> {
+        let text = std::fs::read_to_string(path).map_err(|source| RecipeError::Read {
+            file: path.to_path_buf(),
+            source,
+        })?;
+        let source = Source {
+            file: path.to_path_buf(),
+            text,
+        };
+        assemble::assemble(source)
+    }
+}
