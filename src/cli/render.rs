@@ -10,8 +10,9 @@ use std::time::Instant;
 
 use crate::nodes::BuildEnv;
 use crate::render::output::{write_exr, write_png};
-use crate::render::recipe::Job;
+use crate::render::recipe::{Job, KeyedGraphs};
 use crate::render::{load_graph, Aov, RenderError, RenderSettings, Shading};
+use crate::scene::recipe::{Binding, GraphSpec, Target};
 use crate::scene::{CameraChoice, CameraSelect, Scene};
 use crate::texture::TextureCache;
 
@@ -267,6 +268,38 @@ pub(crate) fn run_job(job: &Job, time: Option<f32>, quiet: bool) -> u8 {
     0
 }
 
+/// `--graph` replaces the recipe's graphs: keyed `param.NAME` tracks then key it, and a
+/// track keying a graph it replaced is refused.
+fn keyed_graph_flag(
+    job: &mut Job,
+    args: &RenderArgs,
+    sets: &[(String, String)],
+    env: &BuildEnv,
+) -> Result<(), u8> {
+    let Some(k) = &mut job.keyed else {
+        return Ok(());
+    };
+    let replaced = job
+        .tracks
+        .iter()
+        .any(|t| matches!(t.target, Target::Param { graph, .. } if graph > 0));
+    if replaced {
+        return Err(usage(
+            "--graph replaces the recipe's graphs, but a param.WHO.NAME track keys one of them",
+        ));
+    }
+    *k = KeyedGraphs::new(
+        vec![GraphSpec {
+            path: args.graph.clone(),
+            sets: sets.to_vec(),
+            binding: Binding::Default,
+        }],
+        PathBuf::from("."),
+        env.clone(),
+    );
+    Ok(())
+}
+
 /// A tile progress bar on stderr, only when it is a terminal and not `--quiet`.
 struct ProgressBar(Option<indicatif::ProgressBar>);
 
@@ -318,6 +351,9 @@ pub fn run(scene_path: &Path, args: &RenderArgs) -> u8 {
                     match load_graph(args.graph.as_deref(), &sets, Path::new("."), &env) {
                         Ok(p) => j.shading = Shading::single(p),
                         Err(e) => return input(e),
+                    }
+                    if let Err(c) = keyed_graph_flag(&mut j, args, &sets, &env) {
+                        return c;
                     }
                 }
                 j

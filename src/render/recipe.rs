@@ -3,9 +3,11 @@
 //! frame at a time.
 
 use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
 
 use crate::nodes::BuildEnv;
-use crate::scene::recipe::{apply_light_or_camera, Binding, Recipe, Track};
+use crate::scene::procedural::Water;
+use crate::scene::recipe::{Binding, FrameState, GraphSpec, Recipe, Target, Track};
 use crate::scene::{Camera, CameraChoice, CameraSelect, Frame, Scene, SceneLight};
 use crate::texture::TextureCache;
 
@@ -30,6 +32,82 @@ pub struct Job {
     pub fps: f32,
     pub output: Option<PathBuf>,
     pub exr: Option<PathBuf>,
+    /// Animated water surfaces: mesh index and waves.
+    pub water: Vec<(u32, Water)>,
+    /// The graphs again, for frames whose keyed parameters need them recompiled.
+    pub keyed: Option<KeyedGraphs>,
+}
+
+/// Graph parameter overrides of one frame: graph index, name, value.
+type Params = Vec<(usize, String, String)>;
+
+/// Graphs with keyed parameters: rebuilt with the frame's values as overrides through the
+/// usual graph loading, and kept while the values stay the same.
+pub struct KeyedGraphs {
+    pub graphs: Vec<GraphSpec>,
+    /// The folder texture parameters resolve against.
+    pub dir: PathBuf,
+    pub env: BuildEnv,
+    last: Mutex<Option<(Params, Arc<Shading>)>>,
+}
+
+impl KeyedGraphs {
+    pub fn new(graphs: Vec<GraphSpec>, dir: PathBuf, env: BuildEnv) -> KeyedGraphs {
+        KeyedGraphs {
+            graphs,
+            dir,
+            env,
+            last: Mutex::new(None),
+        }
+    }
+
+    /// The shading for these parameter overrides (compiled unless the last frame had them).
+    fn shading(&self, params: &[(usize, String, String)]) -> Result<Arc<Shading>, RenderError> {
+        let mut last = self.last.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some((p, s)) = last.as_ref() {
+            if p == params {
+                return Ok(s.clone());
+            }
+        }
+        let s = Arc::new(build_shading(&self.graphs, params, &self.dir, &self.env)?);
+        *last = Some((params.to_vec(), s.clone()));
+        Ok(s)
+    }
+}
+
+/// Loads every graph of `graphs` (each with its overrides from `params` after its own) and
+/// binds them as the recipe says.
+pub fn build_shading(
+    graphs: &[GraphSpec],
+    params: &[(usize, String, String)],
+    dir: &Path,
+    env: &BuildEnv,
+) -> Result<Shading, RenderError> {
+    let mut shading: Option<Shading> = None;
+    for (gi, g) in graphs.iter().enumerate() {
+        let mut sets = g.sets.clone();
+        sets.extend(
+            params
+                .iter()
+                .filter(|p| p.0 == gi)
+                .map(|p| (p.1.clone(), p.2.clone())),
+        );
+        let program = load_graph(g.path.as_deref(), &sets, dir, env)?;
+        let Some(s) = shading.as_mut() else {
+            shading = Some(Shading::single(program));
+            continue;
+        };
+        let i = s.add(program);
+        match &g.binding {
+            Binding::Default => s.set_default(i),
+            Binding::Material(m) => s.assign_material(m, i),
+            Binding::Object(o) => s.assign_object(o, i),
+        }
+    }
+    match shading {
+        Some(s) => Ok(s),
+        None => Ok(Shading::single(load_graph(None, &[], dir, env)?)),
+    }
 }
 
 impl Job {
@@ -46,6 +124,8 @@ impl Job {
             fps: 24.0,
             output: None,
             exr: None,
+            water: Vec::new(),
+            keyed: None,
         }
     }
 
@@ -53,24 +133,14 @@ impl Job {
     pub fn from_recipe(path: &Path, env: &BuildEnv) -> Result<Job, RenderError> {
         let recipe = Recipe::load(path)?;
         let dir = recipe.source.dir().to_path_buf();
-        let mut shading: Option<Shading> = None;
-        for g in &recipe.graphs {
-            let program = load_graph(g.path.as_deref(), &g.sets, &dir, env)?;
-            let Some(s) = shading.as_mut() else {
-                shading = Some(Shading::single(program));
-                continue;
-            };
-            let i = s.add(program);
-            match &g.binding {
-                Binding::Default => s.set_default(i),
-                Binding::Material(m) => s.assign_material(m, i),
-                Binding::Object(o) => s.assign_object(o, i),
-            }
+        let shading = build_shading(&recipe.graphs, &[], &dir, env)?;
+        let keys_params = recipe
+            .tracks
+            .iter()
+            .any(|t| matches!(t.target, Target::Param { .. }));
+        if keys_params {
+            check_params(&recipe, &dir, env)?;
         }
-        let shading = match shading {
-            Some(s) => s,
-            None => Shading::single(load_graph(None, &[], &dir, env)?),
-        };
         let settings = settings(&recipe)?;
         Ok(Job {
             scene: recipe.scene,
@@ -83,6 +153,8 @@ impl Job {
             fps: recipe.fps.unwrap_or(24.0),
             output: recipe.output,
             exr: recipe.exr,
+            water: recipe.water,
+            keyed: keys_params.then(|| KeyedGraphs::new(recipe.graphs, dir, env.clone())),
         })
     }
 
@@ -96,12 +168,13 @@ impl Job {
         cache: &TextureCache,
         progress: Progress<'_>,
     ) -> Result<(Image, Vec<String>), RenderError> {
-        let f: Frame = self.scene.frame(time);
-        let mut lights = self.lights.clone();
-        let mut camera = self.camera.clone();
-        for t in &self.tracks {
-            apply_light_or_camera(&t.target, &t.at(frame), &mut lights, &mut camera);
+        let mut state = FrameState::new(&self.lights, &self.camera);
+        state.apply(&self.tracks, frame, &self.scene);
+        for (mesh, water) in &self.water {
+            state.edits.primitives.push((*mesh, water.primitive(time)));
         }
+        let f: Frame = self.scene.frame_edited(time, &state.edits);
+        let (lights, camera) = (state.lights, state.camera);
         let aspect = self.settings.width as f32 / self.settings.height.max(1) as f32;
         let cam = match &camera {
             CameraChoice::Scene(sel) => f.camera(sel, aspect)?,
@@ -123,18 +196,45 @@ impl Job {
         all.extend(lights);
         let mut settings = self.settings.clone();
         settings.frame_number = frame;
-        let r = Renderer::new(
-            f,
-            &self.scene.materials,
-            &cam,
-            all,
-            &self.shading,
-            settings,
-            cache,
-        )?;
+        let keyed = match &self.keyed {
+            Some(k) => Some(k.shading(&state.params)?),
+            None => None,
+        };
+        let materials = state.materials.as_ref().unwrap_or(&self.scene.materials);
+        let shading = keyed.as_deref().unwrap_or(&self.shading);
+        let r = Renderer::new(f, materials, &cam, all, shading, settings, cache)?;
         let image = r.render_with(progress)?;
         Ok((image, r.warnings))
     }
+}
+
+/// Each keyed graph parameter compiles with its first key's value; a failure is reported at
+/// the track's target in the recipe, with the graph's own diagnostics.
+fn check_params(recipe: &Recipe, dir: &Path, env: &BuildEnv) -> Result<(), RenderError> {
+    for (t, span) in recipe.tracks.iter().zip(&recipe.track_spans) {
+        let Target::Param { graph, name } = &t.target else {
+            continue;
+        };
+        let mut state = FrameState::new(&[], &CameraChoice::Scene(CameraSelect::Default));
+        state.apply(std::slice::from_ref(t), t.sampler.times[0], &recipe.scene);
+        let g = &recipe.graphs[*graph];
+        let mut sets = g.sets.clone();
+        sets.extend(state.params.into_iter().map(|p| (p.1, p.2)));
+        if let Err(e) = load_graph(g.path.as_deref(), &sets, dir, env) {
+            let shown = g
+                .path
+                .as_ref()
+                .map_or("the built-in graph".into(), |p| p.display().to_string());
+            return Err(recipe
+                .source
+                .error(
+                    span.clone(),
+                    format!("animate 'param' `{name}` does not fit {shown}: {e}"),
+                )
+                .into());
+        }
+    }
+    Ok(())
 }
 
 /// The recipe's settings over the renderer's defaults.
@@ -195,5 +295,24 @@ mod tests {
             e.contains("r.toml:1:17:") && e.contains("unknown aov `dpeth`"),
             "{e}"
         );
+    }
+
+    #[test]
+    fn keyed_graphs_recompile_only_when_the_values_change() {
+        let k = KeyedGraphs::new(
+            vec![GraphSpec {
+                path: None,
+                sets: Vec::new(),
+                binding: Binding::Default,
+            }],
+            PathBuf::from("."),
+            BuildEnv::unrestricted().clone(),
+        );
+        let p = |v: &str| vec![(0, "lineWidth".to_string(), v.to_string())];
+        let a = k.shading(&p("2")).unwrap();
+        let b = k.shading(&p("2")).unwrap();
+        let c = k.shading(&p("3")).unwrap();
+        assert!(Arc::ptr_eq(&a, &b), "same values, same compiled graphs");
+        assert!(!Arc::ptr_eq(&a, &c), "new values, recompiled");
     }
 }

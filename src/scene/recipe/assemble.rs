@@ -3,17 +3,18 @@
 
 use std::path::{Path, PathBuf};
 
-use glam::{Mat4, Quat, Vec2, Vec3, Vec4};
+use glam::{Mat4, Vec2, Vec3, Vec4};
 
 use super::error::{RecipeError, Source};
 use super::schema::{
-    Aim, CameraSpec, LightKindSpec, LightSpec, ObjectSpec, RecipeFile, Sets, ShapeSpec,
+    Aim, CameraSpec, LightKindSpec, LightSpec, ObjectSpec, RecipeFile, Sets, ShapeSpec, WaterSpec,
 };
-use super::target::{track, Names};
+use super::target::{euler_degrees, track, Names};
 use super::{Binding, GraphSpec, Recipe, Settings};
+use crate::scene::procedural::{Water, Wave};
 use crate::scene::{
     procedural, AreaLight, AreaShape, CameraChoice, CameraSelect, Light, LightKind, Material,
-    Primitive, Scene, SceneLight,
+    Primitive, Scene, SceneLight, Transform,
 };
 use crate::texture::{ColorSpace, Texture};
 
@@ -25,6 +26,7 @@ pub(super) fn assemble(src: Source) -> Result<Recipe, RecipeError> {
     })?;
     let dir = src.dir().to_path_buf();
     let rel = |p: &Path| dir.join(p);
+    let mut water: Vec<(u32, Water)> = Vec::new();
     let mut scene = match &spec.gltf {
         Some(g) => Scene::load(rel(g.get_ref()))?,
         None => Scene::new(),
@@ -49,20 +51,33 @@ pub(super) fn assemble(src: Source) -> Result<Recipe, RecipeError> {
     for (i, o) in spec.object.iter().enumerate() {
         let (span, o) = (o.span(), o.get_ref());
         let name = o.name.clone().unwrap_or_else(|| format!("object_{i}"));
-        let prim = primitive(&o.shape, &rel)
-            .map_err(|p| src.error(span.clone(), format!("object '{name}': {p}")))?;
+        let bad = |p: String| src.error(span.clone(), format!("object '{name}': {p}"));
+        let waves = match &o.shape {
+            ShapeSpec::Water(w) => Some(water_of(w).map_err(bad)?),
+            _ => None,
+        };
+        let prim = match &waves {
+            Some(w) => w.primitive(0.0),
+            None => primitive(&o.shape, &rel).map_err(bad)?,
+        };
         let material = o.material.as_ref();
-        scene
+        let node = scene
             .add_object(
                 &name,
                 prim,
-                object_matrix(o),
+                Mat4::IDENTITY,
                 material.map(|m| m.get_ref().as_str()),
             )
             .map_err(|e| {
                 let at = material.map_or(span.clone(), |m| m.span());
                 src.error(at, format!("object '{name}': {e}"))
             })?;
+        // Kept as translation/rotation/scale so tracks can key each part.
+        let node = &mut scene.nodes[node as usize];
+        node.transform = object_transform(o);
+        if let Some(w) = waves {
+            water.push((node.mesh.unwrap_or(0), w));
+        }
     }
     let graphs = graphs(&spec, &rel, &src)?;
     let lights = spec
@@ -77,12 +92,15 @@ pub(super) fn assemble(src: Source) -> Result<Recipe, RecipeError> {
     let names = Names {
         lights: &lights,
         camera: &camera,
+        scene: &scene,
+        graphs: &graphs,
     };
     let tracks = spec
         .animate
         .iter()
         .map(|a| track(a, &names, &src))
         .collect::<Result<Vec<_>, _>>()?;
+    let track_spans = spec.animate.iter().map(|a| a.target.span()).collect();
     Ok(Recipe {
         settings: Settings {
             width: spec.width,
@@ -106,6 +124,8 @@ pub(super) fn assemble(src: Source) -> Result<Recipe, RecipeError> {
         lights,
         camera,
         tracks,
+        track_spans,
+        water,
         source: src,
     })
 }
@@ -125,7 +145,10 @@ fn key_span(text: &str, span: std::ops::Range<usize>, message: &str) -> std::ops
     let mut at = span.start.min(text.len());
     for line in text[at..end].split_inclusive('\n') {
         let trimmed = line.trim_start();
-        if trimmed.strip_prefix(key).is_some_and(|r| r.trim_start().starts_with('=')) {
+        if trimmed
+            .strip_prefix(key)
+            .is_some_and(|r| r.trim_start().starts_with('='))
+        {
             let start = at + line.len() - trimmed.len();
             return start..start + key.len();
         }
@@ -135,15 +158,41 @@ fn key_span(text: &str, span: std::ops::Range<usize>, message: &str) -> std::ops
 }
 
 /// The object's placement: scale, then XYZ Euler rotation (degrees), then translation.
-fn object_matrix(o: &ObjectSpec) -> Mat4 {
-    let t = Vec3::from(o.translate.unwrap_or([0.0; 3]));
-    let r = o.rotate.unwrap_or([0.0; 3]).map(f32::to_radians);
-    let s = Vec3::from(o.scale.unwrap_or([1.0; 3]));
-    Mat4::from_scale_rotation_translation(
-        s,
-        Quat::from_euler(glam::EulerRot::XYZ, r[0], r[1], r[2]),
-        t,
-    )
+fn object_transform(o: &ObjectSpec) -> Transform {
+    Transform::Trs {
+        translation: Vec3::from(o.translate.unwrap_or([0.0; 3])),
+        rotation: euler_degrees(Vec3::from(o.rotate.unwrap_or([0.0; 3]))),
+        scale: Vec3::from(o.scale.unwrap_or([1.0; 3])),
+    }
+}
+
+fn water_of(w: &WaterSpec) -> Result<Water, String> {
+    let mut waves = Vec::with_capacity(w.waves.len());
+    for (i, v) in w.waves.iter().enumerate() {
+        let d = Vec2::from(v.direction);
+        if v.wavelength.is_nan() || v.wavelength <= 0.0 || v.wavelength.is_infinite() {
+            return Err(format!("wave {}: `wavelength` must be positive", i + 1));
+        }
+        if d.length_squared() == 0.0 || !d.is_finite() {
+            return Err(format!("wave {}: `direction` is zero", i + 1));
+        }
+        waves.push(Wave {
+            amplitude: v.amplitude,
+            wavelength: v.wavelength,
+            direction: d.normalize(),
+            speed: v.speed,
+            phase: v.phase,
+        });
+    }
+    let resolution = w.resolution.unwrap_or(64);
+    if resolution == 0 {
+        return Err("`resolution` must be at least 1".into());
+    }
+    Ok(Water {
+        size: Vec2::from(w.size.unwrap_or([4.0, 4.0])),
+        resolution,
+        waves,
+    })
 }
 
 fn sets(sets: &Sets) -> Vec<(String, String)> {
@@ -345,6 +394,6 @@ fn primitive(shape: &ShapeSpec, rel: &dyn Fn(&Path) -> PathBuf) -> Result<Primit
             )
             .ok_or_else(|| format!("`{}` is too small for a height field", path.display()))?
         }
-        ShapeSpec::Water(_) => return Err("water is not supported yet".into()),
+        ShapeSpec::Water(w) => water_of(w)?.primitive(0.0),
     })
 }

@@ -12,8 +12,12 @@ mod target;
 use std::path::{Path, PathBuf};
 
 pub use error::{RecipeError, Source};
-pub use target::{apply_light_or_camera, sampler, CameraProperty, LightProperty, Target, Track};
+pub use target::{
+    apply_light_or_camera, euler_degrees, sampler, CameraProperty, FrameState, LightProperty,
+    Target, Track, TrsProperty,
+};
 
+use super::procedural::Water;
 use super::{CameraChoice, Scene, SceneLight};
 
 /// Who a graph shades.
@@ -60,6 +64,10 @@ pub struct Recipe {
     pub lights: Vec<SceneLight>,
     pub camera: CameraChoice,
     pub tracks: Vec<Track>,
+    /// The byte span of each track's target.
+    pub track_spans: Vec<std::ops::Range<usize>>,
+    /// Animated water surfaces: mesh index and waves (regenerated at every frame's time).
+    pub water: Vec<(u32, Water)>,
     /// Inclusive frame range.
     pub frames: Option<(i64, i64)>,
     pub fps: Option<f32>,

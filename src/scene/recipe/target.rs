@@ -2,10 +2,13 @@
 
 use glam::Vec3;
 
+use glam::{Quat, Vec4};
+
 use super::error::{listing, RecipeError, Source};
 use super::schema::{AnimateSpec, Interp};
+use super::{Binding, GraphSpec};
 use crate::scene::animation::{Interpolation, Sampler};
-use crate::scene::{CameraChoice, LightKind, SceneLight};
+use crate::scene::{CameraChoice, FrameEdits, LightKind, Material, Scene, SceneLight, Transform};
 
 /// A light property a track drives.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -24,6 +27,15 @@ pub enum CameraProperty {
     Fov,
 }
 
+/// A part of a node's placement.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TrsProperty {
+    Translate,
+    /// XYZ Euler angles in degrees.
+    Rotate,
+    Scale,
+}
+
 /// What one `[[animate]]` drives.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Target {
@@ -34,6 +46,90 @@ pub enum Target {
     },
     /// A property of the look-at camera.
     Camera(CameraProperty),
+    /// The placement of a node (a recipe object or a glTF TRS node).
+    Object { node: u32, property: TrsProperty },
+    /// The base colour factor of a material (3 or 4 values).
+    BaseColor { material: u32 },
+    /// A parameter of the graph at this index of the recipe's graphs.
+    Param { graph: usize, name: String },
+    /// The morph weights of these nodes.
+    Weights { nodes: Vec<u32> },
+}
+
+/// The keyed values of one frame, for the job runner to render with.
+#[derive(Debug, Clone)]
+pub struct FrameState {
+    pub lights: Vec<SceneLight>,
+    pub camera: CameraChoice,
+    /// The scene's materials with keyed colours (`None`: unchanged).
+    pub materials: Option<Vec<Material>>,
+    pub edits: FrameEdits,
+    /// Graph parameter overrides: graph index, name, value as `--set` spells it.
+    pub params: Vec<(usize, String, String)>,
+}
+
+impl FrameState {
+    /// The state before any track applies.
+    pub fn new(lights: &[SceneLight], camera: &CameraChoice) -> FrameState {
+        FrameState {
+            lights: lights.to_vec(),
+            camera: camera.clone(),
+            materials: None,
+            edits: FrameEdits::default(),
+            params: Vec::new(),
+        }
+    }
+
+    /// Applies every track at `frame`.
+    pub fn apply(&mut self, tracks: &[Track], frame: f32, scene: &Scene) {
+        for t in tracks {
+            let v = t.at(frame);
+            match &t.target {
+                Target::Light { .. } | Target::Camera(_) => {
+                    apply_light_or_camera(&t.target, &v, &mut self.lights, &mut self.camera)
+                }
+                Target::Object { node, property } => {
+                    let e = self.edits.trs_mut(*node);
+                    let v3 = Vec3::new(v[0], v[1], v[2]);
+                    match property {
+                        TrsProperty::Translate => e.translation = Some(v3),
+                        TrsProperty::Rotate => e.rotation = Some(euler_degrees(v3)),
+                        TrsProperty::Scale => e.scale = Some(v3),
+                    }
+                }
+                Target::BaseColor { material } => {
+                    let m = self
+                        .materials
+                        .get_or_insert_with(|| scene.materials.clone());
+                    let c = &mut m[*material as usize].base_color;
+                    *c = Vec4::new(v[0], v[1], v[2], v.get(3).copied().unwrap_or(c.w));
+                }
+                Target::Param { graph, name } => {
+                    self.params.push((*graph, name.clone(), param_text(&v)))
+                }
+                Target::Weights { nodes } => {
+                    for &n in nodes {
+                        self.edits.weights.push((n, v.clone()));
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// XYZ Euler angles in degrees as the recipe's `rotate` reads them.
+pub fn euler_degrees(r: Vec3) -> Quat {
+    let r = r.to_array().map(f32::to_radians);
+    Quat::from_euler(glam::EulerRot::XYZ, r[0], r[1], r[2])
+}
+
+/// A keyed parameter value spelled as `--set` takes it.
+fn param_text(v: &[f32]) -> String {
+    match v {
+        [x] => format!("{x}"),
+        [x, y] => format!("vec2({x}, {y})"),
+        _ => format!("rgb({}, {}, {})", v[0], v[1], v[2]),
+    }
 }
 
 /// A keyed target: values by frame number, from the one keyframe implementation.
@@ -56,6 +152,8 @@ impl Track {
 pub struct Names<'a> {
     pub lights: &'a [SceneLight],
     pub camera: &'a CameraChoice,
+    pub scene: &'a Scene,
+    pub graphs: &'a [GraphSpec],
 }
 
 /// Parses one `[[animate]]` into a track, checking the target names something and the keys
@@ -77,13 +175,20 @@ pub fn track(spec: &AnimateSpec, names: &Names, src: &Source) -> Result<Track, R
             format!("animate '{name}': two keys at frame {}", w[0].0),
         ));
     }
-    let width = target_width(&target);
+    let widths = target_widths(&target, names.scene);
+    let width = if widths.contains(&keys[0].1.len()) {
+        keys[0].1.len()
+    } else {
+        widths[0]
+    };
     if let Some((f, v)) = keys.iter().find(|(_, v)| v.len() != width) {
+        let want: Vec<String> = widths.iter().map(usize::to_string).collect();
         return Err(src.error(
             keys_span,
             format!(
-                "animate '{name}': keys need {width} value{}; the key at frame {f} has {}",
-                if width == 1 { "" } else { "s" },
+                "animate '{name}': keys need {} value{}; the key at frame {f} has {}",
+                want.join(" or "),
+                if widths == [1] { "" } else { "s" },
                 v.len()
             ),
         ));
@@ -138,18 +243,31 @@ impl Concat for [(f32, Vec<f32>)] {
     }
 }
 
-fn target_width(t: &Target) -> usize {
+/// The value widths a target takes (the first is the one to ask for).
+fn target_widths(t: &Target, scene: &Scene) -> Vec<usize> {
     match t {
         Target::Light {
             property: LightProperty::Intensity,
             ..
         }
-        | Target::Camera(CameraProperty::Fov) => 1,
-        Target::Light { .. } | Target::Camera(_) => 3,
+        | Target::Camera(CameraProperty::Fov) => vec![1],
+        Target::Light { .. } | Target::Camera(_) | Target::Object { .. } => vec![3],
+        Target::BaseColor { .. } => vec![3, 4],
+        Target::Param { .. } => vec![1, 2, 3],
+        Target::Weights { nodes } => vec![morph_count(scene, nodes[0])],
     }
 }
 
-const FORMS: &str = "light.NAME.PROPERTY or camera.PROPERTY";
+fn morph_count(scene: &Scene, node: u32) -> usize {
+    let mesh = scene.nodes[node as usize]
+        .mesh
+        .map(|m| &scene.meshes[m as usize]);
+    mesh.and_then(|m| m.primitives.first())
+        .map_or(0, |p| p.morph_targets.len())
+}
+
+const FORMS: &str = "light.NAME.PROPERTY, camera.PROPERTY, object.NAME.(translate|rotate|scale), \
+                     material.NAME.base_color, param.NAME, param.WHO.NAME or mesh.NAME.weights";
 
 fn parse(target: &str, names: &Names) -> Result<Target, String> {
     let parts: Vec<&str> = target.split('.').collect();
@@ -174,8 +292,118 @@ fn parse(target: &str, names: &Names) -> Result<Target, String> {
             };
             Ok(Target::Camera(p))
         }
+        ["object", name, prop] => object_target(target, name, prop, names.scene),
+        ["material", name, "base_color"] => {
+            let material = names.scene.material_index(name).ok_or_else(|| {
+                format!(
+                    "animate '{target}': no material called '{name}'; materials: {}",
+                    listing(names.scene.materials.iter().map(|m| m.name.as_str()))
+                )
+            })?;
+            Ok(Target::BaseColor { material })
+        }
+        ["param", name] => Ok(Target::Param {
+            graph: 0,
+            name: name.to_string(),
+        }),
+        ["param", who, name] => {
+            let graph = names
+                .graphs
+                .iter()
+                .rposition(|g| match &g.binding {
+                    Binding::Material(m) | Binding::Object(m) => m == who,
+                    Binding::Default => false,
+                })
+                .ok_or_else(|| {
+                    let bound = names.graphs.iter().filter_map(|g| match &g.binding {
+                        Binding::Material(m) | Binding::Object(m) => Some(m.as_str()),
+                        Binding::Default => None,
+                    });
+                    format!(
+                        "animate '{target}': no graph is assigned to a material or object \
+                         called '{who}'; assigned: {} (param.NAME keys the [shading] graph)",
+                        listing(bound)
+                    )
+                })?;
+            Ok(Target::Param {
+                graph,
+                name: name.to_string(),
+            })
+        }
+        ["mesh", name, "weights"] => weights_target(target, name, names.scene),
         _ => Err(format!("animate target '{target}' is not {FORMS}")),
     }
+}
+
+fn object_target(target: &str, name: &str, prop: &str, scene: &Scene) -> Result<Target, String> {
+    let property = match prop {
+        "translate" => TrsProperty::Translate,
+        "rotate" => TrsProperty::Rotate,
+        "scale" => TrsProperty::Scale,
+        _ => {
+            return Err(format!(
+                "animate '{target}': unknown object property `{prop}`; \
+                 use translate, rotate or scale"
+            ))
+        }
+    };
+    let Some(node) = scene.nodes.iter().position(|n| n.name == name) else {
+        return Err(format!(
+            "animate '{target}': no object called '{name}'; objects: {}",
+            listing(
+                scene
+                    .nodes
+                    .iter()
+                    .filter(|n| n.mesh.is_some())
+                    .map(|n| n.name.as_str())
+            )
+        ));
+    };
+    if !matches!(scene.nodes[node].transform, Transform::Trs { .. }) {
+        return Err(format!(
+            "animate '{target}': node '{name}' is placed by a matrix, which has no {prop} to key"
+        ));
+    }
+    Ok(Target::Object {
+        node: node as u32,
+        property,
+    })
+}
+
+fn weights_target(target: &str, name: &str, scene: &Scene) -> Result<Target, String> {
+    let with_mesh = |n: &&crate::scene::Node| n.mesh.is_some();
+    let mut nodes: Vec<u32> = scene
+        .nodes
+        .iter()
+        .enumerate()
+        .filter(|(_, n)| n.name == name && n.mesh.is_some())
+        .map(|(i, _)| i as u32)
+        .collect();
+    if nodes.is_empty() {
+        if let Some(m) = scene.meshes.iter().position(|m| m.name == name) {
+            nodes = (0..scene.nodes.len() as u32)
+                .filter(|&i| scene.nodes[i as usize].mesh == Some(m as u32))
+                .collect();
+        }
+    }
+    if nodes.is_empty() {
+        return Err(format!(
+            "animate '{target}': no mesh or node with a mesh called '{name}'; meshes: {}",
+            listing(
+                scene
+                    .nodes
+                    .iter()
+                    .filter(with_mesh)
+                    .map(|n| n.name.as_str())
+            )
+        ));
+    }
+    if morph_count(scene, nodes[0]) == 0 {
+        return Err(format!(
+            "animate '{target}': mesh '{name}' has no morph targets"
+        ));
+    }
+    Ok(Target::Weights { nodes })
 }
 
 fn light_target(
@@ -241,7 +469,7 @@ pub fn apply_light_or_camera(
 ) {
     let v3 = || Vec3::new(v[0], v[1], v[2]);
     match *target {
-        Target::Light { light, property } => set_light(&mut lights[light], property, v, v3()),
+        Target::Light { light, property } => set_light(&mut lights[light], property, v),
         Target::Camera(p) => {
             if let CameraChoice::LookAt {
                 position,
@@ -257,18 +485,26 @@ pub fn apply_light_or_camera(
                 }
             }
         }
+        _ => {}
     }
 }
 
-fn set_light(l: &mut SceneLight, p: LightProperty, v: &[f32], v3: Vec3) {
+fn set_light(l: &mut SceneLight, p: LightProperty, v: &[f32]) {
+    if p == LightProperty::Intensity {
+        match l {
+            SceneLight::Punctual(l) => l.intensity = v[0],
+            SceneLight::Area(a) => a.intensity = v[0],
+        }
+        return;
+    }
+    let v3 = Vec3::new(v[0], v[1], v[2]);
     let dir = v3.normalize_or(-Vec3::Y);
     match (l, p) {
         (SceneLight::Punctual(l), LightProperty::Color) => l.color = v3,
-        (SceneLight::Punctual(l), LightProperty::Intensity) => l.intensity = v[0],
         (SceneLight::Area(a), LightProperty::Color) => a.color = v3,
-        (SceneLight::Area(a), LightProperty::Intensity) => a.intensity = v[0],
         (SceneLight::Area(a), LightProperty::Position) => a.center = v3,
         (SceneLight::Area(a), LightProperty::Direction) => a.normal = dir,
+        (_, LightProperty::Intensity) => {}
         (SceneLight::Punctual(l), LightProperty::Position) => match &mut l.kind {
             LightKind::Point { pos } | LightKind::Spot { pos, .. } => *pos = v3,
             LightKind::Directional { .. } => {}
