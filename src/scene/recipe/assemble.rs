@@ -26,59 +26,12 @@ pub(super) fn assemble(src: Source) -> Result<Recipe, RecipeError> {
     })?;
     let dir = src.dir().to_path_buf();
     let rel = |p: &Path| dir.join(p);
-    let mut water: Vec<(u32, Water)> = Vec::new();
     let mut scene = match &spec.gltf {
         Some(g) => Scene::load(rel(g.get_ref()))?,
         None => Scene::new(),
     };
-    for m in &spec.material {
-        let (span, m) = (m.span(), m.get_ref());
-        let c = m.base_color.get_ref();
-        if c.len() != 3 && c.len() != 4 {
-            let at = if m.base_color.span().is_empty() {
-                span
-            } else {
-                m.base_color.span()
-            };
-            return Err(src.error(
-                at,
-                format!("material '{}': base_color takes 3 or 4 numbers", m.name),
-            ));
-        }
-        let a = c.get(3).copied().unwrap_or(1.0);
-        scene.add_material(Material::new(&m.name, Vec4::new(c[0], c[1], c[2], a)));
-    }
-    for (i, o) in spec.object.iter().enumerate() {
-        let (span, o) = (o.span(), o.get_ref());
-        let name = o.name.clone().unwrap_or_else(|| format!("object_{i}"));
-        let bad = |p: String| src.error(span.clone(), format!("object '{name}': {p}"));
-        let waves = match &o.shape {
-            ShapeSpec::Water(w) => Some(water_of(w).map_err(bad)?),
-            _ => None,
-        };
-        let prim = match &waves {
-            Some(w) => w.primitive(0.0),
-            None => primitive(&o.shape, &rel).map_err(bad)?,
-        };
-        let material = o.material.as_ref();
-        let node = scene
-            .add_object(
-                &name,
-                prim,
-                Mat4::IDENTITY,
-                material.map(|m| m.get_ref().as_str()),
-            )
-            .map_err(|e| {
-                let at = material.map_or(span.clone(), |m| m.span());
-                src.error(at, format!("object '{name}': {e}"))
-            })?;
-        // Kept as translation/rotation/scale so tracks can key each part.
-        let node = &mut scene.nodes[node as usize];
-        node.transform = object_transform(o);
-        if let Some(w) = waves {
-            water.push((node.mesh.unwrap_or(0), w));
-        }
-    }
+    materials(&spec, &mut scene, &src)?;
+    let water = objects(&spec, &mut scene, &rel, &src)?;
     let graphs = graphs(&spec, &rel, &src)?;
     let lights = spec
         .light
@@ -128,6 +81,69 @@ pub(super) fn assemble(src: Source) -> Result<Recipe, RecipeError> {
         water,
         source: src,
     })
+}
+
+fn materials(spec: &RecipeFile, scene: &mut Scene, src: &Source) -> Result<(), RecipeError> {
+    for m in &spec.material {
+        let (span, m) = (m.span(), m.get_ref());
+        let c = m.base_color.get_ref();
+        if c.len() != 3 && c.len() != 4 {
+            let at = if m.base_color.span().is_empty() {
+                span
+            } else {
+                m.base_color.span()
+            };
+            return Err(src.error(
+                at,
+                format!("material '{}': base_color takes 3 or 4 numbers", m.name),
+            ));
+        }
+        let a = c.get(3).copied().unwrap_or(1.0);
+        scene.add_material(Material::new(&m.name, Vec4::new(c[0], c[1], c[2], a)));
+    }
+    Ok(())
+}
+
+/// Adds the recipe's objects; returns the water surfaces among them (mesh index, waves).
+fn objects(
+    spec: &RecipeFile,
+    scene: &mut Scene,
+    rel: &dyn Fn(&Path) -> PathBuf,
+    src: &Source,
+) -> Result<Vec<(u32, Water)>, RecipeError> {
+    let mut water = Vec::new();
+    for (i, o) in spec.object.iter().enumerate() {
+        let (span, o) = (o.span(), o.get_ref());
+        let name = o.name.clone().unwrap_or_else(|| format!("object_{i}"));
+        let bad = |p: String| src.error(span.clone(), format!("object '{name}': {p}"));
+        let waves = match &o.shape {
+            ShapeSpec::Water(w) => Some(water_of(w).map_err(bad)?),
+            _ => None,
+        };
+        let prim = match &waves {
+            Some(w) => w.primitive(0.0),
+            None => primitive(&o.shape, rel).map_err(bad)?,
+        };
+        let material = o.material.as_ref();
+        let node = scene
+            .add_object(
+                &name,
+                prim,
+                Mat4::IDENTITY,
+                material.map(|m| m.get_ref().as_str()),
+            )
+            .map_err(|e| {
+                let at = material.map_or(span.clone(), |m| m.span());
+                src.error(at, format!("object '{name}': {e}"))
+            })?;
+        // Kept as translation/rotation/scale so tracks can key each part.
+        let node = &mut scene.nodes[node as usize];
+        node.transform = object_transform(o);
+        if let Some(w) = waves {
+            water.push((node.mesh.unwrap_or(0), w));
+        }
+    }
+    Ok(water)
 }
 
 /// Errors of a field checked with its table (shapes, light types) come with the table's span;
