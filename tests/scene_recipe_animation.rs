@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use glam::{Quat, Vec2, Vec3, Vec4};
+use shadetree::render::recipe::height_image;
 use shadetree::scene::procedural::{Water, Wave};
 use shadetree::scene::recipe::schema::Interp;
 use shadetree::scene::recipe::{sampler, FrameState, Recipe, Target};
@@ -95,7 +96,7 @@ fn recipe(extra: &str) -> (tempfile::TempDir, Recipe) {
     let dir = tempfile::tempdir().unwrap();
     write(dir.path(), "g.shade", GRAPH);
     let p = write(dir.path(), "r.toml", &format!("{SCENE}{extra}"));
-    let r = Recipe::load(&p).unwrap_or_else(|e| panic!("{e}"));
+    let r = Recipe::load(&p, &height_image).unwrap_or_else(|e| panic!("{e}"));
     (dir, r)
 }
 
@@ -264,7 +265,8 @@ fn morph_weights_of_a_gltf_mesh_are_keyed() {
         "gltf = {:?}\n[[animate]]\ntarget = \"mesh.{name}.weights\"\nkeys = [[0, [0, 0]], [2, [1, 0.5]]]\n",
         gltf.display().to_string()
     );
-    let r = Recipe::load(&write(dir.path(), "m.toml", &text)).unwrap_or_else(|e| panic!("{e}"));
+    let r = Recipe::load(&write(dir.path(), "m.toml", &text), &height_image)
+        .unwrap_or_else(|e| panic!("{e}"));
     let s = state_at(&r, 1.0);
     assert_eq!(s.edits.weights.len(), 1);
     assert_eq!(s.edits.weights[0].1, vec![0.5, 0.25]);

@@ -29,12 +29,6 @@ const ALLOWED: &[&str] = &[
     // render/shading.rs loads `.shade` files itself (`lang::diag`); the graph front door
     // (`graph::load`) replaces that.
     "render/shading.rs -> lang/diag.rs",
-    // The renderer and its tracing context know each other; splitting the job runner from
-    // the tile loop removes it.
-    "render/context.rs <-> render/renderer.rs",
-    // Cameras and lights take the frame's `Bounds`, the frame builds cameras and lights;
-    // moving `Bounds` below both removes it.
-    "scene/camera.rs <-> scene/frame.rs <-> scene/light.rs",
 ];
 
 fn root() -> PathBuf {
@@ -60,7 +54,10 @@ fn layers() -> BTreeMap<String, usize> {
     let mut out = BTreeMap::new();
     for (i, row) in rows.into_iter().enumerate() {
         for m in row {
-            assert!(out.insert(m.clone(), n - 1 - i).is_none(), "{m} is listed twice");
+            assert!(
+                out.insert(m.clone(), n - 1 - i).is_none(),
+                "{m} is listed twice"
+            );
         }
     }
     out
@@ -94,7 +91,10 @@ fn code_only(src: &str) -> String {
     while i < b.len() {
         let rest = &b[i..];
         if rest.starts_with(b"//") {
-            let end = rest.iter().position(|&c| c == b'\n').map_or(b.len(), |p| i + p);
+            let end = rest
+                .iter()
+                .position(|&c| c == b'\n')
+                .map_or(b.len(), |p| i + p);
             blank(&mut out, i, end);
             i = end;
         } else if rest.starts_with(b"/*") {
@@ -136,7 +136,10 @@ fn code_only(src: &str) -> String {
         } else if b[i] == b'\'' {
             // A char literal ('x', '\n', '\u{..}'); a lifetime has no closing quote.
             let end = if rest.get(1) == Some(&b'\\') {
-                rest[2..].iter().position(|&c| c == b'\'').map(|p| i + 3 + p)
+                rest[2..]
+                    .iter()
+                    .position(|&c| c == b'\'')
+                    .map(|p| i + 3 + p)
             } else {
                 let len = std::str::from_utf8(&rest[1..])
                     .ok()
@@ -166,7 +169,10 @@ fn is_ident(c: u8) -> bool {
 /// The paths of one `use` tree (`a::{b, c::{d, e as f}, self}`), without aliases.
 fn expand_use(tree: &str) -> Vec<String> {
     let tree: String = tree.split_whitespace().collect::<Vec<_>>().join(" ");
-    let tree = tree.replace(" :: ", "::").replace(":: ", "::").replace(" ::", "::");
+    let tree = tree
+        .replace(" :: ", "::")
+        .replace(":: ", "::")
+        .replace(" ::", "::");
     fn go(prefix: &str, t: &str, out: &mut Vec<String>) {
         let t = t.trim();
         if t.is_empty() {
@@ -254,7 +260,10 @@ fn inline_mods(code: &str) -> Vec<(usize, usize, String)> {
         if start > 0 && is_ident(b[start - 1]) {
             continue;
         }
-        let name: String = code[at..].chars().take_while(|&c| c.is_alphanumeric() || c == '_').collect();
+        let name: String = code[at..]
+            .chars()
+            .take_while(|&c| c.is_alphanumeric() || c == '_')
+            .collect();
         let after = code[at + name.len()..].trim_start();
         if name.is_empty() || !after.starts_with('{') {
             continue;
@@ -292,7 +301,9 @@ fn paths(code: &str) -> Vec<(usize, String)> {
         if start > 0 && is_ident(code.as_bytes()[start - 1]) {
             continue;
         }
-        let Some(end) = code[start..].find(';') else { break };
+        let Some(end) = code[start..].find(';') else {
+            break;
+        };
         let tree = &code[start + 4..start + end];
         for path in expand_use(tree) {
             out.push((start, path));
@@ -369,9 +380,7 @@ impl Tree {
                 let here = module.clone();
                 let resolved = match target.first().copied() {
                     Some("crate") => self.descend(Vec::new(), &target[1..], depth + 1),
-                    Some("super") | Some("self") => {
-                        self.resolve(&here, &target.join("::"))
-                    }
+                    Some("super") | Some("self") => self.resolve(&here, &target.join("::")),
                     _ => self.descend(here, &target, depth + 1),
                 };
                 if resolved.is_some() {
@@ -390,7 +399,9 @@ fn reexports(code: &str) -> BTreeMap<String, Vec<String>> {
     while let Some(p) = code[at..].find("pub use ") {
         let start = at + p;
         at = start + 8;
-        let Some(end) = code[start..].find(';') else { break };
+        let Some(end) = code[start..].find(';') else {
+            break;
+        };
         let tree = &code[start + 8..start + end];
         let flat: String = tree.split_whitespace().collect::<Vec<_>>().join(" ");
         for path in expand_use(&flat) {
@@ -402,7 +413,10 @@ fn reexports(code: &str) -> BTreeMap<String, Vec<String>> {
             if let Some((orig, alias)) = part.split_once(" as ") {
                 let orig = orig.trim();
                 if let Some(p) = expand_use(&flat).into_iter().find(|p| p.ends_with(orig)) {
-                    out.insert(alias.trim().to_string(), p.split("::").map(str::to_string).collect());
+                    out.insert(
+                        alias.trim().to_string(),
+                        p.split("::").map(str::to_string).collect(),
+                    );
                 }
             }
         }
@@ -428,7 +442,11 @@ fn load() -> (Vec<File>, Edges) {
         if rel == "main.rs" {
             continue;
         }
-        let mut module: Vec<String> = rel.trim_end_matches(".rs").split('/').map(str::to_string).collect();
+        let mut module: Vec<String> = rel
+            .trim_end_matches(".rs")
+            .split('/')
+            .map(str::to_string)
+            .collect();
         if module.last().is_some_and(|l| l == "mod" || l == "lib") {
             module.pop();
         }
@@ -493,18 +511,26 @@ fn layer_violations(files: &[File], edges: &Edges) -> Vec<(String, String)> {
         }
     }
     for ((from, to), sites) in edges {
-        let (Some(a), Some(b)) = (top_of(from), top_of(to)) else { continue };
+        let (Some(a), Some(b)) = (top_of(from), top_of(to)) else {
+            continue;
+        };
         if a == b {
             continue;
         }
         let why = if let Some(&(_, _, why)) = FORBIDDEN.iter().find(|f| f.0 == a && f.1 == b) {
             format!("`{a}` must not import `{b}`: {why}")
         } else if layers[b] >= layers[a] {
-            format!("`{a}` (layer {}) imports `{b}` (layer {}), which is not below it", layers[a], layers[b])
+            format!(
+                "`{a}` (layer {}) imports `{b}` (layer {}), which is not below it",
+                layers[a], layers[b]
+            )
         } else {
             continue;
         };
-        out.push((format!("{from} -> {to}"), format!("{why}\n    {}", sites.join("\n    "))));
+        out.push((
+            format!("{from} -> {to}"),
+            format!("{why}\n    {}", sites.join("\n    ")),
+        ));
     }
     out
 }
@@ -512,10 +538,16 @@ fn layer_violations(files: &[File], edges: &Edges) -> Vec<(String, String)> {
 /// Import loops between files (strongly connected sets of more than one file), each as its
 /// sorted files joined by ` <-> `.
 fn loops(files: &[File], edges: &Edges) -> Vec<(String, String)> {
-    let index: BTreeMap<&str, usize> = files.iter().enumerate().map(|(i, f)| (f.rel.as_str(), i)).collect();
+    let index: BTreeMap<&str, usize> = files
+        .iter()
+        .enumerate()
+        .map(|(i, f)| (f.rel.as_str(), i))
+        .collect();
     let mut next: Vec<Vec<usize>> = vec![Vec::new(); files.len()];
     for (from, to) in edges.keys() {
-        let (Some(&a), Some(&b)) = (index.get(from.as_str()), index.get(to.as_str())) else { continue };
+        let (Some(&a), Some(&b)) = (index.get(from.as_str()), index.get(to.as_str())) else {
+            continue;
+        };
         // A module file naming its own descendants is the module's facade.
         let dir = from.trim_end_matches("mod.rs");
         let facade = (from.ends_with("mod.rs") && to.starts_with(dir)) || from == "lib.rs";

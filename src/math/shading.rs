@@ -111,7 +111,10 @@ mod tests {
 
     #[track_caller]
     fn close(actual: f32, expected: f32, tol: f32) {
-        assert!((actual - expected).abs() <= tol, "expected {expected}, got {actual}");
+        assert!(
+            (actual - expected).abs() <= tol,
+            "expected {expected}, got {actual}"
+        );
     }
 
     /// A directional light at `N·L = cos` for `N = +Z`.

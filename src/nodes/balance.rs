@@ -26,8 +26,7 @@ const COLOR_OFFSET: Port = Port::new(
     Default::Color(0.0, 0.0, 0.0),
     "added to the colour after the gain",
 );
-const ALPHA_GAIN: Port =
-    Port::new("alphaGain", F, Default::Float(1.0), "multiplies the alpha");
+const ALPHA_GAIN: Port = Port::new("alphaGain", F, Default::Float(1.0), "multiplies the alpha");
 const ALPHA_OFFSET: Port = Port::new(
     "alphaOffset",
     F,
@@ -124,7 +123,10 @@ impl Balance {
         Ok(Balance {
             first,
             invert: switch(first + BalancePorts::INVERT, false)?,
-            alpha_is_luminance: switch(first + BalancePorts::ALPHA_IS_LUMINANCE, alpha_is_luminance)?,
+            alpha_is_luminance: switch(
+                first + BalancePorts::ALPHA_IS_LUMINANCE,
+                alpha_is_luminance,
+            )?,
         })
     }
 

@@ -107,6 +107,9 @@ mod tests {
         assert_eq!((Node::X, Node::PAIR, Node::Y, Node::COUNT), (0, 1, 3, 4));
         let names: Vec<&str> = Node::PORTS.iter().map(|p| p.name).collect();
         assert_eq!(names, ["x", "a", "b", "y"]);
-        assert_eq!(Node::PORTS[Node::PAIR + Pair::B].default, Default::Float(2.0));
+        assert_eq!(
+            Node::PORTS[Node::PAIR + Pair::B].default,
+            Default::Float(2.0)
+        );
     }
 }

@@ -218,7 +218,11 @@ pub fn run_regs(name: &str, regs: &[Vec4], consts: &[Option<Value>], generic: Ty
             None => Input::Reg(r),
         })
         .collect();
-    ok(name, execute(node(name), &inputs, 0, generic, &GivenContext::default())).outputs
+    ok(
+        name,
+        execute(node(name), &inputs, 0, generic, &GivenContext::default()),
+    )
+    .outputs
 }
 
 /// Builds node `name` (no variadic entries) on `inputs` and runs it once in `ctx`.

@@ -9,6 +9,7 @@
 //! sample stays inside its pixel (filter importance sampling), so tiles are independent and
 //! the bytes are identical at any thread count.
 
+mod aov;
 mod camera;
 mod context;
 mod error;
@@ -25,12 +26,13 @@ mod surface;
 mod textures;
 mod tiles;
 
+pub use aov::Aov;
 pub use camera::{RasterCamera, RayDiff};
 pub use context::{Machines, TraceContext};
 pub use error::RenderError;
 pub use film::{film_offset, Image, Layer};
 pub use lights::{AreaLight, AreaShape, SceneLight};
-pub use renderer::{Aov, Renderer};
+pub use renderer::Renderer;
 pub use settings::RenderSettings;
 pub use shading::{load_graph, Shading, DEFAULT_GRAPH};
 pub use textures::{texture_from_encoded, MaterialTextures};

@@ -9,10 +9,13 @@ use crate::nodes::BuildEnv;
 use crate::scene::procedural::Water;
 use crate::scene::recipe::{Binding, FrameState, GraphSpec, Recipe, Target, Track};
 use crate::scene::{Camera, CameraChoice, CameraSelect, Frame, Scene, SceneLight};
-use crate::texture::TextureCache;
+use glam::Vec4;
 
+use crate::texture::{ColorSpace, Texture, TextureCache};
+
+use super::aov::Aov;
 use super::film::Image;
-use super::renderer::{Aov, Renderer};
+use super::renderer::Renderer;
 use super::settings::RenderSettings;
 use super::shading::{load_graph, Shading};
 use super::tiles::Progress;
@@ -131,7 +134,7 @@ impl Job {
 
     /// Loads a recipe file and everything it names.
     pub fn from_recipe(path: &Path, env: &BuildEnv) -> Result<Job, RenderError> {
-        let recipe = Recipe::load(path)?;
+        let recipe = Recipe::load(path, &height_image)?;
         let dir = recipe.source.dir().to_path_buf();
         let shading = build_shading(&recipe.graphs, &[], &dir, env)?;
         let keys_params = recipe
@@ -235,6 +238,20 @@ fn check_params(recipe: &Recipe, dir: &Path, env: &BuildEnv) -> Result<(), Rende
         }
     }
     Ok(())
+}
+
+/// A height field's grey image: the mean of each texel's linear RGB, row by row from the top.
+pub fn height_image(path: &Path) -> Result<(Vec<f32>, usize, usize), String> {
+    let t = Texture::load(path, ColorSpace::Linear).map_err(|e| e.to_string())?;
+    let (w, h) = (t.width(), t.height());
+    let mut heights = Vec::with_capacity((w * h) as usize);
+    for y in 0..h {
+        for x in 0..w {
+            let v = t.texel(0, x, y).unwrap_or(Vec4::ZERO);
+            heights.push((v.x + v.y + v.z) / 3.0);
+        }
+    }
+    Ok((heights, w as usize, h as usize))
 }
 
 /// The recipe's settings over the renderer's defaults.

@@ -2,7 +2,7 @@
 
 use glam::Vec3;
 
-use super::renderer::Aov;
+use super::aov::Aov;
 
 /// How to render: image size, sampling, depth, background, extras.
 #[derive(Clone, Debug, PartialEq)]

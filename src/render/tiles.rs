@@ -9,9 +9,10 @@ use crate::eval::{Machine, ShadingContext};
 use crate::trace::Ray;
 use crate::types::Type;
 
+use super::aov::Aov;
 use super::context::{Machines, SampleId, TraceContext};
 use super::film::{film_offset, Image, Layer};
-use super::renderer::{Aov, Renderer};
+use super::renderer::Renderer;
 use super::RenderError;
 
 const TILE: u32 = 16;

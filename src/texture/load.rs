@@ -5,8 +5,8 @@ use std::path::Path;
 
 use image::DynamicImage;
 
-use crate::math::color::srgb_to_linear;
 use super::{Texture, TextureError};
+use crate::math::color::srgb_to_linear;
 
 /// How the colour channels of a file are encoded; alpha is always linear.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]

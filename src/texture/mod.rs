@@ -10,8 +10,8 @@ mod load;
 mod mip;
 mod sample;
 
-pub use cache::TextureCache;
 pub use crate::math::color::{linear_to_srgb, srgb_to_linear};
+pub use cache::TextureCache;
 pub use error::TextureError;
 pub use load::ColorSpace;
 pub use mip::Texture;

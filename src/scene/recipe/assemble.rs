@@ -10,15 +10,14 @@ use super::schema::{
     Aim, CameraSpec, LightKindSpec, LightSpec, ObjectSpec, RecipeFile, Sets, ShapeSpec, WaterSpec,
 };
 use super::target::{euler_degrees, track, Names};
-use super::{Binding, GraphSpec, Recipe, Settings};
+use super::{Binding, GraphSpec, HeightImage, Recipe, Settings};
 use crate::scene::procedural::{Water, Wave};
 use crate::scene::{
     procedural, AreaLight, AreaShape, CameraChoice, CameraSelect, Light, LightKind, Material,
     Primitive, Scene, SceneLight, Transform,
 };
-use crate::texture::{ColorSpace, Texture};
 
-pub(super) fn assemble(src: Source) -> Result<Recipe, RecipeError> {
+pub(super) fn assemble(src: Source, images: HeightImage) -> Result<Recipe, RecipeError> {
     let spec: RecipeFile = toml::from_str(&src.text).map_err(|e| {
         let message = e.message().trim_end().to_string();
         let span = key_span(&src.text, e.span().unwrap_or(0..0), &message);
@@ -31,7 +30,7 @@ pub(super) fn assemble(src: Source) -> Result<Recipe, RecipeError> {
         None => Scene::new(),
     };
     materials(&spec, &mut scene, &src)?;
-    let water = objects(&spec, &mut scene, &rel, &src)?;
+    let water = objects(&spec, &mut scene, &rel, images, &src)?;
     let graphs = graphs(&spec, &rel, &src)?;
     let lights = spec
         .light
@@ -109,6 +108,7 @@ fn objects(
     spec: &RecipeFile,
     scene: &mut Scene,
     rel: &dyn Fn(&Path) -> PathBuf,
+    images: HeightImage,
     src: &Source,
 ) -> Result<Vec<(u32, Water)>, RecipeError> {
     let mut water = Vec::new();
@@ -122,7 +122,7 @@ fn objects(
         };
         let prim = match &waves {
             Some(w) => w.primitive(0.0),
-            None => primitive(&o.shape, rel).map_err(bad)?,
+            None => primitive(&o.shape, rel, images).map_err(bad)?,
         };
         let material = o.material.as_ref();
         let node = scene
@@ -371,7 +371,11 @@ fn light(l: &LightSpec) -> Result<SceneLight, String> {
     })
 }
 
-fn primitive(shape: &ShapeSpec, rel: &dyn Fn(&Path) -> PathBuf) -> Result<Primitive, String> {
+fn primitive(
+    shape: &ShapeSpec,
+    rel: &dyn Fn(&Path) -> PathBuf,
+    images: HeightImage,
+) -> Result<Primitive, String> {
     Ok(match shape {
         ShapeSpec::Plane(p) => {
             procedural::plane(p.size.map_or(2.0, |s| s.get()), p.subdivisions.unwrap_or(1))
@@ -391,24 +395,10 @@ fn primitive(shape: &ShapeSpec, rel: &dyn Fn(&Path) -> PathBuf) -> Result<Primit
         }
         ShapeSpec::Heightfield(h) => {
             let path = rel(&h.image);
-            let t = Texture::load(&path, ColorSpace::Linear).map_err(|e| e.to_string())?;
-            let (w, hh) = (t.width(), t.height());
-            let mut heights = Vec::with_capacity((w * hh) as usize);
-            for y in 0..hh {
-                for x in 0..w {
-                    let v = t.texel(0, x, y).unwrap_or(Vec4::ZERO);
-                    heights.push((v.x + v.y + v.z) / 3.0);
-                }
-            }
+            let (heights, w, hh) = images(&path)?;
             let s = h.size.unwrap_or([2.0, 2.0]);
-            procedural::height_field(
-                &heights,
-                w as usize,
-                hh as usize,
-                Vec2::from(s),
-                h.depth.unwrap_or(0.2),
-            )
-            .ok_or_else(|| format!("`{}` is too small for a height field", path.display()))?
+            procedural::height_field(&heights, w, hh, Vec2::from(s), h.depth.unwrap_or(0.2))
+                .ok_or_else(|| format!("`{}` is too small for a height field", path.display()))?
         }
         ShapeSpec::Water(w) => water_of(w)?.primitive(0.0),
     })

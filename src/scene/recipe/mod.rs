@@ -20,6 +20,10 @@ pub use target::{
 use super::procedural::Water;
 use super::{CameraChoice, Scene, SceneLight};
 
+/// Reads the grey image of a height field: heights row by row from the top row, its width and
+/// its height. Image decoding lives above the scene, so the caller supplies it.
+pub type HeightImage<'a> = &'a dyn Fn(&Path) -> Result<(Vec<f32>, usize, usize), String>;
+
 /// Who a graph shades.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Binding {
@@ -76,8 +80,8 @@ pub struct Recipe {
 }
 
 impl Recipe {
-    /// Reads and assembles the recipe at `path`.
-    pub fn load(path: &Path) -> Result<Recipe, RecipeError> {
+    /// Reads and assembles the recipe at `path`; height-field images are read by `images`.
+    pub fn load(path: &Path, images: HeightImage) -> Result<Recipe, RecipeError> {
         let text = std::fs::read_to_string(path).map_err(|source| RecipeError::Read {
             file: path.to_path_buf(),
             source,
@@ -86,6 +90,6 @@ impl Recipe {
             file: path.to_path_buf(),
             text,
         };
-        assemble::assemble(source)
+        assemble::assemble(source, images)
     }
 }
