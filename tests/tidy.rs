@@ -3,7 +3,8 @@
 //! 1. Imports go downward only. Every `use crate::...`, `use super::...` and inline
 //!    `crate::x::` path in `src/` is resolved to the file it names; an import from one
 //!    top-level module into another must go to a lower layer of the order written in
-//!    `ARCHITECTURE.md` (its `layers` block), and never along a forbidden edge.
+//!    `ARCHITECTURE.md` (its `layers` block), never along a forbidden edge, and into the node
+//!    library only through its registry.
 //! 2. No import loops between files. A module's `mod.rs` naming its own children (declaring,
 //!    re-exporting, listing them in a registry) is the module's facade and does not count; any
 //!    other cycle of files importing each other does.
@@ -21,6 +22,11 @@ const FORBIDDEN: &[(&str, &str, &str)] = &[(
     "lang",
     "the renderer loads shaders through the graph's front door, never the parser itself",
 )];
+
+/// Modules other modules may enter only through these files: the node library is its
+/// registry (`nodes/mod.rs`) and build environment; node files are private to it, so shared
+/// math lives below (`math`), not in a node file.
+const FACADES: &[(&str, &[&str])] = &[("nodes", &["nodes/mod.rs", "nodes/env.rs"])];
 
 /// Known violations, each being fixed by a change in flight; the lead empties this list when
 /// those changes merge. An entry is an import (`from.rs -> to.rs`) or an import loop (its
@@ -519,6 +525,11 @@ fn layer_violations(files: &[File], edges: &Edges) -> Vec<(String, String)> {
         }
         let why = if let Some(&(_, _, why)) = FORBIDDEN.iter().find(|f| f.0 == a && f.1 == b) {
             format!("`{a}` must not import `{b}`: {why}")
+        } else if let Some((_, open)) = FACADES.iter().find(|f| f.0 == b && !open_to(f.1, to)) {
+            format!(
+                "`{a}` reaches into `{to}`; outside `{b}` use only {}",
+                open.join(", ")
+            )
         } else if layers[b] >= layers[a] {
             format!(
                 "`{a}` (layer {}) imports `{b}` (layer {}), which is not below it",
@@ -533,6 +544,10 @@ fn layer_violations(files: &[File], edges: &Edges) -> Vec<(String, String)> {
         ));
     }
     out
+}
+
+fn open_to(files: &[&str], to: &str) -> bool {
+    files.contains(&to)
 }
 
 /// Import loops between files (strongly connected sets of more than one file), each as its
