@@ -8,6 +8,7 @@ mod gif;
 mod graph;
 mod input;
 mod nodes;
+mod palette;
 mod render;
 mod swatch;
 mod test;
@@ -123,6 +124,8 @@ enum Command {
         #[arg(long, default_value_t = 12)]
         fps: u32,
     },
+    /// The main colours of a painting, dark to light (k-means in Oklab); optionally a preset
+    Palette(palette::PaletteArgs),
     /// Render a graph on a sphere over a ground plane (a material swatch)
     #[command(args_override_self = true)]
     Swatch {
@@ -185,6 +188,7 @@ pub fn main() -> ExitCode {
             output,
             fps,
         } => gif::run(&frames, &output, fps),
+        Command::Palette(args) => palette::run(&args),
     };
     ExitCode::from(code)
 }

@@ -1,11 +1,14 @@
-//! `shadetree gen charcoal|strokes|tam`, `shadetree tones`, `shadetree synth`: the tone
+//! `shadetree gen charcoal|strokes|tam|flower|edgemap`, `shadetree tones`, `shadetree synth`: the tone
 //! textures of the thesis, made by the project or from the user's own scans.
 
 use super::input::fail;
 use crate::synth::commands::{self, TextureSummary, ToneSetSummary};
+use crate::io::write_atomic;
+use crate::synth::edgemap::{edge_map, EdgeMapSpec};
+use crate::synth::flower::{self, FlowerSpec};
 use crate::synth::KernelShape;
 use clap::{Subcommand, ValueEnum};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 #[derive(Subcommand)]
 pub enum Gen {
@@ -39,6 +42,38 @@ pub enum Gen {
         size: u32,
         #[arg(long, default_value_t = 1)]
         seed: u32,
+    },
+    /// A blooming flower as a glTF binary: the bud with half-open and open morph targets and
+    /// an animation of their weights (the O'Keeffe proxy flower)
+    Flower {
+        #[arg(short = 'o', long = "out", value_name = "FILE.glb")]
+        file: PathBuf,
+        /// Petals per whorl
+        #[arg(long, default_value_t = 6)]
+        petals: u32,
+        /// Rings of petals, the inner ones smaller and later to open
+        #[arg(long, default_value_t = 2)]
+        whorls: u32,
+        /// Seconds from bud to open flower
+        #[arg(long, default_value_t = 2.0)]
+        seconds: f32,
+        /// Grid steps along and across each petal
+        #[arg(long, default_value_t = 24)]
+        resolution: u32,
+    },
+    /// The petal-edge map T(u,v) of the O'Keeffe shader, one strip per petal of a whorl
+    Edgemap {
+        #[arg(short = 'o', long = "out", value_name = "FILE.png")]
+        file: PathBuf,
+        /// Petals per whorl (as `gen flower --petals`)
+        #[arg(long, default_value_t = 6)]
+        petals: u32,
+        /// Height in pixels; each petal strip is half as wide
+        #[arg(long, default_value_t = 256)]
+        size: u32,
+        /// Width of the edge band in petal lengths
+        #[arg(long, default_value_t = 0.08)]
+        band: f32,
     },
 }
 
@@ -93,11 +128,67 @@ pub fn gen(g: &Gen) -> u8 {
                 );
             }
         }),
+        Gen::Flower {
+            file,
+            petals,
+            whorls,
+            seconds,
+            resolution,
+        } => return flower(file, *petals, *whorls, *seconds, *resolution),
+        Gen::Edgemap {
+            file,
+            petals,
+            size,
+            band,
+        } => return edgemap(file, *petals, *size, *band),
     };
     match result {
         Ok(()) => 0,
         Err(e) => fail(e),
     }
+}
+
+fn flower(file: &Path, petals: u32, whorls: u32, seconds: f32, resolution: u32) -> u8 {
+    let spec = match FlowerSpec::new(petals, whorls, resolution, seconds) {
+        Ok(s) => s,
+        Err(e) => return usage(e),
+    };
+    let bytes = flower::glb::write(&spec);
+    match write_atomic(file, |w| w.write_all(&bytes)) {
+        Ok(()) => {
+            println!(
+                "{}: {} petals in {} whorl(s), bloom over {}s ({} bytes)",
+                file.display(),
+                petals,
+                whorls,
+                seconds,
+                bytes.len()
+            );
+            0
+        }
+        Err(e) => fail(e),
+    }
+}
+
+fn edgemap(file: &Path, petals: u32, size: u32, band: f32) -> u8 {
+    let img = match edge_map(&EdgeMapSpec { petals, size, band }) {
+        Ok(i) => i,
+        Err(e) => return usage(e),
+    };
+    match crate::synth::save_png(file, &img) {
+        Ok(()) => {
+            let (w, h) = img.dimensions();
+            println!("{}: {w}x{h}, {petals} petal strips", file.display());
+            0
+        }
+        Err(e) => fail(e),
+    }
+}
+
+/// A flag value out of range: exit 2, as clap's own usage errors.
+fn usage(message: impl std::fmt::Display) -> u8 {
+    eprintln!("error: {message}");
+    2
 }
 
 pub fn tones(inputs: &[PathBuf], dir: &std::path::Path, normalize: bool, tileable: bool) -> u8 {

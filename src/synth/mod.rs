@@ -14,11 +14,14 @@
 //! ([`noise`]), so the same options give the same bytes at any thread count.
 
 pub mod commands;
+pub mod edgemap;
 mod error;
 mod file;
 pub mod filter;
+pub mod flower;
 pub mod measure;
 pub mod noise;
+pub mod palette;
 mod stroke;
 pub mod tam;
 pub mod tones;

@@ -1,0 +1,241 @@
+//! The O'Keeffe flower end to end through the CLI: `gen flower`, `gen edgemap`, `palette`
+//! (with its bad inputs and exit codes), the shipped presets and the example recipes.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use image::{Rgba, RgbaImage};
+
+const BIN: &str = env!("CARGO_BIN_EXE_shadetree");
+
+fn shadetree(args: &[&str]) -> Output {
+    Command::new(BIN)
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// Four vertical fields of 10x20 pixels: red, navy, cream, green.
+fn four_fields(dir: &Path) -> String {
+    let fields = [[200u8, 40, 30], [30, 20, 60], [240, 230, 200], [90, 140, 60]];
+    let img = RgbaImage::from_fn(40, 20, |x, _| {
+        let c = fields[(x / 10) as usize];
+        Rgba([c[0], c[1], c[2], 255])
+    });
+    let p = dir.join("fields.png");
+    img.save(&p).unwrap();
+    p.to_str().unwrap().to_string()
+}
+
+#[test]
+fn palette_prints_the_colours_dark_to_light_with_their_shares() {
+    let tmp = tempfile::tempdir().unwrap();
+    let img = four_fields(tmp.path());
+    let o = shadetree(&["palette", &img, "--colors", "4", "--seed", "3"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(
+        String::from_utf8_lossy(&o.stdout),
+        "#1e143c   25.0%\n#c8281e   25.0%\n#5a8c3c   25.0%\n#f0e6c8   25.0%\n"
+    );
+    // A region: only the first two fields.
+    let o = shadetree(&["palette", &img, "--colors", "2", "--region", "0,0,20,20"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(
+        String::from_utf8_lossy(&o.stdout),
+        "#1e143c   50.0%\n#c8281e   50.0%\n"
+    );
+}
+
+#[test]
+fn palette_writes_a_preset_the_graph_reads() {
+    let tmp = tempfile::tempdir().unwrap();
+    let img = four_fields(tmp.path());
+    let out = tmp.path().join("fields.toml");
+    let graph = root().join("graphs/okeeffe.shade");
+    let o = shadetree(&[
+        "palette",
+        &img,
+        "--colors",
+        "4",
+        "--preset",
+        graph.to_str().unwrap(),
+        "--map",
+        "color10,color11,color12,color13",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert!(text.contains("color10 = \"#1e143c\""), "{text}");
+    assert!(text.contains("color13 = \"#f0e6c8\""), "{text}");
+    // The preset names the graph relative to itself and evaluates: fully lit takes color13
+    // (#f0e6c8 decoded: 240/255 -> 0.871367, 230/255 -> 0.791298, 200/255 -> 0.577580).
+    let o = shadetree(&[
+        "eval",
+        out.to_str().unwrap(),
+        "--given",
+        "luminance=1",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let ci: Vec<f64> = v["Ci"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+    for (got, want) in ci.iter().zip([0.871367, 0.791298, 0.577580]) {
+        assert!((got - want).abs() < 1e-3, "{ci:?}");
+    }
+}
+
+#[test]
+fn palette_bad_inputs_exit_with_clear_errors() {
+    let tmp = tempfile::tempdir().unwrap();
+    let img = four_fields(tmp.path());
+    // Usage (2): no colours.
+    let o = shadetree(&["palette", &img, "--colors", "0"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("--colors"), "{}", stderr(&o));
+    // Input (1): a region outside the 40x20 image.
+    let o = shadetree(&["palette", &img, "--colors", "2", "--region", "30,0,20,10"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).contains("region 30,0,20,10 is not inside the 40x20 image"),
+        "{}",
+        stderr(&o)
+    );
+    // Usage (2): a region that is not four numbers.
+    let o = shadetree(&["palette", &img, "--colors", "2", "--region", "1,2,3"]);
+    assert_eq!(o.status.code(), Some(2));
+    // Input (1): a file that is not an image.
+    let not = tmp.path().join("notes.png");
+    std::fs::write(&not, "these are words").unwrap();
+    let o = shadetree(&["palette", not.to_str().unwrap(), "--colors", "3"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("notes.png"), "{}", stderr(&o));
+    // Input (1): a map naming parameters the graph lacks; nothing is written.
+    let out = tmp.path().join("p.toml");
+    let o = shadetree(&[
+        "palette", &img, "--colors", "2", "--preset", "graphs/okeeffe.shade", "--map",
+        "color10,petalRed", "-o", out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    let e = stderr(&o);
+    assert!(e.contains("no colour parameter `petalRed`") && e.contains("color13"), "{e}");
+    assert!(!out.exists());
+    // Usage (2): a map of the wrong length, and --preset without --map.
+    let o = shadetree(&[
+        "palette", &img, "--colors", "3", "--preset", "graphs/okeeffe.shade", "--map",
+        "color10,color11", "-o", out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let o = shadetree(&["palette", &img, "--colors", "3", "--preset", "graphs/okeeffe.shade"]);
+    assert_eq!(o.status.code(), Some(2));
+}
+
+#[test]
+fn gen_flower_and_edgemap_write_their_files_and_refuse_bad_flags() {
+    let tmp = tempfile::tempdir().unwrap();
+    let glb = tmp.path().join("f.glb");
+    let o = shadetree(&["gen", "flower", "-o", glb.to_str().unwrap(), "--petals", "5"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(&std::fs::read(&glb).unwrap()[..4], b"glTF");
+    let o = shadetree(&["gen", "flower", "-o", glb.to_str().unwrap(), "--petals", "2"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--petals 2"), "{}", stderr(&o));
+    let png = tmp.path().join("e.png");
+    let o = shadetree(&["gen", "edgemap", "--petals", "5", "--size", "64", "-o", png.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(image::open(&png).unwrap().to_luma8().dimensions(), (160, 64));
+}
+
+#[test]
+fn the_shipped_flower_and_edge_map_are_what_the_generators_make() {
+    let tmp = tempfile::tempdir().unwrap();
+    let glb = tmp.path().join("f.glb");
+    let o = shadetree(&[
+        "gen", "flower", "-o", glb.to_str().unwrap(), "--petals", "6", "--whorls", "2",
+        "--seconds", "1.9", "--resolution", "16",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(std::fs::read(&glb).unwrap() == std::fs::read(root().join("examples/flower/flower.glb")).unwrap());
+    let png = tmp.path().join("e.png");
+    let o = shadetree(&["gen", "edgemap", "--petals", "6", "-o", png.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let ours = image::open(&png).unwrap().to_luma8();
+    let shipped = image::open(root().join("graphs/okeeffe/edges.png")).unwrap().to_luma8();
+    assert!(ours == shipped);
+}
+
+/// `[params]` of a preset and `[shading].set` of a recipe, as strings.
+fn table(path: &Path, keys: &[&str]) -> Vec<(String, String)> {
+    let v: toml::Value = toml::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let mut t = &v;
+    for k in keys {
+        t = &t[*k];
+    }
+    let mut out: Vec<(String, String)> = t
+        .as_table()
+        .unwrap()
+        .iter()
+        .map(|(k, v)| {
+            let s = match v {
+                toml::Value::String(s) => s.clone(),
+                toml::Value::Float(f) => format!("{f:?}"),
+                other => other.to_string(),
+            };
+            (k.clone(), s)
+        })
+        .collect();
+    out.sort();
+    out
+}
+
+#[test]
+fn the_example_recipes_use_their_presets_colours() {
+    for (recipe, preset) in [("canna", "red-canna"), ("iris", "black-iris")] {
+        let r = table(&root().join(format!("examples/flower/{recipe}.toml")), &["shading", "set"]);
+        let p = table(&root().join(format!("presets/okeeffe/{preset}.toml")), &["params"]);
+        assert_eq!(r, p, "{recipe}.toml vs {preset}.toml");
+    }
+}
+
+#[test]
+fn every_okeeffe_preset_evaluates() {
+    for p in ["red-canna", "jimson-weed", "black-iris"] {
+        let path = format!("presets/okeeffe/{p}.toml");
+        let o = shadetree(&["eval", &path, "--given", "luminance=0.5"]);
+        assert!(o.status.success(), "{p}: {}", stderr(&o));
+    }
+}
+
+#[test]
+fn the_example_opens_the_flower_and_moves_the_camera() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("f_####.png");
+    let o = shadetree(&[
+        "render", "examples/flower/canna.toml", "--frames", "0..0", "-o", out.to_str().unwrap(),
+        "--width", "48", "--height", "48", "--spp", "1", "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = shadetree(&[
+        "render", "examples/flower/canna.toml", "--frames", "47..47", "-o", out.to_str().unwrap(),
+        "--width", "48", "--height", "48", "--spp", "1", "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let first = image::open(tmp.path().join("f_0000.png")).unwrap().to_rgb8();
+    let last = image::open(tmp.path().join("f_0047.png")).unwrap().to_rgb8();
+    let bg = first.get_pixel(0, 0).0;
+    // The open flower covers far more of the frame than the bud.
+    let covered = |img: &image::RgbImage| img.pixels().filter(|p| p.0 != bg).count();
+    let (bud, open) = (covered(&first), covered(&last));
+    assert!(open > 2 * bud, "bud covers {bud} pixels, open {open}");
+    let differing = first.pixels().zip(last.pixels()).filter(|(a, b)| a != b).count();
+    assert!(differing > 48 * 48 / 4, "{differing} pixels differ");
+}
