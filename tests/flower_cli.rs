@@ -26,7 +26,12 @@ fn root() -> PathBuf {
 
 /// Four vertical fields of 10x20 pixels: red, navy, cream, green.
 fn four_fields(dir: &Path) -> String {
-    let fields = [[200u8, 40, 30], [30, 20, 60], [240, 230, 200], [90, 140, 60]];
+    let fields = [
+        [200u8, 40, 30],
+        [30, 20, 60],
+        [240, 230, 200],
+        [90, 140, 60],
+    ];
     let img = RgbaImage::from_fn(40, 20, |x, _| {
         let c = fields[(x / 10) as usize];
         Rgba([c[0], c[1], c[2], 255])
@@ -88,7 +93,12 @@ fn palette_writes_a_preset_the_graph_reads() {
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
-    let ci: Vec<f64> = v["Ci"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+    let ci: Vec<f64> = v["Ci"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
     for (got, want) in ci.iter().zip([0.871367, 0.791298, 0.577580]) {
         assert!((got - want).abs() < 1e-3, "{ci:?}");
     }
@@ -122,20 +132,46 @@ fn palette_bad_inputs_exit_with_clear_errors() {
     // Input (1): a map naming parameters the graph lacks; nothing is written.
     let out = tmp.path().join("p.toml");
     let o = shadetree(&[
-        "palette", &img, "--colors", "2", "--preset", "graphs/okeeffe.shade", "--map",
-        "color10,petalRed", "-o", out.to_str().unwrap(),
+        "palette",
+        &img,
+        "--colors",
+        "2",
+        "--preset",
+        "graphs/okeeffe.shade",
+        "--map",
+        "color10,petalRed",
+        "-o",
+        out.to_str().unwrap(),
     ]);
     assert_eq!(o.status.code(), Some(1));
     let e = stderr(&o);
-    assert!(e.contains("no colour parameter `petalRed`") && e.contains("color13"), "{e}");
+    assert!(
+        e.contains("no colour parameter `petalRed`") && e.contains("color13"),
+        "{e}"
+    );
     assert!(!out.exists());
     // Usage (2): a map of the wrong length, and --preset without --map.
     let o = shadetree(&[
-        "palette", &img, "--colors", "3", "--preset", "graphs/okeeffe.shade", "--map",
-        "color10,color11", "-o", out.to_str().unwrap(),
+        "palette",
+        &img,
+        "--colors",
+        "3",
+        "--preset",
+        "graphs/okeeffe.shade",
+        "--map",
+        "color10,color11",
+        "-o",
+        out.to_str().unwrap(),
     ]);
     assert_eq!(o.status.code(), Some(2));
-    let o = shadetree(&["palette", &img, "--colors", "3", "--preset", "graphs/okeeffe.shade"]);
+    let o = shadetree(&[
+        "palette",
+        &img,
+        "--colors",
+        "3",
+        "--preset",
+        "graphs/okeeffe.shade",
+    ]);
     assert_eq!(o.status.code(), Some(2));
 }
 
@@ -143,16 +179,42 @@ fn palette_bad_inputs_exit_with_clear_errors() {
 fn gen_flower_and_edgemap_write_their_files_and_refuse_bad_flags() {
     let tmp = tempfile::tempdir().unwrap();
     let glb = tmp.path().join("f.glb");
-    let o = shadetree(&["gen", "flower", "-o", glb.to_str().unwrap(), "--petals", "5"]);
+    let o = shadetree(&[
+        "gen",
+        "flower",
+        "-o",
+        glb.to_str().unwrap(),
+        "--petals",
+        "5",
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert_eq!(&std::fs::read(&glb).unwrap()[..4], b"glTF");
-    let o = shadetree(&["gen", "flower", "-o", glb.to_str().unwrap(), "--petals", "2"]);
+    let o = shadetree(&[
+        "gen",
+        "flower",
+        "-o",
+        glb.to_str().unwrap(),
+        "--petals",
+        "2",
+    ]);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("--petals 2"), "{}", stderr(&o));
     let png = tmp.path().join("e.png");
-    let o = shadetree(&["gen", "edgemap", "--petals", "5", "--size", "64", "-o", png.to_str().unwrap()]);
+    let o = shadetree(&[
+        "gen",
+        "edgemap",
+        "--petals",
+        "5",
+        "--size",
+        "64",
+        "-o",
+        png.to_str().unwrap(),
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
-    assert_eq!(image::open(&png).unwrap().to_luma8().dimensions(), (160, 64));
+    assert_eq!(
+        image::open(&png).unwrap().to_luma8().dimensions(),
+        (160, 64)
+    );
 }
 
 #[test]
@@ -160,16 +222,38 @@ fn the_shipped_flower_and_edge_map_are_what_the_generators_make() {
     let tmp = tempfile::tempdir().unwrap();
     let glb = tmp.path().join("f.glb");
     let o = shadetree(&[
-        "gen", "flower", "-o", glb.to_str().unwrap(), "--petals", "6", "--whorls", "2",
-        "--seconds", "1.9", "--resolution", "16",
+        "gen",
+        "flower",
+        "-o",
+        glb.to_str().unwrap(),
+        "--petals",
+        "6",
+        "--whorls",
+        "2",
+        "--seconds",
+        "1.9",
+        "--resolution",
+        "16",
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
-    assert!(std::fs::read(&glb).unwrap() == std::fs::read(root().join("examples/flower/flower.glb")).unwrap());
+    assert!(
+        std::fs::read(&glb).unwrap()
+            == std::fs::read(root().join("examples/flower/flower.glb")).unwrap()
+    );
     let png = tmp.path().join("e.png");
-    let o = shadetree(&["gen", "edgemap", "--petals", "6", "-o", png.to_str().unwrap()]);
+    let o = shadetree(&[
+        "gen",
+        "edgemap",
+        "--petals",
+        "6",
+        "-o",
+        png.to_str().unwrap(),
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let ours = image::open(&png).unwrap().to_luma8();
-    let shipped = image::open(root().join("graphs/okeeffe/edges.png")).unwrap().to_luma8();
+    let shipped = image::open(root().join("graphs/okeeffe/edges.png"))
+        .unwrap()
+        .to_luma8();
     assert!(ours == shipped);
 }
 
@@ -200,8 +284,14 @@ fn table(path: &Path, keys: &[&str]) -> Vec<(String, String)> {
 #[test]
 fn the_example_recipes_use_their_presets_colours() {
     for (recipe, preset) in [("canna", "red-canna"), ("iris", "black-iris")] {
-        let r = table(&root().join(format!("examples/flower/{recipe}.toml")), &["shading", "set"]);
-        let p = table(&root().join(format!("presets/okeeffe/{preset}.toml")), &["params"]);
+        let r = table(
+            &root().join(format!("examples/flower/{recipe}.toml")),
+            &["shading", "set"],
+        );
+        let p = table(
+            &root().join(format!("presets/okeeffe/{preset}.toml")),
+            &["params"],
+        );
         assert_eq!(r, p, "{recipe}.toml vs {preset}.toml");
     }
 }
@@ -220,22 +310,52 @@ fn the_example_opens_the_flower_and_moves_the_camera() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("f_####.png");
     let o = shadetree(&[
-        "render", "examples/flower/canna.toml", "--frames", "0..0", "-o", out.to_str().unwrap(),
-        "--width", "48", "--height", "48", "--spp", "1", "--quiet",
+        "render",
+        "examples/flower/canna.toml",
+        "--frames",
+        "0..0",
+        "-o",
+        out.to_str().unwrap(),
+        "--width",
+        "48",
+        "--height",
+        "48",
+        "--spp",
+        "1",
+        "--quiet",
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let o = shadetree(&[
-        "render", "examples/flower/canna.toml", "--frames", "47..47", "-o", out.to_str().unwrap(),
-        "--width", "48", "--height", "48", "--spp", "1", "--quiet",
+        "render",
+        "examples/flower/canna.toml",
+        "--frames",
+        "47..47",
+        "-o",
+        out.to_str().unwrap(),
+        "--width",
+        "48",
+        "--height",
+        "48",
+        "--spp",
+        "1",
+        "--quiet",
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
-    let first = image::open(tmp.path().join("f_0000.png")).unwrap().to_rgb8();
-    let last = image::open(tmp.path().join("f_0047.png")).unwrap().to_rgb8();
+    let first = image::open(tmp.path().join("f_0000.png"))
+        .unwrap()
+        .to_rgb8();
+    let last = image::open(tmp.path().join("f_0047.png"))
+        .unwrap()
+        .to_rgb8();
     let bg = first.get_pixel(0, 0).0;
     // The open flower covers far more of the frame than the bud.
     let covered = |img: &image::RgbImage| img.pixels().filter(|p| p.0 != bg).count();
     let (bud, open) = (covered(&first), covered(&last));
     assert!(open > 2 * bud, "bud covers {bud} pixels, open {open}");
-    let differing = first.pixels().zip(last.pixels()).filter(|(a, b)| a != b).count();
+    let differing = first
+        .pixels()
+        .zip(last.pixels())
+        .filter(|(a, b)| a != b)
+        .count();
     assert!(differing > 48 * 48 / 4, "{differing} pixels differ");
 }

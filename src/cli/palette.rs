@@ -29,7 +29,12 @@ pub struct PaletteArgs {
     #[arg(long, value_delimiter = ',', value_name = "A,B,C", requires = "preset")]
     map: Vec<String>,
     /// Where the preset goes
-    #[arg(short = 'o', long = "out", value_name = "OUT.toml", requires = "preset")]
+    #[arg(
+        short = 'o',
+        long = "out",
+        value_name = "OUT.toml",
+        requires = "preset"
+    )]
     out: Option<PathBuf>,
 }
 
@@ -90,7 +95,13 @@ pub fn run(a: &PaletteArgs) -> u8 {
 }
 
 /// Checks every mapped name is a colour parameter of `graph`, then writes the preset.
-fn write_preset(graph: &Path, map: &[String], swatches: &[Swatch], out: &Path, a: &PaletteArgs) -> u8 {
+fn write_preset(
+    graph: &Path,
+    map: &[String],
+    swatches: &[Swatch],
+    out: &Path,
+    a: &PaletteArgs,
+) -> u8 {
     let loaded = match input::load(graph, &GraphArgs::default()) {
         Ok(l) => l,
         Err(code) => return code,
@@ -111,7 +122,10 @@ fn write_preset(graph: &Path, map: &[String], swatches: &[Swatch], out: &Path, a
         return fail(format!(
             "`{}` has no colour parameter {}; its colour parameters are {}",
             graph.display(),
-            bad.iter().map(|b| format!("`{b}`")).collect::<Vec<_>>().join(", "),
+            bad.iter()
+                .map(|b| format!("`{b}`"))
+                .collect::<Vec<_>>()
+                .join(", "),
             colours.join(", ")
         ));
     }
@@ -125,7 +139,13 @@ fn write_preset(graph: &Path, map: &[String], swatches: &[Swatch], out: &Path, a
     }
 }
 
-fn preset_text(graph: &Path, map: &[String], swatches: &[Swatch], out: &Path, a: &PaletteArgs) -> String {
+fn preset_text(
+    graph: &Path,
+    map: &[String],
+    swatches: &[Swatch],
+    out: &Path,
+    a: &PaletteArgs,
+) -> String {
     let mut region = String::new();
     if let Some(r) = &a.region {
         region = format!(" --region {r}");
@@ -140,7 +160,11 @@ fn preset_text(graph: &Path, map: &[String], swatches: &[Swatch], out: &Path, a:
         relative(graph, out).display()
     );
     for (name, s) in map.iter().zip(swatches) {
-        text.push_str(&format!("{name} = \"{}\"  # {:.1}%\n", s.hex(), 100.0 * s.share));
+        text.push_str(&format!(
+            "{name} = \"{}\"  # {:.1}%\n",
+            s.hex(),
+            100.0 * s.share
+        ));
     }
     text
 }
@@ -161,7 +185,6 @@ fn relative(target: &Path, from: &Path) -> PathBuf {
     }
     rel
 }
-
 
 /// The components of `p` with `.` dropped and `x/..` folded.
 fn clean(p: &Path) -> Vec<Component<'_>> {

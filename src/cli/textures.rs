@@ -2,8 +2,8 @@
 //! textures of the thesis, made by the project or from the user's own scans.
 
 use super::input::fail;
-use crate::synth::commands::{self, TextureSummary, ToneSetSummary};
 use crate::io::write_atomic;
+use crate::synth::commands::{self, TextureSummary, ToneSetSummary};
 use crate::synth::edgemap::{edge_map, EdgeMapSpec};
 use crate::synth::flower::{self, FlowerSpec};
 use crate::synth::KernelShape;

@@ -33,7 +33,10 @@ pub struct Swatch {
 impl Swatch {
     /// `#rrggbb`.
     pub fn hex(&self) -> String {
-        let q = self.srgb.to_array().map(|c| (c.clamp(0.0, 1.0) * 255.0).round() as u8);
+        let q = self
+            .srgb
+            .to_array()
+            .map(|c| (c.clamp(0.0, 1.0) * 255.0).round() as u8);
         format!("#{:02x}{:02x}{:02x}", q[0], q[1], q[2])
     }
 }
@@ -197,7 +200,10 @@ fn lloyd(points: &[(Vec3, f32)], mut centres: Vec<Vec3>) -> (Vec<Vec3>, Vec<f32>
             .zip(&centres)
             .map(|((s, n), c)| if *n > 0.0 { *s / *n } else { *c })
             .collect();
-        let still = next.iter().zip(&centres).all(|(a, b)| (*a - *b).length() < 1e-7);
+        let still = next
+            .iter()
+            .zip(&centres)
+            .all(|(a, b)| (*a - *b).length() < 1e-7);
         centres = next;
         if still {
             break;
@@ -229,10 +235,19 @@ pub fn extract(img: &RgbaImage, opts: &PaletteOptions) -> Result<Vec<Swatch>, Pa
         h: height,
     });
     let Region { x, y, w, h } = region;
-    let inside = w > 0 && h > 0 && x.checked_add(w).is_some_and(|r| r <= width)
+    let inside = w > 0
+        && h > 0
+        && x.checked_add(w).is_some_and(|r| r <= width)
         && y.checked_add(h).is_some_and(|b| b <= height);
     if !inside {
-        return Err(PaletteError::Region { x, y, w, h, width, height });
+        return Err(PaletteError::Region {
+            x,
+            y,
+            w,
+            h,
+            width,
+            height,
+        });
     }
     let points = histogram(img, region);
     if points.is_empty() {
@@ -273,7 +288,12 @@ mod tests {
 
     /// Four vertical fields, with a little deterministic noise so clusters are not points.
     fn four_fields(noise: u8) -> (RgbaImage, [[u8; 3]; 4]) {
-        let fields = [[200u8, 40, 30], [30, 20, 60], [240, 230, 200], [90, 140, 60]];
+        let fields = [
+            [200u8, 40, 30],
+            [30, 20, 60],
+            [240, 230, 200],
+            [90, 140, 60],
+        ];
         let img = RgbaImage::from_fn(80, 40, |x, y| {
             let c = fields[(x / 20) as usize];
             let jitter = ((x * 7 + y * 13) % (2 * noise as u32 + 1)) as i32 - noise as i32;
@@ -303,8 +323,15 @@ mod tests {
         assert!(oklab(Vec3::ZERO).length() < 1e-6);
         // sRGB red (1, 0, 0): Oklab (0.62796, 0.22486, 0.12585) (Ottosson's reference).
         let r = oklab(Vec3::X);
-        assert!((r - Vec3::new(0.62796, 0.22486, 0.12585)).length() < 1e-3, "{r}");
-        for c in [Vec3::new(0.8, 0.2, 0.1), Vec3::new(0.1, 0.5, 0.9), Vec3::splat(0.5)] {
+        assert!(
+            (r - Vec3::new(0.62796, 0.22486, 0.12585)).length() < 1e-3,
+            "{r}"
+        );
+        for c in [
+            Vec3::new(0.8, 0.2, 0.1),
+            Vec3::new(0.1, 0.5, 0.9),
+            Vec3::splat(0.5),
+        ] {
             assert!((srgb_from_oklab(oklab(c)) - c).length() < 1e-4);
         }
     }
@@ -341,8 +368,20 @@ mod tests {
     #[test]
     fn a_region_limits_the_pixels_counted() {
         let (img, _) = four_fields(0);
-        let only_red = Region { x: 0, y: 0, w: 20, h: 40 };
-        let p = extract(&img, &PaletteOptions { region: Some(only_red), ..opts(1, 1) }).unwrap();
+        let only_red = Region {
+            x: 0,
+            y: 0,
+            w: 20,
+            h: 40,
+        };
+        let p = extract(
+            &img,
+            &PaletteOptions {
+                region: Some(only_red),
+                ..opts(1, 1)
+            },
+        )
+        .unwrap();
         assert_eq!(p[0].hex(), "#c8281e");
         assert_eq!(p[0].share, 1.0);
     }
@@ -355,10 +394,25 @@ mod tests {
             extract(&img, &opts(5, 1)),
             Err(PaletteError::TooFewColours { have: 4 })
         );
-        let outside = Region { x: 70, y: 0, w: 20, h: 10 };
+        let outside = Region {
+            x: 70,
+            y: 0,
+            w: 20,
+            h: 10,
+        };
         assert!(matches!(
-            extract(&img, &PaletteOptions { region: Some(outside), ..opts(2, 1) }),
-            Err(PaletteError::Region { width: 80, height: 40, .. })
+            extract(
+                &img,
+                &PaletteOptions {
+                    region: Some(outside),
+                    ..opts(2, 1)
+                }
+            ),
+            Err(PaletteError::Region {
+                width: 80,
+                height: 40,
+                ..
+            })
         ));
         let empty = RgbaImage::from_pixel(4, 4, Rgba([0, 0, 0, 0]));
         assert_eq!(extract(&empty, &opts(1, 1)), Err(PaletteError::Empty));

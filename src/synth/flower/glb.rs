@@ -50,7 +50,11 @@ impl Builder {
 
     /// VEC3 floats with the min/max glTF requires for positions.
     fn vec3(&mut self, v: &[Vec3], bounds: bool) -> usize {
-        let bytes: Vec<u8> = v.iter().flat_map(|p| p.to_array()).flat_map(f32::to_le_bytes).collect();
+        let bytes: Vec<u8> = v
+            .iter()
+            .flat_map(|p| p.to_array())
+            .flat_map(f32::to_le_bytes)
+            .collect();
         let view = self.view(&bytes, Some(ARRAY_BUFFER));
         let a = self.accessor(view, FLOAT, v.len(), "VEC3");
         if bounds {
@@ -63,7 +67,11 @@ impl Builder {
     }
 
     fn vec2(&mut self, v: &[Vec2]) -> usize {
-        let bytes: Vec<u8> = v.iter().flat_map(|p| p.to_array()).flat_map(f32::to_le_bytes).collect();
+        let bytes: Vec<u8> = v
+            .iter()
+            .flat_map(|p| p.to_array())
+            .flat_map(f32::to_le_bytes)
+            .collect();
         let view = self.view(&bytes, Some(ARRAY_BUFFER));
         self.accessor(view, FLOAT, v.len(), "VEC2")
     }
@@ -82,7 +90,11 @@ impl Builder {
     }
 
     fn indices(&mut self, tris: &[[u32; 3]]) -> usize {
-        let bytes: Vec<u8> = tris.iter().flatten().flat_map(|i| i.to_le_bytes()).collect();
+        let bytes: Vec<u8> = tris
+            .iter()
+            .flatten()
+            .flat_map(|i| i.to_le_bytes())
+            .collect();
         let view = self.view(&bytes, Some(ELEMENT_ARRAY_BUFFER));
         self.accessor(view, UINT, tris.len() * 3, "SCALAR")
     }
@@ -103,8 +115,18 @@ impl Builder {
 
     /// A morph target: position and normal differences from `base`.
     fn target(&mut self, base: &Surface, shape: &Surface) -> Value {
-        let dp: Vec<Vec3> = shape.positions.iter().zip(&base.positions).map(|(a, b)| *a - *b).collect();
-        let dn: Vec<Vec3> = shape.normals.iter().zip(&base.normals).map(|(a, b)| *a - *b).collect();
+        let dp: Vec<Vec3> = shape
+            .positions
+            .iter()
+            .zip(&base.positions)
+            .map(|(a, b)| *a - *b)
+            .collect();
+        let dn: Vec<Vec3> = shape
+            .normals
+            .iter()
+            .zip(&base.normals)
+            .map(|(a, b)| *a - *b)
+            .collect();
         json!({ "POSITION": self.vec3(&dp, true), "NORMAL": self.vec3(&dn, false) })
     }
 }

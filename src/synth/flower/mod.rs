@@ -164,8 +164,9 @@ fn spine(a: f32, c: f32, y: f32) -> Vec2 {
     )
 }
 
-/// The point of petal `(u, v)` of whorl `wh` at azimuth `phi`, and the petal's inner normal
-/// direction at its spine there (for orienting).
+/// The point of petal `(u, v)` of whorl `wh` at azimuth `phi`: the flat petal laid along a
+/// spine that turns from `theta0` to `theta1`, its cross-section curled (and twisted, so
+/// neighbouring petals overlap like shingles in the bud) towards the inner side.
 fn petal_point(wh: &Whorl, phi: f32, u: f32, v: f32) -> Vec3 {
     let p = &wh.pose;
     let flat = flat_petal(u, v);
@@ -233,7 +234,7 @@ pub fn petals(spec: &FlowerSpec, bloom: f32) -> Surface {
 /// The heart's radius and the heights of its dome above and of its cup below the waist.
 const HEART_RADIUS: f32 = 0.13;
 const HEART_TOP: f32 = 0.15;
-const HEART_BOTTOM: f32 = 0.16;
+const HEART_BOTTOM: f32 = 0.06;
 
 /// The heart's profile `(radius, height)` at latitude `b` in `[-π/2, π/2]`: two half
 /// ellipsoids meeting at the waist, a cup under the petals' bases and a low dome over them.
@@ -259,7 +260,8 @@ pub fn heart(spec: &FlowerSpec) -> Surface {
         for i in 0..=seg {
             // The seam column repeats the first exactly, so welding finds it.
             let a = TAU * (i % seg) as f32 / seg as f32;
-            s.positions.push(Vec3::new(p.x * a.cos(), p.y, -p.x * a.sin()));
+            s.positions
+                .push(Vec3::new(p.x * a.cos(), p.y, -p.x * a.sin()));
             s.uvs.push(Vec2::new(i as f32 / seg as f32, 0.0));
         }
     }

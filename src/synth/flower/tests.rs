@@ -16,9 +16,18 @@ fn petal_range(s: &FlowerSpec, w: u32, k: u32) -> std::ops::Range<usize> {
 fn specs_outside_the_ranges_are_refused() {
     assert_eq!(FlowerSpec::new(2, 1, 8, 1.0), Err(FlowerError::Petals(2)));
     assert_eq!(FlowerSpec::new(5, 0, 8, 1.0), Err(FlowerError::Whorls(0)));
-    assert_eq!(FlowerSpec::new(5, 1, 1, 1.0), Err(FlowerError::Resolution(1)));
-    assert!(matches!(FlowerSpec::new(5, 1, 8, 0.0), Err(FlowerError::Seconds(_))));
-    assert!(matches!(FlowerSpec::new(5, 1, 8, f32::NAN), Err(FlowerError::Seconds(_))));
+    assert_eq!(
+        FlowerSpec::new(5, 1, 1, 1.0),
+        Err(FlowerError::Resolution(1))
+    );
+    assert!(matches!(
+        FlowerSpec::new(5, 1, 8, 0.0),
+        Err(FlowerError::Seconds(_))
+    ));
+    assert!(matches!(
+        FlowerSpec::new(5, 1, 8, f32::NAN),
+        Err(FlowerError::Seconds(_))
+    ));
 }
 
 #[test]
@@ -45,7 +54,11 @@ fn petal_uvs_run_from_the_heart_to_the_rim_and_across_their_strip() {
     let pos = &open.positions[r];
     let radius = |p: Vec3| Vec2::new(p.x, p.z).length();
     assert!(radius(pos[2]) < 0.11, "base at {}", radius(pos[2]));
-    assert!(radius(pos[2 + 4 * 5]) > 0.8, "tip at {}", radius(pos[2 + 4 * 5]));
+    assert!(
+        radius(pos[2 + 4 * 5]) > 0.8,
+        "tip at {}",
+        radius(pos[2 + 4 * 5])
+    );
 }
 
 #[test]
@@ -72,7 +85,10 @@ fn bloom_0_is_an_upright_bud_and_bloom_1_a_flat_open_flower() {
     // Open: spine from 75 to 100 degrees, the tip out at about a petal length and level with
     // the base: y = 0.03 + ∫cos, radius = 0.1 + ∫sin over the petal.
     let want = spine(75f32.to_radians(), 25f32.to_radians(), 1.0);
-    assert!((radius(open) - (0.1 + want.x)).abs() < 1e-4, "open tip {open}");
+    assert!(
+        (radius(open) - (0.1 + want.x)).abs() < 1e-4,
+        "open tip {open}"
+    );
     assert!((open.y - (0.03 + want.y)).abs() < 1e-4, "open tip {open}");
     // Every open petal point lies in a low band; every bud point inside a narrow cylinder.
     let open_all = petals(&s, 1.0);
@@ -201,7 +217,10 @@ fn the_glb_loads_back_with_its_targets_and_bloom_animation() {
 }
 
 fn max_distance(a: &[Vec3], b: &[Vec3]) -> f32 {
-    a.iter().zip(b).map(|(p, q)| (*p - *q).length()).fold(0.0, f32::max)
+    a.iter()
+        .zip(b)
+        .map(|(p, q)| (*p - *q).length())
+        .fold(0.0, f32::max)
 }
 
 #[test]
