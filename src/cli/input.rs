@@ -38,16 +38,9 @@ pub fn fail(message: impl std::fmt::Display) -> u8 {
 /// the exit code.
 pub fn load(path: &Path, args: &GraphArgs) -> Result<Loaded, u8> {
     let mut loaded = load_any(path, args.shader.as_deref())?;
-    let own = path
-        .parent()
-        .map_or_else(|| PathBuf::from("."), Path::to_path_buf);
-    let own = if own.as_os_str().is_empty() {
-        PathBuf::from(".")
-    } else {
-        own
-    };
-    loaded.options.env =
-        BuildEnv::allowing(std::iter::once(own).chain(args.allow_path.iter().cloned()));
+    // The folders of every file read (a preset's and its graph's), as the README promises.
+    let roots = loaded.roots.iter().chain(&args.allow_path).cloned();
+    loaded.options.env = BuildEnv::allowing(roots.collect::<Vec<_>>());
     for s in &args.set {
         let Some((name, value)) = s.split_once('=') else {
             return Err(fail(format!("--set `{s}`: write NAME=VALUE")));
