@@ -23,6 +23,7 @@ pub mod measure;
 pub mod noise;
 pub mod palette;
 mod stroke;
+pub mod sunset;
 pub mod tam;
 pub mod tones;
 
