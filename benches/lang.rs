@@ -11,7 +11,8 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use shadetree::eval::GivenContext;
-use shadetree::graph::{self, CompileOptions, Graph, Library};
+use shadetree::graph::{self, CompileOptions, Graph, Sets};
+use shadetree::nodes::BuildEnv;
 use shadetree::types::Value;
 
 /// Median of `runs` timings of `f`, after a few warm-up calls.
@@ -30,24 +31,12 @@ fn median(runs: usize, mut f: impl FnMut()) -> Duration {
     t[runs / 2]
 }
 
-/// Load (read + parse + imports), validate, build and type-check the first shader.
+/// Load (read + parse + imports), validate, build and type-check the first shader, through
+/// the one front door every command uses.
 fn front_end(path: &Path) -> Graph {
-    let mut lib = Library::default();
-    let (file, diags) = lib.load(path);
-    let file = file.expect("loads");
-    let mut diags = diags;
-    diags.extend(lib.validate(file));
-    let name = lib
-        .shaders(file)
-        .next()
-        .expect("a shader")
-        .name
-        .name
-        .clone();
-    let (g, d) = graph::build_shader(&lib, file, &name);
-    diags.extend(d);
-    assert!(!diags.has_errors(), "{}: {diags:?}", path.display());
-    g
+    graph::load(path, None, Sets::default(), BuildEnv::unrestricted())
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+        .graph
 }
 
 /// The generated benchmark graph: a charcoal-and-ink look made of every common kind of node.

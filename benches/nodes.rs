@@ -13,7 +13,7 @@ use std::time::Instant;
 use glam::{Vec2, Vec3};
 use shadetree::eval::GivenContext;
 use shadetree::eval::Program;
-use shadetree::graph::{build_shader, compile, CompileOptions, Library};
+use shadetree::graph::{self, Sets};
 use shadetree::io::{write_png8, PngLayout};
 use shadetree::nodes::BuildEnv;
 
@@ -36,16 +36,9 @@ fn unit(i: usize, stream: u32) -> f32 {
 
 /// Compiles shader `name` of the `.shade` file at `path`.
 fn program(path: &Path, name: &str) -> Program {
-    let mut lib = Library::default();
-    let (file, diags) = lib.load(path);
-    assert!(!diags.has_errors(), "{diags:?}");
-    let (graph, diags) = build_shader(&lib, file.expect("parsed"), name);
-    assert!(!diags.has_errors(), "{diags:?}");
-    let opts = CompileOptions {
-        params: Vec::new(),
-        env: BuildEnv::default(),
-    };
-    compile(&graph, &opts).expect("compiles")
+    let loaded = graph::load(path, Some(name), Sets::default(), &BuildEnv::default())
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    loaded.program().unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
 /// Best-of-ROUNDS nanoseconds per evaluation of `program` over `contexts`.

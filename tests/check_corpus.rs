@@ -12,9 +12,9 @@ use std::process::Command;
 
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
 
-fn bless() -> bool {
-    std::env::var_os("SHADETREE_BLESS").is_some_and(|v| v == "1")
-}
+#[path = "support/golden.rs"]
+mod golden;
+use golden::bless;
 
 /// `shadetree check FILE` from the package root: the exit code and stderr.
 fn check(file: &Path) -> (i32, String) {

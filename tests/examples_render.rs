@@ -1,7 +1,8 @@
 //! Every example under `examples/` runs through the real CLI, from the repository root as the
-//! README says, at a tiny size; the still lifes also have golden images (FLIP, as in
-//! `tests/render_golden.rs`); the synthesis pipeline of `examples/synthesis/run.sh` runs at a
-//! tiny size in a scratch copy of the repository layout; and `gif` joins rendered frames.
+//! README says, at a tiny size; the still lifes also have golden images in
+//! `tests/golden/examples/` (FLIP, as in `tests/render_golden.rs`); the synthesis pipeline of
+//! `examples/synthesis/run.sh` runs at a tiny size in a scratch copy of the repository layout;
+//! and `gif` joins rendered frames.
 //!
 //! Re-bless the still-life goldens (after an intended look change):
 //! `SHADETREE_BLESS=1 cargo test --test examples_render`; review them before committing.
@@ -109,16 +110,12 @@ fn every_example_recipe_renders_at_a_tiny_size() {
     );
 }
 
+/// The still life at 96 x 72, one sample, against `tests/golden/examples/<case>.png`.
 fn golden(case: &str, recipe: &str) {
-    let root = Path::new(ROOT);
-    let want = root.join(format!("examples/still-life/golden/{case}.png"));
-    let tmp = tempfile::tempdir().unwrap();
-    let got = tmp.path().join("got.png");
-    let got_s = got.to_str().unwrap();
-    let mut args = vec!["render", recipe, "-o", got_s];
-    args.extend(["--width", "96", "--height", "72", "--spp", "1", "--quiet"]);
-    ok(&shadetree_in(root, &args));
-    golden::compare(case, &got, &want);
+    let size = ["--width", "96", "--height", "72", "--spp", "1"];
+    let mut args = vec![recipe];
+    args.extend(size);
+    golden::render_matches("examples", case, Path::new(ROOT), &args);
 }
 
 #[test]

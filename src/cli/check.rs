@@ -1,16 +1,14 @@
 //! `shadetree check FILE...`
 
 use super::input::report;
-use crate::graph::{self, test, CompileOptions, Library};
+use crate::graph::{self, test, CompileOptions};
 use std::path::PathBuf;
 
 pub fn run(files: &[PathBuf]) -> u8 {
     let (mut errors, mut warnings) = (0, 0);
     for path in files {
-        let mut lib = Library::default();
-        let (file, mut diags) = lib.load(path);
+        let (lib, file, mut diags) = graph::load::open(path);
         if let Some(file) = file {
-            diags.extend(lib.validate(file));
             let names: Vec<String> = lib.shaders(file).map(|s| s.name.name.clone()).collect();
             for name in names {
                 let (g, d) = graph::build_shader(&lib, file, &name);
@@ -28,7 +26,7 @@ pub fn run(files: &[PathBuf]) -> u8 {
                 }
             }
         }
-        report(&diags, &lib);
+        report(&diags, &lib.sources);
         errors += diags.iter().filter(|d| d.is_error()).count();
         warnings += diags.iter().filter(|d| !d.is_error()).count();
     }

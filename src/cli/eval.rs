@@ -1,9 +1,8 @@
 //! `shadetree eval FILE [--given NAME=VALUE]... [--set PARAM=VALUE]... [--json]`
 
-use super::input::{fail, load, report};
+use super::input::{fail, fail_load, load};
 use super::GraphArgs;
 use crate::eval::{context::GIVEN_KEYS, GivenContext};
-use crate::graph;
 use crate::types::{parse_literal, Value};
 use std::path::Path;
 
@@ -33,12 +32,9 @@ pub fn run(path: &Path, given: &[String], args: &GraphArgs, json: bool) -> u8 {
         Ok(l) => l,
         Err(code) => return code,
     };
-    let program = match graph::compile(&loaded.graph, &loaded.options) {
+    let program = match loaded.program() {
         Ok(p) => p,
-        Err(d) => {
-            report(&d, &loaded.lib);
-            return 1;
-        }
+        Err(e) => return fail_load(&e),
     };
     let mut m = program.machine();
     m.run(&ctx);

@@ -1,30 +1,15 @@
-//! Reading the graph a command works on: a `.shade` file, a preset `.toml` or a graph `.json`.
+//! Reading the graph a command works on (a `.shade` file, a preset `.toml` or a graph `.json`)
+//! through [`graph::load`], and printing what went wrong.
 
 use super::GraphArgs;
-use crate::graph::{self, preset::Preset, CompileOptions, Graph, Library};
+use crate::graph::{self, folder_of, LoadError, Loaded, Sets};
 use crate::lang::{diag, Diagnostics};
 use crate::nodes::BuildEnv;
-use crate::types::parse_literal;
-use std::path::{Path, PathBuf};
-
-/// A graph ready to compile, with the sources its diagnostics point into.
-pub struct Loaded {
-    pub graph: Graph,
-    pub options: CompileOptions,
-    pub lib: Library,
-    /// Folders of the files read (the preset's and its graph's): textures may come from these.
-    pub roots: Vec<PathBuf>,
-}
+use std::path::Path;
 
 /// Prints diagnostics to stderr; returns whether any was an error.
-pub fn report(diags: &Diagnostics, lib: &Library) -> bool {
-    for (i, d) in diags.iter().enumerate() {
-        // A blank line between diagnostics, as `render_all` does.
-        if i > 0 {
-            eprintln!();
-        }
-        eprint!("{}", diag::render(d, &lib.sources));
-    }
+pub fn report(diags: &Diagnostics, sources: &crate::lang::Sources) -> bool {
+    eprint!("{}", diag::render_all(diags, sources));
     diags.has_errors()
 }
 
@@ -34,96 +19,38 @@ pub fn fail(message: impl std::fmt::Display) -> u8 {
     1
 }
 
+/// Prints a load error as the commands always have; returns the exit code (1).
+pub fn fail_load(e: &LoadError) -> u8 {
+    match e {
+        LoadError::Diagnostics(text) => eprint!("{text}"),
+        LoadError::NoShader { path, diagnostics } => {
+            eprint!("{diagnostics}");
+            return fail(format!("`{}` defines no shader", path.display()));
+        }
+        LoadError::Set { name, message, .. } => return fail(format!("--set {name}: {message}")),
+        LoadError::Read(message) => return fail(message),
+    }
+    1
+}
+
 /// Loads the graph of `path` with the command's overrides. Errors are printed; `Err` carries
-/// the exit code.
+/// the exit code. Textures may come from the file's folder and every `--allow-path`.
 pub fn load(path: &Path, args: &GraphArgs) -> Result<Loaded, u8> {
-    let mut loaded = load_any(path, args.shader.as_deref())?;
-    let own = path
-        .parent()
-        .map_or_else(|| PathBuf::from("."), Path::to_path_buf);
-    let own = if own.as_os_str().is_empty() {
-        PathBuf::from(".")
-    } else {
-        own
-    };
-    loaded.options.env =
-        BuildEnv::allowing(std::iter::once(own).chain(args.allow_path.iter().cloned()));
-    for s in &args.set {
-        let Some((name, value)) = s.split_once('=') else {
-            return Err(fail(format!("--set `{s}`: write NAME=VALUE")));
-        };
-        let ty = loaded
-            .graph
-            .param(name.trim())
-            .map(|i| loaded.graph.params[i].ty);
-        let v = parse_literal(value, ty).map_err(|e| fail(format!("--set {name}: {e}")))?;
-        loaded.options.params.push((name.trim().to_string(), v));
-    }
+    let sets: Result<Vec<(String, String)>, String> = args
+        .set
+        .iter()
+        .map(|s| {
+            s.split_once('=')
+                .map(|(n, v)| (n.to_string(), v.to_string()))
+                .ok_or_else(|| format!("--set `{s}`: write NAME=VALUE"))
+        })
+        .collect();
+    let env = BuildEnv::allowing(std::iter::once(folder_of(path)).chain(args.allow_path.iter().cloned()));
+    let values = sets.as_deref().unwrap_or_default();
+    let loaded = graph::load(path, args.shader.as_deref(), Sets { values, base: None }, &env)
+        .map_err(|e| fail_load(&e))?;
+    eprint!("{}", loaded.warnings);
+    // The graph's own errors first, as they were always reported before a malformed `--set`.
+    sets.map_err(fail)?;
     Ok(loaded)
-}
-
-/// The folder a file is in (`.` for a bare file name).
-fn folder(path: &Path) -> PathBuf {
-    match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-        _ => PathBuf::from("."),
-    }
-}
-
-fn load_any(path: &Path, shader: Option<&str>) -> Result<Loaded, u8> {
-    match path.extension().and_then(|e| e.to_str()) {
-        Some("toml") => {
-            let preset = Preset::load(path).map_err(fail)?;
-            let mut loaded = load_any(&preset.graph, shader.or(preset.shader.as_deref()))?;
-            let g = &loaded.graph;
-            let values = preset
-                .values(|n| g.param(n).map(|i| g.params[i].ty))
-                .map_err(|e| fail(format!("`{}`: {e}", path.display())))?;
-            loaded.options.params.splice(0..0, values);
-            loaded.roots.push(folder(path));
-            Ok(loaded)
-        }
-        Some("json") => {
-            let text = std::fs::read_to_string(path)
-                .map_err(|e| fail(format!("cannot read `{}`: {e}", path.display())))?;
-            let graph = graph::json::from_json(&text)
-                .map_err(|e| fail(format!("`{}`: {e}", path.display())))?;
-            Ok(Loaded {
-                graph,
-                options: CompileOptions::default(),
-                lib: Library::default(),
-                roots: vec![folder(path)],
-            })
-        }
-        _ => {
-            let mut lib = Library::default();
-            let (file, mut diags) = lib.load(path);
-            let Some(file) = file else {
-                report(&diags, &lib);
-                return Err(1);
-            };
-            diags.extend(lib.validate(file));
-            let name = match shader {
-                Some(s) => s.to_string(),
-                None => match lib.shaders(file).next() {
-                    Some(s) => s.name.name.clone(),
-                    None => {
-                        report(&diags, &lib);
-                        return Err(fail(format!("`{}` defines no shader", path.display())));
-                    }
-                },
-            };
-            let (graph, build_diags) = graph::build_shader(&lib, file, &name);
-            diags.extend(build_diags);
-            if report(&diags, &lib) {
-                return Err(1);
-            }
-            Ok(Loaded {
-                graph,
-                options: CompileOptions::default(),
-                lib,
-                roots: vec![folder(path)],
-            })
-        }
-    }
 }

@@ -1,7 +1,7 @@
 //! `shadetree test [PATH...]`: runs `test` blocks, ends with `N passed, N failed`.
 
 use super::input::report;
-use crate::graph::{test, Library};
+use crate::graph::{self, test};
 use std::path::{Path, PathBuf};
 
 pub fn run(paths: &[PathBuf]) -> u8 {
@@ -20,14 +20,13 @@ pub fn run(paths: &[PathBuf]) -> u8 {
     }
     let (mut passed, mut failed) = (0usize, 0usize);
     for path in &files {
-        let mut lib = Library::default();
-        let (file, diags) = lib.load(path);
+        let (lib, file, diags) = graph::load::open(path);
         let Some(file) = file else {
-            report(&diags, &lib);
+            report(&diags, &lib.sources);
             failed += 1;
             continue;
         };
-        if report(&diags, &lib) {
+        if report(&diags, &lib.sources) {
             failed += lib.tests(file).count().max(1);
             continue;
         }
@@ -52,7 +51,7 @@ pub fn run(paths: &[PathBuf]) -> u8 {
                 }
                 Err(d) => {
                     eprintln!("FAIL test \"{}\" does not build:", t.name);
-                    report(&d, &lib);
+                    report(&d, &lib.sources);
                     failed += 1;
                 }
             }

@@ -24,30 +24,80 @@ pub struct Library {
     by_path: HashMap<PathBuf, FileId>,
 }
 
+/// A file being loaded: its imports are loaded one by one before it is finished.
+struct Frame {
+    id: FileId,
+    dir: PathBuf,
+    module: Module,
+    /// The next item of `module` to look at for an import.
+    next: usize,
+    imports: Vec<FileId>,
+    syntax_errors: bool,
+}
+
+/// What starting to load a file gave: a result at once (already loaded, or failed), or a
+/// file whose imports are still to load.
+enum Entered {
+    Done(Option<FileId>),
+    Started(Frame),
+}
+
 impl Library {
     /// Loads `path` and its imports. Returns the file's id (if it could be read at all) and
-    /// every diagnostic found on the way.
+    /// every diagnostic found on the way. The import tree is walked with an explicit stack (the
+    /// files being loaded, outermost first), so a long import chain cannot overflow the
+    /// thread's stack, and a file that comes back onto the stack is an import cycle.
     pub fn load(&mut self, path: &Path) -> (Option<FileId>, Diagnostics) {
         let mut diags = Diagnostics::default();
-        let mut stack = Vec::new();
-        let id = self.load_file(path, None, &mut stack, &mut diags);
-        (id, diags)
+        let mut stack: Vec<Frame> = Vec::new();
+        match self.enter(path, None, &stack, &mut diags) {
+            Entered::Done(id) => return (id, diags),
+            Entered::Started(f) => stack.push(f),
+        }
+        loop {
+            let top = stack.last_mut().expect("a file is being loaded");
+            if let Some((target, span)) = next_import(top) {
+                match self.enter(&target, Some(span), &stack, &mut diags) {
+                    Entered::Done(Some(f)) => stack.last_mut().expect("a file").imports.push(f),
+                    Entered::Done(None) => {}
+                    Entered::Started(f) => stack.push(f),
+                }
+                continue;
+            }
+            let done = stack.pop().expect("a file is being loaded");
+            let id = done.id;
+            self.files.insert(
+                id,
+                LoadedFile {
+                    module: done.module,
+                    imports: done.imports,
+                    syntax_errors: done.syntax_errors,
+                },
+            );
+            match stack.last_mut() {
+                Some(parent) => parent.imports.push(id),
+                None => return (Some(id), diags),
+            }
+        }
     }
 
-    fn load_file(
+    /// Starts loading `path` (imported at `from`, when imported), with `stack` the files being
+    /// loaded.
+    fn enter(
         &mut self,
         path: &Path,
         from: Option<Span>,
-        stack: &mut Vec<FileId>,
+        stack: &[Frame],
         diags: &mut Diagnostics,
-    ) -> Option<FileId> {
+    ) -> Entered {
         let key = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
         if let Some(&id) = self.by_path.get(&key) {
-            if let Some(pos) = stack.iter().position(|&f| f == id) {
+            if let Some(pos) = stack.iter().position(|f| f.id == id) {
                 let chain: Vec<String> = stack[pos..]
                     .iter()
-                    .chain(std::iter::once(&id))
-                    .map(|f| self.sources.get(*f).path.display().to_string())
+                    .map(|f| f.id)
+                    .chain(std::iter::once(id))
+                    .map(|f| self.sources.get(f).path.display().to_string())
                     .collect();
                 let mut d = Diagnostic::error("E0302", "import cycle").hint(format!(
                     "the chain is {}; move the shared shaders into a file that both import",
@@ -57,9 +107,9 @@ impl Library {
                     d = d.at(span, "this import leads back to itself");
                 }
                 diags.push(d);
-                return None;
+                return Entered::Done(None);
             }
-            return Some(id);
+            return Entered::Done(Some(id));
         }
         let id = match crate::lang::load::load(&mut self.sources, path) {
             Ok(id) => id,
@@ -71,34 +121,21 @@ impl Library {
                         .hint("import paths are relative to the importing file");
                 }
                 diags.push(d);
-                return None;
+                return Entered::Done(None);
             }
         };
         self.by_path.insert(key, id);
         let (module, parse_diags) = parse(id, &self.sources.get(id).text);
         let syntax_errors = parse_diags.has_errors();
         diags.extend(parse_diags);
-        stack.push(id);
-        let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
-        let mut imports = Vec::new();
-        for item in &module.items {
-            if let Item::Import(imp) = item {
-                let target = dir.join(&imp.path);
-                if let Some(f) = self.load_file(&target, Some(imp.span), stack, diags) {
-                    imports.push(f);
-                }
-            }
-        }
-        stack.pop();
-        self.files.insert(
+        Entered::Started(Frame {
             id,
-            LoadedFile {
-                module,
-                imports,
-                syntax_errors,
-            },
-        );
-        Some(id)
+            dir: path.parent().map(Path::to_path_buf).unwrap_or_default(),
+            module,
+            next: 0,
+            imports: Vec::new(),
+            syntax_errors,
+        })
     }
 
     pub fn module(&self, file: FileId) -> &Module {
@@ -193,4 +230,16 @@ impl Library {
             .into_iter()
             .find(|(_, s)| s.name.name == name)
     }
+}
+
+/// The next import of the file being loaded: the imported path (relative to the file's
+/// folder) and where the import was written.
+fn next_import(f: &mut Frame) -> Option<(PathBuf, Span)> {
+    while let Some(item) = f.module.items.get(f.next) {
+        f.next += 1;
+        if let Item::Import(imp) = item {
+            return Some((f.dir.join(&imp.path), imp.span));
+        }
+    }
+    None
 }

@@ -12,11 +12,14 @@ pub mod compile;
 pub mod dot;
 pub mod json;
 pub mod library;
+pub mod load;
+mod order;
 pub mod preset;
 pub mod test;
+pub mod validate;
 
 use crate::lang::Span;
-use crate::nodes::NodeDef;
+use crate::nodes::{NodeDef, Port, PortType};
 use crate::types::{Type, Value};
 use petgraph::stable_graph::{NodeIndex, StableDiGraph};
 use petgraph::visit::{EdgeRef, IntoEdgeReferences};
@@ -25,6 +28,38 @@ use petgraph::Direction;
 pub use build::build_shader;
 pub use compile::{compile, CompileOptions};
 pub use library::Library;
+pub use load::{folder_of, load, load_text, LoadError, Loaded, Sets};
+pub use validate::validate;
+
+/// The type a port of `ty` has in a node whose generic ports resolved to `generic`.
+pub fn port_type(ty: PortType, generic: Type) -> Type {
+    match ty {
+        PortType::Fixed(t) => t,
+        PortType::Generic => generic,
+        PortType::Enum(_) => Type::Enum,
+    }
+}
+
+/// The ports of a node of `def` with `entries` variadic entries, in flattened input order
+/// (fixed ports, then each entry's fields).
+pub fn ports_of(def: &NodeDef, entries: usize) -> impl Iterator<Item = &Port> + '_ {
+    let fields = def.variadic.map_or(&[][..], |v| v.fields);
+    def.inputs
+        .iter()
+        .chain((0..entries).flat_map(move |_| fields.iter()))
+}
+
+/// The port behind flattened input `i` of a node of `def`.
+pub fn port_at(def: &NodeDef, i: usize) -> &Port {
+    let fixed = def.inputs.len();
+    if i < fixed {
+        return &def.inputs[i];
+    }
+    let v = def
+        .variadic
+        .expect("inputs past the fixed ports are variadic");
+    &v.fields[(i - fixed) % v.fields.len()]
+}
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum NodeKind {

@@ -100,6 +100,7 @@ pub fn run_test(lib: &Library, file: FileId, t: &Test) -> Result<Outcome, Diagno
     if b.diags.has_errors() {
         return Err(b.diags);
     }
+    super::validate(&b.graph)?;
     let program = compile(&b.graph, &CompileOptions::default())?;
     let mut m = program.machine();
     m.run(&ctx);

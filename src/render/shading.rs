@@ -5,11 +5,10 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 use crate::eval::Program;
-use crate::graph::{self, CompileOptions, Library};
-use crate::lang::diag;
+use crate::graph::{self, LoadError, Sets};
 use crate::nodes::BuildEnv;
 use crate::scene::{Material, Object};
-use crate::types::{parse_literal, Type};
+use crate::types::Type;
 
 use super::RenderError;
 
@@ -20,69 +19,40 @@ pub const DEFAULT_GRAPH: &str = include_str!("../../graphs/default.shade");
 /// The path the built-in default graph is reported under.
 const DEFAULT_PATH: &str = "<built-in>/default.shade";
 
-/// Loads the first shader of `path` (or of the built-in default graph when `path` is `None`),
-/// applies `NAME=VALUE` overrides and compiles it. Errors carry the rendered diagnostics.
-/// Loads and compiles one graph. `sets` are parameter overrides; a texture file among them
-/// resolves against `base` (the recipe's folder, or `.` for the command line). The graph may
-/// read textures under its own folder as well as those `env` allows.
+/// Loads and compiles the first shader of `path` (or of the built-in default graph when
+/// `path` is `None`) through [`graph::load`]. `sets` are `NAME=VALUE` parameter overrides; a
+/// texture file among them resolves against `base` (the recipe's folder, or `.` for the
+/// command line). The graph may read textures under its own folder as well as those `env`
+/// allows. Errors carry the rendered diagnostics.
 pub fn load_graph(
     path: Option<&Path>,
     sets: &[(String, String)],
     base: &Path,
     env: &BuildEnv,
 ) -> Result<Program, RenderError> {
-    let mut lib = Library::default();
     let shown = path.map_or_else(|| PathBuf::from(DEFAULT_PATH), Path::to_path_buf);
-    if path.is_none() {
-        lib.sources.add(shown.clone(), DEFAULT_GRAPH.to_string());
-    }
-    let fail = |lib: &Library, diags: &crate::lang::Diagnostics, extra: &str| RenderError::Graph {
-        file: shown.clone(),
-        diagnostics: format!("{}{extra}", diag::render_all(diags, &lib.sources)),
+    let sets = Sets {
+        values: sets,
+        base: Some(base),
     };
-    let (file, mut diags) = lib.load(&shown);
-    let Some(file) = file else {
-        return Err(fail(&lib, &diags, ""));
+    let loaded = match path {
+        Some(p) => graph::load(p, None, sets, env),
+        None => graph::load_text(&shown, DEFAULT_GRAPH, sets, env),
     };
-    diags.extend(lib.validate(file));
-    let Some(name) = lib.shaders(file).next().map(|s| s.name.name.clone()) else {
-        return Err(fail(&lib, &diags, "the file defines no shader\n"));
+    loaded
+        .and_then(|l| l.program())
+        .map_err(|e| graph_error(shown, e))
+}
+
+/// A load error as the render reports it: the file, then what is wrong with it.
+fn graph_error(file: PathBuf, e: LoadError) -> RenderError {
+    let diagnostics = match e {
+        LoadError::NoShader { diagnostics, .. } => {
+            format!("{diagnostics}the file defines no shader\n")
+        }
+        e => e.to_string(),
     };
-    let (g, build_diags) = graph::build_shader(&lib, file, &name);
-    diags.extend(build_diags);
-    if diags.has_errors() {
-        return Err(fail(&lib, &diags, ""));
-    }
-    let mut env = env.clone();
-    if let (Some(p), false) = (path, env.roots.is_empty()) {
-        let dir = p
-            .parent()
-            .filter(|d| !d.as_os_str().is_empty())
-            .unwrap_or(Path::new("."));
-        env.roots
-            .push(std::fs::canonicalize(dir).unwrap_or_else(|_| dir.to_path_buf()));
-    }
-    let mut options = CompileOptions {
-        params: Vec::new(),
-        env,
-    };
-    for (k, v) in sets {
-        let ty = g.param(k).map(|i| g.params[i].ty);
-        let value = parse_literal(v, ty).map_err(|e| RenderError::Graph {
-            file: shown.clone(),
-            diagnostics: format!("parameter `{k}` = `{v}`: {e}"),
-        })?;
-        let value = match value {
-            crate::types::Value::Texture(f) if Path::new(&f).is_relative() => {
-                let joined = base.join(&f);
-                let full = std::path::absolute(&joined).unwrap_or(joined);
-                crate::types::Value::Texture(full.to_string_lossy().into_owned())
-            }
-            v => v,
-        };
-        options.params.push((k.clone(), value));
-    }
-    graph::compile(&g, &options).map_err(|d| fail(&lib, &d, ""))
+    RenderError::Graph { file, diagnostics }
 }
 
 /// Graphs of a render and who uses which. Lookup order for an object: its own name, then its
