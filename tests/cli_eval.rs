@@ -229,20 +229,27 @@ fn a_preset_sets_parameters_and_set_overrides_it() {
 fn bad_presets_are_clear_errors() {
     let (code, _, stderr) = run(&["eval", "tests/fixtures/preset_bad_value.toml"]);
     assert_eq!(code, 1);
+    // Located like a .shade diagnostic: file:line:col, the line, a caret under the value.
     assert_eq!(
         stderr,
-        "error: `tests/fixtures/preset_bad_value.toml`: preset parameter `threshold`: expected a float, found color `rgb(1, 0, 0)`\n"
+        "error[E0311]: preset parameter `threshold`: expected a float, found color `rgb(1, 0, 0)`
+ --> tests/fixtures/preset_bad_value.toml:3:13
+   ,-[tests/fixtures/preset_bad_value.toml:3:13]
+ 2 | [params]
+ 3 | threshold = \"rgb(1, 0, 0)\"
+   :             ^^^^^^^^^^^^^^
+   :                    `-- this value
+   `----
+  help: `threshold` is a float
+"
     );
     let (code, _, stderr) = run(&["eval", "tests/fixtures/preset_unknown_key.toml"]);
     assert_eq!(code, 1);
     assert!(
-        stderr.starts_with("error: preset `tests/fixtures/preset_unknown_key.toml`: TOML parse error at line 2, column 1"),
+        stderr.starts_with("error[E0310]: preset: unknown field `colour`, expected one of `graph`, `shader`, `params`\n --> tests/fixtures/preset_unknown_key.toml:2:1\n"),
         "{stderr}"
     );
-    assert!(
-        stderr.contains("unknown field `colour`, expected one of `graph`, `shader`, `params`"),
-        "{stderr}"
-    );
+    assert!(stderr.contains(" 2 | colour = \"red\"\n   : ^^^^^^\n"), "{stderr}");
     let (code, _, stderr) = run(&["eval", "tests/fixtures/preset_unknown_param.toml"]);
     assert_eq!(code, 1);
     assert_eq!(

@@ -131,24 +131,38 @@ fn json_reads_back_to_the_same_graph() {
 #[test]
 fn bad_json_is_a_clear_error() {
     let dir = tempfile::tempdir().expect("temp dir");
+    // (text, the error line, where it points, the hint): located like a .shade diagnostic.
     let cases = [
-        ("{", "EOF while parsing an object at line 1 column 1"),
+        (
+            "{",
+            "error[E0290]: graph JSON: EOF while parsing an object",
+            "1:1",
+            "help: the file must be a graph written by `shadetree graph FILE --format json`",
+        ),
         (
             r#"{"shadetree": 9, "name": "x", "params": [], "nodes": [], "outputs": []}"#,
-            "graph format 9 is not supported (expected 1)",
+            "error[E0291]: graph format 9 is not supported (expected 1)",
+            "1:2",
+            "help: write the graph again with this version of shadetree",
         ),
         (
             r#"{"shadetree": 1, "name": "x", "params": [], "nodes": [{"node": "rmap", "generic": "float", "inputs": []}], "outputs": []}"#,
-            "node 0: unknown node `rmap`",
+            "error[E0292]: node 0: unknown node `rmap`",
+            "1:56",
+            "help: did you mean `ramp` or `remap`?",
         ),
     ];
-    for (i, (text, want)) in cases.iter().enumerate() {
+    for (i, (text, head, at, hint)) in cases.iter().enumerate() {
         let path = dir.path().join(format!("bad{i}.json"));
         std::fs::write(&path, text).expect("write");
         let p = path.to_str().expect("utf-8");
         let (code, stdout, stderr) = run(&["eval", p]);
         assert_eq!(code, 1, "{text}");
         assert_eq!(stdout, "");
-        assert_eq!(stderr, format!("error: `{p}`: {want}\n"), "{text}");
+        assert!(
+            stderr.starts_with(&format!("{head}\n --> {p}:{at}\n")),
+            "{text}: {stderr}"
+        );
+        assert!(stderr.ends_with(&format!("  {hint}\n")), "{text}: {stderr}");
     }
 }

@@ -207,6 +207,18 @@ impl<'t> Reader<'t> {
         Span::new(self.file, s.start as usize, s.start as usize + len)
     }
 
+    /// The line of `raw` where `"key"` is written (its first line if there is none), to point
+    /// at the field a message is about.
+    fn field(&self, raw: &RawValue, key: &str) -> Span {
+        let text = raw.get();
+        let Some(at) = text.find(&format!("\"{key}\"")) else {
+            return self.head(raw);
+        };
+        let len = text[at..].find(['\n', ',', '}']).unwrap_or(text.len() - at);
+        let start = self.span(raw).start as usize + at;
+        Span::new(self.file, start, start + len.max(1))
+    }
+
     fn error(&self, (code, message, hint): Fault, span: Span, label: &str) -> Diagnostic {
         Diagnostic::error(code, message).at(span, label).hint(hint)
     }
@@ -342,7 +354,7 @@ impl<'t> Reader<'t> {
                         format!("node {k}: no parameter `{param}`"),
                         format!("the graph's parameters are {}", names.join(", ")),
                     ),
-                    self.head(raw),
+                    self.field(raw, "param"),
                     "unknown parameter",
                 ));
             };
@@ -375,7 +387,7 @@ impl<'t> Reader<'t> {
                 .unwrap_or_else(|| "`shadetree nodes` lists every node".into());
             return Err(self.error(
                 ("E0292", format!("node {k}: unknown node `{name}`"), hint),
-                self.head(raw),
+                self.field(raw, "node"),
                 "not a node",
             ));
         };

@@ -123,9 +123,8 @@ fn node_rules(g: &Graph, n: NodeIndex, diags: &mut Diagnostics) {
         diags.push(err(
             "E0283",
             format!(
-                "{}: `{}`{entries} has {} inputs, found {}",
+                "{}{entries} has {} inputs, found {}",
                 node_name(g, n),
-                def.name,
                 want.len(),
                 node.inputs.len()
             ),
@@ -300,14 +299,18 @@ mod tests {
 
     #[test]
     fn a_wrong_typed_edge_is_refused() {
-        let (mut g, a, b) = good();
+        let (mut g, _, b) = good();
         // A colour output feeding a float input of `mul` (generic float).
         let col = g.dag.add_node(op(
             "rgb",
             vec![Input::Const(Value::Float(1.0)); 3],
             Type::Float,
         ));
-        let e = g.dag.find_edge(a, b).unwrap();
+        let e = g
+            .dag
+            .edge_indices()
+            .find(|&e| g.dag[e].input == 0)
+            .unwrap();
         g.dag.remove_edge(e);
         g.dag.add_edge(col, b, Edge { output: 0, input: 0 });
         assert_eq!(

@@ -48,7 +48,7 @@ mod tests {
 
     #[test]
     fn outputs_are_dense_and_blocks_contiguous() {
-        // uv (2 outputs: u, v... as registered), split (x, y), lerp's lazy `a` block holding `ea`.
+        // Main: uv, its split `x`, the lerp; lerp's lazy `a` is block 1, holding `ea` only.
         let g = graph_of(
             "shader s() { let x = uv().x; let ea = x * 2.0; out float o = lerp(ea, 1.0, x); }",
         );
@@ -69,8 +69,8 @@ mod tests {
 
     #[test]
     fn the_register_file_holds_outputs_then_one_register_per_constant_use() {
-        // Runtime: uv (1 output), split (2), mul (1), add (1) = 5 output registers. Constant
-        // uses: 2.0 (mul), 1.0 (add): 2 registers. Nothing is reused, so 7 in all.
+        // Four instructions (uv, its split, mul, add), their outputs first; then one register
+        // per constant use, 2.0 (mul) and 1.0 (add). Nothing is shared or reused.
         let g = graph_of(
             "shader s() { let u = uv().x; let a = u * 2.0; out float o = a + 1.0; }",
         );
