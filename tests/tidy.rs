@@ -26,9 +26,6 @@ const FORBIDDEN: &[(&str, &str, &str)] = &[(
 /// those changes merge. An entry is an import (`from.rs -> to.rs`) or an import loop (its
 /// files, sorted, joined by ` <-> `).
 const ALLOWED: &[&str] = &[
-    // render/shading.rs loads `.shade` files itself (`lang::diag`); the graph front door
-    // (`graph::load`) replaces that.
-    "render/shading.rs -> lang/diag.rs",
     // The renderer and its tracing context know each other; splitting the job runner from
     // the tile loop removes it.
     "render/context.rs <-> render/renderer.rs",

@@ -3,10 +3,10 @@
 
 use super::hints::{did_you_mean, node_names};
 use super::scope::Scope;
-use super::types::srgb_byte_to_linear;
 use super::{Builder, Val};
 use crate::graph::{Edge, Input, Node, NodeKind, Source};
 use crate::lang::ast::{Arg, Expr, ExprKind, Ident, Stop};
+use crate::math::color::srgb_byte_to_linear;
 use crate::lang::{Diagnostic, FileId, Span};
 use crate::nodes::{self, Default as PortDefault, PortType};
 use crate::types::{Type, Value};
@@ -29,6 +29,7 @@ impl Builder<'_> {
             ExprKind::Int(i) => k(Value::Int(*i)),
             ExprKind::Bool(b) => k(Value::Bool(*b)),
             ExprKind::Str(s) => k(Value::String(s.clone())),
+            // `#rrggbb` literals are sRGB, decoded once, here (NODES.md §1).
             ExprKind::Hex([r, g, b]) => k(Value::Color(Vec3::new(
                 srgb_byte_to_linear(*r),
                 srgb_byte_to_linear(*g),

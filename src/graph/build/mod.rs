@@ -29,7 +29,6 @@ use scope::Scope;
 use std::rc::Rc;
 
 pub use hints::{did_you_mean, node_names, signature};
-pub use types::srgb_byte_to_linear;
 
 /// The build-time value of an expression.
 #[derive(Clone, Debug)]

@@ -1,5 +1,5 @@
 //! Types at build time: generic ports resolved to the widest argument, each input checked
-//! against its port, `#rrggbb` decoded, and the checked node added to the graph.
+//! against its port, and the checked node added to the graph.
 
 use super::args::Built;
 use super::hints::with_article;
@@ -9,16 +9,6 @@ use crate::lang::{Diagnostic, Span};
 use crate::nodes::{NodeDef, Port, PortType};
 use crate::types::{Type, Value};
 use std::rc::Rc;
-
-/// sRGB-encoded byte to linear (NODES.md §1): `#rrggbb` literals are decoded once, here.
-pub fn srgb_byte_to_linear(b: u8) -> f32 {
-    let x = b as f32 / 255.0;
-    if x <= 0.04045 {
-        x / 12.92
-    } else {
-        ((x + 0.055) / 1.055).powf(2.4)
-    }
-}
 
 /// Widening order of the generic numeric types.
 fn rank(t: Type) -> Option<u8> {
