@@ -38,7 +38,9 @@ fn unit(i: usize, stream: u32) -> f32 {
 fn program(path: &Path, name: &str) -> Program {
     let loaded = graph::load(path, Some(name), Sets::default(), &BuildEnv::default())
         .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    loaded.program().unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+    loaded
+        .program()
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
 /// Best-of-ROUNDS nanoseconds per evaluation of `program` over `contexts`.

@@ -249,7 +249,10 @@ fn bad_presets_are_clear_errors() {
         stderr.starts_with("error[E0310]: preset: unknown field `colour`, expected one of `graph`, `shader`, `params`\n --> tests/fixtures/preset_unknown_key.toml:2:1\n"),
         "{stderr}"
     );
-    assert!(stderr.contains(" 2 | colour = \"red\"\n   : ^^^^^^\n"), "{stderr}");
+    assert!(
+        stderr.contains(" 2 | colour = \"red\"\n   : ^^^^^^\n"),
+        "{stderr}"
+    );
     let (code, _, stderr) = run(&["eval", "tests/fixtures/preset_unknown_param.toml"]);
     assert_eq!(code, 1);
     assert_eq!(

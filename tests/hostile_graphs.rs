@@ -11,7 +11,11 @@ const BIN: &str = env!("CARGO_BIN_EXE_shadetree");
 
 /// Runs the CLI in `dir`: exit code, stdout, stderr.
 fn run(dir: &Path, args: &[&str]) -> (i32, String, String) {
-    let o = Command::new(BIN).current_dir(dir).args(args).output().unwrap();
+    let o = Command::new(BIN)
+        .current_dir(dir)
+        .args(args)
+        .output()
+        .unwrap();
     (
         o.status.code().unwrap_or(-1),
         String::from_utf8_lossy(&o.stdout).into_owned(),
@@ -36,7 +40,10 @@ fn a_hundred_thousand_chained_lets_check_and_evaluate() {
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("deep.shade"), chain_shade(100_000)).unwrap();
     let (code, _, err) = run(dir.path(), &["check", "deep.shade"]);
-    assert_eq!((code, err.as_str()), (0, "checked 1 file: 0 errors, 0 warnings\n"));
+    assert_eq!(
+        (code, err.as_str()),
+        (0, "checked 1 file: 0 errors, 0 warnings\n")
+    );
     let (code, out, err) = run(dir.path(), &["eval", "deep.shade"]);
     assert_eq!(code, 0, "{err}");
     assert_eq!(out, "r = 100000.0\n");
@@ -84,7 +91,10 @@ fn a_long_import_chain_loads() {
         std::fs::write(dir.path().join(format!("f{i}.shade")), text).unwrap();
     }
     let (code, _, err) = run(dir.path(), &["check", "f0.shade"]);
-    assert_eq!((code, err.as_str()), (0, "checked 1 file: 0 errors, 0 warnings\n"));
+    assert_eq!(
+        (code, err.as_str()),
+        (0, "checked 1 file: 0 errors, 0 warnings\n")
+    );
 }
 
 #[test]
@@ -93,7 +103,10 @@ fn shaders_nested_too_deeply_are_an_error_not_a_crash() {
     let n = 100;
     for i in 0..n {
         let (import, body) = if i + 1 < n {
-            (format!("import \"f{}.shade\"\n", i + 1), format!("s{}(x) + 1.0", i + 1))
+            (
+                format!("import \"f{}.shade\"\n", i + 1),
+                format!("s{}(x) + 1.0", i + 1),
+            )
         } else {
             (String::new(), "x".to_string())
         };
@@ -107,7 +120,10 @@ fn shaders_nested_too_deeply_are_an_error_not_a_crash() {
         "{err}"
     );
     assert!(err.contains("help: flatten the chain"), "{err}");
-    assert!(err.ends_with("checked 1 file: 1 error, 0 warnings\n"), "{err}");
+    assert!(
+        err.ends_with("checked 1 file: 1 error, 0 warnings\n"),
+        "{err}"
+    );
 }
 
 #[test]
@@ -134,19 +150,40 @@ fn a_preset_that_names_itself_is_a_cycle_error() {
 fn two_presets_naming_each_other_are_a_cycle_error() {
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("a.toml"), "graph = \"b.toml\"\n").unwrap();
-    std::fs::write(dir.path().join("b.toml"), "# the other half\ngraph = \"a.toml\"\n").unwrap();
+    std::fs::write(
+        dir.path().join("b.toml"),
+        "# the other half\ngraph = \"a.toml\"\n",
+    )
+    .unwrap();
     let (code, _, err) = run(dir.path(), &["graph", "a.toml"]);
     assert_eq!(code, 1);
-    assert!(err.starts_with("error[E0312]: preset cycle: a.toml -> b.toml -> a.toml\n --> b.toml:2:9\n"), "{err}");
+    assert!(
+        err.starts_with(
+            "error[E0312]: preset cycle: a.toml -> b.toml -> a.toml\n --> b.toml:2:9\n"
+        ),
+        "{err}"
+    );
 }
 
 #[test]
 fn a_chain_of_presets_applies_every_preset() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    std::fs::write(d.join("g.shade"), "shader g(float a = 1.0, float b = 2.0) { out float o = a * 10.0 + b; }\n").unwrap();
-    std::fs::write(d.join("inner.toml"), "graph = \"g.shade\"\n[params]\nb = 5.0\n").unwrap();
-    std::fs::write(d.join("outer.toml"), "graph = \"inner.toml\"\n[params]\na = 3.0\n").unwrap();
+    std::fs::write(
+        d.join("g.shade"),
+        "shader g(float a = 1.0, float b = 2.0) { out float o = a * 10.0 + b; }\n",
+    )
+    .unwrap();
+    std::fs::write(
+        d.join("inner.toml"),
+        "graph = \"g.shade\"\n[params]\nb = 5.0\n",
+    )
+    .unwrap();
+    std::fs::write(
+        d.join("outer.toml"),
+        "graph = \"inner.toml\"\n[params]\na = 3.0\n",
+    )
+    .unwrap();
     let (code, out, err) = run(d, &["eval", "outer.toml"]);
     assert_eq!((code, out.as_str()), (0, "o = 35.0\n"), "{err}");
 }
@@ -155,7 +192,11 @@ fn a_chain_of_presets_applies_every_preset() {
 fn non_finite_parameter_values_are_refused() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    std::fs::write(d.join("g.shade"), "shader g(float k = 1.0, color c = rgb(1, 1, 1)) { out color o = c * k; }\n").unwrap();
+    std::fs::write(
+        d.join("g.shade"),
+        "shader g(float k = 1.0, color c = rgb(1, 1, 1)) { out color o = c * k; }\n",
+    )
+    .unwrap();
     // The literal reader takes no nan or inf (nor a number too big for a float).
     for (v, why) in [
         ("nan", "expected a float, found enum `nan`"),
@@ -167,7 +208,11 @@ fn non_finite_parameter_values_are_refused() {
         assert_eq!((code, out.as_str()), (1, ""), "{v}");
         assert_eq!(err, format!("error: --set k: {why}\n"));
     }
-    std::fs::write(d.join("p.toml"), "graph = \"g.shade\"\n\n[params]\nk = nan\n").unwrap();
+    std::fs::write(
+        d.join("p.toml"),
+        "graph = \"g.shade\"\n\n[params]\nk = nan\n",
+    )
+    .unwrap();
     let (code, _, err) = run(d, &["eval", "p.toml"]);
     assert_eq!(code, 1);
     assert_eq!(
@@ -183,17 +228,29 @@ fn non_finite_parameter_values_are_refused() {
   help: parameters take finite numbers: no nan or inf, nothing beyond 3.4e38
 "
     );
-    std::fs::write(d.join("q.toml"), "graph = \"g.shade\"\n[params]\nc = [1.0, inf, 0.0]\n").unwrap();
+    std::fs::write(
+        d.join("q.toml"),
+        "graph = \"g.shade\"\n[params]\nc = [1.0, inf, 0.0]\n",
+    )
+    .unwrap();
     let (code, _, err) = run(d, &["eval", "q.toml"]);
     assert_eq!(code, 1);
-    assert!(err.starts_with("error[E0313]: preset parameter `c` is not a finite number\n --> q.toml:3:5\n"), "{err}");
+    assert!(
+        err.starts_with(
+            "error[E0313]: preset parameter `c` is not a finite number\n --> q.toml:3:5\n"
+        ),
+        "{err}"
+    );
 }
 
 #[test]
 fn json_graph_mistakes_are_located() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    let (code, json, _) = run(Path::new(env!("CARGO_MANIFEST_DIR")), &["graph", "graphs/toon.shade", "--format", "json"]);
+    let (code, json, _) = run(
+        Path::new(env!("CARGO_MANIFEST_DIR")),
+        &["graph", "graphs/toon.shade", "--format", "json"],
+    );
     assert_eq!(code, 0);
     // A typo in a node name.
     let first = json.find("\"node\": \"").unwrap() + "\"node\": \"".len();
@@ -207,15 +264,25 @@ fn json_graph_mistakes_are_located() {
     assert!(err.contains(&format!(" --> typo.json:{line}:")), "{err}");
     assert!(err.contains("help: "), "{err}");
     // A syntax error: line and column, and the line quoted.
-    std::fs::write(d.join("cut.json"), "{\n  \"shadetree\": 1,\n  \"name\": \"x\",\n  \"params\": [\n").unwrap();
+    std::fs::write(
+        d.join("cut.json"),
+        "{\n  \"shadetree\": 1,\n  \"name\": \"x\",\n  \"params\": [\n",
+    )
+    .unwrap();
     let (code, _, err) = run(d, &["eval", "cut.json"]);
     assert_eq!(code, 1);
-    assert!(err.starts_with("error[E0290]: graph JSON: EOF while parsing a list\n --> cut.json:"), "{err}");
+    assert!(
+        err.starts_with("error[E0290]: graph JSON: EOF while parsing a list\n --> cut.json:"),
+        "{err}"
+    );
     // A wrong-typed constant: the validator names the node and input, at the input.
     let wrong = json.replacen("\"const\": ", "\"const\": \"text\", \"x\": ", 1);
     std::fs::write(d.join("wrong.json"), &wrong).unwrap();
     let (code, _, err) = run(d, &["eval", "wrong.json"]);
     assert_eq!(code, 1);
-    assert!(err.starts_with("error[E0290]: graph JSON: ") || err.starts_with("error[E0286]: "), "{err}");
+    assert!(
+        err.starts_with("error[E0290]: graph JSON: ") || err.starts_with("error[E0286]: "),
+        "{err}"
+    );
     assert!(err.contains(" --> wrong.json:"), "{err}");
 }

@@ -16,7 +16,12 @@ const ROOT: &str = env!("CARGO_MANIFEST_DIR");
 fn golden(case: &str, graph: &str) {
     let recipe = format!("{ROOT}/tests/style/still_life.toml");
     let graph = format!("{ROOT}/graphs/{graph}");
-    golden::render_matches("style", case, Path::new(ROOT), &[&recipe, "--graph", &graph]);
+    golden::render_matches(
+        "style",
+        case,
+        Path::new(ROOT),
+        &[&recipe, "--graph", &graph],
+    );
 }
 
 #[test]

@@ -45,10 +45,16 @@ pub fn load(path: &Path, args: &GraphArgs) -> Result<Loaded, u8> {
                 .ok_or_else(|| format!("--set `{s}`: write NAME=VALUE"))
         })
         .collect();
-    let env = BuildEnv::allowing(std::iter::once(folder_of(path)).chain(args.allow_path.iter().cloned()));
+    let env =
+        BuildEnv::allowing(std::iter::once(folder_of(path)).chain(args.allow_path.iter().cloned()));
     let values = sets.as_deref().unwrap_or_default();
-    let loaded = graph::load(path, args.shader.as_deref(), Sets { values, base: None }, &env)
-        .map_err(|e| fail_load(&e))?;
+    let loaded = graph::load(
+        path,
+        args.shader.as_deref(),
+        Sets { values, base: None },
+        &env,
+    )
+    .map_err(|e| fail_load(&e))?;
     eprint!("{}", loaded.warnings);
     // The graph's own errors first, as they were always reported before a malformed `--set`.
     sets.map_err(fail)?;

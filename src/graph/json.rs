@@ -250,7 +250,10 @@ impl<'t> Reader<'t> {
             return Err(self.error(
                 (
                     "E0291",
-                    format!("graph format {} is not supported (expected {FORMAT})", j.shadetree),
+                    format!(
+                        "graph format {} is not supported (expected {FORMAT})",
+                        j.shadetree
+                    ),
                     "write the graph again with this version of shadetree".into(),
                 ),
                 Span::new(self.file, at, at + "\"shadetree\"".len()),
@@ -282,7 +285,11 @@ impl<'t> Reader<'t> {
                 return Err(self.no_node(format!("node {k} input {i}"), src, count, raw));
             }
             let (output, input) = (out.min(u16::MAX as usize) as u16, i as u16);
-            g.dag.add_edge(NodeIndex::new(src), NodeIndex::new(k), Edge { output, input });
+            g.dag.add_edge(
+                NodeIndex::new(src),
+                NodeIndex::new(k),
+                Edge { output, input },
+            );
         }
         for &raw in &j.outputs {
             let o: JsonOutput = self.parse(raw)?;
@@ -416,7 +423,11 @@ impl<'t> Reader<'t> {
             input_types: types,
             entries: n.entries,
             generic,
-            output_types: def.outputs.iter().map(|o| port_type(o.ty, generic)).collect(),
+            output_types: def
+                .outputs
+                .iter()
+                .map(|o| port_type(o.ty, generic))
+                .collect(),
             span: Some(self.head(raw)),
             input_spans: spans,
             label: n.label,

@@ -85,12 +85,7 @@ pub fn load(
 
 /// Like [`load`] for a `.shade` text that is not on disk (the built-in default graph),
 /// reported under `path`.
-pub fn load_text(
-    path: &Path,
-    text: &str,
-    sets: Sets,
-    env: &BuildEnv,
-) -> Result<Loaded, LoadError> {
+pub fn load_text(path: &Path, text: &str, sets: Sets, env: &BuildEnv) -> Result<Loaded, LoadError> {
     let mut lib = Library::default();
     lib.sources.add(path.to_path_buf(), text.to_string());
     let mut loaded = load_shade(lib, path, None)?;
@@ -133,8 +128,7 @@ fn finish(
     let mut env = env.clone();
     if let (Some(p), false) = (own, env.roots.is_empty()) {
         let dir = folder_of(p);
-        env.roots
-            .push(std::fs::canonicalize(&dir).unwrap_or(dir));
+        env.roots.push(std::fs::canonicalize(&dir).unwrap_or(dir));
     }
     loaded.options.env = env;
     for (name, text) in sets.values {
@@ -153,7 +147,10 @@ fn set_value(g: &Graph, name: &str, text: &str, base: Option<&Path>) -> Result<V
     };
     let ty = g.param(name.trim()).map(|i| g.params[i].ty);
     let value = parse_literal(text, ty).map_err(fail)?;
-    if value.components().is_some_and(|c| c.iter().any(|x| !x.is_finite())) {
+    if value
+        .components()
+        .is_some_and(|c| c.iter().any(|x| !x.is_finite()))
+    {
         return Err(fail(format!(
             "`{}` is not a finite number (parameters take no nan or inf)",
             text.trim()
@@ -206,14 +203,18 @@ fn load_presets(mut lib: Library, path: &Path, shader: Option<&str>) -> Result<L
                 .chain(std::iter::once(at.display().to_string()))
                 .collect();
             let d = Diagnostic::error("E0312", format!("preset cycle: {}", names.join(" -> ")))
-                .at(last.graph_span, "this leads back to a preset already in the chain")
-                .hint("a preset names a .shade or .json graph, or a preset that does not lead back");
+                .at(
+                    last.graph_span,
+                    "this leads back to a preset already in the chain",
+                )
+                .hint(
+                    "a preset names a .shade or .json graph, or a preset that does not lead back",
+                );
             return Err(LoadError::Diagnostics(render_all(&one(d), &lib.sources)));
         }
         chain.push(key);
-        let text = std::fs::read_to_string(&at).map_err(|e| {
-            LoadError::Read(format!("cannot read preset `{}`: {e}", at.display()))
-        })?;
+        let text = std::fs::read_to_string(&at)
+            .map_err(|e| LoadError::Read(format!("cannot read preset `{}`: {e}", at.display())))?;
         let p = Preset::read(&mut lib.sources, &at, text)
             .map_err(|d| LoadError::Diagnostics(render_all(&one(d), &lib.sources)))?;
         at = p.graph.clone();

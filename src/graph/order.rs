@@ -92,7 +92,11 @@ mod tests {
         let ours = sccs(&g);
         let theirs = petgraph::algo::tarjan_scc(&g);
         let idx = |v: Vec<Vec<petgraph::graph::NodeIndex>>| {
-            sorted(v.into_iter().map(|c| c.iter().map(|n| n.index()).collect()).collect())
+            sorted(
+                v.into_iter()
+                    .map(|c| c.iter().map(|n| n.index()).collect())
+                    .collect(),
+            )
         };
         assert_eq!(idx(ours.clone()), idx(theirs));
         assert_eq!(idx(ours), vec![vec![5], vec![3], vec![0, 1, 2], vec![4]]);

@@ -91,11 +91,15 @@ impl Preset {
                 let value = value_of(v, ty).map_err(|m| {
                     let hint = match ty {
                         Some(t) => format!("`{k}` is a {t}"),
-                        None => "write a number, a boolean, an array of numbers or a shade literal".into(),
+                        None => "write a number, a boolean, an array of numbers or a shade literal"
+                            .into(),
                     };
                     bad("E0311", format!("preset parameter `{k}`: {m}"), &hint)
                 })?;
-                if value.components().is_some_and(|c| c.iter().any(|x| !x.is_finite())) {
+                if value
+                    .components()
+                    .is_some_and(|c| c.iter().any(|x| !x.is_finite()))
+                {
                     return Err(bad(
                         "E0313",
                         format!("preset parameter `{k}` is not a finite number"),
@@ -104,7 +108,11 @@ impl Preset {
                 }
                 let value = match ty {
                     Some(t) => value.coerce(t).ok_or_else(|| {
-                        bad("E0311", format!("preset parameter `{k}` is a {t}"), "write a value of that type")
+                        bad(
+                            "E0311",
+                            format!("preset parameter `{k}` is a {t}"),
+                            "write a value of that type",
+                        )
                     })?,
                     None => value,
                 };

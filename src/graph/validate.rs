@@ -48,7 +48,10 @@ pub fn validate(g: &Graph) -> Result<(), Diagnostics> {
         diags.push(located(
             Diagnostic::error(
                 "E0289",
-                format!("the graph has a cycle through {}", node_name(g, c.node_id())),
+                format!(
+                    "the graph has a cycle through {}",
+                    node_name(g, c.node_id())
+                ),
             )
             .hint("a shading network is acyclic: no node may depend on its own output"),
             g.dag[c.node_id()].span,
@@ -83,7 +86,11 @@ fn located(d: Diagnostic, span: Option<Span>, label: &str) -> Diagnostic {
 fn node_rules(g: &Graph, n: NodeIndex, diags: &mut Diagnostics) {
     let node = &g.dag[n];
     let err = |code, message: String, hint: String| {
-        located(Diagnostic::error(code, message).hint(hint), node.span, "this node")
+        located(
+            Diagnostic::error(code, message).hint(hint),
+            node.span,
+            "this node",
+        )
     };
     let def = match node.kind {
         NodeKind::Param(i) => {
@@ -161,12 +168,19 @@ fn input_rules(g: &Graph, n: NodeIndex, i: usize, inp: &Input, ty: Type, diags: 
     let span = node.input_spans.get(i).copied().flatten().or(node.span);
     let what = format!("{} input `{}`", node_name(g, n), port_label(g, n, i));
     let mut err = |code, message: String, hint: &str| {
-        diags.push(located(Diagnostic::error(code, message).hint(hint), span, "here"));
+        diags.push(located(
+            Diagnostic::error(code, message).hint(hint),
+            span,
+            "here",
+        ));
     };
     if node.input_types[i] != ty {
         err(
             "E0285",
-            format!("{what} is typed {}, its port is {}", node.input_types[i], ty),
+            format!(
+                "{what} is typed {}, its port is {}",
+                node.input_types[i], ty
+            ),
             "input types follow the port and the node's generic type",
         );
     }
@@ -207,7 +221,10 @@ fn input_rules(g: &Graph, n: NodeIndex, i: usize, inp: &Input, ty: Type, diags: 
                 ),
                 Some(t) if !t.coerces_to(ty) => err(
                     "E0286",
-                    format!("{what}: a {t} from {} does not fit a {ty}", node_name(g, e.source())),
+                    format!(
+                        "{what}: a {t} from {} does not fit a {ty}",
+                        node_name(g, e.source())
+                    ),
                     "connect an output of the input's type",
                 ),
                 Some(_) => {}
@@ -221,12 +238,18 @@ fn output_rules(g: &Graph, o: &super::GraphOutput, diags: &mut Diagnostics) {
     let fault = match &o.source {
         Source::Const(v) if v.coerce(o.ty).is_none() => Some(format!("{v} is not a {}", o.ty)),
         Source::Const(_) => None,
-        Source::Node(n, i) => match g.dag.node_weight(*n).map(|w| w.output_types.get(*i as usize)) {
+        Source::Node(n, i) => match g
+            .dag
+            .node_weight(*n)
+            .map(|w| w.output_types.get(*i as usize))
+        {
             None => Some(format!("it reads node {}, which does not exist", n.index())),
             Some(None) => Some(format!("{} has no output {i}", node_name(g, *n))),
-            Some(Some(t)) if !t.coerces_to(o.ty) => {
-                Some(format!("a {t} from {} does not fit a {}", node_name(g, *n), o.ty))
-            }
+            Some(Some(t)) if !t.coerces_to(o.ty) => Some(format!(
+                "a {t} from {} does not fit a {}",
+                node_name(g, *n),
+                o.ty
+            )),
             Some(Some(_)) => None,
         },
     };
@@ -255,7 +278,11 @@ mod tests {
             inputs,
             entries: 0,
             generic,
-            output_types: def.outputs.iter().map(|o| port_type(o.ty, generic)).collect(),
+            output_types: def
+                .outputs
+                .iter()
+                .map(|o| port_type(o.ty, generic))
+                .collect(),
             span: None,
             input_spans: Vec::new(),
             label: None,
@@ -283,11 +310,27 @@ mod tests {
         let mut g = Graph::default();
         let c = |x: f32| Input::Const(Value::Float(x));
         let a = g.dag.add_node(op("add", vec![c(1.0), c(2.0)], Type::Float));
-        let b = g
-            .dag
-            .add_node(op("mul", vec![Input::Connected, Input::Connected], Type::Float));
-        g.dag.add_edge(a, b, Edge { output: 0, input: 0 });
-        g.dag.add_edge(a, b, Edge { output: 0, input: 1 });
+        let b = g.dag.add_node(op(
+            "mul",
+            vec![Input::Connected, Input::Connected],
+            Type::Float,
+        ));
+        g.dag.add_edge(
+            a,
+            b,
+            Edge {
+                output: 0,
+                input: 0,
+            },
+        );
+        g.dag.add_edge(
+            a,
+            b,
+            Edge {
+                output: 0,
+                input: 1,
+            },
+        );
         g.outputs.push(out("b", Type::Float, Source::Node(b, 0)));
         (g, a, b)
     }
@@ -306,13 +349,16 @@ mod tests {
             vec![Input::Const(Value::Float(1.0)); 3],
             Type::Float,
         ));
-        let e = g
-            .dag
-            .edge_indices()
-            .find(|&e| g.dag[e].input == 0)
-            .unwrap();
+        let e = g.dag.edge_indices().find(|&e| g.dag[e].input == 0).unwrap();
         g.dag.remove_edge(e);
-        g.dag.add_edge(col, b, Edge { output: 0, input: 0 });
+        g.dag.add_edge(
+            col,
+            b,
+            Edge {
+                output: 0,
+                input: 0,
+            },
+        );
         assert_eq!(
             codes(&g),
             vec![(
@@ -353,11 +399,21 @@ mod tests {
     fn a_cycle_is_refused() {
         let (mut g, a, b) = good();
         g.dag[a].inputs[0] = Input::Connected;
-        g.dag.add_edge(b, a, Edge { output: 0, input: 0 });
+        g.dag.add_edge(
+            b,
+            a,
+            Edge {
+                output: 0,
+                input: 0,
+            },
+        );
         let c = codes(&g);
         assert_eq!(c.len(), 1, "{c:?}");
         assert_eq!(c[0].0, "E0289");
-        assert!(c[0].1.starts_with("the graph has a cycle through node "), "{c:?}");
+        assert!(
+            c[0].1.starts_with("the graph has a cycle through node "),
+            "{c:?}"
+        );
     }
 
     #[test]
@@ -373,7 +429,10 @@ mod tests {
         assert_eq!(
             codes(&g),
             vec![
-                ("E0280", "parameter `p`: the default \"no\" is not a float".into()),
+                (
+                    "E0280",
+                    "parameter `p`: the default \"no\" is not a float".into()
+                ),
                 ("E0288", "output `x`: node 1 (`mul`) has no output 3".into()),
             ]
         );

@@ -7,7 +7,9 @@ use super::{Builder, Val};
 use crate::graph::{ports_of, Source};
 use crate::lang::ast::{Arg, Expr, ExprKind, Stop};
 use crate::lang::{Diagnostic, FileId, Span};
-use crate::nodes::{self, Default as PortDefault, NodeDef, Port, PortType, Variadic, VariadicSyntax};
+use crate::nodes::{
+    self, Default as PortDefault, NodeDef, Port, PortType, Variadic, VariadicSyntax,
+};
 use crate::types::{Type, Value};
 
 /// An argument expression and where the whole argument was written.
@@ -213,10 +215,7 @@ impl Builder<'_> {
                         self.diags.push(
                             Diagnostic::error(
                                 "E0240",
-                                format!(
-                                    "too many arguments: `{record}` takes {}",
-                                    v.fields.len()
-                                ),
+                                format!("too many arguments: `{record}` takes {}", v.fields.len()),
                             )
                             .at(ra.span, "extra argument")
                             .hint(record_signature(record, v.fields)),

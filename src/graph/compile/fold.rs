@@ -94,9 +94,15 @@ mod tests {
         let params = [Value::Float(5.0)];
         let done = fold(&g, &order, &params, BuildEnv::unrestricted(), &mut diags);
         assert!(diags.is_empty());
-        assert_eq!(done[&labelled(&g, "a")], Done::Const(vec![Value::Float(3.0)]));
+        assert_eq!(
+            done[&labelled(&g, "a")],
+            Done::Const(vec![Value::Float(3.0)])
+        );
         // The parameter's value (5, not its default 2) is what folds.
-        assert_eq!(done[&labelled(&g, "b")], Done::Const(vec![Value::Float(15.0)]));
+        assert_eq!(
+            done[&labelled(&g, "b")],
+            Done::Const(vec![Value::Float(15.0)])
+        );
         assert_eq!(done[&labelled(&g, "c")], Done::Runtime);
         assert_eq!(g.dag[labelled(&g, "c")].output_types, vec![Type::Float]);
     }

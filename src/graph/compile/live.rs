@@ -43,7 +43,13 @@ mod tests {
             "shader s() { let u = uv().x; let _unused = u * 3.0; let used = u + 1.0; out float o = used; }",
         );
         let order = petgraph::algo::toposort(&g.dag, None).unwrap();
-        let done = fold(&g, &order, &[], BuildEnv::unrestricted(), &mut Diagnostics::default());
+        let done = fold(
+            &g,
+            &order,
+            &[],
+            BuildEnv::unrestricted(),
+            &mut Diagnostics::default(),
+        );
         let live = live(&g, &done);
         assert!(live.contains(&labelled(&g, "used")));
         assert!(live.contains(&labelled(&g, "u")));

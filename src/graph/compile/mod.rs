@@ -201,7 +201,11 @@ fn port_mode(def: &NodeDef, i: usize) -> Mode {
 fn not_a_constant(g: &Graph, n: NodeIndex, def: &NodeDef, i: usize) -> Diagnostic {
     let mut d = Diagnostic::error(
         "E0250",
-        format!("`{}` of `{}` must be a constant", port_at(def, i).name, def.name),
+        format!(
+            "`{}` of `{}` must be a constant",
+            port_at(def, i).name,
+            def.name
+        ),
     )
     .hint("use a literal or a shader parameter here");
     if let Some(s) = span_of(g, n, i) {

@@ -56,7 +56,9 @@ mod tests {
 
     #[test]
     fn overrides_replace_defaults_and_unknown_names_are_errors() {
-        let g = graph_of("shader s(float a = 1.0, color c = rgb(1, 0, 0)) { out float o = a; out color k = c; }");
+        let g = graph_of(
+            "shader s(float a = 1.0, color c = rgb(1, 0, 0)) { out float o = a; out color k = c; }",
+        );
         let v = values(&g, &[("a".into(), Value::Int(3))]).unwrap();
         assert_eq!(v[0], Value::Float(3.0));
         assert_eq!(v[1], Value::Color(glam::Vec3::new(1.0, 0.0, 0.0)));
@@ -76,7 +78,10 @@ mod tests {
             got,
             vec![
                 ("E0261", "shader `s` has no parameter `b`".to_string()),
-                ("E0260", "parameter `a` is a float, not a string".to_string()),
+                (
+                    "E0260",
+                    "parameter `a` is a float, not a string".to_string()
+                ),
             ]
         );
     }

@@ -56,7 +56,11 @@ mod tests {
         let all: HashSet<NodeIndex> = g.dag.node_indices().collect();
         let blocks = place(&g, &order, &all);
         let l = allocate(&g, &order, &blocks);
-        let outputs: u32 = g.dag.node_weights().map(|n| n.output_types.len() as u32).sum();
+        let outputs: u32 = g
+            .dag
+            .node_weights()
+            .map(|n| n.output_types.len() as u32)
+            .sum();
         assert_eq!(l.base, outputs);
         assert_eq!(l.per_block.len(), 2);
         assert_eq!(l.per_block[1], vec![labelled(&g, "ea")]);
@@ -71,9 +75,7 @@ mod tests {
     fn the_register_file_holds_outputs_then_one_register_per_constant_use() {
         // Four instructions (uv, its split, mul, add), their outputs first; then one register
         // per constant use, 2.0 (mul) and 1.0 (add). Nothing is shared or reused.
-        let g = graph_of(
-            "shader s() { let u = uv().x; let a = u * 2.0; out float o = a + 1.0; }",
-        );
+        let g = graph_of("shader s() { let u = uv().x; let a = u * 2.0; out float o = a + 1.0; }");
         let p = compile(&g, &CompileOptions::default()).unwrap();
         let outputs: usize = g.dag.node_weights().map(|n| n.output_types.len()).sum();
         assert_eq!(p.instrs.len(), 4);
