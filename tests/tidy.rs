@@ -31,11 +31,7 @@ const FACADES: &[(&str, &[&str])] = &[("nodes", &["nodes/mod.rs", "nodes/env.rs"
 /// Known violations, each being fixed by a change in flight; the lead empties this list when
 /// those changes merge. An entry is an import (`from.rs -> to.rs`) or an import loop (its
 /// files, sorted, joined by ` <-> `).
-const ALLOWED: &[&str] = &[
-    // render/shading.rs loads `.shade` files itself (`lang::diag`); the graph front door
-    // (`graph::load`) replaces that.
-    "render/shading.rs -> lang/diag.rs",
-];
+const ALLOWED: &[&str] = &[];
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
