@@ -4,6 +4,7 @@
 //! `.shade` text -> [`lang`] AST -> [`graph`] DAG -> [`eval`] program -> evaluated per hit by
 //! the [`render`] loop over [`trace`]d [`scene`]s; [`texture`] and [`io`] read and write images.
 
+pub mod budget;
 pub mod cli;
 pub mod eval;
 pub mod graph;

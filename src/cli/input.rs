@@ -84,8 +84,9 @@ fn load_any(path: &Path, shader: Option<&str>) -> Result<Loaded, u8> {
             Ok(loaded)
         }
         Some("json") => {
-            let text = std::fs::read_to_string(path)
-                .map_err(|e| fail(format!("cannot read `{}`: {e}", path.display())))?;
+            let text = crate::io::policy::current()
+                .read_text(path, "a JSON graph")
+                .map_err(fail)?;
             let graph = graph::json::from_json(&text)
                 .map_err(|e| fail(format!("`{}`: {e}", path.display())))?;
             Ok(Loaded {

@@ -1,13 +1,15 @@
 //! The `shadetree` command line. `main.rs` only calls [`main`]; each command lives in its own
 //! file and returns an exit code: 0 success, 1 input error (bad file, bad graph, failed test),
-//! 2 usage error (clap), 3 render failure.
+//! 2 usage error (clap) or a request over the resource budget, 3 render failure.
 
 mod check;
 mod eval;
 mod gif;
 mod graph;
 mod input;
+mod limits;
 mod nodes;
+mod pipes;
 mod render;
 mod swatch;
 mod test;
@@ -26,6 +28,10 @@ use std::process::ExitCode;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// Lift the resource budget (frame size, samples, frames, threads, triangles, image and
+    /// file sizes); see "Running untrusted files" in the README
+    #[arg(long, global = true)]
+    no_limits: bool,
 }
 
 /// Options shared by commands that build one graph.
@@ -48,6 +54,9 @@ enum Command {
     Check {
         #[arg(required = true)]
         files: Vec<PathBuf>,
+        /// Let the files read imports and textures under DIR too
+        #[arg(long = "allow-path", value_name = "DIR")]
+        allow_path: Vec<PathBuf>,
     },
     /// Evaluate a shader once with given context values and print every output
     Eval {
@@ -63,7 +72,12 @@ enum Command {
         json: bool,
     },
     /// Run the `test` blocks of .shade files (default: graphs/)
-    Test { paths: Vec<PathBuf> },
+    Test {
+        paths: Vec<PathBuf>,
+        /// Let the files read imports and textures under DIR too
+        #[arg(long = "allow-path", value_name = "DIR")]
+        allow_path: Vec<PathBuf>,
+    },
     /// Print the graph of a shader as Graphviz dot or as a JSON preset
     Graph {
         file: PathBuf,
@@ -140,16 +154,51 @@ enum GraphFormat {
 }
 
 pub fn main() -> ExitCode {
+    let pipes = pipes::guard();
     let cli = Cli::parse();
-    let code = match cli.command {
-        Command::Check { files } => check::run(&files),
+    if cli.no_limits {
+        crate::budget::install(crate::budget::Limits::NONE);
+    }
+    crate::io::policy::install(policy_of(&cli.command));
+    let code = run(cli.command);
+    drop(pipes);
+    ExitCode::from(code)
+}
+
+/// The path policy of a command: reads under the working directory, the root of every file
+/// named on the command line and every `--allow-path` folder.
+fn policy_of(command: &Command) -> crate::io::Policy {
+    let (files, allowed): (Vec<&PathBuf>, &[PathBuf]) = match command {
+        Command::Check { files, allow_path } => (files.iter().collect(), allow_path),
+        Command::Test { paths, allow_path } => (paths.iter().collect(), allow_path),
+        Command::Eval { file, graph, .. } | Command::Graph { file, graph, .. } => {
+            (vec![file], &graph.allow_path)
+        }
+        Command::Render { scene: file, args } | Command::Swatch { file, args } => {
+            (std::iter::once(file).chain(&args.graph).collect(), &args.allow_path)
+        }
+        _ => (Vec::new(), &[]),
+    };
+    let mut policy = crate::io::Policy::within(std::env::current_dir().ok());
+    for f in files {
+        policy.add_root(&crate::io::policy::root_of(f));
+    }
+    for dir in allowed {
+        policy.add_root(dir);
+    }
+    policy
+}
+
+fn run(command: Command) -> u8 {
+    match command {
+        Command::Check { files, .. } => check::run(&files),
         Command::Eval {
             file,
             given,
             graph,
             json,
         } => eval::run(&file, &given, &graph, json),
-        Command::Test { paths } => test::run(&paths),
+        Command::Test { paths, .. } => test::run(&paths),
         Command::Graph {
             file,
             format,
@@ -185,6 +234,5 @@ pub fn main() -> ExitCode {
             output,
             fps,
         } => gif::run(&frames, &output, fps),
-    };
-    ExitCode::from(code)
+    }
 }

@@ -84,6 +84,7 @@ fn code_of(e: &RenderError) -> u8 {
     match e {
         RenderError::Scene(_) | RenderError::Graph { .. } | RenderError::Recipe { .. } => 1,
         RenderError::Settings(_) | RenderError::Io(_) => 3,
+        RenderError::Budget(_) => 2,
     }
 }
 
@@ -212,6 +213,9 @@ pub(crate) fn run_job(job: &Job, time: Option<f32>, quiet: bool) -> u8 {
     if job.output.is_none() && job.exr.is_none() {
         return usage("no output: give -o OUT.png and/or --exr OUT.exr");
     }
+    if let Err(c) = super::limits::check_job(job, time) {
+        return c;
+    }
     let frames: Vec<(f32, f32, Option<i64>)> = match job.frames {
         Some((a, b)) => (a..=b)
             .map(|f| (f as f32, f as f32 / job.fps, Some(f)))
@@ -287,7 +291,10 @@ pub fn run(scene_path: &Path, args: &RenderArgs) -> u8 {
                 }
                 j
             }
-            Err(e) => return input(e),
+            Err(e) => {
+                eprintln!("error: {e}");
+                return code_of(&e);
+            }
         }
     } else {
         let scene = match Scene::load(scene_path) {
@@ -305,6 +312,11 @@ pub fn run(scene_path: &Path, args: &RenderArgs) -> u8 {
         };
         Job::new(scene, Shading::single(program), RenderSettings::default())
     };
+    if is_recipe {
+        if let Err(c) = super::limits::recipe_outputs(scene_path, &job, args) {
+            return c;
+        }
+    }
     if let Err(c) = apply_flags(&mut job, args) {
         return c;
     }

@@ -24,7 +24,8 @@ pub struct Preset {
 
 impl Preset {
     pub fn load(path: &Path) -> Result<Preset, String> {
-        let text = std::fs::read_to_string(path)
+        let text = crate::io::policy::current()
+            .read_text(path, "a preset")
             .map_err(|e| format!("cannot read preset `{}`: {e}", path.display()))?;
         let mut p: Preset =
             toml::from_str(&text).map_err(|e| format!("preset `{}`: {e}", path.display()))?;

@@ -26,6 +26,7 @@ pub fn write_atomic(
         Some(p) if !p.as_os_str().is_empty() => p,
         _ => Path::new("."),
     };
+    super::policy::check_output(path)?;
     if !dir.is_dir() {
         return Err(IoError::MissingDir {
             dir: dir.to_path_buf(),

@@ -36,6 +36,9 @@ pub enum IoError {
         /// What is wrong.
         reason: String,
     },
+    /// The path policy refuses to replace the target (a device, a symlink, read-only).
+    #[error(transparent)]
+    Refused(#[from] super::PathError),
     /// The encoder rejected the image.
     #[error("cannot encode {}: {message}", path.display())]
     Encode {

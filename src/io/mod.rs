@@ -1,11 +1,14 @@
-//! Image output: atomic file replacement, 8-bit sRGB PNG and multi-layer f32 OpenEXR.
+//! File access: the path policy every reader and writer goes through, atomic file replacement,
+//! 8-bit sRGB PNG and multi-layer f32 OpenEXR.
 
 mod atomic;
 mod error;
 mod exr;
+pub mod policy;
 mod png;
 
 pub use atomic::write_atomic;
 pub use error::IoError;
 pub use exr::{write_exr, ExrLayer};
 pub use png::{write_png, write_png8, PngLayout};
+pub use policy::{PathError, Policy};

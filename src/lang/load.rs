@@ -13,10 +13,17 @@ pub fn load(sources: &mut Sources, path: &Path) -> Result<FileId, Diagnostic> {
     if let Some(id) = sources.find(path) {
         return Ok(id);
     }
-    let bytes = std::fs::read(path).map_err(|e| {
-        Diagnostic::error("E0020", format!("cannot read `{}`: {e}", path.display()))
+    let unreadable = |message: String| {
+        Diagnostic::error("E0020", message)
             .hint("check the path (relative paths start at the current directory)")
-    })?;
+    };
+    std::fs::metadata(path)
+        .map_err(|e| unreadable(format!("cannot read `{}`: {e}", path.display())))?;
+    // Confined, regular files only, size-capped: an import of `/dev/zero` or of a file outside
+    // the job's folders is refused before a byte is read (so none is ever quoted).
+    let bytes = crate::io::policy::current()
+        .read(path, crate::io::policy::cap::TEXT, "a .shade file")
+        .map_err(|e| unreadable(e.to_string()))?;
     let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(&bytes);
     let text = std::str::from_utf8(bytes).map_err(|e| {
         // The lossy text lets the diagnostic quote the line; the file itself is not used.

@@ -35,30 +35,31 @@ impl BuildEnv {
         }
     }
 
-    /// Loads a texture, or says why not: `(message, hint)`.
+    /// Loads a texture, or says why not: `(message, hint)`. The path policy decides what may
+    /// be read: these roots when set, else the process's installed policy.
     pub fn texture(&self, path: &Path, cs: ColorSpace) -> Result<Arc<Texture>, (String, String)> {
-        if !self.roots.is_empty() {
-            let full = std::fs::canonicalize(path).map_err(|_| {
-                (
-                    format!("texture `{}` does not exist", path.display()),
-                    "texture paths are relative to the .shade file that names them".to_string(),
-                )
-            })?;
-            if !self.roots.iter().any(|r| full.starts_with(r)) {
+        let hint = "texture paths are relative to the .shade file that names them".to_string();
+        let policy = if self.roots.is_empty() {
+            crate::io::policy::current()
+        } else {
+            crate::io::Policy::within(self.roots.iter().cloned())
+        };
+        match policy.check(path) {
+            Ok(_) => {}
+            Err(crate::io::PathError::Missing { .. }) => {
+                return Err((format!("texture `{}` does not exist", path.display()), hint))
+            }
+            Err(crate::io::PathError::Outside { dir, .. }) => {
                 return Err((
                     format!("texture `{}` is outside the folders this graph may read", path.display()),
                     format!(
                         "a shared graph reads only files under its own folder; pass `--allow-path {}` to allow it",
-                        full.parent().unwrap_or(&full).display()
+                        dir.display()
                     ),
-                ));
+                ))
             }
+            Err(e) => return Err((e.to_string(), hint)),
         }
-        self.cache.get(path, cs).map_err(|e| {
-            (
-                e.to_string(),
-                "texture paths are relative to the .shade file that names them".to_string(),
-            )
-        })
+        self.cache.get(path, cs).map_err(|e| (e.to_string(), hint))
     }
 }

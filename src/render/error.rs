@@ -27,6 +27,9 @@ pub enum RenderError {
     /// A setting is out of range (zero size, bad thread count, ...).
     #[error("{0}")]
     Settings(String),
+    /// The job asks for more than the resource budget allows.
+    #[error(transparent)]
+    Budget(#[from] crate::budget::OverBudget),
     /// Writing an output failed.
     #[error(transparent)]
     Io(#[from] crate::io::IoError),

@@ -372,7 +372,9 @@ impl Job {
             file: path.to_path_buf(),
             problem,
         };
-        let text = std::fs::read_to_string(path).map_err(|e| err(format!("cannot read: {e}")))?;
+        let text = crate::io::policy::current()
+            .read_text(path, "a recipe")
+            .map_err(|e| err(format!("cannot read: {e}")))?;
         let spec: RecipeFile = toml::from_str(&text).map_err(|e| err(e.to_string()))?;
         let dir = path.parent().unwrap_or(Path::new("")).to_path_buf();
         let rel = |p: &Path| dir.join(p);
@@ -393,6 +395,8 @@ impl Job {
         }
         for (i, o) in spec.object.iter().enumerate() {
             let name = o.name.clone().unwrap_or_else(|| format!("object_{i}"));
+            let points = o.profile.as_ref().map_or(0, Vec::len);
+            procedural::check_budget(&o.shape, o.subdivisions, o.segments, o.rings, points)?;
             let prim = primitive(o, &rel).map_err(|p| err(format!("object '{name}': {p}")))?;
             let t = Vec3::from(o.translate.unwrap_or([0.0; 3]));
             let r = o.rotate.unwrap_or([0.0; 3]).map(f32::to_radians);
@@ -778,6 +782,7 @@ fn primitive(o: &ObjectSpec, rel: &dyn Fn(&Path) -> PathBuf) -> Result<Primitive
                 .as_ref()
                 .ok_or("a heightfield needs `image = \"depth.png\"`")?;
             let path = rel(img);
+            crate::io::policy::current().check(&path).map_err(|e| e.to_string())?;
             let t = Texture::load(&path, ColorSpace::Linear).map_err(|e| e.to_string())?;
             let (w, h) = (t.width(), t.height());
             let mut heights = Vec::with_capacity((w * h) as usize);

@@ -15,6 +15,16 @@ pub enum SceneError {
         /// The operating-system error.
         source: std::io::Error,
     },
+    /// The path policy refuses the file or a resource it names (outside the allowed folders,
+    /// not a regular file, over the size cap).
+    #[error("{}: cannot read {what}: {problem}", file.display())]
+    Refused {
+        /// The glTF file being loaded.
+        file: PathBuf,
+        /// What was being read.
+        what: String,
+        problem: crate::io::PathError,
+    },
     /// The file is not valid glTF 2.0 (syntax, GLB container, or the `gltf` crate's validation).
     #[error("{file}: not a valid glTF 2.0 file: {reason}")]
     Parse {

@@ -40,6 +40,28 @@ fn grid_triangles(cols: u32, rows: u32) -> Vec<[u32; 3]> {
     t
 }
 
+/// Refuses a shape whose triangle count is over the budget, before any vertex is made:
+/// `shape` with its `subdivisions`, `segments`, `rings` and profile length as a recipe gives
+/// them (`None` = the recipe's default). Counts follow the generators below.
+pub fn check_budget(
+    shape: &str,
+    subdivisions: Option<u32>,
+    segments: Option<u32>,
+    rings: Option<u32>,
+    profile: usize,
+) -> Result<(), crate::budget::OverBudget> {
+    use crate::budget::grid_triangles as grid;
+    let n = |v: Option<u32>, default: u32, min: u32| u64::from(v.unwrap_or(default).max(min));
+    let triangles = match shape {
+        "plane" => grid(n(subdivisions, 1, 1), n(subdivisions, 1, 1)),
+        "sphere" => grid(n(segments, 48, 3), n(rings, 24, 2)),
+        "lathe" => grid(n(segments, 64, 3), profile.saturating_sub(1) as u64),
+        _ => 0,
+    };
+    let what = format!("a {shape} of {triangles} triangles");
+    crate::budget::check(crate::budget::Limit::Triangles, triangles, what)
+}
+
 /// A square in the XZ plane centred at the origin, facing +Y, `size` wide, split into
 /// `subdivisions` x `subdivisions` quads (at least 1). `(subdivisions + 1)^2` vertices;
 /// uv (0, 0) at (-x, +z) so u follows +X and v follows -Z.

@@ -36,6 +36,12 @@ pub enum TextureError {
         /// What is unsupported.
         message: String,
     },
+    /// The path policy refuses the file (a device, a folder, over the size cap).
+    #[error(transparent)]
+    Refused(crate::io::PathError),
+    /// The decoded image would be over the budget's pixel limit.
+    #[error("texture {0}")]
+    TooLarge(crate::budget::OverBudget),
     /// In-memory construction with a texel count that does not match the size.
     #[error(
         "invalid texture size {width}x{height} with {texels} texels \

@@ -38,15 +38,14 @@ impl Texture {
     ///
     /// Prefer [`super::TextureCache::get`], which loads each file once.
     pub fn load(path: &Path, cs: ColorSpace) -> Result<Texture, TextureError> {
-        let bytes = std::fs::read(path).map_err(|source| match source.kind() {
-            std::io::ErrorKind::NotFound => TextureError::Missing {
-                path: path.to_path_buf(),
-            },
-            _ => TextureError::Read {
-                path: path.to_path_buf(),
-                source,
-            },
-        })?;
+        let bytes = crate::io::policy::Policy::anywhere()
+            .read(path, crate::io::policy::cap::IMAGE, "an image")
+            .map_err(|e| match e {
+                crate::io::PathError::Missing { .. } => TextureError::Missing {
+                    path: path.to_path_buf(),
+                },
+                other => TextureError::Refused(other),
+            })?;
         let (width, height, texels) = if bytes.starts_with(&EXR_MAGIC) {
             decode_exr(path, bytes, cs)?
         } else {
@@ -68,22 +67,22 @@ fn decode_image(path: &Path, bytes: &[u8], cs: ColorSpace) -> Result<Decoded, Te
             path: path.to_path_buf(),
             source,
         })?;
-    if reader.format().is_none() {
+    let Some(format) = reader.format() else {
         return Err(TextureError::Unsupported {
             path: path.to_path_buf(),
             message: "not a PNG, JPEG or OpenEXR file (unrecognised signature)".into(),
         });
-    }
-    let img = reader.decode().map_err(|e| match e {
-        image::ImageError::Unsupported(u) => TextureError::Unsupported {
-            path: path.to_path_buf(),
-            message: u.to_string(),
-        },
-        other => TextureError::Undecodable {
-            path: path.to_path_buf(),
-            message: other.to_string(),
-        },
-    })?;
+    };
+    let plain = |e| plain_decoder_error(path, format, e);
+    let header = image::ImageReader::with_format(Cursor::new(bytes), format);
+    let (w, h) = header.into_dimensions().map_err(plain)?;
+    check_pixels(path, w as u64, h as u64)?;
+    let mut reader = reader;
+    let mut limits = image::Limits::default();
+    // The header was checked; the decoder's own allocation limit is lifted to match it.
+    limits.max_alloc = None;
+    reader.limits(limits);
+    let img = reader.decode().map_err(plain)?;
     let (width, height) = (img.width(), img.height());
     let texels = match img {
         DynamicImage::ImageLuma8(_)
@@ -127,6 +126,35 @@ fn decode_image(path: &Path, bytes: &[u8], cs: ColorSpace) -> Result<Decoded, Te
     Ok((width, height, texels))
 }
 
+/// Refuses an image whose decoded size is over the budget, before any pixel is decoded.
+fn check_pixels(path: &Path, width: u64, height: u64) -> Result<(), TextureError> {
+    let what = format!("`{}` ({width} x {height})", path.display());
+    crate::budget::check(crate::budget::Limit::TexturePixels, width * height, what)
+        .map_err(TextureError::TooLarge)
+}
+
+/// A decoder error in plain words: no decoder internals (`ChunkType { .. }`), just what is wrong.
+fn plain_decoder_error(path: &Path, format: image::ImageFormat, e: image::ImageError) -> TextureError {
+    let name = format!("{format:?}").to_uppercase();
+    let message = match e {
+        image::ImageError::Unsupported(u) => {
+            return TextureError::Unsupported {
+                path: path.to_path_buf(),
+                message: u.to_string(),
+            }
+        }
+        image::ImageError::Limits(_) => format!("the {name} image is too large to decode"),
+        image::ImageError::IoError(io) if io.kind() == std::io::ErrorKind::UnexpectedEof => {
+            format!("the {name} file is truncated")
+        }
+        _ => format!("the {name} data is corrupt or truncated"),
+    };
+    TextureError::Undecodable {
+        path: path.to_path_buf(),
+        message,
+    }
+}
+
 /// Linear value of every integer code `0..levels`, so decoding costs one lookup per channel.
 fn decode_table(levels: usize, srgb: bool) -> Vec<f32> {
     let max = (levels - 1) as f32;
@@ -153,6 +181,12 @@ fn decode_rgb([r, g, b, a]: [f32; 4], srgb: bool) -> [f32; 4] {
 /// Reads the first layer with R, G and B channels (A optional, default 1) at full resolution.
 fn decode_exr(path: &Path, bytes: Vec<u8>, cs: ColorSpace) -> Result<Decoded, TextureError> {
     use exr::prelude::{read, ReadChannels, ReadLayers};
+    if let Ok(meta) = exr::meta::MetaData::read_from_buffered(Cursor::new(&bytes), false) {
+        for h in &meta.headers {
+            let s = h.layer_size;
+            check_pixels(path, s.width() as u64, s.height() as u64)?;
+        }
+    }
     let image = read()
         .no_deep_data()
         .largest_resolution_level()

@@ -63,11 +63,13 @@ impl Scene {
     /// naming the file. Never panics, whatever the file holds.
     pub fn load(path: impl AsRef<Path>) -> Result<Scene, SceneError> {
         let path = path.as_ref();
-        let bytes = std::fs::read(path).map_err(|source| SceneError::Io {
-            file: path.to_path_buf(),
-            what: "the file".into(),
-            source,
-        })?;
+        let bytes = crate::io::policy::current()
+            .read(path, crate::io::policy::cap::GLTF, "a glTF file")
+            .map_err(|e| SceneError::Refused {
+                file: path.to_path_buf(),
+                what: "the file".into(),
+                problem: e,
+            })?;
         // The crate has panicked on malformed input before (GLTF.md); keep a panic inside
         // this file's load from taking the whole program down.
         match catch_unwind(AssertUnwindSafe(|| load_bytes(path, &bytes))) {
@@ -162,13 +164,13 @@ fn load_buffers(
                     .map_err(|r| invalid(path, (here.clone(), r)))?
                 {
                     Resource::Data(bytes, _) => bytes,
-                    Resource::File(file) => {
-                        std::fs::read(&file).map_err(|source| SceneError::Io {
+                    Resource::File(file) => crate::io::policy::current()
+                        .read_first(&file, buffer.length() as u64)
+                        .map_err(|e| SceneError::Refused {
                             file: path.to_path_buf(),
-                            what: format!("{here} '{}'", file.display()),
-                            source,
-                        })?
-                    }
+                            what: here.clone(),
+                            problem: e,
+                        })?,
                 }
             }
         };
@@ -322,7 +324,12 @@ impl<'a> Loader<'a> {
                         bytes: Arc::from(bytes),
                         mime_type: mime.or(mime_type.map(str::to_string)),
                     },
-                    Resource::File(file) => ImageSource::File(file),
+                    Resource::File(file) => {
+                        crate::io::policy::current()
+                            .check(&file)
+                            .map_err(|e| (here(), e.to_string()))?;
+                        ImageSource::File(file)
+                    }
                 }
             }
             gltf::image::Source::View { view, mime_type } => {

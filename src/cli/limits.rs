@@ -1,0 +1,118 @@
+//! What a render job asks for, checked before anything is allocated: the resource budget
+//! (frame size, samples, frames, threads, light samples), finite numbers, and outputs the path
+//! policy allows. Every refusal is a usage error (exit 2) naming the limit or the flag.
+
+use std::path::Path;
+
+use crate::budget::{check, Limit};
+use crate::io::policy;
+use super::render::RenderArgs;
+use crate::render::recipe::{CameraChoice, ExtraKind, Job};
+
+fn usage(msg: impl std::fmt::Display) -> u8 {
+    eprintln!("error: {msg}");
+    2
+}
+
+/// Checks `job` (with `time`, the `--time` flag) before it starts.
+pub(crate) fn check_job(job: &Job, time: Option<f32>) -> Result<(), u8> {
+    budget(job).map_err(usage)?;
+    numbers(job, time).map_err(usage)?;
+    outputs(job).map_err(usage)
+}
+
+fn budget(job: &Job) -> Result<(), String> {
+    let s = &job.settings;
+    if s.spp == 0 {
+        return Err("samples per pixel (--spp or `spp =`) must be at least 1".into());
+    }
+    let pixels = u64::from(s.width) * u64::from(s.height);
+    let size = format!("a {} x {} frame", s.width, s.height);
+    check(Limit::FramePixels, pixels, size).map_err(|e| e.to_string())?;
+    check(Limit::Spp, s.spp.into(), "--spp").map_err(|e| e.to_string())?;
+    if let Some(t) = s.threads {
+        check(Limit::Threads, t as u64, "--threads").map_err(|e| e.to_string())?;
+    }
+    if let Some((a, b)) = job.frames {
+        let n = (b as i128 - a as i128 + 1).clamp(0, u64::MAX as i128) as u64;
+        check(Limit::Frames, n, format!("frames {a}..{b}")).map_err(|e| e.to_string())?;
+    }
+    for l in &job.lights {
+        if let ExtraKind::Area { samples, .. } = l.kind {
+            let what = format!("light '{}' samples", l.name);
+            check(Limit::LightSamples, samples.into(), what).map_err(|e| e.to_string())?;
+        }
+    }
+    Ok(())
+}
+
+/// Numbers that must be finite (a NaN time indexes animation keys with garbage).
+fn numbers(job: &Job, time: Option<f32>) -> Result<(), String> {
+    if let Some(t) = time.filter(|t| !t.is_finite()) {
+        return Err(format!("--time must be a finite number of seconds, not {t}"));
+    }
+    if !job.fps.is_finite() || job.fps <= 0.0 {
+        return Err(format!("fps must be a positive number, not {}", job.fps));
+    }
+    if let Some((a, b)) = job.frames.filter(|(a, b)| a > b) {
+        return Err(format!("frames {a}..{b} run backwards; write A..B with A <= B"));
+    }
+    for t in &job.tracks {
+        if let Some((f, _)) = t.keys.iter().find(|(f, v)| !f.is_finite() || v.iter().any(|x| !x.is_finite())) {
+            return Err(format!("animate '{}': key at frame {f} is not a finite number", t.target));
+        }
+    }
+    if let CameraChoice::LookAt { fov, .. } = job.camera {
+        if !(fov.is_finite() && fov > 0.0 && fov < 180.0) {
+            return Err(format!("camera fov must be between 0 and 180 degrees, not {fov}"));
+        }
+    }
+    Ok(())
+}
+
+/// Outputs: the right extension, distinct files, `####` for several frames, and targets the
+/// policy may replace.
+fn outputs(job: &Job) -> Result<(), String> {
+    let several = job.frames.is_some_and(|(a, b)| a != b);
+    let named = [(&job.output, "png", "-o"), (&job.exr, "exr", "--exr")];
+    for (path, ext, flag) in named {
+        let Some(p) = path else { continue };
+        let got = p.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+        if got.as_deref() != Some(ext) {
+            return Err(format!(
+                "{flag} `{}`: the file name must end in .{ext}",
+                p.display()
+            ));
+        }
+        if several && !p.to_string_lossy().contains('#') {
+            return Err(format!(
+                "{flag} `{}`: several frames need `####` in the name (replaced by the frame number)",
+                p.display()
+            ));
+        }
+        if !several {
+            policy::check_output(p).map_err(|e| e.to_string())?;
+        }
+    }
+    if let (Some(png), Some(exr)) = (&job.output, &job.exr) {
+        if policy::same_file(png, exr) {
+            return Err(format!("-o and --exr name the same file `{}`", png.display()));
+        }
+    }
+    Ok(())
+}
+
+/// A recipe's own `output`/`exr` must stay under the recipe's folder, unless `-o`/`--exr`
+/// replace them.
+pub(crate) fn recipe_outputs(recipe: &Path, job: &Job, args: &RenderArgs) -> Result<(), u8> {
+    let own = [
+        (&job.output, args.output.is_none()),
+        (&job.exr, args.exr.is_none()),
+    ];
+    for (p, kept) in own {
+        if let (Some(p), true) = (p, kept) {
+            policy::output_within(recipe, p).map_err(usage)?;
+        }
+    }
+    Ok(())
+}

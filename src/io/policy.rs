@@ -1,0 +1,408 @@
+//! The one path policy every reader and writer goes through.
+//!
+//! Reading: a path named inside a file resolves against that file's folder, and (symlinks
+//! resolved first) must lie under one of the allowed roots: the root of each file given on the
+//! command line (the working directory when the file is inside it, else the file's own folder)
+//! and every `--allow-path` folder. Only regular files are opened — never a device, a FIFO or a
+//! folder — and every read stops at a size cap, so `/dev/zero` or a 100 GB file cannot eat the
+//! memory.
+//!
+//! Writing: only a regular file or a new name is replaced (never a device node, a folder, a
+//! symlink or a read-only file), and a path named by a file (a recipe's `output`) must stay under
+//! that file's folder.
+//!
+//! The roots are process-wide: the CLI installs them once ([`install`]); library users that
+//! install nothing read anywhere (still only regular files, still capped).
+
+use std::fs::File;
+use std::io::Read;
+use std::path::{Component, Path, PathBuf};
+use std::sync::RwLock;
+
+/// Why a path may not be read or written.
+#[derive(Debug, thiserror::Error)]
+pub enum PathError {
+    #[error("`{}` does not exist", path.display())]
+    Missing { path: PathBuf },
+    #[error(
+        "`{}` is outside the folders this job may read; pass `--allow-path {}` to allow it",
+        path.display(),
+        dir.display()
+    )]
+    Outside { path: PathBuf, dir: PathBuf },
+    #[error(
+        "`{}` is outside `{}`, the folder of the file that names it; give the output with -o",
+        path.display(),
+        dir.display()
+    )]
+    OutputOutside { path: PathBuf, dir: PathBuf },
+    #[error("`{}` is not a regular file (it is {kind})", path.display())]
+    NotRegular { path: PathBuf, kind: &'static str },
+    #[error("`{}` is read-only; it is not replaced", path.display())]
+    ReadOnly { path: PathBuf },
+    #[error(
+        "`{}` has {size} bytes, over the limit of {cap} bytes for {what}; pass --no-limits if you mean it",
+        path.display()
+    )]
+    TooLarge {
+        path: PathBuf,
+        size: u64,
+        cap: u64,
+        what: &'static str,
+    },
+    #[error("cannot read `{}`: {source}", path.display())]
+    Read {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+}
+
+/// Byte caps of the files read (each also bounded by the budget's `file_bytes`).
+pub mod cap {
+    /// `.shade` files, presets, JSON graphs, recipes.
+    pub const TEXT: u64 = 16 << 20;
+    /// PNG, JPEG and OpenEXR images.
+    pub const IMAGE: u64 = 512 << 20;
+    /// `.gltf` and `.glb` files (buffers are capped by their declared `byteLength`).
+    pub const GLTF: u64 = 1 << 30;
+}
+
+/// The folders reads may come from. Empty means anywhere.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Policy {
+    roots: Vec<PathBuf>,
+}
+
+static CURRENT: RwLock<Option<Policy>> = RwLock::new(None);
+
+/// Makes `policy` the one every reader of this process checks.
+pub fn install(policy: Policy) {
+    *CURRENT.write().unwrap_or_else(|e| e.into_inner()) = Some(policy);
+}
+
+/// The installed policy (anywhere, if none was installed).
+pub fn current() -> Policy {
+    CURRENT
+        .read()
+        .unwrap_or_else(|e| e.into_inner())
+        .clone()
+        .unwrap_or_default()
+}
+
+/// The root a file given on the command line opens: the working directory when the file is
+/// inside it (so a project's files may name each other), else the file's own folder.
+pub fn root_of(file: &Path) -> PathBuf {
+    let dir = canonical_or_absolute(&if file.is_dir() {
+        file.to_path_buf()
+    } else {
+        folder(file)
+    });
+    match std::env::current_dir().map(|d| canonical_or_absolute(&d)) {
+        Ok(cwd) if dir.starts_with(&cwd) => cwd,
+        _ => dir,
+    }
+}
+
+/// The folder of `file` (`.` for a bare name).
+pub fn folder(file: &Path) -> PathBuf {
+    match file.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    }
+}
+
+/// `name` as named inside `file`: relative names start at `file`'s folder.
+pub fn resolve(file: &Path, name: &Path) -> PathBuf {
+    folder(file).join(name)
+}
+
+fn canonical_or_absolute(p: &Path) -> PathBuf {
+    std::fs::canonicalize(p)
+        .or_else(|_| std::path::absolute(p))
+        .unwrap_or_else(|_| p.to_path_buf())
+}
+
+impl Policy {
+    /// Reads anywhere (still only regular files, still capped).
+    pub fn anywhere() -> Policy {
+        Policy::default()
+    }
+
+    /// Reads only under `roots` (resolved to their canonical form).
+    pub fn within(roots: impl IntoIterator<Item = PathBuf>) -> Policy {
+        let mut out = Policy::default();
+        for r in roots {
+            out.add_root(&r);
+        }
+        out
+    }
+
+    /// Allows `dir` too.
+    pub fn add_root(&mut self, dir: &Path) {
+        let r = canonical_or_absolute(dir);
+        if !self.roots.contains(&r) {
+            self.roots.push(r);
+        }
+    }
+
+    pub fn roots(&self) -> &[PathBuf] {
+        &self.roots
+    }
+
+    /// The canonical path of `path` if it is a regular file inside the roots.
+    pub fn check(&self, path: &Path) -> Result<PathBuf, PathError> {
+        let full = std::fs::canonicalize(path).map_err(|e| match e.kind() {
+            std::io::ErrorKind::NotFound => PathError::Missing {
+                path: path.to_path_buf(),
+            },
+            _ => PathError::Read {
+                path: path.to_path_buf(),
+                source: e,
+            },
+        })?;
+        if !self.roots.is_empty() && !self.roots.iter().any(|r| full.starts_with(r)) {
+            return Err(PathError::Outside {
+                path: path.to_path_buf(),
+                dir: folder(&full),
+            });
+        }
+        let meta = std::fs::metadata(&full).map_err(|source| PathError::Read {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        if !meta.is_file() {
+            return Err(PathError::NotRegular {
+                path: path.to_path_buf(),
+                kind: kind_of(&meta.file_type()),
+            });
+        }
+        Ok(full)
+    }
+
+    /// The bytes of `path` (checked as by [`Policy::check`]), refused above `cap` bytes.
+    pub fn read(&self, path: &Path, cap: u64, what: &'static str) -> Result<Vec<u8>, PathError> {
+        let full = self.check(path)?;
+        read_capped(path, &full, cap, what)
+    }
+
+    /// The first `len` bytes of `path` (fewer if it is shorter): for glTF buffers, whose
+    /// declared `byteLength` is the cap (itself bounded by the budget's file size).
+    pub fn read_first(&self, path: &Path, len: u64) -> Result<Vec<u8>, PathError> {
+        let full = self.check(path)?;
+        let len = len.min(crate::budget::current().file_bytes);
+        let err = |source| PathError::Read {
+            path: path.to_path_buf(),
+            source,
+        };
+        let file = File::open(&full).map_err(err)?;
+        let mut bytes = Vec::new();
+        file.take(len).read_to_end(&mut bytes).map_err(err)?;
+        Ok(bytes)
+    }
+
+    /// [`Policy::read`] as UTF-8 text (a bad byte is an I/O error of kind `InvalidData`).
+    pub fn read_text(&self, path: &Path, what: &'static str) -> Result<String, PathError> {
+        let bytes = self.read(path, cap::TEXT, what)?;
+        String::from_utf8(bytes).map_err(|e| PathError::Read {
+            path: path.to_path_buf(),
+            source: std::io::Error::new(std::io::ErrorKind::InvalidData, e.utf8_error()),
+        })
+    }
+}
+
+/// Reads `full` (already checked), refusing more than `cap` bytes even if it grows meanwhile.
+fn read_capped(
+    path: &Path,
+    full: &Path,
+    cap: u64,
+    what: &'static str,
+) -> Result<Vec<u8>, PathError> {
+    let cap = cap.min(crate::budget::current().file_bytes);
+    let err = |source| PathError::Read {
+        path: path.to_path_buf(),
+        source,
+    };
+    let file = File::open(full).map_err(err)?;
+    let meta = file.metadata().map_err(err)?;
+    if !meta.is_file() {
+        return Err(PathError::NotRegular {
+            path: path.to_path_buf(),
+            kind: kind_of(&meta.file_type()),
+        });
+    }
+    let too_large = |size| PathError::TooLarge {
+        path: path.to_path_buf(),
+        size,
+        cap,
+        what,
+    };
+    if meta.len() > cap {
+        return Err(too_large(meta.len()));
+    }
+    let mut bytes = Vec::with_capacity(meta.len() as usize);
+    file.take(cap.saturating_add(1))
+        .read_to_end(&mut bytes)
+        .map_err(err)?;
+    if bytes.len() as u64 > cap {
+        return Err(too_large(bytes.len() as u64));
+    }
+    Ok(bytes)
+}
+
+fn kind_of(t: &std::fs::FileType) -> &'static str {
+    use std::os::unix::fs::FileTypeExt;
+    if t.is_dir() {
+        "a folder"
+    } else if t.is_char_device() || t.is_block_device() {
+        "a device"
+    } else if t.is_fifo() {
+        "a pipe"
+    } else if t.is_socket() {
+        "a socket"
+    } else {
+        "not a file"
+    }
+}
+
+/// `Ok` if writing `path` would replace only a regular, writable file or create a new name.
+pub fn check_output(path: &Path) -> Result<(), PathError> {
+    let meta = match std::fs::symlink_metadata(path) {
+        Ok(m) => m,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
+        Err(source) => {
+            return Err(PathError::Read {
+                path: path.to_path_buf(),
+                source,
+            })
+        }
+    };
+    let t = meta.file_type();
+    if t.is_symlink() {
+        return Err(PathError::NotRegular {
+            path: path.to_path_buf(),
+            kind: "a symbolic link",
+        });
+    }
+    if !t.is_file() {
+        return Err(PathError::NotRegular {
+            path: path.to_path_buf(),
+            kind: kind_of(&t),
+        });
+    }
+    if meta.permissions().readonly() {
+        return Err(PathError::ReadOnly {
+            path: path.to_path_buf(),
+        });
+    }
+    Ok(())
+}
+
+/// `Ok` if `joined` (an output named inside `file`, already joined to its folder) stays under
+/// `file`'s folder.
+pub fn output_within(file: &Path, joined: &Path) -> Result<(), PathError> {
+    let dir = folder(file);
+    let lexical = |p: &Path| {
+        let mut out = PathBuf::new();
+        for c in std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf()).components() {
+            match c {
+                Component::ParentDir => {
+                    out.pop();
+                }
+                Component::CurDir => {}
+                other => out.push(other),
+            }
+        }
+        out
+    };
+    let (base, target) = (lexical(&dir), lexical(joined));
+    // A folder on the way that is a symlink may lead out: compare canonical parents too.
+    let parent = target.parent().map(canonical_or_absolute);
+    let base_real = canonical_or_absolute(&base);
+    if !target.starts_with(&base) || parent.is_some_and(|p| !p.starts_with(&base_real)) {
+        return Err(PathError::OutputOutside {
+            path: joined.to_path_buf(),
+            dir,
+        });
+    }
+    Ok(())
+}
+
+/// Whether `a` and `b` name the same file (existing or not).
+pub fn same_file(a: &Path, b: &Path) -> bool {
+    let norm = |p: &Path| {
+        let parent = canonical_or_absolute(&folder(p));
+        parent.join(p.file_name().unwrap_or_default())
+    };
+    norm(a) == norm(b)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reads_inside_the_roots_and_refuses_outside() {
+        let dir = tempfile::tempdir().unwrap();
+        let (inside, outside) = (dir.path().join("in"), dir.path().join("out"));
+        std::fs::create_dir_all(&inside).unwrap();
+        std::fs::create_dir_all(&outside).unwrap();
+        std::fs::write(inside.join("a.txt"), "abc").unwrap();
+        std::fs::write(outside.join("b.txt"), "secret").unwrap();
+        let p = Policy::within([inside.clone()]);
+        assert_eq!(p.read(&inside.join("a.txt"), 10, "x").unwrap(), b"abc");
+        let e = p.read(&inside.join("../out/b.txt"), 10, "x").unwrap_err();
+        assert!(matches!(e, PathError::Outside { .. }), "{e}");
+        // A symlink inside pointing out is resolved before the check.
+        std::os::unix::fs::symlink(outside.join("b.txt"), inside.join("link.txt")).unwrap();
+        let e = p.read(&inside.join("link.txt"), 10, "x").unwrap_err();
+        assert!(matches!(e, PathError::Outside { .. }), "{e}");
+    }
+
+    #[test]
+    fn refuses_devices_folders_and_files_over_the_cap() {
+        let p = Policy::anywhere();
+        let e = p.read(Path::new("/dev/zero"), 10, "x").unwrap_err();
+        assert_eq!(e.to_string(), "`/dev/zero` is not a regular file (it is a device)");
+        let dir = tempfile::tempdir().unwrap();
+        let e = p.read(dir.path(), 10, "x").unwrap_err();
+        assert!(matches!(e, PathError::NotRegular { kind: "a folder", .. }));
+        let f = dir.path().join("big");
+        std::fs::write(&f, [0u8; 11]).unwrap();
+        let e = p.read(&f, 10, "a test").unwrap_err();
+        assert!(
+            e.to_string().ends_with(
+                "has 11 bytes, over the limit of 10 bytes for a test; pass --no-limits if you mean it"
+            ),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn outputs_named_by_a_file_stay_in_its_folder() {
+        let dir = tempfile::tempdir().unwrap();
+        let recipe = dir.path().join("r.toml");
+        let at = |name: &str| output_within(&recipe, &dir.path().join(name));
+        assert!(at("a/../b.png").is_ok());
+        assert!(at("b.png").is_ok());
+        for bad in ["../x.png", "/tmp/x.png", "a/../../x.png"] {
+            let e = at(bad).unwrap_err();
+            assert!(matches!(e, PathError::OutputOutside { .. }), "{bad}: {e}");
+        }
+    }
+
+    #[test]
+    fn only_regular_writable_files_are_replaced() {
+        let dir = tempfile::tempdir().unwrap();
+        assert!(check_output(&dir.path().join("new.png")).is_ok());
+        assert!(check_output(Path::new("/dev/null")).is_err());
+        let ro = dir.path().join("ro.png");
+        std::fs::write(&ro, "x").unwrap();
+        let mut perm = std::fs::metadata(&ro).unwrap().permissions();
+        perm.set_readonly(true);
+        std::fs::set_permissions(&ro, perm).unwrap();
+        assert!(matches!(check_output(&ro), Err(PathError::ReadOnly { .. })));
+        std::os::unix::fs::symlink(&ro, dir.path().join("l.png")).unwrap();
+        assert!(check_output(&dir.path().join("l.png")).is_err());
+        assert!(same_file(&dir.path().join("x.png"), &dir.path().join("./x.png")));
+    }
+}
