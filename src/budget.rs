@@ -6,6 +6,7 @@
 //! that must check it — texture decoding, procedural shapes, glTF buffers — sit deep below the
 //! command that knows the flags.
 
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::RwLock;
 
 /// One limit of the budget.
@@ -120,6 +121,15 @@ pub struct OverBudget {
 
 static CURRENT: RwLock<Limits> = RwLock::new(Limits::DEFAULT);
 
+/// Whether a check has failed in this process, so the CLI can exit 2 (over budget) even when
+/// the refusal reached it as an ordinary input error (a texture inside a graph).
+static EXCEEDED: AtomicBool = AtomicBool::new(false);
+
+/// Whether any [`check`] of this process failed.
+pub fn exceeded() -> bool {
+    EXCEEDED.load(Ordering::Relaxed)
+}
+
 /// Makes `limits` the budget of this process.
 pub fn install(limits: Limits) {
     *CURRENT.write().unwrap_or_else(|e| e.into_inner()) = limits;
@@ -136,6 +146,7 @@ pub fn check(limit: Limit, value: u64, what: impl Into<String>) -> Result<(), Ov
     if value <= max {
         Ok(())
     } else {
+        EXCEEDED.store(true, Ordering::Relaxed);
         Err(OverBudget {
             limit,
             what: what.into(),

@@ -73,6 +73,11 @@ fn numbers(job: &Job, time: Option<f32>) -> Result<(), String> {
 /// Outputs: the right extension, distinct files, `####` for several frames, and targets the
 /// policy may replace.
 fn outputs(job: &Job) -> Result<(), String> {
+    if let (Some(png), Some(exr)) = (&job.output, &job.exr) {
+        if policy::same_file(png, exr) {
+            return Err(format!("-o and --exr name the same file `{}`", png.display()));
+        }
+    }
     let several = job.frames.is_some_and(|(a, b)| a != b);
     let named = [(&job.output, "png", "-o"), (&job.exr, "exr", "--exr")];
     for (path, ext, flag) in named {
@@ -92,11 +97,6 @@ fn outputs(job: &Job) -> Result<(), String> {
         }
         if !several {
             policy::check_output(p).map_err(|e| e.to_string())?;
-        }
-    }
-    if let (Some(png), Some(exr)) = (&job.output, &job.exr) {
-        if policy::same_file(png, exr) {
-            return Err(format!("-o and --exr name the same file `{}`", png.display()));
         }
     }
     Ok(())

@@ -160,7 +160,10 @@ pub fn main() -> ExitCode {
         crate::budget::install(crate::budget::Limits::NONE);
     }
     crate::io::policy::install(policy_of(&cli.command));
-    let code = run(cli.command);
+    let mut code = run(cli.command);
+    if code == 1 && crate::budget::exceeded() {
+        code = 2;
+    }
     drop(pipes);
     ExitCode::from(code)
 }

@@ -421,6 +421,9 @@ mod tests {
         let folder = dir.path().join("folder.png");
         std::fs::create_dir(&folder).unwrap();
         let err = Texture::load(&folder, ColorSpace::Auto).unwrap_err();
-        assert!(matches!(err, TextureError::Read { .. }), "{err}");
+        assert_eq!(
+            err.to_string(),
+            format!("`{}` is not a regular file (it is a folder)", folder.display())
+        );
     }
 }

@@ -1,0 +1,119 @@
+//! The fuzz targets' bodies, shared by the cargo-fuzz binaries (`fuzz/fuzz_targets/*.rs`) and
+//! the stable corpus replay in `tests/fuzz_replay.rs`. Each takes arbitrary bytes and must
+//! return without panicking, whatever they hold; errors are fine.
+
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+
+use shadetree::budget::{self, Limits};
+use shadetree::graph::{self, preset::Preset, CompileOptions, Library};
+use shadetree::lang::diag;
+use shadetree::types::Type;
+
+/// Every target by name, for the replay driver.
+pub const TARGETS: &[(&str, fn(&[u8]))] = &[
+    ("shade", shade),
+    ("preset", preset),
+    ("json", json),
+    ("recipe", recipe),
+    ("gltf", gltf),
+];
+
+/// Small limits so one input cannot take seconds or gigabytes (a real job would be refused
+/// the same way, only at larger sizes), and a scratch folder for targets that need a file.
+fn setup() -> &'static Path {
+    static DIR: OnceLock<PathBuf> = OnceLock::new();
+    DIR.get_or_init(|| {
+        budget::install(Limits {
+            frame_pixels: 64 * 64,
+            spp: 16,
+            light_samples: 16,
+            frames: 4,
+            threads: 4,
+            triangles: 20_000,
+            texture_pixels: 256 * 256,
+            file_bytes: 1 << 20,
+        });
+        let dir = std::env::temp_dir().join(format!("shadetree-fuzz-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("scratch folder");
+        shadetree::io::policy::install(shadetree::io::Policy::within([dir.clone()]));
+        dir
+    })
+}
+
+/// Writes `data` to a scratch file of this thread named `name`.
+fn scratch(name: &str, data: &[u8]) -> PathBuf {
+    let dir = setup();
+    let p = dir.join(format!("{:?}-{name}", std::thread::current().id()).replace(['(', ')'], ""));
+    std::fs::write(&p, data).expect("scratch file");
+    p
+}
+
+/// `.shade` front end: parse, check, build every shader, compile it, render every diagnostic.
+pub fn shade(data: &[u8]) {
+    setup();
+    let text = String::from_utf8_lossy(data).into_owned();
+    let mut lib = Library::default();
+    let path = PathBuf::from("fuzz.shade");
+    lib.sources.add(path.clone(), text);
+    let (file, mut diags) = lib.load(&path);
+    if let Some(file) = file {
+        diags.extend(lib.validate(file));
+        let names: Vec<String> = lib.shaders(file).map(|s| s.name.name.clone()).collect();
+        for name in names.iter().take(8) {
+            let (g, d) = graph::build_shader(&lib, file, name);
+            let built = !d.has_errors();
+            diags.extend(d);
+            if built {
+                if let Err(d) = graph::compile(&g, &CompileOptions::default()) {
+                    diags.extend(d);
+                }
+            }
+        }
+    }
+    let _ = diag::render_all(&diags, &lib.sources);
+}
+
+/// Presets: the TOML schema and the typed parameter values.
+pub fn preset(data: &[u8]) {
+    setup();
+    let Ok(text) = std::str::from_utf8(data) else {
+        return;
+    };
+    let Ok(p) = toml::from_str::<Preset>(text) else {
+        return;
+    };
+    for ty in [None, Some(Type::Float), Some(Type::Color), Some(Type::Vec3), Some(Type::Int)] {
+        let _ = p.values(|_| ty);
+    }
+}
+
+/// JSON graphs: read, then compile what reads.
+pub fn json(data: &[u8]) {
+    setup();
+    let Ok(text) = std::str::from_utf8(data) else {
+        return;
+    };
+    if let Ok(g) = graph::json::from_json(text) {
+        let _ = graph::compile(&g, &CompileOptions::default());
+    }
+}
+
+/// Recipes: everything `from_recipe` does (shapes, lights, cameras, tracks, graphs).
+pub fn recipe(data: &[u8]) {
+    let p = scratch("r.toml", data);
+    let env = shadetree::nodes::BuildEnv::allowing([setup().to_path_buf()]);
+    let _ = shadetree::render::recipe::Job::from_recipe(&p, &env);
+}
+
+/// glTF loading (JSON or GLB), then the scene at two times (animation sampling).
+pub fn gltf(data: &[u8]) {
+    let name = if data.starts_with(b"glTF") { "s.glb" } else { "s.gltf" };
+    let p = scratch(name, data);
+    if let Ok(scene) = shadetree::scene::Scene::load(&p) {
+        let _ = scene.frame(0.0);
+        let _ = scene.frame(0.75);
+    }
+}

@@ -1,0 +1,444 @@
+//! Hostile and careless input, one test per class: each runs the real binary under a memory
+//! cap in a job folder beside an `outside` folder, and asserts the exit code, the message,
+//! that nothing outside was touched and that no output was left behind.
+
+#[path = "support/limits.rs"]
+mod limits;
+
+use limits::{run_capped, snapshot};
+use std::path::{Path, PathBuf};
+
+/// A job folder (`job/`, the working directory) and a folder beside it (`outside/`) holding a
+/// secret, a texture and a `.shade` library.
+struct Sandbox {
+    _dir: tempfile::TempDir,
+    job: PathBuf,
+    outside: PathBuf,
+}
+
+const SECRET: &str = "shader leaked() { out float x = 1 } // TOP SECRET LINE\n";
+
+fn sandbox() -> Sandbox {
+    let dir = tempfile::tempdir().unwrap();
+    let job = dir.path().join("job");
+    let outside = dir.path().join("outside");
+    std::fs::create_dir_all(&job).unwrap();
+    std::fs::create_dir_all(&outside).unwrap();
+    std::fs::write(outside.join("lib.shade"), SECRET).unwrap();
+    std::fs::write(outside.join("secret.txt"), "TOP SECRET LINE\n").unwrap();
+    std::fs::write(outside.join("victim.png"), "precious").unwrap();
+    write_png(&outside.join("tex.png"), 2, 2);
+    Sandbox {
+        _dir: dir,
+        job,
+        outside,
+    }
+}
+
+impl Sandbox {
+    fn write(&self, name: &str, text: &str) -> PathBuf {
+        let p = self.job.join(name);
+        std::fs::write(&p, text).unwrap();
+        p
+    }
+
+    /// Runs shadetree in the job folder; checks nothing outside changed. Returns (code, stderr).
+    fn run(&self, args: &[&str]) -> (i32, String) {
+        let before = snapshot(&self.outside);
+        let out = run_capped(&self.job, args);
+        assert_eq!(snapshot(&self.outside), before, "outside was touched");
+        let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+        assert!(!stderr.contains("panicked"), "{stderr}");
+        (out.status.code().unwrap_or(-1), stderr)
+    }
+
+    /// The job folder holds exactly these names.
+    fn job_holds(&self, names: &[&str]) {
+        let mut got: Vec<String> = snapshot(&self.job).into_iter().map(|(n, _)| n).collect();
+        got.sort();
+        let mut want: Vec<String> = names.iter().map(|s| s.to_string()).collect();
+        want.sort();
+        assert_eq!(got, want, "files in the job folder");
+    }
+}
+
+/// A tiny valid recipe (8 x 8, 1 spp, one box) with `extra` appended.
+fn recipe(extra: &str) -> String {
+    format!(
+        "width = 8\nheight = 8\nspp = 1\n{extra}\n[[object]]\nshape = \"box\"\n\
+         [camera]\nposition = [0, 0, 5]\nlook_at = [0, 0, 0]\n"
+    )
+}
+
+/// A PNG file: signature, IHDR of `w x h` 8-bit grey, one IDAT of 1x1's worth, IEND.
+fn png_bytes(w: u32, h: u32, idat: &[u8]) -> Vec<u8> {
+    fn crc(data: &[u8]) -> u32 {
+        let mut c = 0xffff_ffffu32;
+        for &b in data {
+            c ^= b as u32;
+            for _ in 0..8 {
+                c = if c & 1 != 0 { 0xedb8_8320 ^ (c >> 1) } else { c >> 1 };
+            }
+        }
+        !c
+    }
+    fn chunk(out: &mut Vec<u8>, kind: &[u8; 4], data: &[u8]) {
+        out.extend((data.len() as u32).to_be_bytes());
+        let mut body = kind.to_vec();
+        body.extend(data);
+        out.extend(&body);
+        out.extend(crc(&body).to_be_bytes());
+    }
+    let mut out = b"\x89PNG\r\n\x1a\n".to_vec();
+    let mut ihdr = Vec::new();
+    ihdr.extend(w.to_be_bytes());
+    ihdr.extend(h.to_be_bytes());
+    ihdr.extend([8, 0, 0, 0, 0]);
+    chunk(&mut out, b"IHDR", &ihdr);
+    chunk(&mut out, b"IDAT", idat);
+    chunk(&mut out, b"IEND", &[]);
+    out
+}
+
+/// A real 8-bit grey PNG through the zlib stored-block format (no compression needed).
+fn write_png(path: &Path, w: u32, h: u32) {
+    let mut raw = Vec::new();
+    for _ in 0..h {
+        raw.push(0u8);
+        raw.extend(std::iter::repeat_n(128u8, w as usize));
+    }
+    let mut z = vec![0x78, 0x01, 1];
+    z.extend((raw.len() as u16).to_le_bytes());
+    z.extend((!(raw.len() as u16)).to_le_bytes());
+    z.extend(&raw);
+    let (mut a, mut b) = (1u32, 0u32);
+    for &x in &raw {
+        a = (a + x as u32) % 65521;
+        b = (b + a) % 65521;
+    }
+    z.extend(((b << 16) | a).to_be_bytes());
+    std::fs::write(path, png_bytes(w, h, &z)).unwrap();
+}
+
+// ---- outside reads ------------------------------------------------------------------------
+
+#[test]
+fn an_import_outside_the_job_is_refused_and_never_quoted() {
+    let s = sandbox();
+    s.write(
+        "a.shade",
+        "import \"../outside/lib.shade\"\nshader a() { out float x = 1 }\n",
+    );
+    let (code, err) = s.run(&["check", "a.shade"]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("error[E0301]"), "{err}");
+    assert!(
+        err.contains("is outside the folders this job may read; pass `--allow-path"),
+        "{err}"
+    );
+    assert!(!err.contains("TOP SECRET"), "{err}");
+    s.job_holds(&["a.shade"]);
+}
+
+#[test]
+fn a_texture_outside_the_job_is_refused_by_check_and_test() {
+    let s = sandbox();
+    s.write(
+        "t.shade",
+        "shader t() { out color Ci = image(\"../outside/tex.png\").outColor }\n\
+         test \"grey\" { expect t.Ci == rgb(0.2, 0.2, 0.2) within 1 }\n",
+    );
+    for cmd in ["check", "test"] {
+        let (code, err) = s.run(&[cmd, "t.shade"]);
+        assert_eq!(code, 1, "{cmd}: {err}");
+        assert!(
+            err.contains("texture `") && err.contains("is outside the folders this graph may read"),
+            "{cmd}: {err}"
+        );
+    }
+    // --allow-path lifts it.
+    let dir = s.outside.display().to_string();
+    let (code, err) = s.run(&["check", "t.shade", "--allow-path", &dir]);
+    assert_eq!(code, 0, "{err}");
+}
+
+#[test]
+fn gltf_buffer_uris_leaving_the_folder_are_refused() {
+    let s = sandbox();
+    std::fs::write(s.outside.join("b.bin"), [0u8; 36]).unwrap();
+    for uri in ["../outside/b.bin", "%2e%2e/outside/b.bin", "/etc/passwd"] {
+        let gltf = format!(
+            r#"{{"asset":{{"version":"2.0"}},"buffers":[{{"uri":"{uri}","byteLength":36}}]}}"#
+        );
+        s.write("s.gltf", &gltf);
+        let (code, err) = s.run(&["render", "s.gltf", "-o", "out.png"]);
+        assert_eq!(code, 1, "{uri}: {err}");
+        assert!(
+            err.contains("cannot read buffer 0: ") && err.contains("is outside the folders"),
+            "{uri}: {err}"
+        );
+        s.job_holds(&["s.gltf"]);
+    }
+}
+
+#[test]
+fn a_recipe_gltf_or_height_field_outside_is_refused() {
+    let s = sandbox();
+    s.write("r.toml", &recipe("gltf = \"../outside/scene.gltf\"\noutput = \"o.png\""));
+    std::fs::write(s.outside.join("scene.gltf"), r#"{"asset":{"version":"2.0"}}"#).unwrap();
+    let (code, err) = s.run(&["render", "r.toml"]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("is outside the folders this job may read"), "{err}");
+    let hf = "output = \"o.png\"\n[[object]]\nshape = \"heightfield\"\nimage = \"../outside/tex.png\"";
+    s.write("r.toml", &recipe(hf));
+    let (code, err) = s.run(&["render", "r.toml"]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("is outside the folders this job may read"), "{err}");
+    s.job_holds(&["r.toml"]);
+}
+
+// ---- outside writes and device outputs ----------------------------------------------------
+
+#[test]
+fn a_recipe_output_outside_its_folder_is_refused_unless_o_overrides() {
+    let s = sandbox();
+    for out in ["../outside/victim.png", "/tmp/../OUTSIDE-shadetree.png"] {
+        s.write("r.toml", &recipe(&format!("output = \"{out}\"")));
+        let (code, err) = s.run(&["render", "r.toml"]);
+        assert_eq!(code, 2, "{err}");
+        assert!(
+            err.contains("the folder of the file that names it; give the output with -o"),
+            "{err}"
+        );
+        s.job_holds(&["r.toml"]);
+    }
+    assert!(!Path::new("/tmp/OUTSIDE-shadetree.png").exists());
+    let (code, err) = s.run(&["render", "r.toml", "-o", "mine.png", "--quiet"]);
+    assert_eq!(code, 0, "{err}");
+    s.job_holds(&["r.toml", "mine.png"]);
+}
+
+#[test]
+fn outputs_onto_a_pipe_a_symlink_or_a_read_only_file_are_refused() {
+    let s = sandbox();
+    s.write("r.toml", &recipe(""));
+    let fifo = s.job.join("fifo.png");
+    let c = std::ffi::CString::new(fifo.to_str().unwrap()).unwrap();
+    assert_eq!(unsafe { libc::mkfifo(c.as_ptr(), 0o644) }, 0);
+    std::os::unix::fs::symlink(s.outside.join("victim.png"), s.job.join("link.png")).unwrap();
+    let ro = s.write("ro.png", "keep me");
+    let mut perm = std::fs::metadata(&ro).unwrap().permissions();
+    perm.set_readonly(true);
+    std::fs::set_permissions(&ro, perm).unwrap();
+    let cases = [
+        ("fifo.png", "is not a regular file (it is a pipe)"),
+        ("link.png", "is not a regular file (it is a symbolic link)"),
+        ("ro.png", "is read-only; it is not replaced"),
+    ];
+    for (target, message) in cases {
+        let (code, err) = s.run(&["render", "r.toml", "-o", target]);
+        assert_eq!(code, 2, "{target}: {err}");
+        assert!(err.contains(message), "{target}: {err}");
+    }
+    assert_eq!(std::fs::read_to_string(&ro).unwrap(), "keep me");
+    s.job_holds(&["r.toml", "fifo.png", "link.png", "ro.png"]);
+}
+
+#[test]
+fn png_and_exr_onto_one_file_several_frames_onto_one_name_and_wrong_extensions() {
+    let s = sandbox();
+    s.write("r.toml", &recipe(""));
+    let cases: [(&[&str], &str); 4] = [
+        (&["-o", "a.png", "--exr", "./a.png"], "-o and --exr name the same file"),
+        (&["-o", "same.png", "--frames", "1..3"], "several frames need `####` in the name"),
+        (&["-o", "a.exr"], "-o `a.exr`: the file name must end in .png"),
+        (&["--exr", "a.png"], "--exr `a.png`: the file name must end in .exr"),
+    ];
+    for (flags, message) in cases {
+        let mut args = vec!["render", "r.toml"];
+        args.extend(flags);
+        let (code, err) = s.run(&args);
+        assert_eq!(code, 2, "{flags:?}: {err}");
+        assert!(err.contains(message), "{flags:?}: {err}");
+    }
+    s.job_holds(&["r.toml"]);
+}
+
+// ---- device inputs ------------------------------------------------------------------------
+
+#[test]
+fn devices_are_never_read() {
+    let s = sandbox();
+    s.write("imp.shade", "import \"/dev/zero\"\nshader a() { out float x = 1 }\n");
+    s.write("p.toml", "graph = \"/dev/zero\"\n");
+    s.write(
+        "s.gltf",
+        r#"{"asset":{"version":"2.0"},"buffers":[{"uri":"/dev/zero","byteLength":4}]}"#,
+    );
+    let cases: [(&[&str], &str); 3] = [
+        (&["check", "imp.shade"], "`/dev/zero` is not a regular file (it is a device)"),
+        (&["eval", "p.toml"], "`/dev/zero` is not a regular file (it is a device)"),
+        (&["render", "s.gltf", "-o", "o.png"], "`/dev/zero` is not a regular file (it is a device)"),
+    ];
+    for (args, message) in cases {
+        let mut args = args.to_vec();
+        args.extend(["--allow-path", "/dev"]);
+        let (code, err) = s.run(&args);
+        assert_eq!(code, 1, "{args:?}: {err}");
+        assert!(err.contains(message), "{args:?}: {err}");
+    }
+    s.job_holds(&["imp.shade", "p.toml", "s.gltf"]);
+}
+
+// ---- memory bombs -------------------------------------------------------------------------
+
+#[test]
+fn a_decompression_bomb_is_refused_from_its_header() {
+    let s = sandbox();
+    // 16000 x 16000 declared; the pixels are never decoded.
+    std::fs::write(s.job.join("bomb.png"), png_bytes(16000, 16000, &[0x78, 0x01])).unwrap();
+    s.write(
+        "b.shade",
+        "shader b() { out color Ci = image(\"bomb.png\").outColor }\n",
+    );
+    let (code, err) = s.run(&["check", "b.shade"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("(16000 x 16000): 256000000 is over the limit of 67108864 pixels of one image; pass --no-limits"),
+        "{err}"
+    );
+    s.job_holds(&["bomb.png", "b.shade"]);
+}
+
+#[test]
+fn huge_procedural_shapes_are_refused_before_they_are_built() {
+    let s = sandbox();
+    let shapes = [
+        ("shape = \"plane\"\nsubdivisions = 4294967295", "a plane of"),
+        ("shape = \"sphere\"\nsegments = 100000\nrings = 100000", "a sphere of 20000000000 triangles"),
+        (
+            "shape = \"lathe\"\nsegments = 4294967295\nprofile = [[0, 0], [1, 1]]",
+            "a lathe of 8589934590 triangles",
+        ),
+    ];
+    for (shape, message) in shapes {
+        s.write("r.toml", &recipe(&format!("output = \"o.png\"\n[[object]]\n{shape}")));
+        let (code, err) = s.run(&["render", "r.toml"]);
+        assert_eq!(code, 2, "{shape}: {err}");
+        assert!(err.contains(message), "{shape}: {err}");
+        assert!(err.contains("triangles of one procedural shape; pass --no-limits"), "{err}");
+        s.job_holds(&["r.toml"]);
+    }
+}
+
+// ---- non-finite numbers -------------------------------------------------------------------
+
+#[test]
+fn nan_time_fps_and_fov_are_refused() {
+    let s = sandbox();
+    s.write("r.toml", &recipe(""));
+    let (code, err) = s.run(&["render", "r.toml", "-o", "o.png", "--time", "NaN"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("--time must be a finite number of seconds, not NaN"), "{err}");
+    for (extra, message) in [
+        ("[animation]\nfps = nan", "fps must be a positive number, not NaN"),
+        ("[animation]\nfps = 0.0", "fps must be a positive number, not 0"),
+        ("[animation]\nframes = [5, 1]", "frames 5..1 run backwards"),
+    ] {
+        s.write("r.toml", &recipe(extra));
+        let (code, err) = s.run(&["render", "r.toml", "-o", "o####.png"]);
+        assert_eq!(code, 2, "{extra}: {err}");
+        assert!(err.contains(message), "{extra}: {err}");
+    }
+    let fov = "width = 8\nheight = 8\n[[object]]\nshape = \"box\"\n[camera]\nposition = [0, 0, 5]\nfov = nan\n";
+    s.write("r.toml", fov);
+    let (code, err) = s.run(&["render", "r.toml", "-o", "o.png"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("camera fov must be between 0 and 180 degrees, not NaN"), "{err}");
+    s.job_holds(&["r.toml"]);
+}
+
+// ---- closed pipe --------------------------------------------------------------------------
+
+#[test]
+fn a_closed_stderr_pipe_ends_quietly_with_the_errors_exit_code() {
+    let s = sandbox();
+    let many: String = (0..2000).map(|i| format!("let x{i} = nope{i}\n")).collect();
+    s.write("bad.shade", &format!("shader b() {{\n{many} out float x = 1\n}}\n"));
+    let (reader, writer) = std::io::pipe().unwrap();
+    drop(reader);
+    let mut cmd = std::process::Command::new(env!("CARGO_BIN_EXE_shadetree"));
+    cmd.args(["check", "bad.shade"]).current_dir(&s.job);
+    cmd.stderr(writer);
+    let out = spawn_capped_keep_stderr(cmd);
+    assert_eq!(out.status.code(), Some(1), "{:?}", out.status);
+    s.job_holds(&["bad.shade"]);
+}
+
+/// Like `spawn_capped` but leaving the caller's stderr in place.
+fn spawn_capped_keep_stderr(mut cmd: std::process::Command) -> std::process::Output {
+    use std::os::unix::process::CommandExt;
+    unsafe {
+        cmd.pre_exec(|| {
+            let cap = limits::MEMORY_CAP;
+            let lim = libc::rlimit {
+                rlim_cur: cap,
+                rlim_max: cap,
+            };
+            libc::setrlimit(libc::RLIMIT_AS, &lim);
+            Ok(())
+        });
+    }
+    cmd.stdin(std::process::Stdio::null());
+    cmd.stdout(std::process::Stdio::null());
+    let status = cmd.status().expect("run shadetree");
+    std::process::Output {
+        status,
+        stdout: Vec::new(),
+        stderr: Vec::new(),
+    }
+}
+
+// ---- each budget --------------------------------------------------------------------------
+
+#[test]
+fn every_budget_refuses_before_work_starts_and_no_limits_lifts_it() {
+    let s = sandbox();
+    s.write("r.toml", &recipe(""));
+    let cases: [(&[&str], &str); 6] = [
+        (
+            &["--width", "100000", "--height", "100000"],
+            "a 100000 x 100000 frame: 10000000000 is over the limit of 268435456 pixels per frame",
+        ),
+        (&["--spp", "100000"], "--spp: 100000 is over the limit of 4096 samples per pixel"),
+        (&["--spp", "0"], "samples per pixel (--spp or `spp =`) must be at least 1"),
+        (&["--threads", "100000"], "--threads: 100000 is over the limit of 1024 threads"),
+        (
+            &["--frames", "1..1000000"],
+            "frames 1..1000000: 1000000 is over the limit of 100000 frames per call",
+        ),
+        (&["--fps", "NaN"], "--fps must be positive"),
+    ];
+    for (flags, message) in cases {
+        let mut args = vec!["render", "r.toml", "-o", "o####.png"];
+        args.extend(flags);
+        let (code, err) = s.run(&args);
+        assert_eq!(code, 2, "{flags:?}: {err}");
+        assert!(err.contains(message), "{flags:?}: {err}");
+    }
+    let light = "[[light]]\nname = \"a\"\ntype = \"rect\"\nposition = [0, 2, 0]\nsamples = 4294967295";
+    s.write("r.toml", &recipe(light));
+    let (code, err) = s.run(&["render", "r.toml", "-o", "o.png"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("light 'a' samples: 4294967295 is over the limit of 4096 light samples; pass --no-limits if you mean it"),
+        "{err}"
+    );
+    s.job_holds(&["r.toml"]);
+    // --no-limits lets a sound job through that a limit would refuse: 5000 spp on 1 pixel.
+    s.write("r.toml", &recipe(""));
+    let args = ["render", "r.toml", "-o", "o.png", "--width", "1", "--height", "1"];
+    let (code, err) = s.run(&[&args[..], &["--spp", "5000", "--no-limits", "--quiet"]].concat());
+    assert_eq!(code, 0, "{err}");
+    s.job_holds(&["r.toml", "o.png"]);
+}
