@@ -18,12 +18,8 @@ pub struct Loaded {
 
 /// Prints diagnostics to stderr; returns whether any was an error.
 pub fn report(diags: &Diagnostics, lib: &Library) -> bool {
-    for (i, d) in diags.iter().enumerate() {
-        // A blank line between diagnostics, as `render_all` does.
-        if i > 0 {
-            eprintln!();
-        }
-        eprint!("{}", diag::render(d, &lib.sources));
+    if !diags.is_empty() {
+        eprint!("{}", diag::render_all(diags, &lib.sources));
     }
     diags.has_errors()
 }

@@ -156,13 +156,10 @@ pub fn render(d: &Diagnostic, sources: &Sources) -> String {
         .iter()
         .map(|l| (l.span.start as usize, l.span.end as usize))
         .collect();
-    let (mut text, mapped) = windowed(&file.text, &spans);
-    if text.is_empty() {
-        // An empty file is drawn as one empty line, so the caret has a line to sit on.
-        text.push('\n');
-    }
+    let (text, mapped) = windowed(&file.text, &spans);
     // Columns miette computes on a cut line are wrong: its location lines then keep the line only.
     let cut = text.len() != file.text.len() && !file.text.is_empty();
+    let text = drawable(text, &mapped);
     let labels = here
         .iter()
         .zip(mapped)
@@ -221,13 +218,55 @@ pub fn render(d: &Diagnostic, sources: &Sources) -> String {
     out
 }
 
-/// Renders every diagnostic, separated by blank lines.
+/// The text miette draws: a bare CR becomes LF (same length, so spans stay put) so miette
+/// numbers lines as [`SourceFile::line_col`] does, and a span at the very end gets a space to
+/// sit on (else its caret is lost). An empty file is drawn as one empty line.
+fn drawable(mut text: String, spans: &[Option<(usize, usize)>]) -> String {
+    if text.contains('\r') {
+        let mut bytes = text.into_bytes();
+        for i in 0..bytes.len() {
+            if bytes[i] == b'\r' && bytes.get(i + 1) != Some(&b'\n') {
+                bytes[i] = b'\n';
+            }
+        }
+        // Only ASCII bytes were replaced by ASCII bytes.
+        text = String::from_utf8(bytes).unwrap_or_default();
+    }
+    let at_end = spans.iter().flatten().any(|&(s, _)| s >= text.len());
+    if text.is_empty() {
+        text.push('\n');
+    } else if at_end {
+        text.push(' ');
+    }
+    text
+}
+
+/// Diagnostics shown per file; the rest are counted in one closing line.
+pub const MAX_SHOWN: usize = 50;
+
+/// The closing line for `hidden` diagnostics not shown, if any.
+pub fn more_line(hidden: usize) -> Option<String> {
+    (hidden > 0).then(|| {
+        format!(
+            "... and {hidden} more diagnostic{} (only the first {MAX_SHOWN} are shown)\n",
+            if hidden == 1 { "" } else { "s" }
+        )
+    })
+}
+
+/// Renders the first [`MAX_SHOWN`] diagnostics, separated by blank lines, then how many more.
 pub fn render_all(diags: &Diagnostics, sources: &Sources) -> String {
-    diags
+    let mut out = diags
         .iter()
+        .take(MAX_SHOWN)
         .map(|d| render(d, sources))
         .collect::<Vec<_>>()
-        .join("\n")
+        .join("\n");
+    if let Some(more) = more_line(diags.iter().count().saturating_sub(MAX_SHOWN)) {
+        out += "\n";
+        out += &more;
+    }
+    out
 }
 
 /// `text` with every line longer than [`LONG_LINE`] cut to a window (around the first span that

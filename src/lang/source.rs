@@ -52,8 +52,13 @@ pub struct SourceFile {
 
 impl SourceFile {
     pub fn new(path: PathBuf, text: String) -> SourceFile {
+        // LF, CRLF and a bare CR each end a line (old Mac files and stray CRs number alike).
+        let bytes = text.as_bytes();
         let line_starts = std::iter::once(0)
-            .chain(text.match_indices('\n').map(|(i, _)| i + 1))
+            .chain(bytes.iter().enumerate().filter_map(|(i, &b)| {
+                let ends = b == b'\n' || (b == b'\r' && bytes.get(i + 1) != Some(&b'\n'));
+                ends.then_some(i + 1)
+            }))
             .collect();
         SourceFile {
             path,
@@ -79,7 +84,7 @@ impl SourceFile {
             .line_starts
             .get(line)
             .map_or(self.text.len(), |&e| e - 1);
-        self.text[start..end].trim_end_matches('\r')
+        self.text[start..end].trim_end_matches(['\r', '\n'])
     }
 }
 
@@ -131,5 +136,16 @@ mod tests {
         assert_eq!(f.line_col(3), (2, 1));
         assert_eq!(f.line_col(6), (2, 3));
         assert_eq!(f.line_text(2), "çd e");
+    }
+
+    #[test]
+    fn lf_crlf_and_bare_cr_end_lines_alike() {
+        for text in ["a\nbc\nd", "a\r\nbc\r\nd", "a\rbc\rd", "a\r\nbc\rd"] {
+            let f = SourceFile::new("a".into(), text.into());
+            let c = text.find('c').unwrap();
+            assert_eq!(f.line_col(c), (2, 2), "{text:?}");
+            assert_eq!(f.line_text(2), "bc", "{text:?}");
+            assert_eq!(f.line_col(text.len()), (3, 2), "{text:?}");
+        }
     }
 }
