@@ -442,3 +442,42 @@ fn every_budget_refuses_before_work_starts_and_no_limits_lifts_it() {
     assert_eq!(code, 0, "{err}");
     s.job_holds(&["r.toml", "o.png"]);
 }
+
+// ---- glTF data-level faults ---------------------------------------------------------------
+
+#[test]
+fn gltf_faults_that_render_faithfully_warn_and_the_rest_fail() {
+    let s = sandbox();
+    let gltf = |min: &str, matrix: &str| {
+        format!(
+            r#"{{"asset":{{"version":"2.0"}},"scene":0,"scenes":[{{"nodes":[0]}}],
+            "nodes":[{{"mesh":0,"matrix":{matrix}}}],
+            "meshes":[{{"primitives":[{{"attributes":{{"POSITION":0}}}}]}}],
+            "accessors":[{{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3",
+              "min":{min},"max":[1,1,0]}}],
+            "bufferViews":[{{"buffer":0,"byteLength":36}}],
+            "buffers":[{{"byteLength":36,
+              "uri":"data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA"}}]}}"#
+        )
+    };
+    let shear = "[1,0,0,0, 0.5,1,0,0, 0,0,1,0, 0,0,0,1]";
+    s.write("s.gltf", &gltf("[-5,-5,-5]", shear));
+    let (code, err) = s.run(&["render", "s.gltf", "-o", "o.png", "--width", "8", "--height", "8"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("warning: mesh 0") && err.contains("POSITION declares min [-5, -5, -5] / max [1, 1, 0] but the positions span [0, 0, 0] .. [1, 1, 0]; the positions are used"),
+        "{err}"
+    );
+    assert!(
+        err.contains("warning: node 0 'node_0': matrix has shear (it is not translation, rotation and scale); rendered as given"),
+        "{err}"
+    );
+    s.job_holds(&["s.gltf", "o.png"]);
+    std::fs::remove_file(s.job.join("o.png")).unwrap();
+    let flat = "[1,0,0,0, 0,0,0,0, 0,0,1,0, 0,0,0,1]";
+    s.write("s.gltf", &gltf("[0,0,0]", flat));
+    let (code, err) = s.run(&["render", "s.gltf", "-o", "o.png"]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("matrix is singular (it flattens the node to nothing)"), "{err}");
+    s.job_holds(&["s.gltf"]);
+}

@@ -216,6 +216,9 @@ pub(crate) fn run_job(job: &Job, time: Option<f32>, quiet: bool) -> u8 {
     if let Err(c) = super::limits::check_job(job, time) {
         return c;
     }
+    for w in job.scene.warnings.iter().filter(|_| !quiet) {
+        eprintln!("warning: {w}");
+    }
     let frames: Vec<(f32, f32, Option<i64>)> = match job.frames {
         Some((a, b)) => (a..=b)
             .map(|f| (f as f32, f as f32 / job.fps, Some(f)))
@@ -301,11 +304,6 @@ pub fn run(scene_path: &Path, args: &RenderArgs) -> u8 {
             Ok(s) => s,
             Err(e) => return input(e),
         };
-        if !args.quiet {
-            for w in &scene.warnings {
-                eprintln!("note: {w}");
-            }
-        }
         let program = match load_graph(args.graph.as_deref(), &sets, Path::new("."), &env) {
             Ok(p) => p,
             Err(e) => return input(e),

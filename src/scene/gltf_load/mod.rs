@@ -25,9 +25,14 @@
 //! | animation channel on a matrix node, or with a bad key/value count | channel dropped, warning |
 //! | no scenes in the file | all parentless nodes are rendered, warning |
 //! | missing TEXCOORD_0 | uv0 = (0, 0), one warning per scene |
+//! | POSITION `min`/`max` differing from the positions | positions used, warning |
+//! | node matrix with shear (not translation, rotation, scale) | rendered as given, warning |
+//! | node matrix projective (last row not 0 0 0 1) or singular | error |
+//! | buffer or image URI outside the allowed folders, or not a regular file | error |
 //! | `gltf` crate panic (last line of defence) | error naming the file |
 
 mod container;
+mod faults;
 mod validate;
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -425,6 +430,7 @@ impl<'a> Loader<'a> {
         if let Some(i) = positions.iter().position(|p| !p.is_finite()) {
             return Err(err(format!("position {i} is not finite: {}", positions[i])));
         }
+        self.warnings.extend(faults::declared_bounds(prim, &positions, here));
         let count_check = |what: &str, len: usize| {
             if len == n {
                 Ok(())
@@ -577,6 +583,9 @@ impl<'a> Loader<'a> {
                 let m = Mat4::from_cols_array_2d(&matrix);
                 if !m.is_finite() {
                     return Err((here(), "matrix is not finite".into()));
+                }
+                if let Some(w) = faults::matrix(&m, &here()).map_err(|p| (here(), p))? {
+                    self.warnings.push(w);
                 }
                 Transform::Matrix(m)
             }
