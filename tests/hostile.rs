@@ -481,3 +481,44 @@ fn gltf_faults_that_render_faithfully_warn_and_the_rest_fail() {
     assert!(err.contains("matrix is singular (it flattens the node to nothing)"), "{err}");
     s.job_holds(&["s.gltf"]);
 }
+
+// ---- diagnostics on hostile text ----------------------------------------------------------
+
+#[test]
+fn a_million_character_name_is_echoed_shortened() {
+    let s = sandbox();
+    let name = "q".repeat(1_000_000);
+    s.write("long.shade", &format!("shader a() {{\n out float y = {name}\n}}\n"));
+    let start = std::time::Instant::now();
+    let (code, err) = s.run(&["check", "long.shade"]);
+    let took = start.elapsed();
+    assert_eq!(code, 1, "{}", &err[..err.len().min(400)]);
+    assert!(
+        err.starts_with(&format!(
+            "error[E0201]: unknown name `{}...` (1000000 characters)\n --> long.shade:2:16\n",
+            "q".repeat(32)
+        )),
+        "{}",
+        &err[..err.len().min(400)]
+    );
+    assert!(err.len() < 2000, "{} bytes of diagnostics", err.len());
+    eprintln!("checked a 1M-character name in {took:?}");
+    s.job_holds(&["long.shade"]);
+}
+
+#[test]
+fn decoder_errors_are_plain_words() {
+    let s = sandbox();
+    std::fs::write(s.job.join("bad.png"), png_bytes(2, 2, b"not zlib at all")).unwrap();
+    s.write(
+        "b.shade",
+        "shader b() { out color Ci = image(\"bad.png\").outColor }\n",
+    );
+    let (code, err) = s.run(&["check", "b.shade"]);
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains("/job/bad.png: the PNG data is corrupt or truncated\n"),
+        "{err}"
+    );
+    assert!(!err.contains("ChunkType") && !err.contains("Format error"), "{err}");
+}

@@ -136,9 +136,10 @@ pub fn render(d: &Diagnostic, sources: &Sources) -> String {
         Severity::Error => "error",
         Severity::Warning => "warning",
     };
-    let mut out = format!("{severity}[{}]: {}\n", d.code, d.message);
+    let mut out = format!("{severity}[{}]: {}\n", d.code, shorten(&d.message));
+    let hint = d.hint.as_deref().map(shorten);
     let Some(primary) = &d.primary else {
-        if let Some(h) = &d.hint {
+        if let Some(h) = &hint {
             out += &format!("  help: {h}\n");
         }
         return out;
@@ -165,14 +166,14 @@ pub fn render(d: &Diagnostic, sources: &Sources) -> String {
         .zip(mapped)
         .filter_map(|(l, m)| {
             let (s, e) = m?;
-            Some(miette::LabeledSpan::new(Some(l.text.clone()), s, e - s))
+            Some(miette::LabeledSpan::new(Some(shorten(&l.text)), s, e - s))
         })
         .collect();
     let report = Report {
         message: String::new(),
         source: miette::NamedSource::new(path, text),
         labels,
-        help: d.hint.clone(),
+        help: hint,
     };
     let mut snippet = String::new();
     // ASCII without colour; `^` also under the column the label hangs from, so a one-character
@@ -216,6 +217,46 @@ pub fn render(d: &Diagnostic, sources: &Sources) -> String {
         out += &format!("  note: {}:{line}:{col}: {}\n", f.path.display(), l.text);
     }
     out
+}
+
+/// Quoted names (between backticks) longer than this many characters are shortened.
+const LONG_NAME: usize = 64;
+
+/// `text` with every backtick-quoted part over [`LONG_NAME`] characters cut to its start, so a
+/// million-character identifier is echoed in one short line.
+fn shorten(text: &str) -> String {
+    let parts: Vec<&str> = text.split('`').collect();
+    if parts.iter().all(|p| p.len() <= LONG_NAME) {
+        return text.to_string();
+    }
+    let mut out = String::new();
+    for (i, part) in parts.iter().enumerate() {
+        let opened = i % 2 == 1;
+        let closed = i + 1 < parts.len();
+        let n = part.chars().count();
+        match (opened, closed) {
+            (true, true) if n > LONG_NAME => {
+                let head: String = part.chars().take(LONG_NAME / 2).collect();
+                out += &format!("`{head}...` ({n} characters)");
+            }
+            (true, true) => out += &format!("`{part}`"),
+            (true, false) => out += &format!("`{part}"),
+            (false, _) => out += part,
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+#[test]
+fn long_quoted_names_are_shortened() {
+    let long = "q".repeat(100);
+    assert_eq!(
+        shorten(&format!("unknown name `{long}`; did you mean `x`?")),
+        format!("unknown name `{}...` (100 characters); did you mean `x`?", "q".repeat(32))
+    );
+    assert_eq!(shorten("a `b` c"), "a `b` c");
+    assert_eq!(shorten(&format!("odd ` {long}")), format!("odd ` {long}"));
 }
 
 /// The text miette draws: a bare CR becomes LF (same length, so spans stay put) so miette

@@ -428,8 +428,12 @@ pub fn suggest(name: &str) -> Option<&'static str> {
 /// The candidate closest to `name` by edit distance, if close enough to be a likely typo.
 pub fn closest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
     let lower = name.to_ascii_lowercase();
+    let chars = name.chars().count();
     candidates
         .into_iter()
+        // The distance is at least the length difference: skip hopeless candidates unmeasured
+        // (a million-character name would otherwise cost seconds per candidate).
+        .filter(|c| chars.abs_diff(c.chars().count()) <= (c.len().max(name.len()) / 3).max(1))
         .map(|c| (edit_distance(&lower, &c.to_ascii_lowercase()), c))
         .filter(|&(d, c)| d <= (c.len().max(name.len()) / 3).max(1))
         .min_by_key(|&(d, _)| d)
