@@ -1,6 +1,7 @@
 //! Material base-colour textures, loaded once per render (files through the shared
 //! [`TextureCache`], embedded images decoded from their bytes).
 
+use std::path::Path;
 use std::sync::Arc;
 
 use glam::{Vec2, Vec4};
@@ -10,6 +11,7 @@ use crate::texture::{srgb_to_linear, ColorSpace, Filter, Texture, TextureCache, 
 
 /// Decodes an encoded PNG/JPEG image (sRGB colour, linear alpha) into a mip-mapped texture.
 pub fn texture_from_encoded(bytes: &[u8]) -> Result<Texture, String> {
+    crate::texture::check_encoded(bytes, Path::new("embedded image")).map_err(|e| e.to_string())?;
     let img = image::load_from_memory(bytes).map_err(|e| e.to_string())?;
     let rgba = img.to_rgba8();
     let (w, h) = rgba.dimensions();

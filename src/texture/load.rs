@@ -126,6 +126,19 @@ fn decode_image(path: &Path, bytes: &[u8], cs: ColorSpace) -> Result<Decoded, Te
     Ok((width, height, texels))
 }
 
+/// Refuses in-memory image bytes (a glTF embedded image, named `name` in messages) whose
+/// header declares more pixels than the budget allows, before anything is decoded.
+pub fn check_encoded(bytes: &[u8], name: &Path) -> Result<(), TextureError> {
+    let reader = image::ImageReader::new(Cursor::new(bytes)).with_guessed_format();
+    let Some(format) = reader.as_ref().ok().and_then(|r| r.format()) else {
+        return Ok(()); // the decoder reports what it cannot read
+    };
+    let (w, h) = image::ImageReader::with_format(Cursor::new(bytes), format)
+        .into_dimensions()
+        .map_err(|e| plain_decoder_error(name, format, e))?;
+    check_pixels(name, w as u64, h as u64)
+}
+
 /// Refuses an image whose decoded size is over the budget, before any pixel is decoded.
 fn check_pixels(path: &Path, width: u64, height: u64) -> Result<(), TextureError> {
     let what = format!("`{}` ({width} x {height})", path.display());

@@ -14,6 +14,6 @@ mod sample;
 pub use cache::TextureCache;
 pub use color::{linear_to_srgb, srgb_to_linear};
 pub use error::TextureError;
-pub use load::ColorSpace;
+pub use load::{check_encoded, ColorSpace};
 pub use mip::Texture;
 pub use sample::{Filter, Wrap, MAX_ANISOTROPY};
