@@ -180,6 +180,9 @@ fn synthesis_pipeline_renders_with_its_own_tones() {
         "-o",
         "synth.png",
         "--quiet",
+        // `graphs` is a symlink out of this folder; the path policy follows it and asks.
+        "--allow-path",
+        "graphs",
     ];
     args.extend(TINY);
     ok(&shadetree_in(t, &args));

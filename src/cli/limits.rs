@@ -6,7 +6,6 @@ use std::path::Path;
 
 use crate::budget::{check, Limit};
 use crate::io::policy;
-use super::render::RenderArgs;
 use crate::render::recipe::{CameraChoice, ExtraKind, Job};
 
 fn usage(msg: impl std::fmt::Display) -> u8 {
@@ -78,7 +77,6 @@ fn outputs(job: &Job) -> Result<(), String> {
             return Err(format!("-o and --exr name the same file `{}`", png.display()));
         }
     }
-    let several = job.frames.is_some_and(|(a, b)| a != b);
     let named = [(&job.output, "png", "-o"), (&job.exr, "exr", "--exr")];
     for (path, ext, flag) in named {
         let Some(p) = path else { continue };
@@ -89,13 +87,8 @@ fn outputs(job: &Job) -> Result<(), String> {
                 p.display()
             ));
         }
-        if several && !p.to_string_lossy().contains('#') {
-            return Err(format!(
-                "{flag} `{}`: several frames need `####` in the name (replaced by the frame number)",
-                p.display()
-            ));
-        }
-        if !several {
+        // A frame pattern names files of its own; each is checked again as it is written.
+        if !p.to_string_lossy().contains('#') {
             policy::check_output(p).map_err(|e| e.to_string())?;
         }
     }
@@ -103,15 +96,34 @@ fn outputs(job: &Job) -> Result<(), String> {
 }
 
 /// A recipe's own `output`/`exr` must stay under the recipe's folder, unless `-o`/`--exr`
-/// replace them.
-pub(crate) fn recipe_outputs(recipe: &Path, job: &Job, args: &RenderArgs) -> Result<(), u8> {
-    let own = [
-        (&job.output, args.output.is_none()),
-        (&job.exr, args.exr.is_none()),
-    ];
-    for (p, kept) in own {
-        if let (Some(p), true) = (p, kept) {
+/// (`overridden`: png, exr) replace them.
+pub(crate) fn recipe_outputs(recipe: &Path, job: &Job, overridden: [bool; 2]) -> Result<(), u8> {
+    for (p, over) in [&job.output, &job.exr].into_iter().zip(overridden) {
+        if let (Some(p), false) = (p, over) {
             policy::output_within(recipe, p).map_err(usage)?;
+        }
+    }
+    Ok(())
+}
+
+/// `--frames A..B` over several frames needs `####` in `-o`/`--exr`, else one file would be
+/// overwritten frame after frame.
+pub(crate) fn frame_names(
+    frames: Option<&str>,
+    outputs: [(Option<&Path>, &str); 2],
+) -> Result<(), u8> {
+    let Some((a, b)) = frames.and_then(|f| f.split_once("..")) else {
+        return Ok(());
+    };
+    if a.trim() == b.trim() {
+        return Ok(());
+    }
+    for (path, flag) in outputs {
+        if let Some(p) = path.filter(|p| !p.to_string_lossy().contains('#')) {
+            return Err(usage(format!(
+                "{flag} `{}`: several frames need `####` in the name (replaced by the frame number)",
+                p.display()
+            )));
         }
     }
     Ok(())

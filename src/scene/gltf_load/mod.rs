@@ -68,6 +68,11 @@ impl Scene {
     /// naming the file. Never panics, whatever the file holds.
     pub fn load(path: impl AsRef<Path>) -> Result<Scene, SceneError> {
         let path = path.as_ref();
+        std::fs::metadata(path).map_err(|source| SceneError::Io {
+            file: path.to_path_buf(),
+            what: "the file".into(),
+            source,
+        })?;
         let bytes = crate::io::policy::current()
             .read(path, crate::io::policy::cap::GLTF, "a glTF file")
             .map_err(|e| SceneError::Refused {
