@@ -85,7 +85,13 @@ pub fn preset(data: &[u8]) {
     let Ok(p) = toml::from_str::<Preset>(text) else {
         return;
     };
-    for ty in [None, Some(Type::Float), Some(Type::Color), Some(Type::Vec3), Some(Type::Int)] {
+    for ty in [
+        None,
+        Some(Type::Float),
+        Some(Type::Color),
+        Some(Type::Vec3),
+        Some(Type::Int),
+    ] {
         let _ = p.values(|_| ty);
     }
 }
@@ -110,7 +116,11 @@ pub fn recipe(data: &[u8]) {
 
 /// glTF loading (JSON or GLB), then the scene at two times (animation sampling).
 pub fn gltf(data: &[u8]) {
-    let name = if data.starts_with(b"glTF") { "s.glb" } else { "s.gltf" };
+    let name = if data.starts_with(b"glTF") {
+        "s.glb"
+    } else {
+        "s.gltf"
+    };
     let p = scratch(name, data);
     if let Ok(scene) = shadetree::scene::Scene::load(&p) {
         let _ = scene.frame(0.0);

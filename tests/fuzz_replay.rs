@@ -73,16 +73,85 @@ impl Rng {
 
 /// Tokens worth inserting: syntax of every input language and the numbers that break code.
 const TOKENS: &[&str] = &[
-    "(", ")", "{", "}", "[", "]", "\"", ",", ":", "=", "\n", "\r", "\r\n", "let ", "shader ",
-    "out ", "import ", "test ", "expect ", "within ", "given ", "float ", "color ", "texture ",
-    "#ff0000", "rgb(1,0,0)", "nan", "inf", "-inf", "1e39", "-0", "0", "4294967295",
-    "9223372036854775807", "-1", "0.5", "true", "null", "\"graph\"", "\"nodes\"", "\"edges\"",
-    "\"uri\"", "\"byteLength\"", "\"accessors\"", "\"count\"", "\"min\"", "\"max\"", "\"matrix\"",
-    "\"input\"", "\"output\"", "\"samplers\"", "\"channels\"", "data:;base64,AAAA", "../", "/dev/zero",
-    "%2e%2e/", "subdivisions = ", "segments = ", "samples = ", "fps = ", "frames = ", "fov = ",
-    "[params]\n", "[[object]]\n", "[[light]]\n", "[camera]\n", "[animation]\n", "[[animate]]\n",
-    "shape = \"plane\"\n", "shape = \"lathe\"\n", "shape = \"sphere\"\n", "lerp(", "ramp(",
-    "clamp(", "image(", "luminance(", "é", "\u{fffd}", "\0",
+    "(",
+    ")",
+    "{",
+    "}",
+    "[",
+    "]",
+    "\"",
+    ",",
+    ":",
+    "=",
+    "\n",
+    "\r",
+    "\r\n",
+    "let ",
+    "shader ",
+    "out ",
+    "import ",
+    "test ",
+    "expect ",
+    "within ",
+    "given ",
+    "float ",
+    "color ",
+    "texture ",
+    "#ff0000",
+    "rgb(1,0,0)",
+    "nan",
+    "inf",
+    "-inf",
+    "1e39",
+    "-0",
+    "0",
+    "4294967295",
+    "9223372036854775807",
+    "-1",
+    "0.5",
+    "true",
+    "null",
+    "\"graph\"",
+    "\"nodes\"",
+    "\"edges\"",
+    "\"uri\"",
+    "\"byteLength\"",
+    "\"accessors\"",
+    "\"count\"",
+    "\"min\"",
+    "\"max\"",
+    "\"matrix\"",
+    "\"input\"",
+    "\"output\"",
+    "\"samplers\"",
+    "\"channels\"",
+    "data:;base64,AAAA",
+    "../",
+    "/dev/zero",
+    "%2e%2e/",
+    "subdivisions = ",
+    "segments = ",
+    "samples = ",
+    "fps = ",
+    "frames = ",
+    "fov = ",
+    "[params]\n",
+    "[[object]]\n",
+    "[[light]]\n",
+    "[camera]\n",
+    "[animation]\n",
+    "[[animate]]\n",
+    "shape = \"plane\"\n",
+    "shape = \"lathe\"\n",
+    "shape = \"sphere\"\n",
+    "lerp(",
+    "ramp(",
+    "clamp(",
+    "image(",
+    "luminance(",
+    "é",
+    "\u{fffd}",
+    "\0",
 ];
 
 fn mutate(rng: &mut Rng, input: &[u8], pool: &[Vec<u8>]) -> Vec<u8> {
@@ -131,8 +200,9 @@ fn mutate(rng: &mut Rng, input: &[u8], pool: &[Vec<u8>]) -> Vec<u8> {
 }
 
 fn hash(data: &[u8]) -> u64 {
-    data.iter()
-        .fold(0xcbf2_9ce4_8422_2325u64, |h, &b| (h ^ b as u64).wrapping_mul(0x100_0000_01b3))
+    data.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| {
+        (h ^ b as u64).wrapping_mul(0x100_0000_01b3)
+    })
 }
 
 #[test]
@@ -178,7 +248,9 @@ fn mutate_the_corpus() {
                 pool.push(input);
             }
         }
-        report.push(format!("{name}: {execs} executions in {secs} s, {found} panics"));
+        report.push(format!(
+            "{name}: {execs} executions in {secs} s, {found} panics"
+        ));
     }
     let _ = std::panic::take_hook();
     eprintln!("{}", report.join("\n"));

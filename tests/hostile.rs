@@ -77,7 +77,11 @@ fn png_bytes(w: u32, h: u32, idat: &[u8]) -> Vec<u8> {
         for &b in data {
             c ^= b as u32;
             for _ in 0..8 {
-                c = if c & 1 != 0 { 0xedb8_8320 ^ (c >> 1) } else { c >> 1 };
+                c = if c & 1 != 0 {
+                    0xedb8_8320 ^ (c >> 1)
+                } else {
+                    c >> 1
+                };
             }
         }
         !c
@@ -184,16 +188,30 @@ fn gltf_buffer_uris_leaving_the_folder_are_refused() {
 #[test]
 fn a_recipe_gltf_or_height_field_outside_is_refused() {
     let s = sandbox();
-    s.write("r.toml", &recipe("gltf = \"../outside/scene.gltf\"\noutput = \"o.png\""));
-    std::fs::write(s.outside.join("scene.gltf"), r#"{"asset":{"version":"2.0"}}"#).unwrap();
+    s.write(
+        "r.toml",
+        &recipe("gltf = \"../outside/scene.gltf\"\noutput = \"o.png\""),
+    );
+    std::fs::write(
+        s.outside.join("scene.gltf"),
+        r#"{"asset":{"version":"2.0"}}"#,
+    )
+    .unwrap();
     let (code, err) = s.run(&["render", "r.toml"]);
     assert_eq!(code, 1, "{err}");
-    assert!(err.contains("is outside the folders this job may read"), "{err}");
-    let hf = "output = \"o.png\"\n[[object]]\nshape = \"heightfield\"\nimage = \"../outside/tex.png\"";
+    assert!(
+        err.contains("is outside the folders this job may read"),
+        "{err}"
+    );
+    let hf =
+        "output = \"o.png\"\n[[object]]\nshape = \"heightfield\"\nimage = \"../outside/tex.png\"";
     s.write("r.toml", &recipe(hf));
     let (code, err) = s.run(&["render", "r.toml"]);
     assert_eq!(code, 1, "{err}");
-    assert!(err.contains("is outside the folders this job may read"), "{err}");
+    assert!(
+        err.contains("is outside the folders this job may read"),
+        "{err}"
+    );
     s.job_holds(&["r.toml"]);
 }
 
@@ -249,10 +267,22 @@ fn png_and_exr_onto_one_file_several_frames_onto_one_name_and_wrong_extensions()
     let s = sandbox();
     s.write("r.toml", &recipe(""));
     let cases: [(&[&str], &str); 4] = [
-        (&["-o", "a.png", "--exr", "./a.png"], "-o and --exr name the same file"),
-        (&["-o", "same.png", "--frames", "1..3"], "several frames need `####` in the name"),
-        (&["-o", "a.exr"], "-o `a.exr`: the file name must end in .png"),
-        (&["--exr", "a.png"], "--exr `a.png`: the file name must end in .exr"),
+        (
+            &["-o", "a.png", "--exr", "./a.png"],
+            "-o and --exr name the same file",
+        ),
+        (
+            &["-o", "same.png", "--frames", "1..3"],
+            "several frames need `####` in the name",
+        ),
+        (
+            &["-o", "a.exr"],
+            "-o `a.exr`: the file name must end in .png",
+        ),
+        (
+            &["--exr", "a.png"],
+            "--exr `a.png`: the file name must end in .exr",
+        ),
     ];
     for (flags, message) in cases {
         let mut args = vec!["render", "r.toml"];
@@ -269,16 +299,28 @@ fn png_and_exr_onto_one_file_several_frames_onto_one_name_and_wrong_extensions()
 #[test]
 fn devices_are_never_read() {
     let s = sandbox();
-    s.write("imp.shade", "import \"/dev/zero\"\nshader a() { out float x = 1 }\n");
+    s.write(
+        "imp.shade",
+        "import \"/dev/zero\"\nshader a() { out float x = 1 }\n",
+    );
     s.write("p.toml", "graph = \"/dev/zero\"\n");
     s.write(
         "s.gltf",
         r#"{"asset":{"version":"2.0"},"buffers":[{"uri":"/dev/zero","byteLength":4}]}"#,
     );
     let cases: [(&[&str], &str); 3] = [
-        (&["check", "imp.shade"], "`/dev/zero` is not a regular file (it is a device)"),
-        (&["eval", "p.toml"], "`/dev/zero` is not a regular file (it is a device)"),
-        (&["render", "s.gltf", "-o", "o.png"], "`/dev/zero` is not a regular file (it is a device)"),
+        (
+            &["check", "imp.shade"],
+            "`/dev/zero` is not a regular file (it is a device)",
+        ),
+        (
+            &["eval", "p.toml"],
+            "`/dev/zero` is not a regular file (it is a device)",
+        ),
+        (
+            &["render", "s.gltf", "-o", "o.png"],
+            "`/dev/zero` is not a regular file (it is a device)",
+        ),
     ];
     for (args, message) in cases {
         let mut args = args.to_vec();
@@ -296,7 +338,11 @@ fn devices_are_never_read() {
 fn a_decompression_bomb_is_refused_from_its_header() {
     let s = sandbox();
     // 16000 x 16000 declared; the pixels are never decoded.
-    std::fs::write(s.job.join("bomb.png"), png_bytes(16000, 16000, &[0x78, 0x01])).unwrap();
+    std::fs::write(
+        s.job.join("bomb.png"),
+        png_bytes(16000, 16000, &[0x78, 0x01]),
+    )
+    .unwrap();
     s.write(
         "b.shade",
         "shader b() { out color Ci = image(\"bomb.png\").outColor }\n",
@@ -315,18 +361,27 @@ fn huge_procedural_shapes_are_refused_before_they_are_built() {
     let s = sandbox();
     let shapes = [
         ("shape = \"plane\"\nsubdivisions = 4294967295", "a plane of"),
-        ("shape = \"sphere\"\nsegments = 100000\nrings = 100000", "a sphere of 20000000000 triangles"),
+        (
+            "shape = \"sphere\"\nsegments = 100000\nrings = 100000",
+            "a sphere of 20000000000 triangles",
+        ),
         (
             "shape = \"lathe\"\nsegments = 4294967295\nprofile = [[0, 0], [1, 1]]",
             "a lathe of 8589934590 triangles",
         ),
     ];
     for (shape, message) in shapes {
-        s.write("r.toml", &recipe(&format!("output = \"o.png\"\n[[object]]\n{shape}")));
+        s.write(
+            "r.toml",
+            &recipe(&format!("output = \"o.png\"\n[[object]]\n{shape}")),
+        );
         let (code, err) = s.run(&["render", "r.toml"]);
         assert_eq!(code, 2, "{shape}: {err}");
         assert!(err.contains(message), "{shape}: {err}");
-        assert!(err.contains("triangles of one procedural shape; pass --no-limits"), "{err}");
+        assert!(
+            err.contains("triangles of one procedural shape; pass --no-limits"),
+            "{err}"
+        );
         s.job_holds(&["r.toml"]);
     }
 }
@@ -339,10 +394,19 @@ fn nan_time_fps_and_fov_are_refused() {
     s.write("r.toml", &recipe(""));
     let (code, err) = s.run(&["render", "r.toml", "-o", "o.png", "--time", "NaN"]);
     assert_eq!(code, 2, "{err}");
-    assert!(err.contains("--time must be a finite number of seconds, not NaN"), "{err}");
+    assert!(
+        err.contains("--time must be a finite number of seconds, not NaN"),
+        "{err}"
+    );
     for (extra, message) in [
-        ("[animation]\nfps = nan", "fps must be a positive number, not NaN"),
-        ("[animation]\nfps = 0.0", "fps must be a positive number, not 0"),
+        (
+            "[animation]\nfps = nan",
+            "fps must be a positive number, not NaN",
+        ),
+        (
+            "[animation]\nfps = 0.0",
+            "fps must be a positive number, not 0",
+        ),
         ("[animation]\nframes = [5, 1]", "frames 5..1 run backwards"),
     ] {
         s.write("r.toml", &recipe(extra));
@@ -354,7 +418,10 @@ fn nan_time_fps_and_fov_are_refused() {
     s.write("r.toml", fov);
     let (code, err) = s.run(&["render", "r.toml", "-o", "o.png"]);
     assert_eq!(code, 2, "{err}");
-    assert!(err.contains("camera fov must be between 0 and 180 degrees, not NaN"), "{err}");
+    assert!(
+        err.contains("camera fov must be between 0 and 180 degrees, not NaN"),
+        "{err}"
+    );
     s.job_holds(&["r.toml"]);
 }
 
@@ -364,7 +431,10 @@ fn nan_time_fps_and_fov_are_refused() {
 fn a_closed_stderr_pipe_ends_quietly_with_the_errors_exit_code() {
     let s = sandbox();
     let many: String = (0..2000).map(|i| format!("let x{i} = nope{i}\n")).collect();
-    s.write("bad.shade", &format!("shader b() {{\n{many} out float x = 1\n}}\n"));
+    s.write(
+        "bad.shade",
+        &format!("shader b() {{\n{many} out float x = 1\n}}\n"),
+    );
     let (reader, writer) = std::io::pipe().unwrap();
     drop(reader);
     let mut cmd = std::process::Command::new(env!("CARGO_BIN_EXE_shadetree"));
@@ -410,9 +480,18 @@ fn every_budget_refuses_before_work_starts_and_no_limits_lifts_it() {
             &["--width", "100000", "--height", "100000"],
             "a 100000 x 100000 frame: 10000000000 is over the limit of 268435456 pixels per frame",
         ),
-        (&["--spp", "100000"], "--spp: 100000 is over the limit of 4096 samples per pixel"),
-        (&["--spp", "0"], "samples per pixel (--spp or `spp =`) must be at least 1"),
-        (&["--threads", "100000"], "--threads: 100000 is over the limit of 1024 threads"),
+        (
+            &["--spp", "100000"],
+            "--spp: 100000 is over the limit of 4096 samples per pixel",
+        ),
+        (
+            &["--spp", "0"],
+            "samples per pixel (--spp or `spp =`) must be at least 1",
+        ),
+        (
+            &["--threads", "100000"],
+            "--threads: 100000 is over the limit of 1024 threads",
+        ),
         (
             &["--frames", "1..1000000"],
             "frames 1..1000000: 1000000 is over the limit of 100000 frames per call",
@@ -426,7 +505,8 @@ fn every_budget_refuses_before_work_starts_and_no_limits_lifts_it() {
         assert_eq!(code, 2, "{flags:?}: {err}");
         assert!(err.contains(message), "{flags:?}: {err}");
     }
-    let light = "[[light]]\nname = \"a\"\ntype = \"rect\"\nposition = [0, 2, 0]\nsamples = 4294967295";
+    let light =
+        "[[light]]\nname = \"a\"\ntype = \"rect\"\nposition = [0, 2, 0]\nsamples = 4294967295";
     s.write("r.toml", &recipe(light));
     let (code, err) = s.run(&["render", "r.toml", "-o", "o.png"]);
     assert_eq!(code, 2, "{err}");
@@ -437,7 +517,9 @@ fn every_budget_refuses_before_work_starts_and_no_limits_lifts_it() {
     s.job_holds(&["r.toml"]);
     // --no-limits lets a sound job through that a limit would refuse: 5000 spp on 1 pixel.
     s.write("r.toml", &recipe(""));
-    let args = ["render", "r.toml", "-o", "o.png", "--width", "1", "--height", "1"];
+    let args = [
+        "render", "r.toml", "-o", "o.png", "--width", "1", "--height", "1",
+    ];
     let (code, err) = s.run(&[&args[..], &["--spp", "5000", "--no-limits", "--quiet"]].concat());
     assert_eq!(code, 0, "{err}");
     s.job_holds(&["r.toml", "o.png"]);
@@ -462,7 +544,9 @@ fn gltf_faults_that_render_faithfully_warn_and_the_rest_fail() {
     };
     let shear = "[1,0,0,0, 0.5,1,0,0, 0,0,1,0, 0,0,0,1]";
     s.write("s.gltf", &gltf("[-5,-5,-5]", shear));
-    let (code, err) = s.run(&["render", "s.gltf", "-o", "o.png", "--width", "8", "--height", "8"]);
+    let (code, err) = s.run(&[
+        "render", "s.gltf", "-o", "o.png", "--width", "8", "--height", "8",
+    ]);
     assert_eq!(code, 0, "{err}");
     assert!(
         err.contains("warning: mesh 0") && err.contains("POSITION declares min [-5, -5, -5] / max [1, 1, 0] but the positions span [0, 0, 0] .. [1, 1, 0]; the positions are used"),
@@ -478,7 +562,10 @@ fn gltf_faults_that_render_faithfully_warn_and_the_rest_fail() {
     s.write("s.gltf", &gltf("[0,0,0]", flat));
     let (code, err) = s.run(&["render", "s.gltf", "-o", "o.png"]);
     assert_eq!(code, 1, "{err}");
-    assert!(err.contains("matrix is singular (it flattens the node to nothing)"), "{err}");
+    assert!(
+        err.contains("matrix is singular (it flattens the node to nothing)"),
+        "{err}"
+    );
     s.job_holds(&["s.gltf"]);
 }
 
@@ -488,7 +575,10 @@ fn gltf_faults_that_render_faithfully_warn_and_the_rest_fail() {
 fn a_million_character_name_is_echoed_shortened() {
     let s = sandbox();
     let name = "q".repeat(1_000_000);
-    s.write("long.shade", &format!("shader a() {{\n out float y = {name}\n}}\n"));
+    s.write(
+        "long.shade",
+        &format!("shader a() {{\n out float y = {name}\n}}\n"),
+    );
     let start = std::time::Instant::now();
     let (code, err) = s.run(&["check", "long.shade"]);
     let took = start.elapsed();
@@ -520,5 +610,8 @@ fn decoder_errors_are_plain_words() {
         err.contains("/job/bad.png: the PNG data is corrupt or truncated\n"),
         "{err}"
     );
-    assert!(!err.contains("ChunkType") && !err.contains("Format error"), "{err}");
+    assert!(
+        !err.contains("ChunkType") && !err.contains("Format error"),
+        "{err}"
+    );
 }

@@ -48,22 +48,35 @@ fn budget(job: &Job) -> Result<(), String> {
 /// Numbers that must be finite (a NaN time indexes animation keys with garbage).
 fn numbers(job: &Job, time: Option<f32>) -> Result<(), String> {
     if let Some(t) = time.filter(|t| !t.is_finite()) {
-        return Err(format!("--time must be a finite number of seconds, not {t}"));
+        return Err(format!(
+            "--time must be a finite number of seconds, not {t}"
+        ));
     }
     if !job.fps.is_finite() || job.fps <= 0.0 {
         return Err(format!("fps must be a positive number, not {}", job.fps));
     }
     if let Some((a, b)) = job.frames.filter(|(a, b)| a > b) {
-        return Err(format!("frames {a}..{b} run backwards; write A..B with A <= B"));
+        return Err(format!(
+            "frames {a}..{b} run backwards; write A..B with A <= B"
+        ));
     }
     for t in &job.tracks {
-        if let Some((f, _)) = t.keys.iter().find(|(f, v)| !f.is_finite() || v.iter().any(|x| !x.is_finite())) {
-            return Err(format!("animate '{}': key at frame {f} is not a finite number", t.target));
+        if let Some((f, _)) = t
+            .keys
+            .iter()
+            .find(|(f, v)| !f.is_finite() || v.iter().any(|x| !x.is_finite()))
+        {
+            return Err(format!(
+                "animate '{}': key at frame {f} is not a finite number",
+                t.target
+            ));
         }
     }
     if let CameraChoice::LookAt { fov, .. } = job.camera {
         if !(fov.is_finite() && fov > 0.0 && fov < 180.0) {
-            return Err(format!("camera fov must be between 0 and 180 degrees, not {fov}"));
+            return Err(format!(
+                "camera fov must be between 0 and 180 degrees, not {fov}"
+            ));
         }
     }
     Ok(())
@@ -74,13 +87,19 @@ fn numbers(job: &Job, time: Option<f32>) -> Result<(), String> {
 fn outputs(job: &Job) -> Result<(), String> {
     if let (Some(png), Some(exr)) = (&job.output, &job.exr) {
         if policy::same_file(png, exr) {
-            return Err(format!("-o and --exr name the same file `{}`", png.display()));
+            return Err(format!(
+                "-o and --exr name the same file `{}`",
+                png.display()
+            ));
         }
     }
     let named = [(&job.output, "png", "-o"), (&job.exr, "exr", "--exr")];
     for (path, ext, flag) in named {
         let Some(p) = path else { continue };
-        let got = p.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+        let got = p
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase);
         if got.as_deref() != Some(ext) {
             return Err(format!(
                 "{flag} `{}`: the file name must end in .{ext}",

@@ -177,9 +177,10 @@ fn policy_of(command: &Command) -> crate::io::Policy {
         Command::Eval { file, graph, .. } | Command::Graph { file, graph, .. } => {
             (vec![file], &graph.allow_path)
         }
-        Command::Render { scene: file, args } | Command::Swatch { file, args } => {
-            (std::iter::once(file).chain(&args.graph).collect(), &args.allow_path)
-        }
+        Command::Render { scene: file, args } | Command::Swatch { file, args } => (
+            std::iter::once(file).chain(&args.graph).collect(),
+            &args.allow_path,
+        ),
         _ => (Vec::new(), &[]),
     };
     let mut policy = crate::io::Policy::within(std::env::current_dir().ok());

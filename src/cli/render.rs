@@ -203,9 +203,14 @@ pub(crate) fn apply_flags(job: &mut Job, args: &RenderArgs) -> Result<(), u8> {
         job.exr = args.exr.clone();
     }
     if !args.aov.is_empty() && job.exr.is_none() {
-        return Err(usage("--aov layers are written to the EXR: add --exr OUT.exr"));
+        return Err(usage(
+            "--aov layers are written to the EXR: add --exr OUT.exr",
+        ));
     }
-    let outputs = [(args.output.as_deref(), "-o"), (args.exr.as_deref(), "--exr")];
+    let outputs = [
+        (args.output.as_deref(), "-o"),
+        (args.exr.as_deref(), "--exr"),
+    ];
     super::limits::frame_names(args.frames.as_deref(), outputs)
 }
 
@@ -312,7 +317,11 @@ pub fn run(scene_path: &Path, args: &RenderArgs) -> u8 {
         Job::new(scene, Shading::single(program), RenderSettings::default())
     };
     if is_recipe {
-        if let Err(c) = super::limits::recipe_outputs(scene_path, &job, [args.output.is_some(), args.exr.is_some()]) {
+        if let Err(c) = super::limits::recipe_outputs(
+            scene_path,
+            &job,
+            [args.output.is_some(), args.exr.is_some()],
+        ) {
             return c;
         }
     }

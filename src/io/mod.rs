@@ -4,8 +4,8 @@
 mod atomic;
 mod error;
 mod exr;
-pub mod policy;
 mod png;
+pub mod policy;
 
 pub use atomic::write_atomic;
 pub use error::IoError;

@@ -303,7 +303,10 @@ pub fn output_within(file: &Path, joined: &Path) -> Result<(), PathError> {
     let dir = folder(file);
     let lexical = |p: &Path| {
         let mut out = PathBuf::new();
-        for c in std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf()).components() {
+        for c in std::path::absolute(p)
+            .unwrap_or_else(|_| p.to_path_buf())
+            .components()
+        {
             match c {
                 Component::ParentDir => {
                     out.pop();
@@ -362,10 +365,19 @@ mod tests {
     fn refuses_devices_folders_and_files_over_the_cap() {
         let p = Policy::anywhere();
         let e = p.read(Path::new("/dev/zero"), 10, "x").unwrap_err();
-        assert_eq!(e.to_string(), "`/dev/zero` is not a regular file (it is a device)");
+        assert_eq!(
+            e.to_string(),
+            "`/dev/zero` is not a regular file (it is a device)"
+        );
         let dir = tempfile::tempdir().unwrap();
         let e = p.read(dir.path(), 10, "x").unwrap_err();
-        assert!(matches!(e, PathError::NotRegular { kind: "a folder", .. }));
+        assert!(matches!(
+            e,
+            PathError::NotRegular {
+                kind: "a folder",
+                ..
+            }
+        ));
         let f = dir.path().join("big");
         std::fs::write(&f, [0u8; 11]).unwrap();
         let e = p.read(&f, 10, "a test").unwrap_err();
@@ -403,6 +415,9 @@ mod tests {
         assert!(matches!(check_output(&ro), Err(PathError::ReadOnly { .. })));
         std::os::unix::fs::symlink(&ro, dir.path().join("l.png")).unwrap();
         assert!(check_output(&dir.path().join("l.png")).is_err());
-        assert!(same_file(&dir.path().join("x.png"), &dir.path().join("./x.png")));
+        assert!(same_file(
+            &dir.path().join("x.png"),
+            &dir.path().join("./x.png")
+        ));
     }
 }

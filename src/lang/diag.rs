@@ -253,7 +253,10 @@ fn long_quoted_names_are_shortened() {
     let long = "q".repeat(100);
     assert_eq!(
         shorten(&format!("unknown name `{long}`; did you mean `x`?")),
-        format!("unknown name `{}...` (100 characters); did you mean `x`?", "q".repeat(32))
+        format!(
+            "unknown name `{}...` (100 characters); did you mean `x`?",
+            "q".repeat(32)
+        )
     );
     assert_eq!(shorten("a `b` c"), "a `b` c");
     assert_eq!(shorten(&format!("odd ` {long}")), format!("odd ` {long}"));

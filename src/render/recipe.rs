@@ -782,7 +782,9 @@ fn primitive(o: &ObjectSpec, rel: &dyn Fn(&Path) -> PathBuf) -> Result<Primitive
                 .as_ref()
                 .ok_or("a heightfield needs `image = \"depth.png\"`")?;
             let path = rel(img);
-            crate::io::policy::current().check(&path).map_err(|e| e.to_string())?;
+            crate::io::policy::current()
+                .check(&path)
+                .map_err(|e| e.to_string())?;
             let t = Texture::load(&path, ColorSpace::Linear).map_err(|e| e.to_string())?;
             let (w, h) = (t.width(), t.height());
             let mut heights = Vec::with_capacity((w * h) as usize);

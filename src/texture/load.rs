@@ -147,7 +147,11 @@ fn check_pixels(path: &Path, width: u64, height: u64) -> Result<(), TextureError
 }
 
 /// A decoder error in plain words: no decoder internals (`ChunkType { .. }`), just what is wrong.
-fn plain_decoder_error(path: &Path, format: image::ImageFormat, e: image::ImageError) -> TextureError {
+fn plain_decoder_error(
+    path: &Path,
+    format: image::ImageFormat,
+    e: image::ImageError,
+) -> TextureError {
     let name = format!("{format:?}").to_uppercase();
     let message = match e {
         image::ImageError::Unsupported(u) => {
@@ -436,7 +440,10 @@ mod tests {
         let err = Texture::load(&folder, ColorSpace::Auto).unwrap_err();
         assert_eq!(
             err.to_string(),
-            format!("`{}` is not a regular file (it is a folder)", folder.display())
+            format!(
+                "`{}` is not a regular file (it is a folder)",
+                folder.display()
+            )
         );
     }
 }

@@ -37,14 +37,21 @@ pub(super) fn matrix(m: &Mat4, here: &str) -> Result<Option<String>, String> {
     if m.row(3).abs_diff_eq(glam::Vec4::W, 1e-6) {
         // affine: fine so far
     } else {
-        return Err(format!("matrix is projective (its last row is {}, not 0 0 0 1)", m.row(3)));
+        return Err(format!(
+            "matrix is projective (its last row is {}, not 0 0 0 1)",
+            m.row(3)
+        ));
     }
     if m.determinant().abs() < 1e-12 {
         return Err("matrix is singular (it flattens the node to nothing)".into());
     }
     let (s, r, t) = m.to_scale_rotation_translation();
     let back = Mat4::from_scale_rotation_translation(s, r, t);
-    let scale = m.abs().to_cols_array().iter().fold(1.0f32, |a, &b| a.max(b));
+    let scale = m
+        .abs()
+        .to_cols_array()
+        .iter()
+        .fold(1.0f32, |a, &b| a.max(b));
     let sheared = !back.abs_diff_eq(*m, 1e-4 * scale);
     Ok(sheared.then(|| {
         format!("{here}: matrix has shear (it is not translation, rotation and scale); rendered as given")
@@ -72,6 +79,8 @@ mod tests {
         assert!(matrix(&Mat4::from_scale(Vec3::new(1.0, 0.0, 1.0)), "n").is_err());
         let mut proj = Mat4::IDENTITY;
         proj.x_axis.w = 1.0;
-        assert!(matrix(&proj, "n").unwrap_err().starts_with("matrix is projective"));
+        assert!(matrix(&proj, "n")
+            .unwrap_err()
+            .starts_with("matrix is projective"));
     }
 }

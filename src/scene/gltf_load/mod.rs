@@ -435,7 +435,8 @@ impl<'a> Loader<'a> {
         if let Some(i) = positions.iter().position(|p| !p.is_finite()) {
             return Err(err(format!("position {i} is not finite: {}", positions[i])));
         }
-        self.warnings.extend(faults::declared_bounds(prim, &positions, here));
+        self.warnings
+            .extend(faults::declared_bounds(prim, &positions, here));
         let count_check = |what: &str, len: usize| {
             if len == n {
                 Ok(())
