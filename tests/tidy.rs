@@ -35,12 +35,6 @@ const ALLOWED: &[&str] = &[
     // render/shading.rs loads `.shade` files itself (`lang::diag`); the graph front door
     // (`graph::load`) replaces that.
     "render/shading.rs -> lang/diag.rs",
-    // The renderer and its tracing context know each other; splitting the job runner from
-    // the tile loop removes it.
-    "render/context.rs <-> render/renderer.rs",
-    // Cameras and lights take the frame's `Bounds`, the frame builds cameras and lights;
-    // moving `Bounds` below both removes it.
-    "scene/camera.rs <-> scene/frame.rs <-> scene/light.rs",
 ];
 
 fn root() -> PathBuf {

@@ -6,7 +6,8 @@ use std::path::Path;
 
 use crate::budget::{check, Limit};
 use crate::io::policy;
-use crate::render::recipe::{CameraChoice, ExtraKind, Job};
+use crate::render::recipe::Job;
+use crate::scene::{CameraChoice, SceneLight};
 
 fn usage(msg: impl std::fmt::Display) -> u8 {
     eprintln!("error: {msg}");
@@ -37,9 +38,9 @@ fn budget(job: &Job) -> Result<(), String> {
         check(Limit::Frames, n, format!("frames {a}..{b}")).map_err(|e| e.to_string())?;
     }
     for l in &job.lights {
-        if let ExtraKind::Area { samples, .. } = l.kind {
-            let what = format!("light '{}' samples", l.name);
-            check(Limit::LightSamples, samples.into(), what).map_err(|e| e.to_string())?;
+        if let SceneLight::Area(a) = l {
+            let what = format!("light '{}' samples", a.name);
+            check(Limit::LightSamples, a.samples.into(), what).map_err(|e| e.to_string())?;
         }
     }
     Ok(())
@@ -61,15 +62,9 @@ fn numbers(job: &Job, time: Option<f32>) -> Result<(), String> {
         ));
     }
     for t in &job.tracks {
-        if let Some((f, _)) = t
-            .keys
-            .iter()
-            .find(|(f, v)| !f.is_finite() || v.iter().any(|x| !x.is_finite()))
-        {
-            return Err(format!(
-                "animate '{}': key at frame {f} is not a finite number",
-                t.target
-            ));
+        let s = &t.sampler;
+        if let Some(f) = s.times.iter().chain(&s.values).find(|x| !x.is_finite()) {
+            return Err(format!("an animate key holds {f}, not a finite number"));
         }
     }
     if let CameraChoice::LookAt { fov, .. } = job.camera {

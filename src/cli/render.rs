@@ -4,14 +4,16 @@
 //! fps) into outputs whose `####` is replaced by the zero-padded frame number; existing
 //! frames are overwritten (re-running a range re-renders it).
 
+use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use crate::nodes::BuildEnv;
 use crate::render::output::{write_exr, write_png};
-use crate::render::recipe::{CameraChoice, Job};
+use crate::render::recipe::{Job, KeyedGraphs};
 use crate::render::{load_graph, Aov, RenderError, RenderSettings, Shading};
-use crate::scene::{CameraSelect, Scene};
+use crate::scene::recipe::{Binding, GraphSpec, Target};
+use crate::scene::{CameraChoice, CameraSelect, Scene};
 use crate::texture::TextureCache;
 
 /// Flags of `render` (and the shared part of `swatch`).
@@ -82,7 +84,7 @@ fn input(msg: impl std::fmt::Display) -> u8 {
 /// Exit code of an error met while rendering: bad input 1, anything else a render failure 3.
 fn code_of(e: &RenderError) -> u8 {
     match e {
-        RenderError::Scene(_) | RenderError::Graph { .. } | RenderError::Recipe { .. } => 1,
+        RenderError::Scene(_) | RenderError::Graph { .. } | RenderError::Recipe(_) => 1,
         RenderError::Settings(_) | RenderError::Io(_) => 3,
         RenderError::Budget(_) => 2,
     }
@@ -151,7 +153,6 @@ pub(crate) fn apply_flags(job: &mut Job, args: &RenderArgs) -> Result<(), u8> {
         return Err(usage("--threads must be at least 1"));
     }
     s.threads = args.threads.or(s.threads);
-    s.progress = !args.quiet;
     if s.width == 0 || s.height == 0 {
         return Err(usage("--width and --height must be at least 1"));
     }
@@ -234,7 +235,10 @@ pub(crate) fn run_job(job: &Job, time: Option<f32>, quiet: bool) -> u8 {
     let cache = TextureCache::new();
     for (frame, t, number) in frames {
         let start = Instant::now();
-        let (image, warnings) = match job.render(frame, t, &cache) {
+        let bar = ProgressBar::new(quiet);
+        let rendered = job.render(frame, t, &cache, &|done, total| bar.show(done, total));
+        bar.finish();
+        let (image, warnings) = match rendered {
             Ok(r) => r,
             Err(e) => {
                 eprintln!("error: {e}");
@@ -275,6 +279,68 @@ pub(crate) fn run_job(job: &Job, time: Option<f32>, quiet: bool) -> u8 {
     0
 }
 
+/// `--graph` replaces the recipe's graphs: keyed `param.NAME` tracks then key it, and a
+/// track keying a graph it replaced is refused.
+fn keyed_graph_flag(
+    job: &mut Job,
+    args: &RenderArgs,
+    sets: &[(String, String)],
+    env: &BuildEnv,
+) -> Result<(), u8> {
+    let Some(k) = &mut job.keyed else {
+        return Ok(());
+    };
+    let replaced = job
+        .tracks
+        .iter()
+        .any(|t| matches!(t.target, Target::Param { graph, .. } if graph > 0));
+    if replaced {
+        return Err(usage(
+            "--graph replaces the recipe's graphs, but a param.WHO.NAME track keys one of them",
+        ));
+    }
+    *k = KeyedGraphs::new(
+        vec![GraphSpec {
+            path: args.graph.clone(),
+            sets: sets.to_vec(),
+            binding: Binding::Default,
+        }],
+        PathBuf::from("."),
+        env.clone(),
+    );
+    Ok(())
+}
+
+/// A tile progress bar on stderr, only when it is a terminal and not `--quiet`.
+struct ProgressBar(Option<indicatif::ProgressBar>);
+
+impl ProgressBar {
+    fn new(quiet: bool) -> ProgressBar {
+        ProgressBar((!quiet && std::io::stderr().is_terminal()).then(|| {
+            let b = indicatif::ProgressBar::new(0);
+            if let Ok(style) = indicatif::ProgressStyle::with_template(
+                "{bar:40.cyan/blue} {pos}/{len} tiles  {elapsed_precise}  ETA {eta}",
+            ) {
+                b.set_style(style);
+            }
+            b
+        }))
+    }
+
+    fn show(&self, done: u64, total: u64) {
+        if let Some(b) = &self.0 {
+            b.set_length(total);
+            b.set_position(done);
+        }
+    }
+
+    fn finish(&self) {
+        if let Some(b) = &self.0 {
+            b.finish_and_clear();
+        }
+    }
+}
+
 pub fn run(scene_path: &Path, args: &RenderArgs) -> u8 {
     let sets = match sets(args) {
         Ok(s) => s,
@@ -296,6 +362,9 @@ pub fn run(scene_path: &Path, args: &RenderArgs) -> u8 {
                     match load_graph(args.graph.as_deref(), &sets, Path::new("."), &env) {
                         Ok(p) => j.shading = Shading::single(p),
                         Err(e) => return input(e),
+                    }
+                    if let Err(c) = keyed_graph_flag(&mut j, args, &sets, &env) {
+                        return c;
                     }
                 }
                 j
