@@ -9,6 +9,7 @@ mod graph;
 mod input;
 mod limits;
 mod nodes;
+mod palette;
 mod pipes;
 mod render;
 mod swatch;
@@ -137,6 +138,8 @@ enum Command {
         #[arg(long, default_value_t = 12)]
         fps: u32,
     },
+    /// The main colours of a painting, dark to light (k-means in Oklab); optionally a preset
+    Palette(palette::PaletteArgs),
     /// Render a graph on a sphere over a ground plane (a material swatch)
     #[command(args_override_self = true)]
     Swatch {
@@ -238,5 +241,6 @@ fn run(command: Command) -> u8 {
             output,
             fps,
         } => gif::run(&frames, &output, fps),
+        Command::Palette(args) => palette::run(&args),
     }
 }
