@@ -157,8 +157,10 @@ enum GraphFormat {
 }
 
 pub fn main() -> ExitCode {
-    let pipes = pipes::guard();
+    // Clap exits on a usage error itself, so the guard starts after it (clap's own printing
+    // ignores a closed pipe).
     let cli = Cli::parse();
+    let pipes = pipes::guard();
     if cli.no_limits {
         crate::budget::install(crate::budget::Limits::NONE);
     }
