@@ -86,6 +86,7 @@ fn code_of(e: &RenderError) -> u8 {
     match e {
         RenderError::Scene(_) | RenderError::Graph { .. } | RenderError::Recipe(_) => 1,
         RenderError::Settings(_) | RenderError::Io(_) => 3,
+        RenderError::Budget(_) => 2,
     }
 }
 
@@ -207,13 +208,23 @@ pub(crate) fn apply_flags(job: &mut Job, args: &RenderArgs) -> Result<(), u8> {
             "--aov layers are written to the EXR: add --exr OUT.exr",
         ));
     }
-    Ok(())
+    let outputs = [
+        (args.output.as_deref(), "-o"),
+        (args.exr.as_deref(), "--exr"),
+    ];
+    super::limits::frame_names(args.frames.as_deref(), outputs)
 }
 
 /// Renders every frame of `job` and writes its outputs. Returns the exit code.
 pub(crate) fn run_job(job: &Job, time: Option<f32>, quiet: bool) -> u8 {
     if job.output.is_none() && job.exr.is_none() {
         return usage("no output: give -o OUT.png and/or --exr OUT.exr");
+    }
+    if let Err(c) = super::limits::check_job(job, time) {
+        return c;
+    }
+    for w in job.scene.warnings.iter().filter(|_| !quiet) {
+        eprintln!("warning: {w}");
     }
     let frames: Vec<(f32, f32, Option<i64>)> = match job.frames {
         Some((a, b)) => (a..=b)
@@ -358,24 +369,31 @@ pub fn run(scene_path: &Path, args: &RenderArgs) -> u8 {
                 }
                 j
             }
-            Err(e) => return input(e),
+            Err(e) => {
+                eprintln!("error: {e}");
+                return code_of(&e);
+            }
         }
     } else {
         let scene = match Scene::load(scene_path) {
             Ok(s) => s,
             Err(e) => return input(e),
         };
-        if !args.quiet {
-            for w in &scene.warnings {
-                eprintln!("note: {w}");
-            }
-        }
         let program = match load_graph(args.graph.as_deref(), &sets, Path::new("."), &env) {
             Ok(p) => p,
             Err(e) => return input(e),
         };
         Job::new(scene, Shading::single(program), RenderSettings::default())
     };
+    if is_recipe {
+        if let Err(c) = super::limits::recipe_outputs(
+            scene_path,
+            &job,
+            [args.output.is_some(), args.exr.is_some()],
+        ) {
+            return c;
+        }
+    }
     if let Err(c) = apply_flags(&mut job, args) {
         return c;
     }

@@ -136,9 +136,10 @@ pub fn render(d: &Diagnostic, sources: &Sources) -> String {
         Severity::Error => "error",
         Severity::Warning => "warning",
     };
-    let mut out = format!("{severity}[{}]: {}\n", d.code, d.message);
+    let mut out = format!("{severity}[{}]: {}\n", d.code, shorten(&d.message));
+    let hint = d.hint.as_deref().map(shorten);
     let Some(primary) = &d.primary else {
-        if let Some(h) = &d.hint {
+        if let Some(h) = &hint {
             out += &format!("  help: {h}\n");
         }
         return out;
@@ -156,26 +157,23 @@ pub fn render(d: &Diagnostic, sources: &Sources) -> String {
         .iter()
         .map(|l| (l.span.start as usize, l.span.end as usize))
         .collect();
-    let (mut text, mapped) = windowed(&file.text, &spans);
-    if text.is_empty() {
-        // An empty file is drawn as one empty line, so the caret has a line to sit on.
-        text.push('\n');
-    }
+    let (text, mapped) = windowed(&file.text, &spans);
     // Columns miette computes on a cut line are wrong: its location lines then keep the line only.
     let cut = text.len() != file.text.len() && !file.text.is_empty();
+    let text = drawable(text, &mapped);
     let labels = here
         .iter()
         .zip(mapped)
         .filter_map(|(l, m)| {
             let (s, e) = m?;
-            Some(miette::LabeledSpan::new(Some(l.text.clone()), s, e - s))
+            Some(miette::LabeledSpan::new(Some(shorten(&l.text)), s, e - s))
         })
         .collect();
     let report = Report {
         message: String::new(),
         source: miette::NamedSource::new(path, text),
         labels,
-        help: d.hint.clone(),
+        help: hint,
     };
     let mut snippet = String::new();
     // ASCII without colour; `^` also under the column the label hangs from, so a one-character
@@ -221,13 +219,98 @@ pub fn render(d: &Diagnostic, sources: &Sources) -> String {
     out
 }
 
-/// Renders every diagnostic, separated by blank lines.
+/// Quoted names (between backticks) longer than this many characters are shortened.
+const LONG_NAME: usize = 64;
+
+/// `text` with every backtick-quoted part over [`LONG_NAME`] characters cut to its start, so a
+/// million-character identifier is echoed in one short line.
+fn shorten(text: &str) -> String {
+    let parts: Vec<&str> = text.split('`').collect();
+    if parts.iter().all(|p| p.len() <= LONG_NAME) {
+        return text.to_string();
+    }
+    let mut out = String::new();
+    for (i, part) in parts.iter().enumerate() {
+        let opened = i % 2 == 1;
+        let closed = i + 1 < parts.len();
+        let n = part.chars().count();
+        match (opened, closed) {
+            (true, true) if n > LONG_NAME => {
+                let head: String = part.chars().take(LONG_NAME / 2).collect();
+                out += &format!("`{head}...` ({n} characters)");
+            }
+            (true, true) => out += &format!("`{part}`"),
+            (true, false) => out += &format!("`{part}"),
+            (false, _) => out += part,
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+#[test]
+fn long_quoted_names_are_shortened() {
+    let long = "q".repeat(100);
+    assert_eq!(
+        shorten(&format!("unknown name `{long}`; did you mean `x`?")),
+        format!(
+            "unknown name `{}...` (100 characters); did you mean `x`?",
+            "q".repeat(32)
+        )
+    );
+    assert_eq!(shorten("a `b` c"), "a `b` c");
+    assert_eq!(shorten(&format!("odd ` {long}")), format!("odd ` {long}"));
+}
+
+/// The text miette draws: a bare CR becomes LF (same length, so spans stay put) so miette
+/// numbers lines as [`SourceFile::line_col`] does, and a span at the very end gets a space to
+/// sit on (else its caret is lost). An empty file is drawn as one empty line.
+fn drawable(mut text: String, spans: &[Option<(usize, usize)>]) -> String {
+    if text.contains('\r') {
+        let mut bytes = text.into_bytes();
+        for i in 0..bytes.len() {
+            if bytes[i] == b'\r' && bytes.get(i + 1) != Some(&b'\n') {
+                bytes[i] = b'\n';
+            }
+        }
+        // Only ASCII bytes were replaced by ASCII bytes.
+        text = String::from_utf8(bytes).unwrap_or_default();
+    }
+    let at_end = spans.iter().flatten().any(|&(s, _)| s >= text.len());
+    if text.is_empty() {
+        text.push('\n');
+    } else if at_end {
+        text.push(' ');
+    }
+    text
+}
+
+/// Diagnostics shown per file; the rest are counted in one closing line.
+pub const MAX_SHOWN: usize = 50;
+
+/// The closing line for `hidden` diagnostics not shown, if any.
+pub fn more_line(hidden: usize) -> Option<String> {
+    (hidden > 0).then(|| {
+        format!(
+            "... and {hidden} more diagnostic{} (only the first {MAX_SHOWN} are shown)\n",
+            if hidden == 1 { "" } else { "s" }
+        )
+    })
+}
+
+/// Renders the first [`MAX_SHOWN`] diagnostics, separated by blank lines, then how many more.
 pub fn render_all(diags: &Diagnostics, sources: &Sources) -> String {
-    diags
+    let mut out = diags
         .iter()
+        .take(MAX_SHOWN)
         .map(|d| render(d, sources))
         .collect::<Vec<_>>()
-        .join("\n")
+        .join("\n");
+    if let Some(more) = more_line(diags.iter().count().saturating_sub(MAX_SHOWN)) {
+        out += "\n";
+        out += &more;
+    }
+    out
 }
 
 /// `text` with every line longer than [`LONG_LINE`] cut to a window (around the first span that

@@ -13,6 +13,6 @@ mod sample;
 pub use crate::math::color::{linear_to_srgb, srgb_to_linear};
 pub use cache::TextureCache;
 pub use error::TextureError;
-pub use load::ColorSpace;
+pub use load::{check_encoded, ColorSpace};
 pub use mip::Texture;
 pub use sample::{Filter, Wrap, MAX_ANISOTROPY};

@@ -25,9 +25,14 @@
 //! | animation channel on a matrix node, or with a bad key/value count | channel dropped, warning |
 //! | no scenes in the file | all parentless nodes are rendered, warning |
 //! | missing TEXCOORD_0 | uv0 = (0, 0), one warning per scene |
+//! | POSITION `min`/`max` differing from the positions | positions used, warning |
+//! | node matrix with shear (not translation, rotation, scale) | rendered as given, warning |
+//! | node matrix projective (last row not 0 0 0 1) or singular | error |
+//! | buffer or image URI outside the allowed folders, or not a regular file | error |
 //! | `gltf` crate panic (last line of defence) | error naming the file |
 
 mod container;
+mod faults;
 mod validate;
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -63,11 +68,18 @@ impl Scene {
     /// naming the file. Never panics, whatever the file holds.
     pub fn load(path: impl AsRef<Path>) -> Result<Scene, SceneError> {
         let path = path.as_ref();
-        let bytes = std::fs::read(path).map_err(|source| SceneError::Io {
+        std::fs::metadata(path).map_err(|source| SceneError::Io {
             file: path.to_path_buf(),
             what: "the file".into(),
             source,
         })?;
+        let bytes = crate::io::policy::current()
+            .read(path, crate::io::policy::cap::GLTF, "a glTF file")
+            .map_err(|e| SceneError::Refused {
+                file: path.to_path_buf(),
+                what: "the file".into(),
+                problem: e,
+            })?;
         // The crate has panicked on malformed input before (GLTF.md); keep a panic inside
         // this file's load from taking the whole program down.
         match catch_unwind(AssertUnwindSafe(|| load_bytes(path, &bytes))) {
@@ -162,13 +174,13 @@ fn load_buffers(
                     .map_err(|r| invalid(path, (here.clone(), r)))?
                 {
                     Resource::Data(bytes, _) => bytes,
-                    Resource::File(file) => {
-                        std::fs::read(&file).map_err(|source| SceneError::Io {
+                    Resource::File(file) => crate::io::policy::current()
+                        .read_first(&file, buffer.length() as u64)
+                        .map_err(|e| SceneError::Refused {
                             file: path.to_path_buf(),
-                            what: format!("{here} '{}'", file.display()),
-                            source,
-                        })?
-                    }
+                            what: here.clone(),
+                            problem: e,
+                        })?,
                 }
             }
         };
@@ -322,7 +334,12 @@ impl<'a> Loader<'a> {
                         bytes: Arc::from(bytes),
                         mime_type: mime.or(mime_type.map(str::to_string)),
                     },
-                    Resource::File(file) => ImageSource::File(file),
+                    Resource::File(file) => {
+                        crate::io::policy::current()
+                            .check(&file)
+                            .map_err(|e| (here(), e.to_string()))?;
+                        ImageSource::File(file)
+                    }
                 }
             }
             gltf::image::Source::View { view, mime_type } => {
@@ -418,6 +435,8 @@ impl<'a> Loader<'a> {
         if let Some(i) = positions.iter().position(|p| !p.is_finite()) {
             return Err(err(format!("position {i} is not finite: {}", positions[i])));
         }
+        self.warnings
+            .extend(faults::declared_bounds(prim, &positions, here));
         let count_check = |what: &str, len: usize| {
             if len == n {
                 Ok(())
@@ -570,6 +589,9 @@ impl<'a> Loader<'a> {
                 let m = Mat4::from_cols_array_2d(&matrix);
                 if !m.is_finite() {
                     return Err((here(), "matrix is not finite".into()));
+                }
+                if let Some(w) = faults::matrix(&m, &here()).map_err(|p| (here(), p))? {
+                    self.warnings.push(w);
                 }
                 Transform::Matrix(m)
             }

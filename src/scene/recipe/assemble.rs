@@ -376,6 +376,15 @@ fn primitive(
     rel: &dyn Fn(&Path) -> PathBuf,
     images: HeightImage,
 ) -> Result<Primitive, String> {
+    let budget = |kind, sub, seg, rings, points| {
+        procedural::check_budget(kind, sub, seg, rings, points).map_err(|e| e.to_string())
+    };
+    match shape {
+        ShapeSpec::Plane(p) => budget("plane", p.subdivisions, None, None, 0)?,
+        ShapeSpec::Sphere(s) => budget("sphere", None, s.segments, s.rings, 0)?,
+        ShapeSpec::Lathe(l) => budget("lathe", None, l.segments, None, l.profile.len())?,
+        _ => {}
+    }
     Ok(match shape {
         ShapeSpec::Plane(p) => {
             procedural::plane(p.size.map_or(2.0, |s| s.get()), p.subdivisions.unwrap_or(1))

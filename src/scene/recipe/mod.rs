@@ -82,10 +82,12 @@ pub struct Recipe {
 impl Recipe {
     /// Reads and assembles the recipe at `path`; height-field images are read by `images`.
     pub fn load(path: &Path, images: HeightImage) -> Result<Recipe, RecipeError> {
-        let text = std::fs::read_to_string(path).map_err(|source| RecipeError::Read {
-            file: path.to_path_buf(),
-            source,
-        })?;
+        let text = crate::io::policy::current()
+            .read_text(path, "a recipe")
+            .map_err(|e| RecipeError::Read {
+                file: path.to_path_buf(),
+                source: std::io::Error::other(e),
+            })?;
         let source = Source {
             file: path.to_path_buf(),
             text,
