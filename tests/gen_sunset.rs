@@ -27,15 +27,28 @@ fn a_masked_shift_turns_only_the_masked_half() {
     save(&noon, 4, 2, |_, _| [204, 153, 51]);
     save(&mask, 4, 2, |x, _| if x < 2 { [255; 3] } else { [0; 3] });
     let o = run(&[
-        "gen", "sunset", noon.to_str().unwrap(), "-o", out.to_str().unwrap(),
-        "--value", "-0.25", "--mask", mask.to_str().unwrap(), "--hue", "-30",
+        "gen",
+        "sunset",
+        noon.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--value",
+        "-0.25",
+        "--mask",
+        mask.to_str().unwrap(),
+        "--hue",
+        "-30",
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let img = image::open(&out).unwrap().to_rgba8();
     // Everywhere: value x 0.75 -> (0.6, 0.45, 0.15) = (153, 114.75, 38.25).
     // Masked half then hue -30 -> (0.6, 0.225, 0.15) = (153, 57.4, 38.25).
     for (x, y, p) in img.enumerate_pixels() {
-        let want = if x < 2 { [153, 57, 38, 255] } else { [153, 115, 38, 255] };
+        let want = if x < 2 {
+            [153, 57, 38, 255]
+        } else {
+            [153, 115, 38, 255]
+        };
         assert_eq!(p.0, want, "pixel {x},{y}");
     }
 }
@@ -50,12 +63,24 @@ fn bad_sunset_inputs_are_clear_errors() {
     );
     save(&noon, 4, 2, |_, _| [10, 20, 30]);
     save(&small, 2, 2, |_, _| [255; 3]);
-    let (n, s, o) = (noon.to_str().unwrap(), small.to_str().unwrap(), out.to_str().unwrap());
+    let (n, s, o) = (
+        noon.to_str().unwrap(),
+        small.to_str().unwrap(),
+        out.to_str().unwrap(),
+    );
     for (args, code, says) in [
         (vec![n, "-o", o], 2, "no shift"),
         (vec![n, "-o", o, "--hue", "warm"], 2, "finite number"),
-        (vec![n, "-o", o, "--mask", s, "--hue", "10"], 1, "is 2x2 px but the painting is 4x2"),
-        (vec![s, "-o", o, "--mask", "missing.png", "--hue", "10"], 1, "missing.png"),
+        (
+            vec![n, "-o", o, "--mask", s, "--hue", "10"],
+            1,
+            "is 2x2 px but the painting is 4x2",
+        ),
+        (
+            vec![s, "-o", o, "--mask", "missing.png", "--hue", "10"],
+            1,
+            "missing.png",
+        ),
     ] {
         let mut all = vec!["gen", "sunset"];
         all.extend(&args);

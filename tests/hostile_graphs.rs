@@ -54,7 +54,10 @@ fn a_hundred_thousand_chained_lets_check_and_evaluate() {
     // 32 MB of JSON is over the default file budget; lifted, it reads without recursion.
     let (code, _, err) = run(dir.path(), &["eval", "deep.json"]);
     assert_eq!(code, 1);
-    assert!(err.contains("over the limit") && err.contains("--no-limits"), "{err}");
+    assert!(
+        err.contains("over the limit") && err.contains("--no-limits"),
+        "{err}"
+    );
     let args = ["--no-limits", "eval", "deep.json", "--set", "x=2"];
     let (code, out, err) = run(dir.path(), &args);
     assert_eq!((code, out.as_str()), (0, "r = 100001.0\n"), "{err}");

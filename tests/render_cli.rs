@@ -295,7 +295,10 @@ fn timelapse_swatch(dir: &Path, name: &str, extra: &[&str]) -> Vec<([f32; 3], f3
         exr_channel(&img, "G"),
         exr_channel(&img, "B"),
     );
-    let (s, f) = (exr_channel(&img, "sunlight.Y"), exr_channel(&img, "daytime.Y"));
+    let (s, f) = (
+        exr_channel(&img, "sunlight.Y"),
+        exr_channel(&img, "daytime.Y"),
+    );
     let id = exr_channel(&img, "objectid.id");
     (0..r.len())
         .filter(|&i| id[i] >= 0.0)
@@ -325,7 +328,10 @@ fn assert_painted(px: &[([f32; 3], f32, f32)], daytime: f32) {
         assert!((f - daytime).abs() < 1e-6, "F = {f}, want {daytime}");
         let want = bilinear(*s, *f);
         for k in 0..3 {
-            assert!((c[k] - want[k]).abs() < 1e-4, "Ci {c:?} for S {s}, F {f}: want {want:?}");
+            assert!(
+                (c[k] - want[k]).abs() < 1e-4,
+                "Ci {c:?} for S {s}, F {f}: want {want:?}"
+            );
         }
         sunlit += (*s > 0.99) as usize;
     }
@@ -361,7 +367,10 @@ fn flags_a_command_would_ignore_are_refused() {
     for (extra, says) in [
         (vec!["--graph", &toon], "--graph"),
         (vec!["--camera", "0"], "--camera"),
-        (vec!["--time", "1", "--frames", "1..2"], "--time and --frames"),
+        (
+            vec!["--time", "1", "--frames", "1..2"],
+            "--time and --frames",
+        ),
         (vec!["--aov", "depth"], "--exr"),
     ] {
         let mut args = vec!["swatch", &toon, "-o", o, "--quiet"];

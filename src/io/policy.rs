@@ -184,7 +184,11 @@ impl Policy {
         let full = self.check(path)?;
         // The per-kind caps belong to the budget: `--no-limits` lifts them with the rest.
         let budget = crate::budget::current().file_bytes;
-        let cap = if budget == u64::MAX { budget } else { cap.min(budget) };
+        let cap = if budget == u64::MAX {
+            budget
+        } else {
+            cap.min(budget)
+        };
         read_capped(path, &full, cap, what)
     }
 

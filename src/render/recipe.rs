@@ -242,7 +242,9 @@ fn check_params(recipe: &Recipe, dir: &Path, env: &BuildEnv) -> Result<(), Rende
 
 /// A height field's grey image: the mean of each texel's linear RGB, row by row from the top.
 pub fn height_image(path: &Path) -> Result<(Vec<f32>, usize, usize), String> {
-    crate::io::policy::current().check(path).map_err(|e| e.to_string())?;
+    crate::io::policy::current()
+        .check(path)
+        .map_err(|e| e.to_string())?;
     let t = Texture::load(path, ColorSpace::Linear).map_err(|e| e.to_string())?;
     let (w, h) = (t.width(), t.height());
     let mut heights = Vec::with_capacity((w * h) as usize);

@@ -52,9 +52,7 @@ pub fn parse_shifts(tokens: &[String]) -> Result<Vec<Shift>, String> {
     let mut shifts: Vec<Shift> = Vec::new();
     let mut it = tokens.iter();
     while let Some(flag) = it.next() {
-        let value = it
-            .next()
-            .ok_or_else(|| format!("`{flag}` needs a value"))?;
+        let value = it.next().ok_or_else(|| format!("`{flag}` needs a value"))?;
         if flag == "--mask" {
             shifts.push(Shift {
                 mask: Some(PathBuf::from(value)),
@@ -76,19 +74,21 @@ pub fn parse_shifts(tokens: &[String]) -> Result<Vec<Shift>, String> {
             "--saturation" if n >= -1.0 => open.saturation = n,
             "--value" if n >= -1.0 => open.value = n,
             "--saturation" | "--value" => {
-                return Err(format!("`{flag} {value}`: a scale below -1 would go negative"))
-            }
-            _ => {
                 return Err(format!(
-                    "unknown `{flag}`; a shift is --mask FILE --hue DEGREES --saturation S --value V"
+                    "`{flag} {value}`: a scale below -1 would go negative"
                 ))
             }
+            _ => return Err(format!(
+                "unknown `{flag}`; a shift is --mask FILE --hue DEGREES --saturation S --value V"
+            )),
         }
     }
     if shifts.is_empty() {
-        return Err("no shift given: add --hue, --saturation or --value (after --mask FILE to \
+        return Err(
+            "no shift given: add --hue, --saturation or --value (after --mask FILE to \
                     shift one region)"
-            .into());
+                .into(),
+        );
     }
     Ok(shifts)
 }
@@ -209,7 +209,10 @@ mod tests {
         // Value first (0.6, 0.45, 0.15), then hue -30 -> h 10, chroma 0.45, x 0.075, m 0.15.
         let out = shift_image(
             &flat(1, 1, ORANGE),
-            &[(shift(0.0, 0.0, -0.25), None), (shift(-30.0, 0.0, 0.0), None)],
+            &[
+                (shift(0.0, 0.0, -0.25), None),
+                (shift(-30.0, 0.0, 0.0), None),
+            ],
         );
         assert!(close(out.get_pixel(0, 0).0, [0.6, 0.225, 0.15, 1.0]));
     }
@@ -226,8 +229,10 @@ mod tests {
 
     #[test]
     fn groups_open_at_each_mask() {
-        let got = parse_shifts(&words("--value -0.2 --mask sky.png --hue -25 --saturation 0.3"))
-            .unwrap();
+        let got = parse_shifts(&words(
+            "--value -0.2 --mask sky.png --hue -25 --saturation 0.3",
+        ))
+        .unwrap();
         assert_eq!(
             got,
             vec![
