@@ -46,6 +46,8 @@ impl Shift {
     }
 }
 
+const SHIFT_SYNTAX: &str = "a shift is --mask FILE --hue DEGREES --saturation S --value V";
+
 /// Reads `--mask M --hue H --saturation S --value V` groups: each `--mask` opens a group, the
 /// numbers set the open group's shift (before any `--mask` they shift the whole image).
 pub fn parse_shifts(tokens: &[String]) -> Result<Vec<Shift>, String> {
@@ -78,9 +80,7 @@ pub fn parse_shifts(tokens: &[String]) -> Result<Vec<Shift>, String> {
                     "`{flag} {value}`: a scale below -1 would go negative"
                 ))
             }
-            _ => return Err(format!(
-                "unknown `{flag}`; a shift is --mask FILE --hue DEGREES --saturation S --value V"
-            )),
+            _ => return Err(format!("unknown `{flag}`; {SHIFT_SYNTAX}")),
         }
     }
     if shifts.is_empty() {
