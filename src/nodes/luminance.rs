@@ -4,7 +4,7 @@
 //! Reference text: [`DOC`].
 
 use super::ports::ports;
-use super::util_ports::light_index;
+use super::util_ports::{light_index, LIGHT_PORT};
 use super::{BuildArgs, BuildError, Default, NodeDef, Output, Port, PortType};
 use crate::eval::{Frame, Kernel, Service};
 use crate::types::Type;
@@ -45,13 +45,7 @@ ports! {
             "whether blocked light is left out",
         )
         .constant(),
-        LIGHT = Port::new(
-            "light",
-            PortType::Fixed(Type::Int),
-            Default::Int(-1),
-            "-1 for every light, else the index of one light",
-        )
-        .constant(),
+        LIGHT = LIGHT_PORT,
     }
 }
 

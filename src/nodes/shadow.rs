@@ -2,8 +2,8 @@
 //! as a shading parameter). Reference text: [`DOC`].
 
 use super::ports::ports;
-use super::util_ports::light_index;
-use super::{BuildArgs, BuildError, Default, NodeDef, Output, Port, PortType};
+use super::util_ports::{light_index, LIGHT_PORT};
+use super::{BuildArgs, BuildError, NodeDef, Output, PortType};
 use crate::eval::{Frame, Kernel, Service};
 use crate::types::Type;
 
@@ -22,13 +22,7 @@ Output `out` (float, in [0, 1]). Points facing away from every light count as un
 ports! {
     /// The inputs of `shadow`.
     struct Shadow {
-        LIGHT = Port::new(
-            "light",
-            PortType::Fixed(Type::Int),
-            Default::Int(-1),
-            "-1 for every light, else the index of one light",
-        )
-        .constant(),
+        LIGHT = LIGHT_PORT,
     }
 }
 

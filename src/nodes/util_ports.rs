@@ -1,7 +1,8 @@
 //! Reading and validating the constant ports of context nodes (light indices, sample counts,
 //! radii, widths), with errors that point at the argument.
 
-use super::{BuildArgs, BuildError};
+use super::{BuildArgs, BuildError, Default, Port, PortType};
+use crate::types::Type;
 
 /// Most samples a node may ask for per hit: beyond this a render would crawl, and a typo
 /// (`samples: 80000`) is more likely than intent.
@@ -14,6 +15,15 @@ fn whole(args: &BuildArgs, i: usize, what: &str) -> Result<i64, BuildError> {
             .hint(format!("write e.g. `{what}: 8`"))
     })
 }
+
+/// The constant `light` port of the context nodes that read lights, read by [`light_index`].
+pub const LIGHT_PORT: Port = Port::new(
+    "light",
+    PortType::Fixed(Type::Int),
+    Default::Int(-1),
+    "-1 for every light, else the index of one light",
+)
+.constant();
 
 /// A light index: `-1` means every light (`None`), `0..` one light.
 pub fn light_index(args: &BuildArgs, i: usize) -> Result<Option<u32>, BuildError> {
