@@ -220,8 +220,9 @@ services! {
         /// Fraction of the hemisphere occluded within `radius` (cosine-weighted).
         Ao: fn ao(samples: u32, radius: f32) -> f32,
             given 0.0, "ambient occlusion (0 open, 1 occluded)";
-        /// Colour of the mirror-reflected hit, shaded by its own graph.
-        Reflect: fn reflect() -> Vec3,
+        /// Colour of the mirror-reflected hit, shaded by its own graph: its output called
+        /// `output` (`None`: its beauty, the first colour output).
+        Reflect: fn reflect(output: Option<&str>) -> Vec3,
             given Vec3::ZERO, "colour seen in the mirror direction";
         /// 1 on a silhouette, crease or object-boundary line of `width` pixels, else 0.
         Outline: fn outline(width: f32) -> f32,
@@ -232,6 +233,10 @@ services! {
         /// Strongest specular term over the lights (NODES.md §13), in [0, 1].
         Specular: fn specular(model: SpecularModel, exponent: f32) -> f32,
             given 0.0, "specular term (0..1)";
+        /// 1 where nothing blocks the segment from the hit to world point `from` (a
+        /// projector's eye) and the hit faces it, else 0.
+        Seen: fn seen(from: Vec3) -> f32,
+            given 1.0, "1 where a projector sees the hit, 0 where it is hidden";
     }
     geometry [
     ("facing", Type::Float, "facing ratio abs(N.V)"),

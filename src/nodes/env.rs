@@ -1,6 +1,7 @@
 //! What kernels may reach outside the graph while they are built: texture files, through a
-//! shared cache, inside the folders the user allows.
+//! shared cache, inside the folders the user allows, and the projectors of the scene.
 
+use crate::scene::Projectors;
 use crate::texture::{ColorSpace, Texture, TextureCache};
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, LazyLock};
@@ -14,6 +15,9 @@ pub struct BuildEnv {
     /// sets the folder of the file it was given plus every `--allow-path`, so a preset from
     /// someone else cannot read files outside its own tree.
     pub roots: Vec<PathBuf>,
+    /// The projectors of the recipe being rendered; `None` where there is no recipe (check,
+    /// test, eval, swatch, a glTF render), so `projection(camera: ...)` falls back there.
+    pub projectors: Option<Arc<Projectors>>,
 }
 
 static UNRESTRICTED: LazyLock<BuildEnv> = LazyLock::new(BuildEnv::default);
@@ -32,6 +36,15 @@ impl BuildEnv {
                 .into_iter()
                 .map(|r| std::fs::canonicalize(&r).unwrap_or(r))
                 .collect(),
+            projectors: None,
+        }
+    }
+
+    /// The same environment with a recipe's projectors.
+    pub fn with_projectors(&self, projectors: Projectors) -> BuildEnv {
+        BuildEnv {
+            projectors: Some(Arc::new(projectors)),
+            ..self.clone()
         }
     }
 

@@ -5,10 +5,11 @@ use super::balance::{FileBalance, FileBalancePorts};
 use super::ports::ports;
 use super::util_texture::{self, COLORSPACE, DEFAULT_COLOR, FILTER};
 use super::{BuildArgs, BuildError, Default, NodeDef, Output, Port, PortType};
-use crate::eval::{Frame, Kernel};
+use crate::eval::{Frame, Kernel, Service};
+use crate::scene::Projector;
 use crate::texture::{Filter, Texture, Wrap};
 use crate::types::Type;
-use glam::{Vec2, Vec3};
+use glam::{Mat4, Vec2, Vec3};
 use std::sync::Arc;
 
 const DOC: &str = "\
@@ -30,6 +31,22 @@ field of view of the projecting camera, Maya's default 35 mm camera). `footprint
 s; it only scales the pixel footprint that picks the mip level). `colorspace`, `filter`
 (default trilinear), `wrap` (default periodic; a perspective projection usually wants
 `constant`), `defaultColor` (0.5 grey) and the colour balance of `image`.
+
+**Projectors.** `camera` (string, constant, default empty) names a recipe `[[projector]]`: a
+camera fixed in the scene, independent of the render camera, so the render camera may move
+while the image stays on the geometry (the time-lapse paintings' camera projection):
+
+    projection(image(\"noon.png\"), camera: \"painting\", occlusion: true, wrap: constant)
+
+The point (world space) is seen through the projector as `perspective` sees it through the
+render camera, with the projector's vertical `fov` and `aspect` (absent: the image's);
+`type` must be left out or `perspective`, and `fov` is not read. `occlusion` (bool,
+constant, default false): a ray from the hit to the projector's eye decides whether the
+projector sees the point; where it does not (something in between, or the surface faces
+away) the result is `defaultColor`. A name the recipe has no projector for is a build error
+naming the recipe and the name. Where there is no recipe (check, test, eval, swatch, a glTF
+render) there are no projectors and the node gives `defaultColor`; `given seen = 0` makes
+`occlusion` hide the point in tests.
 
 **Outputs.** `outColor`, `outAlpha`, as `image`.
 
@@ -126,6 +143,20 @@ ports! {
             Default::Float(1.0),
             "texture-space units per world unit along point (1/s under a place3d of scale s), for mip selection",
         ),
+        CAMERA = Port::new(
+            "camera",
+            PortType::Fixed(Type::String),
+            Default::Str(""),
+            "a recipe [[projector]] to project from (fixed in the scene); empty: type decides",
+        )
+        .constant(),
+        OCCLUSION = Port::new(
+            "occlusion",
+            PortType::Fixed(Type::Bool),
+            Default::Bool(false),
+            "with camera: points the projector cannot see get defaultColor (a ray to its eye)",
+        )
+        .constant(),
         COLORSPACE = COLORSPACE,
         FILTER = FILTER,
         WRAP = util_texture::wrap_port(
@@ -157,10 +188,25 @@ pub static PROJECTION: NodeDef = NodeDef {
             doc: "its alpha after colour balance",
         },
     ],
-    services: &[],
+    services: &[Service::Seen],
     context: true,
     build,
 };
+
+/// Where the projected point is seen from.
+#[derive(Clone, Copy, Debug)]
+enum Eye {
+    /// The mapping works on the point as given (or the render camera's view, `perspective`).
+    Own,
+    /// A recipe projector: world to projector space, its eye, whether to test occlusion.
+    Projector {
+        world_to_projector: Mat4,
+        position: Vec3,
+        occlusion: bool,
+    },
+    /// `camera` names a projector but the build has no scene: always `defaultColor`.
+    Nowhere,
+}
 
 /// How the point becomes a uv.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -286,14 +332,32 @@ fn build(args: &BuildArgs) -> Result<Box<dyn Kernel>, BuildError> {
             .hint(format!("choose one of {}", TYPES.join(", "))))
         }
     };
+    let projector = projector(args, projection)?;
     let cs = util_texture::colorspace(args, Projection::COLORSPACE)?;
     let texture = args.texture(Projection::FILE, cs)?;
-    if let Mapping::Perspective { tan_h, tan_v } = &mut projection {
-        // Fitted horizontally: the image's aspect sets the vertical field of view.
-        *tan_v = *tan_h * texture.height() as f32 / texture.width() as f32;
-    }
+    let image_aspect = texture.width() as f32 / texture.height() as f32;
+    let eye = match projector {
+        Some(Some(p)) => {
+            let (tan_h, tan_v) = p.tangents(image_aspect);
+            projection = Mapping::Perspective { tan_h, tan_v };
+            Eye::Projector {
+                world_to_projector: p.world_to_projector,
+                position: p.position,
+                occlusion: args.bool(Projection::OCCLUSION).unwrap_or(false),
+            }
+        }
+        Some(None) => Eye::Nowhere,
+        None => {
+            if let Mapping::Perspective { tan_h, tan_v } = &mut projection {
+                // Fitted horizontally: the image's aspect sets the vertical field of view.
+                *tan_v = *tan_h / image_aspect;
+            }
+            Eye::Own
+        }
+    };
     Ok(Box::new(ProjectionKernel {
         projection,
+        eye,
         filter: util_texture::filter(args, Projection::FILTER)?,
         wrap: [util_texture::wrap(args, Projection::WRAP)?; 2],
         balance: FileBalance::build(args, Projection::BALANCE)?,
@@ -301,9 +365,43 @@ fn build(args: &BuildArgs) -> Result<Box<dyn Kernel>, BuildError> {
     }))
 }
 
+/// The projector `camera` names: `None` when it names none, `Some(None)` when the build has
+/// no scene to look in.
+fn projector(args: &BuildArgs, projection: Mapping) -> Result<Option<Option<Projector>>, BuildError> {
+    let name = args.name(Projection::CAMERA).unwrap_or("");
+    if name.is_empty() {
+        return Ok(None);
+    }
+    if !matches!(projection, Mapping::Planar | Mapping::Perspective { .. }) {
+        return Err(BuildError::at(
+            Projection::TYPE,
+            "a projection from a `camera` is a perspective one; `type` cannot be another",
+        )
+        .hint("leave `type` out (or write `type: perspective`) when naming a camera"));
+    }
+    let Some(all) = args.env.projectors.as_ref() else {
+        return Ok(Some(None));
+    };
+    match all.find(name) {
+        Some(p) => Ok(Some(Some(p.clone()))),
+        None => Err(BuildError::at(
+            Projection::CAMERA,
+            format!(
+                "no projector '{name}' in recipe `{}` (it has {})",
+                all.recipe.display(),
+                crate::scene::recipe::listing(all.list.iter().map(|p| p.name.as_str()))
+            ),
+        )
+        .hint(format!(
+            "add a [[projector]] with name = \"{name}\" to the recipe, or name one it has"
+        ))),
+    }
+}
+
 struct ProjectionKernel {
     texture: Arc<Texture>,
     projection: Mapping,
+    eye: Eye,
     filter: Filter,
     wrap: [Wrap; 2],
     balance: FileBalance,
@@ -316,12 +414,23 @@ impl Kernel for ProjectionKernel {
                 let r = f.get(Projection::UV);
                 (Vec2::new(r.x, r.y), Vec2::new(r.z, r.w))
             }
+            _ if matches!(self.eye, Eye::Nowhere) => (Vec2::NAN, Vec2::ZERO),
             projection => {
                 let mut p = f.get(Projection::POINT).truncate();
-                let geom = f.ctx().geom();
-                if let Mapping::Perspective { .. } = projection {
-                    p = geom.world_to_camera.transform_point3(p);
+                if let Eye::Projector {
+                    world_to_projector,
+                    position,
+                    occlusion,
+                } = self.eye
+                {
+                    if occlusion && f.ctx().seen(position) < 0.5 {
+                        return util_texture::write_default(f, Projection::DEFAULT_COLOR);
+                    }
+                    p = world_to_projector.transform_point3(p);
+                } else if let Mapping::Perspective { .. } = projection {
+                    p = f.ctx().geom().world_to_camera.transform_point3(p);
                 }
+                let geom = f.ctx().geom();
                 let n = match projection {
                     Mapping::Triplanar => f.get(Projection::NORMAL).truncate(),
                     _ => Vec3::ZERO,
@@ -449,6 +558,8 @@ mod tests {
             f(90.0).into(),
             f(fov).into(),
             f(1.0).into(),
+            Value::String(String::new()).into(),
+            Value::Bool(false).into(),
             e("linear").into(),
             e("nearest").into(),
             e("periodic").into(),
@@ -540,7 +651,7 @@ mod tests {
         // mip, the average grey.
         ctx.geom.footprint = 2.0;
         let mut ins = inputs(t, Vec3::new(-0.5, 0.5, 0.0), "planar", 90.0);
-        ins[10] = e("trilinear").into();
+        ins[Projection::FILTER] = e("trilinear").into();
         close4(run("projection", ins, &ctx)[0], GREY, 1e-6);
     }
 

@@ -1,6 +1,6 @@
 //! `reflect()`: the colour seen in the mirror direction. Reference text: [`DOC`].
 
-use super::{BuildArgs, BuildError, NodeDef, Output, PortType};
+use super::{BuildArgs, BuildError, Default, NodeDef, Output, Port, PortType};
 use crate::eval::{Frame, Kernel, Service};
 use crate::types::Type;
 
@@ -11,8 +11,20 @@ tracer follows `R`, shades the surface it hits with that surface's own graph (it
 returns the colour; the background colour when nothing is hit. Lets a style mirror its own
 strokes (a drawn lake reflecting drawn trees): `lerp(water, reflect(), 0.3)`.
 
-No ports. Output `out` (color, linear). Reflections of reflections stop at the tracer's depth
-limit. In tests: `given reflect = rgb(...)`.";
+Port `output` (string, constant, default empty: the hit's beauty, its first colour output):
+another output of the hit's graph, by name, so a mirror can carry what its reflection is made
+of rather than only its colour. The time-lapse water (`graphs/timelapse.shade`) mixes
+`reflect(output: \"T00\")` .. `\"T11\"` and `reflect(output: \"sunlight\")` into its own
+control colours and sunlit fraction, so shadows on the boats show in the water. All the
+`reflect` calls of one hit share one reflection ray. A float output reads as a grey colour
+(`split(...).r` takes it back); an output the hit's graph does not have (or past its 16th)
+gives its beauty. Output `out` (color, linear); the background colour (black when
+transparent) for every output when the ray hits nothing. The ray follows the interpolated
+shading normal, so it follows an animated water surface's analytic normals. Reflections of
+reflections stop at the tracer's depth limit. In tests: `given reflect = rgb(...)` (any
+`output`).";
+
+const OUTPUT: usize = 0;
 
 pub static REFLECT: NodeDef = NodeDef {
     name: "reflect",
@@ -20,7 +32,13 @@ pub static REFLECT: NodeDef = NodeDef {
     category: "context",
     summary: "colour seen in the mirror direction (traced)",
     doc: DOC,
-    inputs: &[],
+    inputs: &[Port::new(
+        "output",
+        PortType::Fixed(Type::String),
+        Default::Str(""),
+        "the output of the hit's graph to return; empty: its beauty (first colour output)",
+    )
+    .constant()],
     variadic: None,
     outputs: &[Output {
         name: "out",
@@ -29,14 +47,23 @@ pub static REFLECT: NodeDef = NodeDef {
     }],
     services: &[Service::Reflect],
     context: true,
-    build: |_: &BuildArgs| -> Result<Box<dyn Kernel>, BuildError> { Ok(Box::new(Reflect)) },
+    build,
 };
 
-struct Reflect;
+fn build(args: &BuildArgs) -> Result<Box<dyn Kernel>, BuildError> {
+    let output = args.name(OUTPUT).unwrap_or("");
+    Ok(Box::new(Reflect {
+        output: (!output.is_empty()).then(|| output.into()),
+    }))
+}
+
+struct Reflect {
+    output: Option<Box<str>>,
+}
 
 impl Kernel for Reflect {
     fn eval(&self, f: &mut Frame<'_>) {
-        let c = f.ctx().reflect();
+        let c = f.ctx().reflect(self.output.as_deref());
         f.set_color(0, c);
     }
 }
@@ -45,6 +72,7 @@ impl Kernel for Reflect {
 mod tests {
     use crate::eval::GivenContext;
     use crate::nodes::testing::{close3, eval_in};
+    use crate::types::Value;
     use glam::Vec3;
 
     #[test]
@@ -53,6 +81,9 @@ mod tests {
             reflect: Vec3::new(0.1, 0.2, 0.3),
             ..GivenContext::default()
         };
-        close3(eval_in("reflect", &[], &ctx)[0], Vec3::new(0.1, 0.2, 0.3));
+        let beauty = [Value::String(String::new())];
+        close3(eval_in("reflect", &beauty, &ctx)[0], Vec3::new(0.1, 0.2, 0.3));
+        let named = [Value::String("sunlight".into())];
+        close3(eval_in("reflect", &named, &ctx)[0], Vec3::new(0.1, 0.2, 0.3));
     }
 }

@@ -3,7 +3,7 @@
 
 use std::cell::{Cell, RefCell};
 
-use glam::{Vec2, Vec3};
+use glam::{Vec2, Vec3, Vec4};
 
 use crate::eval::{Geom, Machine, ShadingContext, SpecularModel};
 use crate::math::color::lum_maya;
@@ -115,6 +115,27 @@ mod dim {
 /// Lights whose shadow fraction is cached per hit; further lights are traced on every ask.
 const CACHED_LIGHTS: usize = 16;
 
+/// Outputs of a reflected hit kept for every `reflect(output: ...)` of the hit that asked.
+const REFLECTED_OUTPUTS: usize = 16;
+
+/// The reflected hit as one trace saw it: the program that shaded it (`None`: a miss or the
+/// depth limit) and its first outputs, so the reflected `T00`, `sunlight`, ... of a
+/// time-lapse water surface all come from one reflection ray.
+#[derive(Clone, Copy)]
+struct Reflected {
+    program: Option<usize>,
+    beauty: Option<usize>,
+    values: [Vec4; REFLECTED_OUTPUTS],
+}
+
+impl Reflected {
+    const MISS: Reflected = Reflected {
+        program: None,
+        beauty: None,
+        values: [Vec4::ZERO; REFLECTED_OUTPUTS],
+    };
+}
+
 /// The shading context of one hit.
 pub struct TraceContext<'r, 'a> {
     pub(crate) r: &'r Renderer<'a>,
@@ -133,7 +154,8 @@ pub struct TraceContext<'r, 'a> {
     ao: Cell<Option<(u32, f32, f32)>>,
     outline: Cell<Option<(f32, f32)>>,
     border: Cell<Option<(f32, u32, f32)>>,
-    reflect: Cell<Option<Vec3>>,
+    reflected: Cell<Option<Reflected>>,
+    seen: Cell<Option<(Vec3, f32)>>,
 }
 
 impl<'r, 'a> TraceContext<'r, 'a> {
@@ -162,7 +184,8 @@ impl<'r, 'a> TraceContext<'r, 'a> {
             ao: Cell::new(None),
             outline: Cell::new(None),
             border: Cell::new(None),
-            reflect: Cell::new(None),
+            reflected: Cell::new(None),
+            seen: Cell::new(None),
         }
     }
 
@@ -300,10 +323,9 @@ impl<'r, 'a> TraceContext<'r, 'a> {
         visible as f32 / k as f32
     }
 
-    fn trace_reflect(&self) -> Vec3 {
-        let background = self.r.background();
+    fn trace_reflect(&self) -> Reflected {
         if self.depth >= self.r.settings.max_depth {
-            return background;
+            return Reflected::MISS;
         }
         let g = &self.geom;
         let d = self.ray.dir;
@@ -329,9 +351,29 @@ impl<'r, 'a> TraceContext<'r, 'a> {
                 self.id,
                 self.machines,
                 None,
-                |_, m, beauty| beauty.map_or(Vec3::ZERO, |b| m.output(b).truncate()),
+                |ctx, m, beauty| {
+                    let program = self.r.object_program[ctx.geom.object_id as usize];
+                    let count = self.r.shading.program(program).outputs.len();
+                    let mut values = [Vec4::ZERO; REFLECTED_OUTPUTS];
+                    for (i, v) in values.iter_mut().enumerate().take(count) {
+                        *v = m.output(i);
+                    }
+                    Reflected {
+                        program: Some(program),
+                        beauty,
+                        values,
+                    }
+                },
             )
-            .unwrap_or(background)
+            .unwrap_or(Reflected::MISS)
+    }
+
+    fn trace_seen(&self, from: Vec3) -> f32 {
+        let g = &self.geom;
+        if g.ng.dot(from - g.p) <= 0.0 || g.n.dot(from - g.p) <= 0.0 {
+            return 0.0;
+        }
+        !self.segment_blocked(self.origin(), from) as u32 as f32
     }
 
     fn trace_outline(&self, width: f32) -> f32 {
@@ -422,13 +464,27 @@ impl ShadingContext for TraceContext<'_, '_> {
         v
     }
 
-    fn reflect(&self) -> Vec3 {
-        if let Some(v) = self.reflect.get() {
-            return v;
-        }
-        let v = self.trace_reflect();
-        self.reflect.set(Some(v));
-        v
+    fn reflect(&self, output: Option<&str>) -> Vec3 {
+        let r = match self.reflected.get() {
+            Some(r) => r,
+            None => {
+                let r = self.trace_reflect();
+                self.reflected.set(Some(r));
+                r
+            }
+        };
+        let Some(program) = r.program else {
+            return self.r.background();
+        };
+        // The hit's graph is known only now, so its output is found by name here; a graph
+        // has a handful of outputs.
+        let outputs = &self.r.shading.program(program).outputs;
+        let kept = |i: &usize| *i < REFLECTED_OUTPUTS;
+        let index = output
+            .and_then(|name| outputs.iter().position(|o| o.name == name))
+            .filter(kept)
+            .or(r.beauty.filter(kept));
+        index.map_or(Vec3::ZERO, |i| r.values[i].truncate())
     }
 
     fn outline(&self, width: f32) -> f32 {
@@ -476,5 +532,16 @@ impl ShadingContext for TraceContext<'_, '_> {
             }
         }
         best.clamp(0.0, 1.0)
+    }
+
+    fn seen(&self, from: Vec3) -> f32 {
+        if let Some((at, v)) = self.seen.get() {
+            if at == from {
+                return v;
+            }
+        }
+        let v = self.trace_seen(from);
+        self.seen.set(Some((from, v)));
+        v
     }
 }

@@ -136,6 +136,8 @@ impl Job {
     pub fn from_recipe(path: &Path, env: &BuildEnv) -> Result<Job, RenderError> {
         let recipe = Recipe::load(path, &height_image)?;
         let dir = recipe.source.dir().to_path_buf();
+        // The recipe's projectors are fixed in the scene: graphs resolve them once, here.
+        let env = &env.with_projectors(recipe.projectors.clone());
         let shading = build_shading(&recipe.graphs, &[], &dir, env)?;
         let keys_params = recipe
             .tracks

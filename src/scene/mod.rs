@@ -22,6 +22,7 @@ mod material;
 mod mesh;
 mod node;
 pub mod procedural;
+pub mod projector;
 pub mod recipe;
 
 pub use animation::{slerp, Animation, Channel, Interpolation, Property, Sampler};
@@ -36,6 +37,7 @@ pub use light::{DEFAULT_FILL_LUX, DEFAULT_KEY_LUX};
 pub use material::{ImageSource, Material, TextureRef, Wrap};
 pub use mesh::{Mesh, MorphTarget, Primitive};
 pub use node::{Node, Transform};
+pub use projector::{Projector, Projectors};
 
 use std::path::PathBuf;
 

@@ -7,11 +7,14 @@ use glam::{Mat4, Vec2, Vec3, Vec4};
 
 use super::error::{RecipeError, Source};
 use super::schema::{
-    Aim, CameraSpec, LightKindSpec, LightSpec, ObjectSpec, RecipeFile, Sets, ShapeSpec, WaterSpec,
+    Aim, CameraSpec, DepthmeshSpec, LightKindSpec, LightSpec, ObjectSpec, RecipeFile, Sets,
+    ShapeSpec, WaterSpec,
 };
 use super::target::{euler_degrees, track, Names};
 use super::{Binding, GraphSpec, HeightImage, Recipe, Settings};
 use crate::scene::procedural::{Water, Wave};
+use crate::scene::projector::{depth_mesh, DepthRange};
+use crate::scene::{Projector, Projectors};
 use crate::scene::{
     procedural, AreaLight, AreaShape, CameraChoice, CameraSelect, Light, LightKind, Material,
     Primitive, Scene, SceneLight, Transform,
@@ -30,7 +33,13 @@ pub(super) fn assemble(src: Source, images: HeightImage) -> Result<Recipe, Recip
         None => Scene::new(),
     };
     materials(&spec, &mut scene, &src)?;
-    let water = objects(&spec, &mut scene, &rel, images, &src)?;
+    let projectors = projectors(&spec, &src)?;
+    let shapes = Shapes {
+        rel: &rel,
+        images,
+        projectors: &projectors,
+    };
+    let water = objects(&spec, &mut scene, &shapes, &src)?;
     let graphs = graphs(&spec, &rel, &src)?;
     let lights = spec
         .light
@@ -78,8 +87,41 @@ pub(super) fn assemble(src: Source, images: HeightImage) -> Result<Recipe, Recip
         tracks,
         track_spans,
         water,
+        projectors,
         source: src,
     })
+}
+
+/// The recipe's `[[projector]]`s, each checked where it is written.
+fn projectors(spec: &RecipeFile, src: &Source) -> Result<Projectors, RecipeError> {
+    let mut list: Vec<Projector> = Vec::new();
+    for p in &spec.projector {
+        let (span, p) = (p.span(), p.get_ref());
+        if list.iter().any(|q| q.name == p.name) {
+            return Err(src.error(span, format!("projector '{}' is defined twice", p.name)));
+        }
+        let made = Projector::look_at(
+            &p.name,
+            Vec3::from(p.position),
+            Vec3::from(p.look_at),
+            Vec3::from(p.up.unwrap_or([0.0, 1.0, 0.0])),
+            p.fov.unwrap_or(40.0),
+            p.aspect,
+        )
+        .map_err(|e| src.error(span, format!("projector '{}': {e}", p.name)))?;
+        list.push(made);
+    }
+    Ok(Projectors {
+        recipe: src.file.clone(),
+        list,
+    })
+}
+
+/// What building a shape may need besides its own fields.
+struct Shapes<'a> {
+    rel: &'a dyn Fn(&Path) -> PathBuf,
+    images: HeightImage<'a>,
+    projectors: &'a Projectors,
 }
 
 fn materials(spec: &RecipeFile, scene: &mut Scene, src: &Source) -> Result<(), RecipeError> {
@@ -107,8 +149,7 @@ fn materials(spec: &RecipeFile, scene: &mut Scene, src: &Source) -> Result<(), R
 fn objects(
     spec: &RecipeFile,
     scene: &mut Scene,
-    rel: &dyn Fn(&Path) -> PathBuf,
-    images: HeightImage,
+    shapes: &Shapes,
     src: &Source,
 ) -> Result<Vec<(u32, Water)>, RecipeError> {
     let mut water = Vec::new();
@@ -122,7 +163,7 @@ fn objects(
         };
         let prim = match &waves {
             Some(w) => w.primitive(0.0),
-            None => primitive(&o.shape, rel, images).map_err(bad)?,
+            None => primitive(&o.shape, shapes).map_err(bad)?,
         };
         let material = o.material.as_ref();
         let node = scene
@@ -371,11 +412,8 @@ fn light(l: &LightSpec) -> Result<SceneLight, String> {
     })
 }
 
-fn primitive(
-    shape: &ShapeSpec,
-    rel: &dyn Fn(&Path) -> PathBuf,
-    images: HeightImage,
-) -> Result<Primitive, String> {
+fn primitive(shape: &ShapeSpec, shapes: &Shapes) -> Result<Primitive, String> {
+    let (rel, images) = (shapes.rel, shapes.images);
     let budget = |kind, sub, seg, rings, points| {
         procedural::check_budget(kind, sub, seg, rings, points).map_err(|e| e.to_string())
     };
@@ -410,5 +448,41 @@ fn primitive(
                 .ok_or_else(|| format!("`{}` is too small for a height field", path.display()))?
         }
         ShapeSpec::Water(w) => water_of(w)?.primitive(0.0),
+        ShapeSpec::Depthmesh(d) => depthmesh(d, shapes)?,
     })
+}
+
+/// A depth image through a named projector; the projector is looked up before the image is
+/// read, and the triangle budget checked before any vertex is made.
+fn depthmesh(d: &DepthmeshSpec, shapes: &Shapes) -> Result<Primitive, String> {
+    let p = shapes.projectors.find(&d.projector).ok_or_else(|| {
+        format!(
+            "no projector '{}' in {}; projectors there: {}",
+            d.projector,
+            shapes.projectors.recipe.display(),
+            super::error::listing(shapes.projectors.list.iter().map(|p| p.name.as_str()))
+        )
+    })?;
+    let range = DepthRange {
+        near: d.near.unwrap_or(1.0),
+        far: d.far.unwrap_or(10.0),
+        discontinuity: d.discontinuity.unwrap_or(0.1),
+    };
+    if !(range.near > 0.0 && range.far > 0.0 && range.near.is_finite() && range.far.is_finite()) {
+        return Err("`near` and `far` must be positive distances".into());
+    }
+    if range.discontinuity.is_nan() {
+        return Err("`discontinuity` must be a number".into());
+    }
+    let path = (shapes.rel)(&d.image);
+    let (greys, w, h) = (shapes.images)(&path)?;
+    let triangles = crate::budget::grid_triangles(w.saturating_sub(1) as u64, h.saturating_sub(1) as u64);
+    crate::budget::check(
+        crate::budget::Limit::Triangles,
+        triangles,
+        format!("a depthmesh of {triangles} triangles"),
+    )
+    .map_err(|e| e.to_string())?;
+    depth_mesh(&greys, w, h, p, range)
+        .ok_or_else(|| format!("`{}` is too small for a depth mesh", path.display()))
 }

@@ -11,6 +11,7 @@ mod target;
 
 use std::path::{Path, PathBuf};
 
+pub(crate) use error::listing;
 pub use error::{RecipeError, Source};
 pub use target::{
     apply_light_or_camera, euler_degrees, sampler, CameraProperty, FrameState, LightProperty,
@@ -18,7 +19,7 @@ pub use target::{
 };
 
 use super::procedural::Water;
-use super::{CameraChoice, Scene, SceneLight};
+use super::{CameraChoice, Projectors, Scene, SceneLight};
 
 /// Reads the grey image of a height field: heights row by row from the top row, its width and
 /// its height. Image decoding lives above the scene, so the caller supplies it.
@@ -72,6 +73,8 @@ pub struct Recipe {
     pub track_spans: Vec<std::ops::Range<usize>>,
     /// Animated water surfaces: mesh index and waves (regenerated at every frame's time).
     pub water: Vec<(u32, Water)>,
+    /// The `[[projector]]`s, fixed in the scene.
+    pub projectors: Projectors,
     /// Inclusive frame range.
     pub frames: Option<(i64, i64)>,
     pub fps: Option<f32>,

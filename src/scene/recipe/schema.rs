@@ -19,7 +19,7 @@
 //!
 //! [[object]]
 //! name = "vase"
-//! shape = "lathe"                     # plane | box | sphere | lathe | heightfield | water
+//! shape = "lathe"                     # plane | box | sphere | lathe | heightfield | water | depthmesh
 //! profile = [[0.0, 0.0], [0.4, 0.1], [0.2, 0.8], [0.3, 1.0]]
 //! translate = [0, 0, 0]               # rotate = [x, y, z] degrees, scale = [x, y, z]
 //! material = "clay"
@@ -30,6 +30,21 @@
 //! size = [8, 8]                       # x and z extent; resolution = quads per side
 //! resolution = 64
 //! waves = [{ amplitude = 0.05, wavelength = 1.5, direction = [1, 0.3], speed = 0.8 }]
+//!
+//! [[projector]]                       # a camera fixed in the scene that projects images
+//! name = "painting"                   # projection(img, camera: "painting") in a graph
+//! position = [0, 1.5, 6]
+//! look_at = [0, 0.5, 0]
+//! fov = 40                            # vertical, degrees (as [camera]); up = [0, 1, 0]
+//! aspect = 1.6                        # width / height; absent: the projected image's
+//!
+//! [[object]]
+//! name = "proxy"
+//! shape = "depthmesh"                 # a mesh from a depth image seen through a projector
+//! image = "depth.png"                 # grey: white = near, black = far
+//! projector = "painting"
+//! near = 2                            # distances along the projector's axis; far = 10
+//! discontinuity = 0.1                 # grey step that splits the mesh (an object's edge)
 //!
 //! [[light]]
 //! name = "sun"
@@ -54,7 +69,19 @@
 //! Each shape takes its own fields (a wrong one is an error at its line and column):
 //! `plane` size (one number), subdivisions; `box` size = [x, y, z]; `sphere` radius, segments,
 //! rings; `lathe` profile, segments; `heightfield` image, size = [x, z], depth; `water` size,
-//! resolution, waves.
+//! resolution, waves; `depthmesh` image, projector, near (1), far (10), discontinuity (0.1).
+//!
+//! # Projectors
+//!
+//! A `[[projector]]` is a named camera fixed in the scene, independent of the render camera:
+//! `projection(img, camera: "NAME")` in a graph throws `img` from it onto whatever it hits
+//! (`occlusion: true` leaves what it cannot see with `defaultColor`), so the render camera
+//! may move a little while the paintings stay on the proxy geometry (seed 001). A
+//! `depthmesh` is the proxy geometry a depth image makes through a projector: one vertex per
+//! pixel, unprojected to its depth along the projector's ray, with the projector's uv as its
+//! uv, and no triangle across a grey step larger than `discontinuity`. Its triangles,
+//! `2 (w - 1)(h - 1)`, count against the procedural-shape budget. A name no projector has is an
+//! error naming the recipe and the name.
 //!
 //! # Animation
 //!
@@ -182,6 +209,7 @@ pub enum ShapeSpec {
     Lathe(LatheSpec),
     Heightfield(HeightfieldSpec),
     Water(WaterSpec),
+    Depthmesh(DepthmeshSpec),
 }
 
 #[derive(Debug, Deserialize)]
@@ -218,6 +246,17 @@ pub struct HeightfieldSpec {
     pub image: PathBuf,
     pub size: Option<[f32; 2]>,
     pub depth: Option<f32>,
+}
+
+/// A proxy mesh from a depth image seen through a projector (white near, black far).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DepthmeshSpec {
+    pub image: PathBuf,
+    pub projector: String,
+    pub near: Option<f32>,
+    pub far: Option<f32>,
+    pub discontinuity: Option<f32>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -333,6 +372,19 @@ pub struct CameraSpec {
     pub fov: Option<f32>,
 }
 
+/// One `[[projector]]`: a camera fixed in the scene that projects images (vertical `fov` in
+/// degrees, as `[camera]`; `aspect` width / height, absent: the projected image's).
+#[derive(Debug, Deserialize, Clone)]
+#[serde(deny_unknown_fields)]
+pub struct ProjectorSpec {
+    pub name: String,
+    pub position: [f32; 3],
+    pub look_at: [f32; 3],
+    pub up: Option<[f32; 3]>,
+    pub fov: Option<f32>,
+    pub aspect: Option<f32>,
+}
+
 #[derive(Debug, Deserialize, Default)]
 #[serde(deny_unknown_fields)]
 pub struct AnimationSpec {
@@ -399,6 +451,8 @@ pub struct RecipeFile {
     #[serde(default)]
     pub light: Vec<Spanned<LightSpec>>,
     pub camera: Option<Spanned<CameraSpec>>,
+    #[serde(default)]
+    pub projector: Vec<Spanned<ProjectorSpec>>,
     #[serde(default)]
     pub animation: AnimationSpec,
     #[serde(default)]
