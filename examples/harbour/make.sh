@@ -1,0 +1,44 @@
+#!/bin/sh
+# Makes the harbour's control paintings with shadetree's own tools, then renders the
+# time-lapse and its GIF. Run from the repository root: sh examples/harbour/make.sh
+# (SHADETREE=path/to/binary to use another build than target/release/shadetree).
+set -e
+B=${SHADETREE:-target/release/shadetree}
+H=examples/harbour
+P=$H/paintings
+mkdir -p $P $H/frames
+
+# The land's height image, rendered top-down.
+$B render $H/hills.toml --quiet
+
+# The recipe names the four paintings; until they exist, the transparent placeholder stands in.
+for f in noon_sun noon_shade sunset_sun sunset_shade; do
+    [ -f $P/$f.png ] || cp graphs/textures/unpainted.png $P/$f.png
+done
+
+# 1. The noon painting: the proxy scene through the projector (where the camera starts), in
+#    flat strokes with dark contours and no light.
+$B render $H/harbour.toml --graph $H/paint.shade --frames 0..0 --width 480 --height 300 \
+    --spp 4 -o $P/noon_####.png --quiet
+mv $P/noon_0000.png $P/noon_sun.png
+
+# 2. Masks of the sky (object 0) and the sea (object 3), for per-object colour shifts.
+for m in sky:0 sea:3; do
+    $B render $H/harbour.toml --graph $H/mask.shade --set object=${m##*:} --frames 0..0 \
+        --width 480 --height 300 --spp 4 -o $P/mask_${m%%:*}_####.png --quiet
+    mv $P/mask_${m%%:*}_0000.png $P/mask_${m%%:*}.png
+done
+
+# 3. The other three control paintings, by hue/saturation/value shifts (the paper's
+#    Photoshop step): shade at noon, sun at sunset (an orange sky), shade at sunset.
+$B gen sunset $P/noon_sun.png -o $P/noon_shade.png --hue -15 --saturation -0.1 --value -0.45 \
+    --mask $P/mask_sea.png --hue 15
+$B gen sunset $P/noon_sun.png -o $P/sunset_sun.png --hue -12 --saturation 0.2 \
+    --mask $P/mask_sky.png --hue 175 --saturation 0.1 --value -0.05 \
+    --mask $P/mask_sea.png --hue 50 --value -0.1
+$B gen sunset $P/noon_sun.png -o $P/sunset_shade.png --hue -30 --saturation 0.1 --value -0.6 \
+    --mask $P/mask_sea.png --hue 60
+
+# 4. The time-lapse: 48 frames from noon to sunset, and the GIF.
+$B render $H/harbour.toml --quiet
+$B gif $H/frames/harbour_*.png -o docs/images/harbour.gif --fps 12
