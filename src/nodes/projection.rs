@@ -456,7 +456,9 @@ impl Kernel for ProjectionKernel {
 mod tests {
     use super::*;
     use crate::eval::GivenContext;
-    use crate::nodes::testing::{abcd, close4, png, run, try_run, Input};
+    use crate::nodes::testing::{abcd, close4, execute_in, png, run, try_run, Input};
+    use crate::nodes::BuildEnv;
+    use crate::scene::Projectors;
     use crate::nodes::testing::{c, e, f};
     use crate::types::Value;
     use glam::{Mat4, Vec4};
@@ -675,5 +677,89 @@ mod tests {
         )
         .unwrap_err();
         assert_eq!(err.input, Some(Projection::FOV));
+    }
+
+    fn projector_env() -> BuildEnv {
+        // At (0, 0, 5) looking at the origin, vertical fov 90, the image's own aspect.
+        let p = Projector::look_at("paint", Vec3::new(0.0, 0.0, 5.0), Vec3::ZERO, Vec3::Y, 90.0, None)
+            .unwrap();
+        BuildEnv::default().with_projectors(Projectors {
+            recipe: "harbour.toml".into(),
+            list: vec![p],
+        })
+    }
+
+    fn from_projector(file: Value, point: Vec3, name: &str, occlusion: bool) -> Vec<Input> {
+        let mut ins = inputs(file, point, "planar", 90.0);
+        ins[Projection::CAMERA] = Value::String(name.into()).into();
+        ins[Projection::OCCLUSION] = Value::Bool(occlusion).into();
+        ins
+    }
+
+    fn run_with(ins: Vec<Input>, ctx: &GivenContext, env: &BuildEnv) -> Result<Vec<Vec4>, BuildError> {
+        execute_in(&PROJECTION, &ins, 0, Type::Float, ctx, env).map(|o| o.outputs)
+    }
+
+    #[test]
+    fn a_projector_throws_the_texel_it_sees() {
+        let dir = tempfile::tempdir().unwrap();
+        let t = abcd(dir.path());
+        let env = projector_env();
+        let mut ctx = GivenContext::default();
+        // The render camera is elsewhere: it does not matter.
+        ctx.geom.world_to_camera = Mat4::from_translation(Vec3::new(3.0, 1.0, -7.0));
+        // world (1, -1, 3) -> projector (1, -1, -2) -> uv (r(0.5), r(-0.5)) = (0.75, 0.25): D
+        let ins = from_projector(t.clone(), Vec3::new(1.0, -1.0, 3.0), "paint", false);
+        assert_eq!(run_with(ins, &ctx, &env).unwrap()[0], D);
+        // world (-0.5, 0.5, 4) -> projector (-0.5, 0.5, -1) -> uv (0.25, 0.75): A
+        let ins = from_projector(t.clone(), Vec3::new(-0.5, 0.5, 4.0), "paint", true);
+        assert_eq!(run_with(ins, &ctx, &env).unwrap(), [A, Vec4::ONE]);
+        // behind the projector: the default
+        let ins = from_projector(t, Vec3::new(0.0, 0.0, 6.0), "paint", false);
+        assert_eq!(run_with(ins, &ctx, &env).unwrap(), [GREY, Vec4::splat(0.5)]);
+    }
+
+    #[test]
+    fn points_the_projector_cannot_see_get_the_default() {
+        let dir = tempfile::tempdir().unwrap();
+        let t = abcd(dir.path());
+        let env = projector_env();
+        let hidden = GivenContext {
+            seen: 0.0,
+            ..GivenContext::default()
+        };
+        let p = Vec3::new(1.0, -1.0, 3.0);
+        let ins = from_projector(t.clone(), p, "paint", true);
+        assert_eq!(run_with(ins, &hidden, &env).unwrap(), [GREY, Vec4::splat(0.5)]);
+        // without occlusion the projector throws through whatever is in the way
+        let ins = from_projector(t, p, "paint", false);
+        assert_eq!(run_with(ins, &hidden, &env).unwrap()[0], D);
+    }
+
+    #[test]
+    fn without_a_scene_a_named_projector_gives_the_default() {
+        let dir = tempfile::tempdir().unwrap();
+        let t = abcd(dir.path());
+        let ins = from_projector(t, Vec3::new(1.0, -1.0, 3.0), "paint", false);
+        let out = run_with(ins, &GivenContext::default(), BuildEnv::unrestricted()).unwrap();
+        assert_eq!(out, [GREY, Vec4::splat(0.5)]);
+    }
+
+    #[test]
+    fn an_unknown_projector_is_an_error_naming_the_recipe_and_the_name() {
+        let dir = tempfile::tempdir().unwrap();
+        let t = abcd(dir.path());
+        let env = projector_env();
+        let ins = from_projector(t.clone(), Vec3::ZERO, "paintng", false);
+        let err = run_with(ins, &GivenContext::default(), &env).unwrap_err();
+        assert_eq!(err.input, Some(Projection::CAMERA));
+        assert_eq!(
+            err.message,
+            "no projector 'paintng' in recipe `harbour.toml` (it has 'paint')"
+        );
+        let mut ins = from_projector(t, Vec3::ZERO, "paint", false);
+        ins[Projection::TYPE] = e("spherical").into();
+        let err = run_with(ins, &GivenContext::default(), &env).unwrap_err();
+        assert_eq!(err.input, Some(Projection::TYPE));
     }
 }

@@ -71,7 +71,7 @@ impl Kernel for Reflect {
 #[cfg(test)]
 mod tests {
     use crate::eval::GivenContext;
-    use crate::nodes::testing::{close3, eval_in};
+    use crate::nodes::testing::{close3, eval_in, Probe};
     use crate::types::Value;
     use glam::Vec3;
 
@@ -85,5 +85,14 @@ mod tests {
         close3(eval_in("reflect", &beauty, &ctx)[0], Vec3::new(0.1, 0.2, 0.3));
         let named = [Value::String("sunlight".into())];
         close3(eval_in("reflect", &named, &ctx)[0], Vec3::new(0.1, 0.2, 0.3));
+    }
+
+    #[test]
+    fn the_output_name_reaches_the_service() {
+        let probe = Probe(Default::default());
+        let named = [Value::String("sunlight".into())];
+        close3(eval_in("reflect", &named, &probe)[0], Vec3::new(8.0, 0.0, 0.0));
+        let beauty = [Value::String(String::new())];
+        close3(eval_in("reflect", &beauty, &probe)[0], Vec3::new(1.0, 2.0, 3.0));
     }
 }

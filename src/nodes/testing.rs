@@ -93,6 +93,18 @@ pub fn execute(
     generic: Type,
     ctx: &dyn ShadingContext,
 ) -> Result<Outcome, BuildError> {
+    execute_in(def, inputs, entries, generic, ctx, BuildEnv::unrestricted())
+}
+
+/// [`execute`] with the kernel built in `env` (a scene's projectors, say).
+pub fn execute_in(
+    def: &NodeDef,
+    inputs: &[Input],
+    entries: usize,
+    generic: Type,
+    ctx: &dyn ShadingContext,
+    env: &BuildEnv,
+) -> Result<Outcome, BuildError> {
     let ports = flat_ports(def, entries);
     let consts: Vec<Option<Value>> = inputs.iter().map(Input::constant).collect();
     let types: Vec<Type> = inputs
@@ -109,7 +121,7 @@ pub fn execute(
         entries,
         types: &types,
         generic,
-        env: BuildEnv::unrestricted(),
+        env,
     })?;
 
     let n = inputs.len() as u32;
@@ -272,8 +284,9 @@ impl ShadingContext for Probe {
     fn ao(&self, samples: u32, radius: f32) -> f32 {
         samples as f32 + radius
     }
-    fn reflect(&self) -> Vec3 {
-        Vec3::new(1.0, 2.0, 3.0)
+    /// `(1, 2, 3)` for the beauty, `(len(output), 0, 0)` for a named output.
+    fn reflect(&self, output: Option<&str>) -> Vec3 {
+        output.map_or(Vec3::new(1.0, 2.0, 3.0), |o| Vec3::new(o.len() as f32, 0.0, 0.0))
     }
     fn outline(&self, width: f32) -> f32 {
         width
@@ -289,6 +302,10 @@ impl ShadingContext for Probe {
             SpecularModel::Blinn => 2.0,
         };
         100.0 * m + exponent
+    }
+    /// `from.x + 10 from.y + 100 from.z`.
+    fn seen(&self, from: Vec3) -> f32 {
+        from.x + 10.0 * from.y + 100.0 * from.z
     }
 }
 
