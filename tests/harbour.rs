@@ -54,27 +54,15 @@ fn frame(dir: &Path, n: u32) -> Frame {
         ])
         .output()
         .unwrap();
-    assert!(
-        o.status.success(),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let written = dir.join(format!("h{n:04}.exr"));
     std::fs::rename(&written, &exr).unwrap();
     let img = exr::prelude::read_all_flat_layers_from_file(&exr).unwrap();
-    let channels = img
-        .layer_data
+    let channels = img.layer_data[0]
+        .channel_data
+        .list
         .iter()
-        .flat_map(|l| {
-            let layer = l.attributes.layer_name.as_ref().map(|n| n.to_string());
-            l.channel_data.list.iter().map(move |c| {
-                let name = match &layer {
-                    Some(p) => format!("{p}.{}", c.name),
-                    None => c.name.to_string(),
-                };
-                (name, c.sample_data.values_as_f32().collect())
-            })
-        })
+        .map(|c| (c.name.to_string(), c.sample_data.values_as_f32().collect()))
         .collect();
     Frame { channels }
 }
@@ -102,7 +90,11 @@ fn the_sun_moves_and_the_layers_recombine_to_the_beauty() {
                     + t01[i] * (1.0 - s[i]) * t[i]
                     + t10[i] * s[i] * (1.0 - t[i])
                     + t11[i] * s[i] * t[i];
-                assert!((ci[i] - p).abs() < 1e-5, "pixel {i} channel {k}: {} vs {p}", ci[i]);
+                assert!(
+                    (ci[i] - p).abs() < 1e-5,
+                    "pixel {i} channel {k}: {} vs {p}",
+                    ci[i]
+                );
             }
         }
     }
@@ -123,7 +115,11 @@ fn the_water_reflects_shadows() {
     let water_in_sun: Vec<usize> = (0..id.len())
         .filter(|&i| id[i] == SEA && lum[i] >= 1.0)
         .collect();
-    assert!(water_in_sun.len() > 200, "{} sunlit water pixels", water_in_sun.len());
+    assert!(
+        water_in_sun.len() > 200,
+        "{} sunlit water pixels",
+        water_in_sun.len()
+    );
     let shaded_reflections = water_in_sun.iter().filter(|&&i| s[i] < 0.9).count();
     assert!(
         shaded_reflections > 20,

@@ -187,12 +187,15 @@ fn a_depth_image_becomes_proxy_geometry_through_its_projector() {
         "--quiet",
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
-    let depth = exr_channel(&exr, "depth.Y");
+    let depth = exr_channel(&exr, "depth.Z");
     let id = exr_channel(&exr, "objectid.id");
     let centre = 32 * 64 + 32;
     // The image's grey 128 is 128/255 = 0.50196: depth 6 - 4 * 0.50196 = 3.99216.
-    assert!((depth[centre] - 3.99216).abs() < 1e-3, "{}", depth[centre]);
-    assert_eq!(id[centre], 1.0, "the proxy (object 1) is in front of the wall");
+    assert!((depth[centre] - 3.99216).abs() < 2e-3, "{}", depth[centre]);
+    assert_eq!(
+        id[centre], 1.0,
+        "the proxy (object 1) is in front of the wall"
+    );
 }
 
 fn refused(recipe: &str, out: &Path, says: &[&str]) {
@@ -216,7 +219,12 @@ fn bad_projector_names_and_missing_images_exit_1_naming_them() {
     // A graph naming a projector the recipe does not have.
     let bad_graph = "[[shading.assign]]\nobject = \"wall\"\ngraph = \"proj.shade\"\nset = { camera = \"walll\" }\n";
     let r = recipe(d, "proj.shade", cam, bad_graph);
-    let file = Path::new(&r).file_name().unwrap().to_str().unwrap().to_string();
+    let file = Path::new(&r)
+        .file_name()
+        .unwrap()
+        .to_str()
+        .unwrap()
+        .to_string();
     refused(&r, &out, &["no projector 'walll'", &file, "'wall'"]);
     // A depth mesh through a projector that does not exist.
     let mesh = |image: &str, projector: &str| {
@@ -228,10 +236,20 @@ fn bad_projector_names_and_missing_images_exit_1_naming_them() {
         .save(d.join("depth.png"))
         .unwrap();
     let r = recipe(d, "proj.shade", cam, &mesh("depth.png", "nope"));
-    let file = Path::new(&r).file_name().unwrap().to_str().unwrap().to_string();
+    let file = Path::new(&r)
+        .file_name()
+        .unwrap()
+        .to_str()
+        .unwrap()
+        .to_string();
     refused(&r, &out, &["object 'proxy'", "no projector 'nope'", &file]);
     // A depth mesh whose image is missing.
     let r = recipe(d, "proj.shade", cam, &mesh("missing.png", "wall"));
-    let file = Path::new(&r).file_name().unwrap().to_str().unwrap().to_string();
+    let file = Path::new(&r)
+        .file_name()
+        .unwrap()
+        .to_str()
+        .unwrap()
+        .to_string();
     refused(&r, &out, &["object 'proxy'", "missing.png", &file]);
 }

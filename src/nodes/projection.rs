@@ -350,7 +350,7 @@ fn build(args: &BuildArgs) -> Result<Box<dyn Kernel>, BuildError> {
         None => {
             if let Mapping::Perspective { tan_h, tan_v } = &mut projection {
                 // Fitted horizontally: the image's aspect sets the vertical field of view.
-                *tan_v = *tan_h / image_aspect;
+                *tan_v = *tan_h * texture.height() as f32 / texture.width() as f32;
             }
             Eye::Own
         }

@@ -286,7 +286,9 @@ impl ShadingContext for Probe {
     }
     /// `(1, 2, 3)` for the beauty, `(len(output), 0, 0)` for a named output.
     fn reflect(&self, output: Option<&str>) -> Vec3 {
-        output.map_or(Vec3::new(1.0, 2.0, 3.0), |o| Vec3::new(o.len() as f32, 0.0, 0.0))
+        output.map_or(Vec3::new(1.0, 2.0, 3.0), |o| {
+            Vec3::new(o.len() as f32, 0.0, 0.0)
+        })
     }
     fn outline(&self, width: f32) -> f32 {
         width

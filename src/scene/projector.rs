@@ -51,7 +51,9 @@ impl Projector {
         aspect: Option<f32>,
     ) -> Result<Projector, String> {
         if !(fov > 0.0 && fov < 180.0) {
-            return Err(format!("`fov` is {fov}, but must be between 0 and 180 degrees"));
+            return Err(format!(
+                "`fov` is {fov}, but must be between 0 and 180 degrees"
+            ));
         }
         if aspect.is_some_and(|a| !(a > 0.0 && a.is_finite())) {
             return Err("`aspect` must be a positive number (width / height)".into());
@@ -176,15 +178,27 @@ mod tests {
 
     fn straight_down_z() -> Projector {
         // At (0, 0, 5) looking at the origin: projector space is world shifted by -5 in z.
-        Projector::look_at("p", Vec3::new(0.0, 0.0, 5.0), Vec3::ZERO, Vec3::Y, 90.0, None)
-            .unwrap()
+        Projector::look_at(
+            "p",
+            Vec3::new(0.0, 0.0, 5.0),
+            Vec3::ZERO,
+            Vec3::Y,
+            90.0,
+            None,
+        )
+        .unwrap()
     }
 
     #[test]
     fn a_projector_looks_down_its_minus_z() {
         let p = straight_down_z();
-        let local = p.world_to_projector.transform_point3(Vec3::new(1.0, 2.0, 0.0));
-        assert!((local - Vec3::new(1.0, 2.0, -5.0)).length() < 1e-6, "{local}");
+        let local = p
+            .world_to_projector
+            .transform_point3(Vec3::new(1.0, 2.0, 0.0));
+        assert!(
+            (local - Vec3::new(1.0, 2.0, -5.0)).length() < 1e-6,
+            "{local}"
+        );
         // fov 90: tan(45) = 1; with aspect 2 the horizontal tangent is 2.
         assert!((p.tangents(2.0).0 - 2.0).abs() < 1e-6);
         assert!((p.tangents(2.0).1 - 1.0).abs() < 1e-6);

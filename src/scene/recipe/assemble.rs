@@ -14,11 +14,11 @@ use super::target::{euler_degrees, track, Names};
 use super::{Binding, GraphSpec, HeightImage, Recipe, Settings};
 use crate::scene::procedural::{Water, Wave};
 use crate::scene::projector::{depth_mesh, DepthRange};
-use crate::scene::{Projector, Projectors};
 use crate::scene::{
     procedural, AreaLight, AreaShape, CameraChoice, CameraSelect, Light, LightKind, Material,
     Primitive, Scene, SceneLight, Transform,
 };
+use crate::scene::{Projector, Projectors};
 
 pub(super) fn assemble(src: Source, images: HeightImage) -> Result<Recipe, RecipeError> {
     let spec: RecipeFile = toml::from_str(&src.text).map_err(|e| {
@@ -476,7 +476,8 @@ fn depthmesh(d: &DepthmeshSpec, shapes: &Shapes) -> Result<Primitive, String> {
     }
     let path = (shapes.rel)(&d.image);
     let (greys, w, h) = (shapes.images)(&path)?;
-    let triangles = crate::budget::grid_triangles(w.saturating_sub(1) as u64, h.saturating_sub(1) as u64);
+    let triangles =
+        crate::budget::grid_triangles(w.saturating_sub(1) as u64, h.saturating_sub(1) as u64);
     crate::budget::check(
         crate::budget::Limit::Triangles,
         triangles,
