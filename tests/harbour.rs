@@ -128,3 +128,65 @@ fn the_water_reflects_shadows() {
     // And the reflection is not all shade: sunlit points are mirrored too.
     assert!(water_in_sun.iter().any(|&i| s[i] > 0.99));
 }
+
+/// Sunlight (S) at the centre pixel of a flat mirror water (`mirror = 1`, no Fresnel, so its
+/// S is the reflected point's), seen from (0, 1, 4) looking at the origin. The centre ray
+/// hits the water at the origin, direction (0, -1, -4): it reflects along (0, 1, -4) to the
+/// wall (z = -2) at (0, 0.5, -2). The sun travels along (0, -0.2, -1); a boat (box x in
+/// [-0.2, 0.2], y in [0.4, 0.8], z in [-1.2, -0.8]) shades the wall points (0, y, -2) whose
+/// ray to the sun, y + 0.2 s at z = -2 + s, passes y in [0.4, 0.8] for s in [0.8, 1.2]:
+/// y in [0.16, 0.64], which holds 0.5. The reflection ray is at y <= 0.3 for z >= -1.2, below
+/// the boat. The wall faces the sun at N.L = 0.98 with intensity 2: lit, its S is 1.
+fn mirrored_sunlight(boat_x: f32) -> f32 {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let graph = format!("{ROOT}/graphs/timelapse.shade");
+    let recipe = format!(
+        "width = 64\nheight = 64\nspp = 1\n\
+         [shading]\ngraph = \"{graph}\"\n\
+         [[shading.assign]]\nobject = \"sea\"\ngraph = \"{graph}\"\nset = {{ mirror = 1.0 }}\n\
+         [[projector]]\nname = \"painting\"\nposition = [0, 1, 4]\nlook_at = [0, 0, 0]\n\
+         [[object]]\nname = \"sea\"\nshape = \"water\"\nsize = [6, 6]\nresolution = 2\n\
+         [[object]]\nname = \"wall\"\nshape = \"plane\"\nsize = 6\nrotate = [90, 0, 0]\ntranslate = [0, 0, -2]\n\
+         [[object]]\nname = \"boat\"\nshape = \"box\"\nsize = [0.4, 0.4, 0.4]\ntranslate = [{boat_x}, 0.6, -1]\n\
+         [[light]]\nname = \"sun\"\ntype = \"directional\"\ndirection = [0, -0.2, -1]\nintensity = 2\n\
+         [camera]\nposition = [0, 1, 4]\nlook_at = [0, 0, 0]\nfov = 40\n"
+    );
+    let path = d.join("mirror.toml");
+    std::fs::write(&path, recipe).unwrap();
+    let exr = d.join("m.exr");
+    let o = Command::new(BIN)
+        .args([
+            "render",
+            path.to_str().unwrap(),
+            "--exr",
+            exr.to_str().unwrap(),
+            "--quiet",
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let img = exr::prelude::read_all_flat_layers_from_file(&exr).unwrap();
+    let s = img.layer_data[0]
+        .channel_data
+        .list
+        .iter()
+        .find(|c| c.name.to_string() == "sunlight.Y")
+        .unwrap();
+    let s: Vec<f32> = s.sample_data.values_as_f32().collect();
+    s[32 * 64 + 32]
+}
+
+#[test]
+fn a_boat_shadow_shows_in_the_water_reflection() {
+    assert_eq!(
+        mirrored_sunlight(0.0),
+        0.0,
+        "the mirrored wall point is in the boat's shadow"
+    );
+    assert_eq!(
+        mirrored_sunlight(4.0),
+        1.0,
+        "with the boat moved aside it is in full sun"
+    );
+}
