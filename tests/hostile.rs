@@ -369,6 +369,10 @@ fn huge_procedural_shapes_are_refused_before_they_are_built() {
             "shape = \"lathe\"\nsegments = 4294967295\nprofile = [[0, 0], [1, 1]]",
             "a lathe of 8589934590 triangles",
         ),
+        (
+            "shape = \"water\"\nresolution = 100000",
+            "a water of 20000000000 triangles",
+        ),
     ];
     for (shape, message) in shapes {
         s.write(
@@ -614,4 +618,37 @@ fn decoder_errors_are_plain_words() {
         !err.contains("ChunkType") && !err.contains("Format error"),
         "{err}"
     );
+}
+
+#[test]
+fn gif_and_gen_write_only_regular_files_and_decode_inside_the_budget() {
+    let s = sandbox();
+    write_png(&s.job.join("f.png"), 2, 2);
+    std::os::unix::fs::symlink(s.outside.join("victim.png"), s.job.join("link.png")).unwrap();
+    std::os::unix::fs::symlink(s.outside.join("victim.png"), s.job.join("link.gif")).unwrap();
+    let symlink = "is not a regular file (it is a symbolic link)";
+    for args in [
+        &["gif", "f.png", "-o", "link.gif"][..],
+        &["gen", "sunset", "f.png", "-o", "link.png", "--hue", "10"],
+    ] {
+        let (code, err) = s.run(args);
+        assert_eq!(code, 1, "{args:?}: {err}");
+        assert!(err.contains(symlink), "{args:?}: {err}");
+    }
+    std::fs::write(
+        s.job.join("bomb.png"),
+        png_bytes(16000, 16000, &[0x78, 0x01]),
+    )
+    .unwrap();
+    let over = "(16000 x 16000): 256000000 is over the limit of 67108864 pixels of one image";
+    for args in [
+        &["gif", "bomb.png", "-o", "o.gif"][..],
+        &["gen", "sunset", "bomb.png", "-o", "o.png", "--hue", "10"],
+        &["palette", "bomb.png", "--colors", "2"],
+    ] {
+        let (code, err) = s.run(args);
+        assert_ne!(code, 0, "{args:?}: {err}");
+        assert!(err.contains(over), "{args:?}: {err}");
+    }
+    s.job_holds(&["f.png", "link.png", "link.gif", "bomb.png"]);
 }

@@ -17,8 +17,8 @@ pub enum GifError {
     NoFrames,
     #[error("--fps {0}: GIF frame delays need 1 to 100 frames per second")]
     Fps(u32),
-    #[error("frame `{file}`: {problem}")]
-    Frame { file: PathBuf, problem: String },
+    #[error("frame {0}")]
+    Frame(#[from] crate::io::ImageError),
     #[error("frame `{file}` is {got:?} pixels but the first frame is {want:?}")]
     Size {
         file: PathBuf,
@@ -52,12 +52,7 @@ pub fn write_gif(frames: &[PathBuf], out: &Path, fps: u32) -> Result<(), GifErro
         let delay = Delay::from_numer_denom_ms(1000, fps);
         let mut size = None;
         for path in frames {
-            let img = image::open(path)
-                .map_err(|e| GifError::Frame {
-                    file: path.clone(),
-                    problem: e.to_string(),
-                })?
-                .into_rgba8();
+            let img = crate::io::read_image(path)?.into_rgba8();
             let got = img.dimensions();
             let want = *size.get_or_insert(got);
             if got != want {
@@ -73,12 +68,7 @@ pub fn write_gif(frames: &[PathBuf], out: &Path, fps: u32) -> Result<(), GifErro
         }
         // The encoder writes the GIF trailer when dropped, at the end of this block.
     }
-    let tmp = out.with_extension("gif.partial");
-    let written = std::fs::write(&tmp, &bytes).and_then(|()| std::fs::rename(&tmp, out));
-    written.map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        write_err(&e)
-    })
+    crate::io::write_atomic(out, |w| w.write_all(&bytes)).map_err(|e| write_err(&e))
 }
 
 /// The `gif` command: 0 on success, 1 on bad frames or a failed write.

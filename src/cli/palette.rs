@@ -72,9 +72,9 @@ pub fn run(a: &PaletteArgs) -> u8 {
             a.colors
         ));
     }
-    let img = match image::open(&a.image) {
+    let img = match crate::io::read_image(&a.image) {
         Ok(i) => i.to_rgba8(),
-        Err(e) => return fail(format!("cannot read image `{}`: {e}", a.image.display())),
+        Err(e) => return fail(e),
     };
     let opts = PaletteOptions {
         colors: a.colors as usize,

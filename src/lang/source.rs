@@ -1,5 +1,6 @@
 //! Source files and byte spans into them.
 
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 /// Index of a file in [`Sources`].
@@ -45,9 +46,6 @@ pub struct SourceFile {
     pub text: String,
     /// Byte offset of the start of each line.
     line_starts: Vec<usize>,
-    /// Kept only to quote in a diagnostic (a file that is not UTF-8, decoded lossily): never
-    /// found again by [`Sources::find`], so it is never parsed.
-    quote_only: bool,
 }
 
 impl SourceFile {
@@ -64,7 +62,6 @@ impl SourceFile {
             path,
             text,
             line_starts,
-            quote_only: false,
         }
     }
 
@@ -92,20 +89,27 @@ impl SourceFile {
 #[derive(Debug, Default)]
 pub struct Sources {
     files: Vec<SourceFile>,
+    /// The first parsable file of each path, so a long import chain costs one lookup per
+    /// import, not a scan.
+    by_path: HashMap<PathBuf, FileId>,
 }
 
 impl Sources {
     pub fn add(&mut self, path: PathBuf, text: String) -> FileId {
-        self.files.push(SourceFile::new(path, text));
-        FileId(self.files.len() as u32 - 1)
+        let id = self.push(SourceFile::new(path.clone(), text));
+        self.by_path.entry(path).or_insert(id);
+        id
     }
 
-    /// Adds a file that diagnostics may quote but that is not to be parsed (see
-    /// [`Sources::find`]).
+    /// Adds a file that diagnostics may quote but that is never found again by
+    /// [`Sources::find`], so it is never parsed (a file that is not UTF-8, decoded lossily).
     pub fn add_quote_only(&mut self, path: PathBuf, text: String) -> FileId {
-        let id = self.add(path, text);
-        self.files[id.0 as usize].quote_only = true;
-        id
+        self.push(SourceFile::new(path, text))
+    }
+
+    fn push(&mut self, file: SourceFile) -> FileId {
+        self.files.push(file);
+        FileId(self.files.len() as u32 - 1)
     }
 
     pub fn get(&self, id: FileId) -> &SourceFile {
@@ -114,10 +118,7 @@ impl Sources {
 
     /// The file already loaded from `path`, if any.
     pub fn find(&self, path: &Path) -> Option<FileId> {
-        self.files
-            .iter()
-            .position(|f| f.path == path && !f.quote_only)
-            .map(|i| FileId(i as u32))
+        self.by_path.get(path).copied()
     }
 
     pub fn text(&self, span: Span) -> &str {

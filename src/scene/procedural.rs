@@ -41,8 +41,9 @@ fn grid_triangles(cols: u32, rows: u32) -> Vec<[u32; 3]> {
 }
 
 /// Refuses a shape whose triangle count is over the budget, before any vertex is made:
-/// `shape` with its `subdivisions`, `segments`, `rings` and profile length as a recipe gives
-/// them (`None` = the recipe's default). Counts follow the generators below.
+/// `shape` with its `subdivisions` (a water surface's `resolution`), `segments`, `rings` and
+/// profile length as a recipe gives them (`None` = the recipe's default). Counts follow the
+/// generators below.
 pub fn check_budget(
     shape: &str,
     subdivisions: Option<u32>,
@@ -56,6 +57,7 @@ pub fn check_budget(
         "plane" => grid(n(subdivisions, 1, 1), n(subdivisions, 1, 1)),
         "sphere" => grid(n(segments, 48, 3), n(rings, 24, 2)),
         "lathe" => grid(n(segments, 64, 3), profile.saturating_sub(1) as u64),
+        "water" => grid(n(subdivisions, 64, 1), n(subdivisions, 64, 1)),
         _ => 0,
     };
     let what = format!("a {shape} of {triangles} triangles");

@@ -16,15 +16,12 @@ pub enum SynthError {
         #[source]
         source: std::io::Error,
     },
-    /// A file exists but is not an image the `image` crate can decode.
-    #[error("cannot decode image {path}: {source}")]
-    Decode {
-        /// The offending file.
-        path: PathBuf,
-        /// The decoder's error.
-        #[source]
-        source: image::ImageError,
-    },
+    /// An input image was refused by the path policy or budget, or could not be decoded.
+    #[error(transparent)]
+    Image(#[from] crate::io::ImageError),
+    /// The path policy refuses to replace an output (a device, a symlink, read-only).
+    #[error(transparent)]
+    Refused(#[from] crate::io::PathError),
     /// PNG encoding failed (in practice: out of memory or an I/O error on the temp file).
     #[error("cannot encode PNG {path}: {source}")]
     Encode {

@@ -10,16 +10,7 @@ use std::path::{Path, PathBuf};
 
 /// Loads any PNG/JPEG as an RGBA float image with the file's encoded values scaled to `[0, 1]`.
 pub fn load_image(path: &Path) -> Result<Image, SynthError> {
-    let bytes = fs::read(path).map_err(|source| SynthError::Io {
-        action: "reading",
-        path: path.to_path_buf(),
-        source,
-    })?;
-    let img = image::load_from_memory(&bytes).map_err(|source| SynthError::Decode {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    Ok(img.to_rgba32f())
+    Ok(crate::io::read_image(path)?.to_rgba32f())
 }
 
 /// Quantises to 8 bits and encodes PNG bytes: grey (L8) when every pixel is an opaque grey,
@@ -89,6 +80,7 @@ impl StagedFile {
 
 /// Encodes and writes `img` to a temp file beside `path`.
 pub(crate) fn stage_png(path: &Path, img: &Image) -> Result<StagedFile, SynthError> {
+    crate::io::policy::check_output(path)?;
     let bytes = encode_png(img, path)?;
     let temp = temp_path(path);
     fs::write(&temp, &bytes).map_err(|source| {
@@ -169,12 +161,12 @@ mod tests {
         let dir = tempfile::tempdir().expect("tempdir");
         let missing = dir.path().join("nope.png");
         let e = load_image(&missing).expect_err("missing file");
-        assert!(matches!(e, SynthError::Io { .. }));
+        assert!(matches!(e, SynthError::Image(_)), "{e}");
         assert!(e.to_string().contains("nope.png"), "{e}");
         let junk = dir.path().join("junk.png");
         fs::write(&junk, b"not a png").expect("write");
         let e = load_image(&junk).expect_err("junk");
-        assert!(matches!(e, SynthError::Decode { .. }));
+        assert!(matches!(e, SynthError::Image(_)), "{e}");
         assert!(e.to_string().contains("junk.png"), "{e}");
         let e = save_png(&dir.path().join("no/such/dir/x.png"), &Image::new(1, 1))
             .expect_err("bad dir");

@@ -61,28 +61,7 @@ impl Texture {
 type Decoded = (u32, u32, Vec<[f32; 4]>);
 
 fn decode_image(path: &Path, bytes: &[u8], cs: ColorSpace) -> Result<Decoded, TextureError> {
-    let reader = image::ImageReader::new(Cursor::new(bytes))
-        .with_guessed_format()
-        .map_err(|source| TextureError::Read {
-            path: path.to_path_buf(),
-            source,
-        })?;
-    let Some(format) = reader.format() else {
-        return Err(TextureError::Unsupported {
-            path: path.to_path_buf(),
-            message: "not a PNG, JPEG or OpenEXR file (unrecognised signature)".into(),
-        });
-    };
-    let plain = |e| plain_decoder_error(path, format, e);
-    let header = image::ImageReader::with_format(Cursor::new(bytes), format);
-    let (w, h) = header.into_dimensions().map_err(plain)?;
-    check_pixels(path, w as u64, h as u64)?;
-    let mut reader = reader;
-    let mut limits = image::Limits::default();
-    // The header was checked; the decoder's own allocation limit is lifted to match it.
-    limits.max_alloc = None;
-    reader.limits(limits);
-    let img = reader.decode().map_err(plain)?;
+    let img = crate::io::decode(path, bytes)?;
     let (width, height) = (img.width(), img.height());
     let texels = match img {
         DynamicImage::ImageLuma8(_)
@@ -129,46 +108,22 @@ fn decode_image(path: &Path, bytes: &[u8], cs: ColorSpace) -> Result<Decoded, Te
 /// Refuses in-memory image bytes (a glTF embedded image, named `name` in messages) whose
 /// header declares more pixels than the budget allows, before anything is decoded.
 pub fn check_encoded(bytes: &[u8], name: &Path) -> Result<(), TextureError> {
-    let reader = image::ImageReader::new(Cursor::new(bytes)).with_guessed_format();
-    let Some(format) = reader.as_ref().ok().and_then(|r| r.format()) else {
-        return Ok(()); // the decoder reports what it cannot read
-    };
-    let (w, h) = image::ImageReader::with_format(Cursor::new(bytes), format)
-        .into_dimensions()
-        .map_err(|e| plain_decoder_error(name, format, e))?;
-    check_pixels(name, w as u64, h as u64)
+    match crate::io::check_header(name, bytes) {
+        // The decoder reports what it cannot read.
+        Err(crate::io::ImageError::Unsupported { .. }) => Ok(()),
+        other => other.map(|_| ()).map_err(TextureError::from),
+    }
 }
 
-/// Refuses an image whose decoded size is over the budget, before any pixel is decoded.
-fn check_pixels(path: &Path, width: u64, height: u64) -> Result<(), TextureError> {
-    let what = format!("`{}` ({width} x {height})", path.display());
-    crate::budget::check(crate::budget::Limit::TexturePixels, width * height, what)
-        .map_err(TextureError::TooLarge)
-}
-
-/// A decoder error in plain words: no decoder internals (`ChunkType { .. }`), just what is wrong.
-fn plain_decoder_error(
-    path: &Path,
-    format: image::ImageFormat,
-    e: image::ImageError,
-) -> TextureError {
-    let name = format!("{format:?}").to_uppercase();
-    let message = match e {
-        image::ImageError::Unsupported(u) => {
-            return TextureError::Unsupported {
-                path: path.to_path_buf(),
-                message: u.to_string(),
-            }
+impl From<crate::io::ImageError> for TextureError {
+    fn from(e: crate::io::ImageError) -> TextureError {
+        use crate::io::ImageError as E;
+        match e {
+            E::Refused(p) => TextureError::Refused(p),
+            E::Unsupported { path, message } => TextureError::Unsupported { path, message },
+            E::Undecodable { path, message } => TextureError::Undecodable { path, message },
+            E::TooLarge(over) => TextureError::TooLarge(over),
         }
-        image::ImageError::Limits(_) => format!("the {name} image is too large to decode"),
-        image::ImageError::IoError(io) if io.kind() == std::io::ErrorKind::UnexpectedEof => {
-            format!("the {name} file is truncated")
-        }
-        _ => format!("the {name} data is corrupt or truncated"),
-    };
-    TextureError::Undecodable {
-        path: path.to_path_buf(),
-        message,
     }
 }
 
@@ -201,7 +156,7 @@ fn decode_exr(path: &Path, bytes: Vec<u8>, cs: ColorSpace) -> Result<Decoded, Te
     if let Ok(meta) = exr::meta::MetaData::read_from_buffered(Cursor::new(&bytes), false) {
         for h in &meta.headers {
             let s = h.layer_size;
-            check_pixels(path, s.width() as u64, s.height() as u64)?;
+            crate::io::check_size(path, s.width() as u64, s.height() as u64)?;
         }
     }
     let image = read()

@@ -204,6 +204,8 @@ fn water_of(w: &WaterSpec) -> Result<Water, String> {
     if resolution == 0 {
         return Err("`resolution` must be at least 1".into());
     }
+    procedural::check_budget("water", Some(resolution), None, None, 0)
+        .map_err(|e| e.to_string())?;
     Ok(Water {
         size: Vec2::from(w.size.unwrap_or([4.0, 4.0])),
         resolution,
@@ -405,6 +407,13 @@ fn primitive(
         ShapeSpec::Heightfield(h) => {
             let path = rel(&h.image);
             let (heights, w, hh) = images(&path)?;
+            let triangles = crate::budget::grid_triangles(w as u64 - 1, hh as u64 - 1);
+            let what = format!(
+                "a heightfield of {triangles} triangles from `{}`",
+                path.display()
+            );
+            crate::budget::check(crate::budget::Limit::Triangles, triangles, what)
+                .map_err(|e| e.to_string())?;
             let s = h.size.unwrap_or([2.0, 2.0]);
             procedural::height_field(&heights, w, hh, Vec2::from(s), h.depth.unwrap_or(0.2))
                 .ok_or_else(|| format!("`{}` is too small for a height field", path.display()))?
