@@ -29,9 +29,11 @@ pub enum ImageError {
     TooLarge(OverBudget),
 }
 
-/// Reads `path` through the current path policy and decodes it.
+/// Reads and decodes an image the user named on the command line (so any folder, but only a
+/// regular file under the byte cap); paths named inside files are checked against the
+/// policy's folders by their loaders first.
 pub fn read_image(path: &Path) -> Result<DynamicImage, ImageError> {
-    let bytes = policy::current()
+    let bytes = policy::Policy::anywhere()
         .read(path, policy::cap::IMAGE, "an image")
         .map_err(ImageError::Refused)?;
     decode(path, &bytes)
