@@ -3,7 +3,7 @@
 use std::collections::HashMap;
 
 use glam::{Mat4, Vec2, Vec3, Vec4};
-use shadetree::scene::procedural::{cuboid, height_field, lathe, plane, uv_sphere};
+use shadetree::scene::procedural::{cuboid, height_field, lathe, plane, smooth_profile, uv_sphere};
 use shadetree::scene::{
     Bounds, Camera, CameraSelect, LightKind, Material, Primitive, Projection, Scene, SceneError,
     DEFAULT_FILL_LUX, DEFAULT_KEY_LUX,
@@ -252,4 +252,60 @@ fn default_lights_give_the_stated_illuminance_at_the_centre() {
     s.add_object("box", cuboid(Vec3::ONE), Mat4::IDENTITY, None)
         .unwrap();
     assert_eq!(s.frame(0.0).lights_or_default().len(), 2);
+}
+
+/// The largest angle, in degrees, between the face normals of two triangles stacked along the
+/// profile (same angular column, consecutive rows) of a lathe with `segments` columns.
+fn max_bend_degrees(m: &shadetree::scene::Primitive, segments: usize) -> f32 {
+    let face = |t: &[u32; 3]| {
+        let p = |i: u32| m.positions[i as usize];
+        (p(t[1]) - p(t[0])).cross(p(t[2]) - p(t[0])).normalize()
+    };
+    // Rows of the grid are `segments + 1` vertices apart; key each quad by its lowest corner.
+    let mut by_corner = std::collections::HashMap::new();
+    for t in &m.triangles {
+        let corner = *t.iter().min().unwrap() as usize;
+        by_corner.entry(corner).or_insert_with(|| face(t));
+    }
+    let row = segments + 1;
+    by_corner
+        .iter()
+        .filter_map(|(&c, n)| by_corner.get(&(c + row)).map(|m| n.angle_between(*m)))
+        .fold(0.0f32, f32::max)
+        .to_degrees()
+}
+
+#[test]
+fn a_smooth_profile_passes_through_its_points_and_bends_gently() {
+    // The apple of examples/vase.
+    let apple: Vec<Vec2> = [
+        [0.0, 0.02],
+        [0.2, 0.0],
+        [0.32, 0.15],
+        [0.33, 0.35],
+        [0.22, 0.5],
+        [0.05, 0.46],
+        [0.0, 0.42],
+    ]
+    .iter()
+    .map(|&[r, y]| Vec2::new(r, y))
+    .collect();
+    let smooth = smooth_profile(&apple, 16);
+    assert_eq!(smooth.len(), 6 * 16 + 1);
+    for (i, p) in apple.iter().enumerate() {
+        assert!(
+            smooth[i * 16].distance(*p) < 1e-6,
+            "point {i}: {}",
+            smooth[i * 16]
+        );
+    }
+    assert!(smooth.iter().all(|p| p.x >= 0.0));
+    // The polyline turns by up to ~60 degrees at a profile point; the spline (at the recipe's
+    // default of 16 points per span) by under 10, even in the stem's dimple.
+    let coarse = max_bend_degrees(&lathe(&apple, 64), 64);
+    let fine = max_bend_degrees(&lathe(&smooth, 64), 64);
+    assert!(coarse > 40.0, "polyline {coarse}");
+    assert!(fine < 10.0, "spline {fine}");
+    // One point per span is the polyline itself.
+    assert_eq!(smooth_profile(&apple, 1), apple);
 }

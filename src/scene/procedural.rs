@@ -189,6 +189,52 @@ pub fn lathe(profile: &[Vec2], segments: u32) -> Primitive {
     primitive(p, n, uv, t)
 }
 
+/// The profile of a lathe as a smooth curve: a centripetal Catmull-Rom spline through the
+/// points, `per_span` points per span (1 keeps the polyline). Centripetal parameterisation,
+/// because the uniform one overshoots into loops where points bunch up (a vase's lip); the end
+/// tangents mirror the neighbouring point so the curve starts and ends on the profile's own
+/// direction. A radius never goes below the axis.
+pub fn smooth_profile(points: &[Vec2], per_span: u32) -> Vec<Vec2> {
+    let (m, k) = (points.len(), per_span.max(1));
+    if m < 3 || k == 1 {
+        return points.to_vec();
+    }
+    let at = |i: isize| -> Vec2 {
+        match i {
+            -1 => 2.0 * points[0] - points[1],
+            i if i as usize >= m => 2.0 * points[m - 1] - points[m - 2],
+            i => points[i as usize],
+        }
+    };
+    let mut out = Vec::with_capacity((m - 1) * k as usize + 1);
+    for i in 0..m as isize - 1 {
+        let p = [at(i - 1), at(i), at(i + 1), at(i + 2)];
+        for j in 0..k {
+            let q = catmull_rom(p, j as f32 / k as f32);
+            out.push(Vec2::new(q.x.max(0.0), q.y));
+        }
+    }
+    out.push(points[m - 1]);
+    out
+}
+
+/// The point at `u` in [0, 1] between `p[1]` and `p[2]` of a centripetal Catmull-Rom spline
+/// (Barry and Goldman's pyramidal form, knots spaced by the square root of the chord length).
+fn catmull_rom(p: [Vec2; 4], u: f32) -> Vec2 {
+    let knot = |a: Vec2, b: Vec2| a.distance(b).sqrt().max(1e-6);
+    let t1 = knot(p[0], p[1]);
+    let t2 = t1 + knot(p[1], p[2]);
+    let t3 = t2 + knot(p[2], p[3]);
+    let t = t1 + (t2 - t1) * u;
+    let mix = |a: Vec2, b: Vec2, ta: f32, tb: f32| a + (b - a) * ((t - ta) / (tb - ta));
+    let a1 = mix(p[0], p[1], 0.0, t1);
+    let a2 = mix(p[1], p[2], t1, t2);
+    let a3 = mix(p[2], p[3], t2, t3);
+    let b1 = mix(a1, a2, 0.0, t2);
+    let b2 = mix(a2, a3, t1, t3);
+    mix(b1, b2, t1, t2)
+}
+
 /// The height-field proxy of a dynamic painting: a `size.x` by `size.y` grid in the XZ plane
 /// (centred, facing +Y) with one vertex per sample of the `width` x `height` grey image
 /// `heights` (row 0 = top of the image = far edge, -Z), raised by `depth * height`.

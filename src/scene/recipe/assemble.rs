@@ -7,7 +7,8 @@ use glam::{Mat4, Vec2, Vec3, Vec4};
 
 use super::error::{RecipeError, Source};
 use super::schema::{
-    Aim, CameraSpec, LightKindSpec, LightSpec, ObjectSpec, RecipeFile, Sets, ShapeSpec, WaterSpec,
+    Aim, CameraSpec, LatheSpec, LightKindSpec, LightSpec, ObjectSpec, RecipeFile, Sets, ShapeSpec,
+    WaterSpec,
 };
 use super::target::{euler_degrees, track, Names};
 use super::{Binding, GraphSpec, HeightImage, Recipe, Settings};
@@ -373,6 +374,25 @@ fn light(l: &LightSpec) -> Result<SceneLight, String> {
     })
 }
 
+/// Profile points per span: 1 for a polyline, `profile_segments` (default 16) when smooth.
+fn lathe_spans(l: &LatheSpec) -> Result<u32, String> {
+    match (l.smooth.unwrap_or(true), l.profile_segments) {
+        (_, Some(0)) => Err("`profile_segments` must be at least 1".into()),
+        (false, _) => Ok(1),
+        (true, k) => Ok(k.unwrap_or(16)),
+    }
+}
+
+/// How many profile points the lathe is built from, for the budget (before any is made).
+fn lathe_points(l: &LatheSpec) -> Result<usize, String> {
+    let n = l.profile.len();
+    if n < 3 {
+        return Ok(n);
+    }
+    let points = (n as u64 - 1) * u64::from(lathe_spans(l)?) + 1;
+    Ok(usize::try_from(points).unwrap_or(usize::MAX))
+}
+
 fn primitive(
     shape: &ShapeSpec,
     rel: &dyn Fn(&Path) -> PathBuf,
@@ -384,7 +404,7 @@ fn primitive(
     match shape {
         ShapeSpec::Plane(p) => budget("plane", p.subdivisions, None, None, 0)?,
         ShapeSpec::Sphere(s) => budget("sphere", None, s.segments, s.rings, 0)?,
-        ShapeSpec::Lathe(l) => budget("lathe", None, l.segments, None, l.profile.len())?,
+        ShapeSpec::Lathe(l) => budget("lathe", None, l.segments, None, lathe_points(l)?)?,
         _ => {}
     }
     Ok(match shape {
@@ -402,6 +422,7 @@ fn primitive(
                 return Err("a lathe profile needs at least 2 points".into());
             }
             let pts: Vec<Vec2> = l.profile.iter().map(|&[r, y]| Vec2::new(r, y)).collect();
+            let pts = procedural::smooth_profile(&pts, lathe_spans(l)?);
             procedural::lathe(&pts, l.segments.unwrap_or(64))
         }
         ShapeSpec::Heightfield(h) => {

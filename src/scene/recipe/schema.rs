@@ -53,7 +53,9 @@
 //!
 //! Each shape takes its own fields (a wrong one is an error at its line and column):
 //! `plane` size (one number), subdivisions; `box` size = [x, y, z]; `sphere` radius, segments,
-//! rings; `lathe` profile, segments; `heightfield` image, size = [x, z], depth; `water` size,
+//! rings; `lathe` profile, segments, smooth (default true: a centripetal Catmull-Rom spline
+//! through the profile points), profile_segments (points per span when smooth, default 16);
+//! `heightfield` image, size = [x, z], depth; `water` size,
 //! resolution, waves.
 //!
 //! # Animation
@@ -210,6 +212,10 @@ pub struct SphereSpec {
 pub struct LatheSpec {
     pub profile: Vec<[f32; 2]>,
     pub segments: Option<u32>,
+    /// Interpolate the profile with a spline (default) or keep the polyline.
+    pub smooth: Option<bool>,
+    /// Points per profile span when smooth (default 16).
+    pub profile_segments: Option<u32>,
 }
 
 #[derive(Debug, Deserialize)]
