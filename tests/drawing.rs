@@ -82,3 +82,81 @@ fn outlines_on_reflective_objects_stay_black() {
         .count();
     assert!(changed > 1000, "{changed}");
 }
+
+/// Luminance of an 8-bit sRGB PNG as rows of floats.
+fn grey(png: &std::path::Path) -> (usize, Vec<f32>) {
+    let img = image::open(png).unwrap().to_luma32f();
+    (img.width() as usize, img.into_raw())
+}
+
+/// The dominant stroke direction, in degrees in (-90, 90] (0 = screen horizontal, positive =
+/// rising to the right), of the pixels `keep` selects: the structure tensor's gradient
+/// orientation turned a quarter.
+fn stroke_angle(w: usize, lum: &[f32], keep: impl Fn(usize) -> bool) -> f32 {
+    let (mut xx, mut xy, mut yy) = (0.0f64, 0.0f64, 0.0f64);
+    let h = lum.len() / w;
+    for y in 1..h - 1 {
+        for x in 1..w - 1 {
+            let i = y * w + x;
+            if !(keep(i) && keep(i - 1) && keep(i + 1) && keep(i - w) && keep(i + w)) {
+                continue;
+            }
+            let gx = (lum[i + 1] - lum[i - 1]) as f64;
+            // Image rows go down; flip so positive is up.
+            let gy = (lum[i - w] - lum[i + w]) as f64;
+            xx += gx * gx;
+            xy += gx * gy;
+            yy += gy * gy;
+        }
+    }
+    let gradient = 0.5 * (2.0 * xy).atan2(xx - yy);
+    let stroke = gradient.to_degrees() + 90.0;
+    (if stroke > 90.0 {
+        stroke - 180.0
+    } else {
+        stroke
+    }) as f32
+}
+
+#[test]
+fn tri_planar_hatching_runs_the_same_way_on_every_face_of_a_cube() {
+    let dir = tempfile::tempdir().unwrap();
+    // A cube turned 45 degrees about y, seen level: two side faces, each at 45 degrees to the
+    // view. Only the 45-degree stroke copy is drawn (tone3 above any light, the others below).
+    let recipe = format!(
+        "width = 240\nheight = 160\nspp = 1\nbackground = [1, 1, 1]\n\
+         [shading]\ngraph = \"{ROOT}/graphs/crosshatch.shade\"\n\
+         set = {{ repeat = \"2.0\", tone1 = \"-1\", tone2 = \"-1\", tone3 = \"2\", tone4 = \"-1\", \
+         lineWidth = \"0\", paper = \"#ffffff\", ink = \"#000000\" }}\n\
+         [[object]]\nshape = \"box\"\nsize = [1.6, 1.6, 1.6]\nrotate = [0, 45, 0]\n\
+         [camera]\nposition = [0, 0, 5]\nlook_at = [0, 0, 0]\nfov = 35\n"
+    );
+    let path = dir.path().join("cube.toml");
+    std::fs::write(&path, recipe).unwrap();
+    let png = dir.path().join("cube.png");
+    let exr = dir.path().join("cube.exr");
+    shadetree(&[
+        "render",
+        path.to_str().unwrap(),
+        "--allow-path",
+        &format!("{ROOT}/graphs"),
+        "--aov",
+        "normal",
+        "-o",
+        png.to_str().unwrap(),
+        "--exr",
+        exr.to_str().unwrap(),
+    ]);
+    let img = exr::prelude::read_all_flat_layers_from_file(&exr).unwrap();
+    let nx = channel(&img, "normal.X");
+    let (w, lum) = grey(&png);
+    let left = stroke_angle(w, &lum, |i| nx[i] < -0.6);
+    let right = stroke_angle(w, &lum, |i| nx[i] > 0.6);
+    // Both faces read the 45-degree copy the same way round (a mirrored face would slope the
+    // other way), steeper than 45 on screen as each face is foreshortened across.
+    assert!(
+        left.abs() > 30.0 && left.signum() == right.signum(),
+        "left {left}, right {right}"
+    );
+    assert!((left - right).abs() < 15.0, "left {left}, right {right}");
+}

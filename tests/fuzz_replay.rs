@@ -3,7 +3,8 @@
 //! (`fuzz/targets.rs`); none may panic.
 //!
 //! `SHADETREE_FUZZ_SECS=N cargo test --release --test fuzz_replay -- --ignored` mutates the
-//! corpus for N seconds per target (default 60; `SHADETREE_FUZZ_TARGET=shade` for one) and
+//! corpus for N CPU seconds per target (CPU, not wall time, so a run on a busy machine still
+//! does the work asked for; default 60; `SHADETREE_FUZZ_TARGET=shade` for one) and
 //! writes every input that panics to `fuzz/crashes/TARGET-HASH`; the input being run is kept in
 //! `target/fuzz-current-TARGET` so a crash that aborts the process (a stack overflow) can be
 //! recovered too.
@@ -199,6 +200,17 @@ fn mutate(rng: &mut Rng, input: &[u8], pool: &[Vec<u8>]) -> Vec<u8> {
     v
 }
 
+/// CPU time of this thread (the mutation loop runs on one).
+fn cpu_time() -> Duration {
+    let mut t = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: `t` is a valid timespec for the call to fill.
+    unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut t) };
+    Duration::new(t.tv_sec as u64, t.tv_nsec as u32)
+}
+
 fn hash(data: &[u8]) -> u64 {
     data.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| {
         (h ^ b as u64).wrapping_mul(0x100_0000_01b3)
@@ -230,9 +242,9 @@ fn mutate_the_corpus() {
             .unwrap_or(0x9e37_79b9_7f4a_7c15u64);
         let mut rng = Rng(seed ^ hash(name.as_bytes()) | 1);
         let current = current_dir.join(format!("fuzz-current-{name}"));
-        let start = Instant::now();
+        let (start, wall) = (cpu_time(), Instant::now());
         let (mut execs, mut found) = (0u64, 0u64);
-        while start.elapsed() < Duration::from_secs(secs) {
+        while cpu_time() - start < Duration::from_secs(secs) {
             let base = pool[rng.below(pool.len())].clone();
             let input = mutate(&mut rng, &base, &pool);
             std::fs::write(&current, &input).ok();
@@ -249,7 +261,8 @@ fn mutate_the_corpus() {
             }
         }
         report.push(format!(
-            "{name}: {execs} executions in {secs} s, {found} panics"
+            "{name}: {execs} executions in {secs} CPU s ({:.0} s wall), {found} panics",
+            wall.elapsed().as_secs_f64()
         ));
     }
     let _ = std::panic::take_hook();

@@ -27,7 +27,16 @@ sticks to a moving object; pass `position: position(), normal: normal()` for wor
 (default periodic) as `image`. `defaultColor` (0, 0, 0; MaterialX's default) for a plane
 whose lookup finds no image (NaN position, constant wrap outside [0, 1]).
 
-**Outputs.** `outColor`, `outAlpha`: the weighted sums of the three lookups' colour and alpha.
+`rotate` vec3 (0, 0, 0): degrees each of the X, Y and Z images turns about its origin, so
+strokes can keep one direction on every face. `combine` `sum|patch` (constant, default sum):
+`sum` is MaterialX's weighted sum; `patch` shows one plane per point, chosen where
+`w_i + 0.3 (noise_i - 0.5)` is largest (`noise_i` lattice value noise of plane i's own
+coordinates, seed i), so where projections meet the strokes of one plane or the other show
+in irregular patches and their density never doubles (a weighted sum shows both sets of
+strokes, each at partial strength).
+
+**Outputs.** `outColor`, `outAlpha`: the weighted sums of the three lookups' colour and alpha
+(with `patch`, the chosen plane's lookup).
 
 **Plane coordinates** (u, v of the X, Y and Z images) by `upaxis`:
 
@@ -36,6 +45,12 @@ whose lookup finds no image (NaN position, constant wrap outside [0, 1]).
 | z | (P.y, P.z) | (P.x, P.z) | (P.x, P.y) |
 | y | (P.z, P.y) | (P.x, P.z) | (P.x, P.y) |
 | x | (P.z, P.y) | (P.z, P.x) | (-P.y, P.x) |
+
+shadetree choice (MaterialX mirrors half the faces): `u` is negated on the faces where the
+table's image would read mirrored seen from outside (where `(e_u x e_v) . N < 0`, `e_u`, `e_v`
+the axes u and v follow), so an image or a stroke direction reads the same way round on
+opposite faces; the table holds as written on the +X, -Y, +Z faces (upaxis z), -X, -Y, +Z
+(upaxis y) and -X, +Y, +Z (upaxis x). Then `rotate` turns each plane's (u, v).
 
 **Weights.** `a = abs(N)`, `w0 = a / (a.x + a.y + a.z)`, `k = 1 / clamp(blend, 0.03, 1)`,
 `w = w0^k / sum(w0^k)`. A zero or non-finite normal gives (1/3, 1/3, 1/3) (shadetree choice;
@@ -96,8 +111,23 @@ ports! {
             Default::Color(0.0, 0.0, 0.0),
             "a plane's colour where it finds no image (alpha lumMaya of it)",
         ),
+        ROTATE = Port::new(
+            "rotate",
+            PortType::Fixed(Type::Vec3),
+            Default::Vec3(0.0, 0.0, 0.0),
+            "degrees the X, Y and Z images turn (counter-clockwise as seen from outside)",
+        ),
+        COMBINE = Port::new(
+            "combine",
+            PortType::Enum(COMBINES),
+            Default::Enum("sum"),
+            "how planes meet: sum (weighted sum) or patch (each point shows one plane)",
+        )
+        .constant(),
     }
 }
+
+const COMBINES: &[&str] = &["sum", "patch"];
 
 pub static TRIPLANAR: NodeDef = NodeDef {
     name: "triplanar",
@@ -194,6 +224,7 @@ fn build(args: &BuildArgs) -> Result<Box<dyn Kernel>, BuildError> {
     let cs = util_texture::colorspace(args, Triplanar::COLORSPACE)?;
     Ok(Box::new(TriplanarKernel {
         up,
+        patch: args.name(Triplanar::COMBINE) == Some("patch"),
         filter: util_texture::filter(args, Triplanar::FILTER)?,
         wrap: [util_texture::wrap(args, Triplanar::WRAP)?; 2],
         texture: args.texture(Triplanar::FILE, cs)?,
@@ -203,8 +234,51 @@ fn build(args: &BuildArgs) -> Result<Box<dyn Kernel>, BuildError> {
 struct TriplanarKernel {
     texture: Arc<Texture>,
     up: UpAxis,
+    patch: bool,
     filter: Filter,
     wrap: [Wrap; 2],
+}
+
+/// The sign of `(e_u x e_v) . axis` of the X, Y and Z images of the table: +1 where the image
+/// reads unmirrored from the positive side of its axis.
+fn handedness(up: UpAxis) -> [f32; 3] {
+    match up {
+        UpAxis::Z => [1.0, -1.0, 1.0],
+        UpAxis::Y => [-1.0, -1.0, 1.0],
+        UpAxis::X => [-1.0, 1.0, 1.0],
+    }
+}
+
+/// Plane coordinates unmirrored for normal `n` and turned by `degrees` per plane.
+pub(crate) fn face_coords(p: Vec3, n: Vec3, up: UpAxis, degrees: Vec3) -> [Vec2; 3] {
+    let mut c = plane_coords(p, up);
+    let h = handedness(up);
+    for i in 0..3 {
+        if h[i] * n[i] < 0.0 {
+            c[i].x = -c[i].x;
+        }
+        if degrees[i] != 0.0 {
+            c[i] = Vec2::from_angle(degrees[i].to_radians()).rotate(c[i]);
+        }
+    }
+    c
+}
+
+/// `patch`: every weight but the one of the plane chosen at these coordinates set to 0.
+fn patch(w: Vec3, coords: &[Vec2; 3]) -> Vec3 {
+    if w.max_element() >= 1.0 {
+        return w;
+    }
+    let score = |i: usize| {
+        let jitter = crate::math::noise::value2(coords[i], i as u32) - 0.5;
+        if w[i] > 0.0 {
+            w[i] + 0.3 * jitter
+        } else {
+            f32::NEG_INFINITY
+        }
+    };
+    let best = (0..3).max_by(|&a, &b| score(a).total_cmp(&score(b))).unwrap_or(0);
+    Vec3::from_array(std::array::from_fn(|i| if i == best { 1.0 } else { 0.0 }))
 }
 
 impl Kernel for TriplanarKernel {
@@ -212,9 +286,12 @@ impl Kernel for TriplanarKernel {
         let scale = f.float(Triplanar::SCALE);
         let p = f.get(Triplanar::POSITION).truncate() * scale;
         let n = f.get(Triplanar::NORMAL).truncate();
-        let w = weights(n, f.float(Triplanar::BLEND));
+        let coords = face_coords(p, n, self.up, f.get(Triplanar::ROTATE).truncate());
+        let mut w = weights(n, f.float(Triplanar::BLEND));
+        if self.patch {
+            w = patch(w, &coords);
+        }
         let footprint = Vec2::splat(f.ctx().geom().footprint * scale.abs());
-        let coords = plane_coords(p, self.up);
         let mut default = None;
         let mut sum = Vec4::ZERO;
         for (uv, w) in coords.into_iter().zip(w.to_array()) {
@@ -316,6 +393,8 @@ mod tests {
             e("nearest").into(),
             e(wrap).into(),
             c(0.2, 0.2, 0.2).into(),
+            Input::Reg(Vec4::ZERO),
+            e("sum").into(),
         ]
     }
 
@@ -325,7 +404,8 @@ mod tests {
         let t = halves(dir.path());
         let ctx = GivenContext::default();
         // P = (0.25, 0.75, 0.5): X image at (0.75, 0.5) -> white (alpha 0),
-        // Y image at (0.25, 0.5) -> black (alpha 1), Z image at (0.25, 0.75) -> black.
+        // Y image at (0.25, 0.5) -> black (alpha 1), Z image at (0.25, 0.75) -> black, on the
+        // faces where the table reads unmirrored (+X, -Y, +Z for upaxis z).
         let p = Vec3::new(0.25, 0.75, 0.5);
         let out = run(
             "triplanar",
@@ -335,12 +415,12 @@ mod tests {
         assert_eq!(out, [Vec4::new(1.0, 1.0, 1.0, 0.0), Vec4::ZERO]);
         let out = run(
             "triplanar",
-            inputs(t.clone(), p, Vec3::Y, 1.0, 1.0, "periodic"),
+            inputs(t.clone(), p, Vec3::NEG_Y, 1.0, 1.0, "periodic"),
             &ctx,
         );
         assert_eq!(out, [Vec4::new(0.0, 0.0, 0.0, 0.0), Vec4::ONE]);
-        // N = (3, 1, 0): 0.75 white + 0.25 black; alpha 0.75 * 0 + 0.25 * 1
-        let n = Vec3::new(3.0, 1.0, 0.0);
+        // N = (3, -1, 0): 0.75 white + 0.25 black; alpha 0.75 * 0 + 0.25 * 1
+        let n = Vec3::new(3.0, -1.0, 0.0);
         let out = run(
             "triplanar",
             inputs(t.clone(), p, n, 1.0, 1.0, "periodic"),
@@ -366,7 +446,7 @@ mod tests {
         // constant wrap, X image at (1.5, 0.5) is outside: default 0.2 grey, alpha
         // lumMaya = 0.2; the Y image at (0.25, 0.5) is black, alpha 1; weights (0.5, 0.5, 0)
         let p = Vec3::new(0.25, 1.5, 0.5);
-        let n = Vec3::new(1.0, 1.0, 0.0);
+        let n = Vec3::new(1.0, -1.0, 0.0);
         let out = run(
             "triplanar",
             inputs(t.clone(), p, n, 1.0, 1.0, "constant"),
@@ -412,5 +492,56 @@ mod tests {
             Vec4::new(0.5, 0.5, 0.5, 0.0),
             1e-6,
         );
+    }
+
+    #[test]
+    fn opposite_faces_read_the_same_way_round() {
+        // upaxis z: the Y image is (P.x, P.z); on +Y its u runs against the view from outside.
+        let p = Vec3::new(0.25, 0.0, 0.5);
+        let z = Vec3::ZERO;
+        assert_eq!(
+            face_coords(p, Vec3::NEG_Y, UpAxis::Z, z)[1],
+            Vec2::new(0.25, 0.5)
+        );
+        assert_eq!(face_coords(p, Vec3::Y, UpAxis::Z, z)[1], Vec2::new(-0.25, 0.5));
+        // upaxis y: X image (P.z, P.y) is unmirrored on -X, Z image (P.x, P.y) on +Z.
+        let p = Vec3::new(0.1, 0.2, 0.3);
+        let on = |n| face_coords(p, n, UpAxis::Y, z);
+        assert_eq!(on(Vec3::NEG_X)[0], Vec2::new(0.3, 0.2));
+        assert_eq!(on(Vec3::X)[0], Vec2::new(-0.3, 0.2));
+        assert_eq!(on(Vec3::Z)[2], Vec2::new(0.1, 0.2));
+        assert_eq!(on(Vec3::NEG_Z)[2], Vec2::new(-0.1, 0.2));
+    }
+
+    #[test]
+    fn rotate_turns_each_plane_counter_clockwise() {
+        let p = Vec3::new(1.0, 2.0, 3.0);
+        // upaxis z, +Z face: Z image (P.x, P.y) = (1, 2); 90 degrees -> (-2, 1).
+        let c = face_coords(p, Vec3::Z, UpAxis::Z, Vec3::new(0.0, 0.0, 90.0));
+        assert!((c[2] - Vec2::new(-2.0, 1.0)).length() < 1e-6, "{}", c[2]);
+        // The other planes are untouched: X image (P.y, P.z) = (2, 3).
+        assert_eq!(c[0], Vec2::new(2.0, 3.0));
+        // 45 degrees on the X image: (2, 3) -> ((2 - 3) / sqrt 2, (2 + 3) / sqrt 2).
+        let c = face_coords(p, Vec3::X, UpAxis::Z, Vec3::new(45.0, 0.0, 0.0));
+        let r = std::f32::consts::FRAC_1_SQRT_2;
+        assert!((c[0] - Vec2::new(-r, 5.0 * r)).length() < 1e-5, "{}", c[0]);
+    }
+
+    #[test]
+    fn patch_shows_one_plane_and_keeps_a_dominant_one() {
+        let coords = [Vec2::new(0.3, 0.7), Vec2::new(1.3, 2.1), Vec2::new(5.5, 0.2)];
+        // A dominant plane (0.8 against 0.2) survives any jitter of +-0.15.
+        assert_eq!(patch(Vec3::new(0.8, 0.2, 0.0), &coords), Vec3::X);
+        assert_eq!(patch(Vec3::new(0.0, 0.1, 0.9), &coords), Vec3::Z);
+        // Where two planes weigh alike each point shows exactly one, and both appear.
+        let mut seen = [0; 3];
+        for i in 0..400 {
+            let c = [Vec2::new(i as f32 * 0.37, 1.0), Vec2::new(2.0, i as f32 * 0.23), coords[2]];
+            let w = patch(Vec3::new(0.5, 0.5, 0.0), &c);
+            assert_eq!(w.x + w.y + w.z, 1.0);
+            assert_eq!(w.z, 0.0);
+            seen[w.y as usize] += 1;
+        }
+        assert!(seen[0] > 100 && seen[1] > 100, "{seen:?}");
     }
 }
