@@ -8,7 +8,7 @@ use std::sync::{Arc, Mutex};
 use crate::nodes::BuildEnv;
 use crate::scene::procedural::Water;
 use crate::scene::recipe::{Binding, FrameState, GraphSpec, Recipe, Target, Track};
-use crate::scene::{Camera, CameraChoice, CameraSelect, Frame, Scene, SceneLight};
+use crate::scene::{Camera, CameraChoice, CameraSelect, Frame, Projectors, Scene, SceneLight};
 use glam::Vec4;
 
 use crate::texture::{ColorSpace, Texture, TextureCache};
@@ -39,6 +39,8 @@ pub struct Job {
     pub water: Vec<(u32, Water)>,
     /// The graphs again, for frames whose keyed parameters need them recompiled.
     pub keyed: Option<KeyedGraphs>,
+    /// The recipe's projectors (graphs loaded for this job resolve `camera:` against them).
+    pub projectors: Projectors,
 }
 
 /// Graph parameter overrides of one frame: graph index, name, value.
@@ -129,6 +131,7 @@ impl Job {
             exr: None,
             water: Vec::new(),
             keyed: None,
+            projectors: Projectors::default(),
         }
     }
 
@@ -160,6 +163,7 @@ impl Job {
             exr: recipe.exr,
             water: recipe.water,
             keyed: keys_params.then(|| KeyedGraphs::new(recipe.graphs, dir, env.clone())),
+            projectors: recipe.projectors,
         })
     }
 
