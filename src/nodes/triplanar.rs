@@ -27,6 +27,13 @@ sticks to a moving object; pass `position: position(), normal: normal()` for wor
 (default periodic) as `image`. `defaultColor` (0, 0, 0; MaterialX's default) for a plane
 whose lookup finds no image (NaN position, constant wrap outside [0, 1]).
 
+`pixels` float 0: when positive, the image is sized on the screen instead of in the world:
+one tile spans about `pixels` pixels at any distance, so a mark keeps its width in pixels.
+The world scale that would do it exactly, `L = log2(1 / (pixels * footprint))`, is rounded
+down to a power of two and the lookups at `2^floor(L)` and `2^(floor(L) + 1)` are blended by
+`fract(L)` (self-similar octaves, after Bénard et al., *Dynamic solid textures*, 2009), so
+moving the camera never stretches the marks; `scale` is then ignored. Without a footprint (a
+swatch, `eval`) the world `scale` holds.
 `rotate` vec3 (0, 0, 0): degrees each of the X, Y and Z images turns about its origin, so
 strokes can keep one direction on every face. `combine` `sum|patch` (constant, default sum):
 `sum` is MaterialX's weighted sum; `patch` shows one plane per point, chosen where
@@ -116,6 +123,12 @@ ports! {
             PortType::Fixed(Type::Vec3),
             Default::Vec3(0.0, 0.0, 0.0),
             "degrees the X, Y and Z images turn (counter-clockwise as seen from outside)",
+        ),
+        PIXELS = Port::new(
+            "pixels",
+            PortType::Fixed(Type::Float),
+            Default::Float(0.0),
+            "screen-space scale: one image tile spans about this many pixels (0: use scale)",
         ),
         COMBINE = Port::new(
             "combine",
@@ -281,9 +294,21 @@ fn patch(w: Vec3, coords: &[Vec2; 3]) -> Vec3 {
     Vec3::from_array(std::array::from_fn(|i| if i == best { 1.0 } else { 0.0 }))
 }
 
-impl Kernel for TriplanarKernel {
-    fn eval(&self, f: &mut Frame<'_>) {
-        let scale = f.float(Triplanar::SCALE);
+/// The world scales and their weights for the screen-space `pixels` size at a pixel of
+/// `footprint` world units: two octaves, or the world `scale` alone.
+pub(crate) fn octaves(pixels: f32, footprint: f32, scale: f32) -> [(f32, f32); 2] {
+    let exact = 1.0 / (pixels * footprint);
+    if !(pixels > 0.0 && exact.is_finite() && exact > 0.0) {
+        return [(scale, 1.0), (scale, 0.0)];
+    }
+    let l = exact.log2();
+    let (base, t) = (l.floor(), l - l.floor());
+    [(base.exp2(), 1.0 - t), ((base + 1.0).exp2(), t)]
+}
+
+impl TriplanarKernel {
+    /// The blended lookups of the three planes at world `scale`.
+    fn lookup(&self, f: &mut Frame<'_>, scale: f32) -> Vec4 {
         let p = f.get(Triplanar::POSITION).truncate() * scale;
         let n = f.get(Triplanar::NORMAL).truncate();
         let coords = face_coords(p, n, self.up, f.get(Triplanar::ROTATE).truncate());
@@ -306,6 +331,20 @@ impl Kernel for TriplanarKernel {
                 }),
             };
             sum += texel * w;
+        }
+        sum
+    }
+}
+
+impl Kernel for TriplanarKernel {
+    fn eval(&self, f: &mut Frame<'_>) {
+        let scale = f.float(Triplanar::SCALE);
+        let footprint = f.ctx().geom().footprint;
+        let mut sum = Vec4::ZERO;
+        for (s, w) in octaves(f.float(Triplanar::PIXELS), footprint, scale) {
+            if w > 0.0 {
+                sum += self.lookup(f, s) * w;
+            }
         }
         f.set_color(0, sum.truncate());
         f.set_float(1, sum.w);
@@ -394,6 +433,7 @@ mod tests {
             e(wrap).into(),
             c(0.2, 0.2, 0.2).into(),
             Input::Reg(Vec4::ZERO),
+            f(0.0).into(),
             e("sum").into(),
         ]
     }
@@ -543,5 +583,20 @@ mod tests {
             seen[w.y as usize] += 1;
         }
         assert!(seen[0] > 100 && seen[1] > 100, "{seen:?}");
+    }
+
+    #[test]
+    fn screen_space_octaves_keep_a_tile_at_its_pixel_size() {
+        // 64 px per tile at 1/256 world units per pixel: exactly 4 tiles per unit.
+        assert_eq!(octaves(64.0, 1.0 / 256.0, 9.0), [(4.0, 1.0), (8.0, 0.0)]);
+        // Twice as far (footprint doubled): exactly 2 per unit, the octave below.
+        assert_eq!(octaves(64.0, 1.0 / 128.0, 9.0), [(2.0, 1.0), (4.0, 0.0)]);
+        // In between, 3 tiles per unit: log2 3 = 1.585 -> 2 and 4 weighted 0.415, 0.585.
+        let [(a, wa), (b, wb)] = octaves(64.0, 1.0 / 192.0, 9.0);
+        assert_eq!((a, b), (2.0, 4.0));
+        assert!((wa - (2.0 - 3f32.log2())).abs() < 1e-5 && (wa + wb - 1.0).abs() < 1e-6);
+        // No footprint, or pixels 0: the world scale.
+        assert_eq!(octaves(64.0, 0.0, 9.0)[0], (9.0, 1.0));
+        assert_eq!(octaves(0.0, 0.01, 9.0)[0], (9.0, 1.0));
     }
 }
