@@ -9,4 +9,4 @@ pub mod program;
 
 pub use context::{Geom, GivenContext, Service, ServiceSet, ShadingContext, SpecularModel};
 pub use kernel::{Arg, Code, Frame, Instr, Kernel, NO_BLOCK};
-pub use program::{Machine, Program, ProgramOutput};
+pub use program::{Machine, Program, ProgramInput, ProgramOutput};

@@ -20,6 +20,16 @@ pub struct ProgramOutput {
     pub reg: u32,
 }
 
+/// A parameter bound per evaluation (see `CompileOptions::inputs`): its value is written into
+/// `regs` before each run ([`Machine::set_input`]), laid out as every register is (a float
+/// broadcast to all lanes, a colour in xyz).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ProgramInput {
+    pub name: String,
+    pub ty: Type,
+    pub regs: Vec<u32>,
+}
+
 pub struct Program {
     pub instrs: Vec<Instr>,
     pub args: Vec<Arg>,
@@ -28,6 +38,8 @@ pub struct Program {
     /// The register file before evaluation: constants in place, everything else zero.
     pub init: Vec<Vec4>,
     pub outputs: Vec<ProgramOutput>,
+    /// Parameters bound per evaluation; empty unless the compiler was asked for them.
+    pub inputs: Vec<ProgramInput>,
     pub services: ServiceSet,
 }
 
@@ -74,6 +86,14 @@ pub struct Machine<'p> {
 impl Machine<'_> {
     pub fn run(&mut self, ctx: &dyn ShadingContext) {
         self.program.code().run_block(0, &mut self.regs, ctx);
+    }
+
+    /// Sets input `i` ([`Program::inputs`]) for the following runs, as a raw register.
+    #[inline]
+    pub fn set_input(&mut self, i: usize, v: Vec4) {
+        for &r in &self.program.inputs[i].regs {
+            self.regs[r as usize] = v;
+        }
     }
 
     /// Output `i` as a raw register (valid after [`Machine::run`]).

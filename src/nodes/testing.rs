@@ -156,6 +156,7 @@ pub fn execute(
                 reg: n + o,
             })
             .collect(),
+        inputs: Vec::new(),
         services: Default::default(),
     };
     let mut m = program.machine();

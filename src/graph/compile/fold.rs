@@ -33,11 +33,12 @@ pub(super) fn const_of(done: &Folded, g: &Graph, n: NodeIndex, i: usize) -> Opti
 }
 
 /// Folds every node of `order` (topological); a kernel that fails on constant inputs is an
-/// error in `diags` and its node stays a runtime node.
+/// error in `diags` and its node stays a runtime node. A parameter without a value (an input,
+/// see [`super::params`]) is a runtime node, and so is everything downstream of it.
 pub(super) fn fold(
     g: &Graph,
     order: &[NodeIndex],
-    params: &[Value],
+    params: &[Option<Value>],
     env: &BuildEnv,
     diags: &mut Diagnostics,
 ) -> Folded {
@@ -45,7 +46,10 @@ pub(super) fn fold(
     for &n in order {
         let node = &g.dag[n];
         let d = match node.kind {
-            NodeKind::Param(i) => Done::Const(vec![params[i].clone()]),
+            NodeKind::Param(i) => match &params[i] {
+                Some(v) => Done::Const(vec![v.clone()]),
+                None => Done::Runtime,
+            },
             NodeKind::Op(def) => {
                 let consts: Option<Vec<Value>> = (0..node.inputs.len())
                     .map(|i| const_of(&done, g, n, i))
@@ -91,7 +95,7 @@ mod tests {
         );
         let order = petgraph::algo::toposort(&g.dag, None).unwrap();
         let mut diags = Diagnostics::default();
-        let params = [Value::Float(5.0)];
+        let params = [Some(Value::Float(5.0))];
         let done = fold(&g, &order, &params, BuildEnv::unrestricted(), &mut diags);
         assert!(diags.is_empty());
         assert_eq!(
@@ -105,5 +109,17 @@ mod tests {
         );
         assert_eq!(done[&labelled(&g, "c")], Done::Runtime);
         assert_eq!(g.dag[labelled(&g, "c")].output_types, vec![Type::Float]);
+    }
+
+    #[test]
+    fn an_input_parameter_and_what_reads_it_stay_runtime() {
+        let g = graph_of("shader s(float k = 2.0) { let a = 1.0 + 2.0; let b = a * k; out float o = b; }");
+        let order = petgraph::algo::toposort(&g.dag, None).unwrap();
+        let mut diags = Diagnostics::default();
+        let done = fold(&g, &order, &[None], BuildEnv::unrestricted(), &mut diags);
+        assert!(diags.is_empty());
+        assert_eq!(done[&labelled(&g, "a")], Done::Const(vec![Value::Float(3.0)]));
+        assert_eq!(done[&labelled(&g, "k")], Done::Runtime);
+        assert_eq!(done[&labelled(&g, "b")], Done::Runtime);
     }
 }

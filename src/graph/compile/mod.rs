@@ -11,7 +11,7 @@ mod params;
 mod regs;
 
 use super::{port_at, Graph, NodeKind, Source};
-use crate::eval::{Arg, Instr, Program, ProgramOutput, ServiceSet, NO_BLOCK};
+use crate::eval::{Arg, Instr, Program, ProgramInput, ProgramOutput, ServiceSet, NO_BLOCK};
 use crate::lang::{Diagnostic, Diagnostics, Span};
 use crate::nodes::{self, BuildArgs, Mode, NodeDef};
 use crate::types::{Type, Value};
@@ -25,12 +25,16 @@ use regs::Layout;
 #[derive(Clone, Debug, Default)]
 pub struct CompileOptions {
     pub params: Vec<(String, Value)>,
+    /// Parameters bound per evaluation instead (`shadetree composite`'s image layers): each
+    /// becomes a [`crate::eval::ProgramInput`], in this order. Empty for a render, whose
+    /// program is then exactly what it would be without the field.
+    pub inputs: Vec<String>,
     /// Texture cache and the folders textures may come from.
     pub env: nodes::BuildEnv,
 }
 
 pub fn compile(g: &Graph, opts: &CompileOptions) -> Result<Program, Diagnostics> {
-    let values = params::values(g, &opts.params)?;
+    let values = params::values(g, &opts.params, &opts.inputs)?;
     // Iterative (petgraph's toposort keeps its own stack), so a deep graph cannot overflow.
     let order = petgraph::algo::toposort(&g.dag, None)
         .expect("graphs are acyclic (checked by graph::validate)");
@@ -55,7 +59,10 @@ pub fn compile(g: &Graph, opts: &CompileOptions) -> Result<Program, Diagnostics>
     for list in &layout.per_block {
         let start = e.instrs.len() as u32;
         for &n in list {
-            e.instr(n);
+            // An input parameter has a register the caller writes, and no instruction.
+            if let NodeKind::Op(def) = g.dag[n].kind {
+                e.instr(n, def);
+            }
         }
         ranges.push(start..e.instrs.len() as u32);
     }
@@ -73,14 +80,42 @@ pub fn compile(g: &Graph, opts: &CompileOptions) -> Result<Program, Diagnostics>
             reg: output_reg(&done, &layout, &o.source, o.ty, &mut regs),
         })
         .collect();
+    let inputs = opts
+        .inputs
+        .iter()
+        .map(|name| input(g, name, &layout, &mut regs))
+        .collect();
     Ok(Program {
         instrs: e.instrs,
         args: e.args,
         blocks: ranges,
         init: regs,
         outputs,
+        inputs,
         services: e.services,
     })
+}
+
+/// The registers of the input parameter `name`: one per node of it that some output reads
+/// (a JSON graph may have several), or a scratch register when none does, so the caller
+/// can write every input alike.
+fn input(g: &Graph, name: &str, layout: &Layout, regs: &mut Vec<Vec4>) -> ProgramInput {
+    let i = g.param(name).expect("inputs are parameters (checked by params::values)");
+    let mut reg: Vec<u32> = g
+        .dag
+        .node_indices()
+        .filter(|n| g.dag[*n].kind == NodeKind::Param(i))
+        .filter_map(|n| layout.out_reg.get(&n).copied())
+        .collect();
+    if reg.is_empty() {
+        regs.push(Vec4::ZERO);
+        reg.push(regs.len() as u32 - 1);
+    }
+    ProgramInput {
+        name: name.to_string(),
+        ty: g.params[i].ty,
+        regs: reg,
+    }
 }
 
 /// The register a graph output reads: its node's, or a new one holding its constant.
@@ -118,12 +153,9 @@ struct Emitter<'a> {
 }
 
 impl Emitter<'_> {
-    /// Builds node `n`'s kernel and appends its instruction (or reports why it cannot).
-    fn instr(&mut self, n: NodeIndex) {
+    /// Builds node `n`'s kernel (`def`) and appends its instruction (or reports why it cannot).
+    fn instr(&mut self, n: NodeIndex, def: &'static NodeDef) {
         let (g, node) = (self.g, &self.g.dag[n]);
-        let NodeKind::Op(def) = node.kind else {
-            unreachable!("parameters are constants")
-        };
         for s in def.services {
             self.services.insert(*s);
         }
@@ -261,5 +293,37 @@ pub(super) mod tests {
             .node_indices()
             .find(|&n| g.dag[n].label.as_deref() == Some(label))
             .unwrap_or_else(|| panic!("no node labelled `{label}`"))
+    }
+
+    #[test]
+    fn an_input_parameter_is_read_from_its_register_at_every_run() {
+        use crate::eval::GivenContext;
+        use crate::graph::{compile, CompileOptions};
+        use glam::Vec4;
+        // k is folded (3), c is an input: o = c * k, read through a colour broadcast of k.
+        let g = graph_of(
+            "shader s(float k = 3.0, color c = rgb(1, 1, 1), float unused = 0.0) { out color o = c * k; out float f = k; }",
+        );
+        let opts = CompileOptions {
+            inputs: vec!["c".into(), "unused".into()],
+            ..CompileOptions::default()
+        };
+        let p = compile(&g, &opts).unwrap();
+        assert_eq!(p.inputs.len(), 2);
+        assert_eq!(p.inputs[0].ty, crate::types::Type::Color);
+        // `unused` feeds nothing: one scratch register nobody reads.
+        assert_eq!(p.inputs[1].regs.len(), 1);
+        let mut m = p.machine();
+        let ctx = GivenContext::default();
+        for (c, want) in [(0.5, 1.5), (0.25, 0.75)] {
+            m.set_input(0, Vec4::new(c, 2.0 * c, 0.0, 0.0));
+            m.set_input(1, Vec4::splat(9.0));
+            m.run(&ctx);
+            assert_eq!(m.output(0), Vec4::new(want, 2.0 * want, 0.0, 0.0));
+            assert_eq!(m.output(1).x, 3.0);
+        }
+        // Without inputs the same graph folds to constants: no instruction runs.
+        let folded = compile(&g, &CompileOptions::default()).unwrap();
+        assert!(folded.is_empty() && folded.inputs.is_empty());
     }
 }
