@@ -18,7 +18,7 @@ fn usage(msg: impl std::fmt::Display) -> u8 {
 pub(crate) fn check_job(job: &Job, time: Option<f32>) -> Result<(), u8> {
     budget(job).map_err(usage)?;
     numbers(job, time).map_err(usage)?;
-    outputs(job).map_err(usage)
+    outputs(job.output.as_deref(), job.exr.as_deref()).map_err(usage)
 }
 
 fn budget(job: &Job) -> Result<(), String> {
@@ -77,10 +77,10 @@ fn numbers(job: &Job, time: Option<f32>) -> Result<(), String> {
     Ok(())
 }
 
-/// Outputs: the right extension, distinct files, `####` for several frames, and targets the
-/// policy may replace.
-fn outputs(job: &Job) -> Result<(), String> {
-    if let (Some(png), Some(exr)) = (&job.output, &job.exr) {
+/// Outputs (`-o`, `--exr`): the right extension, distinct files, and targets the policy may
+/// replace.
+pub(crate) fn outputs(output: Option<&Path>, exr: Option<&Path>) -> Result<(), String> {
+    if let (Some(png), Some(exr)) = (output, exr) {
         if policy::same_file(png, exr) {
             return Err(format!(
                 "-o and --exr name the same file `{}`",
@@ -88,7 +88,7 @@ fn outputs(job: &Job) -> Result<(), String> {
             ));
         }
     }
-    let named = [(&job.output, "png", "-o"), (&job.exr, "exr", "--exr")];
+    let named = [(output, "png", "-o"), (exr, "exr", "--exr")];
     for (path, ext, flag) in named {
         let Some(p) = path else { continue };
         let got = p

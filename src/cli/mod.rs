@@ -3,6 +3,7 @@
 //! 2 usage error (clap) or a request over the resource budget, 3 render failure.
 
 mod check;
+mod composite;
 mod eval;
 mod gif;
 mod graph;
@@ -140,6 +141,9 @@ enum Command {
     },
     /// The main colours of a painting, dark to light (k-means in Oklab); optionally a preset
     Palette(palette::PaletteArgs),
+    /// Evaluate a graph per pixel with parameters bound to image layers (Barycentric
+    /// compositing): the render's equation again, over its layers, without tracing
+    Composite(composite::CompositeArgs),
     /// Render a graph on a sphere over a ground plane (a material swatch)
     #[command(args_override_self = true)]
     Swatch {
@@ -176,6 +180,7 @@ pub fn main() -> ExitCode {
 /// The path policy of a command: reads under the working directory, the root of every file
 /// named on the command line and every `--allow-path` folder.
 fn policy_of(command: &Command) -> crate::io::Policy {
+    let layer_files;
     let (files, allowed): (Vec<&PathBuf>, &[PathBuf]) = match command {
         Command::Check { files, allow_path } => (files.iter().collect(), allow_path),
         Command::Test { paths, allow_path } => (paths.iter().collect(), allow_path),
@@ -186,6 +191,10 @@ fn policy_of(command: &Command) -> crate::io::Policy {
             std::iter::once(file).chain(&args.graph).collect(),
             &args.allow_path,
         ),
+        Command::Composite(args) => {
+            layer_files = args.files();
+            (layer_files.iter().collect(), &args.graph.allow_path)
+        }
         _ => (Vec::new(), &[]),
     };
     let mut policy = crate::io::Policy::within(std::env::current_dir().ok());
@@ -244,5 +253,6 @@ fn run(command: Command) -> u8 {
             fps,
         } => gif::run(&frames, &output, fps),
         Command::Palette(args) => palette::run(&args),
+        Command::Composite(args) => composite::run(&args),
     }
 }

@@ -90,7 +90,7 @@ fn code_of(e: &RenderError) -> u8 {
     }
 }
 
-fn parse_frames(s: &str) -> Option<(i64, i64)> {
+pub(crate) fn parse_frames(s: &str) -> Option<(i64, i64)> {
     let (a, b) = s.split_once("..")?;
     let (a, b) = (a.trim().parse().ok()?, b.trim().parse().ok()?);
     (a <= b).then_some((a, b))

@@ -11,6 +11,7 @@
 
 mod aov;
 mod camera;
+pub mod composite;
 mod context;
 mod error;
 mod film;

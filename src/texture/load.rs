@@ -140,7 +140,7 @@ pub fn check_encoded(bytes: &[u8], name: &Path) -> Result<(), TextureError> {
 }
 
 /// Refuses an image whose decoded size is over the budget, before any pixel is decoded.
-fn check_pixels(path: &Path, width: u64, height: u64) -> Result<(), TextureError> {
+pub(super) fn check_pixels(path: &Path, width: u64, height: u64) -> Result<(), TextureError> {
     let what = format!("`{}` ({width} x {height})", path.display());
     crate::budget::check(crate::budget::Limit::TexturePixels, width * height, what)
         .map_err(TextureError::TooLarge)

@@ -6,6 +6,7 @@
 
 mod cache;
 mod error;
+mod layers;
 mod load;
 mod mip;
 mod sample;
@@ -13,6 +14,7 @@ mod sample;
 pub use crate::math::color::{linear_to_srgb, srgb_to_linear};
 pub use cache::TextureCache;
 pub use error::TextureError;
+pub use layers::{read_exr_layers, ExrLayers, UNNAMED_LAYER};
 pub use load::{check_encoded, ColorSpace};
 pub use mip::Texture;
 pub use sample::{Filter, Wrap, MAX_ANISOTROPY};
