@@ -78,7 +78,9 @@ fn term_layers(exr: &Path, f: bool) -> Vec<String> {
     if f {
         v.push(format!("F={}:daytime", s(exr)));
     }
-    v.into_iter().flat_map(|l| ["--layer".to_string(), l]).collect()
+    v.into_iter()
+        .flat_map(|l| ["--layer".to_string(), l])
+        .collect()
 }
 
 fn composite(extra: &[String]) -> Output {
@@ -95,7 +97,11 @@ fn max_level_difference(a: &Path, b: &Path) -> u8 {
     a.iter()
         .zip(&b)
         .map(|(p, q)| {
-            assert_eq!((p[3], q[3]), (255, 255), "a pixel the geometry does not fill");
+            assert_eq!(
+                (p[3], q[3]),
+                (255, 255),
+                "a pixel the geometry does not fill"
+            );
             (0..3).map(|c| p[c].abs_diff(q[c])).max().unwrap()
         })
         .max()
@@ -194,7 +200,10 @@ fn assert_rgb(exr: &Path, want: [[f32; 3]; 4]) {
     for (p, w) in want.iter().enumerate() {
         let got = [r[p], g[p], b[p]];
         for c in 0..3 {
-            assert!((got[c] - w[c]).abs() < 1e-6, "pixel {p}: {got:?}, want {w:?}");
+            assert!(
+                (got[c] - w[c]).abs() < 1e-6,
+                "pixel {p}: {got:?}, want {w:?}"
+            );
         }
     }
     assert_eq!(channel(exr, "A"), [1.0; 4]);
@@ -241,7 +250,10 @@ fn each_pixel_takes_its_own_layer_values() {
         ],
     );
     let px = rgba(&png);
-    assert_eq!(&px[..3], &[[255, 255, 255, 255], [0, 0, 255, 255], [255, 0, 0, 255]]);
+    assert_eq!(
+        &px[..3],
+        &[[255, 255, 255, 255], [0, 0, 255, 255], [255, 0, 0, 255]]
+    );
 }
 
 #[test]
@@ -322,7 +334,8 @@ fn sequence(dir: &Path) -> String {
     s(&dir.join("s####.exr")).to_string()
 }
 
-const TIMED: &str = "shader timed(float S = 0.0) { out float t = time() + S; out float n = frame() }";
+const TIMED: &str =
+    "shader timed(float S = 0.0) { out float t = time() + S; out float n = frame() }";
 
 #[test]
 fn frames_replace_the_pattern_and_set_the_time() {
@@ -369,23 +382,39 @@ fn frames_replace_the_pattern_and_set_the_time() {
 }
 
 #[test]
-fn a_missing_frame_stops_the_sequence_before_anything_is_written() {
+fn a_bad_frame_stops_the_sequence_before_anything_is_written() {
     let dir = tempfile::tempdir().unwrap();
     let graph = dir.path().join("timed.shade");
     std::fs::write(&graph, TIMED).unwrap();
     let pattern = sequence(dir.path());
-    let o = run(&[
+    let layer = format!("S={pattern}:S");
+    let out = dir.path().join("o####.png");
+    let args = [
         "composite",
         s(&graph),
         "--layer",
-        &format!("S={pattern}:S"),
+        &layer,
         "--frames",
         "1..3",
         "-o",
-        s(&dir.path().join("o####.png")),
-    ]);
+        s(&out),
+    ];
+    // Frame 3 missing, then frame 3 without the layer: frames 1 and 2 are fine either way.
+    let o = run(&args);
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     assert!(stderr(&o).contains("s0003.exr"), "{}", stderr(&o));
+    let other = ExrLayer {
+        name: "Q".into(),
+        channels: vec![("Y".into(), vec![0.0; 2])],
+    };
+    write_exr(&dir.path().join("s0003.exr"), 2, 1, &[other]).unwrap();
+    let o = run(&args);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(
+        e.contains("s0003.exr` has no layer `S`; its layers are Q"),
+        "{e}"
+    );
     assert!(!dir.path().join("o0001.png").exists());
 }
 
@@ -432,7 +461,10 @@ fn bad_inputs_are_clear_errors_and_write_nothing() {
     );
 
     let e = refused(dir.path(), &g, &[format!("Q={i}:T11")], 1);
-    assert!(e.contains("timelapse_composite.shade") && e.contains("`Q`"), "{e}");
+    assert!(
+        e.contains("timelapse_composite.shade") && e.contains("`Q`"),
+        "{e}"
+    );
 
     // A float takes one channel; an RGB layer does not fit it.
     let e = refused(dir.path(), &g, &[format!("S={i}:T11")], 1);
@@ -444,7 +476,10 @@ fn bad_inputs_are_clear_errors_and_write_nothing() {
     // The composite has no scene to trace.
     let traced = format!("{ROOT}/graphs/timelapse.shade");
     let e = refused(dir.path(), &traced, &[format!("sunNoon={i}:T11")], 1);
-    assert!(e.contains("luminance()") && e.contains("timelapse.shade"), "{e}");
+    assert!(
+        e.contains("luminance()") && e.contains("timelapse.shade"),
+        "{e}"
+    );
 
     for bad in ["S", "S=", "=x.exr:T", &format!("S={i}")] {
         let e = refused(dir.path(), &g, &[bad.to_string()], 2);

@@ -14,11 +14,13 @@ use crate::render::output::{write_exr, write_png};
 
 /// Flags of `composite`.
 #[derive(clap::Args, Clone, Debug)]
-#[command(after_help = "Example: render the terms once, then composite them with another F:\n  \
+#[command(
+    after_help = "Example: render the terms once, then composite them with another F:\n  \
     shadetree render scene.toml --exr layers.exr -o direct.png\n  \
     shadetree composite graphs/timelapse_composite.shade \\\n    \
     --layer T00=layers.exr:T00 --layer T01=layers.exr:T01 --layer T10=layers.exr:T10 \\\n    \
-    --layer T11=layers.exr:T11 --layer S=layers.exr:sunlight --set F=0.3 -o dusk.png")]
+    --layer T11=layers.exr:T11 --layer S=layers.exr:sunlight --set F=0.3 -o dusk.png"
+)]
 pub struct CompositeArgs {
     /// The graph (.shade, preset .toml or graph .json) evaluated at every pixel
     pub graph_file: PathBuf,
@@ -75,7 +77,8 @@ fn input(msg: impl std::fmt::Display) -> u8 {
 
 /// `NAME=FILE.exr:LAYER` or `NAME=FILE` (any other image).
 pub(crate) fn parse_layer(s: &str) -> Result<Binding, String> {
-    let bad = |why: &str| format!("--layer `{s}`: {why}; write NAME=FILE.exr:LAYER or NAME=FILE.png");
+    let bad =
+        |why: &str| format!("--layer `{s}`: {why}; write NAME=FILE.exr:LAYER or NAME=FILE.png");
     let (name, spec) = s.split_once('=').ok_or_else(|| bad("no `=`"))?;
     let (name, spec) = (name.trim(), spec.trim());
     if name.is_empty() {
@@ -123,7 +126,9 @@ fn at_frame(bindings: &[Binding], n: Option<i64>) -> Vec<Binding> {
 }
 
 /// The frames to composite: `(frame number for ####, moment)`.
-fn frames(args: &CompositeArgs) -> Result<Vec<(Option<i64>, Moment)>, u8> {
+type Frames = Vec<(Option<i64>, Moment)>;
+
+fn frames(args: &CompositeArgs) -> Result<Frames, u8> {
     if !(args.fps.is_finite() && args.fps > 0.0) {
         return Err(usage("--fps must be a positive number"));
     }
@@ -149,7 +154,9 @@ fn frames(args: &CompositeArgs) -> Result<Vec<(Option<i64>, Moment)>, u8> {
         (None, t) => {
             let time = t.unwrap_or(0.0);
             if !time.is_finite() {
-                return Err(usage(format!("--time must be a finite number of seconds, not {time}")));
+                return Err(usage(format!(
+                    "--time must be a finite number of seconds, not {time}"
+                )));
             }
             let at = Moment {
                 time,
@@ -161,7 +168,7 @@ fn frames(args: &CompositeArgs) -> Result<Vec<(Option<i64>, Moment)>, u8> {
 }
 
 /// Checks of the command line before any file is read: exit 2 on a bad one.
-fn preflight(args: &CompositeArgs) -> Result<(Vec<Binding>, Vec<(Option<i64>, Moment)>), u8> {
+fn preflight(args: &CompositeArgs) -> Result<(Vec<Binding>, Frames), u8> {
     let bindings: Vec<Binding> = args
         .layers
         .iter()
@@ -212,17 +219,16 @@ pub fn run(args: &CompositeArgs) -> u8 {
         Err(CompositeError::Graph(e)) => return super::input::fail_load(&e),
         Err(e) => return input(e),
     };
-    // Every frame's layer files exist and may be read, before any output is written.
+    // Every frame's layers are there and fit, before any output is written.
     for (n, _) in &frames {
-        for b in at_frame(&bindings, *n) {
-            if let Err(e) = crate::io::policy::current().check(b.source.file()) {
-                return input(format!("layer file: {e}"));
-            }
+        if let Err(e) = composite::check(&program, &at_frame(&bindings, *n)) {
+            return input(e);
         }
     }
     for (n, at) in frames {
         let start = Instant::now();
-        let image = match composite::composite(&program, &at_frame(&bindings, n), at, args.threads) {
+        let image = match composite::composite(&program, &at_frame(&bindings, n), at, args.threads)
+        {
             Ok(i) => i,
             Err(e @ CompositeError::Threads(..)) => {
                 eprintln!("error: {e}");
@@ -236,14 +242,22 @@ pub fn run(args: &CompositeArgs) -> u8 {
             .as_deref()
             .map(|p| (name(p), write_png(&name(p), &image, false)))
             .into_iter()
-            .chain(args.exr.as_deref().map(|p| (name(p), write_exr(&name(p), &image))));
+            .chain(
+                args.exr
+                    .as_deref()
+                    .map(|p| (name(p), write_exr(&name(p), &image))),
+            );
         for (p, result) in written {
             if let Err(e) = result {
                 eprintln!("error: {e}");
                 return 3;
             }
             if !args.quiet {
-                eprintln!("wrote {} ({:.3} s)", p.display(), start.elapsed().as_secs_f32());
+                eprintln!(
+                    "wrote {} ({:.3} s)",
+                    p.display(),
+                    start.elapsed().as_secs_f32()
+                );
             }
         }
     }

@@ -7,6 +7,7 @@
 use std::io::Cursor;
 use std::path::Path;
 
+use super::load::refused;
 use super::TextureError;
 use crate::io::ExrLayer;
 
@@ -27,18 +28,10 @@ pub fn read_exr_layers(path: &Path) -> Result<ExrLayers, TextureError> {
     use exr::prelude::{read, ReadChannels, ReadLayers};
     let bytes = crate::io::policy::current()
         .read(path, crate::io::policy::cap::IMAGE, "an image")
-        .map_err(|e| match e {
-            crate::io::PathError::Missing { .. } => TextureError::Missing {
-                path: path.to_path_buf(),
-            },
-            other => TextureError::Refused(other),
-        })?;
+        .map_err(|e| refused(path, e))?;
     let meta = exr::meta::MetaData::read_from_buffered(Cursor::new(&bytes), false)
         .map_err(|e| undecodable(path, e))?;
-    for h in &meta.headers {
-        let s = h.layer_size;
-        super::load::check_pixels(path, s.width() as u64, s.height() as u64)?;
-    }
+    check_sizes(path, &meta)?;
     let image = read()
         .no_deep_data()
         .largest_resolution_level()
@@ -47,31 +40,77 @@ pub fn read_exr_layers(path: &Path) -> Result<ExrLayers, TextureError> {
         .all_attributes()
         .from_buffered(Cursor::new(bytes))
         .map_err(|e| undecodable(path, e))?;
-    let mut size = None;
+    let parts = image.layer_data.iter().map(|part| {
+        let channels = part
+            .channel_data
+            .list
+            .iter()
+            .map(|c| (c.name.to_string(), c.sample_data.values_as_f32().collect()));
+        (part.attributes.layer_name.as_ref(), channels.collect())
+    });
+    Ok(group(meta_size(&meta), parts))
+}
+
+/// The layers of `path` as [`read_exr_layers`] gives them, from the header alone: every
+/// channel named, none with samples. Cheap, for checking a sequence before it starts.
+pub fn read_exr_header(path: &Path) -> Result<ExrLayers, TextureError> {
+    let full = crate::io::policy::current()
+        .check(path)
+        .map_err(|e| refused(path, e))?;
+    let meta =
+        exr::meta::MetaData::read_from_file(full, false).map_err(|e| undecodable(path, e))?;
+    check_sizes(path, &meta)?;
+    let parts = meta.headers.iter().map(|h| {
+        let channels = h
+            .channels
+            .list
+            .iter()
+            .map(|c| (c.name.to_string(), Vec::new()));
+        (h.own_attributes.layer_name.as_ref(), channels.collect())
+    });
+    Ok(group(meta_size(&meta), parts))
+}
+
+/// Every part's size within the budget, and one size for all.
+fn check_sizes(path: &Path, meta: &exr::meta::MetaData) -> Result<(), TextureError> {
+    for h in &meta.headers {
+        let s = h.layer_size;
+        super::load::check_pixels(path, s.width() as u64, s.height() as u64)?;
+    }
+    if meta
+        .headers
+        .windows(2)
+        .any(|w| w[0].layer_size != w[1].layer_size)
+    {
+        return Err(TextureError::Unsupported {
+            path: path.to_path_buf(),
+            message: "parts of different sizes".into(),
+        });
+    }
+    Ok(())
+}
+
+fn meta_size(meta: &exr::meta::MetaData) -> (u32, u32) {
+    let dim = |n: usize| u32::try_from(n).unwrap_or(u32::MAX);
+    meta.headers.first().map_or((0, 0), |h| {
+        (dim(h.layer_size.width()), dim(h.layer_size.height()))
+    })
+}
+
+type Part<'a> = (Option<&'a exr::prelude::Text>, Vec<(String, Vec<f32>)>);
+
+/// Channels grouped into layers: a part's unprefixed channels form the layer named after the
+/// part (and come first), `layer.channel` channels the layer before the last dot.
+fn group<'a>((width, height): (u32, u32), parts: impl Iterator<Item = Part<'a>>) -> ExrLayers {
     let mut layers: Vec<ExrLayer> = Vec::new();
-    for part in &image.layer_data {
-        let s = (part.size.width(), part.size.height());
-        if *size.get_or_insert(s) != s {
-            return Err(TextureError::Unsupported {
-                path: path.to_path_buf(),
-                message: "parts of different sizes".into(),
-            });
-        }
-        let own = part
-            .attributes
-            .layer_name
-            .as_ref()
-            .map_or_else(|| UNNAMED_LAYER.to_string(), |t| t.to_string());
-        let mut channels: Vec<_> = part.channel_data.list.iter().collect();
-        // Unprefixed channels (the part's own layer) first, then by name.
-        channels.sort_by_key(|c| (c.name.to_string().contains('.'), c.name.to_string()));
-        for c in channels {
-            let full = c.name.to_string();
+    for (name, mut channels) in parts {
+        let own = name.map_or_else(|| UNNAMED_LAYER.to_string(), |t| t.to_string());
+        channels.sort_by(|a, b| (a.0.contains('.'), &a.0).cmp(&(b.0.contains('.'), &b.0)));
+        for (full, samples) in channels {
             let (layer, channel) = match full.rsplit_once('.') {
                 Some((l, ch)) => (l.to_string(), ch.to_string()),
-                None => (own.clone(), full.clone()),
+                None => (own.clone(), full),
             };
-            let samples = c.sample_data.values_as_f32().collect();
             match layers.iter_mut().find(|l| l.name == layer) {
                 Some(l) => l.channels.push((channel, samples)),
                 None => layers.push(ExrLayer {
@@ -81,13 +120,11 @@ pub fn read_exr_layers(path: &Path) -> Result<ExrLayers, TextureError> {
             }
         }
     }
-    let (w, h) = size.unwrap_or((0, 0));
-    let dim = |n: usize| u32::try_from(n).unwrap_or(u32::MAX);
-    Ok(ExrLayers {
-        width: dim(w),
-        height: dim(h),
+    ExrLayers {
+        width,
+        height,
         layers,
-    })
+    }
 }
 
 fn undecodable(path: &Path, e: exr::error::Error) -> TextureError {
@@ -137,11 +174,24 @@ mod tests {
         assert_eq!((got.width, got.height), (2, 1));
         let names: Vec<&str> = got.layers.iter().map(|l| l.name.as_str()).collect();
         assert_eq!(names, ["Ci", "S", "a.b"]);
-        let channels: Vec<&str> = got.layers[0].channels.iter().map(|c| c.0.as_str()).collect();
+        let channels: Vec<&str> = got.layers[0]
+            .channels
+            .iter()
+            .map(|c| c.0.as_str())
+            .collect();
         assert_eq!(channels, ["A", "B", "G", "R"]);
         assert_eq!(got.layers[0].channels[3].1, [0.25, 0.5]);
         assert_eq!(got.layers[1].channels, [ch("Y", &[0.125, 0.75])]);
         assert_eq!(got.layers[2].channels[1], ch("Y", &[5.0, 6.0]));
+        // The header names the same layers and channels, without samples.
+        let header = read_exr_header(&path).unwrap();
+        assert_eq!((header.width, header.height), (2, 1));
+        for (h, l) in header.layers.iter().zip(&got.layers) {
+            assert_eq!(h.name, l.name);
+            let names = |x: &ExrLayer| x.channels.iter().map(|c| c.0.clone()).collect::<Vec<_>>();
+            assert_eq!(names(h), names(l));
+            assert!(h.channels.iter().all(|c| c.1.is_empty()));
+        }
     }
 
     #[test]

@@ -40,12 +40,7 @@ impl Texture {
     pub fn load(path: &Path, cs: ColorSpace) -> Result<Texture, TextureError> {
         let bytes = crate::io::policy::Policy::anywhere()
             .read(path, crate::io::policy::cap::IMAGE, "an image")
-            .map_err(|e| match e {
-                crate::io::PathError::Missing { .. } => TextureError::Missing {
-                    path: path.to_path_buf(),
-                },
-                other => TextureError::Refused(other),
-            })?;
+            .map_err(|e| refused(path, e))?;
         let (width, height, texels) = if bytes.starts_with(&EXR_MAGIC) {
             decode_exr(path, bytes, cs)?
         } else {
@@ -55,6 +50,16 @@ impl Texture {
             path: path.to_path_buf(),
             message: e.to_string(),
         })
+    }
+}
+
+/// A file the path policy refuses, as a texture error (a missing file is [`TextureError::Missing`]).
+pub(super) fn refused(path: &Path, e: crate::io::PathError) -> TextureError {
+    match e {
+        crate::io::PathError::Missing { .. } => TextureError::Missing {
+            path: path.to_path_buf(),
+        },
+        other => TextureError::Refused(other),
     }
 }
 
@@ -137,6 +142,28 @@ pub fn check_encoded(bytes: &[u8], name: &Path) -> Result<(), TextureError> {
         .into_dimensions()
         .map_err(|e| plain_decoder_error(name, format, e))?;
     check_pixels(name, w as u64, h as u64)
+}
+
+/// The size of the PNG or JPEG `path` from its header, read through the path policy.
+pub fn image_size(path: &Path) -> Result<(u32, u32), TextureError> {
+    let full = crate::io::policy::current()
+        .check(path)
+        .map_err(|e| refused(path, e))?;
+    let reader = image::ImageReader::open(full)
+        .and_then(|r| r.with_guessed_format())
+        .map_err(|source| TextureError::Read {
+            path: path.to_path_buf(),
+            source,
+        })?;
+    let Some(format) = reader.format() else {
+        return Err(TextureError::Unsupported {
+            path: path.to_path_buf(),
+            message: "not a PNG, JPEG or OpenEXR file (unrecognised signature)".into(),
+        });
+    };
+    reader
+        .into_dimensions()
+        .map_err(|e| plain_decoder_error(path, format, e))
 }
 
 /// Refuses an image whose decoded size is over the budget, before any pixel is decoded.

@@ -113,12 +113,17 @@ mod tests {
 
     #[test]
     fn an_input_parameter_and_what_reads_it_stay_runtime() {
-        let g = graph_of("shader s(float k = 2.0) { let a = 1.0 + 2.0; let b = a * k; out float o = b; }");
+        let g = graph_of(
+            "shader s(float k = 2.0) { let a = 1.0 + 2.0; let b = a * k; out float o = b; }",
+        );
         let order = petgraph::algo::toposort(&g.dag, None).unwrap();
         let mut diags = Diagnostics::default();
         let done = fold(&g, &order, &[None], BuildEnv::unrestricted(), &mut diags);
         assert!(diags.is_empty());
-        assert_eq!(done[&labelled(&g, "a")], Done::Const(vec![Value::Float(3.0)]));
+        assert_eq!(
+            done[&labelled(&g, "a")],
+            Done::Const(vec![Value::Float(3.0)])
+        );
         assert_eq!(done[&labelled(&g, "k")], Done::Runtime);
         assert_eq!(done[&labelled(&g, "b")], Done::Runtime);
     }

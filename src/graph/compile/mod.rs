@@ -100,7 +100,9 @@ pub fn compile(g: &Graph, opts: &CompileOptions) -> Result<Program, Diagnostics>
 /// (a JSON graph may have several), or a scratch register when none does, so the caller
 /// can write every input alike.
 fn input(g: &Graph, name: &str, layout: &Layout, regs: &mut Vec<Vec4>) -> ProgramInput {
-    let i = g.param(name).expect("inputs are parameters (checked by params::values)");
+    let i = g
+        .param(name)
+        .expect("inputs are parameters (checked by params::values)");
     let mut reg: Vec<u32> = g
         .dag
         .node_indices()

@@ -15,25 +15,42 @@ use std::path::{Path, PathBuf};
 use glam::Vec4;
 
 use crate::io::ExrLayer;
-use crate::texture::{read_exr_layers, ColorSpace, ExrLayers, Texture, TextureError};
+use crate::texture::{
+    image_size, read_exr_header, read_exr_layers, ColorSpace, ExrLayers, Texture, TextureError,
+};
 use crate::types::Type;
 
 use super::{Binding, CompositeError, Source};
 
+/// How much of each file to read.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub(super) enum Read {
+    /// Every pixel.
+    #[default]
+    Pixels,
+    /// Headers only: layers, channels and sizes are checked, the planes are empty.
+    Headers,
+}
+
 /// The files read so far: each EXR once, each image once per decoding.
 #[derive(Default)]
 struct Files {
+    read: Read,
     exrs: HashMap<PathBuf, ExrLayers>,
     images: HashMap<(PathBuf, ColorSpace), Texture>,
 }
 
 /// The values of each binding (in order) as registers, row 0 at the top, and the size they
-/// share.
+/// share (with [`Read::Headers`], every check and empty planes).
 pub(super) fn planes(
     bindings: &[Binding],
     types: &[Type],
+    read: Read,
 ) -> Result<(u32, u32, Vec<Vec<Vec4>>), CompositeError> {
-    let mut files = Files::default();
+    let mut files = Files {
+        read,
+        ..Files::default()
+    };
     let mut size: Option<(PathBuf, u32, u32)> = None;
     let mut out = Vec::with_capacity(bindings.len());
     for (b, &ty) in bindings.iter().zip(types) {
@@ -78,7 +95,11 @@ fn exr_plane(
     ty: Type,
 ) -> Result<Plane, CompositeError> {
     if !files.exrs.contains_key(file) {
-        let exr = read_exr_layers(file).map_err(file_error(file))?;
+        let exr = match files.read {
+            Read::Pixels => read_exr_layers(file),
+            Read::Headers => read_exr_header(file),
+        };
+        let exr = exr.map_err(file_error(file))?;
         files.exrs.insert(file.to_path_buf(), exr);
     }
     let exr = &files.exrs[file];
@@ -95,6 +116,10 @@ fn exr_plane(
 
 /// A parameter of type `ty` from the PNG or JPEG `file` (see the module docs).
 fn image_plane(files: &mut Files, file: &Path, ty: Type) -> Result<Plane, CompositeError> {
+    if files.read == Read::Headers {
+        let (w, h) = image_size(file).map_err(file_error(file))?;
+        return Ok((w, h, Vec::new()));
+    }
     let cs = if ty == Type::Color {
         ColorSpace::Auto
     } else {
@@ -130,7 +155,12 @@ fn pick<'a>(
     file: &Path,
     layer: &str,
 ) -> Result<Vec<(&'a str, &'a [f32])>, CompositeError> {
-    let all = |l: &'a ExrLayer| l.channels.iter().map(|(n, v)| (n.as_str(), v.as_slice())).collect();
+    let all = |l: &'a ExrLayer| {
+        l.channels
+            .iter()
+            .map(|(n, v)| (n.as_str(), v.as_slice()))
+            .collect()
+    };
     if let Some(l) = exr.layers.iter().find(|l| l.name == layer) {
         return Ok(all(l));
     }
@@ -184,7 +214,10 @@ mod tests {
         );
         assert_eq!(
             shape(&one, Type::Color).unwrap(),
-            [Vec4::new(0.5, 0.5, 0.5, 0.0), Vec4::new(0.25, 0.25, 0.25, 0.0)]
+            [
+                Vec4::new(0.5, 0.5, 0.5, 0.0),
+                Vec4::new(0.25, 0.25, 0.25, 0.0)
+            ]
         );
         assert_eq!(
             shape(&rgba, Type::Color).unwrap(),

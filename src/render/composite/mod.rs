@@ -13,6 +13,8 @@
 
 mod layers;
 
+use layers::Read;
+
 use std::path::{Path, PathBuf};
 
 use glam::{Vec2, Vec3, Vec4};
@@ -139,7 +141,10 @@ pub fn compile(
             let names = g.params.iter().map(|p| p.name.as_str());
             let hint = match crate::nodes::closest(&b.param, names.clone()) {
                 Some(s) => format!(" (did you mean `{s}`?)"),
-                None => format!("; its parameters are {}", names.collect::<Vec<_>>().join(", ")),
+                None => format!(
+                    "; its parameters are {}",
+                    names.collect::<Vec<_>>().join(", ")
+                ),
             };
             return Err(CompositeError::NoParam {
                 graph: path.to_path_buf(),
@@ -158,13 +163,25 @@ pub fn compile(
     loaded.options.inputs = bindings.iter().map(|b| b.param.clone()).collect();
     let program = loaded.program().map_err(CompositeError::Graph)?;
     if program.services.iter().next().is_some() {
-        let names: Vec<String> = program.services.iter().map(|s| format!("{}()", s.name())).collect();
+        let names: Vec<String> = program
+            .services
+            .iter()
+            .map(|s| format!("{}()", s.name()))
+            .collect();
         return Err(CompositeError::Traced {
             graph: path.to_path_buf(),
             services: names.join(", "),
         });
     }
     Ok(program)
+}
+
+/// Checks `bindings` for `program` from the files' headers: every file readable, every layer
+/// there and of a shape its parameter takes, one size for all. What [`composite`] would
+/// refuse, found without decoding a pixel (so a sequence can be checked before it starts).
+pub fn check(program: &Program, bindings: &[Binding]) -> Result<(), CompositeError> {
+    let types: Vec<Type> = program.inputs.iter().map(|i| i.ty).collect();
+    layers::planes(bindings, &types, Read::Headers).map(|_| ())
 }
 
 /// When a composite is evaluated: `time()` and `frame()` of the graph.
@@ -184,7 +201,7 @@ pub fn composite(
     threads: Option<usize>,
 ) -> Result<Image, CompositeError> {
     let types: Vec<Type> = program.inputs.iter().map(|i| i.ty).collect();
-    let (w, h, planes) = layers::planes(bindings, &types)?;
+    let (w, h, planes) = layers::planes(bindings, &types, Read::Pixels)?;
     let rows = || evaluate(program, &planes, (w, h), at);
     let values = match threads {
         Some(n) => rayon::ThreadPoolBuilder::new()
@@ -202,32 +219,29 @@ fn evaluate(program: &Program, planes: &[Vec<Vec4>], (w, h): (u32, u32), at: Mom
     let outputs = program.outputs.len();
     let mut values = vec![Vec4::ZERO; (w * h) as usize * outputs];
     let row_len = (w as usize * outputs).max(1);
-    values
-        .par_chunks_mut(row_len)
-        .enumerate()
-        .for_each_init(
-            || {
-                let mut ctx = GivenContext::default();
-                ctx.geom.time = at.time;
-                ctx.geom.frame = at.frame;
-                (program.machine(), ctx)
-            },
-            |(m, ctx), (y, row)| {
-                for x in 0..w as usize {
-                    let pixel = y * w as usize + x;
-                    for (i, plane) in planes.iter().enumerate() {
-                        m.set_input(i, plane[pixel]);
-                    }
-                    let centre = Vec2::new(x as f32 + 0.5, h as f32 - y as f32 - 0.5);
-                    ctx.geom.pixel = centre;
-                    ctx.geom.uv = centre / Vec2::new(w as f32, h as f32);
-                    m.run(ctx);
-                    for o in 0..outputs {
-                        row[x * outputs + o] = m.output(o);
-                    }
+    values.par_chunks_mut(row_len).enumerate().for_each_init(
+        || {
+            let mut ctx = GivenContext::default();
+            ctx.geom.time = at.time;
+            ctx.geom.frame = at.frame;
+            (program.machine(), ctx)
+        },
+        |(m, ctx), (y, row)| {
+            for x in 0..w as usize {
+                let pixel = y * w as usize + x;
+                for (i, plane) in planes.iter().enumerate() {
+                    m.set_input(i, plane[pixel]);
                 }
-            },
-        );
+                let centre = Vec2::new(x as f32 + 0.5, h as f32 - y as f32 - 0.5);
+                ctx.geom.pixel = centre;
+                ctx.geom.uv = centre / Vec2::new(w as f32, h as f32);
+                m.run(ctx);
+                for o in 0..outputs {
+                    row[x * outputs + o] = m.output(o);
+                }
+            }
+        },
+    );
     values
 }
 
@@ -246,7 +260,9 @@ fn image(program: &Program, w: u32, h: u32, values: &[Vec4]) -> Image {
         beauty_name: beauty.map_or_else(|| "beauty".into(), |b| program.outputs[b].name.clone()),
         beauty: (0..pixels)
             .map(|p| match beauty {
-                Some(b) => colour(values[p * n + b], program.outputs[b].ty).extend(1.0).to_array(),
+                Some(b) => colour(values[p * n + b], program.outputs[b].ty)
+                    .extend(1.0)
+                    .to_array(),
                 None => [0.0, 0.0, 0.0, 1.0],
             })
             .collect(),
