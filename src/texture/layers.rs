@@ -75,7 +75,7 @@ pub fn read_exr_header(path: &Path) -> Result<ExrLayers, TextureError> {
 fn check_sizes(path: &Path, meta: &exr::meta::MetaData) -> Result<(), TextureError> {
     for h in &meta.headers {
         let s = h.layer_size;
-        super::load::check_pixels(path, s.width() as u64, s.height() as u64)?;
+        crate::io::check_size(path, s.width() as u64, s.height() as u64)?;
     }
     if meta
         .headers

@@ -16,7 +16,7 @@ use glam::Vec4;
 
 use crate::io::ExrLayer;
 use crate::texture::{
-    image_size, read_exr_header, read_exr_layers, ColorSpace, ExrLayers, Texture, TextureError,
+    read_exr_header, read_exr_layers, ColorSpace, ExrLayers, Texture, TextureError,
 };
 use crate::types::Type;
 
@@ -28,7 +28,8 @@ pub(super) enum Read {
     /// Every pixel.
     #[default]
     Pixels,
-    /// Headers only: layers, channels and sizes are checked, the planes are empty.
+    /// EXR headers only: layers, channels and sizes are checked, their planes are empty (a
+    /// PNG or JPEG is decoded either way, for its errors in plain words).
     Headers,
 }
 
@@ -41,7 +42,7 @@ struct Files {
 }
 
 /// The values of each binding (in order) as registers, row 0 at the top, and the size they
-/// share (with [`Read::Headers`], every check and empty planes).
+/// share (with [`Read::Headers`], every check and empty EXR planes).
 pub(super) fn planes(
     bindings: &[Binding],
     types: &[Type],
@@ -116,10 +117,6 @@ fn exr_plane(
 
 /// A parameter of type `ty` from the PNG or JPEG `file` (see the module docs).
 fn image_plane(files: &mut Files, file: &Path, ty: Type) -> Result<Plane, CompositeError> {
-    if files.read == Read::Headers {
-        let (w, h) = image_size(file).map_err(file_error(file))?;
-        return Ok((w, h, Vec::new()));
-    }
     let cs = if ty == Type::Color {
         ColorSpace::Auto
     } else {
