@@ -487,6 +487,13 @@ fn bad_inputs_are_clear_errors_and_write_nothing() {
     }
     let e = refused(dir.path(), &g, &[], 2);
     assert!(e.contains("--layer"), "{e}");
+    let e = refused(
+        dir.path(),
+        &g,
+        &[format!("S={i}:SF.X"), format!("S={i}:SF.Y")],
+        2,
+    );
+    assert!(e.contains("binds `S` twice"), "{e}");
     let o = run(&[
         "composite",
         &g,

@@ -178,7 +178,10 @@ fn preflight(args: &CompositeArgs) -> Result<(Vec<Binding>, Frames), u8> {
     if bindings.is_empty() {
         return Err(usage(CompositeError::NoLayers));
     }
-    for b in &bindings {
+    for (i, b) in bindings.iter().enumerate() {
+        if bindings[..i].iter().any(|a| a.param == b.param) {
+            return Err(usage(format!("--layer binds `{}` twice", b.param)));
+        }
         let set = |s: &String| s.split_once('=').is_some_and(|(n, _)| n.trim() == b.param);
         if args.graph.set.iter().any(set) {
             return Err(usage(format!(
