@@ -40,12 +40,7 @@ impl Texture {
     pub fn load(path: &Path, cs: ColorSpace) -> Result<Texture, TextureError> {
         let bytes = crate::io::policy::Policy::anywhere()
             .read(path, crate::io::policy::cap::IMAGE, "an image")
-            .map_err(|e| match e {
-                crate::io::PathError::Missing { .. } => TextureError::Missing {
-                    path: path.to_path_buf(),
-                },
-                other => TextureError::Refused(other),
-            })?;
+            .map_err(|e| refused(path, e))?;
         let (width, height, texels) = if bytes.starts_with(&EXR_MAGIC) {
             decode_exr(path, bytes, cs)?
         } else {
@@ -55,6 +50,16 @@ impl Texture {
             path: path.to_path_buf(),
             message: e.to_string(),
         })
+    }
+}
+
+/// A file the path policy refuses, as a texture error (a missing file is [`TextureError::Missing`]).
+pub(super) fn refused(path: &Path, e: crate::io::PathError) -> TextureError {
+    match e {
+        crate::io::PathError::Missing { .. } => TextureError::Missing {
+            path: path.to_path_buf(),
+        },
+        other => TextureError::Refused(other),
     }
 }
 
