@@ -168,6 +168,7 @@ pub fn execute_in(
                 reg: n + o,
             })
             .collect(),
+        inputs: Vec::new(),
         services: Default::default(),
     };
     let mut m = program.machine();
