@@ -77,7 +77,15 @@ fn the_sun_moves_and_the_layers_recombine_to_the_beauty() {
     assert!(sunset.get("daytime.Y").iter().all(|&f| f == 0.0));
     let mean = |v: &[f32]| v.iter().sum::<f32>() / v.len() as f32;
     let (s0, s1) = (mean(noon.get("sunlight.Y")), mean(sunset.get("sunlight.Y")));
-    assert!(s0 > s1 + 0.3, "sunlight at noon {s0}, at sunset {s1}");
+    assert!(s0 > s1 + 0.15, "sunlight at noon {s0}, at sunset {s1}");
+    // The shadows move, not only the light dims: noon has short shadows, and pixels in full
+    // sun at noon lie in the long shadows of sunset.
+    let (a, b) = (noon.get("sunlight.Y"), sunset.get("sunlight.Y"));
+    let count = |f: &dyn Fn(f32, f32) -> bool| (0..a.len()).filter(|&i| f(a[i], b[i])).count();
+    let short = count(&|x, _| x < 0.05);
+    let lengthened = count(&|x, y| x > 0.95 && y < 0.05);
+    assert!(short > 50, "{short} pixels in shadow at noon");
+    assert!(lengthened > 300, "{lengthened} pixels fall into shadow");
     // Ci = P(S, F) of the T layers at every pixel (one sample each).
     for f in [&noon, &sunset] {
         let (s, t) = (f.get("sunlight.Y"), f.get("daytime.Y"));
@@ -189,4 +197,82 @@ fn a_boat_shadow_shows_in_the_water_reflection() {
         1.0,
         "with the boat moved aside it is in full sun"
     );
+}
+
+/// Decoded RGBA pixels of a PNG.
+fn rgba(p: &Path) -> Vec<[u8; 4]> {
+    image::open(p)
+        .unwrap()
+        .to_rgba8()
+        .pixels()
+        .map(|p| p.0)
+        .collect()
+}
+
+/// The paper's compositing step on the real graph: frame 30 of the example (F = 1 - 30/47,
+/// long shadows, the paintings thrown by the projector, water mirroring them) rendered
+/// directly with `graphs/timelapse.shade`, and `shadetree composite` of the T00..T11, S and
+/// F layers that render wrote, through `graphs/timelapse_composite.shade`. At one sample per
+/// pixel each layer is the value at the pixel's one hit, so equation (1) over the layers is
+/// the graph's own `Ci` and the 8-bit pictures agree exactly (the issue allows 1 level). At
+/// more samples per pixel the layers are averages and the products of averages differ a
+/// little from the average of products.
+#[test]
+fn compositing_the_layers_of_the_real_graph_gives_the_direct_render() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let pattern = |ext: &str| d.join(format!("direct####.{ext}"));
+    let o = Command::new(BIN)
+        .current_dir(ROOT)
+        .args(["render", "examples/harbour/harbour.toml", "--frames", "30..30"])
+        .args(["--width", "80", "--height", "50", "--spp", "1", "--quiet"])
+        .arg("-o")
+        .arg(pattern("png"))
+        .arg("--exr")
+        .arg(pattern("exr"))
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (direct, exr) = (d.join("direct0030.png"), d.join("direct0030.exr"));
+    let e = exr.to_str().unwrap();
+    let out = d.join("composite.png");
+    let mut args = vec!["composite".to_string(), "graphs/timelapse_composite.shade".into()];
+    for (param, layer) in [
+        ("T00", "T00"),
+        ("T01", "T01"),
+        ("T10", "T10"),
+        ("T11", "T11"),
+        ("S", "sunlight"),
+        ("F", "daytime"),
+    ] {
+        args.extend(["--layer".into(), format!("{param}={e}:{layer}")]);
+    }
+    args.extend(["-o".into(), out.to_str().unwrap().into(), "--quiet".into()]);
+    let o = Command::new(BIN)
+        .current_dir(ROOT)
+        .args(&args)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (a, b) = (rgba(&direct), rgba(&out));
+    assert_eq!(a.len(), 80 * 50);
+    assert!(
+        a.iter().all(|p| p[3] == 255),
+        "geometry fills the frame (the sky is a plane)"
+    );
+    // The layers are not trivial: S spans shade to sun and F is mid-afternoon.
+    let img = exr::prelude::read_all_flat_layers_from_file(&exr).unwrap();
+    let get = |name: &str| -> Vec<f32> {
+        let c = img.layer_data[0]
+            .channel_data
+            .list
+            .iter()
+            .find(|c| c.name.to_string() == name)
+            .unwrap();
+        c.sample_data.values_as_f32().collect()
+    };
+    let s = get("sunlight.Y");
+    assert!(s.iter().any(|&x| x < 0.05) && s.iter().any(|&x| x > 0.95));
+    assert!(get("daytime.Y").iter().all(|&f| (f - 17.0 / 47.0).abs() < 1e-6));
+    assert_eq!(a, b, "the composite is the direct render, byte for byte");
 }
