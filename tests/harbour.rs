@@ -275,4 +275,46 @@ fn compositing_the_layers_of_the_real_graph_gives_the_direct_render() {
     assert!(s.iter().any(|&x| x < 0.05) && s.iter().any(|&x| x > 0.95));
     assert!(get("daytime.Y").iter().all(|&f| (f - 17.0 / 47.0).abs() < 1e-6));
     assert_eq!(a, b, "the composite is the direct render, byte for byte");
+
+    // The example's re-timing route: the same layers under another F curve, frame by frame
+    // (`####` in the layer files, time() = 30 / 23.5 from --frames and --fps).
+    let layers = d.join("direct####.exr");
+    let l = layers.to_str().unwrap();
+    let retimed = d.join("retimed####.exr");
+    let mut args = vec!["composite".to_string(), "examples/harbour/retime.shade".into()];
+    for t in ["T00", "T01", "T10", "T11"] {
+        args.extend(["--layer".into(), format!("{t}={l}:{t}")]);
+    }
+    args.extend(["--layer".into(), format!("S={l}:sunlight")]);
+    args.extend(["--frames", "30..30", "--fps", "23.5", "--quiet", "--exr"].map(String::from));
+    args.push(retimed.to_str().unwrap().into());
+    let o = Command::new(BIN)
+        .current_dir(ROOT)
+        .args(&args)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let img = exr::prelude::read_all_flat_layers_from_file(d.join("retimed0030.exr")).unwrap();
+    let f = img.layer_data[0]
+        .channel_data
+        .list
+        .iter()
+        .find(|c| c.name.to_string() == "daytime.Y")
+        .unwrap();
+    // F = (1 - (30 / 23.5) / 2)^0.4 = (17 / 47)^0.4 = 0.66579.
+    let want = (17.0f32 / 47.0).powf(0.4);
+    assert!((want - 0.66579).abs() < 1e-5);
+    assert!(f.sample_data.values_as_f32().all(|x| (x - want).abs() < 1e-5));
+}
+
+#[test]
+fn the_example_graphs_pass_their_own_tests() {
+    let o = Command::new(BIN)
+        .current_dir(ROOT)
+        .args(["test", "examples/harbour/"])
+        .output()
+        .unwrap();
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{out}{}", String::from_utf8_lossy(&o.stderr));
+    assert!(out.contains("3 passed, 0 failed"), "{out}");
 }
