@@ -39,6 +39,14 @@ $B gen sunset $P/noon_sun.png -o $P/sunset_sun.png --hue -12 --saturation 0.2 \
 $B gen sunset $P/noon_sun.png -o $P/sunset_shade.png --hue -30 --saturation 0.1 --value -0.6 \
     --mask $P/mask_sea.png --hue 60
 
-# 4. The time-lapse: 48 frames from noon to sunset, and the GIF.
-$B render $H/harbour.toml --quiet
+# 4. The time-lapse: 48 frames from noon to sunset with every layer of each in an EXR, and
+#    the GIF.
+$B render $H/harbour.toml --exr $H/frames/layers_####.exr --quiet
 $B gif $H/frames/harbour_*.png -o docs/images/harbour.gif --fps 12
+
+# 5. The compositing route: the same 48 frames re-timed from their layers (another F curve,
+#    no ray traced), into frames/retimed_####.png.
+L=$H/frames/layers_####.exr
+$B composite $H/retime.shade --layer T00=$L:T00 --layer T01=$L:T01 --layer T10=$L:T10 \
+    --layer T11=$L:T11 --layer S=$L:sunlight --frames 0..47 --fps 23.5 \
+    -o $H/frames/retimed_####.png --quiet
