@@ -224,7 +224,12 @@ fn compositing_the_layers_of_the_real_graph_gives_the_direct_render() {
     let pattern = |ext: &str| d.join(format!("direct####.{ext}"));
     let o = Command::new(BIN)
         .current_dir(ROOT)
-        .args(["render", "examples/harbour/harbour.toml", "--frames", "30..30"])
+        .args([
+            "render",
+            "examples/harbour/harbour.toml",
+            "--frames",
+            "30..30",
+        ])
         .args(["--width", "80", "--height", "50", "--spp", "1", "--quiet"])
         .arg("-o")
         .arg(pattern("png"))
@@ -236,7 +241,10 @@ fn compositing_the_layers_of_the_real_graph_gives_the_direct_render() {
     let (direct, exr) = (d.join("direct0030.png"), d.join("direct0030.exr"));
     let e = exr.to_str().unwrap();
     let out = d.join("composite.png");
-    let mut args = vec!["composite".to_string(), "graphs/timelapse_composite.shade".into()];
+    let mut args = vec![
+        "composite".to_string(),
+        "graphs/timelapse_composite.shade".into(),
+    ];
     for (param, layer) in [
         ("T00", "T00"),
         ("T01", "T01"),
@@ -273,7 +281,9 @@ fn compositing_the_layers_of_the_real_graph_gives_the_direct_render() {
     };
     let s = get("sunlight.Y");
     assert!(s.iter().any(|&x| x < 0.05) && s.iter().any(|&x| x > 0.95));
-    assert!(get("daytime.Y").iter().all(|&f| (f - 17.0 / 47.0).abs() < 1e-6));
+    assert!(get("daytime.Y")
+        .iter()
+        .all(|&f| (f - 17.0 / 47.0).abs() < 1e-6));
     assert_eq!(a, b, "the composite is the direct render, byte for byte");
 
     // The example's re-timing route: the same layers under another F curve, frame by frame
@@ -281,7 +291,10 @@ fn compositing_the_layers_of_the_real_graph_gives_the_direct_render() {
     let layers = d.join("direct####.exr");
     let l = layers.to_str().unwrap();
     let retimed = d.join("retimed####.exr");
-    let mut args = vec!["composite".to_string(), "examples/harbour/retime.shade".into()];
+    let mut args = vec![
+        "composite".to_string(),
+        "examples/harbour/retime.shade".into(),
+    ];
     for t in ["T00", "T01", "T10", "T11"] {
         args.extend(["--layer".into(), format!("{t}={l}:{t}")]);
     }
@@ -304,7 +317,10 @@ fn compositing_the_layers_of_the_real_graph_gives_the_direct_render() {
     // F = (1 - (30 / 23.5) / 2)^0.4 = (17 / 47)^0.4 = 0.66579.
     let want = (17.0f32 / 47.0).powf(0.4);
     assert!((want - 0.66579).abs() < 1e-5);
-    assert!(f.sample_data.values_as_f32().all(|x| (x - want).abs() < 1e-5));
+    assert!(f
+        .sample_data
+        .values_as_f32()
+        .all(|x| (x - want).abs() < 1e-5));
 }
 
 #[test]
@@ -315,6 +331,10 @@ fn the_example_graphs_pass_their_own_tests() {
         .output()
         .unwrap();
     let out = String::from_utf8_lossy(&o.stdout);
-    assert!(o.status.success(), "{out}{}", String::from_utf8_lossy(&o.stderr));
+    assert!(
+        o.status.success(),
+        "{out}{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
     assert!(out.contains("3 passed, 0 failed"), "{out}");
 }
