@@ -459,6 +459,23 @@ fn bad_inputs_are_clear_errors_and_write_nothing() {
         e.contains("in.exr` is 2 x 2") && e.contains("small.png` is 3 x 1"),
         "{e}"
     );
+    // Two EXRs of different sizes, as a render at another resolution would write.
+    let wide = dir.path().join("wide.exr");
+    let layer = ExrLayer {
+        name: "S".into(),
+        channels: vec![("Y".into(), vec![0.5; 3])],
+    };
+    write_exr(&wide, 3, 1, &[layer]).unwrap();
+    let e = refused(
+        dir.path(),
+        &g,
+        &[format!("T11={i}:T11"), format!("S={}:S", s(&wide))],
+        1,
+    );
+    assert!(
+        e.contains("in.exr` is 2 x 2") && e.contains("wide.exr` is 3 x 1"),
+        "{e}"
+    );
 
     let e = refused(dir.path(), &g, &[format!("Q={i}:T11")], 1);
     assert!(
