@@ -253,3 +253,63 @@ fn bad_projector_names_and_missing_images_exit_1_naming_them() {
         .to_string();
     refused(&r, &out, &["object 'proxy'", "missing.png", &file]);
 }
+
+/// `presets/timelapse/constants.toml` is the time-lapse shader with no projector: a scene
+/// without `[[projector]]` renders with it, where the bare graph (projector "painting") is
+/// refused. A wall facing a light along -Z at intensity 1 has luminance 1, so S = 1; at time
+/// 0, F = 1: the pixel is T11 = sunNoon, linear (0.9, 0.8, 0.5), sRGB bytes
+/// (243.4, 231.1, 187.5) rounded.
+#[test]
+fn a_scene_without_projectors_renders_with_the_constant_colour_preset() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let root = env!("CARGO_MANIFEST_DIR");
+    let scene = |graph: &str| {
+        let r = d.join("plain.toml");
+        std::fs::write(
+            &r,
+            format!(
+                "width = 8\nheight = 8\nspp = 1\n[shading]\ngraph = \"{root}/{graph}\"\n\
+                 [[object]]\nname = \"wall\"\nshape = \"plane\"\nsize = 4\nrotate = [90, 0, 0]\n\
+                 [[light]]\nname = \"sun\"\ntype = \"directional\"\ndirection = [0, 0, -1]\n\
+                 [camera]\nposition = [0, 0, 5]\nlook_at = [0, 0, 0]\nfov = 20\n"
+            ),
+        )
+        .unwrap();
+        r.to_str().unwrap().to_string()
+    };
+    let out = d.join("plain.png");
+    let r = scene("presets/timelapse/constants.toml");
+    let o = shadetree(&[
+        "render",
+        &r,
+        "-o",
+        out.to_str().unwrap(),
+        "--allow-path",
+        root,
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let img = image::open(&out).unwrap().to_rgb8();
+    assert!(
+        img.pixels().all(|p| p.0 == [243, 231, 188]),
+        "{:?}",
+        img.get_pixel(4, 4)
+    );
+
+    let r = scene("graphs/timelapse.shade");
+    let o = shadetree(&[
+        "render",
+        &r,
+        "-o",
+        out.to_str().unwrap(),
+        "--allow-path",
+        root,
+        "--quiet",
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).contains("no projector 'painting'"),
+        "{}",
+        stderr(&o)
+    );
+}
