@@ -146,6 +146,12 @@ fn the_water_reflects_shadows() {
 /// y in [0.16, 0.64], which holds 0.5. The reflection ray is at y <= 0.3 for z >= -1.2, below
 /// the boat. The wall faces the sun at N.L = 0.98 with intensity 2: lit, its S is 1.
 fn mirrored_sunlight(boat_x: f32) -> f32 {
+    mirrored_sunlight_at(boat_x, "", 0.0)
+}
+
+/// As [`mirrored_sunlight`], with `waves` (a recipe `waves = [...]` line, or empty for a flat
+/// sea of 64 quads a side) at `time` seconds.
+fn mirrored_sunlight_at(boat_x: f32, waves: &str, time: f32) -> f32 {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
     let graph = format!("{ROOT}/graphs/timelapse.shade");
@@ -154,7 +160,7 @@ fn mirrored_sunlight(boat_x: f32) -> f32 {
          [shading]\ngraph = \"{graph}\"\n\
          [[shading.assign]]\nobject = \"sea\"\ngraph = \"{graph}\"\nset = {{ mirror = 1.0 }}\n\
          [[projector]]\nname = \"painting\"\nposition = [0, 1, 4]\nlook_at = [0, 0, 0]\n\
-         [[object]]\nname = \"sea\"\nshape = \"water\"\nsize = [6, 6]\nresolution = 2\n\
+         [[object]]\nname = \"sea\"\nshape = \"water\"\nsize = [6, 6]\nresolution = 64\n{waves}\n\
          [[object]]\nname = \"wall\"\nshape = \"plane\"\nsize = 6\nrotate = [90, 0, 0]\ntranslate = [0, 0, -2]\n\
          [[object]]\nname = \"boat\"\nshape = \"box\"\nsize = [0.4, 0.4, 0.4]\ntranslate = [{boat_x}, 0.6, -1]\n\
          [[light]]\nname = \"sun\"\ntype = \"directional\"\ndirection = [0, -0.2, -1]\nintensity = 2\n\
@@ -169,6 +175,8 @@ fn mirrored_sunlight(boat_x: f32) -> f32 {
             path.to_str().unwrap(),
             "--exr",
             exr.to_str().unwrap(),
+            "--time",
+            &time.to_string(),
             "--quiet",
         ])
         .output()
@@ -337,4 +345,28 @@ fn the_example_graphs_pass_their_own_tests() {
         String::from_utf8_lossy(&o.stderr)
     );
     assert!(out.contains("3 passed, 0 failed"), "{out}");
+}
+
+/// Reflection rays follow the water's animated normals. One wave along +Z, wavelength 6
+/// (k = 2 pi / 6), amplitude 0.1 / k = 0.095493, speed 1.5: at the origin the phase is
+/// -k 1.5 t. At t = 1 the phase is -pi / 2, a trough (height -0.095493, flat normal): the
+/// centre ray meets the water at z = -0.382 and reflects along (0, 1, -4) to the wall at
+/// y = -0.0955 + 1.618 / 4 = 0.309, inside the boat's shadow (y in [0.16, 0.64]): S = 0. At
+/// t = 0 the phase is 0: height 0 and slope dh/dz = 0.1, normal (0, 1, -0.1) normalised; the
+/// ray (0, -1, -4) / sqrt 17 reflects to (0, 0.0457, -0.9989) and meets the wall at
+/// y = 0.0915, below the shadow: S = 1.
+#[test]
+fn reflections_follow_the_moving_water() {
+    let wave =
+        "waves = [{ amplitude = 0.095493, wavelength = 6.0, direction = [0.0, 1.0], speed = 1.5 }]";
+    assert_eq!(
+        mirrored_sunlight_at(0.0, wave, 1.0),
+        0.0,
+        "the trough mirrors the shadow"
+    );
+    assert_eq!(
+        mirrored_sunlight_at(0.0, wave, 0.0),
+        1.0,
+        "the slope mirrors the sunlit wall below it"
+    );
 }
