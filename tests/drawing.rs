@@ -160,3 +160,72 @@ fn tri_planar_hatching_runs_the_same_way_on_every_face_of_a_cube() {
     );
     assert!((left - right).abs() < 15.0, "left {left}, right {right}");
 }
+
+/// Renders a paper plane square to the camera at `distance`, shaded by one charcoal tone
+/// mapped tri-planar at `pixels` pixels a tile (0: in world units), and returns the width in
+/// pixels of its marks, measured on the brightness of the central 96 x 96 pixels.
+fn mark_width(distance: f32, pixels: u32) -> f32 {
+    let dir = tempfile::tempdir().unwrap();
+    let recipe = dir.path().join("plane.toml");
+    std::fs::write(
+        &recipe,
+        format!(
+            "width = 160\nheight = 160\nspp = 1\n\
+             [[object]]\nname = \"sheet\"\nshape = \"plane\"\nsize = [40.0]\nrotate = [90, 0, 0]\n\
+             [camera]\nposition = [0.0, 0.0, {distance}]\nlook_at = [0.0, 0.0, 0.0]\nfov = 30\n"
+        ),
+    )
+    .unwrap();
+    let png = dir.path().join("plane.png");
+    shadetree(&[
+        "render",
+        recipe.to_str().unwrap(),
+        "--graph",
+        "graphs/lib/charcoal_tone.shade",
+        "--set",
+        &format!("pixels={pixels}"),
+        "--set",
+        "scale=0.5",
+        "--allow-path",
+        "graphs",
+        "-o",
+        png.to_str().unwrap(),
+    ]);
+    let img = image::open(&png).unwrap().to_luma32f();
+    let (x0, n) = (32u32, 96u32);
+    let v: Vec<Vec<f32>> = (x0..x0 + n)
+        .map(|y| (x0..x0 + n).map(|x| img.get_pixel(x, y).0[0]).collect())
+        .collect();
+    let count = (n * n) as f32;
+    let mean = v.iter().flatten().sum::<f32>() / count;
+    let std = (v.iter().flatten().map(|x| (x - mean).powi(2)).sum::<f32>() / count).sqrt();
+    let steps: Vec<f32> = v
+        .iter()
+        .flat_map(|row| row.windows(2).map(|w| (w[1] - w[0]).abs()))
+        .collect();
+    // Contrast over mean step: a texture drawn k times larger has the same contrast and
+    // k times gentler steps between neighbouring pixels.
+    std / (steps.iter().sum::<f32>() / steps.len() as f32)
+}
+
+#[test]
+fn charcoal_marks_keep_their_size_on_screen_as_the_camera_backs_away() {
+    let (near, mid, far) = (
+        mark_width(3.0, 256),
+        mark_width(4.3, 256),
+        mark_width(6.0, 256),
+    );
+    println!("screen-space marks: {near:.2} px at 3, {mid:.2} px at 4.3, {far:.2} px at 6");
+    for w in [mid, far] {
+        let ratio = w.max(near) / w.min(near);
+        assert!(
+            ratio < 1.5,
+            "marks {near} px near, {w} px farther (ratio {ratio})"
+        );
+    }
+    // The control: sized in world units, the same marks shrink on screen as the camera backs
+    // away.
+    let (world_near, world_far) = (mark_width(1.5, 0), mark_width(3.0, 0));
+    println!("world-space marks: {world_near:.2} px at 1.5, {world_far:.2} px at 3");
+    assert!(world_near / world_far > 1.3, "{world_near} vs {world_far}");
+}

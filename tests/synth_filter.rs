@@ -113,6 +113,7 @@ fn commands_write_complete_sets() {
         tones: 3,
         size: 32,
         seed: 1,
+        paper: None,
     })
     .expect("gen_charcoal");
     assert_eq!(s.tones.len(), 3);

@@ -6,7 +6,7 @@ use shadetree::synth::measure::{
 use shadetree::synth::tones::{CHARCOAL_DARKEST, CHARCOAL_LIGHTEST, STROKE_COVERAGE};
 use shadetree::synth::{
     generate_charcoal, generate_strokes, generate_tam, make_tileable, normalize_tones, Image,
-    SynthError,
+    Paper, SynthError,
 };
 
 /// The wrap-around seam is no more visible than an interior pixel boundary: its mean
@@ -29,7 +29,7 @@ fn assert_equal_steps(means: &[f32], what: &str) {
 
 #[test]
 fn nine_charcoal_tones_have_equal_steps_and_tile() {
-    let tones = generate_charcoal(9, 64, 1).expect("generate");
+    let tones = generate_charcoal(9, 64, 1, None).expect("generate");
     assert_eq!(tones.len(), 9);
     let means: Vec<f32> = tones.iter().map(mean_brightness).collect();
     let means8: Vec<f32> = tones.iter().map(mean_brightness_8bit).collect();
@@ -49,11 +49,68 @@ fn nine_charcoal_tones_have_equal_steps_and_tile() {
     }
 }
 
+/// Mean brightness of the pixels whose tooth height is in `lo..hi`.
+fn mean_where(img: &Image, paper: &Paper, lo: f32, hi: f32) -> f32 {
+    let (w, h) = img.dimensions();
+    let picked: Vec<f32> = (0..h)
+        .flat_map(|y| (0..w).map(move |x| (x, y)))
+        .filter(|&(x, y)| (lo..hi).contains(&paper.height(x, y)))
+        .map(|(x, y)| img.get_pixel(x, y).0[0])
+        .collect();
+    mean(&picked)
+}
+
+#[test]
+fn light_tones_are_grain_on_the_peaks_and_dark_tones_fill_the_valleys() {
+    let tones = generate_charcoal(9, 128, 3, None).expect("generate");
+    let paper = Paper::generated(128, 3);
+    let (light, dark) = (&tones[8], &tones[0]);
+    let (peaks, valleys) = (
+        mean_where(light, &paper, 0.8, 1.01),
+        mean_where(light, &paper, 0.0, 0.4),
+    );
+    println!("lightest tone: peaks {peaks:.3}, valleys {valleys:.3}");
+    // Light pressure: pigment on the peaks only, the valleys stay bare paper.
+    assert!(valleys > 0.9, "valleys {valleys}");
+    assert!(peaks < valleys - 0.15, "peaks {peaks} valleys {valleys}");
+    // Hard pressure reaches the valleys too: the darkest tone is filled, not dotted.
+    let deep = mean_where(dark, &paper, 0.0, 0.2);
+    println!("darkest tone: valleys {deep:.3}");
+    assert!(deep < 0.3, "valleys of the darkest tone {deep}");
+}
+
+#[test]
+fn a_scanned_paper_sets_the_grain_and_keeps_the_steps() {
+    // A "scan" whose blue channel (height) is a grid of peaks; red and green are noise the
+    // generator must ignore.
+    let scan = Image::from_fn(96, 80, |x, y| {
+        let peak = if x % 4 == 0 && y % 4 == 0 { 1.0 } else { 0.3 };
+        image::Rgba([((x * 7 + y * 3) % 11) as f32 / 11.0, 0.5, peak, 1.0])
+    });
+    let tones = generate_charcoal(9, 64, 1, Some(&scan)).expect("generate");
+    let means: Vec<f32> = tones.iter().map(mean_brightness).collect();
+    assert_equal_steps(&means, "scanned paper");
+    let paper = Paper::from_scan(&scan, 64, 1).expect("paper");
+    let light = &tones[8];
+    let (peaks, rest) = (
+        mean_where(light, &paper, 0.9, 1.01),
+        mean_where(light, &paper, 0.0, 0.5),
+    );
+    println!("scanned paper, lightest tone: peaks {peaks:.3}, rest {rest:.3}");
+    assert!(
+        peaks < rest - 0.15,
+        "the scan's peaks take the pigment: {peaks} vs {rest}"
+    );
+    for (k, t) in tones.iter().enumerate() {
+        assert_seamless(t, &format!("scanned tone {k}"));
+    }
+}
+
 #[test]
 fn charcoal_is_deterministic_and_seeded() {
-    let a = generate_charcoal(3, 32, 7).expect("a");
-    let b = generate_charcoal(3, 32, 7).expect("b");
-    let c = generate_charcoal(3, 32, 8).expect("c");
+    let a = generate_charcoal(3, 32, 7, None).expect("a");
+    let b = generate_charcoal(3, 32, 7, None).expect("b");
+    let c = generate_charcoal(3, 32, 8, None).expect("c");
     assert!(a.iter().zip(&b).all(|(x, y)| x.as_raw() == y.as_raw()));
     assert!(a.iter().zip(&c).any(|(x, y)| x.as_raw() != y.as_raw()));
 }
@@ -61,11 +118,11 @@ fn charcoal_is_deterministic_and_seeded() {
 #[test]
 fn generators_reject_bad_sizes() {
     assert!(matches!(
-        generate_charcoal(1, 64, 0),
+        generate_charcoal(1, 64, 0, None),
         Err(SynthError::TooFewTones(1))
     ));
     assert!(matches!(
-        generate_charcoal(9, 8, 0),
+        generate_charcoal(9, 8, 0, None),
         Err(SynthError::SizeTooSmall { got: 8, .. })
     ));
     assert!(matches!(

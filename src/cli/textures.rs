@@ -22,6 +22,9 @@ pub enum Gen {
         size: u32,
         #[arg(long, default_value_t = 1)]
         seed: u32,
+        /// A paper scan whose blue channel is the tooth height (default: a generated tooth)
+        #[arg(long, value_name = "IMAGE")]
+        paper: Option<PathBuf>,
     },
     /// One seamless transparent stroke texture for layered cross-hatching
     Strokes {
@@ -104,11 +107,13 @@ pub fn gen(g: &Gen) -> u8 {
             tones,
             size,
             seed,
+            paper,
         } => commands::gen_charcoal(&commands::CharcoalOptions {
             dir: dir.clone(),
             tones: *tones,
             size: *size,
             seed: *seed,
+            paper: paper.clone(),
         })
         .map(|s| print_set(&s)),
         Gen::Strokes { file, size, seed } => commands::gen_strokes(&commands::StrokesOptions {

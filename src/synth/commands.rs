@@ -77,11 +77,14 @@ pub struct CharcoalOptions {
     pub size: u32,
     /// Seed; the same seed gives the same files.
     pub seed: u32,
+    /// A paper scan whose blue channel is the tooth height; a generated tooth when `None`.
+    pub paper: Option<PathBuf>,
 }
 
 /// `gen-charcoal`: writes a seamless charcoal tone set with equal brightness steps.
 pub fn gen_charcoal(opts: &CharcoalOptions) -> Result<ToneSetSummary, SynthError> {
-    let images = generate_charcoal(opts.tones, opts.size, opts.seed)?;
+    let scan = opts.paper.as_deref().map(load_image).transpose()?;
+    let images = generate_charcoal(opts.tones, opts.size, opts.seed, scan.as_ref())?;
     write_tones(&opts.dir, &images)
 }
 

@@ -13,6 +13,7 @@
 //! Everything is deterministic: random choices are hashes of indices and the seed
 //! ([`noise`]), so the same options give the same bytes at any thread count.
 
+pub mod charcoal;
 pub mod commands;
 pub mod edgemap;
 mod error;
@@ -30,10 +31,9 @@ pub mod tones;
 /// The image type of this module: RGBA, `f32` sRGB-encoded values in `[0, 1]`.
 pub type Image = image::Rgba32FImage;
 
+pub use charcoal::{generate_charcoal, Paper};
 pub use error::SynthError;
 pub use file::{load_image, save_png};
 pub use filter::{synth, KernelShape, SynthReport};
 pub use tam::{generate_tam, TamTone};
-pub use tones::{
-    generate_charcoal, generate_strokes, make_tileable, normalize_tones, tone_targets, ToneSet,
-};
+pub use tones::{generate_strokes, make_tileable, normalize_tones, tone_targets, ToneSet};

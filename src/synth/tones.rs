@@ -1,5 +1,6 @@
-//! Tone sets: generated charcoal tones (thesis ch. 3), a transparent stroke texture for the
-//! layered method (ch. 4), and normalisation of a user's own scans.
+//! Tone sets: the targets of generated charcoal tones (thesis ch. 3, drawn in
+//! [`super::charcoal`]), a transparent stroke texture for the layered method (ch. 4), and
+//! normalisation of a user's own scans.
 //!
 //! Conventions shared by every function here:
 //! - **Order.** Tone 0 is the *darkest*, the last tone the lightest, matching the ramp in
@@ -12,12 +13,11 @@
 //!   so the wrap-around seam is statistically identical to any interior pixel boundary.
 
 use super::measure::{mean_brightness, remap_to_mean};
-use super::noise::{fbm2_periodic, hash2, rand01, NoiseBasis};
+use super::noise::{hash2, rand01};
 use super::stroke::{best_candidate, InkPlane, Stroke};
 use super::{Image, SynthError};
 use glam::Vec2;
 use image::Rgba;
-use std::num::NonZeroU32;
 
 /// Mean brightness of the darkest generated charcoal tone.
 pub const CHARCOAL_DARKEST: f32 = 0.12;
@@ -37,7 +37,7 @@ pub fn tone_targets(tones: usize, darkest: f32, lightest: f32) -> Vec<f32> {
         .collect()
 }
 
-fn check(tones: usize, size: u32) -> Result<(), SynthError> {
+pub(super) fn check(tones: usize, size: u32) -> Result<(), SynthError> {
     if tones < 2 {
         return Err(SynthError::TooFewTones(tones));
     }
@@ -48,155 +48,6 @@ fn check(tones: usize, size: u32) -> Result<(), SynthError> {
         });
     }
     Ok(())
-}
-
-/// Periodic fBm sampled at pixel centres: `cells` lattice cells across the tile.
-fn tile_noise(size: u32, cells: u32, seed: u32, octaves: u32) -> Vec<f32> {
-    let cells = NonZeroU32::new(cells.max(1)).unwrap_or(NonZeroU32::MIN);
-    let k = cells.get() as f32 / size as f32;
-    (0..size * size)
-        .map(|i| {
-            let p = Vec2::new((i % size) as f32 + 0.5, (i / size) as f32 + 0.5) * k;
-            fbm2_periodic(p, cells, seed, NoiseBasis::Value, octaves, 0.5)
-        })
-        .collect()
-}
-
-fn smoothstep(e0: f32, e1: f32, x: f32) -> f32 {
-    let t = ((x - e0) / (e1 - e0)).clamp(0.0, 1.0);
-    t * t * (3.0 - 2.0 * t)
-}
-
-/// One broad, soft charcoal stroke (a stick dragged on its side), random but index-derived.
-fn charcoal_stroke(i: u32, cross: bool, size: u32, seed: u32) -> Stroke {
-    let r = |stream| rand01(i, stream, seed);
-    let base = if cross { -0.87 } else { 0.70 }; // ~40 deg strokes, crossed at ~-50 deg
-    let angle = base + (r(0) - 0.5) * 0.5;
-    let half_width = size as f32 * (0.035 + 0.035 * r(1));
-    Stroke {
-        start: Vec2::new(r(2), r(3)),
-        dir: Vec2::new(angle.cos(), angle.sin()),
-        length: 0.35 + 0.35 * r(4),
-        half_width,
-        softness: half_width * 0.5 + 1.0,
-        wobble: 0.015,
-        pressure: 0.45 + 0.4 * r(5),
-        grain: 0.5,
-        taper: 0.3,
-        seed: hash2(i as i32, 6, seed),
-    }
-}
-
-/// Paper shared by all tones of a set: they are drawn on the same sheet, so neighbouring
-/// tones on the ramp show the same tooth.
-struct Paper {
-    /// Paper brightness, ~0.92..0.97.
-    shade: Vec<f32>,
-    /// Tooth height in `[0, 1]`: charcoal catches on the peaks first.
-    tooth: Vec<f32>,
-    /// Low-frequency unevenness of smudged charcoal, `[0, 1]`.
-    smudge: Vec<f32>,
-}
-
-impl Paper {
-    fn new(size: u32, seed: u32) -> Paper {
-        let shade = tile_noise(size, 4, seed ^ 0x51, 3)
-            .into_iter()
-            .map(|n| 0.975 - 0.06 * n)
-            .collect();
-        let tooth = tile_noise(size, (size / 5).max(2), seed ^ 0x70, 3)
-            .into_iter()
-            .map(|n| smoothstep(0.2, 0.8, n))
-            .collect();
-        let smudge = tile_noise(size, 3, seed ^ 0x5d, 3);
-        Paper {
-            shade,
-            tooth,
-            smudge,
-        }
-    }
-}
-
-/// Renders tone `k`'s strokes as charcoal on `paper` with deposit strength `s`.
-fn deposit(paper: &Paper, raw: &[f32], s: f32, size: u32) -> Image {
-    Image::from_fn(size, size, |x, y| {
-        let i = (y * size + x) as usize;
-        let v = paper.shade[i] * (1.0 - 0.94 * (s * raw[i]).clamp(0.0, 1.0));
-        Rgba([v, v, v, 1.0])
-    })
-}
-
-fn charcoal_tone(
-    k: usize,
-    tones: usize,
-    size: u32,
-    seed: u32,
-    paper: &Paper,
-    target: f32,
-) -> Result<Image, SynthError> {
-    let tone_seed = hash2(k as i32, 0x70e, seed);
-    let darkness = 1.0 - target;
-    // One layer of strokes covers the tile about once at ~20 strokes; darker tones get more
-    // layers, and past half darkness a second, crossing direction (how the tones are drawn).
-    let count = ((darkness * 44.0).round() as u32).max(2);
-    let mut pressure = InkPlane::new(size);
-    for i in 0..count {
-        let cross = darkness > 0.5 && i % 2 == 1;
-        let candidates: Vec<Stroke> = (0..4)
-            .map(|c| charcoal_stroke(i * 4 + c, cross, size, tone_seed))
-            .collect();
-        if let Some(s) = best_candidate(std::slice::from_ref(&pressure), &candidates) {
-            pressure.draw(&s);
-        }
-    }
-    // Dark tones are worked over with smudged charcoal everywhere, not only under strokes.
-    let smudge = darkness * darkness * 0.6;
-    let raw: Vec<f32> = (0..pressure.ink.len())
-        .map(|i| {
-            let p = pressure.ink[i];
-            let p = p + (1.0 - p) * smudge * (0.6 + 0.4 * paper.smudge[i]);
-            p * (0.25 + 0.75 * paper.tooth[i])
-        })
-        .collect();
-    // Deposit strength is found by bisection (mean brightness falls monotonically with it);
-    // a power-curve remap absorbs whatever the strength range cannot reach.
-    let (mut lo, mut hi) = (-6.0f32, 6.0f32);
-    let mut img = deposit(paper, &raw, 1.0, size);
-    for _ in 0..50 {
-        let mid = 0.5 * (lo + hi);
-        img = deposit(paper, &raw, mid.exp(), size);
-        let m = mean_brightness(&img);
-        if (m - target).abs() < 2e-6 {
-            return Ok(img);
-        }
-        if m > target {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    remap_to_mean(&img, target).ok_or_else(|| SynthError::ToneUnreachable {
-        what: format!("charcoal tone {k} of {tones}"),
-        target,
-        achieved: mean_brightness(&img),
-    })
-}
-
-/// Generates `tones` seamless charcoal tone textures of `size x size` pixels, darkest first.
-///
-/// Each tone is charcoal grain on one shared sheet of paper: a tooth height field (periodic
-/// value-noise fBm, ~5 px cells) catches charcoal from broad, soft, directional strokes laid
-/// with best-of-candidates spacing; dark tones add a crossing direction and smudge. Mean
-/// brightness runs from [`CHARCOAL_DARKEST`] to [`CHARCOAL_LIGHTEST`] in equal steps: the
-/// deposit strength of each tone is bisected until its mean is within `2e-6` of its target.
-pub fn generate_charcoal(tones: usize, size: u32, seed: u32) -> Result<Vec<Image>, SynthError> {
-    check(tones, size)?;
-    let paper = Paper::new(size, seed);
-    tone_targets(tones, CHARCOAL_DARKEST, CHARCOAL_LIGHTEST)
-        .into_iter()
-        .enumerate()
-        .map(|(k, target)| charcoal_tone(k, tones, size, seed, &paper, target))
-        .collect()
 }
 
 /// Generates a seamless transparent stroke texture for the layered method of chapter 4:
