@@ -56,6 +56,8 @@ pub struct Geom {
     pub uv: Vec2,
     pub uv_footprint: Vec2,
     pub uv1: Vec2,
+    /// Footprint of `uv1` (zero unless a material texture reads the second set).
+    pub uv1_footprint: Vec2,
     /// World-space width of one pixel at the hit, for projected texture lookups.
     pub footprint: f32,
     /// Distance from the eye along the ray.
@@ -86,6 +88,7 @@ impl Default for Geom {
             uv: Vec2::ZERO,
             uv_footprint: Vec2::ZERO,
             uv1: Vec2::ZERO,
+            uv1_footprint: Vec2::ZERO,
             footprint: 0.0,
             depth: 0.0,
             world_to_camera: Mat4::IDENTITY,
@@ -232,6 +235,22 @@ services! {
         /// Strongest specular term over the lights (NODES.md §13), in [0, 1].
         Specular: fn specular(model: SpecularModel, exponent: f32) -> f32,
             given 0.0, "specular term (0..1)";
+        /// The material's normal-mapped shading normal (world, face-forwarded). A graph that
+        /// uses it is shaded with that normal everywhere (`luminance`, `normal`, ...).
+        NormalMap: fn normalmap() -> Vec3,
+            given Vec3::Z, "normal-mapped shading normal (world)";
+        /// The material's occlusion texture: `1 + strength * (red - 1)`, 1 without one.
+        Occlusion: fn occlusion() -> f32,
+            given 1.0, "material occlusion (1 open, 0 occluded)";
+        /// The material's emissive factor times its emissive texture.
+        Emissive: fn emissive() -> Vec3,
+            given Vec3::ZERO, "material emissive colour";
+        /// The material's metallic factor times its metallic-roughness texture's blue.
+        Metallic: fn metallic() -> f32,
+            given 1.0, "material metalness (0 dielectric, 1 metal)";
+        /// The material's roughness factor times its metallic-roughness texture's green.
+        Roughness: fn roughness() -> f32,
+            given 1.0, "material roughness (0 smooth, 1 rough)";
     }
     geometry [
     ("facing", Type::Float, "facing ratio abs(N.V)"),

@@ -318,6 +318,10 @@ nodes! {
     outline: [OUTLINE],
     border: [BORDER],
     specular: [SPECULAR],
+    material_normal: [MATERIAL_NORMAL],
+    material_occlusion: [MATERIAL_OCCLUSION],
+    emissive: [EMISSIVE],
+    metallic_roughness: [METALLIC_ROUGHNESS],
     geom: [
         FACING_RATIO, UV, UV1, NORMAL, POSITION, POBJECT, NOBJECT, VIEW, DEPTH, PIXEL, TIME,
         FRAME, OBJECT_ID, VERTEX_COLOR, BASE_COLOR,

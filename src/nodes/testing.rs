@@ -290,6 +290,21 @@ impl ShadingContext for Probe {
         };
         100.0 * m + exponent
     }
+    fn normalmap(&self) -> Vec3 {
+        Vec3::new(0.0, 0.6, 0.8)
+    }
+    fn occlusion(&self) -> f32 {
+        0.25
+    }
+    fn emissive(&self) -> Vec3 {
+        Vec3::new(4.0, 5.0, 6.0)
+    }
+    fn metallic(&self) -> f32 {
+        0.5
+    }
+    fn roughness(&self) -> f32 {
+        0.75
+    }
 }
 
 /// Evaluates node `name` on constant `inputs` in the [`Probe`] context.

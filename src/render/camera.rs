@@ -4,6 +4,7 @@
 use glam::{Mat4, Vec3};
 
 use crate::scene::{Camera, Projection};
+use crate::trace::Ray;
 
 /// A ray and its per-pixel differentials. `dir` is unit length.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -40,20 +41,51 @@ pub struct RasterCamera {
     pub width: u32,
     pub height: u32,
     pub world_to_camera: Mat4,
+    /// Near and far clipping distances along the view axis (`znear`, `zfar`; infinite far
+    /// for a perspective camera without `zfar`).
+    pub clip: (f32, f32),
 }
 
 impl RasterCamera {
-    /// Sets `camera` up for a `width x height` image. The vertical extent follows the camera
-    /// (yfov or ymag); the horizontal follows the image's aspect ratio.
+    /// Sets `camera` up for a `width x height` image (square pixels; the image size is never
+    /// changed by the camera). The frame the file's camera defines fits inside the image:
+    /// without a file aspect ratio (`aspectRatio` absent), `yfov` / `ymag` spans the image
+    /// height and the width follows the image; with one (`aspectRatio`, or `xmag` for an
+    /// orthographic camera), the wider of the two fits: nothing the file frames is cut off,
+    /// and an image of the file's own aspect shows exactly the file's frame.
     pub fn new(camera: &Camera, width: u32, height: u32) -> RasterCamera {
         let m = camera.world_from_camera;
-        let aspect = width as f32 / height.max(1) as f32;
-        let (half, orthographic) = match camera.projection {
-            Projection::Perspective { yfov, .. } => {
-                let t = (0.5 * yfov).tan();
-                ((t * aspect, t), false)
+        let image = width as f32 / height.max(1) as f32;
+        // The file's frame (x, y) inside the image: the image's own width unless the file's
+        // is wider (written so that an image of the file's aspect takes the first branch
+        // exactly, with no rounding of x / image).
+        let fit = |x: f32, y: f32| {
+            if x > y * image {
+                (x, x / image)
+            } else {
+                (y * image, y)
             }
-            Projection::Orthographic { ymag, .. } => ((ymag * aspect, ymag), true),
+        };
+        let (half, orthographic, clip) = match camera.projection {
+            Projection::Perspective {
+                yfov,
+                aspect,
+                znear,
+                zfar,
+            } => {
+                let t = (0.5 * yfov).tan();
+                let half = match aspect {
+                    Some(a) => fit(t * a, t),
+                    None => (t * image, t),
+                };
+                (half, false, (znear, zfar.unwrap_or(f32::INFINITY)))
+            }
+            Projection::Orthographic {
+                xmag,
+                ymag,
+                znear,
+                zfar,
+            } => (fit(xmag.abs(), ymag.abs()), true, (znear, zfar)),
         };
         RasterCamera {
             eye: m.w_axis.truncate(),
@@ -65,6 +97,26 @@ impl RasterCamera {
             width,
             height,
             world_to_camera: m.inverse(),
+            clip,
+        }
+    }
+
+    /// The traced segment of a camera ray: the part between the near and far planes.
+    pub fn clipped(&self, origin: Vec3, dir: Vec3) -> Ray {
+        // Distances are along the view axis; a ray's parameter is along its own direction.
+        let cos = dir.dot(self.forward);
+        let (near, far) = if self.orthographic || cos >= 1.0 {
+            self.clip
+        } else if cos > 0.0 {
+            (self.clip.0 / cos, self.clip.1 / cos)
+        } else {
+            (f32::INFINITY, f32::INFINITY)
+        };
+        Ray {
+            origin,
+            dir,
+            tmin: near,
+            tmax: far,
         }
     }
 

@@ -17,6 +17,7 @@ use super::lights::{Incident, SceneLight};
 use super::outline;
 use super::renderer::Renderer;
 use super::shading::Shading;
+use super::textures::Uvs;
 
 /// Per-thread register files, one set per reflection depth, so a reflected hit can run its
 /// own graph while the graph that asked for the reflection is still running.
@@ -163,6 +164,22 @@ impl<'r, 'a> TraceContext<'r, 'a> {
             outline: Cell::new(None),
             border: Cell::new(None),
             reflect: Cell::new(None),
+        }
+    }
+
+    /// The hit object's material.
+    fn material(&self) -> Option<u32> {
+        self.r.frame.objects[self.geom.object_id as usize].material
+    }
+
+    /// The hit's uv sets, for material texture lookups.
+    fn uvs(&self) -> Uvs {
+        let g = &self.geom;
+        Uvs {
+            uv0: g.uv,
+            footprint0: g.uv_footprint,
+            uv1: g.uv1,
+            footprint1: g.uv1_footprint,
         }
     }
 
@@ -362,7 +379,7 @@ impl<'r, 'a> TraceContext<'r, 'a> {
                 self.r.settings.seed,
             );
             outline::probes(&self.ray, radius, spin).any(|(o, d)| {
-                let hit = self.r.probe(o, d);
+                let hit = self.r.probe(o, d, self.depth == 0);
                 outline::differs(&centre, o, d, hit.as_ref())
             })
         };
@@ -460,6 +477,27 @@ impl ShadingContext for TraceContext<'_, '_> {
         let v = self.trace_border(radius, samples);
         self.border.set(Some((radius, samples, v)));
         v
+    }
+
+    fn normalmap(&self) -> Vec3 {
+        // The renderer already bent `n` for graphs that use this service (surface.rs).
+        self.geom.n
+    }
+
+    fn occlusion(&self) -> f32 {
+        self.r.textures.occlusion(self.material(), &self.uvs())
+    }
+
+    fn emissive(&self) -> Vec3 {
+        self.r.textures.emissive(self.material(), &self.uvs())
+    }
+
+    fn metallic(&self) -> f32 {
+        self.r.textures.metallic_roughness(self.material(), &self.uvs()).0
+    }
+
+    fn roughness(&self) -> f32 {
+        self.r.textures.metallic_roughness(self.material(), &self.uvs()).1
     }
 
     fn specular(&self, model: SpecularModel, exponent: f32) -> f32 {

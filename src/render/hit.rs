@@ -11,9 +11,15 @@ use super::outline::{self, ProbeHit};
 use super::renderer::Renderer;
 
 impl<'a> Renderer<'a> {
-    /// The closest hit of an outline probe.
-    pub(crate) fn probe(&self, o: Vec3, d: Vec3) -> Option<ProbeHit> {
-        let hit = self.accel.closest(&Ray::new(o, d))?;
+    /// The closest hit of an outline probe; `camera`: a probe beside a camera ray, which
+    /// sees only what lies between the camera's clipping planes.
+    pub(crate) fn probe(&self, o: Vec3, d: Vec3, camera: bool) -> Option<ProbeHit> {
+        let ray = if camera {
+            self.camera.clipped(o, d)
+        } else {
+            Ray::new(o, d)
+        };
+        let hit = self.accel.closest(&ray)?;
         Some(self.probe_hit(&hit, d))
     }
 
@@ -40,7 +46,7 @@ impl<'a> Renderer<'a> {
                 Probe {
                     o,
                     d,
-                    hit: self.probe(o, d),
+                    hit: self.probe(o, d, true),
                 }
             })
         })
@@ -121,7 +127,7 @@ impl<'a> Renderer<'a> {
             self.settings.seed,
         );
         let (hit, o, d) = outline::probes(ray, radius, spin)
-            .filter_map(|(o, d)| self.accel.closest(&Ray::new(o, d)).map(|h| (h, o, d)))
+            .filter_map(|(o, d)| self.accel.closest(&self.camera.clipped(o, d)).map(|h| (h, o, d)))
             .min_by(|a, b| a.0.t.total_cmp(&b.0.t))?;
         let object = self.frame.triangle_object[hit.triangle as usize];
         let program = self.object_program[object as usize];

@@ -35,5 +35,5 @@ pub use lights::{AreaLight, AreaShape, SceneLight};
 pub use renderer::Renderer;
 pub use settings::RenderSettings;
 pub use shading::{load_graph, Shading, DEFAULT_GRAPH};
-pub use textures::{texture_from_encoded, MaterialTextures};
+pub use textures::{texture_from_encoded, MaterialTextures, Uvs};
 pub use tiles::Progress;

@@ -33,6 +33,9 @@ pub struct Renderer<'a> {
     pub(super) layer_of: Vec<Vec<usize>>,
     pub(super) layers: Vec<(String, Type)>,
     pub(super) outline_anywhere: bool,
+    /// Per object: its graph asks for the normal map, its material has one and the frame
+    /// has tangents (only then does a hit pay for the lookup).
+    pub(super) normal_mapped: Vec<bool>,
     pub(super) ao_radius: f32,
     /// Things that were ignored (unreadable textures), one line each.
     pub warnings: Vec<String>,
@@ -61,7 +64,7 @@ impl<'a> Renderer<'a> {
         let mut warnings = Vec::new();
         let textures = MaterialTextures::load(materials, cache, &mut warnings);
         let accel = Accel::build(&frame.positions, &frame.triangles);
-        let object_program = frame
+        let object_program: Vec<usize> = frame
             .objects
             .iter()
             .map(|o| shading.program_for(o, materials))
@@ -83,6 +86,16 @@ impl<'a> Renderer<'a> {
             .iter()
             .any(|p| p.services.contains(Service::Outline));
         let ao_radius = 0.1 * frame.bounds.sphere().1;
+        let normal_mapped = frame
+            .objects
+            .iter()
+            .zip(&object_program)
+            .map(|(o, &p)| {
+                !frame.tangents.is_empty()
+                    && textures.has_normal_map(o.material)
+                    && shading.program(p).services.contains(Service::NormalMap)
+            })
+            .collect();
         Ok(Renderer {
             camera: RasterCamera::new(camera, settings.width, settings.height),
             spp: settings.effective_spp(),
@@ -97,6 +110,7 @@ impl<'a> Renderer<'a> {
             layer_of,
             layers,
             outline_anywhere,
+            normal_mapped,
             ao_radius,
             warnings,
         })

@@ -8,6 +8,7 @@ use crate::trace::Hit;
 
 use super::camera::RayDiff;
 use super::renderer::Renderer;
+use super::textures::Uvs;
 
 impl Renderer<'_> {
     /// The hit's shading data, and its surface derivatives per pixel.
@@ -77,12 +78,24 @@ impl Renderer<'_> {
         let uv_footprint = footprint_of(&f.uv0);
         let object = f.triangle_object[tri];
         let material = f.objects[object as usize].material;
-        let base_color = if self.textures.tex_coord(material) == 1 {
-            self.textures
-                .base_color(material, uv1, footprint_of(&f.uv1))
-        } else {
-            self.textures.base_color(material, uv, uv_footprint)
+        let uvs = Uvs {
+            uv0: uv,
+            footprint0: uv_footprint,
+            uv1,
+            footprint1: if self.textures.reads_uv1(material) {
+                footprint_of(&f.uv1)
+            } else {
+                Vec2::ZERO
+            },
         };
+        let base_color = self.textures.base_color(material, &uvs);
+        // Only objects whose graph asks for the normal map pay for it.
+        if self.normal_mapped[object as usize] {
+            let tangent = f.tangents[i0] * w + f.tangents[i1] * u + f.tangents[i2] * v;
+            let side = if flipped { -1.0 } else { 1.0 };
+            let mapped = self.textures.normal(material, &uvs).map(|t| perturb(side * n, tangent, t));
+            n = mapped.map_or(n, |m| side * m);
+        }
         let c = &f.colors;
         let vertex_color = c[i0] * w + c[i1] * u + c[i2] * v;
         let (x, y) = raster;
@@ -98,6 +111,7 @@ impl Renderer<'_> {
             uv,
             uv_footprint,
             uv1,
+            uv1_footprint: uvs.footprint1,
             footprint: dpdx.length().max(dpdy.length()),
             depth: hit.t,
             world_to_camera: self.camera.world_to_camera,
@@ -113,5 +127,40 @@ impl Renderer<'_> {
             },
         };
         (geom, (dpdx, dpdy))
+    }
+}
+
+/// The shading normal bent by a tangent-space normal `t` (glTF: `(2 texel - 1) * (scale,
+/// scale, 1)`) in the frame of the unit normal `n` and the interpolated `tangent` (xyz along
+/// +u, w the bitangent sign): `normalize(t.x T + t.y B + t.z N)` with `T` the tangent made
+/// orthogonal to `n` and `B = w (N x T)`. A tangent parallel to `n` leaves `n` unchanged.
+pub(super) fn perturb(n: Vec3, tangent: Vec4, t: Vec3) -> Vec3 {
+    let along = tangent.truncate();
+    let tt = (along - n * n.dot(along)).normalize_or_zero();
+    if tt == Vec3::ZERO {
+        return n;
+    }
+    let sign = if tangent.w < 0.0 { -1.0 } else { 1.0 };
+    let b = n.cross(tt) * sign;
+    (tt * t.x + b * t.y + n * t.z).normalize_or(n)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn perturb_tilts_towards_the_tangent_and_bitangent() {
+        // N = +Z, T = +X, w = 1 -> B = +Y. Map (1, 0, 1) -> (1, 0, 1)/sqrt 2; (0, -1, 1) with
+        // w = -1 -> B = -Y -> (0, 1, 1)/sqrt 2; the flat map (0, 0, 1) keeps N.
+        let h = std::f32::consts::FRAC_1_SQRT_2;
+        let n = perturb(Vec3::Z, Vec4::new(1.0, 0.0, 0.0, 1.0), Vec3::new(1.0, 0.0, 1.0));
+        assert!((n - Vec3::new(h, 0.0, h)).length() < 1e-6);
+        let n = perturb(Vec3::Z, Vec4::new(1.0, 0.0, 0.0, -1.0), Vec3::new(0.0, -1.0, 1.0));
+        assert!((n - Vec3::new(0.0, h, h)).length() < 1e-6);
+        assert_eq!(perturb(Vec3::Z, Vec4::new(2.0, 0.0, 0.0, 1.0), Vec3::Z), Vec3::Z);
+        // A tangent not orthogonal to N is made so first.
+        let n = perturb(Vec3::Z, Vec4::new(1.0, 0.0, 5.0, 1.0), Vec3::new(1.0, 0.0, 1.0));
+        assert!((n - Vec3::new(h, 0.0, h)).length() < 1e-6);
     }
 }

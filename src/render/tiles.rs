@@ -6,7 +6,6 @@ use glam::{Vec3, Vec4};
 use rayon::prelude::*;
 
 use crate::eval::{Machine, ShadingContext};
-use crate::trace::Ray;
 use crate::types::Type;
 
 use super::aov::Aov;
@@ -154,7 +153,7 @@ impl<'a> Renderer<'a> {
                         });
                         (colour, ctx.geom.object_id)
                     };
-                    let result = match self.accel.closest(&Ray::new(ray.origin, ray.dir)) {
+                    let result = match self.accel.closest(&self.camera.clipped(ray.origin, ray.dir)) {
                         Some(hit) => Some(self.shade_hit(&ray, &hit, 0, id, machines, None, shade)),
                         None if self.outline_anywhere => {
                             self.background_line(&ray, id, machines, shade)

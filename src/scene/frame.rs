@@ -9,6 +9,7 @@ use super::error::SceneError;
 use super::light::{default_lights, Light, LightKind, LightShape};
 use super::mesh::Primitive;
 use super::node::Transform;
+use super::skin;
 use super::Scene;
 
 /// One placed primitive of a frame: a mesh primitive under one node (and one GPU instance).
@@ -50,6 +51,10 @@ pub struct Frame {
     pub uv1: Vec<Vec2>,
     /// Vertex colours (ones when absent).
     pub colors: Vec<Vec4>,
+    /// World-space tangents (xyz unit, w the bitangent sign, see [`Primitive::tangents`]):
+    /// empty when no primitive of the frame has tangents, else one per vertex (zero where a
+    /// primitive has none), so static scenes without normal maps carry nothing.
+    pub tangents: Vec<Vec4>,
     /// Counter-clockwise (outward-facing) triangles; mirrored objects already re-wound.
     pub triangles: Vec<[u32; 3]>,
     /// For each triangle, the index of its object in `objects`.
@@ -121,6 +126,7 @@ impl Frame {
             uv0: Vec::new(),
             uv1: Vec::new(),
             colors: Vec::new(),
+            tangents: Vec::new(),
             triangles: Vec::new(),
             triangle_object: Vec::new(),
             objects: Vec::new(),
@@ -130,16 +136,21 @@ impl Frame {
         }
     }
 
-    /// Appends one primitive under `object_to_world`; skips it when the transform is singular
-    /// (a zero scale makes the object invisible, and its normals undefined).
-    fn push(&mut self, prim: &Primitive, weights: &[f32], object: Object) {
+    /// Appends one primitive under `object_to_world`, or placed by `joints` (the skin's joint
+    /// matrices) when the primitive is skinned; skips it when the transform is singular (a zero
+    /// scale makes the object invisible, and its normals undefined).
+    fn push(&mut self, prim: &Primitive, weights: &[f32], object: Object, joints: Option<&[Mat4]>) {
         let m = object.object_to_world;
         let linear = Mat3::from_mat4(m);
-        let det = linear.determinant();
+        let skinning = prim.skin.as_ref().zip(joints);
+        let det = match skinning {
+            // Winding follows the first joint (a skeleton mirrors as a whole, if at all).
+            Some((_, mats)) => mats.first().map_or(1.0, |j| Mat3::from_mat4(*j).determinant()),
+            None => linear.determinant(),
+        };
         if !det.is_finite() || det.abs() < 1e-20 {
             return;
         }
-        let normal_matrix = linear.inverse().transpose();
         let (positions, normals) = prim.morphed(weights);
         let normals = match normals {
             Some(n) => n,
@@ -147,16 +158,34 @@ impl Frame {
         };
         let base = self.positions.len() as u32;
         let index = self.objects.len() as u32;
-        for &p in positions.iter() {
-            let w = m.transform_point3(p);
+        let tangents = match skinning {
+            Some((w, mats)) => {
+                let (p, n, t) =
+                    skin::apply(w, mats, &positions, &normals, prim.tangents.as_deref());
+                self.positions.extend_from_slice(&p);
+                self.normals.extend_from_slice(&n);
+                t
+            }
+            None => {
+                let normal_matrix = linear.inverse().transpose();
+                self.positions
+                    .extend(positions.iter().map(|&p| m.transform_point3(p)));
+                self.normals.extend(
+                    normals
+                        .iter()
+                        .map(|&n| (normal_matrix * n).normalize_or(Vec3::Z)),
+                );
+                prim.tangents.as_ref().map(|ts| {
+                    ts.iter()
+                        .map(|t| (linear * t.truncate()).normalize_or(Vec3::X).extend(t.w))
+                        .collect()
+                })
+            }
+        };
+        for &w in &self.positions[base as usize..] {
             self.bounds.grow(w);
-            self.positions.push(w);
         }
-        self.normals.extend(
-            normals
-                .iter()
-                .map(|&n| (normal_matrix * n).normalize_or(Vec3::Z)),
-        );
+        self.push_tangents(base as usize, tangents);
         self.positions_object.extend_from_slice(&positions);
         self.normals_object.extend_from_slice(&normals);
         let n = positions.len();
@@ -186,6 +215,20 @@ impl Frame {
         self.triangle_object
             .extend(std::iter::repeat_n(index, prim.triangles.len()));
         self.objects.push(object);
+    }
+
+    /// Appends a primitive's tangents (starting at vertex `base`), keeping `tangents` empty
+    /// while no primitive has any and one per vertex after the first that does.
+    fn push_tangents(&mut self, base: usize, tangents: Option<Vec<Vec4>>) {
+        let end = self.positions.len();
+        match tangents {
+            Some(t) => {
+                self.tangents.resize(base, Vec4::ZERO);
+                self.tangents.extend(t);
+            }
+            None if !self.tangents.is_empty() => self.tangents.resize(end, Vec4::ZERO),
+            None => {}
+        }
     }
 }
 
@@ -311,6 +354,48 @@ impl Scene {
         out
     }
 
+    /// Per skin, its joint matrices `world(joint) * inverseBind` at this pose. Joints outside
+    /// the rendered hierarchy are placed through their own parents.
+    fn joint_matrices(&self, pose: &Pose, placed: &[(u32, Mat4)]) -> Vec<Vec<Mat4>> {
+        if self.skins.is_empty() {
+            return Vec::new();
+        }
+        let mut world: Vec<Option<Mat4>> = vec![None; self.nodes.len()];
+        for &(i, m) in placed {
+            world[i as usize] = Some(m);
+        }
+        let mut parent: Vec<Option<u32>> = vec![None; self.nodes.len()];
+        for (i, n) in self.nodes.iter().enumerate() {
+            for &c in &n.children {
+                parent[c as usize] = Some(i as u32);
+            }
+        }
+        let mut world_of = |j: u32| -> Mat4 {
+            if let Some(m) = world[j as usize] {
+                return m;
+            }
+            // The loader refuses cycles, so the walk up ends at a parentless node.
+            let mut m = pose.local[j as usize];
+            let mut at = parent[j as usize];
+            while let Some(p) = at {
+                m = pose.local[p as usize] * m;
+                at = parent[p as usize];
+            }
+            world[j as usize] = Some(m);
+            m
+        };
+        self.skins
+            .iter()
+            .map(|s| {
+                s.joints
+                    .iter()
+                    .zip(&s.inverse_bind)
+                    .map(|(&j, ib)| world_of(j) * *ib)
+                    .collect()
+            })
+            .collect()
+    }
+
     /// The scene at time `t` (seconds), flattened into world space: animations and morph
     /// weights applied, node and GPU-instance transforms composed, mirrored objects re-wound,
     /// smooth normals generated where the file has none, cameras and lights placed.
@@ -322,7 +407,9 @@ impl Scene {
     pub fn frame_edited(&self, t: f32, edits: &FrameEdits) -> Frame {
         let pose = self.pose(t, edits);
         let mut frame = Frame::empty(t);
-        for (i, world) in self.world(&pose) {
+        let placed = self.world(&pose);
+        let joints = self.joint_matrices(&pose, &placed);
+        for (i, world) in placed {
             let node = &self.nodes[i as usize];
             if let Some(m) = node.mesh {
                 let mesh = &self.meshes[m as usize];
@@ -354,7 +441,8 @@ impl Scene {
                             mesh: m,
                             primitive: p as u32,
                         };
-                        frame.push(prim, &pose.weights[i as usize], object);
+                        let skin = node.skin.map(|s| joints[s as usize].as_slice());
+                        frame.push(prim, &pose.weights[i as usize], object, skin);
                     }
                 }
             }

@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 use std::sync::Arc;
 
-use glam::Vec4;
+use glam::{Mat3, Vec2, Vec3, Vec4};
 
 /// Texture coordinate address mode (glTF sampler `wrapS` / `wrapT`, NODES.md §10).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -32,6 +32,36 @@ pub enum ImageSource {
     },
 }
 
+/// `KHR_texture_transform`: an affine map of the texture coordinates, stated (as the
+/// extension states it) in glTF's top-left uv: `uv' = T(offset) * R(rotation) * S(scale) * uv`
+/// with `R = [cos -sin; sin cos]` (the extension's GLSL `mat3(cos, sin, 0, -sin, cos, 0, ..)`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct UvTransform {
+    /// Translation, in texture widths/heights.
+    pub offset: Vec2,
+    /// Rotation in radians.
+    pub rotation: f32,
+    /// Per-axis scale.
+    pub scale: Vec2,
+}
+
+impl UvTransform {
+    /// The affine matrix in glTF's top-left uv (`T * R * S`).
+    pub fn matrix_top_left(&self) -> Mat3 {
+        let (s, c) = self.rotation.sin_cos();
+        let t = Mat3::from_translation(self.offset);
+        let r = Mat3::from_cols(Vec3::new(c, s, 0.0), Vec3::new(-s, c, 0.0), Vec3::Z);
+        t * r * Mat3::from_scale(self.scale)
+    }
+
+    /// The same map in shadetree's bottom-left uv (glTF v flipped at import): `F * M * F`
+    /// with `F(u, v) = (u, 1 - v)`.
+    pub fn matrix(&self) -> Mat3 {
+        let flip = Mat3::from_cols(Vec3::X, Vec3::NEG_Y, Vec3::new(0.0, 1.0, 1.0));
+        flip * self.matrix_top_left() * flip
+    }
+}
+
 /// A texture reference of a material slot.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TextureRef {
@@ -41,11 +71,14 @@ pub struct TextureRef {
     pub wrap_s: Wrap,
     /// Address mode along v.
     pub wrap_t: Wrap,
-    /// Which UV set the slot reads (0 = `uv0`, 1 = `uv1`).
+    /// Which UV set the slot reads (0 = `uv0`, 1 = `uv1`), after a transform's `texCoord`
+    /// override.
     pub tex_coord: u32,
+    /// `KHR_texture_transform`, when the reference has one.
+    pub transform: Option<UvTransform>,
 }
 
-/// A surface material.
+/// A surface material (glTF metallic-roughness, the parts graphs can read).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Material {
     /// Material name (`material_<index>` when the file gives none); unique within a scene.
@@ -56,16 +89,96 @@ pub struct Material {
     pub base_color_texture: Option<TextureRef>,
     /// `KHR_materials_unlit`: shade with the base colour only.
     pub unlit: bool,
+    /// Tangent-space normal texture (linear; `scale` multiplies its x and y).
+    pub normal_texture: Option<TextureRef>,
+    /// glTF `normalTexture.scale`.
+    pub normal_scale: f32,
+    /// Occlusion texture (red channel, linear).
+    pub occlusion_texture: Option<TextureRef>,
+    /// glTF `occlusionTexture.strength`: `1 + strength * (red - 1)`.
+    pub occlusion_strength: f32,
+    /// Linear emissive factor (glTF `emissiveFactor`).
+    pub emissive: Vec3,
+    /// Emissive texture (sRGB), multiplied by `emissive`.
+    pub emissive_texture: Option<TextureRef>,
+    /// glTF `metallicFactor`.
+    pub metallic: f32,
+    /// glTF `roughnessFactor`.
+    pub roughness: f32,
+    /// Metallic (blue) and roughness (green) texture, linear, multiplied by the factors.
+    pub metallic_roughness_texture: Option<TextureRef>,
 }
 
 impl Material {
-    /// A plain material with a base colour and no texture.
+    /// A plain material with a base colour and no texture (glTF defaults elsewhere: metallic
+    /// and roughness 1, no emission).
     pub fn new(name: impl Into<String>, base_color: Vec4) -> Self {
         Material {
             name: name.into(),
             base_color,
             base_color_texture: None,
             unlit: false,
+            normal_texture: None,
+            normal_scale: 1.0,
+            occlusion_texture: None,
+            occlusion_strength: 1.0,
+            emissive: Vec3::ZERO,
+            emissive_texture: None,
+            metallic: 1.0,
+            roughness: 1.0,
+            metallic_roughness_texture: None,
         }
+    }
+
+    /// Every texture reference of the material.
+    pub fn textures(&self) -> impl Iterator<Item = &TextureRef> {
+        [
+            &self.base_color_texture,
+            &self.normal_texture,
+            &self.occlusion_texture,
+            &self.emissive_texture,
+            &self.metallic_roughness_texture,
+        ]
+        .into_iter()
+        .flatten()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn apply(m: Mat3, uv: Vec2) -> Vec2 {
+        m.transform_point2(uv)
+    }
+
+    fn close(a: Vec2, b: Vec2) {
+        assert!((a - b).length() < 1e-6, "{a} != {b}");
+    }
+
+    #[test]
+    fn transform_is_translate_rotate_scale_in_that_order() {
+        // uv (1, 0): scale (2, 3) -> (2, 0); rotate 90° -> (0, 2); offset (0.5, 0.25)
+        // -> (0.5, 2.25).
+        let t = UvTransform {
+            offset: Vec2::new(0.5, 0.25),
+            rotation: std::f32::consts::FRAC_PI_2,
+            scale: Vec2::new(2.0, 3.0),
+        };
+        close(apply(t.matrix_top_left(), Vec2::X), Vec2::new(0.5, 2.25));
+        // (0, 1): scale -> (0, 3); rotate -> (-3, 0); offset -> (-2.5, 0.25).
+        close(apply(t.matrix_top_left(), Vec2::Y), Vec2::new(-2.5, 0.25));
+    }
+
+    #[test]
+    fn bottom_left_form_flips_v_around_the_top_left_map() {
+        // Offset (0, 0.5) in glTF uv moves v down the image by half: in bottom-left uv the
+        // point (0.2, 0.9) (glTF (0.2, 0.1)) goes to glTF (0.2, 0.6) = bottom-left (0.2, 0.4).
+        let t = UvTransform {
+            offset: Vec2::new(0.0, 0.5),
+            rotation: 0.0,
+            scale: Vec2::ONE,
+        };
+        close(apply(t.matrix(), Vec2::new(0.2, 0.9)), Vec2::new(0.2, 0.4));
     }
 }

@@ -4,6 +4,8 @@ use std::borrow::Cow;
 
 use glam::{Vec2, Vec3, Vec4};
 
+use super::skin::SkinWeights;
+
 /// Per-vertex displacements of one morph target (glTF `targets[i]`).
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct MorphTarget {
@@ -32,6 +34,12 @@ pub struct Primitive {
     pub uv1: Option<Vec<Vec2>>,
     /// COLOR_0 as linear RGBA (RGB sources get alpha 1).
     pub colors: Option<Vec<Vec4>>,
+    /// Unit tangents (xyz, along +u) with the bitangent sign in w (`B = w * N x T`, pointing
+    /// along +v of the bottom-left uv): the file's TANGENT, or generated (MikkTSpace) for
+    /// primitives whose material has a normal texture. `None` otherwise.
+    pub tangents: Option<Vec<Vec4>>,
+    /// Joint influences (JOINTS_n / WEIGHTS_n) when the primitive is skinned.
+    pub skin: Option<SkinWeights>,
     /// Counter-clockwise triangles (front face), indices into the vertex arrays.
     pub triangles: Vec<[u32; 3]>,
     /// Morph targets; weights come from the node, the mesh, or an animation.

@@ -21,6 +21,8 @@ mod light;
 mod material;
 mod mesh;
 mod node;
+mod skin;
+mod tangent;
 pub mod procedural;
 pub mod recipe;
 
@@ -33,9 +35,10 @@ pub use light::{
     default_lights, AreaLight, AreaShape, Light, LightDef, LightKind, LightShape, SceneLight,
 };
 pub use light::{DEFAULT_FILL_LUX, DEFAULT_KEY_LUX};
-pub use material::{ImageSource, Material, TextureRef, Wrap};
+pub use material::{ImageSource, Material, TextureRef, UvTransform, Wrap};
 pub use mesh::{Mesh, MorphTarget, Primitive};
 pub use node::{Node, Transform};
+pub use skin::{Skin, SkinWeights};
 
 use std::path::PathBuf;
 
@@ -46,7 +49,8 @@ use glam::Mat4;
 /// Invariants the loader and the `add_*` methods keep, and [`Scene::frame`] relies on: every
 /// index (node, mesh, material, camera, light) is in range, the nodes form a forest whose roots
 /// are `roots`, primitives satisfy the [`Primitive`] invariants, and animation channels target
-/// TRS nodes with matching value widths.
+/// TRS nodes with matching value widths, every skinned node's mesh uses joint indices below its
+/// skin's joint count.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Scene {
     /// The file the scene came from (`None` for assembled scenes).
@@ -63,6 +67,8 @@ pub struct Scene {
     pub cameras: Vec<CameraDef>,
     /// Light definitions, placed by nodes.
     pub lights: Vec<LightDef>,
+    /// Skeletons, used by nodes that carry a skinned mesh.
+    pub skins: Vec<Skin>,
     /// Animations; they all play together on one clock.
     pub animations: Vec<Animation>,
     /// Things the loader ignored or repaired, one line each, for the CLI to print.

@@ -59,6 +59,8 @@ pub struct Node {
     pub light: Option<u32>,
     /// Morph weights overriding the mesh's defaults.
     pub weights: Option<Vec<f32>>,
+    /// The skin (index into `Scene::skins`) that places the mesh's skinned primitives.
+    pub skin: Option<u32>,
 }
 
 impl Node {
@@ -73,6 +75,7 @@ impl Node {
             camera: None,
             light: None,
             weights: None,
+            skin: None,
         }
     }
 }

@@ -17,7 +17,12 @@
 //! | POINTS, LINES, LINE_LOOP, LINE_STRIP | primitive skipped, warning |
 //! | TRIANGLE_STRIP, TRIANGLE_FAN | converted to triangles |
 //! | morph target count differing between primitives, or weights count wrong | error |
-//! | skins | ignored (bind pose), warning |
+//! | skin: joint index >= its joint count, fewer inverse bind matrices than joints | error |
+//! | skin: negative or non-finite weight, non-finite inverse bind matrix | error |
+//! | skin: vertices whose weights are all zero | kept at their bind position, warning |
+//! | skinned node whose mesh has no JOINTS_0/WEIGHTS_0 | rendered unskinned, warning |
+//! | texture reading TEXCOORD_2 or above | set 0 used, warning |
+//! | normal texture on a primitive without the uv set it reads | normal map ignored, warning |
 //! | perspective camera: yfov not in (0, pi), znear <= 0 or inf, zfar <= znear, aspect <= 0 | error |
 //! | orthographic camera: xmag or ymag 0 or inf, znear < 0, zfar <= znear | error |
 //! | spot light not `0 <= inner < outer <= pi/2`, negative/inf intensity, range <= 0 | error |
@@ -33,11 +38,13 @@
 
 mod container;
 mod faults;
+mod materials;
+mod skins;
+mod tangents;
 mod validate;
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::Path;
-use std::sync::Arc;
 
 use glam::{Mat4, Quat, Vec2, Vec3, Vec4};
 use gltf::mesh::Mode;
@@ -46,7 +53,7 @@ use super::animation::{Animation, Channel, Interpolation, Property, Sampler};
 use super::camera::{CameraDef, Projection};
 use super::error::SceneError;
 use super::light::{LightDef, LightShape};
-use super::material::{ImageSource, Material, TextureRef, Wrap};
+use super::material::Material;
 use super::mesh::{Mesh, MorphTarget, Primitive};
 use super::node::{Node, Transform};
 use super::Scene;
@@ -56,6 +63,7 @@ use container::Resource;
 const SUPPORTED: &[&str] = &[
     "KHR_lights_punctual",
     "KHR_materials_unlit",
+    "KHR_texture_transform",
     "EXT_mesh_gpu_instancing",
 ];
 
@@ -260,6 +268,12 @@ impl<'a> Loader<'a> {
             .nodes()
             .map(|n| self.node(n, &meshes))
             .collect::<Result<Vec<_>, _>>()?;
+        let skins = self
+            .doc
+            .skins()
+            .map(|s| self.skin(s))
+            .collect::<Result<Vec<_>, _>>()?;
+        self.check_skinned(&nodes, &meshes, &skins)?;
         let roots = self.roots(&nodes)?;
         let animations = self
             .doc
@@ -280,94 +294,9 @@ impl<'a> Loader<'a> {
             materials,
             cameras,
             lights,
+            skins,
             animations,
             warnings: std::mem::take(&mut self.warnings),
-        })
-    }
-
-    fn materials(&mut self) -> Result<Vec<Material>, Problem> {
-        let mut out: Vec<Material> = Vec::new();
-        for m in self.doc.materials() {
-            let index = m.index().unwrap_or(out.len());
-            let mut name = name_or(m.name(), "material", index);
-            if out.iter().any(|o| o.name == name) {
-                name = format!("{name}_{index}");
-            }
-            let pbr = m.pbr_metallic_roughness();
-            let base_color = Vec4::from_array(pbr.base_color_factor());
-            if !base_color.is_finite() {
-                return Err((
-                    format!("material {index} '{name}'"),
-                    "baseColorFactor is not finite".into(),
-                ));
-            }
-            let base_color_texture = match pbr.base_color_texture() {
-                Some(info) => Some(self.texture(info, &name)?),
-                None => None,
-            };
-            out.push(Material {
-                name,
-                base_color,
-                base_color_texture,
-                unlit: m.unlit(),
-            });
-        }
-        Ok(out)
-    }
-
-    fn texture(
-        &mut self,
-        info: gltf::texture::Info<'_>,
-        material: &str,
-    ) -> Result<TextureRef, Problem> {
-        let texture = info.texture();
-        let here = || {
-            format!(
-                "material '{material}' base colour texture {}",
-                texture.index()
-            )
-        };
-        let image = match texture.source().source() {
-            gltf::image::Source::Uri { uri, mime_type } => {
-                match container::resolve_uri(uri, self.base).map_err(|r| (here(), r))? {
-                    Resource::Data(bytes, mime) => ImageSource::Embedded {
-                        bytes: Arc::from(bytes),
-                        mime_type: mime.or(mime_type.map(str::to_string)),
-                    },
-                    Resource::File(file) => {
-                        crate::io::policy::current()
-                            .check(&file)
-                            .map_err(|e| (here(), e.to_string()))?;
-                        ImageSource::File(file)
-                    }
-                }
-            }
-            gltf::image::Source::View { view, mime_type } => {
-                let data = &self.buffers[view.buffer().index()];
-                // check_accessors verified every view lies inside its buffer.
-                let bytes = &data[view.offset()..view.offset() + view.length()];
-                ImageSource::Embedded {
-                    bytes: Arc::from(bytes),
-                    mime_type: Some(mime_type.to_string()),
-                }
-            }
-        };
-        if info.texture_transform().is_some() {
-            self.warnings.push(format!(
-                "material '{material}': KHR_texture_transform is ignored"
-            ));
-        }
-        let wrap = |w: gltf::texture::WrappingMode| match w {
-            gltf::texture::WrappingMode::Repeat => Wrap::Repeat,
-            gltf::texture::WrappingMode::ClampToEdge => Wrap::ClampToEdge,
-            gltf::texture::WrappingMode::MirroredRepeat => Wrap::MirroredRepeat,
-        };
-        let sampler = texture.sampler();
-        Ok(TextureRef {
-            image,
-            wrap_s: wrap(sampler.wrap_s()),
-            wrap_t: wrap(sampler.wrap_t()),
-            tex_coord: info.tex_coord(),
         })
     }
 
@@ -562,14 +491,14 @@ impl<'a> Loader<'a> {
             self.missing_uv0 += 1;
         }
         let uses_uv1 = material
-            .and_then(|m| materials[m as usize].base_color_texture.as_ref())
-            .is_some_and(|t| t.tex_coord == 1);
+            .is_some_and(|m| materials[m as usize].textures().any(|t| t.tex_coord == 1));
         if uses_uv1 && uv1.is_none() {
             self.warnings.push(format!(
                 "{here}: material reads TEXCOORD_1 but the primitive has none; uv1 is (0, 0)"
             ));
         }
-        Ok(Some(Primitive {
+        let skin = self.skin_weights(prim, n, here)?;
+        let mut out = Primitive {
             positions,
             normals,
             uv0,
@@ -578,7 +507,14 @@ impl<'a> Loader<'a> {
             triangles,
             morph_targets,
             material,
-        }))
+            tangents: None,
+            skin,
+        };
+        let normal_map = material.and_then(|m| materials[m as usize].normal_texture.as_ref());
+        if let Some(t) = normal_map {
+            out.tangents = self.tangents(prim, &out, t.tex_coord, here)?;
+        }
+        Ok(Some(out))
     }
 
     fn node(&mut self, node: gltf::Node<'_>, meshes: &[Mesh]) -> Result<Node, Problem> {
@@ -618,12 +554,6 @@ impl<'a> Loader<'a> {
                 }
             }
         };
-        if node.skin().is_some() {
-            self.warnings.push(format!(
-                "{}: skinning is not supported; the mesh renders in its bind pose",
-                here()
-            ));
-        }
         let mesh = node.mesh().map(|m| m.index() as u32);
         let weights = node.weights().map(<[f32]>::to_vec);
         if let (Some(w), Some(m)) = (&weights, mesh) {
@@ -648,6 +578,7 @@ impl<'a> Loader<'a> {
             camera: node.camera().map(|c| c.index() as u32),
             light: node.light().map(|l| l.index() as u32),
             weights,
+            skin: node.skin().map(|s| s.index() as u32),
         })
     }
 
