@@ -15,6 +15,11 @@ const BIN: &str = env!("CARGO_BIN_EXE_shadetree");
 /// A quad over [-1, 1]^2 at height `z`, facing +Z, with glTF uv u = (x + 1) / 2,
 /// v = (1 - y) / 2 (image top at +Y) and normals +Z. Returns the mesh JSON's primitive.
 fn quad(b: &mut Builder, z: f32, material: usize) -> String {
+    quad_with(b, z, material, None)
+}
+
+/// [`quad`] with a TANGENT attribute (the same tangent at every vertex).
+fn quad_with(b: &mut Builder, z: f32, material: usize, tangent: Option<[f32; 4]>) -> String {
     let pos = b.floats(
         &[-1.0, -1.0, z, 1.0, -1.0, z, 1.0, 1.0, z, -1.0, 1.0, z],
         "VEC3",
@@ -22,8 +27,12 @@ fn quad(b: &mut Builder, z: f32, material: usize) -> String {
     let nrm = b.floats(&[0.0, 0.0, 1.0].repeat(4), "VEC3");
     let uv = b.floats(&[0.0, 1.0, 1.0, 1.0, 1.0, 0.0, 0.0, 0.0], "VEC2");
     let idx = b.u16s(&[0, 1, 2, 0, 2, 3], "SCALAR");
+    let tan = match tangent {
+        Some(t) => format!(r#","TANGENT":{}"#, b.floats(&t.repeat(4), "VEC4")),
+        None => String::new(),
+    };
     format!(
-        r#"{{"attributes":{{"POSITION":{pos},"NORMAL":{nrm},"TEXCOORD_0":{uv}}},"indices":{idx},"material":{material}}}"#
+        r#"{{"attributes":{{"POSITION":{pos},"NORMAL":{nrm},"TEXCOORD_0":{uv}{tan}}},"indices":{idx},"material":{material}}}"#
     )
 }
 
@@ -36,13 +45,25 @@ const CAMERA_AND_LIGHT: &str = r#"
 
 /// A plane with `material` (JSON) and one texture (the PNG `image`), camera and light.
 fn textured_plane(dir: &Path, name: &str, material: &str, image: &[u8]) -> PathBuf {
+    plane_scene(dir, name, material, image, None, "[0,0,0,1]")
+}
+
+/// [`textured_plane`] with an optional TANGENT and the light node's rotation quaternion.
+fn plane_scene(
+    dir: &Path,
+    name: &str,
+    material: &str,
+    image: &[u8],
+    tangent: Option<[f32; 4]>,
+    light_rotation: &str,
+) -> PathBuf {
     let mut b = Builder::default();
-    let prim = quad(&mut b, 0.0, 0);
+    let prim = quad_with(&mut b, 0.0, 0, tangent);
     let view = b.image_view(image);
     let body = format!(
         r#""scene":0,"scenes":[{{"nodes":[0,1,2]}}],
         "nodes":[{{"mesh":0}},{{"camera":0,"translation":[0,0,1]}},
-                 {{"extensions":{{"KHR_lights_punctual":{{"light":0}}}}}}],
+                 {{"rotation":{light_rotation},"extensions":{{"KHR_lights_punctual":{{"light":0}}}}}}],
         "meshes":[{{"primitives":[{prim}]}}],
         "materials":[{material}],
         "textures":[{{"source":0,"sampler":0}}],
@@ -134,38 +155,67 @@ fn the_normal_scale_and_the_files_tangents_are_used() {
     let scene = textured_plane(dir.path(), "nm0", material, &normal_map());
     let lum = render(dir.path(), &scene, MAPPED, "lum.Y");
     assert!((at(&lum, 1, 3) - 1.0).abs() < 1e-5);
+
+    // A light turned 45° about +Y shines along -(1, 0, 1)/sqrt 2, so L = (1, 0, 1)/sqrt 2
+    // tells tangent directions apart. e = 1/255, the map's left half is t = (1, e, 1).
+    let light = "[0,0.38268343,0,0.9238795]";
+    let e = 1.0f32 / 255.0;
+    let s2 = std::f32::consts::SQRT_2;
+    let material = r#"{"normalTexture":{"index":0}}"#;
+    // Generated (MikkTSpace) T = +X: n = (1, e, 1)/|.|, N·L = 2 / (sqrt 2 |n|).
+    let generated = plane_scene(dir.path(), "gen", material, &normal_map(), None, light);
+    let lum = render(dir.path(), &generated, MAPPED, "lum.Y");
+    let want = 2.0 / (s2 * (2.0 + e * e).sqrt());
+    assert!((at(&lum, 1, 3) - want).abs() < 1e-4, "{} != {want}", at(&lum, 1, 3));
+    // The file's TANGENT (0, 1, 0, 1): T = +Y, B = N x T = -X, n = (-e, 1, 1)/|.|,
+    // N·L = (1 - e) / (sqrt 2 |n|).
+    let given = plane_scene(
+        dir.path(),
+        "given",
+        material,
+        &normal_map(),
+        Some([0.0, 1.0, 0.0, 1.0]),
+        light,
+    );
+    let lum = render(dir.path(), &given, MAPPED, "lum.Y");
+    let want = (1.0 - e) / (s2 * (2.0 + e * e).sqrt());
+    assert!((at(&lum, 1, 3) - want).abs() < 1e-4, "{} != {want}", at(&lum, 1, 3));
 }
 
 #[test]
 fn texture_transform_reads_the_known_texel() {
-    // A 2x2 base colour texture (glTF rows top to bottom): red green / blue white, clamped.
-    // Scale (0.5, 0.5) then offset (0.5, 0.5) maps the whole plane into the bottom-right
-    // texel's quarter of the image: every pixel is white. Without the extension the top-left
-    // pixels would be red.
+    // A 4x4 base colour texture in quadrants (glTF rows top to bottom): red green / blue
+    // white, clamped. The plane's glTF uv spans [0, 1]^2. Scale 0.25, rotate 90°, offset
+    // (0.95, 0.7): uv' = (0.95 - 0.25 v, 0.7 + 0.25 u), inside [0.7, 0.95]^2 — the white
+    // quadrant, past the texel centres at 0.625 where bilinear blending with the other
+    // quadrants stops — for every point of the plane. With the rotation the other way,
+    // v' = 0.7 - 0.25 u would reach the green quadrant on the right of the picture.
     let dir = tempfile::tempdir().unwrap();
     let colours = [[255, 0, 0, 255], [0, 255, 0, 255], [0, 0, 255, 255], [255; 4]];
-    let image = png(2, 2, |x, y| colours[(y * 2 + x) as usize]);
+    let image = png(4, 4, |x, y| colours[((y / 2) * 2 + x / 2) as usize]);
     let material = r#"{"pbrMetallicRoughness":{"baseColorTexture":{"index":0,
-        "extensions":{"KHR_texture_transform":{"offset":[0.5,0.5],"scale":[0.5,0.5]}}}}}"#;
+        "extensions":{"KHR_texture_transform":{"offset":[0.95,0.7],"rotation":1.5707964,
+        "scale":[0.25,0.25]}}}}}"#;
     let scene = textured_plane(dir.path(), "tt", material, &image);
-    let graph = "shader look() {\n out color Ci = baseColor()\n out float red = split(baseColor()).r\n out float green = split(baseColor()).g\n}";
+    let graph = "shader look() {\n out color Ci = baseColor()\n out float red = split(baseColor()).r\n out float green = split(baseColor()).g\n out float blue = split(baseColor()).b\n}";
     let red = render(dir.path(), &scene, graph, "red.Y");
-    let green = render(dir.path(), &scene, graph, "green.Y");
-    // The transformed uv spans [0.5, 1] x [0.5, 1] in glTF uv: bilinear between texel
-    // centres (0.75, 0.75) and the clamped edge stays on white for every sample.
+    let blue = render(dir.path(), &scene, graph, "blue.Y");
     for (x, y) in [(1, 1), (6, 1), (1, 6), (6, 6)] {
         assert!((at(&red, x, y) - 1.0).abs() < 1e-5, "red at {x},{y}: {}", at(&red, x, y));
-        assert!((at(&green, x, y) - 1.0).abs() < 1e-5, "green at {x},{y}");
+        assert!((at(&blue, x, y) - 1.0).abs() < 1e-5, "blue at {x},{y}: {}", at(&blue, x, y));
     }
-    // Without the transform the top-left is red (green 0).
+    // Without the transform each corner of the picture shows its own quadrant: the top
+    // left (u, v < 0.375 for the whole pixel filter) is pure red.
     let plain = textured_plane(
         dir.path(),
         "plain",
         r#"{"pbrMetallicRoughness":{"baseColorTexture":{"index":0}}}"#,
         &image,
     );
+    let red = render(dir.path(), &plain, graph, "red.Y");
     let green = render(dir.path(), &plain, graph, "green.Y");
-    assert!(at(&green, 1, 1).abs() < 1e-5, "{}", at(&green, 1, 1));
+    assert!((at(&red, 1, 1) - 1.0).abs() < 1e-5 && at(&green, 1, 1).abs() < 1e-5);
+    assert!(at(&red, 6, 1).abs() < 1e-5 && (at(&green, 6, 1) - 1.0).abs() < 1e-5);
 }
 
 #[test]

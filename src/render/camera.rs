@@ -153,3 +153,58 @@ impl RasterCamera {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn camera(projection: Projection) -> Camera {
+        Camera {
+            name: "c".into(),
+            node: String::new(),
+            world_from_camera: Mat4::IDENTITY,
+            projection,
+        }
+    }
+
+    fn perspective(aspect: Option<f32>) -> Camera {
+        camera(Projection::Perspective {
+            yfov: std::f32::consts::FRAC_PI_2,
+            aspect,
+            znear: 0.5,
+            zfar: None,
+        })
+    }
+
+    #[test]
+    fn the_files_frame_fits_inside_the_image() {
+        // yfov 90°: tan(45°) = 1. No file aspect: height spans yfov, width follows the image.
+        assert_eq!(RasterCamera::new(&perspective(None), 200, 100).half, (2.0, 1.0));
+        // File aspect 2 on a square image: the file's width (2) fits, the height grows to 2.
+        assert_eq!(RasterCamera::new(&perspective(Some(2.0)), 100, 100).half, (2.0, 2.0));
+        // File aspect 2 on a 4:1 image: the height spans yfov, more is seen at the sides.
+        assert_eq!(RasterCamera::new(&perspective(Some(2.0)), 400, 100).half, (4.0, 1.0));
+        // The file's own aspect: exactly the file's frame.
+        assert_eq!(RasterCamera::new(&perspective(Some(2.0)), 200, 100).half, (2.0, 1.0));
+        // Orthographic xmag 3, ymag 1 on a square image: 3 x 3.
+        let ortho = camera(Projection::Orthographic {
+            xmag: 3.0,
+            ymag: 1.0,
+            znear: 0.0,
+            zfar: 10.0,
+        });
+        assert_eq!(RasterCamera::new(&ortho, 64, 64).half, (3.0, 3.0));
+    }
+
+    #[test]
+    fn camera_rays_start_at_the_near_plane_along_the_view_axis() {
+        let c = RasterCamera::new(&perspective(None), 100, 100);
+        assert_eq!(c.clip, (0.5, f32::INFINITY));
+        // Straight ahead the ray parameter is the distance; at 60° off axis it is 0.5 / cos.
+        let ahead = c.clipped(Vec3::ZERO, Vec3::NEG_Z);
+        assert_eq!((ahead.tmin, ahead.tmax), (0.5, f32::INFINITY));
+        let (s, co) = 60f32.to_radians().sin_cos();
+        let side = c.clipped(Vec3::ZERO, Vec3::new(s, 0.0, -co));
+        assert!((side.tmin - 1.0).abs() < 1e-5, "{}", side.tmin);
+    }
+}
