@@ -4,7 +4,7 @@
 
 use glam::Vec3;
 
-use crate::eval::Service;
+use crate::eval::{Service, ServiceSet};
 use crate::scene::{Camera, Frame, Material};
 use crate::texture::TextureCache;
 use crate::trace::Accel;
@@ -62,7 +62,11 @@ impl<'a> Renderer<'a> {
             return Err(RenderError::Settings("--threads must be at least 1".into()));
         }
         let mut warnings = Vec::new();
-        let textures = MaterialTextures::load(materials, cache, &mut warnings);
+        let services = shading
+            .programs()
+            .iter()
+            .fold(ServiceSet::default(), |s, p| s.union(p.services));
+        let textures = MaterialTextures::load(materials, services, cache, &mut warnings);
         let accel = Accel::build(&frame.positions, &frame.triangles);
         let object_program: Vec<usize> = frame
             .objects

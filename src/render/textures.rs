@@ -7,6 +7,7 @@ use std::sync::Arc;
 
 use glam::{Mat3, Vec2, Vec3, Vec4};
 
+use crate::eval::{Service, ServiceSet};
 use crate::scene::{ImageSource, Material, TextureRef, Wrap as SceneWrap};
 use crate::texture::{srgb_to_linear, ColorSpace, Filter, Texture, TextureCache, Wrap};
 
@@ -61,6 +62,21 @@ impl Slot {
             Slot::Occlusion => m.occlusion_texture.as_ref(),
             Slot::Emissive => m.emissive_texture.as_ref(),
             Slot::MetallicRoughness => m.metallic_roughness_texture.as_ref(),
+        }
+    }
+
+    /// Whether a render whose graphs use `services` reads this slot: base colour always (it
+    /// is the hit's `baseColor`), the others only for the nodes that read them, so a look
+    /// that ignores them never decodes their images.
+    fn wanted(self, services: ServiceSet) -> bool {
+        match self {
+            Slot::BaseColor => true,
+            Slot::Normal => services.contains(Service::NormalMap),
+            Slot::Occlusion => services.contains(Service::Occlusion),
+            Slot::Emissive => services.contains(Service::Emissive),
+            Slot::MetallicRoughness => {
+                services.contains(Service::Metallic) || services.contains(Service::Roughness)
+            }
         }
     }
 
@@ -150,10 +166,12 @@ fn bind(t: &TextureRef, slot: Slot, cache: &TextureCache) -> Result<Bound, Strin
 }
 
 impl MaterialTextures {
-    /// Loads the textures of `materials`. A texture that cannot be read leaves its slot
-    /// untextured and adds a line to `warnings` (the model still renders).
+    /// Loads the textures of `materials` that graphs using `services` read. A texture that
+    /// cannot be read leaves its slot untextured and adds a line to `warnings` (the model
+    /// still renders).
     pub fn load(
         materials: &[Material],
+        services: ServiceSet,
         cache: &TextureCache,
         warnings: &mut Vec<String>,
     ) -> MaterialTextures {
@@ -161,7 +179,7 @@ impl MaterialTextures {
             .iter()
             .map(|m| {
                 Slot::ALL.map(|slot| {
-                    let t = slot.of(m)?;
+                    let t = slot.of(m).filter(|_| slot.wanted(services))?;
                     bind(t, slot, cache)
                         .map_err(|e| {
                             warnings.push(format!(
@@ -316,7 +334,7 @@ mod tests {
         let mut moved = Material::new("moved", Vec4::ONE);
         moved.base_color_texture = Some(embedded(bytes, Some(offset)));
         let mut warnings = Vec::new();
-        let t = MaterialTextures::load(&[plain, moved], &TextureCache::new(), &mut warnings);
+        let t = MaterialTextures::load(&[plain, moved], all(), &TextureCache::new(), &mut warnings);
         assert!(warnings.is_empty(), "{warnings:?}");
         let uvs = Uvs {
             uv0: Vec2::new(0.25, 0.75),
@@ -324,6 +342,12 @@ mod tests {
         };
         assert_eq!(t.base_color(Some(0), &uvs), Vec4::new(1.0, 0.0, 0.0, 1.0));
         assert_eq!(t.base_color(Some(1), &uvs), Vec4::ONE);
+    }
+
+    fn all() -> ServiceSet {
+        let mut s = ServiceSet::default();
+        Service::ALL.into_iter().for_each(|x| s.insert(x));
+        s
     }
 
     #[test]
@@ -338,7 +362,7 @@ mod tests {
         m.occlusion_strength = 0.5;
         m.metallic_roughness_texture = Some(embedded(png(1, 1, |_, _| [0, 102, 204, 255]), None));
         m.roughness = 0.5;
-        let t = MaterialTextures::load(&[m], &TextureCache::new(), &mut Vec::new());
+        let t = MaterialTextures::load(&[m.clone()], all(), &TextureCache::new(), &mut Vec::new());
         let uvs = Uvs::default();
         let n = t.normal(Some(0), &uvs).unwrap();
         assert!((n - Vec3::new(0.5, 0.5 / 255.0, 1.0)).length() < 1e-6, "{n}");
@@ -347,5 +371,11 @@ mod tests {
         assert!((metal - 0.8).abs() < 1e-6 && (rough - 0.2).abs() < 1e-6);
         assert_eq!(t.occlusion(None, &uvs), 1.0);
         assert_eq!(t.emissive(Some(0), &uvs), Vec3::ZERO);
+        // Graphs that read none of these slots leave their images undecoded: the factors
+        // alone answer.
+        let t = MaterialTextures::load(&[m], ServiceSet::default(), &TextureCache::new(), &mut Vec::new());
+        assert!(t.normal(Some(0), &uvs).is_none() && !t.has_normal_map(Some(0)));
+        assert_eq!(t.occlusion(Some(0), &uvs), 1.0);
+        assert_eq!(t.metallic_roughness(Some(0), &uvs), (1.0, 0.5));
     }
 }
