@@ -176,9 +176,7 @@ impl Frame {
                         .map(|&n| (normal_matrix * n).normalize_or(Vec3::Z)),
                 );
                 prim.tangents.as_ref().map(|ts| {
-                    ts.iter()
-                        .map(|t| (linear * t.truncate()).normalize_or(Vec3::X).extend(t.w))
-                        .collect()
+                    ts.iter().map(|&t| skin::transform_tangent(linear, t)).collect()
                 })
             }
         };

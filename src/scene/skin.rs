@@ -126,12 +126,19 @@ pub(crate) fn apply(
         };
         n_out.push((normal_matrix * n).normalize_or(n));
         if let (Some(out), Some(ts)) = (t_out.as_mut(), tangents) {
-            let t = ts[v];
-            let d = (linear * t.truncate()).normalize_or(t.truncate());
-            out.push(d.extend(t.w));
+            out.push(transform_tangent(linear, ts[v]));
         }
     }
     (p_out, n_out, t_out)
+}
+
+/// A tangent (xyz along +u, w the bitangent sign) under the linear map `m`. A mirroring map
+/// flips the sign: `B = w (N x T)` must still be `m` applied to the old bitangent, and the
+/// cross product of the mapped normal and tangent turns the other way under a mirror.
+pub(crate) fn transform_tangent(m: Mat3, t: Vec4) -> Vec4 {
+    let d = (m * t.truncate()).normalize_or(t.truncate());
+    let w = if m.determinant() < 0.0 { -t.w } else { t.w };
+    d.extend(w)
 }
 
 #[cfg(test)]
@@ -170,6 +177,21 @@ mod tests {
         let (p, n, _) = apply(&w, &mats, &[Vec3::new(0.0, 1.0, 0.0)], &[Vec3::Y], None);
         assert_eq!(p[0], Vec3::new(1.0, 1.0, 0.0));
         assert_eq!(n[0], Vec3::Y);
+    }
+
+    #[test]
+    fn a_mirror_flips_the_bitangent_sign() {
+        // N = Z, T = X, w = 1: B = Y. Mirrored in x: T' = -X, N' = Z, and B' must stay +Y =
+        // w' (Z x -X) = -w' Y, so w' = -1.
+        let mirror = Mat3::from_diagonal(Vec3::new(-1.0, 1.0, 1.0));
+        let t = transform_tangent(mirror, Vec4::new(1.0, 0.0, 0.0, 1.0));
+        assert_eq!(t, Vec4::new(-1.0, 0.0, 0.0, -1.0));
+        let n = Vec3::Z;
+        assert_eq!(n.cross(t.truncate()) * t.w, mirror * Vec3::Y);
+        // A rotation keeps the sign.
+        let r = Mat3::from_rotation_z(std::f32::consts::FRAC_PI_2);
+        let t = transform_tangent(r, Vec4::new(1.0, 0.0, 0.0, -1.0));
+        assert!((t - Vec4::new(0.0, 1.0, 0.0, -1.0)).length() < 1e-6);
     }
 
     #[test]
