@@ -22,6 +22,7 @@
 //! | skin: vertices whose weights are all zero | kept at their bind position, warning |
 //! | skinned node whose mesh has no JOINTS_0/WEIGHTS_0 | rendered unskinned, warning |
 //! | texture reading TEXCOORD_2 or above | set 0 used, warning |
+//! | KHR_texture_transform malformed or not finite, material factor not finite | error |
 //! | normal texture on a primitive without the uv set it reads | normal map ignored, warning |
 //! | perspective camera: yfov not in (0, pi), znear <= 0 or inf, zfar <= znear, aspect <= 0 | error |
 //! | orthographic camera: xmag or ymag 0 or inf, znear < 0, zfar <= znear | error |
