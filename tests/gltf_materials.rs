@@ -84,7 +84,9 @@ fn render(dir: &Path, scene: &Path, graph: &str, channel: &str) -> Vec<f32> {
         .arg(scene)
         .arg("--graph")
         .arg(&g)
-        .args(["--width", "8", "--height", "8", "--spp", "4", "--quiet", "--exr"])
+        .args([
+            "--width", "8", "--height", "8", "--spp", "4", "--quiet", "--exr",
+        ])
         .arg(&exr)
         .output()
         .unwrap();
@@ -120,7 +122,13 @@ const PLAIN: &str = "shader look() {
 /// A 4x1 normal texture: the left half tilted towards +u, (255, 128, 255) -> t = (1, 1/255,
 /// 1), the right half flat, (128, 128, 255) -> t = (1/255, 1/255, 1).
 fn normal_map() -> Vec<u8> {
-    png(4, 1, |x, _| if x < 2 { [255, 128, 255, 255] } else { [128, 128, 255, 255] })
+    png(4, 1, |x, _| {
+        if x < 2 {
+            [255, 128, 255, 255]
+        } else {
+            [128, 128, 255, 255]
+        }
+    })
 }
 
 #[test]
@@ -166,7 +174,11 @@ fn the_normal_scale_and_the_files_tangents_are_used() {
     let generated = plane_scene(dir.path(), "gen", material, &normal_map(), None, light);
     let lum = render(dir.path(), &generated, MAPPED, "lum.Y");
     let want = 2.0 / (s2 * (2.0 + e * e).sqrt());
-    assert!((at(&lum, 1, 3) - want).abs() < 1e-4, "{} != {want}", at(&lum, 1, 3));
+    assert!(
+        (at(&lum, 1, 3) - want).abs() < 1e-4,
+        "{} != {want}",
+        at(&lum, 1, 3)
+    );
     // The file's TANGENT (0, 1, 0, 1): T = +Y, B = N x T = -X, n = (-e, 1, 1)/|.|,
     // N·L = (1 - e) / (sqrt 2 |n|).
     let given = plane_scene(
@@ -179,7 +191,11 @@ fn the_normal_scale_and_the_files_tangents_are_used() {
     );
     let lum = render(dir.path(), &given, MAPPED, "lum.Y");
     let want = (1.0 - e) / (s2 * (2.0 + e * e).sqrt());
-    assert!((at(&lum, 1, 3) - want).abs() < 1e-4, "{} != {want}", at(&lum, 1, 3));
+    assert!(
+        (at(&lum, 1, 3) - want).abs() < 1e-4,
+        "{} != {want}",
+        at(&lum, 1, 3)
+    );
 }
 
 #[test]
@@ -191,7 +207,12 @@ fn texture_transform_reads_the_known_texel() {
     // quadrants stops — for every point of the plane. With the rotation the other way,
     // v' = 0.7 - 0.25 u would reach the green quadrant on the right of the picture.
     let dir = tempfile::tempdir().unwrap();
-    let colours = [[255, 0, 0, 255], [0, 255, 0, 255], [0, 0, 255, 255], [255; 4]];
+    let colours = [
+        [255, 0, 0, 255],
+        [0, 255, 0, 255],
+        [0, 0, 255, 255],
+        [255; 4],
+    ];
     let image = png(4, 4, |x, y| colours[((y / 2) * 2 + x / 2) as usize]);
     let material = r#"{"pbrMetallicRoughness":{"baseColorTexture":{"index":0,
         "extensions":{"KHR_texture_transform":{"offset":[0.95,0.7],"rotation":1.5707964,
@@ -201,8 +222,16 @@ fn texture_transform_reads_the_known_texel() {
     let red = render(dir.path(), &scene, graph, "red.Y");
     let blue = render(dir.path(), &scene, graph, "blue.Y");
     for (x, y) in [(1, 1), (6, 1), (1, 6), (6, 6)] {
-        assert!((at(&red, x, y) - 1.0).abs() < 1e-5, "red at {x},{y}: {}", at(&red, x, y));
-        assert!((at(&blue, x, y) - 1.0).abs() < 1e-5, "blue at {x},{y}: {}", at(&blue, x, y));
+        assert!(
+            (at(&red, x, y) - 1.0).abs() < 1e-5,
+            "red at {x},{y}: {}",
+            at(&red, x, y)
+        );
+        assert!(
+            (at(&blue, x, y) - 1.0).abs() < 1e-5,
+            "blue at {x},{y}: {}",
+            at(&blue, x, y)
+        );
     }
     // Without the transform each corner of the picture shows its own quadrant: the top
     // left (u, v < 0.375 for the whole pixel filter) is pure red.
@@ -244,7 +273,11 @@ fn occlusion_emissive_and_metallic_roughness_reach_the_graph() {
         ("glow.Y", 2.0 * srgb(0.2)),
     ] {
         let v = render(dir.path(), &scene, graph, channel);
-        assert!((at(&v, 4, 4) - want).abs() < 1e-5, "{channel}: {} != {want}", at(&v, 4, 4));
+        assert!(
+            (at(&v, 4, 4) - want).abs() < 1e-5,
+            "{channel}: {} != {want}",
+            at(&v, 4, 4)
+        );
     }
 }
 
@@ -275,9 +308,7 @@ const BASE: &str = "shader look() {
 fn geometry_nearer_than_znear_is_not_drawn() {
     let dir = tempfile::tempdir().unwrap();
     let cam = |near: f32, far: &str| {
-        format!(
-            r#"{{"type":"perspective","perspective":{{"yfov":0.5,"znear":{near}{far}}}}}"#
-        )
+        format!(r#"{{"type":"perspective","perspective":{{"yfov":0.5,"znear":{near}{far}}}}}"#)
     };
     // znear 0.5: the red quad at distance 1 is in front.
     let scene = two_planes(dir.path(), &cam(0.5, ""));

@@ -25,19 +25,29 @@ fn two_bone(dir: &Path, morph: bool) -> PathBuf {
     let pos = b.floats(&positions, "VEC3");
     let normals = b.floats(&[1.0, 0.0, 0.0].repeat(6), "VEC3");
     let indices = b.u16s(&[0, 1, 3, 0, 3, 2, 2, 3, 5, 2, 5, 4], "SCALAR");
-    let joints0 = b.u16s(&[0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0], "VEC4");
-    let weights0 = b.floats(
+    let joints0 = b.u16s(
         &[
-            1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.25, 0.0, 0.0, 0.0, 0.25, 0.0, 0.0, 0.0,
-            1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0,
+            0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0,
         ],
         "VEC4",
     );
-    let joints1 = b.u16s(&[0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0], "VEC4");
+    let weights0 = b.floats(
+        &[
+            1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.25, 0.0, 0.0, 0.0, 0.25, 0.0, 0.0, 0.0, 1.0,
+            0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0,
+        ],
+        "VEC4",
+    );
+    let joints1 = b.u16s(
+        &[
+            0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+        ],
+        "VEC4",
+    );
     let weights1 = b.floats(
         &[
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.25, 0.0, 0.0, 0.0, 0.25, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.25, 0.0, 0.0, 0.0, 0.25, 0.0, 0.0, 0.0, 0.0,
+            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
         ],
         "VEC4",
     );
@@ -46,8 +56,12 @@ fn two_bone(dir: &Path, morph: bool) -> PathBuf {
     let target = b.floats(&delta, "VEC3");
     // Inverse bind matrices (column-major): root identity, tip translate(0, -1, 0).
     let mut ibm = Vec::new();
-    ibm.extend_from_slice(&[1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0]);
-    ibm.extend_from_slice(&[1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, -1.0, 0.0, 1.0]);
+    ibm.extend_from_slice(&[
+        1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0,
+    ]);
+    ibm.extend_from_slice(&[
+        1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, -1.0, 0.0, 1.0,
+    ]);
     let ibm = b.floats(&ibm, "MAT4");
     let times = b.floats(&[0.0, 1.0], "SCALAR");
     let h = std::f32::consts::FRAC_1_SQRT_2;
@@ -77,7 +91,10 @@ fn two_bone(dir: &Path, morph: bool) -> PathBuf {
 fn close(actual: &[Vec3], expected: &[[f32; 3]]) {
     assert_eq!(actual.len(), expected.len());
     for (a, e) in actual.iter().zip(expected) {
-        assert!((*a - Vec3::from_array(*e)).length() < 1e-5, "{actual:?} != {expected:?}");
+        assert!(
+            (*a - Vec3::from_array(*e)).length() < 1e-5,
+            "{actual:?} != {expected:?}"
+        );
     }
 }
 
@@ -144,7 +161,10 @@ fn two_bones_place_vertices_where_the_hand_computation_says() {
     // Halfway (t = 0.5) the tip is at 45°: (1,2,0) -> (1,1,0) rotated 45° -> (0, 1.4142, 0)
     // -> (0, 2.4142, 0).
     let half = scene.frame(0.5);
-    close(&half.positions[5..], &[[0.0, 1.0 + std::f32::consts::SQRT_2, 0.0]]);
+    close(
+        &half.positions[5..],
+        &[[0.0, 1.0 + std::f32::consts::SQRT_2, 0.0]],
+    );
 }
 
 #[test]
@@ -159,17 +179,41 @@ fn morph_targets_apply_before_skinning() {
 }
 
 #[test]
+fn a_skeleton_outside_the_scene_is_placed_through_its_own_parents() {
+    // The same file with only the body in the scene: the joints are placed from their own
+    // hierarchy (root at the origin, tip at (0, 1, 0)), so the pose is the same as before.
+    let dir = tempfile::tempdir().unwrap();
+    let path = two_bone(dir.path(), false);
+    let text = std::fs::read_to_string(&path).unwrap();
+    let text = text.replace(r#""nodes":[0,1]}]"#, r#""nodes":[0]}]"#);
+    assert!(text.contains(r#""nodes":[0]}]"#));
+    std::fs::write(&path, text).unwrap();
+    let scene = Scene::load(&path).unwrap();
+    close(&scene.frame(0.0).positions, &REST);
+    close(
+        &scene.frame(1.0).positions[4..],
+        &[[-1.0, 1.0, 0.0], [-1.0, 2.0, 0.0]],
+    );
+}
+
+#[test]
 fn a_joint_index_beyond_the_skin_is_refused() {
     let dir = tempfile::tempdir().unwrap();
     let path = two_bone(dir.path(), false);
     let text = std::fs::read_to_string(&path).unwrap();
     std::fs::write(&path, text.replace(r#""joints":[1,2]"#, r#""joints":[1]"#)).unwrap();
     let e = Scene::load(&path).unwrap_err().to_string();
-    assert!(e.contains("uses joint 1 but skin") && e.contains("has 1 joints"), "{e}");
+    assert!(
+        e.contains("uses joint 1 but skin") && e.contains("has 1 joints"),
+        "{e}"
+    );
 }
 
 fn assets() -> Option<PathBuf> {
-    let p = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/assets/gltf"));
+    let p = PathBuf::from(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../shared/assets/gltf"
+    ));
     if p.is_dir() {
         Some(p)
     } else {
@@ -184,7 +228,10 @@ fn model(name: &str) -> Option<PathBuf> {
     if p.is_file() {
         Some(p)
     } else {
-        let p = assets()?.join(name).join("glTF").join(format!("{name}.gltf"));
+        let p = assets()?
+            .join(name)
+            .join("glTF")
+            .join(format!("{name}.gltf"));
         Some(p)
     }
 }
@@ -199,7 +246,9 @@ fn frames_differ_on_the_body(name: &str) {
         let status = std::process::Command::new(env!("CARGO_BIN_EXE_shadetree"))
             .args(["render"])
             .arg(&path)
-            .args(["--width", "64", "--height", "64", "--spp", "1", "--quiet", "--time", t])
+            .args([
+                "--width", "64", "--height", "64", "--spp", "1", "--quiet", "--time", t,
+            ])
             .arg("-o")
             .arg(&out)
             .status()
@@ -215,7 +264,10 @@ fn frames_differ_on_the_body(name: &str) {
             assert!(pa[3] > 0 || pb[3] > 0, "{name}: a background pixel changed");
         }
     }
-    assert!(differ > 20, "{name}: only {differ} pixels differ between t = 0 and t = 0.6");
+    assert!(
+        differ > 20,
+        "{name}: only {differ} pixels differ between t = 0 and t = 0.6"
+    );
 }
 
 #[test]
@@ -246,6 +298,9 @@ fn rigged_models_deform_in_the_frame() {
             .zip(&b.positions)
             .filter(|(p, q)| (**p - **q).length() > 1e-4)
             .count();
-        assert!(moved > a.positions.len() / 10, "{name}: {moved} vertices moved");
+        assert!(
+            moved > a.positions.len() / 10,
+            "{name}: {moved} vertices moved"
+        );
     }
 }

@@ -179,13 +179,25 @@ mod tests {
     #[test]
     fn the_files_frame_fits_inside_the_image() {
         // yfov 90°: tan(45°) = 1. No file aspect: height spans yfov, width follows the image.
-        assert_eq!(RasterCamera::new(&perspective(None), 200, 100).half, (2.0, 1.0));
+        assert_eq!(
+            RasterCamera::new(&perspective(None), 200, 100).half,
+            (2.0, 1.0)
+        );
         // File aspect 2 on a square image: the file's width (2) fits, the height grows to 2.
-        assert_eq!(RasterCamera::new(&perspective(Some(2.0)), 100, 100).half, (2.0, 2.0));
+        assert_eq!(
+            RasterCamera::new(&perspective(Some(2.0)), 100, 100).half,
+            (2.0, 2.0)
+        );
         // File aspect 2 on a 4:1 image: the height spans yfov, more is seen at the sides.
-        assert_eq!(RasterCamera::new(&perspective(Some(2.0)), 400, 100).half, (4.0, 1.0));
+        assert_eq!(
+            RasterCamera::new(&perspective(Some(2.0)), 400, 100).half,
+            (4.0, 1.0)
+        );
         // The file's own aspect: exactly the file's frame.
-        assert_eq!(RasterCamera::new(&perspective(Some(2.0)), 200, 100).half, (2.0, 1.0));
+        assert_eq!(
+            RasterCamera::new(&perspective(Some(2.0)), 200, 100).half,
+            (2.0, 1.0)
+        );
         // Orthographic xmag 3, ymag 1 on a square image: 3 x 3.
         let ortho = camera(Projection::Orthographic {
             xmag: 3.0,

@@ -493,11 +493,17 @@ impl ShadingContext for TraceContext<'_, '_> {
     }
 
     fn metallic(&self) -> f32 {
-        self.r.textures.metallic_roughness(self.material(), &self.uvs()).0
+        self.r
+            .textures
+            .metallic_roughness(self.material(), &self.uvs())
+            .0
     }
 
     fn roughness(&self) -> f32 {
-        self.r.textures.metallic_roughness(self.material(), &self.uvs()).1
+        self.r
+            .textures
+            .metallic_roughness(self.material(), &self.uvs())
+            .1
     }
 
     fn specular(&self, model: SpecularModel, exponent: f32) -> f32 {

@@ -127,7 +127,11 @@ impl<'a> Renderer<'a> {
             self.settings.seed,
         );
         let (hit, o, d) = outline::probes(ray, radius, spin)
-            .filter_map(|(o, d)| self.accel.closest(&self.camera.clipped(o, d)).map(|h| (h, o, d)))
+            .filter_map(|(o, d)| {
+                self.accel
+                    .closest(&self.camera.clipped(o, d))
+                    .map(|h| (h, o, d))
+            })
             .min_by(|a, b| a.0.t.total_cmp(&b.0.t))?;
         let object = self.frame.triangle_object[hit.triangle as usize];
         let program = self.object_program[object as usize];

@@ -93,7 +93,10 @@ impl Renderer<'_> {
         if self.normal_mapped[object as usize] {
             let tangent = f.tangents[i0] * w + f.tangents[i1] * u + f.tangents[i2] * v;
             let side = if flipped { -1.0 } else { 1.0 };
-            let mapped = self.textures.normal(material, &uvs).map(|t| perturb(side * n, tangent, t));
+            let mapped = self
+                .textures
+                .normal(material, &uvs)
+                .map(|t| perturb(side * n, tangent, t));
             n = mapped.map_or(n, |m| side * m);
         }
         let c = &f.colors;
@@ -154,13 +157,28 @@ mod tests {
         // N = +Z, T = +X, w = 1 -> B = +Y. Map (1, 0, 1) -> (1, 0, 1)/sqrt 2; (0, -1, 1) with
         // w = -1 -> B = -Y -> (0, 1, 1)/sqrt 2; the flat map (0, 0, 1) keeps N.
         let h = std::f32::consts::FRAC_1_SQRT_2;
-        let n = perturb(Vec3::Z, Vec4::new(1.0, 0.0, 0.0, 1.0), Vec3::new(1.0, 0.0, 1.0));
+        let n = perturb(
+            Vec3::Z,
+            Vec4::new(1.0, 0.0, 0.0, 1.0),
+            Vec3::new(1.0, 0.0, 1.0),
+        );
         assert!((n - Vec3::new(h, 0.0, h)).length() < 1e-6);
-        let n = perturb(Vec3::Z, Vec4::new(1.0, 0.0, 0.0, -1.0), Vec3::new(0.0, -1.0, 1.0));
+        let n = perturb(
+            Vec3::Z,
+            Vec4::new(1.0, 0.0, 0.0, -1.0),
+            Vec3::new(0.0, -1.0, 1.0),
+        );
         assert!((n - Vec3::new(0.0, h, h)).length() < 1e-6);
-        assert_eq!(perturb(Vec3::Z, Vec4::new(2.0, 0.0, 0.0, 1.0), Vec3::Z), Vec3::Z);
+        assert_eq!(
+            perturb(Vec3::Z, Vec4::new(2.0, 0.0, 0.0, 1.0), Vec3::Z),
+            Vec3::Z
+        );
         // A tangent not orthogonal to N is made so first.
-        let n = perturb(Vec3::Z, Vec4::new(1.0, 0.0, 5.0, 1.0), Vec3::new(1.0, 0.0, 1.0));
+        let n = perturb(
+            Vec3::Z,
+            Vec4::new(1.0, 0.0, 5.0, 1.0),
+            Vec3::new(1.0, 0.0, 1.0),
+        );
         assert!((n - Vec3::new(h, 0.0, h)).length() < 1e-6);
     }
 }

@@ -140,6 +140,8 @@ pub struct MaterialTextures {
     materials: Vec<Material>,
     /// Per material, per [`Slot`] (in `Slot::ALL` order).
     bound: Vec<[Option<Bound>; 5]>,
+    /// Per material: some bound texture reads the second uv set.
+    uv1: Vec<bool>,
 }
 
 fn wrap(w: SceneWrap) -> Wrap {
@@ -175,7 +177,7 @@ impl MaterialTextures {
         cache: &TextureCache,
         warnings: &mut Vec<String>,
     ) -> MaterialTextures {
-        let bound = materials
+        let bound: Vec<[Option<Bound>; 5]> = materials
             .iter()
             .map(|m| {
                 Slot::ALL.map(|slot| {
@@ -192,9 +194,14 @@ impl MaterialTextures {
                 })
             })
             .collect();
+        let uv1 = bound
+            .iter()
+            .map(|b| b.iter().flatten().any(|t| t.tex_coord == 1))
+            .collect();
         MaterialTextures {
             materials: materials.to_vec(),
             bound,
+            uv1,
         }
     }
 
@@ -211,11 +218,7 @@ impl MaterialTextures {
 
     /// Whether any texture of the material reads the second uv set.
     pub fn reads_uv1(&self, material: Option<u32>) -> bool {
-        material.is_some_and(|m| {
-            self.bound
-                .get(m as usize)
-                .is_some_and(|b| b.iter().flatten().any(|t| t.tex_coord == 1))
-        })
+        material.is_some_and(|m| self.uv1.get(m as usize).copied().unwrap_or(false))
     }
 
     /// Whether the material has a normal texture that loaded.
@@ -322,7 +325,12 @@ mod tests {
         // A 2x2 image, glTF rows top to bottom: red green / blue white. Without a transform,
         // bottom-left uv (0.25, 0.75) is the top-left texel: red. Offset (0.5, 0.5) in glTF
         // uv moves the lookup half an image right and down: the bottom-right texel, white.
-        let colours = [[255, 0, 0, 255], [0, 255, 0, 255], [0, 0, 255, 255], [255; 4]];
+        let colours = [
+            [255, 0, 0, 255],
+            [0, 255, 0, 255],
+            [0, 0, 255, 255],
+            [255; 4],
+        ];
         let bytes = png(2, 2, |x, y| colours[(y * 2 + x) as usize]);
         let offset = UvTransform {
             offset: Vec2::new(0.5, 0.5),
@@ -365,7 +373,10 @@ mod tests {
         let t = MaterialTextures::load(&[m.clone()], all(), &TextureCache::new(), &mut Vec::new());
         let uvs = Uvs::default();
         let n = t.normal(Some(0), &uvs).unwrap();
-        assert!((n - Vec3::new(0.5, 0.5 / 255.0, 1.0)).length() < 1e-6, "{n}");
+        assert!(
+            (n - Vec3::new(0.5, 0.5 / 255.0, 1.0)).length() < 1e-6,
+            "{n}"
+        );
         assert!((t.occlusion(Some(0), &uvs) - 0.6).abs() < 1e-6);
         let (metal, rough) = t.metallic_roughness(Some(0), &uvs);
         assert!((metal - 0.8).abs() < 1e-6 && (rough - 0.2).abs() < 1e-6);
@@ -373,7 +384,12 @@ mod tests {
         assert_eq!(t.emissive(Some(0), &uvs), Vec3::ZERO);
         // Graphs that read none of these slots leave their images undecoded: the factors
         // alone answer.
-        let t = MaterialTextures::load(&[m], ServiceSet::default(), &TextureCache::new(), &mut Vec::new());
+        let t = MaterialTextures::load(
+            &[m],
+            ServiceSet::default(),
+            &TextureCache::new(),
+            &mut Vec::new(),
+        );
         assert!(t.normal(Some(0), &uvs).is_none() && !t.has_normal_map(Some(0)));
         assert_eq!(t.occlusion(Some(0), &uvs), 1.0);
         assert_eq!(t.metallic_roughness(Some(0), &uvs), (1.0, 0.5));

@@ -153,7 +153,10 @@ impl<'a> Renderer<'a> {
                         });
                         (colour, ctx.geom.object_id)
                     };
-                    let result = match self.accel.closest(&self.camera.clipped(ray.origin, ray.dir)) {
+                    let result = match self
+                        .accel
+                        .closest(&self.camera.clipped(ray.origin, ray.dir))
+                    {
                         Some(hit) => Some(self.shade_hit(&ray, &hit, 0, id, machines, None, shade)),
                         None if self.outline_anywhere => {
                             self.background_line(&ray, id, machines, shade)

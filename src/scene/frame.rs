@@ -145,7 +145,9 @@ impl Frame {
         let skinning = prim.skin.as_ref().zip(joints);
         let det = match skinning {
             // Winding follows the first joint (a skeleton mirrors as a whole, if at all).
-            Some((_, mats)) => mats.first().map_or(1.0, |j| Mat3::from_mat4(*j).determinant()),
+            Some((_, mats)) => mats
+                .first()
+                .map_or(1.0, |j| Mat3::from_mat4(*j).determinant()),
             None => linear.determinant(),
         };
         if !det.is_finite() || det.abs() < 1e-20 {
@@ -176,7 +178,9 @@ impl Frame {
                         .map(|&n| (normal_matrix * n).normalize_or(Vec3::Z)),
                 );
                 prim.tangents.as_ref().map(|ts| {
-                    ts.iter().map(|&t| skin::transform_tangent(linear, t)).collect()
+                    ts.iter()
+                        .map(|&t| skin::transform_tangent(linear, t))
+                        .collect()
                 })
             }
         };
@@ -369,17 +373,24 @@ impl Scene {
             }
         }
         let mut world_of = |j: u32| -> Mat4 {
-            if let Some(m) = world[j as usize] {
-                return m;
+            // Walk up to the first placed (or parentless) ancestor, then place the chain
+            // downwards, remembering every node on it: each node is composed once, however
+            // many joints share its ancestors. The loader refuses cycles, so the walk ends.
+            let mut chain = Vec::new();
+            let mut at = Some(j);
+            let mut m = Mat4::IDENTITY;
+            while let Some(n) = at {
+                if let Some(w) = world[n as usize] {
+                    m = w;
+                    break;
+                }
+                chain.push(n);
+                at = parent[n as usize];
             }
-            // The loader refuses cycles, so the walk up ends at a parentless node.
-            let mut m = pose.local[j as usize];
-            let mut at = parent[j as usize];
-            while let Some(p) = at {
-                m = pose.local[p as usize] * m;
-                at = parent[p as usize];
+            for &n in chain.iter().rev() {
+                m *= pose.local[n as usize];
+                world[n as usize] = Some(m);
             }
-            world[j as usize] = Some(m);
             m
         };
         self.skins

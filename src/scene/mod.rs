@@ -21,10 +21,10 @@ mod light;
 mod material;
 mod mesh;
 mod node;
-mod skin;
-mod tangent;
 pub mod procedural;
 pub mod recipe;
+mod skin;
+mod tangent;
 
 pub use animation::{slerp, Animation, Channel, Interpolation, Property, Sampler};
 pub use bounds::Bounds;

@@ -91,7 +91,11 @@ impl SkinWeights {
         for (&j, &w) in self.joints[range.clone()].iter().zip(&self.weights[range]) {
             if w > 0.0 {
                 // max_joint was checked against the skin when the scene was loaded.
-                m += joint_matrices.get(j as usize).copied().unwrap_or(Mat4::IDENTITY) * w;
+                m += joint_matrices
+                    .get(j as usize)
+                    .copied()
+                    .unwrap_or(Mat4::IDENTITY)
+                    * w;
                 any = true;
             }
         }
@@ -173,7 +177,10 @@ mod tests {
         // Half identity, half a translation by (2, 0, 0): the vertex moves by (1, 0, 0).
         let sets = vec![(vec![[0, 1, 0, 0]], vec![[0.5, 0.5, 0.0, 0.0]])];
         let (w, _) = SkinWeights::new(&sets).unwrap();
-        let mats = [Mat4::IDENTITY, Mat4::from_translation(Vec3::new(2.0, 0.0, 0.0))];
+        let mats = [
+            Mat4::IDENTITY,
+            Mat4::from_translation(Vec3::new(2.0, 0.0, 0.0)),
+        ];
         let (p, n, _) = apply(&w, &mats, &[Vec3::new(0.0, 1.0, 0.0)], &[Vec3::Y], None);
         assert_eq!(p[0], Vec3::new(1.0, 1.0, 0.0));
         assert_eq!(n[0], Vec3::Y);

@@ -27,7 +27,14 @@ impl Builder {
         self.views.len() - 1
     }
 
-    fn accessor(&mut self, view: usize, component: u32, count: usize, ty: &str, extra: &str) -> usize {
+    fn accessor(
+        &mut self,
+        view: usize,
+        component: u32,
+        count: usize,
+        ty: &str,
+        extra: &str,
+    ) -> usize {
         self.accessors.push(format!(
             r#"{{"bufferView":{view},"componentType":{component},"count":{count},"type":"{ty}"{extra}}}"#
         ));
@@ -49,10 +56,24 @@ impl Builder {
         let extra = if ty == "VEC3" {
             // POSITION needs min/max; harmless elsewhere.
             let lo: Vec<String> = (0..3)
-                .map(|k| fmt(data.iter().skip(k).step_by(3).copied().fold(f32::INFINITY, f32::min)))
+                .map(|k| {
+                    fmt(data
+                        .iter()
+                        .skip(k)
+                        .step_by(3)
+                        .copied()
+                        .fold(f32::INFINITY, f32::min))
+                })
                 .collect();
             let hi: Vec<String> = (0..3)
-                .map(|k| fmt(data.iter().skip(k).step_by(3).copied().fold(f32::NEG_INFINITY, f32::max)))
+                .map(|k| {
+                    fmt(data
+                        .iter()
+                        .skip(k)
+                        .step_by(3)
+                        .copied()
+                        .fold(f32::NEG_INFINITY, f32::max))
+                })
                 .collect();
             format!(r#","min":[{}],"max":[{}]"#, lo.join(","), hi.join(","))
         } else {

@@ -54,11 +54,8 @@ impl Loader<'_> {
             };
             material.base_color_texture = info(self, pbr.base_color_texture(), "base colour")?;
             material.emissive_texture = info(self, m.emissive_texture(), "emissive")?;
-            material.metallic_roughness_texture = info(
-                self,
-                pbr.metallic_roughness_texture(),
-                "metallic-roughness",
-            )?;
+            material.metallic_roughness_texture =
+                info(self, pbr.metallic_roughness_texture(), "metallic-roughness")?;
             if let Some(n) = m.normal_texture() {
                 let t = raw_transform(n.extension_value("KHR_texture_transform"));
                 let t = t.map_err(|e| (format!("{here} normal texture"), e))?;

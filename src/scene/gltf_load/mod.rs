@@ -491,8 +491,8 @@ impl<'a> Loader<'a> {
         if uv0.is_none() {
             self.missing_uv0 += 1;
         }
-        let uses_uv1 = material
-            .is_some_and(|m| materials[m as usize].textures().any(|t| t.tex_coord == 1));
+        let uses_uv1 =
+            material.is_some_and(|m| materials[m as usize].textures().any(|t| t.tex_coord == 1));
         if uses_uv1 && uv1.is_none() {
             self.warnings.push(format!(
                 "{here}: material reads TEXCOORD_1 but the primitive has none; uv1 is (0, 0)"

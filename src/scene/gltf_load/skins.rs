@@ -31,7 +31,10 @@ impl Loader<'_> {
             return Err((here(), "an inverse bind matrix is not finite".into()));
         }
         if joints.len() > u16::MAX as usize + 1 {
-            return Err((here(), format!("has {} joints (at most 65536)", joints.len())));
+            return Err((
+                here(),
+                format!("has {} joints (at most 65536)", joints.len()),
+            ));
         }
         Ok(Skin {
             name,
@@ -59,7 +62,10 @@ impl Loader<'_> {
                 any = true;
                 if w.max_joint as usize >= skin.joints.len() {
                     return Err((
-                        format!("node {i} '{}' mesh '{}' primitive {p}", node.name, mesh.name),
+                        format!(
+                            "node {i} '{}' mesh '{}' primitive {p}",
+                            node.name, mesh.name
+                        ),
                         format!(
                             "uses joint {} but skin '{}' has {} joints",
                             w.max_joint,

@@ -51,6 +51,11 @@ impl Loader<'_> {
                 &smooth
             }
         };
-        Ok(Some(mikktspace(&out.positions, normals, uv, &out.triangles)))
+        Ok(Some(mikktspace(
+            &out.positions,
+            normals,
+            uv,
+            &out.triangles,
+        )))
     }
 }
