@@ -201,11 +201,13 @@ fn the_normal_scale_and_the_files_tangents_are_used() {
 #[test]
 fn texture_transform_reads_the_known_texel() {
     // A 4x4 base colour texture in quadrants (glTF rows top to bottom): red green / blue
-    // white, clamped. The plane's glTF uv spans [0, 1]^2. Scale 0.25, rotate 90°, offset
-    // (0.95, 0.7): uv' = (0.95 - 0.25 v, 0.7 + 0.25 u), inside [0.7, 0.95]^2 — the white
-    // quadrant, past the texel centres at 0.625 where bilinear blending with the other
-    // quadrants stops — for every point of the plane. With the rotation the other way,
-    // v' = 0.7 - 0.25 u would reach the green quadrant on the right of the picture.
+    // white, clamped. The plane's glTF uv spans [0, 1]^2. Scale 0.25, rotate 90° (+u turns
+    // to -v, +v to +u: counter-clockwise as the image is seen), offset (0.7, 0.95):
+    // uv' = (0.7 + 0.25 v, 0.95 - 0.25 u), inside [0.7, 0.95]^2 — the white quadrant, past
+    // the texel centres at 0.625 where bilinear blending with the other quadrants stops —
+    // for every point of the plane. With the rotation the other way (the sign of the GLSL
+    // listing in the extension's README), uv' = (0.7 - 0.25 v, 0.95 + 0.25 u) would read the
+    // blue quadrant at the bottom of the picture.
     let dir = tempfile::tempdir().unwrap();
     let colours = [
         [255, 0, 0, 255],
@@ -215,7 +217,7 @@ fn texture_transform_reads_the_known_texel() {
     ];
     let image = png(4, 4, |x, y| colours[((y / 2) * 2 + x / 2) as usize]);
     let material = r#"{"pbrMetallicRoughness":{"baseColorTexture":{"index":0,
-        "extensions":{"KHR_texture_transform":{"offset":[0.95,0.7],"rotation":1.5707964,
+        "extensions":{"KHR_texture_transform":{"offset":[0.7,0.95],"rotation":1.5707964,
         "scale":[0.25,0.25]}}}}}"#;
     let scene = textured_plane(dir.path(), "tt", material, &image);
     let graph = "shader look() {\n out color Ci = baseColor()\n out float red = split(baseColor()).r\n out float green = split(baseColor()).g\n out float blue = split(baseColor()).b\n}";

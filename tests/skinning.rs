@@ -197,6 +197,38 @@ fn a_skeleton_outside_the_scene_is_placed_through_its_own_parents() {
 }
 
 #[test]
+fn a_joint_scaled_to_zero_collapses_only_its_own_vertices() {
+    // The root joint scaled to 0 (and the tip made a root of its own, so it keeps its size):
+    // at t = 1 the root-only row collapses to the origin, the half-and-half row is half the
+    // tip's placement, (0,1,0) -> (0,0.5,0) and (1,1,0) -> (0,1,0), and the tip row is placed
+    // as before. The primitive keeps all its triangles.
+    let dir = tempfile::tempdir().unwrap();
+    let path = two_bone(dir.path(), false);
+    let text = std::fs::read_to_string(&path).unwrap();
+    let text = text
+        .replace(r#""nodes":[0,1]}]"#, r#""nodes":[0,1,2]}]"#)
+        .replace(
+            r#"{"name":"root","children":[2]}"#,
+            r#"{"name":"root","scale":[0,0,0]}"#,
+        );
+    assert!(text.contains(r#""scale":[0,0,0]"#) && text.contains(r#""nodes":[0,1,2]}]"#));
+    std::fs::write(&path, text).unwrap();
+    let frame = Scene::load(&path).unwrap().frame(1.0);
+    assert_eq!(frame.triangles.len(), 4);
+    close(
+        &frame.positions,
+        &[
+            [0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0],
+            [0.0, 0.5, 0.0],
+            [0.0, 1.0, 0.0],
+            [-1.0, 1.0, 0.0],
+            [-1.0, 2.0, 0.0],
+        ],
+    );
+}
+
+#[test]
 fn a_joint_index_beyond_the_skin_is_refused() {
     let dir = tempfile::tempdir().unwrap();
     let path = two_bone(dir.path(), false);
@@ -236,7 +268,8 @@ fn model(name: &str) -> Option<PathBuf> {
     }
 }
 
-/// Renders `model` at two times with the default graph and a fixed look-at camera, and checks
+/// Renders `model` at two times with the default graph and camera (as `shadetree render
+/// CesiumMan.glb --time 0` and `--time 0.6`, which wrote identical bytes before skins), and checks
 /// that the pictures differ, and only where the body is (a pixel covered in either frame).
 fn frames_differ_on_the_body(name: &str) {
     let Some(path) = model(name) else { return };

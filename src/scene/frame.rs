@@ -137,17 +137,21 @@ impl Frame {
     }
 
     /// Appends one primitive under `object_to_world`, or placed by `joints` (the skin's joint
-    /// matrices) when the primitive is skinned; skips it when the transform is singular (a zero
-    /// scale makes the object invisible, and its normals undefined).
+    /// matrices) when the primitive is skinned; skips an unskinned one when the transform is
+    /// singular (a zero scale makes the object invisible, and its normals undefined).
     fn push(&mut self, prim: &Primitive, weights: &[f32], object: Object, joints: Option<&[Mat4]>) {
         let m = object.object_to_world;
         let linear = Mat3::from_mat4(m);
         let skinning = prim.skin.as_ref().zip(joints);
         let det = match skinning {
-            // Winding follows the first joint (a skeleton mirrors as a whole, if at all).
+            // Winding follows the first joint that is not collapsed (a skeleton mirrors as a
+            // whole, if at all). A joint scaled to zero hides only the vertices it carries,
+            // as rigs use it to, so it never hides the primitive.
             Some((_, mats)) => mats
-                .first()
-                .map_or(1.0, |j| Mat3::from_mat4(*j).determinant()),
+                .iter()
+                .map(|j| Mat3::from_mat4(*j).determinant())
+                .find(|d| d.is_finite() && d.abs() >= 1e-20)
+                .unwrap_or(1.0),
             None => linear.determinant(),
         };
         if !det.is_finite() || det.abs() < 1e-20 {

@@ -32,9 +32,12 @@ pub enum ImageSource {
     },
 }
 
-/// `KHR_texture_transform`: an affine map of the texture coordinates, stated (as the
-/// extension states it) in glTF's top-left uv: `uv' = T(offset) * R(rotation) * S(scale) * uv`
-/// with `R = [cos -sin; sin cos]` (the extension's GLSL `mat3(cos, sin, 0, -sin, cos, 0, ..)`).
+/// `KHR_texture_transform`: an affine map of the texture coordinates in glTF's top-left uv,
+/// `uv' = T(offset) * R(rotation) * S(scale) * uv`, where `R` turns the uvs counter-clockwise
+/// as the image is seen (v down): `R(1, 0) = (cos, -sin)`, `R = [cos sin; -sin cos]`. That is
+/// the extension's prose and what implementations and its sample model (TextureTransformTest)
+/// agree on; the GLSL listing in the extension's README has the opposite sign (KhronosGroup/glTF
+/// issue 1563).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct UvTransform {
     /// Translation, in texture widths/heights.
@@ -50,7 +53,7 @@ impl UvTransform {
     pub fn matrix_top_left(&self) -> Mat3 {
         let (s, c) = self.rotation.sin_cos();
         let t = Mat3::from_translation(self.offset);
-        let r = Mat3::from_cols(Vec3::new(c, s, 0.0), Vec3::new(-s, c, 0.0), Vec3::Z);
+        let r = Mat3::from_cols(Vec3::new(c, -s, 0.0), Vec3::new(s, c, 0.0), Vec3::Z);
         t * r * Mat3::from_scale(self.scale)
     }
 
@@ -158,16 +161,29 @@ mod tests {
 
     #[test]
     fn transform_is_translate_rotate_scale_in_that_order() {
-        // uv (1, 0): scale (2, 3) -> (2, 0); rotate 90° -> (0, 2); offset (0.5, 0.25)
-        // -> (0.5, 2.25).
+        // uv (1, 0): scale (2, 3) -> (2, 0); rotate 90° counter-clockwise as the image is
+        // seen (v down), so +u turns to -v: (0, -2); offset (0.5, 0.25) -> (0.5, -1.75).
         let t = UvTransform {
             offset: Vec2::new(0.5, 0.25),
             rotation: std::f32::consts::FRAC_PI_2,
             scale: Vec2::new(2.0, 3.0),
         };
-        close(apply(t.matrix_top_left(), Vec2::X), Vec2::new(0.5, 2.25));
-        // (0, 1): scale -> (0, 3); rotate -> (-3, 0); offset -> (-2.5, 0.25).
-        close(apply(t.matrix_top_left(), Vec2::Y), Vec2::new(-2.5, 0.25));
+        close(apply(t.matrix_top_left(), Vec2::X), Vec2::new(0.5, -1.75));
+        // (0, 1): scale -> (0, 3); +v turns to +u: (3, 0); offset -> (3.5, 0.25).
+        close(apply(t.matrix_top_left(), Vec2::Y), Vec2::new(3.5, 0.25));
+    }
+
+    #[test]
+    fn rotation_matches_the_sample_models_direction() {
+        // TextureTransformTest's rotation quad: 22.5° must turn the image clockwise on the
+        // screen, i.e. the uv of a point right of the origin moves up the image (v falls).
+        let t = UvTransform {
+            offset: Vec2::ZERO,
+            rotation: 22.5f32.to_radians(),
+            scale: Vec2::ONE,
+        };
+        let (s, c) = 22.5f32.to_radians().sin_cos();
+        close(apply(t.matrix_top_left(), Vec2::X), Vec2::new(c, -s));
     }
 
     #[test]
