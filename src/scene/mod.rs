@@ -22,6 +22,7 @@ mod material;
 mod mesh;
 mod node;
 pub mod procedural;
+pub mod projector;
 pub mod recipe;
 mod skin;
 mod tangent;
@@ -38,6 +39,7 @@ pub use light::{DEFAULT_FILL_LUX, DEFAULT_KEY_LUX};
 pub use material::{ImageSource, Material, TextureRef, UvTransform, Wrap};
 pub use mesh::{Mesh, MorphTarget, Primitive};
 pub use node::{Node, Transform};
+pub use projector::{Projector, Projectors};
 pub use skin::{Skin, SkinWeights};
 
 use std::path::PathBuf;
