@@ -80,7 +80,7 @@ fn charcoal_contexts() -> Vec<GivenContext> {
 fn charcoal(dir: &Path) -> f64 {
     let textures = dir.join("textures");
     std::fs::create_dir_all(&textures).expect("temp dir");
-    let tones = shadetree::synth::generate_charcoal(9, 512, 7).expect("tones");
+    let tones = shadetree::synth::generate_charcoal(9, 512, 7, None).expect("tones");
     for (k, img) in tones.iter().enumerate() {
         shadetree::synth::save_png(&textures.join(format!("tone_{k}.png")), img).expect("save");
     }
