@@ -306,6 +306,21 @@ impl ShadingContext for Probe {
         };
         100.0 * m + exponent
     }
+    fn normalmap(&self) -> Vec3 {
+        Vec3::new(0.0, 0.6, 0.8)
+    }
+    fn occlusion(&self) -> f32 {
+        0.25
+    }
+    fn emissive(&self) -> Vec3 {
+        Vec3::new(4.0, 5.0, 6.0)
+    }
+    fn metallic(&self) -> f32 {
+        0.5
+    }
+    fn roughness(&self) -> f32 {
+        0.75
+    }
     /// `from.x + 10 from.y + 100 from.z`.
     fn seen(&self, from: Vec3) -> f32 {
         from.x + 10.0 * from.y + 100.0 * from.z
