@@ -652,3 +652,22 @@ fn gif_and_gen_write_only_regular_files_and_decode_inside_the_budget() {
     }
     s.job_holds(&["f.png", "link.png", "link.gif", "bomb.png"]);
 }
+
+// ---- fuzz findings --------------------------------------------------------------------------
+
+/// Found by the json fuzz target: a truncated JSON graph ending in a multi-byte character made
+/// serde's byte column land inside it, and the location code sliced the text there.
+#[test]
+fn a_json_error_inside_a_multibyte_character_is_located_not_a_panic() {
+    let s = sandbox();
+    let bytes = std::fs::read(
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("fuzz/corpus/json/crash-column-inside-a-character.json"),
+    )
+    .unwrap();
+    std::fs::write(s.job.join("g.json"), bytes).unwrap();
+    let (code, err) = s.run(&["eval", "g.json"]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("g.json:1:"), "{err}");
+    s.job_holds(&["g.json"]);
+}

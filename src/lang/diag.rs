@@ -155,7 +155,10 @@ pub fn render(d: &Diagnostic, sources: &Sources) -> String {
         .partition(|l| l.span.file == primary.span.file);
     let spans: Vec<(usize, usize)> = here
         .iter()
-        .map(|l| (l.span.start as usize, l.span.end as usize))
+        .map(|l| {
+            let start = file.boundary(l.span.start as usize);
+            (start, file.boundary(l.span.end as usize).max(start))
+        })
         .collect();
     let (text, mapped) = windowed(&file.text, &spans);
     // Columns miette computes on a cut line are wrong: its location lines then keep the line only.

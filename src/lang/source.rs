@@ -65,9 +65,19 @@ impl SourceFile {
         }
     }
 
+    /// `offset` clamped to the text and moved back to the start of the character it falls in:
+    /// spans computed from other tools' columns (serde's count bytes) may land inside one.
+    pub fn boundary(&self, offset: usize) -> usize {
+        let mut offset = offset.min(self.text.len());
+        while !self.text.is_char_boundary(offset) {
+            offset -= 1;
+        }
+        offset
+    }
+
     /// 1-based line and column (in characters) of a byte offset.
     pub fn line_col(&self, offset: usize) -> (usize, usize) {
-        let offset = offset.min(self.text.len());
+        let offset = self.boundary(offset);
         let line = self.line_starts.partition_point(|&s| s <= offset) - 1;
         let start = self.line_starts[line];
         let col = self.text[start..offset].chars().count() + 1;
@@ -148,5 +158,20 @@ mod tests {
             assert_eq!(f.line_text(2), "bc", "{text:?}");
             assert_eq!(f.line_col(text.len()), (3, 2), "{text:?}");
         }
+    }
+}
+
+#[cfg(test)]
+mod boundary_tests {
+    use super::*;
+
+    #[test]
+    fn an_offset_inside_a_character_moves_to_its_start() {
+        // `é` is bytes 1..3; serde counts columns in bytes, so a span may start at byte 2.
+        let f = SourceFile::new(PathBuf::from("a.json"), "xé\ny".to_string());
+        assert_eq!(f.boundary(2), 1);
+        assert_eq!(f.boundary(99), 5);
+        assert_eq!(f.line_col(2), (1, 2));
+        assert_eq!(f.line_col(4), (2, 1));
     }
 }
