@@ -8,6 +8,7 @@ pub mod budget;
 pub mod cli;
 pub mod eval;
 pub mod graph;
+pub mod import;
 pub mod io;
 pub mod lang;
 pub mod math;

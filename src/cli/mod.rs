@@ -6,6 +6,7 @@ mod check;
 mod eval;
 mod gif;
 mod graph;
+mod import;
 mod input;
 mod limits;
 mod nodes;
@@ -140,6 +141,9 @@ enum Command {
     },
     /// The main colours of a painting, dark to light (k-means in Oklab); optionally a preset
     Palette(palette::PaletteArgs),
+    /// Turn another tool's shading networks into .shade files
+    #[command(subcommand)]
+    Import(import::Import),
     /// Render a graph on a sphere over a ground plane (a material swatch)
     #[command(args_override_self = true)]
     Swatch {
@@ -186,6 +190,7 @@ fn policy_of(command: &Command) -> crate::io::Policy {
             std::iter::once(file).chain(&args.graph).collect(),
             &args.allow_path,
         ),
+        Command::Import(i) => (vec![i.scene()], &[]),
         _ => (Vec::new(), &[]),
     };
     let mut policy = crate::io::Policy::within(std::env::current_dir().ok());
@@ -244,5 +249,6 @@ fn run(command: Command) -> u8 {
             fps,
         } => gif::run(&frames, &output, fps),
         Command::Palette(args) => palette::run(&args),
+        Command::Import(i) => import::run(&i),
     }
 }

@@ -1,0 +1,99 @@
+//! `shadetree import maya SCENE.ma [-o OUT.shade | -o DIR/] [--material NAME]... [--strict]`
+
+use super::input::{fail, report};
+use crate::import::maya::{self, Request, Shader};
+use crate::lang::diag::Severity;
+use std::path::{Path, PathBuf};
+
+#[derive(clap::Subcommand)]
+pub enum Import {
+    /// Maya ASCII (.ma): one shader per material, with its network upstream of the colour
+    Maya {
+        scene: PathBuf,
+        /// A .shade file (every material in it) or a folder ending in `/` (one file per
+        /// material); default: print to stdout
+        #[arg(short = 'o', long = "out")]
+        out: Option<PathBuf>,
+        /// Import only this material (repeatable)
+        #[arg(long = "material", value_name = "NAME")]
+        material: Vec<String>,
+        /// Treat every warning as an error
+        #[arg(long)]
+        strict: bool,
+    },
+}
+
+impl Import {
+    pub fn scene(&self) -> &PathBuf {
+        match self {
+            Import::Maya { scene, .. } => scene,
+        }
+    }
+}
+
+pub fn run(cmd: &Import) -> u8 {
+    let Import::Maya { scene, out, material, strict } = cmd;
+    let to_dir = out.as_ref().is_some_and(|o| o.to_string_lossy().ends_with('/') || o.is_dir());
+    let out_dir = match out {
+        Some(o) if to_dir => o.clone(),
+        Some(o) => crate::io::policy::folder(o),
+        None => PathBuf::from("."),
+    };
+    let req = Request { scene, materials: material, out_dir: &out_dir };
+    let mut result = match maya::import(&req) {
+        Ok(r) => r,
+        Err(message) => return fail(message),
+    };
+    if *strict {
+        for d in &mut result.diagnostics.0 {
+            d.severity = Severity::Error;
+        }
+    }
+    if report(&result.diagnostics, &result.sources) {
+        return 1;
+    }
+    if result.shaders.is_empty() {
+        return fail(format!("`{}` has no material the importer can convert", scene.display()));
+    }
+    let code = match out {
+        None => {
+            let texts: Vec<&str> = result.shaders.iter().map(|s| s.text.as_str()).collect();
+            print!("{}", texts.join("\n"));
+            0
+        }
+        Some(_) if to_dir => write_each(&out_dir, &result.shaders),
+        Some(o) => write(o, &join(&result.shaders)),
+    };
+    if code == 0 {
+        let names: Vec<&str> = result.shaders.iter().map(|s| s.material.as_str()).collect();
+        eprintln!("imported {} material{}: {}", names.len(), if names.len() == 1 { "" } else { "s" }, names.join(", "));
+    }
+    code
+}
+
+fn join(shaders: &[Shader]) -> String {
+    shaders.iter().map(|s| s.text.as_str()).collect::<Vec<_>>().join("\n")
+}
+
+fn write_each(dir: &Path, shaders: &[Shader]) -> u8 {
+    if let Err(e) = std::fs::create_dir_all(dir) {
+        return fail(format!("cannot create `{}`: {e}", dir.display()));
+    }
+    for s in shaders {
+        let code = write(&dir.join(format!("{}.shade", s.name)), &s.text);
+        if code != 0 {
+            return code;
+        }
+    }
+    0
+}
+
+fn write(path: &Path, text: &str) -> u8 {
+    match crate::io::write_atomic(path, |w| w.write_all(text.as_bytes())) {
+        Ok(()) => 0,
+        Err(e) => {
+            eprintln!("error: {e}");
+            3
+        }
+    }
+}

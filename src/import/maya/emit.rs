@@ -1,0 +1,128 @@
+//! The `.shade` text of each material: a doc comment naming the scene and the material, the
+//! parameters that stand in for what could not be converted, one `let` per Maya node, `Ci`,
+//! and `test` blocks pinning `Ci` at a few contexts, computed by compiling and running the
+//! shader just written with the project's own evaluator.
+
+use super::convert::{sanitize, Net};
+use super::nodes::is_material;
+use super::scene::Scene;
+use super::{Error, Request, Shader, Warning};
+use crate::eval::context::GIVEN_KEYS;
+use crate::eval::GivenContext;
+use crate::types::{parse_literal, Type, Value};
+use std::collections::HashSet;
+use std::path::Path;
+
+/// The contexts the tests pin `Ci` at.
+const CONTEXTS: [&[(&str, &str)]; 3] = [
+    &[("uv", "vec2(0.25, 0.25)"), ("luminance", "0.5"), ("facing", "0.5"), ("specular", "0.25")],
+    &[("uv", "vec2(0.7, 0.6)"), ("luminance", "0.9"), ("facing", "0.9"), ("specular", "0.6")],
+    &[("uv", "vec2(0.1, 0.85)"), ("luminance", "0.1"), ("facing", "0.2"), ("specular", "0")],
+];
+
+/// The materials of the scene, in file order: every surface shader of a shading group, and
+/// every material node the file creates (or feeds, for Maya's default `lambert1`).
+pub fn materials(scene: &Scene) -> Vec<usize> {
+    let mut found: Vec<usize> = scene
+        .conns
+        .iter()
+        .filter(|c| scene.nodes[c.dst].ty == "shadingEngine" && c.dst_attr == "surfaceShader")
+        .map(|c| c.src)
+        .collect();
+    for (i, n) in scene.nodes.iter().enumerate() {
+        if is_material(&n.ty) && (!n.implicit || scene.inputs(i).next().is_some()) {
+            found.push(i);
+        }
+    }
+    found.sort_unstable();
+    found.dedup();
+    found
+}
+
+/// Converts the requested materials into `out`; returns the warnings.
+pub fn shaders(scene: &Scene, req: &Request, out: &mut Vec<Shader>) -> Result<Vec<Warning>, Error> {
+    let all = materials(scene);
+    let mut chosen = all.clone();
+    if !req.materials.is_empty() {
+        chosen.clear();
+        for m in req.materials {
+            match all.iter().find(|&&i| scene.nodes[i].name == *m) {
+                Some(&i) => chosen.push(i),
+                None => {
+                    let names: Vec<&str> = all.iter().map(|&i| scene.nodes[i].name.as_str()).collect();
+                    return Err(Error::new(0, 0, format!("the scene has no material `{m}`"))
+                        .hint(format!("its materials are: {}", names.join(", "))));
+                }
+            }
+        }
+    }
+    let mut warnings = Vec::new();
+    let mut names = HashSet::new();
+    for m in chosen {
+        let mut net = Net::new(scene, req.scene, req.out_dir);
+        let outputs = net.convert(m)?;
+        warnings.append(&mut net.warnings);
+        let node = &scene.nodes[m];
+        let Some(ci) = outputs.get("outColor") else {
+            continue;
+        };
+        let mut name = sanitize(&node.name);
+        while !names.insert(name.clone()) {
+            name.push('_');
+        }
+        let scene_name = req.scene.file_name().map_or_else(String::new, |f| f.to_string_lossy().into_owned());
+        let body = shader_text(&net, &name, &ci.text, &scene_name, &node.name, &node.ty);
+        let path = req.out_dir.join(format!("{name}.shade"));
+        let tests = pinned(&body, &path, &name).map_err(|e| {
+            Error::new(node.at.0, node.at.1, format!("cannot convert `{}` ({}): {e}", node.name, node.ty))
+        })?;
+        out.push(Shader { material: node.name.clone(), name, text: format!("{body}{tests}") });
+    }
+    Ok(warnings)
+}
+
+fn shader_text(net: &Net, name: &str, ci: &str, scene: &str, material: &str, ty: &str) -> String {
+    let mut t = format!("/// `{material}` ({ty}) from the Maya scene `{scene}`, by `shadetree import maya`.\n");
+    if net.params.is_empty() {
+        t.push_str(&format!("shader {name}() {{\n"));
+    } else {
+        t.push_str(&format!("shader {name}(\n"));
+        for p in &net.params {
+            t.push_str(&format!("    {} {} = {},\n", p.ty, p.name, p.value));
+        }
+        t.push_str(") {\n");
+    }
+    for l in &net.lets {
+        t.push_str(&format!("    let {} = {}\n", l.name, l.expr));
+    }
+    t.push_str(&format!("    out color Ci = {ci}\n}}\n"));
+    t
+}
+
+/// `test` blocks with `Ci` of the shader in `text` at each context.
+fn pinned(text: &str, path: &Path, name: &str) -> Result<String, String> {
+    let env = crate::nodes::BuildEnv::unrestricted();
+    let loaded = crate::graph::load_text(path, text, crate::graph::Sets::default(), env).map_err(|e| e.to_string())?;
+    let program = loaded.program().map_err(|e| e.to_string())?;
+    let ci = program.output_index("Ci").ok_or("the shader has no `Ci`")?;
+    let mut out = String::new();
+    for ctx in CONTEXTS {
+        let mut given = GivenContext::default();
+        for &(k, v) in ctx {
+            let ty = GIVEN_KEYS.iter().find(|g| g.0 == k).map(|g| g.1);
+            let value = parse_literal(v, ty)?;
+            given.set(k, &value)?;
+        }
+        let mut m = program.machine();
+        m.run(&given);
+        let v = Value::from_register(Type::Color, m.output(ci)).ok_or("`Ci` is not a colour")?;
+        let list: Vec<String> = ctx.iter().map(|(k, v)| format!("{k} = {v}")).collect();
+        let title: Vec<String> = ctx.iter().map(|(k, v)| format!("{k} {}", v.trim_start_matches("vec2"))).collect();
+        out.push_str(&format!(
+            "\ntest \"{name} at {}\" {{\n    given {}\n    expect {name}.Ci == {v}\n}}\n",
+            title.join(", "),
+            list.join(", ")
+        ));
+    }
+    Ok(out)
+}

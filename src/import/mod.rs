@@ -1,0 +1,3 @@
+//! Importers: other tools' shading networks turned into `.shade` text.
+
+pub mod maya;
