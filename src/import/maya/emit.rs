@@ -71,6 +71,7 @@ pub fn shaders(scene: &Scene, req: &Request, out: &mut Vec<Shader>) -> Result<Ve
             name.push('_');
         }
         let scene_name = req.scene.file_name().map_or_else(String::new, |f| f.to_string_lossy().into_owned());
+        prune(&mut net, &ci.text);
         let body = shader_text(&net, &name, &ci.text, &scene_name, &node.name, &node.ty);
         let path = req.out_dir.join(format!("{name}.shade"));
         let tests = pinned(&body, &path, &name).map_err(|e| {
@@ -79,6 +80,30 @@ pub fn shaders(scene: &Scene, req: &Request, out: &mut Vec<Shader>) -> Result<Ve
         out.push(Shader { material: node.name.clone(), name, text: format!("{body}{tests}") });
     }
     Ok(warnings)
+}
+
+/// Whether `name` appears in `text` as a whole identifier.
+fn mentions(text: &str, name: &str) -> bool {
+    let ident = |c: char| c.is_ascii_alphanumeric() || c == '_';
+    text.match_indices(name).any(|(i, _)| {
+        let before = text[..i].chars().next_back().is_none_or(|c| !ident(c));
+        let after = text[i + name.len()..].chars().next().is_none_or(|c| !ident(c));
+        before && after
+    })
+}
+
+/// Drops the bindings nothing reads (a placement whose texture could not be read), last
+/// first, so chains of them go too.
+fn prune(net: &mut Net, ci: &str) {
+    loop {
+        let used = |name: &str, lets: &[super::convert::Let]| {
+            mentions(ci, name) || lets.iter().any(|l| l.name != name && mentions(&l.expr, name))
+        };
+        let Some(k) = (0..net.lets.len()).rev().find(|&k| !used(&net.lets[k].name, &net.lets)) else {
+            return;
+        };
+        net.lets.remove(k);
+    }
 }
 
 fn shader_text(net: &Net, name: &str, ci: &str, scene: &str, material: &str, ty: &str) -> String {

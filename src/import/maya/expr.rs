@@ -7,16 +7,25 @@ use super::attrs::Ty;
 pub struct Expr {
     pub text: String,
     pub ty: Ty,
+    /// How loosely the text binds: 0 an atom, 1 a product, 2 a sum, 9 anything else.
+    pub prec: u8,
 }
 
 impl Expr {
     pub fn new(text: impl Into<String>, ty: Ty) -> Expr {
-        Expr { text: text.into(), ty }
+        let text = text.into();
+        let prec = if is_atom(&text) { 0 } else { 9 };
+        Expr { text, ty, prec }
     }
 
     /// The text as an operand: wrapped in parentheses unless it is one call, name or number.
     pub fn p(&self) -> String {
-        if is_atom(&self.text) {
+        self.wrapped(0)
+    }
+
+    /// The text as an operand of an operator of precedence `prec`.
+    fn wrapped(&self, prec: u8) -> String {
+        if self.prec <= prec {
             self.text.clone()
         } else {
             format!("({})", self.text)
@@ -100,7 +109,15 @@ pub fn compose(ty: Ty, c: &[Expr]) -> Expr {
 /// `a OP b` with operands parenthesised as needed; the type is the wider one.
 pub fn bin(a: &Expr, op: &str, b: &Expr) -> Expr {
     let ty = if a.ty == Ty::Float { b.ty } else { a.ty };
-    Expr::new(format!("{} {op} {}", a.p(), b.p()), ty)
+    let prec = match op {
+        "*" | "/" => 1,
+        "+" | "-" => 2,
+        _ => 3,
+    };
+    // Left-associative: the right operand of `-` and `/` binds tighter than the operator.
+    let right = if matches!(op, "-" | "/") { prec - 1 } else { prec };
+    let text = format!("{} {op} {}", a.wrapped(prec), b.wrapped(right));
+    Expr { text, ty, prec }
 }
 
 /// The literal's value if `e` is a literal of all-equal components (`rgb(1, 1, 1)` is 1).
@@ -129,5 +146,9 @@ mod tests {
         assert_eq!(constant(&literal(Ty::Color, &[1.0, 1.0, 1.0])), Some(1.0));
         assert_eq!(constant(&c), None);
         assert_eq!(Expr::new("-0.5", Ty::Float).p(), "-0.5");
+        let (x, y) = (Expr::new("x", Ty::Float), Expr::new("y", Ty::Float));
+        let sum = bin(&x, "+", &y);
+        assert_eq!(bin(&bin(&sum, "+", &x), "-", &sum).text, "x + y + x - (x + y)");
+        assert_eq!(bin(&bin(&x, "*", &y), "+", &bin(&x, "*", &y)).text, "x * y + x * y");
     }
 }

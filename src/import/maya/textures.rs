@@ -268,8 +268,11 @@ pub fn layered_texture(cx: &mut Cx) {
             a.push(format!("alpha: {}", alpha.text));
         }
         let mode = cx.constant(&k("blendMode")) as usize;
-        if mode != 1 {
-            a.push(format!("mode: {}", BLEND_MODES.get(mode).unwrap_or(&"over")));
+        match BLEND_MODES.get(mode).copied().unwrap_or("over") {
+            "over" => {}
+            // `out` is a keyword of the language: the enum value is written as a string.
+            "out" => a.push("mode: \"out\"".into()),
+            m => a.push(format!("mode: {m}")),
         }
         switch(cx, &k("isVisible"), "visible", true, &mut a);
         layers.push(format!("        {},", call("layer", &a)));

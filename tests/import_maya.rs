@@ -1,0 +1,367 @@
+//! `shadetree import maya`, driven through the real binary on small Maya ASCII scenes written
+//! here: each supported node converted and evaluated with `shadetree eval`, against values
+//! worked out by hand in Maya's semantics (NODES.md); bad scenes refused with file:line; the
+//! real scenes of `../shared/assets/maya/` swept.
+
+#[path = "support/limits.rs"]
+mod limits;
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+const BIN: &str = env!("CARGO_BIN_EXE_shadetree");
+const HEAD: &str = "//Maya ASCII 2024 scene\nrequires maya \"2024\";\ncurrentUnit -l centimeter -a degree -t film;\n";
+
+fn run(dir: &Path, args: &[&str]) -> Output {
+    Command::new(BIN).args(args).current_dir(dir).output().expect("runs shadetree")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// Writes `body` as a scene, imports it into one `.shade` file; returns the folder and file.
+fn import(body: &str) -> (tempfile::TempDir, PathBuf) {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("scene.ma"), format!("{HEAD}{body}")).unwrap();
+    let o = run(dir.path(), &["import", "maya", "scene.ma", "-o", "out.shade"]);
+    assert!(o.status.success(), "import failed:\n{}", stderr(&o));
+    let shade = dir.path().join("out.shade");
+    let check = run(dir.path(), &["check", "out.shade"]);
+    assert!(check.status.success(), "check failed:\n{}", stderr(&check));
+    let test = run(dir.path(), &["test", "out.shade"]);
+    assert!(test.status.success(), "pinned tests failed:\n{}", stderr(&test));
+    (dir, shade)
+}
+
+/// `Ci` of `shader` in `file` at the given context values.
+fn ci(file: &Path, shader: &str, given: &[&str]) -> [f32; 3] {
+    let mut args = vec!["eval".to_string(), file.display().to_string(), "--json".into(), "--shader".into(), shader.into()];
+    for g in given {
+        args.extend(["--given".to_string(), g.to_string()]);
+    }
+    let o = Command::new(BIN).args(&args).output().unwrap();
+    assert!(o.status.success(), "eval failed:\n{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let c = v["Ci"].as_array().unwrap_or_else(|| panic!("no Ci in {v}"));
+    [0, 1, 2].map(|i| c[i].as_f64().unwrap() as f32)
+}
+
+fn close(actual: [f32; 3], expected: [f32; 3], what: &str) {
+    for i in 0..3 {
+        assert!((actual[i] - expected[i]).abs() < 1e-5, "{what}: got {actual:?}, expected {expected:?}");
+    }
+}
+
+/// A surfaceShader `name` whose colour is the plug `from`.
+fn surface(name: &str, from: &str) -> String {
+    format!("createNode surfaceShader -n \"{name}\";\nconnectAttr \"{from}\" \"{name}.oc\";\n")
+}
+
+#[test]
+fn v_ramp_at_v_quarter_takes_every_interpolation() {
+    // Entries (sparse, out of order): position 1 -> (1, 0.5, 0.25), position 0 -> black.
+    // At v = 0.25 the span weight d is 0.25, so Ci = w(d) * (1, 0.5, 0.25):
+    //   none 0, linear 0.25, exponential up d^2 = 0.0625, exponential down 1-(1-d)^2 = 0.4375,
+    //   smooth (1-cos(pi d))/2 = 0.1464466, bump (rising luminance) sin(pi d/2) = 0.3826834,
+    //   spike (rising) 1-cos(pi d/2) = 0.0761205.
+    let weights = [0.0, 0.25, 0.0625, 0.4375, 0.146_446_6, 0.382_683_4, 0.076_120_5];
+    let mut body = String::from("createNode place2dTexture -n \"p\";\n");
+    for (k, _) in weights.iter().enumerate() {
+        body += &format!(
+            "createNode ramp -n \"ramp{k}\";\n\tsetAttr \".in\" {k};\n\tsetAttr -s 2 \".cel\";\n\
+             \tsetAttr \".cel[0].ep\" 1;\n\tsetAttr \".cel[0].ec\" -type \"float3\" 1 0.5 0.25;\n\
+             \tsetAttr \".cel[3].ep\" 0;\n\tsetAttr \".cel[3].ec\" -type \"float3\" 0 0 0;\n\
+             connectAttr \"p.o\" \"ramp{k}.uv\";\n{}",
+            surface(&format!("m{k}"), &format!("ramp{k}.oc"))
+        );
+    }
+    let (_dir, shade) = import(&body);
+    for (k, w) in weights.iter().enumerate() {
+        let got = ci(&shade, &format!("m{k}"), &["uv=vec2(0.6, 0.25)"]);
+        close(got, [*w, w * 0.5, w * 0.25], &format!("interpolation {k}"));
+    }
+}
+
+#[test]
+fn place2d_texture_repeat_offset_and_rotate() {
+    // outU and outV into the red and green of a surfaceShader: Ci = (u', v', 0).
+    let case = |name: &str, sets: &str| {
+        format!(
+            "createNode place2dTexture -n \"{name}P\";\n{sets}createNode surfaceShader -n \"{name}\";\n\
+             connectAttr \"{name}P.ou\" \"{name}.ocr\";\nconnectAttr \"{name}P.ov\" \"{name}.outColor.outColorG\";\n"
+        )
+    };
+    let body = case("repeat", "\tsetAttr \".re\" -type \"float2\" 2 3;\n")
+        + &case("offset", "\tsetAttr \".of\" -type \"float2\" 0.1 0.2;\n")
+        // Maya files write rotateUV as `.r` (the file wins over the reference's `ro`).
+        + &case("rotate", "\tsetAttr \".r\" 90;\n")
+        + &case("rotateLong", "\tsetAttr \".rotateUV\" 90;\n");
+    let (_dir, shade) = import(&body);
+    // repeat (2, 3): (0.3, 0.7) -> (0.6, 2.1); offset: (0.3, 0.7) -> (0.4, 0.9).
+    close(ci(&shade, "repeat", &["uv=vec2(0.3, 0.7)"]), [0.6, 2.1, 0.0], "repeat");
+    close(ci(&shade, "offset", &["uv=vec2(0.3, 0.7)"]), [0.4, 0.9, 0.0], "offset");
+    // rotateUV 90 turns the coordinates counter-clockwise about (0.5, 0.5):
+    // (0.75, 0.5) - c = (0.25, 0) -> (0, 0.25) -> (0.5, 0.75).
+    close(ci(&shade, "rotate", &["uv=vec2(0.75, 0.5)"]), [0.5, 0.75, 0.0], "rotate");
+    close(ci(&shade, "rotateLong", &["uv=vec2(0.75, 0.5)"]), [0.5, 0.75, 0.0], "rotateUV");
+}
+
+#[test]
+fn layered_texture_every_blend_mode() {
+    // inputs[0] = f (1, 0, 0.5) alpha 0.5 in the mode; inputs[1] = b (0.2, 0.4, 0.6), None.
+    let expected: [(&str, [f32; 3]); 13] = [
+        ("none", [1.0, 0.0, 0.5]),
+        ("over", [0.6, 0.2, 0.55]),
+        ("in", [0.1, 0.2, 0.3]),
+        ("out", [0.1, 0.2, 0.3]),
+        ("add", [0.7, 0.4, 0.85]),
+        ("subtract", [-0.3, 0.4, 0.35]),
+        ("multiply", [0.2, 0.2, 0.45]),
+        ("difference", [0.5, 0.4, 0.35]),
+        ("lighten", [0.6, 0.4, 0.6]),
+        ("darken", [0.2, 0.2, 0.55]),
+        ("saturate", [0.3, 0.4, 0.75]),
+        ("desaturate", [0.1, 0.4, 0.45]),
+        ("illuminate", [0.3, 0.2, 0.6]),
+    ];
+    let mut body = String::new();
+    for (mode, (name, _)) in expected.iter().enumerate() {
+        body += &format!(
+            "createNode layeredTexture -n \"lt_{name}\";\n\tsetAttr -s 2 \".cs\";\n\
+             \tsetAttr \".cs[0].c\" -type \"float3\" 1 0 0.5;\n\tsetAttr \".cs[0].a\" 0.5;\n\
+             \tsetAttr \".cs[0].bm\" {mode};\n\tsetAttr \".cs[1].c\" -type \"float3\" 0.2 0.4 0.6;\n\
+             \tsetAttr \".cs[1].bm\" 0;\n{}",
+            surface(&format!("m_{name}"), &format!("lt_{name}.oc"))
+        );
+    }
+    let (_dir, shade) = import(&body);
+    for (name, want) in expected {
+        close(ci(&shade, &format!("m_{name}"), &[]), want, name);
+    }
+}
+
+#[test]
+fn layered_texture_alpha_and_visibility() {
+    // A white Over layer on top of red: white; hidden, the red shows.
+    let layers = |name: &str, visible: &str| {
+        format!(
+            "createNode layeredTexture -n \"{name}L\";\n\tsetAttr \".cs[0].c\" -type \"float3\" 1 1 1;\n\
+             \tsetAttr \".cs[0].iv\" {visible};\n\tsetAttr \".cs[1].c\" -type \"float3\" 1 0 0;\n\
+             \tsetAttr \".cs[1].bm\" 0;\n{}",
+            surface(name, &format!("{name}L.oc"))
+        )
+    };
+    let (_dir, shade) = import(&(layers("shown", "yes") + &layers("hidden", "no")));
+    close(ci(&shade, "shown", &[]), [1.0, 1.0, 1.0], "visible layer");
+    close(ci(&shade, "hidden", &[]), [1.0, 0.0, 0.0], "hidden layer");
+}
+
+#[test]
+fn surface_luminance_drives_a_toon_ramp() {
+    let body = "createNode surfaceLuminance -n \"lum\";\ncreateNode ramp -n \"toon\";\n\
+        \tsetAttr \".in\" 0;\n\tsetAttr -s 2 \".cel\";\n\
+        \tsetAttr \".cel[0:1].ep\" 0 0.5;\n\tsetAttr \".cel[0:1].ec\" -type \"float3\" 0.1 0.1 0.2 0.9 0.8 0.7;\n\
+        connectAttr \"lum.ov\" \"toon.uv.v\";\n"
+        .to_string()
+        + &surface("toonShader", "toon.oc");
+    let (_dir, shade) = import(&body);
+    let text = std::fs::read_to_string(&shade).unwrap();
+    assert!(text.contains("ramp(lum, interpolation: none)"), "the Barycentric idiom:\n{text}");
+    close(ci(&shade, "toonShader", &["luminance=0.3"]), [0.1, 0.1, 0.2], "dark side");
+    close(ci(&shade, "toonShader", &["luminance=0.7"]), [0.9, 0.8, 0.7], "lit side");
+}
+
+#[test]
+fn sampler_info_facing_ratio_through_reverse() {
+    // reverse.output = 1 - (facingRatio, 0, 0).
+    let body = "createNode samplerInfo -n \"info\";\ncreateNode reverse -n \"rev\";\n\
+        connectAttr \"info.fr\" \"rev.ix\";\n"
+        .to_string()
+        + &surface("rim", "rev.o");
+    let (_dir, shade) = import(&body);
+    close(ci(&shade, "rim", &["facing=0.25"]), [0.75, 1.0, 1.0], "facing 0.25");
+    close(ci(&shade, "rim", &["facing=1"]), [0.0, 1.0, 1.0], "facing 1");
+}
+
+#[test]
+fn utility_nodes_follow_the_reference() {
+    let node = |ty: &str, name: &str, sets: &str, out: &str| {
+        format!("createNode {ty} -n \"{name}N\";\n{sets}") + &surface(name, &format!("{name}N.{out}"))
+    };
+    let f3 = |a: &str, v: &str| format!("\tsetAttr \".{a}\" -type \"float3\" {v};\n");
+    let body = [
+        node("blendColors", "blend", &(f3("c1", "1 0 0") + &f3("c2", "0 0 1") + "\tsetAttr \".b\" 0.25;\n"), "op"),
+        node("condition", "cond", "\tsetAttr \".ft\" 2;\n\tsetAttr \".st\" 1;\n\tsetAttr \".op\" 2;\n", "oc"),
+        node("multiplyDivide", "divide", &(f3("i1", "1 2 3") + &f3("i2", "2 4 0.5") + "\tsetAttr \".op\" 2;\n"), "o"),
+        node("plusMinusAverage", "average", &(f3("i3[0]", "1 2 3") + &f3("i3[2]", "3 4 5") + "\tsetAttr \".op\" 3;\n"), "o3"),
+        node("plusMinusAverage", "subtract", &(f3("i3[0]", "1 2 3") + &f3("i3[2]", "3 4 5") + "\tsetAttr \".op\" 2;\n"), "o3"),
+        node("clamp", "clampIt", &(f3("mn", "0.2 0.2 0.2") + &f3("mx", "0.8 0.8 0.8") + &f3("ip", "0.1 0.5 0.9")), "op"),
+        node("setRange", "range", &(f3("v", "0.5 0.25 2") + &f3("om", "1 1 1") + &f3("m", "10 10 10")), "ov"),
+        node("contrast", "contrastIt", &f3("v", "0.25 0.75 0.5"), "ov"),
+        node("rgbToHsv", "hsv", &f3("ir", "1 0 0"), "oh"),
+        node("colorCorrect", "correct", &(f3("ic", "0.5 0.25 0.1") + &f3("cg", "2 2 2")), "oc"),
+    ]
+    .concat()
+        + "createNode luminance -n \"lumN\";\n\tsetAttr \".v\" -type \"float3\" 1 0.5 0.25;\n\
+           createNode surfaceShader -n \"lum\";\nconnectAttr \"lumN.ov\" \"lum.ocr\";\n";
+    let (_dir, shade) = import(&body);
+    // blendColors: c1 b + c2 (1 - b); condition 2 > 1: colorIfTrue (default black);
+    // divide (1/2, 2/4, 3/0.5); average of (1,2,3), (3,4,5); subtract (1,2,3) - (3,4,5);
+    // clamp into [0.2, 0.8]; setRange [0,1] -> [0,10] with 2 held at 1; contrast 2 about 0.5:
+    // 0.5 (0.25/0.5)^2 = 0.125, 1 - 0.5 (0.25/0.5)^2 = 0.875, 0.5; rgbToHsv of red: hue 0, s 1,
+    // v 1; colorCorrect gain 2; luminance 0.3 + 0.59/2 + 0.11/4 = 0.6225.
+    let cases: [(&str, [f32; 3]); 11] = [
+        ("blend", [0.25, 0.0, 0.75]),
+        ("cond", [0.0, 0.0, 0.0]),
+        ("divide", [0.5, 0.5, 6.0]),
+        ("average", [2.0, 3.0, 4.0]),
+        ("subtract", [-2.0, -2.0, -2.0]),
+        ("clampIt", [0.2, 0.5, 0.8]),
+        ("range", [5.0, 2.5, 10.0]),
+        ("contrastIt", [0.125, 0.875, 0.5]),
+        ("hsv", [0.0, 1.0, 1.0]),
+        ("correct", [1.0, 0.5, 0.2]),
+        ("lum", [0.6225, 0.0, 0.0]),
+    ];
+    for (name, want) in cases {
+        close(ci(&shade, name, &[]), want, name);
+    }
+}
+
+#[test]
+fn lambert_family_is_colour_times_diffuse_luminance_plus_incandescence() {
+    let body = "createNode lambert -n \"matte\";\n\tsetAttr \".c\" -type \"float3\" 0.5 0.25 1;\n\
+        \tsetAttr \".ic\" -type \"float3\" 0.1 0 0;\n\
+        createNode blinn -n \"shiny\";\n\tsetAttr \".c\" -type \"float3\" 0.5 0.25 1;\n\
+        createNode shadingEngine -n \"matteSG\";\nconnectAttr \"matte.oc\" \"matteSG.ss\";\n";
+    let (_dir, shade) = import(body);
+    // lambert: (0.5, 0.25, 1) x 0.8 x 0.5 + (0.1, 0, 0); blinn adds specularColor 0.5 x 0.25.
+    close(ci(&shade, "matte", &["luminance=0.5"]), [0.3, 0.1, 0.4], "lambert");
+    close(ci(&shade, "shiny", &["luminance=0.5", "specular=0.25"]), [0.325, 0.225, 0.525], "blinn");
+}
+
+#[test]
+fn unknown_nodes_are_warned_and_strict_refuses_them() {
+    let dir = tempfile::tempdir().unwrap();
+    let body = "createNode colorComposite -n \"mystery\";\ncreateNode lambert -n \"mat\";\n\
+        connectAttr \"mystery.oc\" \"mat.c\";\n";
+    std::fs::write(dir.path().join("scene.ma"), format!("{HEAD}{body}")).unwrap();
+    let o = run(dir.path(), &["import", "maya", "scene.ma", "-o", "out.shade"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(err.contains("warning") && err.contains("`mystery` (colorComposite)") && err.contains("scene.ma:6:"), "{err}");
+    let text = std::fs::read_to_string(dir.path().join("out.shade")).unwrap();
+    assert!(text.contains("color mystery = rgb(0.5, 0.5, 0.5)"), "{text}");
+    let strict = run(dir.path(), &["import", "maya", "scene.ma", "-o", "strict.shade", "--strict"]);
+    assert_eq!(strict.status.code(), Some(1), "{}", stderr(&strict));
+    assert!(stderr(&strict).contains("error[M0100]"), "{}", stderr(&strict));
+    assert!(!dir.path().join("strict.shade").exists());
+}
+
+/// A refused scene: exit 1, the message at `scene.ma:LINE:`, no panic, nothing written.
+fn refused(name: &str, bytes: &[u8], line: Option<usize>, message: &str) {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join(name), bytes).unwrap();
+    let o = limits::run_capped(dir.path(), &["import", "maya", name, "-o", "out/"]);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{name}: {err}");
+    assert!(err.contains(message), "{name}: expected `{message}` in\n{err}");
+    if let Some(line) = line {
+        assert!(err.contains(&format!("{name}:{line}:")), "{name}: no line {line} in\n{err}");
+    }
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(!dir.path().join("out").exists(), "{name}: something was written");
+}
+
+#[test]
+fn bad_scenes_are_refused_with_their_line() {
+    let scene = |body: &str| format!("{HEAD}{body}").into_bytes();
+    refused("truncated.ma", &scene("createNode lambert -n \"a\";\n\tsetAttr \".c\" -type \"float3\" 1 0"), Some(5), "never ends with `;`");
+    refused("quotes.ma", &scene("createNode lambert -n \"a;\nsetAttr \".c\" 1;\n"), Some(4), "string is never closed");
+    refused("dangling.ma", &scene("createNode lambert -n \"a\";\nconnectAttr \"ghost.oc\" \"a.c\";\n"), Some(5), "`ghost`, a node never created");
+    refused(
+        "cycle.ma",
+        &scene(
+            "createNode blendColors -n \"b1\";\ncreateNode blendColors -n \"b2\";\ncreateNode lambert -n \"m\";\n\
+             connectAttr \"b1.op\" \"b2.c1\";\nconnectAttr \"b2.op\" \"b1.c1\";\nconnectAttr \"b1.op\" \"m.c\";\n",
+        ),
+        None,
+        "form a cycle",
+    );
+    refused("index.ma", &scene("createNode ramp -n \"r\";\nsetAttr \".cel[2147483648].ep\" 0;\n"), Some(5), "over the limit");
+    refused("size.ma", &scene("createNode ramp -n \"r\";\nsetAttr -s 2147483648 \".cel\";\n"), Some(5), "over the limit");
+    refused("binary.mb", b"FOR4\0\0\0\x10Maya", None, "binary Maya scene");
+    refused("other.ma", b"{\"not\": \"maya\"}", None, "not a Maya ASCII scene");
+}
+
+#[test]
+fn cycle_is_reported_at_a_connection() {
+    let dir = tempfile::tempdir().unwrap();
+    let body = "createNode blendColors -n \"b1\";\ncreateNode blendColors -n \"b2\";\ncreateNode lambert -n \"m\";\n\
+        connectAttr \"b1.op\" \"b2.c1\";\nconnectAttr \"b2.op\" \"b1.c1\";\nconnectAttr \"b1.op\" \"m.c\";\n";
+    std::fs::write(dir.path().join("c.ma"), format!("{HEAD}{body}")).unwrap();
+    let o = run(dir.path(), &["import", "maya", "c.ma"]);
+    let err = stderr(&o);
+    assert!(err.contains("c.ma:7:") || err.contains("c.ma:8:"), "{err}");
+}
+
+/// Every real scene converts to `.shade` files that check and pass their own tests, or
+/// exits 1 naming what it cannot convert; never a panic.
+#[test]
+fn corpus_scenes_convert_or_say_why() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/assets/maya");
+    if !root.is_dir() {
+        eprintln!("skipping: {} is absent", root.display());
+        return;
+    }
+    let mut scenes: Vec<PathBuf> = std::fs::read_dir(&root)
+        .unwrap()
+        .flatten()
+        .filter(|e| e.path().is_dir())
+        .flat_map(|e| std::fs::read_dir(e.path()).unwrap().flatten().map(|f| f.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "ma"))
+        .collect();
+    scenes.sort();
+    let out = tempfile::tempdir().unwrap();
+    let (mut converted, mut refused, mut shaders) = (0, 0, 0);
+    let mut missing = std::collections::BTreeSet::new();
+    for (k, scene) in scenes.iter().enumerate() {
+        let dir = out.path().join(format!("{k}"));
+        let o = run(out.path(), &["import", "maya", &scene.display().to_string(), "-o", &format!("{}/", dir.display())]);
+        let err = stderr(&o);
+        assert!(!err.contains("panicked"), "{}: {err}", scene.display());
+        for line in err.lines() {
+            for marker in [") is not a node type", ") is a plug-in material"] {
+                if let Some(end) = line.find(marker) {
+                    let start = line[..end].rfind('(').map_or(0, |s| s + 1);
+                    missing.insert(line[start..end].to_string());
+                }
+            }
+        }
+        match o.status.code() {
+            Some(0) => {
+                converted += 1;
+                let files: Vec<PathBuf> = std::fs::read_dir(&dir).unwrap().flatten().map(|e| e.path()).collect();
+                shaders += files.len();
+                let mut args = vec!["check".to_string()];
+                args.extend(files.iter().map(|f| f.display().to_string()));
+                let check = Command::new(BIN).args(&args).current_dir(out.path()).output().unwrap();
+                assert!(check.status.success(), "{}: check failed\n{}", scene.display(), stderr(&check));
+                let test = run(out.path(), &["test", &dir.display().to_string()]);
+                assert!(test.status.success(), "{}: pinned tests failed\n{}", scene.display(), stderr(&test));
+            }
+            Some(1) => {
+                refused += 1;
+                assert!(err.contains("error"), "{}: exit 1 without saying why\n{err}", scene.display());
+            }
+            other => panic!("{}: exit {other:?}\n{err}", scene.display()),
+        }
+    }
+    eprintln!(
+        "{} scenes: {converted} converted ({shaders} shaders), {refused} refused; node types not converted: {}",
+        scenes.len(),
+        missing.into_iter().collect::<Vec<_>>().join(", ")
+    );
+    assert_eq!(converted + refused, scenes.len());
+}
