@@ -7,7 +7,6 @@
 
 use super::attrs::{self, AttrDef, Kind, Ty};
 use super::expr::{compose, literal, Expr};
-use super::nodes;
 use super::scene::{Conn, Scene};
 use super::{Error, Warning};
 use std::collections::{BTreeMap, HashMap, HashSet};
@@ -34,12 +33,22 @@ pub struct Net<'s> {
     pub scene_path: &'s Path,
     /// The folder of the `.shade` file written (texture paths are written relative to it).
     pub out_dir: &'s Path,
+    /// The converters, by node type (kept outside this module, which only drives them).
+    pub library: Library,
     done: HashMap<usize, HashMap<&'static str, Expr>>,
     names: HashMap<usize, String>,
     taken: HashSet<String>,
     pub lets: Vec<Let>,
     pub params: Vec<Param>,
     pub warnings: Vec<Warning>,
+}
+
+/// Which node types have a converter, and the converter of each.
+#[derive(Clone, Copy)]
+pub struct Library {
+    pub known: fn(&str) -> bool,
+    /// Converts the node `Cx` is about; `true` for the material being written.
+    pub convert: fn(&mut Cx, bool),
 }
 
 /// What one converter call sees and makes; kept only if no source was missing.
@@ -78,11 +87,12 @@ pub fn sanitize(name: &str) -> String {
 }
 
 impl<'s> Net<'s> {
-    pub fn new(scene: &'s Scene, scene_path: &'s Path, out_dir: &'s Path) -> Net<'s> {
+    pub fn new(scene: &'s Scene, scene_path: &'s Path, out_dir: &'s Path, library: Library) -> Net<'s> {
         Net {
             scene,
             scene_path,
             out_dir,
+            library,
             done: HashMap::new(),
             names: HashMap::new(),
             taken: HashSet::new(),
@@ -119,7 +129,7 @@ impl<'s> Net<'s> {
             }
             let name = self.name_of(n);
             let mut cx = Cx::new(self, n, name);
-            nodes::convert(&mut cx, n == root);
+            (self.library.convert)(&mut cx, n == root);
             if cx.missing.is_empty() {
                 cx.leftovers();
                 let Cx { lets, params, warnings, outputs, .. } = cx;
@@ -282,7 +292,7 @@ impl<'n, 's> Cx<'n, 's> {
 
     /// Output `attr` of the node `c` comes from, if that node is converted (else it is asked for).
     pub fn output_of(&mut self, c: &Conn, attr: &str) -> Option<Expr> {
-        if !nodes::known(&self.net.scene.nodes[c.src].ty) {
+        if !(self.net.library.known)(&self.net.scene.nodes[c.src].ty) {
             return None;
         }
         match self.net.done.get(&c.src) {
@@ -298,7 +308,7 @@ impl<'n, 's> Cx<'n, 's> {
     pub fn source(&mut self, c: &Conn, want: Ty) -> Expr {
         let scene = self.net.scene;
         let src = &scene.nodes[c.src];
-        if !nodes::known(&src.ty) {
+        if !(self.net.library.known)(&src.ty) {
             return self.stand_in(c, want);
         }
         let Some(outputs) = self.net.done.get(&c.src) else {

@@ -3,8 +3,8 @@
 //! and `test` blocks pinning `Ci` at a few contexts, computed by compiling and running the
 //! shader just written with the project's own evaluator.
 
-use super::convert::{sanitize, Net};
-use super::nodes::is_material;
+use super::convert::{sanitize, Library, Net};
+use super::nodes::{self, is_material};
 use super::scene::Scene;
 use super::{Error, Request, Shader, Warning};
 use crate::eval::context::GIVEN_KEYS;
@@ -59,7 +59,8 @@ pub fn shaders(scene: &Scene, req: &Request, out: &mut Vec<Shader>) -> Result<Ve
     let mut warnings = Vec::new();
     let mut names = HashSet::new();
     for m in chosen {
-        let mut net = Net::new(scene, req.scene, req.out_dir);
+        let library = Library { known: nodes::known, convert: nodes::convert };
+        let mut net = Net::new(scene, req.scene, req.out_dir, library);
         let outputs = net.convert(m)?;
         warnings.append(&mut net.warnings);
         let node = &scene.nodes[m];
