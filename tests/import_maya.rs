@@ -259,6 +259,25 @@ fn unknown_nodes_are_warned_and_strict_refuses_them() {
     assert!(!dir.path().join("strict.shade").exists());
 }
 
+#[test]
+fn material_choice_and_output_forms() {
+    let dir = tempfile::tempdir().unwrap();
+    let body = "createNode lambert -n \"a\";\ncreateNode lambert -n \"b\";\n\tsetAttr \".c\" -type \"float3\" 1 0 0;\n";
+    std::fs::write(dir.path().join("s.ma"), format!("{HEAD}{body}")).unwrap();
+    // To stdout, only the material asked for.
+    let o = run(dir.path(), &["import", "maya", "s.ma", "--material", "b"]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success() && text.contains("shader b()") && !text.contains("shader a()"), "{text}");
+    assert!(text.contains("let b = rgb(1, 0, 0) * 0.8 * luminance()"), "{text}");
+    // A folder: one file per material.
+    let o = run(dir.path(), &["import", "maya", "s.ma", "-o", "mats/"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(dir.path().join("mats/a.shade").is_file() && dir.path().join("mats/b.shade").is_file());
+    let o = run(dir.path(), &["import", "maya", "s.ma", "--material", "c"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("no material `c`") && stderr(&o).contains("a, b"), "{}", stderr(&o));
+}
+
 /// A refused scene: exit 1, the message at `scene.ma:LINE:`, no panic, nothing written.
 fn refused(name: &str, bytes: &[u8], line: Option<usize>, message: &str) {
     let dir = tempfile::tempdir().unwrap();

@@ -380,7 +380,7 @@ impl<'n, 's> Cx<'n, 's> {
             ));
         }
         for s in skipped {
-            self.warn(format!("`{}` ({}): the connection from {s} is not converted (bump and other non-colour inputs are skipped)", node.name, node.ty));
+            self.warn(format!("`{}` ({}): the connection from {s} is not converted; skipped", node.name, node.ty));
         }
     }
 }

@@ -75,12 +75,14 @@ fn is_atom(t: &str) -> bool {
     !t.is_empty()
 }
 
-/// A number as briefly as it reads back to the same f32; tiny noise is written as 0.
+/// A number to six significant digits, as briefly as that reads back; tiny noise (below
+/// 1e-7, as Maya writes exact zeros of transformed values) is written as 0.
 pub fn num(x: f32) -> String {
     if !x.is_finite() || x.abs() < 1e-7 {
         return "0".into();
     }
-    format!("{x}")
+    let rounded: f32 = format!("{x:.5e}").parse().unwrap_or(x);
+    format!("{rounded}")
 }
 
 pub fn literal(ty: Ty, v: &[f32]) -> Expr {
@@ -139,6 +141,9 @@ mod tests {
     #[test]
     fn literals_and_conversions() {
         assert_eq!(literal(Ty::Color, &[1.0, 0.5, 0.30000001]).text, "rgb(1, 0.5, 0.3)");
+        assert_eq!(num(0.73548388), "0.735484");
+        assert_eq!(num(3.5527137e-15), "0");
+        assert_eq!(num(-141.63112), "-141.631");
         let c = Expr::new("file1.outColor", Ty::Color);
         assert_eq!(c.to(Ty::Float).text, "split(file1.outColor).r");
         assert_eq!(c.to(Ty::Vec2).text, "vec2(split(file1.outColor).r, split(file1.outColor).g)");
