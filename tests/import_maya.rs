@@ -384,3 +384,26 @@ fn corpus_scenes_convert_or_say_why() {
     );
     assert_eq!(converted + refused, scenes.len());
 }
+
+/// The committed examples are what the importer writes today, and they check and test clean.
+#[test]
+fn committed_examples_are_current() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let corpus = root.join("../shared/assets/maya/appleseedhq__appleseed-maya/batch_render.ma");
+    let mut cases = vec![(root.join("examples/maya/toon.ma"), "toon.shade")];
+    if corpus.is_file() {
+        cases.push((corpus, "batch_render.shade"));
+    } else {
+        eprintln!("skipping batch_render.shade: {} is absent", corpus.display());
+    }
+    let dir = tempfile::tempdir().unwrap();
+    for (scene, name) in cases {
+        let out = dir.path().join(name);
+        let o = run(root, &["import", "maya", &scene.display().to_string(), "-o", &out.display().to_string()]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let committed = std::fs::read_to_string(root.join("examples/maya").join(name)).unwrap();
+        assert_eq!(std::fs::read_to_string(&out).unwrap(), committed, "examples/maya/{name} is stale");
+    }
+    let test = run(root, &["test", "examples/maya"]);
+    assert!(test.status.success(), "{}", stderr(&test));
+}
