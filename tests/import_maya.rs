@@ -37,6 +37,9 @@ fn import(body: &str) -> (tempfile::TempDir, PathBuf) {
 /// `Ci` of `shader` in `file` at the given context values.
 fn ci(file: &Path, shader: &str, given: &[&str]) -> [f32; 3] {
     let mut args = vec!["eval".to_string(), file.display().to_string(), "--json".into(), "--shader".into(), shader.into()];
+    // Textures next to the scene, one folder up from the written file (the project's path rule).
+    let up = file.parent().and_then(Path::parent).unwrap_or(file);
+    args.extend(["--allow-path".to_string(), up.display().to_string()]);
     for g in given {
         args.extend(["--given".to_string(), g.to_string()]);
     }
@@ -406,4 +409,53 @@ fn committed_examples_are_current() {
     }
     let test = run(root, &["test", "examples/maya"]);
     assert!(test.status.success(), "{}", stderr(&test));
+}
+
+/// A 2 x 2 PNG, rows top to bottom: red, green / blue, white (sRGB 0 and 255 decode exactly).
+fn grid_png(path: &Path) {
+    std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+    let px = [[255, 0, 0], [0, 255, 0], [0, 0, 255], [255, 255, 255]];
+    let img = image::RgbImage::from_fn(2, 2, |x, y| image::Rgb(px[(y * 2 + x) as usize]));
+    img.save(path).unwrap();
+}
+
+#[test]
+fn file_textures_resolve_against_the_scene_and_project() {
+    let dir = tempfile::tempdir().unwrap();
+    grid_png(&dir.path().join("scenes/tex/grid.png"));
+    let body = "createNode place2dTexture -n \"p\";\ncreateNode file -n \"grid\";\n\
+        \tsetAttr \".ftn\" -type \"string\" \"tex/grid.png\";\n\tsetAttr \".ft\" 0;\n\
+        connectAttr \"p.o\" \"grid.uv\";\nconnectAttr \"p.re\" \"grid.re\";\n"
+        .to_string()
+        + &surface("flat", "grid.oc")
+        + "createNode place3dTexture -n \"box\";\n\tsetAttr \".t\" -type \"double3\" 1 0 0;\n\
+           createNode projection -n \"proj\";\n\tsetAttr \".t\" 1;\n\
+           connectAttr \"grid.oc\" \"proj.im\";\nconnectAttr \"box.wim[0]\" \"proj.pm\";\n"
+        + &surface("planar", "proj.oc");
+    std::fs::write(dir.path().join("scenes/scene.ma"), format!("{HEAD}{body}")).unwrap();
+    let o = run(dir.path(), &["import", "maya", "scenes/scene.ma", "-o", "out/looks.shade"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let shade = dir.path().join("out/looks.shade");
+    let text = std::fs::read_to_string(&shade).unwrap();
+    // The texture is named relative to the written file, which is what `.shade` resolves against.
+    assert!(text.contains("texture grid_file = \"../scenes/tex/grid.png\""), "{text}");
+    assert!(run(dir.path(), &["test", "out/looks.shade"]).status.success());
+    // Maya uv (0.25, 0.75) is the top-left texel, (0.75, 0.25) the bottom-right.
+    close(ci(&shade, "flat", &["uv=vec2(0.25, 0.75)"]), [1.0, 0.0, 0.0], "top-left texel");
+    close(ci(&shade, "flat", &["uv=vec2(0.75, 0.25)"]), [1.0, 1.0, 1.0], "bottom-right texel");
+    // Planar projection through a place3dTexture moved by +1 in x: world (0.5, 0.5, 0) is
+    // texture space (-0.5, 0.5, 0), uv ((1 - 0.5)/2, (1 + 0.5)/2) = (0.25, 0.75): red.
+    close(ci(&shade, "planar", &["position=vec3(0.5, 0.5, 0)"]), [1.0, 0.0, 0.0], "planar red");
+    close(ci(&shade, "planar", &["position=vec3(1.5, -0.5, 0)"]), [1.0, 1.0, 1.0], "planar white");
+}
+
+#[test]
+fn ramp_shader_reads_its_ramp_at_the_light() {
+    let body = "createNode rampShader -n \"toonRamp\";\n\tsetAttr -s 2 \".color\";\n\
+        \tsetAttr \".color[0].color_Position\" 0;\n\tsetAttr \".color[0].color_Color\" -type \"float3\" 0.2 0.1 0.1;\n\
+        \tsetAttr \".color[0].color_Interp\" 0;\n\tsetAttr \".color[1].color_Position\" 0.5;\n\
+        \tsetAttr \".color[1].color_Color\" -type \"float3\" 0.9 0.7 0.5;\n\tsetAttr \".colorInput\" 2;\n";
+    let (_dir, shade) = import(body);
+    close(ci(&shade, "toonRamp", &["luminance=0.25"]), [0.2, 0.1, 0.1], "shadow tone");
+    close(ci(&shade, "toonRamp", &["luminance=0.75"]), [0.9, 0.7, 0.5], "lit tone");
 }

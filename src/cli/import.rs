@@ -62,7 +62,13 @@ pub fn run(cmd: &Import) -> u8 {
             0
         }
         Some(_) if to_dir => write_each(&out_dir, &result.shaders),
-        Some(o) => write(o, &join(&result.shaders)),
+        Some(o) => {
+            let dir = crate::io::policy::folder(o);
+            if let Err(e) = std::fs::create_dir_all(&dir) {
+                return fail(format!("cannot create `{}`: {e}", dir.display()));
+            }
+            write(o, &join(&result.shaders))
+        }
     };
     if code == 0 {
         let names: Vec<&str> = result.shaders.iter().map(|s| s.material.as_str()).collect();

@@ -370,6 +370,21 @@ const LAYERED_TEXTURE: &[AttrDef] = &[
     ign!("hardwareColor", "hc"),
 ];
 
+// rampShader's colour ramp is a curve attribute whose children the reference names only in
+// long form; files write them so (`.color[0].color_Position`).
+const RAMP_SHADER: &[AttrDef] = &[
+    ign!("color", "clr"),
+    f!("color_Position", "clrp", 0.0),
+    c!("color_Color", "clrc", [0.0; 3]),
+    f!("color_Interp", "clri", 1.0),
+    f!("colorInput", "cin", 0.0),
+    f!("diffuse", "dc", 0.8),
+    c!("incandescence", "ic", [0.0; 3]),
+    oc!("outColor", "oc"),
+    ign!("normalCamera", "n"), ign!("transparency", "it"), ign!("specularColor", "sc"),
+    ign!("eccentricity", "ec"), ign!("specularity", "spl"),
+];
+
 const LAYERED_SHADER: &[AttrDef] = &[
     ign!("inputs", "cs"), ign!("compositingFlag", "cf"), ign!("glowColor", "g"),
     c!("color", "c", [0.0; 3]),
@@ -437,6 +452,7 @@ pub fn tables(ty: &str) -> Option<&'static [&'static [AttrDef]]> {
         "lambert" => &[LAMBERT, COMMON],
         "blinn" | "phong" | "phongE" => &[SPECULAR, LAMBERT, COMMON],
         "layeredShader" => &[LAYERED_SHADER, COMMON],
+        "rampShader" => &[RAMP_SHADER, COMMON],
         "surfaceShader" => &[SURFACE_SHADER, COMMON],
         "standardSurface" => &[STANDARD_SURFACE, COMMON],
         "usdPreviewSurface" => &[USD_PREVIEW_SURFACE, COMMON],

@@ -25,6 +25,9 @@ pub struct Param {
     pub ty: &'static str,
     pub name: String,
     pub value: String,
+    /// For a texture, its absolute path (what the pinned tests are computed with, before the
+    /// written file's folder exists).
+    pub absolute: Option<String>,
 }
 
 /// Where the conversion happens: the scene, the names given out, what was made so far.
@@ -344,7 +347,7 @@ impl<'n, 's> Cx<'n, 's> {
             at: c.at,
             message: format!("`{}` ({}) is {kind}; the parameter `{name}` stands in with its last value {}", src.name, src.ty, value.text),
         });
-        self.params.push(Param { ty: want.keyword(), name: name.clone(), value: value.text });
+        self.params.push(Param { ty: want.keyword(), name: name.clone(), value: value.text, absolute: None });
         Expr::new(name, want)
     }
 

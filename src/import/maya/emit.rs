@@ -73,9 +73,10 @@ pub fn shaders(scene: &Scene, req: &Request, out: &mut Vec<Shader>) -> Result<Ve
         }
         let scene_name = req.scene.file_name().map_or_else(String::new, |f| f.to_string_lossy().into_owned());
         prune(&mut net, &ci.text);
-        let body = shader_text(&net, &name, &ci.text, &scene_name, &node.name, &node.ty);
+        let body = shader_text(&net, &name, &ci.text, &scene_name, &node.name, &node.ty, false);
+        let evaluated = shader_text(&net, &name, &ci.text, &scene_name, &node.name, &node.ty, true);
         let path = req.out_dir.join(format!("{name}.shade"));
-        let tests = pinned(&body, &path, &name).map_err(|e| {
+        let tests = pinned(&evaluated, &path, &name).map_err(|e| {
             Error::new(node.at.0, node.at.1, format!("cannot convert `{}` ({}): {e}", node.name, node.ty))
         })?;
         out.push(Shader { material: node.name.clone(), name, text: format!("{body}{tests}") });
@@ -107,14 +108,19 @@ fn prune(net: &mut Net, ci: &str) {
     }
 }
 
-fn shader_text(net: &Net, name: &str, ci: &str, scene: &str, material: &str, ty: &str) -> String {
+/// The shader; with `absolute`, textures named by their absolute paths.
+fn shader_text(net: &Net, name: &str, ci: &str, scene: &str, material: &str, ty: &str, absolute: bool) -> String {
     let mut t = format!("/// `{material}` ({ty}) from the Maya scene `{scene}`, by `shadetree import maya`.\n");
     if net.params.is_empty() {
         t.push_str(&format!("shader {name}() {{\n"));
     } else {
         t.push_str(&format!("shader {name}(\n"));
         for p in &net.params {
-            t.push_str(&format!("    {} {} = {},\n", p.ty, p.name, p.value));
+            let value = match &p.absolute {
+                Some(a) if absolute => a,
+                _ => &p.value,
+            };
+            t.push_str(&format!("    {} {} = {},\n", p.ty, p.name, value));
         }
         t.push_str(") {\n");
     }

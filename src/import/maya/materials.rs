@@ -115,6 +115,47 @@ pub fn layered_shader(cx: &mut Cx) {
     cx.output("outColor", name, Ty::Color);
 }
 
+/// rampShader: its colour ramp read at the `colorInput` (light angle, brightness and
+/// normalized brightness read the light luminance, facing angle the facing ratio). Read by a
+/// light quantity the ramp is the shaded colour (the toon use); read by the facing ratio it is
+/// the surface colour, lit like a lambert. The curve's interpolation is the first entry's
+/// (none, linear, smooth; spline is read as smooth).
+pub fn ramp_shader(cx: &mut Cx) {
+    let name = cx.scene().nodes[cx.node].name.clone();
+    let input = cx.constant("colorInput") as i32;
+    let driver = if input == 1 { "facingRatio()" } else { "clamp(luminance())" };
+    let idx = cx.scene().indices(cx.node, "color");
+    let interp = idx.first().map_or(1.0, |i| cx.constant(&format!("color[{i}].color_Interp"))) as i32;
+    let interp = match interp {
+        0 => "none",
+        2 => "smooth",
+        3 => {
+            cx.warn(format!("`{name}` (rampShader): spline interpolation is read as smooth"));
+            "smooth"
+        }
+        _ => "linear",
+    };
+    let mut stops = Vec::new();
+    for i in &idx {
+        let p = cx.constant(&format!("color[{i}].color_Position"));
+        let c = cx.get(&format!("color[{i}].color_Color"));
+        cx.constant(&format!("color[{i}].color_Interp"));
+        stops.push(format!("        {}: {},", super::expr::num(p), c.text));
+    }
+    let ramp = cx.bind("ramp", format!("ramp({driver}, interpolation: {interp}) {{\n{}\n    }}", stops.join("\n")));
+    let colour = Expr::new(format!("{ramp}.outColor"), Ty::Color);
+    let mut e = if input == 1 {
+        let d = cx.get("diffuse");
+        lit(&colour, Some(&d), None)
+    } else {
+        cx.get("diffuse");
+        colour
+    };
+    e = plus(cx, e, "incandescence");
+    let out = cx.bind("", e.text);
+    cx.output("outColor", out, Ty::Color);
+}
+
 /// The attribute names renderers use for a surface's colour, most common first.
 const COLOUR_NAMES: &[&str] = &["color", "diffuse", "diffuseColor", "baseColor", "base_color", "Kd", "c", "bc", "dc"];
 

@@ -12,7 +12,7 @@ pub fn known(ty: &str) -> bool {
 pub fn is_material(ty: &str) -> bool {
     matches!(
         ty,
-        "lambert" | "blinn" | "phong" | "phongE" | "layeredShader" | "surfaceShader" | "standardSurface" | "usdPreviewSurface"
+        "lambert" | "blinn" | "phong" | "phongE" | "rampShader" | "layeredShader" | "surfaceShader" | "standardSurface" | "usdPreviewSurface"
     )
 }
 
@@ -45,6 +45,7 @@ fn converter(ty: &str) -> Option<fn(&mut Cx)> {
         "standardSurface" => materials::standard_surface,
         "usdPreviewSurface" => materials::usd_preview_surface,
         "layeredShader" => materials::layered_shader,
+        "rampShader" => materials::ramp_shader,
         _ => return None,
     })
 }

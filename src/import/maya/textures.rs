@@ -172,11 +172,18 @@ fn resolve(scene_path: &Path, name: &str) -> Result<PathBuf, String> {
     crate::io::policy::current().check(&p).map_err(|e| e.to_string())
 }
 
-/// `path` as written in a `.shade` file in `dir`: relative when it lies under `dir`.
+/// `path` (canonical) as written in a `.shade` file in `dir`: relative to `dir` (`../` where
+/// needed), or absolute when the two share no root.
 fn relative(path: &Path, dir: &Path) -> String {
-    let dir = std::fs::canonicalize(dir).unwrap_or_else(|_| dir.to_path_buf());
-    let shown = path.strip_prefix(&dir).unwrap_or(path);
-    shown.to_string_lossy().replace('\\', "/")
+    let dir = std::fs::canonicalize(dir).or_else(|_| std::path::absolute(dir)).unwrap_or_else(|_| dir.to_path_buf());
+    let (p, d): (Vec<_>, Vec<_>) = (path.components().collect(), dir.components().collect());
+    let common = p.iter().zip(&d).take_while(|(a, b)| a == b).count();
+    if common == 0 {
+        return path.to_string_lossy().replace('\\', "/");
+    }
+    let mut parts: Vec<String> = vec!["..".to_string(); d.len() - common];
+    parts.extend(p[common..].iter().map(|c| c.as_os_str().to_string_lossy().into_owned()));
+    parts.join("/")
 }
 
 pub fn file(cx: &mut Cx) {
@@ -188,7 +195,8 @@ pub fn file(cx: &mut Cx) {
         Ok(found) if !path.is_empty() => {
             let param = format!("{}_file", cx.name);
             let value = format!("{:?}", relative(&found, cx.net.out_dir));
-            cx.params.push(Param { ty: "texture", name: param.clone(), value });
+            let absolute = Some(format!("{:?}", found.to_string_lossy()));
+            cx.params.push(Param { ty: "texture", name: param.clone(), value, absolute });
             let mut a = vec![param.clone()];
             a.extend(args(cx, &[("uvCoord", "uv")]));
             match space.as_deref() {
@@ -211,10 +219,10 @@ pub fn file(cx: &mut Cx) {
                 "`{node_name}` (file): texture `{path}` cannot be read ({why}); the parameter `{param}` stands in with its default colour, and `{}_path` keeps the path",
                 cx.name
             ));
-            cx.params.push(Param { ty: "string", name: format!("{}_path", cx.name), value: format!("{path:?}") });
+            cx.params.push(Param { ty: "string", name: format!("{}_path", cx.name), value: format!("{path:?}"), absolute: None });
             let dc = cx.get("defaultColor");
             let dc = if dc.text.starts_with("rgb(") { dc } else { literal(Ty::Color, &[0.5; 3]) };
-            cx.params.push(Param { ty: "color", name: param.clone(), value: dc.text });
+            cx.params.push(Param { ty: "color", name: param.clone(), value: dc.text, absolute: None });
             cx.get("uvCoord");
             let c = balance(cx, Expr::new(param, Ty::Color));
             let text = if c.text.contains(' ') { cx.bind("", c.text) } else { c.text };
