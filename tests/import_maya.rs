@@ -13,7 +13,11 @@ const BIN: &str = env!("CARGO_BIN_EXE_shadetree");
 const HEAD: &str = "//Maya ASCII 2024 scene\nrequires maya \"2024\";\ncurrentUnit -l centimeter -a degree -t film;\n";
 
 fn run(dir: &Path, args: &[&str]) -> Output {
-    Command::new(BIN).args(args).current_dir(dir).output().expect("runs shadetree")
+    Command::new(BIN)
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("runs shadetree")
 }
 
 fn stderr(o: &Output) -> String {
@@ -24,19 +28,32 @@ fn stderr(o: &Output) -> String {
 fn import(body: &str) -> (tempfile::TempDir, PathBuf) {
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("scene.ma"), format!("{HEAD}{body}")).unwrap();
-    let o = run(dir.path(), &["import", "maya", "scene.ma", "-o", "out.shade"]);
+    let o = run(
+        dir.path(),
+        &["import", "maya", "scene.ma", "-o", "out.shade"],
+    );
     assert!(o.status.success(), "import failed:\n{}", stderr(&o));
     let shade = dir.path().join("out.shade");
     let check = run(dir.path(), &["check", "out.shade"]);
     assert!(check.status.success(), "check failed:\n{}", stderr(&check));
     let test = run(dir.path(), &["test", "out.shade"]);
-    assert!(test.status.success(), "pinned tests failed:\n{}", stderr(&test));
+    assert!(
+        test.status.success(),
+        "pinned tests failed:\n{}",
+        stderr(&test)
+    );
     (dir, shade)
 }
 
 /// `Ci` of `shader` in `file` at the given context values.
 fn ci(file: &Path, shader: &str, given: &[&str]) -> [f32; 3] {
-    let mut args = vec!["eval".to_string(), file.display().to_string(), "--json".into(), "--shader".into(), shader.into()];
+    let mut args = vec![
+        "eval".to_string(),
+        file.display().to_string(),
+        "--json".into(),
+        "--shader".into(),
+        shader.into(),
+    ];
     // Textures next to the scene, one folder up from the written file (the project's path rule).
     let up = file.parent().and_then(Path::parent).unwrap_or(file);
     args.extend(["--allow-path".to_string(), up.display().to_string()]);
@@ -52,7 +69,10 @@ fn ci(file: &Path, shader: &str, given: &[&str]) -> [f32; 3] {
 
 fn close(actual: [f32; 3], expected: [f32; 3], what: &str) {
     for i in 0..3 {
-        assert!((actual[i] - expected[i]).abs() < 1e-5, "{what}: got {actual:?}, expected {expected:?}");
+        assert!(
+            (actual[i] - expected[i]).abs() < 1e-5,
+            "{what}: got {actual:?}, expected {expected:?}"
+        );
     }
 }
 
@@ -68,7 +88,15 @@ fn v_ramp_at_v_quarter_takes_every_interpolation() {
     //   none 0, linear 0.25, exponential up d^2 = 0.0625, exponential down 1-(1-d)^2 = 0.4375,
     //   smooth (1-cos(pi d))/2 = 0.1464466, bump (rising luminance) sin(pi d/2) = 0.3826834,
     //   spike (rising) 1-cos(pi d/2) = 0.0761205.
-    let weights = [0.0, 0.25, 0.0625, 0.4375, 0.146_446_6, 0.382_683_4, 0.076_120_5];
+    let weights = [
+        0.0,
+        0.25,
+        0.0625,
+        0.4375,
+        0.146_446_6,
+        0.382_683_4,
+        0.076_120_5,
+    ];
     let mut body = String::from("createNode place2dTexture -n \"p\";\n");
     for (k, _) in weights.iter().enumerate() {
         body += &format!(
@@ -102,12 +130,28 @@ fn place2d_texture_repeat_offset_and_rotate() {
         + &case("rotateLong", "\tsetAttr \".rotateUV\" 90;\n");
     let (_dir, shade) = import(&body);
     // repeat (2, 3): (0.3, 0.7) -> (0.6, 2.1); offset: (0.3, 0.7) -> (0.4, 0.9).
-    close(ci(&shade, "repeat", &["uv=vec2(0.3, 0.7)"]), [0.6, 2.1, 0.0], "repeat");
-    close(ci(&shade, "offset", &["uv=vec2(0.3, 0.7)"]), [0.4, 0.9, 0.0], "offset");
+    close(
+        ci(&shade, "repeat", &["uv=vec2(0.3, 0.7)"]),
+        [0.6, 2.1, 0.0],
+        "repeat",
+    );
+    close(
+        ci(&shade, "offset", &["uv=vec2(0.3, 0.7)"]),
+        [0.4, 0.9, 0.0],
+        "offset",
+    );
     // rotateUV 90 turns the coordinates counter-clockwise about (0.5, 0.5):
     // (0.75, 0.5) - c = (0.25, 0) -> (0, 0.25) -> (0.5, 0.75).
-    close(ci(&shade, "rotate", &["uv=vec2(0.75, 0.5)"]), [0.5, 0.75, 0.0], "rotate");
-    close(ci(&shade, "rotateLong", &["uv=vec2(0.75, 0.5)"]), [0.5, 0.75, 0.0], "rotateUV");
+    close(
+        ci(&shade, "rotate", &["uv=vec2(0.75, 0.5)"]),
+        [0.5, 0.75, 0.0],
+        "rotate",
+    );
+    close(
+        ci(&shade, "rotateLong", &["uv=vec2(0.75, 0.5)"]),
+        [0.5, 0.75, 0.0],
+        "rotateUV",
+    );
 }
 
 #[test]
@@ -170,9 +214,20 @@ fn surface_luminance_drives_a_toon_ramp() {
         + &surface("toonShader", "toon.oc");
     let (_dir, shade) = import(&body);
     let text = std::fs::read_to_string(&shade).unwrap();
-    assert!(text.contains("ramp(lum, interpolation: none)"), "the Barycentric idiom:\n{text}");
-    close(ci(&shade, "toonShader", &["luminance=0.3"]), [0.1, 0.1, 0.2], "dark side");
-    close(ci(&shade, "toonShader", &["luminance=0.7"]), [0.9, 0.8, 0.7], "lit side");
+    assert!(
+        text.contains("ramp(lum, interpolation: none)"),
+        "the Barycentric idiom:\n{text}"
+    );
+    close(
+        ci(&shade, "toonShader", &["luminance=0.3"]),
+        [0.1, 0.1, 0.2],
+        "dark side",
+    );
+    close(
+        ci(&shade, "toonShader", &["luminance=0.7"]),
+        [0.9, 0.8, 0.7],
+        "lit side",
+    );
 }
 
 #[test]
@@ -183,27 +238,76 @@ fn sampler_info_facing_ratio_through_reverse() {
         .to_string()
         + &surface("rim", "rev.o");
     let (_dir, shade) = import(&body);
-    close(ci(&shade, "rim", &["facing=0.25"]), [0.75, 1.0, 1.0], "facing 0.25");
-    close(ci(&shade, "rim", &["facing=1"]), [0.0, 1.0, 1.0], "facing 1");
+    close(
+        ci(&shade, "rim", &["facing=0.25"]),
+        [0.75, 1.0, 1.0],
+        "facing 0.25",
+    );
+    close(
+        ci(&shade, "rim", &["facing=1"]),
+        [0.0, 1.0, 1.0],
+        "facing 1",
+    );
 }
 
 #[test]
 fn utility_nodes_follow_the_reference() {
     let node = |ty: &str, name: &str, sets: &str, out: &str| {
-        format!("createNode {ty} -n \"{name}N\";\n{sets}") + &surface(name, &format!("{name}N.{out}"))
+        format!("createNode {ty} -n \"{name}N\";\n{sets}")
+            + &surface(name, &format!("{name}N.{out}"))
     };
     let f3 = |a: &str, v: &str| format!("\tsetAttr \".{a}\" -type \"float3\" {v};\n");
     let body = [
-        node("blendColors", "blend", &(f3("c1", "1 0 0") + &f3("c2", "0 0 1") + "\tsetAttr \".b\" 0.25;\n"), "op"),
-        node("condition", "cond", "\tsetAttr \".ft\" 2;\n\tsetAttr \".st\" 1;\n\tsetAttr \".op\" 2;\n", "oc"),
-        node("multiplyDivide", "divide", &(f3("i1", "1 2 3") + &f3("i2", "2 4 0.5") + "\tsetAttr \".op\" 2;\n"), "o"),
-        node("plusMinusAverage", "average", &(f3("i3[0]", "1 2 3") + &f3("i3[2]", "3 4 5") + "\tsetAttr \".op\" 3;\n"), "o3"),
-        node("plusMinusAverage", "subtract", &(f3("i3[0]", "1 2 3") + &f3("i3[2]", "3 4 5") + "\tsetAttr \".op\" 2;\n"), "o3"),
-        node("clamp", "clampIt", &(f3("mn", "0.2 0.2 0.2") + &f3("mx", "0.8 0.8 0.8") + &f3("ip", "0.1 0.5 0.9")), "op"),
-        node("setRange", "range", &(f3("v", "0.5 0.25 2") + &f3("om", "1 1 1") + &f3("m", "10 10 10")), "ov"),
+        node(
+            "blendColors",
+            "blend",
+            &(f3("c1", "1 0 0") + &f3("c2", "0 0 1") + "\tsetAttr \".b\" 0.25;\n"),
+            "op",
+        ),
+        node(
+            "condition",
+            "cond",
+            "\tsetAttr \".ft\" 2;\n\tsetAttr \".st\" 1;\n\tsetAttr \".op\" 2;\n",
+            "oc",
+        ),
+        node(
+            "multiplyDivide",
+            "divide",
+            &(f3("i1", "1 2 3") + &f3("i2", "2 4 0.5") + "\tsetAttr \".op\" 2;\n"),
+            "o",
+        ),
+        node(
+            "plusMinusAverage",
+            "average",
+            &(f3("i3[0]", "1 2 3") + &f3("i3[2]", "3 4 5") + "\tsetAttr \".op\" 3;\n"),
+            "o3",
+        ),
+        node(
+            "plusMinusAverage",
+            "subtract",
+            &(f3("i3[0]", "1 2 3") + &f3("i3[2]", "3 4 5") + "\tsetAttr \".op\" 2;\n"),
+            "o3",
+        ),
+        node(
+            "clamp",
+            "clampIt",
+            &(f3("mn", "0.2 0.2 0.2") + &f3("mx", "0.8 0.8 0.8") + &f3("ip", "0.1 0.5 0.9")),
+            "op",
+        ),
+        node(
+            "setRange",
+            "range",
+            &(f3("v", "0.5 0.25 2") + &f3("om", "1 1 1") + &f3("m", "10 10 10")),
+            "ov",
+        ),
         node("contrast", "contrastIt", &f3("v", "0.25 0.75 0.5"), "ov"),
         node("rgbToHsv", "hsv", &f3("ir", "1 0 0"), "oh"),
-        node("colorCorrect", "correct", &(f3("ic", "0.5 0.25 0.1") + &f3("cg", "2 2 2")), "oc"),
+        node(
+            "colorCorrect",
+            "correct",
+            &(f3("ic", "0.5 0.25 0.1") + &f3("cg", "2 2 2")),
+            "oc",
+        ),
     ]
     .concat()
         + "createNode luminance -n \"lumN\";\n\tsetAttr \".v\" -type \"float3\" 1 0.5 0.25;\n\
@@ -240,8 +344,16 @@ fn lambert_family_is_colour_times_diffuse_luminance_plus_incandescence() {
         createNode shadingEngine -n \"matteSG\";\nconnectAttr \"matte.oc\" \"matteSG.ss\";\n";
     let (_dir, shade) = import(body);
     // lambert: (0.5, 0.25, 1) x 0.8 x 0.5 + (0.1, 0, 0); blinn adds specularColor 0.5 x 0.25.
-    close(ci(&shade, "matte", &["luminance=0.5"]), [0.3, 0.1, 0.4], "lambert");
-    close(ci(&shade, "shiny", &["luminance=0.5", "specular=0.25"]), [0.325, 0.225, 0.525], "blinn");
+    close(
+        ci(&shade, "matte", &["luminance=0.5"]),
+        [0.3, 0.1, 0.4],
+        "lambert",
+    );
+    close(
+        ci(&shade, "shiny", &["luminance=0.5", "specular=0.25"]),
+        [0.325, 0.225, 0.525],
+        "blinn",
+    );
 }
 
 #[test]
@@ -250,15 +362,40 @@ fn unknown_nodes_are_warned_and_strict_refuses_them() {
     let body = "createNode colorComposite -n \"mystery\";\ncreateNode lambert -n \"mat\";\n\
         connectAttr \"mystery.oc\" \"mat.c\";\n";
     std::fs::write(dir.path().join("scene.ma"), format!("{HEAD}{body}")).unwrap();
-    let o = run(dir.path(), &["import", "maya", "scene.ma", "-o", "out.shade"]);
+    let o = run(
+        dir.path(),
+        &["import", "maya", "scene.ma", "-o", "out.shade"],
+    );
     assert!(o.status.success(), "{}", stderr(&o));
     let err = stderr(&o);
-    assert!(err.contains("warning") && err.contains("`mystery` (colorComposite)") && err.contains("scene.ma:6:"), "{err}");
+    assert!(
+        err.contains("warning")
+            && err.contains("`mystery` (colorComposite)")
+            && err.contains("scene.ma:6:"),
+        "{err}"
+    );
     let text = std::fs::read_to_string(dir.path().join("out.shade")).unwrap();
-    assert!(text.contains("color mystery = rgb(0.5, 0.5, 0.5)"), "{text}");
-    let strict = run(dir.path(), &["import", "maya", "scene.ma", "-o", "strict.shade", "--strict"]);
+    assert!(
+        text.contains("color mystery = rgb(0.5, 0.5, 0.5)"),
+        "{text}"
+    );
+    let strict = run(
+        dir.path(),
+        &[
+            "import",
+            "maya",
+            "scene.ma",
+            "-o",
+            "strict.shade",
+            "--strict",
+        ],
+    );
     assert_eq!(strict.status.code(), Some(1), "{}", stderr(&strict));
-    assert!(stderr(&strict).contains("error[M0100]"), "{}", stderr(&strict));
+    assert!(
+        stderr(&strict).contains("error[M0100]"),
+        "{}",
+        stderr(&strict)
+    );
     assert!(!dir.path().join("strict.shade").exists());
 }
 
@@ -270,15 +407,25 @@ fn material_choice_and_output_forms() {
     // To stdout, only the material asked for.
     let o = run(dir.path(), &["import", "maya", "s.ma", "--material", "b"]);
     let text = String::from_utf8_lossy(&o.stdout);
-    assert!(o.status.success() && text.contains("shader b()") && !text.contains("shader a()"), "{text}");
-    assert!(text.contains("let b = rgb(1, 0, 0) * 0.8 * luminance()"), "{text}");
+    assert!(
+        o.status.success() && text.contains("shader b()") && !text.contains("shader a()"),
+        "{text}"
+    );
+    assert!(
+        text.contains("let b = rgb(1, 0, 0) * 0.8 * luminance()"),
+        "{text}"
+    );
     // A folder: one file per material.
     let o = run(dir.path(), &["import", "maya", "s.ma", "-o", "mats/"]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(dir.path().join("mats/a.shade").is_file() && dir.path().join("mats/b.shade").is_file());
     let o = run(dir.path(), &["import", "maya", "s.ma", "--material", "c"]);
     assert_eq!(o.status.code(), Some(1));
-    assert!(stderr(&o).contains("no material `c`") && stderr(&o).contains("a, b"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("no material `c`") && stderr(&o).contains("a, b"),
+        "{}",
+        stderr(&o)
+    );
 }
 
 /// A refused scene: exit 1, the message at `scene.ma:LINE:`, no panic, nothing written.
@@ -288,20 +435,44 @@ fn refused(name: &str, bytes: &[u8], line: Option<usize>, message: &str) {
     let o = limits::run_capped(dir.path(), &["import", "maya", name, "-o", "out/"]);
     let err = stderr(&o);
     assert_eq!(o.status.code(), Some(1), "{name}: {err}");
-    assert!(err.contains(message), "{name}: expected `{message}` in\n{err}");
+    assert!(
+        err.contains(message),
+        "{name}: expected `{message}` in\n{err}"
+    );
     if let Some(line) = line {
-        assert!(err.contains(&format!("{name}:{line}:")), "{name}: no line {line} in\n{err}");
+        assert!(
+            err.contains(&format!("{name}:{line}:")),
+            "{name}: no line {line} in\n{err}"
+        );
     }
     assert!(!err.contains("panicked"), "{err}");
-    assert!(!dir.path().join("out").exists(), "{name}: something was written");
+    assert!(
+        !dir.path().join("out").exists(),
+        "{name}: something was written"
+    );
 }
 
 #[test]
 fn bad_scenes_are_refused_with_their_line() {
     let scene = |body: &str| format!("{HEAD}{body}").into_bytes();
-    refused("truncated.ma", &scene("createNode lambert -n \"a\";\n\tsetAttr \".c\" -type \"float3\" 1 0"), Some(5), "never ends with `;`");
-    refused("quotes.ma", &scene("createNode lambert -n \"a;\nsetAttr \".c\" 1;\n"), Some(4), "string is never closed");
-    refused("dangling.ma", &scene("createNode lambert -n \"a\";\nconnectAttr \"ghost.oc\" \"a.c\";\n"), Some(5), "`ghost`, a node never created");
+    refused(
+        "truncated.ma",
+        &scene("createNode lambert -n \"a\";\n\tsetAttr \".c\" -type \"float3\" 1 0"),
+        Some(5),
+        "never ends with `;`",
+    );
+    refused(
+        "quotes.ma",
+        &scene("createNode lambert -n \"a;\nsetAttr \".c\" 1;\n"),
+        Some(4),
+        "string is never closed",
+    );
+    refused(
+        "dangling.ma",
+        &scene("createNode lambert -n \"a\";\nconnectAttr \"ghost.oc\" \"a.c\";\n"),
+        Some(5),
+        "`ghost`, a node never created",
+    );
     refused(
         "cycle.ma",
         &scene(
@@ -311,10 +482,30 @@ fn bad_scenes_are_refused_with_their_line() {
         None,
         "form a cycle",
     );
-    refused("index.ma", &scene("createNode ramp -n \"r\";\nsetAttr \".cel[2147483648].ep\" 0;\n"), Some(5), "over the limit");
-    refused("size.ma", &scene("createNode ramp -n \"r\";\nsetAttr -s 2147483648 \".cel\";\n"), Some(5), "over the limit");
-    refused("binary.mb", b"FOR4\0\0\0\x10Maya", None, "binary Maya scene");
-    refused("other.ma", b"{\"not\": \"maya\"}", None, "not a Maya ASCII scene");
+    refused(
+        "index.ma",
+        &scene("createNode ramp -n \"r\";\nsetAttr \".cel[2147483648].ep\" 0;\n"),
+        Some(5),
+        "over the limit",
+    );
+    refused(
+        "size.ma",
+        &scene("createNode ramp -n \"r\";\nsetAttr -s 2147483648 \".cel\";\n"),
+        Some(5),
+        "over the limit",
+    );
+    refused(
+        "binary.mb",
+        b"FOR4\0\0\0\x10Maya",
+        None,
+        "binary Maya scene",
+    );
+    refused(
+        "other.ma",
+        b"{\"not\": \"maya\"}",
+        None,
+        "not a Maya ASCII scene",
+    );
 }
 
 #[test]
@@ -341,7 +532,12 @@ fn corpus_scenes_convert_or_say_why() {
         .unwrap()
         .flatten()
         .filter(|e| e.path().is_dir())
-        .flat_map(|e| std::fs::read_dir(e.path()).unwrap().flatten().map(|f| f.path()))
+        .flat_map(|e| {
+            std::fs::read_dir(e.path())
+                .unwrap()
+                .flatten()
+                .map(|f| f.path())
+        })
         .filter(|p| p.extension().is_some_and(|x| x == "ma"))
         .collect();
     scenes.sort();
@@ -350,7 +546,16 @@ fn corpus_scenes_convert_or_say_why() {
     let mut missing = std::collections::BTreeSet::new();
     for (k, scene) in scenes.iter().enumerate() {
         let dir = out.path().join(format!("{k}"));
-        let o = run(out.path(), &["import", "maya", &scene.display().to_string(), "-o", &format!("{}/", dir.display())]);
+        let o = run(
+            out.path(),
+            &[
+                "import",
+                "maya",
+                &scene.display().to_string(),
+                "-o",
+                &format!("{}/", dir.display()),
+            ],
+        );
         let err = stderr(&o);
         assert!(!err.contains("panicked"), "{}: {err}", scene.display());
         for line in err.lines() {
@@ -364,18 +569,40 @@ fn corpus_scenes_convert_or_say_why() {
         match o.status.code() {
             Some(0) => {
                 converted += 1;
-                let files: Vec<PathBuf> = std::fs::read_dir(&dir).unwrap().flatten().map(|e| e.path()).collect();
+                let files: Vec<PathBuf> = std::fs::read_dir(&dir)
+                    .unwrap()
+                    .flatten()
+                    .map(|e| e.path())
+                    .collect();
                 shaders += files.len();
                 let mut args = vec!["check".to_string()];
                 args.extend(files.iter().map(|f| f.display().to_string()));
-                let check = Command::new(BIN).args(&args).current_dir(out.path()).output().unwrap();
-                assert!(check.status.success(), "{}: check failed\n{}", scene.display(), stderr(&check));
+                let check = Command::new(BIN)
+                    .args(&args)
+                    .current_dir(out.path())
+                    .output()
+                    .unwrap();
+                assert!(
+                    check.status.success(),
+                    "{}: check failed\n{}",
+                    scene.display(),
+                    stderr(&check)
+                );
                 let test = run(out.path(), &["test", &dir.display().to_string()]);
-                assert!(test.status.success(), "{}: pinned tests failed\n{}", scene.display(), stderr(&test));
+                assert!(
+                    test.status.success(),
+                    "{}: pinned tests failed\n{}",
+                    scene.display(),
+                    stderr(&test)
+                );
             }
             Some(1) => {
                 refused += 1;
-                assert!(err.contains("error"), "{}: exit 1 without saying why\n{err}", scene.display());
+                assert!(
+                    err.contains("error"),
+                    "{}: exit 1 without saying why\n{err}",
+                    scene.display()
+                );
             }
             other => panic!("{}: exit {other:?}\n{err}", scene.display()),
         }
@@ -397,15 +624,31 @@ fn committed_examples_are_current() {
     if corpus.is_file() {
         cases.push((corpus, "batch_render.shade"));
     } else {
-        eprintln!("skipping batch_render.shade: {} is absent", corpus.display());
+        eprintln!(
+            "skipping batch_render.shade: {} is absent",
+            corpus.display()
+        );
     }
     let dir = tempfile::tempdir().unwrap();
     for (scene, name) in cases {
         let out = dir.path().join(name);
-        let o = run(root, &["import", "maya", &scene.display().to_string(), "-o", &out.display().to_string()]);
+        let o = run(
+            root,
+            &[
+                "import",
+                "maya",
+                &scene.display().to_string(),
+                "-o",
+                &out.display().to_string(),
+            ],
+        );
         assert!(o.status.success(), "{}", stderr(&o));
         let committed = std::fs::read_to_string(root.join("examples/maya").join(name)).unwrap();
-        assert_eq!(std::fs::read_to_string(&out).unwrap(), committed, "examples/maya/{name} is stale");
+        assert_eq!(
+            std::fs::read_to_string(&out).unwrap(),
+            committed,
+            "examples/maya/{name} is stale"
+        );
     }
     let test = run(root, &["test", "examples/maya"]);
     assert!(test.status.success(), "{}", stderr(&test));
@@ -433,20 +676,44 @@ fn file_textures_resolve_against_the_scene_and_project() {
            connectAttr \"grid.oc\" \"proj.im\";\nconnectAttr \"box.wim[0]\" \"proj.pm\";\n"
         + &surface("planar", "proj.oc");
     std::fs::write(dir.path().join("scenes/scene.ma"), format!("{HEAD}{body}")).unwrap();
-    let o = run(dir.path(), &["import", "maya", "scenes/scene.ma", "-o", "out/looks.shade"]);
+    let o = run(
+        dir.path(),
+        &["import", "maya", "scenes/scene.ma", "-o", "out/looks.shade"],
+    );
     assert!(o.status.success(), "{}", stderr(&o));
     let shade = dir.path().join("out/looks.shade");
     let text = std::fs::read_to_string(&shade).unwrap();
     // The texture is named relative to the written file, which is what `.shade` resolves against.
-    assert!(text.contains("texture grid_file = \"../scenes/tex/grid.png\""), "{text}");
-    assert!(run(dir.path(), &["test", "out/looks.shade"]).status.success());
+    assert!(
+        text.contains("texture grid_file = \"../scenes/tex/grid.png\""),
+        "{text}"
+    );
+    assert!(run(dir.path(), &["test", "out/looks.shade"])
+        .status
+        .success());
     // Maya uv (0.25, 0.75) is the top-left texel, (0.75, 0.25) the bottom-right.
-    close(ci(&shade, "flat", &["uv=vec2(0.25, 0.75)"]), [1.0, 0.0, 0.0], "top-left texel");
-    close(ci(&shade, "flat", &["uv=vec2(0.75, 0.25)"]), [1.0, 1.0, 1.0], "bottom-right texel");
+    close(
+        ci(&shade, "flat", &["uv=vec2(0.25, 0.75)"]),
+        [1.0, 0.0, 0.0],
+        "top-left texel",
+    );
+    close(
+        ci(&shade, "flat", &["uv=vec2(0.75, 0.25)"]),
+        [1.0, 1.0, 1.0],
+        "bottom-right texel",
+    );
     // Planar projection through a place3dTexture moved by +1 in x: world (0.5, 0.5, 0) is
     // texture space (-0.5, 0.5, 0), uv ((1 - 0.5)/2, (1 + 0.5)/2) = (0.25, 0.75): red.
-    close(ci(&shade, "planar", &["position=vec3(0.5, 0.5, 0)"]), [1.0, 0.0, 0.0], "planar red");
-    close(ci(&shade, "planar", &["position=vec3(1.5, -0.5, 0)"]), [1.0, 1.0, 1.0], "planar white");
+    close(
+        ci(&shade, "planar", &["position=vec3(0.5, 0.5, 0)"]),
+        [1.0, 0.0, 0.0],
+        "planar red",
+    );
+    close(
+        ci(&shade, "planar", &["position=vec3(1.5, -0.5, 0)"]),
+        [1.0, 1.0, 1.0],
+        "planar white",
+    );
 }
 
 #[test]
@@ -456,6 +723,14 @@ fn ramp_shader_reads_its_ramp_at_the_light() {
         \tsetAttr \".color[0].color_Interp\" 0;\n\tsetAttr \".color[1].color_Position\" 0.5;\n\
         \tsetAttr \".color[1].color_Color\" -type \"float3\" 0.9 0.7 0.5;\n\tsetAttr \".colorInput\" 2;\n";
     let (_dir, shade) = import(body);
-    close(ci(&shade, "toonRamp", &["luminance=0.25"]), [0.2, 0.1, 0.1], "shadow tone");
-    close(ci(&shade, "toonRamp", &["luminance=0.75"]), [0.9, 0.7, 0.5], "lit tone");
+    close(
+        ci(&shade, "toonRamp", &["luminance=0.25"]),
+        [0.2, 0.1, 0.1],
+        "shadow tone",
+    );
+    close(
+        ci(&shade, "toonRamp", &["luminance=0.75"]),
+        [0.9, 0.7, 0.5],
+        "lit tone",
+    );
 }

@@ -32,14 +32,25 @@ impl Import {
 }
 
 pub fn run(cmd: &Import) -> u8 {
-    let Import::Maya { scene, out, material, strict } = cmd;
-    let to_dir = out.as_ref().is_some_and(|o| o.to_string_lossy().ends_with('/') || o.is_dir());
+    let Import::Maya {
+        scene,
+        out,
+        material,
+        strict,
+    } = cmd;
+    let to_dir = out
+        .as_ref()
+        .is_some_and(|o| o.to_string_lossy().ends_with('/') || o.is_dir());
     let out_dir = match out {
         Some(o) if to_dir => o.clone(),
         Some(o) => crate::io::policy::folder(o),
         None => PathBuf::from("."),
     };
-    let req = Request { scene, materials: material, out_dir: &out_dir };
+    let req = Request {
+        scene,
+        materials: material,
+        out_dir: &out_dir,
+    };
     let mut result = match maya::import(&req) {
         Ok(r) => r,
         Err(message) => return fail(message),
@@ -53,7 +64,10 @@ pub fn run(cmd: &Import) -> u8 {
         return 1;
     }
     if result.shaders.is_empty() {
-        return fail(format!("`{}` has no material the importer can convert", scene.display()));
+        return fail(format!(
+            "`{}` has no material the importer can convert",
+            scene.display()
+        ));
     }
     let code = match out {
         None => {
@@ -72,13 +86,22 @@ pub fn run(cmd: &Import) -> u8 {
     };
     if code == 0 {
         let names: Vec<&str> = result.shaders.iter().map(|s| s.material.as_str()).collect();
-        eprintln!("imported {} material{}: {}", names.len(), if names.len() == 1 { "" } else { "s" }, names.join(", "));
+        eprintln!(
+            "imported {} material{}: {}",
+            names.len(),
+            if names.len() == 1 { "" } else { "s" },
+            names.join(", ")
+        );
     }
     code
 }
 
 fn join(shaders: &[Shader]) -> String {
-    shaders.iter().map(|s| s.text.as_str()).collect::<Vec<_>>().join("\n")
+    shaders
+        .iter()
+        .map(|s| s.text.as_str())
+        .collect::<Vec<_>>()
+        .join("\n")
 }
 
 fn write_each(dir: &Path, shaders: &[Shader]) -> u8 {

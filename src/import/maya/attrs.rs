@@ -60,7 +60,13 @@ pub struct AttrDef {
 
 macro_rules! f {
     ($l:literal, $s:literal, $d:expr) => {
-        AttrDef { long: $l, short: $s, kind: Kind::In(Ty::Float), default: [$d, $d, $d], children: &[] }
+        AttrDef {
+            long: $l,
+            short: $s,
+            kind: Kind::In(Ty::Float),
+            default: [$d, $d, $d],
+            children: &[],
+        }
     };
 }
 macro_rules! rgb {
@@ -110,31 +116,69 @@ macro_rules! v3 {
 }
 macro_rules! v2 {
     ($kind:expr, $l:literal, $s:literal, $d:expr, $u:expr, $v:expr) => {
-        AttrDef { long: $l, short: $s, kind: $kind, default: [$d[0], $d[1], 0.0], children: &[$u, $v] }
+        AttrDef {
+            long: $l,
+            short: $s,
+            kind: $kind,
+            default: [$d[0], $d[1], 0.0],
+            children: &[$u, $v],
+        }
     };
 }
 macro_rules! out {
     ($l:literal, $s:literal, $t:ident) => {
-        AttrDef { long: $l, short: $s, kind: Kind::Out(Ty::$t), default: [0.0; 3], children: &[] }
+        AttrDef {
+            long: $l,
+            short: $s,
+            kind: Kind::Out(Ty::$t),
+            default: [0.0; 3],
+            children: &[],
+        }
     };
 }
 macro_rules! s {
     ($l:literal, $s:literal) => {
-        AttrDef { long: $l, short: $s, kind: Kind::Str, default: [0.0; 3], children: &[] }
+        AttrDef {
+            long: $l,
+            short: $s,
+            kind: Kind::Str,
+            default: [0.0; 3],
+            children: &[],
+        }
     };
 }
 macro_rules! ign {
     ($l:literal, $s:literal) => {
-        AttrDef { long: $l, short: $s, kind: Kind::Ignored, default: [0.0; 3], children: &[] }
+        AttrDef {
+            long: $l,
+            short: $s,
+            kind: Kind::Ignored,
+            default: [0.0; 3],
+            children: &[],
+        }
     };
 }
 
 /// Every dependency node has these.
-const COMMON: &[AttrDef] = &[ign!("message", "msg"), ign!("caching", "cch"), ign!("frozen", "frz"), ign!("isHistoricallyInteresting", "ihi"), ign!("nodeState", "nds"), ign!("binMembership", "bnm")];
+const COMMON: &[AttrDef] = &[
+    ign!("message", "msg"),
+    ign!("caching", "cch"),
+    ign!("frozen", "frz"),
+    ign!("isHistoricallyInteresting", "ihi"),
+    ign!("nodeState", "nds"),
+    ign!("binMembership", "bnm"),
+];
 
 /// The texture2d attributes shared by ramp, file and checker.
 const TEXTURE2D: &[AttrDef] = &[
-    v2!(Kind::In(Ty::Vec2), "uvCoord", "uv", [0.0, 0.0], ("uCoord", "u"), ("vCoord", "v")),
+    v2!(
+        Kind::In(Ty::Vec2),
+        "uvCoord",
+        "uv",
+        [0.0, 0.0],
+        ("uCoord", "u"),
+        ("vCoord", "v")
+    ),
     c!("defaultColor", "dc", [0.5; 3]),
     c!("colorGain", "cg", [1.0; 3]),
     c!("colorOffset", "co", [0.0; 3]),
@@ -145,7 +189,11 @@ const TEXTURE2D: &[AttrDef] = &[
     oc!("outColor", "oc"),
     out!("outAlpha", "oa", Float),
     oc!("outTransparency", "ot"),
-    ign!("uvFilterSize", "fs"), ign!("uvFilterSizeX", "fsx"), ign!("uvFilterSizeY", "fsy"), ign!("filter", "f"), ign!("filterOffset", "fo"),
+    ign!("uvFilterSize", "fs"),
+    ign!("uvFilterSizeX", "fsx"),
+    ign!("uvFilterSizeY", "fsy"),
+    ign!("filter", "f"),
+    ign!("filterOffset", "fo"),
 ];
 
 const RAMP: &[AttrDef] = &[
@@ -161,7 +209,9 @@ const RAMP: &[AttrDef] = &[
     f!("hueNoise", "hn", 0.0),
     f!("satNoise", "sn", 0.0),
     f!("valNoise", "vn", 0.0),
-    ign!("hueNoiseFreq", "hnf"), ign!("satNoiseFreq", "snf"), ign!("valNoiseFreq", "vnf"),
+    ign!("hueNoiseFreq", "hnf"),
+    ign!("satNoiseFreq", "snf"),
+    ign!("valNoiseFreq", "vnf"),
 ];
 
 const FILE: &[AttrDef] = &[
@@ -169,8 +219,57 @@ const FILE: &[AttrDef] = &[
     s!("colorSpace", "cs"),
     f!("exposure", "exp", 0.0),
     // The placement the file receives from its place2dTexture: the place2d node applies it.
-    ign!("coverage", "c"), ign!("coverageU", "cu"), ign!("coverageV", "cv"), ign!("translateFrame", "tf"), ign!("translateFrameU", "tfu"), ign!("translateFrameV", "tfv"), ign!("rotateFrame", "rf"), ign!("mirrorU", "mu"), ign!("mirrorV", "mv"), ign!("stagger", "s"), ign!("wrapU", "wu"), ign!("wrapV", "wv"), ign!("repeatUV", "re"), ign!("repeatU", "reu"), ign!("repeatV", "rev"), ign!("offset", "of"), ign!("offsetU", "ofu"), ign!("offsetV", "ofv"), ign!("rotateUV", "ro"), ign!("noiseUV", "n"), ign!("noiseU", "nu"), ign!("noiseV", "nv"), ign!("vertexUvOne", "vt1"), ign!("vertexUvTwo", "vt2"), ign!("vertexUvThree", "vt3"), ign!("vertexCameraOne", "vc1"), ign!("vertexCameraTwo", "vc2"), ign!("vertexCameraThree", "vc3"),
-    ign!("filterType", "ft"), ign!("filterWidth", "fw"), ign!("ignoreColorSpaceFileRules", "ifr"), ign!("fileHasAlpha", "fha"), ign!("uvTilingMode", "uvt"), ign!("useFrameExtension", "ufe"), ign!("frameExtension", "fe"), ign!("outSize", "os"), ign!("outSizeX", "osx"), ign!("outSizeY", "osy"), ign!("fileTextureNamePattern", "ftnp"), ign!("computedFileTextureNamePattern", "cftnp"), ign!("colorProfile", "cp"), ign!("workingSpace", "ws"), ign!("viewNameUsed", "vnu"), ign!("viewNameStr", "vns"), ign!("colorManagementEnabled", "cme"), ign!("colorManagementConfigFileEnabled", "cmcf"), ign!("colorManagementConfigFilePath", "cmcp"), ign!("preFilter", "pf"), ign!("preFilterRadius", "pfr"), ign!("blurPixelation", "bp"), ign!("doTransform", "dt"),
+    ign!("coverage", "c"),
+    ign!("coverageU", "cu"),
+    ign!("coverageV", "cv"),
+    ign!("translateFrame", "tf"),
+    ign!("translateFrameU", "tfu"),
+    ign!("translateFrameV", "tfv"),
+    ign!("rotateFrame", "rf"),
+    ign!("mirrorU", "mu"),
+    ign!("mirrorV", "mv"),
+    ign!("stagger", "s"),
+    ign!("wrapU", "wu"),
+    ign!("wrapV", "wv"),
+    ign!("repeatUV", "re"),
+    ign!("repeatU", "reu"),
+    ign!("repeatV", "rev"),
+    ign!("offset", "of"),
+    ign!("offsetU", "ofu"),
+    ign!("offsetV", "ofv"),
+    ign!("rotateUV", "ro"),
+    ign!("noiseUV", "n"),
+    ign!("noiseU", "nu"),
+    ign!("noiseV", "nv"),
+    ign!("vertexUvOne", "vt1"),
+    ign!("vertexUvTwo", "vt2"),
+    ign!("vertexUvThree", "vt3"),
+    ign!("vertexCameraOne", "vc1"),
+    ign!("vertexCameraTwo", "vc2"),
+    ign!("vertexCameraThree", "vc3"),
+    ign!("filterType", "ft"),
+    ign!("filterWidth", "fw"),
+    ign!("ignoreColorSpaceFileRules", "ifr"),
+    ign!("fileHasAlpha", "fha"),
+    ign!("uvTilingMode", "uvt"),
+    ign!("useFrameExtension", "ufe"),
+    ign!("frameExtension", "fe"),
+    ign!("outSize", "os"),
+    ign!("outSizeX", "osx"),
+    ign!("outSizeY", "osy"),
+    ign!("fileTextureNamePattern", "ftnp"),
+    ign!("computedFileTextureNamePattern", "cftnp"),
+    ign!("colorProfile", "cp"),
+    ign!("workingSpace", "ws"),
+    ign!("viewNameUsed", "vnu"),
+    ign!("viewNameStr", "vns"),
+    ign!("colorManagementEnabled", "cme"),
+    ign!("colorManagementConfigFileEnabled", "cmcf"),
+    ign!("colorManagementConfigFilePath", "cmcp"),
+    ign!("preFilter", "pf"),
+    ign!("preFilterRadius", "pfr"),
+    ign!("blurPixelation", "bp"),
+    ign!("doTransform", "dt"),
 ];
 
 const CHECKER: &[AttrDef] = &[
@@ -180,8 +279,22 @@ const CHECKER: &[AttrDef] = &[
 ];
 
 const PLACE2D: &[AttrDef] = &[
-    v2!(Kind::In(Ty::Vec2), "uvCoord", "uv", [0.0, 0.0], ("uCoord", "u"), ("vCoord", "v")),
-    v2!(Kind::In(Ty::Vec2), "coverage", "c", [1.0, 1.0], ("coverageU", "cu"), ("coverageV", "cv")),
+    v2!(
+        Kind::In(Ty::Vec2),
+        "uvCoord",
+        "uv",
+        [0.0, 0.0],
+        ("uCoord", "u"),
+        ("vCoord", "v")
+    ),
+    v2!(
+        Kind::In(Ty::Vec2),
+        "coverage",
+        "c",
+        [1.0, 1.0],
+        ("coverageU", "cu"),
+        ("coverageV", "cv")
+    ),
     v2!(
         Kind::In(Ty::Vec2),
         "translateFrame",
@@ -196,16 +309,53 @@ const PLACE2D: &[AttrDef] = &[
     f!("stagger", "s", 0.0),
     f!("wrapU", "wu", 1.0),
     f!("wrapV", "wv", 1.0),
-    v2!(Kind::In(Ty::Vec2), "repeatUV", "re", [1.0, 1.0], ("repeatU", "reu"), ("repeatV", "rev")),
-    v2!(Kind::In(Ty::Vec2), "offset", "of", [0.0, 0.0], ("offsetU", "ofu"), ("offsetV", "ofv")),
+    v2!(
+        Kind::In(Ty::Vec2),
+        "repeatUV",
+        "re",
+        [1.0, 1.0],
+        ("repeatU", "reu"),
+        ("repeatV", "rev")
+    ),
+    v2!(
+        Kind::In(Ty::Vec2),
+        "offset",
+        "of",
+        [0.0, 0.0],
+        ("offsetU", "ofu"),
+        ("offsetV", "ofv")
+    ),
     // The reference names rotateUV's short name `ro`; Maya 2022 files connect
     // `place2dTexture.r` to `file.ro` (Autodesk maya-usd test scenes), so `r` is read as
     // rotateUV too.
     f!("rotateUV", "ro", 0.0),
     f!("rotateUV", "r", 0.0),
-    v2!(Kind::In(Ty::Vec2), "noiseUV", "n", [0.0, 0.0], ("noiseU", "nu"), ("noiseV", "nv")),
-    v2!(Kind::Out(Ty::Vec2), "outUV", "o", [0.0, 0.0], ("outU", "ou"), ("outV", "ov")),
-    ign!("fast", "f"), ign!("outUvFilterSize", "ofs"), ign!("outUvFilterSizeX", "ofsx"), ign!("outUvFilterSizeY", "ofsy"), ign!("uvFilterSize", "fs"), ign!("vertexUvOne", "vt1"), ign!("vertexUvTwo", "vt2"), ign!("vertexUvThree", "vt3"), ign!("vertexCameraOne", "vc1"), ign!("doTransform", "dt"),
+    v2!(
+        Kind::In(Ty::Vec2),
+        "noiseUV",
+        "n",
+        [0.0, 0.0],
+        ("noiseU", "nu"),
+        ("noiseV", "nv")
+    ),
+    v2!(
+        Kind::Out(Ty::Vec2),
+        "outUV",
+        "o",
+        [0.0, 0.0],
+        ("outU", "ou"),
+        ("outV", "ov")
+    ),
+    ign!("fast", "f"),
+    ign!("outUvFilterSize", "ofs"),
+    ign!("outUvFilterSizeX", "ofsx"),
+    ign!("outUvFilterSizeY", "ofsy"),
+    ign!("uvFilterSize", "fs"),
+    ign!("vertexUvOne", "vt1"),
+    ign!("vertexUvTwo", "vt2"),
+    ign!("vertexUvThree", "vt3"),
+    ign!("vertexCameraOne", "vc1"),
+    ign!("doTransform", "dt"),
 ];
 
 const PLACE3D: &[AttrDef] = &[
@@ -213,7 +363,10 @@ const PLACE3D: &[AttrDef] = &[
     v3!("rotate", "r", [0.0; 3]),
     v3!("scale", "s", [1.0; 3]),
     out!("worldInverseMatrix", "wim", Vec3),
-    ign!("visibility", "v"), ign!("rotateOrder", "ro"), ign!("instObjGroups", "iog"), ign!("worldMatrix", "wm"),
+    ign!("visibility", "v"),
+    ign!("rotateOrder", "ro"),
+    ign!("instObjGroups", "iog"),
+    ign!("worldMatrix", "wm"),
 ];
 
 const PROJECTION: &[AttrDef] = &[
@@ -221,19 +374,34 @@ const PROJECTION: &[AttrDef] = &[
     c!("image", "im", [0.0; 3]),
     f!("uAngle", "ua", 180.0),
     f!("vAngle", "va", 90.0),
-    ign!("placementMatrix", "pm"), ign!("transparency", "it"),
+    ign!("placementMatrix", "pm"),
+    ign!("transparency", "it"),
 ];
 
 const SAMPLER_INFO: &[AttrDef] = &[
     out!("facingRatio", "fr", Float),
     out!("flippedNormal", "fn", Float),
-    v2!(Kind::Out(Ty::Vec2), "uvCoord", "uv", [0.0, 0.0], ("uCoord", "u"), ("vCoord", "v")),
+    v2!(
+        Kind::Out(Ty::Vec2),
+        "uvCoord",
+        "uv",
+        [0.0, 0.0],
+        ("uCoord", "u"),
+        ("vCoord", "v")
+    ),
     xyz!(Kind::Out(Ty::Vec3), "pointWorld", "pw", [0.0; 3]),
     xyz!(Kind::Out(Ty::Vec3), "pointObj", "po", [0.0; 3]),
     xyz!(Kind::Out(Ty::Vec3), "pointCamera", "p", [0.0; 3]),
     xyz!(Kind::Out(Ty::Vec3), "normalCamera", "n", [0.0; 3]),
     xyz!(Kind::Out(Ty::Vec3), "rayDirection", "r", [0.0; 3]),
-    v2!(Kind::Out(Ty::Vec2), "pixelCenter", "pc", [0.0, 0.0], ("pixelCenterX", "pcx"), ("pixelCenterY", "pcy")),
+    v2!(
+        Kind::Out(Ty::Vec2),
+        "pixelCenter",
+        "pc",
+        [0.0, 0.0],
+        ("pixelCenterX", "pcx"),
+        ("pixelCenterY", "pcy")
+    ),
 ];
 
 const SURFACE_LUMINANCE: &[AttrDef] = &[out!("outValue", "ov", Float), ign!("normalCamera", "n")];
@@ -254,7 +422,10 @@ const CONDITION: &[AttrDef] = &[
     oc!("outColor", "oc"),
 ];
 
-const REVERSE: &[AttrDef] = &[v3!("input", "i", [0.0; 3]), xyz!(Kind::Out(Ty::Vec3), "output", "o", [0.0; 3])];
+const REVERSE: &[AttrDef] = &[
+    v3!("input", "i", [0.0; 3]),
+    xyz!(Kind::Out(Ty::Vec3), "output", "o", [0.0; 3]),
+];
 
 const CLAMP: &[AttrDef] = &[
     c!("min", "mn", [0.0; 3]),
@@ -282,10 +453,24 @@ const MULTIPLY_DIVIDE: &[AttrDef] = &[
 const PLUS_MINUS_AVERAGE: &[AttrDef] = &[
     f!("operation", "op", 1.0),
     f!("input1D", "i1", 0.0),
-    v2!(Kind::In(Ty::Vec2), "input2D", "i2", [0.0, 0.0], ("input2Dx", "i2x"), ("input2Dy", "i2y")),
+    v2!(
+        Kind::In(Ty::Vec2),
+        "input2D",
+        "i2",
+        [0.0, 0.0],
+        ("input2Dx", "i2x"),
+        ("input2Dy", "i2y")
+    ),
     v3!("input3D", "i3", [0.0; 3]),
     out!("output1D", "o1", Float),
-    v2!(Kind::Out(Ty::Vec2), "output2D", "o2", [0.0, 0.0], ("output2Dx", "o2x"), ("output2Dy", "o2y")),
+    v2!(
+        Kind::Out(Ty::Vec2),
+        "output2D",
+        "o2",
+        [0.0, 0.0],
+        ("output2Dx", "o2x"),
+        ("output2Dy", "o2y")
+    ),
     xyz!(Kind::Out(Ty::Vec3), "output3D", "o3", [0.0; 3]),
 ];
 
@@ -344,7 +529,26 @@ const LAMBERT: &[AttrDef] = &[
     f!("diffuse", "dc", 0.8),
     oc!("outColor", "oc"),
     oc!("outTransparency", "ot"),
-    ign!("normalCamera", "n"), ign!("translucence", "tc"), ign!("translucenceDepth", "trsd"), ign!("translucenceFocus", "tcf"), ign!("glowIntensity", "gi"), ign!("refractions", "rfn"), ign!("refractiveIndex", "rfi"), ign!("matteOpacityMode", "mom"), ign!("matteOpacity", "mog"), ign!("hideSource", "hs"), ign!("outGlowColor", "ogc"), ign!("outMatteOpacity", "omo"), ign!("hardwareShader", "hws"), ign!("materialAlphaGain", "maga"), ign!("lightAbsorbance", "la"), ign!("surfaceThickness", "sut"), ign!("shadowAttenuation", "sa"), ign!("chromaticAberration", "crab"), ign!("reflectionLimit", "rdl"), ign!("refractionLimit", "rfl2"),
+    ign!("normalCamera", "n"),
+    ign!("translucence", "tc"),
+    ign!("translucenceDepth", "trsd"),
+    ign!("translucenceFocus", "tcf"),
+    ign!("glowIntensity", "gi"),
+    ign!("refractions", "rfn"),
+    ign!("refractiveIndex", "rfi"),
+    ign!("matteOpacityMode", "mom"),
+    ign!("matteOpacity", "mog"),
+    ign!("hideSource", "hs"),
+    ign!("outGlowColor", "ogc"),
+    ign!("outMatteOpacity", "omo"),
+    ign!("hardwareShader", "hws"),
+    ign!("materialAlphaGain", "maga"),
+    ign!("lightAbsorbance", "la"),
+    ign!("surfaceThickness", "sut"),
+    ign!("shadowAttenuation", "sa"),
+    ign!("chromaticAberration", "crab"),
+    ign!("reflectionLimit", "rdl"),
+    ign!("refractionLimit", "rfl2"),
 ];
 
 const SPECULAR: &[AttrDef] = &[
@@ -354,7 +558,10 @@ const SPECULAR: &[AttrDef] = &[
     f!("cosinePower", "cp", 20.0),
     f!("roughness", "rg", 0.5),
     f!("highlightSize", "hs", 0.5),
-    ign!("reflectivity", "rfl"), ign!("reflectedColor", "rc"), ign!("whiteness", "wn"), ign!("reflectionSpecularity", "rsp"),
+    ign!("reflectivity", "rfl"),
+    ign!("reflectedColor", "rc"),
+    ign!("whiteness", "wn"),
+    ign!("reflectionSpecularity", "rsp"),
 ];
 
 const LAYERED_TEXTURE: &[AttrDef] = &[
@@ -381,12 +588,17 @@ const RAMP_SHADER: &[AttrDef] = &[
     f!("diffuse", "dc", 0.8),
     c!("incandescence", "ic", [0.0; 3]),
     oc!("outColor", "oc"),
-    ign!("normalCamera", "n"), ign!("transparency", "it"), ign!("specularColor", "sc"),
-    ign!("eccentricity", "ec"), ign!("specularity", "spl"),
+    ign!("normalCamera", "n"),
+    ign!("transparency", "it"),
+    ign!("specularColor", "sc"),
+    ign!("eccentricity", "ec"),
+    ign!("specularity", "spl"),
 ];
 
 const LAYERED_SHADER: &[AttrDef] = &[
-    ign!("inputs", "cs"), ign!("compositingFlag", "cf"), ign!("glowColor", "g"),
+    ign!("inputs", "cs"),
+    ign!("compositingFlag", "cf"),
+    ign!("glowColor", "g"),
     c!("color", "c", [0.0; 3]),
     c!("transparency", "t", [0.0; 3]),
     oc!("outColor", "oc"),
@@ -396,7 +608,9 @@ const LAYERED_SHADER: &[AttrDef] = &[
 const SURFACE_SHADER: &[AttrDef] = &[
     // surfaceShader's outColor is its input: it is what the shader shows, as set.
     c!("outColor", "oc", [0.0; 3]),
-    ign!("outTransparency", "ot"), ign!("outGlowColor", "ogc"), ign!("outMatteOpacity", "omo"),
+    ign!("outTransparency", "ot"),
+    ign!("outGlowColor", "ogc"),
+    ign!("outMatteOpacity", "omo"),
 ];
 
 const STANDARD_SURFACE: &[AttrDef] = &[
@@ -405,21 +619,63 @@ const STANDARD_SURFACE: &[AttrDef] = &[
     f!("emission", "e", 0.0),
     c!("emissionColor", "ec", [1.0; 3]),
     oc!("outColor", "oc"),
-    ign!("specular", "s"), ign!("specularColor", "sc"), ign!("specularRoughness", "sr"), ign!("metalness", "m"), ign!("normalCamera", "n"), ign!("opacity", "op"), ign!("coat", "c"), ign!("sheen", "sh"), ign!("subsurface", "sss"), ign!("transmission", "t"), ign!("thinWalled", "tw"), ign!("diffuseRoughness", "dr"), ign!("specularIOR", "sior"),
+    ign!("specular", "s"),
+    ign!("specularColor", "sc"),
+    ign!("specularRoughness", "sr"),
+    ign!("metalness", "m"),
+    ign!("normalCamera", "n"),
+    ign!("opacity", "op"),
+    ign!("coat", "c"),
+    ign!("sheen", "sh"),
+    ign!("subsurface", "sss"),
+    ign!("transmission", "t"),
+    ign!("thinWalled", "tw"),
+    ign!("diffuseRoughness", "dr"),
+    ign!("specularIOR", "sior"),
 ];
 
 const USD_PREVIEW_SURFACE: &[AttrDef] = &[
     c!("diffuseColor", "dc", [0.18; 3]),
     c!("emissiveColor", "ec", [0.0; 3]),
     oc!("outColor", "oc"),
-    ign!("roughness", "rgh"), ign!("metallic", "mtl"), ign!("occlusion", "ocl"), ign!("opacity", "opc"), ign!("opacityThreshold", "opt"), ign!("ior", "ior"), ign!("normal", "nrm"), ign!("displacement", "dsp"), ign!("specularColor", "spc"), ign!("useSpecularWorkflow", "usw"), ign!("clearcoat", "cc"), ign!("clearcoatRoughness", "ccr"),
+    ign!("roughness", "rgh"),
+    ign!("metallic", "mtl"),
+    ign!("occlusion", "ocl"),
+    ign!("opacity", "opc"),
+    ign!("opacityThreshold", "opt"),
+    ign!("ior", "ior"),
+    ign!("normal", "nrm"),
+    ign!("displacement", "dsp"),
+    ign!("specularColor", "spc"),
+    ign!("useSpecularWorkflow", "usw"),
+    ign!("clearcoat", "cc"),
+    ign!("clearcoatRoughness", "ccr"),
 ];
 
-const SHADING_ENGINE: &[AttrDef] = &[ign!("surfaceShader", "ss"), ign!("volumeShader", "vs"), ign!("displacementShader", "ds"), ign!("dagSetMembers", "dsm"), ign!("groupNodes", "gn"), ign!("partition", "pa"), ign!("renderableOnlySet", "ro")];
+const SHADING_ENGINE: &[AttrDef] = &[
+    ign!("surfaceShader", "ss"),
+    ign!("volumeShader", "vs"),
+    ign!("displacementShader", "ds"),
+    ign!("dagSetMembers", "dsm"),
+    ign!("groupNodes", "gn"),
+    ign!("partition", "pa"),
+    ign!("renderableOnlySet", "ro"),
+];
 
 const UV_CHOOSER: &[AttrDef] = &[
-    v2!(Kind::Out(Ty::Vec2), "outUv", "ouv", [0.0, 0.0], ("outU", "ou"), ("outV", "ov")),
-    ign!("uvSets", "uvs"), ign!("outVertexUvOne", "ov1"), ign!("outVertexUvTwo", "ov2"), ign!("outVertexUvThree", "ov3"), ign!("outVertexCameraOne", "oc1"),
+    v2!(
+        Kind::Out(Ty::Vec2),
+        "outUv",
+        "ouv",
+        [0.0, 0.0],
+        ("outU", "ou"),
+        ("outV", "ov")
+    ),
+    ign!("uvSets", "uvs"),
+    ign!("outVertexUvOne", "ov1"),
+    ign!("outVertexUvTwo", "ov2"),
+    ign!("outVertexUvThree", "ov3"),
+    ign!("outVertexCameraOne", "oc1"),
 ];
 
 const TRANSFORM: &[AttrDef] = &[ign!("visibility", "v"), ign!("instObjGroups", "iog")];
@@ -512,7 +768,10 @@ mod tests {
         assert_eq!(long_name("ramp", "v"), "vCoord");
         assert_eq!(long_name("mystery", "xyz"), "xyz");
         assert_eq!(find("place2dTexture", "r").map(|d| d.0.short), Some("ro"));
-        assert_eq!(child_key("colorEntryList[2].color", "colorR"), "colorEntryList[2].colorR");
+        assert_eq!(
+            child_key("colorEntryList[2].color", "colorR"),
+            "colorEntryList[2].colorR"
+        );
         assert_eq!(child_key("input3D[1]", "input3Dx"), "input3D[1].input3Dx");
         assert_eq!(child_key("uvCoord", "vCoord"), "vCoord");
     }

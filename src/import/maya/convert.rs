@@ -77,12 +77,21 @@ pub fn leaf(key: &str) -> &str {
 pub fn sanitize(name: &str) -> String {
     let mut s: String = name
         .chars()
-        .map(|c| if c.is_ascii_alphanumeric() || c == '_' { c } else { '_' })
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '_' {
+                c
+            } else {
+                '_'
+            }
+        })
         .collect();
     if !s.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_') {
         s.insert(0, '_');
     }
-    const RESERVED: &[&str] = &["import", "shader", "let", "out", "test", "given", "expect", "within", "true", "false", "Ci"];
+    const RESERVED: &[&str] = &[
+        "import", "shader", "let", "out", "test", "given", "expect", "within", "true", "false",
+        "Ci",
+    ];
     if RESERVED.contains(&s.as_str()) || crate::nodes::find(&s).is_some() {
         s.push('_');
     }
@@ -90,7 +99,12 @@ pub fn sanitize(name: &str) -> String {
 }
 
 impl<'s> Net<'s> {
-    pub fn new(scene: &'s Scene, scene_path: &'s Path, out_dir: &'s Path, library: Library) -> Net<'s> {
+    pub fn new(
+        scene: &'s Scene,
+        scene_path: &'s Path,
+        out_dir: &'s Path,
+        library: Library,
+    ) -> Net<'s> {
         Net {
             scene,
             scene_path,
@@ -135,7 +149,13 @@ impl<'s> Net<'s> {
             (self.library.convert)(&mut cx, n == root);
             if cx.missing.is_empty() {
                 cx.leftovers();
-                let Cx { lets, params, warnings, outputs, .. } = cx;
+                let Cx {
+                    lets,
+                    params,
+                    warnings,
+                    outputs,
+                    ..
+                } = cx;
                 self.lets.extend(lets);
                 for p in params {
                     if !self.params.contains(&p) {
@@ -153,8 +173,12 @@ impl<'s> Net<'s> {
             for (m, at) in missing {
                 if m == n || waiting.contains(&m) {
                     let (a, b) = (&self.scene.nodes[m].name, &self.scene.nodes[n].name);
-                    return Err(Error::new(at.0, at.1, format!("the connections between `{a}` and `{b}` form a cycle"))
-                        .hint("a shading network must not feed a node's output back into its inputs"));
+                    return Err(Error::new(
+                        at.0,
+                        at.1,
+                        format!("the connections between `{a}` and `{b}` form a cycle"),
+                    )
+                    .hint("a shading network must not feed a node's output back into its inputs"));
                 }
                 stack.push(m);
             }
@@ -193,8 +217,15 @@ impl<'n, 's> Cx<'n, 's> {
 
     /// Binds `expr` to this node's name (or `name_suffix`) and returns the name.
     pub fn bind(&mut self, suffix: &str, expr: String) -> String {
-        let name = if suffix.is_empty() { self.name.clone() } else { format!("{}_{suffix}", self.name) };
-        self.lets.push(Let { name: name.clone(), expr });
+        let name = if suffix.is_empty() {
+            self.name.clone()
+        } else {
+            format!("{}_{suffix}", self.name)
+        };
+        self.lets.push(Let {
+            name: name.clone(),
+            expr,
+        });
         name
     }
 
@@ -215,7 +246,8 @@ impl<'n, 's> Cx<'n, 's> {
     pub fn given(&self, key: &str) -> bool {
         let node = &self.net.scene.nodes[self.node];
         let keys = self.keys(key);
-        keys.iter().any(|k| node.attrs.contains_key(k) || self.net.scene.input(self.node, k).is_some())
+        keys.iter()
+            .any(|k| node.attrs.contains_key(k) || self.net.scene.input(self.node, k).is_some())
     }
 
     fn keys(&self, key: &str) -> Vec<String> {
@@ -281,16 +313,26 @@ impl<'n, 's> Cx<'n, 's> {
     pub fn constant(&mut self, key: &str) -> f32 {
         self.read.insert(key.to_string());
         if self.net.scene.input(self.node, key).is_some() {
-            self.warn(format!("`{}.{key}` is connected, but only its value can be converted; the value is used", self.net.scene.nodes[self.node].name));
+            self.warn(format!(
+                "`{}.{key}` is connected, but only its value can be converted; the value is used",
+                self.net.scene.nodes[self.node].name
+            ));
         }
-        let set = self.net.scene.nodes[self.node].attrs.get(key).and_then(|s| s.nums().first().copied());
-        set.or_else(|| self.def(leaf(key)).map(|d| d.default[0])).unwrap_or(0.0)
+        let set = self.net.scene.nodes[self.node]
+            .attrs
+            .get(key)
+            .and_then(|s| s.nums().first().copied());
+        set.or_else(|| self.def(leaf(key)).map(|d| d.default[0]))
+            .unwrap_or(0.0)
     }
 
     /// The string set at `key`.
     pub fn text(&mut self, key: &str) -> Option<String> {
         self.read.insert(key.to_string());
-        self.net.scene.nodes[self.node].attrs.get(key).and_then(|s| s.text().map(str::to_string))
+        self.net.scene.nodes[self.node]
+            .attrs
+            .get(key)
+            .and_then(|s| s.text().map(str::to_string))
     }
 
     /// Output `attr` of the node `c` comes from, if that node is converted (else it is asked for).
@@ -328,7 +370,10 @@ impl<'n, 's> Cx<'n, 's> {
                 return e.component(i).to(want);
             }
         }
-        self.warn(format!("`{}.{}` ({}) is not an output the importer converts; a parameter stands in", src.name, c.src_attr, src.ty));
+        self.warn(format!(
+            "`{}.{}` ({}) is not an output the importer converts; a parameter stands in",
+            src.name, c.src_attr, src.ty
+        ));
         self.stand_in(c, want)
     }
 
@@ -336,18 +381,49 @@ impl<'n, 's> Cx<'n, 's> {
     /// value the file last set on that plug (0.5 grey when none).
     fn stand_in(&mut self, c: &Conn, want: Ty) -> Expr {
         let src = &self.net.scene.nodes[c.src];
-        let main = matches!(c.src_attr.as_str(), "outColor" | "oc" | "output" | "outValue");
-        let name = if main { sanitize(&src.name) } else { sanitize(&format!("{}_{}", src.name, c.src_attr)) };
-        let value = match src.attrs.get(&c.src_attr).map(|s| s.nums()).filter(|v| !v.is_empty()) {
-            Some(v) => literal(want, &if v.len() == 1 { [v[0]; 3] } else { [v[0], v[1], *v.get(2).unwrap_or(&0.0)] }),
+        let main = matches!(
+            c.src_attr.as_str(),
+            "outColor" | "oc" | "output" | "outValue"
+        );
+        let name = if main {
+            sanitize(&src.name)
+        } else {
+            sanitize(&format!("{}_{}", src.name, c.src_attr))
+        };
+        let value = match src
+            .attrs
+            .get(&c.src_attr)
+            .map(|s| s.nums())
+            .filter(|v| !v.is_empty())
+        {
+            Some(v) => literal(
+                want,
+                &if v.len() == 1 {
+                    [v[0]; 3]
+                } else {
+                    [v[0], v[1], *v.get(2).unwrap_or(&0.0)]
+                },
+            ),
             None => literal(want, &[0.5; 3]),
         };
-        let kind = if src.ty.is_empty() { "a default node" } else { "not a node type the importer converts" };
+        let kind = if src.ty.is_empty() {
+            "a default node"
+        } else {
+            "not a node type the importer converts"
+        };
         self.warnings.push(Warning {
             at: c.at,
-            message: format!("`{}` ({}) is {kind}; the parameter `{name}` stands in with its last value {}", src.name, src.ty, value.text),
+            message: format!(
+                "`{}` ({}) is {kind}; the parameter `{name}` stands in with its last value {}",
+                src.name, src.ty, value.text
+            ),
         });
-        self.params.push(Param { ty: want.keyword(), name: name.clone(), value: value.text, absolute: None });
+        self.params.push(Param {
+            ty: want.keyword(),
+            name: name.clone(),
+            value: value.text,
+            absolute: None,
+        });
         Expr::new(name, want)
     }
 
@@ -369,8 +445,13 @@ impl<'n, 's> Cx<'n, 's> {
             match known(k) {
                 Some(Kind::Ignored) if !k.starts_with("normalCamera") => {}
                 // Bookkeeping: shading groups, message plugs, Maya's default nodes.
-                _ if src.ty == "shadingEngine" || c.src_attr == "message" || (src.implicit && src.ty.is_empty()) => {}
-                _ => skipped.push(format!("`{}.{}` ({}) into `{k}`", src.name, c.src_attr, src.ty)),
+                _ if src.ty == "shadingEngine"
+                    || c.src_attr == "message"
+                    || (src.implicit && src.ty.is_empty()) => {}
+                _ => skipped.push(format!(
+                    "`{}.{}` ({}) into `{k}`",
+                    src.name, c.src_attr, src.ty
+                )),
             }
         }
         if !unknown.is_empty() {
@@ -379,11 +460,18 @@ impl<'n, 's> Cx<'n, 's> {
                 "`{}` ({}): {} not converted; ignored",
                 node.name,
                 node.ty,
-                if list.len() == 1 { format!("attribute {} is", list[0]) } else { format!("attributes {} are", list.join(", ")) }
+                if list.len() == 1 {
+                    format!("attribute {} is", list[0])
+                } else {
+                    format!("attributes {} are", list.join(", "))
+                }
             ));
         }
         for s in skipped {
-            self.warn(format!("`{}` ({}): the connection from {s} is not converted; skipped", node.name, node.ty));
+            self.warn(format!(
+                "`{}` ({}): the connection from {s} is not converted; skipped",
+                node.name, node.ty
+            ));
         }
     }
 }

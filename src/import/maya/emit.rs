@@ -15,9 +15,24 @@ use std::path::Path;
 
 /// The contexts the tests pin `Ci` at.
 const CONTEXTS: [&[(&str, &str)]; 3] = [
-    &[("uv", "vec2(0.25, 0.25)"), ("luminance", "0.5"), ("facing", "0.5"), ("specular", "0.25")],
-    &[("uv", "vec2(0.7, 0.6)"), ("luminance", "0.9"), ("facing", "0.9"), ("specular", "0.6")],
-    &[("uv", "vec2(0.1, 0.85)"), ("luminance", "0.1"), ("facing", "0.2"), ("specular", "0")],
+    &[
+        ("uv", "vec2(0.25, 0.25)"),
+        ("luminance", "0.5"),
+        ("facing", "0.5"),
+        ("specular", "0.25"),
+    ],
+    &[
+        ("uv", "vec2(0.7, 0.6)"),
+        ("luminance", "0.9"),
+        ("facing", "0.9"),
+        ("specular", "0.6"),
+    ],
+    &[
+        ("uv", "vec2(0.1, 0.85)"),
+        ("luminance", "0.1"),
+        ("facing", "0.2"),
+        ("specular", "0"),
+    ],
 ];
 
 /// The materials of the scene, in file order: every surface shader of a shading group, and
@@ -49,7 +64,8 @@ pub fn shaders(scene: &Scene, req: &Request, out: &mut Vec<Shader>) -> Result<Ve
             match all.iter().find(|&&i| scene.nodes[i].name == *m) {
                 Some(&i) => chosen.push(i),
                 None => {
-                    let names: Vec<&str> = all.iter().map(|&i| scene.nodes[i].name.as_str()).collect();
+                    let names: Vec<&str> =
+                        all.iter().map(|&i| scene.nodes[i].name.as_str()).collect();
                     return Err(Error::new(0, 0, format!("the scene has no material `{m}`"))
                         .hint(format!("its materials are: {}", names.join(", "))));
                 }
@@ -59,7 +75,10 @@ pub fn shaders(scene: &Scene, req: &Request, out: &mut Vec<Shader>) -> Result<Ve
     let mut warnings = Vec::new();
     let mut names = HashSet::new();
     for m in chosen {
-        let library = Library { known: nodes::known, convert: nodes::convert };
+        let library = Library {
+            known: nodes::known,
+            convert: nodes::convert,
+        };
         let mut net = Net::new(scene, req.scene, req.out_dir, library);
         let outputs = net.convert(m)?;
         warnings.append(&mut net.warnings);
@@ -71,15 +90,42 @@ pub fn shaders(scene: &Scene, req: &Request, out: &mut Vec<Shader>) -> Result<Ve
         while !names.insert(name.clone()) {
             name.push('_');
         }
-        let scene_name = req.scene.file_name().map_or_else(String::new, |f| f.to_string_lossy().into_owned());
+        let scene_name = req
+            .scene
+            .file_name()
+            .map_or_else(String::new, |f| f.to_string_lossy().into_owned());
         prune(&mut net, &ci.text);
-        let body = shader_text(&net, &name, &ci.text, &scene_name, &node.name, &node.ty, false);
-        let evaluated = shader_text(&net, &name, &ci.text, &scene_name, &node.name, &node.ty, true);
+        let body = shader_text(
+            &net,
+            &name,
+            &ci.text,
+            &scene_name,
+            &node.name,
+            &node.ty,
+            false,
+        );
+        let evaluated = shader_text(
+            &net,
+            &name,
+            &ci.text,
+            &scene_name,
+            &node.name,
+            &node.ty,
+            true,
+        );
         let path = req.out_dir.join(format!("{name}.shade"));
         let tests = pinned(&evaluated, &path, &name).map_err(|e| {
-            Error::new(node.at.0, node.at.1, format!("cannot convert `{}` ({}): {e}", node.name, node.ty))
+            Error::new(
+                node.at.0,
+                node.at.1,
+                format!("cannot convert `{}` ({}): {e}", node.name, node.ty),
+            )
         })?;
-        out.push(Shader { material: node.name.clone(), name, text: format!("{body}{tests}") });
+        out.push(Shader {
+            material: node.name.clone(),
+            name,
+            text: format!("{body}{tests}"),
+        });
     }
     Ok(warnings)
 }
@@ -89,7 +135,10 @@ fn mentions(text: &str, name: &str) -> bool {
     let ident = |c: char| c.is_ascii_alphanumeric() || c == '_';
     text.match_indices(name).any(|(i, _)| {
         let before = text[..i].chars().next_back().is_none_or(|c| !ident(c));
-        let after = text[i + name.len()..].chars().next().is_none_or(|c| !ident(c));
+        let after = text[i + name.len()..]
+            .chars()
+            .next()
+            .is_none_or(|c| !ident(c));
         before && after
     })
 }
@@ -99,9 +148,15 @@ fn mentions(text: &str, name: &str) -> bool {
 fn prune(net: &mut Net, ci: &str) {
     loop {
         let used = |name: &str, lets: &[super::convert::Let]| {
-            mentions(ci, name) || lets.iter().any(|l| l.name != name && mentions(&l.expr, name))
+            mentions(ci, name)
+                || lets
+                    .iter()
+                    .any(|l| l.name != name && mentions(&l.expr, name))
         };
-        let Some(k) = (0..net.lets.len()).rev().find(|&k| !used(&net.lets[k].name, &net.lets)) else {
+        let Some(k) = (0..net.lets.len())
+            .rev()
+            .find(|&k| !used(&net.lets[k].name, &net.lets))
+        else {
             return;
         };
         net.lets.remove(k);
@@ -109,8 +164,18 @@ fn prune(net: &mut Net, ci: &str) {
 }
 
 /// The shader; with `absolute`, textures named by their absolute paths.
-fn shader_text(net: &Net, name: &str, ci: &str, scene: &str, material: &str, ty: &str, absolute: bool) -> String {
-    let mut t = format!("/// `{material}` ({ty}) from the Maya scene `{scene}`, by `shadetree import maya`.\n");
+fn shader_text(
+    net: &Net,
+    name: &str,
+    ci: &str,
+    scene: &str,
+    material: &str,
+    ty: &str,
+    absolute: bool,
+) -> String {
+    let mut t = format!(
+        "/// `{material}` ({ty}) from the Maya scene `{scene}`, by `shadetree import maya`.\n"
+    );
     if net.params.is_empty() {
         t.push_str(&format!("shader {name}() {{\n"));
     } else {
@@ -134,7 +199,8 @@ fn shader_text(net: &Net, name: &str, ci: &str, scene: &str, material: &str, ty:
 /// `test` blocks with `Ci` of the shader in `text` at each context.
 fn pinned(text: &str, path: &Path, name: &str) -> Result<String, String> {
     let env = crate::nodes::BuildEnv::unrestricted();
-    let loaded = crate::graph::load_text(path, text, crate::graph::Sets::default(), env).map_err(|e| e.to_string())?;
+    let loaded = crate::graph::load_text(path, text, crate::graph::Sets::default(), env)
+        .map_err(|e| e.to_string())?;
     let program = loaded.program().map_err(|e| e.to_string())?;
     let ci = program.output_index("Ci").ok_or("the shader has no `Ci`")?;
     let mut out = String::new();
@@ -149,7 +215,10 @@ fn pinned(text: &str, path: &Path, name: &str) -> Result<String, String> {
         m.run(&given);
         let v = Value::from_register(Type::Color, m.output(ci)).ok_or("`Ci` is not a colour")?;
         let list: Vec<String> = ctx.iter().map(|(k, v)| format!("{k} = {v}")).collect();
-        let title: Vec<String> = ctx.iter().map(|(k, v)| format!("{k} {}", v.trim_start_matches("vec2"))).collect();
+        let title: Vec<String> = ctx
+            .iter()
+            .map(|(k, v)| format!("{k} {}", v.trim_start_matches("vec2")))
+            .collect();
         out.push_str(&format!(
             "\ntest \"{name} at {}\" {{\n    given {}\n    expect {name}.Ci == {v}\n}}\n",
             title.join(", "),

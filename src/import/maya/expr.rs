@@ -48,11 +48,19 @@ impl Expr {
     pub fn to(&self, to: Ty) -> Expr {
         match (self.ty, to) {
             (a, b) if a == b => self.clone(),
-            (Ty::Float, _) | (Ty::Color, Ty::Vec3) | (Ty::Vec3, Ty::Color) => Expr::new(self.text.clone(), to),
+            (Ty::Float, _) | (Ty::Color, Ty::Vec3) | (Ty::Vec3, Ty::Color) => {
+                Expr::new(self.text.clone(), to)
+            }
             (_, Ty::Float) => self.component(0),
             _ => {
                 let c: Vec<Expr> = (0..to.width())
-                    .map(|i| if i < self.ty.width() { self.component(i) } else { Expr::new("0", Ty::Float) })
+                    .map(|i| {
+                        if i < self.ty.width() {
+                            self.component(i)
+                        } else {
+                            Expr::new("0", Ty::Float)
+                        }
+                    })
                     .collect();
                 compose(to, &c)
             }
@@ -117,7 +125,11 @@ pub fn bin(a: &Expr, op: &str, b: &Expr) -> Expr {
         _ => 3,
     };
     // Left-associative: the right operand of `-` and `/` binds tighter than the operator.
-    let right = if matches!(op, "-" | "/") { prec - 1 } else { prec };
+    let right = if matches!(op, "-" | "/") {
+        prec - 1
+    } else {
+        prec
+    };
     let text = format!("{} {op} {}", a.wrapped(prec), b.wrapped(right));
     Expr { text, ty, prec }
 }
@@ -140,20 +152,35 @@ mod tests {
 
     #[test]
     fn literals_and_conversions() {
-        assert_eq!(literal(Ty::Color, &[1.0, 0.5, 0.30000001]).text, "rgb(1, 0.5, 0.3)");
-        assert_eq!(num(0.73548388), "0.735484");
+        assert_eq!(
+            literal(Ty::Color, &[1.0, 0.5, 0.3]).text,
+            "rgb(1, 0.5, 0.3)"
+        );
+        assert_eq!(num(0.735_483_9), "0.735484");
         assert_eq!(num(3.5527137e-15), "0");
         assert_eq!(num(-141.63112), "-141.631");
         let c = Expr::new("file1.outColor", Ty::Color);
         assert_eq!(c.to(Ty::Float).text, "split(file1.outColor).r");
-        assert_eq!(c.to(Ty::Vec2).text, "vec2(split(file1.outColor).r, split(file1.outColor).g)");
-        assert_eq!(bin(&Expr::new("a + b", Ty::Float), "*", &c).text, "(a + b) * file1.outColor");
+        assert_eq!(
+            c.to(Ty::Vec2).text,
+            "vec2(split(file1.outColor).r, split(file1.outColor).g)"
+        );
+        assert_eq!(
+            bin(&Expr::new("a + b", Ty::Float), "*", &c).text,
+            "(a + b) * file1.outColor"
+        );
         assert_eq!(constant(&literal(Ty::Color, &[1.0, 1.0, 1.0])), Some(1.0));
         assert_eq!(constant(&c), None);
         assert_eq!(Expr::new("-0.5", Ty::Float).p(), "-0.5");
         let (x, y) = (Expr::new("x", Ty::Float), Expr::new("y", Ty::Float));
         let sum = bin(&x, "+", &y);
-        assert_eq!(bin(&bin(&sum, "+", &x), "-", &sum).text, "x + y + x - (x + y)");
-        assert_eq!(bin(&bin(&x, "*", &y), "+", &bin(&x, "*", &y)).text, "x * y + x * y");
+        assert_eq!(
+            bin(&bin(&sum, "+", &x), "-", &sum).text,
+            "x + y + x - (x + y)"
+        );
+        assert_eq!(
+            bin(&bin(&x, "*", &y), "+", &bin(&x, "*", &y)).text,
+            "x * y + x * y"
+        );
     }
 }

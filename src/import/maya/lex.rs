@@ -42,38 +42,68 @@ pub fn tokens(text: &str) -> Result<Vec<Token>, Error> {
                 i = match text[i + 2..].find("*/") {
                     Some(k) => i + 2 + k + 2,
                     None => {
-                        return Err(Error::new(start, start + 2, "a `/*` comment is never closed")
-                            .hint("close it with `*/`; the file may be truncated"))
+                        return Err(
+                            Error::new(start, start + 2, "a `/*` comment is never closed")
+                                .hint("close it with `*/`; the file may be truncated"),
+                        )
                     }
                 }
             }
             b';' => {
-                out.push(Token { tok: Tok::Semi, start: i, end: i + 1 });
+                out.push(Token {
+                    tok: Tok::Semi,
+                    start: i,
+                    end: i + 1,
+                });
                 join = false;
                 i += 1;
             }
-            b'+' if matches!(out.last(), Some(Token { tok: Tok::Str(_), .. })) => {
+            b'+' if matches!(
+                out.last(),
+                Some(Token {
+                    tok: Tok::Str(_),
+                    ..
+                })
+            ) =>
+            {
                 join = true;
                 i += 1;
             }
             b'"' => {
                 let (s, end) = string(text, i)?;
                 match out.last_mut() {
-                    Some(Token { tok: Tok::Str(prev), end: e, .. }) if join => {
+                    Some(Token {
+                        tok: Tok::Str(prev),
+                        end: e,
+                        ..
+                    }) if join => {
                         prev.push_str(&s);
                         *e = end;
                     }
-                    _ => out.push(Token { tok: Tok::Str(s), start: i, end }),
+                    _ => out.push(Token {
+                        tok: Tok::Str(s),
+                        start: i,
+                        end,
+                    }),
                 }
                 join = false;
                 i = end;
             }
             _ => {
                 let start = i;
-                while i < b.len() && !matches!(b[i], b' ' | b'\t' | b'\r' | b'\n' | b';' | b'"' | b'(' | b')') {
+                while i < b.len()
+                    && !matches!(
+                        b[i],
+                        b' ' | b'\t' | b'\r' | b'\n' | b';' | b'"' | b'(' | b')'
+                    )
+                {
                     i += 1;
                 }
-                out.push(Token { tok: Tok::Word(text[start..i].to_string()), start, end: i });
+                out.push(Token {
+                    tok: Tok::Word(text[start..i].to_string()),
+                    start,
+                    end: i,
+                });
                 join = false;
             }
         }
@@ -124,16 +154,31 @@ mod tests {
     fn statements_comments_and_joined_strings() {
         let w = |s: &str| Tok::Word(s.into());
         assert_eq!(
-            words("//Maya ASCII\nsetAttr \".b\" -type \"string\" (\n\"ab\" /* c */\n+ \"c\\\"d\");"),
-            vec![w("setAttr"), Tok::Str(".b".into()), w("-type"), Tok::Str("string".into()), Tok::Str("abc\"d".into()), Tok::Semi]
+            words(
+                "//Maya ASCII\nsetAttr \".b\" -type \"string\" (\n\"ab\" /* c */\n+ \"c\\\"d\");"
+            ),
+            vec![
+                w("setAttr"),
+                Tok::Str(".b".into()),
+                w("-type"),
+                Tok::Str("string".into()),
+                Tok::Str("abc\"d".into()),
+                Tok::Semi
+            ]
         );
-        assert_eq!(words("a -0.5 1e-3;"), vec![w("a"), w("-0.5"), w("1e-3"), Tok::Semi]);
+        assert_eq!(
+            words("a -0.5 1e-3;"),
+            vec![w("a"), w("-0.5"), w("1e-3"), Tok::Semi]
+        );
     }
 
     #[test]
     fn unbalanced_quotes_and_comments_are_errors() {
         let e = tokens("setAttr \".c\n 1;").unwrap_err();
-        assert_eq!((e.start, e.message.as_str()), (8, "this string is never closed"));
+        assert_eq!(
+            (e.start, e.message.as_str()),
+            (8, "this string is never closed")
+        );
         assert!(tokens("a; /* b").is_err());
     }
 }

@@ -35,7 +35,10 @@ fn plus(cx: &mut Cx, e: Expr, key: &str) -> Expr {
 fn transparency(cx: &mut Cx, key: &str) {
     if cx.given(key) {
         let name = cx.scene().nodes[cx.node].name.clone();
-        cx.warn(format!("`{name}` ({}): transparency is not converted (the shader is opaque)", cx.ty()));
+        cx.warn(format!(
+            "`{name}` ({}): transparency is not converted (the shader is opaque)",
+            cx.ty()
+        ));
     }
     cx.get(key);
 }
@@ -43,7 +46,11 @@ fn transparency(cx: &mut Cx, key: &str) {
 pub fn lambert(cx: &mut Cx) {
     let colour = cx.get("color");
     let diffuse = cx.get("diffuse");
-    let ambient = if cx.given("ambientColor") { Some(cx.get("ambientColor")) } else { None };
+    let ambient = if cx.given("ambientColor") {
+        Some(cx.get("ambientColor"))
+    } else {
+        None
+    };
     let mut e = lit(&colour, Some(&diffuse), ambient.as_ref());
     e = plus(cx, e, "incandescence");
     transparency(cx, "transparency");
@@ -51,7 +58,10 @@ pub fn lambert(cx: &mut Cx) {
         "blinn" => {
             let ecc = cx.get("eccentricity");
             cx.constant("specularRollOff");
-            Some(format!("specular(model: blinn, eccentricity: {})", ecc.text))
+            Some(format!(
+                "specular(model: blinn, eccentricity: {})",
+                ecc.text
+            ))
         }
         "phong" => {
             let n = cx.get("cosinePower");
@@ -123,14 +133,22 @@ pub fn layered_shader(cx: &mut Cx) {
 pub fn ramp_shader(cx: &mut Cx) {
     let name = cx.scene().nodes[cx.node].name.clone();
     let input = cx.constant("colorInput") as i32;
-    let driver = if input == 1 { "facingRatio()" } else { "clamp(luminance())" };
+    let driver = if input == 1 {
+        "facingRatio()"
+    } else {
+        "clamp(luminance())"
+    };
     let idx = cx.scene().indices(cx.node, "color");
-    let interp = idx.first().map_or(1.0, |i| cx.constant(&format!("color[{i}].color_Interp"))) as i32;
+    let interp = idx
+        .first()
+        .map_or(1.0, |i| cx.constant(&format!("color[{i}].color_Interp"))) as i32;
     let interp = match interp {
         0 => "none",
         2 => "smooth",
         3 => {
-            cx.warn(format!("`{name}` (rampShader): spline interpolation is read as smooth"));
+            cx.warn(format!(
+                "`{name}` (rampShader): spline interpolation is read as smooth"
+            ));
             "smooth"
         }
         _ => "linear",
@@ -142,7 +160,13 @@ pub fn ramp_shader(cx: &mut Cx) {
         cx.constant(&format!("color[{i}].color_Interp"));
         stops.push(format!("        {}: {},", super::expr::num(p), c.text));
     }
-    let ramp = cx.bind("ramp", format!("ramp({driver}, interpolation: {interp}) {{\n{}\n    }}", stops.join("\n")));
+    let ramp = cx.bind(
+        "ramp",
+        format!(
+            "ramp({driver}, interpolation: {interp}) {{\n{}\n    }}",
+            stops.join("\n")
+        ),
+    );
     let colour = Expr::new(format!("{ramp}.outColor"), Ty::Color);
     let mut e = if input == 1 {
         let d = cx.get("diffuse");
@@ -157,7 +181,17 @@ pub fn ramp_shader(cx: &mut Cx) {
 }
 
 /// The attribute names renderers use for a surface's colour, most common first.
-const COLOUR_NAMES: &[&str] = &["color", "diffuse", "diffuseColor", "baseColor", "base_color", "Kd", "c", "bc", "dc"];
+const COLOUR_NAMES: &[&str] = &[
+    "color",
+    "diffuse",
+    "diffuseColor",
+    "baseColor",
+    "base_color",
+    "Kd",
+    "c",
+    "bc",
+    "dc",
+];
 
 pub fn plugin(cx: &mut Cx) {
     let scene = cx.scene();
@@ -178,5 +212,8 @@ pub fn plugin(cx: &mut Cx) {
         cx.output("outColor", name, Ty::Color);
         return;
     }
-    cx.warn(format!("`{}` ({}) is a plug-in material with no colour input the importer knows; skipped", node.name, node.ty));
+    cx.warn(format!(
+        "`{}` ({}) is a plug-in material with no colour input the importer knows; skipped",
+        node.name, node.ty
+    ));
 }

@@ -33,7 +33,12 @@ pub struct Error {
 
 impl Error {
     pub fn new(start: usize, end: usize, message: impl Into<String>) -> Error {
-        Error { start, end, message: message.into(), hint: None }
+        Error {
+            start,
+            end,
+            message: message.into(),
+            hint: None,
+        }
     }
 
     pub fn hint(mut self, hint: impl Into<String>) -> Error {
@@ -42,7 +47,8 @@ impl Error {
     }
 
     fn diagnostic(&self, file: FileId) -> Diagnostic {
-        let d = Diagnostic::error("M0001", self.message.clone()).at(Span::new(file, self.start, self.end), "here");
+        let d = Diagnostic::error("M0001", self.message.clone())
+            .at(Span::new(file, self.start, self.end), "here");
         match &self.hint {
             Some(h) => d.hint(h.clone()),
             None => d,
@@ -90,20 +96,28 @@ pub fn import(req: &Request) -> Result<Import, String> {
         .map_err(|e| e.to_string())?;
     let shown = req.scene.display();
     if bytes.starts_with(b"FOR4") || bytes.starts_with(b"FOR8") {
-        return Err(format!("`{shown}` is a binary Maya scene (.mb); save it as Maya ASCII (.ma) to import it"));
+        return Err(format!(
+            "`{shown}` is a binary Maya scene (.mb); save it as Maya ASCII (.ma) to import it"
+        ));
     }
     if !bytes.starts_with(b"//Maya ASCII") {
-        return Err(format!("`{shown}` is not a Maya ASCII scene (it does not start with `//Maya ASCII`)"));
+        return Err(format!(
+            "`{shown}` is not a Maya ASCII scene (it does not start with `//Maya ASCII`)"
+        ));
     }
     let text = String::from_utf8_lossy(&bytes).into_owned();
     let mut sources = Sources::default();
     let file = sources.add(req.scene.to_path_buf(), text.clone());
     let mut diagnostics = Diagnostics::default();
     let mut shaders = Vec::new();
-    match read(&text).and_then(|scene| emit::shaders(&scene, req, &mut shaders).map(|w| (scene, w))) {
+    match read(&text).and_then(|scene| emit::shaders(&scene, req, &mut shaders).map(|w| (scene, w)))
+    {
         Ok((_, warnings)) => {
             for w in warnings {
-                diagnostics.push(Diagnostic::warning("M0100", w.message).at(Span::new(file, w.at.0, w.at.1), "here"));
+                diagnostics.push(
+                    Diagnostic::warning("M0100", w.message)
+                        .at(Span::new(file, w.at.0, w.at.1), "here"),
+                );
             }
         }
         Err(e) => {
@@ -111,7 +125,11 @@ pub fn import(req: &Request) -> Result<Import, String> {
             diagnostics.push(e.diagnostic(file));
         }
     }
-    Ok(Import { shaders, diagnostics, sources })
+    Ok(Import {
+        shaders,
+        diagnostics,
+        sources,
+    })
 }
 
 /// The scene of a Maya ASCII text.

@@ -12,7 +12,15 @@ pub fn known(ty: &str) -> bool {
 pub fn is_material(ty: &str) -> bool {
     matches!(
         ty,
-        "lambert" | "blinn" | "phong" | "phongE" | "rampShader" | "layeredShader" | "surfaceShader" | "standardSurface" | "usdPreviewSurface"
+        "lambert"
+            | "blinn"
+            | "phong"
+            | "phongE"
+            | "rampShader"
+            | "layeredShader"
+            | "surfaceShader"
+            | "standardSurface"
+            | "usdPreviewSurface"
     )
 }
 

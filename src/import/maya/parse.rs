@@ -17,8 +17,12 @@ pub fn scene(tokens: &[Token]) -> Result<Scene, Error> {
     let mut rest = tokens;
     while !rest.is_empty() {
         let Some(end) = rest.iter().position(|t| t.tok == Tok::Semi) else {
-            return Err(Error::new(rest[0].start, rest[0].end, "this statement never ends with `;`")
-                .hint("the file may be truncated"));
+            return Err(Error::new(
+                rest[0].start,
+                rest[0].end,
+                "this statement never ends with `;`",
+            )
+            .hint("the file may be truncated"));
         };
         let stmt = &rest[..end];
         rest = &rest[end + 1..];
@@ -33,7 +37,11 @@ pub fn scene(tokens: &[Token]) -> Result<Scene, Error> {
             }
             Tok::Word(w) if w == "setAttr" => {
                 let Some(node) = current else {
-                    return Err(Error::new(first.start, first.end, "`setAttr` before any `createNode` or `select`"));
+                    return Err(Error::new(
+                        first.start,
+                        first.end,
+                        "`setAttr` before any `createNode` or `select`",
+                    ));
                 };
                 set_attr(&mut s, node, stmt)?;
             }
@@ -64,9 +72,10 @@ fn node_name(s: &str) -> String {
 
 fn create(s: &mut Scene, stmt: &[Token]) -> Result<usize, Error> {
     let at = (stmt[0].start, stmt[0].end);
-    let ty = stmt.get(1).filter(|t| !is_flag(t)).ok_or_else(|| {
-        Error::new(at.0, at.1, "`createNode` without a node type")
-    })?;
+    let ty = stmt
+        .get(1)
+        .filter(|t| !is_flag(t))
+        .ok_or_else(|| Error::new(at.0, at.1, "`createNode` without a node type"))?;
     let mut name = None;
     let mut i = 2;
     while i < stmt.len() {
@@ -78,7 +87,9 @@ fn create(s: &mut Scene, stmt: &[Token]) -> Result<usize, Error> {
         }
         i += 1;
     }
-    let name = name.map(node_name).unwrap_or_else(|| format!("{}1", text(ty)));
+    let name = name
+        .map(node_name)
+        .unwrap_or_else(|| format!("{}1", text(ty)));
     Ok(s.add(&name, text(ty), (ty.start, ty.end)))
 }
 
@@ -94,13 +105,23 @@ fn segments<'a>(path: &'a str, t: &Token) -> Result<Vec<Segment<'a>>, Error> {
         .filter(|p| !p.is_empty())
         .map(|p| {
             let Some(open) = p.find('[') else {
-                return Ok(Segment { name: p, range: None });
+                return Ok(Segment {
+                    name: p,
+                    range: None,
+                });
             };
-            let inner = p[open + 1..].strip_suffix(']').ok_or_else(|| bad(format!("`{p}`: `[` without `]`")))?;
+            let inner = p[open + 1..]
+                .strip_suffix(']')
+                .ok_or_else(|| bad(format!("`{p}`: `[` without `]`")))?;
             let num = |x: &str| -> Result<u64, Error> {
-                let n: u64 = x.trim().parse().map_err(|_| bad(format!("`{p}`: `{x}` is not an index")))?;
+                let n: u64 = x
+                    .trim()
+                    .parse()
+                    .map_err(|_| bad(format!("`{p}`: `{x}` is not an index")))?;
                 if n > MAX_INDEX {
-                    return Err(bad(format!("`{p}`: index {n} is over the limit of {MAX_INDEX}")));
+                    return Err(bad(format!(
+                        "`{p}`: index {n} is over the limit of {MAX_INDEX}"
+                    )));
                 }
                 Ok(n)
             };
@@ -111,7 +132,10 @@ fn segments<'a>(path: &'a str, t: &Token) -> Result<Vec<Segment<'a>>, Error> {
             if range.1 < range.0 {
                 return Err(bad(format!("`{p}`: the range runs backwards")));
             }
-            Ok(Segment { name: &p[..open], range: Some(range) })
+            Ok(Segment {
+                name: &p[..open],
+                range: Some(range),
+            })
         })
         .collect()
 }
@@ -144,11 +168,28 @@ fn set_attr(s: &mut Scene, node: usize, stmt: &[Token]) -> Result<(), Error> {
         let t = &stmt[i];
         if is_flag(t) {
             let flag = text(t);
-            let with_value = matches!(flag, "-s" | "-size" | "-type" | "-k" | "-keyable" | "-l" | "-lock" | "-cb" | "-channelBox" | "-ch" | "-ca" | "-caching");
+            let with_value = matches!(
+                flag,
+                "-s" | "-size"
+                    | "-type"
+                    | "-k"
+                    | "-keyable"
+                    | "-l"
+                    | "-lock"
+                    | "-cb"
+                    | "-channelBox"
+                    | "-ch"
+                    | "-ca"
+                    | "-caching"
+            );
             if matches!(flag, "-s" | "-size") {
                 if let Some(n) = stmt.get(i + 1).and_then(|v| text(v).parse::<u64>().ok()) {
                     if n > MAX_INDEX {
-                        return Err(Error::new(t.start, stmt[i + 1].end, format!("size {n} is over the limit of {MAX_INDEX}")));
+                        return Err(Error::new(
+                            t.start,
+                            stmt[i + 1].end,
+                            format!("size {n} is over the limit of {MAX_INDEX}"),
+                        ));
                     }
                 }
             }
@@ -162,14 +203,20 @@ fn set_attr(s: &mut Scene, node: usize, stmt: &[Token]) -> Result<(), Error> {
         i += 1;
     }
     let Some((path, at)) = path else {
-        return Err(Error::new(stmt[0].start, stmt[0].end, "`setAttr` without an attribute"));
+        return Err(Error::new(
+            stmt[0].start,
+            stmt[0].end,
+            "`setAttr` without an attribute",
+        ));
     };
     let segs = segments(path, at)?;
     let ty = s.nodes[node].ty.clone();
     let span = (stmt[0].start, stmt.last().map_or(stmt[0].end, |t| t.end));
     let range = segs.iter().find_map(|g| g.range.filter(|r| r.0 != r.1));
     let Some((a, b)) = range else {
-        s.nodes[node].attrs.insert(key(&ty, &segs, 0), Set { vals, at: span });
+        s.nodes[node]
+            .attrs
+            .insert(key(&ty, &segs, 0), Set { vals, at: span });
         return Ok(());
     };
     let count = b - a + 1;
@@ -181,13 +228,22 @@ fn set_attr(s: &mut Scene, node: usize, stmt: &[Token]) -> Result<(), Error> {
         return Ok(());
     }
     if vals.len() as u64 % count != 0 {
-        return Err(Error::new(at.start, at.end, format!("{} values for the {count} elements of `{path}`", vals.len()))
-            .hint("each element of a range takes the same number of values"));
+        return Err(Error::new(
+            at.start,
+            at.end,
+            format!("{} values for the {count} elements of `{path}`", vals.len()),
+        )
+        .hint("each element of a range takes the same number of values"));
     }
     let per = vals.len() / count as usize;
     for (k, chunk) in vals.chunks(per).enumerate() {
-        let set = Set { vals: chunk.to_vec(), at: span };
-        s.nodes[node].attrs.insert(key(&ty, &segs, a + k as u64), set);
+        let set = Set {
+            vals: chunk.to_vec(),
+            at: span,
+        };
+        s.nodes[node]
+            .attrs
+            .insert(key(&ty, &segs, a + k as u64), set);
     }
     Ok(())
 }
@@ -198,7 +254,10 @@ fn value(t: &Token) -> Val {
         Tok::Word(w) => match w.as_str() {
             "yes" | "on" | "true" => Val::Num(1.0),
             "no" | "off" | "false" => Val::Num(0.0),
-            _ => w.parse().map(Val::Num).unwrap_or_else(|_| Val::Str(w.clone())),
+            _ => w
+                .parse()
+                .map(Val::Num)
+                .unwrap_or_else(|_| Val::Str(w.clone())),
         },
         Tok::Semi => Val::Str(String::new()),
     }
@@ -207,12 +266,20 @@ fn value(t: &Token) -> Val {
 fn connect(s: &mut Scene, stmt: &[Token]) -> Result<(), Error> {
     let plugs: Vec<&Token> = stmt.iter().skip(1).filter(|t| !is_flag(t)).collect();
     let [src, dst] = plugs[..] else {
-        return Err(Error::new(stmt[0].start, stmt[0].end, "`connectAttr` needs a source and a destination"));
+        return Err(Error::new(
+            stmt[0].start,
+            stmt[0].end,
+            "`connectAttr` needs a source and a destination",
+        ));
     };
     let plug = |s: &mut Scene, t: &Token| -> Result<(usize, String), Error> {
         let full = text(t);
         let Some((node, path)) = full.split_once('.') else {
-            return Err(Error::new(t.start, t.end, format!("`{full}` is not node.attribute")));
+            return Err(Error::new(
+                t.start,
+                t.end,
+                format!("`{full}` is not node.attribute"),
+            ));
         };
         let name = node_name(node);
         let id = match s.find(&name) {
@@ -220,13 +287,21 @@ fn connect(s: &mut Scene, stmt: &[Token]) -> Result<(), Error> {
             // Maya's default nodes (`:renderPartition`) exist without a createNode.
             None if node.starts_with(':') => s.default_node(&name, (t.start, t.end)),
             None => {
-                return Err(Error::new(t.start, t.end, format!("`connectAttr` names `{name}`, a node never created"))
-                    .hint("create it with `createNode` earlier in the file"))
+                return Err(Error::new(
+                    t.start,
+                    t.end,
+                    format!("`connectAttr` names `{name}`, a node never created"),
+                )
+                .hint("create it with `createNode` earlier in the file"))
             }
         };
         let segs = segments(path, t)?;
         if segs.iter().any(|g| g.range.is_some_and(|r| r.0 != r.1)) {
-            return Err(Error::new(t.start, t.end, format!("`{full}`: a range cannot be connected")));
+            return Err(Error::new(
+                t.start,
+                t.end,
+                format!("`{full}`: a range cannot be connected"),
+            ));
         }
         Ok((id, key(&s.nodes[id].ty, &segs, 0)))
     };
@@ -261,14 +336,23 @@ mod tests {
         .unwrap();
         let r = &s.nodes[0];
         assert_eq!(r.attrs["colorEntryList[1].position"].nums(), vec![0.75]);
-        assert_eq!(r.attrs["colorEntryList[1].color"].nums(), vec![1.0, 0.0, 0.5]);
-        assert_eq!(s.input(0, "vCoord").map(|c| c.src_attr.as_str()), Some("facingRatio"));
+        assert_eq!(
+            r.attrs["colorEntryList[1].color"].nums(),
+            vec![1.0, 0.0, 0.5]
+        );
+        assert_eq!(
+            s.input(0, "vCoord").map(|c| c.src_attr.as_str()),
+            Some("facingRatio")
+        );
         assert_eq!(s.indices(0, "colorEntryList"), vec![0, 1]);
     }
 
     #[test]
     fn bad_statements_are_errors() {
-        assert!(read("createNode ramp -n \"r\"").unwrap_err().message.contains("never ends"));
+        assert!(read("createNode ramp -n \"r\"")
+            .unwrap_err()
+            .message
+            .contains("never ends"));
         let e = read("createNode ramp -n \"r\";\nconnectAttr \"x.oc\" \"r.uv\";").unwrap_err();
         assert_eq!(e.message, "`connectAttr` names `x`, a node never created");
         let e = read("createNode ramp -n \"r\";\nsetAttr \".cel[2147483648].ep\" 0;").unwrap_err();

@@ -108,7 +108,10 @@ impl Scene {
 
     pub fn connect(&mut self, c: Conn) {
         let i = self.conns.len();
-        self.incoming.entry(c.dst).or_default().insert(c.dst_attr.clone(), i);
+        self.incoming
+            .entry(c.dst)
+            .or_default()
+            .insert(c.dst_attr.clone(), i);
         self.conns.push(c);
     }
 

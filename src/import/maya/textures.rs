@@ -89,7 +89,15 @@ pub fn place2d(cx: &mut Cx) {
     switch(cx, "wrapU", "wrapU", true, &mut a);
     switch(cx, "wrapV", "wrapV", true, &mut a);
     switch(cx, "stagger", "stagger", false, &mut a);
-    a.extend(args(cx, &[("repeatUV", "repeatUV"), ("offset", "offset"), ("rotateUV", "rotateUV"), ("noiseUV", "noiseUV")]));
+    a.extend(args(
+        cx,
+        &[
+            ("repeatUV", "repeatUV"),
+            ("offset", "offset"),
+            ("rotateUV", "rotateUV"),
+            ("noiseUV", "noiseUV"),
+        ],
+    ));
     // One output: the binding is the value.
     let name = cx.bind("", call("place2d", &a));
     cx.output("outUV", name, Ty::Vec2);
@@ -97,19 +105,47 @@ pub fn place2d(cx: &mut Cx) {
 
 pub fn uv_chooser(cx: &mut Cx) {
     let n = &cx.scene().nodes[cx.node];
-    let msg = format!("`{}` (uvChooser): uv set choice is not converted; the first uv set `uv()` is used", n.name);
+    let msg = format!(
+        "`{}` (uvChooser): uv set choice is not converted; the first uv set `uv()` is used",
+        n.name
+    );
     cx.warn(msg);
     cx.output("outUv", "uv()".into(), Ty::Vec2);
 }
 
 pub fn place3d(cx: &mut Cx) {
-    let a = args(cx, &[("translate", "translate"), ("rotate", "rotate"), ("scale", "scale")]);
+    let a = args(
+        cx,
+        &[
+            ("translate", "translate"),
+            ("rotate", "rotate"),
+            ("scale", "scale"),
+        ],
+    );
     let name = cx.bind("", call("place3d", &a));
     cx.output("worldInverseMatrix", name, Ty::Vec3);
 }
 
-const INTERPOLATIONS: [&str; 7] = ["none", "linear", "exponentialUp", "exponentialDown", "smooth", "bump", "spike"];
-const RAMP_TYPES: [&str; 9] = ["v", "u", "diagonal", "radial", "circular", "box", "uv", "fourCorner", "tartan"];
+const INTERPOLATIONS: [&str; 7] = [
+    "none",
+    "linear",
+    "exponentialUp",
+    "exponentialDown",
+    "smooth",
+    "bump",
+    "spike",
+];
+const RAMP_TYPES: [&str; 9] = [
+    "v",
+    "u",
+    "diagonal",
+    "radial",
+    "circular",
+    "box",
+    "uv",
+    "fourCorner",
+    "tartan",
+];
 
 /// `{ position: colour, ... }` over the entries of a multi attribute.
 fn stops(cx: &mut Cx, multi: &str, position: &str, color: &str) -> String {
@@ -124,9 +160,13 @@ fn stops(cx: &mut Cx, multi: &str, position: &str, color: &str) -> String {
 
 pub fn ramp(cx: &mut Cx) {
     let node_name = cx.scene().nodes[cx.node].name.clone();
-    for k in ["uWave", "vWave", "noise", "hueNoise", "satNoise", "valNoise"] {
+    for k in [
+        "uWave", "vWave", "noise", "hueNoise", "satNoise", "valNoise",
+    ] {
         if cx.constant(k) != 0.0 {
-            cx.warn(format!("`{node_name}` (ramp): `{k}` is left out (wave and noise are not converted)"));
+            cx.warn(format!(
+                "`{node_name}` (ramp): `{k}` is left out (wave and noise are not converted)"
+            ));
         }
     }
     cx.constant("noiseFreq");
@@ -158,7 +198,10 @@ pub fn ramp(cx: &mut Cx) {
         "uvRamp"
     };
     if interp != 1 {
-        a.push(format!("interpolation: {}", INTERPOLATIONS.get(interp).unwrap_or(&"linear")));
+        a.push(format!(
+            "interpolation: {}",
+            INTERPOLATIONS.get(interp).unwrap_or(&"linear")
+        ));
     }
     balance_args(cx, &mut a, true);
     let body = stops(cx, "colorEntryList", "position", "color");
@@ -169,20 +212,28 @@ pub fn ramp(cx: &mut Cx) {
 /// A path named in the scene, resolved against it: the path as found, or why not.
 fn resolve(scene_path: &Path, name: &str) -> Result<PathBuf, String> {
     let p = crate::io::policy::resolve(scene_path, Path::new(name));
-    crate::io::policy::current().check(&p).map_err(|e| e.to_string())
+    crate::io::policy::current()
+        .check(&p)
+        .map_err(|e| e.to_string())
 }
 
 /// `path` (canonical) as written in a `.shade` file in `dir`: relative to `dir` (`../` where
 /// needed), or absolute when the two share no root.
 fn relative(path: &Path, dir: &Path) -> String {
-    let dir = std::fs::canonicalize(dir).or_else(|_| std::path::absolute(dir)).unwrap_or_else(|_| dir.to_path_buf());
+    let dir = std::fs::canonicalize(dir)
+        .or_else(|_| std::path::absolute(dir))
+        .unwrap_or_else(|_| dir.to_path_buf());
     let (p, d): (Vec<_>, Vec<_>) = (path.components().collect(), dir.components().collect());
     let common = p.iter().zip(&d).take_while(|(a, b)| a == b).count();
     if common == 0 {
         return path.to_string_lossy().replace('\\', "/");
     }
     let mut parts: Vec<String> = vec!["..".to_string(); d.len() - common];
-    parts.extend(p[common..].iter().map(|c| c.as_os_str().to_string_lossy().into_owned()));
+    parts.extend(
+        p[common..]
+            .iter()
+            .map(|c| c.as_os_str().to_string_lossy().into_owned()),
+    );
     parts.join("/")
 }
 
@@ -196,17 +247,25 @@ pub fn file(cx: &mut Cx) {
             let param = format!("{}_file", cx.name);
             let value = format!("{:?}", relative(&found, cx.net.out_dir));
             let absolute = Some(format!("{:?}", found.to_string_lossy()));
-            cx.params.push(Param { ty: "texture", name: param.clone(), value, absolute });
+            cx.params.push(Param {
+                ty: "texture",
+                name: param.clone(),
+                value,
+                absolute,
+            });
             let mut a = vec![param.clone()];
             a.extend(args(cx, &[("uvCoord", "uv")]));
             match space.as_deref() {
                 Some("sRGB") => a.push("colorspace: srgb".into()),
-                Some("Raw" | "linear" | "scene-linear Rec 709/sRGB" | "scene-linear Rec.709-sRGB") => {
-                    a.push("colorspace: linear".into())
-                }
+                Some(
+                    "Raw" | "linear" | "scene-linear Rec 709/sRGB" | "scene-linear Rec.709-sRGB",
+                ) => a.push("colorspace: linear".into()),
                 _ => {}
             }
-            a.extend(args(cx, &[("defaultColor", "defaultColor"), ("exposure", "exposure")]));
+            a.extend(args(
+                cx,
+                &[("defaultColor", "defaultColor"), ("exposure", "exposure")],
+            ));
             balance_args(cx, &mut a, false);
             let name = cx.bind("", call("image", &a));
             texture_outputs(cx, &name);
@@ -219,13 +278,31 @@ pub fn file(cx: &mut Cx) {
                 "`{node_name}` (file): texture `{path}` cannot be read ({why}); the parameter `{param}` stands in with its default colour, and `{}_path` keeps the path",
                 cx.name
             ));
-            cx.params.push(Param { ty: "string", name: format!("{}_path", cx.name), value: format!("{path:?}"), absolute: None });
+            cx.params.push(Param {
+                ty: "string",
+                name: format!("{}_path", cx.name),
+                value: format!("{path:?}"),
+                absolute: None,
+            });
             let dc = cx.get("defaultColor");
-            let dc = if dc.text.starts_with("rgb(") { dc } else { literal(Ty::Color, &[0.5; 3]) };
-            cx.params.push(Param { ty: "color", name: param.clone(), value: dc.text, absolute: None });
+            let dc = if dc.text.starts_with("rgb(") {
+                dc
+            } else {
+                literal(Ty::Color, &[0.5; 3])
+            };
+            cx.params.push(Param {
+                ty: "color",
+                name: param.clone(),
+                value: dc.text,
+                absolute: None,
+            });
             cx.get("uvCoord");
             let c = balance(cx, Expr::new(param, Ty::Color));
-            let text = if c.text.contains(' ') { cx.bind("", c.text) } else { c.text };
+            let text = if c.text.contains(' ') {
+                cx.bind("", c.text)
+            } else {
+                c.text
+            };
             cx.output("outColor", text, Ty::Color);
             cx.output("outAlpha", "1".into(), Ty::Float);
             cx.output("outTransparency", "0".into(), Ty::Color);
@@ -238,14 +315,24 @@ pub fn file(cx: &mut Cx) {
 /// `contrast` pulling both colours towards their mean.
 pub fn checker(cx: &mut Cx) {
     let uv = cx.get("uvCoord");
-    let uv = if cx.given("uvCoord") { uv.text } else { "uv()".into() };
+    let uv = if cx.given("uvCoord") {
+        uv.text
+    } else {
+        "uv()".into()
+    };
     let split = cx.bind("uv", format!("splitVec2({uv})"));
     let (mut c1, mut c2) = (cx.get("color1"), cx.get("color2"));
     let contrast = cx.get("contrast");
     if constant(&contrast) != Some(1.0) {
         let mid = cx.bind("mid", format!("({} + {}) * 0.5", c1.p(), c2.p()));
-        c1 = Expr::new(format!("lerp({mid}, {}, {})", c1.text, contrast.text), Ty::Color);
-        c2 = Expr::new(format!("lerp({mid}, {}, {})", c2.text, contrast.text), Ty::Color);
+        c1 = Expr::new(
+            format!("lerp({mid}, {}, {})", c1.text, contrast.text),
+            Ty::Color,
+        );
+        c2 = Expr::new(
+            format!("lerp({mid}, {}, {})", c2.text, contrast.text),
+            Ty::Color,
+        );
     }
     let board = format!(
         "lerp({}, {}, 1 - mod(floor({split}.x * 2) + floor({split}.y * 2), 2))",
@@ -253,7 +340,11 @@ pub fn checker(cx: &mut Cx) {
     );
     let name = cx.bind("", board);
     let c = balance(cx, Expr::new(name, Ty::Color));
-    let c = if c.text.contains(' ') { cx.bind("balanced", c.text) } else { c.text };
+    let c = if c.text.contains(' ') {
+        cx.bind("balanced", c.text)
+    } else {
+        c.text
+    };
     cx.get("alphaGain");
     cx.get("alphaOffset");
     cx.output("outColor", c.clone(), Ty::Color);
@@ -262,8 +353,19 @@ pub fn checker(cx: &mut Cx) {
 }
 
 const BLEND_MODES: [&str; 13] = [
-    "none", "over", "in", "out", "add", "subtract", "multiply", "difference", "lighten", "darken", "saturate",
-    "desaturate", "illuminate",
+    "none",
+    "over",
+    "in",
+    "out",
+    "add",
+    "subtract",
+    "multiply",
+    "difference",
+    "lighten",
+    "darken",
+    "saturate",
+    "desaturate",
+    "illuminate",
 ];
 
 pub fn layered_texture(cx: &mut Cx) {
@@ -289,18 +391,33 @@ pub fn layered_texture(cx: &mut Cx) {
     let mut top = Vec::new();
     switch(cx, "alphaIsLuminance", "alphaIsLuminance", false, &mut top);
     a.extend(top.into_iter().map(|t| format!("        {t},")));
-    let text = if a.is_empty() { "layeredTexture()".to_string() } else { format!("layeredTexture(\n{}\n    )", a.join("\n")) };
+    let text = if a.is_empty() {
+        "layeredTexture()".to_string()
+    } else {
+        format!("layeredTexture(\n{}\n    )", a.join("\n"))
+    };
     let name = cx.bind("", text);
     texture_outputs(cx, &name);
 }
 
-const PROJECTIONS: [&str; 9] =
-    ["off", "planar", "spherical", "cylindrical", "ball", "cubic", "triplanar", "concentric", "perspective"];
+const PROJECTIONS: [&str; 9] = [
+    "off",
+    "planar",
+    "spherical",
+    "cylindrical",
+    "ball",
+    "cubic",
+    "triplanar",
+    "concentric",
+    "perspective",
+];
 
 pub fn projection(cx: &mut Cx) {
     let node_name = cx.scene().nodes[cx.node].name.clone();
     let scene = cx.scene();
-    let file = scene.input(cx.node, "image").and_then(|c| cx.output_of(c, "fileTextureName"));
+    let file = scene
+        .input(cx.node, "image")
+        .and_then(|c| cx.output_of(c, "fileTextureName"));
     let Some(file) = file else {
         let image = cx.get("image");
         cx.warn(format!(
@@ -318,7 +435,14 @@ pub fn projection(cx: &mut Cx) {
     }
     let t = cx.constant("projType") as usize;
     a.push(format!("type: {}", PROJECTIONS.get(t).unwrap_or(&"planar")));
-    a.extend(args(cx, &[("uAngle", "uAngle"), ("vAngle", "vAngle"), ("defaultColor", "defaultColor")]));
+    a.extend(args(
+        cx,
+        &[
+            ("uAngle", "uAngle"),
+            ("vAngle", "vAngle"),
+            ("defaultColor", "defaultColor"),
+        ],
+    ));
     balance_args(cx, &mut a, false);
     let name = cx.bind("", call("projection", &a));
     texture_outputs(cx, &name);

@@ -40,9 +40,14 @@ const CONDITIONS: [&str; 6] = ["==", "!=", ">", ">=", "<", "<="];
 /// condition: colorIfTrue where `firstTerm OP secondTerm`, else colorIfFalse.
 pub fn condition(cx: &mut Cx) {
     let (a, b) = (cx.get("firstTerm"), cx.get("secondTerm"));
-    let op = CONDITIONS.get(cx.constant("operation") as usize).unwrap_or(&"==");
+    let op = CONDITIONS
+        .get(cx.constant("operation") as usize)
+        .unwrap_or(&"==");
     let (t, f) = (cx.get("colorIfTrue"), cx.get("colorIfFalse"));
-    let name = cx.bind("", format!("lerp({}, {}, {} {op} {})", f.text, t.text, a.p(), b.p()));
+    let name = cx.bind(
+        "",
+        format!("lerp({}, {}, {} {op} {})", f.text, t.text, a.p(), b.p()),
+    );
     cx.output("outColor", name, Ty::Color);
 }
 
@@ -98,8 +103,17 @@ pub fn plus_minus_average(cx: &mut Cx) {
         if idx.is_empty() {
             continue;
         }
-        let terms: Vec<Expr> = idx.iter().map(|i| cx.get(&format!("{multi}[{i}]")).to(ty)).collect();
-        let joined = |op: &str| terms.iter().map(Expr::p).collect::<Vec<_>>().join(&format!(" {op} "));
+        let terms: Vec<Expr> = idx
+            .iter()
+            .map(|i| cx.get(&format!("{multi}[{i}]")).to(ty))
+            .collect();
+        let joined = |op: &str| {
+            terms
+                .iter()
+                .map(Expr::p)
+                .collect::<Vec<_>>()
+                .join(&format!(" {op} "))
+        };
         let text = match op {
             0 => terms[0].text.clone(),
             2 => joined("-"),
@@ -159,7 +173,13 @@ pub fn color_correct(cx: &mut Cx) {
     let node_name = cx.scene().nodes[cx.node].name.clone();
     let c = cx.get("inColor");
     let (h, s, v) = (cx.get("hueShift"), cx.get("satGain"), cx.get("valGain"));
-    let mut e = Expr::new(format!("hsvAdjust({}, hue: {}, saturation: {}, value: {})", c.text, h.text, s.text, v.text), Ty::Color);
+    let mut e = Expr::new(
+        format!(
+            "hsvAdjust({}, hue: {}, saturation: {}, value: {})",
+            c.text, h.text, s.text, v.text
+        ),
+        Ty::Color,
+    );
     let gain = cx.get("colGain");
     if constant(&gain) != Some(1.0) {
         e = bin(&e, "*", &gain);
@@ -170,16 +190,28 @@ pub fn color_correct(cx: &mut Cx) {
     }
     let g = cx.get("colGamma");
     match constant(&g) {
-        Some(x) if x == 1.0 => {}
-        Some(x) => e = Expr::new(format!("gamma({}, gamma: {})", e.text, super::expr::num(x)), Ty::Color),
+        Some(1.0) => {}
+        Some(x) => {
+            e = Expr::new(
+                format!("gamma({}, gamma: {})", e.text, super::expr::num(x)),
+                Ty::Color,
+            )
+        }
         None => {
             cx.warn(format!("`{node_name}` (colorCorrect): a per-channel colGamma is reduced to its first channel"));
-            e = Expr::new(format!("gamma({}, gamma: {})", e.text, g.component(0).text), Ty::Color);
+            e = Expr::new(
+                format!("gamma({}, gamma: {})", e.text, g.component(0).text),
+                Ty::Color,
+            );
         }
     }
     let name = cx.bind("", e.text);
     cx.output("outColor", name, Ty::Color);
-    let (a, ag, ao) = (cx.get("inAlpha"), cx.get("alphaGain"), cx.get("alphaOffset"));
+    let (a, ag, ao) = (
+        cx.get("inAlpha"),
+        cx.get("alphaGain"),
+        cx.get("alphaOffset"),
+    );
     let alpha = bin(&bin(&a, "*", &ag), "+", &ao);
     cx.output("outAlpha", alpha.text, Ty::Float);
 }
