@@ -734,3 +734,34 @@ fn ramp_shader_reads_its_ramp_at_the_light() {
         "lit tone",
     );
 }
+
+#[test]
+fn ramp_types_map_the_uv_as_maya_does() {
+    // Linear black -> white over [0, 1]: the grey is the ramp parameter t. At (u, v) =
+    // (0.2, 0.7) (NODES.md 2.1): V 0.7, U 0.2, diagonal (u + v)/2 = 0.45, radial
+    // atan2(u - 0.5, v - 0.5)/2pi + 0.5 = 0.343584, circular sqrt2 |(u, v) - c| = 0.509902,
+    // box 2 max(|u - 0.5|, |v - 0.5|) = 0.6, UV R(2|u - 0.5|) R(2|v - 0.5|) = 0.6 * 0.4,
+    // tartan (0.4 + 0.6)/2.
+    let types = [0.7, 0.2, 0.45, 0.343_584, 0.509_902, 0.6, 0.24, -1.0, 0.5];
+    let mut body = String::from("createNode place2dTexture -n \"p\";\n");
+    for (t, want) in types.iter().enumerate() {
+        if *want < 0.0 {
+            continue;
+        }
+        body += &format!(
+            "createNode ramp -n \"r{t}\";\n\tsetAttr \".t\" {t};\n\
+             \tsetAttr \".cel[0].ep\" 0;\n\tsetAttr \".cel[0].ec\" -type \"float3\" 0 0 0;\n\
+             \tsetAttr \".cel[1].ep\" 1;\n\tsetAttr \".cel[1].ec\" -type \"float3\" 1 1 1;\n\
+             connectAttr \"p.o\" \"r{t}.uv\";\n{}",
+            surface(&format!("type{t}"), &format!("r{t}.oc"))
+        );
+    }
+    let (_dir, shade) = import(&body);
+    for (t, want) in types.iter().enumerate().filter(|(_, w)| **w >= 0.0) {
+        close(
+            ci(&shade, &format!("type{t}"), &["uv=vec2(0.2, 0.7)"]),
+            [*want; 3],
+            &format!("type {t}"),
+        );
+    }
+}
