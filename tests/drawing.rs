@@ -1,0 +1,162 @@
+//! Drawings that read as drawings: lines that hold over reflections, on the real still life
+//! through the real CLI.
+
+use std::process::Command;
+
+const ROOT: &str = env!("CARGO_MANIFEST_DIR");
+
+fn shadetree(args: &[&str]) {
+    let out = Command::new(env!("CARGO_BIN_EXE_shadetree"))
+        .current_dir(ROOT)
+        .args(args)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+fn channel(img: &exr::prelude::FlatImage, name: &str) -> Vec<f32> {
+    let ch = img.layer_data[0]
+        .channel_data
+        .list
+        .iter()
+        .find(|c| c.name.to_string() == name)
+        .unwrap_or_else(|| panic!("no channel {name}"));
+    ch.sample_data.values_as_f32().collect()
+}
+
+/// The still life in charcoal at 200 x 150, 1 spp, with `reflectivity` on every object:
+/// (linear R, G, B, the `lines` layer) of every pixel.
+fn still_life(reflectivity: f32) -> Vec<([f32; 3], f32)> {
+    let dir = tempfile::tempdir().unwrap();
+    let exr = dir.path().join("still.exr");
+    let png = dir.path().join("still.png");
+    let r = format!("reflectivity={reflectivity}");
+    shadetree(&[
+        "render",
+        "examples/still-life/charcoal.toml",
+        "--width",
+        "200",
+        "--height",
+        "150",
+        "--spp",
+        "1",
+        "--graph",
+        "graphs/charcoal.shade",
+        "--set",
+        "scale=1.0",
+        "--set",
+        "lineWidth=1.5",
+        "--set",
+        &r,
+        "-o",
+        png.to_str().unwrap(),
+        "--exr",
+        exr.to_str().unwrap(),
+    ]);
+    let img = exr::prelude::read_all_flat_layers_from_file(&exr).unwrap();
+    let (r, g, b) = (channel(&img, "R"), channel(&img, "G"), channel(&img, "B"));
+    let lines = channel(&img, "lines.Y");
+    (0..r.len())
+        .map(|i| ([r[i], g[i], b[i]], lines[i]))
+        .collect()
+}
+
+#[test]
+fn outlines_on_reflective_objects_stay_black() {
+    let (matte, mirror) = (still_life(0.0), still_life(0.8));
+    let on_line: Vec<usize> = (0..matte.len()).filter(|&i| mirror[i].1 >= 1.0).collect();
+    assert!(on_line.len() > 200, "only {} line pixels", on_line.len());
+    // The line is the darkest charcoal tone whatever the mirror shows beneath it.
+    for &i in &on_line {
+        assert_eq!(mirror[i].0, matte[i].0, "pixel {i}");
+    }
+    let mean = on_line.iter().map(|&i| mirror[i].0[0]).sum::<f32>() / on_line.len() as f32;
+    assert!(mean < 0.05, "line pixels average {mean} linear");
+    // The reflection is really there: off the lines the two pictures differ.
+    let changed = (0..matte.len())
+        .filter(|&i| mirror[i].1 == 0.0 && (mirror[i].0[0] - matte[i].0[0]).abs() > 0.05)
+        .count();
+    assert!(changed > 1000, "{changed}");
+}
+
+/// Luminance of an 8-bit sRGB PNG as rows of floats.
+fn grey(png: &std::path::Path) -> (usize, Vec<f32>) {
+    let img = image::open(png).unwrap().to_luma32f();
+    (img.width() as usize, img.into_raw())
+}
+
+/// The dominant stroke direction, in degrees in (-90, 90] (0 = screen horizontal, positive =
+/// rising to the right), of the pixels `keep` selects: the structure tensor's gradient
+/// orientation turned a quarter.
+fn stroke_angle(w: usize, lum: &[f32], keep: impl Fn(usize) -> bool) -> f32 {
+    let (mut xx, mut xy, mut yy) = (0.0f64, 0.0f64, 0.0f64);
+    let h = lum.len() / w;
+    for y in 1..h - 1 {
+        for x in 1..w - 1 {
+            let i = y * w + x;
+            if !(keep(i) && keep(i - 1) && keep(i + 1) && keep(i - w) && keep(i + w)) {
+                continue;
+            }
+            let gx = (lum[i + 1] - lum[i - 1]) as f64;
+            // Image rows go down; flip so positive is up.
+            let gy = (lum[i - w] - lum[i + w]) as f64;
+            xx += gx * gx;
+            xy += gx * gy;
+            yy += gy * gy;
+        }
+    }
+    let gradient = 0.5 * (2.0 * xy).atan2(xx - yy);
+    let stroke = gradient.to_degrees() + 90.0;
+    (if stroke > 90.0 {
+        stroke - 180.0
+    } else {
+        stroke
+    }) as f32
+}
+
+#[test]
+fn tri_planar_hatching_runs_the_same_way_on_every_face_of_a_cube() {
+    let dir = tempfile::tempdir().unwrap();
+    // A cube turned 45 degrees about y, seen level: two side faces, each at 45 degrees to the
+    // view. Only the 45-degree stroke copy is drawn (tone3 above any light, the others below).
+    let recipe = format!(
+        "width = 240\nheight = 160\nspp = 1\nbackground = [1, 1, 1]\n\
+         [shading]\ngraph = \"{ROOT}/graphs/crosshatch.shade\"\n\
+         set = {{ repeat = \"2.0\", tone1 = \"-1\", tone2 = \"-1\", tone3 = \"2\", tone4 = \"-1\", \
+         lineWidth = \"0\", paper = \"#ffffff\", ink = \"#000000\" }}\n\
+         [[object]]\nshape = \"box\"\nsize = [1.6, 1.6, 1.6]\nrotate = [0, 45, 0]\n\
+         [camera]\nposition = [0, 0, 5]\nlook_at = [0, 0, 0]\nfov = 35\n"
+    );
+    let path = dir.path().join("cube.toml");
+    std::fs::write(&path, recipe).unwrap();
+    let png = dir.path().join("cube.png");
+    let exr = dir.path().join("cube.exr");
+    shadetree(&[
+        "render",
+        path.to_str().unwrap(),
+        "--allow-path",
+        &format!("{ROOT}/graphs"),
+        "--aov",
+        "normal",
+        "-o",
+        png.to_str().unwrap(),
+        "--exr",
+        exr.to_str().unwrap(),
+    ]);
+    let img = exr::prelude::read_all_flat_layers_from_file(&exr).unwrap();
+    let nx = channel(&img, "normal.X");
+    let (w, lum) = grey(&png);
+    let left = stroke_angle(w, &lum, |i| nx[i] < -0.6);
+    let right = stroke_angle(w, &lum, |i| nx[i] > 0.6);
+    // Both faces read the 45-degree copy the same way round (a mirrored face would slope the
+    // other way), steeper than 45 on screen as each face is foreshortened across.
+    assert!(
+        left.abs() > 30.0 && left.signum() == right.signum(),
+        "left {left}, right {right}"
+    );
+    assert!((left - right).abs() < 15.0, "left {left}, right {right}");
+}
