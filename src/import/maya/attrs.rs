@@ -26,6 +26,16 @@ impl Ty {
         }
     }
 
+    pub fn from_keyword(k: &str) -> Option<Ty> {
+        Some(match k {
+            "float" => Ty::Float,
+            "color" => Ty::Color,
+            "vec2" => Ty::Vec2,
+            "vec3" => Ty::Vec3,
+            _ => return None,
+        })
+    }
+
     pub fn width(self) -> usize {
         match self {
             Ty::Float => 1,

@@ -17,6 +17,8 @@ use std::path::Path;
 pub struct Let {
     pub name: String,
     pub expr: String,
+    /// Comment lines written above the binding.
+    pub note: Vec<String>,
 }
 
 /// A shader parameter standing in for what could not be converted (or is worth editing).
@@ -42,7 +44,11 @@ pub struct Net<'s> {
     names: HashMap<usize, String>,
     taken: HashSet<String>,
     pub lets: Vec<Let>,
+    /// Where each binding of `lets` is, by name.
+    let_index: HashMap<String, usize>,
     pub params: Vec<Param>,
+    /// Where each parameter of `params` is, by name.
+    param_index: HashMap<String, usize>,
     pub warnings: Vec<Warning>,
 }
 
@@ -114,7 +120,9 @@ impl<'s> Net<'s> {
             names: HashMap::new(),
             taken: HashSet::new(),
             lets: Vec::new(),
+            let_index: HashMap::new(),
             params: Vec::new(),
+            param_index: HashMap::new(),
             warnings: Vec::new(),
         }
     }
@@ -156,9 +164,13 @@ impl<'s> Net<'s> {
                     outputs,
                     ..
                 } = cx;
-                self.lets.extend(lets);
+                for l in lets {
+                    self.let_index.insert(l.name.clone(), self.lets.len());
+                    self.lets.push(l);
+                }
                 for p in params {
-                    if !self.params.contains(&p) {
+                    if !self.param_index.contains_key(&p.name) {
+                        self.param_index.insert(p.name.clone(), self.params.len());
                         self.params.push(p);
                     }
                 }
@@ -225,8 +237,27 @@ impl<'n, 's> Cx<'n, 's> {
         self.lets.push(Let {
             name: name.clone(),
             expr,
+            note: Vec::new(),
         });
         name
+    }
+
+    /// Binds `expr` to this node's name with comment lines above it.
+    pub fn bind_noted(&mut self, expr: String, note: Vec<String>) -> String {
+        let name = self.bind("", expr);
+        if let Some(l) = self.lets.last_mut() {
+            l.note = note;
+        }
+        name
+    }
+
+    /// The expression a binding made earlier in this shader stands for (`name` itself when
+    /// it is not a binding).
+    pub fn expansion(&self, name: &str) -> String {
+        match self.net.let_index.get(name) {
+            Some(&k) => self.net.lets[k].expr.clone(),
+            None => name.to_string(),
+        }
     }
 
     pub fn output(&mut self, attr: &'static str, text: String, ty: Ty) {
@@ -390,6 +421,14 @@ impl<'n, 's> Cx<'n, 's> {
         } else {
             sanitize(&format!("{}_{}", src.name, c.src_attr))
         };
+        // A plug read again (by another input, another consumer) is the same parameter.
+        let earlier = match self.net.param_index.get(&name) {
+            Some(&k) => Some(self.net.params[k].ty),
+            None => self.params.iter().find(|p| p.name == name).map(|p| p.ty),
+        };
+        if let Some(ty) = earlier.and_then(Ty::from_keyword) {
+            return Expr::new(name, ty).to(want);
+        }
         let value = match src
             .attrs
             .get(&c.src_attr)

@@ -54,6 +54,11 @@ pub fn materials(scene: &Scene) -> Vec<usize> {
     found
 }
 
+/// The most `let` bindings one import writes over all its shaders (each shader repeats the
+/// network it reads, so many materials over one big network multiply): checked before a
+/// shader is compiled for its tests.
+pub const MAX_BINDINGS: usize = 100_000;
+
 /// Converts the requested materials into `out`; returns the warnings.
 pub fn shaders(scene: &Scene, req: &Request, out: &mut Vec<Shader>) -> Result<Vec<Warning>, Error> {
     let all = materials(scene);
@@ -74,6 +79,7 @@ pub fn shaders(scene: &Scene, req: &Request, out: &mut Vec<Shader>) -> Result<Ve
     }
     let mut warnings = Vec::new();
     let mut names = HashSet::new();
+    let mut bindings = 0;
     for m in chosen {
         let library = Library {
             known: nodes::known,
@@ -95,6 +101,18 @@ pub fn shaders(scene: &Scene, req: &Request, out: &mut Vec<Shader>) -> Result<Ve
             .file_name()
             .map_or_else(String::new, |f| f.to_string_lossy().into_owned());
         prune(&mut net, &ci.text);
+        bindings += net.lets.len();
+        if bindings > MAX_BINDINGS {
+            return Err(Error::new(
+                node.at.0,
+                node.at.1,
+                format!(
+                    "the shaders up to `{}` need more than {MAX_BINDINGS} `let` bindings",
+                    node.name
+                ),
+            )
+            .hint("import fewer materials at a time with `--material NAME`"));
+        }
         let body = shader_text(
             &net,
             &name,
@@ -130,37 +148,29 @@ pub fn shaders(scene: &Scene, req: &Request, out: &mut Vec<Shader>) -> Result<Ve
     Ok(warnings)
 }
 
-/// Whether `name` appears in `text` as a whole identifier.
-fn mentions(text: &str, name: &str) -> bool {
-    let ident = |c: char| c.is_ascii_alphanumeric() || c == '_';
-    text.match_indices(name).any(|(i, _)| {
-        let before = text[..i].chars().next_back().is_none_or(|c| !ident(c));
-        let after = text[i + name.len()..]
-            .chars()
-            .next()
-            .is_none_or(|c| !ident(c));
-        before && after
-    })
+/// The identifiers of an expression's text (names, members, keywords alike).
+fn identifiers(text: &str) -> impl Iterator<Item = &str> {
+    text.split(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
+        .filter(|w| !w.is_empty())
 }
 
-/// Drops the bindings nothing reads (a placement whose texture could not be read), last
-/// first, so chains of them go too.
+/// Drops the bindings nothing reads (a placement whose texture could not be read). A binding
+/// only reads earlier ones, so one pass from the last binding back to the first finds every
+/// live one: linear in the text, whatever the network's size.
 fn prune(net: &mut Net, ci: &str) {
-    loop {
-        let used = |name: &str, lets: &[super::convert::Let]| {
-            mentions(ci, name)
-                || lets
-                    .iter()
-                    .any(|l| l.name != name && mentions(&l.expr, name))
-        };
-        let Some(k) = (0..net.lets.len())
-            .rev()
-            .find(|&k| !used(&net.lets[k].name, &net.lets))
-        else {
-            return;
-        };
-        net.lets.remove(k);
+    let mut live: HashSet<&str> = identifiers(ci).collect();
+    let mut keep = vec![false; net.lets.len()];
+    for (k, l) in net.lets.iter().enumerate().rev() {
+        if live.contains(l.name.as_str()) {
+            keep[k] = true;
+            live.extend(identifiers(&l.expr));
+        }
     }
+    let mut k = 0;
+    net.lets.retain(|_| {
+        k += 1;
+        keep[k - 1]
+    });
 }
 
 /// The shader; with `absolute`, textures named by their absolute paths.
@@ -190,6 +200,9 @@ fn shader_text(
         t.push_str(") {\n");
     }
     for l in &net.lets {
+        for line in &l.note {
+            t.push_str(&format!("    // {line}\n"));
+        }
         t.push_str(&format!("    let {} = {}\n", l.name, l.expr));
     }
     t.push_str(&format!("    out color Ci = {ci}\n}}\n"));

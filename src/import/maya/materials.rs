@@ -107,15 +107,25 @@ pub fn usd_preview_surface(cx: &mut Cx) {
     cx.output("outColor", name, Ty::Color);
 }
 
+const LAYERS_PER_BINDING: usize = 16;
+
 /// layeredShader: layer 0 on top; each layer shows through by its transparency,
 /// `c_i + (below - c_i) * t_i`.
 pub fn layered_shader(cx: &mut Cx) {
     let idx = cx.scene().indices(cx.node, "inputs");
     let mut acc: Option<Expr> = None;
-    for i in idx.iter().rev() {
+    for (k, i) in idx.iter().rev().enumerate() {
         let c = cx.get(&format!("inputs[{i}].color"));
         let t = cx.get(&format!("inputs[{i}].transparency"));
-        acc = Some(match acc {
+        let below = match acc {
+            // Every few layers the stack so far gets a binding, so the expression's nesting
+            // stays shallow however many layers the file has.
+            Some(b) if k % LAYERS_PER_BINDING == 0 => {
+                Some(Expr::new(cx.bind(&format!("below{i}"), b.text), Ty::Color))
+            }
+            b => b,
+        };
+        acc = Some(match below {
             None => c,
             Some(below) => bin(&c, "+", &bin(&bin(&below, "-", &c), "*", &t)),
         });
@@ -193,21 +203,48 @@ const COLOUR_NAMES: &[&str] = &[
     "dc",
 ];
 
-pub fn plugin(cx: &mut Cx) {
+/// The names renderers use for a surface's emitted colour.
+const EMISSION_NAMES: &[&str] = &[
+    "emissionColor",
+    "emission_color",
+    "emissiveColor",
+    "emissive",
+    "incandescence",
+];
+
+/// The first of `names` that `cx`'s plug-in node connects, or sets to a colour (other than
+/// black when `skip_black`): the name and the colour.
+fn plugin_input(cx: &mut Cx, names: &[&'static str], skip_black: bool) -> Option<(&'static str, Expr)> {
     let scene = cx.scene();
     let node = &scene.nodes[cx.node];
-    for &k in COLOUR_NAMES {
+    for &k in names {
         let colour = match (scene.input(cx.node, k), node.attrs.get(k).map(|s| s.nums())) {
             (Some(c), _) => cx.source(c, Ty::Color),
-            (None, Some(v)) if v.len() >= 3 => super::expr::literal(Ty::Color, &v),
+            (None, Some(v)) if v.len() >= 3 && !(skip_black && v.iter().all(|&x| x == 0.0)) => {
+                super::expr::literal(Ty::Color, &v)
+            }
             _ => continue,
         };
         cx.mark(k);
+        return Some((k, colour));
+    }
+    None
+}
+
+pub fn plugin(cx: &mut Cx) {
+    let scene = cx.scene();
+    let node = &scene.nodes[cx.node];
+    if let Some((k, colour)) = plugin_input(cx, COLOUR_NAMES, false) {
+        let mut e = lit(&colour, None, None);
+        let mut what = format!("its colour input `{k}`, lit by the light luminance");
+        if let Some((k, emitted)) = plugin_input(cx, EMISSION_NAMES, true) {
+            e = bin(&e, "+", &emitted);
+            what.push_str(&format!(", plus its emission `{k}`"));
+        }
         cx.warn(format!(
-            "`{}` ({}) is a plug-in material; reduced to its colour input `{k}`, lit by the light luminance",
+            "`{}` ({}) is a plug-in material; reduced to {what}",
             node.name, node.ty
         ));
-        let e = lit(&colour, None, None);
         let name = cx.bind("", e.text);
         cx.output("outColor", name, Ty::Color);
         return;

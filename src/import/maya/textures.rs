@@ -237,13 +237,36 @@ fn relative(path: &Path, dir: &Path) -> String {
     parts.join("/")
 }
 
+/// The `image(...)` arguments after the texture: uv, colour space, default colour, exposure,
+/// colour balance.
+fn image_args(cx: &mut Cx, space: Option<&str>) -> Vec<String> {
+    let mut a = args(cx, &[("uvCoord", "uv")]);
+    match space {
+        Some("sRGB") => a.push("colorspace: srgb".into()),
+        Some("Raw" | "linear" | "scene-linear Rec 709/sRGB" | "scene-linear Rec.709-sRGB") => {
+            a.push("colorspace: linear".into())
+        }
+        _ => {}
+    }
+    a.extend(args(
+        cx,
+        &[("defaultColor", "defaultColor"), ("exposure", "exposure")],
+    ));
+    balance_args(cx, &mut a, false);
+    a
+}
+
 pub fn file(cx: &mut Cx) {
-    let node_name = cx.scene().nodes[cx.node].name.clone();
     let path = cx.text("fileTextureName").unwrap_or_default();
     let space = cx.text("colorSpace");
     cx.constant("exposure");
-    match resolve(cx.net.scene_path, &path) {
-        Ok(found) if !path.is_empty() => {
+    let found = if path.is_empty() {
+        Err("no file name is set".to_string())
+    } else {
+        resolve(cx.net.scene_path, &path)
+    };
+    match found {
+        Ok(found) => {
             let param = format!("{}_file", cx.name);
             let value = format!("{:?}", relative(&found, cx.net.out_dir));
             let absolute = Some(format!("{:?}", found.to_string_lossy()));
@@ -254,60 +277,78 @@ pub fn file(cx: &mut Cx) {
                 absolute,
             });
             let mut a = vec![param.clone()];
-            a.extend(args(cx, &[("uvCoord", "uv")]));
-            match space.as_deref() {
-                Some("sRGB") => a.push("colorspace: srgb".into()),
-                Some(
-                    "Raw" | "linear" | "scene-linear Rec 709/sRGB" | "scene-linear Rec.709-sRGB",
-                ) => a.push("colorspace: linear".into()),
-                _ => {}
-            }
-            a.extend(args(
-                cx,
-                &[("defaultColor", "defaultColor"), ("exposure", "exposure")],
-            ));
-            balance_args(cx, &mut a, false);
+            a.extend(image_args(cx, space.as_deref()));
             let name = cx.bind("", call("image", &a));
             texture_outputs(cx, &name);
             cx.output("fileTextureName", param, Ty::Float);
         }
-        found => {
-            let why = found.err().unwrap_or_else(|| "no file name is set".into());
-            let param = format!("{}_color", cx.name);
-            cx.warn(format!(
-                "`{node_name}` (file): texture `{path}` cannot be read ({why}); the parameter `{param}` stands in with its default colour, and `{}_path` keeps the path",
-                cx.name
-            ));
-            cx.params.push(Param {
-                ty: "string",
-                name: format!("{}_path", cx.name),
-                value: format!("{path:?}"),
-                absolute: None,
-            });
-            let dc = cx.get("defaultColor");
-            let dc = if dc.text.starts_with("rgb(") {
-                dc
-            } else {
-                literal(Ty::Color, &[0.5; 3])
-            };
-            cx.params.push(Param {
-                ty: "color",
-                name: param.clone(),
-                value: dc.text,
-                absolute: None,
-            });
-            cx.get("uvCoord");
-            let c = balance(cx, Expr::new(param, Ty::Color));
-            let text = if c.text.contains(' ') {
-                cx.bind("", c.text)
-            } else {
-                c.text
-            };
-            cx.output("outColor", text, Ty::Color);
-            cx.output("outAlpha", "1".into(), Ty::Float);
-            cx.output("outTransparency", "0".into(), Ty::Color);
-        }
+        Err(why) => missing_file(cx, &path, space.as_deref(), &why),
     }
+}
+
+/// A texture path of the scene as the written `.shade` file would name it: a relative path
+/// from the written file's folder; an absolute or Windows path (`C:/`, `\\server`) as it is.
+fn as_written(cx: &Cx, path: &str) -> String {
+    let b = path.as_bytes();
+    let windows = (b.len() > 1 && b[1] == b':') || path.starts_with("\\\\");
+    if windows || Path::new(path).is_absolute() {
+        return path.to_string();
+    }
+    let p = crate::io::policy::resolve(cx.net.scene_path, Path::new(path));
+    let p = std::path::absolute(&p).unwrap_or(p);
+    relative(&p, cx.net.out_dir)
+}
+
+/// A file texture that is not there: a colour parameter stands in (the file's default
+/// colour, through its colour balance), a string parameter keeps the path, and a comment
+/// above the binding gives the `image` call, placement included, that reads the texture once
+/// it is there.
+fn missing_file(cx: &mut Cx, path: &str, space: Option<&str>, why: &str) {
+    let node_name = cx.scene().nodes[cx.node].name.clone();
+    let param = format!("{}_color", cx.name);
+    cx.warn(format!(
+        "`{node_name}` (file): texture `{path}` cannot be read ({why}); the parameter `{param}` stands in with its default colour, and `{}_path` keeps the path",
+        cx.name
+    ));
+    cx.params.push(Param {
+        ty: "string",
+        name: format!("{}_path", cx.name),
+        value: format!("{path:?}"),
+        absolute: None,
+    });
+    let dc = cx.get("defaultColor");
+    let dc = if dc.text.starts_with("rgb(") {
+        dc
+    } else {
+        literal(Ty::Color, &[0.5; 3])
+    };
+    cx.params.push(Param {
+        ty: "color",
+        name: param.clone(),
+        value: dc.text,
+        absolute: None,
+    });
+    let mut call_args = vec![format!("{:?}", as_written(cx, path))];
+    for a in image_args(cx, space) {
+        // The placement is written out in full: its binding is not kept for a comment.
+        call_args.push(match a.strip_prefix("uv: ") {
+            Some(uv) => format!("uv: {}", cx.expansion(uv)),
+            None => a,
+        });
+    }
+    let note = if path.is_empty() {
+        Vec::new()
+    } else {
+        vec![
+            format!("`{node_name}` stands in for the file texture it reads, which is not there; with it:"),
+            format!("  {}", call("image", &call_args)),
+        ]
+    };
+    let c = balance(cx, Expr::new(param, Ty::Color));
+    let text = cx.bind_noted(c.text, note);
+    cx.output("outColor", text, Ty::Color);
+    cx.output("outAlpha", "1".into(), Ty::Float);
+    cx.output("outTransparency", "0".into(), Ty::Color);
 }
 
 /// Maya checker: color1 and color2 in a 2 x 2 board over the uv square (color1 where

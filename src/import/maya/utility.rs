@@ -107,22 +107,48 @@ pub fn plus_minus_average(cx: &mut Cx) {
             .iter()
             .map(|i| cx.get(&format!("{multi}[{i}]")).to(ty))
             .collect();
-        let joined = |op: &str| {
-            terms
-                .iter()
-                .map(Expr::p)
-                .collect::<Vec<_>>()
-                .join(&format!(" {op} "))
-        };
         let text = match op {
             0 => terms[0].text.clone(),
-            2 => joined("-"),
-            3 => format!("({}) / {}", joined("+"), terms.len()),
-            _ => joined("+"),
+            2 if terms.len() > 1 => {
+                let rest = sum(cx, &terms[1..], &format!("{suffix}_rest"), ty);
+                format!("{} - {}", terms[0].p(), rest.p())
+            }
+            3 => format!("{} / {}", sum(cx, &terms, suffix, ty).p(), terms.len()),
+            _ => sum(cx, &terms, suffix, ty).text,
         };
         let name = cx.bind(suffix, text);
         cx.output(out, name, ty);
     }
+}
+
+/// Terms summed in one expression at most.
+const TERMS_PER_SUM: usize = 32;
+
+/// `a + b + ...`; a long list is summed in bound groups first, so no expression nests deeper
+/// than a few groups however many inputs the file has.
+fn sum(cx: &mut Cx, terms: &[Expr], suffix: &str, ty: Ty) -> Expr {
+    let mut terms = terms.to_vec();
+    let mut level = 0;
+    while terms.len() > TERMS_PER_SUM {
+        level += 1;
+        terms = terms
+            .chunks(TERMS_PER_SUM)
+            .enumerate()
+            .map(|(k, group)| {
+                let name = cx.bind(&format!("{suffix}_sum{level}_{k}"), joined(group));
+                Expr::new(name, ty)
+            })
+            .collect();
+    }
+    let mut e = Expr::new(joined(&terms), ty);
+    if terms.len() > 1 {
+        e.prec = 2;
+    }
+    e
+}
+
+fn joined(terms: &[Expr]) -> String {
+    terms.iter().map(Expr::p).collect::<Vec<_>>().join(" + ")
 }
 
 pub fn luminance(cx: &mut Cx) {
