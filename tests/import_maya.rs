@@ -765,3 +765,341 @@ fn ramp_types_map_the_uv_as_maya_does() {
         );
     }
 }
+
+#[test]
+fn place2d_texture_frame_mirror_stagger_and_wrap() {
+    // outU and outV into the red and green of a surfaceShader: Ci = (u', v', 0).
+    let case = |name: &str, sets: &str| {
+        format!(
+            "createNode place2dTexture -n \"{name}P\";\n{sets}createNode surfaceShader -n \"{name}\";\n\
+             connectAttr \"{name}P.ou\" \"{name}.ocr\";\nconnectAttr \"{name}P.ov\" \"{name}.ocg\";\n"
+        )
+    };
+    // A V ramp black -> white whose uv comes from the placement, default colour green: it
+    // shows where the placement leaves the frame.
+    let ramp = |name: &str, sets: &str| {
+        format!(
+            "createNode place2dTexture -n \"{name}P\";\n{sets}createNode ramp -n \"{name}R\";\n\
+             \tsetAttr \".dc\" -type \"float3\" 0 1 0;\n\
+             \tsetAttr \".cel[0].ep\" 0;\n\tsetAttr \".cel[0].ec\" -type \"float3\" 0 0 0;\n\
+             \tsetAttr \".cel[1].ep\" 1;\n\tsetAttr \".cel[1].ec\" -type \"float3\" 1 1 1;\n\
+             connectAttr \"{name}P.o\" \"{name}R.uv\";\n{}",
+            surface(name, &format!("{name}R.oc"))
+        )
+    };
+    let body = case(
+        "framed",
+        "\tsetAttr \".c\" -type \"float2\" 0.5 0.5;\n\tsetAttr \".tf\" -type \"float2\" 0.25 0.25;\n",
+    ) + &case("turned", "\tsetAttr \".rf\" 90;\n")
+        + &case(
+            "mirrored",
+            "\tsetAttr \".mu\" yes;\n\tsetAttr \".re\" -type \"float2\" 2 1;\n",
+        )
+        + &case(
+            "staggered",
+            "\tsetAttr \".s\" yes;\n\tsetAttr \".re\" -type \"float2\" 2 2;\n",
+        )
+        + &ramp("wrapped", "")
+        + &ramp("unwrapped", "\tsetAttr \".wu\" no;\n");
+    let (_dir, shade) = import(&body);
+    // Frame of size 0.5 at (0.25, 0.25): (0.3, 0.6) - (0.25, 0.25) = (0.05, 0.35), / 0.5.
+    close(
+        ci(&shade, "framed", &["uv=vec2(0.3, 0.6)"]),
+        [0.1, 0.7, 0.0],
+        "coverage and translateFrame",
+    );
+    // rotateFrame 90 about (0.5, 0.5): (0.75, 0.5) -> (0.5, 0.75).
+    close(
+        ci(&shade, "turned", &["uv=vec2(0.75, 0.5)"]),
+        [0.5, 0.75, 0.0],
+        "turned",
+    );
+    // Repeat 2: u 0.7 -> 1.4, in the odd tile, mirrored to 2 * 1 + 1 - 1.4 = 1.6.
+    close(
+        ci(&shade, "mirrored", &["uv=vec2(0.7, 0.3)"]),
+        [1.6, 0.3, 0.0],
+        "mirrorU",
+    );
+    // Repeat 2: (0.1, 0.6) -> (0.2, 1.2); row 1 is odd, shifted half a tile: (0.7, 1.2).
+    close(
+        ci(&shade, "staggered", &["uv=vec2(0.1, 0.6)"]),
+        [0.7, 1.2, 0.0],
+        "staggered",
+    );
+    // u = 1.5 wraps back into the frame (the V ramp reads v = 0.5); unwrapped it is outside,
+    // where the ramp shows its default colour.
+    close(
+        ci(&shade, "wrapped", &["uv=vec2(1.5, 0.5)"]),
+        [0.5, 0.5, 0.5],
+        "wrapU",
+    );
+    close(
+        ci(&shade, "unwrapped", &["uv=vec2(1.5, 0.5)"]),
+        [0.0, 1.0, 0.0],
+        "no wrapU",
+    );
+}
+
+#[test]
+fn checker_hsv_to_rgb_and_condition() {
+    let f3 = |a: &str, v: &str| format!("\tsetAttr \".{a}\" -type \"float3\" {v};\n");
+    let body = format!(
+        "createNode checker -n \"board\";\n{}{}",
+        f3("c1", "1 0 0"),
+        f3("c2", "0 0 1")
+    ) + &surface("plain", "board.oc")
+        + &format!(
+            "createNode checker -n \"soft\";\n{}{}\tsetAttr \".ct\" 0.5;\n",
+            f3("c1", "1 0 0"),
+            f3("c2", "0 0 1")
+        )
+        + &surface("contrast", "soft.oc")
+        + &format!("createNode hsvToRgb -n \"green\";\n{}", f3("ih", "120 1 1"))
+        + &surface("hueGreen", "green.or")
+        + &format!("createNode hsvToRgb -n \"pale\";\n{}", f3("ih", "240 0.5 1"))
+        + &surface("hueBlue", "pale.or")
+        + &format!(
+            "createNode condition -n \"less\";\n\tsetAttr \".ft\" 1;\n\tsetAttr \".st\" 2;\n\
+             \tsetAttr \".op\" 4;\n{}{}",
+            f3("ct", "0.2 0.4 0.6"),
+            f3("cf", "0.9 0.8 0.7")
+        )
+        + &surface("isLess", "less.oc")
+        + &format!(
+            "createNode condition -n \"greater\";\n\tsetAttr \".ft\" 1;\n\tsetAttr \".st\" 2;\n\
+             \tsetAttr \".op\" 2;\n{}{}",
+            f3("ct", "0.2 0.4 0.6"),
+            f3("cf", "0.9 0.8 0.7")
+        )
+        + &surface("isGreater", "greater.oc");
+    let (_dir, shade) = import(&body);
+    // The 2 x 2 board: color1 where floor(2u) + floor(2v) is even.
+    close(
+        ci(&shade, "plain", &["uv=vec2(0.25, 0.25)"]),
+        [1.0, 0.0, 0.0],
+        "even cell",
+    );
+    close(
+        ci(&shade, "plain", &["uv=vec2(0.75, 0.25)"]),
+        [0.0, 0.0, 1.0],
+        "odd cell",
+    );
+    // Contrast 0.5 pulls color1 half way to the mean (0.5, 0, 0.5).
+    close(
+        ci(&shade, "contrast", &["uv=vec2(0.25, 0.25)"]),
+        [0.75, 0.0, 0.25],
+        "contrast",
+    );
+    close(ci(&shade, "hueGreen", &[]), [0.0, 1.0, 0.0], "hue 120");
+    close(ci(&shade, "hueBlue", &[]), [0.5, 0.5, 1.0], "hue 240, s 0.5");
+    close(ci(&shade, "isLess", &[]), [0.2, 0.4, 0.6], "1 < 2");
+    close(ci(&shade, "isGreater", &[]), [0.9, 0.8, 0.7], "not 1 > 2");
+}
+
+#[test]
+fn materials_phong_standard_usd_and_layered_shader() {
+    let f3 = |a: &str, v: &str| format!("\tsetAttr \".{a}\" -type \"float3\" {v};\n");
+    let body = format!(
+        "createNode phong -n \"glossy\";\n{}\tsetAttr \".cp\" 10;\n",
+        f3("c", "0.5 0.25 1")
+    ) + &format!(
+        "createNode lambert -n \"ambient\";\n{}{}\tsetAttr \".dc\" 1;\n",
+        f3("c", "0.5 0.5 0.5"),
+        f3("ambc", "0.2 0.2 0.2")
+    ) + &format!(
+        "createNode standardSurface -n \"std\";\n\tsetAttr \".b\" 1;\n{}\tsetAttr \".e\" 0.5;\n{}",
+        f3("bc", "0.2 0.4 0.6"),
+        f3("ec", "1 0 0")
+    ) + &format!(
+        "createNode usdPreviewSurface -n \"usd\";\n{}{}",
+        f3("diffuseColor", "0.5 0.5 0.5"),
+        f3("emissiveColor", "0 0.1 0")
+    ) + &format!(
+        "createNode layeredShader -n \"stack\";\n{}{}{}",
+        f3("cs[0].c", "1 0 0"),
+        f3("cs[0].t", "0.25 0.25 0.25"),
+        f3("cs[1].c", "0 0 1")
+    );
+    let (_dir, shade) = import(&body);
+    let at = ["luminance=0.5", "specular=0.25"];
+    // phong: (0.5, 0.25, 1) x 0.8 x 0.5 + specularColor 0.5 x 0.25.
+    close(ci(&shade, "glossy", &at), [0.325, 0.225, 0.525], "phong");
+    // lambert with an ambient colour: 0.5 x (1 x 0.5 + 0.2).
+    close(ci(&shade, "ambient", &at), [0.35, 0.35, 0.35], "ambient");
+    // standardSurface: (0.2, 0.4, 0.6) x 1 x 0.5 + 0.5 x (1, 0, 0).
+    close(ci(&shade, "std", &at), [0.6, 0.2, 0.3], "standardSurface");
+    // usdPreviewSurface: 0.5 x 0.5 + (0, 0.1, 0).
+    close(ci(&shade, "usd", &at), [0.25, 0.35, 0.25], "usdPreviewSurface");
+    // layeredShader: red on top, a quarter transparent over blue.
+    close(ci(&shade, "stack", &at), [0.75, 0.0, 0.25], "layeredShader");
+}
+
+#[test]
+fn plugin_materials_and_bump2d_are_reported() {
+    let dir = tempfile::tempdir().unwrap();
+    let body = "createNode CoronaSurface -n \"corona\";\n\
+        \tsetAttr \".diffuse\" -type \"float3\" 1 0.5 0;\n\
+        \tsetAttr \".emissionColor\" -type \"float3\" 0 0 0.25;\n\
+        createNode lambert -n \"bumpy\";\ncreateNode bump2d -n \"bump\";\n\
+        connectAttr \"bump.o\" \"bumpy.n\";\ncreateNode shadingEngine -n \"coronaSG\";\n\
+        connectAttr \"corona.oc\" \"coronaSG.ss\";\n";
+    std::fs::write(dir.path().join("p.ma"), format!("{HEAD}{body}")).unwrap();
+    let o = run(dir.path(), &["import", "maya", "p.ma", "-o", "p.shade"]);
+    let err = stderr(&o);
+    assert!(o.status.success(), "{err}");
+    assert!(
+        err.contains("`corona` (CoronaSurface) is a plug-in material; reduced to its colour input `diffuse`, lit by the light luminance, plus its emission `emissionColor`")
+            && err.contains("p.ma:4:"),
+        "{err}"
+    );
+    assert!(
+        err.contains("the connection from `bump.outNormal` (bump2d) into `normalCamera` is not converted; skipped")
+            || err.contains("the connection from `bump.o` (bump2d) into `normalCamera` is not converted; skipped"),
+        "{err}"
+    );
+    let shade = dir.path().join("p.shade");
+    // (1, 0.5, 0) x 0.5 + (0, 0, 0.25); the bumped lambert is its default grey lit.
+    close(
+        ci(&shade, "corona", &["luminance=0.5"]),
+        [0.5, 0.25, 0.25],
+        "plug-in",
+    );
+    close(
+        ci(&shade, "bumpy", &["luminance=0.5"]),
+        [0.2, 0.2, 0.2],
+        "bump skipped",
+    );
+}
+
+#[test]
+fn sampler_info_uv_and_point_world() {
+    let body = "createNode samplerInfo -n \"info\";\n".to_string()
+        + &surface("uvs", "info.uv")
+        + &surface("points", "info.pw");
+    let (_dir, shade) = import(&body);
+    close(
+        ci(&shade, "uvs", &["uv=vec2(0.3, 0.6)"]),
+        [0.3, 0.6, 0.0],
+        "uvCoord",
+    );
+    close(
+        ci(&shade, "points", &["position=vec3(1, -2, 3)"]),
+        [1.0, -2.0, 3.0],
+        "pointWorld",
+    );
+}
+
+#[test]
+fn a_node_read_twice_is_one_binding() {
+    // One placement read by two ramps, stacked in a layeredTexture.
+    let ramp = |name: &str| {
+        format!(
+            "createNode ramp -n \"{name}\";\n\tsetAttr \".cel[0].ep\" 0;\n\
+             \tsetAttr \".cel[0].ec\" -type \"float3\" 0 0 0;\n\tsetAttr \".cel[1].ep\" 1;\n\
+             \tsetAttr \".cel[1].ec\" -type \"float3\" 1 1 1;\nconnectAttr \"shared.o\" \"{name}.uv\";\n"
+        )
+    };
+    let body = "createNode place2dTexture -n \"shared\";\n\tsetAttr \".re\" -type \"float2\" 2 2;\n"
+        .to_string()
+        + &ramp("a")
+        + &ramp("b")
+        + "createNode layeredTexture -n \"both\";\n\tsetAttr \".cs[0].bm\" 4;\n\tsetAttr \".cs[1].bm\" 0;\n\
+           connectAttr \"a.oc\" \"both.cs[0].c\";\nconnectAttr \"b.oc\" \"both.cs[1].c\";\n"
+        + &surface("sum", "both.oc");
+    let (_dir, shade) = import(&body);
+    let text = std::fs::read_to_string(&shade).unwrap();
+    assert_eq!(text.matches("= place2d(").count(), 1, "{text}");
+    assert!(text.contains("let shared = place2d(repeatUV: vec2(2, 2))"), "{text}");
+    // v = 0.3 repeated twice is 0.6 for both ramps; Add sums them: 1.2.
+    close(
+        ci(&shade, "sum", &["uv=vec2(0.1, 0.3)"]),
+        [1.2, 1.2, 1.2],
+        "shared placement",
+    );
+}
+
+#[test]
+fn four_corner_ramp_blends_the_first_four_entries() {
+    // Entries (sorted) 0, 1, 2, 4 at (u, v) = (0.5, 0.25) (NODES.md 2.1):
+    // 0.375 x 0 + 0.375 x 1 + 0.125 x 2 + 0.125 x 4 = 1.125.
+    let mut body = String::from(
+        "createNode place2dTexture -n \"p\";\ncreateNode ramp -n \"corners\";\n\tsetAttr \".t\" 7;\n",
+    );
+    for (i, (pos, grey)) in [(0.75, 4), (0.0, 0), (0.5, 2), (0.25, 1)].iter().enumerate() {
+        body += &format!(
+            "\tsetAttr \".cel[{i}].ep\" {pos};\n\tsetAttr \".cel[{i}].ec\" -type \"float3\" {grey} {grey} {grey};\n"
+        );
+    }
+    body += "connectAttr \"p.o\" \"corners.uv\";\n";
+    body += &surface("four", "corners.oc");
+    let (_dir, shade) = import(&body);
+    close(
+        ci(&shade, "four", &["uv=vec2(0.5, 0.25)"]),
+        [1.125; 3],
+        "four corner",
+    );
+}
+
+#[test]
+fn missing_textures_keep_their_path_and_image_call() {
+    let dir = tempfile::tempdir().unwrap();
+    let body = "createNode place2dTexture -n \"p\";\n\tsetAttr \".re\" -type \"float2\" 3 3;\n\
+        createNode file -n \"paper\";\n\tsetAttr \".ftn\" -type \"string\" \"tex/paper.png\";\n\
+        \tsetAttr \".dc\" -type \"float3\" 0.2 0.3 0.4;\n\
+        connectAttr \"p.o\" \"paper.uv\";\ncreateNode file -n \"blank\";\n"
+        .to_string()
+        + &surface("looks", "paper.oc")
+        + &surface("empty", "blank.oc");
+    std::fs::create_dir_all(dir.path().join("scenes")).unwrap();
+    std::fs::write(dir.path().join("scenes/s.ma"), format!("{HEAD}{body}")).unwrap();
+    let o = run(
+        dir.path(),
+        &["import", "maya", "scenes/s.ma", "-o", "out/s.shade"],
+    );
+    let err = stderr(&o);
+    assert!(o.status.success(), "{err}");
+    assert!(
+        err.contains("`paper` (file): texture `tex/paper.png` cannot be read")
+            && err.contains("`blank` (file): texture `` cannot be read (no file name is set)"),
+        "{err}"
+    );
+    let text = std::fs::read_to_string(dir.path().join("out/s.shade")).unwrap();
+    for want in [
+        "    string paper_path = \"tex/paper.png\",\n    color paper_color = rgb(0.2, 0.3, 0.4),",
+        "    // `paper` stands in for the file texture it reads, which is not there; with it:\n    //   image(\"../scenes/tex/paper.png\", uv: place2d(repeatUV: vec2(3, 3)), defaultColor: rgb(0.2, 0.3, 0.4))\n    let paper = paper_color\n",
+    ] {
+        assert!(text.contains(want), "no\n{want}\nin\n{text}");
+    }
+    // The placement is only in the comment: no binding is left unused.
+    let check = run(dir.path(), &["check", "out/s.shade"]);
+    assert!(
+        check.status.success() && stderr(&check).contains("0 errors, 0 warnings"),
+        "{}",
+        stderr(&check)
+    );
+    close(
+        ci(&dir.path().join("out/s.shade"), "looks", &[]),
+        [0.2, 0.3, 0.4],
+        "stand-in",
+    );
+}
+
+#[test]
+fn big_networks_stay_shallow() {
+    // 400 layers and 2,000 summed inputs: the written expressions stay within the language's
+    // nesting limits, the shaders check and their pinned tests pass.
+    let mut body = String::from("createNode layeredShader -n \"tall\";\n");
+    for i in 0..400 {
+        body += &format!(
+            "\tsetAttr \".cs[{i}].c\" -type \"float3\" 0 0 1;\n\tsetAttr \".cs[{i}].t\" -type \"float3\" 0.5 0.5 0.5;\n"
+        );
+    }
+    body += "createNode plusMinusAverage -n \"wide\";\n";
+    for i in 0..2000 {
+        body += &format!("\tsetAttr \".i3[{i}]\" -type \"float3\" 0.001 0 0;\n");
+    }
+    body += &surface("sum", "wide.o3");
+    let (_dir, shade) = import(&body);
+    close(ci(&shade, "tall", &[]), [0.0, 0.0, 1.0], "400 blue layers");
+    close(ci(&shade, "sum", &[]), [2.0, 0.0, 0.0], "2000 x 0.001");
+}

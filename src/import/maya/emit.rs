@@ -226,12 +226,21 @@ fn pinned(text: &str, path: &Path, name: &str) -> Result<String, String> {
         }
         let mut m = program.machine();
         m.run(&given);
-        let v = Value::from_register(Type::Color, m.output(ci)).ok_or("`Ci` is not a colour")?;
         let list: Vec<String> = ctx.iter().map(|(k, v)| format!("{k} = {v}")).collect();
         let title: Vec<String> = ctx
             .iter()
             .map(|(k, v)| format!("{k} {}", v.trim_start_matches("vec2")))
             .collect();
+        let r = m.output(ci);
+        // Outside a texture frame a placement gives no number; a test cannot pin that.
+        if [r.x, r.y, r.z].iter().any(|c| !c.is_finite()) {
+            out.push_str(&format!(
+                "\n// At {}, `Ci` is not a number (outside a texture frame): not pinned.\n",
+                title.join(", ")
+            ));
+            continue;
+        }
+        let v = Value::from_register(Type::Color, r).ok_or("`Ci` is not a colour")?;
         out.push_str(&format!(
             "\ntest \"{name} at {}\" {{\n    given {}\n    expect {name}.Ci == {v}\n}}\n",
             title.join(", "),
