@@ -519,15 +519,23 @@ fn cycle_is_reported_at_a_connection() {
     assert!(err.contains("c.ma:7:") || err.contains("c.ma:8:"), "{err}");
 }
 
+/// The Maya corpus: `../shared/assets/maya` from the repository (CI), or from its worktree
+/// folder one level further down.
+fn shared_maya() -> Option<PathBuf> {
+    ["../shared/assets/maya", "../../shared/assets/maya"]
+        .iter()
+        .map(|p| Path::new(env!("CARGO_MANIFEST_DIR")).join(p))
+        .find(|p| p.is_dir())
+}
+
 /// Every real scene converts to `.shade` files that check and pass their own tests, or
 /// exits 1 naming what it cannot convert; never a panic.
 #[test]
 fn corpus_scenes_convert_or_say_why() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/assets/maya");
-    if !root.is_dir() {
-        eprintln!("skipping: {} is absent", root.display());
+    let Some(root) = shared_maya() else {
+        eprintln!("skipping: ../shared/assets/maya is absent");
         return;
-    }
+    };
     let mut scenes: Vec<PathBuf> = std::fs::read_dir(&root)
         .unwrap()
         .flatten()
@@ -544,6 +552,7 @@ fn corpus_scenes_convert_or_say_why() {
     let out = tempfile::tempdir().unwrap();
     let (mut converted, mut refused, mut shaders) = (0, 0, 0);
     let mut missing = std::collections::BTreeSet::new();
+    let mut bump_reported = false;
     for (k, scene) in scenes.iter().enumerate() {
         let dir = out.path().join(format!("{k}"));
         let o = run(
@@ -558,6 +567,7 @@ fn corpus_scenes_convert_or_say_why() {
         );
         let err = stderr(&o);
         assert!(!err.contains("panicked"), "{}: {err}", scene.display());
+        bump_reported |= err.contains("(bump2d) into `normalCamera` is not converted; skipped");
         for line in err.lines() {
             for marker in [") is not a node type", ") is a plug-in material"] {
                 if let Some(end) = line.find(marker) {
@@ -610,38 +620,56 @@ fn corpus_scenes_convert_or_say_why() {
     eprintln!(
         "{} scenes: {converted} converted ({shaders} shaders), {refused} refused; node types not converted: {}",
         scenes.len(),
-        missing.into_iter().collect::<Vec<_>>().join(", ")
+        missing.iter().cloned().collect::<Vec<_>>().join(", ")
     );
-    assert_eq!(converted + refused, scenes.len());
+    // The corpus as SOURCES.md lists it: every scene converts; the plug-in surfaces and the
+    // one colorComposite are the node types without a converter.
+    assert_eq!(
+        (scenes.len(), converted, refused, shaders),
+        (16, 16, 0, 53)
+    );
+    assert_eq!(
+        missing.into_iter().collect::<Vec<_>>(),
+        ["CoronaSurface", "appleseedSurfaceShader", "colorComposite"]
+    );
+    assert!(bump_reported, "bumpMapping.ma's bump2d is not reported");
 }
 
 /// The committed examples are what the importer writes today, and they check and test clean.
 #[test]
 fn committed_examples_are_current() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let corpus = root.join("../shared/assets/maya/appleseedhq__appleseed-maya/batch_render.ma");
-    let mut cases = vec![(root.join("examples/maya/toon.ma"), "toon.shade")];
-    if corpus.is_file() {
-        cases.push((corpus, "batch_render.shade"));
-    } else {
-        eprintln!(
-            "skipping batch_render.shade: {} is absent",
-            corpus.display()
-        );
+    let mut cases = vec![(root.join("examples/maya/toon.ma"), "toon.shade", None)];
+    match shared_maya() {
+        Some(corpus) => cases.extend([
+            (
+                corpus.join("appleseedhq__appleseed-maya/batch_render.ma"),
+                "batch_render.shade",
+                None,
+            ),
+            (
+                corpus.join("haggi__OpenMaya/mtco_blendColors.ma"),
+                "mtco_blendColors.shade",
+                Some("CoronaSurface2"),
+            ),
+        ]),
+        None => eprintln!("skipping the corpus examples: ../shared/assets/maya is absent"),
     }
     let dir = tempfile::tempdir().unwrap();
-    for (scene, name) in cases {
+    for (scene, name, material) in cases {
         let out = dir.path().join(name);
-        let o = run(
-            root,
-            &[
-                "import",
-                "maya",
-                &scene.display().to_string(),
-                "-o",
-                &out.display().to_string(),
-            ],
-        );
+        let mut args = vec![
+            "import".to_string(),
+            "maya".into(),
+            scene.display().to_string(),
+            "-o".into(),
+            out.display().to_string(),
+        ];
+        if let Some(m) = material {
+            args.extend(["--material".to_string(), m.to_string()]);
+        }
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let o = run(root, &args);
         assert!(o.status.success(), "{}", stderr(&o));
         let committed = std::fs::read_to_string(root.join("examples/maya").join(name)).unwrap();
         assert_eq!(

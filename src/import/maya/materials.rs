@@ -3,7 +3,8 @@
 //! incandescence; blinn, phong and phongE add the specular colour times the project's
 //! specular term; `surfaceShader.outColor` is the colour as it is. standardSurface and
 //! usdPreviewSurface are their base colour lit the same way, plus their emission. A plug-in
-//! material (a renderer's own surface) is reduced to its colour input, with a warning.
+//! material (a renderer's own surface) is reduced to its colour input (plus its emission,
+//! when it has one the importer knows), with a warning.
 
 use super::attrs::Ty;
 use super::convert::Cx;
