@@ -494,6 +494,16 @@ fn bad_scenes_are_refused_with_their_line() {
         Some(5),
         "over the limit",
     );
+    let mut ramp = String::from("createNode ramp -n \"r\";\n");
+    for i in 0..1025 {
+        ramp += &format!("\tsetAttr \".cel[{i}].ep\" 0.5;\n");
+    }
+    refused(
+        "entries.ma",
+        &scene(&(ramp + &surface("s", "r.oc"))),
+        Some(4),
+        "`r` (ramp) has 1025 colour entries, over the limit of 1024",
+    );
     refused(
         "binary.mb",
         b"FOR4\0\0\0\x10Maya",
@@ -567,7 +577,7 @@ fn corpus_scenes_convert_or_say_why() {
         );
         let err = stderr(&o);
         assert!(!err.contains("panicked"), "{}: {err}", scene.display());
-        bump_reported |= err.contains("(bump2d) into `normalCamera` is not converted; skipped");
+        bump_reported |= err.contains("(bump2d) into `n` is not converted; skipped");
         for line in err.lines() {
             for marker in [") is not a node type", ") is a plug-in material"] {
                 if let Some(end) = line.find(marker) {

@@ -71,6 +71,8 @@ pub struct Cx<'n, 's> {
     pub params: Vec<Param>,
     pub warnings: Vec<Warning>,
     pub outputs: HashMap<&'static str, Expr>,
+    /// Why this node cannot be converted at all (over a budget): the import stops here.
+    pub error: Option<Error>,
 }
 
 /// The attribute name at the end of a key: `colorEntryList[2].color` -> `color`.
@@ -155,6 +157,9 @@ impl<'s> Net<'s> {
             let name = self.name_of(n);
             let mut cx = Cx::new(self, n, name);
             (self.library.convert)(&mut cx, n == root);
+            if let Some(e) = cx.error.take() {
+                return Err(e);
+            }
             if cx.missing.is_empty() {
                 cx.leftovers();
                 let Cx {
@@ -211,7 +216,14 @@ impl<'n, 's> Cx<'n, 's> {
             params: Vec::new(),
             warnings: Vec::new(),
             outputs: HashMap::new(),
+            error: None,
         }
+    }
+
+    /// Stops the import at this node with `message`.
+    pub fn fail(&mut self, message: String, hint: &str) {
+        let at = self.net.scene.nodes[self.node].at;
+        self.error = Some(Error::new(at.0, at.1, message).hint(hint));
     }
 
     pub fn scene(&self) -> &'s Scene {

@@ -149,7 +149,9 @@ pub fn ramp_shader(cx: &mut Cx) {
     } else {
         "clamp(luminance())"
     };
-    let idx = cx.scene().indices(cx.node, "color");
+    let Some(idx) = super::textures::entries(cx, "color") else {
+        return;
+    };
     let interp = idx
         .first()
         .map_or(1.0, |i| cx.constant(&format!("color[{i}].color_Interp"))) as i32;

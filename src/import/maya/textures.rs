@@ -147,10 +147,35 @@ const RAMP_TYPES: [&str; 9] = [
     "tartan",
 ];
 
+/// The most colour entries a ramp may have (Maya's ramps have a handful; the ramp's
+/// compiled form grows faster than its entries).
+pub const MAX_RAMP_ENTRIES: usize = 1024;
+
+/// The indices of the entries of the ramp attribute `multi`, or `None` (and the import
+/// stopped) when there are more than [`MAX_RAMP_ENTRIES`].
+pub fn entries(cx: &mut Cx, multi: &str) -> Option<Vec<u32>> {
+    let idx = cx.scene().indices(cx.node, multi);
+    if idx.len() > MAX_RAMP_ENTRIES {
+        let n = &cx.scene().nodes[cx.node];
+        let message = format!(
+            "`{}` ({}) has {} colour entries, over the limit of {MAX_RAMP_ENTRIES}",
+            n.name,
+            n.ty,
+            idx.len()
+        );
+        cx.fail(message, "a ramp with this many entries is not a shading network");
+        return None;
+    }
+    Some(idx)
+}
+
 /// `{ position: colour, ... }` over the entries of a multi attribute.
 fn stops(cx: &mut Cx, multi: &str, position: &str, color: &str) -> String {
     let mut lines = Vec::new();
-    for i in cx.scene().indices(cx.node, multi) {
+    let Some(idx) = entries(cx, multi) else {
+        return String::new();
+    };
+    for i in idx {
         let p = cx.constant(&format!("{multi}[{i}].{position}"));
         let c = cx.get(&format!("{multi}[{i}].{color}"));
         lines.push(format!("        {}: {},", num(p), c.text));
@@ -461,9 +486,14 @@ pub fn projection(cx: &mut Cx) {
         .and_then(|c| cx.output_of(c, "fileTextureName"));
     let Some(file) = file else {
         let image = cx.get("image");
-        cx.warn(format!(
-            "`{node_name}` (projection): only a file texture can be projected; its image is used as it is"
-        ));
+        let from_file = scene
+            .input(cx.node, "image")
+            .is_some_and(|c| scene.nodes[c.src].ty == "file");
+        cx.warn(if from_file {
+            format!("`{node_name}` (projection): its file texture is not there; the stand-in colour is used as it is")
+        } else {
+            format!("`{node_name}` (projection): only a file texture can be projected; its image is used as it is")
+        });
         cx.output("outColor", image.text, Ty::Color);
         cx.output("outAlpha", "1".into(), Ty::Float);
         return;
