@@ -208,7 +208,7 @@ fn layered_texture_alpha_and_visibility() {
 fn surface_luminance_drives_a_toon_ramp() {
     let body = "createNode surfaceLuminance -n \"lum\";\ncreateNode ramp -n \"toon\";\n\
         \tsetAttr \".in\" 0;\n\tsetAttr -s 2 \".cel\";\n\
-        \tsetAttr \".cel[0:1].ep\" 0 0.5;\n\tsetAttr \".cel[0:1].ec\" -type \"float3\" 0.1 0.1 0.2 0.9 0.8 0.7;\n\
+        \tsetAttr \".cel[0:1].ep\" 0 0.5;\n\tsetAttr \".cel[0:1].ec\" -type \"float3\" 0.1 0.1 0.2\n\t\t 0.9 0.8 0.7;\n\
         connectAttr \"lum.ov\" \"toon.uv.v\";\n"
         .to_string()
         + &surface("toonShader", "toon.oc");
@@ -277,6 +277,12 @@ fn utility_nodes_follow_the_reference() {
             "o",
         ),
         node(
+            "multiplyDivide",
+            "power",
+            &(f3("i1", "2 3 4") + &f3("i2", "2 0.5 1") + "\tsetAttr \".op\" 3;\n"),
+            "o",
+        ),
+        node(
             "plusMinusAverage",
             "average",
             &(f3("i3[0]", "1 2 3") + &f3("i3[2]", "3 4 5") + "\tsetAttr \".op\" 3;\n"),
@@ -318,10 +324,12 @@ fn utility_nodes_follow_the_reference() {
     // clamp into [0.2, 0.8]; setRange [0,1] -> [0,10] with 2 held at 1; contrast 2 about 0.5:
     // 0.5 (0.25/0.5)^2 = 0.125, 1 - 0.5 (0.25/0.5)^2 = 0.875, 0.5; rgbToHsv of red: hue 0, s 1,
     // v 1; colorCorrect gain 2; luminance 0.3 + 0.59/2 + 0.11/4 = 0.6225.
-    let cases: [(&str, [f32; 3]); 11] = [
+    let cases: [(&str, [f32; 3]); 12] = [
         ("blend", [0.25, 0.0, 0.75]),
         ("cond", [0.0, 0.0, 0.0]),
         ("divide", [0.5, 0.5, 6.0]),
+        // power: (2^2, 3^0.5, 4^1).
+        ("power", [4.0, 1.732_050_8, 4.0]),
         ("average", [2.0, 3.0, 4.0]),
         ("subtract", [-2.0, -2.0, -2.0]),
         ("clampIt", [0.2, 0.5, 0.8]),
@@ -941,6 +949,9 @@ fn materials_phong_standard_usd_and_layered_shader() {
         "createNode phong -n \"glossy\";\n{}\tsetAttr \".cp\" 10;\n",
         f3("c", "0.5 0.25 1")
     ) + &format!(
+        "createNode phongE -n \"satin\";\n{}\tsetAttr \".hs\" 0.4;\n",
+        f3("c", "0.5 0.25 1")
+    ) + &format!(
         "createNode lambert -n \"ambient\";\n{}{}\tsetAttr \".dc\" 1;\n",
         f3("c", "0.5 0.5 0.5"),
         f3("ambc", "0.2 0.2 0.2")
@@ -962,6 +973,14 @@ fn materials_phong_standard_usd_and_layered_shader() {
     let at = ["luminance=0.5", "specular=0.25"];
     // phong: (0.5, 0.25, 1) x 0.8 x 0.5 + specularColor 0.5 x 0.25.
     close(ci(&shade, "glossy", &at), [0.325, 0.225, 0.525], "phong");
+    // phongE: the same lit colour, its specular term the Blinn one (given 0.25 here).
+    close(ci(&shade, "satin", &at), [0.325, 0.225, 0.525], "phongE");
+    let text = std::fs::read_to_string(&shade).unwrap();
+    assert!(
+        text.contains("rgb(0.5, 0.5, 0.5) * specular(model: blinn, eccentricity: 0.4)")
+            && text.contains("rgb(0.5, 0.5, 0.5) * specular(model: phong, exponent: 10)"),
+        "{text}"
+    );
     // lambert with an ambient colour: 0.5 x (1 x 0.5 + 0.2).
     close(ci(&shade, "ambient", &at), [0.35, 0.35, 0.35], "ambient");
     // standardSurface: (0.2, 0.4, 0.6) x 1 x 0.5 + 0.5 x (1, 0, 0).
