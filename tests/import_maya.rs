@@ -427,6 +427,16 @@ fn material_choice_and_output_forms() {
     let o = run(dir.path(), &["import", "maya", "s.ma", "-o", "mats/"]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(dir.path().join("mats/a.shade").is_file() && dir.path().join("mats/b.shade").is_file());
+    // The scene is never written over.
+    let before = std::fs::read(dir.path().join("s.ma")).unwrap();
+    let o = run(dir.path(), &["import", "maya", "s.ma", "-o", "s.ma"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).contains("is the scene being imported"),
+        "{}",
+        stderr(&o)
+    );
+    assert_eq!(std::fs::read(dir.path().join("s.ma")).unwrap(), before);
     let o = run(dir.path(), &["import", "maya", "s.ma", "--material", "c"]);
     assert_eq!(o.status.code(), Some(1));
     assert!(
@@ -642,10 +652,7 @@ fn corpus_scenes_convert_or_say_why() {
     );
     // The corpus as SOURCES.md lists it: every scene converts; the plug-in surfaces and the
     // one colorComposite are the node types without a converter.
-    assert_eq!(
-        (scenes.len(), converted, refused, shaders),
-        (16, 16, 0, 53)
-    );
+    assert_eq!((scenes.len(), converted, refused, shaders), (16, 16, 0, 53));
     assert_eq!(
         missing.into_iter().collect::<Vec<_>>(),
         ["CoronaSurface", "appleseedSurfaceShader", "colorComposite"]
@@ -902,7 +909,10 @@ fn checker_hsv_to_rgb_and_condition() {
         + &surface("contrast", "soft.oc")
         + &format!("createNode hsvToRgb -n \"green\";\n{}", f3("ih", "120 1 1"))
         + &surface("hueGreen", "green.or")
-        + &format!("createNode hsvToRgb -n \"pale\";\n{}", f3("ih", "240 0.5 1"))
+        + &format!(
+            "createNode hsvToRgb -n \"pale\";\n{}",
+            f3("ih", "240 0.5 1")
+        )
         + &surface("hueBlue", "pale.or")
         + &format!(
             "createNode condition -n \"less\";\n\tsetAttr \".ft\" 1;\n\tsetAttr \".st\" 2;\n\
@@ -937,7 +947,11 @@ fn checker_hsv_to_rgb_and_condition() {
         "contrast",
     );
     close(ci(&shade, "hueGreen", &[]), [0.0, 1.0, 0.0], "hue 120");
-    close(ci(&shade, "hueBlue", &[]), [0.5, 0.5, 1.0], "hue 240, s 0.5");
+    close(
+        ci(&shade, "hueBlue", &[]),
+        [0.5, 0.5, 1.0],
+        "hue 240, s 0.5",
+    );
     close(ci(&shade, "isLess", &[]), [0.2, 0.4, 0.6], "1 < 2");
     close(ci(&shade, "isGreater", &[]), [0.9, 0.8, 0.7], "not 1 > 2");
 }
@@ -986,7 +1000,11 @@ fn materials_phong_standard_usd_and_layered_shader() {
     // standardSurface: (0.2, 0.4, 0.6) x 1 x 0.5 + 0.5 x (1, 0, 0).
     close(ci(&shade, "std", &at), [0.6, 0.2, 0.3], "standardSurface");
     // usdPreviewSurface: 0.5 x 0.5 + (0, 0.1, 0).
-    close(ci(&shade, "usd", &at), [0.25, 0.35, 0.25], "usdPreviewSurface");
+    close(
+        ci(&shade, "usd", &at),
+        [0.25, 0.35, 0.25],
+        "usdPreviewSurface",
+    );
     // layeredShader: red on top, a quarter transparent over blue.
     close(ci(&shade, "stack", &at), [0.75, 0.0, 0.25], "layeredShader");
 }
@@ -1066,7 +1084,10 @@ fn a_node_read_twice_is_one_binding() {
     let (_dir, shade) = import(&body);
     let text = std::fs::read_to_string(&shade).unwrap();
     assert_eq!(text.matches("= place2d(").count(), 1, "{text}");
-    assert!(text.contains("let shared = place2d(repeatUV: vec2(2, 2))"), "{text}");
+    assert!(
+        text.contains("let shared = place2d(repeatUV: vec2(2, 2))"),
+        "{text}"
+    );
     // v = 0.3 repeated twice is 0.6 for both ramps; Add sums them: 1.2.
     close(
         ci(&shade, "sum", &["uv=vec2(0.1, 0.3)"]),
@@ -1082,7 +1103,10 @@ fn four_corner_ramp_blends_the_first_four_entries() {
     let mut body = String::from(
         "createNode place2dTexture -n \"p\";\ncreateNode ramp -n \"corners\";\n\tsetAttr \".t\" 7;\n",
     );
-    for (i, (pos, grey)) in [(0.75, 4), (0.0, 0), (0.5, 2), (0.25, 1)].iter().enumerate() {
+    for (i, (pos, grey)) in [(0.75, 4), (0.0, 0), (0.5, 2), (0.25, 1)]
+        .iter()
+        .enumerate()
+    {
         body += &format!(
             "\tsetAttr \".cel[{i}].ep\" {pos};\n\tsetAttr \".cel[{i}].ec\" -type \"float3\" {grey} {grey} {grey};\n"
         );

@@ -46,6 +46,18 @@ pub fn run(cmd: &Import) -> u8 {
         Some(o) => crate::io::policy::folder(o),
         None => PathBuf::from("."),
     };
+    if let Some(o) = out.as_ref().filter(|_| !to_dir) {
+        let same = |a: &Path, b: &Path| match (a.canonicalize(), b.canonicalize()) {
+            (Ok(a), Ok(b)) => a == b,
+            _ => false,
+        };
+        if same(o, scene) {
+            return fail(format!(
+                "`{}` is the scene being imported; write the shaders to a .shade file",
+                o.display()
+            ));
+        }
+    }
     let req = Request {
         scene,
         materials: material,

@@ -217,7 +217,11 @@ const EMISSION_NAMES: &[&str] = &[
 
 /// The first of `names` that `cx`'s plug-in node connects, or sets to a colour (other than
 /// black when `skip_black`): the name and the colour.
-fn plugin_input(cx: &mut Cx, names: &[&'static str], skip_black: bool) -> Option<(&'static str, Expr)> {
+fn plugin_input(
+    cx: &mut Cx,
+    names: &[&'static str],
+    skip_black: bool,
+) -> Option<(&'static str, Expr)> {
     let scene = cx.scene();
     let node = &scene.nodes[cx.node];
     for &k in names {

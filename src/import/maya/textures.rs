@@ -163,7 +163,10 @@ pub fn entries(cx: &mut Cx, multi: &str) -> Option<Vec<u32>> {
             n.ty,
             idx.len()
         );
-        cx.fail(message, "a ramp with this many entries is not a shading network");
+        cx.fail(
+            message,
+            "a ramp with this many entries is not a shading network",
+        );
         return None;
     }
     Some(idx)
