@@ -855,6 +855,12 @@ fn place2d_texture_frame_mirror_stagger_and_wrap() {
         + &ramp("wrapped", "")
         + &ramp("unwrapped", "\tsetAttr \".wu\" no;\n");
     let (_dir, shade) = import(&body);
+    // The pinned uv (0.1, 0.85) is outside the half-size frame: no number to pin.
+    let text = std::fs::read_to_string(&shade).unwrap();
+    assert!(
+        text.contains("\n// At uv (0.1, 0.85), luminance 0.1, facing 0.2, specular 0, `Ci` is not a number (outside a texture frame): not pinned.\n"),
+        "{text}"
+    );
     // Frame of size 0.5 at (0.25, 0.25): (0.3, 0.6) - (0.25, 0.25) = (0.05, 0.35), / 0.5.
     close(
         ci(&shade, "framed", &["uv=vec2(0.3, 0.6)"]),
