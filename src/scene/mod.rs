@@ -24,6 +24,8 @@ mod node;
 pub mod procedural;
 pub mod projector;
 pub mod recipe;
+mod skin;
+mod tangent;
 
 pub use animation::{slerp, Animation, Channel, Interpolation, Property, Sampler};
 pub use bounds::Bounds;
@@ -34,10 +36,11 @@ pub use light::{
     default_lights, AreaLight, AreaShape, Light, LightDef, LightKind, LightShape, SceneLight,
 };
 pub use light::{DEFAULT_FILL_LUX, DEFAULT_KEY_LUX};
-pub use material::{ImageSource, Material, TextureRef, Wrap};
+pub use material::{ImageSource, Material, TextureRef, UvTransform, Wrap};
 pub use mesh::{Mesh, MorphTarget, Primitive};
 pub use node::{Node, Transform};
 pub use projector::{Projector, Projectors};
+pub use skin::{Skin, SkinWeights};
 
 use std::path::PathBuf;
 
@@ -48,7 +51,8 @@ use glam::Mat4;
 /// Invariants the loader and the `add_*` methods keep, and [`Scene::frame`] relies on: every
 /// index (node, mesh, material, camera, light) is in range, the nodes form a forest whose roots
 /// are `roots`, primitives satisfy the [`Primitive`] invariants, and animation channels target
-/// TRS nodes with matching value widths.
+/// TRS nodes with matching value widths, every skinned node's mesh uses joint indices below its
+/// skin's joint count.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Scene {
     /// The file the scene came from (`None` for assembled scenes).
@@ -65,6 +69,8 @@ pub struct Scene {
     pub cameras: Vec<CameraDef>,
     /// Light definitions, placed by nodes.
     pub lights: Vec<LightDef>,
+    /// Skeletons, used by nodes that carry a skinned mesh.
+    pub skins: Vec<Skin>,
     /// Animations; they all play together on one clock.
     pub animations: Vec<Animation>,
     /// Things the loader ignored or repaired, one line each, for the CLI to print.
