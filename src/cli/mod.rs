@@ -7,6 +7,7 @@ mod composite;
 mod eval;
 mod gif;
 mod graph;
+mod import;
 mod input;
 mod limits;
 mod nodes;
@@ -141,6 +142,9 @@ enum Command {
     },
     /// The main colours of a painting, dark to light (k-means in Oklab); optionally a preset
     Palette(palette::PaletteArgs),
+    /// Turn another tool's shading networks into .shade files
+    #[command(subcommand)]
+    Import(import::Import),
     /// Evaluate a graph per pixel with parameters bound to image layers (Barycentric
     /// compositing): the render's equation again, over its layers, without tracing
     Composite(composite::CompositeArgs),
@@ -191,6 +195,7 @@ fn policy_of(command: &Command) -> crate::io::Policy {
             std::iter::once(file).chain(&args.graph).collect(),
             &args.allow_path,
         ),
+        Command::Import(i) => (vec![i.scene()], &[]),
         Command::Composite(args) => {
             layer_files = args.files();
             (layer_files.iter().collect(), &args.graph.allow_path)
@@ -253,6 +258,7 @@ fn run(command: Command) -> u8 {
             fps,
         } => gif::run(&frames, &output, fps),
         Command::Palette(args) => palette::run(&args),
+        Command::Import(i) => import::run(&i),
         Command::Composite(args) => composite::run(&args),
     }
 }
