@@ -9,6 +9,7 @@ pub mod cli;
 pub mod eval;
 pub mod graph;
 pub mod io;
+pub mod lsp;
 pub mod lang;
 pub mod math;
 pub mod nodes;

@@ -9,6 +9,7 @@ mod gif;
 mod graph;
 mod input;
 mod limits;
+mod lsp;
 mod nodes;
 mod palette;
 mod pipes;
@@ -144,6 +145,9 @@ enum Command {
     /// Evaluate a graph per pixel with parameters bound to image layers (Barycentric
     /// compositing): the render's equation again, over its layers, without tracing
     Composite(composite::CompositeArgs),
+    /// The language server for editors: diagnostics, hover, completion, definitions and
+    /// symbols of .shade files over stdin/stdout
+    Lsp(lsp::LspArgs),
     /// Render a graph on a sphere over a ground plane (a material swatch)
     #[command(args_override_self = true)]
     Swatch {
@@ -195,6 +199,7 @@ fn policy_of(command: &Command) -> crate::io::Policy {
             layer_files = args.files();
             (layer_files.iter().collect(), &args.graph.allow_path)
         }
+        Command::Lsp(args) => (Vec::new(), &args.allow_path),
         _ => (Vec::new(), &[]),
     };
     let mut policy = crate::io::Policy::within(std::env::current_dir().ok());
@@ -254,5 +259,6 @@ fn run(command: Command) -> u8 {
         } => gif::run(&frames, &output, fps),
         Command::Palette(args) => palette::run(&args),
         Command::Composite(args) => composite::run(&args),
+        Command::Lsp(_) => lsp::run(),
     }
 }

@@ -22,6 +22,9 @@ pub struct Library {
     pub sources: Sources,
     files: HashMap<FileId, LoadedFile>,
     by_path: HashMap<PathBuf, FileId>,
+    /// Texts that stand in for files on disk (an editor's unsaved buffers), by the key
+    /// [`Library::load`] looks files up by.
+    overlay: HashMap<PathBuf, String>,
 }
 
 /// A file being loaded: its imports are loaded one by one before it is finished.
@@ -42,7 +45,18 @@ enum Entered {
     Started(Frame),
 }
 
+/// The key a path is known by: its canonical form when it exists, else as given.
+fn key_of(path: &Path) -> PathBuf {
+    std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf())
+}
+
 impl Library {
+    /// Makes `text` the content of `path` for every later load (the file itself, or an import
+    /// of it), instead of what is on disk; the file need not exist.
+    pub fn overlay(&mut self, path: &Path, text: String) {
+        self.overlay.insert(key_of(path), text);
+    }
+
     /// Loads `path` and its imports. Returns the file's id (if it could be read at all) and
     /// every diagnostic found on the way. The import tree is walked with an explicit stack (the
     /// files being loaded, outermost first), so a long import chain cannot overflow the
@@ -90,7 +104,7 @@ impl Library {
         stack: &[Frame],
         diags: &mut Diagnostics,
     ) -> Entered {
-        let key = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
+        let key = key_of(path);
         if let Some(&id) = self.by_path.get(&key) {
             if let Some(pos) = stack.iter().position(|f| f.id == id) {
                 let chain: Vec<String> = stack[pos..]
@@ -110,6 +124,9 @@ impl Library {
                 return Entered::Done(None);
             }
             return Entered::Done(Some(id));
+        }
+        if let Some(text) = self.overlay.remove(&key) {
+            self.sources.add(path.to_path_buf(), text);
         }
         let id = match crate::lang::load::load(&mut self.sources, path) {
             Ok(id) => id,
@@ -136,6 +153,16 @@ impl Library {
             imports: Vec::new(),
             syntax_errors,
         })
+    }
+
+    /// The loaded file at `path`, if any.
+    pub fn file_of(&self, path: &Path) -> Option<FileId> {
+        self.by_path.get(&key_of(path)).copied()
+    }
+
+    /// The files `file` imports directly (none if it is not loaded).
+    pub fn imports(&self, file: FileId) -> &[FileId] {
+        self.files.get(&file).map_or(&[], |f| &f.imports)
     }
 
     pub fn module(&self, file: FileId) -> &Module {

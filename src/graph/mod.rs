@@ -8,6 +8,7 @@
 //! connected by exactly one edge from an output whose type coerces to it.
 
 pub mod build;
+pub mod check;
 pub mod compile;
 pub mod dot;
 pub mod json;
@@ -15,6 +16,7 @@ pub mod library;
 pub mod load;
 mod order;
 pub mod preset;
+pub mod reference;
 pub mod test;
 pub mod validate;
 

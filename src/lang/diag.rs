@@ -224,7 +224,7 @@ const LONG_NAME: usize = 64;
 
 /// `text` with every backtick-quoted part over [`LONG_NAME`] characters cut to its start, so a
 /// million-character identifier is echoed in one short line.
-fn shorten(text: &str) -> String {
+pub fn shorten(text: &str) -> String {
     let parts: Vec<&str> = text.split('`').collect();
     if parts.iter().all(|p| p.len() <= LONG_NAME) {
         return text.to_string();

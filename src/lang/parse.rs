@@ -33,7 +33,7 @@
 //! | E0021 | a file that is not UTF-8 ([`load`](super::load))               |
 
 mod convert;
-mod scan;
+pub mod scan;
 
 use pest::Parser as _;
 

@@ -1,0 +1,31 @@
+//! `shadetree lsp`: a language server for `.shade` files over stdin/stdout (JSON-RPC framed
+//! by `Content-Length`, with `lsp-server`'s messages and `lsp-types`' shapes).
+//!
+//! It reports what `shadetree check` reports, as the editor types (the open document's text,
+//! not the file on disk), and answers hover, completion, go-to-definition and document
+//! symbols. The node registry is the one source of node names, ports, defaults and docs.
+//!
+//! One job per file: [`transport`] (frames on the wire), [`server`] (the session and its
+//! dispatch), [`documents`] (open texts and the library they load with), [`position`] (byte
+//! offsets and UTF-16 positions), [`uri`] (file URIs), [`outline`] (the names of a text from
+//! its tokens, mistakes or not), [`cursor`] (the call and argument at a position),
+//! [`analysis`] (what a called name is), and one file per feature: [`diagnostics`],
+//! [`hover`], [`completion`], [`definition`], [`symbols`].
+
+pub mod analysis;
+pub mod completion;
+pub mod cursor;
+pub mod definition;
+pub mod diagnostics;
+pub mod documents;
+pub mod error;
+pub mod hover;
+pub mod outline;
+pub mod position;
+pub mod server;
+pub mod symbols;
+pub mod transport;
+pub mod uri;
+
+pub use error::LspError;
+pub use server::serve;

@@ -1,0 +1,334 @@
+//! The session: the `initialize` handshake, requests answered in order, diagnostics
+//! published once the editor has nothing more queued (a burst of edits is checked once), and
+//! `shutdown`/`exit`. A handler that panics answers its request with an internal error (and
+//! the panic is logged to stderr); the session goes on.
+
+use super::documents::Documents;
+use super::error::LspError;
+use super::transport::{self, Frame};
+use super::uri::to_path;
+use super::{completion, definition, diagnostics, hover, symbols};
+use crate::io::policy::{self, Policy};
+use lsp_server::{Message, Notification, Request, Response};
+use lsp_types::notification::{
+    DidChangeTextDocument, DidCloseTextDocument, DidOpenTextDocument, DidSaveTextDocument,
+    Notification as _, PublishDiagnostics,
+};
+use lsp_types::request::{
+    Completion, DocumentSymbolRequest, GotoDefinition, HoverRequest, Initialize, Request as _,
+    Shutdown,
+};
+use lsp_types::{
+    CompletionOptions, CompletionResponse, DocumentSymbolResponse, GotoDefinitionResponse,
+    HoverProviderCapability, InitializeResult, OneOf, PositionEncodingKind,
+    PublishDiagnosticsParams, ServerCapabilities, ServerInfo, TextDocumentPositionParams,
+    TextDocumentSyncCapability, TextDocumentSyncKind, TextDocumentSyncOptions,
+    TextDocumentSyncSaveOptions, Uri,
+};
+use serde::de::DeserializeOwned;
+use serde_json::Value;
+use std::collections::BTreeSet;
+use std::io::{BufReader, Read, Write};
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+enum State {
+    Starting,
+    Running,
+    ShutDown,
+}
+
+struct Server<W: Write> {
+    out: W,
+    docs: Documents,
+    policy: Policy,
+    state: State,
+    /// Documents whose diagnostics are to be published.
+    dirty: BTreeSet<String>,
+}
+
+/// Serves one session from `input` to `output`, reading files under `policy` (each opened
+/// document's folder and the workspace folders are added to it). Returns whether the editor
+/// ended it properly (`shutdown` before `exit`).
+pub fn serve(input: impl Read, output: impl Write, policy: Policy) -> Result<bool, LspError> {
+    let mut input = BufReader::new(input);
+    let mut s = Server {
+        out: output,
+        docs: Documents::default(),
+        policy,
+        state: State::Starting,
+        dirty: BTreeSet::new(),
+    };
+    loop {
+        if input.buffer().is_empty() {
+            s.publish()?;
+        }
+        match transport::read(&mut input)? {
+            Frame::End => return Ok(s.state == State::ShutDown),
+            Frame::Garbage(why) => eprintln!("shadetree lsp: ignored {why}"),
+            Frame::Message(Message::Request(r)) => {
+                let response = s.answer(r);
+                transport::write(&mut s.out, response.into())?;
+            }
+            Frame::Message(Message::Notification(n)) if n.method == "exit" => {
+                return Ok(s.state == State::ShutDown);
+            }
+            Frame::Message(Message::Notification(n)) => s.notified(n),
+            // The server sends no requests, so a response answers nothing.
+            Frame::Message(Message::Response(r)) => {
+                eprintln!("shadetree lsp: ignored a response to no request ({:?})", r.id)
+            }
+        }
+    }
+}
+
+/// The message of a caught panic.
+fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
+    p.downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| p.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "a panic".into())
+}
+
+fn params<P: DeserializeOwned>(method: &str, v: Value) -> Result<P, LspError> {
+    serde_json::from_value(v).map_err(|e| LspError::BadParams {
+        method: method.to_string(),
+        message: e.to_string(),
+    })
+}
+
+fn json(v: impl serde::Serialize) -> Value {
+    serde_json::to_value(v).unwrap_or(Value::Null)
+}
+
+impl<W: Write> Server<W> {
+    fn answer(&mut self, r: Request) -> Response {
+        let method = r.method.clone();
+        let result = catch_unwind(AssertUnwindSafe(|| self.request(&r.method, r.params)))
+            .unwrap_or_else(|p| {
+                Err(LspError::Internal {
+                    method: method.clone(),
+                    message: panic_message(&*p),
+                })
+            });
+        match result {
+            Ok(v) => Response::new_ok(r.id, v),
+            Err(e) => {
+                if matches!(e, LspError::Internal { .. }) {
+                    eprintln!("shadetree lsp: {e}");
+                }
+                Response::new_err(r.id, e.code(), e.to_string())
+            }
+        }
+    }
+
+    fn request(&mut self, method: &str, p: Value) -> Result<Value, LspError> {
+        match (self.state, method) {
+            (State::Starting, Initialize::METHOD) => self.initialize(p),
+            (State::Starting, _) => Err(LspError::NotInitialized(method.into())),
+            (State::ShutDown, _) => Err(LspError::ShutDown(method.into())),
+            (_, Initialize::METHOD) => Err(LspError::BadParams {
+                method: method.into(),
+                message: "the session is already initialized".into(),
+            }),
+            (_, Shutdown::METHOD) => {
+                self.state = State::ShutDown;
+                Ok(Value::Null)
+            }
+            (_, HoverRequest::METHOD) => {
+                let q: lsp_types::HoverParams = params(method, p)?;
+                Ok(self.at(&q.text_document_position_params, |docs, doc, offset| {
+                    json(hover::hover(docs, doc, offset))
+                }))
+            }
+            (_, Completion::METHOD) => {
+                let q: lsp_types::CompletionParams = params(method, p)?;
+                Ok(self.at(&q.text_document_position, |docs, doc, offset| {
+                    json(CompletionResponse::Array(completion::complete(docs, doc, offset)))
+                }))
+            }
+            (_, GotoDefinition::METHOD) => {
+                let q: lsp_types::GotoDefinitionParams = params(method, p)?;
+                Ok(self.at(&q.text_document_position_params, |docs, doc, offset| {
+                    json(definition::definition(docs, doc, offset).map(GotoDefinitionResponse::Scalar))
+                }))
+            }
+            (_, DocumentSymbolRequest::METHOD) => {
+                let q: lsp_types::DocumentSymbolParams = params(method, p)?;
+                Ok(match self.docs.get(&q.text_document.uri) {
+                    Some(doc) => json(DocumentSymbolResponse::Nested(symbols::symbols(doc))),
+                    None => Value::Null,
+                })
+            }
+            _ => Err(LspError::UnknownMethod(method.into())),
+        }
+    }
+
+    /// Runs `f` on the open document and byte offset of `at` (null for a closed document).
+    fn at(
+        &self,
+        at: &TextDocumentPositionParams,
+        f: impl FnOnce(&Documents, &super::documents::Doc, usize) -> Value,
+    ) -> Value {
+        match self.docs.get(&at.text_document.uri) {
+            Some(doc) => f(&self.docs, doc, doc.offset(at.position)),
+            None => Value::Null,
+        }
+    }
+
+    fn initialize(&mut self, p: Value) -> Result<Value, LspError> {
+        let q: lsp_types::InitializeParams = params(Initialize::METHOD, p)?;
+        #[allow(deprecated)]
+        let root = q.root_uri.iter().cloned();
+        let folders = q.workspace_folders.into_iter().flatten().map(|f| f.uri);
+        for uri in root.chain(folders) {
+            if let Some(dir) = to_path(&uri) {
+                self.policy.add_root(&dir);
+            }
+        }
+        policy::install(self.policy.clone());
+        self.state = State::Running;
+        Ok(json(InitializeResult {
+            capabilities: capabilities(),
+            server_info: Some(ServerInfo {
+                name: "shadetree".into(),
+                version: Some(env!("CARGO_PKG_VERSION").into()),
+            }),
+        }))
+    }
+
+    fn notified(&mut self, n: Notification) {
+        if self.state != State::Running {
+            return;
+        }
+        let method = n.method.clone();
+        let done = catch_unwind(AssertUnwindSafe(|| self.notification(n)));
+        let failed = match done {
+            Ok(r) => r.err(),
+            Err(p) => Some(LspError::Internal {
+                method,
+                message: panic_message(&*p),
+            }),
+        };
+        if let Some(e) = failed {
+            eprintln!("shadetree lsp: {e}");
+        }
+    }
+
+    fn notification(&mut self, n: Notification) -> Result<(), LspError> {
+        let method = n.method.as_str();
+        match method {
+            DidOpenTextDocument::METHOD => {
+                let q: lsp_types::DidOpenTextDocumentParams = params(method, n.params)?;
+                self.open(q.text_document.uri, q.text_document.text);
+            }
+            DidChangeTextDocument::METHOD => {
+                let q: lsp_types::DidChangeTextDocumentParams = params(method, n.params)?;
+                let uri = q.text_document.uri;
+                let Some(doc) = self.docs.get(&uri) else {
+                    return Ok(());
+                };
+                let mut text = doc.text.clone();
+                for c in q.content_changes {
+                    text = match c.range {
+                        // Full sync is asked for; a ranged edit is applied all the same.
+                        Some(r) => {
+                            let ix = super::position::LineIndex::new(&text);
+                            let (a, b) = (ix.offset(&text, r.start), ix.offset(&text, r.end));
+                            let (a, b) = (a.min(b), a.max(b));
+                            format!("{}{}{}", &text[..a], c.text, &text[b..])
+                        }
+                        None => c.text,
+                    };
+                }
+                self.open(uri, text);
+            }
+            DidCloseTextDocument::METHOD => {
+                let q: lsp_types::DidCloseTextDocumentParams = params(method, n.params)?;
+                if self.docs.close(&q.text_document.uri).is_some() {
+                    self.send_diagnostics(q.text_document.uri, Vec::new())?;
+                    self.dirty.extend(self.docs.uris().iter().map(|u| u.as_str().to_string()));
+                }
+            }
+            DidSaveTextDocument::METHOD => {
+                self.dirty.extend(self.docs.uris().iter().map(|u| u.as_str().to_string()));
+            }
+            _ => {}
+        }
+        Ok(())
+    }
+
+    /// Sets a document's text; every open document is checked again (any may import it).
+    fn open(&mut self, uri: Uri, text: String) {
+        if let Some(path) = to_path(&uri) {
+            let before = self.policy.roots().len();
+            self.policy.add_root(&policy::root_of(&path));
+            if self.policy.roots().len() != before {
+                policy::install(self.policy.clone());
+            }
+        }
+        self.docs.set(uri, text);
+        self.dirty.extend(self.docs.uris().iter().map(|u| u.as_str().to_string()));
+    }
+
+    /// Publishes the diagnostics of every document changed since the last time.
+    fn publish(&mut self) -> Result<(), LspError> {
+        for key in std::mem::take(&mut self.dirty) {
+            let Some(uri) = self.docs.uris().into_iter().find(|u| u.as_str() == key) else {
+                continue;
+            };
+            let found = catch_unwind(AssertUnwindSafe(|| {
+                self.docs.get(&uri).map(|doc| diagnostics::of(&self.docs, doc))
+            }));
+            match found {
+                Ok(Some(d)) => self.send_diagnostics(uri, d)?,
+                Ok(None) => {}
+                Err(p) => eprintln!(
+                    "shadetree lsp: {}",
+                    LspError::Internal {
+                        method: "checking the document".into(),
+                        message: panic_message(&*p)
+                    }
+                ),
+            }
+        }
+        Ok(())
+    }
+
+    fn send_diagnostics(
+        &mut self,
+        uri: Uri,
+        diagnostics: Vec<lsp_types::Diagnostic>,
+    ) -> Result<(), LspError> {
+        let p = PublishDiagnosticsParams {
+            uri,
+            diagnostics,
+            version: None,
+        };
+        let n = Notification::new(PublishDiagnostics::METHOD.into(), p);
+        transport::write(&mut self.out, n.into())?;
+        Ok(())
+    }
+}
+
+fn capabilities() -> ServerCapabilities {
+    ServerCapabilities {
+        position_encoding: Some(PositionEncodingKind::UTF16),
+        text_document_sync: Some(TextDocumentSyncCapability::Options(
+            TextDocumentSyncOptions {
+                open_close: Some(true),
+                change: Some(TextDocumentSyncKind::FULL),
+                save: Some(TextDocumentSyncSaveOptions::Supported(true)),
+                ..TextDocumentSyncOptions::default()
+            },
+        )),
+        hover_provider: Some(HoverProviderCapability::Simple(true)),
+        completion_provider: Some(CompletionOptions {
+            trigger_characters: Some(vec!["(".into(), ",".into(), ":".into()]),
+            ..CompletionOptions::default()
+        }),
+        definition_provider: Some(OneOf::Left(true)),
+        document_symbol_provider: Some(OneOf::Left(true)),
+        ..ServerCapabilities::default()
+    }
+}

@@ -1,0 +1,290 @@
+//! `shadetree lsp` driven like an editor drives it: Content-Length framed JSON-RPC over the
+//! real binary's stdin and stdout.
+
+use serde_json::{json, Value};
+use std::io::{BufRead, BufReader, Read, Write};
+use std::process::{Child, ChildStdin, Command, Stdio};
+use std::sync::mpsc::{channel, Receiver};
+use std::time::Duration;
+
+/// A guard against a server that stops answering (the test fails instead of hanging); the
+/// answers themselves come in milliseconds.
+const HANG: Duration = Duration::from_secs(120);
+
+struct Editor {
+    child: Child,
+    stdin: ChildStdin,
+    from_server: Receiver<Value>,
+    next_id: i64,
+    /// Notifications received while waiting for something else.
+    seen: Vec<Value>,
+}
+
+fn read_frame(r: &mut impl BufRead) -> Option<Value> {
+    let mut length = None;
+    loop {
+        let mut line = String::new();
+        if r.read_line(&mut line).ok()? == 0 {
+            return None;
+        }
+        let line = line.trim_end();
+        if line.is_empty() {
+            break;
+        }
+        if let Some(v) = line.strip_prefix("Content-Length: ") {
+            length = v.parse::<usize>().ok();
+        }
+    }
+    let mut body = vec![0; length?];
+    r.read_exact(&mut body).ok()?;
+    serde_json::from_slice(&body).ok()
+}
+
+impl Editor {
+    fn start() -> Editor {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_shadetree"))
+            .arg("lsp")
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .stdin(Stdio::piped())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("start shadetree lsp");
+        let stdin = child.stdin.take().unwrap();
+        let mut stdout = BufReader::new(child.stdout.take().unwrap());
+        let (tx, rx) = channel();
+        std::thread::spawn(move || {
+            while let Some(v) = read_frame(&mut stdout) {
+                if tx.send(v).is_err() {
+                    break;
+                }
+            }
+        });
+        Editor {
+            child,
+            stdin,
+            from_server: rx,
+            next_id: 1,
+            seen: Vec::new(),
+        }
+    }
+
+    fn send_raw(&mut self, body: &[u8]) {
+        write!(self.stdin, "Content-Length: {}\r\n\r\n", body.len()).unwrap();
+        self.stdin.write_all(body).unwrap();
+        self.stdin.flush().unwrap();
+    }
+
+    fn notify(&mut self, method: &str, params: Value) {
+        let m = json!({"jsonrpc": "2.0", "method": method, "params": params});
+        self.send_raw(m.to_string().as_bytes());
+    }
+
+    /// Sends a request and waits for its answer (the whole response object).
+    fn request(&mut self, method: &str, params: Value) -> Value {
+        let id = self.next_id;
+        self.next_id += 1;
+        let m = json!({"jsonrpc": "2.0", "id": id, "method": method, "params": params});
+        self.send_raw(m.to_string().as_bytes());
+        loop {
+            let v = self.from_server.recv_timeout(HANG).expect("an answer");
+            if v["id"] == json!(id) {
+                return v;
+            }
+            self.seen.push(v);
+        }
+    }
+
+    /// The next diagnostics published for `uri`.
+    fn diagnostics(&mut self, uri: &str) -> Vec<Value> {
+        let matches = |v: &Value| {
+            v["method"] == "textDocument/publishDiagnostics" && v["params"]["uri"] == uri
+        };
+        if let Some(i) = self.seen.iter().position(matches) {
+            let v = self.seen.remove(i);
+            return v["params"]["diagnostics"].as_array().unwrap().clone();
+        }
+        loop {
+            let v = self.from_server.recv_timeout(HANG).expect("diagnostics");
+            if matches(&v) {
+                return v["params"]["diagnostics"].as_array().unwrap().clone();
+            }
+            self.seen.push(v);
+        }
+    }
+
+    /// `shutdown`, `exit`: the exit code and stderr.
+    fn finish(mut self) -> (i32, String) {
+        let r = self.request("shutdown", Value::Null);
+        assert_eq!(r["result"], Value::Null, "{r}");
+        self.notify("exit", Value::Null);
+        drop(self.stdin);
+        let mut err = String::new();
+        self.child
+            .stderr
+            .take()
+            .unwrap()
+            .read_to_string(&mut err)
+            .unwrap();
+        let code = self.child.wait().unwrap().code().unwrap_or(-1);
+        assert!(!err.contains("panicked"), "the server panicked:\n{err}");
+        (code, err)
+    }
+}
+
+fn uri_of(path: &std::path::Path) -> String {
+    format!("file://{}", path.display()).replace(' ', "%20")
+}
+
+fn open(ed: &mut Editor, uri: &str, text: &str) {
+    ed.notify(
+        "textDocument/didOpen",
+        json!({"textDocument": {"uri": uri, "languageId": "shade", "version": 1, "text": text}}),
+    );
+}
+
+fn at(uri: &str, line: u32, character: u32) -> Value {
+    json!({"textDocument": {"uri": uri}, "position": {"line": line, "character": character}})
+}
+
+fn initialized(root: &std::path::Path) -> Editor {
+    let mut ed = Editor::start();
+    let r = ed.request(
+        "initialize",
+        json!({"processId": null, "rootUri": uri_of(root), "capabilities": {}}),
+    );
+    let caps = &r["result"]["capabilities"];
+    assert_eq!(caps["hoverProvider"], true, "{r}");
+    assert_eq!(caps["definitionProvider"], true, "{r}");
+    assert_eq!(caps["documentSymbolProvider"], true, "{r}");
+    assert_eq!(caps["positionEncoding"], "utf-16", "{r}");
+    assert_eq!(caps["textDocumentSync"]["change"], 1, "{r}");
+    ed.notify("initialized", json!({}));
+    ed
+}
+
+/// The mistake is in the editor's buffer, not in the file on disk (which is fine): the
+/// column counts UTF-16 units (`𝄞` is two, `é` one).
+const BROKEN: &str = "shader toon(float scale = 2.0) {
+    let lit = clamp(luminance())
+    let tone = ramp(lit, interpolation: none) { 0: #000000, 0.5: #ffffff }
+    out color Ci = tone /* 𝄞é */ * scale + unknownName
+}
+";
+
+#[test]
+fn diagnostics_hover_completion_definition_like_an_editor() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("my toon.shade");
+    std::fs::write(&file, "shader toon() {\n    out color Ci = rgb(1, 0, 0)\n}\n").unwrap();
+    let uri = uri_of(&file);
+    let mut ed = initialized(dir.path());
+
+    open(&mut ed, &uri, BROKEN);
+    let diags = ed.diagnostics(&uri);
+    assert_eq!(diags.len(), 1, "{diags:?}");
+    let d = &diags[0];
+    // 43 characters come before the name (the terminal's 1-based column 44), 44 UTF-16 units
+    // (`𝄞` is two): the editor's 0-based column.
+    let col = "    out color Ci = tone /* 𝄞é */ * scale + ".encode_utf16().count() as u64;
+    assert_eq!(col, 44);
+    assert_eq!(
+        d["range"],
+        json!({"start": {"line": 3, "character": col}, "end": {"line": 3, "character": col + 11}})
+    );
+    assert_eq!(d["severity"], 1);
+    assert_eq!(d["source"], "shadetree");
+    // The message and code are `shadetree check`'s for the same text saved.
+    let saved = dir.path().join("saved.shade");
+    std::fs::write(&saved, BROKEN).unwrap();
+    let check = std::process::Command::new(env!("CARGO_BIN_EXE_shadetree"))
+        .arg("check")
+        .arg(&saved)
+        .output()
+        .unwrap();
+    let printed = String::from_utf8(check.stderr).unwrap();
+    let message = d["message"].as_str().unwrap();
+    let first = message.lines().next().unwrap();
+    let code = d["code"].as_str().unwrap();
+    assert!(
+        printed.starts_with(&format!("error[{code}]: {first}\n")),
+        "{printed}\nvs {message}"
+    );
+    assert!(first.starts_with("unknown name `unknownName`"), "{message}");
+    assert!(printed.contains(":4:44\n"), "{printed}");
+
+    // Hover on `ramp`: the reference `shadetree nodes ramp` prints.
+    let r = ed.request("textDocument/hover", at(&uri, 2, 16));
+    let value = r["result"]["contents"]["value"].as_str().unwrap();
+    let nodes = std::process::Command::new(env!("CARGO_BIN_EXE_shadetree"))
+        .args(["nodes", "ramp"])
+        .output()
+        .unwrap();
+    let reference = String::from_utf8(nodes.stdout).unwrap();
+    assert_eq!(
+        value
+            .replacen("```text\n", "", 1)
+            .replacen("```\n\n", "\n", 1),
+        reference
+    );
+    assert_eq!(
+        r["result"]["range"],
+        json!({"start": {"line": 2, "character": 15}, "end": {"line": 2, "character": 19}})
+    );
+
+    // Completion after `ramp(`: its ports, in the registry's order, as `name: `.
+    let edited = BROKEN.replace("    out color", "    let more = ramp(\n    out color");
+    ed.notify(
+        "textDocument/didChange",
+        json!({"textDocument": {"uri": uri, "version": 2}, "contentChanges": [{"text": edited}]}),
+    );
+    let r = ed.request("textDocument/completion", at(&uri, 3, 20));
+    let items = r["result"].as_array().unwrap();
+    let ports: Vec<(&str, &str)> = items
+        .iter()
+        .filter(|i| i["kind"] == 5)
+        .map(|i| (i["label"].as_str().unwrap(), i["insertText"].as_str().unwrap()))
+        .collect();
+    assert_eq!(
+        ports,
+        [
+            ("t", "t: "),
+            ("interpolation", "interpolation: "),
+            ("colorGain", "colorGain: "),
+            ("colorOffset", "colorOffset: "),
+            ("alphaGain", "alphaGain: "),
+            ("alphaOffset", "alphaOffset: "),
+            ("invert", "invert: "),
+            ("alphaIsLuminance", "alphaIsLuminance: "),
+        ]
+    );
+    let labels: Vec<&str> = items.iter().map(|i| i["label"].as_str().unwrap()).collect();
+    for name in ["lit", "tone", "more", "scale", "clamp", "toon"] {
+        assert!(labels.contains(&name), "{name} in {labels:?}");
+    }
+
+    // Definition of `tone` (used on the `out` line) is its `let`, two lines up.
+    let r = ed.request("textDocument/definition", at(&uri, 4, 20));
+    assert_eq!(r["result"]["uri"], uri);
+    assert_eq!(
+        r["result"]["range"],
+        json!({"start": {"line": 2, "character": 8}, "end": {"line": 2, "character": 12}})
+    );
+
+    // A frame that is not JSON is logged; the next request is answered.
+    ed.send_raw(b"this is not JSON");
+    let r = ed.request("textDocument/hover", at(&uri, 1, 15));
+    assert!(
+        r["result"]["contents"]["value"]
+            .as_str()
+            .unwrap()
+            .starts_with("```text\nclamp — "),
+        "{r}"
+    );
+    let (code, err) = ed.finish();
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("shadetree lsp: ignored a message that is not JSON (16 bytes: `this is not JSON`)"),
+        "{err}"
+    );
+}
