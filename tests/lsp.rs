@@ -176,7 +176,11 @@ const BROKEN: &str = "shader toon(float scale = 2.0) {
 fn diagnostics_hover_completion_definition_like_an_editor() {
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("my toon.shade");
-    std::fs::write(&file, "shader toon() {\n    out color Ci = rgb(1, 0, 0)\n}\n").unwrap();
+    std::fs::write(
+        &file,
+        "shader toon() {\n    out color Ci = rgb(1, 0, 0)\n}\n",
+    )
+    .unwrap();
     let uri = uri_of(&file);
     let mut ed = initialized(dir.path());
 
@@ -186,7 +190,9 @@ fn diagnostics_hover_completion_definition_like_an_editor() {
     let d = &diags[0];
     // 43 characters come before the name (the terminal's 1-based column 44), 44 UTF-16 units
     // (`𝄞` is two): the editor's 0-based column.
-    let col = "    out color Ci = tone /* 𝄞é */ * scale + ".encode_utf16().count() as u64;
+    let col = "    out color Ci = tone /* 𝄞é */ * scale + "
+        .encode_utf16()
+        .count() as u64;
     assert_eq!(col, 44);
     assert_eq!(
         d["range"],
@@ -243,7 +249,12 @@ fn diagnostics_hover_completion_definition_like_an_editor() {
     let ports: Vec<(&str, &str)> = items
         .iter()
         .filter(|i| i["kind"] == 5)
-        .map(|i| (i["label"].as_str().unwrap(), i["insertText"].as_str().unwrap()))
+        .map(|i| {
+            (
+                i["label"].as_str().unwrap(),
+                i["insertText"].as_str().unwrap(),
+            )
+        })
         .collect();
     assert_eq!(
         ports,
@@ -284,7 +295,120 @@ fn diagnostics_hover_completion_definition_like_an_editor() {
     let (code, err) = ed.finish();
     assert_eq!(code, 0, "{err}");
     assert!(
-        err.contains("shadetree lsp: ignored a message that is not JSON (16 bytes: `this is not JSON`)"),
+        err.contains(
+            "shadetree lsp: ignored a message that is not JSON (16 bytes: `this is not JSON`)"
+        ),
         "{err}"
     );
+}
+
+#[test]
+fn imports_resolve_through_open_buffers_and_the_path_policy() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::create_dir(dir.path().join("lib")).unwrap();
+    let paper = dir.path().join("lib/paper.shade");
+    // On disk the import is fine; the editor's unsaved buffer has a mistake.
+    std::fs::write(
+        &paper,
+        "shader paper(float grain = 1.0) {\n    out color Ci = rgb(grain, grain, grain)\n}\n",
+    )
+    .unwrap();
+    let main = dir.path().join("main.shade");
+    let main_text = "import \"lib/paper.shade\"\n\nshader main(float k = 0.5) {\n    let g = paper(0.25)\n    out color Ci = ramp(k, interpolation: linear) { 0: g, 1: #ffffff }\n}\n";
+    let (paper_uri, main_uri) = (uri_of(&paper), uri_of(&main));
+    let mut ed = initialized(dir.path());
+    open(
+        &mut ed,
+        &paper_uri,
+        "shader paper(float grain = 1.0) {\n    out color Ci = rgb(grain, grain, nope)\n}\n",
+    );
+    open(&mut ed, &main_uri, main_text);
+    let diags = ed.diagnostics(&main_uri);
+    assert_eq!(diags.len(), 1, "{diags:?}");
+    let d = &diags[0];
+    assert_eq!(
+        d["range"],
+        json!({"start": {"line": 0, "character": 7}, "end": {"line": 0, "character": 24}})
+    );
+    let message = d["message"].as_str().unwrap();
+    let place = format!("in {}:2:38: unknown name `nope`", paper.display());
+    assert!(message.starts_with(&place), "{message}");
+    let related = &d["relatedInformation"][0]["location"];
+    assert_eq!(related["uri"], paper_uri);
+    assert_eq!(
+        related["range"],
+        json!({"start": {"line": 1, "character": 37}, "end": {"line": 1, "character": 41}})
+    );
+
+    // The imported shader's name, and the import's path.
+    let r = ed.request("textDocument/definition", at(&main_uri, 3, 14));
+    assert_eq!(r["result"]["uri"], paper_uri, "{r}");
+    assert_eq!(
+        r["result"]["range"],
+        json!({"start": {"line": 0, "character": 7}, "end": {"line": 0, "character": 12}})
+    );
+    let r = ed.request("textDocument/definition", at(&main_uri, 0, 12));
+    assert_eq!(r["result"]["uri"], paper_uri, "{r}");
+    assert_eq!(
+        r["result"]["range"]["start"],
+        json!({"line": 0, "character": 0})
+    );
+    let r = ed.request("textDocument/hover", at(&main_uri, 3, 14));
+    assert_eq!(
+        r["result"]["contents"]["value"],
+        "```shade\nshader paper(float grain = 1.0)\n```\n"
+    );
+
+    // An enum port's values after `interpolation: `.
+    let edited = main_text.replace("interpolation: linear", "interpolation: ");
+    ed.notify(
+        "textDocument/didChange",
+        json!({"textDocument": {"uri": main_uri, "version": 2}, "contentChanges": [{"text": edited}]}),
+    );
+    let r = ed.request("textDocument/completion", at(&main_uri, 4, 42));
+    let labels: Vec<&str> = r["result"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|i| i["label"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        labels,
+        [
+            "none",
+            "linear",
+            "exponentialUp",
+            "exponentialDown",
+            "smooth",
+            "bump",
+            "spike",
+            "ease",
+            "bspline",
+            "cardinal"
+        ]
+    );
+
+    // Symbols: the import, then the shader with its parameter and bindings.
+    let r = ed.request(
+        "textDocument/documentSymbol",
+        json!({"textDocument": {"uri": main_uri}}),
+    );
+    let syms = r["result"].as_array().unwrap();
+    let names: Vec<(&str, i64)> = syms
+        .iter()
+        .map(|s| (s["name"].as_str().unwrap(), s["kind"].as_i64().unwrap()))
+        .collect();
+    assert_eq!(names, [("lib/paper.shade", 1), ("main", 12)]);
+    let children: Vec<&str> = syms[1]["children"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(children, ["k", "g", "Ci"]);
+
+    // Leaving without `shutdown` is exit code 1, as the protocol says.
+    ed.notify("exit", Value::Null);
+    let status = ed.child.wait().unwrap();
+    assert_eq!(status.code(), Some(1));
 }

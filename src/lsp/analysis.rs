@@ -174,9 +174,7 @@ pub fn callee(docs: &Documents, doc: &Doc, name: &str, outer: Option<&str>) -> O
     }
     let o = nodes::find(outer?)?;
     match o.variadic?.syntax {
-        VariadicSyntax::Record(r) if r == name => {
-            Some(Callee::Record(o, r, o.variadic?.fields))
-        }
+        VariadicSyntax::Record(r) if r == name => Some(Callee::Record(o, r, o.variadic?.fields)),
         _ => None,
     }
 }

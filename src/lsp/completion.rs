@@ -9,8 +9,7 @@ use crate::graph::build::signature;
 use crate::nodes;
 use crate::types::Type;
 use lsp_types::{
-    CompletionItem, CompletionItemKind, Documentation, InsertTextFormat, MarkupContent,
-    MarkupKind,
+    CompletionItem, CompletionItemKind, Documentation, InsertTextFormat, MarkupContent, MarkupKind,
 };
 
 /// The types a parameter or an output can be declared with.

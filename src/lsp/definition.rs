@@ -12,7 +12,11 @@ pub fn definition(docs: &Documents, doc: &Doc, offset: usize) -> Option<Location
     let (code, text) = (&doc.outline.code, doc.text.as_str());
     let t = code[token_at(code, offset)?];
     if t.kind == Tok::Str {
-        let imp = doc.outline.imports.iter().find(|i| i.literal.start == t.start)?;
+        let imp = doc
+            .outline
+            .imports
+            .iter()
+            .find(|i| i.literal.start == t.start)?;
         return import_target(doc, &imp.path);
     }
     if t.kind != Tok::Ident {

@@ -53,11 +53,7 @@ fn text_for(docs: &Documents, doc: &Doc, k: usize) -> Option<String> {
         if next == Some(":") && s.at_start && !s.header {
             let c = callee_of(s)?;
             let p = c.port(word)?;
-            return Some(format!(
-                "port of `{}`\n```text\n{}```\n",
-                c.name(),
-                p.doc
-            ));
+            return Some(format!("port of `{}`\n```text\n{}```\n", c.name(), p.doc));
         }
     }
     let shader = doc.outline.shader_at(t.start);
@@ -97,7 +93,10 @@ fn callee_markdown(c: &Callee) -> String {
         Callee::Shader(s) => s.markdown(),
         Callee::Record(d, r, _) => {
             let fields: String = c.ports().iter().map(|p| p.doc.clone()).collect();
-            format!("`{r}(...)`: an entry of `{}`\n```text\n{fields}```\n", d.name)
+            format!(
+                "`{r}(...)`: an entry of `{}`\n```text\n{fields}```\n",
+                d.name
+            )
         }
     }
 }
@@ -131,7 +130,10 @@ fn member(docs: &Documents, doc: &Doc, k: usize) -> Option<String> {
                 PortType::Fixed(t) => t.keyword(),
                 _ => "same as inputs",
             };
-            Some(format!("output of `{}`: `{word}` {ty}\n\n{}\n", d.name, o.doc))
+            Some(format!(
+                "output of `{}`: `{word}` {ty}\n\n{}\n",
+                d.name, o.doc
+            ))
         }
         Callee::Shader(s) => Some(s.markdown()),
         Callee::Record(..) => None,
@@ -139,11 +141,7 @@ fn member(docs: &Documents, doc: &Doc, k: usize) -> Option<String> {
 }
 
 /// The `(` matching the `)` at `close`.
-fn open_of(
-    code: &[crate::lang::parse::scan::Token],
-    text: &str,
-    close: usize,
-) -> Option<usize> {
+fn open_of(code: &[crate::lang::parse::scan::Token], text: &str, close: usize) -> Option<usize> {
     let mut depth = 0usize;
     for j in (0..=close).rev() {
         match code[j].text(text) {

@@ -24,6 +24,8 @@ pub mod outline;
 pub mod position;
 pub mod server;
 pub mod symbols;
+#[cfg(test)]
+mod tests;
 pub mod transport;
 pub mod uri;
 

@@ -270,7 +270,11 @@ pub fn split_commas<'a>(toks: &'a [Token], text: &str) -> Vec<&'a [Token]> {
 
 /// The rest of the line from `start`, trimmed, at most 200 characters.
 fn first_line(text: &str, start: usize) -> String {
-    let line = text[start..].split(['\n', '\r']).next().unwrap_or("").trim();
+    let line = text[start..]
+        .split(['\n', '\r'])
+        .next()
+        .unwrap_or("")
+        .trim();
     match line.char_indices().nth(200) {
         Some((i, _)) => format!("{}...", &line[..i]),
         None => line.to_string(),

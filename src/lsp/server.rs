@@ -76,7 +76,10 @@ pub fn serve(input: impl Read, output: impl Write, policy: Policy) -> Result<boo
             Frame::Message(Message::Notification(n)) => s.notified(n),
             // The server sends no requests, so a response answers nothing.
             Frame::Message(Message::Response(r)) => {
-                eprintln!("shadetree lsp: ignored a response to no request ({:?})", r.id)
+                eprintln!(
+                    "shadetree lsp: ignored a response to no request ({:?})",
+                    r.id
+                )
             }
         }
     }
@@ -137,21 +140,30 @@ impl<W: Write> Server<W> {
             }
             (_, HoverRequest::METHOD) => {
                 let q: lsp_types::HoverParams = params(method, p)?;
-                Ok(self.at(&q.text_document_position_params, |docs, doc, offset| {
-                    json(hover::hover(docs, doc, offset))
-                }))
+                Ok(
+                    self.at(&q.text_document_position_params, |docs, doc, offset| {
+                        json(hover::hover(docs, doc, offset))
+                    }),
+                )
             }
             (_, Completion::METHOD) => {
                 let q: lsp_types::CompletionParams = params(method, p)?;
                 Ok(self.at(&q.text_document_position, |docs, doc, offset| {
-                    json(CompletionResponse::Array(completion::complete(docs, doc, offset)))
+                    json(CompletionResponse::Array(completion::complete(
+                        docs, doc, offset,
+                    )))
                 }))
             }
             (_, GotoDefinition::METHOD) => {
                 let q: lsp_types::GotoDefinitionParams = params(method, p)?;
-                Ok(self.at(&q.text_document_position_params, |docs, doc, offset| {
-                    json(definition::definition(docs, doc, offset).map(GotoDefinitionResponse::Scalar))
-                }))
+                Ok(
+                    self.at(&q.text_document_position_params, |docs, doc, offset| {
+                        json(
+                            definition::definition(docs, doc, offset)
+                                .map(GotoDefinitionResponse::Scalar),
+                        )
+                    }),
+                )
             }
             (_, DocumentSymbolRequest::METHOD) => {
                 let q: lsp_types::DocumentSymbolParams = params(method, p)?;
@@ -247,11 +259,13 @@ impl<W: Write> Server<W> {
                 let q: lsp_types::DidCloseTextDocumentParams = params(method, n.params)?;
                 if self.docs.close(&q.text_document.uri).is_some() {
                     self.send_diagnostics(q.text_document.uri, Vec::new())?;
-                    self.dirty.extend(self.docs.uris().iter().map(|u| u.as_str().to_string()));
+                    self.dirty
+                        .extend(self.docs.uris().iter().map(|u| u.as_str().to_string()));
                 }
             }
             DidSaveTextDocument::METHOD => {
-                self.dirty.extend(self.docs.uris().iter().map(|u| u.as_str().to_string()));
+                self.dirty
+                    .extend(self.docs.uris().iter().map(|u| u.as_str().to_string()));
             }
             _ => {}
         }
@@ -268,7 +282,8 @@ impl<W: Write> Server<W> {
             }
         }
         self.docs.set(uri, text);
-        self.dirty.extend(self.docs.uris().iter().map(|u| u.as_str().to_string()));
+        self.dirty
+            .extend(self.docs.uris().iter().map(|u| u.as_str().to_string()));
     }
 
     /// Publishes the diagnostics of every document changed since the last time.
@@ -278,7 +293,9 @@ impl<W: Write> Server<W> {
                 continue;
             };
             let found = catch_unwind(AssertUnwindSafe(|| {
-                self.docs.get(&uri).map(|doc| diagnostics::of(&self.docs, doc))
+                self.docs
+                    .get(&uri)
+                    .map(|doc| diagnostics::of(&self.docs, doc))
             }));
             match found {
                 Ok(Some(d)) => self.send_diagnostics(uri, d)?,

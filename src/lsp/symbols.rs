@@ -8,7 +8,14 @@ pub fn symbols(doc: &Doc) -> Vec<DocumentSymbol> {
     let o = &doc.outline;
     let mut out = Vec::new();
     for i in &o.imports {
-        out.push(symbol(doc, &i.path, None, SymbolKind::FILE, i.range.clone(), i.literal.clone()));
+        out.push(symbol(
+            doc,
+            &i.path,
+            None,
+            SymbolKind::FILE,
+            i.range.clone(),
+            i.literal.clone(),
+        ));
     }
     for s in &o.shaders {
         let Some(name) = &s.name else { continue };
@@ -16,7 +23,14 @@ pub fn symbols(doc: &Doc) -> Vec<DocumentSymbol> {
         for p in &s.params {
             let range = p.ty.range.start..p.name.range.end;
             let kind = SymbolKind::VARIABLE;
-            children.push(symbol(doc, &p.name.text, Some(&p.ty.text), kind, range, p.name.range.clone()));
+            children.push(symbol(
+                doc,
+                &p.name.text,
+                Some(&p.ty.text),
+                kind,
+                range,
+                p.name.range.clone(),
+            ));
         }
         for b in &s.bindings {
             let (kind, detail) = match &b.out {
@@ -24,15 +38,36 @@ pub fn symbols(doc: &Doc) -> Vec<DocumentSymbol> {
                 None => (SymbolKind::VARIABLE, Some("let".to_string())),
             };
             let r = b.name.range.clone();
-            children.push(symbol(doc, &b.name.text, detail.as_deref(), kind, r.clone(), r));
+            children.push(symbol(
+                doc,
+                &b.name.text,
+                detail.as_deref(),
+                kind,
+                r.clone(),
+                r,
+            ));
         }
-        let mut sym = symbol(doc, &name.text, Some("shader"), SymbolKind::FUNCTION, s.range.clone(), name.range.clone());
+        let mut sym = symbol(
+            doc,
+            &name.text,
+            Some("shader"),
+            SymbolKind::FUNCTION,
+            s.range.clone(),
+            name.range.clone(),
+        );
         sym.children = Some(children);
         out.push(sym);
     }
     for t in &o.tests {
         let Some(name) = &t.name else { continue };
-        out.push(symbol(doc, &name.text, Some("test"), SymbolKind::EVENT, t.range.clone(), name.range.clone()));
+        out.push(symbol(
+            doc,
+            &name.text,
+            Some("test"),
+            SymbolKind::EVENT,
+            t.range.clone(),
+            name.range.clone(),
+        ));
     }
     out
 }
@@ -48,7 +83,11 @@ fn symbol(
     #[allow(deprecated)]
     DocumentSymbol {
         // Editors refuse a symbol with an empty name.
-        name: if name.is_empty() { "\"\"".into() } else { name.to_string() },
+        name: if name.is_empty() {
+            "\"\"".into()
+        } else {
+            name.to_string()
+        },
         detail: detail.map(str::to_string),
         kind,
         tags: None,

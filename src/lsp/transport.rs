@@ -31,7 +31,10 @@ pub fn read(r: &mut impl BufRead) -> io::Result<Frame> {
     let mut any = false;
     loop {
         let mut line = Vec::new();
-        let n = r.by_ref().take(MAX_HEADER_LINE).read_until(b'\n', &mut line)?;
+        let n = r
+            .by_ref()
+            .take(MAX_HEADER_LINE)
+            .read_until(b'\n', &mut line)?;
         if n == 0 {
             return Ok(if any {
                 Frame::Garbage("the input ended inside a message header".into())
