@@ -3,9 +3,10 @@
 //! parameter list or after `out`, and the keywords that start a line.
 
 use super::analysis::{self, PortInfo};
-use super::cursor::{call_at, CallSite};
+use super::cursor::{call_at, token_at, CallSite};
 use super::documents::{Doc, Documents};
 use crate::graph::build::signature;
+use crate::lang::parse::scan::Tok;
 use crate::nodes;
 use crate::types::Type;
 use lsp_types::{
@@ -28,7 +29,7 @@ pub fn complete(docs: &Documents, doc: &Doc, offset: usize) -> Vec<CompletionIte
     let text = doc.text.as_str();
     let line_start = text[..offset].rfind(['\n', '\r']).map_or(0, |i| i + 1);
     let line = &text[line_start..offset];
-    if line.contains("//") {
+    if line.contains("//") || in_string(doc, offset) {
         return Vec::new();
     }
     let typed = line
@@ -53,6 +54,16 @@ pub fn complete(docs: &Documents, doc: &Doc, offset: usize) -> Vec<CompletionIte
         return types();
     }
     expression(docs, doc, offset)
+}
+
+/// Whether `offset` is inside a string literal (a closed one, or one left open).
+fn in_string(doc: &Doc, offset: usize) -> bool {
+    let code = &doc.outline.code;
+    let Some(t) = token_at(code, offset).map(|k| code[k]) else {
+        return false;
+    };
+    let closed = t.end - t.start >= 2 && doc.text[..t.end].ends_with('"');
+    t.kind == Tok::Str && t.start < offset && (offset < t.end || !closed)
 }
 
 fn in_call(docs: &Documents, doc: &Doc, offset: usize, site: &CallSite) -> Vec<CompletionItem> {

@@ -2,7 +2,7 @@
 //! shader's signature and doc comment, a `let` or parameter as written, an enum value's port.
 
 use super::analysis::{self, Callee};
-use super::cursor::{call_at, token_at};
+use super::cursor::{call_at, token_at, CallSite};
 use super::documents::{Doc, Documents};
 use crate::graph::reference::reference_head;
 use crate::lang::parse::scan::Tok;
@@ -37,11 +37,7 @@ fn text_for(docs: &Documents, doc: &Doc, k: usize) -> Option<String> {
     let word = t.text(text);
     let next = code.get(k + 1).map(|n| n.text(text));
     let prev = k.checked_sub(1).map(|p| code[p].text(text));
-    let site = call_at(code, text, t.start);
-    let callee_of = |s: &super::cursor::CallSite| {
-        let outer = s.outer.map(|o| code[o].text(text));
-        analysis::callee(docs, doc, code[s.callee].text(text), outer)
-    };
+    let site = call_at(code, text, t.start).filter(|s| !s.header);
     if prev == Some(".") {
         return member(docs, doc, k);
     }
@@ -49,42 +45,57 @@ fn text_for(docs: &Documents, doc: &Doc, k: usize) -> Option<String> {
         let outer = site.as_ref().map(|s| code[s.callee].text(text));
         return analysis::callee(docs, doc, word, outer).map(|c| callee_markdown(&c));
     }
-    if let Some(s) = &site {
-        if next == Some(":") && s.at_start && !s.header {
-            let c = callee_of(s)?;
-            let p = c.port(word)?;
-            return Some(format!("port of `{}`\n```text\n{}```\n", c.name(), p.doc));
-        }
+    let in_call = |f: fn(&Callee, &CallSite, &str) -> Option<String>| {
+        let s = site.as_ref()?;
+        f(&site_callee(docs, doc, s)?, s, word)
+    };
+    let port = (next == Some(":"))
+        .then(|| in_call(port_markdown))
+        .flatten();
+    port.or_else(|| binding_markdown(doc, t.start, word))
+        .or_else(|| in_call(enum_value_markdown))
+        .or_else(|| nodes::find(word).map(node_markdown))
+        .or_else(|| analysis::shader(docs, doc, word).map(|s| s.markdown()))
+}
+
+/// What the call at `s` calls.
+fn site_callee(docs: &Documents, doc: &Doc, s: &CallSite) -> Option<Callee> {
+    let (code, text) = (&doc.outline.code, doc.text.as_str());
+    let outer = s.outer.map(|o| code[o].text(text));
+    analysis::callee(docs, doc, code[s.callee].text(text), outer)
+}
+
+/// `interpolation` in `ramp(t, interpolation: none)`.
+fn port_markdown(c: &Callee, s: &CallSite, word: &str) -> Option<String> {
+    let p = c.port(word).filter(|_| s.at_start)?;
+    Some(format!("port of `{}`\n```text\n{}```\n", c.name(), p.doc))
+}
+
+/// A `let`, `out` or parameter of the shader at `offset`, as written.
+fn binding_markdown(doc: &Doc, offset: usize, word: &str) -> Option<String> {
+    let sh = doc.outline.shader_at(offset)?;
+    if let Some(b) = sh.bindings.iter().find(|b| b.name.text == word) {
+        return Some(format!("```shade\n{}\n```\n", b.text));
     }
-    let shader = doc.outline.shader_at(t.start);
-    if let Some(sh) = shader {
-        if let Some(b) = sh.bindings.iter().find(|b| b.name.text == word) {
-            return Some(format!("```shade\n{}\n```\n", b.text));
-        }
-        if let Some(p) = sh.params.iter().find(|p| p.name.text == word) {
-            let of = sh.name.as_ref().map_or("", |n| n.text.as_str());
-            return Some(format!("```shade\n{}\n```\nparameter of `{of}`\n", p.text));
-        }
-    }
-    if let Some(s) = site.as_ref().filter(|s| !s.header) {
-        let c = callee_of(s)?;
-        let port = match &s.named {
-            Some(n) => c.port(n),
-            None => c.positional(s.positional),
-        }?;
-        if port.values.contains(&word) {
-            return Some(format!(
-                "`{word}`: a value of `{}` of `{}` (one of {})\n",
-                port.name,
-                c.name(),
-                port.values.join(", ")
-            ));
-        }
-    }
-    if let Some(d) = nodes::find(word) {
-        return Some(node_markdown(d));
-    }
-    analysis::shader(docs, doc, word).map(|s| s.markdown())
+    let p = sh.params.iter().find(|p| p.name.text == word)?;
+    let of = sh.name.as_ref().map_or("", |n| n.text.as_str());
+    Some(format!("```shade\n{}\n```\nparameter of `{of}`\n", p.text))
+}
+
+/// `none` given to an enum port.
+fn enum_value_markdown(c: &Callee, s: &CallSite, word: &str) -> Option<String> {
+    let port = match &s.named {
+        Some(n) => c.port(n),
+        None => c.positional(s.positional),
+    }?;
+    port.values.contains(&word).then(|| {
+        format!(
+            "`{word}`: a value of `{}` of `{}` (one of {})\n",
+            port.name,
+            c.name(),
+            port.values.join(", ")
+        )
+    })
 }
 
 fn callee_markdown(c: &Callee) -> String {

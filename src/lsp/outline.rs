@@ -39,7 +39,7 @@ pub struct Binding {
 #[derive(Clone, Debug, PartialEq)]
 pub struct ShaderItem {
     pub name: Option<Name>,
-    /// From `shader` to the item's last token.
+    /// From `shader` to its closing `}` (to the next item while it has none).
     pub range: Range<usize>,
     /// The `///` lines directly above, without the slashes.
     pub doc: Vec<String>,
@@ -59,6 +59,7 @@ pub struct ImportItem {
 #[derive(Clone, Debug, PartialEq)]
 pub struct TestItem {
     pub name: Option<Name>,
+    /// From `test` to its closing `}` (to the next item while it has none).
     pub range: Range<usize>,
 }
 
@@ -91,7 +92,12 @@ impl Outline {
         for (n, &h) in heads.iter().enumerate() {
             let end = heads.get(n + 1).copied().unwrap_or(code.len());
             let toks = &code[h..end];
-            let range = toks[0].start..toks[toks.len() - 1].end;
+            // An item still open (no closing `}` yet, as while typing) runs to the next one.
+            let last = toks[toks.len() - 1];
+            let next = code.get(end).map_or(text.len(), |t| t.start);
+            let closed = last.is(text, "}") || item_keyword(&toks[0], text) == Some("import");
+            let until = if closed { last.end } else { next };
+            let range = toks[0].start..until;
             match item_keyword(&toks[0], text) {
                 Some("import") => {
                     if let Some(s) = toks.get(1).filter(|t| t.kind == Tok::Str) {
