@@ -21,7 +21,8 @@ pub(crate) fn check_job(job: &Job, time: Option<f32>) -> Result<(), u8> {
     outputs(job.output.as_deref(), job.exr.as_deref()).map_err(usage)
 }
 
-fn budget(job: &Job) -> Result<(), String> {
+/// The job's frame size, samples, threads, frames and light samples against the budget.
+pub(crate) fn budget(job: &Job) -> Result<(), String> {
     let s = &job.settings;
     if s.spp == 0 {
         return Err("samples per pixel (--spp or `spp =`) must be at least 1".into());

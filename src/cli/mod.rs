@@ -12,6 +12,7 @@ mod limits;
 mod nodes;
 mod palette;
 mod pipes;
+mod preview;
 mod render;
 mod swatch;
 mod test;
@@ -144,6 +145,8 @@ enum Command {
     /// Evaluate a graph per pixel with parameters bound to image layers (Barycentric
     /// compositing): the render's equation again, over its layers, without tracing
     Composite(composite::CompositeArgs),
+    /// Serve a live preview page: re-renders on every save, controls for the graph's parameters
+    Preview(preview::PreviewArgs),
     /// Render a graph on a sphere over a ground plane (a material swatch)
     #[command(args_override_self = true)]
     Swatch {
@@ -194,6 +197,10 @@ fn policy_of(command: &Command) -> crate::io::Policy {
         Command::Composite(args) => {
             layer_files = args.files();
             (layer_files.iter().collect(), &args.graph.allow_path)
+        }
+        Command::Preview(args) => {
+            layer_files = args.files();
+            (layer_files.iter().collect(), &args.allow_path)
         }
         _ => (Vec::new(), &[]),
     };
@@ -254,5 +261,6 @@ fn run(command: Command) -> u8 {
         } => gif::run(&frames, &output, fps),
         Command::Palette(args) => palette::run(&args),
         Command::Composite(args) => composite::run(&args),
+        Command::Preview(args) => preview::run(&args),
     }
 }

@@ -85,7 +85,7 @@ fn input(msg: impl std::fmt::Display) -> u8 {
 fn code_of(e: &RenderError) -> u8 {
     match e {
         RenderError::Scene(_) | RenderError::Graph { .. } | RenderError::Recipe(_) => 1,
-        RenderError::Settings(_) | RenderError::Io(_) => 3,
+        RenderError::Settings(_) | RenderError::Io(_) | RenderError::Cancelled => 3,
         RenderError::Budget(_) => 2,
     }
 }

@@ -17,6 +17,7 @@ mod order;
 pub mod preset;
 pub mod test;
 pub mod validate;
+pub mod view;
 
 use crate::lang::Span;
 use crate::nodes::{NodeDef, Port, PortType};
@@ -133,6 +134,15 @@ pub struct GraphOutput {
     pub span: Option<Span>,
 }
 
+/// A `let` of the shader's own body and the value it names (for viewing intermediate values;
+/// bindings inside inlined node groups are not listed).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Binding {
+    pub name: String,
+    pub ty: Type,
+    pub source: Source,
+}
+
 #[derive(Clone, Debug, Default)]
 pub struct Graph {
     /// The shader's name.
@@ -140,6 +150,8 @@ pub struct Graph {
     pub dag: StableDiGraph<Node, Edge>,
     pub params: Vec<Param>,
     pub outputs: Vec<GraphOutput>,
+    /// The top-level `let` bindings in build order (empty for a graph read from JSON).
+    pub bindings: Vec<Binding>,
 }
 
 impl Graph {

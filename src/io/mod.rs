@@ -12,5 +12,5 @@ pub use atomic::write_atomic;
 pub use decode::{check_header, check_size, decode, read_image, ImageError};
 pub use error::IoError;
 pub use exr::{write_exr, ExrLayer};
-pub use png::{write_png, write_png8, PngLayout};
+pub use png::{png_bytes, write_png, write_png8, PngLayout};
 pub use policy::{PathError, Policy};

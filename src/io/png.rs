@@ -88,6 +88,37 @@ pub fn write_png8(
     })
 }
 
+/// Linear RGBA pixels as the bytes of an 8-bit sRGB PNG, encoded as [`write_png`] writes them
+/// (for images sent rather than saved, like a live preview's frames).
+pub fn png_bytes(
+    width: u32,
+    height: u32,
+    pixels: &[[f32; 4]],
+    alpha: bool,
+) -> Result<Vec<u8>, IoError> {
+    check_len(Path::new("<memory>"), width, height, 1, pixels.len())?;
+    let layout = if alpha {
+        PngLayout::Rgba
+    } else {
+        PngLayout::Rgb
+    };
+    let mut bytes = Vec::with_capacity(pixels.len() * layout.channels());
+    for &[r, g, b, a] in pixels {
+        bytes.extend([r, g, b].map(|c| quantize(linear_to_srgb(c.clamp(0.0, 1.0)))));
+        if alpha {
+            bytes.push(quantize(a.clamp(0.0, 1.0)));
+        }
+    }
+    let mut out = Vec::new();
+    PngEncoder::new(&mut out)
+        .write_image(&bytes, width, height, layout.color_type())
+        .map_err(|e| IoError::InvalidImage {
+            path: "<memory>".into(),
+            reason: e.to_string(),
+        })?;
+    Ok(out)
+}
+
 /// Maps `[0, 1]` to the nearest byte; NaN saturates to 0.
 fn quantize(x: f32) -> u8 {
     (x * 255.0 + 0.5) as u8
@@ -131,6 +162,16 @@ mod tests {
         let raw = img.into_rgba8().into_raw();
         // enc(0.5) = 0.735357 -> 187.52 -> 188; enc(0.2) = 0.48453 -> 124; alpha 0.5 -> 128.
         assert_eq!(raw, vec![0, 188, 255, 128, 124, 255, 0, 255, 0, 10, 188, 0]);
+    }
+
+    #[test]
+    fn png_bytes_are_the_bytes_write_png_writes() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("same.png");
+        let pixels = [[0.0, 0.5, 1.0, 0.5], [0.2, 2.0, -1.0, 1.0]];
+        write_png(&path, 2, 1, &pixels, true).unwrap();
+        let bytes = png_bytes(2, 1, &pixels, true).unwrap();
+        assert_eq!(std::fs::read(&path).unwrap(), bytes);
     }
 
     #[test]

@@ -25,6 +25,9 @@ pub enum RenderError {
     /// The job asks for more than the resource budget allows.
     #[error(transparent)]
     Budget(#[from] crate::budget::OverBudget),
+    /// The render was cancelled before it finished (a live preview's newer edit).
+    #[error("the render was cancelled")]
+    Cancelled,
     /// Writing an output failed.
     #[error(transparent)]
     Io(#[from] crate::io::IoError),

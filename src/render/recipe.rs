@@ -3,6 +3,7 @@
 //! frame at a time.
 
 use std::path::{Path, PathBuf};
+use std::sync::atomic::AtomicBool;
 use std::sync::{Arc, Mutex};
 
 use crate::nodes::BuildEnv;
@@ -137,6 +138,13 @@ impl Job {
         let recipe = Recipe::load(path, &height_image)?;
         let dir = recipe.source.dir().to_path_buf();
         let shading = build_shading(&recipe.graphs, &[], &dir, env)?;
+        Job::from_parts(recipe, shading, env)
+    }
+
+    /// A job from a loaded recipe and the shading its graphs compiled to (a live preview
+    /// compiles them itself, with its own overrides).
+    pub fn from_parts(recipe: Recipe, shading: Shading, env: &BuildEnv) -> Result<Job, RenderError> {
+        let dir = recipe.source.dir().to_path_buf();
         let keys_params = recipe
             .tracks
             .iter()
@@ -170,6 +178,18 @@ impl Job {
         time: f32,
         cache: &TextureCache,
         progress: Progress<'_>,
+    ) -> Result<(Image, Vec<String>), RenderError> {
+        self.render_cancellable(frame, time, cache, progress, &AtomicBool::new(false))
+    }
+
+    /// Like [`Job::render`], stopping with [`RenderError::Cancelled`] once `cancel` is set.
+    pub fn render_cancellable(
+        &self,
+        frame: f32,
+        time: f32,
+        cache: &TextureCache,
+        progress: Progress<'_>,
+        cancel: &AtomicBool,
     ) -> Result<(Image, Vec<String>), RenderError> {
         let mut state = FrameState::new(&self.lights, &self.camera);
         state.apply(&self.tracks, frame, &self.scene);
@@ -206,7 +226,7 @@ impl Job {
         let materials = state.materials.as_ref().unwrap_or(&self.scene.materials);
         let shading = keyed.as_deref().unwrap_or(&self.shading);
         let r = Renderer::new(f, materials, &cam, all, shading, settings, cache)?;
-        let image = r.render_with(progress)?;
+        let image = r.render_cancellable(progress, cancel)?;
         Ok((image, r.warnings))
     }
 }

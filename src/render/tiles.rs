@@ -1,6 +1,6 @@
 //! The tiled sample loop: tiles over rayon, samples per pixel, layers and AOVs.
 
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 
 use glam::{Vec3, Vec4};
 use rayon::prelude::*;
@@ -32,37 +32,53 @@ impl<'a> Renderer<'a> {
     /// Renders the image, reporting `(tiles done, tiles in all)` to `progress` as tiles finish
     /// (from worker threads, in any order of completion).
     pub fn render_with(&self, progress: Progress<'_>) -> Result<Image, RenderError> {
-        match self.settings.threads {
+        self.render_cancellable(progress, &AtomicBool::new(false))
+    }
+
+    /// Like [`Renderer::render_with`], but stops early with [`RenderError::Cancelled`] once
+    /// `cancel` is set: tiles not yet started are skipped, so a live preview drops a render
+    /// that a newer edit made stale within one tile's time.
+    pub fn render_cancellable(
+        &self,
+        progress: Progress<'_>,
+        cancel: &AtomicBool,
+    ) -> Result<Image, RenderError> {
+        let image = match self.settings.threads {
             Some(n) => {
                 let pool = rayon::ThreadPoolBuilder::new()
                     .num_threads(n)
                     .build()
                     .map_err(|e| RenderError::Settings(format!("cannot start {n} threads: {e}")))?;
-                Ok(pool.install(|| self.render_tiles(progress)))
+                pool.install(|| self.render_tiles(progress, cancel))
             }
-            None => Ok(self.render_tiles(progress)),
-        }
+            None => self.render_tiles(progress, cancel),
+        };
+        image.ok_or(RenderError::Cancelled)
     }
 
-    fn render_tiles(&self, progress: Progress<'_>) -> Image {
+    fn render_tiles(&self, progress: Progress<'_>, cancel: &AtomicBool) -> Option<Image> {
         let (w, h) = (self.settings.width, self.settings.height);
         let (tx, ty) = (w.div_ceil(TILE), h.div_ceil(TILE));
         let total = (tx * ty) as u64;
         let done = AtomicU64::new(0);
         progress(0, total);
         let nlayers = self.layers.len() + self.settings.aovs.len();
-        let tiles: Vec<(u32, u32, TilePixels)> = (0..tx * ty)
+        let tiles: Option<Vec<(u32, u32, TilePixels)>> = (0..tx * ty)
             .into_par_iter()
             .map_init(
                 || Machines::new(self.shading, self.settings.max_depth),
                 |machines, t| {
+                    if cancel.load(Ordering::Relaxed) {
+                        return None;
+                    }
                     let (x0, y0) = ((t % tx) * TILE, (t / tx) * TILE);
                     let (beauty, layers) = self.render_tile(machines, x0, y0, nlayers);
                     progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
-                    (x0, y0, (beauty, layers))
+                    Some((x0, y0, (beauty, layers)))
                 },
             )
             .collect();
+        let tiles = tiles?;
         let area = (w * h) as usize;
         let mut beauty = vec![[0.0; 4]; area];
         let mut planes = vec![vec![[0.0; 4]; area]; nlayers];
@@ -94,7 +110,7 @@ impl<'a> Renderer<'a> {
             .flatten()
             .map(|b| self.shading.program(0).outputs[b].name.clone())
             .unwrap_or_else(|| "beauty".into());
-        Image {
+        Some(Image {
             width: w,
             height: h,
             beauty_name,
@@ -104,7 +120,7 @@ impl<'a> Renderer<'a> {
                 .zip(planes)
                 .map(|((name, ty), pixels)| Layer { name, ty, pixels })
                 .collect(),
-        }
+        })
     }
 
     fn render_tile(&self, machines: &Machines<'a>, x0: u32, y0: u32, nlayers: usize) -> TilePixels {

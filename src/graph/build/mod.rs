@@ -85,6 +85,11 @@ impl<'l> Builder<'l> {
         }
     }
 
+    /// Whether the body being built is the graph's own shader, not an inlined node group.
+    pub(crate) fn at_top_level(&self) -> bool {
+        self.stack.len() == 1
+    }
+
     /// An expression outside any shader body (a test's `expect`), as one value.
     pub(crate) fn free_expr(&mut self, file: FileId, e: &Expr) -> Option<(Source, Type)> {
         let mut scope = Scope::default();

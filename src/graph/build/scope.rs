@@ -3,7 +3,7 @@
 
 use super::{Builder, Val};
 use crate::graph::order;
-use crate::graph::Source;
+use crate::graph::{Binding, Source};
 use crate::lang::ast::{Expr, ExprKind, Ident, Shader, Stmt};
 use crate::lang::{Diagnostic, FileId, Span};
 use crate::nodes::PortType;
@@ -48,6 +48,13 @@ impl Builder<'_> {
                 if w.label.is_none() {
                     w.label = Some(name.name.clone());
                 }
+            }
+            if let (Val::One(source, ty), true) = (&v, self.at_top_level()) {
+                self.graph.bindings.push(Binding {
+                    name: name.name.clone(),
+                    ty: *ty,
+                    source: source.clone(),
+                });
             }
             scope.vals.insert(name.name.clone(), v);
             scope.used.entry(name.name.clone()).or_insert(false);

@@ -1,0 +1,136 @@
+//! `shadetree preview SCENE [--graph FILE] [--set NAME=VALUE]... [--port N] [--host H]`: a
+//! local page that re-renders whenever a file the scene uses changes (the scene, its graphs,
+//! imports, presets and textures) or a control on the page moves, progressively, pushing each
+//! pass over server-sent events. A scene that fails shows its diagnostics on the page and the
+//! last good image dimmed; the next good save recovers.
+//!
+//! One job per file: `scene` (load everything afresh, the focus graph with the page's
+//! choices), `params` (the signature as controls, presets), `passes` (progressive render),
+//! `session` (the queue and the worker), `events` (server-sent events), `watch` (files),
+//! `http` and `server` (the page's routes).
+
+mod events;
+mod http;
+mod params;
+mod passes;
+mod scene;
+mod server;
+mod session;
+mod watch;
+
+use std::io::Write;
+use std::net::{IpAddr, SocketAddr, TcpListener};
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use server::Origin;
+use session::Session;
+
+/// Flags of `preview`.
+#[derive(clap::Args, Clone, Debug)]
+pub struct PreviewArgs {
+    /// A recipe .toml or a glTF (.gltf/.glb)
+    pub scene: PathBuf,
+    /// One .shade graph (or preset, or JSON graph) for every material; the page's controls
+    /// work on it (default: the recipe's first graph, else the built-in one)
+    #[arg(long)]
+    pub graph: Option<PathBuf>,
+    /// Override a parameter of that graph: NAME=VALUE
+    #[arg(long = "set", value_name = "PARAM=VALUE")]
+    pub set: Vec<String>,
+    /// Let graphs read textures under DIR too
+    #[arg(long = "allow-path", value_name = "DIR")]
+    pub allow_path: Vec<PathBuf>,
+    /// Port to serve on (0: any free port; the address is printed)
+    #[arg(long, default_value_t = 8737)]
+    pub port: u16,
+    /// Address to bind; the default serves only this machine
+    #[arg(long, default_value = "127.0.0.1")]
+    pub host: IpAddr,
+    #[arg(long)]
+    pub width: Option<u32>,
+    #[arg(long)]
+    pub height: Option<u32>,
+    /// Samples per pixel of the last pass
+    #[arg(long)]
+    pub spp: Option<u32>,
+}
+
+impl PreviewArgs {
+    /// The files named on the command line (their folders may be read).
+    pub fn files(&self) -> Vec<PathBuf> {
+        std::iter::once(self.scene.clone())
+            .chain(self.graph.clone())
+            .collect()
+    }
+}
+
+fn usage(msg: impl std::fmt::Display) -> u8 {
+    eprintln!("error: {msg}");
+    2
+}
+
+pub fn run(args: &PreviewArgs) -> u8 {
+    let sets: Option<Vec<(String, String)>> = args
+        .set
+        .iter()
+        .map(|s| {
+            s.split_once('=')
+                .map(|(k, v)| (k.trim().to_string(), v.trim().to_string()))
+        })
+        .collect();
+    let Some(sets) = sets else {
+        return usage("--set: write NAME=VALUE");
+    };
+    let addr = SocketAddr::new(args.host, args.port);
+    let listener = match TcpListener::bind(addr) {
+        Ok(l) => l,
+        Err(e) if e.kind() == std::io::ErrorKind::AddrInUse => {
+            return usage(format!(
+                "port {} on {} is in use (another preview?); pick another with --port, or --port 0 for any free one",
+                args.port, args.host
+            ))
+        }
+        Err(e) => return usage(format!("cannot listen on {addr}: {e}")),
+    };
+    let bound = match listener.local_addr() {
+        Ok(a) => a,
+        Err(e) => return usage(format!("cannot listen on {addr}: {e}")),
+    };
+    let spec = scene::Spec {
+        scene: args.scene.clone(),
+        graph: args.graph.clone(),
+        sets,
+        env: super::render::env_for(args.graph.as_deref(), &args.allow_path, &args.scene),
+        width: args.width,
+        height: args.height,
+        spp: args.spp,
+    };
+    let (session, tasks) = Session::new(spec);
+    let s = session.clone();
+    let watch = match watch::Watch::start(move || s.request()) {
+        Ok(w) => w,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return 3;
+        }
+    };
+    let worker = session.clone();
+    std::thread::spawn(move || worker.work(tasks, Box::new(move |f| watch.follow(f))));
+    session.request();
+    println!("preview: http://{bound}/");
+    let _ = std::io::stdout().flush();
+    server::serve(listener, session, Arc::new(origin_of(bound)));
+    0
+}
+
+/// The names a page may use for this server.
+fn origin_of(bound: SocketAddr) -> Origin {
+    let port = bound.port();
+    let mut hosts = vec![format!("{bound}")];
+    if bound.ip().is_loopback() {
+        hosts.push(format!("localhost:{port}"));
+        hosts.push(format!("127.0.0.1:{port}"));
+    }
+    Origin { hosts }
+}

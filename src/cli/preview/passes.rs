@@ -1,0 +1,143 @@
+//! Progressive rendering: a quarter-size image at one sample per pixel first (it arrives
+//! fast), then the full size at one sample, then the full size at the requested samples.
+//! Every pass checks the cancel flag between tiles, so a newer edit stops a stale render.
+
+use std::sync::atomic::AtomicBool;
+use std::time::{Duration, Instant};
+
+use crate::io::png_bytes;
+use crate::render::recipe::Job;
+use crate::render::{Image, RenderError, RenderSettings};
+use crate::texture::TextureCache;
+use crate::types::Type;
+
+/// One finished pass, ready to send.
+pub struct Frame {
+    pub pass: usize,
+    pub passes: usize,
+    pub width: u32,
+    pub height: u32,
+    /// The size of the last pass (coarse passes are shown at it).
+    pub full: (u32, u32),
+    pub spp: u32,
+    pub elapsed: Duration,
+    pub png: Vec<u8>,
+}
+
+/// The sizes and sample counts of the passes for `s`: coarse to final, no pass twice.
+pub fn passes(s: &RenderSettings) -> Vec<(u32, u32, u32)> {
+    let (w, h, spp) = (s.width, s.height, s.effective_spp());
+    let mut out = vec![((w / 4).max(1), (h / 4).max(1), 1), (w, h, 1), (w, h, spp)];
+    out.dedup();
+    out
+}
+
+/// Renders the passes of `job`, handing each to `send`; stops with `Cancelled` as soon as
+/// `cancel` is set. `view` is the viewed value's output (shown instead of the beauty).
+pub fn render(
+    job: &mut Job,
+    view: Option<&(String, Type)>,
+    cancel: &AtomicBool,
+    send: &mut dyn FnMut(Frame),
+) -> Result<(), RenderError> {
+    let plan = passes(&job.settings);
+    let full = job.settings.clone();
+    let cache = TextureCache::new();
+    let start = Instant::now();
+    for (i, &(w, h, spp)) in plan.iter().enumerate() {
+        job.settings = RenderSettings {
+            width: w,
+            height: h,
+            spp,
+            ..full.clone()
+        };
+        let rendered = job.render_cancellable(0.0, 0.0, &cache, &|_, _| {}, cancel);
+        job.settings = full.clone();
+        let (image, _) = rendered?;
+        let pixels = match view {
+            Some((name, ty)) => viewed(&image, name, *ty),
+            None => image.beauty_straight(),
+        };
+        let png = png_bytes(w, h, &pixels, true)?;
+        send(Frame {
+            pass: i + 1,
+            passes: plan.len(),
+            width: w,
+            height: h,
+            full: (full.width, full.height),
+            spp,
+            elapsed: start.elapsed(),
+            png,
+        });
+    }
+    Ok(())
+}
+
+/// The layer of output `name` as straight-alpha colour: floats (and ints, bools) as grey,
+/// vec2 as red and green, vec3 and colour as they are.
+pub fn viewed(image: &Image, name: &str, ty: Type) -> Vec<[f32; 4]> {
+    let Some(layer) = image.layers.iter().find(|l| l.name == name) else {
+        return image.beauty_straight();
+    };
+    layer
+        .pixels
+        .iter()
+        .zip(&image.beauty)
+        .map(|(p, b)| {
+            let a = b[3];
+            let k = if a > 0.0 { 1.0 / a } else { 0.0 };
+            let rgb = match ty {
+                Type::Color | Type::Vec3 => [p[0], p[1], p[2]],
+                Type::Vec2 => [p[0], p[1], 0.0],
+                _ => [p[0]; 3],
+            };
+            [rgb[0] * k, rgb[1] * k, rgb[2] * k, a]
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::render::Layer;
+
+    #[test]
+    fn passes_go_from_a_quarter_at_one_sample_to_the_full_samples() {
+        let s = RenderSettings {
+            width: 64,
+            height: 48,
+            spp: 9,
+            ..RenderSettings::default()
+        };
+        assert_eq!(passes(&s), vec![(16, 12, 1), (64, 48, 1), (64, 48, 9)]);
+        let one = RenderSettings { spp: 1, ..s };
+        assert_eq!(passes(&one), vec![(16, 12, 1), (64, 48, 1)]);
+    }
+
+    #[test]
+    fn a_viewed_float_is_grey_and_a_vec2_red_green() {
+        let image = Image {
+            width: 2,
+            height: 1,
+            beauty_name: "Ci".into(),
+            beauty: vec![[0.0, 0.0, 0.0, 0.5], [0.0, 0.0, 0.0, 0.0]],
+            layers: vec![
+                Layer {
+                    name: "f".into(),
+                    ty: Type::Float,
+                    pixels: vec![[0.25; 4], [0.0; 4]],
+                },
+                Layer {
+                    name: "uv".into(),
+                    ty: Type::Vec2,
+                    pixels: vec![[0.1, 0.2, 0.3, 0.4], [0.0; 4]],
+                },
+            ],
+        };
+        assert_eq!(
+            viewed(&image, "f", Type::Float),
+            vec![[0.5, 0.5, 0.5, 0.5], [0.0, 0.0, 0.0, 0.0]]
+        );
+        assert_eq!(viewed(&image, "uv", Type::Vec2)[0], [0.2, 0.4, 0.0, 0.5]);
+    }
+}

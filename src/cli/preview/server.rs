@@ -1,0 +1,124 @@
+//! The page's routes. Nothing is served from disk: the page is compiled in and the images are
+//! the renders themselves, so no request can reach a file, inside the scene's folders or out.
+//! Requests must name this server as their `Host` (a page on another site that rebinds a
+//! name to the loopback is refused), and a POST from a page of another origin is refused.
+
+use std::io::Write;
+use std::net::{TcpListener, TcpStream};
+use std::sync::Arc;
+use std::time::Duration;
+
+use serde_json::{json, Value as Json};
+
+use super::http::{read_request, respond, start_events, Request};
+use super::session::Session;
+
+const PAGE: &str = include_str!("page.html");
+
+/// Who may be asked for: the bound address and, on the loopback, `localhost`.
+pub struct Origin {
+    pub hosts: Vec<String>,
+}
+
+impl Origin {
+    fn allows_host(&self, host: Option<&str>) -> bool {
+        host.is_some_and(|h| self.hosts.iter().any(|a| a == h))
+    }
+
+    fn allows_origin(&self, origin: Option<&str>) -> bool {
+        match origin {
+            None => true,
+            Some(o) => self.hosts.iter().any(|h| o == format!("http://{h}")),
+        }
+    }
+}
+
+/// Answers requests until the process ends, one thread per connection.
+pub fn serve(listener: TcpListener, session: Arc<Session>, origin: Arc<Origin>) {
+    for stream in listener.incoming().flatten() {
+        let (session, origin) = (session.clone(), origin.clone());
+        std::thread::spawn(move || handle(stream, &session, &origin));
+    }
+}
+
+fn handle(mut stream: TcpStream, session: &Session, origin: &Origin) {
+    let _ = stream.set_read_timeout(Some(Duration::from_secs(10)));
+    let req = match read_request(&mut stream) {
+        Ok(r) => r,
+        Err(e) => {
+            let _ = respond(&mut stream, 400, "text/plain", e.as_bytes());
+            return;
+        }
+    };
+    if !origin.allows_host(req.header("host")) {
+        let _ = respond(&mut stream, 403, "text/plain", b"unknown Host");
+        return;
+    }
+    if req.method == "POST" && !origin.allows_origin(req.header("origin")) {
+        let _ = respond(&mut stream, 403, "text/plain", b"cross-origin request");
+        return;
+    }
+    let path = req.path.split('?').next().unwrap_or("");
+    let answer = match (req.method.as_str(), path) {
+        ("GET", "/") => Ok((200, "text/html; charset=utf-8", PAGE.as_bytes().to_vec())),
+        ("GET", "/events") => return events(stream, session),
+        ("POST", "/set") => post(&req, |v| {
+            let name = v["name"].as_str().ok_or("name")?;
+            let value = v["value"].as_str().ok_or("value")?;
+            session.set(name, value);
+            Ok(json!({}))
+        }),
+        ("POST", "/reset") => post(&req, |_| {
+            session.reset();
+            Ok(json!({}))
+        }),
+        ("POST", "/view") => post(&req, |v| {
+            session.view(v["name"].as_str().map(str::to_string));
+            Ok(json!({}))
+        }),
+        ("POST", "/preset") => post(&req, |v| {
+            let file = v["file"].as_str().ok_or("file")?;
+            let path = session.write_preset(file)?;
+            Ok(json!({"path": path.display().to_string()}))
+        }),
+        (_, "/" | "/events" | "/set" | "/reset" | "/view" | "/preset") => {
+            Err((405, "method not allowed".to_string()))
+        }
+        _ => Err((404, format!("no such page: {path}"))),
+    };
+    let _ = match answer {
+        Ok((status, ctype, body)) => respond(&mut stream, status, ctype, &body),
+        Err((status, msg)) => respond(&mut stream, status, "text/plain", msg.as_bytes()),
+    };
+}
+
+type Answer = Result<(u16, &'static str, Vec<u8>), (u16, String)>;
+
+/// A JSON body in, a JSON answer out; a missing field or failed action is a 400 saying why.
+fn post(req: &Request, act: impl FnOnce(&Json) -> Result<Json, String>) -> Answer {
+    let v: Json = serde_json::from_slice(&req.body)
+        .map_err(|e| (400, format!("the body is not JSON: {e}")))?;
+    match act(&v) {
+        Ok(out) => Ok((200, "application/json", out.to_string().into_bytes())),
+        Err(e) => Err((400, e)),
+    }
+}
+
+/// The event stream: every event of the session, a comment every 15 s so a dead page is
+/// noticed (its write fails) and dropped.
+fn events(mut stream: TcpStream, session: &Session) {
+    if start_events(&mut stream).is_err() {
+        return;
+    }
+    let rx = session.hub.subscribe();
+    loop {
+        let msg = match rx.recv_timeout(Duration::from_secs(15)) {
+            Ok(m) => m,
+            Err(std::sync::mpsc::RecvTimeoutError::Timeout) => ": keep-alive\n\n".into(),
+            Err(_) => return,
+        };
+        if stream.write_all(msg.as_bytes()).and_then(|_| stream.flush()).is_err() {
+            return;
+        }
+    }
+}
