@@ -1,0 +1,149 @@
+//! `shadetree preview` through its HTTP routes and event stream, as the page uses them: a
+//! save re-renders, a broken graph reports its diagnostics and recovers, parameters and the
+//! node picker re-render, presets are written, and nothing else is served.
+
+#[path = "support/preview.rs"]
+mod preview;
+
+use preview::{pixels, save, Preview, BIN, LOOK};
+use std::process::Command;
+
+#[test]
+fn a_port_in_use_is_a_usage_error() {
+    let taken = std::net::TcpListener::bind("127.0.0.1:0").unwrap();
+    let port = taken.local_addr().unwrap().port().to_string();
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("scene.toml"), preview::RECIPE).unwrap();
+    std::fs::write(dir.path().join("look.shade"), LOOK).unwrap();
+    let out = Command::new(BIN)
+        .args(["preview", "scene.toml", "--port", &port])
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert_eq!(
+        err.trim(),
+        format!("error: port {port} on 127.0.0.1 is in use (another preview?); pick another with --port, or --port 0 for any free one")
+    );
+}
+
+#[test]
+fn passes_refine_to_the_full_size_and_a_save_re_renders() {
+    let p = Preview::start(LOOK);
+    let mut ev = p.events();
+    let sig = ev.until("signature", |_| true);
+    let names: Vec<&str> = sig["params"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(names, ["gain", "lit"]);
+    assert_eq!(sig["params"][0]["control"]["kind"], "slider");
+    assert_eq!(sig["params"][1]["control"]["kind"], "color");
+    assert_eq!(sig["params"][1]["value"], "#e0a040");
+    let views: Vec<&str> = sig["views"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(views, ["Ci", "tone", "base"]);
+    let first = ev.until("frame", |_| true);
+    assert_eq!((first["pass"].as_u64(), first["width"].as_u64()), (Some(1), Some(12)));
+    let before = ev.final_frame();
+    assert_eq!((before["passes"].as_u64(), before["width"].as_u64(), before["height"].as_u64()), (Some(3), Some(48), Some(32)));
+    assert_eq!(pixels(&before).dimensions(), (48, 32));
+    save(&p.file("look.shade"), &LOOK.replace("#e0a040", "#40e0a0"));
+    let gen = before["gen"].as_u64().unwrap();
+    let after = ev.until("frame", |f| f["gen"].as_u64() > Some(gen) && f["pass"] == f["passes"]);
+    assert_ne!(pixels(&before), pixels(&after), "the edit shows");
+}
+
+#[test]
+fn a_graph_broken_at_start_shows_its_diagnostic_then_recovers() {
+    let broken = LOOK.replace("gain * 2.0)", "gain * 2.0");
+    let p = Preview::start(&broken);
+    let mut ev = p.events();
+    let fail = ev.until("failure", |_| true);
+    let text = fail["text"].as_str().unwrap();
+    assert!(text.contains("look.shade:3:"), "{text}");
+    save(&p.file("look.shade"), LOOK);
+    let frame = ev.final_frame();
+    assert_eq!(pixels(&frame).dimensions(), (48, 32));
+    // A later break keeps the stream going; the page keeps the image.
+    save(&p.file("look.shade"), &broken);
+    let again = ev.until("failure", |_| true);
+    assert!(again["gen"].as_u64() > frame["gen"].as_u64());
+}
+
+#[test]
+fn a_parameter_and_a_viewed_binding_re_render() {
+    let p = Preview::start(LOOK);
+    let mut ev = p.events();
+    let base = pixels(&ev.final_frame());
+    let (status, _) = p.request("POST", "/set", &[], r#"{"name":"gain","value":"0.1"}"#);
+    assert_eq!(status, 200);
+    let darker = ev.final_frame();
+    assert_ne!(pixels(&darker), base);
+    let (status, _) = p.request("POST", "/view", &[], r#"{"name":"tone"}"#);
+    assert_eq!(status, 200);
+    let sig = ev.until("signature", |s| s["view"] == "tone");
+    assert_eq!(sig["params"][0]["value"], "0.1", "the page's value is kept");
+    let tone = ev.until("frame", |f| f["view"] == "tone" && f["pass"] == f["passes"]);
+    let img = pixels(&tone);
+    assert!(img.pixels().all(|p| p[0] == p[1] && p[1] == p[2]), "a float is grey");
+    assert!(img.pixels().any(|p| p[0] > 0), "and not all black");
+    p.request("POST", "/view", &[], r#"{"name":null}"#);
+    let back = ev.until("frame", |f| f["view"].is_null() && f["pass"] == f["passes"]);
+    assert_eq!(pixels(&back), pixels(&darker));
+}
+
+#[test]
+fn the_current_values_are_written_as_a_preset_that_renders() {
+    let p = Preview::start(LOOK);
+    let mut ev = p.events();
+    ev.final_frame();
+    p.request("POST", "/set", &[], r#"{"name":"gain","value":"0.75"}"#);
+    ev.until("signature", |s| s["params"][0]["value"] == "0.75");
+    let (status, body) = p.request("POST", "/preset", &[], r#"{"file":"mine.toml"}"#);
+    assert_eq!(status, 200, "{body}");
+    let text = std::fs::read_to_string(p.file("mine.toml")).unwrap();
+    assert_eq!(
+        text,
+        "# Written by `shadetree preview`.\ngraph = \"look.shade\"\n\n[params]\ngain = 0.75\nlit = \"#e0a040\"\n"
+    );
+    let out = Command::new(BIN)
+        .args(["eval", "mine.toml", "--given", "luminance=1", "--json"])
+        .current_dir(p.dir.path())
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    for bad in ["../escape.toml", "x.shade", ".hidden.toml", ""] {
+        let (status, body) = p.request("POST", "/preset", &[], &format!(r#"{{"file":"{bad}"}}"#));
+        assert_eq!(status, 400, "{bad}: {body}");
+    }
+    assert!(!p.dir.path().parent().unwrap().join("escape.toml").exists());
+}
+
+#[test]
+fn only_the_page_and_its_events_are_served() {
+    let p = Preview::start(LOOK);
+    for path in ["/look.shade", "/../look.shade", "/scene.toml", "/%2e%2e/etc/passwd"] {
+        assert_eq!(p.request("GET", path, &[], "").0, 404, "{path}");
+    }
+    let (status, page) = p.request("GET", "/", &[], "");
+    assert_eq!(status, 200);
+    assert!(page.contains("new EventSource(\"/events\")"));
+    assert_eq!(p.request("GET", "/", &[("Host", "evil.example")], "").0, 403);
+    let (status, _) = p.request(
+        "POST",
+        "/set",
+        &[("Origin", "http://evil.example")],
+        r#"{"name":"gain","value":"0.1"}"#,
+    );
+    assert_eq!(status, 403);
+    assert_eq!(p.request("POST", "/set", &[], "not json").0, 400);
+    assert_eq!(p.request("DELETE", "/", &[], "").0, 405);
+}
