@@ -5,6 +5,7 @@
 mod check;
 mod composite;
 mod eval;
+mod gallery;
 mod gif;
 mod graph;
 mod input;
@@ -145,6 +146,8 @@ enum Command {
     /// Evaluate a graph per pixel with parameters bound to image layers (Barycentric
     /// compositing): the render's equation again, over its layers, without tracing
     Composite(composite::CompositeArgs),
+    /// Render a swatch of every shader and preset under folders into a static HTML gallery
+    Gallery(gallery::GalleryArgs),
     /// Serve a live preview page: re-renders on every save, controls for the graph's parameters
     Preview(preview::PreviewArgs),
     /// Render a graph on a sphere over a ground plane (a material swatch)
@@ -202,6 +205,7 @@ fn policy_of(command: &Command) -> crate::io::Policy {
             layer_files = args.files();
             (layer_files.iter().collect(), &args.allow_path)
         }
+        Command::Gallery(args) => (args.dirs.iter().collect(), &args.allow_path),
         _ => (Vec::new(), &[]),
     };
     let mut policy = crate::io::Policy::within(std::env::current_dir().ok());
@@ -262,5 +266,6 @@ fn run(command: Command) -> u8 {
         Command::Palette(args) => palette::run(&args),
         Command::Composite(args) => composite::run(&args),
         Command::Preview(args) => preview::run(&args),
+        Command::Gallery(args) => gallery::run(&args),
     }
 }

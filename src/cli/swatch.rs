@@ -60,9 +60,18 @@ pub fn run(graph: &Path, args: &RenderArgs) -> u8 {
             return 1;
         }
     };
+    let mut job = swatch_job(program, 256);
+    if let Err(c) = apply_flags(&mut job, args) {
+        return c;
+    }
+    run_job(&job, args.time, args.quiet)
+}
+
+/// The swatch render of `program`: `size` pixels square, 4 samples, a key light.
+pub fn swatch_job(program: crate::eval::Program, size: u32) -> Job {
     let settings = RenderSettings {
-        width: 256,
-        height: 256,
+        width: size,
+        height: size,
         spp: 4,
         background: Some(Vec3::splat(0.18)),
         ..RenderSettings::default()
@@ -83,8 +92,5 @@ pub fn run(graph: &Path, args: &RenderArgs) -> u8 {
         color: Vec3::ONE,
         intensity: 1.2,
     })];
-    if let Err(c) = apply_flags(&mut job, args) {
-        return c;
-    }
-    run_job(&job, args.time, args.quiet)
+    job
 }

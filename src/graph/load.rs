@@ -6,7 +6,7 @@
 //! the language's diagnostics.
 
 use super::preset::Preset;
-use super::{build_shader, compile, json, CompileOptions, Graph, Library};
+use super::{build_shader, compile, json, CompileOptions, Graph, Input, Library};
 use crate::eval::Program;
 use crate::lang::diag::render_all;
 use crate::lang::{Diagnostic, Diagnostics, FileId};
@@ -64,6 +64,30 @@ pub struct Loaded {
 }
 
 impl Loaded {
+    /// Every file the graph depends on: its sources and imports, the presets that led to it
+    /// and the textures its constants, defaults and overrides name (what a live preview
+    /// watches and a gallery's cache hashes).
+    pub fn dependencies(&self) -> Vec<PathBuf> {
+        let mut files: Vec<PathBuf> = self.lib.sources.iter().map(|f| f.path.clone()).collect();
+        files.extend(self.files.iter().cloned());
+        let g = &self.graph;
+        let consts = g.dag.node_weights().flat_map(|n| &n.inputs).filter_map(|i| match i {
+            Input::Const(v) => Some(v),
+            Input::Connected => None,
+        });
+        let values = consts
+            .chain(g.params.iter().map(|p| &p.default))
+            .chain(self.options.params.iter().map(|(_, v)| v));
+        files.extend(values.filter_map(|v| match v {
+            Value::Texture(p) => Some(PathBuf::from(p)),
+            _ => None,
+        }));
+        files.retain(|f| !f.starts_with("<built-in>"));
+        files.sort();
+        files.dedup();
+        files
+    }
+
     /// Compiles the graph with its overrides and environment.
     pub fn program(&self) -> Result<Program, LoadError> {
         compile(&self.graph, &self.options)

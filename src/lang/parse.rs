@@ -115,7 +115,8 @@ fn split_items(tokens: &[Token], text: &str) -> Vec<Chunk> {
                 && tokens[j - 2].kind == Tok::DocComment
                 && tokens[j - 2].line_head
                 && tokens[j - 2].line + 1 == line
-                && j - 2 > heads.last().map_or(0, |h| h.0)
+                // The file's first token may be a doc line; a later item's head token is its own.
+                && (heads.len() == 1 || j - 2 > heads.last().map_or(0, |h| h.0))
             {
                 j -= 2;
                 line -= 1;

@@ -11,7 +11,7 @@
 
 mod events;
 mod http;
-mod params;
+pub(super) mod params;
 mod passes;
 mod scene;
 mod server;

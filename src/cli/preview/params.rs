@@ -177,7 +177,13 @@ pub fn preset_toml(graph: &Path, params: &[ParamInfo]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::graph::compile::tests::graph_of;
+
+    fn graph_of(src: &str) -> Graph {
+        let env = crate::nodes::BuildEnv::unrestricted();
+        crate::graph::load_text(Path::new("t.shade"), src, Default::default(), env)
+            .unwrap()
+            .graph
+    }
 
     const SRC: &str = "shader s(float k = 0.25, float gain = 4.0, int n = 3, color c = #ff8000, bool on = true) {
         out color Ci = c * k * gain

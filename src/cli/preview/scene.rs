@@ -5,13 +5,13 @@
 use std::path::{Path, PathBuf};
 
 use crate::graph::view::{view, viewables, Viewable};
-use crate::graph::{self, Graph, Input, Loaded, Sets};
+use crate::graph::{self, Graph, Loaded, Sets};
 use crate::nodes::BuildEnv;
 use crate::render::recipe::{height_image, Job};
 use crate::render::{RenderSettings, Shading, DEFAULT_GRAPH};
 use crate::scene::recipe::{Binding, GraphSpec, Recipe};
 use crate::scene::Scene;
-use crate::types::{Type, Value};
+use crate::types::Type;
 
 use super::params::{param_infos, ParamInfo};
 
@@ -277,7 +277,7 @@ fn load(
     };
     match loaded {
         Ok(l) => {
-            watched.extend(files_of(&l));
+            watched.extend(l.dependencies());
             Ok(l)
         }
         Err(e) => {
@@ -288,33 +288,6 @@ fn load(
             Err(shown(&spec, e))
         }
     }
-}
-
-/// The files a loaded graph depends on: its sources, presets and textures.
-pub fn files_of(l: &Loaded) -> Vec<PathBuf> {
-    let mut files: Vec<PathBuf> = l.lib.sources.iter().map(|f| f.path.clone()).collect();
-    files.extend(l.files.iter().cloned());
-    files.extend(textures_of(&l.graph, &l.options.params).map(PathBuf::from));
-    files.retain(|f| !f.starts_with("<built-in>"));
-    files
-}
-
-/// Every texture file a graph's constants, defaults and overrides name.
-fn textures_of<'g>(
-    g: &'g Graph,
-    overrides: &'g [(String, Value)],
-) -> impl Iterator<Item = &'g str> + 'g {
-    let consts = g.dag.node_weights().flat_map(|n| &n.inputs).filter_map(|i| match i {
-        Input::Const(v) => Some(v),
-        Input::Connected => None,
-    });
-    consts
-        .chain(g.params.iter().map(|p| &p.default))
-        .chain(overrides.iter().map(|(_, v)| v))
-        .filter_map(|v| match v {
-            Value::Texture(p) => Some(p.as_str()),
-            _ => None,
-        })
 }
 
 /// The page's view of the focus graph, and the graph retargeted to the viewed value.

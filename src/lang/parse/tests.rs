@@ -228,6 +228,15 @@ fn param_without_default_and_empty_shader() {
 }
 
 #[test]
+fn a_doc_comment_may_start_the_file() {
+    let m = ok("/// one\n/// two\nshader a() {}\n");
+    let Item::Shader(s) = &m.items[0] else {
+        panic!("a shader")
+    };
+    assert_eq!(s.doc, vec!["one".to_string(), "two".to_string()]);
+}
+
+#[test]
 fn doc_comments_only_directly_above_a_shader() {
     let m = ok("/// not a doc: blank line below\n\n// plain\n/// one\nshader a() {}\n/// stray\n");
     let _ = m;
