@@ -49,6 +49,9 @@ pub fn render(
             width: w,
             height: h,
             spp,
+            // A viewed value is shown where geometry is: the beauty's alpha is then the
+            // coverage its premultiplied layer is divided by.
+            background: if view.is_some() { None } else { full.background },
             ..full.clone()
         };
         let rendered = job.render_cancellable(0.0, 0.0, &cache, &|_, _| {}, cancel);
@@ -73,7 +76,8 @@ pub fn render(
     Ok(())
 }
 
-/// The layer of output `name` as straight-alpha colour: floats (and ints, bools) as grey,
+/// The layer of output `name` (premultiplied by coverage, the alpha of a beauty rendered
+/// without background) as straight-alpha colour: floats (and ints, bools) as grey,
 /// vec2 as red and green, vec3 and colour as they are.
 pub fn viewed(image: &Image, name: &str, ty: Type) -> Vec<[f32; 4]> {
     let Some(layer) = image.layers.iter().find(|l| l.name == name) else {
@@ -112,6 +116,31 @@ mod tests {
         assert_eq!(passes(&s), vec![(16, 12, 1), (64, 48, 1), (64, 48, 9)]);
         let one = RenderSettings { spp: 1, ..s };
         assert_eq!(passes(&one), vec![(16, 12, 1), (64, 48, 1)]);
+    }
+
+    fn job() -> Job {
+        let env = crate::nodes::BuildEnv::unrestricted();
+        let program = crate::render::load_graph(None, &[], std::path::Path::new("."), env).unwrap();
+        super::super::super::swatch::swatch_job(program, 16)
+    }
+
+    #[test]
+    fn every_pass_is_sent_coarse_to_fine() {
+        let mut sizes = Vec::new();
+        render(&mut job(), None, &AtomicBool::new(false), &mut |f| {
+            sizes.push((f.pass, f.width, f.spp, f.full));
+            assert!(image::load_from_memory(&f.png).is_ok());
+        })
+        .unwrap();
+        assert_eq!(sizes, vec![(1, 4, 1, (16, 16)), (2, 16, 1, (16, 16)), (3, 16, 4, (16, 16))]);
+    }
+
+    #[test]
+    fn a_cancelled_render_sends_nothing() {
+        let mut sent = 0;
+        let r = render(&mut job(), None, &AtomicBool::new(true), &mut |_| sent += 1);
+        assert!(matches!(r, Err(RenderError::Cancelled)));
+        assert_eq!(sent, 0);
     }
 
     #[test]
