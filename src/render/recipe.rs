@@ -9,7 +9,7 @@ use std::sync::{Arc, Mutex};
 use crate::nodes::BuildEnv;
 use crate::scene::procedural::Water;
 use crate::scene::recipe::{Binding, FrameState, GraphSpec, Recipe, Target, Track};
-use crate::scene::{Camera, CameraChoice, CameraSelect, Frame, Scene, SceneLight};
+use crate::scene::{Camera, CameraChoice, CameraSelect, Frame, Projectors, Scene, SceneLight};
 use glam::Vec4;
 
 use crate::texture::{ColorSpace, Texture, TextureCache};
@@ -40,6 +40,8 @@ pub struct Job {
     pub water: Vec<(u32, Water)>,
     /// The graphs again, for frames whose keyed parameters need them recompiled.
     pub keyed: Option<KeyedGraphs>,
+    /// The recipe's projectors (graphs loaded for this job resolve `camera:` against them).
+    pub projectors: Projectors,
 }
 
 /// Graph parameter overrides of one frame: graph index, name, value.
@@ -130,6 +132,7 @@ impl Job {
             exr: None,
             water: Vec::new(),
             keyed: None,
+            projectors: Projectors::default(),
         }
     }
 
@@ -137,6 +140,8 @@ impl Job {
     pub fn from_recipe(path: &Path, env: &BuildEnv) -> Result<Job, RenderError> {
         let recipe = Recipe::load(path, &height_image)?;
         let dir = recipe.source.dir().to_path_buf();
+        // The recipe's projectors are fixed in the scene: graphs resolve them once, here.
+        let env = &env.with_projectors(recipe.projectors.clone());
         let shading = build_shading(&recipe.graphs, &[], &dir, env)?;
         Job::from_parts(recipe, shading, env)
     }
@@ -166,6 +171,7 @@ impl Job {
             exr: recipe.exr,
             water: recipe.water,
             keyed: keys_params.then(|| KeyedGraphs::new(recipe.graphs, dir, env.clone())),
+            projectors: recipe.projectors,
         })
     }
 
