@@ -39,8 +39,16 @@ fn folder() -> tempfile::TempDir {
     let looks = dir.path().join("looks");
     std::fs::create_dir_all(looks.join("presets")).unwrap();
     std::fs::write(looks.join("look.shade"), LOOK).unwrap();
-    std::fs::write(looks.join("presets/warm.toml"), "graph = \"../look.shade\"\n[params]\nlit = \"#ff6020\"\n").unwrap();
-    std::fs::write(looks.join("presets/cool.toml"), "graph = \"../look.shade\"\n[params]\nlit = \"#2060ff\"\ngain = 0.8\n").unwrap();
+    std::fs::write(
+        looks.join("presets/warm.toml"),
+        "graph = \"../look.shade\"\n[params]\nlit = \"#ff6020\"\n",
+    )
+    .unwrap();
+    std::fs::write(
+        looks.join("presets/cool.toml"),
+        "graph = \"../look.shade\"\n[params]\nlit = \"#2060ff\"\ngain = 0.8\n",
+    )
+    .unwrap();
     dir
 }
 
@@ -49,7 +57,10 @@ fn two_presets_are_listed_with_working_images_and_a_second_run_renders_nothing()
     let dir = folder();
     let (code, out, err) = gallery(dir.path());
     assert_eq!(code, 0, "{err}");
-    assert_eq!(out, "gallery: 3 entries, 3 rendered, 0 cached, 0 failed -> site/index.html");
+    assert_eq!(
+        out,
+        "gallery: 3 entries, 3 rendered, 0 cached, 0 failed -> site/index.html"
+    );
     let html = std::fs::read_to_string(dir.path().join("site/index.html")).unwrap();
     for text in [
         "<h2>cool</h2>",
@@ -70,14 +81,21 @@ fn two_presets_are_listed_with_working_images_and_a_second_run_renders_nothing()
     assert_eq!(distinct.len(), 3, "each swatch is its own image");
     let pixels: Vec<image::RgbaImage> = srcs
         .iter()
-        .map(|s| image::open(dir.path().join("site").join(s)).unwrap().into_rgba8())
+        .map(|s| {
+            image::open(dir.path().join("site").join(s))
+                .unwrap()
+                .into_rgba8()
+        })
         .collect();
     assert!(pixels.iter().all(|p| p.dimensions() == (24, 24)));
     assert_ne!(pixels[0], pixels[1], "the presets' colours show");
 
     let (code, out, _) = gallery(dir.path());
     assert_eq!(code, 0);
-    assert_eq!(out, "gallery: 3 entries, 0 rendered, 3 cached, 0 failed -> site/index.html");
+    assert_eq!(
+        out,
+        "gallery: 3 entries, 0 rendered, 3 cached, 0 failed -> site/index.html"
+    );
     let again = std::fs::read_to_string(dir.path().join("site/index.html")).unwrap();
     assert_eq!(again, html);
 }
@@ -87,27 +105,49 @@ fn an_edit_re_renders_only_what_depends_on_it() {
     let dir = folder();
     assert_eq!(gallery(dir.path()).0, 0);
     let warm = dir.path().join("looks/presets/warm.toml");
-    std::fs::write(&warm, "graph = \"../look.shade\"\n[params]\nlit = \"#ff2010\"\n").unwrap();
+    std::fs::write(
+        &warm,
+        "graph = \"../look.shade\"\n[params]\nlit = \"#ff2010\"\n",
+    )
+    .unwrap();
     let (_, out, _) = gallery(dir.path());
-    assert_eq!(out, "gallery: 3 entries, 1 rendered, 2 cached, 0 failed -> site/index.html");
-    let swatches = std::fs::read_dir(dir.path().join("site/swatches")).unwrap().count();
+    assert_eq!(
+        out,
+        "gallery: 3 entries, 1 rendered, 2 cached, 0 failed -> site/index.html"
+    );
+    let swatches = std::fs::read_dir(dir.path().join("site/swatches"))
+        .unwrap()
+        .count();
     assert_eq!(swatches, 3, "the old swatch was removed");
     // Both presets read the shader: editing it re-renders all three.
     let look = dir.path().join("looks/look.shade");
     std::fs::write(&look, LOOK.replace("0.05, 0.05, 0.3", "0.3, 0.05, 0.05")).unwrap();
     let (_, out, _) = gallery(dir.path());
-    assert_eq!(out, "gallery: 3 entries, 3 rendered, 0 cached, 0 failed -> site/index.html");
+    assert_eq!(
+        out,
+        "gallery: 3 entries, 3 rendered, 0 cached, 0 failed -> site/index.html"
+    );
 }
 
 #[test]
 fn a_broken_shader_is_shown_with_its_diagnostic_and_the_rest_render() {
     let dir = folder();
-    std::fs::write(dir.path().join("looks/broken.shade"), "shader b() {\n    out color Ci = nosuch()\n}\n").unwrap();
+    std::fs::write(
+        dir.path().join("looks/broken.shade"),
+        "shader b() {\n    out color Ci = nosuch()\n}\n",
+    )
+    .unwrap();
     let (code, out, err) = gallery(dir.path());
     assert_eq!(code, 1);
-    assert_eq!(out, "gallery: 4 entries, 3 rendered, 0 cached, 1 failed -> site/index.html");
+    assert_eq!(
+        out,
+        "gallery: 4 entries, 3 rendered, 0 cached, 1 failed -> site/index.html"
+    );
     assert!(err.contains("broken.shade:2:20"), "{err}");
     let html = std::fs::read_to_string(dir.path().join("site/index.html")).unwrap();
-    assert!(html.contains("<pre>") && html.contains("broken.shade:2:20"), "{html}");
+    assert!(
+        html.contains("<pre>") && html.contains("broken.shade:2:20"),
+        "{html}"
+    );
     assert_eq!(images(&html).len(), 3);
 }

@@ -51,13 +51,25 @@ fn passes_refine_to_the_full_size_and_a_save_re_renders() {
         .collect();
     assert_eq!(views, ["Ci", "tone", "base"]);
     let first = ev.until("frame", |_| true);
-    assert_eq!((first["pass"].as_u64(), first["width"].as_u64()), (Some(1), Some(12)));
+    assert_eq!(
+        (first["pass"].as_u64(), first["width"].as_u64()),
+        (Some(1), Some(12))
+    );
     let before = ev.final_frame();
-    assert_eq!((before["passes"].as_u64(), before["width"].as_u64(), before["height"].as_u64()), (Some(3), Some(48), Some(32)));
+    assert_eq!(
+        (
+            before["passes"].as_u64(),
+            before["width"].as_u64(),
+            before["height"].as_u64()
+        ),
+        (Some(3), Some(48), Some(32))
+    );
     assert_eq!(pixels(&before).dimensions(), (48, 32));
     save(&p.file("look.shade"), &LOOK.replace("#e0a040", "#40e0a0"));
     let gen = before["gen"].as_u64().unwrap();
-    let after = ev.until("frame", |f| f["gen"].as_u64() > Some(gen) && f["pass"] == f["passes"]);
+    let after = ev.until("frame", |f| {
+        f["gen"].as_u64() > Some(gen) && f["pass"] == f["passes"]
+    });
     assert_ne!(pixels(&before), pixels(&after), "the edit shows");
 }
 
@@ -93,7 +105,10 @@ fn a_parameter_and_a_viewed_binding_re_render() {
     assert_eq!(sig["params"][0]["value"], "0.1", "the page's value is kept");
     let tone = ev.until("frame", |f| f["view"] == "tone" && f["pass"] == f["passes"]);
     let img = pixels(&tone);
-    assert!(img.pixels().all(|p| p[0] == p[1] && p[1] == p[2]), "a float is grey");
+    assert!(
+        img.pixels().all(|p| p[0] == p[1] && p[1] == p[2]),
+        "a float is grey"
+    );
     assert!(img.pixels().any(|p| p[0] > 0), "and not all black");
     p.request("POST", "/view", &[], r#"{"name":null}"#);
     let back = ev.until("frame", |f| f["view"].is_null() && f["pass"] == f["passes"]);
@@ -119,7 +134,11 @@ fn the_current_values_are_written_as_a_preset_that_renders() {
         .current_dir(p.dir.path())
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     for bad in ["../escape.toml", "x.shade", ".hidden.toml", ""] {
         let (status, body) = p.request("POST", "/preset", &[], &format!(r#"{{"file":"{bad}"}}"#));
         assert_eq!(status, 400, "{bad}: {body}");
@@ -130,13 +149,21 @@ fn the_current_values_are_written_as_a_preset_that_renders() {
 #[test]
 fn only_the_page_and_its_events_are_served() {
     let p = Preview::start(LOOK);
-    for path in ["/look.shade", "/../look.shade", "/scene.toml", "/%2e%2e/etc/passwd"] {
+    for path in [
+        "/look.shade",
+        "/../look.shade",
+        "/scene.toml",
+        "/%2e%2e/etc/passwd",
+    ] {
         assert_eq!(p.request("GET", path, &[], "").0, 404, "{path}");
     }
     let (status, page) = p.request("GET", "/", &[], "");
     assert_eq!(status, 200);
     assert!(page.contains("new EventSource(\"/events\")"));
-    assert_eq!(p.request("GET", "/", &[("Host", "evil.example")], "").0, 403);
+    assert_eq!(
+        p.request("GET", "/", &[("Host", "evil.example")], "").0,
+        403
+    );
     let (status, _) = p.request(
         "POST",
         "/set",

@@ -71,10 +71,14 @@ impl Loaded {
         let mut files: Vec<PathBuf> = self.lib.sources.iter().map(|f| f.path.clone()).collect();
         files.extend(self.files.iter().cloned());
         let g = &self.graph;
-        let consts = g.dag.node_weights().flat_map(|n| &n.inputs).filter_map(|i| match i {
-            Input::Const(v) => Some(v),
-            Input::Connected => None,
-        });
+        let consts = g
+            .dag
+            .node_weights()
+            .flat_map(|n| &n.inputs)
+            .filter_map(|i| match i {
+                Input::Const(v) => Some(v),
+                Input::Connected => None,
+            });
         let values = consts
             .chain(g.params.iter().map(|p| &p.default))
             .chain(self.options.params.iter().map(|(_, v)| v));

@@ -46,7 +46,10 @@ pub fn viewables(g: &Graph) -> Vec<Viewable> {
             ty: b.ty,
             kind: ViewKind::Binding,
         });
-    outputs.chain(bindings).filter(|v| has_pixels(v.ty)).collect()
+    outputs
+        .chain(bindings)
+        .filter(|v| has_pixels(v.ty))
+        .collect()
 }
 
 /// `g` with the output or binding `name` as its one output (named `name`, of its own type);

@@ -4,6 +4,7 @@
 use glam::{Mat4, Vec3};
 
 use crate::scene::{Camera, Projection};
+use crate::trace::Ray;
 
 /// A ray and its per-pixel differentials. `dir` is unit length.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -40,20 +41,51 @@ pub struct RasterCamera {
     pub width: u32,
     pub height: u32,
     pub world_to_camera: Mat4,
+    /// Near and far clipping distances along the view axis (`znear`, `zfar`; infinite far
+    /// for a perspective camera without `zfar`).
+    pub clip: (f32, f32),
 }
 
 impl RasterCamera {
-    /// Sets `camera` up for a `width x height` image. The vertical extent follows the camera
-    /// (yfov or ymag); the horizontal follows the image's aspect ratio.
+    /// Sets `camera` up for a `width x height` image (square pixels; the image size is never
+    /// changed by the camera). The frame the file's camera defines fits inside the image:
+    /// without a file aspect ratio (`aspectRatio` absent), `yfov` / `ymag` spans the image
+    /// height and the width follows the image; with one (`aspectRatio`, or `xmag` for an
+    /// orthographic camera), the wider of the two fits: nothing the file frames is cut off,
+    /// and an image of the file's own aspect shows exactly the file's frame.
     pub fn new(camera: &Camera, width: u32, height: u32) -> RasterCamera {
         let m = camera.world_from_camera;
-        let aspect = width as f32 / height.max(1) as f32;
-        let (half, orthographic) = match camera.projection {
-            Projection::Perspective { yfov, .. } => {
-                let t = (0.5 * yfov).tan();
-                ((t * aspect, t), false)
+        let image = width as f32 / height.max(1) as f32;
+        // The file's frame (x, y) inside the image: the image's own width unless the file's
+        // is wider (written so that an image of the file's aspect takes the first branch
+        // exactly, with no rounding of x / image).
+        let fit = |x: f32, y: f32| {
+            if x > y * image {
+                (x, x / image)
+            } else {
+                (y * image, y)
             }
-            Projection::Orthographic { ymag, .. } => ((ymag * aspect, ymag), true),
+        };
+        let (half, orthographic, clip) = match camera.projection {
+            Projection::Perspective {
+                yfov,
+                aspect,
+                znear,
+                zfar,
+            } => {
+                let t = (0.5 * yfov).tan();
+                let half = match aspect {
+                    Some(a) => fit(t * a, t),
+                    None => (t * image, t),
+                };
+                (half, false, (znear, zfar.unwrap_or(f32::INFINITY)))
+            }
+            Projection::Orthographic {
+                xmag,
+                ymag,
+                znear,
+                zfar,
+            } => (fit(xmag.abs(), ymag.abs()), true, (znear, zfar)),
         };
         RasterCamera {
             eye: m.w_axis.truncate(),
@@ -65,6 +97,26 @@ impl RasterCamera {
             width,
             height,
             world_to_camera: m.inverse(),
+            clip,
+        }
+    }
+
+    /// The traced segment of a camera ray: the part between the near and far planes.
+    pub fn clipped(&self, origin: Vec3, dir: Vec3) -> Ray {
+        // Distances are along the view axis; a ray's parameter is along its own direction.
+        let cos = dir.dot(self.forward);
+        let (near, far) = if self.orthographic || cos >= 1.0 {
+            self.clip
+        } else if cos > 0.0 {
+            (self.clip.0 / cos, self.clip.1 / cos)
+        } else {
+            (f32::INFINITY, f32::INFINITY)
+        };
+        Ray {
+            origin,
+            dir,
+            tmin: near,
+            tmax: far,
         }
     }
 
@@ -99,5 +151,72 @@ impl RasterCamera {
                 dddy: unit(dy),
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn camera(projection: Projection) -> Camera {
+        Camera {
+            name: "c".into(),
+            node: String::new(),
+            world_from_camera: Mat4::IDENTITY,
+            projection,
+        }
+    }
+
+    fn perspective(aspect: Option<f32>) -> Camera {
+        camera(Projection::Perspective {
+            yfov: std::f32::consts::FRAC_PI_2,
+            aspect,
+            znear: 0.5,
+            zfar: None,
+        })
+    }
+
+    #[test]
+    fn the_files_frame_fits_inside_the_image() {
+        // yfov 90°: tan(45°) = 1. No file aspect: height spans yfov, width follows the image.
+        assert_eq!(
+            RasterCamera::new(&perspective(None), 200, 100).half,
+            (2.0, 1.0)
+        );
+        // File aspect 2 on a square image: the file's width (2) fits, the height grows to 2.
+        assert_eq!(
+            RasterCamera::new(&perspective(Some(2.0)), 100, 100).half,
+            (2.0, 2.0)
+        );
+        // File aspect 2 on a 4:1 image: the height spans yfov, more is seen at the sides.
+        assert_eq!(
+            RasterCamera::new(&perspective(Some(2.0)), 400, 100).half,
+            (4.0, 1.0)
+        );
+        // The file's own aspect: exactly the file's frame.
+        assert_eq!(
+            RasterCamera::new(&perspective(Some(2.0)), 200, 100).half,
+            (2.0, 1.0)
+        );
+        // Orthographic xmag 3, ymag 1 on a square image: 3 x 3.
+        let ortho = camera(Projection::Orthographic {
+            xmag: 3.0,
+            ymag: 1.0,
+            znear: 0.0,
+            zfar: 10.0,
+        });
+        assert_eq!(RasterCamera::new(&ortho, 64, 64).half, (3.0, 3.0));
+    }
+
+    #[test]
+    fn camera_rays_start_at_the_near_plane_along_the_view_axis() {
+        let c = RasterCamera::new(&perspective(None), 100, 100);
+        assert_eq!(c.clip, (0.5, f32::INFINITY));
+        // Straight ahead the ray parameter is the distance; at 60° off axis it is 0.5 / cos.
+        let ahead = c.clipped(Vec3::ZERO, Vec3::NEG_Z);
+        assert_eq!((ahead.tmin, ahead.tmax), (0.5, f32::INFINITY));
+        let (s, co) = 60f32.to_radians().sin_cos();
+        let side = c.clipped(Vec3::ZERO, Vec3::new(s, 0.0, -co));
+        assert!((side.tmin - 1.0).abs() < 1e-5, "{}", side.tmin);
     }
 }

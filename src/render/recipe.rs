@@ -148,7 +148,11 @@ impl Job {
 
     /// A job from a loaded recipe and the shading its graphs compiled to (a live preview
     /// compiles them itself, with its own overrides).
-    pub fn from_parts(recipe: Recipe, shading: Shading, env: &BuildEnv) -> Result<Job, RenderError> {
+    pub fn from_parts(
+        recipe: Recipe,
+        shading: Shading,
+        env: &BuildEnv,
+    ) -> Result<Job, RenderError> {
         let dir = recipe.source.dir().to_path_buf();
         let keys_params = recipe
             .tracks

@@ -37,7 +37,9 @@ pub struct Swatch {
 
 /// The entry, and its compiled graph when it compiled.
 pub fn load(path: &Path, kind: Kind, size: u32, env: &BuildEnv) -> (Entry, Option<Program>) {
-    let stem = path.file_stem().map_or("swatch".into(), |s| s.to_string_lossy());
+    let stem = path
+        .file_stem()
+        .map_or("swatch".into(), |s| s.to_string_lossy());
     let command = format!("shadetree swatch {} -o {stem}.png", path.display());
     let mut e = Entry {
         path: path.to_path_buf(),

@@ -28,7 +28,11 @@ pub fn entries(dirs: &[PathBuf]) -> Result<Vec<(PathBuf, Kind)>, String> {
             for c in children.iter().rev().filter(|c| is_folder(c)) {
                 stack.push(c.clone());
             }
-            out.extend(children.into_iter().filter_map(|c| kind_of(&c).map(|k| (c, k))));
+            out.extend(
+                children
+                    .into_iter()
+                    .filter_map(|c| kind_of(&c).map(|k| (c, k))),
+            );
         }
     }
     out.sort();

@@ -22,7 +22,8 @@ pub fn escape(s: &str) -> String {
     out
 }
 
-const STYLE: &str = "body{margin:24px;font:14px/1.45 system-ui,sans-serif;background:#1e1e22;color:#ddd}
+const STYLE: &str =
+    "body{margin:24px;font:14px/1.45 system-ui,sans-serif;background:#1e1e22;color:#ddd}
 h1{font-size:20px;margin:0 0 16px}
 main{display:grid;grid-template-columns:repeat(auto-fill,minmax(300px,1fr));gap:16px}
 article{background:#26262b;border:1px solid #333;border-radius:6px;padding:12px}
@@ -59,7 +60,11 @@ fn card(s: &mut String, e: &Entry, image: Option<String>) {
         Kind::Shader => "shader",
         Kind::Preset => "preset",
     };
-    let _ = writeln!(s, "<article id=\"{}\">", escape(&e.path.display().to_string()));
+    let _ = writeln!(
+        s,
+        "<article id=\"{}\">",
+        escape(&e.path.display().to_string())
+    );
     match (&image, &e.body) {
         (Some(src), _) => {
             let _ = writeln!(
@@ -88,7 +93,11 @@ fn card(s: &mut String, e: &Entry, image: Option<String>) {
         s.push_str("<table>\n");
         for (name, ty, default, set) in &e.params {
             let value = match set {
-                Some(v) => format!("{} <span class=\"kind\">(default {})</span>", escape(v), escape(default)),
+                Some(v) => format!(
+                    "{} <span class=\"kind\">(default {})</span>",
+                    escape(v),
+                    escape(default)
+                ),
                 None => escape(default),
             };
             let _ = writeln!(
@@ -109,6 +118,9 @@ mod tests {
 
     #[test]
     fn markup_is_escaped() {
-        assert_eq!(escape("<a href=\"x\">&'"), "&lt;a href=&quot;x&quot;&gt;&amp;&#39;");
+        assert_eq!(
+            escape("<a href=\"x\">&'"),
+            "&lt;a href=&quot;x&quot;&gt;&amp;&#39;"
+        );
     }
 }

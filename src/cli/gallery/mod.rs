@@ -91,7 +91,9 @@ pub fn run(args: &GalleryArgs) -> u8 {
     }
     let page = html::index(&entries, |e| {
         let s = e.body.as_ref().ok()?;
-        file(&s.key).is_file().then(|| format!("swatches/{}.png", s.key))
+        file(&s.key)
+            .is_file()
+            .then(|| format!("swatches/{}.png", s.key))
     });
     let index = args.out.join("index.html");
     if let Err(e) = crate::io::write_atomic(&index, |w| w.write_all(page.as_bytes())) {
@@ -100,7 +102,8 @@ pub fn run(args: &GalleryArgs) -> u8 {
     }
     prune(&swatches, &entries);
     let done = rendered.iter().filter(|r| r.is_ok()).count();
-    let cached = entries.len() - rendered.len() - entries.iter().filter(|e| e.body.is_err()).count();
+    let cached =
+        entries.len() - rendered.len() - entries.iter().filter(|e| e.body.is_err()).count();
     println!(
         "gallery: {} entries, {done} rendered, {cached} cached, {failed} failed -> {}",
         entries.len(),

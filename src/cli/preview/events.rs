@@ -96,6 +96,10 @@ mod tests {
         );
         hub.frame(&json!({"gen": 3}));
         assert_eq!(rx.try_iter().count(), 1);
-        assert_eq!(hub.subscribe().try_iter().count(), 2, "the error was cleared");
+        assert_eq!(
+            hub.subscribe().try_iter().count(),
+            2,
+            "the error was cleared"
+        );
     }
 }

@@ -64,7 +64,9 @@ pub fn read_request(stream: impl Read) -> Result<Request, String> {
         None => 0,
     };
     if len > MAX_BODY {
-        return Err(format!("a {len}-byte body is over the {MAX_BODY}-byte limit"));
+        return Err(format!(
+            "a {len}-byte body is over the {MAX_BODY}-byte limit"
+        ));
     }
     req.body = vec![0; len];
     r.read_exact(&mut req.body).map_err(|e| e.to_string())?;
@@ -120,8 +122,13 @@ mod tests {
 
     #[test]
     fn oversized_and_broken_requests_are_refused() {
-        let big = format!("POST / HTTP/1.1\r\nContent-Length: {}\r\n\r\n", MAX_BODY + 1);
-        assert!(read_request(big.as_bytes()).unwrap_err().contains("over the"));
+        let big = format!(
+            "POST / HTTP/1.1\r\nContent-Length: {}\r\n\r\n",
+            MAX_BODY + 1
+        );
+        assert!(read_request(big.as_bytes())
+            .unwrap_err()
+            .contains("over the"));
         assert!(read_request(&b"GET /\r\n\r\n"[..]).is_err());
         assert!(read_request(&b"GET / HTTP/1.1\r\n"[..]).is_err());
         let long = format!("GET / HTTP/1.1\r\nX: {}\r\n\r\n", "a".repeat(MAX_HEADER));

@@ -16,7 +16,11 @@ use crate::types::{fmt_float, Type, Value};
 pub enum Control {
     /// The language declares no ranges: the slider spans 0..1 for a default in that range,
     /// else 0..2x the default (to either side of zero).
-    Slider { min: f32, max: f32, step: f32 },
+    Slider {
+        min: f32,
+        max: f32,
+        step: f32,
+    },
     Color,
     Check,
     Menu(Vec<&'static str>),
@@ -185,7 +189,8 @@ mod tests {
             .graph
     }
 
-    const SRC: &str = "shader s(float k = 0.25, float gain = 4.0, int n = 3, color c = #ff8000, bool on = true) {
+    const SRC: &str =
+        "shader s(float k = 0.25, float gain = 4.0, int n = 3, color c = #ff8000, bool on = true) {
         out color Ci = c * k * gain
     }";
 
@@ -200,9 +205,36 @@ mod tests {
         assert_eq!(
             view,
             vec![
-                ("k", "0.25", "0.25", &Control::Slider { min: 0.0, max: 1.0, step: 0.01 }),
-                ("gain", "4.0", "6.0", &Control::Slider { min: 0.0, max: 8.0, step: 0.08 }),
-                ("n", "3", "3", &Control::Slider { min: 0.0, max: 6.0, step: 1.0 }),
+                (
+                    "k",
+                    "0.25",
+                    "0.25",
+                    &Control::Slider {
+                        min: 0.0,
+                        max: 1.0,
+                        step: 0.01
+                    }
+                ),
+                (
+                    "gain",
+                    "4.0",
+                    "6.0",
+                    &Control::Slider {
+                        min: 0.0,
+                        max: 8.0,
+                        step: 0.08
+                    }
+                ),
+                (
+                    "n",
+                    "3",
+                    "3",
+                    &Control::Slider {
+                        min: 0.0,
+                        max: 6.0,
+                        step: 1.0
+                    }
+                ),
                 ("c", "#ff8000", "#ff8000", &Control::Color),
                 ("on", "true", "true", &Control::Check),
             ]
@@ -213,7 +245,11 @@ mod tests {
     fn a_negative_default_slides_below_zero() {
         assert_eq!(
             slider(-2.0, 0.01),
-            Control::Slider { min: -4.0, max: 0.0, step: 0.04 }
+            Control::Slider {
+                min: -4.0,
+                max: 0.0,
+                step: 0.04
+            }
         );
     }
 

@@ -51,7 +51,11 @@ pub fn render(
             spp,
             // A viewed value is shown where geometry is: the beauty's alpha is then the
             // coverage its premultiplied layer is divided by.
-            background: if view.is_some() { None } else { full.background },
+            background: if view.is_some() {
+                None
+            } else {
+                full.background
+            },
             ..full.clone()
         };
         let rendered = job.render_cancellable(0.0, 0.0, &cache, &|_, _| {}, cancel);
@@ -132,7 +136,14 @@ mod tests {
             assert!(image::load_from_memory(&f.png).is_ok());
         })
         .unwrap();
-        assert_eq!(sizes, vec![(1, 4, 1, (16, 16)), (2, 16, 1, (16, 16)), (3, 16, 4, (16, 16))]);
+        assert_eq!(
+            sizes,
+            vec![
+                (1, 4, 1, (16, 16)),
+                (2, 16, 1, (16, 16)),
+                (3, 16, 4, (16, 16))
+            ]
+        );
     }
 
     #[test]

@@ -136,7 +136,14 @@ fn load_scene(spec: &Spec, watched: &mut Vec<PathBuf>) -> Result<(Source, Graphs
             binding: Binding::Default,
         })];
         let dir = PathBuf::from(".");
-        return Ok((Source::Gltf(scene), Graphs { specs, focus: 0, dir }));
+        return Ok((
+            Source::Gltf(scene),
+            Graphs {
+                specs,
+                focus: 0,
+                dir,
+            },
+        ));
     }
     watched.extend(recipe_files(&spec.scene));
     let recipe = Recipe::load(&spec.scene, &height_image).map_err(|e| e.to_string())?;
@@ -161,7 +168,10 @@ fn load_scene(spec: &Spec, watched: &mut Vec<PathBuf>) -> Result<(Source, Graphs
     } else {
         specs
     };
-    Ok((Source::Recipe(Box::new(recipe)), Graphs { specs, focus, dir }))
+    Ok((
+        Source::Recipe(Box::new(recipe)),
+        Graphs { specs, focus, dir },
+    ))
 }
 
 /// Files a glTF names beside itself (buffers, images): watched, not read here.
@@ -192,7 +202,10 @@ fn recipe_files(path: &Path) -> Vec<PathBuf> {
     let Ok(table) = text.parse::<toml::Table>() else {
         return Vec::new();
     };
-    let gltf = table.get("gltf").and_then(|v| v.as_str()).map(|g| dir.join(g));
+    let gltf = table
+        .get("gltf")
+        .and_then(|v| v.as_str())
+        .map(|g| dir.join(g));
     let images = table
         .get("object")
         .and_then(|o| o.as_array())
@@ -291,11 +304,7 @@ fn load(
 }
 
 /// The page's view of the focus graph, and the graph retargeted to the viewed value.
-fn focus_of(
-    path: Option<PathBuf>,
-    loaded: &Loaded,
-    choice: &Choice,
-) -> (Focus, Option<Graph>) {
+fn focus_of(path: Option<PathBuf>, loaded: &Loaded, choice: &Choice) -> (Focus, Option<Graph>) {
     let g = &loaded.graph;
     // A viewed name the edited graph no longer has falls back to the beauty.
     let viewed = choice.view.as_deref().and_then(|name| view(g, name));

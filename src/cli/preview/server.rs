@@ -117,7 +117,11 @@ fn events(mut stream: TcpStream, session: &Session) {
             Err(std::sync::mpsc::RecvTimeoutError::Timeout) => ": keep-alive\n\n".into(),
             Err(_) => return,
         };
-        if stream.write_all(msg.as_bytes()).and_then(|_| stream.flush()).is_err() {
+        if stream
+            .write_all(msg.as_bytes())
+            .and_then(|_| stream.flush())
+            .is_err()
+        {
             return;
         }
     }

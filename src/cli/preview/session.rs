@@ -170,7 +170,11 @@ fn signature(f: &Focus) -> serde_json::Value {
     })
 }
 
-fn frame_json(gen: u64, f: &Frame, view: Option<&(String, crate::types::Type)>) -> serde_json::Value {
+fn frame_json(
+    gen: u64,
+    f: &Frame,
+    view: Option<&(String, crate::types::Type)>,
+) -> serde_json::Value {
     json!({
         "gen": gen,
         "pass": f.pass,
