@@ -5,6 +5,7 @@
 mod check;
 mod composite;
 mod eval;
+mod gallery;
 mod gif;
 mod graph;
 mod import;
@@ -14,6 +15,7 @@ mod lsp;
 mod nodes;
 mod palette;
 mod pipes;
+mod preview;
 mod render;
 mod swatch;
 mod test;
@@ -152,6 +154,10 @@ enum Command {
     /// The language server for editors: diagnostics, hover, completion, definitions and
     /// symbols of .shade files over stdin/stdout
     Lsp(lsp::LspArgs),
+    /// Render a swatch of every shader and preset under folders into a static HTML gallery
+    Gallery(gallery::GalleryArgs),
+    /// Serve a live preview page: re-renders on every save, controls for the graph's parameters
+    Preview(preview::PreviewArgs),
     /// Render a graph on a sphere over a ground plane (a material swatch)
     #[command(args_override_self = true)]
     Swatch {
@@ -205,6 +211,11 @@ fn policy_of(command: &Command) -> crate::io::Policy {
             (layer_files.iter().collect(), &args.graph.allow_path)
         }
         Command::Lsp(args) => (Vec::new(), &args.allow_path),
+        Command::Preview(args) => {
+            layer_files = args.files();
+            (layer_files.iter().collect(), &args.allow_path)
+        }
+        Command::Gallery(args) => (args.dirs.iter().collect(), &args.allow_path),
         _ => (Vec::new(), &[]),
     };
     let mut policy = crate::io::Policy::within(std::env::current_dir().ok());
@@ -266,5 +277,7 @@ fn run(command: Command) -> u8 {
         Command::Import(i) => import::run(&i),
         Command::Composite(args) => composite::run(&args),
         Command::Lsp(_) => lsp::run(),
+        Command::Preview(args) => preview::run(&args),
+        Command::Gallery(args) => gallery::run(&args),
     }
 }
