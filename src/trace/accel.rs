@@ -8,8 +8,11 @@ use obvhs::triangle::Triangle;
 use obvhs::BvhBuildParams;
 
 use super::bvh::FlatBvh;
+use super::collapse::collapse;
+use super::isa::{self, Isa};
+use super::refit::refit;
 use super::triangle::PreparedTriangle;
-use super::{traverse, Hit, Ray};
+use super::{Hit, Ray};
 
 /// obvhs build presets, cheapest build first. Slower presets build better trees; `Slow` and
 /// `VerySlow` also split large triangles (one triangle may then sit in several leaves).
@@ -37,14 +40,22 @@ impl BuildPreset {
         BuildPreset::VerySlow,
     ];
 
+    /// obvhs parameters: its binary tree keeps one triangle per leaf, since our collapse
+    /// gathers leaves into packs itself (so obvhs's own collapse and the reinsertion pass
+    /// after it would only cost time).
     fn params(self) -> BvhBuildParams {
-        match self {
+        let params = match self {
             BuildPreset::Fastest => BvhBuildParams::fastest_build(),
             BuildPreset::VeryFast => BvhBuildParams::very_fast_build(),
             BuildPreset::Fast => BvhBuildParams::fast_build(),
             BuildPreset::Medium => BvhBuildParams::medium_build(),
             BuildPreset::Slow => BvhBuildParams::slow_build(),
             BuildPreset::VerySlow => BvhBuildParams::very_slow_build(),
+        };
+        BvhBuildParams {
+            max_prims_per_leaf: 1,
+            post_collapse_reinsertion_batch_ratio_multiplier: 0.0,
+            ..params
         }
     }
 }
@@ -54,8 +65,11 @@ impl BuildPreset {
 #[derive(Clone, Debug)]
 pub struct Accel {
     bvh: FlatBvh,
+    isa: Isa,
     bounds: Option<(Vec3, Vec3)>,
     skipped: usize,
+    /// Length of the triangle list built from (refits must match it).
+    triangles: usize,
 }
 
 impl Accel {
@@ -95,18 +109,20 @@ impl Accel {
             FlatBvh::default()
         } else {
             let tree = build_bvh2_from_tris(&obvhs_tris, preset.params(), &mut Duration::default());
-            FlatBvh::from_obvhs(&tree, &prepared, &original)
+            collapse(&tree, &prepared, &original)
         };
         Accel {
             bvh,
+            isa: Isa::detect(),
             bounds,
             skipped,
+            triangles: triangles.len(),
         }
     }
 
     /// The closest hit with `t` in `[ray.tmin, ray.tmax)`, or `None`.
     pub fn closest(&self, ray: &Ray) -> Option<Hit> {
-        traverse::closest(&self.bvh, ray).map(|(slot, hit)| Hit {
+        isa::closest(self.isa, &self.bvh, ray).map(|(slot, hit)| Hit {
             t: hit.t,
             triangle: self.bvh.original[slot],
             u: hit.u,
@@ -117,7 +133,36 @@ impl Accel {
     /// Whether anything is hit with `t` in `[ray.tmin, ray.tmax)`. Stops at the first hit
     /// found (not necessarily the closest): use for shadow and ambient-occlusion rays.
     pub fn occluded(&self, ray: &Ray) -> bool {
-        traverse::occluded(&self.bvh, ray)
+        isa::occluded(self.isa, &self.bvh, ray)
+    }
+
+    /// The instruction set queries run on ([`Isa::detect`] unless changed).
+    pub fn isa(&self) -> Isa {
+        self.isa
+    }
+
+    /// Runs later queries on `isa`, which must come from [`Isa::available`] (anything else
+    /// is ignored): for comparing the sets, since they all give the same answers.
+    pub fn set_isa(&mut self, isa: Isa) {
+        if Isa::available().contains(&isa) {
+            self.isa = isa;
+        }
+    }
+
+    /// Moves the triangles to new `positions`, keeping the tree and only recomputing its
+    /// boxes and triangle data: much cheaper than a build, for animated frames whose
+    /// topology is unchanged. `triangles` must be the list built from. Returns false and
+    /// changes nothing when that is impossible (another triangle count, or a triangle that
+    /// was skipped at build time is valid now): build a new `Accel` then.
+    pub fn refit(&mut self, positions: &[Vec3], triangles: &[[u32; 3]]) -> bool {
+        match refit(&mut self.bvh, self.triangles, positions, triangles) {
+            Ok((bounds, valid)) => {
+                self.bounds = bounds;
+                self.skipped = triangles.len() - valid;
+                true
+            }
+            Err(_) => false,
+        }
     }
 
     /// Axis-aligned bounds `(min, max)` of the triangles that can be hit; `None` if none.
