@@ -40,9 +40,8 @@ impl BuildPreset {
         BuildPreset::VerySlow,
     ];
 
-    /// obvhs parameters: its binary tree keeps one triangle per leaf, since our collapse
-    /// gathers leaves into packs itself (so obvhs's own collapse and the reinsertion pass
-    /// after it would only cost time).
+    /// obvhs parameters: its SAH leaf collapse may gather at most one pack's worth of
+    /// triangles per leaf (our collapse also packs any smaller subtree into one leaf).
     fn params(self) -> BvhBuildParams {
         let params = match self {
             BuildPreset::Fastest => BvhBuildParams::fastest_build(),
@@ -53,8 +52,7 @@ impl BuildPreset {
             BuildPreset::VerySlow => BvhBuildParams::very_slow_build(),
         };
         BvhBuildParams {
-            max_prims_per_leaf: 1,
-            post_collapse_reinsertion_batch_ratio_multiplier: 0.0,
+            max_prims_per_leaf: params.max_prims_per_leaf.min(4),
             ..params
         }
     }
