@@ -77,12 +77,8 @@ impl NodeRay {
     #[inline(always)]
     fn test(&self, node: &Node, tmax: f32) -> (Vec4, u32) {
         let p = &node.planes;
-        // SAFETY (both): `near` and `far` hold `a` or `a + 3` for `a < 3`, built in `new`,
-        // so every index is below 6 (this skips six bounds checks per node).
-        let near_plane =
-            |a: usize| (unsafe { *p.get_unchecked(self.near[a]) } - self.o_near[a]) * self.inv[a];
-        let far_plane =
-            |a: usize| (unsafe { *p.get_unchecked(self.far[a]) } - self.o_far[a]) * self.inv[a];
+        let near_plane = |a: usize| (p[self.near[a]] - self.o_near[a]) * self.inv[a];
+        let far_plane = |a: usize| (p[self.far[a]] - self.o_far[a]) * self.inv[a];
         let (nx, ny, nz) = (near_plane(0), near_plane(1), near_plane(2));
         let (fx, fy, fz) = (far_plane(0), far_plane(1), far_plane(2));
         let near = nx.max(ny).max(nz.max(self.tmin));
@@ -217,30 +213,43 @@ pub(crate) fn occluded(bvh: &FlatBvh, ray: &Ray) -> bool {
     }
     let r = NodeRay::new(ray);
     if bvh.stack_len() <= INLINE_STACK {
-        let mut stack = [const { MaybeUninit::<Entry>::uninit() }; INLINE_STACK];
+        let mut stack = [const { MaybeUninit::<u32>::uninit() }; INLINE_STACK];
         occluded_with(bvh, &r, &mut stack)
     } else {
-        let mut stack = vec![MaybeUninit::<Entry>::uninit(); bvh.stack_len()];
+        let mut stack = vec![MaybeUninit::<u32>::uninit(); bvh.stack_len()];
         occluded_with(bvh, &r, &mut stack)
     }
 }
 
 #[inline(always)]
-fn occluded_with(bvh: &FlatBvh, r: &NodeRay, stack: &mut [MaybeUninit<Entry>]) -> bool {
+fn occluded_with(bvh: &FlatBvh, r: &NodeRay, stack: &mut [MaybeUninit<u32>]) -> bool {
     let mut sp = 0usize;
     let mut current = 0u32;
     loop {
         if current & LEAF == 0 {
             let node = &bvh.nodes[current as usize];
-            let (near, mask) = r.test(node, r.tmax);
-            // Nearest first, as for closest hits: the nearest box is the likeliest blocker.
-            match mask.count_ones() {
-                0 => {}
-                1 => {
-                    current = node.child[mask.trailing_zeros() as usize];
+            let (near, mut mask) = r.test(node, r.tmax);
+            if mask != 0 {
+                // Any blocker ends the search, so only the cheap two-child case is ordered.
+                if mask.count_ones() == 2 {
+                    let near = near.to_array();
+                    let a = mask.trailing_zeros() as usize;
+                    let b = (mask & (mask - 1)).trailing_zeros() as usize;
+                    let (first, second) = if near[a] <= near[b] { (a, b) } else { (b, a) };
+                    stack[sp] = MaybeUninit::new(node.child[second]);
+                    sp += 1;
+                    current = node.child[first];
                     continue;
                 }
-                _ => push_sorted(stack, &mut sp, node, &near.to_array(), mask),
+                let k = mask.trailing_zeros() as usize;
+                mask &= mask - 1;
+                while mask != 0 {
+                    stack[sp] = MaybeUninit::new(node.child[mask.trailing_zeros() as usize]);
+                    sp += 1;
+                    mask &= mask - 1;
+                }
+                current = node.child[k];
+                continue;
             }
         } else {
             let (first, count) = leaf_packs(current);
@@ -257,6 +266,6 @@ fn occluded_with(bvh: &FlatBvh, r: &NodeRay, stack: &mut [MaybeUninit<Entry>]) -
         }
         sp -= 1;
         // SAFETY: slots below sp were written before sp passed them.
-        current = unsafe { stack[sp].assume_init() }.0;
+        current = unsafe { stack[sp].assume_init() };
     }
 }
