@@ -17,7 +17,7 @@ use obvhs::triangle::Triangle;
 use obvhs::BvhBuildParams;
 use rayon::prelude::*;
 use shadetree::trace::sampling::{cosine_hemisphere, hash_rand};
-use shadetree::trace::{offset_origin, Accel, BuildPreset, Isa, Ray};
+use shadetree::trace::{offset_origin, Accel, BuildPreset, Ray};
 
 const RES: u32 = 1024;
 const TILE: u32 = 8;
@@ -367,15 +367,6 @@ fn bench_mesh(mesh: &Mesh) {
         let (accel, ms) =
             build_median(|| Accel::build_with(&mesh.positions, &mesh.triangles, preset));
         let bytes = accel.memory_bytes() as f64 / n;
-        if preset == BuildPreset::default() {
-            // The default preset once more per instruction set (they answer identically).
-            for isa in Isa::available() {
-                let mut on = accel.clone();
-                on.set_isa(isa);
-                let name = format!("shadetree {preset:?} {}", isa.name());
-                variants.push((name, Box::new(on), ms, bytes));
-            }
-        }
         variants.push((format!("shadetree {preset:?}"), Box::new(accel), ms, bytes));
     }
     for (name, params) in [

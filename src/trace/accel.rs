@@ -8,11 +8,8 @@ use obvhs::triangle::Triangle;
 use obvhs::BvhBuildParams;
 
 use super::bvh::FlatBvh;
-use super::collapse::collapse;
-use super::isa::{self, Isa};
-use super::refit::refit;
 use super::triangle::PreparedTriangle;
-use super::{Hit, Ray};
+use super::{traverse, Hit, Ray};
 
 /// obvhs build presets, cheapest build first. Slower presets build better trees; `Slow` and
 /// `VerySlow` also split large triangles (one triangle may then sit in several leaves).
@@ -40,20 +37,14 @@ impl BuildPreset {
         BuildPreset::VerySlow,
     ];
 
-    /// obvhs parameters: its SAH leaf collapse may gather at most one pack's worth of
-    /// triangles per leaf (our collapse also packs any smaller subtree into one leaf).
     fn params(self) -> BvhBuildParams {
-        let params = match self {
+        match self {
             BuildPreset::Fastest => BvhBuildParams::fastest_build(),
             BuildPreset::VeryFast => BvhBuildParams::very_fast_build(),
             BuildPreset::Fast => BvhBuildParams::fast_build(),
             BuildPreset::Medium => BvhBuildParams::medium_build(),
             BuildPreset::Slow => BvhBuildParams::slow_build(),
             BuildPreset::VerySlow => BvhBuildParams::very_slow_build(),
-        };
-        BvhBuildParams {
-            max_prims_per_leaf: params.max_prims_per_leaf.min(4),
-            ..params
         }
     }
 }
@@ -63,11 +54,8 @@ impl BuildPreset {
 #[derive(Clone, Debug)]
 pub struct Accel {
     bvh: FlatBvh,
-    isa: Isa,
     bounds: Option<(Vec3, Vec3)>,
     skipped: usize,
-    /// Length of the triangle list built from (refits must match it).
-    triangles: usize,
 }
 
 impl Accel {
@@ -107,20 +95,18 @@ impl Accel {
             FlatBvh::default()
         } else {
             let tree = build_bvh2_from_tris(&obvhs_tris, preset.params(), &mut Duration::default());
-            collapse(&tree, &prepared, &original)
+            FlatBvh::from_obvhs(&tree, &prepared, &original)
         };
         Accel {
             bvh,
-            isa: Isa::detect(),
             bounds,
             skipped,
-            triangles: triangles.len(),
         }
     }
 
     /// The closest hit with `t` in `[ray.tmin, ray.tmax)`, or `None`.
     pub fn closest(&self, ray: &Ray) -> Option<Hit> {
-        isa::closest(self.isa, &self.bvh, ray).map(|(slot, hit)| Hit {
+        traverse::closest(&self.bvh, ray).map(|(slot, hit)| Hit {
             t: hit.t,
             triangle: self.bvh.original[slot],
             u: hit.u,
@@ -131,36 +117,7 @@ impl Accel {
     /// Whether anything is hit with `t` in `[ray.tmin, ray.tmax)`. Stops at the first hit
     /// found (not necessarily the closest): use for shadow and ambient-occlusion rays.
     pub fn occluded(&self, ray: &Ray) -> bool {
-        isa::occluded(self.isa, &self.bvh, ray)
-    }
-
-    /// The instruction set queries run on ([`Isa::detect`] unless changed).
-    pub fn isa(&self) -> Isa {
-        self.isa
-    }
-
-    /// Runs later queries on `isa`, which must come from [`Isa::available`] (anything else
-    /// is ignored): for comparing the sets, since they all give the same answers.
-    pub fn set_isa(&mut self, isa: Isa) {
-        if Isa::available().contains(&isa) {
-            self.isa = isa;
-        }
-    }
-
-    /// Moves the triangles to new `positions`, keeping the tree and only recomputing its
-    /// boxes and triangle data: much cheaper than a build, for animated frames whose
-    /// topology is unchanged. `triangles` must be the list built from. Returns false and
-    /// changes nothing when that is impossible (another triangle count, or a triangle that
-    /// was skipped at build time is valid now): build a new `Accel` then.
-    pub fn refit(&mut self, positions: &[Vec3], triangles: &[[u32; 3]]) -> bool {
-        match refit(&mut self.bvh, self.triangles, positions, triangles) {
-            Ok((bounds, valid)) => {
-                self.bounds = bounds;
-                self.skipped = triangles.len() - valid;
-                true
-            }
-            Err(_) => false,
-        }
+        traverse::occluded(&self.bvh, ray)
     }
 
     /// Axis-aligned bounds `(min, max)` of the triangles that can be hit; `None` if none.

@@ -1,81 +1,22 @@
-//! Our BVH4 layout: obvhs builds a binary tree, [`super::collapse`] turns it into nodes of
-//! four child boxes in SoA form (one 4-wide SIMD op tests a plane of all four children), and
-//! triangles are copied into leaf order as 4-wide packs.
+//! Our BVH2 layout: obvhs builds the tree, we flatten it into 64-byte nodes that hold the
+//! bounds of BOTH children side by side so one node visit tests two boxes with 4-wide SIMD
+//! (glam `Vec4` is SSE2 on any x86-64), and triangles are copied into leaf order.
 
 use glam::{Vec3A, Vec4};
+use obvhs::bvh2::Bvh2;
 
-use super::triangle::TrianglePack;
+use super::triangle::{PreparedTriangle, TrianglePack};
 
-/// Children per node: one SSE register of boxes.
-pub(crate) const WIDTH: usize = 4;
-
-/// Marks a leaf reference; bits 28..31 hold `packs - 1`, the low 28 bits the first pack.
-pub(crate) const LEAF: u32 = 1 << 31;
-const PACK_BITS: u32 = 28;
-/// Most packs one leaf reference can name.
-pub(crate) const MAX_LEAF_PACKS: usize = 8;
-/// Most packs (and so inner nodes) a tree can address.
-pub(crate) const MAX_PACKS: usize = 1 << PACK_BITS;
-
-/// Four child boxes in SoA form: `planes[axis]` holds the children's minima on that axis,
-/// `planes[3 + axis]` their maxima, so a ray picks its near and far planes per axis by index
-/// once (from its direction's signs) instead of sorting them at every node. Unused slots
-/// hold an inverted box (min +inf, max -inf), which no ray enters, and child 0.
+/// Two child boxes in SoA form: per axis `[left.min, right.min, left.max, right.max]`.
 #[derive(Clone, Copy, Debug)]
 #[repr(C, align(64))]
 pub(crate) struct Node {
-    pub planes: [Vec4; 6],
-    /// Per child: an inner node index, or a leaf reference (see [`LEAF`]).
-    pub child: [u32; WIDTH],
-}
-
-impl Node {
-    /// A node whose four slots are all empty.
-    pub fn empty() -> Self {
-        let inf = Vec4::INFINITY;
-        Node {
-            planes: [inf, inf, inf, -inf, -inf, -inf],
-            child: [0; WIDTH],
-        }
-    }
-
-    /// Stores child `slot`'s box and reference.
-    pub fn set(&mut self, slot: usize, min: Vec3A, max: Vec3A, child: u32) {
-        for axis in 0..3 {
-            self.planes[axis][slot] = min[axis];
-            self.planes[3 + axis][slot] = max[axis];
-        }
-        self.child[slot] = child;
-    }
-
-    /// Child `slot`'s box.
-    pub fn child_box(&self, slot: usize) -> (Vec3A, Vec3A) {
-        let p = &self.planes;
-        (
-            Vec3A::new(p[0][slot], p[1][slot], p[2][slot]),
-            Vec3A::new(p[3][slot], p[4][slot], p[5][slot]),
-        )
-    }
-
-    /// Whether child `slot` holds anything (the root is never a child, so 0 marks an empty
-    /// slot; a used slot's box may still be inverted after a refit emptied it).
-    pub fn is_used(&self, slot: usize) -> bool {
-        self.child[slot] != 0
-    }
-}
-
-/// A leaf reference to `count` (1..=[`MAX_LEAF_PACKS`]) packs from `first` (< [`MAX_PACKS`]).
-pub(crate) fn leaf_ref(first: usize, count: usize) -> u32 {
-    debug_assert!((1..=MAX_LEAF_PACKS).contains(&count) && first < MAX_PACKS);
-    LEAF | ((count as u32 - 1) << PACK_BITS) | first as u32
-}
-
-/// `(first pack, pack count)` of a leaf reference.
-#[inline(always)]
-pub(crate) fn leaf_packs(child: u32) -> (usize, usize) {
-    let first = child & ((1 << PACK_BITS) - 1);
-    let count = ((child >> PACK_BITS) & 7) + 1;
-    (first as usize, count as usize)
+    pub x: Vec4,
+    pub y: Vec4,
+    pub z: Vec4,
+    /// Per child: an inner node index (count 0), or the first of `count` leaf triangle packs.
+    pub child: [u32; 2],
+    pub count: [u32; 2],
 }
 
 /// The flattened tree plus triangles in leaf order.
@@ -87,15 +28,115 @@ pub(crate) struct FlatBvh {
     /// Original triangle index of lane `i % 4` of pack `i / 4` (splits may repeat one; unused
     /// lanes hold `u32::MAX`).
     pub original: Vec<u32>,
-    /// Longest root-to-leaf path in nodes: the traversal stack never holds more than
-    /// `depth * (WIDTH - 1) + 1` entries.
+    /// Longest root-to-node path in nodes: the traversal stack never needs more.
     pub depth: usize,
 }
 
+/// Child reference gathered while flattening one obvhs node.
+#[derive(Clone, Copy)]
+struct ChildRef {
+    min: Vec3A,
+    max: Vec3A,
+    child: u32,
+    count: u32,
+}
+
 impl FlatBvh {
-    /// Entries the traversal stack may need.
-    pub fn stack_len(&self) -> usize {
-        self.depth * (WIDTH - 1) + 1
+    /// Flattens `bvh`, whose primitive `i` is `prepared[i]` with original index `original[i]`.
+    pub fn from_obvhs(bvh: &Bvh2, prepared: &[PreparedTriangle], original: &[u32]) -> Self {
+        let mut flat = FlatBvh::default();
+        let Some(root) = bvh.nodes.first() else {
+            return flat;
+        };
+        if prepared.is_empty() {
+            return flat;
+        }
+        if root.is_leaf() {
+            // A one-leaf tree: reference the leaf from both slots (an empty box would read as
+            // an infinite one under min/max slab tests); hitting it twice is harmless.
+            let leaf = flat.child_ref(bvh, 0, prepared, original);
+            flat.nodes.push(Self::node(&leaf, &leaf));
+            flat.depth = 1;
+            return flat;
+        }
+        // (obvhs inner node, our node slot, depth)
+        let mut work = vec![(0usize, 0usize, 1usize)];
+        flat.nodes.push(Self::placeholder());
+        while let Some((src, dst, depth)) = work.pop() {
+            flat.depth = flat.depth.max(depth);
+            let first = bvh.nodes[src].first_index as usize;
+            let left = flat.child_ref(bvh, first, prepared, original);
+            let right = flat.child_ref(bvh, first + 1, prepared, original);
+            let mut node = Self::node(&left, &right);
+            // Inner children get slots now; the right one is pushed first so the left subtree
+            // is flattened next and sits close to its parent in memory.
+            for (slot, side) in [(1usize, &right), (0usize, &left)] {
+                if side.count == 0 {
+                    let index = flat.nodes.len();
+                    flat.nodes.push(Self::placeholder());
+                    node.child[slot] = index as u32;
+                    work.push((side.child as usize, index, depth + 1));
+                }
+            }
+            flat.nodes[dst] = node;
+        }
+        flat
+    }
+
+    /// Bounds and reference for obvhs node `index`; leaf triangles are appended here.
+    fn child_ref(
+        &mut self,
+        bvh: &Bvh2,
+        index: usize,
+        prepared: &[PreparedTriangle],
+        original: &[u32],
+    ) -> ChildRef {
+        let node = &bvh.nodes[index];
+        let (min, max) = (node.aabb.min, node.aabb.max);
+        if !node.is_leaf() {
+            return ChildRef {
+                min,
+                max,
+                child: index as u32,
+                count: 0,
+            };
+        }
+        let start = self.packs.len() as u32;
+        let first = node.first_index as usize;
+        let prims = &bvh.primitive_indices[first..first + node.prim_count as usize];
+        for chunk in prims.chunks(4) {
+            let lanes = [0, 1, 2, 3].map(|l| chunk.get(l).map(|&p| p as usize));
+            self.packs
+                .push(TrianglePack::new(lanes.map(|l| l.map(|p| &prepared[p]))));
+            self.original
+                .extend(lanes.map(|l| l.map_or(u32::MAX, |p| original[p])));
+        }
+        ChildRef {
+            min,
+            max,
+            child: start,
+            count: self.packs.len() as u32 - start,
+        }
+    }
+
+    fn node(l: &ChildRef, r: &ChildRef) -> Node {
+        Node {
+            x: Vec4::new(l.min.x, r.min.x, l.max.x, r.max.x),
+            y: Vec4::new(l.min.y, r.min.y, l.max.y, r.max.y),
+            z: Vec4::new(l.min.z, r.min.z, l.max.z, r.max.z),
+            child: [l.child, r.child],
+            count: [l.count, r.count],
+        }
+    }
+
+    fn placeholder() -> Node {
+        Node {
+            x: Vec4::ZERO,
+            y: Vec4::ZERO,
+            z: Vec4::ZERO,
+            child: [0; 2],
+            count: [0; 2],
+        }
     }
 
     /// Heap bytes of the traversal data.
@@ -103,32 +144,5 @@ impl FlatBvh {
         self.nodes.len() * size_of::<Node>()
             + self.packs.len() * size_of::<TrianglePack>()
             + self.original.len() * size_of::<u32>()
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn leaf_references_round_trip_and_are_marked() {
-        for (first, count) in [(0, 1), (5, 2), (MAX_PACKS - 1, MAX_LEAF_PACKS)] {
-            let r = leaf_ref(first, count);
-            assert_ne!(r & LEAF, 0);
-            assert_eq!(leaf_packs(r), (first, count));
-        }
-    }
-
-    #[test]
-    fn empty_slots_are_inverted_boxes() {
-        let mut node = Node::empty();
-        assert!(!(0..WIDTH).any(|s| node.is_used(s)));
-        node.set(2, Vec3A::new(1.0, 2.0, 3.0), Vec3A::new(4.0, 5.0, 6.0), 7);
-        assert!(node.is_used(2) && !node.is_used(1));
-        assert_eq!(
-            node.child_box(2),
-            (Vec3A::new(1.0, 2.0, 3.0), Vec3A::new(4.0, 5.0, 6.0))
-        );
-        assert_eq!(node.child[2], 7);
     }
 }

@@ -1,6 +1,5 @@
-//! Ray queries over world-space triangles: a binary tree built by obvhs, collapsed into our
-//! own four-boxes-per-node layout with triangles stored in leaf order as 4-wide packs, and
-//! traversed with 4-wide SIMD on the best instruction set found at run time ([`Isa`]).
+//! Ray queries over world-space triangles: a BVH2 built by obvhs, flattened into our own
+//! two-boxes-per-node layout with triangles stored in leaf order, traversed with 4-wide SIMD.
 //!
 //! Entry points: [`Accel::build`], [`Accel::closest`], [`Accel::occluded`] (early exit, for
 //! shadow and AO rays), [`offset_origin`] for every secondary ray, and [`sampling`] for
@@ -8,16 +7,12 @@
 
 mod accel;
 mod bvh;
-mod collapse;
-mod isa;
 mod offset;
-mod refit;
 pub mod sampling;
 mod traverse;
 mod triangle;
 
 pub use accel::{Accel, BuildPreset};
-pub use isa::Isa;
 pub use offset::offset_origin;
 
 use glam::Vec3;
@@ -62,7 +57,5 @@ pub struct Hit {
     pub v: f32,
 }
 
-#[cfg(test)]
-mod agreement;
 #[cfg(test)]
 mod tests;

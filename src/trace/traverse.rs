@@ -1,271 +1,207 @@
-//! Stack traversal of the BVH4: closest hit (children visited nearest first) and early-exit
-//! occlusion. Everything is `inline(always)` so [`super::isa`] compiles the same loops once
-//! per instruction set.
+//! Stack traversal of the flattened BVH2: closest hit and early-exit occlusion.
 
-use std::mem::MaybeUninit;
+use glam::{Vec3A, Vec4, Vec4Swizzles};
 
-use glam::{Vec3A, Vec4};
-
-use super::bvh::{leaf_packs, FlatBvh, Node, LEAF};
+use super::bvh::{FlatBvh, Node};
 use super::triangle::{PackRay, TriangleHit};
 use super::Ray;
 
-/// Far distances (and the best hit so far, when pruning) are scaled up by this, a few ulps,
-/// so rounding never culls a box the ray touches: the slab form `(b - o) * inv` is exact to
-/// two roundings (Ize, "Robust BVH Ray Traversal", 2013). Visit order and pruning are then
-/// the only things rounding can change, and with ties resolved by slot neither changes an
-/// answer. (The fused form `b * inv - o * inv` saves one op per plane but cancels badly near
-/// the origin, beyond what a relative scale covers; it is not used for that reason.)
-const ROBUST: f32 = 1.0 + 4.0 * f32::EPSILON;
-
-/// Direction components below this magnitude count as zero.
-const ZERO_DIR: f32 = 1.0 / 18446744073709551616.0; // 2^-64
-
-/// Stand-in inverse for a zero direction component: finite (no `0 * inf = NaN`) but large
-/// enough that with the origin nudged by [`zero_axis_margin`] the axis's slab reads as
-/// "always inside" (near below -2^40, far above 2^40) or "never".
-const ZERO_INV: f32 = 1.2676506e30; // 2^100
-
-/// How far a zero-direction axis widens the boxes: a ray lying exactly in a box's face
-/// plane stays in the box for all `t`, and `(b - o) * inv` alone would read 0 there.
-fn zero_axis_margin(o: Vec3A) -> Vec3A {
-    (o.abs() * (1.0 / 1048576.0)).max(Vec3A::splat(1.0 / 1152921504606846976.0))
-    // 2^-20, 2^-60
-}
-
-/// Per-ray constants, splatted once: origin, inverse direction, and which plane of each
-/// axis the ray meets first (from the direction's sign).
-pub(crate) struct NodeRay {
+/// Per-ray constants for the two-box slab test, splatted once per ray.
+struct SlabRay {
     pack: PackRay,
-    /// Origins for the near and far planes: equal unless the axis's direction is zero.
-    o_near: [Vec4; 3],
-    o_far: [Vec4; 3],
-    inv: [Vec4; 3],
-    near: [usize; 3],
-    far: [usize; 3],
-    tmin: Vec4,
-    tmax: f32,
+    ox: Vec4,
+    oy: Vec4,
+    oz: Vec4,
+    ix: Vec4,
+    iy: Vec4,
+    iz: Vec4,
+    tmin: f32,
 }
 
-impl NodeRay {
-    #[inline(always)]
-    pub fn new(ray: &Ray) -> Self {
+impl SlabRay {
+    fn new(ray: &Ray) -> Self {
         let dir = Vec3A::from(ray.dir);
+        // A zero component would give 0 * inf = NaN in the slab test; a tiny stand-in keeps
+        // every product finite and the box test conservative.
+        const TINY: f32 = 1e-20;
+        let safe = Vec3A::select(
+            dir.abs().cmplt(Vec3A::splat(TINY)),
+            Vec3A::splat(TINY).copysign(dir),
+            dir,
+        );
+        let inv = safe.recip();
         let origin = Vec3A::from(ray.origin);
-        let zero = dir.abs().cmplt(Vec3A::splat(ZERO_DIR));
-        // -0 counts as negative, consistently for the inverse, the margin and plane choice.
-        let sign = Vec3A::ONE.copysign(dir);
-        let inv = Vec3A::select(zero, Vec3A::splat(ZERO_INV) * sign, dir.recip());
-        let margin = Vec3A::select(zero, zero_axis_margin(origin) * sign, Vec3A::ZERO);
-        let (o_near, o_far) = (origin + margin, origin - margin);
-        let neg = [0, 1, 2].map(|a| usize::from(inv[a] < 0.0));
-        let splat = |v: Vec3A| [0, 1, 2].map(|a| Vec4::splat(v[a]));
         Self {
-            pack: PackRay::new(origin, dir, ray.tmin, ray.tmax),
-            o_near: splat(o_near),
-            o_far: splat(o_far),
-            inv: splat(inv),
-            near: [0, 1, 2].map(|a| a + 3 * neg[a]),
-            far: [0, 1, 2].map(|a| a + 3 - 3 * neg[a]),
-            tmin: Vec4::splat(ray.tmin),
-            tmax: ray.tmax,
+            pack: PackRay::new(origin, dir, ray.tmin),
+            ox: Vec4::splat(origin.x),
+            oy: Vec4::splat(origin.y),
+            oz: Vec4::splat(origin.z),
+            ix: Vec4::splat(inv.x),
+            iy: Vec4::splat(inv.y),
+            iz: Vec4::splat(inv.z),
+            tmin: ray.tmin,
         }
     }
 
-    /// Entry distances and the 4-bit mask of children whose box the ray overlaps within
-    /// `[tmin, tmax]` (widened by [`ROBUST`]).
+    /// Entry distances (lanes 0 and 1) and a 2-bit mask of the children whose box the ray
+    /// overlaps within `[tmin, tmax]`.
     #[inline(always)]
-    fn test(&self, node: &Node, tmax: f32) -> (Vec4, u32) {
-        let p = &node.planes;
-        let near_plane = |a: usize| (p[self.near[a]] - self.o_near[a]) * self.inv[a];
-        let far_plane = |a: usize| (p[self.far[a]] - self.o_far[a]) * self.inv[a];
-        let (nx, ny, nz) = (near_plane(0), near_plane(1), near_plane(2));
-        let (fx, fy, fz) = (far_plane(0), far_plane(1), far_plane(2));
-        let near = nx.max(ny).max(nz.max(self.tmin));
-        let far = fx.min(fy).min(fz).min(Vec4::splat(tmax)) * ROBUST;
-        (near, near.cmple(far).bitmask())
+    fn hit_children(&self, node: &Node, tmax: f32) -> (Vec4, u32) {
+        let tx = (node.x - self.ox) * self.ix;
+        let ty = (node.y - self.oy) * self.iy;
+        let tz = (node.z - self.oz) * self.iz;
+        // Swapping halves pairs each child's min-plane t with its max-plane t, so min/max
+        // sorts them whatever the ray's direction signs.
+        let (sx, sy, sz) = (tx.zwxy(), ty.zwxy(), tz.zwxy());
+        let near = tx
+            .min(sx)
+            .max(ty.min(sy))
+            .max(tz.min(sz))
+            .max(Vec4::splat(self.tmin));
+        let far = tx
+            .max(sx)
+            .min(ty.max(sy))
+            .min(tz.max(sz))
+            .min(Vec4::splat(tmax));
+        (near, near.cmple(far).bitmask() & 3)
     }
 }
 
 /// Deepest tree whose traversal stack lives on the machine stack; deeper (pathological)
 /// trees use a heap stack.
-const INLINE_STACK: usize = 3 * 64 + 1;
+const INLINE_DEPTH: usize = 64;
 
-type Entry = (u32, f32);
-
-/// Closest hit: the lane index (`pack * 4 + lane`, see `FlatBvh::original`) and the hit.
-/// Among equally near hits the lowest lane index wins, so the answer does not depend on the
-/// order children were visited in.
-#[inline(always)]
+/// Closest hit: returns the lane index (`pack * 4 + lane`, see `FlatBvh::original`) and the hit.
 pub(crate) fn closest(bvh: &FlatBvh, ray: &Ray) -> Option<(usize, TriangleHit)> {
     if bvh.nodes.is_empty() {
         return None;
     }
-    let r = NodeRay::new(ray);
-    if bvh.stack_len() <= INLINE_STACK {
-        let mut stack = [const { MaybeUninit::<Entry>::uninit() }; INLINE_STACK];
-        closest_with(bvh, &r, &mut stack)
+    if bvh.depth <= INLINE_DEPTH {
+        closest_with(bvh, ray, &mut [(0, 0.0); INLINE_DEPTH])
     } else {
-        let mut stack = vec![MaybeUninit::<Entry>::uninit(); bvh.stack_len()];
-        closest_with(bvh, &r, &mut stack)
+        closest_with(bvh, ray, &mut vec![(0, 0.0); bvh.depth])
     }
 }
 
-/// Pushes the children in `mask` onto the stack and sorts them so the nearest is on top.
-#[inline(always)]
-fn push_sorted(
-    stack: &mut [MaybeUninit<Entry>],
-    sp: &mut usize,
-    node: &Node,
-    near: &[f32; 4],
-    mut mask: u32,
-) {
-    let base = *sp;
-    while mask != 0 {
-        let k = mask.trailing_zeros() as usize;
-        mask &= mask - 1;
-        let entry = (node.child[k], near[k]);
-        // Insertion sort, farthest at the bottom; equal distances keep child order.
-        let mut i = *sp;
-        // SAFETY (both reads): every slot in base..sp was written by this loop.
-        while i > base && unsafe { stack[i - 1].assume_init().1 } < entry.1 {
-            stack[i] = stack[i - 1];
-            i -= 1;
-        }
-        stack[i] = MaybeUninit::new(entry);
-        *sp += 1;
-    }
-}
-
-#[inline(always)]
 fn closest_with(
     bvh: &FlatBvh,
-    r: &NodeRay,
-    stack: &mut [MaybeUninit<Entry>],
+    ray: &Ray,
+    stack: &mut [(u32, f32)],
 ) -> Option<(usize, TriangleHit)> {
-    let mut best_t = r.tmax;
-    let mut best: Option<(usize, TriangleHit)> = None;
+    let slab = SlabRay::new(ray);
+    let mut tmax = ray.tmax;
+    let mut best = None;
     let mut sp = 0usize;
-    let mut current = 0u32;
+    let mut index = 0usize;
     loop {
-        if current & LEAF == 0 {
-            let node = &bvh.nodes[current as usize];
-            let (near, mask) = r.test(node, best_t);
-            let near = near.to_array();
-            match mask.count_ones() {
-                0 => {}
-                1 => {
-                    current = node.child[mask.trailing_zeros() as usize];
-                    continue;
-                }
-                2 => {
-                    let a = mask.trailing_zeros() as usize;
-                    let b = (mask & (mask - 1)).trailing_zeros() as usize;
-                    let (first, second) = if near[a] <= near[b] { (a, b) } else { (b, a) };
-                    stack[sp] = MaybeUninit::new((node.child[second], near[second]));
-                    sp += 1;
-                    current = node.child[first];
-                    continue;
-                }
-                _ => push_sorted(stack, &mut sp, node, &near, mask),
+        let node = &bvh.nodes[index];
+        let (near, mask) = slab.hit_children(node, tmax);
+        let mut inner = [false; 2];
+        for (side, is_inner) in inner.iter_mut().enumerate() {
+            if mask & (1 << side) == 0 {
+                continue;
             }
-        } else {
-            let (first, count) = leaf_packs(current);
+            let count = node.count[side] as usize;
+            if count == 0 {
+                *is_inner = true;
+                continue;
+            }
+            let first = node.child[side] as usize;
             for (k, pack) in bvh.packs[first..first + count].iter().enumerate() {
-                let (mask, t, u, v) = pack.intersect(&r.pack, best_t);
-                if mask == 0 {
-                    continue;
-                }
-                let nearest = t.min_element();
-                let lane = t.cmpeq(Vec4::splat(nearest)).bitmask().trailing_zeros() as usize;
-                let slot = (first + k) * 4 + lane;
-                if nearest < best_t || best.is_none_or(|(s, _)| slot < s) {
-                    best_t = nearest;
+                let (mask, t, u, v) = pack.intersect(&slab.pack, tmax);
+                if mask != 0 {
+                    let nearest = t.min_element();
+                    let lane = t.cmpeq(Vec4::splat(nearest)).bitmask().trailing_zeros() as usize;
+                    tmax = nearest;
                     let hit = TriangleHit {
                         t: nearest,
                         u: u[lane],
                         v: v[lane],
                     };
-                    best = Some((slot, hit));
+                    best = Some(((first + k) * 4 + lane, hit));
                 }
             }
         }
-        current = loop {
-            if sp == 0 {
-                return best;
+        index = match inner {
+            [true, true] => {
+                let (l, r) = (near.x, near.y);
+                let (first, second, t_second) = if l <= r { (0, 1, r) } else { (1, 0, l) };
+                stack[sp] = (node.child[second], t_second);
+                sp += 1;
+                node.child[first] as usize
             }
-            sp -= 1;
-            // SAFETY: slots below sp were written before sp passed them.
-            let (next, t_near) = unsafe { stack[sp].assume_init() };
-            // Skip subtrees entered beyond a hit found after they were pushed.
-            if t_near <= best_t * ROBUST {
-                break next;
-            }
+            [true, false] => node.child[0] as usize,
+            [false, true] => node.child[1] as usize,
+            [false, false] => loop {
+                if sp == 0 {
+                    return best;
+                }
+                sp -= 1;
+                let (next, t_near) = stack[sp];
+                // Skip subtrees entered beyond a hit found after they were pushed.
+                if t_near <= tmax {
+                    break next as usize;
+                }
+            },
         };
     }
 }
 
 /// True when any triangle is hit with `t` in `[tmin, tmax)`; stops at the first one found.
-#[inline(always)]
 pub(crate) fn occluded(bvh: &FlatBvh, ray: &Ray) -> bool {
     if bvh.nodes.is_empty() {
         return false;
     }
-    let r = NodeRay::new(ray);
-    if bvh.stack_len() <= INLINE_STACK {
-        let mut stack = [const { MaybeUninit::<u32>::uninit() }; INLINE_STACK];
-        occluded_with(bvh, &r, &mut stack)
+    if bvh.depth <= INLINE_DEPTH {
+        occluded_with(bvh, ray, &mut [0; INLINE_DEPTH])
     } else {
-        let mut stack = vec![MaybeUninit::<u32>::uninit(); bvh.stack_len()];
-        occluded_with(bvh, &r, &mut stack)
+        occluded_with(bvh, ray, &mut vec![0; bvh.depth])
     }
 }
 
-#[inline(always)]
-fn occluded_with(bvh: &FlatBvh, r: &NodeRay, stack: &mut [MaybeUninit<u32>]) -> bool {
+fn occluded_with(bvh: &FlatBvh, ray: &Ray, stack: &mut [u32]) -> bool {
+    let slab = SlabRay::new(ray);
     let mut sp = 0usize;
-    let mut current = 0u32;
+    let mut index = 0usize;
     loop {
-        if current & LEAF == 0 {
-            let node = &bvh.nodes[current as usize];
-            let (near, mut mask) = r.test(node, r.tmax);
-            if mask != 0 {
-                // Any blocker ends the search, so only the cheap two-child case is ordered.
-                if mask.count_ones() == 2 {
-                    let near = near.to_array();
-                    let a = mask.trailing_zeros() as usize;
-                    let b = (mask & (mask - 1)).trailing_zeros() as usize;
-                    let (first, second) = if near[a] <= near[b] { (a, b) } else { (b, a) };
-                    stack[sp] = MaybeUninit::new(node.child[second]);
-                    sp += 1;
-                    current = node.child[first];
-                    continue;
-                }
-                let k = mask.trailing_zeros() as usize;
-                mask &= mask - 1;
-                while mask != 0 {
-                    stack[sp] = MaybeUninit::new(node.child[mask.trailing_zeros() as usize]);
-                    sp += 1;
-                    mask &= mask - 1;
-                }
-                current = node.child[k];
+        let node = &bvh.nodes[index];
+        let (_, mask) = slab.hit_children(node, ray.tmax);
+        let mut inner = [false; 2];
+        for (side, is_inner) in inner.iter_mut().enumerate() {
+            if mask & (1 << side) == 0 {
                 continue;
             }
-        } else {
-            let (first, count) = leaf_packs(current);
+            let count = node.count[side] as usize;
+            if count == 0 {
+                *is_inner = true;
+                continue;
+            }
+            let first = node.child[side] as usize;
             let leaf = &bvh.packs[first..first + count];
             if leaf
                 .iter()
-                .any(|pack| pack.intersect(&r.pack, r.tmax).0 != 0)
+                .any(|pack| pack.intersect(&slab.pack, ray.tmax).0 != 0)
             {
                 return true;
             }
         }
-        if sp == 0 {
-            return false;
-        }
-        sp -= 1;
-        // SAFETY: slots below sp were written before sp passed them.
-        current = unsafe { stack[sp].assume_init() };
+        index = match inner {
+            [true, true] => {
+                // Fixed order: sorting by entry distance measured 5-25% slower for shadow
+                // and AO rays (any blocker ends the search, the nearest is not needed).
+                stack[sp] = node.child[1];
+                sp += 1;
+                node.child[0] as usize
+            }
+            [true, false] => node.child[0] as usize,
+            [false, true] => node.child[1] as usize,
+            [false, false] => {
+                if sp == 0 {
+                    return false;
+                }
+                sp -= 1;
+                stack[sp] as usize
+            }
+        };
     }
 }

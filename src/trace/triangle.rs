@@ -55,17 +55,15 @@ pub(crate) struct PackRay {
     o: [Vec4; 3],
     d: [Vec4; 3],
     tmin: Vec4,
-    tmax: Vec4,
 }
 
 impl PackRay {
-    pub fn new(origin: Vec3A, dir: Vec3A, tmin: f32, tmax: f32) -> Self {
+    pub fn new(origin: Vec3A, dir: Vec3A, tmin: f32) -> Self {
         let s = |v: Vec3A| [Vec4::splat(v.x), Vec4::splat(v.y), Vec4::splat(v.z)];
         Self {
             o: s(origin),
             d: s(dir),
             tmin: Vec4::splat(tmin),
-            tmax: Vec4::splat(tmax),
         }
     }
 }
@@ -98,14 +96,13 @@ impl TrianglePack {
         }
     }
 
-    /// Lane mask of hits with `t` in the ray's `[tmin, tmax)` and `t <= best`, plus per-lane
-    /// `t` (infinite where missed), `u` and `v`. `best` is inclusive so a closest-hit search
-    /// can break ties between equally near triangles by slot, whatever order it visits them.
+    /// Lane mask of hits with `t` in `[tmin, tmax)`, plus per-lane `t` (infinite where
+    /// missed), `u` and `v`.
     /// Moller-Trumbore in the form of Ingo Wald / madmann91 (normal precomputed), both faces.
     /// Not watertight: callers offset secondary origins (see `offset_origin`). A parallel ray
     /// (det = 0) yields NaN or infinities that fail the comparisons.
     #[inline(always)]
-    pub fn intersect(&self, ray: &PackRay, best: f32) -> (u32, Vec4, Vec4, Vec4) {
+    pub fn intersect(&self, ray: &PackRay, tmax: f32) -> (u32, Vec4, Vec4, Vec4) {
         let c = [
             self.v0[0] - ray.o[0],
             self.v0[1] - ray.o[1],
@@ -117,7 +114,7 @@ impl TrianglePack {
         let v = -dot4(r, self.e1) * inv_det;
         let t = dot4(self.ng, c) * inv_det;
         let inside = u.cmpge(Vec4::ZERO) & v.cmpge(Vec4::ZERO) & (u + v).cmple(Vec4::ONE);
-        let in_range = t.cmpge(ray.tmin) & t.cmplt(ray.tmax) & t.cmple(Vec4::splat(best));
+        let in_range = t.cmpge(ray.tmin) & t.cmplt(Vec4::splat(tmax));
         let hits = inside & in_range;
         (hits.bitmask(), Vec4::select(hits, t, Vec4::INFINITY), u, v)
     }
