@@ -1,14 +1,16 @@
 //! File access: the path policy every reader and writer goes through, atomic file replacement,
-//! 8-bit sRGB PNG and multi-layer f32 OpenEXR.
+//! file locks and digests, 8-bit sRGB PNG and multi-layer f32 OpenEXR.
 
 mod atomic;
+pub mod digest;
 mod error;
 mod exr;
+pub mod lock;
 mod png;
 pub mod policy;
 
 pub use atomic::write_atomic;
 pub use error::IoError;
-pub use exr::{write_exr, ExrLayer};
-pub use png::{write_png, write_png8, PngLayout};
+pub use exr::{read_exr, write_exr, write_exr_window, ExrLayer, ExrPart, ExrWindow};
+pub use png::{read_png8, write_png, write_png8, PngLayout};
 pub use policy::{PathError, Policy};

@@ -88,6 +88,27 @@ pub fn write_png8(
     })
 }
 
+/// Reads an 8-bit PNG back as stored: `(width, height, layout, bytes)` (through the path policy,
+/// capped as an image). Other bit depths are refused: shadetree writes only 8-bit files.
+pub fn read_png8(path: &Path) -> Result<(u32, u32, PngLayout, Vec<u8>), IoError> {
+    let bad = |message: String| IoError::Decode {
+        path: path.to_path_buf(),
+        message,
+    };
+    let bytes = super::policy::current().read(path, super::policy::cap::IMAGE, "an image")?;
+    let image = image::load_from_memory_with_format(&bytes, image::ImageFormat::Png)
+        .map_err(|e| bad(e.to_string()))?;
+    let (w, h) = (image.width(), image.height());
+    let layout = match image.color() {
+        image::ColorType::L8 => PngLayout::Gray,
+        image::ColorType::La8 => PngLayout::GrayAlpha,
+        image::ColorType::Rgb8 => PngLayout::Rgb,
+        image::ColorType::Rgba8 => PngLayout::Rgba,
+        other => return Err(bad(format!("{other:?} samples; an 8-bit PNG was expected"))),
+    };
+    Ok((w, h, layout, image.into_bytes()))
+}
+
 /// Maps `[0, 1]` to the nearest byte; NaN saturates to 0.
 fn quantize(x: f32) -> u8 {
     (x * 255.0 + 0.5) as u8

@@ -55,6 +55,14 @@ impl<'a> Renderer<'a> {
                 settings.width, settings.height
             )));
         }
+        if let Some(w) = settings.window {
+            if w.area() == 0 || !w.inside(settings.width, settings.height) {
+                return Err(RenderError::Settings(format!(
+                    "window {w} is empty or outside the {}x{} frame",
+                    settings.width, settings.height
+                )));
+            }
+        }
         if settings.threads == Some(0) {
             return Err(RenderError::Settings("--threads must be at least 1".into()));
         }
