@@ -4,10 +4,13 @@
 
 mod check;
 mod eval;
+mod farm;
+mod frames;
 mod gif;
 mod graph;
 mod input;
 mod limits;
+mod merge;
 mod nodes;
 mod palette;
 mod pipes;
@@ -140,6 +143,11 @@ enum Command {
     },
     /// The main colours of a painting, dark to light (k-means in Oklab); optionally a preset
     Palette(palette::PaletteArgs),
+    /// Frame sequences on a scheduler: an sbatch array script, and where each frame stands
+    #[command(subcommand)]
+    Farm(farm::Farm),
+    /// Assemble the tiles of one frame (render --tile I/N) into the whole frame
+    Merge(merge::MergeArgs),
     /// Render a graph on a sphere over a ground plane (a material swatch)
     #[command(args_override_self = true)]
     Swatch {
@@ -182,10 +190,17 @@ fn policy_of(command: &Command) -> crate::io::Policy {
         Command::Eval { file, graph, .. } | Command::Graph { file, graph, .. } => {
             (vec![file], &graph.allow_path)
         }
-        Command::Render { scene: file, args } | Command::Swatch { file, args } => (
+        Command::Render { scene: file, args }
+        | Command::Swatch { file, args }
+        | Command::Farm(farm::Farm::Slurm(farm::SlurmArgs {
+            scene: file,
+            render: args,
+            ..
+        })) => (
             std::iter::once(file).chain(&args.graph).collect(),
             &args.allow_path,
         ),
+        Command::Merge(m) => (m.tiles.iter().collect(), &[]),
         _ => (Vec::new(), &[]),
     };
     let mut policy = crate::io::Policy::within(std::env::current_dir().ok());
@@ -244,5 +259,7 @@ fn run(command: Command) -> u8 {
             fps,
         } => gif::run(&frames, &output, fps),
         Command::Palette(args) => palette::run(&args),
+        Command::Farm(f) => farm::run(&f),
+        Command::Merge(m) => merge::run(&m),
     }
 }

@@ -6,7 +6,7 @@
 //! A frame is recorded after its files are in place (each written atomically), so a killed
 //! process leaves at worst a finished frame without its entry, which counts as missing.
 //! Several processes of one sequence (the chunks of a farm job) update the one file: each
-//! update holds an exclusive lock on `OUT.frames.json.lock` while it reads the file, adds its
+//! update holds an exclusive lock on `.OUT.frames.json.lock` while it reads the file, adds its
 //! entry and replaces the file atomically, so no entry is ever lost.
 
 use std::collections::BTreeMap;
@@ -101,10 +101,12 @@ pub fn manifest_path(pattern: &Path) -> PathBuf {
     pattern.with_extension("frames.json")
 }
 
+/// `.f####.frames.json.lock` beside the manifest (hidden, like the temporary files).
 fn lock_path(manifest: &Path) -> PathBuf {
-    let mut name = manifest.as_os_str().to_owned();
+    let mut name = std::ffi::OsString::from(".");
+    name.push(manifest.file_name().unwrap_or_default());
     name.push(".lock");
-    PathBuf::from(name)
+    manifest.with_file_name(name)
 }
 
 impl Inputs {
