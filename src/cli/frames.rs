@@ -80,15 +80,17 @@ fn run_plan(job: &Job, args: &RenderArgs, command: &str) -> Result<(), u8> {
     Ok(())
 }
 
-/// The frame sequence of a job: `--frames`, else the recipe's `frames`; several frames need
-/// `####` in every output name.
+/// The frame sequence of a job: `--frames`, else the recipe's `frames` unless `--time` asks
+/// for a still; several frames need `####` in every output name.
 pub(crate) fn sequence_of(job: &Job, args: &RenderArgs) -> Result<Option<FrameRange>, u8> {
     let sequence = match frames_flag(args)? {
         Some(f) => Some(f),
+        None if args.time.is_some() => None,
         None => job.frames.map(|(a, b)| FrameRange::new(a, b)),
     };
-    if sequence.is_some_and(|s| s.len() > 1) {
-        patterns(job, args)?;
+    match sequence {
+        Some(seq) if seq.len() > 1 => patterns(job, args, seq)?,
+        _ => {}
     }
     Ok(sequence)
 }
@@ -122,7 +124,7 @@ fn plan(job: &Job, args: &RenderArgs) -> Result<Plan, u8> {
 }
 
 /// Several frames need `####` in every output name, else one file is written over and over.
-fn patterns(job: &Job, args: &RenderArgs) -> Result<(), u8> {
+fn patterns(job: &Job, args: &RenderArgs, seq: FrameRange) -> Result<(), u8> {
     let named = [
         (&job.output, args.output.is_some(), "-o", "output"),
         (&job.exr, args.exr.is_some(), "--exr", "exr"),
@@ -136,8 +138,13 @@ fn patterns(job: &Job, args: &RenderArgs) -> Result<(), u8> {
         } else {
             format!("the recipe's `{key}`")
         };
+        let hint = if args.frames.is_some() {
+            String::new()
+        } else {
+            format!("; the recipe's frames are {seq}: give --frames N..N or --time T for one")
+        };
         return Err(usage(format!(
-            "{by} `{}`: several frames need `####` in the name (replaced by the frame number)",
+            "{by} `{}`: several frames need `####` in the name (replaced by the frame number){hint}",
             p.display()
         )));
     }
