@@ -138,7 +138,12 @@ impl Sandbox {
             .as_object()
             .unwrap()
             .iter()
-            .map(|(k, e)| (k.parse().unwrap(), e["png"]["sha256"].as_str().unwrap().into()))
+            .map(|(k, e)| {
+                (
+                    k.parse().unwrap(),
+                    e["png"]["sha256"].as_str().unwrap().into(),
+                )
+            })
             .collect()
     }
 }
@@ -182,7 +187,10 @@ fn one_call_two_ranges_and_two_chunks_give_the_same_bytes() {
         .iter()
         .map(|c| {
             let mut a = vec!["render", "scene.toml", "-o", "chunks/f####.png"];
-            let w = with("chunks", &["--frames", "0..3", "--chunk", c, "--threads", "1"]);
+            let w = with(
+                "chunks",
+                &["--frames", "0..3", "--chunk", c, "--threads", "1"],
+            );
             a.extend(args(&w));
             s.command(&a).stderr(Stdio::piped()).spawn().unwrap()
         })
@@ -194,11 +202,22 @@ fn one_call_two_ranges_and_two_chunks_give_the_same_bytes() {
     for n in 0..4 {
         for ext in ["png", "exr"] {
             let want = s.bytes(&frame("one", n, ext));
-            assert_eq!(want, s.bytes(&frame("two", n, ext)), "two ranges, frame {n} {ext}");
-            assert_eq!(want, s.bytes(&frame("chunks", n, ext)), "two chunks, frame {n} {ext}");
+            assert_eq!(
+                want,
+                s.bytes(&frame("two", n, ext)),
+                "two ranges, frame {n} {ext}"
+            );
+            assert_eq!(
+                want,
+                s.bytes(&frame("chunks", n, ext)),
+                "two chunks, frame {n} {ext}"
+            );
         }
     }
-    assert_ne!(s.bytes(&frame("one", 0, "png")), s.bytes(&frame("one", 3, "png")));
+    assert_ne!(
+        s.bytes(&frame("one", 0, "png")),
+        s.bytes(&frame("one", 3, "png"))
+    );
     let m = s.manifest("chunks/f####.frames.json");
     assert_eq!(m.keys().copied().collect::<Vec<_>>(), [0, 1, 2, 3]);
     assert_eq!(m, s.manifest("one/f####.frames.json"));
@@ -210,13 +229,22 @@ fn a_step_renders_every_nth_frame_and_chunks_split_those() {
     s.render("all/f####.png", &["--frames", "0..7"]);
     s.render("step/f####.png", &["--frames", "1..7:3"]);
     let made = s.files("step");
-    let want = [".f####.frames.json.lock", "f####.frames.json", "f0001.png", "f0004.png", "f0007.png"];
+    let want = [
+        ".f####.frames.json.lock",
+        "f####.frames.json",
+        "f0001.png",
+        "f0004.png",
+        "f0007.png",
+    ];
     assert_eq!(made, want);
     // Three frames in two chunks: the first holds one, the second two.
     let err = s.render("chunk/f####.png", &["--frames", "1..7:3", "--chunk", "2/2"]);
     assert_eq!(wrote(&err), [4, 7]);
     for n in [1, 4, 7] {
-        assert_eq!(s.bytes(&frame("all", n, "png")), s.bytes(&frame("step", n, "png")));
+        assert_eq!(
+            s.bytes(&frame("all", n, "png")),
+            s.bytes(&frame("step", n, "png"))
+        );
     }
     let o = s.run(&["farm", "status", "step/f####.png"]);
     assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
@@ -227,7 +255,16 @@ fn a_step_renders_every_nth_frame_and_chunks_split_those() {
 fn a_killed_run_is_finished_by_skip_existing_rendering_only_what_is_missing() {
     let s = sandbox();
     // Frames slow enough (about half a second each) to kill the run between two of them.
-    let slow = ["--width", "128", "--height", "96", "--spp", "16", "--threads", "1"];
+    let slow = [
+        "--width",
+        "128",
+        "--height",
+        "96",
+        "--spp",
+        "16",
+        "--threads",
+        "1",
+    ];
     let frames = ["--frames", "0..5"];
     s.render("whole/f####.png", &[&slow[..], &frames[..]].concat());
     std::fs::create_dir_all(s.path("run")).unwrap();
@@ -237,7 +274,10 @@ fn a_killed_run_is_finished_by_skip_existing_rendering_only_what_is_missing() {
     let manifest = s.path("run/f####.frames.json");
     let start = Instant::now();
     while !manifest.exists() {
-        assert!(start.elapsed() < Duration::from_secs(120), "no frame finished");
+        assert!(
+            start.elapsed() < Duration::from_secs(120),
+            "no frame finished"
+        );
         std::thread::sleep(Duration::from_millis(5));
     }
     child.kill().unwrap(); // SIGKILL
@@ -245,15 +285,25 @@ fn a_killed_run_is_finished_by_skip_existing_rendering_only_what_is_missing() {
     let finished = s.manifest("run/f####.frames.json");
     let k = finished.len();
     assert!((1..6).contains(&k), "{k} frames finished before the kill");
-    let err = s.render("run/f####.png", &[&slow[..], &frames[..], &["--skip-existing"]].concat());
+    let err = s.render(
+        "run/f####.png",
+        &[&slow[..], &frames[..], &["--skip-existing"]].concat(),
+    );
     assert!(
-        err.contains(&format!("skip-existing: {k} of 6 frames finished, rendering {}", 6 - k)),
+        err.contains(&format!(
+            "skip-existing: {k} of 6 frames finished, rendering {}",
+            6 - k
+        )),
         "{err}"
     );
     let missing: Vec<i64> = (0..6).filter(|n| !finished.contains_key(n)).collect();
     assert_eq!(wrote(&err), missing);
     for n in 0..6 {
-        assert_eq!(s.bytes(&frame("whole", n, "png")), s.bytes(&frame("run", n, "png")), "{n}");
+        assert_eq!(
+            s.bytes(&frame("whole", n, "png")),
+            s.bytes(&frame("run", n, "png")),
+            "{n}"
+        );
     }
     // Finished entries were kept as they were.
     let after = s.manifest("run/f####.frames.json");
@@ -264,13 +314,27 @@ fn a_killed_run_is_finished_by_skip_existing_rendering_only_what_is_missing() {
 #[test]
 fn merged_tiles_equal_the_whole_frame_png_and_exr_layers() {
     let s = sandbox();
-    let base = ["--frames", "5..5", "--exr", "t/f.exr", "--aov", "depth,normal,objectid"];
+    let base = [
+        "--frames",
+        "5..5",
+        "--exr",
+        "t/f.exr",
+        "--aov",
+        "depth,normal,objectid",
+    ];
     s.render("t/f.png", &base);
     // 40 rows in 3 bands of 13, 13 and 14: the bands do not follow the 16-pixel tiles.
     for (i, threads) in [("1/3", "1"), ("2/3", "2"), ("3/3", "1")] {
-        s.render("t/f.png", &[&base[..], &["--tile", i, "--threads", threads]].concat());
+        s.render(
+            "t/f.png",
+            &[&base[..], &["--tile", i, "--threads", threads]].concat(),
+        );
     }
-    let tiles = |ext: &str| (1..=3).map(|i| format!("t/f.tile{i}of3.{ext}")).collect::<Vec<_>>();
+    let tiles = |ext: &str| {
+        (1..=3)
+            .map(|i| format!("t/f.tile{i}of3.{ext}"))
+            .collect::<Vec<_>>()
+    };
     let mut args = vec!["merge"];
     let (png, exr) = (tiles("png"), tiles("exr"));
     args.extend(png.iter().chain(&exr).map(String::as_str));
@@ -290,10 +354,20 @@ fn merged_tiles_equal_the_whole_frame_png_and_exr_layers() {
         text(&o.stderr),
         "error: no tile holds pixel (0, 13) (rows 13..26 are incomplete): is a tile missing?\n"
     );
-    let o = s.run(&["merge", &exr[0], &exr[1], &exr[1], &exr[2], "--exr", "t/bad.exr"]);
+    let o = s.run(&[
+        "merge",
+        &exr[0],
+        &exr[1],
+        &exr[1],
+        &exr[2],
+        "--exr",
+        "t/bad.exr",
+    ]);
     assert_eq!(o.status.code(), Some(1));
     assert!(
-        text(&o.stderr).contains("`t/f.tile2of3.exr` and `t/f.tile2of3.exr` overlap at columns 0..48, rows 13..26"),
+        text(&o.stderr).contains(
+            "`t/f.tile2of3.exr` and `t/f.tile2of3.exr` overlap at columns 0..48, rows 13..26"
+        ),
         "{}",
         text(&o.stderr)
     );
@@ -320,19 +394,34 @@ fn the_manifest_marks_frames_stale_after_a_graph_edit() {
     let tone = std::fs::canonicalize(s.path("tone.shade")).unwrap();
     let stale = format!("     2  stale    f0002.png  changed: {}", tone.display());
     assert!(out.contains(&stale), "{out}");
-    assert!(out.ends_with("3 frames: 0 done, 3 stale, 0 missing\n"), "{out}");
+    assert!(
+        out.ends_with("3 frames: 0 done, 3 stale, 0 missing\n"),
+        "{out}"
+    );
     // A frame file removed is missing; --skip-existing re-renders all three.
     std::fs::remove_file(s.path("seq/f0000.png")).unwrap();
     let (_, out) = status();
-    assert!(out.contains("     0  missing  (a file of it is gone or changed)"), "{out}");
+    assert!(
+        out.contains("     0  missing  (a file of it is gone or changed)"),
+        "{out}"
+    );
     let err = s.render("seq/f####.png", &["--frames", "0..2", "--skip-existing"]);
     assert_eq!(wrote(&err), [0, 1, 2]);
     assert_eq!(status().0, Some(0));
     // Other flags make other pixels: those frames are not finished either.
-    let err = s.render("seq/f####.png", &["--frames", "0..2", "--skip-existing", "--spp", "1"]);
+    let err = s.render(
+        "seq/f####.png",
+        &["--frames", "0..2", "--skip-existing", "--spp", "1"],
+    );
     assert_eq!(wrote(&err), [0, 1, 2]);
-    let err = s.render("seq/f####.png", &["--frames", "0..2", "--skip-existing", "--spp", "1"]);
-    assert!(err.contains("skip-existing: 3 of 3 frames finished, rendering 0"), "{err}");
+    let err = s.render(
+        "seq/f####.png",
+        &["--frames", "0..2", "--skip-existing", "--spp", "1"],
+    );
+    assert!(
+        err.contains("skip-existing: 3 of 3 frames finished, rendering 0"),
+        "{err}"
+    );
 }
 
 #[test]
@@ -341,8 +430,19 @@ fn farm_slurm_writes_an_array_script_whose_tasks_make_the_sequence() {
     s.render("ref/f####.png", &["--frames", "0..11:2"]);
     std::fs::create_dir_all(s.path("farm")).unwrap();
     let o = s.run(&[
-        "farm", "slurm", "scene.toml", "--frames", "0..11:2", "--chunks", "4", "-o",
-        "farm/f####.png", "--partition", "render", "--threads", "1",
+        "farm",
+        "slurm",
+        "scene.toml",
+        "--frames",
+        "0..11:2",
+        "--chunks",
+        "4",
+        "-o",
+        "farm/f####.png",
+        "--partition",
+        "render",
+        "--threads",
+        "1",
     ]);
     assert!(o.status.success(), "{}", text(&o.stderr));
     let script = text(&o.stdout);
@@ -371,7 +471,10 @@ fn farm_slurm_writes_an_array_script_whose_tasks_make_the_sequence() {
         assert!(o.status.success(), "task {task}: {}", text(&o.stderr));
     }
     for n in (0..12).step_by(2) {
-        assert_eq!(s.bytes(&frame("ref", n, "png")), s.bytes(&frame("farm", n, "png")));
+        assert_eq!(
+            s.bytes(&frame("ref", n, "png")),
+            s.bytes(&frame("farm", n, "png"))
+        );
     }
     let o = s.run(&["farm", "status", "farm/f####.png"]);
     assert_eq!(o.status.code(), Some(0), "{}", text(&o.stdout));
@@ -391,7 +494,14 @@ fn bad_splits_and_patterns_exit_2_with_a_message() {
             "error: --chunk `5/4`: 5 is past the last of 4; write I/N with 1 <= I <= N",
         ),
         (
-            &["render", "scene.toml", "-o", "f####.png", "--frames", "0..10:0"],
+            &[
+                "render",
+                "scene.toml",
+                "-o",
+                "f####.png",
+                "--frames",
+                "0..10:0",
+            ],
             "error: --frames `0..10:0`: the step must be at least 1",
         ),
         (
@@ -415,22 +525,46 @@ fn bad_splits_and_patterns_exit_2_with_a_message() {
             "error: --tile 41/41: a frame 40 rows high splits into at most 40 bands",
         ),
         (
-            &["farm", "slurm", "scene.toml", "--chunks", "13", "-o", "f####.png"],
+            &[
+                "farm",
+                "slurm",
+                "scene.toml",
+                "--chunks",
+                "13",
+                "-o",
+                "f####.png",
+            ],
             "error: --chunks 13: frames 0..11 split into 1 to 12 chunks",
         ),
     ];
     for (args, message) in cases {
         let o = s.run(args);
         assert_eq!(o.status.code(), Some(2), "{args:?}: {}", text(&o.stderr));
-        assert!(text(&o.stderr).starts_with(message), "{args:?}: {}", text(&o.stderr));
+        assert!(
+            text(&o.stderr).starts_with(message),
+            "{args:?}: {}",
+            text(&o.stderr)
+        );
     }
-    assert_eq!(s.files("."), ["look.shade", "scene.toml", "still.toml", "tone.shade"]);
+    assert_eq!(
+        s.files("."),
+        ["look.shade", "scene.toml", "still.toml", "tone.shade"]
+    );
 }
 
 #[test]
 fn a_swatch_sequence_splits_the_same_way() {
     let s = sandbox();
-    let base = ["swatch", "look.shade", "--width", "24", "--height", "24", "--spp", "1"];
+    let base = [
+        "swatch",
+        "look.shade",
+        "--width",
+        "24",
+        "--height",
+        "24",
+        "--spp",
+        "1",
+    ];
     let run = |out: &str, more: &[&str]| s.ok(&[&base[..], &["-o", out], more].concat());
     run("f####.png", &["--frames", "0..1"]);
     run("c####.png", &["--frames", "0..1", "--chunk", "2/2"]);

@@ -14,6 +14,8 @@ use crate::render::split::FrameRange;
 
 use super::render::{job_of, usage, RenderArgs};
 
+// Parsed once per process: the size of the larger variant does not matter.
+#[allow(clippy::large_enum_variant)]
 #[derive(clap::Subcommand, Debug)]
 pub enum Farm {
     /// Print an sbatch array script rendering the frames in N chunks, one task each
@@ -72,10 +74,10 @@ fn slurm(a: &SlurmArgs) -> Result<String, u8> {
         return Err(usage("no output: give -o OUT.png and/or --exr OUT.exr"));
     }
     let n = a.chunks;
-    if n == 0 || u64::from(n) > seq.len() {
+    if n == 0 || u64::from(n) > seq.count() {
         return Err(usage(format!(
             "--chunks {n}: frames {seq} split into 1 to {} chunks",
-            seq.len()
+            seq.count()
         )));
     }
     let cwd = std::env::current_dir().map_err(|e| usage(format!("no working folder: {e}")))?;
@@ -83,7 +85,10 @@ fn slurm(a: &SlurmArgs) -> Result<String, u8> {
     let passed = passthrough(std::env::args_os().collect())?;
     let pattern = job.output.as_ref().or(job.exr.as_ref()).cloned();
     Ok(script(&Script {
-        name: a.scene.file_stem().map_or("scene".into(), |s| s.to_string_lossy().into()),
+        name: a
+            .scene
+            .file_stem()
+            .map_or("scene".into(), |s| s.to_string_lossy().into()),
         seq,
         chunks: n,
         partition: a.partition.as_deref(),
@@ -99,10 +104,17 @@ fn slurm(a: &SlurmArgs) -> Result<String, u8> {
 fn passthrough(argv: Vec<OsString>) -> Result<Vec<String>, u8> {
     let argv: Vec<String> = argv
         .into_iter()
-        .map(|a| a.into_string().map_err(|a| usage(format!("{a:?} is not UTF-8"))))
+        .map(|a| {
+            a.into_string()
+                .map_err(|a| usage(format!("{a:?} is not UTF-8")))
+        })
         .collect::<Result<_, _>>()?;
     let farm = argv.iter().position(|a| a == "farm").unwrap_or(0);
-    let rest = argv.iter().skip(farm + 1).skip_while(|a| *a != "slurm").skip(1);
+    let rest = argv
+        .iter()
+        .skip(farm + 1)
+        .skip_while(|a| *a != "slurm")
+        .skip(1);
     let mut out = Vec::new();
     let mut skip_value = false;
     for a in rest {
@@ -140,7 +152,13 @@ fn script(s: &Script<'_>) -> String {
     let name: String = s
         .name
         .chars()
-        .map(|c| if c.is_ascii_alphanumeric() || "._-".contains(c) { c } else { '_' })
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || "._-".contains(c) {
+                c
+            } else {
+                '_'
+            }
+        })
         .collect();
     let cwd = quote(&s.cwd.to_string_lossy());
     let mut out = format!(
@@ -209,7 +227,7 @@ fn status(pattern: &Path, frames: Option<&str>) -> u8 {
         return 1;
     };
     let dir = crate::io::policy::folder(&path);
-    let states = m.states(seq.frames(0..seq.len()), &dir);
+    let states = m.states(seq.frames(0..seq.count()), &dir);
     let mut counts = [0usize; 3];
     let mut settings = std::collections::BTreeSet::new();
     for (f, s) in &states {
@@ -256,7 +274,11 @@ fn line(frame: i64, s: &State<'_>) -> String {
         ),
         State::Stale(e, changed) => {
             let names: Vec<String> = changed.iter().map(|p| p.display().to_string()).collect();
-            format!("{frame:>6}  stale    {}  changed: {}", file(e), names.join(", "))
+            format!(
+                "{frame:>6}  stale    {}  changed: {}",
+                file(e),
+                names.join(", ")
+            )
         }
         State::Missing(why) => format!("{frame:>6}  missing  ({why})"),
     }
@@ -283,6 +305,17 @@ mod tests {
             "st farm slurm s.toml --chunks 4 --frames 0..11 --partition=debug -o o####.png --spp 2 --skip-existing",
         ))
         .unwrap();
-        assert_eq!(got, ["s.toml", "--frames", "0..11", "-o", "o####.png", "--spp", "2"]);
+        assert_eq!(
+            got,
+            [
+                "s.toml",
+                "--frames",
+                "0..11",
+                "-o",
+                "o####.png",
+                "--spp",
+                "2"
+            ]
+        );
     }
 }

@@ -89,7 +89,7 @@ pub(crate) fn sequence_of(job: &Job, args: &RenderArgs) -> Result<Option<FrameRa
         None => job.frames.map(|(a, b)| FrameRange::new(a, b)),
     };
     match sequence {
-        Some(seq) if seq.len() > 1 => patterns(job, args, seq)?,
+        Some(seq) if seq.count() > 1 => patterns(job, args, seq)?,
         _ => {}
     }
     Ok(sequence)
@@ -102,25 +102,39 @@ fn plan(job: &Job, args: &RenderArgs) -> Result<Plan, u8> {
     let tile = slice_flag(args.tile.as_deref(), "--tile")?;
     let Some(seq) = sequence else {
         if args.chunk.is_some() || args.skip_existing {
-            let flag = if args.chunk.is_some() { "--chunk" } else { "--skip-existing" };
+            let flag = if args.chunk.is_some() {
+                "--chunk"
+            } else {
+                "--skip-existing"
+            };
             return Err(usage(format!(
                 "{flag} works on a frame sequence: add --frames A..B"
             )));
         }
-        return Ok(Plan { sequence, share: 0..1, chunk, tile });
+        return Ok(Plan {
+            sequence,
+            share: 0..1,
+            chunk,
+            tile,
+        });
     };
     if tile.is_some() && args.skip_existing {
         return Err(usage(
             "--skip-existing works on whole frames; a tile of each frame is rendered anew",
         ));
     }
-    let share = chunk.map_or(0..seq.len(), |c| c.of(seq.len()));
+    let share = chunk.map_or(0..seq.count(), |c| c.of(seq.count()));
     let mut what = format!("frames {seq}");
     if let Some(c) = chunk {
         what.push_str(&format!(" chunk {c}"));
     }
     check(Limit::Frames, share.end - share.start, what).map_err(usage)?;
-    Ok(Plan { sequence, share, chunk, tile })
+    Ok(Plan {
+        sequence,
+        share,
+        chunk,
+        tile,
+    })
 }
 
 /// Several frames need `####` in every output name, else one file is written over and over.
@@ -153,12 +167,7 @@ fn patterns(job: &Job, args: &RenderArgs, seq: FrameRange) -> Result<(), u8> {
 
 /// The manifest of the sequence and the digest of this job's inputs: every file read so far
 /// (the material textures are loaded first so they count) and the flags that change pixels.
-fn record(
-    job: &Job,
-    args: &RenderArgs,
-    command: &str,
-    cache: &TextureCache,
-) -> Result<Record, u8> {
+fn record(job: &Job, args: &RenderArgs, command: &str, cache: &TextureCache) -> Result<Record, u8> {
     let _ = MaterialTextures::load(&job.scene.materials, cache, &mut Vec::new());
     let files = policy::files_read();
     let inputs = Inputs::collect(&settings_digest(args, command), &files).map_err(|e| {
@@ -285,7 +294,10 @@ fn write(
     };
     let s = &job.settings;
     let whole = (s.width, s.height);
-    let (png, exr) = (job.output.as_deref().map(name), job.exr.as_deref().map(name));
+    let (png, exr) = (
+        job.output.as_deref().map(name),
+        job.exr.as_deref().map(name),
+    );
     if let Some(p) = &png {
         let alpha = s.background.is_none();
         match s.window {

@@ -225,6 +225,11 @@ pub(crate) fn apply_flags(job: &mut Job, args: &RenderArgs) -> Result<(), u8> {
             "--aov layers are written to the EXR: add --exr OUT.exr",
         ));
     }
+    tile_flag(job, args)
+}
+
+/// `--tile I/N`: only that band of rows is rendered.
+fn tile_flag(job: &mut Job, args: &RenderArgs) -> Result<(), u8> {
     if let Some(t) = slice_flag(args.tile.as_deref(), "--tile")? {
         let (w, h) = (job.settings.width, job.settings.height);
         let band = Window::band(t, w, h).ok_or_else(|| {
@@ -323,7 +328,8 @@ pub(crate) fn job_of(scene_path: &Path, args: &RenderArgs) -> Result<Job, u8> {
             ));
         }
         if args.graph.is_some() {
-            let p = load_graph(args.graph.as_deref(), &sets, Path::new("."), &env).map_err(input)?;
+            let p =
+                load_graph(args.graph.as_deref(), &sets, Path::new("."), &env).map_err(input)?;
             j.shading = Shading::single(p);
             keyed_graph_flag(&mut j, args, &sets, &env)?;
         }

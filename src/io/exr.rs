@@ -100,7 +100,9 @@ pub fn read_exr(path: &Path) -> Result<ExrPart, IoError> {
     let display = image.attributes.display_window;
     let pos = layer.attributes.layer_position - display.position;
     if pos.0 < 0 || pos.1 < 0 {
-        return Err(bad("the data window starts outside the display window".into()));
+        return Err(bad(
+            "the data window starts outside the display window".into()
+        ));
     }
     let mut channels = Vec::new();
     for c in &layer.channel_data.list {

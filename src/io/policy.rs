@@ -14,10 +14,10 @@
 //! The roots are process-wide: the CLI installs them once ([`install`]); library users that
 //! install nothing read anywhere (still only regular files, still capped).
 
+use std::collections::BTreeSet;
 use std::fs::File;
 use std::io::Read;
 use std::path::{Component, Path, PathBuf};
-use std::collections::BTreeSet;
 use std::sync::{Mutex, RwLock};
 
 /// Why a path may not be read or written.

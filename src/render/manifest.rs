@@ -214,19 +214,28 @@ impl Manifest {
                 continue;
             };
             let outputs = [&e.png, &e.exr];
-            if outputs.iter().any(|o| o.as_ref().is_some_and(|o| !o.intact(dir))) {
+            if outputs
+                .iter()
+                .any(|o| o.as_ref().is_some_and(|o| !o.intact(dir)))
+            {
                 out.push((f, State::Missing("a file of it is gone or changed")));
                 continue;
             }
-            let now = changed.entry(&e.inputs).or_insert_with(|| match self.inputs.get(&e.inputs) {
-                Some(i) => i.changed(),
-                None => vec![PathBuf::from("(inputs not recorded)")],
-            });
-            out.push((f, if now.is_empty() {
-                State::Done(e)
-            } else {
-                State::Stale(e, now.clone())
-            }));
+            let now =
+                changed
+                    .entry(&e.inputs)
+                    .or_insert_with(|| match self.inputs.get(&e.inputs) {
+                        Some(i) => i.changed(),
+                        None => vec![PathBuf::from("(inputs not recorded)")],
+                    });
+            out.push((
+                f,
+                if now.is_empty() {
+                    State::Done(e)
+                } else {
+                    State::Stale(e, now.clone())
+                },
+            ));
         }
         out
     }
@@ -277,7 +286,7 @@ mod tests {
         let dir = d.path();
         let graph = dir.join("g.shade");
         std::fs::write(&graph, "one").unwrap();
-        let inputs = Inputs::collect("s", &[graph.clone()]).unwrap();
+        let inputs = Inputs::collect("s", std::slice::from_ref(&graph)).unwrap();
         let key = inputs.key();
         let path = manifest_path(&dir.join("f####.png"));
         assert_eq!(path.file_name().unwrap(), "f####.frames.json");
@@ -285,7 +294,10 @@ mod tests {
         record(&path, seq, &inputs, 0, entry(dir, "f0000.png", &key)).unwrap();
         record(&path, seq, &inputs, 1, entry(dir, "f0001.png", &key)).unwrap();
         let m = Manifest::load(&path).unwrap();
-        assert_eq!(m.frames[&0].png.as_ref().unwrap().file, Path::new("f0000.png"));
+        assert_eq!(
+            m.frames[&0].png.as_ref().unwrap().file,
+            Path::new("f0000.png")
+        );
         let want = |f: &str| [Some(dir.join(f)), None];
         let w0 = want("f0000.png");
         assert!(m.complete(0, &key, [w0[0].as_deref(), None], dir));
@@ -307,7 +319,7 @@ mod tests {
         std::fs::write(&graph, "two").unwrap();
         assert_eq!(kinds(&m), ["stale", "missing", "missing"]);
         match &m.states(0..1, dir)[0].1 {
-            State::Stale(_, files) => assert_eq!(files, &[graph.clone()]),
+            State::Stale(_, files) => assert_eq!(files, std::slice::from_ref(&graph)),
             other => panic!("{other:?}"),
         }
     }

@@ -45,7 +45,9 @@ pub enum MergeError {
         b: PathBuf,
         window: Window,
     },
-    #[error("no tile holds pixel ({x}, {y}) (rows {y}..{rows_end} are incomplete): is a tile missing?")]
+    #[error(
+        "no tile holds pixel ({x}, {y}) (rows {y}..{rows_end} are incomplete): is a tile missing?"
+    )]
     Gap { x: u32, y: u32, rows_end: u32 },
     #[error("`{}` {what}, but `{}` {other}: tiles of one frame hold the same layers",
         b.display(), a.display())]
@@ -197,7 +199,13 @@ pub fn merge_png(tiles: &[PathBuf], out: &Path) -> Result<(), MergeError> {
                 s.window.width, s.window.height
             )));
         }
-        read.push((path.clone(), (s.frame_width, s.frame_height), s.window, layout, bytes));
+        read.push((
+            path.clone(),
+            (s.frame_width, s.frame_height),
+            s.window,
+            layout,
+            bytes,
+        ));
     }
     for r in &read[1..] {
         if r.3 != read[0].3 {
@@ -306,17 +314,23 @@ mod tests {
     #[test]
     fn tiles_must_cover_the_frame_once() {
         assert_eq!(place(&tiles(&[at(0, 3), at(3, 3)])).unwrap(), (4, 6));
-        let e = place(&tiles(&[at(0, 3), at(2, 4)])).unwrap_err().to_string();
+        let e = place(&tiles(&[at(0, 3), at(2, 4)]))
+            .unwrap_err()
+            .to_string();
         assert_eq!(
             e,
             "`t0.png` and `t1.png` overlap at columns 0..4, rows 2..3: each pixel must come from one tile"
         );
-        let e = place(&tiles(&[at(0, 2), at(4, 2)])).unwrap_err().to_string();
+        let e = place(&tiles(&[at(0, 2), at(4, 2)]))
+            .unwrap_err()
+            .to_string();
         assert_eq!(
             e,
             "no tile holds pixel (0, 2) (rows 2..4 are incomplete): is a tile missing?"
         );
-        let e = place(&tiles(&[at(0, 3), at(3, 4)])).unwrap_err().to_string();
+        let e = place(&tiles(&[at(0, 3), at(3, 4)]))
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("outside its 4x6 frame"), "{e}");
         let mut t = tiles(&[at(0, 3), at(3, 3)]);
         t[1].1 = (4, 7);
@@ -327,7 +341,13 @@ mod tests {
     #[test]
     fn tile_names_carry_their_place() {
         let s = Slice::parse("2/4").unwrap();
-        assert_eq!(tile_path(Path::new("out/f0001.png"), s), Path::new("out/f0001.tile2of4.png"));
-        assert_eq!(sidecar_path(Path::new("a.tile2of4.png")), Path::new("a.tile2of4.json"));
+        assert_eq!(
+            tile_path(Path::new("out/f0001.png"), s),
+            Path::new("out/f0001.tile2of4.png")
+        );
+        assert_eq!(
+            sidecar_path(Path::new("a.tile2of4.png")),
+            Path::new("a.tile2of4.json")
+        );
     }
 }

@@ -22,7 +22,11 @@ pub enum SplitError {
     #[error("`{0}`: I counts from 1; write I/N with 1 <= I <= N")]
     SliceZero(String),
     #[error("`{text}`: {index} is past the last of {count}; write I/N with 1 <= I <= N")]
-    SliceOver { text: String, index: u32, count: u32 },
+    SliceOver {
+        text: String,
+        index: u32,
+        count: u32,
+    },
 }
 
 /// Frames `first, first + step, ...` up to `last` inclusive. `first <= last`, `step >= 1`.
@@ -63,12 +67,12 @@ impl FrameRange {
     }
 
     /// How many frames the range holds (at least 1).
-    pub fn len(&self) -> u64 {
+    pub fn count(&self) -> u64 {
         let span = (self.last as i128 - self.first as i128) / self.step as i128;
         (span + 1) as u64
     }
 
-    /// The `i`-th frame (`i < len()`).
+    /// The `i`-th frame (`i < count()`).
     pub fn nth(&self, i: u64) -> i64 {
         (self.first as i128 + i as i128 * self.step as i128) as i64
     }
@@ -220,15 +224,24 @@ mod tests {
     #[test]
     fn ranges_with_and_without_a_step() {
         let r = FrameRange::parse("0..3").unwrap();
-        assert_eq!((r.len(), r.frames(0..4).collect::<Vec<_>>()), (4, vec![0, 1, 2, 3]));
+        assert_eq!(
+            (r.count(), r.frames(0..4).collect::<Vec<_>>()),
+            (4, vec![0, 1, 2, 3])
+        );
         let r = FrameRange::parse("1..10:3").unwrap();
-        assert_eq!(r.frames(0..r.len()).collect::<Vec<_>>(), vec![1, 4, 7, 10]);
+        assert_eq!(
+            r.frames(0..r.count()).collect::<Vec<_>>(),
+            vec![1, 4, 7, 10]
+        );
         let r = FrameRange::parse("1..9:3").unwrap();
-        assert_eq!(r.frames(0..r.len()).collect::<Vec<_>>(), vec![1, 4, 7]);
+        assert_eq!(r.frames(0..r.count()).collect::<Vec<_>>(), vec![1, 4, 7]);
         assert_eq!(r.to_string(), "1..9:3");
         let r = FrameRange::parse("-2..-2").unwrap();
-        assert_eq!((r.len(), r.nth(0)), (1, -2));
-        assert_eq!(FrameRange::parse("0..9223372036854775807").unwrap().len(), 1 << 63);
+        assert_eq!((r.count(), r.nth(0)), (1, -2));
+        assert_eq!(
+            FrameRange::parse("0..9223372036854775807").unwrap().count(),
+            1 << 63
+        );
     }
 
     #[test]
@@ -238,7 +251,10 @@ mod tests {
         assert_eq!(e("0..10:-2"), "`0..10:-2`: the step must be at least 1");
         assert_eq!(e("5..1"), "`5..1`: write A..B with A <= B");
         assert_eq!(e("5"), "`5`: write A..B or A..B:STEP with whole numbers");
-        assert_eq!(e("a..b"), "`a..b`: write A..B or A..B:STEP with whole numbers");
+        assert_eq!(
+            e("a..b"),
+            "`a..b`: write A..B or A..B:STEP with whole numbers"
+        );
     }
 
     #[test]
@@ -258,7 +274,10 @@ mod tests {
     #[test]
     fn bad_slices_say_what_to_write() {
         let e = |t: &str| Slice::parse(t).unwrap_err().to_string();
-        assert_eq!(e("0/4"), "`0/4`: I counts from 1; write I/N with 1 <= I <= N");
+        assert_eq!(
+            e("0/4"),
+            "`0/4`: I counts from 1; write I/N with 1 <= I <= N"
+        );
         assert_eq!(
             e("5/4"),
             "`5/4`: 5 is past the last of 4; write I/N with 1 <= I <= N"
@@ -274,10 +293,20 @@ mod tests {
         assert_eq!((b(2).y, b(2).height), (3, 3));
         assert_eq!((b(3).y, b(3).height), (6, 4));
         assert_eq!(b(1).overlap(&b(2)), None);
-        let wide = Window { x: 0, y: 2, width: 8, height: 2 };
+        let wide = Window {
+            x: 0,
+            y: 2,
+            width: 8,
+            height: 2,
+        };
         assert_eq!(
             b(1).overlap(&wide),
-            Some(Window { x: 0, y: 2, width: 8, height: 1 })
+            Some(Window {
+                x: 0,
+                y: 2,
+                width: 8,
+                height: 1
+            })
         );
         assert!(Window::band(Slice::parse("3/3").unwrap(), 8, 2).is_none());
         assert!(b(3).inside(8, 10) && !b(3).inside(8, 9));
