@@ -553,6 +553,18 @@ fn bad_splits_and_patterns_exit_2_with_a_message() {
 }
 
 #[test]
+fn a_damaged_manifest_stops_the_render_before_any_frame() {
+    let s = sandbox();
+    s.write("seq/f####.frames.json", "{\"version\": 1, \"frames\": [}\n");
+    let o = s.run(&["render", "scene.toml", "-o", "seq/f####.png", "--frames", "0..1"]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = text(&o.stderr);
+    assert!(err.starts_with("error: seq/f####.frames.json:1:"), "{err}");
+    assert!(err.contains("delete it to start the record afresh"), "{err}");
+    assert_eq!(s.files("seq"), ["f####.frames.json"]);
+}
+
+#[test]
 fn a_swatch_sequence_splits_the_same_way() {
     let s = sandbox();
     let base = [

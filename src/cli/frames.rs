@@ -56,11 +56,6 @@ fn run_plan(job: &Job, args: &RenderArgs, command: &str) -> Result<(), u8> {
     for w in job.scene.warnings.iter().filter(|_| !args.quiet) {
         eprintln!("warning: {w}");
     }
-    let cache = TextureCache::new();
-    let record = match (plan.sequence, plan.tile) {
-        (Some(_), None) => Some(record(job, args, command, &cache)?),
-        _ => None,
-    };
     let mut frames: Vec<Option<i64>> = match plan.sequence {
         Some(seq) => seq.frames(plan.share.clone()).map(Some).collect(),
         None => vec![None],
@@ -71,6 +66,11 @@ fn run_plan(job: &Job, args: &RenderArgs, command: &str) -> Result<(), u8> {
         }
         return Ok(());
     }
+    let cache = TextureCache::new();
+    let record = match (plan.sequence, plan.tile) {
+        (Some(_), None) => Some(record(job, args, command, &cache)?),
+        _ => None,
+    };
     if let (true, Some(r)) = (args.skip_existing, &record) {
         frames = unfinished(job, r, frames, args.quiet)?;
     }
@@ -176,6 +176,11 @@ fn record(job: &Job, args: &RenderArgs, command: &str, cache: &TextureCache) -> 
     })?;
     let pattern = job.output.as_ref().or(job.exr.as_ref());
     let path = manifest::manifest_path(pattern.map_or(Path::new("out"), |p| p.as_path()));
+    // A manifest this call could not update is reported before any frame is rendered.
+    Manifest::load(&path).map_err(|e| {
+        eprintln!("error: {e}");
+        1
+    })?;
     Ok(Record {
         dir: policy::folder(&path),
         path,
