@@ -200,7 +200,6 @@ fn policy_of(command: &Command) -> crate::io::Policy {
             std::iter::once(file).chain(&args.graph).collect(),
             &args.allow_path,
         ),
-        Command::Merge(m) => (m.tiles.iter().collect(), &[]),
         _ => (Vec::new(), &[]),
     };
     let mut policy = crate::io::Policy::within(std::env::current_dir().ok());

@@ -39,6 +39,9 @@ pub enum IoError {
     /// The path policy refuses to replace the target (a device, a symlink, read-only).
     #[error(transparent)]
     Refused(#[from] super::PathError),
+    /// An image file was refused or could not be decoded by the checked decoder.
+    #[error(transparent)]
+    Image(#[from] super::ImageError),
     /// An image file could not be decoded.
     #[error("cannot read {}: {message}", path.display())]
     Decode {

@@ -75,14 +75,21 @@ pub struct ExrPart {
     pub channels: Vec<(String, Vec<f32>)>,
 }
 
-/// Reads a single-part f32 OpenEXR file as this module writes them (through the path policy,
-/// capped as an image).
+/// Reads a single-part f32 OpenEXR file as this module writes them (a file named on the
+/// command line: any folder, capped as an image, its size inside the pixel budget).
 pub fn read_exr(path: &Path) -> Result<ExrPart, IoError> {
     let bad = |message: String| IoError::Decode {
         path: path.to_path_buf(),
         message,
     };
-    let bytes = super::policy::current().read(path, super::policy::cap::IMAGE, "an image")?;
+    let bytes =
+        super::policy::Policy::anywhere().read(path, super::policy::cap::IMAGE, "an image")?;
+    let meta = exr::meta::MetaData::read_from_buffered(Cursor::new(&bytes), false)
+        .map_err(|e| bad(e.to_string()))?;
+    for h in &meta.headers {
+        let size = h.layer_size;
+        super::check_size(path, size.0 as u64, size.1 as u64)?;
+    }
     let image = read()
         .no_deep_data()
         .largest_resolution_level()

@@ -1,7 +1,9 @@
 //! File access: the path policy every reader and writer goes through, atomic file replacement,
-//! file locks and digests, 8-bit sRGB PNG and multi-layer f32 OpenEXR.
+//! file locks and digests, PNG/JPEG decoding inside the budget, 8-bit sRGB PNG and multi-layer
+//! f32 OpenEXR.
 
 mod atomic;
+mod decode;
 pub mod digest;
 mod error;
 mod exr;
@@ -10,6 +12,7 @@ mod png;
 pub mod policy;
 
 pub use atomic::write_atomic;
+pub use decode::{check_header, check_size, decode, read_image, ImageError};
 pub use error::IoError;
 pub use exr::{read_exr, write_exr, write_exr_window, ExrLayer, ExrPart, ExrWindow};
 pub use png::{read_png8, write_png, write_png8, PngLayout};

@@ -88,23 +88,23 @@ pub fn write_png8(
     })
 }
 
-/// Reads an 8-bit PNG back as stored: `(width, height, layout, bytes)` (through the path policy,
-/// capped as an image). Other bit depths are refused: shadetree writes only 8-bit files.
+/// Reads an 8-bit PNG back as stored: `(width, height, layout, bytes)`, through the one
+/// checked decoder (a file named on the command line: any folder). Other bit depths are
+/// refused: shadetree writes only 8-bit files.
 pub fn read_png8(path: &Path) -> Result<(u32, u32, PngLayout, Vec<u8>), IoError> {
-    let bad = |message: String| IoError::Decode {
-        path: path.to_path_buf(),
-        message,
-    };
-    let bytes = super::policy::current().read(path, super::policy::cap::IMAGE, "an image")?;
-    let image = image::load_from_memory_with_format(&bytes, image::ImageFormat::Png)
-        .map_err(|e| bad(e.to_string()))?;
+    let image = super::decode::read_image(path)?;
     let (w, h) = (image.width(), image.height());
     let layout = match image.color() {
         image::ColorType::L8 => PngLayout::Gray,
         image::ColorType::La8 => PngLayout::GrayAlpha,
         image::ColorType::Rgb8 => PngLayout::Rgb,
         image::ColorType::Rgba8 => PngLayout::Rgba,
-        other => return Err(bad(format!("{other:?} samples; an 8-bit PNG was expected"))),
+        other => {
+            return Err(IoError::Decode {
+                path: path.to_path_buf(),
+                message: format!("{other:?} samples; an 8-bit PNG was expected"),
+            })
+        }
     };
     Ok((w, h, layout, image.into_bytes()))
 }

@@ -187,7 +187,7 @@ pub fn merge_png(tiles: &[PathBuf], out: &Path) -> Result<(), MergeError> {
             path: side.clone(),
             message,
         };
-        let text = crate::io::policy::current()
+        let text = crate::io::Policy::anywhere()
             .read_text(&side, "a tile sidecar")
             .map_err(|e| bad(format!("{e} (every PNG tile has one, written with it)")))?;
         let s: Sidecar = serde_json::from_str(&text)
