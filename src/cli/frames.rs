@@ -18,7 +18,9 @@ use crate::render::split::{FrameRange, Slice};
 use crate::render::{Image, MaterialTextures};
 use crate::texture::TextureCache;
 
-use super::render::{code_of, frame_path, frames_flag, slice_flag, usage, ProgressBar, RenderArgs};
+use super::render::{
+    code_of, frame_path, frames_flag, job_of, slice_flag, usage, ProgressBar, RenderArgs,
+};
 
 /// What one call renders, read from the job and the flags.
 struct Plan {
@@ -36,6 +38,14 @@ struct Record {
     dir: PathBuf,
     inputs: Inputs,
     key: String,
+}
+
+/// `shadetree render SCENE [flags]`.
+pub fn render(scene: &Path, args: &RenderArgs) -> u8 {
+    match job_of(scene, args) {
+        Ok(job) => run(&job, args, "render"),
+        Err(c) => c,
+    }
 }
 
 /// Renders the frames of `job` this call asks for and writes their outputs; `command` names

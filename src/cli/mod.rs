@@ -250,7 +250,7 @@ fn run(command: Command) -> u8 {
             iterations,
             shape,
         }),
-        Command::Render { scene, args } => render::run(&scene, &args),
+        Command::Render { scene, args } => frames::render(&scene, &args),
         Command::Swatch { file, args } => swatch::run(&file, &args),
         Command::Gif {
             frames,

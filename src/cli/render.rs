@@ -2,7 +2,8 @@
 //!
 //! Flags override the recipe. `--frames A..B[:STEP]` renders frames A to B inclusive (time =
 //! frame / fps) into outputs whose `####` is replaced by the zero-padded frame number;
-//! `--chunk`, `--skip-existing` and `--tile` split the work (the frame loop is `frames.rs`).
+//! `--chunk`, `--skip-existing` and `--tile` split the work. This file reads the flags and
+//! builds the job; the frame loop that runs it is `frames.rs`.
 
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -301,13 +302,6 @@ impl ProgressBar {
         if let Some(b) = &self.0 {
             b.finish_and_clear();
         }
-    }
-}
-
-pub fn run(scene_path: &Path, args: &RenderArgs) -> u8 {
-    match job_of(scene_path, args) {
-        Ok(job) => super::frames::run(&job, args, "render"),
-        Err(c) => c,
     }
 }
 
