@@ -597,3 +597,61 @@ fn a_swatch_sequence_splits_the_same_way() {
     }
     assert!(Path::new(&s.path("c####.frames.json")).exists());
 }
+
+/// How each frame of a manifest got its BVH.
+fn bvh_uses(s: &Sandbox, manifest: &str) -> Vec<String> {
+    let text = std::fs::read_to_string(s.path(manifest)).unwrap();
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let frames = v["frames"].as_object().unwrap();
+    let mut numbered: Vec<(i64, String)> = frames
+        .iter()
+        .map(|(k, e)| (k.parse().unwrap(), e["bvh"].as_str().unwrap().into()))
+        .collect();
+    numbered.sort();
+    numbered.into_iter().map(|(_, b)| b).collect()
+}
+
+#[test]
+fn moving_geometry_refits_the_shared_bvh_and_every_split_gives_the_same_bytes() {
+    let s = sandbox();
+    // The ball rolls a little over frames 0..2 (the same triangles, moved: a refit), then
+    // shrinks to nothing at frame 3 (its triangles degenerate: the tree is rebuilt).
+    let moving = format!(
+        "{RECIPE}
+[[animate]]
+target = \"object.ball.translate\"
+keys = [[0, [0.0, 0.5, 0.0]], [2, [0.3, 0.5, 0.1]]]
+
+[[animate]]
+target = \"object.ball.scale\"
+keys = [[2, [1.0, 1.0, 1.0]], [3, [0.0, 0.0, 0.0]]]
+"
+    );
+    s.write("scene.toml", &moving);
+    s.render("one/f####.png", &["--frames", "0..3"]);
+    assert_eq!(
+        bvh_uses(&s, "one/f####.frames.json"),
+        ["reused", "refitted", "refitted", "rebuilt"]
+    );
+    // Each frame alone, in reverse order: no process sees the frames before it.
+    for n in (0..4).rev() {
+        let f = format!("{n}..{n}");
+        s.render("alone/f####.png", &["--frames", &f, "--threads", "1"]);
+    }
+    s.render("chunk/f####.png", &["--frames", "0..3", "--chunk", "2/2"]);
+    for n in 0..4 {
+        let want = s.bytes(&frame("one", n, "png"));
+        assert_eq!(want, s.bytes(&frame("alone", n, "png")), "frame {n} alone");
+        if n >= 2 {
+            assert_eq!(want, s.bytes(&frame("chunk", n, "png")), "frame {n} chunk");
+        }
+    }
+    assert_ne!(
+        s.bytes(&frame("one", 0, "png")),
+        s.bytes(&frame("one", 2, "png"))
+    );
+    assert_eq!(
+        bvh_uses(&s, "alone/f####.frames.json"),
+        bvh_uses(&s, "one/f####.frames.json")
+    );
+}

@@ -262,16 +262,16 @@ fn one_frame(
     };
     let start = Instant::now();
     let bar = ProgressBar::new(args.quiet);
-    let rendered = job.render(frame, t, cache, &|done, total| bar.show(done, total));
+    let rendered = job.render_frame(frame, t, cache, &|done, total| bar.show(done, total));
     bar.finish();
-    let (image, warnings) = rendered.map_err(|e| {
+    let rendered = rendered.map_err(|e| {
         eprintln!("error: {e}");
         code_of(&e)
     })?;
-    for w in warnings.iter().filter(|_| !args.quiet) {
+    for w in rendered.warnings.iter().filter(|_| !args.quiet) {
         eprintln!("note: {w}");
     }
-    let (png, exr) = write(job, args, plan, number, &image, start)?;
+    let (png, exr) = write(job, args, plan, number, &rendered.image, start)?;
     let (Some(r), Some(n), Some(seq)) = (record, number, plan.sequence) else {
         return Ok(());
     };
@@ -284,6 +284,7 @@ fn one_frame(
         inputs: r.key.clone(),
         seconds: (start.elapsed().as_secs_f64() * 1000.0).round() / 1000.0,
         samples: job.settings.effective_spp(),
+        bvh: rendered.bvh.name().to_string(),
         png: out(&png).map_err(|e| failed(&e))?,
         exr: out(&exr).map_err(|e| failed(&e))?,
     };

@@ -72,6 +72,9 @@ pub struct Entry {
     pub seconds: f64,
     /// Camera samples per pixel taken.
     pub samples: u32,
+    /// How the frame got its BVH: `reused`, `refitted` or `rebuilt` (see `shared_bvh`).
+    #[serde(default)]
+    pub bvh: String,
     pub png: Option<Output>,
     pub exr: Option<Output>,
 }
@@ -275,6 +278,7 @@ mod tests {
             inputs: inputs.into(),
             seconds: 0.5,
             samples: 4,
+            bvh: "reused".into(),
             png: Some(Output::of(&dir.join(file), dir).unwrap()),
             exr: None,
         }
