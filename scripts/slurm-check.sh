@@ -5,16 +5,36 @@
 # it, and checks every frame equals a single-process render byte for byte. Stops the daemons
 # it started at the end, whatever happens.
 #
-# Needs root (it installs packages and runs the daemons). Not run by CI: it is a script, not
-# a cargo test.
+# Needs root (it installs packages and runs the daemons). With --optional (as .ci/run calls
+# it) a machine where Slurm cannot be installed or started is skipped with a message and exit
+# 0; a job that runs and renders wrong frames fails either way.
 #
 #   bash scripts/slurm-check.sh                # builds target/release/shadetree if missing
-#   SHADETREE=path/to/shadetree bash scripts/slurm-check.sh
+#   SHADETREE=path/to/shadetree bash scripts/slurm-check.sh [--optional]
 set -euo pipefail
 
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 BIN=${SHADETREE:-$ROOT/target/release/shadetree}
 TIMEOUT=${SLURM_CHECK_TIMEOUT:-600}
+OPTIONAL=0
+[ "${1:-}" = "--optional" ] && OPTIONAL=1
+T0=$(date +%s)
+
+# The machine cannot run the check: skipped under --optional, a failure otherwise.
+unavailable() {
+    if [ "$OPTIONAL" = 1 ]; then
+        echo "slurm-check: skipped: $1"
+        exit 0
+    fi
+    echo "FAIL: $1"
+    exit 1
+}
+
+elapsed() {
+    echo "$(($(date +%s) - $1)) s"
+}
+
+[ "$(id -u)" = 0 ] || unavailable "needs root to install and run slurmctld, slurmd and munged"
 
 if [ ! -x "$BIN" ]; then
     echo "== building $BIN"
@@ -24,8 +44,13 @@ BIN=$(cd "$(dirname "$BIN")" && pwd)/$(basename "$BIN")
 
 if ! command -v slurmctld >/dev/null || ! command -v munged >/dev/null; then
     echo "== installing slurm-wlm and munge"
-    apt-get update -qq
-    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq slurm-wlm munge >/dev/null
+    t=$(date +%s)
+    command -v apt-get >/dev/null || unavailable "no apt-get to install slurm-wlm and munge"
+    if ! { apt-get update -qq &&
+        DEBIAN_FRONTEND=noninteractive apt-get install -y -qq slurm-wlm munge >/dev/null; }; then
+        unavailable "apt-get could not install slurm-wlm and munge"
+    fi
+    echo "== installed in $(elapsed "$t")"
 fi
 echo "== $(slurmctld -V), $(munged -V 2>&1 | head -1)"
 
@@ -53,7 +78,8 @@ chmod 755 "$WORK/munge"
 chmod 400 "$WORK/munge/munge.key"
 runuser -u munge -- munged --key-file="$WORK/munge/munge.key" --socket="$MUNGE_SOCKET" \
     --pid-file="$WORK/munge/munged.pid" --log-file="$WORK/munge/munged.log" \
-    --seed-file="$WORK/munge/munged.seed"
+    --seed-file="$WORK/munge/munged.seed" ||
+    unavailable "munged did not start (see $WORK/munge/munged.log)"
 cp "$WORK/munge/munged.pid" "$WORK/munged.pid"
 
 # --- slurm: one node, this machine -----------------------------------------------------------
@@ -90,15 +116,22 @@ MinJobAge=3600
 NodeName=$HOST NodeAddr=127.0.0.1 CPUs=$CPUS State=UNKNOWN
 PartitionName=check Nodes=$HOST Default=YES MaxTime=INFINITE State=UP
 EOF
-slurmctld -i
-slurmd
+t=$(date +%s)
+slurmctld -i || unavailable "slurmctld did not start (see $WORK/slurmctld.log)"
+slurmd || unavailable "slurmd did not start (see $WORK/slurmd.log)"
+up=0
 for _ in $(seq 60); do
     if sinfo -h -o '%T' 2>/dev/null | grep -qE '^(idle|mixed|allocated)'; then
+        up=1
         break
     fi
     sleep 1
 done
-echo "== cluster up:"
+if [ "$up" = 0 ]; then
+    tail -5 "$WORK/slurmctld.log" "$WORK/slurmd.log" 2>/dev/null || true
+    unavailable "the one-node cluster did not come up in 60 s"
+fi
+echo "== cluster up in $(elapsed "$t"):"
 sinfo
 
 # --- the sequence: a recipe whose light moves over 12 frames ---------------------------------
@@ -181,4 +214,4 @@ for i in $(seq 0 11); do
 done
 echo "12 of 12 frames byte-identical"
 "$BIN" farm status 'farm/f####.png'
-echo "PASS"
+echo "PASS: slurm-check in $(elapsed "$T0")"
