@@ -57,6 +57,7 @@ echo "== $(slurmctld -V), $(munged -V 2>&1 | head -1)"
 WORK=$(mktemp -d /tmp/shadetree-slurm.XXXXXX)
 chmod 755 "$WORK"
 PIDS=()
+PASSED=0
 cleanup() {
     echo "== stopping the daemons"
     for p in "${PIDS[@]}"; do
@@ -66,6 +67,11 @@ cleanup() {
         [ -s "$f" ] && kill "$(cat "$f")" 2>/dev/null || true
     done
     sleep 1
+    if [ "$PASSED" = 1 ]; then
+        rm -rf "$WORK"
+    else
+        echo "== logs and frames kept in $WORK"
+    fi
 }
 trap cleanup EXIT
 
@@ -134,7 +140,7 @@ fi
 echo "== cluster up in $(elapsed "$t"):"
 sinfo
 
-# --- the sequence: a recipe whose light moves over 12 frames ---------------------------------
+# --- the sequence: a recipe whose light and ball move over 12 frames -------------------------
 cd "$WORK"
 cp "$ROOT/graphs/toon.shade" toon.shade
 cat >scene.toml <<'EOF'
@@ -174,6 +180,10 @@ fps = 12
 [[animate]]
 target = "light.sun.direction"
 keys = [[0, [-1.0, -2.0, -1.0]], [11, [1.0, -1.0, -0.5]]]
+
+[[animate]]
+target = "object.ball.translate"
+keys = [[0, [0.0, 0.5, 0.0]], [11, [0.8, 0.5, 0.4]]]
 EOF
 mkdir -p ref farm
 echo "== single-process reference render"
@@ -181,32 +191,39 @@ echo "== single-process reference render"
 "$BIN" farm slurm scene.toml --frames 0..11 --chunks 4 -o 'farm/f####.png' --partition check >job.sh
 echo "== job.sh:"
 cat job.sh
-JOB=$(sbatch --parsable job.sh)
-echo "== submitted array job $JOB"
-start=$(date +%s)
-while [ -n "$(squeue -h -j "$JOB" 2>/dev/null)" ]; do
-    if [ $(($(date +%s) - start)) -gt "$TIMEOUT" ]; then
-        echo "FAIL: the job did not finish in $TIMEOUT s"
-        squeue -j "$JOB" || true
-        tail -20 "$WORK/slurmctld.log" "$WORK/slurmd.log" || true
+# Submits job.sh and waits for every task; prints the task logs.
+run_job() {
+    local job start states
+    job=$(sbatch --parsable job.sh)
+    JOB=$job
+    echo "== submitted array job $job"
+    start=$(date +%s)
+    while [ -n "$(squeue -h -j "$job" 2>/dev/null)" ]; do
+        if [ $(($(date +%s) - start)) -gt "$TIMEOUT" ]; then
+            echo "FAIL: the job did not finish in $TIMEOUT s"
+            squeue -j "$job" || true
+            tail -20 "$WORK/slurmctld.log" "$WORK/slurmd.log" || true
+            exit 1
+        fi
+        sleep 1
+    done
+    echo "== finished after $(elapsed "$start"); task states:"
+    states=$(scontrol -o show job "$job" | grep -o 'ArrayTaskId=[0-9]* .*JobState=[A-Z]*' |
+        sed -E 's/ArrayTaskId=([0-9]+) .*JobState=([A-Z]+)/task \1 \2/' | sort)
+    echo "$states"
+    if [ "$(echo "$states" | grep -c COMPLETED)" -ne 4 ]; then
+        echo "FAIL: not every task completed"
+        cat slurm-"$job"_*.out 2>/dev/null || true
         exit 1
     fi
-    sleep 2
-done
-echo "== finished after $(($(date +%s) - start)) s; task states:"
-states=$(scontrol -o show job "$JOB" | grep -o 'ArrayTaskId=[0-9]* .*JobState=[A-Z]*' |
-    sed -E 's/ArrayTaskId=([0-9]+) .*JobState=([A-Z]+)/task \1 \2/' | sort)
-echo "$states"
-if [ "$(echo "$states" | grep -c COMPLETED)" -ne 4 ]; then
-    echo "FAIL: not every task completed"
-    cat slurm-*.out 2>/dev/null || true
-    exit 1
-fi
-echo "== task logs:"
-for f in slurm-*.out; do
-    echo "-- $f"
-    cat "$f"
-done
+    echo "== task logs:"
+    for f in slurm-"$job"_*.out; do
+        echo "-- $f"
+        cat "$f"
+    done
+}
+
+run_job
 echo "== comparing with the single-process render"
 for i in $(seq 0 11); do
     f=$(printf 'f%04d.png' "$i")
@@ -214,4 +231,21 @@ for i in $(seq 0 11); do
 done
 echo "12 of 12 frames byte-identical"
 "$BIN" farm status 'farm/f####.png'
+
+# --- a resubmission renders only what is missing -----------------------------------------
+echo "== deleting farm/f0004.png and submitting the same job again"
+rm farm/f0004.png
+run_job
+for task in 1 2 3 4; do
+    want='skip-existing: 3 of 3 frames finished, rendering 0'
+    [ "$task" = 2 ] && want='skip-existing: 2 of 3 frames finished, rendering 1'
+    if ! grep -qF "$want" "slurm-${JOB}_$task.out"; then
+        echo "FAIL: task $task of the resubmission did not print: $want"
+        exit 1
+    fi
+done
+cmp ref/f0004.png farm/f0004.png
+echo "frame 4 rendered again, byte-identical; the other tasks rendered nothing"
+"$BIN" farm status 'farm/f####.png' | tail -1
+PASSED=1
 echo "PASS: slurm-check in $(elapsed "$T0")"
