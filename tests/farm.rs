@@ -655,3 +655,49 @@ keys = [[2, [1.0, 1.0, 1.0]], [3, [0.0, 0.0, 0.0]]]
         bvh_uses(&s, "one/f####.frames.json")
     );
 }
+
+#[test]
+fn damaged_or_unrecorded_outputs_are_never_counted_as_finished() {
+    let s = sandbox();
+    let exr = |d: &str| format!("{d}/f####.exr");
+    let frames = ["--frames", "0..4"];
+    let whole_exr = exr("whole");
+    s.render("whole/f####.png", &[&frames[..], &["--exr", &whole_exr]].concat());
+    let run_exr = exr("run");
+    let run = |more: &[&str]| {
+        s.render(
+            "run/f####.png",
+            &[&frames[..], &["--exr", &run_exr], more].concat(),
+        )
+    };
+    run(&[]);
+    // Frame 0: its EXR cut short; frame 1: its PNG cut short (a torn copy, a full disk);
+    // frame 2: a leftover temporary file of a killed write beside it; frame 3: written but
+    // never recorded (killed between the rename and the manifest update).
+    let cut = |name: &str| {
+        let b = s.bytes(name);
+        std::fs::write(s.path(name), &b[..b.len() / 2]).unwrap();
+    };
+    cut(&frame("run", 0, "exr"));
+    cut(&frame("run", 1, "png"));
+    s.write("run/.f0002.png.999-0.tmp", "half a frame");
+    let m = s.path("run/f####.frames.json");
+    let mut v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&m).unwrap()).unwrap();
+    v["frames"].as_object_mut().unwrap().remove("3");
+    std::fs::write(&m, v.to_string()).unwrap();
+    let err = run(&["--skip-existing"]);
+    assert!(
+        err.contains("skip-existing: 2 of 5 frames finished, rendering 3"),
+        "{err}"
+    );
+    assert_eq!(wrote(&err), [0, 1, 3]);
+    for n in 0..5 {
+        for ext in ["png", "exr"] {
+            let (want, got) = (frame("whole", n, ext), frame("run", n, ext));
+            assert_eq!(s.bytes(&want), s.bytes(&got), "{got}");
+        }
+    }
+    let o = s.run(&["farm", "status", "run/f####.png"]);
+    assert!(text(&o.stdout).ends_with("5 frames: 5 done, 0 stale, 0 missing\n"));
+}
