@@ -662,7 +662,10 @@ fn damaged_or_unrecorded_outputs_are_never_counted_as_finished() {
     let exr = |d: &str| format!("{d}/f####.exr");
     let frames = ["--frames", "0..4"];
     let whole_exr = exr("whole");
-    s.render("whole/f####.png", &[&frames[..], &["--exr", &whole_exr]].concat());
+    s.render(
+        "whole/f####.png",
+        &[&frames[..], &["--exr", &whole_exr]].concat(),
+    );
     let run_exr = exr("run");
     let run = |more: &[&str]| {
         s.render(

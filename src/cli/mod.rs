@@ -3,6 +3,7 @@
 //! 2 usage error (clap) or a request over the resource budget, 3 render failure.
 
 mod check;
+mod composite;
 mod eval;
 mod farm;
 mod frames;
@@ -148,6 +149,9 @@ enum Command {
     Farm(farm::Farm),
     /// Assemble the tiles of one frame (render --tile I/N) into the whole frame
     Merge(merge::MergeArgs),
+    /// Evaluate a graph per pixel with parameters bound to image layers (Barycentric
+    /// compositing): the render's equation again, over its layers, without tracing
+    Composite(composite::CompositeArgs),
     /// Render a graph on a sphere over a ground plane (a material swatch)
     #[command(args_override_self = true)]
     Swatch {
@@ -184,6 +188,7 @@ pub fn main() -> ExitCode {
 /// The path policy of a command: reads under the working directory, the root of every file
 /// named on the command line and every `--allow-path` folder.
 fn policy_of(command: &Command) -> crate::io::Policy {
+    let layer_files;
     let (files, allowed): (Vec<&PathBuf>, &[PathBuf]) = match command {
         Command::Check { files, allow_path } => (files.iter().collect(), allow_path),
         Command::Test { paths, allow_path } => (paths.iter().collect(), allow_path),
@@ -200,6 +205,10 @@ fn policy_of(command: &Command) -> crate::io::Policy {
             std::iter::once(file).chain(&args.graph).collect(),
             &args.allow_path,
         ),
+        Command::Composite(args) => {
+            layer_files = args.files();
+            (layer_files.iter().collect(), &args.graph.allow_path)
+        }
         _ => (Vec::new(), &[]),
     };
     let mut policy = crate::io::Policy::within(std::env::current_dir().ok());
@@ -260,5 +269,6 @@ fn run(command: Command) -> u8 {
         Command::Palette(args) => palette::run(&args),
         Command::Farm(f) => farm::run(&f),
         Command::Merge(m) => merge::run(&m),
+        Command::Composite(args) => composite::run(&args),
     }
 }

@@ -117,6 +117,13 @@ pub(crate) fn slice_flag(text: Option<&str>, flag: &str) -> Result<Option<Slice>
         .map_err(|e| usage(format!("{flag} {e}")))
 }
 
+/// `A..B` with A <= B (the `composite` command's frames, without a step).
+pub(crate) fn parse_frames(s: &str) -> Option<(i64, i64)> {
+    let (a, b) = s.split_once("..")?;
+    let (a, b) = (a.trim().parse().ok()?, b.trim().parse().ok()?);
+    (a <= b).then_some((a, b))
+}
+
 /// `path` with its run of `#` replaced by `frame`, zero-padded to the run's length.
 pub fn frame_path(path: &Path, frame: i64) -> PathBuf {
     let s = path.to_string_lossy();

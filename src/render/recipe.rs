@@ -16,9 +16,9 @@ use crate::texture::{ColorSpace, Texture, TextureCache};
 use super::aov::Aov;
 use super::film::Image;
 use super::renderer::{Renderer, View};
-use super::shared_bvh::{BvhUse, SharedBvh};
 use super::settings::RenderSettings;
 use super::shading::{load_graph, Shading};
+use super::shared_bvh::{BvhUse, SharedBvh};
 use super::tiles::Progress;
 use super::RenderError;
 

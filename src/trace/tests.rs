@@ -375,7 +375,9 @@ fn waved(p: &[Vec3], amp: f32) -> Vec<Vec3> {
 fn a_refit_tree_answers_every_ray_as_the_moved_triangles_do() {
     let (p, t) = terrain(12);
     let moved = waved(&p, 0.2);
-    let refit = Accel::build(&p, &t).refit(&moved, &t).expect("same triangles");
+    let refit = Accel::build(&p, &t)
+        .refit(&moved, &t)
+        .expect("same triangles");
     let fresh = Accel::build(&moved, &t);
     assert_eq!(refit.bounds(), fresh.bounds());
     let mut hits = 0;
@@ -389,7 +391,10 @@ fn a_refit_tree_answers_every_ray_as_the_moved_triangles_do() {
         }
         assert_eq!(refit.occluded(&ray), want.is_some());
     }
-    assert!(hits > 100, "{hits} of 200 rays hit: the test would prove little");
+    assert!(
+        hits > 100,
+        "{hits} of 200 rays hit: the test would prove little"
+    );
     // The terrain moved back: the refit is the tree as built, box for box.
     let back = refit.refit(&p, &t).unwrap();
     assert_eq!(back.cost(), Accel::build(&p, &t).cost());
@@ -406,11 +411,17 @@ fn a_refit_is_refused_for_other_triangles_or_a_triangle_that_changes_hittability
     let first = t[0];
     p[first[1] as usize] = p[first[0] as usize];
     p[first[2] as usize] = p[first[0] as usize];
-    assert!(accel.refit(&p, &t).is_none(), "triangle 0 collapsed to a point");
+    assert!(
+        accel.refit(&p, &t).is_none(),
+        "triangle 0 collapsed to a point"
+    );
     // Built over the collapsed one, it skips triangle 0 and cannot bring it back.
     let collapsed = Accel::build(&p, &t);
     let (q, _) = terrain(4);
-    assert!(collapsed.refit(&q, &t).is_none(), "triangle 0 hittable again");
+    assert!(
+        collapsed.refit(&q, &t).is_none(),
+        "triangle 0 hittable again"
+    );
     assert!(collapsed.refit(&p, &t).is_some());
 }
 
@@ -419,7 +430,11 @@ fn soup(n: u32) -> (Vec<Vec3>, Vec<[u32; 3]>) {
     let mut p = Vec::new();
     for i in 0..n {
         let o = Vec3::new(i as f32 * 0.1, 0.0, 0.0);
-        p.extend([o, o + Vec3::new(0.05, 0.0, 0.0), o + Vec3::new(0.0, 0.05, 0.0)]);
+        p.extend([
+            o,
+            o + Vec3::new(0.05, 0.0, 0.0),
+            o + Vec3::new(0.0, 0.05, 0.0),
+        ]);
     }
     (p, (0..n).map(|i| [3 * i, 3 * i + 1, 3 * i + 2]).collect())
 }
