@@ -115,3 +115,27 @@ pub(crate) fn recipe_outputs(recipe: &Path, job: &Job, overridden: [bool; 2]) ->
     }
     Ok(())
 }
+
+/// `--frames A..B` over several frames needs `####` in `-o`/`--exr`, else one file would be
+/// overwritten frame after frame (the `composite` command's outputs; `render` checks its
+/// own in `frames.rs`).
+pub(crate) fn frame_names(
+    frames: Option<&str>,
+    outputs: [(Option<&Path>, &str); 2],
+) -> Result<(), u8> {
+    let Some((a, b)) = frames.and_then(|f| f.split_once("..")) else {
+        return Ok(());
+    };
+    if a.trim() == b.trim() {
+        return Ok(());
+    }
+    for (path, flag) in outputs {
+        if let Some(p) = path.filter(|p| !p.to_string_lossy().contains('#')) {
+            return Err(usage(format!(
+                "{flag} `{}`: several frames need `####` in the name (replaced by the frame number)",
+                p.display()
+            )));
+        }
+    }
+    Ok(())
+}
