@@ -8,7 +8,7 @@ use std::sync::{Arc, Mutex};
 use crate::nodes::BuildEnv;
 use crate::scene::procedural::Water;
 use crate::scene::recipe::{Binding, FrameState, GraphSpec, Recipe, Target, Track};
-use crate::scene::{Camera, CameraChoice, CameraSelect, Frame, Scene, SceneLight};
+use crate::scene::{Camera, CameraChoice, CameraSelect, Frame, Projectors, Scene, SceneLight};
 use glam::Vec4;
 
 use crate::texture::{ColorSpace, Texture, TextureCache};
@@ -42,6 +42,8 @@ pub struct Job {
     pub keyed: Option<KeyedGraphs>,
     /// The BVH the frames share (built over frame 0, then reused, refitted or rebuilt).
     pub bvh: SharedBvh,
+    /// The recipe's projectors (graphs loaded for this job resolve `camera:` against them).
+    pub projectors: Projectors,
 }
 
 /// Graph parameter overrides of one frame: graph index, name, value.
@@ -133,6 +135,7 @@ impl Job {
             water: Vec::new(),
             keyed: None,
             bvh: SharedBvh::default(),
+            projectors: Projectors::default(),
         }
     }
 
@@ -140,6 +143,8 @@ impl Job {
     pub fn from_recipe(path: &Path, env: &BuildEnv) -> Result<Job, RenderError> {
         let recipe = Recipe::load(path, &height_image)?;
         let dir = recipe.source.dir().to_path_buf();
+        // The recipe's projectors are fixed in the scene: graphs resolve them once, here.
+        let env = &env.with_projectors(recipe.projectors.clone());
         let shading = build_shading(&recipe.graphs, &[], &dir, env)?;
         let keys_params = recipe
             .tracks
@@ -163,6 +168,7 @@ impl Job {
             water: recipe.water,
             keyed: keys_params.then(|| KeyedGraphs::new(recipe.graphs, dir, env.clone())),
             bvh: SharedBvh::default(),
+            projectors: recipe.projectors,
         })
     }
 
