@@ -2,8 +2,8 @@
 //! A..B:STEP`, `--chunk I/N`), which of them are finished already (`--skip-existing`), and
 //! where each goes (whole frames and their manifest, or one tile of each).
 //!
-//! The job — scene, compiled graphs, texture cache — is built once per process and reused by
-//! every frame; what is rebuilt per frame is listed in `docs/farm.md`.
+//! The job — scene, compiled graphs, texture cache, BVH — is built once per process and
+//! reused by every frame; what is redone per frame is listed in `docs/farm.md`.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
