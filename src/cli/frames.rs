@@ -9,6 +9,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use crate::budget::{check, Limit};
+use crate::eval::ServiceSet;
 use crate::io::{policy, IoError};
 use crate::render::manifest::{self, Entry, Inputs, Manifest, Output};
 use crate::render::merge::{tile_path, write_exr_tile, write_png_tile};
@@ -178,7 +179,13 @@ fn patterns(job: &Job, args: &RenderArgs, seq: FrameRange) -> Result<(), u8> {
 /// The manifest of the sequence and the digest of this job's inputs: every file read so far
 /// (the material textures are loaded first so they count) and the flags that change pixels.
 fn record(job: &Job, args: &RenderArgs, command: &str, cache: &TextureCache) -> Result<Record, u8> {
-    let _ = MaterialTextures::load(&job.scene.materials, cache, &mut Vec::new());
+    // The textures the render will read: those of the services its graphs use.
+    let services = job
+        .shading
+        .programs()
+        .iter()
+        .fold(ServiceSet::default(), |s, p| s.union(p.services));
+    let _ = MaterialTextures::load(&job.scene.materials, services, cache, &mut Vec::new());
     let files = policy::files_read();
     let inputs = Inputs::collect(&settings_digest(args, command), &files).map_err(|e| {
         eprintln!("error: {e}");
