@@ -129,8 +129,9 @@ impl Session {
     }
 
     fn render(&self, task: &Task, mut p: Prepared) {
-        self.hub.signature(&signature(&p.focus));
+        // The focus first: a page that saw the signature may save a preset from it at once.
         *lock(&self.focus) = Some(p.focus.clone());
+        self.hub.signature(&signature(&p.focus));
         let view = p.focus.view.clone();
         let gen = task.gen;
         let mut send = |f: Frame| self.hub.frame(&frame_json(gen, &f, view.as_ref()));
