@@ -54,6 +54,12 @@ pub fn write_png(
     alpha: bool,
 ) -> Result<(), IoError> {
     check_len(path, width, height, 1, pixels.len())?;
+    let (layout, bytes) = srgb8(pixels, alpha);
+    write_png8(path, width, height, layout, &bytes)
+}
+
+/// Linear RGBA pixels as 8-bit sRGB samples (alpha kept linear), RGB or RGBA.
+fn srgb8(pixels: &[[f32; 4]], alpha: bool) -> (PngLayout, Vec<u8>) {
     let layout = if alpha {
         PngLayout::Rgba
     } else {
@@ -66,7 +72,7 @@ pub fn write_png(
             bytes.push(quantize(a.clamp(0.0, 1.0)));
         }
     }
-    write_png8(path, width, height, layout, &bytes)
+    (layout, bytes)
 }
 
 /// Writes already-encoded 8-bit samples (row-major, row 0 at the top) as a PNG, atomically.
@@ -97,18 +103,7 @@ pub fn png_bytes(
     alpha: bool,
 ) -> Result<Vec<u8>, IoError> {
     check_len(Path::new("<memory>"), width, height, 1, pixels.len())?;
-    let layout = if alpha {
-        PngLayout::Rgba
-    } else {
-        PngLayout::Rgb
-    };
-    let mut bytes = Vec::with_capacity(pixels.len() * layout.channels());
-    for &[r, g, b, a] in pixels {
-        bytes.extend([r, g, b].map(|c| quantize(linear_to_srgb(c.clamp(0.0, 1.0)))));
-        if alpha {
-            bytes.push(quantize(a.clamp(0.0, 1.0)));
-        }
-    }
+    let (layout, bytes) = srgb8(pixels, alpha);
     let mut out = Vec::new();
     PngEncoder::new(&mut out)
         .write_image(&bytes, width, height, layout.color_type())

@@ -35,14 +35,22 @@ pub struct Paper {
     smudge: Vec<f32>,
 }
 
-/// Periodic fBm sampled at pixel centres: `cells` lattice cells across the tile.
-fn tile_noise(size: u32, cells: u32, seed: u32, octaves: u32) -> Vec<f32> {
+/// Periodic fBm sampled at pixel centres: `cells` lattice cells across the tile, and
+/// `aspect` (an integer, so the tile stays periodic) times as many down it.
+fn tile_noise(size: u32, cells: u32, aspect: f32, seed: u32, octaves: u32) -> Vec<f32> {
     let cells = NonZeroU32::new(cells.max(1)).unwrap_or(NonZeroU32::MIN);
     let k = cells.get() as f32 / size as f32;
     (0..size * size)
         .map(|i| {
             let p = Vec2::new((i % size) as f32 + 0.5, (i / size) as f32 + 0.5) * k;
-            fbm2_periodic(p, cells, seed, NoiseBasis::Value, octaves, 0.5)
+            fbm2_periodic(
+                p * Vec2::new(1.0, aspect),
+                cells,
+                seed,
+                NoiseBasis::Value,
+                octaves,
+                0.5,
+            )
         })
         .collect()
 }
@@ -64,20 +72,8 @@ impl Paper {
     /// A generated tooth: grain elongated along x (~4 x 2 px cells), the way a sheet's tooth
     /// runs with its fibres, over a faint larger-scale unevenness.
     pub fn generated(size: u32, seed: u32) -> Paper {
-        let stretched = |cells: u32, aspect: f32, seed: u32, octaves: u32| -> Vec<f32> {
-            let cells = NonZeroU32::new(cells.max(1)).unwrap_or(NonZeroU32::MIN);
-            let k = cells.get() as f32 / size as f32;
-            (0..size * size)
-                .map(|i| {
-                    let p = Vec2::new((i % size) as f32 + 0.5, (i / size) as f32 + 0.5) * k;
-                    let p = p * Vec2::new(1.0, aspect);
-                    fbm2_periodic(p, cells, seed, NoiseBasis::Value, octaves, 0.5)
-                })
-                .collect()
-        };
-        // An integer aspect keeps the stretched noise periodic on the tile.
-        let fine = stretched((size / 4).max(2), 2.0, seed ^ 0x70, 3);
-        let broad = stretched((size / 24).max(1), 1.0, seed ^ 0xf1, 2);
+        let fine = tile_noise(size, (size / 4).max(2), 2.0, seed ^ 0x70, 3);
+        let broad = tile_noise(size, (size / 24).max(1), 1.0, seed ^ 0xf1, 2);
         let height: Vec<f32> = fine
             .iter()
             .zip(&broad)
@@ -105,7 +101,7 @@ impl Paper {
     }
 
     fn from_height(size: u32, seed: u32, height: &[f32]) -> Paper {
-        let shade = tile_noise(size, 4, seed ^ 0x51, 3)
+        let shade = tile_noise(size, 4, 1.0, seed ^ 0x51, 3)
             .into_iter()
             .map(|n| 0.975 - 0.055 * n)
             .collect();
@@ -113,7 +109,7 @@ impl Paper {
             size,
             height: equalise(height),
             shade,
-            smudge: tile_noise(size, 3, seed ^ 0x5d, 3),
+            smudge: tile_noise(size, 3, 1.0, seed ^ 0x5d, 3),
         }
     }
 
