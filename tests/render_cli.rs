@@ -131,7 +131,9 @@ fn box_scene() -> PathBuf {
 fn one_and_two_threads_give_identical_bytes() {
     let dir = tempfile::tempdir().unwrap();
     let (a, b) = (dir.path().join("1.png"), dir.path().join("2.png"));
-    let extra = ["--spp", "4", "--width", "48", "--height", "32"];
+    let extra = [
+        "--spp", "4", "--width", "48", "--height", "32", "--frames", "2..2",
+    ];
     let o = render(
         &box_scene(),
         &a,
@@ -160,6 +162,8 @@ fn exr_reads_back_with_every_layer() {
             exr.to_str().unwrap(),
             "--aov",
             "depth,normal,objectid,luminance,shadow,ao",
+            "--frames",
+            "2..2",
         ],
     );
     assert!(o.status.success(), "{}", stderr(&o));
@@ -222,7 +226,11 @@ fn bad_inputs_have_their_exit_codes() {
     assert_eq!(o.status.code(), Some(1));
     assert!(stderr(&o).contains("scene.gltf"));
     // an output that cannot be written: 3
-    let o = render(&box_scene(), Path::new("/nonexistent/dir/o.png"), &[]);
+    let o = render(
+        &box_scene(),
+        Path::new("/nonexistent/dir/o.png"),
+        &["--frames", "2..2"],
+    );
     assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
     // unknown recipe key: 1, naming key and file
     let r = dir.path().join("r.toml");

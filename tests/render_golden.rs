@@ -17,7 +17,8 @@ const ROOT: &str = env!("CARGO_MANIFEST_DIR");
 fn golden(case: &str, graph: Option<&str>) {
     let scene = format!("{ROOT}/tests/golden/scene.toml");
     let graph = graph.map(|g| format!("{ROOT}/graphs/{g}"));
-    let mut args = vec![scene.as_str()];
+    // The recipe animates frames 1..2; the golden image is frame 2.
+    let mut args = vec![scene.as_str(), "--frames", "2..2"];
     if let Some(g) = &graph {
         args.extend(["--graph", g.as_str()]);
     }

@@ -1,6 +1,6 @@
 //! What a render job asks for, checked before anything is allocated: the resource budget
-//! (frame size, samples, frames, threads, light samples), finite numbers, and outputs the path
-//! policy allows. Every refusal is a usage error (exit 2) naming the limit or the flag.
+//! (frame size, samples, threads, light samples; the frames of a call are counted where the
+//! sequence is split, in `frames.rs`), finite numbers, and outputs the path policy allows. Every refusal is a usage error (exit 2) naming the limit or the flag.
 
 use std::path::Path;
 
@@ -33,10 +33,6 @@ pub(crate) fn budget(job: &Job) -> Result<(), String> {
     check(Limit::Spp, s.spp.into(), "--spp").map_err(|e| e.to_string())?;
     if let Some(t) = s.threads {
         check(Limit::Threads, t as u64, "--threads").map_err(|e| e.to_string())?;
-    }
-    if let Some((a, b)) = job.frames {
-        let n = (b as i128 - a as i128 + 1).clamp(0, u64::MAX as i128) as u64;
-        check(Limit::Frames, n, format!("frames {a}..{b}")).map_err(|e| e.to_string())?;
     }
     for l in &job.lights {
         if let SceneLight::Area(a) = l {
@@ -122,7 +118,8 @@ pub(crate) fn recipe_outputs(recipe: &Path, job: &Job, overridden: [bool; 2]) ->
 }
 
 /// `--frames A..B` over several frames needs `####` in `-o`/`--exr`, else one file would be
-/// overwritten frame after frame.
+/// overwritten frame after frame (the `composite` command's outputs; `render` checks its
+/// own in `frames.rs`).
 pub(crate) fn frame_names(
     frames: Option<&str>,
     outputs: [(Option<&Path>, &str); 2],

@@ -5,6 +5,8 @@
 mod check;
 mod composite;
 mod eval;
+mod farm;
+mod frames;
 mod gallery;
 mod gif;
 mod graph;
@@ -12,6 +14,7 @@ mod import;
 mod input;
 mod limits;
 mod lsp;
+mod merge;
 mod nodes;
 mod palette;
 mod pipes;
@@ -148,6 +151,11 @@ enum Command {
     /// Turn another tool's shading networks into .shade files
     #[command(subcommand)]
     Import(import::Import),
+    /// Frame sequences on a scheduler: an sbatch array script, and where each frame stands
+    #[command(subcommand)]
+    Farm(farm::Farm),
+    /// Assemble the tiles of one frame (render --tile I/N) into the whole frame
+    Merge(merge::MergeArgs),
     /// Evaluate a graph per pixel with parameters bound to image layers (Barycentric
     /// compositing): the render's equation again, over its layers, without tracing
     Composite(composite::CompositeArgs),
@@ -201,7 +209,13 @@ fn policy_of(command: &Command) -> crate::io::Policy {
         Command::Eval { file, graph, .. } | Command::Graph { file, graph, .. } => {
             (vec![file], &graph.allow_path)
         }
-        Command::Render { scene: file, args } | Command::Swatch { file, args } => (
+        Command::Render { scene: file, args }
+        | Command::Swatch { file, args }
+        | Command::Farm(farm::Farm::Slurm(farm::SlurmArgs {
+            scene: file,
+            render: args,
+            ..
+        })) => (
             std::iter::once(file).chain(&args.graph).collect(),
             &args.allow_path,
         ),
@@ -266,7 +280,7 @@ fn run(command: Command) -> u8 {
             iterations,
             shape,
         }),
-        Command::Render { scene, args } => render::run(&scene, &args),
+        Command::Render { scene, args } => frames::render(&scene, &args),
         Command::Swatch { file, args } => swatch::run(&file, &args),
         Command::Gif {
             frames,
@@ -275,6 +289,8 @@ fn run(command: Command) -> u8 {
         } => gif::run(&frames, &output, fps),
         Command::Palette(args) => palette::run(&args),
         Command::Import(i) => import::run(&i),
+        Command::Farm(f) => farm::run(&f),
+        Command::Merge(m) => merge::run(&m),
         Command::Composite(args) => composite::run(&args),
         Command::Lsp(_) => lsp::run(),
         Command::Preview(args) => preview::run(&args),

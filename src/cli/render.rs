@@ -1,20 +1,19 @@
 //! `shadetree render SCENE -o OUT.png [flags]`: SCENE is a .gltf/.glb or a recipe .toml.
 //!
-//! Flags override the recipe. `--frames A..B` renders frames A to B inclusive (time = frame /
-//! fps) into outputs whose `####` is replaced by the zero-padded frame number; existing
-//! frames are overwritten (re-running a range re-renders it).
+//! Flags override the recipe. `--frames A..B[:STEP]` renders frames A to B inclusive (time =
+//! frame / fps) into outputs whose `####` is replaced by the zero-padded frame number;
+//! `--chunk`, `--skip-existing` and `--tile` split the work. This file reads the flags and
+//! builds the job; the frame loop that runs it is `frames.rs`.
 
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
-use std::time::Instant;
 
 use crate::nodes::BuildEnv;
-use crate::render::output::{write_exr, write_png};
 use crate::render::recipe::{Job, KeyedGraphs};
+use crate::render::split::{FrameRange, Slice, Window};
 use crate::render::{load_graph, Aov, RenderError, RenderSettings, Shading};
 use crate::scene::recipe::{Binding, GraphSpec, Target};
 use crate::scene::{CameraChoice, CameraSelect, Scene};
-use crate::texture::TextureCache;
 
 /// Flags of `render` (and the shared part of `swatch`).
 #[derive(clap::Args, Clone, Debug, Default)]
@@ -55,9 +54,21 @@ pub struct RenderArgs {
     /// Scene time in seconds (animations)
     #[arg(long)]
     pub time: Option<f32>,
-    /// Frame range A..B (inclusive) at --fps
-    #[arg(long)]
+    /// Frame range A..B (inclusive) at --fps; A..B:STEP renders every STEP-th frame
+    #[arg(long, value_name = "A..B[:STEP]")]
     pub frames: Option<String>,
+    /// Render only the I-th of N equal contiguous slices of the frames (1-based, e.g. a
+    /// scheduler's array index); any split gives the same bytes
+    #[arg(long, value_name = "I/N")]
+    pub chunk: Option<String>,
+    /// Skip frames the sequence's manifest (OUT.frames.json) records as finished from the
+    /// same inputs, with their files intact
+    #[arg(long)]
+    pub skip_existing: bool,
+    /// Render only the I-th of N horizontal bands of the frame, to OUT.tileIofN.png/.exr
+    /// (`shadetree merge` joins them)
+    #[arg(long, value_name = "I/N")]
+    pub tile: Option<String>,
     #[arg(long)]
     pub fps: Option<f32>,
     /// Reflection depth limit
@@ -71,7 +82,7 @@ pub struct RenderArgs {
     pub quiet: bool,
 }
 
-fn usage(msg: impl std::fmt::Display) -> u8 {
+pub(crate) fn usage(msg: impl std::fmt::Display) -> u8 {
     eprintln!("error: {msg}");
     2
 }
@@ -82,7 +93,7 @@ fn input(msg: impl std::fmt::Display) -> u8 {
 }
 
 /// Exit code of an error met while rendering: bad input 1, anything else a render failure 3.
-fn code_of(e: &RenderError) -> u8 {
+pub(crate) fn code_of(e: &RenderError) -> u8 {
     match e {
         RenderError::Scene(_) | RenderError::Graph { .. } | RenderError::Recipe(_) => 1,
         RenderError::Settings(_) | RenderError::Io(_) | RenderError::Cancelled => 3,
@@ -90,6 +101,23 @@ fn code_of(e: &RenderError) -> u8 {
     }
 }
 
+/// `--frames`, read.
+pub(crate) fn frames_flag(args: &RenderArgs) -> Result<Option<FrameRange>, u8> {
+    args.frames
+        .as_deref()
+        .map(FrameRange::parse)
+        .transpose()
+        .map_err(|e| usage(format!("--frames {e}")))
+}
+
+/// A `I/N` flag, read.
+pub(crate) fn slice_flag(text: Option<&str>, flag: &str) -> Result<Option<Slice>, u8> {
+    text.map(Slice::parse)
+        .transpose()
+        .map_err(|e| usage(format!("{flag} {e}")))
+}
+
+/// `A..B` with A <= B (the `composite` command's frames, without a step).
 pub(crate) fn parse_frames(s: &str) -> Option<(i64, i64)> {
     let (a, b) = s.split_once("..")?;
     let (a, b) = (a.trim().parse().ok()?, b.trim().parse().ok()?);
@@ -185,11 +213,8 @@ pub(crate) fn apply_flags(job: &mut Job, args: &RenderArgs) -> Result<(), u8> {
             "--time and --frames both set the scene time; give one (frame N is at N / fps seconds)",
         ));
     }
-    if let Some(f) = &args.frames {
-        job.frames = Some(
-            parse_frames(f)
-                .ok_or_else(|| usage(format!("--frames `{f}`: write A..B with A <= B")))?,
-        );
+    if let Some(f) = frames_flag(args)? {
+        job.frames = Some((f.first, f.last));
     }
     if let Some(fps) = args.fps {
         if fps.is_nan() || fps <= 0.0 {
@@ -208,75 +233,21 @@ pub(crate) fn apply_flags(job: &mut Job, args: &RenderArgs) -> Result<(), u8> {
             "--aov layers are written to the EXR: add --exr OUT.exr",
         ));
     }
-    let outputs = [
-        (args.output.as_deref(), "-o"),
-        (args.exr.as_deref(), "--exr"),
-    ];
-    super::limits::frame_names(args.frames.as_deref(), outputs)
+    tile_flag(job, args)
 }
 
-/// Renders every frame of `job` and writes its outputs. Returns the exit code.
-pub(crate) fn run_job(job: &Job, time: Option<f32>, quiet: bool) -> u8 {
-    if job.output.is_none() && job.exr.is_none() {
-        return usage("no output: give -o OUT.png and/or --exr OUT.exr");
+/// `--tile I/N`: only that band of rows is rendered.
+fn tile_flag(job: &mut Job, args: &RenderArgs) -> Result<(), u8> {
+    if let Some(t) = slice_flag(args.tile.as_deref(), "--tile")? {
+        let (w, h) = (job.settings.width, job.settings.height);
+        let band = Window::band(t, w, h).ok_or_else(|| {
+            usage(format!(
+                "--tile {t}: a frame {h} rows high splits into at most {h} bands"
+            ))
+        })?;
+        job.settings.window = Some(band);
     }
-    if let Err(c) = super::limits::check_job(job, time) {
-        return c;
-    }
-    for w in job.scene.warnings.iter().filter(|_| !quiet) {
-        eprintln!("warning: {w}");
-    }
-    let frames: Vec<(f32, f32, Option<i64>)> = match job.frames {
-        Some((a, b)) => (a..=b)
-            .map(|f| (f as f32, f as f32 / job.fps, Some(f)))
-            .collect(),
-        None => vec![(time.unwrap_or(0.0) * job.fps, time.unwrap_or(0.0), None)],
-    };
-    let cache = TextureCache::new();
-    for (frame, t, number) in frames {
-        let start = Instant::now();
-        let bar = ProgressBar::new(quiet);
-        let rendered = job.render(frame, t, &cache, &|done, total| bar.show(done, total));
-        bar.finish();
-        let (image, warnings) = match rendered {
-            Ok(r) => r,
-            Err(e) => {
-                eprintln!("error: {e}");
-                return code_of(&e);
-            }
-        };
-        if !quiet {
-            for w in &warnings {
-                eprintln!("note: {w}");
-            }
-        }
-        let name = |p: &Path| number.map_or_else(|| p.to_path_buf(), |n| frame_path(p, n));
-        if let Some(png) = &job.output {
-            let p = name(png);
-            if let Err(e) = write_png(&p, &image, job.settings.background.is_none()) {
-                eprintln!("error: {e}");
-                return 3;
-            }
-            if !quiet {
-                eprintln!(
-                    "wrote {} ({:.2} s)",
-                    p.display(),
-                    start.elapsed().as_secs_f32()
-                );
-            }
-        }
-        if let Some(exr) = &job.exr {
-            let p = name(exr);
-            if let Err(e) = write_exr(&p, &image) {
-                eprintln!("error: {e}");
-                return 3;
-            }
-            if !quiet {
-                eprintln!("wrote {}", p.display());
-            }
-        }
-    }
-    0
+    Ok(())
 }
 
 /// `--graph` replaces the recipe's graphs: keyed `param.NAME` tracks then key it, and a
@@ -312,10 +283,10 @@ fn keyed_graph_flag(
 }
 
 /// A tile progress bar on stderr, only when it is a terminal and not `--quiet`.
-struct ProgressBar(Option<indicatif::ProgressBar>);
+pub(crate) struct ProgressBar(Option<indicatif::ProgressBar>);
 
 impl ProgressBar {
-    fn new(quiet: bool) -> ProgressBar {
+    pub(crate) fn new(quiet: bool) -> ProgressBar {
         ProgressBar((!quiet && std::io::stderr().is_terminal()).then(|| {
             let b = indicatif::ProgressBar::new(0);
             if let Ok(style) = indicatif::ProgressStyle::with_template(
@@ -327,75 +298,53 @@ impl ProgressBar {
         }))
     }
 
-    fn show(&self, done: u64, total: u64) {
+    pub(crate) fn show(&self, done: u64, total: u64) {
         if let Some(b) = &self.0 {
             b.set_length(total);
             b.set_position(done);
         }
     }
 
-    fn finish(&self) {
+    pub(crate) fn finish(&self) {
         if let Some(b) = &self.0 {
             b.finish_and_clear();
         }
     }
 }
 
-pub fn run(scene_path: &Path, args: &RenderArgs) -> u8 {
-    let sets = match sets(args) {
-        Ok(s) => s,
-        Err(c) => return c,
-    };
+/// The job `render SCENE [flags]` runs: the scene and graphs loaded, the flags applied.
+pub(crate) fn job_of(scene_path: &Path, args: &RenderArgs) -> Result<Job, u8> {
+    let sets = sets(args)?;
     let env = env_for(args.graph.as_deref(), &args.allow_path, scene_path);
     let is_recipe = scene_path.extension().and_then(|e| e.to_str()) == Some("toml");
     let mut job = if is_recipe {
-        match Job::from_recipe(scene_path, &env) {
-            Ok(mut j) => {
-                if args.graph.is_none() && !sets.is_empty() {
-                    return usage(
-                        "--set with a recipe needs --graph; to tune the recipe's own graphs, \
-                         put the values in its `set = { ... }` tables"
-                            .to_string(),
-                    );
-                }
-                if args.graph.is_some() {
-                    match load_graph(args.graph.as_deref(), &sets, Path::new("."), &env) {
-                        Ok(p) => j.shading = Shading::single(p),
-                        Err(e) => return input(e),
-                    }
-                    if let Err(c) = keyed_graph_flag(&mut j, args, &sets, &env) {
-                        return c;
-                    }
-                }
-                j
-            }
-            Err(e) => {
-                eprintln!("error: {e}");
-                return code_of(&e);
-            }
+        let mut j = Job::from_recipe(scene_path, &env).map_err(|e| {
+            eprintln!("error: {e}");
+            code_of(&e)
+        })?;
+        if args.graph.is_none() && !sets.is_empty() {
+            return Err(usage(
+                "--set with a recipe needs --graph; to tune the recipe's own graphs, \
+                 put the values in its `set = { ... }` tables",
+            ));
         }
+        if args.graph.is_some() {
+            let p =
+                load_graph(args.graph.as_deref(), &sets, Path::new("."), &env).map_err(input)?;
+            j.shading = Shading::single(p);
+            keyed_graph_flag(&mut j, args, &sets, &env)?;
+        }
+        j
     } else {
-        let scene = match Scene::load(scene_path) {
-            Ok(s) => s,
-            Err(e) => return input(e),
-        };
-        let program = match load_graph(args.graph.as_deref(), &sets, Path::new("."), &env) {
-            Ok(p) => p,
-            Err(e) => return input(e),
-        };
+        let scene = Scene::load(scene_path).map_err(input)?;
+        let program =
+            load_graph(args.graph.as_deref(), &sets, Path::new("."), &env).map_err(input)?;
         Job::new(scene, Shading::single(program), RenderSettings::default())
     };
     if is_recipe {
-        if let Err(c) = super::limits::recipe_outputs(
-            scene_path,
-            &job,
-            [args.output.is_some(), args.exr.is_some()],
-        ) {
-            return c;
-        }
+        let overridden = [args.output.is_some(), args.exr.is_some()];
+        super::limits::recipe_outputs(scene_path, &job, overridden)?;
     }
-    if let Err(c) = apply_flags(&mut job, args) {
-        return c;
-    }
-    run_job(&job, args.time, args.quiet)
+    apply_flags(&mut job, args)?;
+    Ok(job)
 }

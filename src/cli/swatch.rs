@@ -5,7 +5,7 @@ use std::path::Path;
 
 use glam::{Mat4, Vec3, Vec4};
 
-use super::render::{apply_flags, env_for, run_job, RenderArgs};
+use super::render::{apply_flags, env_for, RenderArgs};
 use crate::render::recipe::Job;
 use crate::render::{load_graph, RenderSettings, Shading};
 use crate::scene::{procedural, Material, Scene};
@@ -64,7 +64,7 @@ pub fn run(graph: &Path, args: &RenderArgs) -> u8 {
     if let Err(c) = apply_flags(&mut job, args) {
         return c;
     }
-    run_job(&job, args.time, args.quiet)
+    super::frames::run(&job, args, "swatch")
 }
 
 /// The swatch render of `program`: `size` pixels square, 4 samples, a key light.

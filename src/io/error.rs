@@ -1,4 +1,4 @@
-//! Errors raised while writing output files.
+//! Errors raised while writing output files (and reading back the images they hold).
 
 use std::path::PathBuf;
 
@@ -39,6 +39,17 @@ pub enum IoError {
     /// The path policy refuses to replace the target (a device, a symlink, read-only).
     #[error(transparent)]
     Refused(#[from] super::PathError),
+    /// An image file was refused or could not be decoded by the checked decoder.
+    #[error(transparent)]
+    Image(#[from] super::ImageError),
+    /// An image file could not be decoded.
+    #[error("cannot read {}: {message}", path.display())]
+    Decode {
+        /// The file read.
+        path: PathBuf,
+        /// The decoder's message.
+        message: String,
+    },
     /// The encoder rejected the image.
     #[error("cannot encode {}: {message}", path.display())]
     Encode {

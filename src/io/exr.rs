@@ -16,8 +16,8 @@ use std::io::Cursor;
 use std::path::Path;
 
 use exr::prelude::{
-    AnyChannel, AnyChannels, Encoding, FlatSamples, Image, Layer, LayerAttributes, SmallVec, Text,
-    WritableImage,
+    read, AnyChannel, AnyChannels, Encoding, FlatSamples, Image, ImageAttributes, IntegerBounds,
+    Layer, LayerAttributes, ReadChannels, ReadLayers, SmallVec, Text, Vec2, WritableImage,
 };
 
 use super::{write_atomic, IoError};
@@ -37,6 +37,110 @@ pub struct ExrLayer {
 /// stored as `name.channel`. Fails with [`IoError::InvalidImage`] for empty sizes or layer
 /// lists, wrongly sized channels, empty or non-Latin-1 names, or duplicate channel names.
 pub fn write_exr(path: &Path, width: u32, height: u32, layers: &[ExrLayer]) -> Result<(), IoError> {
+    let layer = exr_layer(path, width, height, layers)?;
+    encode(path, Image::from_layer(layer))
+}
+
+/// Where a partial image sits in its frame: the OpenEXR display window (the whole frame,
+/// `width x height` from the origin) and the data window's top-left corner in it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ExrWindow {
+    pub frame: (u32, u32),
+    pub origin: (u32, u32),
+}
+
+/// Writes `layers` (`width x height` samples each) as the data window at `at.origin` of a
+/// frame `at.frame` in size: one tile of a split frame, as [`write_exr`] otherwise.
+pub fn write_exr_window(
+    path: &Path,
+    width: u32,
+    height: u32,
+    at: ExrWindow,
+    layers: &[ExrLayer],
+) -> Result<(), IoError> {
+    let mut layer = exr_layer(path, width, height, layers)?;
+    layer.attributes.layer_position = Vec2(at.origin.0 as i32, at.origin.1 as i32);
+    let frame = IntegerBounds::new((0, 0), (at.frame.0 as usize, at.frame.1 as usize));
+    encode(path, Image::new(ImageAttributes::new(frame), layer))
+}
+
+/// The one part of an f32 OpenEXR file: its windows, its name and every channel by its full
+/// name (`R`, `depth.Z`), row-major over the data window.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ExrPart {
+    pub window: ExrWindow,
+    pub width: u32,
+    pub height: u32,
+    pub name: String,
+    pub channels: Vec<(String, Vec<f32>)>,
+}
+
+/// Reads a single-part f32 OpenEXR file as this module writes them (a file named on the
+/// command line: any folder, capped as an image, its size inside the pixel budget).
+pub fn read_exr(path: &Path) -> Result<ExrPart, IoError> {
+    let bad = |message: String| IoError::Decode {
+        path: path.to_path_buf(),
+        message,
+    };
+    let bytes =
+        super::policy::Policy::anywhere().read(path, super::policy::cap::IMAGE, "an image")?;
+    let meta = exr::meta::MetaData::read_from_buffered(Cursor::new(&bytes), false)
+        .map_err(|e| bad(e.to_string()))?;
+    for h in &meta.headers {
+        let size = h.layer_size;
+        super::check_size(path, size.0 as u64, size.1 as u64)?;
+    }
+    let image = read()
+        .no_deep_data()
+        .largest_resolution_level()
+        .all_channels()
+        .all_layers()
+        .all_attributes()
+        .from_buffered(Cursor::new(bytes))
+        .map_err(|e| bad(e.to_string()))?;
+    let [layer] = image.layer_data.as_slice() else {
+        return Err(bad(format!(
+            "{} parts; a tile has one",
+            image.layer_data.len()
+        )));
+    };
+    let display = image.attributes.display_window;
+    let pos = layer.attributes.layer_position - display.position;
+    if pos.0 < 0 || pos.1 < 0 {
+        return Err(bad(
+            "the data window starts outside the display window".into()
+        ));
+    }
+    let mut channels = Vec::new();
+    for c in &layer.channel_data.list {
+        let FlatSamples::F32(v) = &c.sample_data else {
+            return Err(bad(format!("channel '{}' is not 32-bit float", c.name)));
+        };
+        channels.push((c.name.to_string(), v.clone()));
+    }
+    Ok(ExrPart {
+        window: ExrWindow {
+            frame: (display.size.0 as u32, display.size.1 as u32),
+            origin: (pos.0 as u32, pos.1 as u32),
+        },
+        width: layer.size.0 as u32,
+        height: layer.size.1 as u32,
+        name: layer
+            .attributes
+            .layer_name
+            .as_ref()
+            .map_or(String::new(), |t| t.to_string()),
+        channels,
+    })
+}
+
+/// Checks `layers` and gathers them into one part of `width x height` (see the module docs).
+fn exr_layer(
+    path: &Path,
+    width: u32,
+    height: u32,
+    layers: &[ExrLayer],
+) -> Result<Layer<AnyChannels<FlatSamples>>, IoError> {
     let invalid = |reason: String| IoError::InvalidImage {
         path: path.to_path_buf(),
         reason,
@@ -92,15 +196,18 @@ pub fn write_exr(path: &Path, width: u32, height: u32, layers: &[ExrLayer]) -> R
             .ok_or_else(|| invalid(format!("layer name '{}' is not Latin-1", first.name)))?;
         LayerAttributes::named(name)
     };
-    let layer = Layer::new(
+    Ok(Layer::new(
         (width as usize, height as usize),
         attributes,
         Encoding::SMALL_LOSSLESS,
         AnyChannels::sort(channels),
-    );
+    ))
+}
+
+fn encode(path: &Path, image: Image<Layer<AnyChannels<FlatSamples>>>) -> Result<(), IoError> {
     // The exr writer needs `Seek`, so encode in memory and hand the bytes to the atomic writer.
     let mut bytes = Vec::new();
-    Image::from_layer(layer)
+    image
         .write()
         .to_buffered(Cursor::new(&mut bytes))
         .map_err(|e| IoError::Encode {
@@ -236,5 +343,22 @@ mod tests {
         assert!(write_exr(&path, 2, 2, &[]).is_err());
         assert!(write_exr(&path, 0, 2, &three_layers(0, 2)).is_err());
         assert!(!path.exists());
+    }
+
+    #[test]
+    fn a_window_reads_back_with_its_place_in_the_frame() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("tile.exr");
+        let at = ExrWindow {
+            frame: (5, 9),
+            origin: (0, 6),
+        };
+        write_exr_window(&path, 5, 3, at, &three_layers(5, 3)).unwrap();
+        let part = read_exr(&path).unwrap();
+        assert_eq!((part.window, part.width, part.height), (at, 5, 3));
+        assert_eq!(part.name, "beauty");
+        let depth = part.channels.iter().find(|c| c.0 == "depth.Z").unwrap();
+        assert_eq!(depth.1[7], 70.0);
+        assert_eq!(part.channels.len(), 8);
     }
 }

@@ -114,6 +114,27 @@ pub fn png_bytes(
     Ok(out)
 }
 
+/// Reads an 8-bit PNG back as stored: `(width, height, layout, bytes)`, through the one
+/// checked decoder (a file named on the command line: any folder). Other bit depths are
+/// refused: shadetree writes only 8-bit files.
+pub fn read_png8(path: &Path) -> Result<(u32, u32, PngLayout, Vec<u8>), IoError> {
+    let image = super::decode::read_image(path)?;
+    let (w, h) = (image.width(), image.height());
+    let layout = match image.color() {
+        image::ColorType::L8 => PngLayout::Gray,
+        image::ColorType::La8 => PngLayout::GrayAlpha,
+        image::ColorType::Rgb8 => PngLayout::Rgb,
+        image::ColorType::Rgba8 => PngLayout::Rgba,
+        other => {
+            return Err(IoError::Decode {
+                path: path.to_path_buf(),
+                message: format!("{other:?} samples; an 8-bit PNG was expected"),
+            })
+        }
+    };
+    Ok((w, h, layout, image.into_bytes()))
+}
+
 /// Maps `[0, 1]` to the nearest byte; NaN saturates to 0.
 fn quantize(x: f32) -> u8 {
     (x * 255.0 + 0.5) as u8

@@ -14,10 +14,11 @@
 //! The roots are process-wide: the CLI installs them once ([`install`]); library users that
 //! install nothing read anywhere (still only regular files, still capped).
 
+use std::collections::BTreeSet;
 use std::fs::File;
 use std::io::Read;
 use std::path::{Component, Path, PathBuf};
-use std::sync::RwLock;
+use std::sync::{Mutex, RwLock};
 
 /// Why a path may not be read or written.
 #[derive(Debug, thiserror::Error)]
@@ -74,6 +75,16 @@ pub struct Policy {
 }
 
 static CURRENT: RwLock<Option<Policy>> = RwLock::new(None);
+
+/// Every file a check let through in this process, by canonical path.
+static OPENED: Mutex<BTreeSet<PathBuf>> = Mutex::new(BTreeSet::new());
+
+/// The canonical path of every file this process was allowed to read so far (the inputs of a
+/// job, for its record: scene, graphs and their imports, presets, textures, buffers).
+pub fn files_read() -> Vec<PathBuf> {
+    let opened = OPENED.lock().unwrap_or_else(|e| e.into_inner());
+    opened.iter().cloned().collect()
+}
 
 /// Makes `policy` the one every reader of this process checks.
 pub fn install(policy: Policy) {
@@ -176,6 +187,10 @@ impl Policy {
                 kind: kind_of(&meta.file_type()),
             });
         }
+        OPENED
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .insert(full.clone());
         Ok(full)
     }
 

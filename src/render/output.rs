@@ -46,6 +46,11 @@ fn exr_layer(layer: &Layer) -> ExrLayer {
 /// after its graph output), then every other layer as `layer.channel` (`lum.Y`, `depth.Z`,
 /// `normal.X`...).
 pub fn write_exr(path: &Path, image: &Image) -> Result<(), IoError> {
+    write_exr_layers(path, image.width, image.height, &exr_layers(image))
+}
+
+/// The layers [`write_exr`] writes, beauty first.
+pub(super) fn exr_layers(image: &Image) -> Vec<ExrLayer> {
     let mut layers = vec![ExrLayer {
         name: image.beauty_name.clone(),
         channels: ["R", "G", "B", "A"]
@@ -61,5 +66,5 @@ pub fn write_exr(path: &Path, image: &Image) -> Result<(), IoError> {
             .filter(|l| l.name != image.beauty_name)
             .map(exr_layer),
     );
-    write_exr_layers(path, image.width, image.height, &layers)
+    layers
 }

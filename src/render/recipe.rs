@@ -16,9 +16,10 @@ use crate::texture::{ColorSpace, Texture, TextureCache};
 
 use super::aov::Aov;
 use super::film::Image;
-use super::renderer::Renderer;
+use super::renderer::{Renderer, View};
 use super::settings::RenderSettings;
 use super::shading::{load_graph, Shading};
+use super::shared_bvh::{BvhUse, SharedBvh};
 use super::tiles::Progress;
 use super::RenderError;
 
@@ -40,6 +41,8 @@ pub struct Job {
     pub water: Vec<(u32, Water)>,
     /// The graphs again, for frames whose keyed parameters need them recompiled.
     pub keyed: Option<KeyedGraphs>,
+    /// The BVH the frames share (built over frame 0, then reused, refitted or rebuilt).
+    pub bvh: SharedBvh,
     /// The recipe's projectors (graphs loaded for this job resolve `camera:` against them).
     pub projectors: Projectors,
 }
@@ -132,6 +135,7 @@ impl Job {
             exr: None,
             water: Vec::new(),
             keyed: None,
+            bvh: SharedBvh::default(),
             projectors: Projectors::default(),
         }
     }
@@ -175,6 +179,7 @@ impl Job {
             exr: recipe.exr,
             water: recipe.water,
             keyed: keys_params.then(|| KeyedGraphs::new(recipe.graphs, dir, env.clone())),
+            bvh: SharedBvh::default(),
             projectors: recipe.projectors,
         })
     }
@@ -189,24 +194,22 @@ impl Job {
         cache: &TextureCache,
         progress: Progress<'_>,
     ) -> Result<(Image, Vec<String>), RenderError> {
-        self.render_cancellable(frame, time, cache, progress, &AtomicBool::new(false))
+        self.render_frame(frame, time, cache, progress, &AtomicBool::new(false))
+            .map(|r| (r.image, r.warnings))
     }
 
-    /// Like [`Job::render`], stopping with [`RenderError::Cancelled`] once `cancel` is set.
-    pub fn render_cancellable(
+    /// [`Job::render`], also saying how the frame got its BVH, and stopping with
+    /// [`RenderError::Cancelled`] once `cancel` is set.
+    pub fn render_frame(
         &self,
         frame: f32,
         time: f32,
         cache: &TextureCache,
         progress: Progress<'_>,
         cancel: &AtomicBool,
-    ) -> Result<(Image, Vec<String>), RenderError> {
-        let mut state = FrameState::new(&self.lights, &self.camera);
-        state.apply(&self.tracks, frame, &self.scene);
-        for (mesh, water) in &self.water {
-            state.edits.primitives.push((*mesh, water.primitive(time)));
-        }
-        let f: Frame = self.scene.frame_edited(time, &state.edits);
+    ) -> Result<Rendered, RenderError> {
+        let (state, f) = self.pose(frame, time);
+        let (accel, bvh) = self.bvh.for_frame(&f, || Ok(self.pose(0.0, 0.0).1))?;
         let (lights, camera) = (state.lights, state.camera);
         let aspect = self.settings.width as f32 / self.settings.height.max(1) as f32;
         let cam = match &camera {
@@ -235,10 +238,40 @@ impl Job {
         };
         let materials = state.materials.as_ref().unwrap_or(&self.scene.materials);
         let shading = keyed.as_deref().unwrap_or(&self.shading);
-        let r = Renderer::new(f, materials, &cam, all, shading, settings, cache)?;
+        let view = View {
+            camera: &cam,
+            lights: all,
+            settings,
+        };
+        let r = Renderer::with_accel(f, accel, materials, view, shading, cache)?;
         let image = r.render_cancellable(progress, cancel)?;
-        Ok((image, r.warnings))
+        Ok(Rendered {
+            image,
+            warnings: r.warnings,
+            bvh,
+        })
     }
+
+    /// The scene posed for frame number `frame` at `time` seconds: the tracks' state and
+    /// the world-space geometry.
+    fn pose(&self, frame: f32, time: f32) -> (FrameState, Frame) {
+        let mut state = FrameState::new(&self.lights, &self.camera);
+        state.apply(&self.tracks, frame, &self.scene);
+        for (mesh, water) in &self.water {
+            state.edits.primitives.push((*mesh, water.primitive(time)));
+        }
+        let f = self.scene.frame_edited(time, &state.edits);
+        (state, f)
+    }
+}
+
+/// One rendered frame.
+pub struct Rendered {
+    pub image: Image,
+    /// Things the renderer ignored (unreadable textures), one line each.
+    pub warnings: Vec<String>,
+    /// How the frame got its BVH.
+    pub bvh: BvhUse,
 }
 
 /// Each keyed graph parameter compiles with its first key's value; a failure is reported at

@@ -2,6 +2,8 @@
 //! object. Surface reconstruction is `surface.rs`, ray shading `hit.rs`, the tile loop
 //! `tiles.rs`; none of it needs the shading context but those two.
 
+use std::sync::Arc;
+
 use glam::Vec3;
 
 use crate::eval::{Service, ServiceSet};
@@ -17,10 +19,17 @@ use super::shading::{beauty_output, Shading};
 use super::textures::MaterialTextures;
 use super::RenderError;
 
+/// How a frame is seen: the camera, the lights and the settings.
+pub struct View<'c> {
+    pub camera: &'c Camera,
+    pub lights: Vec<SceneLight>,
+    pub settings: RenderSettings,
+}
+
 /// A frame ready to render. Plain data shared by `&` across the worker threads.
 pub struct Renderer<'a> {
     pub(crate) frame: Frame,
-    pub(crate) accel: Accel,
+    pub(crate) accel: Arc<Accel>,
     pub(crate) camera: RasterCamera,
     pub(crate) lights: Vec<SceneLight>,
     pub(crate) shading: &'a Shading,
@@ -52,11 +61,43 @@ impl<'a> Renderer<'a> {
         settings: RenderSettings,
         cache: &TextureCache,
     ) -> Result<Renderer<'a>, RenderError> {
+        let accel = Arc::new(Accel::build(&frame.positions, &frame.triangles));
+        let view = View {
+            camera,
+            lights,
+            settings,
+        };
+        Renderer::with_accel(frame, accel, materials, view, shading, cache)
+    }
+
+    /// Like [`Renderer::new`], with a BVH already built (or refitted) over `frame`'s
+    /// triangles.
+    pub fn with_accel(
+        frame: Frame,
+        accel: Arc<Accel>,
+        materials: &[Material],
+        view: View<'_>,
+        shading: &'a Shading,
+        cache: &TextureCache,
+    ) -> Result<Renderer<'a>, RenderError> {
+        let View {
+            camera,
+            lights,
+            settings,
+        } = view;
         if settings.width == 0 || settings.height == 0 {
             return Err(RenderError::Settings(format!(
                 "image size {}x{} is empty",
                 settings.width, settings.height
             )));
+        }
+        if let Some(w) = settings.window {
+            if w.area() == 0 || !w.inside(settings.width, settings.height) {
+                return Err(RenderError::Settings(format!(
+                    "window {w} is empty or outside the {}x{} frame",
+                    settings.width, settings.height
+                )));
+            }
         }
         if settings.threads == Some(0) {
             return Err(RenderError::Settings("--threads must be at least 1".into()));
@@ -67,7 +108,6 @@ impl<'a> Renderer<'a> {
             .iter()
             .fold(ServiceSet::default(), |s, p| s.union(p.services));
         let textures = MaterialTextures::load(materials, services, cache, &mut warnings);
-        let accel = Accel::build(&frame.positions, &frame.triangles);
         let object_program: Vec<usize> = frame
             .objects
             .iter()

@@ -3,6 +3,7 @@
 use glam::Vec3;
 
 use super::aov::Aov;
+use super::split::Window;
 
 /// How to render: image size, sampling, depth, background, extras.
 #[derive(Clone, Debug, PartialEq)]
@@ -21,6 +22,8 @@ pub struct RenderSettings {
     pub threads: Option<usize>,
     /// The frame number graphs see (`frame()`).
     pub frame_number: f32,
+    /// Render only these pixels of the frame (one tile of a split frame); `None`: all.
+    pub window: Option<Window>,
 }
 
 impl Default for RenderSettings {
@@ -35,6 +38,7 @@ impl Default for RenderSettings {
             aovs: Vec::new(),
             threads: None,
             frame_number: 0.0,
+            window: None,
         }
     }
 }

@@ -12,6 +12,7 @@ use super::aov::Aov;
 use super::context::{Machines, SampleId, TraceContext};
 use super::film::{film_offset, Image, Layer};
 use super::renderer::Renderer;
+use super::split::Window;
 use super::RenderError;
 
 const TILE: u32 = 16;
@@ -57,12 +58,15 @@ impl<'a> Renderer<'a> {
 
     fn render_tiles(&self, progress: Progress<'_>, cancel: &AtomicBool) -> Option<Image> {
         let (w, h) = (self.settings.width, self.settings.height);
-        let (tx, ty) = (w.div_ceil(TILE), h.div_ceil(TILE));
+        // A window renders the same pixels as the whole frame would there: samples are
+        // hashed from full-frame pixel indices, never from the tile grid.
+        let win = self.settings.window.unwrap_or(Window::full(w, h));
+        let (tx, ty) = (win.width.div_ceil(TILE), win.height.div_ceil(TILE));
         let total = (tx * ty) as u64;
         let done = AtomicU64::new(0);
         progress(0, total);
         let nlayers = self.layers.len() + self.settings.aovs.len();
-        let tiles: Option<Vec<(u32, u32, TilePixels)>> = (0..tx * ty)
+        let tiles: Option<Vec<(Window, TilePixels)>> = (0..tx * ty)
             .into_par_iter()
             .map_init(
                 || Machines::new(self.shading, self.settings.max_depth),
@@ -71,26 +75,30 @@ impl<'a> Renderer<'a> {
                         return None;
                     }
                     let (x0, y0) = ((t % tx) * TILE, (t / tx) * TILE);
-                    let (beauty, layers) = self.render_tile(machines, x0, y0, nlayers);
+                    let tile = Window {
+                        x: win.x + x0,
+                        y: win.y + y0,
+                        width: TILE.min(win.width - x0),
+                        height: TILE.min(win.height - y0),
+                    };
+                    let pixels = self.render_tile(machines, tile, nlayers);
                     progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
-                    Some((x0, y0, (beauty, layers)))
+                    Some((tile, pixels))
                 },
             )
             .collect();
         let tiles = tiles?;
-        let area = (w * h) as usize;
+        let area = win.area() as usize;
         let mut beauty = vec![[0.0; 4]; area];
         let mut planes = vec![vec![[0.0; 4]; area]; nlayers];
-        for (x0, y0, (tb, tl)) in tiles {
-            let tw = TILE.min(w - x0);
-            let th = TILE.min(h - y0);
-            for j in 0..th {
-                for i in 0..tw {
-                    let src = (j * tw + i) as usize;
-                    let dst = ((y0 + j) * w + x0 + i) as usize;
+        for (tile, (tb, tl)) in tiles {
+            for j in 0..tile.height {
+                for i in 0..tile.width {
+                    let src = (j * tile.width + i) as usize;
+                    let dst = ((tile.y - win.y + j) * win.width + tile.x - win.x + i) as usize;
                     beauty[dst] = tb[src];
-                    for (plane, tile) in planes.iter_mut().zip(&tl) {
-                        plane[dst] = tile[src];
+                    for (plane, pixels) in planes.iter_mut().zip(&tl) {
+                        plane[dst] = pixels[src];
                     }
                 }
             }
@@ -110,8 +118,8 @@ impl<'a> Renderer<'a> {
             .map(|b| self.shading.program(0).outputs[b].name.clone())
             .unwrap_or_else(|| "beauty".into());
         Some(Image {
-            width: w,
-            height: h,
+            width: win.width,
+            height: win.height,
             beauty_name,
             beauty,
             layers: names
@@ -122,10 +130,9 @@ impl<'a> Renderer<'a> {
         })
     }
 
-    fn render_tile(&self, machines: &Machines<'a>, x0: u32, y0: u32, nlayers: usize) -> TilePixels {
-        let (w, h) = (self.settings.width, self.settings.height);
-        let tw = TILE.min(w - x0);
-        let th = TILE.min(h - y0);
+    fn render_tile(&self, machines: &Machines<'a>, tile: Window, nlayers: usize) -> TilePixels {
+        let w = self.settings.width;
+        let (x0, y0, tw, th) = (tile.x, tile.y, tile.width, tile.height);
         let n = (tw * th) as usize;
         let mut beauty = vec![[0.0f32; 4]; n];
         let mut layers = vec![vec![[0.0f32; 4]; n]; nlayers];

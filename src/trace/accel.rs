@@ -53,9 +53,11 @@ impl BuildPreset {
 /// threads by `&`; every query keeps its traversal state on its own stack.
 #[derive(Clone, Debug)]
 pub struct Accel {
-    bvh: FlatBvh,
-    bounds: Option<(Vec3, Vec3)>,
-    skipped: usize,
+    pub(super) bvh: FlatBvh,
+    pub(super) bounds: Option<(Vec3, Vec3)>,
+    pub(super) skipped: usize,
+    /// The triangles built from, so a refit can check it is given the same ones.
+    pub(super) triangles: Vec<[u32; 3]>,
 }
 
 impl Accel {
@@ -101,6 +103,7 @@ impl Accel {
             bvh,
             bounds,
             skipped,
+            triangles: triangles.to_vec(),
         }
     }
 

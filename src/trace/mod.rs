@@ -1,13 +1,15 @@
 //! Ray queries over world-space triangles: a BVH2 built by obvhs, flattened into our own
 //! two-boxes-per-node layout with triangles stored in leaf order, traversed with 4-wide SIMD.
 //!
-//! Entry points: [`Accel::build`], [`Accel::closest`], [`Accel::occluded`] (early exit, for
+//! Entry points: [`Accel::build`], [`Accel::refit`] (same triangles, moved vertices),
+//! [`Accel::closest`], [`Accel::occluded`] (early exit, for
 //! shadow and AO rays), [`offset_origin`] for every secondary ray, and [`sampling`] for
 //! deterministic random numbers and sample warps.
 
 mod accel;
 mod bvh;
 mod offset;
+mod refit;
 pub mod sampling;
 mod traverse;
 mod triangle;

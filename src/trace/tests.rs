@@ -344,3 +344,125 @@ fn offset_origin_moves_along_normal_and_handles_zero() {
     let near_zero = offset_origin(Vec3::ZERO, Vec3::Z);
     assert!(near_zero.z > 0.0 && near_zero.z < 1e-4);
 }
+
+/// 200 rays falling on the unit square from above, fanned out.
+fn fan() -> Vec<Ray> {
+    (0..200)
+        .map(|i| {
+            let o = Vec3::new(
+                hash_rand(i, 0, 0, 7) * 1.4 - 0.2,
+                hash_rand(i, 0, 1, 7) * 1.4 - 0.2,
+                1.0,
+            );
+            let d = Vec3::new(
+                hash_rand(i, 0, 2, 7) - 0.5,
+                hash_rand(i, 0, 3, 7) - 0.5,
+                -1.0,
+            );
+            Ray::new(o, d)
+        })
+        .collect()
+}
+
+/// `p` displaced along z by a wave, every vertex moved.
+fn waved(p: &[Vec3], amp: f32) -> Vec<Vec3> {
+    p.iter()
+        .map(|v| *v + Vec3::Z * amp * (5.0 * v.x + 3.0 * v.y).cos())
+        .collect()
+}
+
+#[test]
+fn a_refit_tree_answers_every_ray_as_the_moved_triangles_do() {
+    let (p, t) = terrain(12);
+    let moved = waved(&p, 0.2);
+    let refit = Accel::build(&p, &t)
+        .refit(&moved, &t)
+        .expect("same triangles");
+    let fresh = Accel::build(&moved, &t);
+    assert_eq!(refit.bounds(), fresh.bounds());
+    let mut hits = 0;
+    for ray in fan() {
+        let want = brute_force(&moved, &t, &ray);
+        let got = refit.closest(&ray);
+        assert_eq!(got.map(|h| h.triangle), want.map(|h| h.triangle), "{ray:?}");
+        if let (Some(g), Some(w)) = (got, want) {
+            assert!((g.t - w.t).abs() < 1e-6 && (g.u - w.u).abs() < 1e-6);
+            hits += 1;
+        }
+        assert_eq!(refit.occluded(&ray), want.is_some());
+    }
+    assert!(
+        hits > 100,
+        "{hits} of 200 rays hit: the test would prove little"
+    );
+    // The terrain moved back: the refit is the tree as built, box for box.
+    let back = refit.refit(&p, &t).unwrap();
+    assert_eq!(back.cost(), Accel::build(&p, &t).cost());
+}
+
+#[test]
+fn a_refit_is_refused_for_other_triangles_or_a_triangle_that_changes_hittability() {
+    let (mut p, t) = terrain(4);
+    let accel = Accel::build(&p, &t);
+    assert!(accel.refit(&p, &t[1..]).is_none(), "other triangles");
+    let mut flipped = t.clone();
+    flipped[0] = [t[0][0], t[0][2], t[0][1]];
+    assert!(accel.refit(&p, &flipped).is_none(), "other triangles");
+    let first = t[0];
+    p[first[1] as usize] = p[first[0] as usize];
+    p[first[2] as usize] = p[first[0] as usize];
+    assert!(
+        accel.refit(&p, &t).is_none(),
+        "triangle 0 collapsed to a point"
+    );
+    // Built over the collapsed one, it skips triangle 0 and cannot bring it back.
+    let collapsed = Accel::build(&p, &t);
+    let (q, _) = terrain(4);
+    assert!(
+        collapsed.refit(&q, &t).is_none(),
+        "triangle 0 hittable again"
+    );
+    assert!(collapsed.refit(&p, &t).is_some());
+}
+
+/// `n` small separate triangles in a row along x, each with its own three vertices.
+fn soup(n: u32) -> (Vec<Vec3>, Vec<[u32; 3]>) {
+    let mut p = Vec::new();
+    for i in 0..n {
+        let o = Vec3::new(i as f32 * 0.1, 0.0, 0.0);
+        p.extend([
+            o,
+            o + Vec3::new(0.05, 0.0, 0.0),
+            o + Vec3::new(0.0, 0.05, 0.0),
+        ]);
+    }
+    (p, (0..n).map(|i| [3 * i, 3 * i + 1, 3 * i + 2]).collect())
+}
+
+#[test]
+fn a_refit_costs_more_as_the_triangles_scatter() {
+    let (p, t) = soup(64);
+    let accel = Accel::build(&p, &t);
+    let base = accel.cost();
+    assert!(base > 1.0, "{base}");
+    let nudged: Vec<Vec3> = p.iter().map(|v| *v + Vec3::Y * 0.01 * v.x).collect();
+    let small = accel.refit(&nudged, &t).unwrap().cost();
+    assert!(small < base * 1.1, "{small} vs {base}");
+    // An explosion: each triangle thrown its own way, so neighbours in the tree fly apart.
+    let thrown: Vec<Vec3> = p
+        .iter()
+        .enumerate()
+        .map(|(i, v)| {
+            let k = i as u32 / 3;
+            let away = Vec3::new(
+                hash_rand(k, 0, 0, 3),
+                hash_rand(k, 0, 1, 3),
+                hash_rand(k, 0, 2, 3),
+            );
+            *v + (away - 0.5) * 20.0
+        })
+        .collect();
+    let far = accel.refit(&thrown, &t).unwrap().cost();
+    let rebuilt = Accel::build(&thrown, &t).cost();
+    assert!(far > rebuilt * 1.5, "{far} vs a fresh build's {rebuilt}");
+}

@@ -58,9 +58,9 @@ pub fn render(
             },
             ..full.clone()
         };
-        let rendered = job.render_cancellable(0.0, 0.0, &cache, &|_, _| {}, cancel);
+        let rendered = job.render_frame(0.0, 0.0, &cache, &|_, _| {}, cancel);
         job.settings = full.clone();
-        let (image, _) = rendered?;
+        let image = rendered?.image;
         let pixels = match view {
             Some((name, ty)) => viewed(&image, name, *ty),
             None => image.beauty_straight(),

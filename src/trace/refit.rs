@@ -1,0 +1,162 @@
+//! Refitting: the same tree over moved vertices. Every leaf keeps its triangles and the boxes
+//! are recomputed bottom-up, linear in the triangles where a build sorts them. The tree gets
+//! worse as the vertices move away from where it was built; [`Accel::cost`] measures by how
+//! much, so a caller can rebuild instead.
+
+use glam::{Vec3, Vec3A, Vec4};
+
+use super::bvh::{FlatBvh, Node};
+use super::triangle::{PreparedTriangle, TrianglePack};
+use super::Accel;
+
+/// An axis-aligned box as (min, max); empty when min > max.
+type Aabb = (Vec3A, Vec3A);
+
+const EMPTY: Aabb = (Vec3A::INFINITY, Vec3A::NEG_INFINITY);
+
+fn union(a: Aabb, b: Aabb) -> Aabb {
+    (a.0.min(b.0), a.1.max(b.1))
+}
+
+fn area((lo, hi): Aabb) -> f64 {
+    let d = (hi - lo).max(Vec3A::ZERO);
+    2.0 * (d.x as f64 * d.y as f64 + d.y as f64 * d.z as f64 + d.z as f64 * d.x as f64)
+}
+
+impl Accel {
+    /// This tree over `positions`: the same leaves with their triangles moved and every box
+    /// recomputed. `None` when `triangles` are not the ones the tree was built from, or a
+    /// triangle became hittable or unhittable (degenerate, non-finite), which changes what
+    /// the leaves must hold: build anew then. Hits are exact for the new positions.
+    pub fn refit(&self, positions: &[Vec3], triangles: &[[u32; 3]]) -> Option<Accel> {
+        if triangles != self.triangles.as_slice() {
+            return None;
+        }
+        let prepared = prepare_same(&self.bvh, positions, triangles)?;
+        let packs: Vec<TrianglePack> = self
+            .bvh
+            .original
+            .chunks(4)
+            .map(|lanes| TrianglePack::new([0, 1, 2, 3].map(|l| lane(&prepared, lanes[l]))))
+            .collect();
+        let bounds = prepared
+            .iter()
+            .flatten()
+            .map(triangle_box)
+            .reduce(union)
+            .map(|(lo, hi)| (Vec3::from(lo), Vec3::from(hi)));
+        let nodes = refit_nodes(&self.bvh, &prepared);
+        Some(Accel {
+            bvh: FlatBvh {
+                nodes,
+                packs,
+                original: self.bvh.original.clone(),
+                depth: self.bvh.depth,
+            },
+            bounds,
+            skipped: self.skipped,
+            triangles: self.triangles.clone(),
+        })
+    }
+
+    /// The tree's surface-area cost: the expected node visits plus triangle-pack tests of a
+    /// ray crossing the root box (each box is entered with probability area / root area).
+    /// A fresh build of similar geometry costs about the same; a refit that moved vertices
+    /// far costs more.
+    pub fn cost(&self) -> f64 {
+        let nodes = &self.bvh.nodes;
+        let Some(root) = nodes.first() else {
+            return 0.0;
+        };
+        let root_area = area(union(child_box(root, 0), child_box(root, 1)));
+        let ratio = |b: Aabb| {
+            if root_area > 0.0 {
+                area(b) / root_area
+            } else {
+                1.0
+            }
+        };
+        nodes
+            .iter()
+            .map(|n| {
+                let leaves: f64 = (0..2)
+                    .filter(|&s| n.count[s] > 0)
+                    .map(|s| ratio(child_box(n, s)) * n.count[s] as f64)
+                    .sum();
+                ratio(union(child_box(n, 0), child_box(n, 1))) + leaves
+            })
+            .sum()
+    }
+
+    /// The triangles the tree was built from.
+    pub fn triangles(&self) -> &[[u32; 3]] {
+        &self.triangles
+    }
+}
+
+/// Every triangle prepared over `positions`, or `None` when one that the tree holds can no
+/// longer be hit or one it skipped now can.
+fn prepare_same(
+    bvh: &FlatBvh,
+    positions: &[Vec3],
+    triangles: &[[u32; 3]],
+) -> Option<Vec<Option<PreparedTriangle>>> {
+    let mut held = vec![false; triangles.len()];
+    for &o in bvh.original.iter().filter(|&&o| o != u32::MAX) {
+        held[o as usize] = true;
+    }
+    let vertex = |i: u32| positions.get(i as usize).copied();
+    let prepared: Vec<Option<PreparedTriangle>> = triangles
+        .iter()
+        .map(|t| match (vertex(t[0]), vertex(t[1]), vertex(t[2])) {
+            (Some(a), Some(b), Some(c)) => PreparedTriangle::new(a, b, c),
+            _ => None,
+        })
+        .collect();
+    let same = prepared.iter().zip(&held).all(|(p, &h)| p.is_some() == h);
+    same.then_some(prepared)
+}
+
+fn lane(prepared: &[Option<PreparedTriangle>], original: u32) -> Option<&PreparedTriangle> {
+    prepared.get(original as usize).and_then(Option::as_ref)
+}
+
+fn triangle_box(t: &PreparedTriangle) -> Aabb {
+    let [a, b, c] = t.vertices();
+    (a.min(b).min(c), a.max(b).max(c))
+}
+
+fn child_box(n: &Node, side: usize) -> Aabb {
+    (
+        Vec3A::new(n.x[side], n.y[side], n.z[side]),
+        Vec3A::new(n.x[side + 2], n.y[side + 2], n.z[side + 2]),
+    )
+}
+
+/// The nodes with their boxes recomputed: children always sit after their parent
+/// (`FlatBvh::from_obvhs`), so one pass from the back sees every child before its parent.
+fn refit_nodes(bvh: &FlatBvh, prepared: &[Option<PreparedTriangle>]) -> Vec<Node> {
+    let mut nodes = bvh.nodes.clone();
+    let mut boxes = vec![EMPTY; nodes.len()];
+    for i in (0..nodes.len()).rev() {
+        let n = nodes[i];
+        let side = |s: usize| {
+            let first = n.child[s] as usize;
+            if n.count[s] == 0 {
+                return boxes[first];
+            }
+            let lanes = &bvh.original[first * 4..(first + n.count[s] as usize) * 4];
+            lanes
+                .iter()
+                .filter_map(|&o| lane(prepared, o))
+                .map(triangle_box)
+                .fold(EMPTY, union)
+        };
+        let (l, r) = (side(0), side(1));
+        nodes[i].x = Vec4::new(l.0.x, r.0.x, l.1.x, r.1.x);
+        nodes[i].y = Vec4::new(l.0.y, r.0.y, l.1.y, r.1.y);
+        nodes[i].z = Vec4::new(l.0.z, r.0.z, l.1.z, r.1.z);
+        boxes[i] = union(l, r);
+    }
+    nodes
+}
