@@ -196,3 +196,35 @@ fn graph_of_a_broken_file_fails_with_its_diagnostics() {
         "{stderr}"
     );
 }
+
+#[test]
+fn check_loads_presets_and_json_graphs_rather_than_parsing_them_as_shade() {
+    for preset in [
+        "presets/okeeffe/red-canna.toml",
+        "presets/okeeffe/black-iris.toml",
+        "presets/timelapse/constants.toml",
+        "tests/fixtures/toon_preset.toml",
+    ] {
+        let (code, _, stderr) = run(&["check", preset]);
+        assert_eq!(code, 0, "{preset}:\n{stderr}");
+        assert_eq!(stderr, "checked 1 file: 0 errors, 0 warnings\n", "{preset}");
+    }
+    let (code, _, stderr) = run(&[
+        "check",
+        "tests/fixtures/preset_unknown_param.toml",
+        "tests/fixtures/preset_unknown_key.toml",
+        "graphs/toon.shade",
+    ]);
+    assert_eq!(code, 1);
+    assert!(
+        stderr.starts_with(
+            "error[E0261]: shader `toon` has no parameter `treshold`\n  help: did you mean `threshold`?\n\
+             error[E0310]: preset: unknown field `colour`, expected one of `graph`, `shader`, `params`\n --> tests/fixtures/preset_unknown_key.toml:2:1\n"
+        ),
+        "{stderr}"
+    );
+    assert!(
+        stderr.ends_with("checked 3 files: 2 errors, 0 warnings\n"),
+        "{stderr}"
+    );
+}

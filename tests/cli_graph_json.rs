@@ -166,3 +166,27 @@ fn bad_json_is_a_clear_error() {
         assert!(stderr.ends_with(&format!("  {hint}\n")), "{text}: {stderr}");
     }
 }
+
+#[test]
+fn check_compiles_an_exported_json_graph_and_locates_its_errors() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let (code, text, stderr) = run(&["graph", "graphs/toon.shade", "--format", "json"]);
+    assert_eq!(code, 0, "{stderr}");
+    let good = dir.path().join("toon.json");
+    std::fs::write(&good, &text).expect("write json");
+    let good = good.to_str().expect("utf-8 temp path");
+    let (code, _, stderr) = run(&["check", good, "--allow-path", "graphs"]);
+    assert_eq!(code, 0, "{stderr}");
+    assert_eq!(stderr, "checked 1 file: 0 errors, 0 warnings\n");
+
+    let bad = dir.path().join("broken.json");
+    std::fs::write(&bad, "{\n  \"nodes\": [,]\n}\n").expect("write json");
+    let bad = bad.to_str().expect("utf-8 temp path");
+    let (code, _, stderr) = run(&["check", bad]);
+    assert_eq!(code, 1, "{stderr}");
+    assert!(stderr.contains(&format!("{bad}:2:")), "{stderr}");
+    assert!(
+        stderr.ends_with("checked 1 file: 1 error, 0 warnings\n"),
+        "{stderr}"
+    );
+}

@@ -294,3 +294,51 @@ fn json_graph_mistakes_are_located() {
     );
     assert!(err.contains(" --> wrong.json:"), "{err}");
 }
+
+#[test]
+fn a_ramp_with_too_many_entries_is_refused_at_the_first_one_too_many() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let mut s = String::from("shader big(float x = 0.5) {\n  out float r = ramp(x) {\n");
+    for i in 0..5000 {
+        s += &format!("    {}: {},\n", i as f32 / 5000.0, i % 2);
+    }
+    s += "  }\n}\n";
+    std::fs::write(d.join("big.shade"), &s).unwrap();
+    let (code, _, err) = run(d, &["check", "big.shade"]);
+    assert_eq!(code, 1, "{err}");
+    // Entry 4097 is on line 3 + 4096.
+    assert!(
+        err.starts_with(
+            "error[E0247]: `ramp` takes at most 4096 entries; 5000 given\n --> big.shade:4099:5\n"
+        ),
+        "{err}"
+    );
+    assert!(
+        err.ends_with("checked 1 file: 1 error, 0 warnings\n"),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_json_node_claiming_a_trillion_entries_is_refused_before_allocating() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let (code, json, _) = run(
+        Path::new(env!("CARGO_MANIFEST_DIR")),
+        &["graph", "graphs/toon.shade", "--format", "json"],
+    );
+    assert_eq!(code, 0);
+    let first = json.find("\"entries\": 0").expect("a node with entries");
+    let bomb = json.replacen("\"entries\": 0", "\"entries\": 1000000000000", 1);
+    std::fs::write(d.join("bomb.json"), &bomb).unwrap();
+    let (code, _, err) = run(d, &["eval", "bomb.json"]);
+    assert_eq!(code, 1, "{err}");
+    let line = json[..first].lines().count();
+    assert!(
+        err.starts_with("error[E0292]: node ")
+            && err.contains(": 1000000000000 entries; a node takes at most 4096\n"),
+        "{err}"
+    );
+    assert!(err.contains(&format!(" --> bomb.json:{line}:")), "{err}");
+}

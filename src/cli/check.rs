@@ -1,16 +1,20 @@
-//! `shadetree check FILE...`
+//! `shadetree check FILE...`: a `.shade` file with every shader and test in it; a preset
+//! `.toml` or a graph `.json` by loading and compiling the graph it gives.
 
-use super::input::report;
-use crate::graph::{check::check_path, Library};
-use std::path::PathBuf;
+use super::input::{fail_load, report};
+use super::render::env_for;
+use crate::graph::{check::check_path, load, Library, Sets};
+use std::path::{Path, PathBuf};
 
-pub fn run(files: &[PathBuf]) -> u8 {
+pub fn run(files: &[PathBuf], allow_path: &[PathBuf]) -> u8 {
     let (mut errors, mut warnings) = (0, 0);
     for path in files {
-        let (lib, _, diags) = check_path(Library::default(), path);
-        report(&diags, &lib.sources);
-        errors += diags.iter().filter(|d| d.is_error()).count();
-        warnings += diags.iter().filter(|d| !d.is_error()).count();
+        let (e, w) = match path.extension().and_then(|e| e.to_str()) {
+            Some("toml" | "json") => check_graph(path, allow_path),
+            _ => check_shade(path),
+        };
+        errors += e;
+        warnings += w;
     }
     eprintln!(
         "checked {} file{}: {errors} error{}, {warnings} warning{}",
@@ -20,4 +24,28 @@ pub fn run(files: &[PathBuf]) -> u8 {
         if warnings == 1 { "" } else { "s" },
     );
     u8::from(errors > 0)
+}
+
+/// Errors and warnings of a `.shade` file.
+fn check_shade(path: &Path) -> (usize, usize) {
+    let (lib, _, diags) = check_path(Library::default(), path);
+    report(&diags, &lib.sources);
+    let errors = diags.iter().filter(|d| d.is_error()).count();
+    (errors, diags.0.len() - errors)
+}
+
+/// A preset or JSON graph: its chain, its graph and its overrides, compiled as a render would.
+/// A load stops at its first error, so that counts as one.
+fn check_graph(path: &Path, allow_path: &[PathBuf]) -> (usize, usize) {
+    let env = env_for(None, allow_path, path);
+    match load(path, None, Sets::default(), &env).and_then(|l| l.program().map(|_| l)) {
+        Ok(loaded) => {
+            eprint!("{}", loaded.warnings);
+            (0, usize::from(!loaded.warnings.is_empty()))
+        }
+        Err(e) => {
+            fail_load(&e);
+            (1, 0)
+        }
+    }
 }

@@ -59,7 +59,8 @@ pub struct GraphArgs {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Check .shade files: syntax, names, types, cycles, imports. Exit 1 on any error.
+    /// Check .shade files (syntax, names, types, cycles, imports, tests), presets and JSON
+    /// graphs (their chain, graph and overrides compiled). Exit 1 on any error.
     Check {
         #[arg(required = true)]
         files: Vec<PathBuf>,
@@ -244,7 +245,7 @@ fn policy_of(command: &Command) -> crate::io::Policy {
 
 fn run(command: Command) -> u8 {
     match command {
-        Command::Check { files, .. } => check::run(&files),
+        Command::Check { files, allow_path } => check::run(&files, &allow_path),
         Command::Eval {
             file,
             given,

@@ -6,7 +6,10 @@
 //! graph then goes through [`validate`](super::validate) like every other. Errors point at the
 //! JSON text (line:col, the offending object quoted) like `.shade` diagnostics.
 
-use super::{port_type, ports_of, Edge, Graph, GraphOutput, Input, Node, NodeKind, Param, Source};
+use super::{
+    port_type, ports_of, Edge, Graph, GraphOutput, Input, Node, NodeKind, Param, Source,
+    MAX_ENTRIES,
+};
 use crate::lang::{Diagnostic, Diagnostics, FileId, Sources, Span};
 use crate::nodes;
 use crate::types::{Type, Value};
@@ -398,6 +401,28 @@ impl<'t> Reader<'t> {
                 "not a node",
             ));
         };
+        let too_many = if n.entries > MAX_ENTRIES {
+            Some((format!("{} entries", n.entries), MAX_ENTRIES, "entries"))
+        } else if inputs.len() > u16::MAX as usize {
+            Some((
+                format!("{} inputs", inputs.len()),
+                u16::MAX as usize,
+                "inputs",
+            ))
+        } else {
+            None
+        };
+        if let Some((given, most, field)) = too_many {
+            return Err(self.error(
+                (
+                    "E0292",
+                    format!("node {k}: {given}; a node takes at most {most}"),
+                    "sample the curve more coarsely, or read it from an image".into(),
+                ),
+                self.field(raw, field),
+                "too many",
+            ));
+        }
         let types: Vec<Type> = ports_of(def, n.entries)
             .map(|p| port_type(p.ty, generic))
             .collect();

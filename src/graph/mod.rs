@@ -106,6 +106,10 @@ impl Node {
     }
 }
 
+/// Most entries one ramp-like node takes: far beyond any hand-drawn curve, and it keeps every
+/// port index of a node within the 16-bit fields of [`Edge`].
+pub const MAX_ENTRIES: usize = 4096;
+
 /// Which output feeds which input.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Edge {

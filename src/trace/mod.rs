@@ -60,4 +60,6 @@ pub struct Hit {
 }
 
 #[cfg(test)]
+mod agreement;
+#[cfg(test)]
 mod tests;

@@ -18,24 +18,46 @@ struct SlabRay {
     tmin: f32,
 }
 
+/// Stand-in magnitude for a zero (or tinier) direction component: its inverse, 2^100, is
+/// large enough that with the origin moved by [`margin`] the axis's slab reads as "always
+/// inside" or "never" (|t| beyond 2^40) without overflowing to inf or NaN.
+const ZERO_DIR: f32 = 7.888609e-31; // 2^-100
+
+/// How far each box is widened along an axis, through the origin: the min planes see the
+/// origin moved up and the max planes down. A ray lying exactly in a box face then reads as
+/// inside the slab (not as the empty interval `[-huge, 0]` of `0 * inverse`), and rounding
+/// of `plane - origin` can never cull a box the ray touches. 2^-20 relative is far below
+/// any box a traversal would otherwise skip usefully.
+fn margin(o: f32) -> f32 {
+    (o.abs() * 9.536743e-7).max(8.673617e-19) // 2^-20 relative, at least 2^-60
+}
+
+/// The far distance of every box (and of the current hit) is stretched by this factor: the
+/// triangle test rounds differently from the slab test, and a triangle it hits must never be
+/// in a box culled as just beyond the hit so far (Ize, "Robust BVH Ray Traversal", 2013). A
+/// far distance below 0 only grows more negative, still behind every ray (`tmin >= 0`).
+const FAR_SCALE: f32 = 1.0 + 9.536743e-7; // 1 + 2^-20
+
 impl SlabRay {
     fn new(ray: &Ray) -> Self {
         let dir = Vec3A::from(ray.dir);
-        // A zero component would give 0 * inf = NaN in the slab test; a tiny stand-in keeps
-        // every product finite and the box test conservative.
-        const TINY: f32 = 1e-20;
         let safe = Vec3A::select(
-            dir.abs().cmplt(Vec3A::splat(TINY)),
-            Vec3A::splat(TINY).copysign(dir),
+            dir.abs().cmplt(Vec3A::splat(ZERO_DIR)),
+            Vec3A::splat(ZERO_DIR).copysign(dir),
             dir,
         );
         let inv = safe.recip();
         let origin = Vec3A::from(ray.origin);
+        // Lanes are [left.min, right.min, left.max, right.max] (see `Node`).
+        let widened = |o: f32| {
+            let m = margin(o);
+            Vec4::new(o + m, o + m, o - m, o - m)
+        };
         Self {
             pack: PackRay::new(origin, dir, ray.tmin),
-            ox: Vec4::splat(origin.x),
-            oy: Vec4::splat(origin.y),
-            oz: Vec4::splat(origin.z),
+            ox: widened(origin.x),
+            oy: widened(origin.y),
+            oz: widened(origin.z),
             ix: Vec4::splat(inv.x),
             iy: Vec4::splat(inv.y),
             iz: Vec4::splat(inv.z),
@@ -62,7 +84,8 @@ impl SlabRay {
             .max(sx)
             .min(ty.max(sy))
             .min(tz.max(sz))
-            .min(Vec4::splat(tmax));
+            .min(Vec4::splat(tmax))
+            * Vec4::splat(FAR_SCALE);
         (near, near.cmple(far).bitmask() & 3)
     }
 }
@@ -139,7 +162,7 @@ fn closest_with(
                 sp -= 1;
                 let (next, t_near) = stack[sp];
                 // Skip subtrees entered beyond a hit found after they were pushed.
-                if t_near <= tmax {
+                if t_near <= tmax * FAR_SCALE {
                     break next as usize;
                 }
             },

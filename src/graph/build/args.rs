@@ -4,7 +4,7 @@
 use super::hints::{record_signature, signature};
 use super::scope::Scope;
 use super::{Builder, Val};
-use crate::graph::{ports_of, Source};
+use crate::graph::{ports_of, Source, MAX_ENTRIES};
 use crate::lang::ast::{Arg, Expr, ExprKind, Stop};
 use crate::lang::{Diagnostic, FileId, Span};
 use crate::nodes::{
@@ -162,6 +162,28 @@ impl Builder<'_> {
                 }
             }
             VariadicSyntax::Stops => {}
+        }
+        if entries.len() > MAX_ENTRIES {
+            let at = stops
+                .and_then(|s| s.get(MAX_ENTRIES))
+                .map(|s| s.span)
+                .or_else(|| extra.get(MAX_ENTRIES).map(|a| a.span))
+                .unwrap_or(span);
+            self.diags.push(
+                Diagnostic::error(
+                    "E0247",
+                    format!(
+                        "`{}` takes at most {MAX_ENTRIES} {}; {} given",
+                        def.name,
+                        v.name,
+                        entries.len()
+                    ),
+                )
+                .at(at, "the first one too many")
+                .hint("sample the curve more coarsely, or read it from an image"),
+            );
+            *ok = false;
+            entries.truncate(MAX_ENTRIES);
         }
         if entries.len() < v.min {
             self.diags.push(
