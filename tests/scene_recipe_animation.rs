@@ -489,3 +489,90 @@ fn keyed_parameters_change_the_picture() {
     assert_eq!(px("f0001.png"), [0, 0, 0, 255]);
     assert_eq!(px("f0002.png"), [255, 255, 255, 255]);
 }
+
+/// A recipe without a camera is framed from the bounds of every pose of the job, not of the
+/// frame: a ground pixel the jumping block never covers keeps its exact depth from frame to
+/// frame (a camera refitted per frame would move as the block rises).
+#[test]
+fn a_framing_camera_holds_still_while_an_object_jumps() {
+    let dir = tempfile::tempdir().unwrap();
+    write(dir.path(), "g.shade", GRAPH);
+    let r = write(
+        dir.path(),
+        "jump.toml",
+        r#"
+[[material]]
+name = "clay"
+base_color = [0.8, 0.8, 0.8]
+
+[[object]]
+name = "ground"
+shape = "plane"
+size = 6.0
+material = "clay"
+
+[[object]]
+name = "block"
+shape = "box"
+material = "clay"
+
+[animation]
+frames = [0, 10]
+
+[[animate]]
+target = "object.block.translate"
+keys = [[0, [0, 0.5, 0]], [10, [0, 4, 0]]]
+"#,
+    );
+    let out = Command::new(env!("CARGO_BIN_EXE_shadetree"))
+        .current_dir(dir.path())
+        .args([
+            "render",
+            "jump.toml",
+            "--frames",
+            "0..10:5",
+            "-o",
+            "f####.png",
+            "--exr",
+            "f####.exr",
+            "--aov",
+            "depth",
+            "--width",
+            "48",
+            "--height",
+            "32",
+            "--spp",
+            "1",
+            "--quiet",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let depth = |frame: u32| -> Vec<f32> {
+        let part = shadetree::io::read_exr(&dir.path().join(format!("f{frame:04}.exr"))).unwrap();
+        let (_, values) = part
+            .channels
+            .into_iter()
+            .find(|(name, _)| name.starts_with("depth"))
+            .expect("a depth channel");
+        values
+    };
+    let (d0, d5, d10) = (depth(0), depth(5), depth(10));
+    // The ground fills most of the frame's geometry; the block covers a few of its pixels
+    // in some frame. Every other ground pixel keeps its depth exactly.
+    let ground = (0..d0.len()).filter(|&i| d0[i].is_finite()).count();
+    let still = (0..d0.len())
+        .filter(|&i| d0[i].is_finite() && d0[i] == d5[i] && d0[i] == d10[i])
+        .count();
+    assert!(ground > 100, "{ground} pixels of geometry");
+    assert!(
+        still * 10 >= ground * 8,
+        "{still} of {ground} pixels kept their depth"
+    );
+    // And the block did move: its pixels differ.
+    assert_ne!(d0, d10);
+}

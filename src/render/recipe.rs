@@ -4,12 +4,14 @@
 
 use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
-use std::sync::{Arc, Mutex};
+use std::sync::{Arc, Mutex, OnceLock};
 
 use crate::nodes::BuildEnv;
 use crate::scene::procedural::Water;
 use crate::scene::recipe::{Binding, FrameState, GraphSpec, Recipe, Target, Track};
-use crate::scene::{Camera, CameraChoice, CameraSelect, Frame, Projectors, Scene, SceneLight};
+use crate::scene::{
+    Bounds, Camera, CameraChoice, CameraSelect, Frame, Projectors, Scene, SceneLight,
+};
 use glam::Vec4;
 
 use crate::texture::{ColorSpace, Texture, TextureCache};
@@ -45,6 +47,8 @@ pub struct Job {
     pub bvh: SharedBvh,
     /// The recipe's projectors (graphs loaded for this job resolve `camera:` against them).
     pub projectors: Projectors,
+    /// What the framing camera of a scene without cameras frames: every pose of the job.
+    framing: OnceLock<Bounds>,
 }
 
 /// Graph parameter overrides of one frame: graph index, name, value.
@@ -136,6 +140,7 @@ impl Job {
             water: Vec::new(),
             keyed: None,
             bvh: SharedBvh::default(),
+            framing: OnceLock::new(),
             projectors: Projectors::default(),
         }
     }
@@ -180,6 +185,7 @@ impl Job {
             water: recipe.water,
             keyed: keys_params.then(|| KeyedGraphs::new(recipe.graphs, dir, env.clone())),
             bvh: SharedBvh::default(),
+            framing: OnceLock::new(),
             projectors: recipe.projectors,
         })
     }
@@ -213,6 +219,9 @@ impl Job {
         let (lights, camera) = (state.lights, state.camera);
         let aspect = self.settings.width as f32 / self.settings.height.max(1) as f32;
         let cam = match &camera {
+            CameraChoice::Scene(CameraSelect::Default) if f.cameras.is_empty() => {
+                Camera::framing(self.framing_bounds(), aspect)
+            }
             CameraChoice::Scene(sel) => f.camera(sel, aspect)?,
             CameraChoice::LookAt {
                 position,
@@ -249,6 +258,28 @@ impl Job {
             image,
             warnings: r.warnings,
             bvh,
+        })
+    }
+
+    /// The bounds of every pose the job can show: the scene's animation and the recipe's
+    /// frames sampled at 33 evenly spaced times, so a framing camera holds still over a
+    /// walking character instead of refitting to each frame (and is the same whichever frames
+    /// a process renders).
+    fn framing_bounds(&self) -> &Bounds {
+        self.framing.get_or_init(|| {
+            let last = self.frames.map_or(0.0, |(_, b)| b as f32 / self.fps);
+            let end = self.scene.duration().max(last).max(0.0);
+            let steps = if end > 0.0 { 32 } else { 0 };
+            let mut bounds = Bounds::EMPTY;
+            for i in 0..=steps {
+                let t = end * i as f32 / steps.max(1) as f32;
+                let b = self.pose(t * self.fps, t).1.bounds;
+                if !b.is_empty() {
+                    bounds.grow(b.min);
+                    bounds.grow(b.max);
+                }
+            }
+            bounds
         })
     }
 
