@@ -251,15 +251,21 @@ fn non_finite_parameter_values_are_refused() {
     );
 }
 
+/// `graphs/toon.shade` exported as a JSON graph.
+fn toon_json() -> String {
+    let (code, json, err) = run(
+        Path::new(env!("CARGO_MANIFEST_DIR")),
+        &["graph", "graphs/toon.shade", "--format", "json"],
+    );
+    assert_eq!(code, 0, "{err}");
+    json
+}
+
 #[test]
 fn json_graph_mistakes_are_located() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    let (code, json, _) = run(
-        Path::new(env!("CARGO_MANIFEST_DIR")),
-        &["graph", "graphs/toon.shade", "--format", "json"],
-    );
-    assert_eq!(code, 0);
+    let json = toon_json();
     // A typo in a node name.
     let first = json.find("\"node\": \"").unwrap() + "\"node\": \"".len();
     let end = first + json[first..].find('"').unwrap();
@@ -324,11 +330,7 @@ fn a_ramp_with_too_many_entries_is_refused_at_the_first_one_too_many() {
 fn a_json_node_claiming_a_trillion_entries_is_refused_before_allocating() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    let (code, json, _) = run(
-        Path::new(env!("CARGO_MANIFEST_DIR")),
-        &["graph", "graphs/toon.shade", "--format", "json"],
-    );
-    assert_eq!(code, 0);
+    let json = toon_json();
     let first = json.find("\"entries\": 0").expect("a node with entries");
     let bomb = json.replacen("\"entries\": 0", "\"entries\": 1000000000000", 1);
     std::fs::write(d.join("bomb.json"), &bomb).unwrap();

@@ -496,8 +496,7 @@ fn keyed_parameters_change_the_picture() {
 #[test]
 fn a_framing_camera_holds_still_while_an_object_jumps() {
     let dir = tempfile::tempdir().unwrap();
-    write(dir.path(), "g.shade", GRAPH);
-    let r = write(
+    write(
         dir.path(),
         "jump.toml",
         r#"

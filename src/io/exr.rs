@@ -90,14 +90,7 @@ pub fn read_exr(path: &Path) -> Result<ExrPart, IoError> {
         let size = h.layer_size;
         super::check_size(path, size.0 as u64, size.1 as u64)?;
     }
-    let image = read()
-        .no_deep_data()
-        .largest_resolution_level()
-        .all_channels()
-        .all_layers()
-        .all_attributes()
-        .from_buffered(Cursor::new(bytes))
-        .map_err(|e| bad(e.to_string()))?;
+    let image = decode_flat(bytes).map_err(|e| bad(e.to_string()))?;
     let [layer] = image.layer_data.as_slice() else {
         return Err(bad(format!(
             "{} parts; a tile has one",
@@ -132,6 +125,18 @@ pub fn read_exr(path: &Path) -> Result<ExrPart, IoError> {
             .map_or(String::new(), |t| t.to_string()),
         channels,
     })
+}
+
+/// Every part of an OpenEXR file held in memory, every channel at its largest resolution
+/// level with its attributes (callers check the sizes in its header first).
+pub fn decode_flat(bytes: Vec<u8>) -> exr::error::Result<exr::image::FlatImage> {
+    read()
+        .no_deep_data()
+        .largest_resolution_level()
+        .all_channels()
+        .all_layers()
+        .all_attributes()
+        .from_buffered(Cursor::new(bytes))
 }
 
 /// Checks `layers` and gathers them into one part of `width x height` (see the module docs).

@@ -14,6 +14,6 @@ pub mod policy;
 pub use atomic::write_atomic;
 pub use decode::{check_header, check_size, decode, read_image, ImageError};
 pub use error::IoError;
-pub use exr::{read_exr, write_exr, write_exr_window, ExrLayer, ExrPart, ExrWindow};
+pub use exr::{decode_flat, read_exr, write_exr, write_exr_window, ExrLayer, ExrPart, ExrWindow};
 pub use png::{png_bytes, read_png8, write_png, write_png8, PngLayout};
 pub use policy::{PathError, Policy};

@@ -25,21 +25,13 @@ pub const UNNAMED_LAYER: &str = "beauty";
 /// Reads every channel of `path` (through the path policy, size-capped, its pixel count checked
 /// against the budget before decoding). All parts of a multi-part file must have one size.
 pub fn read_exr_layers(path: &Path) -> Result<ExrLayers, TextureError> {
-    use exr::prelude::{read, ReadChannels, ReadLayers};
     let bytes = crate::io::policy::current()
         .read(path, crate::io::policy::cap::IMAGE, "an image")
         .map_err(|e| refused(path, e))?;
     let meta = exr::meta::MetaData::read_from_buffered(Cursor::new(&bytes), false)
         .map_err(|e| undecodable(path, e))?;
     check_sizes(path, &meta)?;
-    let image = read()
-        .no_deep_data()
-        .largest_resolution_level()
-        .all_channels()
-        .all_layers()
-        .all_attributes()
-        .from_buffered(Cursor::new(bytes))
-        .map_err(|e| undecodable(path, e))?;
+    let image = crate::io::decode_flat(bytes).map_err(|e| undecodable(path, e))?;
     let parts = image.layer_data.iter().map(|part| {
         let channels = part
             .channel_data

@@ -31,6 +31,7 @@ pub fn render(dir: &Path, name: &str, recipe: &str, args: &[&str]) -> image::Rgb
 }
 
 /// The mean of a PNG's 8-bit grey values (sRGB-encoded, as the file shows it), in [0, 1].
+#[allow(dead_code)] // each style_* binary compiles this module; not all of them use it
 pub fn file_mean(path: &str) -> f64 {
     let img = image::open(path).unwrap().to_luma8();
     let sum: u64 = img.pixels().map(|p| u64::from(p.0[0])).sum();
