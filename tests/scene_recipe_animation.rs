@@ -523,34 +523,27 @@ target = "object.block.translate"
 keys = [[0, [0, 0.5, 0]], [10, [0, 4, 0]]]
 "#,
     );
-    let out = Command::new(env!("CARGO_BIN_EXE_shadetree"))
-        .current_dir(dir.path())
-        .args([
-            "render",
-            "jump.toml",
-            "--frames",
-            "0..10:5",
-            "-o",
-            "f####.png",
-            "--exr",
-            "f####.exr",
-            "--aov",
-            "depth",
-            "--width",
-            "48",
-            "--height",
-            "32",
-            "--spp",
-            "1",
-            "--quiet",
-        ])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let render = |frames: &str, out: &str| {
+        let o = Command::new(env!("CARGO_BIN_EXE_shadetree"))
+            .current_dir(dir.path())
+            .args(["render", "jump.toml", "--frames", frames, "-o"])
+            .arg(format!("{out}####.png"))
+            .arg("--exr")
+            .arg(format!("{out}####.exr"))
+            .args([
+                "--aov", "depth", "--width", "48", "--height", "32", "--spp", "1",
+            ])
+            .arg("--quiet")
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    };
+    render("0..10:5", "f");
+    // The camera comes from the keys, not from the frames asked for: frame 5 rendered alone
+    // is the same file.
+    render("5..5", "g");
+    let bytes = |name: &str| std::fs::read(dir.path().join(name)).unwrap();
+    assert_eq!(bytes("f0005.png"), bytes("g0005.png"));
     let depth = |frame: u32| -> Vec<f32> {
         let part = shadetree::io::read_exr(&dir.path().join(format!("f{frame:04}.exr"))).unwrap();
         let (_, values) = part

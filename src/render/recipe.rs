@@ -261,18 +261,20 @@ impl Job {
         })
     }
 
-    /// The bounds of every pose the job can show: the scene's animation and the recipe's
-    /// frames sampled at 33 evenly spaced times, so a framing camera holds still over a
-    /// walking character instead of refitting to each frame (and is the same whichever frames
-    /// a process renders).
+    /// The bounds of every pose the scene's animation and the recipe's tracks can take,
+    /// sampled at 33 evenly spaced times over their keys, so a framing camera holds still over
+    /// a walking character instead of refitting to each frame. It depends on the keys alone,
+    /// never on the frames asked for, so every split of a sequence frames it the same.
     fn framing_bounds(&self) -> &Bounds {
         self.framing.get_or_init(|| {
-            let last = self.frames.map_or(0.0, |(_, b)| b as f32 / self.fps);
-            let end = self.scene.duration().max(last).max(0.0);
-            let steps = if end > 0.0 { 32 } else { 0 };
+            let keys = self.tracks.iter().flat_map(|t| &t.sampler.times);
+            let (first, last) = keys.fold((0.0f32, 0.0f32), |(a, b), &k| (a.min(k), b.max(k)));
+            let start = first / self.fps;
+            let end = self.scene.duration().max(last / self.fps);
+            let steps = if end > start { 32 } else { 0 };
             let mut bounds = Bounds::EMPTY;
             for i in 0..=steps {
-                let t = end * i as f32 / steps.max(1) as f32;
+                let t = start + (end - start) * i as f32 / steps.max(1) as f32;
                 let b = self.pose(t * self.fps, t).1.bounds;
                 if !b.is_empty() {
                     bounds.grow(b.min);
