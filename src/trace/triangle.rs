@@ -3,13 +3,14 @@
 
 use glam::{Vec3, Vec3A, Vec4};
 
-/// A triangle prepared for ray tests: base vertex and two edges, so a test needs no index
-/// lookups.
+/// A triangle prepared for ray tests: base vertex, two edges and the (unnormalised) geometric
+/// normal `e2 x e1`, so a test costs one cross product and no index lookups.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct PreparedTriangle {
     v0: Vec3A,
     e1: Vec3A,
     e2: Vec3A,
+    ng: Vec3A,
 }
 
 /// Result of a successful triangle test.
@@ -29,7 +30,7 @@ impl PreparedTriangle {
         let e2 = v2 - v0;
         let ng = e2.cross(e1);
         let finite = v0.is_finite() && v1.is_finite() && v2.is_finite() && ng.is_finite();
-        (finite && ng.length_squared() > 0.0).then_some(Self { v0, e1, e2 })
+        (finite && ng.length_squared() > 0.0).then_some(Self { v0, e1, e2, ng })
     }
 
     /// The three vertices, for bounds.
@@ -39,15 +40,14 @@ impl PreparedTriangle {
 }
 
 /// Four triangles of one leaf in SoA form, tested together with 4-wide SIMD. Unused lanes
-/// hold NaN vertices, which fail every comparison and so are never hit. The normal is not
-/// stored: recomputed per test it costs a few multiplies, stored it cost a quarter of the
-/// BVH's memory and of the bytes every leaf visit loads.
+/// hold NaN vertices, which fail every comparison and so are never hit.
 #[derive(Clone, Copy, Debug)]
-#[repr(C)]
+#[repr(C, align(64))]
 pub(crate) struct TrianglePack {
     v0: [Vec4; 3],
     e1: [Vec4; 3],
     e2: [Vec4; 3],
+    ng: [Vec4; 3],
 }
 
 /// Ray constants splatted once per ray for pack tests.
@@ -92,12 +92,13 @@ impl TrianglePack {
             v0: soa(|t| t.v0, f32::NAN),
             e1: soa(|t| t.e1, 0.0),
             e2: soa(|t| t.e2, 0.0),
+            ng: soa(|t| t.ng, 0.0),
         }
     }
 
     /// Lane mask of hits with `t` in `[tmin, tmax)`, plus per-lane `t` (infinite where
     /// missed), `u` and `v`.
-    /// Moller-Trumbore in the form of Ingo Wald / madmann91 (through the normal), both faces.
+    /// Moller-Trumbore in the form of Ingo Wald / madmann91 (normal precomputed), both faces.
     /// Not watertight: callers offset secondary origins (see `offset_origin`). A parallel ray
     /// (det = 0) yields NaN or infinities that fail the comparisons.
     #[inline(always)]
@@ -108,12 +109,10 @@ impl TrianglePack {
             self.v0[2] - ray.o[2],
         ];
         let r = cross4(ray.d, c);
-        // The geometric normal `e2 x e1` (unnormalised).
-        let ng = cross4(self.e2, self.e1);
-        let inv_det = dot4(ng, ray.d).recip();
+        let inv_det = dot4(self.ng, ray.d).recip();
         let u = dot4(r, self.e2) * inv_det;
         let v = -dot4(r, self.e1) * inv_det;
-        let t = dot4(ng, c) * inv_det;
+        let t = dot4(self.ng, c) * inv_det;
         let inside = u.cmpge(Vec4::ZERO) & v.cmpge(Vec4::ZERO) & (u + v).cmple(Vec4::ONE);
         let in_range = t.cmpge(ray.tmin) & t.cmplt(Vec4::splat(tmax));
         let hits = inside & in_range;
