@@ -32,10 +32,10 @@ fn margin(o: f32) -> f32 {
     (o.abs() * 9.536743e-7).max(8.673617e-19) // 2^-20 relative, at least 2^-60
 }
 
-/// The far distance of every box (and of the current hit) is stretched by this factor: the
-/// triangle test rounds differently from the slab test, and a triangle it hits must never be
-/// in a box culled as just beyond the hit so far (Ize, "Robust BVH Ray Traversal", 2013). A
-/// far distance below 0 only grows more negative, still behind every ray (`tmin >= 0`).
+/// The current hit's distance is stretched by this factor before boxes are culled against it:
+/// the triangle test rounds differently from the slab test, and a triangle it hits must never
+/// be in a box culled as entered just beyond the hit so far (after Ize, "Robust BVH Ray
+/// Traversal", 2013; the boxes' own rounding is covered by [`margin`]).
 const FAR_SCALE: f32 = 1.0 + 9.536743e-7; // 1 + 2^-20
 
 impl SlabRay {
@@ -84,8 +84,7 @@ impl SlabRay {
             .max(sx)
             .min(ty.max(sy))
             .min(tz.max(sz))
-            .min(Vec4::splat(tmax))
-            * Vec4::splat(FAR_SCALE);
+            .min(Vec4::splat(tmax * FAR_SCALE));
         (near, near.cmple(far).bitmask() & 3)
     }
 }
