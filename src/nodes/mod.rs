@@ -283,6 +283,22 @@ impl NodeDef {
     }
 }
 
+/// The names enum port `port` of node `node` takes, in order (a fixed port or a field of its
+/// entries); empty when there is no such enum port.
+pub fn choices(node: &str, port: &str) -> &'static [&'static str] {
+    let Some(def) = find(node) else {
+        return &[];
+    };
+    let fields = def.variadic.map_or(&[][..], |v| v.fields);
+    match def.inputs.iter().chain(fields).find(|p| p.name == port) {
+        Some(Port {
+            ty: PortType::Enum(names),
+            ..
+        }) => names,
+        _ => &[],
+    }
+}
+
 /// Declares each node file as a module and lists its node definitions in [`ALL`], in
 /// reference order: one line per file, `file: [STATICS],`.
 macro_rules! nodes {
@@ -393,6 +409,15 @@ pub(crate) mod testing;
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn choices_read_enum_ports_and_entry_fields_from_the_registry() {
+        assert_eq!(choices("uvRamp", "type")[7], "fourCorner");
+        assert_eq!(choices("layeredTexture", "mode")[6], "multiply");
+        assert_eq!(choices("ramp", "interpolation")[..2], ["none", "linear"]);
+        assert!(choices("ramp", "position").is_empty());
+        assert!(choices("noSuchNode", "type").is_empty());
+    }
 
     #[test]
     fn names_are_unique() {

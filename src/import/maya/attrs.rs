@@ -79,19 +79,21 @@ macro_rules! f {
         }
     };
 }
-macro_rules! rgb {
-    ($kind:expr, $l:literal, $s:literal, $d:expr) => {
+/// A three-component attribute: children are the names plus each suffix (`colorR`, `cr`).
+macro_rules! triple {
+    ($kind:expr, $l:literal, $s:literal, $d:expr, [$($long:literal / $short:literal),*]) => {
         AttrDef {
             long: $l,
             short: $s,
             kind: $kind,
             default: $d,
-            children: &[
-                (concat!($l, "R"), concat!($s, "r")),
-                (concat!($l, "G"), concat!($s, "g")),
-                (concat!($l, "B"), concat!($s, "b")),
-            ],
+            children: &[$((concat!($l, $long), concat!($s, $short))),*],
         }
+    };
+}
+macro_rules! rgb {
+    ($kind:expr, $l:literal, $s:literal, $d:expr) => {
+        triple!($kind, $l, $s, $d, ["R" / "r", "G" / "g", "B" / "b"])
     };
 }
 macro_rules! c {
@@ -106,17 +108,7 @@ macro_rules! oc {
 }
 macro_rules! xyz {
     ($kind:expr, $l:literal, $s:literal, $d:expr) => {
-        AttrDef {
-            long: $l,
-            short: $s,
-            kind: $kind,
-            default: $d,
-            children: &[
-                (concat!($l, "X"), concat!($s, "x")),
-                (concat!($l, "Y"), concat!($s, "y")),
-                (concat!($l, "Z"), concat!($s, "z")),
-            ],
-        }
+        triple!($kind, $l, $s, $d, ["X" / "x", "Y" / "y", "Z" / "z"])
     };
 }
 macro_rules! v3 {

@@ -5,7 +5,11 @@
 use super::attrs::Ty;
 use super::convert::{Cx, Param};
 use super::expr::{bin, constant, literal, num, Expr};
+use crate::nodes::choices;
 use std::path::{Path, PathBuf};
+
+/// Maya's ramp interpolations are the first of the registry's (the rest are Blender's).
+const MAYA_INTERPOLATIONS: usize = 7;
 
 /// `port: value` for each key the file sets or connects.
 pub fn args(cx: &mut Cx, pairs: &[(&str, &str)]) -> Vec<String> {
@@ -126,27 +130,6 @@ pub fn place3d(cx: &mut Cx) {
     cx.output("worldInverseMatrix", name, Ty::Vec3);
 }
 
-const INTERPOLATIONS: [&str; 7] = [
-    "none",
-    "linear",
-    "exponentialUp",
-    "exponentialDown",
-    "smooth",
-    "bump",
-    "spike",
-];
-const RAMP_TYPES: [&str; 9] = [
-    "v",
-    "u",
-    "diagonal",
-    "radial",
-    "circular",
-    "box",
-    "uv",
-    "fourCorner",
-    "tartan",
-];
-
 /// The most colour entries a ramp may have (Maya's ramps have a handful; the ramp's
 /// compiled form grows faster than its entries).
 pub const MAX_RAMP_ENTRIES: usize = 1024;
@@ -220,7 +203,10 @@ pub fn ramp(cx: &mut Cx) {
             a.push(format!("uv: {}", uv.text));
         }
         if ty != 0 {
-            a.push(format!("type: {}", RAMP_TYPES.get(ty).unwrap_or(&"v")));
+            a.push(format!(
+                "type: {}",
+                choices("uvRamp", "type").get(ty).unwrap_or(&"v")
+            ));
         }
         a.extend(args(cx, &[("defaultColor", "defaultColor")]));
         "uvRamp"
@@ -228,7 +214,11 @@ pub fn ramp(cx: &mut Cx) {
     if interp != 1 {
         a.push(format!(
             "interpolation: {}",
-            INTERPOLATIONS.get(interp).unwrap_or(&"linear")
+            choices("ramp", "interpolation")
+                .iter()
+                .take(MAYA_INTERPOLATIONS)
+                .nth(interp)
+                .unwrap_or(&"linear")
         ));
     }
     balance_args(cx, &mut a, true);
@@ -421,22 +411,6 @@ pub fn checker(cx: &mut Cx) {
     cx.output("outTransparency", "0".into(), Ty::Color);
 }
 
-const BLEND_MODES: [&str; 13] = [
-    "none",
-    "over",
-    "in",
-    "out",
-    "add",
-    "subtract",
-    "multiply",
-    "difference",
-    "lighten",
-    "darken",
-    "saturate",
-    "desaturate",
-    "illuminate",
-];
-
 pub fn layered_texture(cx: &mut Cx) {
     let mut layers = Vec::new();
     for i in cx.scene().indices(cx.node, "inputs") {
@@ -447,7 +421,11 @@ pub fn layered_texture(cx: &mut Cx) {
             a.push(format!("alpha: {}", alpha.text));
         }
         let mode = cx.constant(&k("blendMode")) as usize;
-        match BLEND_MODES.get(mode).copied().unwrap_or("over") {
+        match choices("layeredTexture", "mode")
+            .get(mode)
+            .copied()
+            .unwrap_or("over")
+        {
             "over" => {}
             // `out` is a keyword of the language: the enum value is written as a string.
             "out" => a.push("mode: \"out\"".into()),
@@ -468,18 +446,6 @@ pub fn layered_texture(cx: &mut Cx) {
     let name = cx.bind("", text);
     texture_outputs(cx, &name);
 }
-
-const PROJECTIONS: [&str; 9] = [
-    "off",
-    "planar",
-    "spherical",
-    "cylindrical",
-    "ball",
-    "cubic",
-    "triplanar",
-    "concentric",
-    "perspective",
-];
 
 pub fn projection(cx: &mut Cx) {
     let node_name = cx.scene().nodes[cx.node].name.clone();
@@ -508,7 +474,10 @@ pub fn projection(cx: &mut Cx) {
         a.push(format!("point: {}", p.text));
     }
     let t = cx.constant("projType") as usize;
-    a.push(format!("type: {}", PROJECTIONS.get(t).unwrap_or(&"planar")));
+    a.push(format!(
+        "type: {}",
+        choices("projection", "type").get(t).unwrap_or(&"planar")
+    ));
     a.extend(args(
         cx,
         &[
