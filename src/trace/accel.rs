@@ -8,8 +8,10 @@ use obvhs::triangle::Triangle;
 use obvhs::BvhBuildParams;
 
 use super::bvh::FlatBvh;
+use super::collapse::collapse;
+use super::isa::{self, Isa};
 use super::triangle::PreparedTriangle;
-use super::{traverse, Hit, Ray};
+use super::{Hit, Ray};
 
 /// obvhs build presets, cheapest build first. Slower presets build better trees; `Slow` and
 /// `VerySlow` also split large triangles (one triangle may then sit in several leaves).
@@ -58,6 +60,7 @@ pub struct Accel {
     pub(super) skipped: usize,
     /// The triangles built from, so a refit can check it is given the same ones.
     pub(super) triangles: Vec<[u32; 3]>,
+    pub(super) isa: Isa,
 }
 
 impl Accel {
@@ -92,24 +95,26 @@ impl Accel {
             prepared.push(prep);
             original.push(index as u32);
         }
-        let skipped = triangles.len() - prepared.len();
-        let bvh = if prepared.is_empty() {
-            FlatBvh::default()
-        } else {
-            let tree = build_bvh2_from_tris(&obvhs_tris, preset.params(), &mut Duration::default());
-            FlatBvh::from_obvhs(&tree, &prepared, &original)
+        let tree = (!prepared.is_empty())
+            .then(|| build_bvh2_from_tris(&obvhs_tris, preset.params(), &mut Duration::default()));
+        let collapsed = tree.map_or(Some(FlatBvh::default()), |t| collapse(&t, &prepared, &original));
+        // A tree too large to address (over half a billion triangles) is reported as skipped.
+        let (bvh, skipped, bounds) = match collapsed {
+            Some(bvh) => (bvh, triangles.len() - prepared.len(), bounds),
+            None => (FlatBvh::default(), triangles.len(), None),
         };
         Accel {
             bvh,
             bounds,
             skipped,
             triangles: triangles.to_vec(),
+            isa: Isa::detect(),
         }
     }
 
     /// The closest hit with `t` in `[ray.tmin, ray.tmax)`, or `None`.
     pub fn closest(&self, ray: &Ray) -> Option<Hit> {
-        traverse::closest(&self.bvh, ray).map(|(slot, hit)| Hit {
+        isa::closest(self.isa, &self.bvh, ray).map(|(slot, hit)| Hit {
             t: hit.t,
             triangle: self.bvh.original[slot],
             u: hit.u,
@@ -120,7 +125,22 @@ impl Accel {
     /// Whether anything is hit with `t` in `[ray.tmin, ray.tmax)`. Stops at the first hit
     /// found (not necessarily the closest): use for shadow and ambient-occlusion rays.
     pub fn occluded(&self, ray: &Ray) -> bool {
-        traverse::occluded(&self.bvh, ray)
+        isa::occluded(self.isa, &self.bvh, ray)
+    }
+
+    /// The instruction set queries run on (the best the CPU has, unless set).
+    pub fn isa(&self) -> Isa {
+        self.isa
+    }
+
+    /// Runs queries on `isa` when this CPU supports it (see [`Isa::available`]); returns
+    /// whether it does.
+    pub fn set_isa(&mut self, isa: Isa) -> bool {
+        let ok = Isa::available().contains(&isa);
+        if ok {
+            self.isa = isa;
+        }
+        ok
     }
 
     /// Axis-aligned bounds `(min, max)` of the triangles that can be hit; `None` if none.

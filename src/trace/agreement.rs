@@ -260,9 +260,34 @@ fn every_preset_agrees_with_the_reference() {
             BuildPreset::Medium,
             BuildPreset::VerySlow,
         ] {
-            let accel = Accel::build_with(&m.p, &m.t, preset);
-            for ray in &rays {
-                check(&m, &reference, &accel, ray, &format!("{preset:?}"));
+            let mut accel = Accel::build_with(&m.p, &m.t, preset);
+            for isa in Isa::available() {
+                assert!(accel.set_isa(isa));
+                for ray in &rays {
+                    check(&m, &reference, &accel, ray, &format!("{preset:?} {}", isa.name()));
+                }
+            }
+        }
+    }
+}
+
+/// Every instruction set answers every ray bit for bit the same, closest and occluded.
+#[test]
+fn every_instruction_set_answers_identically() {
+    for m in meshes() {
+        let mut accel = Accel::build(&m.p, &m.t);
+        let (lo, hi) = accel.bounds().expect("mesh has triangles");
+        let rays = rays(lo, hi, 3000);
+        assert!(accel.set_isa(Isa::Baseline));
+        let want: Vec<_> = rays
+            .iter()
+            .map(|r| (accel.closest(r), accel.occluded(r)))
+            .collect();
+        for isa in Isa::available() {
+            assert!(accel.set_isa(isa));
+            for (ray, want) in rays.iter().zip(&want) {
+                let got = (accel.closest(ray), accel.occluded(ray));
+                assert_eq!(&got, want, "{} {}: {ray:?}", m.name, isa.name());
             }
         }
     }

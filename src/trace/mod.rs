@@ -1,5 +1,6 @@
-//! Ray queries over world-space triangles: a BVH2 built by obvhs, flattened into our own
-//! two-boxes-per-node layout with triangles stored in leaf order, traversed with 4-wide SIMD.
+//! Ray queries over world-space triangles: a binary tree built by obvhs, collapsed into our
+//! own eight-boxes-per-node layout with triangles stored in leaf order as 4-wide packs,
+//! traversed with the widest SIMD the CPU has (chosen at run time, see [`Isa`]).
 //!
 //! Entry points: [`Accel::build`], [`Accel::refit`] (same triangles, moved vertices),
 //! [`Accel::closest`], [`Accel::occluded`] (early exit, for
@@ -8,6 +9,8 @@
 
 mod accel;
 mod bvh;
+mod collapse;
+mod isa;
 mod offset;
 mod refit;
 pub mod sampling;
@@ -15,6 +18,7 @@ mod traverse;
 mod triangle;
 
 pub use accel::{Accel, BuildPreset};
+pub use isa::Isa;
 pub use offset::offset_origin;
 
 use glam::Vec3;

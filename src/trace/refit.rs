@@ -3,9 +3,9 @@
 //! worse as the vertices move away from where it was built; [`Accel::cost`] measures by how
 //! much, so a caller can rebuild instead.
 
-use glam::{Vec3, Vec3A, Vec4};
+use glam::{Vec3, Vec3A};
 
-use super::bvh::{FlatBvh, Node};
+use super::bvh::{FlatBvh, Node, WIDTH};
 use super::triangle::{PreparedTriangle, TrianglePack};
 use super::Accel;
 
@@ -56,6 +56,7 @@ impl Accel {
             bounds,
             skipped: self.skipped,
             triangles: self.triangles.clone(),
+            isa: self.isa,
         })
     }
 
@@ -68,7 +69,8 @@ impl Accel {
         let Some(root) = nodes.first() else {
             return 0.0;
         };
-        let root_area = area(union(child_box(root, 0), child_box(root, 1)));
+        let used = |n: &Node| (0..WIDTH).filter(|&k| n.used(k)).collect::<Vec<_>>();
+        let root_area = area(used(root).into_iter().map(|k| root.child_box(k)).fold(EMPTY, union));
         let ratio = |b: Aabb| {
             if root_area > 0.0 {
                 area(b) / root_area
@@ -79,11 +81,12 @@ impl Accel {
         nodes
             .iter()
             .map(|n| {
-                let leaves: f64 = (0..2)
-                    .filter(|&s| n.count[s] > 0)
-                    .map(|s| ratio(child_box(n, s)) * n.count[s] as f64)
+                let leaves: f64 = used(n)
+                    .into_iter()
+                    .filter(|&k| n.child[k].is_leaf())
+                    .map(|k| ratio(n.child_box(k)) * n.child[k].packs().len() as f64)
                     .sum();
-                ratio(union(child_box(n, 0), child_box(n, 1))) + leaves
+                ratio(used(n).into_iter().map(|k| n.child_box(k)).fold(EMPTY, union)) + leaves
             })
             .sum()
     }
@@ -126,37 +129,34 @@ fn triangle_box(t: &PreparedTriangle) -> Aabb {
     (a.min(b).min(c), a.max(b).max(c))
 }
 
-fn child_box(n: &Node, side: usize) -> Aabb {
-    (
-        Vec3A::new(n.x[side], n.y[side], n.z[side]),
-        Vec3A::new(n.x[side + 2], n.y[side + 2], n.z[side + 2]),
-    )
-}
-
-/// The nodes with their boxes recomputed: children always sit after their parent
-/// (`FlatBvh::from_obvhs`), so one pass from the back sees every child before its parent.
+/// The nodes with their boxes recomputed: inner children always sit after their parent
+/// (see `collapse`), so one pass from the back sees every child before its parent.
 fn refit_nodes(bvh: &FlatBvh, prepared: &[Option<PreparedTriangle>]) -> Vec<Node> {
     let mut nodes = bvh.nodes.clone();
     let mut boxes = vec![EMPTY; nodes.len()];
     for i in (0..nodes.len()).rev() {
-        let n = nodes[i];
-        let side = |s: usize| {
-            let first = n.child[s] as usize;
-            if n.count[s] == 0 {
-                return boxes[first];
+        let mut node = nodes[i];
+        let mut whole = EMPTY;
+        for k in 0..WIDTH {
+            if !node.used(k) {
+                continue;
             }
-            let lanes = &bvh.original[first * 4..(first + n.count[s] as usize) * 4];
-            lanes
-                .iter()
-                .filter_map(|&o| lane(prepared, o))
-                .map(triangle_box)
-                .fold(EMPTY, union)
-        };
-        let (l, r) = (side(0), side(1));
-        nodes[i].x = Vec4::new(l.0.x, r.0.x, l.1.x, r.1.x);
-        nodes[i].y = Vec4::new(l.0.y, r.0.y, l.1.y, r.1.y);
-        nodes[i].z = Vec4::new(l.0.z, r.0.z, l.1.z, r.1.z);
-        boxes[i] = union(l, r);
+            let child = node.child[k];
+            let b = if child.is_leaf() {
+                let lanes = &bvh.original[child.packs().start * 4..child.packs().end * 4];
+                lanes
+                    .iter()
+                    .filter_map(|&o| lane(prepared, o))
+                    .map(triangle_box)
+                    .fold(EMPTY, union)
+            } else {
+                boxes[child.node()]
+            };
+            node.set(k, b, child);
+            whole = union(whole, b);
+        }
+        nodes[i] = node;
+        boxes[i] = whole;
     }
     nodes
 }

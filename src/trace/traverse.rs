@@ -1,22 +1,15 @@
-//! Stack traversal of the flattened BVH2: closest hit and early-exit occlusion.
+//! Stack traversal of the BVH8: closest hit and early-exit occlusion, written once over a
+//! [`NodeTest`] so each instruction set (see [`isa`](super::isa)) supplies only the 8-box
+//! slab test. Every set computes the same IEEE operations in the same order, so they visit
+//! the same nodes and answer every ray identically.
 
-use glam::{Vec3A, Vec4, Vec4Swizzles};
+use std::mem::MaybeUninit;
 
-use super::bvh::{FlatBvh, Node};
+use glam::{Vec3A, Vec4};
+
+use super::bvh::{ChildRef, FlatBvh, Node, WIDTH};
 use super::triangle::{PackRay, TriangleHit};
 use super::Ray;
-
-/// Per-ray constants for the two-box slab test, splatted once per ray.
-struct SlabRay {
-    pack: PackRay,
-    ox: Vec4,
-    oy: Vec4,
-    oz: Vec4,
-    ix: Vec4,
-    iy: Vec4,
-    iz: Vec4,
-    tmin: f32,
-}
 
 /// Stand-in magnitude for a zero (or tinier) direction component: its inverse, 2^100, is
 /// large enough that with the origin moved by [`margin`] the axis's slab reads as "always
@@ -36,7 +29,21 @@ fn margin(o: f32) -> f32 {
 /// the triangle test rounds differently from the slab test, and a triangle it hits must never
 /// be in a box culled as entered just beyond the hit so far (after Ize, "Robust BVH Ray
 /// Traversal", 2013; the boxes' own rounding is covered by [`margin`]).
-const FAR_SCALE: f32 = 1.0 + 9.536743e-7; // 1 + 2^-20
+pub(crate) const FAR_SCALE: f32 = 1.0 + 9.536743e-7; // 1 + 2^-20
+
+/// Per-ray constants of the slab test. Per axis, the plane a ray enters a box through is
+/// chosen once from the direction's sign (the min plane going up, the max plane going down),
+/// so a node visit computes six plane distances per child instead of sorting pairs.
+pub(crate) struct SlabRay {
+    /// Rows of [`Node::planes`] holding each axis's entry and exit planes.
+    pub near_row: [usize; 3],
+    pub far_row: [usize; 3],
+    /// The origin, widened by [`margin`] toward the side each plane is seen from.
+    pub near_origin: [f32; 3],
+    pub far_origin: [f32; 3],
+    pub inv: [f32; 3],
+    pub tmin: f32,
+}
 
 impl SlabRay {
     fn new(ray: &Ray) -> Self {
@@ -46,184 +53,291 @@ impl SlabRay {
             Vec3A::splat(ZERO_DIR).copysign(dir),
             dir,
         );
-        let inv = safe.recip();
-        let origin = Vec3A::from(ray.origin);
-        // Lanes are [left.min, right.min, left.max, right.max] (see `Node`).
-        let widened = |o: f32| {
-            let m = margin(o);
-            Vec4::new(o + m, o + m, o - m, o - m)
+        let inv = safe.recip().to_array();
+        let o = ray.origin.to_array();
+        let down = inv.map(|i| i < 0.0);
+        // A min plane sees the origin moved up, a max plane sees it moved down.
+        let seen = |axis: usize, max_plane: bool| {
+            let m = margin(o[axis]);
+            if max_plane {
+                o[axis] - m
+            } else {
+                o[axis] + m
+            }
         };
         Self {
-            pack: PackRay::new(origin, dir, ray.tmin),
-            ox: widened(origin.x),
-            oy: widened(origin.y),
-            oz: widened(origin.z),
-            ix: Vec4::splat(inv.x),
-            iy: Vec4::splat(inv.y),
-            iz: Vec4::splat(inv.z),
+            near_row: [0, 1, 2].map(|a| 2 * a + down[a] as usize),
+            far_row: [0, 1, 2].map(|a| 2 * a + !down[a] as usize),
+            near_origin: [0, 1, 2].map(|a| seen(a, down[a])),
+            far_origin: [0, 1, 2].map(|a| seen(a, !down[a])),
+            inv,
             tmin: ray.tmin,
         }
     }
+}
 
-    /// Entry distances (lanes 0 and 1) and a 2-bit mask of the children whose box the ray
-    /// overlaps within `[tmin, tmax]`.
+/// One instruction set's slab test of a node's eight boxes.
+pub(crate) trait NodeTest {
+    /// Per-ray constants in the set's registers.
+    type Ray;
+
+    fn prepare(ray: &SlabRay) -> Self::Ray;
+
+    /// A mask of the children whose box the ray overlaps within `[tmin, tmax * FAR_SCALE]`,
+    /// their entry distances written to `near`.
+    ///
+    /// # Safety
+    /// The CPU must support the implementing instruction set.
+    unsafe fn test(ray: &Self::Ray, node: &Node, tmax: f32, near: &mut [f32; WIDTH]) -> u32;
+}
+
+/// The portable set: two 4-wide halves with glam (SSE2 on x86-64, NEON on aarch64).
+pub(crate) struct Portable;
+
+pub(crate) struct PortableRay {
+    near_origin: [Vec4; 3],
+    far_origin: [Vec4; 3],
+    inv: [Vec4; 3],
+    near_row: [usize; 3],
+    far_row: [usize; 3],
+    tmin: Vec4,
+}
+
+impl NodeTest for Portable {
+    type Ray = PortableRay;
+
+    fn prepare(ray: &SlabRay) -> PortableRay {
+        PortableRay {
+            near_origin: ray.near_origin.map(Vec4::splat),
+            far_origin: ray.far_origin.map(Vec4::splat),
+            inv: ray.inv.map(Vec4::splat),
+            near_row: ray.near_row,
+            far_row: ray.far_row,
+            tmin: Vec4::splat(ray.tmin),
+        }
+    }
+
     #[inline(always)]
-    fn hit_children(&self, node: &Node, tmax: f32) -> (Vec4, u32) {
-        let tx = (node.x - self.ox) * self.ix;
-        let ty = (node.y - self.oy) * self.iy;
-        let tz = (node.z - self.oz) * self.iz;
-        // Swapping halves pairs each child's min-plane t with its max-plane t, so min/max
-        // sorts them whatever the ray's direction signs.
-        let (sx, sy, sz) = (tx.zwxy(), ty.zwxy(), tz.zwxy());
-        let near = tx
-            .min(sx)
-            .max(ty.min(sy))
-            .max(tz.min(sz))
-            .max(Vec4::splat(self.tmin));
-        let far = tx
-            .max(sx)
-            .min(ty.max(sy))
-            .min(tz.max(sz))
-            .min(Vec4::splat(tmax * FAR_SCALE));
-        (near, near.cmple(far).bitmask() & 3)
+    unsafe fn test(ray: &PortableRay, node: &Node, tmax: f32, near: &mut [f32; WIDTH]) -> u32 {
+        let tmax = Vec4::splat(tmax * FAR_SCALE);
+        let mut mask = 0;
+        for half in 0..2 {
+            let plane = |row: usize| Vec4::from_slice(&node.planes[row][4 * half..]);
+            let t = |a: usize, rows: &[usize; 3], origin: &[Vec4; 3]| {
+                (plane(rows[a]) - origin[a]) * ray.inv[a]
+            };
+            let entry = |a| t(a, &ray.near_row, &ray.near_origin);
+            let exit = |a| t(a, &ray.far_row, &ray.far_origin);
+            let enter = entry(0).max(entry(1)).max(entry(2).max(ray.tmin));
+            let leave = exit(0).min(exit(1)).min(exit(2).min(tmax));
+            enter.write_to_slice(&mut near[4 * half..]);
+            mask |= enter.cmple(leave).bitmask() << (4 * half);
+        }
+        mask
     }
 }
 
-/// Deepest tree whose traversal stack lives on the machine stack; deeper (pathological)
-/// trees use a heap stack.
-const INLINE_DEPTH: usize = 64;
+/// Deepest stack kept on the machine stack; larger trees (pathological) use a heap stack.
+const INLINE_STACK: usize = 256;
 
-/// Closest hit: returns the lane index (`pack * 4 + lane`, see `FlatBvh::original`) and the hit.
-pub(crate) fn closest(bvh: &FlatBvh, ray: &Ray) -> Option<(usize, TriangleHit)> {
+/// Closest hit: the lane index (`pack * 4 + lane`, see `FlatBvh::original`) and the hit.
+///
+/// # Safety
+/// The CPU must support `T`'s instruction set.
+#[inline(always)]
+pub(crate) unsafe fn closest<T: NodeTest>(
+    bvh: &FlatBvh,
+    ray: &Ray,
+) -> Option<(usize, TriangleHit)> {
     if bvh.nodes.is_empty() {
         return None;
     }
-    if bvh.depth <= INLINE_DEPTH {
-        closest_with(bvh, ray, &mut [(0, 0.0); INLINE_DEPTH])
+    if bvh.stack_len() <= INLINE_STACK {
+        closest_with::<T>(bvh, ray, &mut [MaybeUninit::uninit(); INLINE_STACK])
     } else {
-        closest_with(bvh, ray, &mut vec![(0, 0.0); bvh.depth])
+        closest_with::<T>(bvh, ray, &mut vec![MaybeUninit::uninit(); bvh.stack_len()])
     }
 }
 
-fn closest_with(
+#[inline(always)]
+unsafe fn closest_with<T: NodeTest>(
     bvh: &FlatBvh,
     ray: &Ray,
-    stack: &mut [(u32, f32)],
+    stack: &mut [MaybeUninit<(ChildRef, f32)>],
 ) -> Option<(usize, TriangleHit)> {
     let slab = SlabRay::new(ray);
+    let lanes = T::prepare(&slab);
+    let pack_ray = PackRay::new(Vec3A::from(ray.origin), Vec3A::from(ray.dir), ray.tmin);
+    let mut near = [0.0; WIDTH];
     let mut tmax = ray.tmax;
     let mut best = None;
     let mut sp = 0usize;
-    let mut index = 0usize;
-    loop {
-        let node = &bvh.nodes[index];
-        let (near, mask) = slab.hit_children(node, tmax);
-        let mut inner = [false; 2];
-        for (side, is_inner) in inner.iter_mut().enumerate() {
-            if mask & (1 << side) == 0 {
-                continue;
-            }
-            let count = node.count[side] as usize;
-            if count == 0 {
-                *is_inner = true;
-                continue;
-            }
-            let first = node.child[side] as usize;
-            for (k, pack) in bvh.packs[first..first + count].iter().enumerate() {
-                let (mask, t, u, v) = pack.intersect(&slab.pack, tmax);
+    let mut current = ChildRef::inner(0);
+    'visit: loop {
+        if current.is_leaf() {
+            for k in current.packs() {
+                // Hits as near as the best so far still pass, for the tie-break below.
+                let bound = if best.is_some() { next_up(tmax) } else { tmax };
+                let (mask, t, u, v) = bvh.packs[k].intersect(&pack_ray, bound);
                 if mask != 0 {
                     let nearest = t.min_element();
                     let lane = t.cmpeq(Vec4::splat(nearest)).bitmask().trailing_zeros() as usize;
-                    tmax = nearest;
-                    let hit = TriangleHit {
-                        t: nearest,
-                        u: u[lane],
-                        v: v[lane],
-                    };
-                    best = Some(((first + k) * 4 + lane, hit));
+                    let slot = k * 4 + lane;
+                    // Equally near hits go to the lowest slot, so the answer does not depend
+                    // on the order children were visited in (which entry distances decide,
+                    // and those round differently with and without FMA).
+                    if best.is_none_or(|(s, _)| nearest < tmax || slot < s) {
+                        tmax = nearest;
+                        let hit = TriangleHit {
+                            t: nearest,
+                            u: u[lane],
+                            v: v[lane],
+                        };
+                        best = Some((slot, hit));
+                    }
                 }
+            }
+        } else {
+            let node = &bvh.nodes[current.node()];
+            let mut mask = T::test(&lanes, node, tmax, &mut near);
+            if mask != 0 {
+                let first = mask.trailing_zeros() as usize;
+                mask &= mask - 1;
+                if mask == 0 {
+                    current = node.child[first];
+                    continue 'visit;
+                }
+                let second = mask.trailing_zeros() as usize;
+                mask &= mask - 1;
+                let (a, b) = ((node.child[first], near[first]), (node.child[second], near[second]));
+                if mask == 0 {
+                    let (go, later) = if a.1 <= b.1 { (a, b) } else { (b, a) };
+                    stack[sp].write(later);
+                    sp += 1;
+                    current = go.0;
+                    continue 'visit;
+                }
+                // Three or more: push all, nearest last, and go to it.
+                let base = sp;
+                stack[sp].write(a);
+                stack[sp + 1].write(b);
+                sp += 2;
+                while mask != 0 {
+                    let k = mask.trailing_zeros() as usize;
+                    mask &= mask - 1;
+                    stack[sp].write((node.child[k], near[k]));
+                    sp += 1;
+                }
+                sort_farthest_first(&mut stack[base..sp]);
+                sp -= 1;
+                current = stack[sp].assume_init().0;
+                continue 'visit;
             }
         }
-        index = match inner {
-            [true, true] => {
-                let (l, r) = (near.x, near.y);
-                let (first, second, t_second) = if l <= r { (0, 1, r) } else { (1, 0, l) };
-                stack[sp] = (node.child[second], t_second);
-                sp += 1;
-                node.child[first] as usize
+        loop {
+            if sp == 0 {
+                return best;
             }
-            [true, false] => node.child[0] as usize,
-            [false, true] => node.child[1] as usize,
-            [false, false] => loop {
-                if sp == 0 {
-                    return best;
-                }
-                sp -= 1;
-                let (next, t_near) = stack[sp];
-                // Skip subtrees entered beyond a hit found after they were pushed.
-                if t_near <= tmax * FAR_SCALE {
-                    break next as usize;
-                }
-            },
-        };
+            sp -= 1;
+            let (next, t_near) = stack[sp].assume_init();
+            // Skip subtrees entered beyond a hit found after they were pushed.
+            if t_near <= tmax * FAR_SCALE {
+                current = next;
+                continue 'visit;
+            }
+        }
+    }
+}
+
+/// The least `f32` above the finite `x`.
+fn next_up(x: f32) -> f32 {
+    let bits = x.to_bits();
+    match (x == 0.0, x > 0.0) {
+        (true, _) => f32::from_bits(1),
+        (false, true) => f32::from_bits(bits + 1),
+        (false, false) => f32::from_bits(bits - 1),
+    }
+}
+
+/// Insertion sort by descending entry distance (at most eight initialised entries).
+#[inline(always)]
+unsafe fn sort_farthest_first(entries: &mut [MaybeUninit<(ChildRef, f32)>]) {
+    for i in 1..entries.len() {
+        let item = entries[i].assume_init();
+        let mut j = i;
+        while j > 0 && entries[j - 1].assume_init().1 < item.1 {
+            entries[j] = entries[j - 1];
+            j -= 1;
+        }
+        entries[j].write(item);
     }
 }
 
 /// True when any triangle is hit with `t` in `[tmin, tmax)`; stops at the first one found.
-pub(crate) fn occluded(bvh: &FlatBvh, ray: &Ray) -> bool {
+///
+/// # Safety
+/// The CPU must support `T`'s instruction set.
+#[inline(always)]
+pub(crate) unsafe fn occluded<T: NodeTest>(bvh: &FlatBvh, ray: &Ray) -> bool {
     if bvh.nodes.is_empty() {
         return false;
     }
-    if bvh.depth <= INLINE_DEPTH {
-        occluded_with(bvh, ray, &mut [0; INLINE_DEPTH])
+    if bvh.stack_len() <= INLINE_STACK {
+        occluded_with::<T>(bvh, ray, &mut [MaybeUninit::uninit(); INLINE_STACK])
     } else {
-        occluded_with(bvh, ray, &mut vec![0; bvh.depth])
+        occluded_with::<T>(bvh, ray, &mut vec![MaybeUninit::uninit(); bvh.stack_len()])
     }
 }
 
-fn occluded_with(bvh: &FlatBvh, ray: &Ray, stack: &mut [u32]) -> bool {
+#[inline(always)]
+unsafe fn occluded_with<T: NodeTest>(
+    bvh: &FlatBvh,
+    ray: &Ray,
+    stack: &mut [MaybeUninit<ChildRef>],
+) -> bool {
     let slab = SlabRay::new(ray);
+    let lanes = T::prepare(&slab);
+    let pack_ray = PackRay::new(Vec3A::from(ray.origin), Vec3A::from(ray.dir), ray.tmin);
+    let mut near = [0.0; WIDTH];
     let mut sp = 0usize;
-    let mut index = 0usize;
+    let mut current = ChildRef::inner(0);
     loop {
-        let node = &bvh.nodes[index];
-        let (_, mask) = slab.hit_children(node, ray.tmax);
-        let mut inner = [false; 2];
-        for (side, is_inner) in inner.iter_mut().enumerate() {
-            if mask & (1 << side) == 0 {
-                continue;
-            }
-            let count = node.count[side] as usize;
-            if count == 0 {
-                *is_inner = true;
-                continue;
-            }
-            let first = node.child[side] as usize;
-            let leaf = &bvh.packs[first..first + count];
+        if current.is_leaf() {
+            let leaf = &bvh.packs[current.packs()];
             if leaf
                 .iter()
-                .any(|pack| pack.intersect(&slab.pack, ray.tmax).0 != 0)
+                .any(|pack| pack.intersect(&pack_ray, ray.tmax).0 != 0)
             {
                 return true;
             }
-        }
-        index = match inner {
-            [true, true] => {
-                // Fixed order: sorting by entry distance measured 5-25% slower for shadow
-                // and AO rays (any blocker ends the search, the nearest is not needed).
-                stack[sp] = node.child[1];
-                sp += 1;
-                node.child[0] as usize
-            }
-            [true, false] => node.child[0] as usize,
-            [false, true] => node.child[1] as usize,
-            [false, false] => {
-                if sp == 0 {
-                    return false;
+        } else {
+            let node = &bvh.nodes[current.node()];
+            let mut mask = T::test(&lanes, node, ray.tmax, &mut near);
+            if mask != 0 {
+                // Any blocker ends the search, so only the nearest child is picked to go to
+                // first; the others are pushed unsorted.
+                let mut go = mask.trailing_zeros() as usize;
+                mask &= mask - 1;
+                while mask != 0 {
+                    let k = mask.trailing_zeros() as usize;
+                    mask &= mask - 1;
+                    let push = if near[k] < near[go] {
+                        std::mem::replace(&mut go, k)
+                    } else {
+                        k
+                    };
+                    stack[sp].write(node.child[push]);
+                    sp += 1;
                 }
-                sp -= 1;
-                stack[sp] as usize
+                let first = go;
+                current = node.child[first];
+                continue;
             }
-        };
+        }
+        if sp == 0 {
+            return false;
+        }
+        sp -= 1;
+        current = stack[sp].assume_init();
     }
 }

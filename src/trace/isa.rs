@@ -1,0 +1,142 @@
+//! Run-time choice of instruction set for the traversal. The shipped binary targets baseline
+//! x86-64 (SSE2); on a CPU with AVX2 and FMA the node test runs all eight boxes in one
+//! 256-bit pass, each plane distance one FMA (`plane * inv - origin * inv`), and the rest of
+//! the traversal is compiled with those features enabled.
+//!
+//! Every set answers every ray the same: the triangle test is the same IEEE operations in
+//! the same order on each (Rust never contracts `a * b + c` into an FMA on its own); the
+//! plane distances round differently (one rounding instead of two, and `origin * inv`
+//! rounded), but by far less than the box widening of `traverse::margin` (2^-20 of the
+//! origin against 2^-24), so no set culls a box another enters for a hit, and equally near
+//! hits are resolved by slot, not by visit order.
+
+use super::bvh::FlatBvh;
+use super::traverse::{self, Portable};
+use super::triangle::TriangleHit;
+use super::Ray;
+
+/// An instruction set the traversal can run on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Isa {
+    /// Portable 4-wide code: SSE2 on x86-64, NEON on aarch64, scalar elsewhere.
+    Baseline,
+    /// x86-64 with AVX2 and FMA: 8-wide node tests.
+    Avx2Fma,
+}
+
+impl Isa {
+    /// The best set this CPU supports.
+    pub fn detect() -> Isa {
+        Isa::available().last().copied().unwrap_or(Isa::Baseline)
+    }
+
+    /// Every set this CPU supports, baseline first.
+    pub fn available() -> Vec<Isa> {
+        let mut sets = vec![Isa::Baseline];
+        #[cfg(target_arch = "x86_64")]
+        if is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma") {
+            sets.push(Isa::Avx2Fma);
+        }
+        sets
+    }
+
+    /// Lower-case name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Isa::Baseline => "baseline",
+            Isa::Avx2Fma => "avx2-fma",
+        }
+    }
+}
+
+/// Closest hit on `isa`, which must be one [`Isa::available`] returned.
+#[inline]
+pub(crate) fn closest(isa: Isa, bvh: &FlatBvh, ray: &Ray) -> Option<(usize, TriangleHit)> {
+    match isa {
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: an Avx2Fma value only comes from `Isa::available`, which checked the CPU.
+        Isa::Avx2Fma => unsafe { x86::closest(bvh, ray) },
+        // SAFETY: the portable set runs everywhere.
+        _ => unsafe { traverse::closest::<Portable>(bvh, ray) },
+    }
+}
+
+/// Occlusion on `isa`, which must be one [`Isa::available`] returned.
+#[inline]
+pub(crate) fn occluded(isa: Isa, bvh: &FlatBvh, ray: &Ray) -> bool {
+    match isa {
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: as in `closest`.
+        Isa::Avx2Fma => unsafe { x86::occluded(bvh, ray) },
+        // SAFETY: the portable set runs everywhere.
+        _ => unsafe { traverse::occluded::<Portable>(bvh, ray) },
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+mod x86 {
+    use std::arch::x86_64::*;
+
+    use super::super::bvh::{Node, WIDTH};
+    use super::super::traverse::{self, NodeTest, SlabRay, FAR_SCALE};
+    use super::{FlatBvh, Ray, TriangleHit};
+
+    struct Avx2;
+
+    struct Avx2Ray {
+        near_origin: [__m256; 3],
+        far_origin: [__m256; 3],
+        inv: [__m256; 3],
+        near_row: [usize; 3],
+        far_row: [usize; 3],
+        tmin: __m256,
+    }
+
+    impl NodeTest for Avx2 {
+        type Ray = Avx2Ray;
+
+        #[inline(always)]
+        fn prepare(ray: &SlabRay) -> Avx2Ray {
+            // SAFETY: broadcasts only; the callers below run with AVX enabled.
+            let splat = |v: [f32; 3]| v.map(|x| unsafe { _mm256_set1_ps(x) });
+            Avx2Ray {
+                near_origin: splat([0, 1, 2].map(|a| ray.near_origin[a] * ray.inv[a])),
+                far_origin: splat([0, 1, 2].map(|a| ray.far_origin[a] * ray.inv[a])),
+                inv: splat(ray.inv),
+                near_row: ray.near_row,
+                far_row: ray.far_row,
+                tmin: unsafe { _mm256_set1_ps(ray.tmin) },
+            }
+        }
+
+        #[inline(always)]
+        unsafe fn test(ray: &Avx2Ray, node: &Node, tmax: f32, near: &mut [f32; WIDTH]) -> u32 {
+            let t = |a: usize, row: usize, origin: &[__m256; 3]| {
+                let plane = _mm256_load_ps(node.planes[row].as_ptr());
+                _mm256_fmsub_ps(plane, ray.inv[a], origin[a])
+            };
+            let entry = |a: usize| t(a, ray.near_row[a], &ray.near_origin);
+            let exit = |a: usize| t(a, ray.far_row[a], &ray.far_origin);
+            let enter = _mm256_max_ps(
+                _mm256_max_ps(entry(0), entry(1)),
+                _mm256_max_ps(entry(2), ray.tmin),
+            );
+            let leave = _mm256_min_ps(
+                _mm256_min_ps(exit(0), exit(1)),
+                _mm256_min_ps(exit(2), _mm256_set1_ps(tmax * FAR_SCALE)),
+            );
+            _mm256_storeu_ps(near.as_mut_ptr(), enter);
+            _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LE_OQ>(enter, leave)) as u32
+        }
+    }
+
+    #[target_feature(enable = "avx2,fma")]
+    pub(super) unsafe fn closest(bvh: &FlatBvh, ray: &Ray) -> Option<(usize, TriangleHit)> {
+        traverse::closest::<Avx2>(bvh, ray)
+    }
+
+    #[target_feature(enable = "avx2,fma")]
+    pub(super) unsafe fn occluded(bvh: &FlatBvh, ray: &Ray) -> bool {
+        traverse::occluded::<Avx2>(bvh, ray)
+    }
+}
