@@ -314,22 +314,16 @@ unsafe fn occluded_with<T: NodeTest>(
             let node = &bvh.nodes[current.node()];
             let mut mask = T::test(&lanes, node, ray.tmax, &mut near);
             if mask != 0 {
-                // Any blocker ends the search, so only the nearest child is picked to go to
-                // first; the others are pushed unsorted.
-                let mut go = mask.trailing_zeros() as usize;
+                // Any blocker ends the search, so children are not sorted: the first is
+                // visited now, the others pushed.
+                let first = mask.trailing_zeros() as usize;
                 mask &= mask - 1;
                 while mask != 0 {
                     let k = mask.trailing_zeros() as usize;
                     mask &= mask - 1;
-                    let push = if near[k] < near[go] {
-                        std::mem::replace(&mut go, k)
-                    } else {
-                        k
-                    };
-                    stack[sp].write(node.child[push]);
+                    stack[sp].write(node.child[k]);
                     sp += 1;
                 }
-                let first = go;
                 current = node.child[first];
                 continue;
             }
