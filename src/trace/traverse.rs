@@ -293,45 +293,43 @@ pub(crate) unsafe fn occluded<T: NodeTest>(bvh: &FlatBvh, ray: &Ray) -> bool {
 unsafe fn occluded_with<T: NodeTest>(
     bvh: &FlatBvh,
     ray: &Ray,
-    stack: &mut [MaybeUninit<ChildRef>],
+    stack: &mut [MaybeUninit<usize>],
 ) -> bool {
     let slab = SlabRay::new(ray);
     let lanes = T::prepare(&slab);
     let pack_ray = PackRay::new(Vec3A::from(ray.origin), Vec3A::from(ray.dir), ray.tmin);
     let mut near = [0.0; WIDTH];
     let mut sp = 0usize;
-    let mut current = ChildRef::inner(0);
+    let mut current = 0;
     loop {
-        if current.is_leaf() {
-            let leaf = &bvh.packs[current.packs()];
-            if leaf
+        let node = &bvh.nodes[current];
+        let mut mask = T::test(&lanes, node, ray.tmax, &mut near);
+        // Any blocker ends the search, so children are not sorted; leaves are tested at
+        // once (the cheapest way to end it), inner nodes pushed but for one visited next.
+        let mut next = None;
+        while mask != 0 {
+            let k = mask.trailing_zeros() as usize;
+            mask &= mask - 1;
+            let child = node.child[k];
+            if !child.is_leaf() {
+                if let Some(n) = next.replace(child.node()) {
+                    stack[sp].write(n);
+                    sp += 1;
+                }
+            } else if bvh.packs[child.packs()]
                 .iter()
                 .any(|pack| pack.intersect(&pack_ray, ray.tmax).0 != 0)
             {
                 return true;
             }
-        } else {
-            let node = &bvh.nodes[current.node()];
-            let mut mask = T::test(&lanes, node, ray.tmax, &mut near);
-            if mask != 0 {
-                // Any blocker ends the search, so children are not sorted: the first is
-                // visited now, the others pushed.
-                let first = mask.trailing_zeros() as usize;
-                mask &= mask - 1;
-                while mask != 0 {
-                    let k = mask.trailing_zeros() as usize;
-                    mask &= mask - 1;
-                    stack[sp].write(node.child[k]);
-                    sp += 1;
-                }
-                current = node.child[first];
-                continue;
+        }
+        current = match next {
+            Some(n) => n,
+            None if sp == 0 => return false,
+            None => {
+                sp -= 1;
+                stack[sp].assume_init()
             }
-        }
-        if sp == 0 {
-            return false;
-        }
-        sp -= 1;
-        current = stack[sp].assume_init();
+        };
     }
 }
