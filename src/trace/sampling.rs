@@ -56,15 +56,28 @@ pub fn concentric_disk(u: Vec2) -> Vec2 {
     if a == Vec2::ZERO {
         return Vec2::ZERO;
     }
-    let (r, phi) = if a.x.abs() > a.y.abs() {
-        (a.x, std::f32::consts::FRAC_PI_4 * (a.y / a.x))
+    // The angle is pi/4 * q for |q| <= 1 off one of the axes, so only sin and cos on
+    // [-pi/4, pi/4] are needed: short polynomials, the same bits on every CPU (a libm's
+    // `sinf` may differ between machines and FMA variants) and no call per sample.
+    let (r, (s, c)) = if a.x.abs() > a.y.abs() {
+        (a.x, sin_cos_quarter(std::f32::consts::FRAC_PI_4 * (a.y / a.x)))
     } else {
-        (
-            a.y,
-            std::f32::consts::FRAC_PI_2 - std::f32::consts::FRAC_PI_4 * (a.x / a.y),
-        )
+        let (s, c) = sin_cos_quarter(std::f32::consts::FRAC_PI_4 * (a.x / a.y));
+        // phi = pi/2 - x: cos phi = sin x, sin phi = cos x
+        (a.y, (c, s))
     };
-    r * Vec2::new(phi.cos(), phi.sin())
+    r * Vec2::new(c, s)
+}
+
+/// `(sin x, cos x)` for `|x| <= pi/4`: Taylor series to x^9 and x^10, whose remainders
+/// (below 2e-9) are far under half an `f32` ulp of the results.
+#[inline]
+fn sin_cos_quarter(x: f32) -> (f32, f32) {
+    let x2 = x * x;
+    let sin = x * (1.0 + x2 * (-1.0 / 6.0 + x2 * (1.0 / 120.0 + x2 * (-1.0 / 5040.0 + x2 * (1.0 / 362_880.0)))));
+    let cos = 1.0
+        + x2 * (-0.5 + x2 * (1.0 / 24.0 + x2 * (-1.0 / 720.0 + x2 * (1.0 / 40_320.0 + x2 * (-1.0 / 3_628_800.0)))));
+    (sin, cos)
 }
 
 /// A point on the disk of `radius` centred at `center` with unit normal `normal`, uniform in
@@ -91,6 +104,17 @@ mod tests {
 
     fn u2(i: u32, dim: u32) -> Vec2 {
         Vec2::new(hash_rand(i, 0, dim, 7), hash_rand(i, 0, dim + 1, 7))
+    }
+
+    #[test]
+    fn quarter_sin_cos_matches_the_library_to_an_ulp() {
+        for i in -1000..=1000 {
+            let x = std::f32::consts::FRAC_PI_4 * i as f32 / 1000.0;
+            let (s, c) = sin_cos_quarter(x);
+            let (ws, wc) = (x as f64).sin_cos();
+            assert!((s as f64 - ws).abs() <= 1.2e-7 * ws.abs().max(1e-30), "sin {x}: {s} vs {ws}");
+            assert!((c as f64 - wc).abs() <= 1.2e-7, "cos {x}: {c} vs {wc}");
+        }
     }
 
     #[test]
