@@ -17,7 +17,7 @@ use obvhs::triangle::Triangle;
 use obvhs::BvhBuildParams;
 use rayon::prelude::*;
 use shadetree::trace::sampling::{cosine_hemisphere, hash_rand};
-use shadetree::trace::{offset_origin, Accel, BuildPreset, Ray};
+use shadetree::trace::{offset_origin, Accel, BuildPreset, Isa, Ray};
 
 const RES: u32 = 1024;
 const TILE: u32 = 8;
@@ -368,6 +368,19 @@ fn bench_mesh(mesh: &Mesh) {
             build_median(|| Accel::build_with(&mesh.positions, &mesh.triangles, preset));
         let bytes = accel.memory_bytes() as f64 / n;
         variants.push((format!("shadetree {preset:?}"), Box::new(accel), ms, bytes));
+    }
+    // The default preset once more per instruction set the CPU has (the rows above use the
+    // best one).
+    for isa in Isa::available() {
+        let (mut accel, ms) = build_median(|| Accel::build(&mesh.positions, &mesh.triangles));
+        accel.set_isa(isa);
+        let bytes = accel.memory_bytes() as f64 / n;
+        variants.push((
+            format!("shadetree {}", isa.name()),
+            Box::new(accel),
+            ms,
+            bytes,
+        ));
     }
     for (name, params) in [
         ("medium", BvhBuildParams::medium_build()),

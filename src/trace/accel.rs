@@ -97,7 +97,9 @@ impl Accel {
         }
         let tree = (!prepared.is_empty())
             .then(|| build_bvh2_from_tris(&obvhs_tris, preset.params(), &mut Duration::default()));
-        let collapsed = tree.map_or(Some(FlatBvh::default()), |t| collapse(&t, &prepared, &original));
+        let collapsed = tree.map_or(Some(FlatBvh::default()), |t| {
+            collapse(&t, &prepared, &original)
+        });
         // A tree too large to address (over half a billion triangles) is reported as skipped.
         let (bvh, skipped, bounds) = match collapsed {
             Some(bvh) => (bvh, triangles.len() - prepared.len(), bounds),

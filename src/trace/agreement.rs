@@ -264,7 +264,13 @@ fn every_preset_agrees_with_the_reference() {
             for isa in Isa::available() {
                 assert!(accel.set_isa(isa));
                 for ray in &rays {
-                    check(&m, &reference, &accel, ray, &format!("{preset:?} {}", isa.name()));
+                    check(
+                        &m,
+                        &reference,
+                        &accel,
+                        ray,
+                        &format!("{preset:?} {}", isa.name()),
+                    );
                 }
             }
         }

@@ -92,7 +92,13 @@ impl Node {
 
     /// Child `k`'s box; empty (min > max) for an unused slot.
     pub fn child_box(&self, k: usize) -> (Vec3A, Vec3A) {
-        let row = |r: usize| Vec3A::new(self.planes[r][k], self.planes[r + 2][k], self.planes[r + 4][k]);
+        let row = |r: usize| {
+            Vec3A::new(
+                self.planes[r][k],
+                self.planes[r + 2][k],
+                self.planes[r + 4][k],
+            )
+        };
         (row(0), row(1))
     }
 

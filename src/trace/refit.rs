@@ -70,7 +70,12 @@ impl Accel {
             return 0.0;
         };
         let used = |n: &Node| (0..WIDTH).filter(|&k| n.used(k)).collect::<Vec<_>>();
-        let root_area = area(used(root).into_iter().map(|k| root.child_box(k)).fold(EMPTY, union));
+        let root_area = area(
+            used(root)
+                .into_iter()
+                .map(|k| root.child_box(k))
+                .fold(EMPTY, union),
+        );
         let ratio = |b: Aabb| {
             if root_area > 0.0 {
                 area(b) / root_area
@@ -86,7 +91,12 @@ impl Accel {
                     .filter(|&k| n.child[k].is_leaf())
                     .map(|k| ratio(n.child_box(k)) * n.child[k].packs().len() as f64)
                     .sum();
-                ratio(used(n).into_iter().map(|k| n.child_box(k)).fold(EMPTY, union)) + leaves
+                ratio(
+                    used(n)
+                        .into_iter()
+                        .map(|k| n.child_box(k))
+                        .fold(EMPTY, union),
+                ) + leaves
             })
             .sum()
     }

@@ -60,7 +60,10 @@ pub fn concentric_disk(u: Vec2) -> Vec2 {
     // [-pi/4, pi/4] are needed: short polynomials, the same bits on every CPU (a libm's
     // `sinf` may differ between machines and FMA variants) and no call per sample.
     let (r, (s, c)) = if a.x.abs() > a.y.abs() {
-        (a.x, sin_cos_quarter(std::f32::consts::FRAC_PI_4 * (a.y / a.x)))
+        (
+            a.x,
+            sin_cos_quarter(std::f32::consts::FRAC_PI_4 * (a.y / a.x)),
+        )
     } else {
         let (s, c) = sin_cos_quarter(std::f32::consts::FRAC_PI_4 * (a.x / a.y));
         // phi = pi/2 - x: cos phi = sin x, sin phi = cos x
@@ -74,9 +77,14 @@ pub fn concentric_disk(u: Vec2) -> Vec2 {
 #[inline]
 fn sin_cos_quarter(x: f32) -> (f32, f32) {
     let x2 = x * x;
-    let sin = x * (1.0 + x2 * (-1.0 / 6.0 + x2 * (1.0 / 120.0 + x2 * (-1.0 / 5040.0 + x2 * (1.0 / 362_880.0)))));
+    let sin = x
+        * (1.0
+            + x2 * (-1.0 / 6.0
+                + x2 * (1.0 / 120.0 + x2 * (-1.0 / 5040.0 + x2 * (1.0 / 362_880.0)))));
     let cos = 1.0
-        + x2 * (-0.5 + x2 * (1.0 / 24.0 + x2 * (-1.0 / 720.0 + x2 * (1.0 / 40_320.0 + x2 * (-1.0 / 3_628_800.0)))));
+        + x2 * (-0.5
+            + x2 * (1.0 / 24.0
+                + x2 * (-1.0 / 720.0 + x2 * (1.0 / 40_320.0 + x2 * (-1.0 / 3_628_800.0)))));
     (sin, cos)
 }
 
@@ -112,7 +120,10 @@ mod tests {
             let x = std::f32::consts::FRAC_PI_4 * i as f32 / 1000.0;
             let (s, c) = sin_cos_quarter(x);
             let (ws, wc) = (x as f64).sin_cos();
-            assert!((s as f64 - ws).abs() <= 1.2e-7 * ws.abs().max(1e-30), "sin {x}: {s} vs {ws}");
+            assert!(
+                (s as f64 - ws).abs() <= 1.2e-7 * ws.abs().max(1e-30),
+                "sin {x}: {s} vs {ws}"
+            );
             assert!((c as f64 - wc).abs() <= 1.2e-7, "cos {x}: {c} vs {wc}");
         }
     }

@@ -209,7 +209,10 @@ unsafe fn closest_with<T: NodeTest>(
                 }
                 let second = mask.trailing_zeros() as usize;
                 mask &= mask - 1;
-                let (a, b) = ((node.child[first], near[first]), (node.child[second], near[second]));
+                let (a, b) = (
+                    (node.child[first], near[first]),
+                    (node.child[second], near[second]),
+                );
                 if mask == 0 {
                     let (go, later) = if a.1 <= b.1 { (a, b) } else { (b, a) };
                     stack[sp].write(later);
