@@ -35,6 +35,7 @@ pub(crate) fn collapse(
         prepared,
         original,
         scratch: Vec::new(),
+        pending: Vec::new(),
     };
     // (binary node opened into the new node, the new node's slot, its depth)
     let mut work = vec![(0u32, 0usize, 1usize)];
@@ -94,7 +95,9 @@ struct Builder<'a> {
     counts: &'a [u32],
     prepared: &'a [PreparedTriangle],
     original: &'a [u32],
+    /// Reused by every leaf: its primitives, and the binary nodes still to walk.
     scratch: Vec<u32>,
+    pending: Vec<u32>,
 }
 
 impl Builder<'_> {
@@ -130,15 +133,16 @@ impl Builder<'_> {
     /// leaf reference.
     fn leaf(&mut self, n: u32, flat: &mut FlatBvh) -> Option<ChildRef> {
         self.scratch.clear();
-        let mut stack = vec![n];
-        while let Some(m) = stack.pop() {
+        self.pending.clear();
+        self.pending.push(n);
+        while let Some(m) = self.pending.pop() {
             let node = &self.bvh.nodes[m as usize];
             if node.is_leaf() {
                 let first = node.first_index as usize;
                 let prims = &self.bvh.primitive_indices[first..first + node.prim_count as usize];
                 self.scratch.extend_from_slice(prims);
             } else {
-                stack.extend([node.first_index + 1, node.first_index]);
+                self.pending.extend([node.first_index + 1, node.first_index]);
             }
         }
         let start = flat.packs.len();
