@@ -142,7 +142,8 @@ impl Builder<'_> {
                 let prims = &self.bvh.primitive_indices[first..first + node.prim_count as usize];
                 self.scratch.extend_from_slice(prims);
             } else {
-                self.pending.extend([node.first_index + 1, node.first_index]);
+                self.pending
+                    .extend([node.first_index + 1, node.first_index]);
             }
         }
         let start = flat.packs.len();
