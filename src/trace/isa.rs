@@ -78,39 +78,29 @@ mod x86 {
     use std::arch::x86_64::*;
 
     use super::super::bvh::{Node, WIDTH};
-    use super::super::traverse::{self, NodeTest, SlabRay, FAR_SCALE};
+    use super::super::traverse::{self, NodeTest, SlabRay, Splat, FAR_SCALE};
     use super::{FlatBvh, Ray, TriangleHit};
 
     struct Avx2;
 
-    struct Avx2Ray {
-        near_origin: [__m256; 3],
-        far_origin: [__m256; 3],
-        inv: [__m256; 3],
-        near_row: [usize; 3],
-        far_row: [usize; 3],
-        tmin: __m256,
-    }
-
     impl NodeTest for Avx2 {
-        type Ray = Avx2Ray;
+        type Ray = Splat<__m256>;
 
         #[inline(always)]
-        fn prepare(ray: &SlabRay) -> Avx2Ray {
-            // SAFETY: broadcasts only; the callers below run with AVX enabled.
-            let splat = |v: [f32; 3]| v.map(|x| unsafe { _mm256_set1_ps(x) });
-            Avx2Ray {
-                near_origin: splat([0, 1, 2].map(|a| ray.near_origin[a] * ray.inv[a])),
-                far_origin: splat([0, 1, 2].map(|a| ray.far_origin[a] * ray.inv[a])),
-                inv: splat(ray.inv),
-                near_row: ray.near_row,
-                far_row: ray.far_row,
-                tmin: unsafe { _mm256_set1_ps(ray.tmin) },
-            }
+        fn prepare(ray: &SlabRay) -> Splat<__m256> {
+            let scaled = |o: [f32; 3]| [0, 1, 2].map(|a| o[a] * ray.inv[a]);
+            // SAFETY: a broadcast; the callers below run with AVX enabled.
+            let splat = |x| unsafe { _mm256_set1_ps(x) };
+            ray.splat(scaled(ray.near_origin), scaled(ray.far_origin), splat)
         }
 
         #[inline(always)]
-        unsafe fn test(ray: &Avx2Ray, node: &Node, tmax: f32, near: &mut [f32; WIDTH]) -> u32 {
+        unsafe fn test(
+            ray: &Splat<__m256>,
+            node: &Node,
+            tmax: f32,
+            near: &mut [f32; WIDTH],
+        ) -> u32 {
             let t = |a: usize, row: usize, origin: &[__m256; 3]| {
                 let plane = _mm256_load_ps(node.planes[row].as_ptr());
                 _mm256_fmsub_ps(plane, ray.inv[a], origin[a])

@@ -31,19 +31,25 @@ fn margin(o: f32) -> f32 {
 /// Traversal", 2013; the boxes' own rounding is covered by [`margin`]).
 pub(crate) const FAR_SCALE: f32 = 1.0 + 9.536743e-7; // 1 + 2^-20
 
-/// Per-ray constants of the slab test. Per axis, the plane a ray enters a box through is
-/// chosen once from the direction's sign (the min plane going up, the max plane going down),
-/// so a node visit computes six plane distances per child instead of sorting pairs.
-pub(crate) struct SlabRay {
+/// Per-ray constants of the slab test in lanes of `V`: [`SlabRay`] (scalars) once per ray,
+/// then broadcast into each instruction set's vectors. Per axis, the plane a ray enters a
+/// box through is chosen once from the direction's sign (the min plane going up, the max
+/// plane going down), so a node visit computes six plane distances per child instead of
+/// sorting pairs.
+pub(crate) struct Splat<V> {
     /// Rows of [`Node::planes`] holding each axis's entry and exit planes.
     pub near_row: [usize; 3],
     pub far_row: [usize; 3],
-    /// The origin, widened by [`margin`] toward the side each plane is seen from.
-    pub near_origin: [f32; 3],
-    pub far_origin: [f32; 3],
-    pub inv: [f32; 3],
-    pub tmin: f32,
+    /// What the plane distance subtracts: in a [`SlabRay`], the origin widened by [`margin`]
+    /// toward the side each plane is seen from; broadcast, that or (for a fused
+    /// multiply-subtract) it times the inverse direction.
+    pub near_origin: [V; 3],
+    pub far_origin: [V; 3],
+    pub inv: [V; 3],
+    pub tmin: V,
 }
+
+pub(crate) type SlabRay = Splat<f32>;
 
 impl SlabRay {
     fn new(ray: &Ray) -> Self {
@@ -74,6 +80,24 @@ impl SlabRay {
             tmin: ray.tmin,
         }
     }
+
+    /// Broadcast into vectors `V`, with the given origins (see [`Splat::near_origin`]).
+    #[inline(always)]
+    pub fn splat<V>(
+        &self,
+        near_origin: [f32; 3],
+        far_origin: [f32; 3],
+        splat: impl Fn(f32) -> V,
+    ) -> Splat<V> {
+        Splat {
+            near_origin: near_origin.map(&splat),
+            far_origin: far_origin.map(&splat),
+            inv: self.inv.map(&splat),
+            near_row: self.near_row,
+            far_row: self.far_row,
+            tmin: splat(self.tmin),
+        }
+    }
 }
 
 /// One instruction set's slab test of a node's eight boxes.
@@ -94,31 +118,15 @@ pub(crate) trait NodeTest {
 /// The portable set: two 4-wide halves with glam (SSE2 on x86-64, NEON on aarch64).
 pub(crate) struct Portable;
 
-pub(crate) struct PortableRay {
-    near_origin: [Vec4; 3],
-    far_origin: [Vec4; 3],
-    inv: [Vec4; 3],
-    near_row: [usize; 3],
-    far_row: [usize; 3],
-    tmin: Vec4,
-}
-
 impl NodeTest for Portable {
-    type Ray = PortableRay;
+    type Ray = Splat<Vec4>;
 
-    fn prepare(ray: &SlabRay) -> PortableRay {
-        PortableRay {
-            near_origin: ray.near_origin.map(Vec4::splat),
-            far_origin: ray.far_origin.map(Vec4::splat),
-            inv: ray.inv.map(Vec4::splat),
-            near_row: ray.near_row,
-            far_row: ray.far_row,
-            tmin: Vec4::splat(ray.tmin),
-        }
+    fn prepare(ray: &SlabRay) -> Splat<Vec4> {
+        ray.splat(ray.near_origin, ray.far_origin, Vec4::splat)
     }
 
     #[inline(always)]
-    unsafe fn test(ray: &PortableRay, node: &Node, tmax: f32, near: &mut [f32; WIDTH]) -> u32 {
+    unsafe fn test(ray: &Splat<Vec4>, node: &Node, tmax: f32, near: &mut [f32; WIDTH]) -> u32 {
         let tmax = Vec4::splat(tmax * FAR_SCALE);
         let mut mask = 0;
         for half in 0..2 {
