@@ -3,12 +3,13 @@
 //! 256-bit pass, each plane distance one FMA (`plane * inv - origin * inv`), and the rest of
 //! the traversal is compiled with those features enabled.
 //!
-//! Every set answers every ray the same: the triangle test is the same IEEE operations in
-//! the same order on each (Rust never contracts `a * b + c` into an FMA on its own); the
-//! plane distances round differently (one rounding instead of two, and `origin * inv`
-//! rounded), but by far less than the box widening of `traverse::margin` (2^-20 of the
-//! origin against 2^-24), so no set culls a box another enters for a hit, and equally near
-//! hits are resolved by slot, not by visit order.
+//! The sets are built to answer every ray the same (`agreement.rs` checks it ray by ray): the
+//! triangle test is the same IEEE operations in the same order on each (Rust never contracts
+//! `a * b + c` into an FMA on its own); the plane distances round differently (once instead
+//! of twice, and `origin * inv` rounded), but by far less than the box widening of
+//! `traverse::margin` (2^-20 of the origin against 2^-24), so they can disagree only on a
+//! box a ray grazes within rounding; and equally near hits are resolved by slot, not by the
+//! visit order the rounded entry distances decide.
 
 use super::bvh::FlatBvh;
 use super::traverse::{self, Portable};
@@ -54,7 +55,8 @@ impl Isa {
 pub(crate) fn closest(isa: Isa, bvh: &FlatBvh, ray: &Ray) -> Option<(usize, TriangleHit)> {
     match isa {
         #[cfg(target_arch = "x86_64")]
-        // SAFETY: an Avx2Fma value only comes from `Isa::available`, which checked the CPU.
+        // SAFETY: an `Accel`'s set comes from `Isa::detect` or a checked `Accel::set_isa`,
+        // both of which only pick what `Isa::available` found on this CPU.
         Isa::Avx2Fma => unsafe { x86::closest(bvh, ray) },
         // SAFETY: the portable set runs everywhere.
         _ => unsafe { traverse::closest::<Portable>(bvh, ray) },
