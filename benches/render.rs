@@ -162,9 +162,7 @@ fn main() {
     let scene = bumpy_scene();
     let frame = scene.frame(0.0);
     let cam = Camera::framing(&frame.bounds, 1.0);
-    if std::env::var_os("SKIP_RAYS").is_none() {
-        rays_bench("bumpy sphere + ground (procedural)", &frame, &cam);
-    }
+    rays_bench("bumpy sphere + ground (procedural)", &frame, &cam);
     let tt = std::path::Path::new(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../shared/assets/gltf/TransmissionTest/glTF-Binary/TransmissionTest.glb"

@@ -90,21 +90,20 @@ impl Node {
         self.child[k] = child;
     }
 
-    /// Child `k`'s box; empty (min > max) for an unused slot.
-    pub fn child_box(&self, k: usize) -> (Vec3A, Vec3A) {
-        let row = |r: usize| {
-            Vec3A::new(
-                self.planes[r][k],
-                self.planes[r + 2][k],
-                self.planes[r + 4][k],
-            )
-        };
-        (row(0), row(1))
-    }
-
-    /// Whether slot `k` holds a child.
-    pub fn used(&self, k: usize) -> bool {
-        self.planes[0][k] <= self.planes[1][k]
+    /// The used slots: index, box and child (an unused slot has min > max).
+    pub fn children(&self) -> impl Iterator<Item = (usize, (Vec3A, Vec3A), ChildRef)> + '_ {
+        (0..WIDTH)
+            .filter(|&k| self.planes[0][k] <= self.planes[1][k])
+            .map(|k| {
+                let row = |r: usize| {
+                    Vec3A::new(
+                        self.planes[r][k],
+                        self.planes[r + 2][k],
+                        self.planes[r + 4][k],
+                    )
+                };
+                (k, (row(0), row(1)), self.child[k])
+            })
     }
 }
 

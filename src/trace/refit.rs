@@ -5,7 +5,7 @@
 
 use glam::{Vec3, Vec3A};
 
-use super::bvh::{FlatBvh, Node, WIDTH};
+use super::bvh::{FlatBvh, Node};
 use super::triangle::{PreparedTriangle, TrianglePack};
 use super::Accel;
 
@@ -69,13 +69,8 @@ impl Accel {
         let Some(root) = nodes.first() else {
             return 0.0;
         };
-        let used = |n: &Node| (0..WIDTH).filter(|&k| n.used(k)).collect::<Vec<_>>();
-        let root_area = area(
-            used(root)
-                .into_iter()
-                .map(|k| root.child_box(k))
-                .fold(EMPTY, union),
-        );
+        let node_box = |n: &Node| n.children().map(|(_, b, _)| b).fold(EMPTY, union);
+        let root_area = area(node_box(root));
         let ratio = |b: Aabb| {
             if root_area > 0.0 {
                 area(b) / root_area
@@ -86,17 +81,12 @@ impl Accel {
         nodes
             .iter()
             .map(|n| {
-                let leaves: f64 = used(n)
-                    .into_iter()
-                    .filter(|&k| n.child[k].is_leaf())
-                    .map(|k| ratio(n.child_box(k)) * n.child[k].packs().len() as f64)
+                let leaves: f64 = n
+                    .children()
+                    .filter(|(_, _, c)| c.is_leaf())
+                    .map(|(_, b, c)| ratio(b) * c.packs().len() as f64)
                     .sum();
-                ratio(
-                    used(n)
-                        .into_iter()
-                        .map(|k| n.child_box(k))
-                        .fold(EMPTY, union),
-                ) + leaves
+                ratio(node_box(n)) + leaves
             })
             .sum()
     }
@@ -147,11 +137,7 @@ fn refit_nodes(bvh: &FlatBvh, prepared: &[Option<PreparedTriangle>]) -> Vec<Node
     for i in (0..nodes.len()).rev() {
         let mut node = nodes[i];
         let mut whole = EMPTY;
-        for k in 0..WIDTH {
-            if !node.used(k) {
-                continue;
-            }
-            let child = node.child[k];
+        for (k, _, child) in nodes[i].children() {
             let b = if child.is_leaf() {
                 let lanes = &bvh.original[child.packs().start * 4..child.packs().end * 4];
                 lanes

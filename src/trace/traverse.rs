@@ -1,7 +1,6 @@
 //! Stack traversal of the BVH8: closest hit and early-exit occlusion, written once over a
 //! [`NodeTest`] so each instruction set (see [`isa`](super::isa)) supplies only the 8-box
-//! slab test. Every set computes the same IEEE operations in the same order, so they visit
-//! the same nodes and answer every ray identically.
+//! slab test (why the sets answer every ray the same: see the `isa` module).
 
 use std::mem::MaybeUninit;
 
@@ -160,6 +159,8 @@ pub(crate) unsafe fn closest<T: NodeTest>(
     if bvh.nodes.is_empty() {
         return None;
     }
+    // Both branches spelled out: behind a closure the traversal is no longer inlined into
+    // the `target_feature` caller and its intrinsics become calls (measured 5x slower).
     if bvh.stack_len() <= INLINE_STACK {
         closest_with::<T>(bvh, ray, &mut [MaybeUninit::uninit(); INLINE_STACK])
     } else {
@@ -293,6 +294,7 @@ pub(crate) unsafe fn occluded<T: NodeTest>(bvh: &FlatBvh, ray: &Ray) -> bool {
     if bvh.nodes.is_empty() {
         return false;
     }
+    // As in `closest`.
     if bvh.stack_len() <= INLINE_STACK {
         occluded_with::<T>(bvh, ray, &mut [MaybeUninit::uninit(); INLINE_STACK])
     } else {
