@@ -6,31 +6,37 @@ use glam::Vec3;
 use obvhs::bvh2::builder::build_bvh2_from_tris;
 use obvhs::triangle::Triangle;
 use obvhs::BvhBuildParams;
+use rayon::prelude::*;
 
+use super::build::build;
 use super::bvh::FlatBvh;
 use super::collapse::collapse;
 use super::isa::{self, Isa};
 use super::triangle::PreparedTriangle;
 use super::{Hit, Ray};
 
-/// obvhs build presets, cheapest build first. Slower presets build better trees; `Slow` and
-/// `VerySlow` also split large triangles (one triangle may then sit in several leaves).
+/// How the tree is built, cheapest obvhs build first. `Binned` is ours; the others are obvhs
+/// presets (a binary tree collapsed into BVH8 nodes): slower ones build better binary trees,
+/// and `Slow` and `VerySlow` also split large triangles (one triangle may then sit in several
+/// leaves).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum BuildPreset {
+    /// The default: binned SAH straight into BVH8 nodes, in parallel; measured the fastest
+    /// build and on par with `Medium` in trace speed (`cargo bench --bench trace`).
+    #[default]
+    Binned,
     Fastest,
     VeryFast,
     Fast,
-    /// The default: measured best build + trace time on 100k-200k triangle meshes
-    /// (`cargo bench --bench trace`).
-    #[default]
     Medium,
     Slow,
     VerySlow,
 }
 
 impl BuildPreset {
-    /// All presets, cheapest build first.
-    pub const ALL: [BuildPreset; 6] = [
+    /// All presets, ours first, then obvhs's cheapest build first.
+    pub const ALL: [BuildPreset; 7] = [
+        BuildPreset::Binned,
         BuildPreset::Fastest,
         BuildPreset::VeryFast,
         BuildPreset::Fast,
@@ -39,15 +45,17 @@ impl BuildPreset {
         BuildPreset::VerySlow,
     ];
 
-    fn params(self) -> BvhBuildParams {
-        match self {
+    /// obvhs's parameters; `None` for our own builder.
+    fn params(self) -> Option<BvhBuildParams> {
+        Some(match self {
+            BuildPreset::Binned => return None,
             BuildPreset::Fastest => BvhBuildParams::fastest_build(),
             BuildPreset::VeryFast => BvhBuildParams::very_fast_build(),
             BuildPreset::Fast => BvhBuildParams::fast_build(),
             BuildPreset::Medium => BvhBuildParams::medium_build(),
             BuildPreset::Slow => BvhBuildParams::slow_build(),
             BuildPreset::VerySlow => BvhBuildParams::very_slow_build(),
-        }
+        })
     }
 }
 
@@ -72,34 +80,41 @@ impl Accel {
         Self::build_with(positions, triangles, BuildPreset::default())
     }
 
-    /// Builds with an explicit obvhs preset (see [`Accel::build`] for skipped triangles).
+    /// Builds with an explicit preset (see [`Accel::build`] for skipped triangles).
     pub fn build_with(positions: &[Vec3], triangles: &[[u32; 3]], preset: BuildPreset) -> Accel {
-        let mut prepared = Vec::with_capacity(triangles.len());
-        let mut original = Vec::with_capacity(triangles.len());
-        let mut obvhs_tris = Vec::with_capacity(triangles.len());
-        let mut bounds: Option<(Vec3, Vec3)> = None;
-        for (index, tri) in triangles.iter().enumerate() {
-            let vertex = |i: u32| positions.get(i as usize).copied();
-            let (Some(p0), Some(p1), Some(p2)) = (vertex(tri[0]), vertex(tri[1]), vertex(tri[2]))
-            else {
-                continue;
-            };
-            let Some(prep) = PreparedTriangle::new(p0, p1, p2) else {
-                continue;
-            };
-            let lo = p0.min(p1).min(p2);
-            let hi = p0.max(p1).max(p2);
-            bounds = Some(bounds.map_or((lo, hi), |(a, b)| (a.min(lo), b.max(hi))));
-            let [v0, v1, v2] = prep.vertices();
-            obvhs_tris.push(Triangle { v0, v1, v2 });
-            prepared.push(prep);
-            original.push(index as u32);
-        }
-        let tree = (!prepared.is_empty())
-            .then(|| build_bvh2_from_tris(&obvhs_tris, preset.params(), &mut Duration::default()));
-        let collapsed = tree.map_or(Some(FlatBvh::default()), |t| {
-            collapse(&t, &prepared, &original)
-        });
+        let vertex = |i: u32| positions.get(i as usize).copied();
+        let (prepared, original): (Vec<PreparedTriangle>, Vec<u32>) = triangles
+            .par_iter()
+            .enumerate()
+            .filter_map(|(index, tri)| {
+                let prep =
+                    PreparedTriangle::new(vertex(tri[0])?, vertex(tri[1])?, vertex(tri[2])?)?;
+                Some((prep, index as u32))
+            })
+            .unzip();
+        // Exact min and max: the same bounds however the work is split.
+        let bounds = original
+            .par_iter()
+            .map(|&index| {
+                let [a, b, c] = triangles[index as usize].map(|i| positions[i as usize]);
+                (a.min(b).min(c), a.max(b).max(c))
+            })
+            .reduce_with(|(a, b), (c, d)| (a.min(c), b.max(d)));
+        let collapsed = match preset.params() {
+            None => build(&prepared, &original),
+            Some(_) if prepared.is_empty() => Some(FlatBvh::default()),
+            Some(params) => {
+                let tris: Vec<Triangle> = prepared
+                    .iter()
+                    .map(|p| {
+                        let [v0, v1, v2] = p.vertices();
+                        Triangle { v0, v1, v2 }
+                    })
+                    .collect();
+                let tree = build_bvh2_from_tris(&tris, params, &mut Duration::default());
+                collapse(&tree, &prepared, &original)
+            }
+        };
         // A tree too large to address (over half a billion triangles) is reported as skipped.
         let (bvh, skipped, bounds) = match collapsed {
             Some(bvh) => (bvh, triangles.len() - prepared.len(), bounds),

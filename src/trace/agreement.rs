@@ -256,6 +256,7 @@ fn every_preset_agrees_with_the_reference() {
             m.name
         );
         for preset in [
+            BuildPreset::Binned,
             BuildPreset::Fastest,
             BuildPreset::Medium,
             BuildPreset::VerySlow,

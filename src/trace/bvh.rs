@@ -1,7 +1,7 @@
-//! Our BVH8 layout: obvhs builds a binary tree, [`collapse`](super::collapse) turns it into
-//! nodes of eight child boxes in SoA rows, so one node visit tests all eight children with
-//! one 8-wide (or two 4-wide) slab test, and triangles are copied into leaf order as 4-wide
-//! packs.
+//! Our BVH8 layout: nodes of eight child boxes in SoA rows, so one node visit tests all eight
+//! children with one 8-wide (or two 4-wide) slab test, and triangles copied into leaf order as
+//! 4-wide packs. [`build`](super::build) makes it directly; [`collapse`](super::collapse)
+//! from an obvhs binary tree.
 
 use glam::Vec3A;
 
@@ -88,6 +88,23 @@ impl Node {
             self.planes[2 * axis + 1][k] = max[axis];
         }
         self.child[k] = child;
+    }
+
+    /// Moves the used slots' references by `nodes` inner nodes and `packs` packs, for a
+    /// subtree appended after that many of each.
+    pub fn relocate(&mut self, nodes: usize, packs: usize) {
+        for k in 0..WIDTH {
+            if self.planes[0][k] > self.planes[1][k] {
+                continue;
+            }
+            let c = self.child[k];
+            self.child[k] = if c.is_leaf() {
+                let range = c.packs();
+                ChildRef::leaf(range.start + packs, range.len())
+            } else {
+                ChildRef::inner((c.node() + nodes) as u32)
+            };
+        }
     }
 
     /// The used slots: index, box and child (an unused slot has min > max).

@@ -1,5 +1,6 @@
-//! Ray queries over world-space triangles: a binary tree built by obvhs, collapsed into our
-//! own eight-boxes-per-node layout with triangles stored in leaf order as 4-wide packs,
+//! Ray queries over world-space triangles: our own eight-boxes-per-node layout with triangles
+//! stored in leaf order as 4-wide packs, built by a parallel binned SAH (or from an obvhs
+//! binary tree),
 //! traversed with the widest SIMD the CPU has (chosen at run time, see [`Isa`]).
 //!
 //! Entry points: [`Accel::build`], [`Accel::refit`] (same triangles, moved vertices),
@@ -8,6 +9,7 @@
 //! deterministic random numbers and sample warps.
 
 mod accel;
+mod build;
 mod bvh;
 mod collapse;
 mod isa;

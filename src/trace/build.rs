@@ -1,0 +1,650 @@
+//! Our own BVH8 builder: top-down binned SAH straight into eight-wide nodes, the way Embree's
+//! `BVH8BuilderSAH` does it. Each node starts from one range of triangles and splits the child
+//! of largest surface area (the one a ray most likely enters) until it has eight children;
+//! a range of at most [`LEAF_TRIANGLES`] becomes a leaf of one pack. Split costs count
+//! triangles in whole packs, so the builder prefers splits that fill packs.
+//!
+//! Large ranges build their children on rayon's threads, each into its own node list appended
+//! in child order, so the tree is the same bytes at any thread count. Below
+//! [`PARALLEL_TRIANGLES`], or below [`PARALLEL_DEPTH`] parallel levels, a loop with an explicit
+//! stack takes over: no input drives recursion depth. Leaves are built last, in one parallel
+//! pass: partitioning leaves them as consecutive runs of the reordered triangles.
+
+use glam::{Vec3A, Vec4};
+use rayon::prelude::*;
+
+use super::bvh::{ChildRef, FlatBvh, Node, MAX_PACKS, WIDTH};
+use super::triangle::{PreparedTriangle, TrianglePack};
+
+/// Largest range stored as one leaf: one pack.
+const LEAF_TRIANGLES: usize = 4;
+/// Ranges at least this large build their children in parallel.
+const PARALLEL_TRIANGLES: usize = 8192;
+/// Parallel levels at most, so even a chain of lopsided splits recurses a bounded depth.
+const PARALLEL_DEPTH: usize = 16;
+/// Ranges at least this large are binned in parallel, in chunks of a quarter of this.
+const PARALLEL_BINNING: usize = 1 << 16;
+
+/// Builds the tree over `prepared`, whose triangle `i` has original index `original[i]`.
+/// `None` when there are more triangles than [`ChildRef`] addresses.
+pub(crate) fn build(prepared: &[PreparedTriangle], original: &[u32]) -> Option<FlatBvh> {
+    if prepared.is_empty() {
+        return Some(FlatBvh::default());
+    }
+    // Every leaf holds a triangle and every node a leaf below it, so this bounds both.
+    if prepared.len() > MAX_PACKS {
+        return None;
+    }
+    let mut refs: Vec<PrimRef> = prepared
+        .par_iter()
+        .enumerate()
+        .map(|(i, t)| PrimRef::new(t, i as u32))
+        .collect();
+    let root = Range::of(&refs, 0);
+    let (mut nodes, depth) = subtree(&mut refs, root, 0);
+    let starts = number_leaves(&mut nodes, refs.len());
+    let packs: Vec<TrianglePack> = starts
+        .par_windows(2)
+        .map(|w| pack(&refs[w[0] as usize..w[1] as usize], prepared))
+        .collect();
+    let original = starts
+        .windows(2)
+        .flat_map(|w| {
+            let leaf = &refs[w[0] as usize..w[1] as usize];
+            [0, 1, 2, 3].map(|l| leaf.get(l).map_or(u32::MAX, |r| original[r.index()]))
+        })
+        .collect();
+    Some(FlatBvh {
+        nodes,
+        packs,
+        original,
+        depth,
+    })
+}
+
+/// A triangle's box and its index into `prepared`, in 32 bytes.
+#[derive(Clone, Copy)]
+struct PrimRef {
+    /// `w` holds the index's bits with bit 30 set: a normal float, so arithmetic on the
+    /// unused lane never meets a denormal (which some CPUs handle in slow microcode).
+    lo: Vec4,
+    hi: Vec4,
+}
+
+const INDEX_TAG: u32 = 1 << 30;
+
+impl PrimRef {
+    fn new(t: &PreparedTriangle, index: u32) -> Self {
+        let [a, b, c] = t.vertices();
+        PrimRef {
+            lo: a.min(b).min(c).extend(f32::from_bits(index | INDEX_TAG)),
+            hi: a.max(b).max(c).extend(1.0),
+        }
+    }
+
+    fn index(&self) -> usize {
+        (self.lo.w.to_bits() & !INDEX_TAG) as usize
+    }
+
+    #[inline(always)]
+    fn lo(&self) -> Vec3A {
+        Vec3A::from_vec4(self.lo)
+    }
+
+    #[inline(always)]
+    fn hi(&self) -> Vec3A {
+        Vec3A::from_vec4(self.hi)
+    }
+
+    /// Halved before adding, so coordinates near `f32::MAX` cannot overflow.
+    #[inline(always)]
+    fn centroid(&self) -> Vec3A {
+        Vec3A::from_vec4(self.lo * 0.5 + self.hi * 0.5)
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Aabb {
+    lo: Vec3A,
+    hi: Vec3A,
+}
+
+impl Aabb {
+    const EMPTY: Aabb = Aabb {
+        lo: Vec3A::INFINITY,
+        hi: Vec3A::NEG_INFINITY,
+    };
+
+    #[inline(always)]
+    fn grow(&mut self, lo: Vec3A, hi: Vec3A) {
+        self.lo = self.lo.min(lo);
+        self.hi = self.hi.max(hi);
+    }
+
+    #[inline(always)]
+    fn union(self, other: Aabb) -> Aabb {
+        Aabb {
+            lo: self.lo.min(other.lo),
+            hi: self.hi.max(other.hi),
+        }
+    }
+
+    /// Half the surface area; 0 for an empty box.
+    #[inline(always)]
+    fn half_area(&self) -> f32 {
+        let d = (self.hi - self.lo).max(Vec3A::ZERO);
+        d.x * d.y + d.y * d.z + d.z * d.x
+    }
+}
+
+/// A contiguous run of the refs with the bounds of its boxes and of their centroids.
+#[derive(Clone, Copy, Debug)]
+struct Range {
+    begin: usize,
+    end: usize,
+    bounds: Aabb,
+    centroids: Aabb,
+}
+
+impl Range {
+    /// The range covering all of `refs`, which start at `begin` in the whole array.
+    fn of(refs: &[PrimRef], begin: usize) -> Range {
+        let fold = |refs: &[PrimRef]| {
+            let (mut bounds, mut centroids) = (Aabb::EMPTY, Aabb::EMPTY);
+            for r in refs {
+                bounds.grow(r.lo(), r.hi());
+                let c = r.centroid();
+                centroids.grow(c, c);
+            }
+            (bounds, centroids)
+        };
+        let (bounds, centroids) = if refs.len() < PARALLEL_BINNING {
+            fold(refs)
+        } else {
+            refs.par_chunks(PARALLEL_BINNING / 4)
+                .map(fold)
+                .reduce_with(|a, b| (a.0.union(b.0), a.1.union(b.1)))
+                .expect("a range is never empty")
+        };
+        Range {
+            begin,
+            end: begin + refs.len(),
+            bounds,
+            centroids,
+        }
+    }
+
+    fn len(&self) -> usize {
+        self.end - self.begin
+    }
+}
+
+/// The subtree over `range` (`refs` is that range alone) at `level` parallel levels down:
+/// its nodes, root first, and its depth in nodes. Leaf references hold positions in the
+/// refs until [`number_leaves`] turns them into pack indices.
+fn subtree(refs: &mut [PrimRef], range: Range, level: usize) -> (Vec<Node>, usize) {
+    if range.len() < PARALLEL_TRIANGLES || level >= PARALLEL_DEPTH {
+        return serial(refs, range);
+    }
+    let children = open(refs, range);
+    // Children are disjoint runs of `refs` in order: hand each its own slice.
+    let mut slices = Vec::with_capacity(children.len);
+    let mut rest = &mut *refs;
+    let mut at = range.begin;
+    for child in children.iter() {
+        let (head, tail) = rest.split_at_mut(child.end - at);
+        slices.push((head, *child));
+        (rest, at) = (tail, child.end);
+    }
+    let parts: Vec<Option<(Vec<Node>, usize)>> = slices
+        .into_par_iter()
+        .map(|(slice, child)| {
+            (child.len() > LEAF_TRIANGLES).then(|| subtree(slice, child, level + 1))
+        })
+        .collect();
+    let mut nodes = vec![Node::EMPTY];
+    let mut depth = 0;
+    let mut root = Node::EMPTY;
+    for (k, (child, part)) in children.iter().zip(parts).enumerate() {
+        let reference = match part {
+            Some((mut part, d)) => {
+                depth = depth.max(d);
+                let offset = nodes.len();
+                part.iter_mut().for_each(|n| n.relocate(offset, 0));
+                nodes.append(&mut part);
+                ChildRef::inner(offset as u32)
+            }
+            None => ChildRef::leaf(child.begin, 1),
+        };
+        root.set(k, (child.bounds.lo, child.bounds.hi), reference);
+    }
+    nodes[0] = root;
+    (nodes, depth + 1)
+}
+
+/// [`subtree`] on this thread, nodes in depth-first order.
+fn serial(refs: &mut [PrimRef], range: Range) -> (Vec<Node>, usize) {
+    let base = range.begin;
+    let mut nodes = vec![Node::EMPTY];
+    let mut max_depth = 1;
+    // (range opened into the node, the node's index, its depth)
+    let mut work = vec![(range, 0usize, 1usize)];
+    let mut inner = Vec::new();
+    while let Some((range, slot, depth)) = work.pop() {
+        max_depth = max_depth.max(depth);
+        let children = open(&mut refs[range.begin - base..range.end - base], range);
+        let mut node = Node::EMPTY;
+        for (k, child) in children.iter().enumerate() {
+            let reference = if child.len() <= LEAF_TRIANGLES {
+                ChildRef::leaf(child.begin, 1)
+            } else {
+                let index = nodes.len();
+                nodes.push(Node::EMPTY);
+                inner.push((*child, index, depth + 1));
+                ChildRef::inner(index as u32)
+            };
+            node.set(k, (child.bounds.lo, child.bounds.hi), reference);
+        }
+        // Queued in reverse so the first inner child is built next, close to its parent.
+        work.extend(inner.drain(..).rev());
+        nodes[slot] = node;
+    }
+    (nodes, max_depth)
+}
+
+/// Rewrites every leaf reference from its first position in the refs to its pack index
+/// (leaves tile the refs in order, one pack each); returns the leaves' first positions
+/// followed by `len`.
+fn number_leaves(nodes: &mut [Node], len: usize) -> Vec<u32> {
+    let mut first = vec![false; len];
+    for node in nodes.iter() {
+        for (_, _, c) in node.children() {
+            if c.is_leaf() {
+                first[c.packs().start] = true;
+            }
+        }
+    }
+    let mut pack = vec![0u32; len];
+    let mut starts = Vec::with_capacity(len / 2);
+    for (position, &is_first) in first.iter().enumerate() {
+        if is_first {
+            pack[position] = starts.len() as u32;
+            starts.push(position as u32);
+        }
+    }
+    starts.push(len as u32);
+    nodes.par_iter_mut().for_each(|node| {
+        for k in 0..WIDTH {
+            let c = node.child[k];
+            if c.is_leaf() && node.planes[0][k] <= node.planes[1][k] {
+                node.child[k] = ChildRef::leaf(pack[c.packs().start] as usize, 1);
+            }
+        }
+    });
+    starts
+}
+
+fn pack(leaf: &[PrimRef], prepared: &[PreparedTriangle]) -> TrianglePack {
+    TrianglePack::new([0, 1, 2, 3].map(|l| leaf.get(l).map(|r| &prepared[r.index()])))
+}
+
+/// The children of a node over `range` (`refs` is that range alone): starting from the
+/// range alone, the child of largest area that is not a leaf is split in two while there
+/// is room.
+fn open(refs: &mut [PrimRef], range: Range) -> Children {
+    let mut children = Children::new(range);
+    while children.len < WIDTH {
+        let mut largest: Option<(usize, (f32, usize))> = None;
+        for (k, child) in children.iter().enumerate() {
+            // Of equal areas the most triangles (boxes that all fill the parent still split
+            // evenly), then the first.
+            let key = (child.bounds.half_area(), child.len());
+            if child.len() > LEAF_TRIANGLES && largest.is_none_or(|(_, best)| key > best) {
+                largest = Some((k, key));
+            }
+        }
+        let Some((k, _)) = largest else {
+            break;
+        };
+        let child = children.items[k];
+        let local = &mut refs[child.begin - range.begin..child.end - range.begin];
+        let (left, right) = split(local, child);
+        children.split(k, left, right);
+    }
+    children
+}
+
+/// Splits `range` (`refs` is that range alone) into two non-empty ranges: at the binned SAH's
+/// best plane, or near the middle when no bin separates the centroids.
+fn split(refs: &mut [PrimRef], range: Range) -> (Range, Range) {
+    let n = refs.len();
+    let plane = if n <= 64 {
+        best_split::<8>(refs, &range)
+    } else if n <= 1024 {
+        best_split::<16>(refs, &range)
+    } else {
+        best_split::<32>(refs, &range)
+    };
+    let Some(plane) = plane else {
+        // Halves by count, the left a whole number of packs (n > 4, so both are non-empty).
+        let mid = (n / 2).next_multiple_of(LEAF_TRIANGLES);
+        let (left, right) = refs.split_at(mid);
+        return (
+            Range::of(left, range.begin),
+            Range::of(right, range.begin + mid),
+        );
+    };
+    let (mid, left_centroids, right_centroids) = partition(refs, &plane);
+    let left = Range {
+        begin: range.begin,
+        end: range.begin + mid,
+        bounds: plane.left,
+        centroids: left_centroids,
+    };
+    let right = Range {
+        begin: range.begin + mid,
+        end: range.end,
+        bounds: plane.right,
+        centroids: right_centroids,
+    };
+    (left, right)
+}
+
+/// A split plane: refs whose centroid bins below `bin` on `axis` go left. `left` and `right`
+/// are the exact bounds of each side (unions of bin bounds).
+struct Plane {
+    binner: Binner,
+    axis: usize,
+    bin: u32,
+    left: Aabb,
+    right: Aabb,
+}
+
+impl Plane {
+    #[inline(always)]
+    fn goes_left(&self, r: &PrimRef) -> bool {
+        self.binner.bin(r)[self.axis] < self.bin
+    }
+}
+
+/// Maps centroids to `count` bins per axis over one range's centroid bounds.
+#[derive(Clone, Copy)]
+struct Binner {
+    origin: Vec3A,
+    scale: Vec3A,
+    last: Vec3A,
+}
+
+/// 2^23: adding it to a float in `[0, 2^23)` rounds it to an integer held in the low
+/// mantissa bits, a float-to-int conversion without the saturation checks of `as`.
+const ROUND: f32 = 8_388_608.0;
+
+impl Binner {
+    fn new(range: &Range, count: usize) -> Binner {
+        let extent = range.centroids.hi - range.centroids.lo;
+        // An axis without extent (or an infinite one) gets scale 0: everything in bin 0,
+        // so it offers no split.
+        let usable = extent.cmpgt(Vec3A::ZERO) & extent.is_finite_mask();
+        let scale = Vec3A::splat(count as f32 * 0.999_99) / extent;
+        Binner {
+            origin: range.centroids.lo,
+            scale: Vec3A::select(usable, scale, Vec3A::ZERO),
+            last: Vec3A::splat((count - 1) as f32),
+        }
+    }
+
+    /// The bins of `r`'s centroid on the three axes: `floor` of its scaled position, up to
+    /// ties at exact halves (rounded to even, the same way wherever it is computed).
+    #[inline(always)]
+    fn bin(&self, r: &PrimRef) -> [u32; 3] {
+        // `max` first: a NaN position (0 * inf) becomes bin 0.
+        let at = ((r.centroid() - self.origin) * self.scale - Vec3A::splat(0.5))
+            .max(Vec3A::ZERO)
+            .min(self.last)
+            + Vec3A::splat(ROUND);
+        at.to_array().map(|x| x.to_bits() - ROUND.to_bits())
+    }
+}
+
+/// `B` bins per axis: each one's bounds and triangle count.
+#[derive(Clone, Copy)]
+struct Bins<const B: usize> {
+    boxes: [[Aabb; B]; 3],
+    counts: [[u32; B]; 3],
+}
+
+impl<const B: usize> Bins<B> {
+    fn of(refs: &[PrimRef], binner: &Binner) -> Self {
+        let mut bins = Bins {
+            boxes: [[Aabb::EMPTY; B]; 3],
+            counts: [[0; B]; 3],
+        };
+        for r in refs {
+            let b = binner.bin(r);
+            let (lo, hi) = (r.lo(), r.hi());
+            for axis in 0..3 {
+                let k = b[axis] as usize;
+                bins.boxes[axis][k].grow(lo, hi);
+                bins.counts[axis][k] += 1;
+            }
+        }
+        bins
+    }
+
+    fn merge(mut self, other: Self) -> Self {
+        for axis in 0..3 {
+            for k in 0..B {
+                self.boxes[axis][k] = self.boxes[axis][k].union(other.boxes[axis][k]);
+                self.counts[axis][k] += other.counts[axis][k];
+            }
+        }
+        self
+    }
+}
+
+/// The cheapest plane by the SAH with triangles counted in whole packs, over `B` bins per
+/// axis; `None` when every axis has all centroids in one bin.
+fn best_split<const B: usize>(refs: &[PrimRef], range: &Range) -> Option<Plane> {
+    let binner = Binner::new(range, B);
+    let bins = if refs.len() < PARALLEL_BINNING {
+        Bins::<B>::of(refs, &binner)
+    } else {
+        // Fixed chunks, merged exactly (min, max, integer sums): the same bins at any
+        // thread count.
+        refs.par_chunks(PARALLEL_BINNING / 4)
+            .map(|chunk| Bins::<B>::of(chunk, &binner))
+            .reduce_with(Bins::merge)
+            .expect("a range to split is never empty")
+    };
+    let mut best: Option<(f32, Plane)> = None;
+    for axis in 0..3 {
+        let (boxes, counts) = (&bins.boxes[axis], &bins.counts[axis]);
+        let mut right = [(Aabb::EMPTY, 0u32); B];
+        let mut acc = (Aabb::EMPTY, 0u32);
+        for k in (1..B).rev() {
+            acc = (acc.0.union(boxes[k]), acc.1 + counts[k]);
+            right[k] = acc;
+        }
+        let mut left = (Aabb::EMPTY, 0u32);
+        for k in 1..B {
+            left = (left.0.union(boxes[k - 1]), left.1 + counts[k - 1]);
+            if left.1 == 0 || right[k].1 == 0 {
+                continue;
+            }
+            let cost =
+                left.0.half_area() * packs(left.1) + right[k].0.half_area() * packs(right[k].1);
+            if best.as_ref().is_none_or(|(c, _)| cost < *c) {
+                let plane = Plane {
+                    binner,
+                    axis,
+                    bin: k as u32,
+                    left: left.0,
+                    right: right[k].0,
+                };
+                best = Some((cost, plane));
+            }
+        }
+    }
+    best.map(|(_, plane)| plane)
+}
+
+fn packs(n: u32) -> f32 {
+    n.div_ceil(LEAF_TRIANGLES as u32) as f32
+}
+
+/// Moves the refs that go left of `plane` to the front; returns how many there are and the
+/// centroid bounds of each side.
+fn partition(refs: &mut [PrimRef], plane: &Plane) -> (usize, Aabb, Aabb) {
+    let (mut left, mut right) = (Aabb::EMPTY, Aabb::EMPTY);
+    let (mut i, mut j) = (0, refs.len());
+    loop {
+        while i < j && plane.goes_left(&refs[i]) {
+            let c = refs[i].centroid();
+            left.grow(c, c);
+            i += 1;
+        }
+        while i < j && !plane.goes_left(&refs[j - 1]) {
+            let c = refs[j - 1].centroid();
+            right.grow(c, c);
+            j -= 1;
+        }
+        if i >= j {
+            return (i, left, right);
+        }
+        refs.swap(i, j - 1);
+    }
+}
+
+/// Up to [`WIDTH`] ranges in refs order, without a heap allocation per node.
+struct Children {
+    items: [Range; WIDTH],
+    len: usize,
+}
+
+impl Children {
+    fn new(range: Range) -> Self {
+        Children {
+            items: [range; WIDTH],
+            len: 1,
+        }
+    }
+
+    /// Replaces entry `k` by `left` and `right`, keeping the entries in refs order (the
+    /// parallel build hands each child its own slice); needs room for one more.
+    fn split(&mut self, k: usize, left: Range, right: Range) {
+        self.items.copy_within(k + 1..self.len, k + 2);
+        self.items[k] = left;
+        self.items[k + 1] = right;
+        self.len += 1;
+    }
+
+    fn iter(&self) -> impl Iterator<Item = &Range> {
+        self.items[..self.len].iter()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use glam::Vec3;
+
+    use super::super::sampling::hash_rand;
+    use super::*;
+
+    /// `n` random triangles of very different sizes in the unit cube.
+    fn scatter(n: u32) -> Vec<PreparedTriangle> {
+        let r = |i: u32, k: u32| hash_rand(i, 0, k, 11);
+        (0..n)
+            .filter_map(|i| {
+                let c = Vec3::new(r(i, 0), r(i, 1), r(i, 2));
+                let size = 0.002 + 0.05 * r(i, 3).powi(4);
+                let v = |k: u32| c + (Vec3::new(r(i, k), r(i, k + 1), r(i, k + 2)) - 0.5) * size;
+                PreparedTriangle::new(v(4), v(7), v(10))
+            })
+            .collect()
+    }
+
+    fn build_on(threads: usize, prepared: &[PreparedTriangle]) -> FlatBvh {
+        let original: Vec<u32> = (0..prepared.len() as u32).map(|i| i * 3).collect();
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .expect("a thread pool");
+        pool.install(|| build(prepared, &original))
+            .expect("a small tree")
+    }
+
+    /// Every node's child box is exactly the union of what is below it, every triangle is in
+    /// exactly one leaf of at most one pack, and the depth is the longest path.
+    fn check_tree(bvh: &FlatBvh, prepared: &[PreparedTriangle]) {
+        let mut seen = vec![0u32; prepared.len()];
+        let mut longest = 0;
+        let mut stack = vec![(0usize, 1usize)];
+        while let Some((n, depth)) = stack.pop() {
+            longest = longest.max(depth);
+            for (_, (lo, hi), child) in bvh.nodes[n].children() {
+                let (mut ulo, mut uhi) = (Vec3A::INFINITY, Vec3A::NEG_INFINITY);
+                if child.is_leaf() {
+                    assert_eq!(child.packs().len(), 1);
+                    let lanes = &bvh.original[child.packs().start * 4..][..4];
+                    for &o in lanes.iter().filter(|&&o| o != u32::MAX) {
+                        seen[o as usize / 3] += 1;
+                        for v in prepared[o as usize / 3].vertices() {
+                            (ulo, uhi) = (ulo.min(v), uhi.max(v));
+                        }
+                    }
+                } else {
+                    for (_, (clo, chi), _) in bvh.nodes[child.node()].children() {
+                        (ulo, uhi) = (ulo.min(clo), uhi.max(chi));
+                    }
+                    stack.push((child.node(), depth + 1));
+                }
+                assert_eq!((lo, hi), (ulo, uhi), "node {n}: a child box is not tight");
+            }
+        }
+        assert!(
+            seen.iter().all(|&s| s == 1),
+            "a triangle is missing or repeated"
+        );
+        assert_eq!(bvh.depth, longest);
+        assert_eq!(bvh.packs.len() * 4, bvh.original.len());
+    }
+
+    /// Large enough that the top levels build and bin in parallel.
+    #[test]
+    fn the_tree_is_tight_complete_and_the_same_bytes_at_any_thread_count() {
+        let prepared = scatter(70_000);
+        let one = build_on(1, &prepared);
+        check_tree(&one, &prepared);
+        for threads in [2, 3] {
+            let other = build_on(threads, &prepared);
+            assert_eq!(format!("{:?}", one.nodes), format!("{:?}", other.nodes));
+            assert_eq!(format!("{:?}", one.packs), format!("{:?}", other.packs));
+            assert_eq!(one.original, other.original);
+        }
+        // Pack-counted costs fill most lanes: 70,000 triangles need 17,500 full packs.
+        assert!(one.packs.len() < 22_000, "{} packs", one.packs.len());
+    }
+
+    /// Triangles no bin can separate (one centroid) are split near the middle at whole
+    /// packs, so the tree still ends in full one-pack leaves and stays shallow.
+    #[test]
+    fn triangles_with_one_centroid_split_in_the_middle() {
+        let t = |s: f32| {
+            let v = |x: f32, y: f32| Vec3::new(x, y, 0.0) * s;
+            PreparedTriangle::new(v(-1.0, -1.0), v(1.0, -1.0), v(-1.0, 1.0)).expect("a triangle")
+        };
+        let prepared: Vec<_> = (0..5000).map(|i| t(1.0 + (i % 7) as f32)).collect();
+        let bvh = build_on(2, &prepared);
+        check_tree(&bvh, &prepared);
+        assert_eq!(bvh.packs.len(), 1250);
+        // 1250 one-pack leaves under binary halving, eight children a node: ceil(log8 1250)
+        // = 4 levels would be perfect; halving by count gives a few more.
+        assert!(bvh.depth <= 6, "depth {}", bvh.depth);
+    }
+
+    #[test]
+    fn nothing_to_build_is_an_empty_tree() {
+        let bvh = build(&[], &[]).expect("an empty tree");
+        assert!(bvh.nodes.is_empty() && bvh.packs.is_empty() && bvh.depth == 0);
+    }
+}
