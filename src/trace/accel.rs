@@ -82,49 +82,28 @@ impl Accel {
 
     /// Builds with an explicit preset (see [`Accel::build`] for skipped triangles).
     pub fn build_with(positions: &[Vec3], triangles: &[[u32; 3]], preset: BuildPreset) -> Accel {
-        let vertex = |i: u32| positions.get(i as usize).copied();
-        let (prepared, original): (Vec<PreparedTriangle>, Vec<u32>) = triangles
-            .par_iter()
-            .enumerate()
-            .filter_map(|(index, tri)| {
-                let prep =
-                    PreparedTriangle::new(vertex(tri[0])?, vertex(tri[1])?, vertex(tri[2])?)?;
-                Some((prep, index as u32))
-            })
-            .unzip();
+        let built = match preset.params() {
+            None => build(positions, triangles),
+            Some(params) => build_obvhs(positions, triangles, params),
+        };
+        // A tree too large to address (over half a billion triangles) is reported as skipped.
+        let (bvh, valid) = built.unwrap_or_default();
         // Exact min and max: the same bounds however the work is split.
-        let bounds = original
+        let bounds = bvh
+            .original
             .par_iter()
+            .filter(|&&index| index != u32::MAX)
             .map(|&index| {
                 let [a, b, c] = triangles[index as usize].map(|i| positions[i as usize]);
                 (a.min(b).min(c), a.max(b).max(c))
             })
             .reduce_with(|(a, b), (c, d)| (a.min(c), b.max(d)));
-        let collapsed = match preset.params() {
-            None => build(&prepared, &original),
-            Some(_) if prepared.is_empty() => Some(FlatBvh::default()),
-            Some(params) => {
-                let tris: Vec<Triangle> = prepared
-                    .iter()
-                    .map(|p| {
-                        let [v0, v1, v2] = p.vertices();
-                        Triangle { v0, v1, v2 }
-                    })
-                    .collect();
-                let tree = build_bvh2_from_tris(&tris, params, &mut Duration::default());
-                collapse(&tree, &prepared, &original)
-            }
-        };
-        // A tree too large to address (over half a billion triangles) is reported as skipped.
-        let (bvh, skipped, bounds) = match collapsed {
-            Some(bvh) => (bvh, triangles.len() - prepared.len(), bounds),
-            None => (FlatBvh::default(), triangles.len(), None),
-        };
+        let skipped = triangles.len() - valid;
         Accel {
             bvh,
             bounds,
             skipped,
-            triangles: triangles.to_vec(),
+            triangles: triangles.par_iter().copied().collect(),
             isa: Isa::detect(),
         }
     }
@@ -180,4 +159,30 @@ impl Accel {
     pub fn memory_bytes(&self) -> usize {
         self.bvh.bytes()
     }
+}
+
+/// An obvhs binary tree collapsed into ours, with how many triangles it holds; `None` when too
+/// large to address.
+fn build_obvhs(
+    positions: &[Vec3],
+    triangles: &[[u32; 3]],
+    params: BvhBuildParams,
+) -> Option<(FlatBvh, usize)> {
+    let (prepared, original): (Vec<PreparedTriangle>, Vec<u32>) = triangles
+        .par_iter()
+        .enumerate()
+        .filter_map(|(index, &tri)| Some((PreparedTriangle::of(positions, tri)?, index as u32)))
+        .unzip();
+    if prepared.is_empty() {
+        return Some((FlatBvh::default(), 0));
+    }
+    let tris: Vec<Triangle> = prepared
+        .iter()
+        .map(|p| {
+            let [v0, v1, v2] = p.vertices();
+            Triangle { v0, v1, v2 }
+        })
+        .collect();
+    let tree = build_bvh2_from_tris(&tris, params, &mut Duration::default());
+    Some((collapse(&tree, &prepared, &original)?, prepared.len()))
 }

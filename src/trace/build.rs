@@ -10,7 +10,7 @@
 //! stack takes over: no input drives recursion depth. Leaves are built last, in one parallel
 //! pass: partitioning leaves them as consecutive runs of the reordered triangles.
 
-use glam::{Vec3A, Vec4};
+use glam::{Vec3, Vec3A, Vec4};
 use rayon::prelude::*;
 
 use super::bvh::{ChildRef, FlatBvh, Node, MAX_PACKS, WIDTH};
@@ -25,44 +25,56 @@ const PARALLEL_DEPTH: usize = 16;
 /// Ranges at least this large are binned in parallel, in chunks of a quarter of this.
 const PARALLEL_BINNING: usize = 1 << 16;
 
-/// Builds the tree over `prepared`, whose triangle `i` has original index `original[i]`.
-/// `None` when there are more triangles than [`ChildRef`] addresses.
-pub(crate) fn build(prepared: &[PreparedTriangle], original: &[u32]) -> Option<FlatBvh> {
-    if prepared.is_empty() {
-        return Some(FlatBvh::default());
-    }
-    // Every leaf holds a triangle and every node a leaf below it, so this bounds both.
-    if prepared.len() > MAX_PACKS {
-        return None;
-    }
-    let mut refs: Vec<PrimRef> = prepared
+/// Builds the tree over the triangles [`PreparedTriangle::of`] accepts; returns it with how
+/// many those are. `None` when there are more than [`ChildRef`] addresses.
+pub(crate) fn build(positions: &[Vec3], triangles: &[[u32; 3]]) -> Option<(FlatBvh, usize)> {
+    let mut refs: Vec<PrimRef> = triangles
         .par_iter()
         .enumerate()
-        .map(|(i, t)| PrimRef::new(t, i as u32))
+        .filter_map(|(i, &tri)| {
+            Some(PrimRef::new(
+                &PreparedTriangle::of(positions, tri)?,
+                i as u32,
+            ))
+        })
         .collect();
+    if refs.is_empty() {
+        return Some((FlatBvh::default(), 0));
+    }
+    // Every leaf holds a triangle and every node a leaf below it, so this bounds both.
+    if refs.len() > MAX_PACKS {
+        return None;
+    }
     let root = Range::of(&refs, 0);
     let (mut nodes, depth) = subtree(&mut refs, root, 0);
     let starts = number_leaves(&mut nodes, refs.len());
-    let packs: Vec<TrianglePack> = starts
+    let (packs, original): (Vec<TrianglePack>, Vec<[u32; 4]>) = starts
         .par_windows(2)
-        .map(|w| pack(&refs[w[0] as usize..w[1] as usize], prepared))
-        .collect();
-    let original = starts
-        .windows(2)
-        .flat_map(|w| {
-            let leaf = &refs[w[0] as usize..w[1] as usize];
-            [0, 1, 2, 3].map(|l| leaf.get(l).map_or(u32::MAX, |r| original[r.index()]))
-        })
-        .collect();
-    Some(FlatBvh {
+        .map(|w| leaf(&refs[w[0] as usize..w[1] as usize], positions, triangles))
+        .unzip();
+    let bvh = FlatBvh {
         nodes,
         packs,
-        original,
+        original: original.into_flattened(),
         depth,
-    })
+    };
+    Some((bvh, refs.len()))
 }
 
-/// A triangle's box and its index into `prepared`, in 32 bytes.
+/// A leaf's pack and its lanes' original indices.
+fn leaf(refs: &[PrimRef], positions: &[Vec3], triangles: &[[u32; 3]]) -> (TrianglePack, [u32; 4]) {
+    let lane = |l: usize| refs.get(l).map(|r| r.index());
+    let prepared = [0, 1, 2, 3].map(|l| {
+        lane(l).map(|i| {
+            PreparedTriangle::of(positions, triangles[i as usize])
+                .expect("the same triangle was accepted when its ref was made")
+        })
+    });
+    let pack = TrianglePack::new(prepared.each_ref().map(Option::as_ref));
+    (pack, [0, 1, 2, 3].map(|l| lane(l).unwrap_or(u32::MAX)))
+}
+
+/// A triangle's box and its index in the input, in 32 bytes.
 #[derive(Clone, Copy)]
 struct PrimRef {
     /// `w` holds the index's bits with bit 30 set: a normal float, so arithmetic on the
@@ -82,8 +94,8 @@ impl PrimRef {
         }
     }
 
-    fn index(&self) -> usize {
-        (self.lo.w.to_bits() & !INDEX_TAG) as usize
+    fn index(&self) -> u32 {
+        self.lo.w.to_bits() & !INDEX_TAG
     }
 
     #[inline(always)]
@@ -186,7 +198,7 @@ fn subtree(refs: &mut [PrimRef], range: Range, level: usize) -> (Vec<Node>, usiz
     if range.len() < PARALLEL_TRIANGLES || level >= PARALLEL_DEPTH {
         return serial(refs, range);
     }
-    let children = open(refs, range);
+    let children = halve(refs, range, 3);
     // Children are disjoint runs of `refs` in order: hand each its own slice.
     let mut slices = Vec::with_capacity(children.len);
     let mut rest = &mut *refs;
@@ -256,36 +268,58 @@ fn serial(refs: &mut [PrimRef], range: Range) -> (Vec<Node>, usize) {
 /// (leaves tile the refs in order, one pack each); returns the leaves' first positions
 /// followed by `len`.
 fn number_leaves(nodes: &mut [Node], len: usize) -> Vec<u32> {
-    let mut first = vec![false; len];
+    // One bit per position, set where a leaf starts: a leaf's pack index is the number of
+    // starts before it, counted a word at a time.
+    let mut words = vec![0u64; len.div_ceil(64)];
     for node in nodes.iter() {
         for (_, _, c) in node.children() {
             if c.is_leaf() {
-                first[c.packs().start] = true;
+                let p = c.packs().start;
+                words[p / 64] |= 1 << (p % 64);
             }
         }
     }
-    let mut pack = vec![0u32; len];
-    let mut starts = Vec::with_capacity(len / 2);
-    for (position, &is_first) in first.iter().enumerate() {
-        if is_first {
-            pack[position] = starts.len() as u32;
-            starts.push(position as u32);
+    let mut before = Vec::with_capacity(words.len());
+    let mut starts = Vec::with_capacity(len / 3 + 1);
+    for (w, &word) in words.iter().enumerate() {
+        before.push(starts.len() as u32);
+        let mut bits = word;
+        while bits != 0 {
+            starts.push((w * 64) as u32 + bits.trailing_zeros());
+            bits &= bits - 1;
         }
     }
     starts.push(len as u32);
+    let rank = |p: usize| before[p / 64] + (words[p / 64] & ((1u64 << (p % 64)) - 1)).count_ones();
     nodes.par_iter_mut().for_each(|node| {
         for k in 0..WIDTH {
             let c = node.child[k];
             if c.is_leaf() && node.planes[0][k] <= node.planes[1][k] {
-                node.child[k] = ChildRef::leaf(pack[c.packs().start] as usize, 1);
+                node.child[k] = ChildRef::leaf(rank(c.packs().start) as usize, 1);
             }
         }
     });
     starts
 }
 
-fn pack(leaf: &[PrimRef], prepared: &[PreparedTriangle]) -> TrianglePack {
-    TrianglePack::new([0, 1, 2, 3].map(|l| leaf.get(l).map(|r| &prepared[r.index()])))
+/// The children of a large node: `range` halved `levels` times, both halves of each split in
+/// parallel. Near the root every child is large and the greedy order of [`open`] would split
+/// them all anyway; this lets the top splits run side by side.
+fn halve(refs: &mut [PrimRef], range: Range, levels: u32) -> Children {
+    if levels == 0 || range.len() <= LEAF_TRIANGLES {
+        return Children::new(range);
+    }
+    let (left, right) = split(refs, range);
+    let (head, tail) = refs.split_at_mut(left.len());
+    let (mut a, b) = rayon::join(
+        || halve(head, left, levels - 1),
+        || halve(tail, right, levels - 1),
+    );
+    for child in b.iter() {
+        a.items[a.len] = *child;
+        a.len += 1;
+    }
+    a
 }
 
 /// The children of a node over `range` (`refs` is that range alone): starting from the
@@ -361,9 +395,17 @@ struct Plane {
 }
 
 impl Plane {
+    /// [`Binner::bin`] on the plane's axis alone, in the same operations (so the same bits)
+    /// as its lane there.
     #[inline(always)]
     fn goes_left(&self, r: &PrimRef) -> bool {
-        self.binner.bin(r)[self.axis] < self.bin
+        let a = self.axis;
+        let centroid = r.lo[a] * 0.5 + r.hi[a] * 0.5;
+        let at = ((centroid - self.binner.origin[a]) * self.binner.scale[a] - 0.5)
+            .max(0.0)
+            .min(self.binner.last[a])
+            + ROUND;
+        at.to_bits() - ROUND.to_bits() < self.bin
     }
 }
 
@@ -493,8 +535,41 @@ fn packs(n: u32) -> f32 {
 }
 
 /// Moves the refs that go left of `plane` to the front; returns how many there are and the
-/// centroid bounds of each side.
+/// centroid bounds of each side. Large ranges partition fixed chunks in parallel, then swap
+/// the refs left on the wrong side of the middle: the same order at any thread count.
 fn partition(refs: &mut [PrimRef], plane: &Plane) -> (usize, Aabb, Aabb) {
+    if refs.len() < PARALLEL_BINNING {
+        return partition_serial(refs, plane);
+    }
+    let chunk = PARALLEL_BINNING / 4;
+    let parts: Vec<(usize, Aabb, Aabb)> = refs
+        .par_chunks_mut(chunk)
+        .map(|c| partition_serial(c, plane))
+        .collect();
+    let mid: usize = parts.iter().map(|p| p.0).sum();
+    // Chunk k is now [left | right]: its right refs before `mid` and its left refs after it
+    // are misplaced, equally many of each; swap them pairwise in order.
+    let mut wrong_right = Vec::new();
+    let mut wrong_left = Vec::new();
+    for (k, part) in parts.iter().enumerate() {
+        let (start, split, end) = (
+            k * chunk,
+            k * chunk + part.0,
+            (k * chunk + chunk).min(refs.len()),
+        );
+        wrong_right.extend(split..end.min(mid));
+        wrong_left.extend(start.max(mid)..split);
+    }
+    for (&a, &b) in wrong_right.iter().zip(&wrong_left) {
+        refs.swap(a, b);
+    }
+    let (left, right) = parts.iter().fold((Aabb::EMPTY, Aabb::EMPTY), |(l, r), p| {
+        (l.union(p.1), r.union(p.2))
+    });
+    (mid, left, right)
+}
+
+fn partition_serial(refs: &mut [PrimRef], plane: &Plane) -> (usize, Aabb, Aabb) {
     let (mut left, mut right) = (Aabb::EMPTY, Aabb::EMPTY);
     let (mut i, mut j) = (0, refs.len());
     loop {
@@ -550,33 +625,40 @@ mod tests {
     use super::super::sampling::hash_rand;
     use super::*;
 
+    type Mesh = (Vec<Vec3>, Vec<[u32; 3]>);
+
     /// `n` random triangles of very different sizes in the unit cube.
-    fn scatter(n: u32) -> Vec<PreparedTriangle> {
+    fn scatter(n: u32) -> Mesh {
         let r = |i: u32, k: u32| hash_rand(i, 0, k, 11);
-        (0..n)
-            .filter_map(|i| {
+        let positions = (0..n)
+            .flat_map(|i| {
                 let c = Vec3::new(r(i, 0), r(i, 1), r(i, 2));
                 let size = 0.002 + 0.05 * r(i, 3).powi(4);
-                let v = |k: u32| c + (Vec3::new(r(i, k), r(i, k + 1), r(i, k + 2)) - 0.5) * size;
-                PreparedTriangle::new(v(4), v(7), v(10))
+                [4, 7, 10].map(|k| c + (Vec3::new(r(i, k), r(i, k + 1), r(i, k + 2)) - 0.5) * size)
             })
-            .collect()
+            .collect();
+        (
+            positions,
+            (0..n).map(|i| [3 * i, 3 * i + 1, 3 * i + 2]).collect(),
+        )
     }
 
-    fn build_on(threads: usize, prepared: &[PreparedTriangle]) -> FlatBvh {
-        let original: Vec<u32> = (0..prepared.len() as u32).map(|i| i * 3).collect();
+    fn build_on(threads: usize, (positions, triangles): &Mesh) -> FlatBvh {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .build()
             .expect("a thread pool");
-        pool.install(|| build(prepared, &original))
-            .expect("a small tree")
+        let (bvh, valid) = pool
+            .install(|| build(positions, triangles))
+            .expect("a small tree");
+        assert_eq!(valid, triangles.len());
+        bvh
     }
 
     /// Every node's child box is exactly the union of what is below it, every triangle is in
     /// exactly one leaf of at most one pack, and the depth is the longest path.
-    fn check_tree(bvh: &FlatBvh, prepared: &[PreparedTriangle]) {
-        let mut seen = vec![0u32; prepared.len()];
+    fn check_tree(bvh: &FlatBvh, (positions, triangles): &Mesh) {
+        let mut seen = vec![0u32; triangles.len()];
         let mut longest = 0;
         let mut stack = vec![(0usize, 1usize)];
         while let Some((n, depth)) = stack.pop() {
@@ -587,8 +669,9 @@ mod tests {
                     assert_eq!(child.packs().len(), 1);
                     let lanes = &bvh.original[child.packs().start * 4..][..4];
                     for &o in lanes.iter().filter(|&&o| o != u32::MAX) {
-                        seen[o as usize / 3] += 1;
-                        for v in prepared[o as usize / 3].vertices() {
+                        seen[o as usize] += 1;
+                        let t = PreparedTriangle::of(positions, triangles[o as usize]);
+                        for v in t.expect("a valid triangle").vertices() {
                             (ulo, uhi) = (ulo.min(v), uhi.max(v));
                         }
                     }
@@ -612,11 +695,11 @@ mod tests {
     /// Large enough that the top levels build and bin in parallel.
     #[test]
     fn the_tree_is_tight_complete_and_the_same_bytes_at_any_thread_count() {
-        let prepared = scatter(70_000);
-        let one = build_on(1, &prepared);
-        check_tree(&one, &prepared);
+        let mesh = scatter(70_000);
+        let one = build_on(1, &mesh);
+        check_tree(&one, &mesh);
         for threads in [2, 3] {
-            let other = build_on(threads, &prepared);
+            let other = build_on(threads, &mesh);
             assert_eq!(format!("{:?}", one.nodes), format!("{:?}", other.nodes));
             assert_eq!(format!("{:?}", one.packs), format!("{:?}", other.packs));
             assert_eq!(one.original, other.original);
@@ -629,13 +712,19 @@ mod tests {
     /// packs, so the tree still ends in full one-pack leaves and stays shallow.
     #[test]
     fn triangles_with_one_centroid_split_in_the_middle() {
-        let t = |s: f32| {
-            let v = |x: f32, y: f32| Vec3::new(x, y, 0.0) * s;
-            PreparedTriangle::new(v(-1.0, -1.0), v(1.0, -1.0), v(-1.0, 1.0)).expect("a triangle")
-        };
-        let prepared: Vec<_> = (0..5000).map(|i| t(1.0 + (i % 7) as f32)).collect();
-        let bvh = build_on(2, &prepared);
-        check_tree(&bvh, &prepared);
+        let mut positions = Vec::new();
+        for i in 0..5000 {
+            let s = 1.0 + (i % 7) as f32;
+            positions.extend(
+                [(-1.0, -1.0), (1.0, -1.0), (-1.0, 1.0)].map(|(x, y)| Vec3::new(x, y, 0.0) * s),
+            );
+        }
+        let mesh = (
+            positions,
+            (0..5000).map(|i| [3 * i, 3 * i + 1, 3 * i + 2]).collect(),
+        );
+        let bvh = build_on(2, &mesh);
+        check_tree(&bvh, &mesh);
         assert_eq!(bvh.packs.len(), 1250);
         // 1250 one-pack leaves under binary halving, eight children a node: ceil(log8 1250)
         // = 4 levels would be perfect; halving by count gives a few more.
@@ -644,7 +733,7 @@ mod tests {
 
     #[test]
     fn nothing_to_build_is_an_empty_tree() {
-        let bvh = build(&[], &[]).expect("an empty tree");
-        assert!(bvh.nodes.is_empty() && bvh.packs.is_empty() && bvh.depth == 0);
+        let (bvh, valid) = build(&[], &[]).expect("an empty tree");
+        assert!(bvh.nodes.is_empty() && bvh.packs.is_empty() && bvh.depth == 0 && valid == 0);
     }
 }

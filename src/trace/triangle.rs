@@ -33,6 +33,13 @@ impl PreparedTriangle {
         (finite && ng.length_squared() > 0.0).then_some(Self { v0, e1, e2, ng })
     }
 
+    /// Triangle `tri` of a mesh, or `None` when an index is out of range or [`Self::new`]
+    /// refuses it.
+    pub fn of(positions: &[Vec3], tri: [u32; 3]) -> Option<Self> {
+        let vertex = |i: u32| positions.get(i as usize).copied();
+        Self::new(vertex(tri[0])?, vertex(tri[1])?, vertex(tri[2])?)
+    }
+
     /// The three vertices, for bounds.
     pub fn vertices(&self) -> [Vec3A; 3] {
         [self.v0, self.v0 + self.e1, self.v0 + self.e2]
@@ -85,15 +92,22 @@ fn dot4(a: [Vec4; 3], b: [Vec4; 3]) -> Vec4 {
 impl TrianglePack {
     /// Packs up to four triangles; `None` lanes are never hit.
     pub fn new(lanes: [Option<&PreparedTriangle>; 4]) -> Self {
-        let soa = |f: fn(&PreparedTriangle) -> Vec3A, pad: f32| {
-            [0, 1, 2].map(|axis| Vec4::from_array(lanes.map(|t| t.map_or(pad, |t| f(t)[axis]))))
+        let mut pack = Self {
+            v0: [Vec4::NAN; 3],
+            e1: [Vec4::ZERO; 3],
+            e2: [Vec4::ZERO; 3],
+            ng: [Vec4::ZERO; 3],
         };
-        Self {
-            v0: soa(|t| t.v0, f32::NAN),
-            e1: soa(|t| t.e1, 0.0),
-            e2: soa(|t| t.e2, 0.0),
-            ng: soa(|t| t.ng, 0.0),
+        for (lane, t) in lanes.iter().enumerate() {
+            let Some(t) = t else { continue };
+            for axis in 0..3 {
+                pack.v0[axis][lane] = t.v0[axis];
+                pack.e1[axis][lane] = t.e1[axis];
+                pack.e2[axis][lane] = t.e2[axis];
+                pack.ng[axis][lane] = t.ng[axis];
+            }
         }
+        pack
     }
 
     /// Lane mask of hits with `t` in `[tmin, tmax)`, plus per-lane `t` (infinite where
