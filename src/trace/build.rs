@@ -13,7 +13,7 @@
 use glam::{Vec3, Vec3A, Vec4};
 use rayon::prelude::*;
 
-use super::bvh::{ChildRef, FlatBvh, Node, MAX_PACKS, WIDTH};
+use super::bvh::{ChildRef, Children, FlatBvh, Node, MAX_PACKS, WIDTH};
 use super::triangle::{PreparedTriangle, TrianglePack};
 
 /// Largest range stored as one leaf: one pack.
@@ -200,7 +200,7 @@ fn subtree(refs: &mut [PrimRef], range: Range, level: usize) -> (Vec<Node>, usiz
     }
     let children = halve(refs, range, 3);
     // Children are disjoint runs of `refs` in order: hand each its own slice.
-    let mut slices = Vec::with_capacity(children.len);
+    let mut slices = Vec::with_capacity(children.len());
     let mut rest = &mut *refs;
     let mut at = range.begin;
     for child in children.iter() {
@@ -305,7 +305,7 @@ fn number_leaves(nodes: &mut [Node], len: usize) -> Vec<u32> {
 /// The children of a large node: `range` halved `levels` times, both halves of each split in
 /// parallel. Near the root every child is large and the greedy order of [`open`] would split
 /// them all anyway; this lets the top splits run side by side.
-fn halve(refs: &mut [PrimRef], range: Range, levels: u32) -> Children {
+fn halve(refs: &mut [PrimRef], range: Range, levels: u32) -> Children<Range> {
     if levels == 0 || range.len() <= LEAF_TRIANGLES {
         return Children::new(range);
     }
@@ -315,9 +315,8 @@ fn halve(refs: &mut [PrimRef], range: Range, levels: u32) -> Children {
         || halve(head, left, levels - 1),
         || halve(tail, right, levels - 1),
     );
-    for child in b.iter() {
-        a.items[a.len] = *child;
-        a.len += 1;
+    for &child in b.iter() {
+        a.push(child);
     }
     a
 }
@@ -325,9 +324,9 @@ fn halve(refs: &mut [PrimRef], range: Range, levels: u32) -> Children {
 /// The children of a node over `range` (`refs` is that range alone): starting from the
 /// range alone, the child of largest area that is not a leaf is split in two while there
 /// is room.
-fn open(refs: &mut [PrimRef], range: Range) -> Children {
+fn open(refs: &mut [PrimRef], range: Range) -> Children<Range> {
     let mut children = Children::new(range);
-    while children.len < WIDTH {
+    while children.len() < WIDTH {
         let mut largest: Option<(usize, (f32, usize))> = None;
         for (k, child) in children.iter().enumerate() {
             // Of equal areas the most triangles (boxes that all fill the parent still split
@@ -340,7 +339,7 @@ fn open(refs: &mut [PrimRef], range: Range) -> Children {
         let Some((k, _)) = largest else {
             break;
         };
-        let child = children.items[k];
+        let child = children[k];
         let local = &mut refs[child.begin - range.begin..child.end - range.begin];
         let (left, right) = split(local, child);
         children.split(k, left, right);
@@ -464,10 +463,9 @@ impl<const B: usize> Bins<B> {
         for r in refs {
             let b = binner.bin(r);
             let (lo, hi) = (r.lo(), r.hi());
-            for axis in 0..3 {
-                let k = b[axis] as usize;
-                bins.boxes[axis][k].grow(lo, hi);
-                bins.counts[axis][k] += 1;
+            for (axis, &k) in b.iter().enumerate() {
+                bins.boxes[axis][k as usize].grow(lo, hi);
+                bins.counts[axis][k as usize] += 1;
             }
         }
         bins
@@ -587,34 +585,6 @@ fn partition_serial(refs: &mut [PrimRef], plane: &Plane) -> (usize, Aabb, Aabb) 
             return (i, left, right);
         }
         refs.swap(i, j - 1);
-    }
-}
-
-/// Up to [`WIDTH`] ranges in refs order, without a heap allocation per node.
-struct Children {
-    items: [Range; WIDTH],
-    len: usize,
-}
-
-impl Children {
-    fn new(range: Range) -> Self {
-        Children {
-            items: [range; WIDTH],
-            len: 1,
-        }
-    }
-
-    /// Replaces entry `k` by `left` and `right`, keeping the entries in refs order (the
-    /// parallel build hands each child its own slice); needs room for one more.
-    fn split(&mut self, k: usize, left: Range, right: Range) {
-        self.items.copy_within(k + 1..self.len, k + 2);
-        self.items[k] = left;
-        self.items[k + 1] = right;
-        self.len += 1;
-    }
-
-    fn iter(&self) -> impl Iterator<Item = &Range> {
-        self.items[..self.len].iter()
     }
 }
 

@@ -152,3 +152,40 @@ impl FlatBvh {
         self.depth * (WIDTH - 1) + 1
     }
 }
+
+/// Up to [`WIDTH`] children of a node being built, in order, without a heap allocation per
+/// node.
+pub(crate) struct Children<T> {
+    items: [T; WIDTH],
+    len: usize,
+}
+
+impl<T: Copy> Children<T> {
+    pub fn new(first: T) -> Self {
+        Children {
+            items: [first; WIDTH],
+            len: 1,
+        }
+    }
+
+    /// Replaces entry `k` by `a` and inserts `b` after it; needs room for one more.
+    pub fn split(&mut self, k: usize, a: T, b: T) {
+        self.items.copy_within(k + 1..self.len, k + 2);
+        self.items[k] = a;
+        self.items[k + 1] = b;
+        self.len += 1;
+    }
+
+    /// Appends `item`; needs room for it.
+    pub fn push(&mut self, item: T) {
+        self.items[self.len] = item;
+        self.len += 1;
+    }
+}
+
+impl<T> std::ops::Deref for Children<T> {
+    type Target = [T];
+    fn deref(&self) -> &[T] {
+        &self.items[..self.len]
+    }
+}

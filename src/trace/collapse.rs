@@ -6,11 +6,9 @@
 //! fewer lanes are wasted than one pack per binary leaf. Iterative: no input drives
 //! recursion depth.
 
-use std::ops::Deref;
-
 use obvhs::bvh2::Bvh2;
 
-use super::bvh::{ChildRef, FlatBvh, Node, MAX_LEAF_PACKS, MAX_PACKS, WIDTH};
+use super::bvh::{ChildRef, Children, FlatBvh, Node, MAX_LEAF_PACKS, MAX_PACKS, WIDTH};
 use super::triangle::{PreparedTriangle, TrianglePack};
 
 /// Largest subtree stored as one leaf: two packs.
@@ -108,7 +106,7 @@ impl Builder<'_> {
     /// The children of a new node made from binary node `n`: starting from `n` alone, the
     /// largest-area child that is not a leaf is replaced by its two children while there is
     /// room. A leaf `n` (a one-leaf tree) stays the only child.
-    fn open_largest(&self, n: u32) -> Children {
+    fn open_largest(&self, n: u32) -> Children<u32> {
         let mut children = Children::new(n);
         while children.len() < WIDTH {
             let candidate = children
@@ -160,35 +158,5 @@ impl Builder<'_> {
                 .extend(lanes.map(|l| l.map_or(u32::MAX, |p| self.original[p])));
         }
         Some(ChildRef::leaf(start, count))
-    }
-}
-
-/// Up to [`WIDTH`] binary node indices, without a heap allocation per node.
-struct Children {
-    items: [u32; WIDTH],
-    len: usize,
-}
-
-impl Children {
-    fn new(first: u32) -> Self {
-        Children {
-            items: [first; WIDTH],
-            len: 1,
-        }
-    }
-
-    /// Replaces entry `k` by `a` and inserts `b` after it; needs room for one more.
-    fn split(&mut self, k: usize, a: u32, b: u32) {
-        self.items.copy_within(k + 1..self.len, k + 2);
-        self.items[k] = a;
-        self.items[k + 1] = b;
-        self.len += 1;
-    }
-}
-
-impl Deref for Children {
-    type Target = [u32];
-    fn deref(&self) -> &[u32] {
-        &self.items[..self.len]
     }
 }
