@@ -222,7 +222,7 @@ fn subtree(refs: &mut [PrimRef], range: Range, level: usize) -> (Vec<Node>, usiz
             Some((mut part, d)) => {
                 depth = depth.max(d);
                 let offset = nodes.len();
-                part.iter_mut().for_each(|n| n.relocate(offset, 0));
+                part.iter_mut().for_each(|n| n.shift_inner(offset));
                 nodes.append(&mut part);
                 ChildRef::inner(offset as u32)
             }

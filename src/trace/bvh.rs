@@ -90,20 +90,14 @@ impl Node {
         self.child[k] = child;
     }
 
-    /// Moves the used slots' references by `nodes` inner nodes and `packs` packs, for a
-    /// subtree appended after that many of each.
-    pub fn relocate(&mut self, nodes: usize, packs: usize) {
+    /// Moves the used slots' inner-node references by `by`, for a subtree appended after
+    /// that many nodes.
+    pub fn shift_inner(&mut self, by: usize) {
         for k in 0..WIDTH {
-            if self.planes[0][k] > self.planes[1][k] {
-                continue;
-            }
             let c = self.child[k];
-            self.child[k] = if c.is_leaf() {
-                let range = c.packs();
-                ChildRef::leaf(range.start + packs, range.len())
-            } else {
-                ChildRef::inner((c.node() + nodes) as u32)
-            };
+            if self.planes[0][k] <= self.planes[1][k] && !c.is_leaf() {
+                self.child[k] = ChildRef::inner((c.node() + by) as u32);
+            }
         }
     }
 
