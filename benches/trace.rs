@@ -367,20 +367,16 @@ fn bench_mesh(mesh: &Mesh) {
         let (accel, ms) =
             build_median(|| Accel::build_with(&mesh.positions, &mesh.triangles, preset));
         let bytes = accel.memory_bytes() as f64 / n;
+        if preset == BuildPreset::default() {
+            // The default tree once more per instruction set the CPU has (its own row uses
+            // the best one).
+            for isa in Isa::available() {
+                let mut on = accel.clone();
+                on.set_isa(isa);
+                variants.push((format!("shadetree {}", isa.name()), Box::new(on), ms, bytes));
+            }
+        }
         variants.push((format!("shadetree {preset:?}"), Box::new(accel), ms, bytes));
-    }
-    // The default preset once more per instruction set the CPU has (the rows above use the
-    // best one).
-    for isa in Isa::available() {
-        let (mut accel, ms) = build_median(|| Accel::build(&mesh.positions, &mesh.triangles));
-        accel.set_isa(isa);
-        let bytes = accel.memory_bytes() as f64 / n;
-        variants.push((
-            format!("shadetree {}", isa.name()),
-            Box::new(accel),
-            ms,
-            bytes,
-        ));
     }
     for (name, params) in [
         ("medium", BvhBuildParams::medium_build()),

@@ -1,7 +1,7 @@
-//! The traversal (each build preset, each instruction set) against the reference: a brute-force loop over the
-//! original triangles through the same triangle test. Hit or miss must match exactly, `t`
-//! within 1e-5 relative, and the triangle must be the reference's unless both are hit at the
-//! same `t` (a shared edge or a duplicate).
+//! The traversal (each build preset, each instruction set) against the reference: a
+//! brute-force loop over the original triangles through the same triangle test. Hit or miss
+//! must match exactly, `t` within 1e-5 relative, and the triangle must be the reference's
+//! unless both are hit at the same `t` (a shared edge or a duplicate).
 
 use glam::Vec3;
 

@@ -13,6 +13,7 @@
 use glam::{Vec3, Vec3A, Vec4};
 use rayon::prelude::*;
 
+use super::aabb::Aabb;
 use super::bvh::{ChildRef, Children, FlatBvh, Node, MAX_PACKS, WIDTH};
 use super::triangle::{PreparedTriangle, TrianglePack};
 
@@ -22,8 +23,9 @@ const LEAF_TRIANGLES: usize = 4;
 const PARALLEL_TRIANGLES: usize = 8192;
 /// Parallel levels at most, so even a chain of lopsided splits recurses a bounded depth.
 const PARALLEL_DEPTH: usize = 16;
-/// Ranges at least this large are binned in parallel, in chunks of a quarter of this.
+/// Ranges at least this large are binned and partitioned in parallel, in chunks of [`CHUNK`].
 const PARALLEL_BINNING: usize = 1 << 16;
+const CHUNK: usize = PARALLEL_BINNING / 4;
 
 /// Builds the tree over the triangles [`PreparedTriangle::of`] accepts; returns it with how
 /// many those are. `None` when there are more than [`ChildRef`] addresses.
@@ -48,6 +50,8 @@ pub(crate) fn build(positions: &[Vec3], triangles: &[[u32; 3]]) -> Option<(FlatB
     let root = Range::of(&refs, 0);
     let (mut nodes, depth) = subtree(&mut refs, root, 0);
     let starts = number_leaves(&mut nodes, refs.len());
+    // The packs prepare their triangles again rather than keep the first pass's: measured,
+    // storing every prepared triangle cost more in memory traffic than preparing twice.
     let (packs, original): (Vec<TrianglePack>, Vec<[u32; 4]>) = starts
         .par_windows(2)
         .map(|w| leaf(&refs[w[0] as usize..w[1] as usize], positions, triangles))
@@ -87,10 +91,10 @@ const INDEX_TAG: u32 = 1 << 30;
 
 impl PrimRef {
     fn new(t: &PreparedTriangle, index: u32) -> Self {
-        let [a, b, c] = t.vertices();
+        let b = t.bounds();
         PrimRef {
-            lo: a.min(b).min(c).extend(f32::from_bits(index | INDEX_TAG)),
-            hi: a.max(b).max(c).extend(1.0),
+            lo: b.lo.extend(f32::from_bits(index | INDEX_TAG)),
+            hi: b.hi.extend(1.0),
         }
     }
 
@@ -115,40 +119,6 @@ impl PrimRef {
     }
 }
 
-#[derive(Clone, Copy, Debug, PartialEq)]
-struct Aabb {
-    lo: Vec3A,
-    hi: Vec3A,
-}
-
-impl Aabb {
-    const EMPTY: Aabb = Aabb {
-        lo: Vec3A::INFINITY,
-        hi: Vec3A::NEG_INFINITY,
-    };
-
-    #[inline(always)]
-    fn grow(&mut self, lo: Vec3A, hi: Vec3A) {
-        self.lo = self.lo.min(lo);
-        self.hi = self.hi.max(hi);
-    }
-
-    #[inline(always)]
-    fn union(self, other: Aabb) -> Aabb {
-        Aabb {
-            lo: self.lo.min(other.lo),
-            hi: self.hi.max(other.hi),
-        }
-    }
-
-    /// Half the surface area; 0 for an empty box.
-    #[inline(always)]
-    fn half_area(&self) -> f32 {
-        let d = (self.hi - self.lo).max(Vec3A::ZERO);
-        d.x * d.y + d.y * d.z + d.z * d.x
-    }
-}
-
 /// A contiguous run of the refs with the bounds of its boxes and of their centroids.
 #[derive(Clone, Copy, Debug)]
 struct Range {
@@ -170,14 +140,7 @@ impl Range {
             }
             (bounds, centroids)
         };
-        let (bounds, centroids) = if refs.len() < PARALLEL_BINNING {
-            fold(refs)
-        } else {
-            refs.par_chunks(PARALLEL_BINNING / 4)
-                .map(fold)
-                .reduce_with(|a, b| (a.0.union(b.0), a.1.union(b.1)))
-                .expect("a range is never empty")
-        };
+        let (bounds, centroids) = fold_chunks(refs, fold, |a, b| (a.0.union(b.0), a.1.union(b.1)));
         Range {
             begin,
             end: begin + refs.len(),
@@ -222,13 +185,21 @@ fn subtree(refs: &mut [PrimRef], range: Range, level: usize) -> (Vec<Node>, usiz
             Some((mut part, d)) => {
                 depth = depth.max(d);
                 let offset = nodes.len();
-                part.iter_mut().for_each(|n| n.shift_inner(offset));
+                for node in &mut part {
+                    node.remap(|c| {
+                        if c.is_leaf() {
+                            c
+                        } else {
+                            ChildRef::inner((c.node() + offset) as u32)
+                        }
+                    });
+                }
                 nodes.append(&mut part);
                 ChildRef::inner(offset as u32)
             }
             None => ChildRef::leaf(child.begin, 1),
         };
-        root.set(k, (child.bounds.lo, child.bounds.hi), reference);
+        root.set(k, child.bounds, reference);
     }
     nodes[0] = root;
     (nodes, depth + 1)
@@ -255,7 +226,7 @@ fn serial(refs: &mut [PrimRef], range: Range) -> (Vec<Node>, usize) {
                 inner.push((*child, index, depth + 1));
                 ChildRef::inner(index as u32)
             };
-            node.set(k, (child.bounds.lo, child.bounds.hi), reference);
+            node.set(k, child.bounds, reference);
         }
         // Queued in reverse so the first inner child is built next, close to its parent.
         work.extend(inner.drain(..).rev());
@@ -292,12 +263,13 @@ fn number_leaves(nodes: &mut [Node], len: usize) -> Vec<u32> {
     starts.push(len as u32);
     let rank = |p: usize| before[p / 64] + (words[p / 64] & ((1u64 << (p % 64)) - 1)).count_ones();
     nodes.par_iter_mut().for_each(|node| {
-        for k in 0..WIDTH {
-            let c = node.child[k];
-            if c.is_leaf() && node.planes[0][k] <= node.planes[1][k] {
-                node.child[k] = ChildRef::leaf(rank(c.packs().start) as usize, 1);
+        node.remap(|c| {
+            if c.is_leaf() {
+                ChildRef::leaf(rank(c.packs().start) as usize, 1)
+            } else {
+                c
             }
-        }
+        })
     });
     starts
 }
@@ -486,16 +458,7 @@ impl<const B: usize> Bins<B> {
 /// axis; `None` when every axis has all centroids in one bin.
 fn best_split<const B: usize>(refs: &[PrimRef], range: &Range) -> Option<Plane> {
     let binner = Binner::new(range, B);
-    let bins = if refs.len() < PARALLEL_BINNING {
-        Bins::<B>::of(refs, &binner)
-    } else {
-        // Fixed chunks, merged exactly (min, max, integer sums): the same bins at any
-        // thread count.
-        refs.par_chunks(PARALLEL_BINNING / 4)
-            .map(|chunk| Bins::<B>::of(chunk, &binner))
-            .reduce_with(Bins::merge)
-            .expect("a range to split is never empty")
-    };
+    let bins = fold_chunks(refs, |chunk| Bins::<B>::of(chunk, &binner), Bins::merge);
     let mut best: Option<(f32, Plane)> = None;
     for axis in 0..3 {
         let (boxes, counts) = (&bins.boxes[axis], &bins.counts[axis]);
@@ -539,32 +502,40 @@ fn partition(refs: &mut [PrimRef], plane: &Plane) -> (usize, Aabb, Aabb) {
     if refs.len() < PARALLEL_BINNING {
         return partition_serial(refs, plane);
     }
-    let chunk = PARALLEL_BINNING / 4;
     let parts: Vec<(usize, Aabb, Aabb)> = refs
-        .par_chunks_mut(chunk)
+        .par_chunks_mut(CHUNK)
         .map(|c| partition_serial(c, plane))
         .collect();
     let mid: usize = parts.iter().map(|p| p.0).sum();
     // Chunk k is now [left | right]: its right refs before `mid` and its left refs after it
     // are misplaced, equally many of each; swap them pairwise in order.
-    let mut wrong_right = Vec::new();
-    let mut wrong_left = Vec::new();
-    for (k, part) in parts.iter().enumerate() {
-        let (start, split, end) = (
-            k * chunk,
-            k * chunk + part.0,
-            (k * chunk + chunk).min(refs.len()),
-        );
-        wrong_right.extend(split..end.min(mid));
-        wrong_left.extend(start.max(mid)..split);
-    }
-    for (&a, &b) in wrong_right.iter().zip(&wrong_left) {
+    let n = refs.len();
+    let split = |k: usize| k * CHUNK + parts[k].0;
+    let wrong_right = (0..parts.len()).flat_map(|k| split(k)..((k + 1) * CHUNK).min(n).min(mid));
+    let wrong_left = (0..parts.len()).flat_map(|k| (k * CHUNK).max(mid)..split(k));
+    for (a, b) in wrong_right.zip(wrong_left) {
         refs.swap(a, b);
     }
     let (left, right) = parts.iter().fold((Aabb::EMPTY, Aabb::EMPTY), |(l, r), p| {
         (l.union(p.1), r.union(p.2))
     });
     (mid, left, right)
+}
+
+/// `fold` over `refs`, in fixed chunks on rayon's threads when there are many, merged in
+/// order: with an exact `merge` (min, max, integer sums) the same result at any thread count.
+fn fold_chunks<T: Send>(
+    refs: &[PrimRef],
+    fold: impl Fn(&[PrimRef]) -> T + Sync,
+    merge: impl Fn(T, T) -> T + Sync + Send,
+) -> T {
+    if refs.len() < PARALLEL_BINNING {
+        return fold(refs);
+    }
+    refs.par_chunks(CHUNK)
+        .map(&fold)
+        .reduce_with(merge)
+        .expect("a range is never empty")
 }
 
 fn partition_serial(refs: &mut [PrimRef], plane: &Plane) -> (usize, Aabb, Aabb) {
@@ -633,25 +604,23 @@ mod tests {
         let mut stack = vec![(0usize, 1usize)];
         while let Some((n, depth)) = stack.pop() {
             longest = longest.max(depth);
-            for (_, (lo, hi), child) in bvh.nodes[n].children() {
-                let (mut ulo, mut uhi) = (Vec3A::INFINITY, Vec3A::NEG_INFINITY);
+            for (_, b, child) in bvh.nodes[n].children() {
+                let mut union = Aabb::EMPTY;
                 if child.is_leaf() {
                     assert_eq!(child.packs().len(), 1);
                     let lanes = &bvh.original[child.packs().start * 4..][..4];
                     for &o in lanes.iter().filter(|&&o| o != u32::MAX) {
                         seen[o as usize] += 1;
                         let t = PreparedTriangle::of(positions, triangles[o as usize]);
-                        for v in t.expect("a valid triangle").vertices() {
-                            (ulo, uhi) = (ulo.min(v), uhi.max(v));
-                        }
+                        union = union.union(t.expect("a valid triangle").bounds());
                     }
                 } else {
-                    for (_, (clo, chi), _) in bvh.nodes[child.node()].children() {
-                        (ulo, uhi) = (ulo.min(clo), uhi.max(chi));
+                    for (_, c, _) in bvh.nodes[child.node()].children() {
+                        union = union.union(c);
                     }
                     stack.push((child.node(), depth + 1));
                 }
-                assert_eq!((lo, hi), (ulo, uhi), "node {n}: a child box is not tight");
+                assert_eq!(b, union, "node {n}: a child box is not tight");
             }
         }
         assert!(

@@ -5,6 +5,7 @@
 
 use glam::Vec3A;
 
+use super::aabb::Aabb;
 use super::triangle::TrianglePack;
 
 /// Children per node.
@@ -82,39 +83,45 @@ impl Node {
         child: [ChildRef::inner(0); WIDTH],
     };
 
-    pub fn set(&mut self, k: usize, (min, max): (Vec3A, Vec3A), child: ChildRef) {
+    pub fn set(&mut self, k: usize, b: Aabb, child: ChildRef) {
         for axis in 0..3 {
-            self.planes[2 * axis][k] = min[axis];
-            self.planes[2 * axis + 1][k] = max[axis];
+            self.planes[2 * axis][k] = b.lo[axis];
+            self.planes[2 * axis + 1][k] = b.hi[axis];
         }
         self.child[k] = child;
     }
 
-    /// Moves the used slots' inner-node references by `by`, for a subtree appended after
-    /// that many nodes.
-    pub fn shift_inner(&mut self, by: usize) {
+    /// Whether slot `k` holds a child (an unused slot has min > max).
+    #[inline(always)]
+    fn used(&self, k: usize) -> bool {
+        self.planes[0][k] <= self.planes[1][k]
+    }
+
+    /// Replaces every used slot's child reference by `f` of it.
+    pub fn remap(&mut self, f: impl Fn(ChildRef) -> ChildRef) {
         for k in 0..WIDTH {
-            let c = self.child[k];
-            if self.planes[0][k] <= self.planes[1][k] && !c.is_leaf() {
-                self.child[k] = ChildRef::inner((c.node() + by) as u32);
+            if self.used(k) {
+                self.child[k] = f(self.child[k]);
             }
         }
     }
 
-    /// The used slots: index, box and child (an unused slot has min > max).
-    pub fn children(&self) -> impl Iterator<Item = (usize, (Vec3A, Vec3A), ChildRef)> + '_ {
-        (0..WIDTH)
-            .filter(|&k| self.planes[0][k] <= self.planes[1][k])
-            .map(|k| {
-                let row = |r: usize| {
-                    Vec3A::new(
-                        self.planes[r][k],
-                        self.planes[r + 2][k],
-                        self.planes[r + 4][k],
-                    )
-                };
-                (k, (row(0), row(1)), self.child[k])
-            })
+    /// The used slots: index, box and child.
+    pub fn children(&self) -> impl Iterator<Item = (usize, Aabb, ChildRef)> + '_ {
+        (0..WIDTH).filter(|&k| self.used(k)).map(|k| {
+            let row = |r: usize| {
+                Vec3A::new(
+                    self.planes[r][k],
+                    self.planes[r + 2][k],
+                    self.planes[r + 4][k],
+                )
+            };
+            let b = Aabb {
+                lo: row(0),
+                hi: row(1),
+            };
+            (k, b, self.child[k])
+        })
     }
 }
 

@@ -8,6 +8,7 @@
 
 use obvhs::bvh2::Bvh2;
 
+use super::aabb::Aabb;
 use super::bvh::{ChildRef, Children, FlatBvh, Node, MAX_LEAF_PACKS, MAX_PACKS, WIDTH};
 use super::triangle::{PreparedTriangle, TrianglePack};
 
@@ -55,7 +56,11 @@ pub(crate) fn collapse(
                 inner.push((c, index, depth + 1));
                 ChildRef::inner(index as u32)
             };
-            node.set(k, (aabb.min, aabb.max), child);
+            let b = Aabb {
+                lo: aabb.min,
+                hi: aabb.max,
+            };
+            node.set(k, b, child);
         }
         // Queued in reverse so the first inner child is flattened next, close to its parent.
         work.extend(inner.drain(..).rev());

@@ -1,13 +1,14 @@
 //! Ray queries over world-space triangles: our own eight-boxes-per-node layout with triangles
 //! stored in leaf order as 4-wide packs, built by a parallel binned SAH (or from an obvhs
-//! binary tree),
-//! traversed with the widest SIMD the CPU has (chosen at run time, see [`Isa`]).
+//! binary tree), traversed with the widest SIMD the CPU has (chosen at run time, see
+//! [`Isa`]).
 //!
 //! Entry points: [`Accel::build`], [`Accel::refit`] (same triangles, moved vertices),
 //! [`Accel::closest`], [`Accel::occluded`] (early exit, for
 //! shadow and AO rays), [`offset_origin`] for every secondary ray, and [`sampling`] for
 //! deterministic random numbers and sample warps.
 
+mod aabb;
 mod accel;
 mod build;
 mod bvh;

@@ -5,21 +5,14 @@
 
 use glam::{Vec3, Vec3A};
 
+use super::aabb::Aabb;
 use super::bvh::{FlatBvh, Node};
 use super::triangle::{PreparedTriangle, TrianglePack};
 use super::Accel;
 
-/// An axis-aligned box as (min, max); empty when min > max.
-type Aabb = (Vec3A, Vec3A);
-
-const EMPTY: Aabb = (Vec3A::INFINITY, Vec3A::NEG_INFINITY);
-
-fn union(a: Aabb, b: Aabb) -> Aabb {
-    (a.0.min(b.0), a.1.max(b.1))
-}
-
-fn area((lo, hi): Aabb) -> f64 {
-    let d = (hi - lo).max(Vec3A::ZERO);
+/// The full surface area, summed in f64 so tiny boxes against the root keep their digits.
+fn area(b: Aabb) -> f64 {
+    let d = (b.hi - b.lo).max(Vec3A::ZERO);
     2.0 * (d.x as f64 * d.y as f64 + d.y as f64 * d.z as f64 + d.z as f64 * d.x as f64)
 }
 
@@ -42,9 +35,9 @@ impl Accel {
         let bounds = prepared
             .iter()
             .flatten()
-            .map(triangle_box)
-            .reduce(union)
-            .map(|(lo, hi)| (Vec3::from(lo), Vec3::from(hi)));
+            .map(PreparedTriangle::bounds)
+            .reduce(Aabb::union)
+            .map(|b| (Vec3::from(b.lo), Vec3::from(b.hi)));
         let nodes = refit_nodes(&self.bvh, &prepared);
         Some(Accel {
             bvh: FlatBvh {
@@ -69,7 +62,11 @@ impl Accel {
         let Some(root) = nodes.first() else {
             return 0.0;
         };
-        let node_box = |n: &Node| n.children().map(|(_, b, _)| b).fold(EMPTY, union);
+        let node_box = |n: &Node| {
+            n.children()
+                .map(|(_, b, _)| b)
+                .fold(Aabb::EMPTY, Aabb::union)
+        };
         let root_area = area(node_box(root));
         let ratio = |b: Aabb| {
             if root_area > 0.0 {
@@ -108,13 +105,9 @@ fn prepare_same(
     for &o in bvh.original.iter().filter(|&&o| o != u32::MAX) {
         held[o as usize] = true;
     }
-    let vertex = |i: u32| positions.get(i as usize).copied();
     let prepared: Vec<Option<PreparedTriangle>> = triangles
         .iter()
-        .map(|t| match (vertex(t[0]), vertex(t[1]), vertex(t[2])) {
-            (Some(a), Some(b), Some(c)) => PreparedTriangle::new(a, b, c),
-            _ => None,
-        })
+        .map(|&t| PreparedTriangle::of(positions, t))
         .collect();
     let same = prepared.iter().zip(&held).all(|(p, &h)| p.is_some() == h);
     same.then_some(prepared)
@@ -124,32 +117,27 @@ fn lane(prepared: &[Option<PreparedTriangle>], original: u32) -> Option<&Prepare
     prepared.get(original as usize).and_then(Option::as_ref)
 }
 
-fn triangle_box(t: &PreparedTriangle) -> Aabb {
-    let [a, b, c] = t.vertices();
-    (a.min(b).min(c), a.max(b).max(c))
-}
-
 /// The nodes with their boxes recomputed: inner children always sit after their parent
 /// (see `collapse`), so one pass from the back sees every child before its parent.
 fn refit_nodes(bvh: &FlatBvh, prepared: &[Option<PreparedTriangle>]) -> Vec<Node> {
     let mut nodes = bvh.nodes.clone();
-    let mut boxes = vec![EMPTY; nodes.len()];
+    let mut boxes = vec![Aabb::EMPTY; nodes.len()];
     for i in (0..nodes.len()).rev() {
         let mut node = nodes[i];
-        let mut whole = EMPTY;
+        let mut whole = Aabb::EMPTY;
         for (k, _, child) in nodes[i].children() {
             let b = if child.is_leaf() {
                 let lanes = &bvh.original[child.packs().start * 4..child.packs().end * 4];
                 lanes
                     .iter()
                     .filter_map(|&o| lane(prepared, o))
-                    .map(triangle_box)
-                    .fold(EMPTY, union)
+                    .map(PreparedTriangle::bounds)
+                    .fold(Aabb::EMPTY, Aabb::union)
             } else {
                 boxes[child.node()]
             };
             node.set(k, b, child);
-            whole = union(whole, b);
+            whole = whole.union(b);
         }
         nodes[i] = node;
         boxes[i] = whole;

@@ -3,6 +3,8 @@
 
 use glam::{Vec3, Vec3A, Vec4};
 
+use super::aabb::Aabb;
+
 /// A triangle prepared for ray tests: base vertex, two edges and the (unnormalised) geometric
 /// normal `e2 x e1`, so a test costs one cross product and no index lookups.
 #[derive(Clone, Copy, Debug)]
@@ -38,6 +40,15 @@ impl PreparedTriangle {
     pub fn of(positions: &[Vec3], tri: [u32; 3]) -> Option<Self> {
         let vertex = |i: u32| positions.get(i as usize).copied();
         Self::new(vertex(tri[0])?, vertex(tri[1])?, vertex(tri[2])?)
+    }
+
+    /// The box of the vertices the test intersects.
+    pub fn bounds(&self) -> Aabb {
+        let [a, b, c] = self.vertices();
+        Aabb {
+            lo: a.min(b).min(c),
+            hi: a.max(b).max(c),
+        }
     }
 
     /// The three vertices, for bounds.
