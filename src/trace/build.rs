@@ -1,8 +1,9 @@
 //! Our own BVH8 builder: top-down binned SAH straight into eight-wide nodes, the way Embree's
 //! `BVH8BuilderSAH` does it. Each node starts from one range of triangles and splits the child
-//! of largest surface area (the one a ray most likely enters) until it has eight children;
-//! a range of at most [`LEAF_TRIANGLES`] becomes a leaf of one pack. Split costs count
-//! triangles in whole packs, so the builder prefers splits that fill packs.
+//! of largest surface area (the one a ray most likely enters) and holding more than one pack
+//! until it has eight children. A child of at most [`LEAF_TRIANGLES`] then becomes a leaf of
+//! one to four packs instead of a node of its own. Split costs count triangles in whole
+//! packs, so the builder prefers splits that fill packs.
 //!
 //! Large ranges build their children on rayon's threads, each into its own node list appended
 //! in child order, so the tree is the same bytes at any thread count. Below
@@ -17,8 +18,13 @@ use super::aabb::Aabb;
 use super::bvh::{ChildRef, Children, FlatBvh, Node, MAX_PACKS, WIDTH};
 use super::triangle::{PreparedTriangle, TrianglePack};
 
-/// Largest range stored as one leaf: one pack.
-const LEAF_TRIANGLES: usize = 4;
+/// Triangles in one pack.
+const PACK_TRIANGLES: usize = 4;
+/// Largest child stored as a leaf (of several packs) rather than a node of its own: such a
+/// node would hold only a few small leaves, and cost a visit and 224 bytes for them.
+/// Measured on the bunnies against one-pack leaves: 4-7 % faster primary and shadow rays,
+/// 74-75 bytes per triangle down to 62-64 (8 gave half the gain, 32 was slower).
+const LEAF_TRIANGLES: usize = 16;
 /// Ranges at least this large build their children in parallel.
 const PARALLEL_TRIANGLES: usize = 8192;
 /// Parallel levels at most, so even a chain of lopsided splits recurses a bounded depth.
@@ -171,10 +177,11 @@ fn subtree(refs: &mut [PrimRef], range: Range, level: usize) -> (Vec<Node>, usiz
         slices.push((head, *child));
         (rest, at) = (tail, child.end);
     }
-    let parts: Vec<Option<(Vec<Node>, usize)>> = slices
+    let parts: Vec<Result<(Vec<Node>, usize), ChildRef>> = slices
         .into_par_iter()
-        .map(|(slice, child)| {
-            (child.len() > LEAF_TRIANGLES).then(|| subtree(slice, child, level + 1))
+        .map(|(slice, child)| match leaf_ref(slice, &child) {
+            Some(leaf) => Err(leaf),
+            None => Ok(subtree(slice, child, level + 1)),
         })
         .collect();
     let mut nodes = vec![Node::EMPTY];
@@ -182,7 +189,7 @@ fn subtree(refs: &mut [PrimRef], range: Range, level: usize) -> (Vec<Node>, usiz
     let mut root = Node::EMPTY;
     for (k, (child, part)) in children.iter().zip(parts).enumerate() {
         let reference = match part {
-            Some((mut part, d)) => {
+            Ok((mut part, d)) => {
                 depth = depth.max(d);
                 let offset = nodes.len();
                 for node in &mut part {
@@ -197,7 +204,7 @@ fn subtree(refs: &mut [PrimRef], range: Range, level: usize) -> (Vec<Node>, usiz
                 nodes.append(&mut part);
                 ChildRef::inner(offset as u32)
             }
-            None => ChildRef::leaf(child.begin, 1),
+            Err(leaf) => leaf,
         };
         root.set(k, child.bounds, reference);
     }
@@ -218,8 +225,9 @@ fn serial(refs: &mut [PrimRef], range: Range) -> (Vec<Node>, usize) {
         let children = open(&mut refs[range.begin - base..range.end - base], range);
         let mut node = Node::EMPTY;
         for (k, child) in children.iter().enumerate() {
-            let reference = if child.len() <= LEAF_TRIANGLES {
-                ChildRef::leaf(child.begin, 1)
+            let local = &mut refs[child.begin - base..child.end - base];
+            let reference = if let Some(leaf) = leaf_ref(local, child) {
+                leaf
             } else {
                 let index = nodes.len();
                 nodes.push(Node::EMPTY);
@@ -235,23 +243,51 @@ fn serial(refs: &mut [PrimRef], range: Range) -> (Vec<Node>, usize) {
     (nodes, max_depth)
 }
 
-/// Rewrites every leaf reference from its first position in the refs to its pack index
-/// (leaves tile the refs in order, one pack each); returns the leaves' first positions
-/// followed by `len`.
+/// The leaf over `range` (`refs` is that range alone) when it is small enough, its refs
+/// ordered into packs ([`order_packs`]); `None` when it needs a node.
+fn leaf_ref(refs: &mut [PrimRef], range: &Range) -> Option<ChildRef> {
+    (range.len() <= LEAF_TRIANGLES).then(|| {
+        order_packs(refs);
+        ChildRef::leaf(range.begin, range.len().div_ceil(PACK_TRIANGLES))
+    })
+}
+
+/// Orders a leaf's refs so that each run of [`PACK_TRIANGLES`] is a compact pack: sorted
+/// along the longest axis of their centroids and cut at whole packs near the middle, each
+/// side again (at most `log2(LEAF_TRIANGLES / PACK_TRIANGLES)` levels deep).
+fn order_packs(refs: &mut [PrimRef]) {
+    if refs.len() <= PACK_TRIANGLES {
+        return;
+    }
+    let centroids = Range::of(refs, 0).centroids;
+    let axis = (centroids.hi - centroids.lo).max_position();
+    // Stable, so equal centroids keep their order: the same at any thread count.
+    refs.sort_by(|a, b| a.centroid()[axis].total_cmp(&b.centroid()[axis]));
+    let mid = (refs.len() / 2).next_multiple_of(PACK_TRIANGLES);
+    let (left, right) = refs.split_at_mut(mid);
+    order_packs(left);
+    order_packs(right);
+}
+
+/// Rewrites every leaf reference from its first position in the refs to its first pack's
+/// index (leaves tile the refs in order, a pack per [`PACK_TRIANGLES`] refs); returns the
+/// packs' first positions followed by `len`.
 fn number_leaves(nodes: &mut [Node], len: usize) -> Vec<u32> {
-    // One bit per position, set where a leaf starts: a leaf's pack index is the number of
+    // One bit per position, set where a pack starts: a pack's index is the number of
     // starts before it, counted a word at a time.
     let mut words = vec![0u64; len.div_ceil(64)];
     for node in nodes.iter() {
         for (_, _, c) in node.children() {
             if c.is_leaf() {
-                let p = c.packs().start;
-                words[p / 64] |= 1 << (p % 64);
+                let packs = c.packs();
+                for p in (0..packs.len()).map(|i| packs.start + i * PACK_TRIANGLES) {
+                    words[p / 64] |= 1 << (p % 64);
+                }
             }
         }
     }
     let mut before = Vec::with_capacity(words.len());
-    let mut starts = Vec::with_capacity(len / 3 + 1);
+    let mut starts = Vec::with_capacity(len / (PACK_TRIANGLES - 1) + 1);
     for (w, &word) in words.iter().enumerate() {
         before.push(starts.len() as u32);
         let mut bits = word;
@@ -265,7 +301,7 @@ fn number_leaves(nodes: &mut [Node], len: usize) -> Vec<u32> {
     nodes.par_iter_mut().for_each(|node| {
         node.remap(|c| {
             if c.is_leaf() {
-                ChildRef::leaf(rank(c.packs().start) as usize, 1)
+                ChildRef::leaf(rank(c.packs().start) as usize, c.packs().len())
             } else {
                 c
             }
@@ -278,7 +314,7 @@ fn number_leaves(nodes: &mut [Node], len: usize) -> Vec<u32> {
 /// parallel. Near the root every child is large and the greedy order of [`open`] would split
 /// them all anyway; this lets the top splits run side by side.
 fn halve(refs: &mut [PrimRef], range: Range, levels: u32) -> Children<Range> {
-    if levels == 0 || range.len() <= LEAF_TRIANGLES {
+    if levels == 0 || range.len() <= PACK_TRIANGLES {
         return Children::new(range);
     }
     let (left, right) = split(refs, range);
@@ -304,7 +340,7 @@ fn open(refs: &mut [PrimRef], range: Range) -> Children<Range> {
             // Of equal areas the most triangles (boxes that all fill the parent still split
             // evenly), then the first.
             let key = (child.bounds.half_area(), child.len());
-            if child.len() > LEAF_TRIANGLES && largest.is_none_or(|(_, best)| key > best) {
+            if child.len() > PACK_TRIANGLES && largest.is_none_or(|(_, best)| key > best) {
                 largest = Some((k, key));
             }
         }
@@ -332,7 +368,7 @@ fn split(refs: &mut [PrimRef], range: Range) -> (Range, Range) {
     };
     let Some(plane) = plane else {
         // Halves by count, the left a whole number of packs (n > 4, so both are non-empty).
-        let mid = (n / 2).next_multiple_of(LEAF_TRIANGLES);
+        let mid = (n / 2).next_multiple_of(PACK_TRIANGLES);
         let (left, right) = refs.split_at(mid);
         return (
             Range::of(left, range.begin),
@@ -492,7 +528,7 @@ fn best_split<const B: usize>(refs: &[PrimRef], range: &Range) -> Option<Plane> 
 }
 
 fn packs(n: u32) -> f32 {
-    n.div_ceil(LEAF_TRIANGLES as u32) as f32
+    n.div_ceil(PACK_TRIANGLES as u32) as f32
 }
 
 /// Moves the refs that go left of `plane` to the front; returns how many there are and the
@@ -597,7 +633,8 @@ mod tests {
     }
 
     /// Every node's child box is exactly the union of what is below it, every triangle is in
-    /// exactly one leaf of at most one pack, and the depth is the longest path.
+    /// exactly one leaf, a leaf's packs are full but for its last, and the depth is the
+    /// longest path.
     fn check_tree(bvh: &FlatBvh, (positions, triangles): &Mesh) {
         let mut seen = vec![0u32; triangles.len()];
         let mut longest = 0;
@@ -607,8 +644,11 @@ mod tests {
             for (_, b, child) in bvh.nodes[n].children() {
                 let mut union = Aabb::EMPTY;
                 if child.is_leaf() {
-                    assert_eq!(child.packs().len(), 1);
-                    let lanes = &bvh.original[child.packs().start * 4..][..4];
+                    let packs = child.packs();
+                    let lanes = &bvh.original[packs.start * 4..packs.end * 4];
+                    let used = lanes.iter().filter(|&&o| o != u32::MAX).count();
+                    assert!(used <= LEAF_TRIANGLES && packs.len() == used.div_ceil(4));
+                    assert!(lanes[..used].iter().all(|&o| o != u32::MAX));
                     for &o in lanes.iter().filter(|&&o| o != u32::MAX) {
                         seen[o as usize] += 1;
                         let t = PreparedTriangle::of(positions, triangles[o as usize]);
@@ -668,6 +708,27 @@ mod tests {
         // 1250 one-pack leaves under binary halving, eight children a node: ceil(log8 1250)
         // = 4 levels would be perfect; halving by count gives a few more.
         assert!(bvh.depth <= 6, "depth {}", bvh.depth);
+    }
+
+    /// Sixteen triangles along x, shuffled, with a little spread in y: a leaf of them packs
+    /// each run of four neighbours together.
+    #[test]
+    fn a_leaf_packs_neighbours_together() {
+        let mut refs: Vec<PrimRef> = (0..16u32)
+            .map(|i| {
+                let x = ((i * 7) % 16) as f32;
+                let p = Vec3::new(x, 0.1 * (i % 3) as f32, 0.0);
+                let t = PreparedTriangle::new(p, p + Vec3::X * 0.5, p + Vec3::Y * 0.5);
+                PrimRef::new(&t.expect("a triangle"), i)
+            })
+            .collect();
+        order_packs(&mut refs);
+        let xs: Vec<u32> = refs.iter().map(|r| r.lo.x as u32).collect();
+        for (k, pack) in xs.chunks(4).enumerate() {
+            let mut pack = pack.to_vec();
+            pack.sort();
+            assert_eq!(pack, (4 * k as u32..4 * k as u32 + 4).collect::<Vec<_>>());
+        }
     }
 
     #[test]
