@@ -20,8 +20,9 @@ const ZERO_DIR: f32 = 7.888609e-31; // 2^-100
 /// inside the slab (not as the empty interval `[-huge, 0]` of `0 * inverse`), and rounding
 /// of `plane - origin` can never cull a box the ray touches. 2^-20 relative is far below
 /// any box a traversal would otherwise skip usefully.
-fn margin(o: f32) -> f32 {
-    (o.abs() * 9.536743e-7).max(8.673617e-19) // 2^-20 relative, at least 2^-60
+fn margin(o: Vec3A) -> Vec3A {
+    // 2^-20 relative, at least 2^-60
+    (o.abs() * 9.536743e-7).max(Vec3A::splat(8.673617e-19))
 }
 
 /// The current hit's distance is stretched by this factor before boxes are culled against it:
@@ -58,23 +59,19 @@ impl SlabRay {
             Vec3A::splat(ZERO_DIR).copysign(dir),
             dir,
         );
-        let inv = safe.recip().to_array();
-        let o = ray.origin.to_array();
-        let down = inv.map(|i| i < 0.0);
-        // A min plane sees the origin moved up, a max plane sees it moved down.
-        let seen = |axis: usize, max_plane: bool| {
-            let m = margin(o[axis]);
-            if max_plane {
-                o[axis] - m
-            } else {
-                o[axis] + m
-            }
-        };
+        let inv = safe.recip();
+        let o = Vec3A::from(ray.origin);
+        // A min plane sees the origin moved up, a max plane sees it moved down; the entry
+        // plane is the min plane going up. Signs by `copysign`, not branches: a ray's
+        // direction is as good as random to the branch predictor.
+        let toward = margin(o).copysign(inv);
+        let down = inv.is_negative_bitmask() as usize;
+        let inv = inv.to_array();
         Self {
-            near_row: [0, 1, 2].map(|a| 2 * a + down[a] as usize),
-            far_row: [0, 1, 2].map(|a| 2 * a + !down[a] as usize),
-            near_origin: [0, 1, 2].map(|a| seen(a, down[a])),
-            far_origin: [0, 1, 2].map(|a| seen(a, !down[a])),
+            near_row: [0, 1, 2].map(|a| 2 * a + (down >> a & 1)),
+            far_row: [0, 1, 2].map(|a| 2 * a + (!down >> a & 1)),
+            near_origin: (o + toward).to_array(),
+            far_origin: (o - toward).to_array(),
             inv,
             tmin: ray.tmin,
         }
@@ -174,6 +171,7 @@ unsafe fn closest_with<T: NodeTest>(
     ray: &Ray,
     stack: &mut [MaybeUninit<(ChildRef, f32)>],
 ) -> Option<(usize, TriangleHit)> {
+    let ray = &scalar_copy(ray);
     let slab = SlabRay::new(ray);
     let lanes = T::prepare(&slab);
     let pack_ray = PackRay::new(Vec3A::from(ray.origin), Vec3A::from(ray.dir), ray.tmin);
@@ -261,6 +259,23 @@ unsafe fn closest_with<T: NodeTest>(
     }
 }
 
+/// `ray` read one float at a time. The caller has just written it, often with stores of
+/// other sizes and offsets than the vector loads the setup would use; a load spanning two
+/// stores cannot be forwarded from them and waits for both to reach the cache.
+#[inline(always)]
+fn scalar_copy(ray: &Ray) -> Ray {
+    // SAFETY: reads of valid, aligned floats; volatile only keeps them from being merged
+    // into wider loads.
+    let f = |x: &f32| unsafe { std::ptr::read_volatile(x) };
+    let v = |v: &glam::Vec3| glam::Vec3::new(f(&v.x), f(&v.y), f(&v.z));
+    Ray {
+        origin: v(&ray.origin),
+        dir: v(&ray.dir),
+        tmin: f(&ray.tmin),
+        tmax: f(&ray.tmax),
+    }
+}
+
 /// The least `f32` above the finite `x`.
 fn next_up(x: f32) -> f32 {
     let bits = x.to_bits();
@@ -308,6 +323,7 @@ unsafe fn occluded_with<T: NodeTest>(
     ray: &Ray,
     stack: &mut [MaybeUninit<usize>],
 ) -> bool {
+    let ray = &scalar_copy(ray);
     let slab = SlabRay::new(ray);
     let lanes = T::prepare(&slab);
     let pack_ray = PackRay::new(Vec3A::from(ray.origin), Vec3A::from(ray.dir), ray.tmin);
