@@ -7,7 +7,7 @@ use std::mem::MaybeUninit;
 use glam::{Vec3A, Vec4};
 
 use super::bvh::{ChildRef, FlatBvh, Node, WIDTH};
-use super::triangle::{PackRay, TriangleHit};
+use super::triangle::{PackRay, TriangleHit, TrianglePack};
 use super::Ray;
 
 /// Stand-in magnitude for a zero (or tinier) direction component: its inverse, 2^100, is
@@ -222,6 +222,9 @@ unsafe fn closest_with<T: NodeTest>(
                 );
                 if mask == 0 {
                     let (go, later) = if a.1 <= b.1 { (a, b) } else { (b, a) };
+                    // Only what waits on the stack: asking for `go` too measured 20 %
+                    // slower (occlusion rays, which stop early, gained nothing either).
+                    prefetch(bvh, later.0);
                     stack[sp].write(later);
                     sp += 1;
                     current = go.0;
@@ -229,12 +232,15 @@ unsafe fn closest_with<T: NodeTest>(
                 }
                 // Three or more: push all, nearest last, and go to it.
                 let base = sp;
+                prefetch(bvh, a.0);
+                prefetch(bvh, b.0);
                 stack[sp].write(a);
                 stack[sp + 1].write(b);
                 sp += 2;
                 while mask != 0 {
                     let k = mask.trailing_zeros() as usize;
                     mask &= mask - 1;
+                    prefetch(bvh, node.child[k]);
                     stack[sp].write((node.child[k], near[k]));
                     sp += 1;
                 }
@@ -274,6 +280,30 @@ fn scalar_copy(ray: &Ray) -> Ray {
         tmin: f(&ray.tmin),
         tmax: f(&ray.tmax),
     }
+}
+
+/// Asks the cache for `child`'s node or packs ahead of its visit: a stacked child waits a
+/// while, and a tree larger than the core's cache would otherwise stall on each visit.
+#[inline(always)]
+fn prefetch(bvh: &FlatBvh, child: ChildRef) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
+        let (start, bytes) = if child.is_leaf() {
+            let packs = child.packs();
+            let p = bvh.packs.as_ptr().wrapping_add(packs.start);
+            (p.cast::<i8>(), packs.len() * size_of::<TrianglePack>())
+        } else {
+            let p = bvh.nodes.as_ptr().wrapping_add(child.node());
+            (p.cast::<i8>(), size_of::<Node>())
+        };
+        for offset in (0..bytes).step_by(64) {
+            // SAFETY: a prefetch is a hint; it never faults, whatever the address.
+            unsafe { _mm_prefetch::<_MM_HINT_T0>(start.wrapping_add(offset)) };
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = (bvh, child);
 }
 
 /// The least `f32` above the finite `x`.
