@@ -688,7 +688,7 @@ mod tests {
     }
 
     /// Triangles no bin can separate (one centroid) are split near the middle at whole
-    /// packs, so the tree still ends in full one-pack leaves and stays shallow.
+    /// packs, so the tree still ends in full packs and stays shallow.
     #[test]
     fn triangles_with_one_centroid_split_in_the_middle() {
         let mut positions = Vec::new();
@@ -705,8 +705,8 @@ mod tests {
         let bvh = build_on(2, &mesh);
         check_tree(&bvh, &mesh);
         assert_eq!(bvh.packs.len(), 1250);
-        // 1250 one-pack leaves under binary halving, eight children a node: ceil(log8 1250)
-        // = 4 levels would be perfect; halving by count gives a few more.
+        // 1250 packs under binary halving, eight children a node: ceil(log8 1250) = 4
+        // levels would be perfect with one-pack leaves; halving by count gives a few more.
         assert!(bvh.depth <= 6, "depth {}", bvh.depth);
     }
 
