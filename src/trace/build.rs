@@ -647,9 +647,9 @@ mod tests {
                     let packs = child.packs();
                     let lanes = &bvh.original[packs.start * 4..packs.end * 4];
                     let used = lanes.iter().filter(|&&o| o != u32::MAX).count();
-                    assert!(used <= LEAF_TRIANGLES && packs.len() == used.div_ceil(4));
+                    assert!(used <= LEAF_TRIANGLES && packs.len() == used.div_ceil(PACK_TRIANGLES));
                     assert!(lanes[..used].iter().all(|&o| o != u32::MAX));
-                    for &o in lanes.iter().filter(|&&o| o != u32::MAX) {
+                    for &o in &lanes[..used] {
                         seen[o as usize] += 1;
                         let t = PreparedTriangle::of(positions, triangles[o as usize]);
                         union = union.union(t.expect("a valid triangle").bounds());

@@ -171,10 +171,7 @@ unsafe fn closest_with<T: NodeTest>(
     ray: &Ray,
     stack: &mut [MaybeUninit<(ChildRef, f32)>],
 ) -> Option<(usize, TriangleHit)> {
-    let ray = &scalar_copy(ray);
-    let slab = SlabRay::new(ray);
-    let lanes = T::prepare(&slab);
-    let pack_ray = PackRay::new(Vec3A::from(ray.origin), Vec3A::from(ray.dir), ray.tmin);
+    let (ray, lanes, pack_ray) = setup::<T>(ray);
     let mut near = [0.0; WIDTH];
     let mut tmax = ray.tmax;
     let mut best = None;
@@ -222,8 +219,7 @@ unsafe fn closest_with<T: NodeTest>(
                 );
                 if mask == 0 {
                     let (go, later) = if a.1 <= b.1 { (a, b) } else { (b, a) };
-                    // Only what waits on the stack: asking for `go` too measured slower,
-                    // and occlusion rays (which stop early) gained nothing.
+                    // Only what waits on the stack (see `prefetch`).
                     prefetch(bvh, later.0);
                     stack[sp].write(later);
                     sp += 1;
@@ -265,6 +261,16 @@ unsafe fn closest_with<T: NodeTest>(
     }
 }
 
+/// What a query computes once per ray: the ray itself ([`scalar_copy`]), its slab-test
+/// constants in `T`'s registers and its pack-test constants.
+#[inline(always)]
+fn setup<T: NodeTest>(ray: &Ray) -> (Ray, T::Ray, PackRay) {
+    let ray = scalar_copy(ray);
+    let lanes = T::prepare(&SlabRay::new(&ray));
+    let pack_ray = PackRay::new(Vec3A::from(ray.origin), Vec3A::from(ray.dir), ray.tmin);
+    (ray, lanes, pack_ray)
+}
+
 /// `ray` read one float at a time. The caller has just written it, often with stores of
 /// other sizes and offsets than the vector loads the setup would use; a load spanning two
 /// stores cannot be forwarded from them and waits for both to reach the cache.
@@ -286,7 +292,8 @@ fn scalar_copy(ray: &Ray) -> Ray {
 /// stacked leaf waits a while, and the packs (most of the tree's bytes) outgrow a core's
 /// cache on meshes this size. Inner nodes are not asked for: they stay cached. Measured on
 /// the bunnies: primary rays +15 % at one thread (-1 % at two, where each core's share
-/// fits); whole leaves or inner nodes too cost more than they gained.
+/// fits); whole leaves or inner nodes too cost more than they gained, so did asking for the
+/// child visited next, and occlusion rays (which stop early) gained nothing.
 #[inline(always)]
 fn prefetch(bvh: &FlatBvh, child: ChildRef) {
     #[cfg(target_arch = "x86_64")]
@@ -356,10 +363,7 @@ unsafe fn occluded_with<T: NodeTest>(
     ray: &Ray,
     stack: &mut [MaybeUninit<usize>],
 ) -> bool {
-    let ray = &scalar_copy(ray);
-    let slab = SlabRay::new(ray);
-    let lanes = T::prepare(&slab);
-    let pack_ray = PackRay::new(Vec3A::from(ray.origin), Vec3A::from(ray.dir), ray.tmin);
+    let (ray, lanes, pack_ray) = setup::<T>(ray);
     let mut near = [0.0; WIDTH];
     let mut sp = 0usize;
     let mut current = 0;
