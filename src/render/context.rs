@@ -9,7 +9,7 @@ use crate::eval::{Geom, Machine, ShadingContext, SpecularModel};
 use crate::math::color::lum_maya;
 use crate::math::shading::{specular_term, surface_luminance, IncidentLight};
 use crate::scene::LightKind;
-use crate::trace::sampling::{concentric_disk, cosine_hemisphere, hash_rand, stratified_2d};
+use crate::trace::sampling::{concentric_disk, hash_rand, CosineHemisphere, Strata};
 use crate::trace::{offset_origin, Ray};
 
 use super::camera::RayDiff;
@@ -274,10 +274,11 @@ impl<'r, 'a> TraceContext<'r, 'a> {
         }
         let (first, k) = self.share(total);
         let base = dim::SHADOW + index as u32 * dim::PER_LIGHT;
+        let strata = Strata::new(total);
         let mut blocked = 0;
         for j in 0..k {
             let jitter = self.rand2(base + 2 * j);
-            let u = stratified_2d(first + j, total, jitter);
+            let u = strata.point(first + j, jitter);
             if let Some(q) = light.sample_point(u) {
                 blocked += self.segment_blocked(o, q) as u32;
             }
@@ -308,10 +309,11 @@ impl<'r, 'a> TraceContext<'r, 'a> {
         let g = &self.geom;
         let o = self.origin();
         let (first, k) = self.share(samples);
+        let (strata, hemisphere) = (Strata::new(samples), CosineHemisphere::new(g.n));
         let mut hit = 0;
         for j in 0..k {
             let jitter = self.rand2(dim::AO + 2 * j);
-            let d = cosine_hemisphere(g.n, stratified_2d(first + j, samples, jitter));
+            let d = hemisphere.sample(strata.point(first + j, jitter));
             let blocked = d.dot(g.ng) <= 0.0 || {
                 let ray = Ray {
                     origin: o,
@@ -330,10 +332,11 @@ impl<'r, 'a> TraceContext<'r, 'a> {
         let cam = &self.r.camera;
         let o = self.origin();
         let (first, k) = self.share(samples);
+        let strata = Strata::new(samples);
         let mut visible = 0;
         for j in 0..k {
             let jitter = self.rand2(dim::BORDER + 2 * j);
-            let d = concentric_disk(stratified_2d(first + j, samples, jitter)) * radius;
+            let d = concentric_disk(strata.point(first + j, jitter)) * radius;
             let x = cam.eye + cam.right * d.x + cam.up * d.y;
             visible += !self.segment_blocked(o, x) as u32;
         }

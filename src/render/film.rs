@@ -7,26 +7,32 @@
 
 use glam::Vec2;
 
-use crate::trace::sampling::{hash_rand, stratified_2d};
+use crate::trace::sampling::{hash_rand, Strata};
 use crate::types::Type;
 
-/// Inverse CDF of the tent filter on `[-1, 1]`.
+/// Inverse CDF of the tent filter on `[-1, 1]`: `sqrt(2u) - 1` below the middle,
+/// `1 - sqrt(2 - 2u)` above. The half is a coin flip per sample, so the branch is written as
+/// selects; `1 - s` is `-(s - 1)` exactly (only the sign of a zero differs).
+#[inline]
 fn tent(u: f32) -> f32 {
-    if u < 0.5 {
-        (2.0 * u).sqrt() - 1.0
+    let low = u < 0.5;
+    let r = (if low { 2.0 * u } else { 2.0 - 2.0 * u }).sqrt() - 1.0;
+    if low {
+        r
     } else {
-        1.0 - (2.0 - 2.0 * u).sqrt()
+        -r
     }
 }
 
-/// Offset from the pixel centre (in pixels, each axis in `[-1, 1]`) of sample `sample` of
-/// `spp` (a perfect square: stratified on a grid) in pixel `pixel`.
-pub fn film_offset(pixel: u32, sample: u32, spp: u32, seed: u32) -> Vec2 {
+/// Offset from the pixel centre (in pixels, each axis in `[-1, 1]`) of sample `sample` in
+/// pixel `pixel`, stratified on the grid of `strata` (made once per render for its spp, a
+/// perfect square).
+pub fn film_offset(pixel: u32, sample: u32, strata: Strata, seed: u32) -> Vec2 {
     let jitter = Vec2::new(
         hash_rand(pixel, sample, 0, seed),
         hash_rand(pixel, sample, 1, seed),
     );
-    let u = stratified_2d(sample, spp, jitter);
+    let u = strata.point(sample, jitter);
     Vec2::new(tent(u.x), tent(u.y))
 }
 
@@ -86,9 +92,9 @@ mod tests {
     #[test]
     fn offsets_stay_within_the_footprint() {
         for s in 0..16 {
-            let o = film_offset(7, s, 16, 3);
+            let o = film_offset(7, s, Strata::new(16), 3);
             assert!(o.x.abs() <= 1.0 && o.y.abs() <= 1.0);
-            assert_eq!(o, film_offset(7, s, 16, 3));
+            assert_eq!(o, film_offset(7, s, Strata::new(16), 3));
         }
     }
 }

@@ -8,10 +8,12 @@
 use glam::Vec3;
 
 use super::camera::RayDiff;
+use crate::trace::sampling::sin_cos_quarter;
 
 /// Probe rays per sample; the stencil is rotated per sample, so a pixel's samples together
 /// cover more directions.
 pub const PROBES: u32 = 4;
+const _: () = assert!(PROBES == 4, "`probes` builds four quarter turns");
 
 /// The line width background samples use (the `outline` node's default, in pixels).
 pub const DEFAULT_WIDTH: f32 = 1.5;
@@ -57,14 +59,18 @@ pub struct ProbeHit {
     pub n: Vec3,
 }
 
-/// The probe rays around `ray`: [`PROBES`] directions at `radius` pixels, rotated by
-/// `spin` (in `[0, 1)`) of a quarter turn.
+/// The probe rays around `ray`: [`PROBES`] directions at `radius` pixels, a quarter turn
+/// apart, the first at `spin` (in `[0, 1)`) of a quarter turn. Only the first direction
+/// needs a sine and cosine (a polynomial about the eighth turn: the same bits on every CPU,
+/// where a libm's `sinf` may differ); the others are exact quarter turns of it.
 pub fn probes(ray: &RayDiff, radius: f32, spin: f32) -> impl Iterator<Item = (Vec3, Vec3)> + '_ {
-    (0..PROBES).map(move |k| {
-        let a = std::f32::consts::TAU * (k as f32 + spin) / PROBES as f32;
-        let (s, c) = a.sin_cos();
-        ray.shifted(radius * c, radius * s)
-    })
+    use std::f32::consts::{FRAC_1_SQRT_2, FRAC_PI_2, FRAC_PI_4};
+    let (s, c) = sin_cos_quarter(FRAC_PI_2 * spin - FRAC_PI_4);
+    // cos and sin of x + pi/4.
+    let (c, s) = ((c - s) * FRAC_1_SQRT_2, (c + s) * FRAC_1_SQRT_2);
+    [(c, s), (-s, c), (-c, -s), (s, -c)]
+        .into_iter()
+        .map(move |(x, y)| ray.shifted(radius * x, radius * y))
 }
 
 /// Whether the probe from `o` along unit `d` sees a feature line against `centre`.
@@ -144,9 +150,19 @@ mod tests {
             dddx: Vec3::ZERO,
             dddy: Vec3::ZERO,
         };
+        let offsets: Vec<Vec3> = probes(&ray, 0.75, 0.3).map(|(o, _)| o).collect();
+        assert_eq!(offsets.len(), PROBES as usize);
         for (o, d) in probes(&ray, 0.75, 0.3) {
             assert!((o.length() - 0.75).abs() < 1e-5);
             assert_eq!(d, D);
+        }
+        // The first probe at 0.3 quarter turns (raster y is down: dody = -Y), each next one
+        // an exact quarter turn on.
+        let a = std::f32::consts::FRAC_PI_2 * 0.3;
+        assert!((offsets[0] - 0.75 * Vec3::new(a.cos(), -a.sin(), 0.0)).length() < 1e-6);
+        for k in 1..offsets.len() {
+            let (p, q) = (offsets[k - 1], offsets[k]);
+            assert_eq!(q, Vec3::new(p.y, -p.x, 0.0), "probe {k}");
         }
     }
 }

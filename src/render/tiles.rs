@@ -6,6 +6,7 @@ use glam::{Vec3, Vec4};
 use rayon::prelude::*;
 
 use crate::eval::{Machine, ShadingContext};
+use crate::trace::sampling::Strata;
 use crate::types::Type;
 
 use super::aov::Aov;
@@ -138,6 +139,7 @@ impl<'a> Renderer<'a> {
         let mut layers = vec![vec![[0.0f32; 4]; n]; nlayers];
         let spp = self.spp;
         let inv = 1.0 / spp as f32;
+        let strata = Strata::new(spp);
         let nl = self.layers.len();
         let mut aov_sum = vec![Vec4::ZERO; self.settings.aovs.len()];
         let mut outs = vec![Vec4::ZERO; nl];
@@ -156,7 +158,7 @@ impl<'a> Renderer<'a> {
                         sample: s,
                         raster: (x, y),
                     };
-                    let off = film_offset(pixel, s, spp, self.settings.seed);
+                    let off = film_offset(pixel, s, strata, self.settings.seed);
                     let ray = self
                         .camera
                         .ray(x as f32 + 0.5 + off.x, y as f32 + 0.5 + off.y);

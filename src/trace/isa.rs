@@ -1,7 +1,11 @@
 //! Run-time choice of instruction set for the traversal. The shipped binary targets baseline
 //! x86-64 (SSE2); on a CPU with AVX2 and FMA the node test runs all eight boxes in one
 //! 256-bit pass, each plane distance one FMA (`plane * inv - origin * inv`), and the rest of
-//! the traversal is compiled with those features enabled.
+//! the traversal is compiled with those features enabled. With AVX-512 (F, VL, BW, DQ) the
+//! same 8-wide code is compiled once more: the node test stays 256 bits wide, but with 32
+//! vector registers the compiled closest-hit loop has about half the vector moves and
+//! spills (105 `vmov*` against 198), and primary rays ran 2-10 % faster, shadow and AO 0-3 %
+//! (A/B on the embree-compare rays).
 //!
 //! The sets are built to answer every ray the same (`agreement.rs` checks it ray by ray): the
 //! triangle test is the same IEEE operations in the same order on each (Rust never contracts
@@ -23,6 +27,8 @@ pub enum Isa {
     Baseline,
     /// x86-64 with AVX2 and FMA: 8-wide node tests.
     Avx2Fma,
+    /// The AVX2 and FMA code compiled with AVX-512 F, VL, BW and DQ as well.
+    Avx512,
 }
 
 impl Isa {
@@ -37,6 +43,13 @@ impl Isa {
         #[cfg(target_arch = "x86_64")]
         if is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma") {
             sets.push(Isa::Avx2Fma);
+            if is_x86_feature_detected!("avx512f")
+                && is_x86_feature_detected!("avx512vl")
+                && is_x86_feature_detected!("avx512bw")
+                && is_x86_feature_detected!("avx512dq")
+            {
+                sets.push(Isa::Avx512);
+            }
         }
         sets
     }
@@ -46,6 +59,7 @@ impl Isa {
         match self {
             Isa::Baseline => "baseline",
             Isa::Avx2Fma => "avx2-fma",
+            Isa::Avx512 => "avx512",
         }
     }
 }
@@ -58,6 +72,9 @@ pub(crate) fn closest(isa: Isa, bvh: &FlatBvh, ray: &Ray) -> Option<(usize, Tria
         // SAFETY: an `Accel`'s set comes from `Isa::detect` or a checked `Accel::set_isa`,
         // both of which only pick what `Isa::available` found on this CPU.
         Isa::Avx2Fma => unsafe { x86::closest(bvh, ray) },
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: as above.
+        Isa::Avx512 => unsafe { x86::closest_avx512(bvh, ray) },
         // SAFETY: the portable set runs everywhere.
         _ => unsafe { traverse::closest::<Portable>(bvh, ray) },
     }
@@ -70,6 +87,9 @@ pub(crate) fn occluded(isa: Isa, bvh: &FlatBvh, ray: &Ray) -> bool {
         #[cfg(target_arch = "x86_64")]
         // SAFETY: as in `closest`.
         Isa::Avx2Fma => unsafe { x86::occluded(bvh, ray) },
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: as in `closest`.
+        Isa::Avx512 => unsafe { x86::occluded_avx512(bvh, ray) },
         // SAFETY: the portable set runs everywhere.
         _ => unsafe { traverse::occluded::<Portable>(bvh, ray) },
     }
@@ -129,6 +149,16 @@ mod x86 {
 
     #[target_feature(enable = "avx2,fma")]
     pub(super) unsafe fn occluded(bvh: &FlatBvh, ray: &Ray) -> bool {
+        traverse::occluded::<Avx2>(bvh, ray)
+    }
+
+    #[target_feature(enable = "avx2,fma,avx512f,avx512vl,avx512bw,avx512dq")]
+    pub(super) unsafe fn closest_avx512(bvh: &FlatBvh, ray: &Ray) -> Option<(usize, TriangleHit)> {
+        traverse::closest::<Avx2>(bvh, ray)
+    }
+
+    #[target_feature(enable = "avx2,fma,avx512f,avx512vl,avx512bw,avx512dq")]
+    pub(super) unsafe fn occluded_avx512(bvh: &FlatBvh, ray: &Ray) -> bool {
         traverse::occluded::<Avx2>(bvh, ray)
     }
 }

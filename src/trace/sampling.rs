@@ -26,20 +26,39 @@ pub fn hash_rand(pixel: u32, sample: u32, dimension: u32, seed: u32) -> f32 {
     (h >> 8) as f32 * (1.0 / 16_777_216.0)
 }
 
-/// Sample `index` of `count` jittered-stratified points in the unit square: the square is cut
-/// into a `cols x rows` grid (`cols = ceil(sqrt(count))`), sample `index` takes cell
-/// `index` in row-major order and is placed inside it by `jitter` (in `[0,1)^2`). With
-/// `count` a perfect square every cell holds exactly one sample.
-pub fn stratified_2d(index: u32, count: u32, jitter: Vec2) -> Vec2 {
-    let count = count.max(1);
-    let cols = (count as f32).sqrt().ceil().max(1.0) as u32;
-    let rows = count.div_ceil(cols);
-    let cell = index % count;
-    let (cx, cy) = (cell % cols, cell / cols);
-    Vec2::new(
-        (cx as f32 + jitter.x) / cols as f32,
-        (cy as f32 + jitter.y) / rows as f32,
-    )
+/// `count` jittered-stratified points in the unit square: the square is cut into a
+/// `cols x rows` grid (`cols = ceil(sqrt(count))`), sample `index` takes cell `index` in
+/// row-major order and is placed inside it by a jitter in `[0,1)^2`. With `count` a perfect
+/// square every cell holds exactly one sample. The grid is worked out once per service call,
+/// not once per sample.
+#[derive(Clone, Copy, Debug)]
+pub struct Strata {
+    count: u32,
+    cols: u32,
+    rows: u32,
+}
+
+impl Strata {
+    pub fn new(count: u32) -> Strata {
+        let count = count.max(1);
+        let cols = (count as f32).sqrt().ceil().max(1.0) as u32;
+        Strata {
+            count,
+            cols,
+            rows: count.div_ceil(cols),
+        }
+    }
+
+    /// Sample `index` (taken modulo the count) placed in its cell by `jitter`.
+    #[inline]
+    pub fn point(self, index: u32, jitter: Vec2) -> Vec2 {
+        let cell = index % self.count;
+        let (cx, cy) = (cell % self.cols, cell / self.cols);
+        Vec2::new(
+            (cx as f32 + jitter.x) / self.cols as f32,
+            (cy as f32 + jitter.y) / self.rows as f32,
+        )
+    }
 }
 
 /// Two unit vectors `(t, b)` with `(t, b, n)` a right-handed orthonormal frame, for a unit `n`.
@@ -51,6 +70,7 @@ pub fn orthonormal_basis(n: Vec3) -> (Vec3, Vec3) {
 
 /// Shirley-Chiu concentric map of `u` in `[0,1)^2` onto the unit disk: area-preserving and
 /// low-distortion, so stratification of `u` survives.
+#[inline]
 pub fn concentric_disk(u: Vec2) -> Vec2 {
     let a = 2.0 * u - Vec2::ONE;
     if a == Vec2::ZERO {
@@ -58,24 +78,20 @@ pub fn concentric_disk(u: Vec2) -> Vec2 {
     }
     // The angle is pi/4 * q for |q| <= 1 off one of the axes, so only sin and cos on
     // [-pi/4, pi/4] are needed: short polynomials, the same bits on every CPU (a libm's
-    // `sinf` may differ between machines and FMA variants) and no call per sample.
-    let (r, (s, c)) = if a.x.abs() > a.y.abs() {
-        (
-            a.x,
-            sin_cos_quarter(std::f32::consts::FRAC_PI_4 * (a.y / a.x)),
-        )
-    } else {
-        let (s, c) = sin_cos_quarter(std::f32::consts::FRAC_PI_4 * (a.x / a.y));
-        // phi = pi/2 - x: cos phi = sin x, sin phi = cos x
-        (a.y, (c, s))
-    };
-    r * Vec2::new(c, s)
+    // `sinf` may differ between machines and FMA variants) and no call per sample. Which
+    // axis is major is a coin flip per sample, so it selects operands instead of branching.
+    let x_major = a.x.abs() > a.y.abs();
+    let (r, q) = if x_major { (a.x, a.y) } else { (a.y, a.x) };
+    let (s, c) = sin_cos_quarter(std::f32::consts::FRAC_PI_4 * (q / r));
+    // Off the y axis phi = pi/2 - x: cos phi = sin x, sin phi = cos x.
+    let (cos, sin) = if x_major { (c, s) } else { (s, c) };
+    r * Vec2::new(cos, sin)
 }
 
 /// `(sin x, cos x)` for `|x| <= pi/4`: Taylor series to x^9 and x^10, whose remainders
 /// (below 2e-9) are far under half an `f32` ulp of the results.
 #[inline]
-fn sin_cos_quarter(x: f32) -> (f32, f32) {
+pub fn sin_cos_quarter(x: f32) -> (f32, f32) {
     let x2 = x * x;
     let sin = x
         * (1.0
@@ -96,14 +112,35 @@ pub fn disk_point(center: Vec3, normal: Vec3, radius: f32, u: Vec2) -> Vec3 {
     center + t * d.x + b * d.y
 }
 
-/// A unit direction in the hemisphere around the unit normal `n`, with density
+/// Unit directions in the hemisphere around a unit normal `n`, with density
 /// `cos(theta) / pi` (Malley's method: lift a concentric disk sample). Never below the
-/// tangent plane: the normal component is at least 0.
+/// tangent plane: the normal component is at least 0. The frame is built once per hit, not
+/// once per direction.
+#[derive(Clone, Copy, Debug)]
+pub struct CosineHemisphere {
+    t: Vec3,
+    b: Vec3,
+    n: Vec3,
+}
+
+impl CosineHemisphere {
+    pub fn new(n: Vec3) -> CosineHemisphere {
+        let (t, b) = orthonormal_basis(n);
+        CosineHemisphere { t, b, n }
+    }
+
+    /// The direction for `u` in `[0,1)^2`.
+    #[inline]
+    pub fn sample(&self, u: Vec2) -> Vec3 {
+        let d = concentric_disk(u);
+        let z = (1.0 - d.length_squared()).max(0.0).sqrt();
+        (self.t * d.x + self.b * d.y + self.n * z).normalize()
+    }
+}
+
+/// One cosine-weighted direction around `n` (see [`CosineHemisphere`]).
 pub fn cosine_hemisphere(n: Vec3, u: Vec2) -> Vec3 {
-    let d = concentric_disk(u);
-    let z = (1.0 - d.length_squared()).max(0.0).sqrt();
-    let (t, b) = orthonormal_basis(n);
-    (t * d.x + b * d.y + n * z).normalize()
+    CosineHemisphere::new(n).sample(u)
 }
 
 #[cfg(test)]
@@ -153,14 +190,18 @@ mod tests {
     fn stratified_samples_fill_one_cell_each() {
         let mut cells = [0u32; 16];
         for i in 0..16 {
-            let p = stratified_2d(i, 16, u2(i, 0));
+            let p = Strata::new(16).point(i, u2(i, 0));
             assert!(p.cmpge(Vec2::ZERO).all() && p.cmplt(Vec2::ONE).all(), "{p}");
             let cell = (p.y * 4.0) as usize * 4 + (p.x * 4.0) as usize;
             cells[cell] += 1;
         }
         assert_eq!(cells, [1; 16]);
-        assert_eq!(stratified_2d(0, 4, Vec2::splat(0.5)), Vec2::new(0.25, 0.25));
-        assert_eq!(stratified_2d(3, 4, Vec2::ZERO), Vec2::new(0.5, 0.5));
+        assert_eq!(
+            Strata::new(4).point(0, Vec2::splat(0.5)),
+            Vec2::new(0.25, 0.25)
+        );
+        assert_eq!(Strata::new(4).point(3, Vec2::ZERO), Vec2::new(0.5, 0.5));
+        assert_eq!(Strata::new(3).point(5, Vec2::ZERO), Vec2::new(0.0, 0.5));
     }
 
     #[test]
