@@ -306,24 +306,33 @@ impl<'r, 'a> TraceContext<'r, 'a> {
     }
 
     fn trace_ao(&self, samples: u32, radius: f32) -> f32 {
+        /// Directions made before any is traced: their arithmetic (divisions, square roots)
+        /// then overlaps instead of waiting behind each ray's traversal.
+        const BATCH: u32 = 8;
         let g = &self.geom;
         let o = self.origin();
         let (first, k) = self.share(samples);
         let (strata, hemisphere) = (Strata::new(samples), CosineHemisphere::new(g.n));
         let mut hit = 0;
-        for j in 0..k {
-            let jitter = self.rand2(dim::AO + 2 * j);
-            let d = hemisphere.sample(strata.point(first + j, jitter));
-            let blocked = d.dot(g.ng) <= 0.0 || {
-                let ray = Ray {
-                    origin: o,
-                    dir: d,
-                    tmin: 0.0,
-                    tmax: radius,
+        for start in (0..k).step_by(BATCH as usize) {
+            let n = (k - start).min(BATCH);
+            let mut dirs = [Vec3::ZERO; BATCH as usize];
+            for (j, d) in (start..start + n).zip(&mut dirs) {
+                let jitter = self.rand2(dim::AO + 2 * j);
+                *d = hemisphere.sample(strata.point(first + j, jitter));
+            }
+            for &dir in &dirs[..n as usize] {
+                let blocked = dir.dot(g.ng) <= 0.0 || {
+                    let ray = Ray {
+                        origin: o,
+                        dir,
+                        tmin: 0.0,
+                        tmax: radius,
+                    };
+                    self.r.accel.occluded(&ray)
                 };
-                self.r.accel.occluded(&ray)
-            };
-            hit += blocked as u32;
+                hit += blocked as u32;
+            }
         }
         hit as f32 / k as f32
     }

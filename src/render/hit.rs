@@ -40,13 +40,18 @@ impl<'a> Renderer<'a> {
                 outline::SPIN_DIMENSION,
                 self.settings.seed,
             );
+            // Rays, hits, then surfaces, each for all probes at once, so that one probe's
+            // arithmetic overlaps another's instead of waiting behind its traversal.
             let mut it = outline::probes(&ray, radius, spin);
-            std::array::from_fn(|_| {
-                let (o, d) = it.next().unwrap_or((ray.origin, ray.dir));
+            let rays: [(Vec3, Vec3); outline::PROBES as usize] =
+                std::array::from_fn(|_| it.next().unwrap_or((ray.origin, ray.dir)));
+            let hits = rays.map(|(o, d)| self.accel.closest(&self.camera.clipped(o, d)));
+            std::array::from_fn(|i| {
+                let (o, d) = rays[i];
                 Probe {
                     o,
                     d,
-                    hit: self.probe(o, d, true),
+                    hit: hits[i].as_ref().map(|h| self.probe_hit(h, d)),
                 }
             })
         })
