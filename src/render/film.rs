@@ -25,8 +25,8 @@ fn tent(u: f32) -> f32 {
 }
 
 /// Offset from the pixel centre (in pixels, each axis in `[-1, 1]`) of sample `sample` in
-/// pixel `pixel`, stratified on the grid of `strata` (made once per render for its spp, a
-/// perfect square).
+/// pixel `pixel`, stratified on `strata`, the grid of the render's spp (a perfect square),
+/// which the caller makes once rather than once per sample.
 pub fn film_offset(pixel: u32, sample: u32, strata: Strata, seed: u32) -> Vec2 {
     let jitter = Vec2::new(
         hash_rand(pixel, sample, 0, seed),
