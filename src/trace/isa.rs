@@ -142,23 +142,28 @@ mod x86 {
         }
     }
 
-    #[target_feature(enable = "avx2,fma")]
-    pub(super) unsafe fn closest(bvh: &FlatBvh, ray: &Ray) -> Option<(usize, TriangleHit)> {
-        traverse::closest::<Avx2>(bvh, ray)
+    /// Both queries over the AVX2 node test, compiled with `$features` enabled.
+    macro_rules! queries {
+        ($features:literal, $closest:ident, $occluded:ident) => {
+            #[target_feature(enable = $features)]
+            pub(super) unsafe fn $closest(
+                bvh: &FlatBvh,
+                ray: &Ray,
+            ) -> Option<(usize, TriangleHit)> {
+                traverse::closest::<Avx2>(bvh, ray)
+            }
+
+            #[target_feature(enable = $features)]
+            pub(super) unsafe fn $occluded(bvh: &FlatBvh, ray: &Ray) -> bool {
+                traverse::occluded::<Avx2>(bvh, ray)
+            }
+        };
     }
 
-    #[target_feature(enable = "avx2,fma")]
-    pub(super) unsafe fn occluded(bvh: &FlatBvh, ray: &Ray) -> bool {
-        traverse::occluded::<Avx2>(bvh, ray)
-    }
-
-    #[target_feature(enable = "avx2,fma,avx512f,avx512vl,avx512bw,avx512dq")]
-    pub(super) unsafe fn closest_avx512(bvh: &FlatBvh, ray: &Ray) -> Option<(usize, TriangleHit)> {
-        traverse::closest::<Avx2>(bvh, ray)
-    }
-
-    #[target_feature(enable = "avx2,fma,avx512f,avx512vl,avx512bw,avx512dq")]
-    pub(super) unsafe fn occluded_avx512(bvh: &FlatBvh, ray: &Ray) -> bool {
-        traverse::occluded::<Avx2>(bvh, ray)
-    }
+    queries!("avx2,fma", closest, occluded);
+    queries!(
+        "avx2,fma,avx512f,avx512vl,avx512bw,avx512dq",
+        closest_avx512,
+        occluded_avx512
+    );
 }
