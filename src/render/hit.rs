@@ -40,12 +40,15 @@ impl<'a> Renderer<'a> {
                 outline::SPIN_DIMENSION,
                 self.settings.seed,
             );
-            // Rays, hits, then surfaces, each for all probes at once, so that one probe's
-            // arithmetic overlaps another's instead of waiting behind its traversal.
+            // Rays, hits (one packet), then surfaces, each for all probes at once, so that
+            // one probe's arithmetic overlaps another's instead of waiting behind its
+            // traversal.
             let mut it = outline::probes(&ray, radius, spin);
             let rays: [(Vec3, Vec3); outline::PROBES as usize] =
                 std::array::from_fn(|_| it.next().unwrap_or((ray.origin, ray.dir)));
-            let hits = rays.map(|(o, d)| self.accel.closest(&self.camera.clipped(o, d)));
+            let hits = self
+                .accel
+                .closest_packet(&rays.map(|(o, d)| self.camera.clipped(o, d)));
             std::array::from_fn(|i| {
                 let (o, d) = rays[i];
                 Probe {

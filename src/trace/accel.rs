@@ -12,8 +12,8 @@ use super::build::build;
 use super::bvh::FlatBvh;
 use super::collapse::collapse;
 use super::isa::{self, Isa};
-use super::triangle::PreparedTriangle;
-use super::{Hit, Ray};
+use super::triangle::{PreparedTriangle, TriangleHit};
+use super::{Hit, Ray, PACKET};
 
 /// How the tree is built, cheapest obvhs build first. `Binned` is ours; the others are obvhs
 /// presets (a binary tree collapsed into BVH8 nodes): slower ones build better binary trees,
@@ -111,18 +111,34 @@ impl Accel {
 
     /// The closest hit with `t` in `[ray.tmin, ray.tmax)`, or `None`.
     pub fn closest(&self, ray: &Ray) -> Option<Hit> {
-        isa::closest(self.isa, &self.bvh, ray).map(|(slot, hit)| Hit {
+        isa::closest(self.isa, &self.bvh, ray).map(|found| self.hit(found))
+    }
+
+    fn hit(&self, (slot, hit): (usize, TriangleHit)) -> Hit {
+        Hit {
             t: hit.t,
             triangle: self.bvh.original[slot],
             u: hit.u,
             v: hit.v,
-        })
+        }
     }
 
     /// Whether anything is hit with `t` in `[ray.tmin, ray.tmax)`. Stops at the first hit
     /// found (not necessarily the closest): use for shadow and ambient-occlusion rays.
     pub fn occluded(&self, ray: &Ray) -> bool {
         isa::occluded(self.isa, &self.bvh, ray)
+    }
+
+    /// [`Accel::closest`] of each of [`PACKET`] rays, traced together: faster when they are
+    /// coherent (a pixel's samples, a stencil of probes), slower when they part early.
+    pub fn closest_packet(&self, rays: &[Ray; PACKET]) -> [Option<Hit>; PACKET] {
+        isa::closest_packet(self.isa, &self.bvh, rays).map(|found| found.map(|f| self.hit(f)))
+    }
+
+    /// [`Accel::occluded`] of each of [`PACKET`] rays, traced together (see
+    /// [`Accel::closest_packet`]).
+    pub fn occluded_packet(&self, rays: &[Ray; PACKET]) -> [bool; PACKET] {
+        isa::occluded_packet(self.isa, &self.bvh, rays)
     }
 
     /// The instruction set queries run on (the best the CPU has, unless set).

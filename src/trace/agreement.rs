@@ -317,3 +317,57 @@ fn a_ray_in_the_plane_of_a_box_face_hits() {
     let hit = accel.closest(&ray).expect("the pole is hit");
     assert!((hit.t - 1.0 / 2.25).abs() < 1e-6, "t {}", hit.t);
 }
+
+/// Packets of `rays`: as they come (unrelated rays, each of a different awkward kind), a
+/// stencil of near-parallel rays around each (a pixel's samples, outline probes), and rays
+/// from one origin in scattered directions (ambient occlusion).
+fn packets(rays: &[Ray]) -> Vec<[Ray; PACKET]> {
+    let unrelated = rays
+        .chunks_exact(PACKET)
+        .map(|c| std::array::from_fn(|i| c[i]));
+    let stencil = rays.iter().map(|r| {
+        let side = r.dir.any_orthonormal_vector() * r.dir.length() * 1e-3;
+        std::array::from_fn(|i| Ray {
+            origin: r.origin + side * i as f32,
+            dir: r.dir + side.cross(r.dir.normalize_or(Vec3::X)) * (i % 2) as f32,
+            ..*r
+        })
+    });
+    let fan = rays.chunks_exact(PACKET).map(|c| {
+        std::array::from_fn(|i| Ray {
+            origin: c[0].origin,
+            ..c[i]
+        })
+    });
+    unrelated.chain(stencil).chain(fan).collect()
+}
+
+/// Every packet answers each of its rays bit for bit as that ray alone, on every set.
+#[test]
+fn packets_answer_as_single_rays() {
+    for m in meshes() {
+        let mut accel = Accel::build(&m.p, &m.t);
+        let (lo, hi) = accel.bounds().expect("mesh has triangles");
+        let packets = packets(&rays(lo, hi, 1200));
+        let mut hits = 0;
+        for isa in Isa::available() {
+            assert!(accel.set_isa(isa));
+            for packet in &packets {
+                let closest = accel.closest_packet(packet);
+                let occluded = accel.occluded_packet(packet);
+                for (i, ray) in packet.iter().enumerate() {
+                    let what = format!("{} {} ray {i} of {packet:?}", m.name, isa.name());
+                    assert_eq!(closest[i], accel.closest(ray), "{what}");
+                    assert_eq!(occluded[i], accel.occluded(ray), "occluded {what}");
+                    hits += closest[i].is_some() as u32;
+                }
+            }
+        }
+        let rays = packets.len() * PACKET * Isa::available().len();
+        assert!(
+            hits as usize > rays / 5 && (hits as usize) < rays * 4 / 5,
+            "{}: {hits} hits of {rays} rays make a weak test",
+            m.name
+        );
+    }
+}

@@ -16,6 +16,7 @@
 //! visit order the rounded entry distances decide.
 
 use super::bvh::FlatBvh;
+use super::packet::{self, PACKET};
 use super::traverse::{self, Portable};
 use super::triangle::TriangleHit;
 use super::Ray;
@@ -95,11 +96,46 @@ pub(crate) fn occluded(isa: Isa, bvh: &FlatBvh, ray: &Ray) -> bool {
     }
 }
 
+/// Closest hits of a packet on `isa`, which must be one [`Isa::available`] returned.
+#[inline]
+pub(crate) fn closest_packet(
+    isa: Isa,
+    bvh: &FlatBvh,
+    rays: &[Ray; PACKET],
+) -> [Option<(usize, TriangleHit)>; PACKET] {
+    match isa {
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: as in `closest`.
+        Isa::Avx2Fma => unsafe { x86::closest_packet(bvh, rays) },
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: as in `closest`.
+        Isa::Avx512 => unsafe { x86::closest_packet_avx512(bvh, rays) },
+        // SAFETY: the portable set runs everywhere.
+        _ => unsafe { packet::closest::<Portable, PACKET>(bvh, rays) },
+    }
+}
+
+/// Occlusion of a packet on `isa`, which must be one [`Isa::available`] returned.
+#[inline]
+pub(crate) fn occluded_packet(isa: Isa, bvh: &FlatBvh, rays: &[Ray; PACKET]) -> [bool; PACKET] {
+    match isa {
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: as in `closest`.
+        Isa::Avx2Fma => unsafe { x86::occluded_packet(bvh, rays) },
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: as in `closest`.
+        Isa::Avx512 => unsafe { x86::occluded_packet_avx512(bvh, rays) },
+        // SAFETY: the portable set runs everywhere.
+        _ => unsafe { packet::occluded::<Portable, PACKET>(bvh, rays) },
+    }
+}
+
 #[cfg(target_arch = "x86_64")]
 mod x86 {
     use std::arch::x86_64::*;
 
     use super::super::bvh::{Node, WIDTH};
+    use super::super::packet::{self, PACKET};
     use super::super::traverse::{self, NodeTest, SlabRay, Splat, FAR_SCALE};
     use super::{FlatBvh, Ray, TriangleHit};
 
@@ -142,9 +178,9 @@ mod x86 {
         }
     }
 
-    /// Both queries over the AVX2 node test, compiled with `$features` enabled.
+    /// The queries over the AVX2 node test, compiled with `$features` enabled.
     macro_rules! queries {
-        ($features:literal, $closest:ident, $occluded:ident) => {
+        ($features:literal, $closest:ident, $occluded:ident, $closest_packet:ident, $occluded_packet:ident) => {
             #[target_feature(enable = $features)]
             pub(super) unsafe fn $closest(
                 bvh: &FlatBvh,
@@ -157,13 +193,37 @@ mod x86 {
             pub(super) unsafe fn $occluded(bvh: &FlatBvh, ray: &Ray) -> bool {
                 traverse::occluded::<Avx2>(bvh, ray)
             }
+
+            #[target_feature(enable = $features)]
+            pub(super) unsafe fn $closest_packet(
+                bvh: &FlatBvh,
+                rays: &[Ray; PACKET],
+            ) -> [Option<(usize, TriangleHit)>; PACKET] {
+                packet::closest::<Avx2, PACKET>(bvh, rays)
+            }
+
+            #[target_feature(enable = $features)]
+            pub(super) unsafe fn $occluded_packet(
+                bvh: &FlatBvh,
+                rays: &[Ray; PACKET],
+            ) -> [bool; PACKET] {
+                packet::occluded::<Avx2, PACKET>(bvh, rays)
+            }
         };
     }
 
-    queries!("avx2,fma", closest, occluded);
+    queries!(
+        "avx2,fma",
+        closest,
+        occluded,
+        closest_packet,
+        occluded_packet
+    );
     queries!(
         "avx2,fma,avx512f,avx512vl,avx512bw,avx512dq",
         closest_avx512,
-        occluded_avx512
+        occluded_avx512,
+        closest_packet_avx512,
+        occluded_packet_avx512
     );
 }

@@ -5,7 +5,7 @@
 //!
 //! Entry points: [`Accel::build`], [`Accel::refit`] (same triangles, moved vertices),
 //! [`Accel::closest`], [`Accel::occluded`] (early exit, for
-//! shadow and AO rays), [`offset_origin`] for every secondary ray, and [`sampling`] for
+//! shadow and AO rays), their packet forms for [`PACKET`] coherent rays, [`offset_origin`] for every secondary ray, and [`sampling`] for
 //! deterministic random numbers and sample warps.
 
 mod aabb;
@@ -15,6 +15,7 @@ mod bvh;
 mod collapse;
 mod isa;
 mod offset;
+mod packet;
 mod refit;
 pub mod sampling;
 mod traverse;
@@ -23,6 +24,7 @@ mod triangle;
 pub use accel::{Accel, BuildPreset};
 pub use isa::Isa;
 pub use offset::offset_origin;
+pub use packet::PACKET;
 
 use glam::Vec3;
 

@@ -142,7 +142,7 @@ impl NodeTest for Portable {
 }
 
 /// Deepest stack kept on the machine stack; larger trees (pathological) use a heap stack.
-const INLINE_STACK: usize = 256;
+pub(super) const INLINE_STACK: usize = 256;
 
 /// Closest hit: the lane index (`pack * 4 + lane`, see `FlatBvh::original`) and the hit.
 ///
@@ -173,37 +173,15 @@ unsafe fn closest_with<T: NodeTest>(
 ) -> Option<(usize, TriangleHit)> {
     let (ray, lanes, pack_ray) = setup::<T>(ray);
     let mut near = [0.0; WIDTH];
-    let mut tmax = ray.tmax;
-    let mut best = None;
+    let mut found = Nearest::new(ray.tmax);
     let mut sp = 0usize;
     let mut current = ChildRef::inner(0);
     'visit: loop {
         if current.is_leaf() {
-            for k in current.packs() {
-                // Hits as near as the best so far still pass, for the tie-break below.
-                let bound = if best.is_some() { next_up(tmax) } else { tmax };
-                let (mask, t, u, v) = bvh.packs[k].intersect(&pack_ray, bound);
-                if mask != 0 {
-                    let nearest = t.min_element();
-                    let lane = t.cmpeq(Vec4::splat(nearest)).bitmask().trailing_zeros() as usize;
-                    let slot = k * 4 + lane;
-                    // Equally near hits go to the lowest slot, so the answer does not depend
-                    // on the order children were visited in (which entry distances decide,
-                    // and those round differently with and without FMA).
-                    if best.is_none_or(|(s, _)| nearest < tmax || slot < s) {
-                        tmax = nearest;
-                        let hit = TriangleHit {
-                            t: nearest,
-                            u: u[lane],
-                            v: v[lane],
-                        };
-                        best = Some((slot, hit));
-                    }
-                }
-            }
+            found.leaf(bvh, current, &pack_ray);
         } else {
             let node = &bvh.nodes[current.node()];
-            let mut mask = T::test(&lanes, node, tmax, &mut near);
+            let mut mask = T::test(&lanes, node, found.tmax, &mut near);
             if mask != 0 {
                 let first = mask.trailing_zeros() as usize;
                 mask &= mask - 1;
@@ -240,7 +218,7 @@ unsafe fn closest_with<T: NodeTest>(
                     stack[sp].write((node.child[k], near[k]));
                     sp += 1;
                 }
-                sort_farthest_first(&mut stack[base..sp]);
+                sort_farthest_first(&mut stack[base..sp], |e| e.1);
                 sp -= 1;
                 current = stack[sp].assume_init().0;
                 continue 'visit;
@@ -248,14 +226,69 @@ unsafe fn closest_with<T: NodeTest>(
         }
         loop {
             if sp == 0 {
-                return best;
+                return found.best;
             }
             sp -= 1;
             let (next, t_near) = stack[sp].assume_init();
             // Skip subtrees entered beyond a hit found after they were pushed.
-            if t_near <= tmax * FAR_SCALE {
+            if found.reaches(t_near) {
                 current = next;
                 continue 'visit;
+            }
+        }
+    }
+}
+
+/// A closest-hit query's progress: the best hit so far and the distance boxes are culled
+/// against.
+#[derive(Clone, Copy)]
+pub(super) struct Nearest {
+    pub tmax: f32,
+    pub best: Option<(usize, TriangleHit)>,
+}
+
+impl Nearest {
+    #[inline(always)]
+    pub fn new(tmax: f32) -> Self {
+        Self { tmax, best: None }
+    }
+
+    /// Whether a box entered at `t_near` may still hold a nearer hit.
+    #[inline(always)]
+    pub fn reaches(&self, t_near: f32) -> bool {
+        t_near <= self.tmax * FAR_SCALE
+    }
+
+    /// Tests the triangles of `leaf`.
+    #[inline(always)]
+    pub fn leaf(&mut self, bvh: &FlatBvh, leaf: ChildRef, ray: &PackRay) {
+        for k in leaf.packs() {
+            // Hits as near as the best so far still pass, for the tie-break below.
+            let bound = if self.best.is_some() {
+                next_up(self.tmax)
+            } else {
+                self.tmax
+            };
+            let (mask, t, u, v) = bvh.packs[k].intersect(ray, bound);
+            if mask != 0 {
+                let nearest = t.min_element();
+                let lane = t.cmpeq(Vec4::splat(nearest)).bitmask().trailing_zeros() as usize;
+                let slot = k * 4 + lane;
+                // Equally near hits go to the lowest slot, so the answer does not depend on
+                // the order children were visited in (which entry distances decide, and
+                // those round differently with and without FMA, and differ in a packet).
+                if self
+                    .best
+                    .is_none_or(|(s, _)| nearest < self.tmax || slot < s)
+                {
+                    self.tmax = nearest;
+                    let hit = TriangleHit {
+                        t: nearest,
+                        u: u[lane],
+                        v: v[lane],
+                    };
+                    self.best = Some((slot, hit));
+                }
             }
         }
     }
@@ -264,7 +297,7 @@ unsafe fn closest_with<T: NodeTest>(
 /// What a query computes once per ray: the ray itself ([`scalar_copy`]), its slab-test
 /// constants in `T`'s registers and its pack-test constants.
 #[inline(always)]
-fn setup<T: NodeTest>(ray: &Ray) -> (Ray, T::Ray, PackRay) {
+pub(super) fn setup<T: NodeTest>(ray: &Ray) -> (Ray, T::Ray, PackRay) {
     let ray = scalar_copy(ray);
     let lanes = T::prepare(&SlabRay::new(&ray));
     let pack_ray = PackRay::new(Vec3A::from(ray.origin), Vec3A::from(ray.dir), ray.tmin);
@@ -295,7 +328,7 @@ fn scalar_copy(ray: &Ray) -> Ray {
 /// fits); whole leaves or inner nodes too cost more than they gained, so did asking for the
 /// child visited next, and occlusion rays (which stop early) gained nothing.
 #[inline(always)]
-fn prefetch(bvh: &FlatBvh, child: ChildRef) {
+pub(super) fn prefetch(bvh: &FlatBvh, child: ChildRef) {
     #[cfg(target_arch = "x86_64")]
     {
         use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
@@ -326,13 +359,16 @@ fn next_up(x: f32) -> f32 {
     }
 }
 
-/// Insertion sort by descending entry distance (at most eight initialised entries).
+/// Insertion sort by descending `key` (at most eight initialised entries).
 #[inline(always)]
-unsafe fn sort_farthest_first(entries: &mut [MaybeUninit<(ChildRef, f32)>]) {
+pub(super) unsafe fn sort_farthest_first<E: Copy>(
+    entries: &mut [MaybeUninit<E>],
+    key: impl Fn(&E) -> f32,
+) {
     for i in 1..entries.len() {
         let item = entries[i].assume_init();
         let mut j = i;
-        while j > 0 && entries[j - 1].assume_init().1 < item.1 {
+        while j > 0 && key(&entries[j - 1].assume_init()) < key(&item) {
             entries[j] = entries[j - 1];
             j -= 1;
         }

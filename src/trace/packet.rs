@@ -1,0 +1,253 @@
+//! Packets: a few coherent rays (a pixel's samples, the outline probes around one ray)
+//! traced through the BVH8 together. Each node is fetched and each child pushed once for
+//! the packet; every live ray still runs its own 8-box slab test there, but those tests are
+//! independent of one another, so they overlap in the core where one ray's would wait on
+//! its own loads and compares. A child is visited while any ray overlaps its box, with only
+//! those rays.
+//!
+//! Every ray gets exactly the answer it gets alone: a ray tests every box and triangle it
+//! would alone (and perhaps more, for its neighbours' sake), against its own hit so far, and
+//! equal hits are resolved by slot whatever the visit order (see [`Nearest::leaf`]).
+
+use std::mem::MaybeUninit;
+
+use super::bvh::{ChildRef, FlatBvh, WIDTH};
+use super::traverse::{prefetch, setup, sort_farthest_first, Nearest, NodeTest, INLINE_STACK};
+use super::triangle::{PackRay, TriangleHit};
+use super::Ray;
+
+/// Rays per packet.
+pub const PACKET: usize = 4;
+
+/// The set bits of `mask`, lowest first.
+#[inline(always)]
+fn bits(mut mask: u32) -> impl Iterator<Item = usize> {
+    std::iter::from_fn(move || {
+        let k = mask.trailing_zeros() as usize;
+        mask &= mask.wrapping_sub(1);
+        (k < 32).then_some(k)
+    })
+}
+
+/// The rays (bit `i`: ray `i`) whose mask has child `k`.
+#[inline(always)]
+fn rays_of<const N: usize>(masks: &[u32; N], k: usize) -> u32 {
+    (0..N).fold(0, |rays, i| rays | (masks[i] >> k & 1) << i)
+}
+
+/// [`setup`] of each ray, in place. A loop, not `array::from_fn`: a closure there is not
+/// inlined into the `target_feature` caller (its intrinsics become calls), and returning
+/// the array by value copies a kilobyte and more.
+#[inline(always)]
+fn setups<'s, T: NodeTest, const N: usize>(
+    rays: &[Ray; N],
+    set: &'s mut [MaybeUninit<(Ray, T::Ray, PackRay)>; N],
+) -> &'s [(Ray, T::Ray, PackRay); N] {
+    for i in 0..N {
+        set[i].write(setup::<T>(&rays[i]));
+    }
+    // SAFETY: every element was written above, and `MaybeUninit<X>` has the layout of `X`.
+    unsafe { &*(set as *const [MaybeUninit<_>; N]).cast() }
+}
+
+/// A child waiting on the stack: the rays that overlap it and where each enters it.
+#[derive(Clone, Copy)]
+struct Pending<const N: usize> {
+    child: ChildRef,
+    rays: u32,
+    near: [f32; N],
+    /// Visit order: the entry distance of the packet's first live ray.
+    key: f32,
+}
+
+/// The closest hit of each ray, as [`traverse::closest`](super::traverse::closest) gives it.
+///
+/// # Safety
+/// The CPU must support `T`'s instruction set.
+#[inline(always)]
+pub(crate) unsafe fn closest<T: NodeTest, const N: usize>(
+    bvh: &FlatBvh,
+    rays: &[Ray; N],
+) -> [Option<(usize, TriangleHit)>; N] {
+    if bvh.nodes.is_empty() {
+        return [None; N];
+    }
+    // As in the single-ray traversal: each visit pushes at most `WIDTH - 1` more entries
+    // than it pops, so the same depth bound holds.
+    if bvh.stack_len() <= INLINE_STACK {
+        closest_with::<T, N>(bvh, rays, &mut [MaybeUninit::uninit(); INLINE_STACK])
+    } else {
+        closest_with::<T, N>(bvh, rays, &mut vec![MaybeUninit::uninit(); bvh.stack_len()])
+    }
+}
+
+#[inline(always)]
+unsafe fn closest_with<T: NodeTest, const N: usize>(
+    bvh: &FlatBvh,
+    rays: &[Ray; N],
+    stack: &mut [MaybeUninit<Pending<N>>],
+) -> [Option<(usize, TriangleHit)>; N] {
+    let mut storage = [const { MaybeUninit::uninit() }; N];
+    let set = setups::<T, N>(rays, &mut storage);
+    let mut found = [Nearest::new(0.0); N];
+    for i in 0..N {
+        found[i].tmax = set[i].0.tmax;
+    }
+    let mut near = [[0.0; WIDTH]; N];
+    let mut masks = [0u32; N];
+    let mut sp = 0usize;
+    let (mut current, mut live) = (ChildRef::inner(0), (1u32 << N) - 1);
+    'visit: loop {
+        if current.is_leaf() {
+            for i in bits(live) {
+                found[i].leaf(bvh, current, &set[i].2);
+            }
+        } else {
+            let node = &bvh.nodes[current.node()];
+            let mut any = 0;
+            for i in 0..N {
+                masks[i] = if live >> i & 1 != 0 {
+                    T::test(&set[i].1, node, found[i].tmax, &mut near[i])
+                } else {
+                    0
+                };
+                any |= masks[i];
+            }
+            if any != 0 {
+                let lead = live.trailing_zeros() as usize;
+                let base = sp;
+                for k in bits(any) {
+                    let child = node.child[k];
+                    prefetch(bvh, child);
+                    let mut entry = Pending {
+                        child,
+                        rays: rays_of(&masks, k),
+                        near: [0.0; N],
+                        key: near[lead][k],
+                    };
+                    for i in 0..N {
+                        entry.near[i] = near[i][k];
+                    }
+                    stack[sp].write(entry);
+                    sp += 1;
+                }
+                sort_farthest_first(&mut stack[base..sp], |p| p.key);
+                sp -= 1;
+                let next = stack[sp].assume_init();
+                (current, live) = (next.child, next.rays);
+                continue 'visit;
+            }
+        }
+        loop {
+            if sp == 0 {
+                let mut best = [None; N];
+                for i in 0..N {
+                    best[i] = found[i].best;
+                }
+                return best;
+            }
+            sp -= 1;
+            let next = stack[sp].assume_init();
+            // Only the rays that may still find a nearer hit in it.
+            let rays =
+                bits(next.rays).fold(0, |r, i| r | (found[i].reaches(next.near[i]) as u32) << i);
+            if rays != 0 {
+                (current, live) = (next.child, rays);
+                continue 'visit;
+            }
+        }
+    }
+}
+
+/// Whether each ray is blocked, as [`traverse::occluded`](super::traverse::occluded) says.
+///
+/// # Safety
+/// The CPU must support `T`'s instruction set.
+#[inline(always)]
+pub(crate) unsafe fn occluded<T: NodeTest, const N: usize>(
+    bvh: &FlatBvh,
+    rays: &[Ray; N],
+) -> [bool; N] {
+    if bvh.nodes.is_empty() {
+        return [false; N];
+    }
+    if bvh.stack_len() <= INLINE_STACK {
+        occluded_with::<T, N>(bvh, rays, &mut [MaybeUninit::uninit(); INLINE_STACK])
+    } else {
+        occluded_with::<T, N>(bvh, rays, &mut vec![MaybeUninit::uninit(); bvh.stack_len()])
+    }
+}
+
+#[inline(always)]
+unsafe fn occluded_with<T: NodeTest, const N: usize>(
+    bvh: &FlatBvh,
+    rays: &[Ray; N],
+    stack: &mut [MaybeUninit<(usize, u32)>],
+) -> [bool; N] {
+    let mut storage = [const { MaybeUninit::uninit() }; N];
+    let set = setups::<T, N>(rays, &mut storage);
+    let all = (1u32 << N) - 1;
+    let mut near = [[0.0; WIDTH]; N];
+    let mut masks = [0u32; N];
+    let mut blocked = 0u32;
+    let mut sp = 0usize;
+    let (mut current, mut live) = (0usize, all);
+    loop {
+        let node = &bvh.nodes[current];
+        let mut any = 0;
+        for i in 0..N {
+            masks[i] = if live >> i & 1 != 0 {
+                T::test(&set[i].1, node, set[i].0.tmax, &mut near[i])
+            } else {
+                0
+            };
+            any |= masks[i];
+        }
+        // As alone: leaves at once, inner nodes pushed but for one visited next.
+        let mut next = None;
+        for k in bits(any) {
+            let rays = rays_of(&masks, k) & !blocked;
+            let child = node.child[k];
+            if rays == 0 {
+                continue;
+            }
+            if !child.is_leaf() {
+                if let Some(n) = next.replace((child.node(), rays)) {
+                    stack[sp].write(n);
+                    sp += 1;
+                }
+                continue;
+            }
+            for i in bits(rays) {
+                let packs = &bvh.packs[child.packs()];
+                if packs
+                    .iter()
+                    .any(|p| p.intersect(&set[i].2, set[i].0.tmax).0 != 0)
+                {
+                    blocked |= 1 << i;
+                }
+            }
+            if blocked == all {
+                return [true; N];
+            }
+        }
+        loop {
+            if let Some((n, rays)) = next.take() {
+                let rays = rays & !blocked;
+                if rays != 0 {
+                    (current, live) = (n, rays);
+                    break;
+                }
+            }
+            if sp == 0 {
+                let mut each = [false; N];
+                for (i, b) in each.iter_mut().enumerate() {
+                    *b = blocked >> i & 1 != 0;
+                }
+                return each;
+            }
+            sp -= 1;
+            next = Some(stack[sp].assume_init());
+        }
+    }
+}
