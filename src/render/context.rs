@@ -10,7 +10,7 @@ use crate::math::color::lum_maya;
 use crate::math::shading::{specular_term, surface_luminance, IncidentLight};
 use crate::scene::LightKind;
 use crate::trace::sampling::{concentric_disk, hash_rand, CosineHemisphere, Strata};
-use crate::trace::{offset_origin, Ray};
+use crate::trace::{offset_origin, Ray, PACKET};
 
 use super::camera::RayDiff;
 use super::lights::{Incident, SceneLight};
@@ -321,17 +321,32 @@ impl<'r, 'a> TraceContext<'r, 'a> {
                 let jitter = self.rand2(dim::AO + 2 * j);
                 *d = hemisphere.sample(strata.point(first + j, jitter));
             }
-            for &dir in &dirs[..n as usize] {
-                let blocked = dir.dot(g.ng) <= 0.0 || {
-                    let ray = Ray {
-                        origin: o,
-                        dir,
-                        tmin: 0.0,
-                        tmax: radius,
-                    };
-                    self.r.accel.occluded(&ray)
+            // Directions below the surface are blocked without a ray; in a packet their
+            // window is empty from the start (entered at infinity), so no box takes them.
+            let below = |dir: Vec3| dir.dot(g.ng) <= 0.0;
+            let ray = |dir: Vec3| {
+                let (tmin, tmax) = if below(dir) {
+                    (f32::INFINITY, 0.0)
+                } else {
+                    (0.0, radius)
                 };
-                hit += blocked as u32;
+                Ray {
+                    origin: o,
+                    dir,
+                    tmin,
+                    tmax,
+                }
+            };
+            let mut packets = dirs[..n as usize].chunks_exact(PACKET);
+            for p in &mut packets {
+                let blocked = self
+                    .r
+                    .accel
+                    .occluded_packet(&std::array::from_fn(|i| ray(p[i])));
+                hit += (0..PACKET).filter(|&i| below(p[i]) || blocked[i]).count() as u32;
+            }
+            for &dir in packets.remainder() {
+                hit += (below(dir) || self.r.accel.occluded(&ray(dir))) as u32;
             }
         }
         hit as f32 / k as f32
