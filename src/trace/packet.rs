@@ -1,9 +1,10 @@
-//! Packets: a few coherent rays (a pixel's samples, the outline probes around one ray)
+//! Packets: a few coherent rays (the outline probes around one ray, a hit's AO rays)
 //! traced through the BVH8 together. Each node is fetched and each child pushed once for
 //! the packet; every live ray still runs its own 8-box slab test there, but those tests are
 //! independent of one another, so they overlap in the core where one ray's would wait on
 //! its own loads and compares. A child is visited while any ray overlaps its box, with only
-//! those rays.
+//! those rays. On the embree-compare rays, packets of 4 neighbouring rays run 1.02-1.37x
+//! the single-ray rate (`scripts/packet-compare.sh`).
 //!
 //! Every ray gets exactly the answer it gets alone: a ray tests every box and triangle it
 //! would alone (and perhaps more, for its neighbours' sake), against its own hit so far, and
