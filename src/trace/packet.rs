@@ -12,7 +12,7 @@
 
 use std::mem::MaybeUninit;
 
-use super::bvh::{ChildRef, FlatBvh, WIDTH};
+use super::bvh::{ChildRef, FlatBvh, Node, WIDTH};
 use super::traverse::{prefetch, setup, sort_farthest_first, Nearest, NodeTest, INLINE_STACK};
 use super::triangle::{PackRay, TriangleHit};
 use super::Ray;
@@ -51,14 +51,38 @@ fn setups<'s, T: NodeTest, const N: usize>(
     unsafe { &*(set as *const [MaybeUninit<_>; N]).cast() }
 }
 
+/// Each live ray's slab test of `node` (within its `tmax(i)`) into `masks` and `near`; the
+/// union of the masks.
+///
+/// # Safety
+/// The CPU must support `T`'s instruction set.
+#[inline(always)]
+unsafe fn test_live<T: NodeTest, const N: usize>(
+    set: &[(Ray, T::Ray, PackRay); N],
+    node: &Node,
+    live: u32,
+    tmax: impl Fn(usize) -> f32,
+    near: &mut [[f32; WIDTH]; N],
+    masks: &mut [u32; N],
+) -> u32 {
+    let mut any = 0;
+    for i in 0..N {
+        masks[i] = if live >> i & 1 != 0 {
+            T::test(&set[i].1, node, tmax(i), &mut near[i])
+        } else {
+            0
+        };
+        any |= masks[i];
+    }
+    any
+}
+
 /// A child waiting on the stack: the rays that overlap it and where each enters it.
 #[derive(Clone, Copy)]
 struct Pending<const N: usize> {
     child: ChildRef,
     rays: u32,
     near: [f32; N],
-    /// Visit order: the entry distance of the packet's first live ray.
-    key: f32,
 }
 
 /// The closest hit of each ray, as [`traverse::closest`](super::traverse::closest) gives it.
@@ -105,15 +129,7 @@ unsafe fn closest_with<T: NodeTest, const N: usize>(
             }
         } else {
             let node = &bvh.nodes[current.node()];
-            let mut any = 0;
-            for i in 0..N {
-                masks[i] = if live >> i & 1 != 0 {
-                    T::test(&set[i].1, node, found[i].tmax, &mut near[i])
-                } else {
-                    0
-                };
-                any |= masks[i];
-            }
+            let any = test_live::<T, N>(set, node, live, |i| found[i].tmax, &mut near, &mut masks);
             if any != 0 {
                 let lead = live.trailing_zeros() as usize;
                 let base = sp;
@@ -124,15 +140,15 @@ unsafe fn closest_with<T: NodeTest, const N: usize>(
                         child,
                         rays: rays_of(&masks, k),
                         near: [0.0; N],
-                        key: near[lead][k],
                     };
-                    for i in 0..N {
-                        entry.near[i] = near[i][k];
+                    for (e, n) in entry.near.iter_mut().zip(&near) {
+                        *e = n[k];
                     }
                     stack[sp].write(entry);
                     sp += 1;
                 }
-                sort_farthest_first(&mut stack[base..sp], |p| p.key);
+                // Visit order: the entry distances of the packet's first live ray.
+                sort_farthest_first(&mut stack[base..sp], |p| p.near[lead]);
                 sp -= 1;
                 let next = stack[sp].assume_init();
                 (current, live) = (next.child, next.rays);
@@ -195,23 +211,15 @@ unsafe fn occluded_with<T: NodeTest, const N: usize>(
     let (mut current, mut live) = (0usize, all);
     loop {
         let node = &bvh.nodes[current];
-        let mut any = 0;
-        for i in 0..N {
-            masks[i] = if live >> i & 1 != 0 {
-                T::test(&set[i].1, node, set[i].0.tmax, &mut near[i])
-            } else {
-                0
-            };
-            any |= masks[i];
-        }
+        let any = test_live::<T, N>(set, node, live, |i| set[i].0.tmax, &mut near, &mut masks);
         // As alone: leaves at once, inner nodes pushed but for one visited next.
         let mut next = None;
         for k in bits(any) {
             let rays = rays_of(&masks, k) & !blocked;
-            let child = node.child[k];
             if rays == 0 {
                 continue;
             }
+            let child = node.child[k];
             if !child.is_leaf() {
                 if let Some(n) = next.replace((child.node(), rays)) {
                     stack[sp].write(n);
@@ -219,8 +227,8 @@ unsafe fn occluded_with<T: NodeTest, const N: usize>(
                 }
                 continue;
             }
+            let packs = &bvh.packs[child.packs()];
             for i in bits(rays) {
-                let packs = &bvh.packs[child.packs()];
                 if packs
                     .iter()
                     .any(|p| p.intersect(&set[i].2, set[i].0.tmax).0 != 0)
