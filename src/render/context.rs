@@ -15,6 +15,7 @@ use crate::trace::{offset_origin, Ray, PACKET};
 use super::camera::RayDiff;
 use super::lights::{Incident, SceneLight};
 use super::outline;
+use super::pixel_ao::{share, Draw, PixelAo};
 use super::renderer::Renderer;
 use super::shading::Shading;
 use super::textures::Uvs;
@@ -26,6 +27,8 @@ pub struct Machines<'a> {
     levels: Vec<RefCell<Vec<Option<Machine<'a>>>>>,
     /// The outline probes of the pixel being rendered (see [`PixelProbes`]).
     pub(crate) probes: RefCell<PixelProbes>,
+    /// The AO directions of the pixel being rendered, per depth.
+    ao: Vec<RefCell<PixelAo>>,
 }
 
 /// One outline probe ray and its closest hit.
@@ -73,6 +76,7 @@ impl<'a> Machines<'a> {
                 .map(|_| RefCell::new((0..n).map(|_| None).collect()))
                 .collect(),
             probes: RefCell::new(PixelProbes::default()),
+            ao: (0..=max_depth).map(|_| RefCell::default()).collect(),
         }
     }
 
@@ -215,13 +219,10 @@ impl<'r, 'a> TraceContext<'r, 'a> {
         )
     }
 
-    /// Rays this camera sample traces for a service asking for `total` samples per pixel:
-    /// the pixel's samples share the strata, so `ao(samples: 8)` at 4 spp traces 2 rays per
-    /// camera sample and 8 per pixel. Returns the first stratum and the count.
+    /// Rays this camera sample traces for a service asking for `total` samples per pixel
+    /// (see [`share`]).
     fn share(&self, total: u32) -> (u32, u32) {
-        let spp = self.r.spp;
-        let k = total.div_ceil(spp).max(1);
-        ((self.id.sample * k) % total.max(1), k)
+        share(self.id.sample, self.r.spp, total)
     }
 
     fn origin(&self) -> Vec3 {
@@ -306,20 +307,24 @@ impl<'r, 'a> TraceContext<'r, 'a> {
     }
 
     fn trace_ao(&self, samples: u32, radius: f32) -> f32 {
-        /// Directions made before any is traced: their arithmetic (divisions, square roots)
-        /// then overlaps instead of waiting behind each ray's traversal.
-        const BATCH: u32 = 8;
+        /// Directions turned before any is traced: their arithmetic (divisions, square
+        /// roots) then overlaps instead of waiting behind each ray's traversal.
+        const BATCH: usize = 8;
         let g = &self.geom;
         let o = self.origin();
-        let (first, k) = self.share(samples);
-        let (strata, hemisphere) = (Strata::new(samples), CosineHemisphere::new(g.n));
+        let hemisphere = CosineHemisphere::new(g.n);
+        let draw = Draw {
+            seed: self.r.settings.seed,
+            spp: self.r.spp,
+            dimension: dim::AO.wrapping_add(self.depth * dim::PER_DEPTH),
+        };
+        let mut pixel = self.machines.ao[self.depth as usize].borrow_mut();
+        let local = pixel.get(self.id.pixel, self.id.sample, samples, draw);
         let mut hit = 0;
-        for start in (0..k).step_by(BATCH as usize) {
-            let n = (k - start).min(BATCH);
-            let mut dirs = [Vec3::ZERO; BATCH as usize];
-            for (j, d) in (start..start + n).zip(&mut dirs) {
-                let jitter = self.rand2(dim::AO + 2 * j);
-                *d = hemisphere.sample(strata.point(first + j, jitter));
+        for batch in local.chunks(BATCH) {
+            let mut dirs = [Vec3::ZERO; BATCH];
+            for (d, &l) in dirs.iter_mut().zip(batch) {
+                *d = hemisphere.turn(l);
             }
             // Directions below the surface are blocked without a ray; in a packet their
             // window is empty from the start (entered at infinity), so no box takes them.
@@ -337,7 +342,7 @@ impl<'r, 'a> TraceContext<'r, 'a> {
                     tmax,
                 }
             };
-            let mut packets = dirs[..n as usize].chunks_exact(PACKET);
+            let mut packets = dirs[..batch.len()].chunks_exact(PACKET);
             for p in &mut packets {
                 let blocked = self
                     .r
@@ -349,7 +354,7 @@ impl<'r, 'a> TraceContext<'r, 'a> {
                 hit += (below(dir) || self.r.accel.occluded(&ray(dir))) as u32;
             }
         }
-        hit as f32 / k as f32
+        hit as f32 / local.len() as f32
     }
 
     fn trace_border(&self, radius: f32, samples: u32) -> f32 {

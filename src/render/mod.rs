@@ -21,6 +21,7 @@ pub mod manifest;
 pub mod merge;
 mod outline;
 pub mod output;
+mod pixel_ao;
 pub mod recipe;
 mod renderer;
 mod settings;

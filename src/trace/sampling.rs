@@ -132,10 +132,103 @@ impl CosineHemisphere {
     /// The direction for `u` in `[0,1)^2`.
     #[inline]
     pub fn sample(&self, u: Vec2) -> Vec3 {
-        let d = concentric_disk(u);
-        let z = (1.0 - d.length_squared()).max(0.0).sqrt();
-        (self.t * d.x + self.b * d.y + self.n * z).normalize()
+        self.turn(lift(u))
     }
+
+    /// A direction of the hemisphere around +Z (see [`lift`]) turned into this frame;
+    /// normalised again, as rounding leaves it slightly off unit length.
+    #[inline]
+    pub fn turn(&self, l: Vec3) -> Vec3 {
+        (self.t * l.x + self.b * l.y + self.n * l.z).normalize()
+    }
+}
+
+/// The cosine-weighted direction of `u` in the hemisphere around +Z: its concentric disk
+/// point lifted onto the unit sphere. It does not depend on the surface, so a pixel's
+/// directions can be made before any of its samples is shaded.
+#[inline]
+pub fn lift(u: Vec2) -> Vec3 {
+    let d = concentric_disk(u);
+    Vec3::new(d.x, d.y, (1.0 - d.length_squared()).max(0.0).sqrt())
+}
+
+/// Directions computed together by [`lift_lanes`].
+pub const LANES: usize = 8;
+
+/// The stratum index, sample and first random dimension of each of [`LANES`] directions.
+pub struct LaneDraws {
+    pub stratum: [u32; LANES],
+    pub sample: [u32; LANES],
+    pub dimension: [u32; LANES],
+}
+
+/// `lift(strata.point(stratum, u))` with `u = (hash_rand(pixel, sample, dimension, seed),
+/// hash_rand(.., dimension + 1, ..))` for each lane of `draws`, bit for bit; written as
+/// loops over the lanes so the compiler makes them vector code (AVX2 where the CPU has it:
+/// lane-wise integer multiplies and variable shifts for the hash, which SSE2 lacks). IEEE
+/// arithmetic rounds the same in a vector lane as in a scalar register, and nothing here
+/// may fuse a multiply and an add, so every CPU gives the scalar path's bits.
+pub fn lift_lanes(pixel: u32, seed: u32, strata: Strata, draws: &LaneDraws) -> [Vec3; LANES] {
+    #[cfg(target_arch = "x86_64")]
+    if is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2.
+        return unsafe { lift_lanes_avx2(pixel, seed, strata, draws) };
+    }
+    lift_lanes_with(pixel, seed, strata, draws)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn lift_lanes_avx2(
+    pixel: u32,
+    seed: u32,
+    strata: Strata,
+    draws: &LaneDraws,
+) -> [Vec3; LANES] {
+    lift_lanes_with(pixel, seed, strata, draws)
+}
+
+#[inline(always)]
+fn lift_lanes_with(pixel: u32, seed: u32, strata: Strata, draws: &LaneDraws) -> [Vec3; LANES] {
+    let hashed = pcg_hash(seed);
+    let rand = |sample: u32, dimension: u32| {
+        let h = pcg_hash(pixel ^ pcg_hash(sample ^ pcg_hash(dimension ^ hashed)));
+        (h >> 8) as f32 * (1.0 / 16_777_216.0)
+    };
+    // Stratum cells first: integer division has no vector form.
+    let mut cell = [(0.0, 0.0); LANES];
+    for (c, &index) in cell.iter_mut().zip(&draws.stratum) {
+        let i = index % strata.count;
+        *c = ((i % strata.cols) as f32, (i / strata.cols) as f32);
+    }
+    let (cols, rows) = (strata.cols as f32, strata.rows as f32);
+    let mut out = [Vec3::ZERO; LANES];
+    for i in 0..LANES {
+        let (sample, dimension) = (draws.sample[i], draws.dimension[i]);
+        out[i] = lift_selecting(
+            (cell[i].0 + rand(sample, dimension)) / cols,
+            (cell[i].1 + rand(sample, dimension.wrapping_add(1))) / rows,
+        );
+    }
+    out
+}
+
+/// [`lift`] of `(ux, uy)` with both sides of `concentric_disk`'s branches computed and one
+/// selected, so that a loop of them can be vector code.
+#[inline(always)]
+fn lift_selecting(ux: f32, uy: f32) -> Vec3 {
+    let (x, y) = (2.0 * ux - 1.0, 2.0 * uy - 1.0);
+    let x_major = x.abs() > y.abs();
+    let (r, q) = if x_major { (x, y) } else { (y, x) };
+    let (s, c) = sin_cos_quarter(std::f32::consts::FRAC_PI_4 * (q / r));
+    let (cos, sin) = if x_major { (c, s) } else { (s, c) };
+    let centre = x == 0.0 && y == 0.0;
+    let (dx, dy) = if centre {
+        (0.0, 0.0)
+    } else {
+        (r * cos, r * sin)
+    };
+    Vec3::new(dx, dy, (1.0 - (dx * dx + dy * dy)).max(0.0).sqrt())
 }
 
 /// One cosine-weighted direction around `n` (see [`CosineHemisphere`]).
@@ -149,6 +242,46 @@ mod tests {
 
     fn u2(i: u32, dim: u32) -> Vec2 {
         Vec2::new(hash_rand(i, 0, dim, 7), hash_rand(i, 0, dim + 1, 7))
+    }
+
+    #[test]
+    fn lanes_give_the_scalar_directions_bit_for_bit() {
+        let bits = |v: Vec3| v.to_array().map(f32::to_bits);
+        // The centre, edges and corners of the square, and the diagonals (where the major
+        // axis flips), then random points.
+        let edges = [0.0, 0.25, 0.5, 0.75, 1.0 - f32::EPSILON / 2.0];
+        let grid = edges.iter().flat_map(|&x| edges.map(|y| (x, y)));
+        for (x, y) in grid.chain((0..4000).map(|i| (hash_rand(i, 1, 0, 5), hash_rand(i, 1, 1, 5))))
+        {
+            assert_eq!(
+                bits(lift_selecting(x, y)),
+                bits(lift(Vec2::new(x, y))),
+                "u = ({x}, {y})"
+            );
+        }
+        for (round, count) in [1, 2, 3, 8, 9, 17, 64].into_iter().enumerate() {
+            let strata = Strata::new(count);
+            let r = round as u32;
+            let draws = LaneDraws {
+                stratum: std::array::from_fn(|i| i as u32 * 7 + r),
+                sample: std::array::from_fn(|i| i as u32 / 2),
+                dimension: std::array::from_fn(|i| (2 << 16) + 2 * i as u32 + r * (1 << 20)),
+            };
+            let (pixel, seed) = (1000 + r * 4099, r);
+            let scalar: [[u32; 3]; LANES] = std::array::from_fn(|i| {
+                let (s, d) = (draws.sample[i], draws.dimension[i]);
+                let u = Vec2::new(
+                    hash_rand(pixel, s, d, seed),
+                    hash_rand(pixel, s, d + 1, seed),
+                );
+                bits(lift(strata.point(draws.stratum[i], u)))
+            });
+            assert_eq!(lift_lanes(pixel, seed, strata, &draws).map(bits), scalar);
+            assert_eq!(
+                lift_lanes_with(pixel, seed, strata, &draws).map(bits),
+                scalar
+            );
+        }
     }
 
     #[test]
