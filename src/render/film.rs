@@ -7,21 +7,18 @@
 
 use glam::Vec2;
 
-use crate::trace::sampling::{hash_rand, Strata};
+use crate::trace::sampling::{hash_rand, hash_rand_lanes, vectorised, Strata, LANES};
 use crate::types::Type;
 
 /// Inverse CDF of the tent filter on `[-1, 1]`: `sqrt(2u) - 1` below the middle,
-/// `1 - sqrt(2 - 2u)` above. The half is a coin flip per sample, so the branch is written as
-/// selects; `1 - s` is `-(s - 1)` exactly (only the sign of a zero differs).
-#[inline]
+/// `1 - sqrt(2 - 2u)` above. The half is a coin flip per sample, so it is chosen without a
+/// branch (a loop of these is then vector code): the smaller of `2u` (exact) and `2 - 2u`
+/// is the one for `u`'s half, and `1 - s` is `-(s - 1)` exactly (only the sign of a zero
+/// differs).
+#[inline(always)]
 fn tent(u: f32) -> f32 {
-    let low = u < 0.5;
-    let r = (if low { 2.0 * u } else { 2.0 - 2.0 * u }).sqrt() - 1.0;
-    if low {
-        r
-    } else {
-        -r
-    }
+    let r = (2.0 * u).min(2.0 - 2.0 * u).sqrt() - 1.0;
+    r * if u < 0.5 { 1.0 } else { -1.0 }
 }
 
 /// Offset from the pixel centre (in pixels, each axis in `[-1, 1]`) of sample `sample` in
@@ -34,6 +31,29 @@ pub fn film_offset(pixel: u32, sample: u32, strata: Strata, seed: u32) -> Vec2 {
     );
     let u = strata.point(sample, jitter);
     Vec2::new(tent(u.x), tent(u.y))
+}
+
+/// [`film_offset`] of every sample `0..spp` of `pixel`, into `out`: made [`LANES`] at a
+/// time in vector code, the same bits.
+pub(crate) fn pixel_offsets(pixel: u32, spp: u32, strata: Strata, seed: u32, out: &mut Vec<Vec2>) {
+    out.clear();
+    for base in (0..spp).step_by(LANES) {
+        let sample: [u32; LANES] = std::array::from_fn(|i| base + i as u32);
+        let offsets = vectorised(
+            #[inline(always)]
+            || {
+                let jitter_x = hash_rand_lanes(pixel, &sample, &[0; LANES], seed);
+                let jitter_y = hash_rand_lanes(pixel, &sample, &[1; LANES], seed);
+                let (mut x, mut y) = strata.point_lanes(&sample, &jitter_x, &jitter_y);
+                for i in 0..LANES {
+                    (x[i], y[i]) = (tent(x[i]), tent(y[i]));
+                }
+                (x, y)
+            },
+        );
+        let n = LANES.min((spp - base) as usize);
+        out.extend((0..n).map(|i| Vec2::new(offsets.0[i], offsets.1[i])));
+    }
 }
 
 /// One named image plane: RGBA-sized pixels (unused channels zero), row 0 at the top.
@@ -95,6 +115,24 @@ mod tests {
             let o = film_offset(7, s, Strata::new(16), 3);
             assert!(o.x.abs() <= 1.0 && o.y.abs() <= 1.0);
             assert_eq!(o, film_offset(7, s, Strata::new(16), 3));
+        }
+    }
+
+    #[test]
+    fn a_pixels_offsets_made_together_are_each_samples_own() {
+        let mut out = Vec::new();
+        for spp in [1, 4, 9, 16, 25] {
+            let strata = Strata::new(spp);
+            for pixel in [0, 7, 1 << 20] {
+                pixel_offsets(pixel, spp, strata, 3, &mut out);
+                let alone: Vec<Vec2> = (0..spp).map(|s| film_offset(pixel, s, strata, 3)).collect();
+                let bits = |v: &[Vec2]| {
+                    v.iter()
+                        .map(|o| (o.x.to_bits(), o.y.to_bits()))
+                        .collect::<Vec<_>>()
+                };
+                assert_eq!(bits(&out), bits(&alone), "spp {spp}, pixel {pixel}");
+            }
         }
     }
 }

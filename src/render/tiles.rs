@@ -11,7 +11,7 @@ use crate::types::Type;
 
 use super::aov::Aov;
 use super::context::{Machines, SampleId, TraceContext};
-use super::film::{film_offset, Image, Layer};
+use super::film::{pixel_offsets, Image, Layer};
 use super::renderer::Renderer;
 use super::split::Window;
 use super::RenderError;
@@ -143,6 +143,7 @@ impl<'a> Renderer<'a> {
         let nl = self.layers.len();
         let mut aov_sum = vec![Vec4::ZERO; self.settings.aovs.len()];
         let mut outs = vec![Vec4::ZERO; nl];
+        let mut offsets = Vec::with_capacity(spp as usize);
         for j in 0..th {
             for i in 0..tw {
                 let (x, y) = (x0 + i, y0 + j);
@@ -152,13 +153,13 @@ impl<'a> Renderer<'a> {
                 let mut hits = 0u32;
                 aov_sum.iter_mut().for_each(|a| *a = Vec4::ZERO);
                 let mut first_object: Option<u32> = None;
-                for s in 0..spp {
+                pixel_offsets(pixel, spp, strata, self.settings.seed, &mut offsets);
+                for (s, off) in (0..spp).zip(&offsets) {
                     let id = SampleId {
                         pixel,
                         sample: s,
                         raster: (x, y),
                     };
-                    let off = film_offset(pixel, s, strata, self.settings.seed);
                     let ray = self
                         .camera
                         .ray(x as f32 + 0.5 + off.x, y as f32 + 0.5 + off.y);

@@ -59,6 +59,29 @@ impl Strata {
             (cy as f32 + jitter.y) / self.rows as f32,
         )
     }
+
+    /// [`Strata::point`] of each lane, the same bits (`(x, y)` as lanes).
+    #[inline(always)]
+    pub fn point_lanes(
+        self,
+        index: &[u32; LANES],
+        jitter_x: &[f32; LANES],
+        jitter_y: &[f32; LANES],
+    ) -> ([f32; LANES], [f32; LANES]) {
+        // Cells first: integer division has no vector form.
+        let mut cell = [(0.0, 0.0); LANES];
+        for (c, &index) in cell.iter_mut().zip(index) {
+            let i = index % self.count;
+            *c = ((i % self.cols) as f32, (i / self.cols) as f32);
+        }
+        let (cols, rows) = (self.cols as f32, self.rows as f32);
+        let (mut x, mut y) = ([0.0; LANES], [0.0; LANES]);
+        for i in 0..LANES {
+            x[i] = (cell[i].0 + jitter_x[i]) / cols;
+            y[i] = (cell[i].1 + jitter_y[i]) / rows;
+        }
+        (x, y)
+    }
 }
 
 /// Two unit vectors `(t, b)` with `(t, b, n)` a right-handed orthonormal frame, for a unit `n`.
@@ -169,46 +192,56 @@ pub struct LaneDraws {
 /// arithmetic rounds the same in a vector lane as in a scalar register, and nothing here
 /// may fuse a multiply and an add, so every CPU gives the scalar path's bits.
 pub fn lift_lanes(pixel: u32, seed: u32, strata: Strata, draws: &LaneDraws) -> [Vec3; LANES] {
-    #[cfg(target_arch = "x86_64")]
-    if is_x86_feature_detected!("avx2") {
-        // SAFETY: the CPU has AVX2.
-        return unsafe { lift_lanes_avx2(pixel, seed, strata, draws) };
-    }
-    lift_lanes_with(pixel, seed, strata, draws)
+    vectorised(
+        #[inline(always)]
+        || lift_lanes_with(pixel, seed, strata, draws),
+    )
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-unsafe fn lift_lanes_avx2(
+/// `f` compiled for AVX2 where the CPU has it (the loops over lanes it inlines become
+/// 8-wide vector code), else as it is. `f` must be an `#[inline(always)]` closure: a
+/// closure compiled apart keeps the caller's instruction set. Only for code whose every
+/// operation rounds the same either way: no fused multiply-add is enabled.
+#[inline(always)]
+pub fn vectorised<R>(f: impl FnOnce() -> R) -> R {
+    #[cfg(target_arch = "x86_64")]
+    if is_x86_feature_detected!("avx2") {
+        #[target_feature(enable = "avx2")]
+        unsafe fn avx2<R>(f: impl FnOnce() -> R) -> R {
+            f()
+        }
+        // SAFETY: the CPU has AVX2.
+        return unsafe { avx2(f) };
+    }
+    f()
+}
+
+/// [`hash_rand`] of each lane, the same bits.
+#[inline(always)]
+pub fn hash_rand_lanes(
     pixel: u32,
+    sample: &[u32; LANES],
+    dimension: &[u32; LANES],
     seed: u32,
-    strata: Strata,
-    draws: &LaneDraws,
-) -> [Vec3; LANES] {
-    lift_lanes_with(pixel, seed, strata, draws)
+) -> [f32; LANES] {
+    let hashed = pcg_hash(seed);
+    let mut out = [0.0; LANES];
+    for i in 0..LANES {
+        let h = pcg_hash(pixel ^ pcg_hash(sample[i] ^ pcg_hash(dimension[i] ^ hashed)));
+        out[i] = (h >> 8) as f32 * (1.0 / 16_777_216.0);
+    }
+    out
 }
 
 #[inline(always)]
 fn lift_lanes_with(pixel: u32, seed: u32, strata: Strata, draws: &LaneDraws) -> [Vec3; LANES] {
-    let hashed = pcg_hash(seed);
-    let rand = |sample: u32, dimension: u32| {
-        let h = pcg_hash(pixel ^ pcg_hash(sample ^ pcg_hash(dimension ^ hashed)));
-        (h >> 8) as f32 * (1.0 / 16_777_216.0)
-    };
-    // Stratum cells first: integer division has no vector form.
-    let mut cell = [(0.0, 0.0); LANES];
-    for (c, &index) in cell.iter_mut().zip(&draws.stratum) {
-        let i = index % strata.count;
-        *c = ((i % strata.cols) as f32, (i / strata.cols) as f32);
-    }
-    let (cols, rows) = (strata.cols as f32, strata.rows as f32);
+    let next = draws.dimension.map(|d| d.wrapping_add(1));
+    let jitter_x = hash_rand_lanes(pixel, &draws.sample, &draws.dimension, seed);
+    let jitter_y = hash_rand_lanes(pixel, &draws.sample, &next, seed);
+    let (x, y) = strata.point_lanes(&draws.stratum, &jitter_x, &jitter_y);
     let mut out = [Vec3::ZERO; LANES];
     for i in 0..LANES {
-        let (sample, dimension) = (draws.sample[i], draws.dimension[i]);
-        out[i] = lift_selecting(
-            (cell[i].0 + rand(sample, dimension)) / cols,
-            (cell[i].1 + rand(sample, dimension.wrapping_add(1))) / rows,
-        );
+        out[i] = lift_selecting(x[i], y[i]);
     }
     out
 }
