@@ -8,7 +8,7 @@ use glam::{Vec2, Vec3};
 /// One round of the PCG-RXS-M-XS 32-bit output permutation (Jarzynski & Olano, "Hash
 /// Functions for GPU Rendering", JCGT 2020: the best quality/speed trade-off among the 32-bit
 /// hashes they tested).
-#[inline]
+#[inline(always)]
 fn pcg_hash(x: u32) -> u32 {
     let state = x.wrapping_mul(747_796_405).wrapping_add(2_891_336_453);
     let word = ((state >> ((state >> 28) + 4)) ^ state).wrapping_mul(277_803_737);
@@ -22,7 +22,13 @@ fn pcg_hash(x: u32) -> u32 {
 /// of them decorrelates the result. The top 24 bits become the mantissa, which keeps the
 /// result exactly representable and strictly below 1.
 pub fn hash_rand(pixel: u32, sample: u32, dimension: u32, seed: u32) -> f32 {
-    let h = pcg_hash(pixel ^ pcg_hash(sample ^ pcg_hash(dimension ^ pcg_hash(seed))));
+    rand_hashed(pixel, sample, dimension, pcg_hash(seed))
+}
+
+/// [`hash_rand`] with the seed's hash made by the caller.
+#[inline(always)]
+fn rand_hashed(pixel: u32, sample: u32, dimension: u32, hashed_seed: u32) -> f32 {
+    let h = pcg_hash(pixel ^ pcg_hash(sample ^ pcg_hash(dimension ^ hashed_seed)));
     (h >> 8) as f32 * (1.0 / 16_777_216.0)
 }
 
@@ -93,27 +99,30 @@ pub fn orthonormal_basis(n: Vec3) -> (Vec3, Vec3) {
 
 /// Shirley-Chiu concentric map of `u` in `[0,1)^2` onto the unit disk: area-preserving and
 /// low-distortion, so stratification of `u` survives.
-#[inline]
+#[inline(always)]
 pub fn concentric_disk(u: Vec2) -> Vec2 {
     let a = 2.0 * u - Vec2::ONE;
-    if a == Vec2::ZERO {
-        return Vec2::ZERO;
-    }
     // The angle is pi/4 * q for |q| <= 1 off one of the axes, so only sin and cos on
     // [-pi/4, pi/4] are needed: short polynomials, the same bits on every CPU (a libm's
     // `sinf` may differ between machines and FMA variants) and no call per sample. Which
-    // axis is major is a coin flip per sample, so it selects operands instead of branching.
+    // axis is major is a coin flip per sample, so it selects operands instead of branching
+    // (and a loop of these, see `lift_lanes`, is vector code); so does the centre, where
+    // `q / r` is NaN.
     let x_major = a.x.abs() > a.y.abs();
     let (r, q) = if x_major { (a.x, a.y) } else { (a.y, a.x) };
     let (s, c) = sin_cos_quarter(std::f32::consts::FRAC_PI_4 * (q / r));
     // Off the y axis phi = pi/2 - x: cos phi = sin x, sin phi = cos x.
     let (cos, sin) = if x_major { (c, s) } else { (s, c) };
-    r * Vec2::new(cos, sin)
+    if a == Vec2::ZERO {
+        Vec2::ZERO
+    } else {
+        r * Vec2::new(cos, sin)
+    }
 }
 
 /// `(sin x, cos x)` for `|x| <= pi/4`: Taylor series to x^9 and x^10, whose remainders
 /// (below 2e-9) are far under half an `f32` ulp of the results.
-#[inline]
+#[inline(always)]
 pub fn sin_cos_quarter(x: f32) -> (f32, f32) {
     let x2 = x * x;
     let sin = x
@@ -169,7 +178,7 @@ impl CosineHemisphere {
 /// The cosine-weighted direction of `u` in the hemisphere around +Z: its concentric disk
 /// point lifted onto the unit sphere. It does not depend on the surface, so a pixel's
 /// directions can be made before any of its samples is shaded.
-#[inline]
+#[inline(always)]
 pub fn lift(u: Vec2) -> Vec3 {
     let d = concentric_disk(u);
     Vec3::new(d.x, d.y, (1.0 - d.length_squared()).max(0.0).sqrt())
@@ -227,8 +236,7 @@ pub fn hash_rand_lanes(
     let hashed = pcg_hash(seed);
     let mut out = [0.0; LANES];
     for i in 0..LANES {
-        let h = pcg_hash(pixel ^ pcg_hash(sample[i] ^ pcg_hash(dimension[i] ^ hashed)));
-        out[i] = (h >> 8) as f32 * (1.0 / 16_777_216.0);
+        out[i] = rand_hashed(pixel, sample[i], dimension[i], hashed);
     }
     out
 }
@@ -241,27 +249,9 @@ fn lift_lanes_with(pixel: u32, seed: u32, strata: Strata, draws: &LaneDraws) -> 
     let (x, y) = strata.point_lanes(&draws.stratum, &jitter_x, &jitter_y);
     let mut out = [Vec3::ZERO; LANES];
     for i in 0..LANES {
-        out[i] = lift_selecting(x[i], y[i]);
+        out[i] = lift(Vec2::new(x[i], y[i]));
     }
     out
-}
-
-/// [`lift`] of `(ux, uy)` with both sides of `concentric_disk`'s branches computed and one
-/// selected, so that a loop of them can be vector code.
-#[inline(always)]
-fn lift_selecting(ux: f32, uy: f32) -> Vec3 {
-    let (x, y) = (2.0 * ux - 1.0, 2.0 * uy - 1.0);
-    let x_major = x.abs() > y.abs();
-    let (r, q) = if x_major { (x, y) } else { (y, x) };
-    let (s, c) = sin_cos_quarter(std::f32::consts::FRAC_PI_4 * (q / r));
-    let (cos, sin) = if x_major { (c, s) } else { (s, c) };
-    let centre = x == 0.0 && y == 0.0;
-    let (dx, dy) = if centre {
-        (0.0, 0.0)
-    } else {
-        (r * cos, r * sin)
-    };
-    Vec3::new(dx, dy, (1.0 - (dx * dx + dy * dy)).max(0.0).sqrt())
 }
 
 /// One cosine-weighted direction around `n` (see [`CosineHemisphere`]).
@@ -278,20 +268,40 @@ mod tests {
     }
 
     #[test]
-    fn lanes_give_the_scalar_directions_bit_for_bit() {
-        let bits = |v: Vec3| v.to_array().map(f32::to_bits);
+    fn the_disk_map_selects_what_branches_would_choose() {
+        let branching = |u: Vec2| {
+            let a = 2.0 * u - Vec2::ONE;
+            if a == Vec2::ZERO {
+                return Vec2::ZERO;
+            }
+            let (s, c, r, along_x);
+            if a.x.abs() > a.y.abs() {
+                (s, c) = sin_cos_quarter(std::f32::consts::FRAC_PI_4 * (a.y / a.x));
+                (r, along_x) = (a.x, true);
+            } else {
+                (s, c) = sin_cos_quarter(std::f32::consts::FRAC_PI_4 * (a.x / a.y));
+                (r, along_x) = (a.y, false);
+            }
+            if along_x {
+                r * Vec2::new(c, s)
+            } else {
+                r * Vec2::new(s, c)
+            }
+        };
+        let bits = |v: Vec2| v.to_array().map(f32::to_bits);
         // The centre, edges and corners of the square, and the diagonals (where the major
         // axis flips), then random points.
         let edges = [0.0, 0.25, 0.5, 0.75, 1.0 - f32::EPSILON / 2.0];
-        let grid = edges.iter().flat_map(|&x| edges.map(|y| (x, y)));
-        for (x, y) in grid.chain((0..4000).map(|i| (hash_rand(i, 1, 0, 5), hash_rand(i, 1, 1, 5))))
-        {
-            assert_eq!(
-                bits(lift_selecting(x, y)),
-                bits(lift(Vec2::new(x, y))),
-                "u = ({x}, {y})"
-            );
+        let grid = edges.iter().flat_map(|&x| edges.map(|y| Vec2::new(x, y)));
+        let random = (0..4000).map(|i| Vec2::new(hash_rand(i, 1, 0, 5), hash_rand(i, 1, 1, 5)));
+        for u in grid.chain(random) {
+            assert_eq!(bits(concentric_disk(u)), bits(branching(u)), "u = {u}");
         }
+    }
+
+    #[test]
+    fn lanes_give_the_scalar_directions_bit_for_bit() {
+        let bits = |v: Vec3| v.to_array().map(f32::to_bits);
         for (round, count) in [1, 2, 3, 8, 9, 17, 64].into_iter().enumerate() {
             let strata = Strata::new(count);
             let r = round as u32;
