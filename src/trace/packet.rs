@@ -13,7 +13,7 @@
 use std::mem::MaybeUninit;
 
 use super::bvh::{ChildRef, FlatBvh, Node, WIDTH};
-use super::traverse::{prefetch, setup, sort_farthest_first, Nearest, NodeTest, INLINE_STACK};
+use super::traverse::{prefetch, setup, sort_farthest_first, with_stack, Nearest, NodeTest};
 use super::triangle::{PackRay, TriangleHit};
 use super::Ray;
 
@@ -99,11 +99,11 @@ pub(crate) unsafe fn closest<T: NodeTest, const N: usize>(
     }
     // As in the single-ray traversal: each visit pushes at most `WIDTH - 1` more entries
     // than it pops, so the same depth bound holds.
-    if bvh.stack_len() <= INLINE_STACK {
-        closest_with::<T, N>(bvh, rays, &mut [MaybeUninit::uninit(); INLINE_STACK])
-    } else {
-        closest_with::<T, N>(bvh, rays, &mut vec![MaybeUninit::uninit(); bvh.stack_len()])
-    }
+    with_stack(
+        bvh,
+        #[inline(always)]
+        |stack| closest_with::<T, N>(bvh, rays, stack),
+    )
 }
 
 #[inline(always)]
@@ -188,11 +188,11 @@ pub(crate) unsafe fn occluded<T: NodeTest, const N: usize>(
     if bvh.nodes.is_empty() {
         return [false; N];
     }
-    if bvh.stack_len() <= INLINE_STACK {
-        occluded_with::<T, N>(bvh, rays, &mut [MaybeUninit::uninit(); INLINE_STACK])
-    } else {
-        occluded_with::<T, N>(bvh, rays, &mut vec![MaybeUninit::uninit(); bvh.stack_len()])
-    }
+    with_stack(
+        bvh,
+        #[inline(always)]
+        |stack| occluded_with::<T, N>(bvh, rays, stack),
+    )
 }
 
 #[inline(always)]

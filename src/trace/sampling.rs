@@ -195,11 +195,9 @@ pub struct LaneDraws {
 }
 
 /// `lift(strata.point(stratum, u))` with `u = (hash_rand(pixel, sample, dimension, seed),
-/// hash_rand(.., dimension + 1, ..))` for each lane of `draws`, bit for bit; written as
-/// loops over the lanes so the compiler makes them vector code (AVX2 where the CPU has it:
-/// lane-wise integer multiplies and variable shifts for the hash, which SSE2 lacks). IEEE
-/// arithmetic rounds the same in a vector lane as in a scalar register, and nothing here
-/// may fuse a multiply and an add, so every CPU gives the scalar path's bits.
+/// hash_rand(.., dimension + 1, ..))` for each lane of `draws`, bit for bit, as vector
+/// code (see [`vectorised`]; AVX2 has the lane-wise integer multiplies and variable shifts
+/// the hash needs, which SSE2 lacks).
 pub fn lift_lanes(pixel: u32, seed: u32, strata: Strata, draws: &LaneDraws) -> [Vec3; LANES] {
     vectorised(
         #[inline(always)]
@@ -209,8 +207,9 @@ pub fn lift_lanes(pixel: u32, seed: u32, strata: Strata, draws: &LaneDraws) -> [
 
 /// `f` compiled for AVX2 where the CPU has it (the loops over lanes it inlines become
 /// 8-wide vector code), else as it is. `f` must be an `#[inline(always)]` closure: a
-/// closure compiled apart keeps the caller's instruction set. Only for code whose every
-/// operation rounds the same either way: no fused multiply-add is enabled.
+/// closure compiled apart keeps the caller's instruction set. IEEE arithmetic rounds the
+/// same in a vector lane as in a scalar register and no fused multiply-add is enabled, so
+/// `f` gives the same bits either way.
 #[inline(always)]
 pub fn vectorised<R>(f: impl FnOnce() -> R) -> R {
     #[cfg(target_arch = "x86_64")]

@@ -142,7 +142,23 @@ impl NodeTest for Portable {
 }
 
 /// Deepest stack kept on the machine stack; larger trees (pathological) use a heap stack.
-pub(super) const INLINE_STACK: usize = 256;
+const INLINE_STACK: usize = 256;
+
+/// `query` run with an uninitialised stack deep enough for `bvh`: on the machine stack up to
+/// [`INLINE_STACK`] entries, else on the heap. `query` must be an `#[inline(always)]`
+/// closure: compiled apart from the `target_feature` caller it loses its instruction set and
+/// its intrinsics become calls (measured 5x slower).
+#[inline(always)]
+pub(super) fn with_stack<E: Copy, R>(
+    bvh: &FlatBvh,
+    query: impl FnOnce(&mut [MaybeUninit<E>]) -> R,
+) -> R {
+    if bvh.stack_len() <= INLINE_STACK {
+        query(&mut [MaybeUninit::uninit(); INLINE_STACK])
+    } else {
+        query(&mut vec![MaybeUninit::uninit(); bvh.stack_len()])
+    }
+}
 
 /// Closest hit: the lane index (`pack * 4 + lane`, see `FlatBvh::original`) and the hit.
 ///
@@ -156,13 +172,11 @@ pub(crate) unsafe fn closest<T: NodeTest>(
     if bvh.nodes.is_empty() {
         return None;
     }
-    // Both branches spelled out: behind a closure the traversal is no longer inlined into
-    // the `target_feature` caller and its intrinsics become calls (measured 5x slower).
-    if bvh.stack_len() <= INLINE_STACK {
-        closest_with::<T>(bvh, ray, &mut [MaybeUninit::uninit(); INLINE_STACK])
-    } else {
-        closest_with::<T>(bvh, ray, &mut vec![MaybeUninit::uninit(); bvh.stack_len()])
-    }
+    with_stack(
+        bvh,
+        #[inline(always)]
+        |stack| closest_with::<T>(bvh, ray, stack),
+    )
 }
 
 #[inline(always)]
@@ -385,12 +399,11 @@ pub(crate) unsafe fn occluded<T: NodeTest>(bvh: &FlatBvh, ray: &Ray) -> bool {
     if bvh.nodes.is_empty() {
         return false;
     }
-    // As in `closest`.
-    if bvh.stack_len() <= INLINE_STACK {
-        occluded_with::<T>(bvh, ray, &mut [MaybeUninit::uninit(); INLINE_STACK])
-    } else {
-        occluded_with::<T>(bvh, ray, &mut vec![MaybeUninit::uninit(); bvh.stack_len()])
-    }
+    with_stack(
+        bvh,
+        #[inline(always)]
+        |stack| occluded_with::<T>(bvh, ray, stack),
+    )
 }
 
 #[inline(always)]
