@@ -1,15 +1,15 @@
 #!/usr/bin/env bash
-# shadetree's 4-ray packets (`Accel::closest_packet`, `Accel::occluded_packet`) against
-# Embree 4's 16-ray packets and both single-ray paths, on the embree-compare harness's rays,
-# in one run: rounds alternate an Embree pass (single + 16-ray packets) and a shadetree pass
-# (single + 4-ray packets). The harness itself only knows single rays, so this builds a copy
-# of it under target/embree-compare/packets/ with a packet pass added (nothing outside
-# target/ is written). Packets are consecutive rays of a file, as Embree's are: 4 (or 16)
-# neighbouring pixels in a row, the shadow rays of neighbouring hits, 4 (16) AO rays from one
-# (two) hit points.
+# shadetree's packets of PACKET rays (8 unless set; `Accel::closest_packet`,
+# `Accel::occluded_packet`) against Embree 4's 16-ray packets and both single-ray paths, on
+# the embree-compare harness's rays, in one run: rounds alternate an Embree pass (single +
+# 16-ray packets) and a shadetree pass (single + packets). The harness itself only knows
+# single rays, so this builds a copy of it under target/embree-compare/packets/ with a
+# packet pass added (nothing outside target/ is written). Packets are consecutive rays of a
+# file, as Embree's are: neighbouring pixels in a row, the shadow rays of neighbouring hits,
+# the AO rays of one hit per 8 rays.
 #
 # Needs one `../shared/bench/embree-compare/run.sh` from the project root first (rays, venv,
-# harness crate). Knobs: ROUNDS (3) REPS (3) MESHES (bunny bunny_x4) THREADS (1,2).
+# harness crate). Knobs: PACKET (8) ROUNDS (3) REPS (3) MESHES (bunny bunny_x4) THREADS (1,2).
 set -euo pipefail
 W="target/embree-compare"
 [ -f "$W/harness/Cargo.toml" ] && [ -d "$W/data/rays" ] ||
@@ -18,9 +18,11 @@ P="$W/packets"
 mkdir -p "$P/src"
 cp "$W/harness/Cargo.toml" "$W/harness/Cargo.lock" "$P/"
 cp "$W"/harness/src/*.rs "$P/src/"
-python3 - "$P/src" <<'EOF'
+N="${PACKET:-8}"
+python3 - "$P/src" "$N" <<'EOF'
 import pathlib, sys
 src = pathlib.Path(sys.argv[1])
+n = int(sys.argv[2])
 
 def insert(path, anchor, text, after=True):
     s = (src / path).read_text()
@@ -29,24 +31,26 @@ def insert(path, anchor, text, after=True):
     i = s.index(anchor) + (len(anchor) if after else 0)
     (src / path).write_text(s[:i] + text + s[i:])
 
-insert("project.rs", "use shadetree::trace::Ray;", """
-use shadetree::trace::PACKET;
+insert("project.rs", "use shadetree::trace::Ray;", f"""
+
+/// Rays per shadetree packet.
+pub const PACKET: usize = {n};
 
 /// Closest hits of `PACKET` consecutive records.
 #[inline(always)]
-pub fn closest_packet(a: &Accel, r: &[[f32; 7]]) -> [Option<(f32, u32)>; PACKET] {
+pub fn closest_packet(a: &Accel, r: &[[f32; 7]]) -> [Option<(f32, u32)>; PACKET] {{
     a.closest_packet(&std::array::from_fn(|i| ray(&r[i]))).map(|h| h.map(|h| (h.t, h.triangle)))
-}
+}}
 
 /// Occlusion of `PACKET` consecutive records.
 #[inline(always)]
-pub fn occluded_packet(a: &Accel, r: &[[f32; 7]]) -> [bool; PACKET] {
+pub fn occluded_packet(a: &Accel, r: &[[f32; 7]]) -> [bool; PACKET] {{
     a.occluded_packet(&std::array::from_fn(|i| ray(&r[i])))
-}
+}}
 """)
 insert("main.rs", "/// Embree 16-wide packets", """/// shadetree packets of `project::PACKET` consecutive rays (a short tail ray by ray).
 fn pass_packets(st: &Shadetree, rays: &[[f32; 7]], primary: bool) -> (u64, f64) {
-    const N: usize = shadetree::trace::PACKET;
+    const N: usize = project::PACKET;
     rays.par_chunks(CHUNK).map(|c| {
         let (mut h, mut s) = (0u64, 0f64);
         for p in c.chunks(N) {
@@ -86,7 +90,7 @@ for line in sys.stdin:
         if isinstance(value, dict):
             runs.setdefault((mesh, r["mode"], key), []).append(value["cpu_mrays"])
 med = lambda k: statistics.median(runs[k]) if k in runs else float("nan")
-print("cpu Mrays/s per thread, medians of rounds; packets: Embree 16 rays, shadetree 4")
+print("cpu Mrays/s per thread, medians of rounds; packets: Embree 16 rays, shadetree '"$N"'")
 print("| mesh | rays | Embree single | Embree packet | shadetree single | shadetree packet | packet / Embree packet | packet / shadetree single |")
 print("| --- | --- | --- | --- | --- | --- | --- | --- |")
 for mesh in dict.fromkeys(m for m, _, _ in runs):

@@ -47,6 +47,8 @@ pub(crate) struct Probe {
 pub(crate) struct PixelProbes {
     key: Option<(u32, u32)>,
     probes: [Option<Probe>; outline::PROBES as usize],
+    /// The radius the last pixel asked for, until the next pixel takes it as its guess.
+    asked: Option<f32>,
 }
 
 impl PixelProbes {
@@ -57,12 +59,30 @@ impl PixelProbes {
         radius: f32,
         trace: impl FnOnce() -> [Probe; outline::PROBES as usize],
     ) -> &[Option<Probe>; outline::PROBES as usize] {
+        self.asked = Some(radius);
         let key = Some((pixel, radius.to_bits()));
         if self.key != key {
             self.probes = trace().map(Some);
             self.key = key;
         }
         &self.probes
+    }
+
+    /// The radius a new pixel's probes will likely be asked at: the one the pixel before
+    /// asked at, if it asked. Pixels that ask for none make the next guess nothing.
+    pub(crate) fn guess(&mut self) -> Option<f32> {
+        self.asked.take()
+    }
+
+    /// Keeps `probes` as `pixel`'s at `radius`, traced ahead of the first ask.
+    pub(crate) fn put(
+        &mut self,
+        pixel: u32,
+        radius: f32,
+        probes: [Probe; outline::PROBES as usize],
+    ) {
+        self.probes = probes.map(Some);
+        self.key = Some((pixel, radius.to_bits()));
     }
 }
 
@@ -347,7 +367,7 @@ impl<'r, 'a> TraceContext<'r, 'a> {
                 let blocked = self
                     .r
                     .accel
-                    .occluded_packet(&std::array::from_fn(|i| ray(p[i])));
+                    .occluded_packet::<PACKET>(&std::array::from_fn(|i| ray(p[i])));
                 hit += (0..PACKET).filter(|&i| below(p[i]) || blocked[i]).count() as u32;
             }
             for &dir in packets.remainder() {

@@ -32,31 +32,81 @@ impl<'a> Renderer<'a> {
         radius: f32,
     ) -> &'c [Option<Probe>; outline::PROBES as usize] {
         cache.get(id.pixel, radius, || {
-            let (x, y) = id.raster;
-            let ray = self.camera.ray(x as f32 + 0.5, y as f32 + 0.5);
-            let spin = crate::trace::sampling::hash_rand(
-                id.pixel,
-                0,
-                outline::SPIN_DIMENSION,
-                self.settings.seed,
-            );
-            // Rays, hits (one packet), then surfaces, each for all probes at once, so that
-            // one probe's arithmetic overlaps another's instead of waiting behind its
-            // traversal.
-            let mut it = outline::probes(&ray, radius, spin);
-            let rays: [(Vec3, Vec3); outline::PROBES as usize] =
-                std::array::from_fn(|_| it.next().unwrap_or((ray.origin, ray.dir)));
+            let rays = self.gate_rays(id.pixel, id.raster, radius);
+            // One packet, then the surfaces of all probes at once, so that one probe's
+            // arithmetic overlaps another's instead of waiting behind its traversal.
             let hits = self
                 .accel
                 .closest_packet(&rays.map(|(o, d)| self.camera.clipped(o, d)));
-            std::array::from_fn(|i| {
-                let (o, d) = rays[i];
-                Probe {
-                    o,
-                    d,
-                    hit: hits[i].as_ref().map(|h| self.probe_hit(h, d)),
-                }
-            })
+            self.gate_probes(&rays, &hits)
+        })
+    }
+
+    /// The closest hits of a pixel's camera rays, into `hits`, traced in packets together
+    /// with the pixel's outline gate when the thread's previous pixel asked for one, at the
+    /// radius it asked: rays that start together travel together. A pixel that asks at
+    /// another radius traces its own gate (see [`PixelProbes`]), so a wrong guess costs
+    /// rays, never a different image.
+    pub(super) fn camera_hits(
+        &self,
+        machines: &Machines<'a>,
+        (pixel, raster): (u32, (u32, u32)),
+        rays: &[RayDiff],
+        hits: &mut Vec<Option<Hit>>,
+    ) {
+        let mut cache = machines.probes.borrow_mut();
+        let gate = cache
+            .guess()
+            .map(|radius| (radius, self.gate_rays(pixel, raster, radius)));
+        let stencil = gate.as_ref().map_or(&[][..], |(_, rays)| &rays[..]);
+        let camera = rays.len();
+        let mut seen = [None; outline::PROBES as usize];
+        hits.clear();
+        self.accel.closest_each(
+            rays.iter()
+                .map(|r| (r.origin, r.dir))
+                .chain(stencil.iter().copied())
+                .map(|(o, d)| self.camera.clipped(o, d)),
+            |i, hit| match i.checked_sub(camera) {
+                None => hits.push(hit),
+                Some(probe) => seen[probe] = hit,
+            },
+        );
+        if let Some((radius, rays)) = gate {
+            cache.put(pixel, radius, self.gate_probes(&rays, &seen));
+        }
+    }
+
+    /// The gate stencil's rays (origin, direction) of `pixel` at `raster`.
+    fn gate_rays(
+        &self,
+        pixel: u32,
+        (x, y): (u32, u32),
+        radius: f32,
+    ) -> [(Vec3, Vec3); outline::PROBES as usize] {
+        let ray = self.camera.ray(x as f32 + 0.5, y as f32 + 0.5);
+        let spin = crate::trace::sampling::hash_rand(
+            pixel,
+            0,
+            outline::SPIN_DIMENSION,
+            self.settings.seed,
+        );
+        let mut it = outline::probes(&ray, radius, spin);
+        std::array::from_fn(|_| it.next().unwrap_or((ray.origin, ray.dir)))
+    }
+
+    fn gate_probes(
+        &self,
+        rays: &[(Vec3, Vec3); outline::PROBES as usize],
+        hits: &[Option<Hit>; outline::PROBES as usize],
+    ) -> [Probe; outline::PROBES as usize] {
+        std::array::from_fn(|i| {
+            let (o, d) = rays[i];
+            Probe {
+                o,
+                d,
+                hit: hits[i].as_ref().map(|h| self.probe_hit(h, d)),
+            }
         })
     }
 

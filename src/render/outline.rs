@@ -14,10 +14,6 @@ use crate::trace::sampling::sin_cos_quarter;
 /// cover more directions.
 pub const PROBES: u32 = 4;
 const _: () = assert!(PROBES == 4, "`probes` builds four quarter turns");
-const _: () = assert!(
-    PROBES as usize == crate::trace::PACKET,
-    "a pixel's probes are one packet"
-);
 
 /// The line width background samples use (the `outline` node's default, in pixels).
 pub const DEFAULT_WIDTH: f32 = 1.5;

@@ -144,6 +144,8 @@ impl<'a> Renderer<'a> {
         let mut aov_sum = vec![Vec4::ZERO; self.settings.aovs.len()];
         let mut outs = vec![Vec4::ZERO; nl];
         let mut offsets = Vec::with_capacity(spp as usize);
+        let mut rays = Vec::with_capacity(spp as usize);
+        let mut camera_hits = Vec::with_capacity(spp as usize);
         for j in 0..th {
             for i in 0..tw {
                 let (x, y) = (x0 + i, y0 + j);
@@ -154,15 +156,18 @@ impl<'a> Renderer<'a> {
                 aov_sum.iter_mut().for_each(|a| *a = Vec4::ZERO);
                 let mut first_object: Option<u32> = None;
                 pixel_offsets(pixel, spp, strata, self.settings.seed, &mut offsets);
-                for (s, off) in (0..spp).zip(&offsets) {
+                rays.clear();
+                rays.extend(offsets.iter().map(|off| {
+                    self.camera
+                        .ray(x as f32 + 0.5 + off.x, y as f32 + 0.5 + off.y)
+                }));
+                self.camera_hits(machines, (pixel, (x, y)), &rays, &mut camera_hits);
+                for (s, (ray, hit)) in (0..spp).zip(rays.iter().zip(&camera_hits)) {
                     let id = SampleId {
                         pixel,
                         sample: s,
                         raster: (x, y),
                     };
-                    let ray = self
-                        .camera
-                        .ray(x as f32 + 0.5 + off.x, y as f32 + 0.5 + off.y);
                     let (outs_ref, aovs_ref) = (&mut outs, &mut aov_sum);
                     let shade = |ctx: &TraceContext<'_, 'a>, m: &Machine<'a>, b: Option<usize>| {
                         let prog = m.program();
@@ -179,13 +184,10 @@ impl<'a> Renderer<'a> {
                         });
                         (colour, ctx.geom.object_id)
                     };
-                    let result = match self
-                        .accel
-                        .closest(&self.camera.clipped(ray.origin, ray.dir))
-                    {
-                        Some(hit) => Some(self.shade_hit(&ray, &hit, 0, id, machines, None, shade)),
+                    let result = match hit {
+                        Some(hit) => Some(self.shade_hit(ray, hit, 0, id, machines, None, shade)),
                         None if self.outline_anywhere => {
-                            self.background_line(&ray, id, machines, shade)
+                            self.background_line(ray, id, machines, shade)
                         }
                         None => None,
                     };

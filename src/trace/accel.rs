@@ -129,15 +129,56 @@ impl Accel {
         isa::occluded(self.isa, &self.bvh, ray)
     }
 
-    /// [`Accel::closest`] of each of [`PACKET`] rays, traced together: faster when they are
-    /// coherent (a pixel's samples, a stencil of probes), slower when they part early.
-    pub fn closest_packet(&self, rays: &[Ray; PACKET]) -> [Option<Hit>; PACKET] {
+    /// [`Accel::closest`] of each of `N` rays (1 to 16), traced together: faster when
+    /// they are coherent (a pixel's samples, a stencil of probes), slower when they part
+    /// early.
+    pub fn closest_packet<const N: usize>(&self, rays: &[Ray; N]) -> [Option<Hit>; N] {
         isa::closest_packet(self.isa, &self.bvh, rays).map(|found| found.map(|f| self.hit(f)))
     }
 
-    /// [`Accel::occluded`] of each of [`PACKET`] rays, traced together (see
+    /// [`Accel::closest`] of each ray of `rays`, handed to `hit` with its index in order,
+    /// traced in packets of [`PACKET`]: rays that start out together (a pixel's samples,
+    /// its outline stencil) fetch each node once. A tail of fewer than half a packet is
+    /// traced ray by ray, a longer one as a packet padded with empty rays.
+    pub fn closest_each(
+        &self,
+        rays: impl IntoIterator<Item = Ray>,
+        mut hit: impl FnMut(usize, Option<Hit>),
+    ) {
+        let empty = Ray {
+            origin: Vec3::ZERO,
+            dir: Vec3::Z,
+            tmin: f32::INFINITY,
+            tmax: 0.0,
+        };
+        let (mut rays, mut index) = (rays.into_iter(), 0);
+        loop {
+            let mut packet = [empty; PACKET];
+            let n = packet
+                .iter_mut()
+                .zip(&mut rays)
+                .map(|(slot, ray)| *slot = ray)
+                .count();
+            if n < PACKET / 2 {
+                for ray in &packet[..n] {
+                    hit(index, self.closest(ray));
+                    index += 1;
+                }
+            } else {
+                for found in self.closest_packet(&packet).into_iter().take(n) {
+                    hit(index, found);
+                    index += 1;
+                }
+            }
+            if n < PACKET {
+                return;
+            }
+        }
+    }
+
+    /// [`Accel::occluded`] of each of `N` rays (1 to 16), traced together (see
     /// [`Accel::closest_packet`]).
-    pub fn occluded_packet(&self, rays: &[Ray; PACKET]) -> [bool; PACKET] {
+    pub fn occluded_packet<const N: usize>(&self, rays: &[Ray; N]) -> [bool; N] {
         isa::occluded_packet(self.isa, &self.bvh, rays)
     }
 

@@ -321,10 +321,8 @@ fn a_ray_in_the_plane_of_a_box_face_hits() {
 /// Packets of `rays`: as they come (unrelated rays, each of a different awkward kind), a
 /// stencil of near-parallel rays around each (a pixel's samples, outline probes), and rays
 /// from one origin in scattered directions (ambient occlusion).
-fn packets(rays: &[Ray]) -> Vec<[Ray; PACKET]> {
-    let unrelated = rays
-        .chunks_exact(PACKET)
-        .map(|c| std::array::from_fn(|i| c[i]));
+fn packets<const N: usize>(rays: &[Ray]) -> Vec<[Ray; N]> {
+    let unrelated = rays.chunks_exact(N).map(|c| std::array::from_fn(|i| c[i]));
     let stencil = rays.iter().map(|r| {
         let side = r.dir.any_orthonormal_vector() * r.dir.length() * 1e-3;
         std::array::from_fn(|i| Ray {
@@ -333,7 +331,7 @@ fn packets(rays: &[Ray]) -> Vec<[Ray; PACKET]> {
             ..*r
         })
     });
-    let fan = rays.chunks_exact(PACKET).map(|c| {
+    let fan = rays.chunks_exact(N).map(|c| {
         std::array::from_fn(|i| Ray {
             origin: c[0].origin,
             ..c[i]
@@ -342,13 +340,13 @@ fn packets(rays: &[Ray]) -> Vec<[Ray; PACKET]> {
     unrelated.chain(stencil).chain(fan).collect()
 }
 
-/// Every packet answers each of its rays bit for bit as that ray alone, on every set.
-#[test]
-fn packets_answer_as_single_rays() {
+/// Every packet of `N` rays answers each of its rays bit for bit as that ray alone, on
+/// every set.
+fn check_packets<const N: usize>() {
     for m in meshes() {
         let mut accel = Accel::build(&m.p, &m.t);
         let (lo, hi) = accel.bounds().expect("mesh has triangles");
-        let packets = packets(&rays(lo, hi, 1200));
+        let packets = packets::<N>(&rays(lo, hi, 1200));
         let mut hits = 0;
         for isa in Isa::available() {
             assert!(accel.set_isa(isa));
@@ -363,11 +361,43 @@ fn packets_answer_as_single_rays() {
                 }
             }
         }
-        let rays = packets.len() * PACKET * Isa::available().len();
+        let rays = packets.len() * N * Isa::available().len();
         assert!(
             hits as usize > rays / 5 && (hits as usize) < rays * 4 / 5,
             "{}: {hits} hits of {rays} rays make a weak test",
             m.name
         );
+    }
+}
+
+#[test]
+fn packets_answer_as_single_rays() {
+    check_packets::<PACKET>();
+}
+
+#[test]
+fn packets_of_other_sizes_answer_as_single_rays() {
+    check_packets::<1>();
+    check_packets::<4>();
+    check_packets::<16>();
+}
+
+/// Any number of rays, in whole packets, a padded tail or ray by ray, each handed over once
+/// in order with its own answer.
+#[test]
+fn closest_each_answers_every_ray_in_order() {
+    let m = sphere(24, 32);
+    let accel = Accel::build(&m.p, &m.t);
+    let (lo, hi) = accel.bounds().expect("mesh has triangles");
+    let rays = rays(lo, hi, 3 * PACKET as u32 + 3);
+    for n in 0..=rays.len() {
+        let mut seen = Vec::new();
+        accel.closest_each(rays[..n].iter().copied(), |i, hit| seen.push((i, hit)));
+        let alone: Vec<_> = rays[..n]
+            .iter()
+            .map(|r| accel.closest(r))
+            .enumerate()
+            .collect();
+        assert_eq!(seen, alone, "{n} rays");
     }
 }

@@ -16,7 +16,7 @@
 //! visit order the rounded entry distances decide.
 
 use super::bvh::FlatBvh;
-use super::packet::{self, PACKET};
+use super::packet;
 use super::traverse::{self, Portable};
 use super::triangle::TriangleHit;
 use super::Ray;
@@ -98,11 +98,11 @@ pub(crate) fn occluded(isa: Isa, bvh: &FlatBvh, ray: &Ray) -> bool {
 
 /// Closest hits of a packet on `isa`, which must be one [`Isa::available`] returned.
 #[inline]
-pub(crate) fn closest_packet(
+pub(crate) fn closest_packet<const N: usize>(
     isa: Isa,
     bvh: &FlatBvh,
-    rays: &[Ray; PACKET],
-) -> [Option<(usize, TriangleHit)>; PACKET] {
+    rays: &[Ray; N],
+) -> [Option<(usize, TriangleHit)>; N] {
     match isa {
         #[cfg(target_arch = "x86_64")]
         // SAFETY: as in `closest`.
@@ -111,13 +111,17 @@ pub(crate) fn closest_packet(
         // SAFETY: as in `closest`.
         Isa::Avx512 => unsafe { x86::closest_packet_avx512(bvh, rays) },
         // SAFETY: the portable set runs everywhere.
-        _ => unsafe { packet::closest::<Portable, PACKET>(bvh, rays) },
+        _ => unsafe { packet::closest::<Portable, N>(bvh, rays) },
     }
 }
 
 /// Occlusion of a packet on `isa`, which must be one [`Isa::available`] returned.
 #[inline]
-pub(crate) fn occluded_packet(isa: Isa, bvh: &FlatBvh, rays: &[Ray; PACKET]) -> [bool; PACKET] {
+pub(crate) fn occluded_packet<const N: usize>(
+    isa: Isa,
+    bvh: &FlatBvh,
+    rays: &[Ray; N],
+) -> [bool; N] {
     match isa {
         #[cfg(target_arch = "x86_64")]
         // SAFETY: as in `closest`.
@@ -126,7 +130,7 @@ pub(crate) fn occluded_packet(isa: Isa, bvh: &FlatBvh, rays: &[Ray; PACKET]) -> 
         // SAFETY: as in `closest`.
         Isa::Avx512 => unsafe { x86::occluded_packet_avx512(bvh, rays) },
         // SAFETY: the portable set runs everywhere.
-        _ => unsafe { packet::occluded::<Portable, PACKET>(bvh, rays) },
+        _ => unsafe { packet::occluded::<Portable, N>(bvh, rays) },
     }
 }
 
@@ -135,7 +139,7 @@ mod x86 {
     use std::arch::x86_64::*;
 
     use super::super::bvh::{Node, WIDTH};
-    use super::super::packet::{self, PACKET};
+    use super::super::packet;
     use super::super::traverse::{self, NodeTest, SlabRay, Splat, FAR_SCALE};
     use super::{FlatBvh, Ray, TriangleHit};
 
@@ -195,19 +199,19 @@ mod x86 {
             }
 
             #[target_feature(enable = $features)]
-            pub(super) unsafe fn $closest_packet(
+            pub(super) unsafe fn $closest_packet<const N: usize>(
                 bvh: &FlatBvh,
-                rays: &[Ray; PACKET],
-            ) -> [Option<(usize, TriangleHit)>; PACKET] {
-                packet::closest::<Avx2, PACKET>(bvh, rays)
+                rays: &[Ray; N],
+            ) -> [Option<(usize, TriangleHit)>; N] {
+                packet::closest::<Avx2, N>(bvh, rays)
             }
 
             #[target_feature(enable = $features)]
-            pub(super) unsafe fn $occluded_packet(
+            pub(super) unsafe fn $occluded_packet<const N: usize>(
                 bvh: &FlatBvh,
-                rays: &[Ray; PACKET],
-            ) -> [bool; PACKET] {
-                packet::occluded::<Avx2, PACKET>(bvh, rays)
+                rays: &[Ray; N],
+            ) -> [bool; N] {
+                packet::occluded::<Avx2, N>(bvh, rays)
             }
         };
     }

@@ -1,10 +1,12 @@
-//! Packets: a few coherent rays (the outline probes around one ray, a hit's AO rays)
+//! Packets: a few coherent rays (a pixel's camera rays and outline probes, a hit's AO rays)
 //! traced through the BVH8 together. Each node is fetched and each child pushed once for
 //! the packet; every live ray still runs its own 8-box slab test there, but those tests are
 //! independent of one another, so they overlap in the core where one ray's would wait on
 //! its own loads and compares. A child is visited while any ray overlaps its box, with only
-//! those rays. On the embree-compare rays, packets of 4 neighbouring rays run 1.02-1.37x
-//! the single-ray rate (`scripts/packet-compare.sh`).
+//! those rays. On the embree-compare rays (`scripts/packet-compare.sh`, bunny, 1 and 2
+//! threads), packets of 4 neighbouring rays run 1.19-1.28x the single-ray rate, of 8
+//! 1.26-1.38x and of 16 1.25-1.46x; 8 is the renderer's size, a pixel's 4 camera rays with
+//! its 4 outline probes or the AO rays of one `ao(samples: 8)`.
 //!
 //! Every ray gets exactly the answer it gets alone: a ray tests every box and triangle it
 //! would alone (and perhaps more, for its neighbours' sake), against its own hit so far, and
@@ -17,8 +19,14 @@ use super::traverse::{prefetch, setup, sort_farthest_first, with_stack, Nearest,
 use super::triangle::{PackRay, TriangleHit};
 use super::Ray;
 
-/// Rays per packet.
-pub const PACKET: usize = 4;
+/// Rays per packet where a caller has no reason to pick another size.
+pub const PACKET: usize = 8;
+
+/// Packets hold 1 to 16 rays: a bit per ray in the `u32` masks, and the state a packet
+/// carries (entry distances, stack entries) grows with its size.
+const fn check_size(n: usize) {
+    assert!(n >= 1 && n <= 16, "a packet holds 1 to 16 rays");
+}
 
 /// The set bits of `mask`, lowest first.
 #[inline(always)]
@@ -94,6 +102,7 @@ pub(crate) unsafe fn closest<T: NodeTest, const N: usize>(
     bvh: &FlatBvh,
     rays: &[Ray; N],
 ) -> [Option<(usize, TriangleHit)>; N] {
+    const { check_size(N) };
     if bvh.nodes.is_empty() {
         return [None; N];
     }
@@ -185,6 +194,7 @@ pub(crate) unsafe fn occluded<T: NodeTest, const N: usize>(
     bvh: &FlatBvh,
     rays: &[Ray; N],
 ) -> [bool; N] {
+    const { check_size(N) };
     if bvh.nodes.is_empty() {
         return [false; N];
     }
