@@ -12,6 +12,9 @@ use super::textures::Uvs;
 
 impl Renderer<'_> {
     /// The hit's shading data, and its surface derivatives per pixel.
+    // Inlined into its one caller so the `Geom` is built where the shading context keeps it,
+    // not copied there (a memmove of the whole record per hit, 2-3 % of the bench frame).
+    #[inline(always)]
     pub(super) fn surface(
         &self,
         ray: &RayDiff,
