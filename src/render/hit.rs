@@ -95,6 +95,7 @@ impl<'a> Renderer<'a> {
         std::array::from_fn(|_| it.next().unwrap_or((ray.origin, ray.dir)))
     }
 
+    /// The gate's probes: each ray with the surface it hit.
     fn gate_probes(
         &self,
         rays: &[(Vec3, Vec3); outline::PROBES as usize],
