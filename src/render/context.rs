@@ -10,7 +10,7 @@ use crate::math::color::lum_maya;
 use crate::math::shading::{specular_term, surface_luminance, IncidentLight};
 use crate::scene::LightKind;
 use crate::trace::sampling::{concentric_disk, hash_rand, CosineHemisphere, Strata};
-use crate::trace::{offset_origin, Ray, PACKET};
+use crate::trace::{offset_origin, Ray};
 
 use super::camera::RayDiff;
 use super::lights::{Incident, SceneLight};
@@ -327,9 +327,6 @@ impl<'r, 'a> TraceContext<'r, 'a> {
     }
 
     fn trace_ao(&self, samples: u32, radius: f32) -> f32 {
-        /// Directions turned before any is traced: their arithmetic (divisions, square
-        /// roots) then overlaps instead of waiting behind each ray's traversal.
-        const BATCH: usize = 8;
         let g = &self.geom;
         let o = self.origin();
         let hemisphere = CosineHemisphere::new(g.n);
@@ -340,41 +337,24 @@ impl<'r, 'a> TraceContext<'r, 'a> {
         };
         let mut pixel = self.machines.ao[self.depth as usize].borrow_mut();
         let local = pixel.get(self.id.pixel, self.id.sample, samples, draw);
-        let mut hit = 0;
-        for batch in local.chunks(BATCH) {
-            let mut dirs = [Vec3::ZERO; BATCH];
-            for (d, &l) in dirs.iter_mut().zip(batch) {
-                *d = hemisphere.turn(l);
+        // Directions below the true surface are blocked by it, without a ray.
+        let mut below = 0;
+        let rays = local.iter().filter_map(|&l| {
+            let dir = hemisphere.turn(l);
+            if dir.dot(g.ng) <= 0.0 {
+                below += 1;
+                return None;
             }
-            // Directions below the surface are blocked without a ray; in a packet their
-            // window is empty from the start (entered at infinity), so no box takes them.
-            let below = |dir: Vec3| dir.dot(g.ng) <= 0.0;
-            let ray = |dir: Vec3| {
-                let (tmin, tmax) = if below(dir) {
-                    (f32::INFINITY, 0.0)
-                } else {
-                    (0.0, radius)
-                };
-                Ray {
-                    origin: o,
-                    dir,
-                    tmin,
-                    tmax,
-                }
-            };
-            let mut packets = dirs[..batch.len()].chunks_exact(PACKET);
-            for p in &mut packets {
-                let blocked = self
-                    .r
-                    .accel
-                    .occluded_packet::<PACKET>(&std::array::from_fn(|i| ray(p[i])));
-                hit += (0..PACKET).filter(|&i| below(p[i]) || blocked[i]).count() as u32;
-            }
-            for &dir in packets.remainder() {
-                hit += (below(dir) || self.r.accel.occluded(&ray(dir))) as u32;
-            }
-        }
-        hit as f32 / local.len() as f32
+            Some(Ray {
+                origin: o,
+                dir,
+                tmin: 0.0,
+                tmax: radius,
+            })
+        });
+        let mut blocked = 0;
+        self.r.accel.occluded_each(rays, |_, b| blocked += b as u32);
+        (below + blocked) as f32 / local.len() as f32
     }
 
     fn trace_border(&self, radius: f32, samples: u32) -> f32 {

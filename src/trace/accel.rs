@@ -137,13 +137,41 @@ impl Accel {
     }
 
     /// [`Accel::closest`] of each ray of `rays`, handed to `hit` with its index in order,
-    /// traced in packets of [`PACKET`]: rays that start out together (a pixel's samples,
-    /// its outline stencil) fetch each node once. A tail of fewer than half a packet is
-    /// traced ray by ray, a longer one as a packet padded with empty rays.
+    /// traced in packets (see [`Accel::each`]).
     pub fn closest_each(
         &self,
         rays: impl IntoIterator<Item = Ray>,
-        mut hit: impl FnMut(usize, Option<Hit>),
+        hit: impl FnMut(usize, Option<Hit>),
+    ) {
+        self.each(rays, hit, |r| self.closest(r), |p| self.closest_packet(p));
+    }
+
+    /// [`Accel::occluded`] of each ray of `rays`, handed to `blocked` with its index in
+    /// order, traced in packets (see [`Accel::each`]).
+    pub fn occluded_each(
+        &self,
+        rays: impl IntoIterator<Item = Ray>,
+        blocked: impl FnMut(usize, bool),
+    ) {
+        self.each(
+            rays,
+            blocked,
+            |r| self.occluded(r),
+            |p| self.occluded_packet(p),
+        );
+    }
+
+    /// One query of each ray, in packets of [`PACKET`]: rays that start out together (a
+    /// pixel's camera rays, its outline stencil, a hit's AO rays) fetch each node once. A
+    /// packet's rays are all taken from `rays` before it is traced, so the arithmetic that
+    /// makes them overlaps. A tail of fewer than half a packet is traced ray by ray, a
+    /// longer one as a packet padded with empty rays.
+    fn each<R>(
+        &self,
+        rays: impl IntoIterator<Item = Ray>,
+        mut out: impl FnMut(usize, R),
+        single: impl Fn(&Ray) -> R,
+        packet: impl Fn(&[Ray; PACKET]) -> [R; PACKET],
     ) {
         let empty = Ray {
             origin: Vec3::ZERO,
@@ -153,20 +181,20 @@ impl Accel {
         };
         let (mut rays, mut index) = (rays.into_iter(), 0);
         loop {
-            let mut packet = [empty; PACKET];
-            let n = packet
+            let mut taken = [empty; PACKET];
+            let n = taken
                 .iter_mut()
                 .zip(&mut rays)
                 .map(|(slot, ray)| *slot = ray)
                 .count();
             if n < PACKET / 2 {
-                for ray in &packet[..n] {
-                    hit(index, self.closest(ray));
+                for ray in &taken[..n] {
+                    out(index, single(ray));
                     index += 1;
                 }
             } else {
-                for found in self.closest_packet(&packet).into_iter().take(n) {
-                    hit(index, found);
+                for answer in packet(&taken).into_iter().take(n) {
+                    out(index, answer);
                     index += 1;
                 }
             }

@@ -385,7 +385,7 @@ fn packets_of_other_sizes_answer_as_single_rays() {
 /// Any number of rays, in whole packets, a padded tail or ray by ray, each handed over once
 /// in order with its own answer.
 #[test]
-fn closest_each_answers_every_ray_in_order() {
+fn closest_and_occluded_each_answer_every_ray_in_order() {
     let m = sphere(24, 32);
     let accel = Accel::build(&m.p, &m.t);
     let (lo, hi) = accel.bounds().expect("mesh has triangles");
@@ -399,5 +399,13 @@ fn closest_each_answers_every_ray_in_order() {
             .enumerate()
             .collect();
         assert_eq!(seen, alone, "{n} rays");
+        let mut blocked = Vec::new();
+        accel.occluded_each(rays[..n].iter().copied(), |i, b| blocked.push((i, b)));
+        let alone: Vec<_> = rays[..n]
+            .iter()
+            .map(|r| accel.occluded(r))
+            .enumerate()
+            .collect();
+        assert_eq!(blocked, alone, "occluded, {n} rays");
     }
 }
