@@ -15,7 +15,7 @@ use glam::{Vec3, Vec3A, Vec4};
 use rayon::prelude::*;
 
 use super::aabb::Aabb;
-use super::bvh::{ChildRef, Children, FlatBvh, Node, MAX_PACKS, WIDTH};
+use super::bvh::{ChildRef, Children, FlatBvh, Node, MAX_NODES, MAX_PACKS, WIDTH};
 use super::triangle::{PreparedTriangle, TrianglePack};
 
 /// Triangles in one pack.
@@ -50,7 +50,7 @@ pub(crate) fn build(positions: &[Vec3], triangles: &[[u32; 3]]) -> Option<(FlatB
         return Some((FlatBvh::default(), 0));
     }
     // Every leaf holds a triangle and every node a leaf below it, so this bounds both.
-    if refs.len() > MAX_PACKS {
+    if refs.len() > MAX_PACKS.min(MAX_NODES) {
         return None;
     }
     let root = Range::of(&refs, 0);

@@ -18,20 +18,28 @@ pub(crate) const ROWS: usize = 6;
 /// A reference to a child: an inner node, or a leaf of consecutive triangle packs.
 ///
 /// Encoded in 32 bits so a traversal stack entry stays small: bit 31 marks a leaf, bits
-/// 27..31 hold its pack count minus one (1 to 16 packs), bits 0..27 its first pack.
+/// 27..31 hold its pack count minus one (1 to 16 packs), bits 0..27 its first pack. An
+/// inner node is held as its offset in 8-byte words, which an x86 load scales for free:
+/// measured, the multiply by the node size an index costs lay on the traversal's critical
+/// path.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) struct ChildRef(u32);
 
 const LEAF_BIT: u32 = 1 << 31;
 const COUNT_SHIFT: u32 = 27;
+/// 8-byte words in a [`Node`].
+const NODE_WORDS: u32 = (size_of::<Node>() / 8) as u32;
 /// Most packs one leaf holds.
 pub(crate) const MAX_LEAF_PACKS: usize = 16;
-/// Packs (and nodes) a tree can address: 2^27, half a billion triangles.
+/// Packs a tree can address: 2^27, half a billion triangles.
 pub(crate) const MAX_PACKS: usize = 1 << COUNT_SHIFT;
+/// Nodes a tree can address: 76 million.
+pub(crate) const MAX_NODES: usize = (LEAF_BIT / NODE_WORDS) as usize;
 
 impl ChildRef {
+    /// Node `node`, below [`MAX_NODES`].
     pub const fn inner(node: u32) -> Self {
-        Self(node)
+        Self(node * NODE_WORDS)
     }
 
     /// A leaf of `count` packs from `first`; `count` in `1..=MAX_LEAF_PACKS`, `first + count`
@@ -49,7 +57,7 @@ impl ChildRef {
     /// The inner node's index (meaningless for a leaf).
     #[inline(always)]
     pub fn node(self) -> usize {
-        self.0 as usize
+        (self.0 / NODE_WORDS) as usize
     }
 
     /// The leaf's pack range (meaningless for an inner node).
@@ -146,6 +154,17 @@ impl FlatBvh {
         self.nodes.len() * size_of::<Node>()
             + self.packs.len() * size_of::<TrianglePack>()
             + self.original.len() * size_of::<u32>()
+    }
+
+    /// The inner node `child` refers to, as `nodes[child.node()]` but without the
+    /// multiply.
+    #[inline(always)]
+    pub fn node(&self, child: ChildRef) -> &Node {
+        let words = child.0 as usize;
+        assert!(words < self.nodes.len() * NODE_WORDS as usize);
+        // SAFETY: in bounds, just checked; `ChildRef::inner` makes every inner reference
+        // a whole number of nodes, so the pointer is a node's (and so aligned).
+        unsafe { &*self.nodes.as_ptr().cast::<u64>().add(words).cast::<Node>() }
     }
 
     /// Traversal stack entries a query may need.

@@ -9,7 +9,7 @@
 use obvhs::bvh2::Bvh2;
 
 use super::aabb::Aabb;
-use super::bvh::{ChildRef, Children, FlatBvh, Node, MAX_LEAF_PACKS, MAX_PACKS, WIDTH};
+use super::bvh::{ChildRef, Children, FlatBvh, Node, MAX_LEAF_PACKS, MAX_NODES, MAX_PACKS, WIDTH};
 use super::triangle::{PreparedTriangle, TrianglePack};
 
 /// Largest subtree stored as one leaf: two packs.
@@ -17,7 +17,7 @@ const LEAF_TRIANGLES: u32 = 4;
 
 /// Flattens `bvh`, whose primitive `i` is `prepared[i]` with original index `original[i]`.
 /// `None` when the tree exceeds what [`ChildRef`] addresses (over [`MAX_PACKS`] packs or
-/// nodes, or a binary leaf of over `4 * MAX_LEAF_PACKS` triangles).
+/// [`MAX_NODES`] nodes, or a binary leaf of over `4 * MAX_LEAF_PACKS` triangles).
 pub(crate) fn collapse(
     bvh: &Bvh2,
     prepared: &[PreparedTriangle],
@@ -49,7 +49,7 @@ pub(crate) fn collapse(
                 builder.leaf(c, &mut flat)?
             } else {
                 let index = flat.nodes.len();
-                if index >= MAX_PACKS {
+                if index >= MAX_NODES {
                     return None;
                 }
                 flat.nodes.push(Node::EMPTY);

@@ -1,19 +1,19 @@
 //! Run-time choice of instruction set for the traversal. The shipped binary targets baseline
 //! x86-64 (SSE2); on a CPU with AVX2 and FMA the node test runs all eight boxes in one
-//! 256-bit pass, each plane distance one FMA (`plane * inv - origin * inv`), and the rest of
-//! the traversal is compiled with those features enabled. With AVX-512 (F, VL, BW, DQ) the
-//! same 8-wide code is compiled once more: the node test stays 256 bits wide, but with 32
-//! vector registers the compiled closest-hit loop has about half the vector moves and
-//! spills (105 `vmov*` against 198), and primary rays ran 2-10 % faster, shadow and AO 0-3 %
-//! (A/B on the embree-compare rays).
+//! 256-bit pass, each plane distance one FMA (`plane * inv - origin * inv`), a leaf's
+//! triangle packs are tested two at a time, and the rest of the traversal is compiled with
+//! those features enabled. With AVX-512 (F, VL, BW, DQ) the same 8-wide code is compiled
+//! once more: the node test stays 256 bits wide, but with 32 vector registers the compiled
+//! closest-hit loop has about half the vector moves and spills (105 `vmov*` against 198),
+//! and primary rays ran 2-10 % faster, shadow and AO 0-3 % (A/B on the embree-compare rays).
 //!
 //! The sets are built to answer every ray the same (`agreement.rs` checks it ray by ray): the
-//! triangle test is the same IEEE operations in the same order on each (Rust never contracts
-//! `a * b + c` into an FMA on its own); the plane distances round differently (once instead
-//! of twice, and `origin * inv` rounded), but by far less than the box widening of
-//! `traverse::margin` (2^-20 of the origin against 2^-24), so they can disagree only on a
-//! box a ray grazes within rounding; and equally near hits are resolved by slot, not by the
-//! visit order the rounded entry distances decide.
+//! triangle test, 4 or 8 lanes wide, is the same IEEE operations in the same order on each
+//! (Rust never contracts `a * b + c` into an FMA on its own); the plane distances round
+//! differently (once instead of twice, and `origin * inv` rounded), but by far less than the
+//! box widening of `traverse::margin` (2^-20 of the origin against 2^-24), so they can
+//! disagree only on a box a ray grazes within rounding; and equally near hits are resolved
+//! by slot, not by the visit order the rounded entry distances decide.
 
 use super::bvh::FlatBvh;
 use super::packet;
@@ -141,6 +141,7 @@ mod x86 {
     use super::super::bvh::{Node, WIDTH};
     use super::super::packet;
     use super::super::traverse::{self, NodeTest, SlabRay, Splat, FAR_SCALE};
+    use super::super::triangle::{avx, PackRay, TrianglePack};
     use super::{FlatBvh, Ray, TriangleHit};
 
     struct Avx2;
@@ -179,6 +180,21 @@ mod x86 {
             );
             _mm256_storeu_ps(near.as_mut_ptr(), enter);
             _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LE_OQ>(enter, leave)) as u32
+        }
+
+        #[inline(always)]
+        unsafe fn nearest_pair(
+            a: &TrianglePack,
+            b: &TrianglePack,
+            ray: &PackRay,
+            tmax: f32,
+        ) -> Option<(usize, TriangleHit)> {
+            avx::nearest(a, b, ray, tmax)
+        }
+
+        #[inline(always)]
+        unsafe fn hit_pair(a: &TrianglePack, b: &TrianglePack, ray: &PackRay, tmax: f32) -> bool {
+            avx::hit(a, b, ray, tmax)
         }
     }
 

@@ -15,7 +15,9 @@
 use std::mem::MaybeUninit;
 
 use super::bvh::{ChildRef, FlatBvh, Node, WIDTH};
-use super::traverse::{prefetch, setup, sort_farthest_first, with_stack, Nearest, NodeTest};
+use super::traverse::{
+    leaf_hit, prefetch, setup, sort_farthest_first, with_stack, Nearest, NodeTest,
+};
 use super::triangle::{PackRay, TriangleHit};
 use super::Ray;
 
@@ -134,10 +136,10 @@ unsafe fn closest_with<T: NodeTest, const N: usize>(
     'visit: loop {
         if current.is_leaf() {
             for i in bits(live) {
-                found[i].leaf(bvh, current, &set[i].2);
+                found[i].leaf::<T>(bvh, current, &set[i].2);
             }
         } else {
-            let node = &bvh.nodes[current.node()];
+            let node = bvh.node(current);
             let any = test_live::<T, N>(set, node, live, |i| found[i].tmax, &mut near, &mut masks);
             if any != 0 {
                 let lead = live.trailing_zeros() as usize;
@@ -209,7 +211,7 @@ pub(crate) unsafe fn occluded<T: NodeTest, const N: usize>(
 unsafe fn occluded_with<T: NodeTest, const N: usize>(
     bvh: &FlatBvh,
     rays: &[Ray; N],
-    stack: &mut [MaybeUninit<(usize, u32)>],
+    stack: &mut [MaybeUninit<(ChildRef, u32)>],
 ) -> [bool; N] {
     let mut storage = [const { MaybeUninit::uninit() }; N];
     let set = setups::<T, N>(rays, &mut storage);
@@ -218,9 +220,9 @@ unsafe fn occluded_with<T: NodeTest, const N: usize>(
     let mut masks = [0u32; N];
     let mut blocked = 0u32;
     let mut sp = 0usize;
-    let (mut current, mut live) = (0usize, all);
+    let (mut current, mut live) = (ChildRef::inner(0), all);
     loop {
-        let node = &bvh.nodes[current];
+        let node = bvh.node(current);
         let any = test_live::<T, N>(set, node, live, |i| set[i].0.tmax, &mut near, &mut masks);
         // As alone: leaves at once, inner nodes pushed but for one visited next.
         let mut next = None;
@@ -231,18 +233,14 @@ unsafe fn occluded_with<T: NodeTest, const N: usize>(
             }
             let child = node.child[k];
             if !child.is_leaf() {
-                if let Some(n) = next.replace((child.node(), rays)) {
+                if let Some(n) = next.replace((child, rays)) {
                     stack[sp].write(n);
                     sp += 1;
                 }
                 continue;
             }
-            let packs = &bvh.packs[child.packs()];
             for i in bits(rays) {
-                if packs
-                    .iter()
-                    .any(|p| p.intersect(&set[i].2, set[i].0.tmax).0 != 0)
-                {
+                if leaf_hit::<T>(bvh, child, &set[i].2, set[i].0.tmax) {
                     blocked |= 1 << i;
                 }
             }

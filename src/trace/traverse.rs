@@ -1,6 +1,7 @@
 //! Stack traversal of the BVH8: closest hit and early-exit occlusion, written once over a
 //! [`NodeTest`] so each instruction set (see [`isa`](super::isa)) supplies only the 8-box
-//! slab test (why the sets answer every ray the same: see the `isa` module).
+//! slab test and, where it is wider, a test of two triangle packs at once (why the sets
+//! answer every ray the same: see the `isa` module).
 
 use std::mem::MaybeUninit;
 
@@ -96,7 +97,8 @@ impl SlabRay {
     }
 }
 
-/// One instruction set's slab test of a node's eight boxes.
+/// One instruction set's slab test of a node's eight boxes, and its test of a leaf's packs
+/// two at a time.
 pub(crate) trait NodeTest {
     /// Per-ray constants in the set's registers.
     type Ray;
@@ -109,6 +111,61 @@ pub(crate) trait NodeTest {
     /// # Safety
     /// The CPU must support the implementing instruction set.
     unsafe fn test(ray: &Self::Ray, node: &Node, tmax: f32, near: &mut [f32; WIDTH]) -> u32;
+
+    /// [`TrianglePack::nearest`] of two packs, `b`'s lanes numbered 4 to 7 (equally near
+    /// hits go to the lowest lane).
+    ///
+    /// # Safety
+    /// The CPU must support the implementing instruction set.
+    #[inline(always)]
+    unsafe fn nearest_pair(
+        a: &TrianglePack,
+        b: &TrianglePack,
+        ray: &PackRay,
+        tmax: f32,
+    ) -> Option<(usize, TriangleHit)> {
+        match (a.nearest(ray, tmax), b.nearest(ray, tmax)) {
+            (Some(x), Some(y)) if y.1.t < x.1.t => Some((y.0 + 4, y.1)),
+            (None, Some(y)) => Some((y.0 + 4, y.1)),
+            (x, _) => x,
+        }
+    }
+
+    /// [`TrianglePack::hit`] of either pack.
+    ///
+    /// # Safety
+    /// The CPU must support the implementing instruction set.
+    #[inline(always)]
+    unsafe fn hit_pair(a: &TrianglePack, b: &TrianglePack, ray: &PackRay, tmax: f32) -> bool {
+        a.hit(ray, tmax) || b.hit(ray, tmax)
+    }
+}
+
+/// Whether `leaf` has a triangle hit with `t` in `[tmin, tmax)`, its packs tested two at a
+/// time.
+///
+/// # Safety
+/// The CPU must support `T`'s instruction set.
+#[inline(always)]
+pub(super) unsafe fn leaf_hit<T: NodeTest>(
+    bvh: &FlatBvh,
+    leaf: ChildRef,
+    ray: &PackRay,
+    tmax: f32,
+) -> bool {
+    // A loop, not `any` with a closure: the closure would be compiled apart from the
+    // `target_feature` caller, without its instruction set (see `with_stack`).
+    for pair in bvh.packs[leaf.packs()].chunks(2) {
+        let hit = match pair {
+            [a, b] => T::hit_pair(a, b, ray, tmax),
+            [a] => a.hit(ray, tmax),
+            _ => false,
+        };
+        if hit {
+            return true;
+        }
+    }
+    false
 }
 
 /// The portable set: two 4-wide halves with glam (SSE2 on x86-64, NEON on aarch64).
@@ -192,9 +249,9 @@ unsafe fn closest_with<T: NodeTest>(
     let mut current = ChildRef::inner(0);
     'visit: loop {
         if current.is_leaf() {
-            found.leaf(bvh, current, &pack_ray);
+            found.leaf::<T>(bvh, current, &pack_ray);
         } else {
-            let node = &bvh.nodes[current.node()];
+            let node = bvh.node(current);
             let mut mask = T::test(&lanes, node, found.tmax, &mut near);
             if mask != 0 {
                 let first = mask.trailing_zeros() as usize;
@@ -210,7 +267,7 @@ unsafe fn closest_with<T: NodeTest>(
                     (node.child[second], near[second]),
                 );
                 if mask == 0 {
-                    let (go, later) = if a.1 <= b.1 { (a, b) } else { (b, a) };
+                    let (go, later) = nearer(a, b);
                     // Only what waits on the stack (see `prefetch`).
                     prefetch(bvh, later.0);
                     stack[sp].write(later);
@@ -218,7 +275,23 @@ unsafe fn closest_with<T: NodeTest>(
                     current = go.0;
                     continue 'visit;
                 }
-                // Three or more: push all, nearest last, and go to it.
+                let third = mask.trailing_zeros() as usize;
+                if mask & (mask - 1) == 0 {
+                    // Three, ordered in registers by three exchanges.
+                    let c = (node.child[third], near[third]);
+                    prefetch(bvh, a.0);
+                    prefetch(bvh, b.0);
+                    prefetch(bvh, c.0);
+                    let (ab, later_ab) = nearer(a, b);
+                    let (go, later_c) = nearer(ab, c);
+                    let (middle, last) = nearer(later_ab, later_c);
+                    stack[sp].write(last);
+                    stack[sp + 1].write(middle);
+                    sp += 2;
+                    current = go.0;
+                    continue 'visit;
+                }
+                // Four or more: push all, nearest last, and go to it.
                 let base = sp;
                 prefetch(bvh, a.0);
                 prefetch(bvh, b.0);
@@ -253,6 +326,32 @@ unsafe fn closest_with<T: NodeTest>(
     }
 }
 
+/// The nearer of two stack entries first (the first of equally near ones).
+///
+/// A branch, not the conditional moves the compiler would choose: a guessed branch lets the
+/// next node's loads start before the distances are compared, and neighbouring rays mostly
+/// order a node's children alike. Measured on the bunny's primary rays that hit: 7 % faster.
+#[inline(always)]
+fn nearer(a: (ChildRef, f32), b: (ChildRef, f32)) -> ((ChildRef, f32), (ChildRef, f32)) {
+    if a.1 <= b.1 {
+        (a, b)
+    } else {
+        keep_branch();
+        (b, a)
+    }
+}
+
+/// An empty statement the optimiser cannot see through, so the branch holding it is not
+/// turned into conditional moves.
+#[inline(always)]
+fn keep_branch() {
+    #[cfg(any(target_arch = "x86_64", target_arch = "aarch64"))]
+    // SAFETY: no instructions.
+    unsafe {
+        std::arch::asm!("", options(nomem, nostack, preserves_flags))
+    };
+}
+
 /// A closest-hit query's progress: the best hit so far and the distance boxes are culled
 /// against.
 #[derive(Clone, Copy)]
@@ -273,36 +372,33 @@ impl Nearest {
         t_near <= self.tmax * FAR_SCALE
     }
 
-    /// Tests the triangles of `leaf`.
+    /// Tests the triangles of `leaf`, two packs at a time.
+    ///
+    /// # Safety
+    /// The CPU must support `T`'s instruction set.
     #[inline(always)]
-    pub fn leaf(&mut self, bvh: &FlatBvh, leaf: ChildRef, ray: &PackRay) {
-        for k in leaf.packs() {
+    pub unsafe fn leaf<T: NodeTest>(&mut self, bvh: &FlatBvh, leaf: ChildRef, ray: &PackRay) {
+        let first = leaf.packs().start;
+        for (i, pair) in bvh.packs[leaf.packs()].chunks(2).enumerate() {
             // Hits as near as the best so far still pass, for the tie-break below.
             let bound = if self.best.is_some() {
                 next_up(self.tmax)
             } else {
                 self.tmax
             };
-            let (mask, t, u, v) = bvh.packs[k].intersect(ray, bound);
-            if mask != 0 {
-                let nearest = t.min_element();
-                let lane = t.cmpeq(Vec4::splat(nearest)).bitmask().trailing_zeros() as usize;
-                let slot = k * 4 + lane;
-                // Equally near hits go to the lowest slot, so the answer does not depend on
-                // the order children were visited in (which entry distances decide, and
-                // those round differently with and without FMA, and differ in a packet).
-                if self
-                    .best
-                    .is_none_or(|(s, _)| nearest < self.tmax || slot < s)
-                {
-                    self.tmax = nearest;
-                    let hit = TriangleHit {
-                        t: nearest,
-                        u: u[lane],
-                        v: v[lane],
-                    };
-                    self.best = Some((slot, hit));
-                }
+            let found = match pair {
+                [a, b] => T::nearest_pair(a, b, ray, bound),
+                [a] => a.nearest(ray, bound),
+                _ => None,
+            };
+            let Some((lane, hit)) = found else { continue };
+            let slot = (first + 2 * i) * 4 + lane;
+            // Equally near hits go to the lowest slot, so the answer does not depend on
+            // the order children were visited in (which entry distances decide, and
+            // those round differently with and without FMA, and differ in a packet).
+            if self.best.is_none_or(|(s, _)| hit.t < self.tmax || slot < s) {
+                self.tmax = hit.t;
+                self.best = Some((slot, hit));
             }
         }
     }
@@ -410,14 +506,14 @@ pub(crate) unsafe fn occluded<T: NodeTest>(bvh: &FlatBvh, ray: &Ray) -> bool {
 unsafe fn occluded_with<T: NodeTest>(
     bvh: &FlatBvh,
     ray: &Ray,
-    stack: &mut [MaybeUninit<usize>],
+    stack: &mut [MaybeUninit<ChildRef>],
 ) -> bool {
     let (ray, lanes, pack_ray) = setup::<T>(ray);
     let mut near = [0.0; WIDTH];
     let mut sp = 0usize;
-    let mut current = 0;
+    let mut current = ChildRef::inner(0);
     loop {
-        let node = &bvh.nodes[current];
+        let node = bvh.node(current);
         let mut mask = T::test(&lanes, node, ray.tmax, &mut near);
         // Any blocker ends the search, so children are not sorted; leaves are tested at
         // once (the cheapest way to end it), inner nodes pushed but for one visited next.
@@ -427,14 +523,11 @@ unsafe fn occluded_with<T: NodeTest>(
             mask &= mask - 1;
             let child = node.child[k];
             if !child.is_leaf() {
-                if let Some(n) = next.replace(child.node()) {
+                if let Some(n) = next.replace(child) {
                     stack[sp].write(n);
                     sp += 1;
                 }
-            } else if bvh.packs[child.packs()]
-                .iter()
-                .any(|pack| pack.intersect(&pack_ray, ray.tmax).0 != 0)
-            {
+            } else if leaf_hit::<T>(bvh, child, &pack_ray, ray.tmax) {
                 return true;
             }
         }

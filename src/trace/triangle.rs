@@ -143,4 +143,213 @@ impl TrianglePack {
         let hits = inside & in_range;
         (hits.bitmask(), Vec4::select(hits, t, Vec4::INFINITY), u, v)
     }
+
+    /// The nearest hit with `t` in `[tmin, tmax)`, with its lane; equally near hits go to
+    /// the lowest lane.
+    #[inline(always)]
+    pub fn nearest(&self, ray: &PackRay, tmax: f32) -> Option<(usize, TriangleHit)> {
+        let (mask, t, u, v) = self.intersect(ray, tmax);
+        (mask != 0).then(|| {
+            let nearest = t.min_element();
+            let lane = t.cmpeq(Vec4::splat(nearest)).bitmask().trailing_zeros() as usize;
+            (
+                lane,
+                TriangleHit {
+                    t: nearest,
+                    u: u[lane],
+                    v: v[lane],
+                },
+            )
+        })
+    }
+
+    /// Whether any triangle is hit with `t` in `[tmin, tmax)`.
+    #[inline(always)]
+    pub fn hit(&self, ray: &PackRay, tmax: f32) -> bool {
+        self.intersect(ray, tmax).0 != 0
+    }
+}
+
+/// Two packs tested at once in 256-bit vectors, `a` in lanes 0-3 and `b` in 4-7: the
+/// operations of [`TrianglePack::intersect`] in the same order (no fused multiply-add), so
+/// every lane answers bit for bit as the 4-wide test does. A leaf holds up to four packs;
+/// measured on the bunny's primary rays that hit, pairs trace 5 % more rays per second.
+#[cfg(target_arch = "x86_64")]
+pub(crate) mod avx {
+    use std::arch::x86_64::*;
+
+    use glam::Vec4;
+
+    use super::{PackRay, TriangleHit, TrianglePack};
+
+    /// [`TrianglePack::nearest`] over the eight lanes of `a` and `b`.
+    ///
+    /// # Safety
+    /// The CPU must support AVX.
+    #[inline(always)]
+    pub unsafe fn nearest(
+        a: &TrianglePack,
+        b: &TrianglePack,
+        ray: &PackRay,
+        tmax: f32,
+    ) -> Option<(usize, TriangleHit)> {
+        let (mask, t, u, v) = intersect(a, b, ray, tmax);
+        if mask == 0 {
+            return None;
+        }
+        let halves = _mm_min_ps(_mm256_castps256_ps128(t), _mm256_extractf128_ps::<1>(t));
+        let nearest = Vec4::from(halves).min_element();
+        let at = _mm256_cmp_ps::<_CMP_EQ_OQ>(t, _mm256_set1_ps(nearest));
+        let lane = _mm256_movemask_ps(at).trailing_zeros() as usize;
+        let lanes = |x: __m256| std::mem::transmute::<__m256, [f32; 8]>(x);
+        Some((
+            lane,
+            TriangleHit {
+                t: nearest,
+                u: lanes(u)[lane],
+                v: lanes(v)[lane],
+            },
+        ))
+    }
+
+    /// [`TrianglePack::hit`] of `a` or `b`.
+    ///
+    /// # Safety
+    /// The CPU must support AVX.
+    #[inline(always)]
+    pub unsafe fn hit(a: &TrianglePack, b: &TrianglePack, ray: &PackRay, tmax: f32) -> bool {
+        intersect(a, b, ray, tmax).0 != 0
+    }
+
+    #[inline(always)]
+    unsafe fn intersect(
+        a: &TrianglePack,
+        b: &TrianglePack,
+        ray: &PackRay,
+        tmax: f32,
+    ) -> (u32, __m256, __m256, __m256) {
+        let two = |x: Vec4, y: Vec4| _mm256_set_m128(y.into(), x.into());
+        let rows = |x: &[Vec4; 3], y: &[Vec4; 3]| [0, 1, 2].map(|i| two(x[i], y[i]));
+        let both = |x: &[Vec4; 3]| rows(x, x);
+        let (v0, e1, e2, ng) = (
+            rows(&a.v0, &b.v0),
+            rows(&a.e1, &b.e1),
+            rows(&a.e2, &b.e2),
+            rows(&a.ng, &b.ng),
+        );
+        let (o, d) = (both(&ray.o), both(&ray.d));
+        let mul = |x, y| _mm256_mul_ps(x, y);
+        let sub = |x, y| _mm256_sub_ps(x, y);
+        let add = |x, y| _mm256_add_ps(x, y);
+        let dot = |x: [__m256; 3], y: [__m256; 3]| {
+            add(add(mul(x[0], y[0]), mul(x[1], y[1])), mul(x[2], y[2]))
+        };
+        let c = [0, 1, 2].map(|i| sub(v0[i], o[i]));
+        let r = [
+            sub(mul(d[1], c[2]), mul(d[2], c[1])),
+            sub(mul(d[2], c[0]), mul(d[0], c[2])),
+            sub(mul(d[0], c[1]), mul(d[1], c[0])),
+        ];
+        let one = _mm256_set1_ps(1.0);
+        let inv_det = _mm256_div_ps(one, dot(ng, d));
+        let u = mul(dot(r, e2), inv_det);
+        let v = mul(_mm256_xor_ps(_mm256_set1_ps(-0.0), dot(r, e1)), inv_det);
+        let t = mul(dot(ng, c), inv_det);
+        let zero = _mm256_setzero_ps();
+        let ge = |x, y| _mm256_cmp_ps::<_CMP_GE_OQ>(x, y);
+        let and = |x, y| _mm256_and_ps(x, y);
+        let inside = and(
+            and(ge(u, zero), ge(v, zero)),
+            _mm256_cmp_ps::<_CMP_LE_OQ>(add(u, v), one),
+        );
+        let tmin = _mm256_set1_ps(ray.tmin.x);
+        let in_range = and(
+            ge(t, tmin),
+            _mm256_cmp_ps::<_CMP_LT_OQ>(t, _mm256_set1_ps(tmax)),
+        );
+        let hits = and(inside, in_range);
+        let t = _mm256_blendv_ps(_mm256_set1_ps(f32::INFINITY), t, hits);
+        (_mm256_movemask_ps(hits) as u32, t, u, v)
+    }
+}
+
+#[cfg(all(test, target_arch = "x86_64"))]
+mod tests {
+    use glam::{Vec3, Vec3A};
+
+    use super::super::sampling::hash_rand;
+    use super::super::traverse::{NodeTest, Portable};
+    use super::*;
+
+    /// Packs of triangles in a unit cube around the origin, some lanes empty and some
+    /// triangles repeated (equally near hits), and rays through the cube from all sides,
+    /// some lying in a triangle's plane.
+    fn cases() -> (Vec<TrianglePack>, Vec<(Vec3A, Vec3A)>) {
+        let r = |i: u32, k: u32| hash_rand(i, 0, k, 7) * 2.0 - 1.0;
+        let point = |i: u32, k: u32| Vec3::new(r(i, k), r(i, k + 1), r(i, k + 2));
+        let triangles: Vec<_> = (0..64)
+            .filter_map(|i| PreparedTriangle::new(point(i, 0), point(i, 3), point(i, 6)))
+            .collect();
+        let packs = (0..triangles.len() as u32 - 4)
+            .map(|i| {
+                let lane = |l: u32| match (i + l) % 7 {
+                    0 => None,
+                    1 => Some(&triangles[i as usize]),
+                    _ => Some(&triangles[(i + l) as usize]),
+                };
+                TrianglePack::new([lane(0), lane(1), lane(2), lane(3)])
+            })
+            .collect();
+        let mut rays: Vec<_> = (0..400)
+            .map(|i| {
+                let origin = Vec3A::from(point(1000 + i, 0)) * 3.0;
+                (origin, Vec3A::from(point(2000 + i, 0)) - origin)
+            })
+            .collect();
+        // Along a triangle's plane: the determinant is zero or nearly.
+        let t = &triangles[0];
+        rays.push((t.v0 - t.e1, t.e1));
+        rays.push((t.v0 - t.e2 * 0.5, t.e2));
+        (packs, rays)
+    }
+
+    #[test]
+    fn the_pair_test_answers_as_two_pack_tests_bit_for_bit() {
+        if !std::arch::is_x86_feature_detected!("avx") {
+            eprintln!("skipped: this CPU has no AVX");
+            return;
+        }
+        let (packs, rays) = cases();
+        let bits = |h: Option<(usize, TriangleHit)>| {
+            h.map(|(l, h)| (l, [h.t, h.u, h.v].map(f32::to_bits)))
+        };
+        let (mut hits, mut ties) = (0, 0);
+        for (origin, dir) in rays {
+            for tmax in [f32::INFINITY, 2.0] {
+                let ray = PackRay::new(origin, dir, 0.0);
+                for pair in packs.windows(2) {
+                    let (a, b) = (&pair[0], &pair[1]);
+                    // SAFETY: the portable set runs anywhere, and AVX was detected above.
+                    let (want, got, hit) = unsafe {
+                        (
+                            Portable::nearest_pair(a, b, &ray, tmax),
+                            avx::nearest(a, b, &ray, tmax),
+                            avx::hit(a, b, &ray, tmax),
+                        )
+                    };
+                    assert_eq!(bits(got), bits(want), "{origin} {dir} {tmax}");
+                    assert_eq!(hit, a.hit(&ray, tmax) || b.hit(&ray, tmax));
+                    hits += want.is_some() as u32;
+                    let (_, ta, _, _) = a.intersect(&ray, tmax);
+                    let (_, tb, _, _) = b.intersect(&ray, tmax);
+                    let nearest = ta.min_element().min(tb.min_element());
+                    let equal = |t: Vec4| t.cmpeq(Vec4::splat(nearest)).bitmask().count_ones();
+                    ties += (nearest.is_finite() && equal(ta) + equal(tb) > 1) as u32;
+                }
+            }
+        }
+        // The cases must reach what they are for.
+        assert!(hits > 1000, "{hits} hits");
+        assert!(ties > 50, "{ties} equally near hits");
+    }
 }
