@@ -19,9 +19,9 @@ pub(crate) const ROWS: usize = 6;
 ///
 /// Encoded in 32 bits so a traversal stack entry stays small: bit 31 marks a leaf, bits
 /// 27..31 hold its pack count minus one (1 to 16 packs), bits 0..27 its first pack. An
-/// inner node is held as its offset in 8-byte words, which an x86 load scales for free:
-/// measured, the multiply by the node size an index costs lay on the traversal's critical
-/// path.
+/// inner node is held as its offset in 8-byte words, which an x86 load scales for free; an
+/// index would need a multiply by the node size on the traversal's critical path (measured
+/// on the bunny's rays, one thread: 2 % more primary and 8 % more shadow rays per second).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) struct ChildRef(u32);
 
@@ -39,6 +39,7 @@ pub(crate) const MAX_NODES: usize = (LEAF_BIT / NODE_WORDS) as usize;
 impl ChildRef {
     /// Node `node`, below [`MAX_NODES`].
     pub const fn inner(node: u32) -> Self {
+        debug_assert!((node as usize) < MAX_NODES);
         Self(node * NODE_WORDS)
     }
 

@@ -277,7 +277,9 @@ unsafe fn closest_with<T: NodeTest>(
                 }
                 let third = mask.trailing_zeros() as usize;
                 if mask & (mask - 1) == 0 {
-                    // Three, ordered in registers by three exchanges.
+                    // Three, ordered in registers by three exchanges. All three are
+                    // asked for, as with more: leaving out the one visited next measured
+                    // 4 % slower here, unlike with two.
                     let c = (node.child[third], near[third]);
                     prefetch(bvh, a.0);
                     prefetch(bvh, b.0);
