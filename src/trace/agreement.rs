@@ -409,3 +409,85 @@ fn closest_and_occluded_each_answer_every_ray_in_order() {
         assert_eq!(blocked, alone, "occluded, {n} rays");
     }
 }
+
+/// The AVX test of two packs at once against the portable pair of 4-wide tests.
+#[cfg(target_arch = "x86_64")]
+mod pairs {
+    use glam::{Vec3, Vec3A, Vec4};
+
+    use super::super::sampling::hash_rand;
+    use super::super::traverse::{NodeTest, Portable};
+    use super::super::triangle::{avx, PackRay, PreparedTriangle, TriangleHit, TrianglePack};
+
+    /// Packs of triangles in a unit cube around the origin, some lanes empty and some triangles
+    /// repeated (equally near hits), and rays through the cube from all sides, some lying in a
+    /// triangle's plane.
+    fn pair_cases() -> (Vec<TrianglePack>, Vec<(Vec3A, Vec3A)>) {
+        let r = |i: u32, k: u32| hash_rand(i, 0, k, 7) * 2.0 - 1.0;
+        let point = |i: u32, k: u32| Vec3::new(r(i, k), r(i, k + 1), r(i, k + 2));
+        let triangles: Vec<_> = (0..64)
+            .filter_map(|i| PreparedTriangle::new(point(i, 0), point(i, 3), point(i, 6)))
+            .collect();
+        let packs = (0..triangles.len() as u32 - 4)
+            .map(|i| {
+                let lane = |l: u32| match (i + l) % 7 {
+                    0 => None,
+                    1 => Some(&triangles[i as usize]),
+                    _ => Some(&triangles[(i + l) as usize]),
+                };
+                TrianglePack::new([lane(0), lane(1), lane(2), lane(3)])
+            })
+            .collect();
+        let mut rays: Vec<_> = (0..400)
+            .map(|i| {
+                let origin = Vec3A::from(point(1000 + i, 0)) * 3.0;
+                (origin, Vec3A::from(point(2000 + i, 0)) - origin)
+            })
+            .collect();
+        // Along a triangle's plane: the determinant is zero or nearly.
+        let [v0, v1, v2] = triangles[0].vertices();
+        rays.push((v0 - (v1 - v0), v1 - v0));
+        rays.push((v0 - (v2 - v0) * 0.5, v2 - v0));
+        (packs, rays)
+    }
+
+    #[test]
+    fn the_pair_test_answers_as_two_pack_tests_bit_for_bit() {
+        if !std::arch::is_x86_feature_detected!("avx") {
+            eprintln!("skipped: this CPU has no AVX");
+            return;
+        }
+        let (packs, rays) = pair_cases();
+        let bits = |h: Option<(usize, TriangleHit)>| {
+            h.map(|(l, h)| (l, [h.t, h.u, h.v].map(f32::to_bits)))
+        };
+        let (mut hits, mut ties) = (0, 0);
+        for (origin, dir) in rays {
+            for tmax in [f32::INFINITY, 2.0] {
+                let ray = PackRay::new(origin, dir, 0.0);
+                for pair in packs.windows(2) {
+                    let (a, b) = (&pair[0], &pair[1]);
+                    // SAFETY: the portable set runs anywhere, and AVX was detected above.
+                    let (want, got, hit) = unsafe {
+                        (
+                            Portable::nearest_pair(a, b, &ray, tmax),
+                            avx::nearest(a, b, &ray, tmax),
+                            avx::hit(a, b, &ray, tmax),
+                        )
+                    };
+                    assert_eq!(bits(got), bits(want), "{origin} {dir} {tmax}");
+                    assert_eq!(hit, a.hit(&ray, tmax) || b.hit(&ray, tmax));
+                    hits += want.is_some() as u32;
+                    let (_, ta, _, _) = a.intersect(&ray, tmax);
+                    let (_, tb, _, _) = b.intersect(&ray, tmax);
+                    let nearest = ta.min_element().min(tb.min_element());
+                    let equal = |t: Vec4| t.cmpeq(Vec4::splat(nearest)).bitmask().count_ones();
+                    ties += (nearest.is_finite() && equal(ta) + equal(tb) > 1) as u32;
+                }
+            }
+        }
+        // The cases must reach what they are for.
+        assert!(hits > 1000, "{hits} hits");
+        assert!(ties > 50, "{ties} equally near hits");
+    }
+}
