@@ -402,8 +402,9 @@ impl Nearest {
     /// The CPU must support `T`'s instruction set.
     #[inline(always)]
     pub unsafe fn leaf<T: NodeTest>(&mut self, bvh: &FlatBvh, leaf: ChildRef, ray: &PackRay) {
-        let first = leaf.packs().start;
-        for (i, pair) in bvh.packs[leaf.packs()].chunks(2).enumerate() {
+        let packs = leaf.packs();
+        let first = packs.start;
+        for (i, pair) in bvh.packs[packs].chunks(2).enumerate() {
             // Hits as near as the best so far still pass, for the tie-break below.
             let bound = if self.best.is_some() {
                 next_up(self.tmax)
