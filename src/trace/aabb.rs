@@ -8,6 +8,13 @@ pub(crate) struct Aabb {
     pub hi: Vec3A,
 }
 
+/// Empty, for a tree without nodes.
+impl Default for Aabb {
+    fn default() -> Aabb {
+        Aabb::EMPTY
+    }
+}
+
 impl Aabb {
     /// Contains nothing (min > max): the identity of [`Aabb::union`].
     pub const EMPTY: Aabb = Aabb {

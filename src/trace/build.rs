@@ -67,7 +67,9 @@ pub(crate) fn build(positions: &[Vec3], triangles: &[[u32; 3]]) -> Option<(FlatB
         packs,
         original: original.into_flattened(),
         depth,
-    };
+        root: Aabb::EMPTY,
+    }
+    .with_root();
     Some((bvh, refs.len()))
 }
 

@@ -147,6 +147,10 @@ pub(crate) struct FlatBvh {
     /// Longest root-to-leaf path in nodes: a traversal stack never holds more than
     /// `depth * (WIDTH - 1)` entries.
     pub depth: usize,
+    /// The union of the root's child boxes (empty without nodes), set by
+    /// [`FlatBvh::with_root`], which each builder and the refit end with: a closest-hit
+    /// query whose ray misses it returns before its per-ray setup is broadcast.
+    pub root: Aabb,
 }
 
 impl FlatBvh {
@@ -166,6 +170,16 @@ impl FlatBvh {
         // SAFETY: in bounds, just checked; `ChildRef::inner` makes every inner reference
         // a whole number of nodes, so the pointer is a node's (and so aligned).
         unsafe { &*self.nodes.as_ptr().cast::<u64>().add(words).cast::<Node>() }
+    }
+
+    /// `self` with [`FlatBvh::root`] made from the root node's children.
+    pub fn with_root(mut self) -> Self {
+        self.root = self.nodes.first().map_or(Aabb::EMPTY, |n| {
+            n.children()
+                .map(|(_, b, _)| b)
+                .fold(Aabb::EMPTY, Aabb::union)
+        });
+        self
     }
 
     /// Traversal stack entries a query may need.

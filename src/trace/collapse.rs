@@ -66,7 +66,7 @@ pub(crate) fn collapse(
         work.extend(inner.drain(..).rev());
         flat.nodes[slot] = node;
     }
-    Some(flat)
+    Some(flat.with_root())
 }
 
 /// Primitive count below every binary node, children before parents, without recursion.

@@ -45,7 +45,9 @@ impl Accel {
                 packs,
                 original: self.bvh.original.clone(),
                 depth: self.bvh.depth,
-            },
+                root: Aabb::EMPTY,
+            }
+            .with_root(),
             bounds,
             skipped: self.skipped,
             triangles: self.triangles.clone(),

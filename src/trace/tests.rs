@@ -401,6 +401,29 @@ fn a_refit_tree_answers_every_ray_as_the_moved_triangles_do() {
 }
 
 #[test]
+fn a_refit_tree_is_hit_where_its_triangles_moved_beyond_the_old_bounds() {
+    // Rays that miss the tree's root box are answered before traversal: the refit must
+    // move that box with the triangles.
+    let (p, t) = terrain(4);
+    let moved: Vec<Vec3> = p.iter().map(|v| *v + Vec3::new(20.0, 0.0, 0.0)).collect();
+    let refit = Accel::build(&p, &t)
+        .refit(&moved, &t)
+        .expect("same triangles");
+    let ray = down(20.5, 0.25);
+    let want = brute_force(&moved, &t, &ray).expect("the moved terrain is under the ray");
+    let got = refit
+        .closest(&ray)
+        .expect("the refit tree is hit where it moved");
+    assert_eq!(got.triangle, want.triangle);
+    assert!((got.t - want.t).abs() < 1e-6, "{got:?} {want:?}");
+    assert_eq!(
+        refit.closest(&down(0.5, 0.25)),
+        None,
+        "where the terrain was"
+    );
+}
+
+#[test]
 fn a_refit_is_refused_for_other_triangles_or_a_triangle_that_changes_hittability() {
     let (mut p, t) = terrain(4);
     let accel = Accel::build(&p, &t);

@@ -7,6 +7,7 @@ use std::mem::MaybeUninit;
 
 use glam::{Vec3A, Vec4};
 
+use super::aabb::Aabb;
 use super::bvh::{ChildRef, FlatBvh, Node, WIDTH};
 use super::triangle::{PackRay, TriangleHit, TrianglePack};
 use super::Ray;
@@ -76,6 +77,19 @@ impl SlabRay {
             inv,
             tmin: ray.tmin,
         }
+    }
+
+    /// Whether the ray overlaps `b` within `[tmin, tmax * FAR_SCALE]`, by the arithmetic of
+    /// [`Portable::test`] (so as conservative) on one box.
+    #[inline(always)]
+    fn enters(&self, b: &Aabb, tmax: f32) -> bool {
+        let inv = Vec3A::from_array(self.inv);
+        let down = inv.cmplt(Vec3A::ZERO);
+        let near = Vec3A::select(down, b.hi, b.lo);
+        let far = Vec3A::select(down, b.lo, b.hi);
+        let t0 = (near - Vec3A::from_array(self.near_origin)) * inv;
+        let t1 = (far - Vec3A::from_array(self.far_origin)) * inv;
+        t0.max_element().max(self.tmin) <= t1.min_element().min(tmax * FAR_SCALE)
     }
 
     /// Broadcast into vectors `V`, with the given origins (see [`Splat::near_origin`]).
@@ -242,7 +256,16 @@ unsafe fn closest_with<T: NodeTest>(
     ray: &Ray,
     stack: &mut [MaybeUninit<(ChildRef, f32)>],
 ) -> Option<(usize, TriangleHit)> {
-    let (ray, lanes, pack_ray) = setup::<T>(ray);
+    let ray = scalar_copy(ray);
+    let slab = SlabRay::new(&ray);
+    // Rays that miss the whole tree (most primary rays that miss) are answered before the
+    // broadcasts below and the root's 8-wide test. Measured on the bunny's primary rays:
+    // 7-9 % more per second at 1 and 2 threads (median of 8-16 rounds); not done for
+    // occlusion, whose rays start on a surface.
+    if !slab.enters(&bvh.root, ray.tmax) {
+        return None;
+    }
+    let (lanes, pack_ray) = broadcast::<T>(&ray, &slab);
     let mut near = [0.0; WIDTH];
     let mut found = Nearest::new(ray.tmax);
     let mut sp = 0usize;
@@ -434,9 +457,15 @@ impl Nearest {
 #[inline(always)]
 pub(super) fn setup<T: NodeTest>(ray: &Ray) -> (Ray, T::Ray, PackRay) {
     let ray = scalar_copy(ray);
-    let lanes = T::prepare(&SlabRay::new(&ray));
-    let pack_ray = PackRay::new(Vec3A::from(ray.origin), Vec3A::from(ray.dir), ray.tmin);
+    let (lanes, pack_ray) = broadcast::<T>(&ray, &SlabRay::new(&ray));
     (ray, lanes, pack_ray)
+}
+
+/// The ray's slab-test constants in `T`'s registers and its pack-test constants.
+#[inline(always)]
+fn broadcast<T: NodeTest>(ray: &Ray, slab: &SlabRay) -> (T::Ray, PackRay) {
+    let pack_ray = PackRay::new(Vec3A::from(ray.origin), Vec3A::from(ray.dir), ray.tmin);
+    (T::prepare(slab), pack_ray)
 }
 
 /// `ray` read one float at a time. The caller has just written it, often with stores of
