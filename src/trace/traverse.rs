@@ -299,14 +299,15 @@ unsafe fn closest_with<T: NodeTest>(
                     continue 'visit;
                 }
                 let third = mask.trailing_zeros() as usize;
-                if mask & (mask - 1) == 0 {
+                let rest = mask & (mask - 1);
+                if rest == 0 {
                     // Three, ordered in registers by three exchanges. All three are
                     // asked for, as with more: leaving out the one visited next measured
                     // 4 % slower here, unlike with two.
                     let c = (node.child[third], near[third]);
-                    prefetch(bvh, a.0);
-                    prefetch(bvh, b.0);
-                    prefetch(bvh, c.0);
+                    for e in [a, b, c] {
+                        prefetch(bvh, e.0);
+                    }
                     let (ab, later_ab) = nearer(a, b);
                     let (go, later_c) = nearer(ab, c);
                     let (middle, last) = nearer(later_ab, later_c);
@@ -316,7 +317,6 @@ unsafe fn closest_with<T: NodeTest>(
                     current = go.0;
                     continue 'visit;
                 }
-                let rest = mask & (mask - 1);
                 if rest & (rest - 1) == 0 {
                     // Four, ordered in registers by a five-exchange sorting network
                     // rather than sorted on the stack: on the bunnies' primary rays, one
@@ -324,10 +324,9 @@ unsafe fn closest_with<T: NodeTest>(
                     let fourth = rest.trailing_zeros() as usize;
                     let c = (node.child[third], near[third]);
                     let d = (node.child[fourth], near[fourth]);
-                    prefetch(bvh, a.0);
-                    prefetch(bvh, b.0);
-                    prefetch(bvh, c.0);
-                    prefetch(bvh, d.0);
+                    for e in [a, b, c, d] {
+                        prefetch(bvh, e.0);
+                    }
                     let (a, b) = nearer(a, b);
                     let (c, d) = nearer(c, d);
                     let (a, c) = nearer(a, c);
