@@ -352,8 +352,7 @@ impl<'r, 'a> TraceContext<'r, 'a> {
                 tmax: radius,
             })
         });
-        let mut blocked = 0;
-        self.r.accel.occluded_each(rays, |_, b| blocked += b as u32);
+        let blocked = rays.filter(|r| self.r.accel.occluded(r)).count();
         (below + blocked) as f32 / local.len() as f32
     }
 

@@ -33,20 +33,18 @@ impl<'a> Renderer<'a> {
     ) -> &'c [Option<Probe>; outline::PROBES as usize] {
         cache.get(id.pixel, radius, || {
             let rays = self.gate_rays(id.pixel, id.raster, radius);
-            // One packet, then the surfaces of all probes at once, so that one probe's
+            // All probes traced, then all their surfaces made, so that one probe's
             // arithmetic overlaps another's instead of waiting behind its traversal.
-            let hits = self
-                .accel
-                .closest_packet(&rays.map(|(o, d)| self.camera.clipped(o, d)));
+            let hits = rays.map(|(o, d)| self.accel.closest(&self.camera.clipped(o, d)));
             self.gate_probes(&rays, &hits)
         })
     }
 
-    /// The closest hits of a pixel's camera rays, into `hits`, traced in packets together
-    /// with the pixel's outline gate when the thread's previous pixel asked for one, at the
-    /// radius it asked: rays that start together travel together. A pixel that asks at
-    /// another radius traces its own gate (see [`PixelProbes`]), so a wrong guess costs
-    /// rays, never a different image.
+    /// The closest hits of a pixel's camera rays, into `hits`, traced together with the
+    /// pixel's outline gate when the thread's previous pixel asked for one, at the radius it
+    /// asked: the gate's probes are then traced before any sample is shaded, so their
+    /// surfaces are made in one pass. A pixel that asks at another radius traces its own
+    /// gate (see [`PixelProbes`]), so a wrong guess costs rays, never a different image.
     pub(super) fn camera_hits(
         &self,
         machines: &Machines<'a>,
@@ -54,26 +52,16 @@ impl<'a> Renderer<'a> {
         rays: &[RayDiff],
         hits: &mut Vec<Option<Hit>>,
     ) {
-        let mut cache = machines.probes.borrow_mut();
-        let gate = cache
-            .guess()
-            .map(|radius| (radius, self.gate_rays(pixel, raster, radius)));
-        let stencil = gate.as_ref().map_or(&[][..], |(_, rays)| &rays[..]);
-        let camera = rays.len();
-        let mut seen = [None; outline::PROBES as usize];
         hits.clear();
-        self.accel.closest_each(
+        hits.extend(
             rays.iter()
-                .map(|r| (r.origin, r.dir))
-                .chain(stencil.iter().copied())
-                .map(|(o, d)| self.camera.clipped(o, d)),
-            |i, hit| match i.checked_sub(camera) {
-                None => hits.push(hit),
-                Some(probe) => seen[probe] = hit,
-            },
+                .map(|r| self.accel.closest(&self.camera.clipped(r.origin, r.dir))),
         );
-        if let Some((radius, rays)) = gate {
-            cache.put(pixel, radius, self.gate_probes(&rays, &seen));
+        let mut cache = machines.probes.borrow_mut();
+        if let Some(radius) = cache.guess() {
+            let gate = self.gate_rays(pixel, raster, radius);
+            let seen = gate.map(|(o, d)| self.accel.closest(&self.camera.clipped(o, d)));
+            cache.put(pixel, radius, self.gate_probes(&gate, &seen));
         }
     }
 

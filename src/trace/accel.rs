@@ -13,7 +13,7 @@ use super::bvh::FlatBvh;
 use super::collapse::collapse;
 use super::isa::{self, Isa};
 use super::triangle::{PreparedTriangle, TriangleHit};
-use super::{Hit, Ray, PACKET};
+use super::{Hit, Ray};
 
 /// How the tree is built, cheapest obvhs build first. `Binned` is ours; the others are obvhs
 /// presets (a binary tree collapsed into BVH8 nodes): slower ones build better binary trees,
@@ -129,79 +129,11 @@ impl Accel {
         isa::occluded(self.isa, &self.bvh, ray)
     }
 
-    /// [`Accel::closest`] of each of `N` rays (1 to 16), traced together: faster when
-    /// they are coherent (a pixel's samples, a stencil of probes), slower when they part
-    /// early.
+    /// [`Accel::closest`] of each of `N` rays (1 to 16), traced together. Not faster than
+    /// one ray at a time on today's traversal, even for coherent rays (see the `packet`
+    /// module), so the renderer traces single rays.
     pub fn closest_packet<const N: usize>(&self, rays: &[Ray; N]) -> [Option<Hit>; N] {
         isa::closest_packet(self.isa, &self.bvh, rays).map(|found| found.map(|f| self.hit(f)))
-    }
-
-    /// [`Accel::closest`] of each ray of `rays`, handed to `hit` with its index in order,
-    /// traced in packets (see [`Accel::each`]).
-    pub fn closest_each(
-        &self,
-        rays: impl IntoIterator<Item = Ray>,
-        hit: impl FnMut(usize, Option<Hit>),
-    ) {
-        self.each(rays, hit, |r| self.closest(r), |p| self.closest_packet(p));
-    }
-
-    /// [`Accel::occluded`] of each ray of `rays`, handed to `blocked` with its index in
-    /// order, traced in packets (see [`Accel::each`]).
-    pub fn occluded_each(
-        &self,
-        rays: impl IntoIterator<Item = Ray>,
-        blocked: impl FnMut(usize, bool),
-    ) {
-        self.each(
-            rays,
-            blocked,
-            |r| self.occluded(r),
-            |p| self.occluded_packet(p),
-        );
-    }
-
-    /// One query of each ray, in packets of [`PACKET`]: rays that start out together (a
-    /// pixel's camera rays, its outline stencil, a hit's AO rays) fetch each node once. A
-    /// packet's rays are all taken from `rays` before it is traced, so the arithmetic that
-    /// makes them overlaps. A tail of fewer than half a packet is traced ray by ray, a
-    /// longer one as a packet padded with empty rays.
-    fn each<R>(
-        &self,
-        rays: impl IntoIterator<Item = Ray>,
-        mut out: impl FnMut(usize, R),
-        single: impl Fn(&Ray) -> R,
-        packet: impl Fn(&[Ray; PACKET]) -> [R; PACKET],
-    ) {
-        let empty = Ray {
-            origin: Vec3::ZERO,
-            dir: Vec3::Z,
-            tmin: f32::INFINITY,
-            tmax: 0.0,
-        };
-        let (mut rays, mut index) = (rays.into_iter(), 0);
-        loop {
-            let mut taken = [empty; PACKET];
-            let n = taken
-                .iter_mut()
-                .zip(&mut rays)
-                .map(|(slot, ray)| *slot = ray)
-                .count();
-            if n < PACKET / 2 {
-                for ray in &taken[..n] {
-                    out(index, single(ray));
-                    index += 1;
-                }
-            } else {
-                for answer in packet(&taken).into_iter().take(n) {
-                    out(index, answer);
-                    index += 1;
-                }
-            }
-            if n < PACKET {
-                return;
-            }
-        }
     }
 
     /// [`Accel::occluded`] of each of `N` rays (1 to 16), traced together (see

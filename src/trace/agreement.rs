@@ -371,43 +371,11 @@ fn check_packets<const N: usize>() {
 }
 
 #[test]
-fn packets_answer_as_single_rays() {
-    check_packets::<PACKET>();
-}
-
-#[test]
-fn packets_of_other_sizes_answer_as_single_rays() {
+fn packets_of_every_size_answer_as_single_rays() {
     check_packets::<1>();
     check_packets::<4>();
+    check_packets::<8>();
     check_packets::<16>();
-}
-
-/// Any number of rays, in whole packets, a padded tail or ray by ray, each handed over once
-/// in order with its own answer.
-#[test]
-fn closest_and_occluded_each_answer_every_ray_in_order() {
-    let m = sphere(24, 32);
-    let accel = Accel::build(&m.p, &m.t);
-    let (lo, hi) = accel.bounds().expect("mesh has triangles");
-    let rays = rays(lo, hi, 3 * PACKET as u32 + 3);
-    for n in 0..=rays.len() {
-        let mut seen = Vec::new();
-        accel.closest_each(rays[..n].iter().copied(), |i, hit| seen.push((i, hit)));
-        let alone: Vec<_> = rays[..n]
-            .iter()
-            .map(|r| accel.closest(r))
-            .enumerate()
-            .collect();
-        assert_eq!(seen, alone, "{n} rays");
-        let mut blocked = Vec::new();
-        accel.occluded_each(rays[..n].iter().copied(), |i, b| blocked.push((i, b)));
-        let alone: Vec<_> = rays[..n]
-            .iter()
-            .map(|r| accel.occluded(r))
-            .enumerate()
-            .collect();
-        assert_eq!(blocked, alone, "occluded, {n} rays");
-    }
 }
 
 /// The AVX test of two packs at once against the portable pair of 4-wide tests.

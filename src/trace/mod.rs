@@ -4,9 +4,9 @@
 //! [`Isa`]).
 //!
 //! Entry points: [`Accel::build`], [`Accel::refit`] (same triangles, moved vertices),
-//! [`Accel::closest`], [`Accel::occluded`] (early exit, for
-//! shadow and AO rays), their packet forms for [`PACKET`] coherent rays, [`offset_origin`] for every secondary ray, and [`sampling`] for
-//! deterministic random numbers and sample warps.
+//! [`Accel::closest`], [`Accel::occluded`] (early exit, for shadow and AO rays), their
+//! packet forms for a few rays traced together, [`offset_origin`] for every secondary ray,
+//! and [`sampling`] for deterministic random numbers and sample warps.
 
 mod aabb;
 mod accel;
@@ -24,7 +24,6 @@ mod triangle;
 pub use accel::{Accel, BuildPreset};
 pub use isa::Isa;
 pub use offset::offset_origin;
-pub use packet::PACKET;
 
 use glam::Vec3;
 

@@ -3,10 +3,15 @@
 //! the packet; every live ray still runs its own 8-box slab test there, but those tests are
 //! independent of one another, so they overlap in the core where one ray's would wait on
 //! its own loads and compares. A child is visited while any ray overlaps its box, with only
-//! those rays. On the embree-compare rays (`scripts/packet-compare.sh`, bunny, 1 and 2
-//! threads), packets of 4 neighbouring rays run 1.19-1.28x the single-ray rate, of 8
-//! 1.26-1.38x and of 16 1.25-1.46x; 8 is the renderer's size, a pixel's 4 camera rays with
-//! its 4 outline probes or the AO rays of one `ao(samples: 8)`.
+//! those rays.
+//!
+//! The single-ray traversal has since learnt what packets cannot share (the root-box early
+//! out, children ordered in registers, a jump to the one child), and packets no longer pay:
+//! on the embree-compare rays (`scripts/packet-compare.sh`, bunny, one thread), packets of 8
+//! run 0.82x the single-ray rate on primary rays, 1.00x on shadow and 0.90x on AO rays, and
+//! the bench frame renders 10-15 % faster (medians of 6 rounds in two runs) with its camera
+//! rays, outline probes and AO rays traced one by one. The renderer therefore traces single
+//! rays; packets stay for callers with wider, more coherent batches.
 //!
 //! Every ray gets exactly the answer it gets alone: a ray tests every box and triangle it
 //! would alone (and perhaps more, for its neighbours' sake), against its own hit so far, and
@@ -20,9 +25,6 @@ use super::traverse::{
 };
 use super::triangle::{PackRay, TriangleHit};
 use super::Ray;
-
-/// Rays per packet where a caller has no reason to pick another size.
-pub const PACKET: usize = 8;
 
 /// Packets hold 1 to 16 rays: a bit per ray in the `u32` masks, and the state a packet
 /// carries (entry distances, stack entries) grows with its size.
