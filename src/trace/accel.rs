@@ -130,8 +130,8 @@ impl Accel {
     }
 
     /// [`Accel::closest`] of each of `N` rays (1 to 16), traced together. Not faster than
-    /// one ray at a time on today's traversal, even for coherent rays (see the `packet`
-    /// module), so the renderer traces single rays.
+    /// one ray at a time, even for coherent rays (see the `packet` module), so the renderer
+    /// traces single rays.
     pub fn closest_packet<const N: usize>(&self, rays: &[Ray; N]) -> [Option<Hit>; N] {
         isa::closest_packet(self.isa, &self.bvh, rays).map(|found| found.map(|f| self.hit(f)))
     }

@@ -5,8 +5,8 @@
 //! its own loads and compares. A child is visited while any ray overlaps its box, with only
 //! those rays.
 //!
-//! The single-ray traversal has since learnt what packets cannot share (the root-box early
-//! out, children ordered in registers, a jump to the one child), and packets no longer pay:
+//! The single-ray traversal has what packets cannot share (the root-box early out, children
+//! ordered in registers, a jump to the one child), and packets do not pay:
 //! on the embree-compare rays (`scripts/packet-compare.sh`, bunny, one thread), packets of 8
 //! run 0.82x the single-ray rate on primary rays, 1.00x on shadow and 0.90x on AO rays, and
 //! the bench frame renders 10-15 % faster (medians of 6 rounds in two runs) with its camera
