@@ -32,11 +32,7 @@ impl<'a> Renderer<'a> {
         radius: f32,
     ) -> &'c [Option<Probe>; outline::PROBES as usize] {
         cache.get(id.pixel, radius, || {
-            let rays = self.gate_rays(id.pixel, id.raster, radius);
-            // All probes traced, then all their surfaces made, so that one probe's
-            // arithmetic overlaps another's instead of waiting behind its traversal.
-            let hits = rays.map(|(o, d)| self.accel.closest(&self.camera.clipped(o, d)));
-            self.gate_probes(&rays, &hits)
+            self.trace_gate(id.pixel, id.raster, radius)
         })
     }
 
@@ -60,9 +56,7 @@ impl<'a> Renderer<'a> {
         );
         let mut cache = machines.probes.borrow_mut();
         if let Some(radius) = cache.guess() {
-            let gate = self.gate_rays(pixel, raster, radius);
-            let seen = gate.map(|(o, d)| self.accel.closest(&self.camera.clipped(o, d)));
-            cache.put(pixel, radius, self.gate_probes(&gate, &seen));
+            cache.put(pixel, radius, self.trace_gate(pixel, raster, radius));
         }
     }
 
@@ -84,12 +78,17 @@ impl<'a> Renderer<'a> {
         std::array::from_fn(|_| it.next().unwrap_or((ray.origin, ray.dir)))
     }
 
-    /// The gate's probes: each ray with the surface it hit.
-    fn gate_probes(
+    /// The gate of `pixel` at `raster`: each stencil ray with the surface it hit. All probes
+    /// are traced, then all their surfaces made, so that one probe's arithmetic overlaps
+    /// another's instead of waiting behind its traversal.
+    fn trace_gate(
         &self,
-        rays: &[(Vec3, Vec3); outline::PROBES as usize],
-        hits: &[Option<Hit>; outline::PROBES as usize],
+        pixel: u32,
+        raster: (u32, u32),
+        radius: f32,
     ) -> [Probe; outline::PROBES as usize] {
+        let rays = self.gate_rays(pixel, raster, radius);
+        let hits = rays.map(|(o, d)| self.accel.closest(&self.camera.clipped(o, d)));
         std::array::from_fn(|i| {
             let (o, d) = rays[i];
             Probe {

@@ -322,6 +322,8 @@ unsafe fn closest_with<T: NodeTest>(
                     // rather than sorted on the stack: on the bunnies' primary rays, one
                     // thread pinned, 3-10 % more per second (median of 8-12 rounds).
                     let fourth = rest.trailing_zeros() as usize;
+                    // `c` is made in each case: made once above both, it measured 4-5 %
+                    // slower (median of 8 rounds).
                     let c = (node.child[third], near[third]);
                     let d = (node.child[fourth], near[fourth]);
                     for e in [a, b, c, d] {
