@@ -35,6 +35,7 @@ fn setup() -> &'static Path {
             triangles: 20_000,
             texture_pixels: 256 * 256,
             file_bytes: 1 << 20,
+            filter_work: 1 << 24,
         });
         let dir = std::env::temp_dir().join(format!("shadetree-fuzz-{}", std::process::id()));
         std::fs::create_dir_all(&dir).expect("scratch folder");

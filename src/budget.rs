@@ -28,6 +28,8 @@ pub enum Limit {
     TexturePixels,
     /// Bytes of one file read (text files, images, glTF files).
     FileBytes,
+    /// Kernel taps of one texture-filter run (`synth`: pixels x taps x passes).
+    FilterWork,
 }
 
 impl Limit {
@@ -42,6 +44,7 @@ impl Limit {
             Limit::Triangles => "triangles of one procedural shape",
             Limit::TexturePixels => "pixels of one image",
             Limit::FileBytes => "bytes of one file",
+            Limit::FilterWork => "kernel taps of one filter run",
         }
     }
 }
@@ -57,11 +60,13 @@ pub struct Limits {
     pub triangles: u64,
     pub texture_pixels: u64,
     pub file_bytes: u64,
+    pub filter_work: u64,
 }
 
 impl Limits {
     /// Generous for real work: a 16k x 16k frame, 4096 spp, 4096 samples per light, 100,000
-    /// frames, 1024 threads, 50 M triangles per shape, 64 Mpx textures, 1 GiB files.
+    /// frames, 1024 threads, 50 M triangles per shape, 64 Mpx textures, 1 GiB files, and
+    /// 10^11 filter taps (a few minutes of `synth`: a 4k image with a 31 px kernel, 5 passes).
     pub const DEFAULT: Limits = Limits {
         frame_pixels: 16384 * 16384,
         spp: 4096,
@@ -71,6 +76,7 @@ impl Limits {
         triangles: 50_000_000,
         texture_pixels: 64 * 1024 * 1024,
         file_bytes: 1 << 30,
+        filter_work: 100_000_000_000,
     };
 
     /// No limit at all (`--no-limits`).
@@ -83,6 +89,7 @@ impl Limits {
         triangles: u64::MAX,
         texture_pixels: u64::MAX,
         file_bytes: u64::MAX,
+        filter_work: u64::MAX,
     };
 
     pub fn max(&self, limit: Limit) -> u64 {
@@ -95,6 +102,7 @@ impl Limits {
             Limit::Triangles => self.triangles,
             Limit::TexturePixels => self.texture_pixels,
             Limit::FileBytes => self.file_bytes,
+            Limit::FilterWork => self.filter_work,
         }
     }
 }

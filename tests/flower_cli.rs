@@ -84,12 +84,16 @@ fn palette_writes_a_preset_the_graph_reads() {
     assert!(text.contains("color13 = \"#f0e6c8\""), "{text}");
     // The preset names the graph relative to itself and evaluates: fully lit takes color13
     // (#f0e6c8 decoded: 240/255 -> 0.871367, 230/255 -> 0.791298, 200/255 -> 0.577580).
+    // The preset lies outside the repository, so the graph it names needs --allow-path.
+    let graphs = Path::new(env!("CARGO_MANIFEST_DIR")).join("graphs");
     let o = shadetree(&[
         "eval",
         out.to_str().unwrap(),
         "--given",
         "luminance=1",
         "--json",
+        "--allow-path",
+        graphs.to_str().unwrap(),
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();

@@ -178,6 +178,9 @@ fn mirrored_sunlight_at(boat_x: f32, waves: &str, time: f32) -> f32 {
             "--time",
             &time.to_string(),
             "--quiet",
+            // The recipe lies outside the repository and names its graph.
+            "--allow-path",
+            &format!("{ROOT}/graphs"),
         ])
         .output()
         .unwrap();

@@ -631,8 +631,9 @@ fn gif_and_gen_write_only_regular_files_and_decode_inside_the_budget() {
         &["gif", "f.png", "-o", "link.gif"][..],
         &["gen", "sunset", "f.png", "-o", "link.png", "--hue", "10"],
     ] {
+        // An output that cannot be replaced is a usage error, as for `render`.
         let (code, err) = s.run(args);
-        assert_eq!(code, 1, "{args:?}: {err}");
+        assert_eq!(code, 2, "{args:?}: {err}");
         assert!(err.contains(symlink), "{args:?}: {err}");
     }
     std::fs::write(
@@ -670,4 +671,264 @@ fn a_json_error_inside_a_multibyte_character_is_located_not_a_panic() {
     assert_eq!(code, 1, "{err}");
     assert!(err.contains("g.json:1:"), "{err}");
     s.job_holds(&["g.json"]);
+}
+
+// ---- outputs against inputs, budgets of the generators, decoders, the project root --------
+
+/// The job folder with two grey PNG frames, a graph with a colour parameter `c`, and a tile
+/// that is a copy of `a.png`.
+fn frames_sandbox() -> Sandbox {
+    let s = sandbox();
+    write_png(&s.job.join("a.png"), 4, 4);
+    write_png(&s.job.join("b.png"), 4, 4);
+    s.write(
+        "g.shade",
+        "shader g(color c = rgb(0.5, 0.5, 0.5)) { out color Ci = c }\n",
+    );
+    std::fs::create_dir(s.job.join("t")).unwrap();
+    write_png(&s.job.join("t/tone_1.png"), 4, 4);
+    s
+}
+
+#[test]
+fn an_output_never_replaces_an_input_of_the_same_command() {
+    let s = frames_sandbox();
+    let before = snapshot(&s.job);
+    let cases: &[&[&str]] = &[
+        &["gif", "a.png", "b.png", "-o", "b.png"],
+        &["synth", "a.png", "-o", "./a.png", "--goal", "0.5"],
+        &["gen", "sunset", "a.png", "-o", "t/../a.png", "--hue", "10"],
+        &[
+            "gen", "sunset", "a.png", "-o", "b.png", "--mask", "b.png", "--value", "0.1",
+        ],
+        &["tones", "a.png", "t/tone_1.png", "-o", "t"],
+        &["composite", "g.shade", "--layer", "c=a.png", "-o", "a.png"],
+        &["merge", "a.png", "-o", "a.png"],
+        &[
+            "palette", "a.png", "--colors", "1", "--preset", "g.shade", "--map", "c", "-o",
+            "g.shade",
+        ],
+    ];
+    for args in cases {
+        let (code, err) = s.run(args);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(
+            err.contains("is also an input of this command"),
+            "{args:?}: {err}"
+        );
+    }
+    assert_eq!(snapshot(&s.job), before, "an input was touched");
+}
+
+#[test]
+fn every_command_exits_2_for_an_output_it_cannot_replace() {
+    let s = frames_sandbox();
+    s.write("r.toml", &recipe(""));
+    s.write(
+        "m.ma",
+        "//Maya ASCII 2024 scene\ncreateNode lambert -n \"paint\";\n",
+    );
+    let victim = s.outside.join("victim.png");
+    for name in [
+        "link.png",
+        "link.gif",
+        "link.glb",
+        "link.toml",
+        "link.shade",
+    ] {
+        std::os::unix::fs::symlink(&victim, s.job.join(name)).unwrap();
+    }
+    for dir in ["tones", "tam", "gallery"] {
+        std::fs::create_dir(s.job.join(dir)).unwrap();
+    }
+    std::os::unix::fs::symlink(&victim, s.job.join("tones/tone_0.png")).unwrap();
+    std::os::unix::fs::symlink(&victim, s.job.join("tam/tone_0.png")).unwrap();
+    std::os::unix::fs::symlink(&victim, s.job.join("gallery/index.html")).unwrap();
+    let cases: &[&[&str]] = &[
+        &["render", "r.toml", "-o", "link.png"],
+        &["render", "r.toml", "-o", "/dev/null"],
+        &[
+            "swatch", "g.shade", "-o", "link.png", "--width", "8", "--height", "8",
+        ],
+        &[
+            "composite",
+            "g.shade",
+            "--layer",
+            "c=a.png",
+            "-o",
+            "link.png",
+        ],
+        &["merge", "a.png", "-o", "link.png"],
+        &["gif", "a.png", "-o", "link.gif"],
+        &["gif", "a.png", "-o", "/dev/null"],
+        &["gen", "strokes", "-o", "link.png", "--size", "16"],
+        &[
+            "gen", "charcoal", "-o", "tones", "--size", "16", "--tones", "2",
+        ],
+        &["gen", "tam", "-o", "tam", "--size", "16", "--tones", "2"],
+        &["gen", "flower", "-o", "link.glb"],
+        &["gen", "edgemap", "-o", "link.png", "--size", "16"],
+        &["gen", "sunset", "a.png", "-o", "link.png", "--hue", "10"],
+        &["tones", "a.png", "b.png", "-o", "tones"],
+        &["synth", "a.png", "-o", "link.png", "--goal", "0.5"],
+        &[
+            "palette",
+            "a.png",
+            "--colors",
+            "1",
+            "--preset",
+            "g.shade",
+            "--map",
+            "c",
+            "-o",
+            "link.toml",
+        ],
+        &["gallery", "t", "-o", "gallery"],
+    ];
+    for args in cases {
+        let (code, err) = s.run(args);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(err.contains("error"), "{args:?}: {err}");
+    }
+    assert_eq!(std::fs::read(&victim).unwrap(), b"precious");
+}
+
+#[test]
+fn the_generators_and_synth_are_budgeted_before_work() {
+    let s = sandbox();
+    write_png(&s.job.join("a.png"), 64, 64);
+    // The header claims 8192 x 8192; the budget refuses it before a pixel is decoded.
+    std::fs::write(s.job.join("big.png"), png_bytes(8192, 8192, &[0x78, 0x01])).unwrap();
+    let cases: &[(&[&str], &str)] = &[
+        (
+            &["gen", "edgemap", "--size", "8192", "--petals", "32", "-o", "e.png"],
+            "gen edgemap: 32 strips of 4096 x 8192 px: 1073741824 is over the limit of 268435456 pixels per frame",
+        ),
+        (
+            &["gen", "charcoal", "--size", "100000", "-o", "c"],
+            "9 textures of 100000 x 100000 px: 90000000000 is over the limit",
+        ),
+        (
+            &["gen", "tam", "--size", "65536", "-o", "tam"],
+            "8 textures of 65536 x 65536 px",
+        ),
+        (
+            &["synth", "a.png", "-o", "o.png", "--goal", "0.5", "--iterations", "1000000000"],
+            "synth of a 64 x 64 image with a 5 px kernel, 1000000000 passes: 102400000000000 is over the limit of 100000000000 kernel taps of one filter run",
+        ),
+        (
+            &["synth", "big.png", "-o", "o.png", "--goal", "0.5", "--kernel", "1025"],
+            "synth of a 8192 x 8192 image with a 1025 px kernel, 1 passes",
+        ),
+        (
+            &["synth", "a.png", "-o", "o.png", "--goal", "0.5", "--kernel", "100001"],
+            "kernel size 100001 is invalid",
+        ),
+    ];
+    for (args, want) in cases {
+        let (code, err) = s.run(args);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(err.contains(want), "{args:?}: {err}");
+    }
+    s.job_holds(&["a.png", "big.png"]);
+    // --no-limits lifts the work budget (a small image, so it finishes).
+    let (code, err) = s.run(&[
+        "synth",
+        "a.png",
+        "-o",
+        "o.png",
+        "--goal",
+        "0.5",
+        "--iterations",
+        "30",
+        "--no-limits",
+    ]);
+    assert_eq!(code, 0, "{err}");
+}
+
+#[test]
+fn a_truncated_jpeg_is_refused_by_palette_and_gif() {
+    let s = sandbox();
+    // Large enough that a third of it ends inside the scan data, past the header's tables.
+    let img = image::RgbImage::from_fn(256, 256, |x, y| {
+        image::Rgb([x as u8, y as u8, (x ^ y) as u8])
+    });
+    let mut bytes = Vec::new();
+    img.write_to(
+        &mut std::io::Cursor::new(&mut bytes),
+        image::ImageFormat::Jpeg,
+    )
+    .unwrap();
+    std::fs::write(s.job.join("cut.jpg"), &bytes[..bytes.len() / 3]).unwrap();
+    for args in [
+        &["palette", "cut.jpg", "--colors", "2"][..],
+        &["gif", "cut.jpg", "-o", "o.gif"][..],
+    ] {
+        let (code, err) = s.run(args);
+        assert_eq!(code, 1, "{args:?}: {err}");
+        assert!(
+            err.contains("cannot decode `cut.jpg`: the JPEG file is truncated"),
+            "{args:?}: {err}"
+        );
+    }
+    s.job_holds(&["cut.jpg"]);
+}
+
+#[test]
+fn a_gltf_that_places_no_mesh_says_so() {
+    let s = sandbox();
+    // Accessor data outside its declared range, no scene and no mesh (as the glTF-Validator
+    // corpus's `out_of_range_elements_float.gltf`): nothing to draw.
+    s.write(
+        "s.gltf",
+        r#"{"asset":{"version":"2.0"},
+            "buffers":[{"byteLength":4,"uri":"data:application/octet-stream;base64,AAAgQQ=="}],
+            "bufferViews":[{"buffer":0,"byteLength":4}],
+            "accessors":[{"bufferView":0,"componentType":5126,"count":1,"type":"SCALAR","min":[0],"max":[1]}]}"#,
+    );
+    let (code, err) = s.run(&[
+        "render", "s.gltf", "-o", "o.png", "--width", "8", "--height", "8",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("the scene places no mesh (0 mesh(es) in the file, 0 node(s) in its scene): the frame shows only the background"),
+        "{err}"
+    );
+}
+
+#[test]
+fn files_read_below_their_project_root_not_the_working_folder() {
+    let s = sandbox();
+    std::fs::create_dir(s.job.join("sub")).unwrap();
+    s.write("lib.shade", "shader lib() { out float x = 0.5 }\n");
+    s.write(
+        "sub/a.shade",
+        "import \"../lib.shade\"\nshader a() { out float y = lib().x }\n",
+    );
+    // Without a project file only the file's own folder opens, wherever shadetree runs.
+    let (code, err) = s.run(&["check", "sub/a.shade"]);
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains("is outside the folders this job may read"),
+        "{err}"
+    );
+    // A shadetree.toml above it makes its folder the root.
+    s.write("shadetree.toml", "");
+    let (code, err) = s.run(&["check", "sub/a.shade"]);
+    assert_eq!(code, 0, "{err}");
+    // Run from the folder above job/ and outside/, the working folder is no root: the job's
+    // project does not reach outside/.
+    s.write(
+        "b.shade",
+        "import \"../outside/lib.shade\"\nshader b() { out float y = 1 }\n",
+    );
+    let parent = s.job.parent().unwrap();
+    let out = run_capped(parent, &["check", "job/b.shade"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("is outside the folders this job may read"),
+        "{err}"
+    );
+    assert!(!err.contains("TOP SECRET"), "{err}");
 }

@@ -729,6 +729,8 @@ fn file_textures_resolve_against_the_scene_and_project() {
            connectAttr \"grid.oc\" \"proj.im\";\nconnectAttr \"box.wim[0]\" \"proj.pm\";\n"
         + &surface("planar", "proj.oc");
     std::fs::write(dir.path().join("scenes/scene.ma"), format!("{HEAD}{body}")).unwrap();
+    // The project file lets out/looks.shade read the texture under scenes/.
+    std::fs::write(dir.path().join("shadetree.toml"), "").unwrap();
     let o = run(
         dir.path(),
         &["import", "maya", "scenes/scene.ma", "-o", "out/looks.shade"],

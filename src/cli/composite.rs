@@ -208,6 +208,18 @@ fn preflight(args: &CompositeArgs) -> Result<(Vec<Binding>, Frames), u8> {
     Ok((bindings, frames))
 }
 
+/// Frame `n`'s outputs name none of its inputs (the graph and the layer files): exit 2.
+fn outputs_apart(args: &CompositeArgs, n: Option<i64>, layers: &[Binding]) -> Result<(), u8> {
+    let inputs: Vec<&Path> = std::iter::once(args.graph_file.as_path())
+        .chain(layers.iter().map(|b| b.source.file()))
+        .collect();
+    let outputs = args.output.iter().chain(&args.exr);
+    for out in outputs.map(|p| n.map_or_else(|| p.clone(), |n| frame_path(p, n))) {
+        crate::io::policy::check_not_input(&out, inputs.iter().copied()).map_err(usage)?;
+    }
+    Ok(())
+}
+
 pub fn run(args: &CompositeArgs) -> u8 {
     let (bindings, frames) = match preflight(args) {
         Ok(p) => p,
@@ -222,9 +234,14 @@ pub fn run(args: &CompositeArgs) -> u8 {
         Err(CompositeError::Graph(e)) => return super::input::fail_load(&e),
         Err(e) => return input(e),
     };
-    // Every frame's layers are there and fit, before any output is written.
+    // Every frame's layers are there and fit, and no output replaces one of them, before any
+    // output is written.
     for (n, _) in &frames {
-        if let Err(e) = composite::check(&program, &at_frame(&bindings, *n)) {
+        let layers = at_frame(&bindings, *n);
+        if let Err(code) = outputs_apart(args, *n, &layers) {
+            return code;
+        }
+        if let Err(e) = composite::check(&program, &layers) {
             return input(e);
         }
     }

@@ -81,8 +81,10 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
-    /// Run the `test` blocks of .shade files (default: graphs/)
+    /// Run the `test` blocks of .shade files
     Test {
+        /// Files or folders to search for .shade files
+        #[arg(default_value = "graphs")]
         paths: Vec<PathBuf>,
         /// Let the files read imports and textures under DIR too
         #[arg(long = "allow-path", value_name = "DIR")]
@@ -200,10 +202,11 @@ pub fn main() -> ExitCode {
     ExitCode::from(code)
 }
 
-/// The path policy of a command: reads under the working directory, the root of every file
-/// named on the command line and every `--allow-path` folder.
+/// The path policy of a command: reads under the root of every file named on the command line
+/// (its project's folder, else its own; see [`crate::io::policy::root_of`]) and every
+/// `--allow-path` folder. Every command is listed, so a new one must say what it reads.
 fn policy_of(command: &Command) -> crate::io::Policy {
-    let layer_files;
+    let named;
     let (files, allowed): (Vec<&PathBuf>, &[PathBuf]) = match command {
         Command::Check { files, allow_path } => (files.iter().collect(), allow_path),
         Command::Test { paths, allow_path } => (paths.iter().collect(), allow_path),
@@ -220,25 +223,32 @@ fn policy_of(command: &Command) -> crate::io::Policy {
             std::iter::once(file).chain(&args.graph).collect(),
             &args.allow_path,
         ),
+        Command::Farm(farm::Farm::Status { pattern, .. }) => (vec![pattern], &[]),
         Command::Import(i) => (vec![i.scene()], &[]),
         Command::Composite(args) => {
-            layer_files = args.files();
-            (layer_files.iter().collect(), &args.graph.allow_path)
+            named = args.files();
+            (named.iter().collect(), &args.graph.allow_path)
         }
         Command::Lsp(args) => (Vec::new(), &args.allow_path),
         Command::Preview(args) => {
-            layer_files = args.files();
-            (layer_files.iter().collect(), &args.allow_path)
+            named = args.files();
+            (named.iter().collect(), &args.allow_path)
         }
         Command::Gallery(args) => (args.dirs.iter().collect(), &args.allow_path),
-        _ => (Vec::new(), &[]),
+        Command::Gen(g) => {
+            named = g.files();
+            (named.iter().collect(), &[])
+        }
+        Command::Tones { files, .. } => (files.iter().collect(), &[]),
+        Command::Synth { input, .. } => (vec![input], &[]),
+        Command::Gif { frames, .. } => (frames.iter().collect(), &[]),
+        Command::Palette(args) => (args.files(), &[]),
+        Command::Merge(args) => (args.tiles.iter().collect(), &[]),
+        Command::Nodes { .. } => (Vec::new(), &[]),
     };
-    let mut policy = crate::io::Policy::within(std::env::current_dir().ok());
+    let mut policy = crate::io::Policy::within(allowed.iter().cloned());
     for f in files {
         policy.add_root(&crate::io::policy::root_of(f));
-    }
-    for dir in allowed {
-        policy.add_root(dir);
     }
     policy
 }

@@ -54,6 +54,13 @@ fn parse_region(text: &str) -> Option<Region> {
     }
 }
 
+impl PaletteArgs {
+    /// The files named on the command line: the painting and the preset's graph.
+    pub fn files(&self) -> Vec<&PathBuf> {
+        std::iter::once(&self.image).chain(&self.preset).collect()
+    }
+}
+
 pub fn run(a: &PaletteArgs) -> u8 {
     let region = match a.region.as_deref().map(parse_region) {
         Some(None) => {
@@ -71,6 +78,14 @@ pub fn run(a: &PaletteArgs) -> u8 {
             a.map.len(),
             a.colors
         ));
+    }
+    if let Some(out) = &a.out {
+        let replaceable = crate::io::policy::check_output(out).and_then(|()| {
+            crate::io::policy::check_not_input(out, a.files().into_iter().map(PathBuf::as_path))
+        });
+        if let Err(e) = replaceable {
+            return usage(format!("-o: {e}"));
+        }
     }
     let img = match crate::io::read_image(&a.image) {
         Ok(i) => i.to_rgba8(),

@@ -5,12 +5,6 @@ use crate::graph::{self, test};
 use std::path::{Path, PathBuf};
 
 pub fn run(paths: &[PathBuf]) -> u8 {
-    let default = [PathBuf::from("graphs")];
-    let paths = if paths.is_empty() {
-        &default[..]
-    } else {
-        paths
-    };
     let mut files = Vec::new();
     for p in paths {
         if let Err(e) = collect(p, &mut files) {

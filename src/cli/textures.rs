@@ -93,6 +93,26 @@ pub enum Gen {
     },
 }
 
+impl Gen {
+    /// The files named on the command line: a paper scan, a noon painting and its masks.
+    pub fn files(&self) -> Vec<PathBuf> {
+        match self {
+            Gen::Charcoal { paper, .. } => paper.iter().cloned().collect(),
+            Gen::Sunset { input, shifts, .. } => std::iter::once(input.clone())
+                .chain(
+                    sunset::parse_shifts(shifts)
+                        .iter()
+                        .flatten()
+                        .filter_map(|s| s.mask.clone()),
+                )
+                .collect(),
+            Gen::Strokes { .. } | Gen::Tam { .. } | Gen::Flower { .. } | Gen::Edgemap { .. } => {
+                Vec::new()
+            }
+        }
+    }
+}
+
 #[derive(Clone, Copy, Debug, ValueEnum)]
 pub enum Shape {
     Box,
@@ -177,8 +197,20 @@ pub fn gen(g: &Gen) -> u8 {
     };
     match result {
         Ok(()) => 0,
-        Err(e) => fail(e),
+        Err(e) => failed(e),
     }
+}
+
+/// Exit code of a failed texture command: 2 for a flag value out of range, an output that
+/// cannot be replaced or a request over the budget (as clap's own usage errors), else 1.
+fn failed(e: crate::synth::SynthError) -> u8 {
+    use crate::synth::SynthError as E;
+    let code = match e {
+        E::Refused(_) | E::Budget(_) | E::InvalidKernel(_) | E::InvalidGoal(_) => 2,
+        _ => 1,
+    };
+    eprintln!("error: {e}");
+    code
 }
 
 fn flower(file: &Path, petals: u32, whorls: u32, seconds: f32, resolution: u32) -> u8 {
@@ -187,6 +219,9 @@ fn flower(file: &Path, petals: u32, whorls: u32, seconds: f32, resolution: u32) 
         Err(e) => return usage(e),
     };
     let bytes = flower::glb::write(&spec);
+    if let Err(e) = crate::io::policy::check_output(file) {
+        return usage(e);
+    }
     match write_atomic(file, |w| w.write_all(&bytes)) {
         Ok(()) => {
             println!(
@@ -214,7 +249,7 @@ fn edgemap(file: &Path, petals: u32, size: u32, band: f32) -> u8 {
             println!("{}: {w}x{h}, {petals} petal strips", file.display());
             0
         }
-        Err(e) => fail(e),
+        Err(e) => failed(e),
     }
 }
 
@@ -238,7 +273,7 @@ pub fn tones(inputs: &[PathBuf], dir: &std::path::Path, normalize: bool, tileabl
             print_steps(&s.set);
             0
         }
-        Err(e) => fail(e),
+        Err(e) => failed(e),
     }
 }
 
@@ -285,7 +320,7 @@ pub fn synth(a: &SynthArgs) -> u8 {
             }
             0
         }
-        Err(e) => fail(e),
+        Err(e) => failed(e),
     }
 }
 

@@ -42,6 +42,12 @@ pub fn read_image(path: &Path) -> Result<DynamicImage, ImageError> {
 /// Decodes PNG or JPEG `bytes` (named `path` in messages) after checking the header's size.
 pub fn decode(path: &Path, bytes: &[u8]) -> Result<DynamicImage, ImageError> {
     let format = check_header(path, bytes)?;
+    if format == ImageFormat::Jpeg && !jpeg_ends(bytes) {
+        return Err(ImageError::Undecodable {
+            path: path.to_path_buf(),
+            message: "the JPEG file is truncated (its last scan has no end-of-image marker)".into(),
+        });
+    }
     let mut reader = ImageReader::with_format(Cursor::new(bytes), format);
     let mut limits = image::Limits::default();
     // The header was checked against our budget; the decoder's own allocation limit would
@@ -49,6 +55,15 @@ pub fn decode(path: &Path, bytes: &[u8]) -> Result<DynamicImage, ImageError> {
     limits.max_alloc = None;
     reader.limits(limits);
     reader.decode().map_err(|e| plain(path, format, e))
+}
+
+/// Whether a JPEG's last scan is closed by an end-of-image marker. The decoder fills a cut
+/// file's missing rows with grey and says nothing; scan data stuffs every 0xFF byte, so a
+/// start-of-scan (FF DA) or end-of-image (FF D9) pair in it is always a real marker, and an
+/// embedded thumbnail's own markers come before the image's scans.
+fn jpeg_ends(bytes: &[u8]) -> bool {
+    let last = |marker: u8| bytes.windows(2).rposition(|w| w == [0xFF, marker]);
+    matches!((last(0xDA), last(0xD9)), (Some(scan), Some(end)) if end > scan)
 }
 
 /// The format of `bytes`, once the header's width x height is known to be inside the budget.
@@ -112,6 +127,27 @@ mod tests {
         let img = decode(Path::new("a.png"), &png(3, 2)).unwrap().to_rgba8();
         assert_eq!(img.dimensions(), (3, 2));
         assert_eq!(img.get_pixel(2, 1).0, [10, 20, 30, 255]);
+    }
+
+    #[test]
+    fn a_cut_jpeg_is_truncated_and_a_whole_one_decodes() {
+        // Large enough that a third of it ends inside the scan data, past the header's tables.
+        let mut bytes = Vec::new();
+        let img = image::RgbImage::from_fn(256, 256, |x, y| {
+            image::Rgb([x as u8, y as u8, (x ^ y) as u8])
+        });
+        img.write_to(&mut Cursor::new(&mut bytes), ImageFormat::Jpeg)
+            .unwrap();
+        let whole = decode(Path::new("a.jpg"), &bytes).unwrap();
+        assert_eq!((whole.width(), whole.height()), (256, 256));
+        let e = decode(Path::new("cut.jpg"), &bytes[..bytes.len() / 3]).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "cannot decode `cut.jpg`: the JPEG file is truncated (its last scan has no end-of-image marker)"
+        );
+        // Bytes after the end marker (padding some cameras write) are harmless.
+        bytes.extend_from_slice(&[0; 16]);
+        assert!(decode(Path::new("padded.jpg"), &bytes).is_ok());
     }
 
     #[test]

@@ -2,8 +2,9 @@
 //!
 //! Reading: a path named inside a file resolves against that file's folder, and (symlinks
 //! resolved first) must lie under one of the allowed roots: the root of each file given on the
-//! command line (the working directory when the file is inside it, else the file's own folder)
-//! and every `--allow-path` folder. Only regular files are opened — never a device, a FIFO or a
+//! command line ([`root_of`]: its project's folder, else its own folder) and every
+//! `--allow-path` folder. The working directory is not a root: run from a home folder, a scene
+//! there still reads only below its own project. Only regular files are opened — never a device, a FIFO or a
 //! folder — and every read stops at a size cap, so `/dev/zero` or a 100 GB file cannot eat the
 //! memory.
 //!
@@ -51,6 +52,12 @@ pub enum PathError {
         cap: u64,
         what: &'static str,
     },
+    #[error(
+        "`{}` is also an input of this command (`{}`); it is not replaced: write the output elsewhere",
+        path.display(),
+        input.display()
+    )]
+    ReplacesInput { path: PathBuf, input: PathBuf },
     #[error("cannot read `{}`: {source}", path.display())]
     Read {
         path: PathBuf,
@@ -68,11 +75,15 @@ pub mod cap {
     pub const GLTF: u64 = 1 << 30;
 }
 
-/// The folders reads may come from. Empty means anywhere.
+/// The folders reads may come from: `None` reads anywhere (a library user that installed
+/// nothing), `Some` only below those roots, so a command that names no file reads nothing.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct Policy {
-    roots: Vec<PathBuf>,
+    roots: Option<Vec<PathBuf>>,
 }
+
+/// The file whose folder is a project's root: files below it may name each other.
+pub const PROJECT_FILE: &str = "shadetree.toml";
 
 static CURRENT: RwLock<Option<Policy>> = RwLock::new(None);
 
@@ -100,18 +111,19 @@ pub fn current() -> Policy {
         .unwrap_or_default()
 }
 
-/// The root a file given on the command line opens: the working directory when the file is
-/// inside it (so a project's files may name each other), else the file's own folder.
+/// The root a file given on the command line opens: the nearest folder at or above the file's
+/// own that holds a [`PROJECT_FILE`] (so a project's files may name each other, as typst's
+/// `--root` allows), else the file's own folder. A folder given opens itself the same way.
 pub fn root_of(file: &Path) -> PathBuf {
     let dir = canonical_or_absolute(&if file.is_dir() {
         file.to_path_buf()
     } else {
         folder(file)
     });
-    match std::env::current_dir().map(|d| canonical_or_absolute(&d)) {
-        Ok(cwd) if dir.starts_with(&cwd) => cwd,
-        _ => dir,
-    }
+    dir.ancestors()
+        .find(|d| d.join(PROJECT_FILE).is_file())
+        .unwrap_or(&dir)
+        .to_path_buf()
 }
 
 /// The folder of `file` (`.` for a bare name).
@@ -139,25 +151,29 @@ impl Policy {
         Policy::default()
     }
 
-    /// Reads only under `roots` (resolved to their canonical form).
+    /// Reads only under `roots` (resolved to their canonical form); none at all for an empty
+    /// list.
     pub fn within(roots: impl IntoIterator<Item = PathBuf>) -> Policy {
-        let mut out = Policy::default();
+        let mut out = Policy {
+            roots: Some(Vec::new()),
+        };
         for r in roots {
             out.add_root(&r);
         }
         out
     }
 
-    /// Allows `dir` too.
+    /// Allows `dir` too (a policy that reads anywhere stays so).
     pub fn add_root(&mut self, dir: &Path) {
         let r = canonical_or_absolute(dir);
-        if !self.roots.contains(&r) {
-            self.roots.push(r);
+        if let Some(roots) = self.roots.as_mut().filter(|roots| !roots.contains(&r)) {
+            roots.push(r);
         }
     }
 
+    /// The allowed roots (empty for a policy that reads anywhere).
     pub fn roots(&self) -> &[PathBuf] {
-        &self.roots
+        self.roots.as_deref().unwrap_or_default()
     }
 
     /// The canonical path of `path` if it is a regular file inside the roots.
@@ -171,7 +187,11 @@ impl Policy {
                 source: e,
             },
         })?;
-        if !self.roots.is_empty() && !self.roots.iter().any(|r| full.starts_with(r)) {
+        if self
+            .roots
+            .as_ref()
+            .is_some_and(|roots| !roots.iter().any(|r| full.starts_with(r)))
+        {
             return Err(PathError::Outside {
                 path: path.to_path_buf(),
                 dir: folder(&full),
@@ -319,6 +339,31 @@ pub fn check_output(path: &Path) -> Result<(), PathError> {
     Ok(())
 }
 
+/// `Ok` if writing `output` would replace none of `inputs`: the same file by any name (a
+/// relative or `./` spelling, a hard link, a symlink to it), compared by device and inode
+/// where the output exists and by canonical path otherwise.
+pub fn check_not_input<'a>(
+    output: &Path,
+    inputs: impl IntoIterator<Item = &'a Path>,
+) -> Result<(), PathError> {
+    use std::os::unix::fs::MetadataExt;
+    let id = |p: &Path| std::fs::metadata(p).ok().map(|m| (m.dev(), m.ino()));
+    let out_id = id(output);
+    for input in inputs {
+        let same = match (out_id, id(input)) {
+            (Some(o), Some(i)) => o == i,
+            _ => same_file(output, input),
+        };
+        if same {
+            return Err(PathError::ReplacesInput {
+                path: output.to_path_buf(),
+                input: input.to_path_buf(),
+            });
+        }
+    }
+    Ok(())
+}
+
 /// `Ok` if `joined` (an output named inside `file`, already joined to its folder) stays under
 /// `file`'s folder.
 pub fn output_within(file: &Path, joined: &Path) -> Result<(), PathError> {
@@ -441,5 +486,34 @@ mod tests {
             &dir.path().join("x.png"),
             &dir.path().join("./x.png")
         ));
+    }
+
+    #[test]
+    fn an_output_never_names_an_input() {
+        let dir = tempfile::tempdir().unwrap();
+        let (a, b) = (dir.path().join("a.png"), dir.path().join("b.png"));
+        std::fs::write(&a, "a").unwrap();
+        std::fs::hard_link(&a, dir.path().join("hard.png")).unwrap();
+        let dotted = dir.path().join("sub/../a.png");
+        std::fs::create_dir(dir.path().join("sub")).unwrap();
+        for out in [a.clone(), dotted, dir.path().join("hard.png")] {
+            let e = check_not_input(&out, [b.as_path(), a.as_path()]).unwrap_err();
+            assert!(
+                matches!(e, PathError::ReplacesInput { .. }),
+                "{}",
+                out.display()
+            );
+        }
+        assert!(check_not_input(&b, [a.as_path()]).is_ok());
+        // A new name is compared by path: not yet a file, still not an input.
+        assert!(check_not_input(&dir.path().join("new.png"), [b.as_path()]).is_ok());
+        let e = check_not_input(&b, [b.as_path()]).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            format!(
+                "`{0}` is also an input of this command (`{0}`); it is not replaced: write the output elsewhere",
+                b.display()
+            )
+        );
     }
 }

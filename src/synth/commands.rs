@@ -83,9 +83,23 @@ pub struct CharcoalOptions {
 
 /// `gen-charcoal`: writes a seamless charcoal tone set with equal brightness steps.
 pub fn gen_charcoal(opts: &CharcoalOptions) -> Result<ToneSetSummary, SynthError> {
+    outputs_apart(&opts.dir, opts.tones, opts.paper.iter())?;
     let scan = opts.paper.as_deref().map(load_image).transpose()?;
     let images = generate_charcoal(opts.tones, opts.size, opts.seed, scan.as_ref())?;
     write_tones(&opts.dir, &images)
+}
+
+/// The tone files a set of `n` writes into `dir` name none of `inputs`.
+fn outputs_apart<'a>(
+    dir: &Path,
+    n: usize,
+    inputs: impl Iterator<Item = &'a PathBuf> + Clone,
+) -> Result<(), SynthError> {
+    for k in 0..n {
+        let inputs = inputs.clone().map(PathBuf::as_path);
+        crate::io::policy::check_not_input(&tone_path(dir, k), inputs)?;
+    }
+    Ok(())
 }
 
 fn write_tones(dir: &Path, images: &[super::Image]) -> Result<ToneSetSummary, SynthError> {
@@ -218,6 +232,7 @@ pub struct TonesSummary {
 /// `tones`: sorts scans by brightness, optionally makes them tileable and equalises their
 /// steps, and writes them as `DIR/tone_k.png`.
 pub fn tones(opts: &TonesOptions) -> Result<TonesSummary, SynthError> {
+    outputs_apart(&opts.dir, opts.inputs.len(), opts.inputs.iter())?;
     let images = opts
         .inputs
         .iter()
@@ -233,6 +248,15 @@ pub fn tones(opts: &TonesOptions) -> Result<TonesSummary, SynthError> {
             .map(|&i| opts.inputs[i].clone())
             .collect(),
     })
+}
+
+/// The width and height in `path`'s header, once it is known to be a regular file (a FIFO
+/// would block the header read); `None` where the header is unreadable, which the decoder
+/// then reports in full.
+fn header_size(path: &Path) -> Result<Option<(u32, u32)>, SynthError> {
+    let refused = crate::io::ImageError::Refused;
+    crate::io::Policy::anywhere().check(path).map_err(refused)?;
+    Ok(image::image_dimensions(path).ok())
 }
 
 /// Options of `synth`: the chapter-5 filter on one image.
@@ -255,6 +279,11 @@ pub struct SynthOptions {
 /// `synth`: filters IN towards the goal brightness and writes OUT; the report's
 /// `iteration_means[0]` is the input's mean.
 pub fn synth(opts: &SynthOptions) -> Result<SynthReport, SynthError> {
+    crate::io::policy::check_output(&opts.output)?;
+    crate::io::policy::check_not_input(&opts.output, [opts.input.as_path()])?;
+    if let Some(size) = header_size(&opts.input)? {
+        filter::check_work(size, opts.kernel, opts.iterations)?;
+    }
     let img = load_image(&opts.input)?;
     let (out, report) = filter::synth(&img, opts.goal, opts.kernel, opts.iterations, opts.shape)?;
     if let Some(parent) = opts.output.parent().filter(|p| !p.as_os_str().is_empty()) {

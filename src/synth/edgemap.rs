@@ -12,6 +12,7 @@
 
 use super::flower::flat_petal;
 use super::Image;
+use crate::budget::Limit;
 use glam::Vec2;
 use image::Rgba;
 
@@ -35,6 +36,8 @@ pub enum EdgeMapError {
     Size(u32),
     #[error("--band {0}: give a width in petal lengths in (0, 1]")]
     Band(f32),
+    #[error(transparent)]
+    Budget(#[from] crate::budget::OverBudget),
 }
 
 /// Distance of a segment from `p`.
@@ -68,6 +71,8 @@ pub fn edge_map(spec: &EdgeMapSpec) -> Result<Image, EdgeMapError> {
     }
     let strip = (spec.size / 2).max(1);
     let (w, h) = (strip * spec.petals, spec.size);
+    let what = format!("gen edgemap: {} strips of {strip} x {h} px", spec.petals);
+    crate::budget::check(Limit::FramePixels, u64::from(w) * u64::from(h), what)?;
     Ok(Image::from_fn(w, h, |x, y| {
         // Pixel centres; u local to the strip, v from the bottom.
         let u = ((x % strip) as f32 + 0.5) / strip as f32;

@@ -64,6 +64,9 @@ pub enum SynthError {
         /// Closest mean reached.
         achieved: f32,
     },
+    /// The request is over the resource budget (`--no-limits` lifts it).
+    #[error(transparent)]
+    Budget(#[from] crate::budget::OverBudget),
     /// A mask must cover the painting pixel for pixel.
     #[error("mask {path} is {}x{} px but the painting is {}x{} px", got.0, got.1, want.0, want.1)]
     SizeMismatch {

@@ -83,9 +83,12 @@ struct Kernel {
     weight_sum: f32,
 }
 
+/// The widest kernel: a region of a million taps.
+const MAX_KERNEL: usize = 1025;
+
 impl Kernel {
     fn new(size: usize, shape: KernelShape) -> Result<Kernel, SynthError> {
-        if size == 0 || size % 2 == 0 || size > 1025 {
+        if size == 0 || size % 2 == 0 || size > MAX_KERNEL {
             return Err(SynthError::InvalidKernel(size));
         }
         let r = (size / 2) as i32;
@@ -135,6 +138,25 @@ fn step(plane: &[f32], w: usize, h: usize, goal: f32, kernel: &Kernel) -> Vec<f3
     out
 }
 
+/// Refuses a run over the budget's filter work (every pass reads each of the kernel's taps,
+/// at most `kernel`², for every pixel) or with a kernel that is not an odd width up to 1025:
+/// known from the image's header, so checked before it is decoded.
+pub fn check_work(size: (u32, u32), kernel: usize, iterations: u32) -> Result<(), SynthError> {
+    if kernel == 0 || kernel % 2 == 0 || kernel > MAX_KERNEL {
+        return Err(SynthError::InvalidKernel(kernel));
+    }
+    let pixels = u64::from(size.0) * u64::from(size.1);
+    let work = pixels
+        .saturating_mul((kernel * kernel) as u64)
+        .saturating_mul(u64::from(iterations));
+    let what = format!(
+        "synth of a {} x {} image with a {kernel} px kernel, {iterations} passes",
+        size.0, size.1
+    );
+    crate::budget::check(crate::budget::Limit::FilterWork, work, what)?;
+    Ok(())
+}
+
 /// Runs the chapter-5 synthesis filter for `iterations` passes with a `kernel x kernel`
 /// region (`kernel` odd, >= 1) of the given `shape`, pulling the image's brightness towards
 /// `goal` (in `[0, 1]`, sRGB-encoded) while keeping its marks. Returns the filtered image and a
@@ -149,11 +171,12 @@ pub fn synth(
     if !(0.0..=1.0).contains(&goal) {
         return Err(SynthError::InvalidGoal(goal));
     }
-    let kernel = Kernel::new(kernel, shape)?;
     let (w, h) = img.dimensions();
     if w == 0 || h == 0 {
         return Err(SynthError::EmptyImage(format!("{w}x{h}")));
     }
+    check_work((w, h), kernel, iterations)?;
+    let kernel = Kernel::new(kernel, shape)?;
     let start: Vec<f32> = img
         .pixels()
         .map(|p| luma([p.0[0], p.0[1], p.0[2]]).clamp(0.0, 1.0))

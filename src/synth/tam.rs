@@ -86,6 +86,8 @@ pub fn generate_tam(tones: usize, size: u32, seed: u32) -> Result<Vec<TamTone>, 
             min: MIN_SIZE,
         });
     }
+    // A mip chain holds a third more than its top level.
+    super::tones::generated_pixels((tones as u64).saturating_mul(4).div_ceil(3), size)?;
     let mut levels: Vec<InkPlane> = level_sizes(size).into_iter().map(InkPlane::new).collect();
     let mut built = Vec::with_capacity(tones);
     // Build lightest (targets' last entry) to darkest.

@@ -47,6 +47,15 @@ pub(super) fn check(tones: usize, size: u32) -> Result<(), SynthError> {
             min: MIN_SIZE,
         });
     }
+    generated_pixels(tones as u64, size)
+}
+
+/// Refuses `count` images of `size` x `size` pixels over the budget's frame pixels: the most
+/// one generated set may hold in memory.
+pub(super) fn generated_pixels(count: u64, size: u32) -> Result<(), SynthError> {
+    let pixels = count.saturating_mul(u64::from(size) * u64::from(size));
+    let what = format!("{count} textures of {size} x {size} px");
+    crate::budget::check(crate::budget::Limit::FramePixels, pixels, what)?;
     Ok(())
 }
 

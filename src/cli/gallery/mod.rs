@@ -54,6 +54,10 @@ pub fn run(args: &GalleryArgs) -> u8 {
             return 1;
         }
     };
+    if let Err(e) = crate::io::policy::check_output(&args.out.join("index.html")) {
+        eprintln!("error: -o: {e}");
+        return 2;
+    }
     let env = crate::nodes::BuildEnv::allowing(args.dirs.iter().chain(&args.allow_path).cloned());
     let swatches = args.out.join("swatches");
     if let Err(e) = std::fs::create_dir_all(&swatches) {

@@ -30,6 +30,24 @@ pub(super) fn declared_bounds(
     })
 }
 
+/// Whether any node under `roots` carries a mesh: a file without one renders an empty frame,
+/// which is worth a word. Walked with a stack, since a file's depth is its author's choice.
+pub(super) fn places_a_mesh(nodes: &[crate::scene::node::Node], roots: &[u32]) -> bool {
+    let mut seen = vec![false; nodes.len()];
+    let mut stack: Vec<u32> = roots.to_vec();
+    while let Some(i) = stack.pop() {
+        let Some(node) = nodes.get(i as usize).filter(|_| !seen[i as usize]) else {
+            continue;
+        };
+        seen[i as usize] = true;
+        if node.mesh.is_some() {
+            return true;
+        }
+        stack.extend(&node.children);
+    }
+    false
+}
+
 /// What is wrong with a node matrix: `Err` if it cannot render (projective, singular), a
 /// warning if it has shear (rendered as given, but not expressible as translation, rotation
 /// and scale, so TRS animation of the node would lose it).

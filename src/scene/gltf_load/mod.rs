@@ -287,6 +287,14 @@ impl<'a> Loader<'a> {
                 self.missing_uv0
             ));
         }
+        if !faults::places_a_mesh(&nodes, &roots) {
+            self.warnings.push(format!(
+                "the scene places no mesh ({} mesh(es) in the file, {} node(s) in its scene): \
+                 the frame shows only the background",
+                meshes.len(),
+                roots.len()
+            ));
+        }
         Ok(Scene {
             source: Some(path.to_path_buf()),
             meshes,
