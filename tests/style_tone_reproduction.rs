@@ -151,3 +151,34 @@ fn the_nine_tones_step_evenly() {
         );
     }
 }
+
+/// Cross-hatching reaches the darks an artist puts in a shadow: the shipped still life has at
+/// least 2 % of its pixels below 64/255 and its darkest 1 % at 40/255 or below (before the two
+/// pressed dark layers: 95/255 and none below 64 at 960 x 720).
+#[test]
+fn crosshatching_closes_to_near_black_in_the_shadows() {
+    let dir = tempfile::tempdir().unwrap();
+    let png = dir.path().join("c.png");
+    let out = std::process::Command::new(common::BIN)
+        .current_dir(ROOT)
+        .args(["render", "examples/still-life/crosshatch.toml", "-o"])
+        .arg(&png)
+        .args(["--width", "480", "--height", "360", "--spp", "2", "--quiet"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let img = image::open(&png).unwrap().to_luma8();
+    let mut v: Vec<u8> = img.pixels().map(|p| p.0[0]).collect();
+    v.sort_unstable();
+    let first_percentile = v[v.len() / 100];
+    let below_64 = v.iter().filter(|&&x| x < 64).count() as f64 / v.len() as f64;
+    assert!(
+        first_percentile <= 40,
+        "darkest 1 % at {first_percentile}/255"
+    );
+    assert!(below_64 >= 0.02, "{:.2} % below 64/255", 100.0 * below_64);
+}

@@ -23,7 +23,13 @@ pub fn load(sources: &mut Sources, path: &Path) -> Result<FileId, Diagnostic> {
     // the job's folders is refused before a byte is read (so none is ever quoted).
     let bytes = crate::io::policy::current()
         .read(path, crate::io::policy::cap::TEXT, "a .shade file")
-        .map_err(|e| unreadable(e.to_string()))?;
+        .map_err(|e| match e {
+            crate::io::PathError::Outside { .. } => Diagnostic::error("E0020", e.to_string()).hint(
+                "a file reads below its project root (the nearest folder above it holding a \
+                 shadetree.toml, else its own folder); add one there, or allow the folder",
+            ),
+            e => unreadable(e.to_string()),
+        })?;
     let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(&bytes);
     let text = std::str::from_utf8(bytes).map_err(|e| {
         // The lossy text lets the diagnostic quote the line; the file itself is not used.
