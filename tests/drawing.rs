@@ -28,13 +28,15 @@ fn channel(img: &exr::prelude::FlatImage, name: &str) -> Vec<f32> {
     ch.sample_data.values_as_f32().collect()
 }
 
-/// The still life in charcoal at 200 x 150, 1 spp, with `reflectivity` on every object:
-/// (linear R, G, B, the `lines` layer) of every pixel.
-fn still_life(reflectivity: f32) -> Vec<([f32; 3], f32)> {
+/// The still life in charcoal at 200 x 150, 1 spp, with `reflectivity` on every object and
+/// the outline last (`linesOnTop` 1) or in the thesis's place: (linear R, G, B, the `lines`
+/// layer) of every pixel.
+fn still_life(reflectivity: f32, lines_on_top: bool) -> Vec<([f32; 3], f32)> {
     let dir = tempfile::tempdir().unwrap();
     let exr = dir.path().join("still.exr");
     let png = dir.path().join("still.png");
     let r = format!("reflectivity={reflectivity}");
+    let on_top = format!("linesOnTop={}", u8::from(lines_on_top));
     shadetree(&[
         "render",
         "examples/still-life/charcoal.toml",
@@ -52,6 +54,8 @@ fn still_life(reflectivity: f32) -> Vec<([f32; 3], f32)> {
         "lineWidth=1.5",
         "--set",
         &r,
+        "--set",
+        &on_top,
         "-o",
         png.to_str().unwrap(),
         "--exr",
@@ -66,8 +70,8 @@ fn still_life(reflectivity: f32) -> Vec<([f32; 3], f32)> {
 }
 
 #[test]
-fn outlines_on_reflective_objects_stay_black() {
-    let (matte, mirror) = (still_life(0.0), still_life(0.8));
+fn outlines_on_reflective_objects_stay_black_with_lines_on_top() {
+    let (matte, mirror) = (still_life(0.0, true), still_life(0.8, true));
     let on_line: Vec<usize> = (0..matte.len()).filter(|&i| mirror[i].1 >= 1.0).collect();
     assert!(on_line.len() > 200, "only {} line pixels", on_line.len());
     // The line is the darkest charcoal tone whatever the mirror shows beneath it.
@@ -81,6 +85,28 @@ fn outlines_on_reflective_objects_stay_black() {
         .filter(|&i| mirror[i].1 == 0.0 && (mirror[i].0[0] - matte[i].0[0]).abs() > 0.05)
         .count();
     assert!(changed > 1000, "{changed}");
+}
+
+/// In the thesis's order the reflection comes after the outline, so a mirror shows over its
+/// own lines (by `reflectivity`), and the matte lines are the same either way.
+#[test]
+fn in_the_thesis_order_a_reflection_covers_the_line() {
+    let (matte, mirror) = (still_life(0.0, false), still_life(0.8, false));
+    assert_eq!(
+        matte,
+        still_life(0.0, true),
+        "with no mirror and no highlight on a line the order changes nothing"
+    );
+    let on_line: Vec<usize> = (0..matte.len()).filter(|&i| mirror[i].1 >= 1.0).collect();
+    let covered = on_line
+        .iter()
+        .filter(|&&i| (mirror[i].0[0] - matte[i].0[0]).abs() > 0.01)
+        .count();
+    assert!(
+        covered * 2 > on_line.len(),
+        "{covered} of {} line pixels",
+        on_line.len()
+    );
 }
 
 /// Luminance of an 8-bit sRGB PNG as rows of floats.
