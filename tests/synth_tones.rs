@@ -229,7 +229,8 @@ fn normalize_tones_sorts_equalises_and_tiles() {
     assert_equal_steps(&set.means, "normalised");
     for (k, img) in set.images.iter().enumerate() {
         assert_seamless(img, &format!("normalised tone {k}"));
-        assert_eq!(img.dimensions(), (48, 40));
+        // A quarter of each side goes into the cross-fade.
+        assert_eq!(img.dimensions(), (36, 30));
     }
     assert!(matches!(
         normalize_tones(vec![scan(0.5, 1)], false, true),
@@ -251,4 +252,49 @@ fn make_tileable_keeps_contrast() {
         (after - before).abs() < 0.15 * before,
         "{before} -> {after}"
     );
+}
+
+/// `make_tileable` wraps without a seam and does not echo itself: the tile is a quarter
+/// smaller on each axis, its wrap-around steps are no larger than its inner neighbour steps,
+/// and a half-tile roll of it correlates with it no more than unrelated grain does (the old
+/// blend with a half-shifted copy repeated exactly every half tile).
+#[test]
+fn make_tileable_has_no_seam_and_no_half_tile_echo() {
+    let img = Image::from_fn(128, 96, |x, y| {
+        let v = shadetree::synth::noise::value2(glam::Vec2::new(x as f32, y as f32) * 0.7, 4);
+        image::Rgba([v, v, v, 1.0])
+    });
+    let out = make_tileable(&img);
+    assert_eq!(out.dimensions(), (96, 72));
+    assert_eq!(shadetree::synth::tileable_source(96), 128);
+    let (w, h) = out.dimensions();
+    let at = |x: u32, y: u32| out.get_pixel(x % w, y % h).0[0] as f64;
+    let step = |dx: u32, dy: u32, x: u32, y: u32| (at(x + dx, y + dy) - at(x, y)).abs();
+    let inner: f64 = (0..h)
+        .flat_map(|y| (0..w - 1).map(move |x| (x, y)))
+        .map(|(x, y)| step(1, 0, x, y))
+        .sum::<f64>()
+        / f64::from((w - 1) * h);
+    let wrap: f64 = (0..h).map(|y| step(1, 0, w - 1, y)).sum::<f64>() / f64::from(h);
+    let wrap_y: f64 = (0..w).map(|x| step(0, 1, x, h - 1)).sum::<f64>() / f64::from(w);
+    assert!(
+        wrap < 1.5 * inner && wrap_y < 1.5 * inner,
+        "{wrap} {wrap_y} vs {inner}"
+    );
+    let mean = (0..w * h).map(|i| at(i % w, i / w)).sum::<f64>() / f64::from(w * h);
+    let corr = |dx: u32, dy: u32| {
+        let (mut num, mut den) = (0.0, 0.0);
+        for y in 0..h {
+            for x in 0..w {
+                let (a, b) = (at(x, y) - mean, at(x + dx, y + dy) - mean);
+                num += a * b;
+                den += a * a;
+            }
+        }
+        num / den
+    };
+    for (dx, dy) in [(w / 2, 0), (0, h / 2), (w / 2, h / 2)] {
+        let c = corr(dx, dy);
+        assert!(c.abs() < 0.3, "roll ({dx}, {dy}) correlates {c}");
+    }
 }

@@ -112,7 +112,8 @@ enum Command {
         /// Equalise the mean-brightness steps between the darkest and lightest scan
         #[arg(long)]
         normalize: bool,
-        /// Make each image tile seamlessly
+        /// Make each image tile seamlessly (its last quarter cross-faded into its first, so
+        /// each side loses a quarter)
         #[arg(long)]
         tileable: bool,
     },

@@ -13,7 +13,9 @@
 use super::measure::{mean_brightness, remap_to_mean};
 use super::noise::{fbm2_periodic, hash2, rand01, NoiseBasis};
 use super::stroke::{best_candidate, InkPlane, Stroke};
-use super::tones::{check, make_tileable, tone_targets, CHARCOAL_DARKEST, CHARCOAL_LIGHTEST};
+use super::tones::{
+    check, make_tileable, tileable_source, tone_targets, CHARCOAL_DARKEST, CHARCOAL_LIGHTEST,
+};
 use super::{Image, SynthError};
 use glam::Vec2;
 use image::Rgba;
@@ -83,17 +85,18 @@ impl Paper {
     }
 
     /// A scanned sheet: its blue channel is the height (the MNPR substrate convention). The
-    /// centre `size x size` pixels are used at the scan's own resolution, so the grain keeps
-    /// its photographed size, and blended to tile seamlessly; a smaller scan is enlarged.
+    /// centre pixels are used at the scan's own resolution, so the grain keeps its photographed
+    /// size, and cross-faded to a seamless `size x size` tile; a smaller scan is enlarged.
     pub fn from_scan(scan: &Image, size: u32, seed: u32) -> Result<Paper, SynthError> {
         let (w, h) = scan.dimensions();
         if w == 0 || h == 0 {
             return Err(SynthError::EmptyImage(format!("paper scan ({w}x{h})")));
         }
-        let fitted = if w < size || h < size {
-            image::imageops::resize(scan, size, size, image::imageops::FilterType::Triangle)
+        let n = tileable_source(size);
+        let fitted = if w < n || h < n {
+            image::imageops::resize(scan, n, n, image::imageops::FilterType::Triangle)
         } else {
-            image::imageops::crop_imm(scan, (w - size) / 2, (h - size) / 2, size, size).to_image()
+            image::imageops::crop_imm(scan, (w - n) / 2, (h - n) / 2, n, n).to_image()
         };
         let tiled = make_tileable(&fitted);
         let height: Vec<f32> = tiled.pixels().map(|p| p.0[2]).collect();

@@ -36,4 +36,6 @@ pub use error::SynthError;
 pub use file::{load_image, save_png};
 pub use filter::{synth, KernelShape, SynthReport};
 pub use tam::{generate_tam, TamTone};
-pub use tones::{generate_strokes, make_tileable, normalize_tones, tone_targets, ToneSet};
+pub use tones::{
+    generate_strokes, make_tileable, normalize_tones, tileable_source, tone_targets, ToneSet,
+};

@@ -106,52 +106,65 @@ pub fn generate_strokes(size: u32, seed: u32) -> Result<Image, SynthError> {
     }))
 }
 
-/// Makes an image tile seamlessly by blending it with a copy shifted by half its size, one
-/// axis at a time.
+/// Makes an image tile seamlessly by cross-fading the last quarter of each side into the first
+/// quarter, one axis at a time; the tile is that quarter smaller on each axis
+/// ([`tileable_source`] gives the side to start from for a wanted size).
 ///
-/// Along x, the output is `w a + (1 - w) b` with `b` the copy shifted by `W/2` and
-/// `w = sin^2(pi (x + 0.5) / W)`: near the left and right edges it is almost entirely `b`,
-/// whose columns there are neighbours in the original (columns `W/2 - 1` and `W/2`), and `b`'s
-/// own seam sits mid-tile where `w` is almost 1. The y pass repeats this on the result. Doing
-/// the axes separately avoids the corners where one 2-D weight would have to be 0 and 1 at
-/// once. Blending two unrelated textures halves the variance at `w = 1/2`, which would print
-/// a grey cross; the blend is therefore divided by `sqrt(w^2 + (1 - w)^2)` around the mean,
-/// which keeps the grain's contrast constant across the tile.
+/// Along x, with `n` the width and `m = n / 4`, the output has `n - m` columns: column `i >= m`
+/// is the input's column `i`, and column `i < m` is `w a_i + (1 - w) a_(i + n - m)` with `w`
+/// rising smoothly from 0 to 1 over the margin. The first column is then almost `a_(n - m)`,
+/// the neighbour of the last column kept (`a_(n - m - 1)`), so the tile wraps without a seam,
+/// and every input column appears once: blending with a copy shifted by half the width
+/// instead makes the result repeat itself every half tile. Blending two unrelated textures
+/// halves the variance at `w = 1/2`, which would print a grey band; the blend is therefore
+/// divided by `sqrt(w^2 + (1 - w)^2)` around the mean, keeping the grain's contrast. The y
+/// pass repeats this on the result.
 pub fn make_tileable(img: &Image) -> Image {
-    let pass = |src: &Image, horizontal: bool| -> Image {
-        let (w, h) = src.dimensions();
-        let n = if horizontal { w } else { h };
-        if n < 2 {
-            return src.clone();
+    pass_tileable(&pass_tileable(img, true), false)
+}
+
+/// The side to give [`make_tileable`] for a tile of `size`: `n - n / 4 == size`.
+pub fn tileable_source(size: u32) -> u32 {
+    4 * (size / 3) + size % 3
+}
+
+fn pass_tileable(src: &Image, horizontal: bool) -> Image {
+    let (w, h) = src.dimensions();
+    let n = if horizontal { w } else { h };
+    let m = n / 4;
+    if m == 0 {
+        return src.clone();
+    }
+    let count = (w as f64) * (h as f64);
+    let mut mean = [0.0f64; 4];
+    for p in src.pixels() {
+        for (mc, &v) in mean.iter_mut().zip(&p.0) {
+            *mc += v as f64 / count;
         }
-        let count = (w as f64) * (h as f64);
-        let mut m = [0.0f64; 4];
-        for p in src.pixels() {
-            for (mc, &v) in m.iter_mut().zip(&p.0) {
-                *mc += v as f64 / count;
-            }
+    }
+    let (ow, oh) = if horizontal { (w - m, h) } else { (w, h - m) };
+    Image::from_fn(ow, oh, |x, y| {
+        let i = if horizontal { x } else { y };
+        let a = src.get_pixel(x, y);
+        if i >= m {
+            return *a;
         }
-        Image::from_fn(w, h, |x, y| {
-            let (i, shifted) = if horizontal {
-                (x, src.get_pixel((x + w / 2) % w, y))
-            } else {
-                (y, src.get_pixel(x, (y + h / 2) % h))
-            };
-            let a = src.get_pixel(x, y);
-            let wt = (std::f32::consts::PI * (i as f32 + 0.5) / n as f32)
-                .sin()
-                .powi(2);
-            let norm = (wt * wt + (1.0 - wt) * (1.0 - wt)).sqrt();
-            let mut out = [0.0f32; 4];
-            for c in 0..4 {
-                let mc = m[c] as f32;
-                let v = mc + (wt * (a.0[c] - mc) + (1.0 - wt) * (shifted.0[c] - mc)) / norm;
-                out[c] = v.clamp(0.0, 1.0);
-            }
-            Rgba(out)
-        })
-    };
-    pass(&pass(img, true), false)
+        let far = if horizontal {
+            src.get_pixel(x + n - m, y)
+        } else {
+            src.get_pixel(x, y + n - m)
+        };
+        let t = (i as f32 + 0.5) / m as f32;
+        let wt = t * t * (3.0 - 2.0 * t);
+        let norm = (wt * wt + (1.0 - wt) * (1.0 - wt)).sqrt();
+        let mut out = [0.0f32; 4];
+        for c in 0..4 {
+            let mc = mean[c] as f32;
+            let v = mc + (wt * (a.0[c] - mc) + (1.0 - wt) * (far.0[c] - mc)) / norm;
+            out[c] = v.clamp(0.0, 1.0);
+        }
+        Rgba(out)
+    })
 }
 
 /// A user's tone set after [`normalize_tones`], darkest first.
