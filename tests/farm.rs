@@ -1,7 +1,12 @@
 //! Frame sequences split between processes, through the binary: any split of a range gives
 //! the same bytes, a killed run finishes with `--skip-existing`, tiles merge into the whole
 //! frame, the manifest tells done from stale and missing, `farm slurm` writes a script whose
-//! tasks make the sequence, and bad splits are refused with exit 2.
+//! tasks make the sequence, and bad splits are refused with exit 2. A manifest is untrusted
+//! input: one that names files outside its folder, inputs outside the allowed folders, a bad
+//! sequence or a symlink is refused before any frame is read or rendered (under a memory cap).
+
+#[path = "support/limits.rs"]
+mod limits;
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -11,9 +16,12 @@ use std::time::{Duration, Instant};
 const BIN: &str = env!("CARGO_BIN_EXE_shadetree");
 
 /// A sandbox holding a recipe whose light turns over frames 0..11 and its graphs: `look.shade`
-/// importing `tone.shade`.
+/// importing `tone.shade`, in a project folder (`shadetree.toml`, the working directory) beside
+/// a folder `outside` holding a secret.
 struct Sandbox {
-    dir: tempfile::TempDir,
+    _root: tempfile::TempDir,
+    dir: PathBuf,
+    outside: PathBuf,
 }
 
 const RECIPE: &str = r#"
@@ -72,9 +80,15 @@ const TONE: &str = r#"shader tone(color dark = rgb(0, 0, 0), color light = rgb(1
 "#;
 
 fn sandbox() -> Sandbox {
+    let root = tempfile::tempdir().unwrap();
     let s = Sandbox {
-        dir: tempfile::tempdir().unwrap(),
+        dir: root.path().join("job"),
+        outside: root.path().join("outside"),
+        _root: root,
     };
+    std::fs::create_dir_all(&s.outside).unwrap();
+    std::fs::write(s.outside.join("secret.txt"), "TOP SECRET LINE\n").unwrap();
+    s.write("shadetree.toml", "");
     s.write("scene.toml", RECIPE);
     s.write("look.shade", LOOK);
     s.write("tone.shade", TONE);
@@ -83,7 +97,7 @@ fn sandbox() -> Sandbox {
 
 impl Sandbox {
     fn path(&self, name: &str) -> PathBuf {
-        self.dir.path().join(name)
+        self.dir.join(name)
     }
 
     fn write(&self, name: &str, text: &str) {
@@ -94,7 +108,7 @@ impl Sandbox {
 
     fn command(&self, args: &[&str]) -> Command {
         let mut c = Command::new(BIN);
-        c.current_dir(self.dir.path()).args(args);
+        c.current_dir(&self.dir).args(args);
         c
     }
 
@@ -146,6 +160,42 @@ impl Sandbox {
             })
             .collect()
     }
+}
+
+impl Sandbox {
+    /// Runs shadetree under the memory cap, as a hostile file would make it run; checks it did
+    /// not panic and touched nothing outside. Returns (code, stdout, stderr).
+    fn capped(&self, args: &[&str]) -> (i32, String, String) {
+        let before = limits::snapshot(&self.outside);
+        let o = limits::run_capped(&self.dir, args);
+        assert_eq!(
+            limits::snapshot(&self.outside),
+            before,
+            "outside was touched"
+        );
+        let err = text(&o.stderr);
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+        (o.status.code().unwrap_or(-1), text(&o.stdout), err)
+    }
+
+    /// The manifest as JSON, changed by `edit`, written back.
+    fn tamper(&self, name: &str, edit: impl FnOnce(&mut serde_json::Value)) {
+        let p = self.path(name);
+        let mut v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&p).unwrap()).unwrap();
+        edit(&mut v);
+        std::fs::write(&p, v.to_string()).unwrap();
+    }
+}
+
+/// The lowercase hex SHA-256 of a file, as a manifest records it.
+fn sha256_of(path: &Path) -> String {
+    use sha2::Digest;
+    let bytes = std::fs::read(path).unwrap();
+    sha2::Sha256::digest(&bytes)
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
 }
 
 fn text(b: &[u8]) -> String {
@@ -446,7 +496,7 @@ fn farm_slurm_writes_an_array_script_whose_tasks_make_the_sequence() {
     ]);
     assert!(o.status.success(), "{}", text(&o.stderr));
     let script = text(&o.stdout);
-    let cwd = std::fs::canonicalize(s.dir.path()).unwrap();
+    let cwd = std::fs::canonicalize(&s.dir).unwrap();
     for line in [
         "#!/bin/bash\n".to_string(),
         "#SBATCH --array=1-4\n".into(),
@@ -548,7 +598,13 @@ fn bad_splits_and_patterns_exit_2_with_a_message() {
     }
     assert_eq!(
         s.files("."),
-        ["look.shade", "scene.toml", "still.toml", "tone.shade"]
+        [
+            "look.shade",
+            "scene.toml",
+            "shadetree.toml",
+            "still.toml",
+            "tone.shade"
+        ]
     );
 }
 
@@ -703,4 +759,315 @@ fn damaged_or_unrecorded_outputs_are_never_counted_as_finished() {
     }
     let o = s.run(&["farm", "status", "run/f####.png"]);
     assert!(text(&o.stdout).ends_with("5 frames: 5 done, 0 stale, 0 missing\n"));
+}
+
+/// The tail of every refusal of a manifest's content.
+const NOT_OURS: &str =
+    "not a frame manifest shadetree wrote (delete it to start the record afresh)";
+
+#[test]
+fn a_manifest_sequence_with_no_step_or_backwards_or_over_the_budget_is_refused() {
+    let s = sandbox();
+    let m = "seq/f####.frames.json";
+    let with = |seq: &str| {
+        s.write(
+            m,
+            &format!("{{\"version\": 1, \"sequence\": {seq}, \"inputs\": {{}}, \"frames\": {{}}}}"),
+        );
+        s.capped(&["farm", "status", "seq/f####.png"])
+    };
+    // Before: a division by zero, and frame counts wrapped to about 2^64 (out of memory).
+    let cases = [
+        (
+            r#"{"first": 0, "last": 3, "step": 0}"#,
+            1,
+            format!("error: {m}: `sequence.step` is 0, below 1: {NOT_OURS}\n"),
+        ),
+        (
+            r#"{"first": 0, "last": 3, "step": -2}"#,
+            1,
+            format!("error: {m}: `sequence.step` is -2, below 1: {NOT_OURS}\n"),
+        ),
+        (
+            r#"{"first": 5, "last": 1, "step": 1}"#,
+            1,
+            format!("error: {m}: `sequence.first` 5 is after `sequence.last` 1: {NOT_OURS}\n"),
+        ),
+        (
+            r#"{"first": -9223372036854775808, "last": 9223372036854775807, "step": 1}"#,
+            2,
+            format!(
+                "error: the sequence -9223372036854775808..9223372036854775807 of `{m}`: \
+                 18446744073709551615 is over the limit of 100000 frames per call; pass \
+                 --no-limits if you mean it\n"
+            ),
+        ),
+    ];
+    for (seq, code, message) in cases {
+        let (got, out, err) = with(seq);
+        assert_eq!(
+            (got, out.as_str(), err.as_str()),
+            (code, "", message.as_str()),
+            "{seq}"
+        );
+    }
+    // The --frames flag is held to the frame budget too (before: out of memory).
+    with(r#"{"first": 0, "last": 3, "step": 1}"#);
+    let (code, out, err) = s.capped(&[
+        "farm",
+        "status",
+        "seq/f####.png",
+        "--frames",
+        "0..9223372036854775807",
+    ]);
+    assert_eq!((code, out.as_str()), (2, ""), "{err}");
+    assert_eq!(
+        err,
+        "error: --frames 0..9223372036854775807: 9223372036854775808 is over the limit of 100000 \
+         frames per call; pass --no-limits if you mean it\n"
+    );
+    // A render finds the same manifest refused before its first frame.
+    with(r#"{"first": 0, "last": 3, "step": 0}"#);
+    let (code, _, err) = s.capped(&[
+        "render",
+        "scene.toml",
+        "-o",
+        "seq/f####.png",
+        "--frames",
+        "0..1",
+    ]);
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.starts_with(&format!("error: {m}: `sequence.step` is 0")),
+        "{err}"
+    );
+    assert_eq!(s.files("seq"), ["f####.frames.json"]);
+}
+
+#[test]
+fn frame_entries_naming_files_outside_the_folder_are_refused_never_done() {
+    let s = sandbox();
+    s.render("seq/f####.png", &["--frames", "0..1"]);
+    let m = "seq/f####.frames.json";
+    let good = std::fs::read_to_string(s.path(m)).unwrap();
+    let passwd = Path::new("/etc/passwd");
+    let secret = s.outside.join("secret.txt");
+    // Each with its real size and digest, so the record would be "intact".
+    let targets: [(&str, &Path); 4] = [
+        ("../../../../../../../../etc/passwd", passwd),
+        ("/etc/passwd", passwd),
+        ("../../outside/secret.txt", &secret),
+        ("sub/../../../outside/secret.txt", &secret),
+    ];
+    for (name, real) in targets {
+        std::fs::write(s.path(m), &good).unwrap();
+        s.tamper(m, |v| {
+            let png = &mut v["frames"]["1"]["png"];
+            png["file"] = name.into();
+            png["bytes"] = std::fs::metadata(real).unwrap().len().into();
+            png["sha256"] = sha256_of(real).into();
+        });
+        let want = format!(
+            "error: {m}: `frames.1.png.file` `{name}` is not a file name in the manifest's \
+             folder: {NOT_OURS}\n"
+        );
+        // Before: "1  done  ../../../../etc/passwd", exit 0.
+        let (code, out, err) = s.capped(&["farm", "status", "seq/f####.png"]);
+        assert_eq!(
+            (code, out.as_str(), err.as_str()),
+            (1, "", want.as_str()),
+            "{name}"
+        );
+        let (code, _, err) = s.capped(&[
+            "render",
+            "scene.toml",
+            "-o",
+            "seq/f####.png",
+            "--frames",
+            "0..1",
+            "--skip-existing",
+        ]);
+        assert_eq!((code, err.as_str()), (1, want.as_str()), "{name}");
+    }
+}
+
+#[test]
+fn a_guessed_digest_of_a_file_outside_gets_the_same_answer_right_or_wrong() {
+    let s = sandbox();
+    s.render("seq/f####.png", &["--frames", "0..0"]);
+    let m = "seq/f####.frames.json";
+    let good = std::fs::read_to_string(s.path(m)).unwrap();
+    let key = {
+        let v: serde_json::Value = serde_json::from_str(&good).unwrap();
+        v["frames"]["0"]["inputs"].as_str().unwrap().to_string()
+    };
+    let shadow = Path::new("/etc/shadow");
+    let secret = std::fs::canonicalize(s.outside.join("secret.txt")).unwrap();
+    let guess = |file: &Path, right: bool| {
+        std::fs::write(s.path(m), &good).unwrap();
+        let digest = match std::fs::read(file) {
+            Ok(_) if right => sha256_of(file),
+            _ => "0".repeat(64),
+        };
+        s.tamper(m, |v| {
+            v["inputs"][&key]["files"][file.to_str().unwrap()] = digest.into();
+        });
+        s.capped(&["farm", "status", "seq/f####.png"])
+    };
+    for file in [shadow, &secret] {
+        let want = format!(
+            "error: {m}: `inputs.{key}.files`: `{}` is outside the folders this job may read; \
+             pass `--allow-path {}` to allow it\n",
+            file.display(),
+            file.parent().unwrap().display()
+        );
+        // Before: a right guess was "done" (exit 0), a wrong one "stale" (exit 1).
+        let (right, wrong) = (guess(file, true), guess(file, false));
+        assert_eq!(
+            right,
+            (1, String::new(), want.clone()),
+            "{}",
+            file.display()
+        );
+        assert_eq!(wrong, right, "{}", file.display());
+    }
+    // A path written other than canonically is refused as it stands.
+    std::fs::write(s.path(m), &good).unwrap();
+    s.tamper(m, |v| {
+        v["inputs"][&key]["files"]["../outside/secret.txt"] = "0".into()
+    });
+    let (code, _, err) = s.capped(&["farm", "status", "seq/f####.png"]);
+    assert_eq!(code, 1);
+    assert_eq!(
+        err,
+        format!(
+            "error: {m}: `inputs.{key}.files` `../outside/secret.txt` is not a canonical path: \
+             {NOT_OURS}\n"
+        )
+    );
+    // Allowed with --allow-path, the file is read and compared.
+    guess(&secret, true);
+    let outside = s.outside.to_str().unwrap();
+    let (code, out, err) = s.capped(&["farm", "status", "seq/f####.png", "--allow-path", outside]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.ends_with("1 frames: 1 done, 0 stale, 0 missing\n"),
+        "{out}"
+    );
+}
+
+#[test]
+fn skip_existing_never_counts_a_symlinked_output_as_finished() {
+    let s = sandbox();
+    s.render("seq/f####.png", &["--frames", "0..1"]);
+    // Frame 0 moved outside, a symlink in its place: the same bytes, the same digest.
+    let moved = s.outside.join("f0000.png");
+    std::fs::rename(s.path("seq/f0000.png"), &moved).unwrap();
+    std::os::unix::fs::symlink(&moved, s.path("seq/f0000.png")).unwrap();
+    // Before: "skip-existing: 2 of 2 frames finished, rendering 0", exit 0.
+    let (code, _, err) = s.capped(&[
+        "render",
+        "scene.toml",
+        "-o",
+        "seq/f####.png",
+        "--frames",
+        "0..1",
+        "--skip-existing",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert_eq!(
+        err,
+        "skip-existing: 1 of 2 frames finished, rendering 1\n\
+         error: `seq/f0000.png` is not a regular file (it is a symbolic link)\n"
+    );
+    let (code, out, _) = s.capped(&["farm", "status", "seq/f####.png"]);
+    assert_eq!(code, 1);
+    assert!(
+        out.starts_with("     0  missing  (a file of it is gone or changed)\n"),
+        "{out}"
+    );
+}
+
+#[test]
+fn a_manifest_or_lock_that_cannot_be_replaced_is_refused_before_any_frame_renders() {
+    let s = sandbox();
+    let render = || {
+        s.capped(&[
+            "render",
+            "scene.toml",
+            "-o",
+            "seq/f####.png",
+            "--frames",
+            "0..1",
+        ])
+    };
+    let empty = s.outside.join("m.json");
+    std::fs::write(&empty, r#"{"version": 1, "inputs": {}, "frames": {}}"#).unwrap();
+    std::fs::create_dir_all(s.path("seq")).unwrap();
+    let (m, lock) = ("seq/f####.frames.json", "seq/.f####.frames.json.lock");
+    std::os::unix::fs::symlink(&empty, s.path(m)).unwrap();
+    // Before: frame 0 rendered and written, then exit 3.
+    let (code, _, err) = render();
+    assert_eq!(code, 2, "{err}");
+    assert_eq!(
+        err,
+        format!("error: `{m}` is not a regular file (it is a symbolic link)\n")
+    );
+    assert_eq!(s.files("seq"), ["f####.frames.json"]);
+    // Status reads no manifest through a link either.
+    let (code, out, err) = s.capped(&["farm", "status", "seq/f####.png"]);
+    assert_eq!((code, out.as_str()), (1, ""));
+    assert_eq!(
+        err,
+        format!("error: `{m}` is not a regular file (it is a symbolic link)\n")
+    );
+    std::fs::remove_file(s.path(m)).unwrap();
+    std::os::unix::fs::symlink(s.outside.join("secret.txt"), s.path(lock)).unwrap();
+    let (code, _, err) = render();
+    assert_eq!(code, 2, "{err}");
+    assert_eq!(
+        err,
+        format!("error: `{lock}` is not a regular file (it is a symbolic link)\n")
+    );
+    assert_eq!(s.files("seq"), [".f####.frames.json.lock"]);
+    std::fs::remove_file(s.path(lock)).unwrap();
+    std::fs::create_dir_all(s.path(m)).unwrap();
+    let (code, _, err) = render();
+    assert_eq!(code, 2, "{err}");
+    assert_eq!(
+        err,
+        format!("error: `{m}` is not a regular file (it is a folder)\n")
+    );
+}
+
+#[test]
+fn a_sequence_keeps_its_frames_beside_its_manifest() {
+    let s = sandbox();
+    std::fs::create_dir_all(s.path("seq")).unwrap();
+    std::fs::create_dir_all(s.path("exr")).unwrap();
+    // Before: rendered, the EXR recorded by an absolute path a manifest may not hold.
+    let (code, _, err) = s.capped(&[
+        "render",
+        "scene.toml",
+        "-o",
+        "seq/f####.png",
+        "--exr",
+        "exr/f####.exr",
+        "--frames",
+        "0..1",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert_eq!(
+        err,
+        "error: --exr `exr/f####.exr`: a sequence's frames lie beside its manifest \
+         `seq/f####.frames.json`; give -o and --exr one folder\n"
+    );
+    assert!(s.files("seq").is_empty() && s.files("exr").is_empty());
+    // One folder named two ways is one folder.
+    s.render(
+        "seq/f####.png",
+        &["--exr", "./seq/f####.exr", "--frames", "0..0"],
+    );
+    let o = s.run(&["farm", "status", "seq/f####.png"]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
 }

@@ -4,12 +4,13 @@
 //! prints an sbatch array script, one task per chunk, each running `render ... --chunk I/N
 //! --skip-existing` (a requeued task finishes only what its first run left). `farm status
 //! PATTERN` reads the sequence's manifest: done, stale or missing per frame; exit 0 only when
-//! every frame is done. See `docs/farm.md`.
+//! every frame is done. The manifest is untrusted input: it is checked whole before any frame
+//! is reported (see `render::manifest`). See `docs/farm.md`.
 
 use std::ffi::OsString;
 use std::path::{Path, PathBuf};
 
-use crate::render::manifest::{manifest_path, Manifest, State};
+use crate::render::manifest::{manifest_path, shown, Manifest, ManifestError, State};
 use crate::render::split::FrameRange;
 
 use super::render::{job_of, usage, RenderArgs};
@@ -28,6 +29,9 @@ pub enum Farm {
         /// The frames to report (default: the sequence last rendered)
         #[arg(long, value_name = "A..B[:STEP]")]
         frames: Option<String>,
+        /// Let the manifest's input files under DIR be read too (as `render --allow-path`)
+        #[arg(long = "allow-path", value_name = "DIR")]
+        allow_path: Vec<PathBuf>,
     },
 }
 
@@ -54,7 +58,9 @@ pub fn run(farm: &Farm) -> u8 {
             }
             Err(c) => c,
         },
-        Farm::Status { pattern, frames } => status(pattern, frames.as_deref()),
+        Farm::Status {
+            pattern, frames, ..
+        } => status(pattern, frames.as_deref()),
     }
 }
 
@@ -200,12 +206,17 @@ fn quote(word: &str) -> String {
     }
 }
 
-/// Prints each frame's state and a summary; exit 0 when every frame is done, else 1.
+/// Prints each frame's state and a summary; exit 0 when every frame is done, else 1. A bad
+/// manifest exits 1, frames over the budget 2, before any frame is listed.
 fn status(pattern: &Path, frames: Option<&str>) -> u8 {
     let path = if pattern.to_string_lossy().ends_with(".frames.json") {
         pattern.to_path_buf()
     } else {
         manifest_path(pattern)
+    };
+    let flag = match frames.map(FrameRange::parse).transpose() {
+        Ok(f) => f,
+        Err(e) => return usage(format!("--frames {e}")),
     };
     let m = match Manifest::load(&path) {
         Ok(m) => m,
@@ -214,20 +225,26 @@ fn status(pattern: &Path, frames: Option<&str>) -> u8 {
             return 1;
         }
     };
-    let seq = match frames.map(FrameRange::parse).transpose() {
-        Ok(f) => f.or(m.sequence),
-        Err(e) => return usage(format!("--frames {e}")),
+    let (seq, what) = match (flag, m.sequence) {
+        (Some(f), _) => (f, format!("--frames {}", frames.unwrap_or_default())),
+        (None, Some(s)) => (s, format!("the sequence {s} of `{}`", path.display())),
+        (None, None) => {
+            eprintln!(
+                "error: no frame of `{}` is recorded (no manifest `{}`); give --frames to list the frames",
+                pattern.display(),
+                path.display()
+            );
+            return 1;
+        }
     };
-    let Some(seq) = seq else {
-        eprintln!(
-            "error: no frame of `{}` is recorded (no manifest `{}`); give --frames to list the frames",
-            pattern.display(),
-            path.display()
-        );
-        return 1;
+    let states = match m.status(&path, seq, &what, &crate::io::policy::current()) {
+        Ok(states) => states,
+        Err(ManifestError::Budget(e)) => return usage(e),
+        Err(e) => {
+            eprintln!("error: {e}");
+            return 1;
+        }
     };
-    let dir = crate::io::policy::folder(&path);
-    let states = m.states(seq.frames(0..seq.count()), &dir);
     let mut counts = [0usize; 3];
     let mut settings = std::collections::BTreeSet::new();
     for (f, s) in &states {
@@ -263,7 +280,7 @@ fn line(frame: i64, s: &State<'_>) -> String {
         e.png
             .as_ref()
             .or(e.exr.as_ref())
-            .map_or(String::new(), |o| o.file.display().to_string())
+            .map_or(String::new(), |o| shown(&o.file))
     };
     match s {
         State::Done(e) => format!(
@@ -273,7 +290,7 @@ fn line(frame: i64, s: &State<'_>) -> String {
             e.samples
         ),
         State::Stale(e, changed) => {
-            let names: Vec<String> = changed.iter().map(|p| p.display().to_string()).collect();
+            let names: Vec<String> = changed.iter().map(|p| shown(p)).collect();
             format!(
                 "{frame:>6}  stale    {}  changed: {}",
                 file(e),

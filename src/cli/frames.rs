@@ -86,6 +86,13 @@ fn run_plan(job: &Job, args: &RenderArgs, command: &str) -> Result<(), u8> {
     if let (true, Some(r)) = (args.skip_existing, &record) {
         frames = unfinished(job, r, frames, args.quiet)?;
     }
+    // Each frame's files are checked as they are written too; checked here, a symlink or a
+    // folder in a frame's place stops the call before its first frame.
+    for &number in &frames {
+        for p in outputs_of(job, &plan, number).into_iter().flatten() {
+            policy::check_output(&p).map_err(usage)?;
+        }
+    }
     for number in frames {
         one_frame(job, args, &plan, record.as_ref(), number, &cache)?;
     }
@@ -194,13 +201,26 @@ fn record(job: &Job, args: &RenderArgs, command: &str, cache: &TextureCache) -> 
     })?;
     let pattern = job.output.as_ref().or(job.exr.as_ref());
     let path = manifest::manifest_path(pattern.map_or(Path::new("out"), |p| p.as_path()));
+    let dir = policy::folder(&path);
+    // The manifest names only files beside it (a file elsewhere would be a path it must refuse).
+    let named = [(&job.output, "-o"), (&job.exr, "--exr")];
+    for (p, flag) in named.iter().filter_map(|(p, f)| Some((p.as_ref()?, f))) {
+        if !manifest::in_folder(p, &dir) {
+            return Err(usage(format!(
+                "{flag} `{}`: a sequence's frames lie beside its manifest `{}`; give -o and --exr one folder",
+                p.display(),
+                path.display()
+            )));
+        }
+    }
     // A manifest this call could not update is reported before any frame is rendered.
+    manifest::check_replaceable(&path).map_err(usage)?;
     Manifest::load(&path).map_err(|e| {
         eprintln!("error: {e}");
         1
     })?;
     Ok(Record {
-        dir: policy::folder(&path),
+        dir,
         path,
         key: inputs.key(),
         inputs,
@@ -305,6 +325,18 @@ fn one_frame(
     manifest::record(&r.path, seq, &r.inputs, n, entry).map_err(|e| failed(&e))
 }
 
+/// The PNG and EXR names of a frame (or of its tile).
+fn outputs_of(job: &Job, plan: &Plan, number: Option<i64>) -> [Option<PathBuf>; 2] {
+    let name = |p: &Path| {
+        let p = number.map_or_else(|| p.to_path_buf(), |n| frame_path(p, n));
+        plan.tile.map_or(p.clone(), |t| tile_path(&p, t))
+    };
+    [
+        job.output.as_deref().map(name),
+        job.exr.as_deref().map(name),
+    ]
+}
+
 /// Writes a rendered frame (or tile) to its PNG and EXR names; returns them.
 fn write(
     job: &Job,
@@ -314,20 +346,13 @@ fn write(
     image: &Image,
     start: Instant,
 ) -> Result<(Option<PathBuf>, Option<PathBuf>), u8> {
-    let name = |p: &Path| {
-        let p = number.map_or_else(|| p.to_path_buf(), |n| frame_path(p, n));
-        plan.tile.map_or(p.clone(), |t| tile_path(&p, t))
-    };
     let failed = |e: IoError| {
         eprintln!("error: {e}");
         3
     };
     let s = &job.settings;
     let whole = (s.width, s.height);
-    let (png, exr) = (
-        job.output.as_deref().map(name),
-        job.exr.as_deref().map(name),
-    );
+    let [png, exr] = outputs_of(job, plan, number);
     if let Some(p) = &png {
         let alpha = s.background.is_none();
         match s.window {

@@ -220,6 +220,12 @@ fn policy_of(command: &Command) -> crate::io::Policy {
             std::iter::once(file).chain(&args.graph).collect(),
             &args.allow_path,
         ),
+        // The manifest's inputs are read under the same rule as the render that wrote them.
+        Command::Farm(farm::Farm::Status {
+            pattern,
+            allow_path,
+            ..
+        }) => (vec![pattern], allow_path),
         Command::Import(i) => (vec![i.scene()], &[]),
         Command::Composite(args) => {
             layer_files = args.files();

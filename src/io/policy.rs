@@ -127,6 +127,15 @@ pub fn resolve(file: &Path, name: &Path) -> PathBuf {
     folder(file).join(name)
 }
 
+/// Whether `path` is written as a canonical path is: absolute, without `..` (a `.` inside is
+/// no step, as `Path::components` reads it).
+pub fn canonical_form(path: &Path) -> bool {
+    path.is_absolute()
+        && path
+            .components()
+            .all(|c| matches!(c, Component::RootDir | Component::Normal(_)))
+}
+
 fn canonical_or_absolute(p: &Path) -> PathBuf {
     std::fs::canonicalize(p)
         .or_else(|_| std::path::absolute(p))
@@ -192,6 +201,14 @@ impl Policy {
             .unwrap_or_else(|e| e.into_inner())
             .insert(full.clone());
         Ok(full)
+    }
+
+    /// Whether `path`, as written, lies under a root (or no root is set): absolute, no `..`,
+    /// nothing resolved and nothing read. For paths an untrusted record names, refused
+    /// before any look at the file, so the refusal says nothing about what is there.
+    pub fn names_within(&self, path: &Path) -> bool {
+        self.roots.is_empty()
+            || (canonical_form(path) && self.roots.iter().any(|r| path.starts_with(r)))
     }
 
     /// The bytes of `path` (checked as by [`Policy::check`]), refused above `cap` bytes.
@@ -283,6 +300,32 @@ fn kind_of(t: &std::fs::FileType) -> &'static str {
         "a socket"
     } else {
         "not a file"
+    }
+}
+
+/// `Ok` if `path` itself, not what a symlink points at, is a regular file: for the files of a
+/// record this process wrote (never symlinks), so a link planted in their place is refused.
+pub fn check_regular(path: &Path) -> Result<(), PathError> {
+    let meta = std::fs::symlink_metadata(path).map_err(|e| match e.kind() {
+        std::io::ErrorKind::NotFound => PathError::Missing {
+            path: path.to_path_buf(),
+        },
+        _ => PathError::Read {
+            path: path.to_path_buf(),
+            source: e,
+        },
+    })?;
+    let t = meta.file_type();
+    match () {
+        _ if t.is_file() => Ok(()),
+        _ if t.is_symlink() => Err(PathError::NotRegular {
+            path: path.to_path_buf(),
+            kind: "a symbolic link",
+        }),
+        _ => Err(PathError::NotRegular {
+            path: path.to_path_buf(),
+            kind: kind_of(&t),
+        }),
     }
 }
 
@@ -422,6 +465,35 @@ mod tests {
             let e = at(bad).unwrap_err();
             assert!(matches!(e, PathError::OutputOutside { .. }), "{bad}: {e}");
         }
+    }
+
+    #[test]
+    fn names_are_judged_as_written_and_links_are_not_regular() {
+        let p = Policy::within([PathBuf::from("/")]);
+        assert!(p.names_within(Path::new("/etc/x")));
+        let dir = tempfile::tempdir().unwrap();
+        let root = std::fs::canonicalize(dir.path()).unwrap();
+        let p = Policy::within([root.clone()]);
+        assert!(p.names_within(&root.join("a/b.png")));
+        for bad in ["../x", "a/../../x", "a/.."] {
+            assert!(!p.names_within(&root.join(bad)), "{bad}");
+        }
+        assert!(!p.names_within(Path::new("/etc/shadow")));
+        assert!(!p.names_within(Path::new("b.png")));
+        assert!(Policy::anywhere().names_within(Path::new("../x")));
+        std::fs::write(root.join("f"), "x").unwrap();
+        std::os::unix::fs::symlink(root.join("f"), root.join("l")).unwrap();
+        assert!(check_regular(&root.join("f")).is_ok());
+        let e = check_regular(&root.join("l")).unwrap_err().to_string();
+        assert!(
+            e.ends_with("is not a regular file (it is a symbolic link)"),
+            "{e}"
+        );
+        assert!(matches!(
+            check_regular(&root.join("none")),
+            Err(PathError::Missing { .. })
+        ));
+        assert!(check_regular(&root).is_err());
     }
 
     #[test]

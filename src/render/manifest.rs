@@ -8,10 +8,18 @@
 //! Several processes of one sequence (the chunks of a farm job) update the one file: each
 //! update holds an exclusive lock on `.OUT.frames.json.lock` while it reads the file, adds its
 //! entry and replaces the file atomically, so no entry is ever lost.
+//!
+//! A manifest is untrusted input (anyone who can write the folder can edit it): it is read
+//! only as a regular file, never through a symlink; every frame file it names is a plain name
+//! in its own folder, and a frame file counts only as a regular file, never a symlink; its
+//! sequence is checked before it drives a loop; and an input file it names is read only when
+//! the path policy allows it, judged from the path as written, so a guessed digest of a file
+//! elsewhere cannot be confirmed.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
+use crate::budget::{self, Limit, OverBudget};
 use crate::io::digest::{sha256, sha256_file};
 use crate::io::policy::{self, PathError, Policy};
 use crate::io::{self, IoError};
@@ -39,6 +47,22 @@ pub enum ManifestError {
     },
     #[error("{}: a version {found} frame manifest; this shadetree reads version {VERSION}", path.display())]
     Version { path: PathBuf, found: u32 },
+    /// A field holding what no render writes: a damaged or tampered record.
+    #[error("{}: `{field}` {message}: not a frame manifest shadetree wrote (delete it to start the record afresh)", path.display())]
+    Field {
+        path: PathBuf,
+        field: String,
+        message: String,
+    },
+    /// A file the manifest names that this call may not read (it was not read).
+    #[error("{}: `{field}`: {source}", path.display())]
+    Refused {
+        path: PathBuf,
+        field: String,
+        source: PathError,
+    },
+    #[error(transparent)]
+    Budget(#[from] OverBudget),
 }
 
 /// `OUT.frames.json`.
@@ -112,6 +136,33 @@ fn lock_path(manifest: &Path) -> PathBuf {
     manifest.with_file_name(name)
 }
 
+/// `Ok` if every frame may update the manifest at `path`: the manifest and its lock file are
+/// regular, writable files or new names (so a render finds out before its first frame).
+pub fn check_replaceable(path: &Path) -> Result<(), PathError> {
+    policy::check_output(path)?;
+    policy::check_output(&lock_path(path))
+}
+
+/// Whether `file` lies in the folder `dir` (a manifest records only files beside it).
+pub fn in_folder(file: &Path, dir: &Path) -> bool {
+    policy::same_file(&policy::folder(file).join("x"), &dir.join("x"))
+}
+
+/// Whether `file` is one plain name, as [`Output::of`] records a file beside the manifest.
+fn plain_name(file: &Path) -> bool {
+    let mut parts = file.components();
+    matches!(parts.next(), Some(std::path::Component::Normal(_))) && parts.next().is_none()
+}
+
+/// A name from a manifest (untrusted), for a message: control characters escaped.
+pub fn shown(p: &Path) -> String {
+    p.display().to_string().escape_debug().to_string()
+}
+
+/// The digests of input files read so far (`None`: unreadable), so each is read once however
+/// many recorded inputs name it.
+type Digests<'m> = BTreeMap<&'m Path, Option<String>>;
+
 impl Inputs {
     /// Digests `files` now.
     pub fn collect(settings: &str, files: &[PathBuf]) -> Result<Inputs, PathError> {
@@ -133,11 +184,17 @@ impl Inputs {
         sha256(format!("{}\n{}", self.settings, contents.join("\n")).as_bytes())
     }
 
-    /// The files whose contents differ now from their digest, or that cannot be read.
-    pub fn changed(&self) -> Vec<PathBuf> {
+    /// The files whose contents differ now from their digest, or that cannot be read; each
+    /// file is digested once into `digests`.
+    fn changed<'m>(&'m self, digests: &mut Digests<'m>) -> Vec<PathBuf> {
         self.files
             .iter()
-            .filter(|(f, d)| sha256_file(f).map_or(true, |(_, now)| &now != *d))
+            .filter(|(f, d)| {
+                let now = digests
+                    .entry(f.as_path())
+                    .or_insert_with(|| sha256_file(f).ok().map(|(_, d)| d));
+                now.as_ref() != Some(*d)
+            })
             .map(|(f, _)| f.clone())
             .collect()
     }
@@ -147,9 +204,8 @@ impl Output {
     /// Records `path` as it is now, named as seen from the manifest's folder `dir`.
     pub fn of(path: &Path, dir: &Path) -> Result<Output, PathError> {
         let (bytes, sha256) = sha256_file(path)?;
-        let here = policy::same_file(&policy::folder(path).join("x"), &dir.join("x"));
         let file = match path.file_name() {
-            Some(name) if here => PathBuf::from(name),
+            Some(name) if in_folder(path, dir) => PathBuf::from(name),
             _ => std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf()),
         };
         Ok(Output {
@@ -159,11 +215,14 @@ impl Output {
         })
     }
 
-    /// Whether the file is still exactly as recorded.
+    /// Whether the file is still exactly as recorded, and still a regular file: a symlink in
+    /// its place (even to the same bytes) is not the file this process wrote.
     pub fn intact(&self, dir: &Path) -> bool {
         let path = dir.join(&self.file);
-        let size_fits = std::fs::metadata(&path).is_ok_and(|m| m.len() == self.bytes);
-        size_fits && sha256_file(&path).is_ok_and(|(_, d)| d == self.sha256)
+        let size_fits = std::fs::symlink_metadata(&path).is_ok_and(|m| m.len() == self.bytes);
+        size_fits
+            && policy::check_regular(&path).is_ok()
+            && sha256_file(&path).is_ok_and(|(_, d)| d == self.sha256)
     }
 
     /// Whether this records the file `path` (the same name from `dir`) intact.
@@ -173,8 +232,13 @@ impl Output {
 }
 
 impl Manifest {
-    /// Reads `path`; a missing file is an empty record.
+    /// Reads and checks `path` (a regular file, never a symlink); a missing file is an empty
+    /// record.
     pub fn load(path: &Path) -> Result<Manifest, ManifestError> {
+        match policy::check_regular(path) {
+            Err(PathError::Missing { .. }) => return Ok(Manifest::default()),
+            other => other?,
+        }
         let text = match Policy::anywhere().read(path, CAP, "a frame manifest") {
             Ok(bytes) => String::from_utf8_lossy(&bytes).into_owned(),
             Err(PathError::Missing { .. }) => return Ok(Manifest::default()),
@@ -192,7 +256,89 @@ impl Manifest {
                 found: m.version,
             });
         }
+        m.check_fields(path)?;
         Ok(m)
+    }
+
+    /// Refuses what no render writes: a sequence that is empty or never ends, a frame file
+    /// other than a plain name beside the manifest, an input path not written canonically.
+    fn check_fields(&self, path: &Path) -> Result<(), ManifestError> {
+        let bad = |field: String, message: String| ManifestError::Field {
+            path: path.to_path_buf(),
+            field,
+            message,
+        };
+        if let Some(s) = self.sequence.filter(|s| !s.is_valid()) {
+            return Err(if s.step < 1 {
+                bad("sequence.step".into(), format!("is {}, below 1", s.step))
+            } else {
+                let message = format!("{} is after `sequence.last` {}", s.first, s.last);
+                bad("sequence.first".into(), message)
+            });
+        }
+        for (frame, e) in &self.frames {
+            for (kind, o) in [("png", &e.png), ("exr", &e.exr)] {
+                if let Some(o) = o.as_ref().filter(|o| !plain_name(&o.file)) {
+                    let message = format!(
+                        "`{}` is not a file name in the manifest's folder",
+                        shown(&o.file)
+                    );
+                    return Err(bad(format!("frames.{frame}.{kind}.file"), message));
+                }
+            }
+        }
+        for (key, inputs) in &self.inputs {
+            if let Some(f) = inputs.files.keys().find(|f| !policy::canonical_form(f)) {
+                let message = format!("`{}` is not a canonical path", shown(f));
+                return Err(bad(format!("inputs.{}.files", key.escape_debug()), message));
+            }
+        }
+        Ok(())
+    }
+
+    /// Refuses an input file `policy` may not read, judged from its path as written before
+    /// anything is looked at (so the answer is the same whatever the file holds), then with
+    /// symlinks resolved. A missing or unreadable file is no refusal: it counts as changed.
+    fn check_inputs(&self, path: &Path, policy: &Policy) -> Result<(), ManifestError> {
+        for (key, inputs) in &self.inputs {
+            for f in inputs.files.keys() {
+                let refused = if !policy.names_within(f) {
+                    Some(PathError::Outside {
+                        path: f.clone(),
+                        dir: policy::folder(f),
+                    })
+                } else {
+                    match policy.check(f) {
+                        Ok(_) | Err(PathError::Missing { .. } | PathError::Read { .. }) => None,
+                        Err(e) => Some(e),
+                    }
+                };
+                if let Some(source) = refused {
+                    return Err(ManifestError::Refused {
+                        path: path.to_path_buf(),
+                        field: format!("inputs.{}.files", key.escape_debug()),
+                        source,
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// What `farm status` reports: where each frame of `seq` stands (the manifest at `path`
+    /// read by [`Manifest::load`]), once `seq` fits the frame budget (`what` names where it
+    /// came from) and every input file it names is one `policy` may read. Nothing is read
+    /// before both checks pass.
+    pub fn status(
+        &self,
+        path: &Path,
+        seq: FrameRange,
+        what: &str,
+        policy: &Policy,
+    ) -> Result<Vec<(i64, State<'_>)>, ManifestError> {
+        budget::check(Limit::Frames, seq.count(), what)?;
+        self.check_inputs(path, policy)?;
+        Ok(self.states(seq.frames(0..seq.count()), &policy::folder(path)))
     }
 
     /// Whether `frame` is finished from `inputs` (a key) with every file of `want` (png, exr:
@@ -207,9 +353,10 @@ impl Manifest {
         e.inputs == inputs && has(&e.png, want[0]) && has(&e.exr, want[1])
     }
 
-    /// Where each of `frames` stands, the inputs of each recorded key digested once.
+    /// Where each of `frames` stands, each input file digested once.
     pub fn states(&self, frames: impl Iterator<Item = i64>, dir: &Path) -> Vec<(i64, State<'_>)> {
         let mut changed: BTreeMap<&str, Vec<PathBuf>> = BTreeMap::new();
+        let mut digests = Digests::new();
         let mut out = Vec::new();
         for f in frames {
             let Some(e) = self.frames.get(&f) else {
@@ -228,7 +375,7 @@ impl Manifest {
                 changed
                     .entry(&e.inputs)
                     .or_insert_with(|| match self.inputs.get(&e.inputs) {
-                        Some(i) => i.changed(),
+                        Some(i) => i.changed(&mut digests),
                         None => vec![PathBuf::from("(inputs not recorded)")],
                     });
             out.push((
@@ -326,6 +473,55 @@ mod tests {
             State::Stale(_, files) => assert_eq!(files, std::slice::from_ref(&graph)),
             other => panic!("{other:?}"),
         }
+    }
+
+    #[test]
+    fn a_tampered_manifest_is_refused_at_its_field_before_anything_is_read() {
+        let d = tempfile::tempdir().unwrap();
+        let path = d.path().join("f.frames.json");
+        let with = |seq: &str, inputs: &str, file: &str| {
+            let text = format!(
+                r#"{{"version": 1, "sequence": {seq}, "inputs": {inputs}, "frames": {{"2": {{
+                    "inputs": "k", "seconds": 0, "samples": 1,
+                    "png": {{"file": "{file}", "bytes": 0, "sha256": ""}}, "exr": null}}}}}}"#
+            );
+            std::fs::write(&path, text).unwrap();
+            Manifest::load(&path).map_err(|e| e.to_string())
+        };
+        let seq = r#"{"first": 0, "last": 3, "step": 1}"#;
+        let field = |e: Result<Manifest, String>| {
+            let e = e.unwrap_err();
+            e.split('`').nth(1).unwrap_or_default().to_string()
+        };
+        assert_eq!(
+            field(with(r#"{"first": 0, "last": 3, "step": 0}"#, "{}", "f.png")),
+            "sequence.step"
+        );
+        assert_eq!(
+            field(with(r#"{"first": 4, "last": 3, "step": 1}"#, "{}", "f.png")),
+            "sequence.first"
+        );
+        assert_eq!(field(with(seq, "{}", "../f.png")), "frames.2.png.file");
+        assert_eq!(field(with(seq, "{}", "/f.png")), "frames.2.png.file");
+        let rel = r#"{"k": {"settings": "", "files": {"a/b": ""}}}"#;
+        assert_eq!(field(with(seq, rel, "f.png")), "inputs.k.files");
+        // Outside the policy's roots: refused by name, however the file reads.
+        let outside = r#"{"k": {"settings": "", "files": {"/etc/passwd": ""}}}"#;
+        let m = with(seq, outside, "f.png").unwrap();
+        let root = std::fs::canonicalize(d.path()).unwrap();
+        let e = m
+            .status(&path, FrameRange::new(0, 3), "x", &Policy::within([root]))
+            .unwrap_err();
+        assert!(
+            matches!(e, ManifestError::Refused { ref field, .. } if field == "inputs.k.files"),
+            "{e}"
+        );
+        let states = m
+            .status(&path, FrameRange::new(0, 3), "x", &Policy::anywhere())
+            .unwrap();
+        assert!(matches!(states[2].1, State::Missing(_)), "{states:?}");
+        let e = m.status(&path, FrameRange::new(0, 1 << 40), "x", &Policy::anywhere());
+        assert!(matches!(e, Err(ManifestError::Budget(_))));
     }
 
     #[test]

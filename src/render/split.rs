@@ -66,10 +66,21 @@ impl FrameRange {
         Ok(FrameRange { first, last, step })
     }
 
-    /// How many frames the range holds (at least 1).
+    /// Whether the range is one [`FrameRange::parse`] would accept: `step >= 1`, `first <=
+    /// last`. A range read from a file (a manifest's `sequence`) must be checked with it.
+    pub fn is_valid(&self) -> bool {
+        self.step >= 1 && self.first <= self.last
+    }
+
+    /// How many frames the range holds: at least 1 for a valid range, saturating at
+    /// `u64::MAX` (all of `i64`), and 0 for an invalid one, so a range no check caught can
+    /// neither divide by zero nor wrap to 2^64 frames.
     pub fn count(&self) -> u64 {
+        if !self.is_valid() {
+            return 0;
+        }
         let span = (self.last as i128 - self.first as i128) / self.step as i128;
-        (span + 1) as u64
+        u64::try_from(span + 1).unwrap_or(u64::MAX)
     }
 
     /// The `i`-th frame (`i < count()`).
@@ -242,6 +253,23 @@ mod tests {
             FrameRange::parse("0..9223372036854775807").unwrap().count(),
             1 << 63
         );
+        let all = FrameRange::new(i64::MIN, i64::MAX);
+        assert_eq!(all.count(), u64::MAX);
+    }
+
+    #[test]
+    fn a_range_no_parse_checked_counts_no_frame() {
+        let r = |first, last, step| FrameRange { first, last, step };
+        for bad in [
+            r(0, 10, 0),
+            r(0, 10, -2),
+            r(5, 1, 1),
+            r(i64::MAX, i64::MIN, 1),
+        ] {
+            assert!(!bad.is_valid(), "{bad:?}");
+            assert_eq!(bad.count(), 0, "{bad:?}");
+        }
+        assert!(r(3, 3, 7).is_valid() && r(3, 3, 7).count() == 1);
     }
 
     #[test]
