@@ -19,6 +19,7 @@ pub const TARGETS: &[(&str, fn(&[u8]))] = &[
     ("json", json),
     ("recipe", recipe),
     ("gltf", gltf),
+    ("manifest", manifest),
 ];
 
 /// Small limits so one input cannot take seconds or gigabytes (a real job would be refused
@@ -136,5 +137,31 @@ pub fn gltf(data: &[u8]) {
     if let Ok(scene) = shadetree::scene::Scene::load(&p) {
         let _ = scene.frame(0.0);
         let _ = scene.frame(0.75);
+    }
+}
+
+/// Frame manifests: the real loader, then `farm status`'s computation for the recorded
+/// sequence and for the span of the recorded frames, under the scratch folder's policy. `@DIR@`
+/// in the input stands for the scratch folder, which holds `f0000.png` (the 8 bytes
+/// `frame 0\n`) and `f0001.png`, a symlink to it, so entries can be intact, changed or links.
+pub fn manifest(data: &[u8]) {
+    use shadetree::render::{manifest::Manifest, split::FrameRange};
+    let dir = setup();
+    static FRAMES: OnceLock<()> = OnceLock::new();
+    FRAMES.get_or_init(|| {
+        std::fs::write(dir.join("f0000.png"), "frame 0\n").expect("scratch frame");
+        let _ = std::os::unix::fs::symlink(dir.join("f0000.png"), dir.join("f0001.png"));
+    });
+    let text = String::from_utf8_lossy(data).replace("@DIR@", &dir.to_string_lossy());
+    let p = scratch("f####.frames.json", text.as_bytes());
+    let Ok(m) = Manifest::load(&p) else {
+        return;
+    };
+    let policy = shadetree::io::policy::current();
+    if let Some(seq) = m.sequence {
+        let _ = m.status(&p, seq, "the sequence", &policy);
+    }
+    if let (Some(first), Some(last)) = (m.frames.keys().next(), m.frames.keys().last()) {
+        let _ = m.status(&p, FrameRange::new(*first, *last), "the frames", &policy);
     }
 }
