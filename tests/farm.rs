@@ -1071,3 +1071,48 @@ fn a_sequence_keeps_its_frames_beside_its_manifest() {
     let o = s.run(&["farm", "status", "seq/f####.png"]);
     assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
 }
+
+#[test]
+fn a_file_named_by_every_entry_of_a_manifest_is_read_once() {
+    let s = sandbox();
+    // One 32 MiB file in the manifest's folder, named by 2,000 entries as their frame and, each
+    // under its own key, as their input. Before: read 4,000 times (128 GiB), past the cap's 60 s.
+    let size = 32usize << 20;
+    s.write("seq/big.png", "");
+    std::fs::write(s.path("seq/big.png"), vec![7u8; size]).unwrap();
+    let digest = sha256_of(&s.path("seq/big.png"));
+    let canonical = std::fs::canonicalize(s.path("seq/big.png")).unwrap();
+    let (mut inputs, mut frames) = (serde_json::Map::new(), serde_json::Map::new());
+    for n in 0..2000 {
+        let key = format!("k{n}");
+        let files = serde_json::json!({ canonical.to_str().unwrap(): digest });
+        inputs.insert(
+            key.clone(),
+            serde_json::json!({"settings": "s", "files": files}),
+        );
+        let png = serde_json::json!({"file": "big.png", "bytes": size, "sha256": digest});
+        let entry = serde_json::json!({
+            "inputs": key, "seconds": 0.0, "samples": 1, "png": png, "exr": null
+        });
+        frames.insert(n.to_string(), entry);
+    }
+    let m = serde_json::json!({
+        "version": 1,
+        "sequence": {"first": 0, "last": 1999, "step": 1},
+        "inputs": inputs,
+        "frames": frames,
+    });
+    s.write("seq/f####.frames.json", &m.to_string());
+    let start = Instant::now();
+    let (code, out, err) = s.capped(&["farm", "status", "seq/f####.png"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.ends_with("2000 frames: 2000 done, 0 stale, 0 missing\n"),
+        "{out}"
+    );
+    assert!(
+        start.elapsed() < Duration::from_secs(30),
+        "{:?}",
+        start.elapsed()
+    );
+}

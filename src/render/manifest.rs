@@ -218,11 +218,20 @@ impl Output {
     /// Whether the file is still exactly as recorded, and still a regular file: a symlink in
     /// its place (even to the same bytes) is not the file this process wrote.
     pub fn intact(&self, dir: &Path) -> bool {
+        self.intact_in(dir, &mut BTreeMap::new())
+    }
+
+    /// [`Output::intact`], each file digested once into `digests` (many entries may name one).
+    fn intact_in(&self, dir: &Path, digests: &mut BTreeMap<PathBuf, Option<String>>) -> bool {
         let path = dir.join(&self.file);
-        let size_fits = std::fs::symlink_metadata(&path).is_ok_and(|m| m.len() == self.bytes);
-        size_fits
-            && policy::check_regular(&path).is_ok()
-            && sha256_file(&path).is_ok_and(|(_, d)| d == self.sha256)
+        let regular = std::fs::symlink_metadata(&path);
+        if !regular.is_ok_and(|m| m.is_file() && m.len() == self.bytes) {
+            return false;
+        }
+        let now = digests
+            .entry(path)
+            .or_insert_with_key(|p| sha256_file(p).ok().map(|(_, d)| d));
+        now.as_deref() == Some(self.sha256.as_str())
     }
 
     /// Whether this records the file `path` (the same name from `dir`) intact.
@@ -353,10 +362,11 @@ impl Manifest {
         e.inputs == inputs && has(&e.png, want[0]) && has(&e.exr, want[1])
     }
 
-    /// Where each of `frames` stands, each input file digested once.
+    /// Where each of `frames` stands, each frame file and input file digested once.
     pub fn states(&self, frames: impl Iterator<Item = i64>, dir: &Path) -> Vec<(i64, State<'_>)> {
         let mut changed: BTreeMap<&str, Vec<PathBuf>> = BTreeMap::new();
         let mut digests = Digests::new();
+        let mut files = BTreeMap::new();
         let mut out = Vec::new();
         for f in frames {
             let Some(e) = self.frames.get(&f) else {
@@ -366,7 +376,7 @@ impl Manifest {
             let outputs = [&e.png, &e.exr];
             if outputs
                 .iter()
-                .any(|o| o.as_ref().is_some_and(|o| !o.intact(dir)))
+                .any(|o| o.as_ref().is_some_and(|o| !o.intact_in(dir, &mut files)))
             {
                 out.push((f, State::Missing("a file of it is gone or changed")));
                 continue;
