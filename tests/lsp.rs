@@ -1,6 +1,9 @@
 //! `shadetree lsp` driven like an editor drives it: Content-Length framed JSON-RPC over the
 //! real binary's stdin and stdout.
 
+#[path = "support/limits.rs"]
+mod limits;
+
 use serde_json::{json, Value};
 use std::io::{BufRead, BufReader, Read, Write};
 use std::process::{Child, ChildStdin, Command, Stdio};
@@ -411,4 +414,175 @@ fn imports_resolve_through_open_buffers_and_the_path_policy() {
     ed.notify("exit", Value::Null);
     let status = ed.child.wait().unwrap();
     assert_eq!(status.code(), Some(1));
+}
+
+/// One message framed as an editor frames it.
+fn framed(m: &Value) -> String {
+    let body = m.to_string();
+    format!("Content-Length: {}\r\n\r\n{body}", body.len())
+}
+
+/// The frames of a server's whole output.
+fn frames_of(mut out: &[u8]) -> Vec<Value> {
+    std::iter::from_fn(|| read_frame(&mut out)).collect()
+}
+
+/// Each kind of bad frame, then a good message: the server logs the bad one to the editor
+/// and answers the good one. The run is capped in memory and time, so a length of 2^64 or
+/// 100 GB that were allocated or waited for fail the test.
+#[test]
+fn after_each_bad_frame_the_next_message_is_answered() {
+    let dir = tempfile::tempdir().unwrap();
+    let doc = dir.path().join("doc.shade");
+    let uri = uri_of(&doc);
+    let body = json!({"jsonrpc": "2.0", "id": 99, "method": "x"}).to_string();
+    let bad = [
+        format!("\r\n{body}"),
+        format!("Content-Length: ten\r\n\r\n{body}"),
+        format!("Content-Length: -5\r\n\r\n{body}"),
+        format!("Content-Length: 18446744073709551616\r\n\r\n{body}"),
+        format!("Content-Length: 99999999999\r\n\r\n{body}"),
+        format!("Content-Length: 5\r\n{body}"),
+        format!("Content-Length: 10\r\n\r\n{body}"),
+    ];
+    let request = |id: usize, method: &str, params: Value| {
+        framed(&json!({"jsonrpc": "2.0", "id": id, "method": method, "params": params}))
+    };
+    let notify = |method: &str, params: Value| {
+        framed(&json!({"jsonrpc": "2.0", "method": method, "params": params}))
+    };
+    let symbols = json!({"textDocument": {"uri": uri}});
+    let mut input = bad[0].clone();
+    input += &request(
+        1,
+        "initialize",
+        json!({"processId": null, "capabilities": {}}),
+    );
+    input += &notify("initialized", json!({}));
+    input += &bad[1];
+    input += &notify(
+        "textDocument/didOpen",
+        json!({"textDocument": {"uri": uri, "languageId": "shade", "version": 1,
+            "text": "shader s(float k = 1) {\n    out color Ci = rgb(k, k, k)\n}\n"}}),
+    );
+    for (i, b) in bad[2..].iter().enumerate() {
+        input += b;
+        input += &request(2 + i, "textDocument/documentSymbol", symbols.clone());
+    }
+    // A length too long for what follows: the messages it ran into are read all the same.
+    input += "Content-Length: 900\r\n\r\n{}";
+    let last = 2 + bad.len() - 2;
+    input += &request(last, "shutdown", Value::Null);
+    input += &notify("exit", Value::Null);
+    let stdin = dir.path().join("stdin");
+    std::fs::write(&stdin, &input).unwrap();
+
+    let mut cmd = Command::new("sh");
+    cmd.args(["-c", "exec \"$0\" lsp < \"$1\""])
+        .arg(env!("CARGO_BIN_EXE_shadetree"))
+        .arg(&stdin)
+        .current_dir(dir.path());
+    let out = limits::spawn_capped(cmd);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{err}");
+    let frames = frames_of(&out.stdout);
+    let answered: Vec<i64> = frames.iter().filter_map(|f| f["id"].as_i64()).collect();
+    assert_eq!(
+        answered,
+        (1..=last as i64).collect::<Vec<_>>(),
+        "{frames:?}"
+    );
+    for f in frames
+        .iter()
+        .filter(|f| f["id"].as_i64().is_some_and(|i| i > 1))
+    {
+        assert!(f.get("error").is_none(), "{f}");
+    }
+    let second = frames.iter().find(|f| f["id"] == 2).unwrap();
+    assert_eq!(second["result"][0]["name"], "s", "the document was opened");
+    let logged: Vec<&str> = frames
+        .iter()
+        .filter(|f| f["method"] == "window/logMessage")
+        .map(|f| f["params"]["message"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        logged,
+        [
+            "shadetree lsp: ignored a message without `Content-Length`".to_string(),
+            "shadetree lsp: ignored `Content-Length` is not a number of bytes: `ten`".into(),
+            "shadetree lsp: ignored `Content-Length` is not a number of bytes: `-5`".into(),
+            "shadetree lsp: ignored a message of 18446744073709551616 bytes, over the limit of 67108864 (skipped unread)".into(),
+            "shadetree lsp: ignored a message of 99999999999 bytes, over the limit of 67108864 (skipped unread)".into(),
+            format!("shadetree lsp: ignored not a header: `{body}Content-Length: 132`"),
+            "shadetree lsp: ignored a message that is not JSON (10 bytes: `{\"id\":99,\"`): EOF while parsing a string at line 1 column 10".into(),
+            "shadetree lsp: ignored the input ended inside a message body (151 of 900 bytes)".into(),
+        ],
+        "{frames:?}"
+    );
+}
+
+/// A huge length is refused at once: the server does not wait for 100 GB that never come
+/// before answering the editor's next request.
+#[test]
+fn a_huge_length_is_not_waited_for() {
+    let mut ed = initialized(std::path::Path::new(env!("CARGO_MANIFEST_DIR")));
+    ed.stdin
+        .write_all(b"Content-Length: 99999999999\r\n\r\n{}")
+        .unwrap();
+    let r = ed.request(
+        "textDocument/documentSymbol",
+        json!({"textDocument": {"uri": "file:///none.shade"}}),
+    );
+    assert_eq!(r["result"], Value::Null, "{r}");
+    assert_eq!(
+        ed.seen[0]["params"]["message"],
+        "shadetree lsp: ignored a message of 99999999999 bytes, over the limit of 67108864 (skipped unread)"
+    );
+    let (code, err) = ed.finish();
+    assert_eq!(code, 0, "{err}");
+}
+
+/// A document's folder may be read while it is open and no longer once it is closed: an
+/// import from folder A of a file in folder B is refused, allowed while a document of B is
+/// open, refused again after it closes, and the refused file's text is never quoted.
+#[test]
+fn a_closed_document_no_longer_opens_its_folder() {
+    let dir = tempfile::tempdir().unwrap();
+    let (a, b) = (dir.path().join("A"), dir.path().join("B"));
+    std::fs::create_dir(&a).unwrap();
+    std::fs::create_dir(&b).unwrap();
+    std::fs::write(b.join("secret.shade"), "password = hunter2\n").unwrap();
+    let a_uri = uri_of(&a.join("a.shade"));
+    let b_uri = uri_of(&b.join("b.shade"));
+    let mut ed = initialized(dir.path());
+    open(&mut ed, &a_uri, "import \"../B/secret.shade\"\n");
+    let refused = ed.diagnostics(&a_uri);
+    open(
+        &mut ed,
+        &b_uri,
+        "shader b() {\n    out color Ci = #ffffff\n}\n",
+    );
+    let allowed = ed.diagnostics(&a_uri);
+    ed.notify(
+        "textDocument/didClose",
+        json!({"textDocument": {"uri": b_uri}}),
+    );
+    let again = ed.diagnostics(&a_uri);
+    let text = |d: &[Value]| serde_json::to_string(d).unwrap();
+    let outside = format!(
+        "is outside the folders this job may read; pass `--allow-path {}`",
+        b.canonicalize().unwrap().display()
+    );
+    assert!(text(&refused).contains(&outside), "{}", text(&refused));
+    assert!(
+        !text(&allowed).contains("outside the folders"),
+        "{}",
+        text(&allowed)
+    );
+    assert!(text(&again).contains(&outside), "{}", text(&again));
+    for d in [&refused, &again] {
+        assert!(!text(d).contains("hunter2"), "{}", text(d));
+    }
+    let (code, err) = ed.finish();
+    assert_eq!(code, 0, "{err}");
 }

@@ -4,8 +4,8 @@ use std::path::PathBuf;
 
 #[derive(clap::Args, Debug)]
 pub struct LspArgs {
-    /// Let the documents read imports and textures under DIR too (besides the working
-    /// directory, the workspace folders and each open document's folder)
+    /// Let the documents read imports and textures under DIR too (besides the root of each
+    /// open document, which a closed one no longer grants)
     #[arg(long = "allow-path", value_name = "DIR")]
     pub allow_path: Vec<PathBuf>,
 }

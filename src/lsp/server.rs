@@ -5,14 +5,14 @@
 
 use super::documents::Documents;
 use super::error::LspError;
-use super::transport::{self, Frame};
+use super::transport::{self, Frame, Wire};
 use super::uri::to_path;
 use super::{completion, definition, diagnostics, hover, symbols};
 use crate::io::policy::{self, Policy};
 use lsp_server::{Message, Notification, Request, Response};
 use lsp_types::notification::{
     DidChangeTextDocument, DidCloseTextDocument, DidOpenTextDocument, DidSaveTextDocument,
-    Notification as _, PublishDiagnostics,
+    LogMessage, Notification as _, PublishDiagnostics,
 };
 use lsp_types::request::{
     Completion, DocumentSymbolRequest, GotoDefinition, HoverRequest, Initialize, Request as _,
@@ -20,15 +20,15 @@ use lsp_types::request::{
 };
 use lsp_types::{
     CompletionOptions, CompletionResponse, DocumentSymbolResponse, GotoDefinitionResponse,
-    HoverProviderCapability, InitializeResult, OneOf, PositionEncodingKind,
-    PublishDiagnosticsParams, ServerCapabilities, ServerInfo, TextDocumentPositionParams,
-    TextDocumentSyncCapability, TextDocumentSyncKind, TextDocumentSyncOptions,
-    TextDocumentSyncSaveOptions, Uri,
+    HoverProviderCapability, InitializeResult, LogMessageParams, MessageType, OneOf,
+    PositionEncodingKind, PublishDiagnosticsParams, ServerCapabilities, ServerInfo,
+    TextDocumentPositionParams, TextDocumentSyncCapability, TextDocumentSyncKind,
+    TextDocumentSyncOptions, TextDocumentSyncSaveOptions, Uri,
 };
 use serde::de::DeserializeOwned;
 use serde_json::Value;
 use std::collections::BTreeSet;
-use std::io::{BufReader, Read, Write};
+use std::io::{Read, Write};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
@@ -41,31 +41,35 @@ enum State {
 struct Server<W: Write> {
     out: W,
     docs: Documents,
+    /// The roots every document may read (the command line's `--allow-path` folders).
+    base: Policy,
+    /// `base` and the root of each open document: the policy installed.
     policy: Policy,
     state: State,
     /// Documents whose diagnostics are to be published.
     dirty: BTreeSet<String>,
 }
 
-/// Serves one session from `input` to `output`, reading files under `policy` (each opened
-/// document's folder and the workspace folders are added to it). Returns whether the editor
-/// ended it properly (`shutdown` before `exit`).
+/// Serves one session from `input` to `output`, reading files under `policy` and the root of
+/// each open document ([`policy::root_of`]; a closed document's root is dropped again).
+/// Returns whether the editor ended it properly (`shutdown` before `exit`).
 pub fn serve(input: impl Read, output: impl Write, policy: Policy) -> Result<bool, LspError> {
-    let mut input = BufReader::new(input);
+    let mut input = Wire::new(input);
     let mut s = Server {
         out: output,
         docs: Documents::default(),
+        base: policy.clone(),
         policy,
         state: State::Starting,
         dirty: BTreeSet::new(),
     };
     loop {
-        if input.buffer().is_empty() {
+        if !input.has_buffered() {
             s.publish()?;
         }
         match transport::read(&mut input)? {
             Frame::End => return Ok(s.state == State::ShutDown),
-            Frame::Garbage(why) => eprintln!("shadetree lsp: ignored {why}"),
+            Frame::Garbage(why) => s.log(&format!("shadetree lsp: ignored {why}"))?,
             Frame::Message(Message::Request(r)) => {
                 let response = s.answer(r);
                 transport::write(&mut s.out, response.into())?;
@@ -188,16 +192,11 @@ impl<W: Write> Server<W> {
         }
     }
 
+    /// The workspace folders grant nothing: a document reads under its own root (the
+    /// project holding it) as the command line does, so opening a file never opens a folder
+    /// for the others.
     fn initialize(&mut self, p: Value) -> Result<Value, LspError> {
-        let q: lsp_types::InitializeParams = params(Initialize::METHOD, p)?;
-        #[allow(deprecated)]
-        let root = q.root_uri.iter().cloned();
-        let folders = q.workspace_folders.into_iter().flatten().map(|f| f.uri);
-        for uri in root.chain(folders) {
-            if let Some(dir) = to_path(&uri) {
-                self.policy.add_root(&dir);
-            }
-        }
+        let _: lsp_types::InitializeParams = params(Initialize::METHOD, p)?;
         policy::install(self.policy.clone());
         self.state = State::Running;
         Ok(json(InitializeResult {
@@ -258,6 +257,7 @@ impl<W: Write> Server<W> {
             DidCloseTextDocument::METHOD => {
                 let q: lsp_types::DidCloseTextDocumentParams = params(method, n.params)?;
                 if self.docs.close(&q.text_document.uri).is_some() {
+                    self.follow_documents();
                     self.send_diagnostics(q.text_document.uri, Vec::new())?;
                     self.dirty
                         .extend(self.docs.uris().iter().map(|u| u.as_str().to_string()));
@@ -274,16 +274,36 @@ impl<W: Write> Server<W> {
 
     /// Sets a document's text; every open document is checked again (any may import it).
     fn open(&mut self, uri: Uri, text: String) {
-        if let Some(path) = to_path(&uri) {
-            let before = self.policy.roots().len();
-            self.policy.add_root(&policy::root_of(&path));
-            if self.policy.roots().len() != before {
-                policy::install(self.policy.clone());
-            }
-        }
         self.docs.set(uri, text);
+        self.follow_documents();
         self.dirty
             .extend(self.docs.uris().iter().map(|u| u.as_str().to_string()));
+    }
+
+    /// Installs the base roots and the root of each open document (and no other).
+    fn follow_documents(&mut self) {
+        let mut now = self.base.clone();
+        for uri in self.docs.uris() {
+            if let Some(path) = to_path(&uri) {
+                now.add_root(&policy::root_of(&path));
+            }
+        }
+        if now != self.policy {
+            self.policy = now;
+            policy::install(self.policy.clone());
+        }
+    }
+
+    /// A line for the editor's log (and stderr).
+    fn log(&mut self, message: &str) -> Result<(), LspError> {
+        eprintln!("{message}");
+        let p = LogMessageParams {
+            typ: MessageType::WARNING,
+            message: message.to_string(),
+        };
+        let n = Notification::new(LogMessage::METHOD.into(), p);
+        transport::write(&mut self.out, n.into())?;
+        Ok(())
     }
 
     /// Publishes the diagnostics of every document changed since the last time.
