@@ -554,7 +554,7 @@ fn a_closed_document_no_longer_opens_its_folder() {
     std::fs::write(b.join("secret.shade"), "password = hunter2\n").unwrap();
     let a_uri = uri_of(&a.join("a.shade"));
     let b_uri = uri_of(&b.join("b.shade"));
-    let mut ed = initialized(dir.path());
+    let mut ed = initialized(&a);
     open(&mut ed, &a_uri, "import \"../B/secret.shade\"\n");
     let refused = ed.diagnostics(&a_uri);
     open(

@@ -10,6 +10,7 @@ use std::time::Duration;
 
 use serde_json::{json, Value as Json};
 
+use super::events::MAX_CLIENTS;
 use super::http::{read_request, respond, start_events, Request};
 use super::session::Session;
 
@@ -104,19 +105,27 @@ fn post(req: &Request, act: impl FnOnce(&Json) -> Result<Json, String>) -> Answe
     }
 }
 
+/// How long a write to a page may block: a page that reads nothing for that long is dropped
+/// (its thread would otherwise wait for it forever).
+const EVENT_WRITE_TIMEOUT: Duration = Duration::from_secs(5);
+
 /// The event stream: every event of the session, a comment every 15 s so a dead page is
-/// noticed (its write fails) and dropped.
+/// noticed (its write fails) and dropped; refused when [`MAX_CLIENTS`] pages follow already.
 fn events(mut stream: TcpStream, session: &Session) {
-    if start_events(&mut stream).is_err() {
+    let Some(sub) = session.hub.subscribe() else {
+        let why = format!("{MAX_CLIENTS} pages follow this preview already; close one");
+        let _ = respond(&mut stream, 503, "text/plain", why.as_bytes());
+        return;
+    };
+    if stream.set_write_timeout(Some(EVENT_WRITE_TIMEOUT)).is_err()
+        || start_events(&mut stream).is_err()
+    {
         return;
     }
-    let rx = session.hub.subscribe();
     loop {
-        let msg = match rx.recv_timeout(Duration::from_secs(15)) {
-            Ok(m) => m,
-            Err(std::sync::mpsc::RecvTimeoutError::Timeout) => ": keep-alive\n\n".into(),
-            Err(_) => return,
-        };
+        let msg = sub
+            .next(Duration::from_secs(15))
+            .unwrap_or_else(|| ": keep-alive\n\n".into());
         if stream
             .write_all(msg.as_bytes())
             .and_then(|_| stream.flush())

@@ -2,6 +2,7 @@
 //! Every request (a file changed, a slider moved, a value picked) cancels the render in
 //! progress and queues a new one; the worker skips to the newest request it has.
 
+use std::collections::BTreeSet;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::mpsc::{channel, Receiver, Sender};
@@ -35,6 +36,31 @@ pub struct Session {
     tasks: Mutex<Sender<Task>>,
     cancel: Mutex<Arc<AtomicBool>>,
     gen: AtomicU64,
+    /// The presets this session saved: the only existing files Save may replace.
+    written: Mutex<BTreeSet<PathBuf>>,
+}
+
+/// What a preset's name ends with: Save writes nothing else.
+const PRESET_SUFFIX: &str = ".preset.toml";
+/// The longest preset file name saved.
+const MAX_PRESET_NAME: usize = 128;
+
+/// Why `file` is not a name Save writes: `NAME.preset.toml`, NAME a plain file name.
+fn bad_preset_name(file: &str) -> Option<String> {
+    let stem = file.strip_suffix(PRESET_SUFFIX).unwrap_or("");
+    let plain = !stem.is_empty()
+        && !stem.starts_with('.')
+        && file.len() <= MAX_PRESET_NAME
+        && stem
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.'));
+    (!plain).then(|| {
+        format!(
+            "`{}`: a preset is saved beside the graph as NAME{PRESET_SUFFIX}, NAME of letters, \
+             digits, `_`, `-` and `.` (not first), at most {MAX_PRESET_NAME} bytes in all",
+            file.escape_debug()
+        )
+    })
 }
 
 impl Session {
@@ -49,6 +75,7 @@ impl Session {
             tasks: Mutex::new(tx),
             cancel: Mutex::new(Arc::new(AtomicBool::new(false))),
             gen: AtomicU64::new(0),
+            written: Mutex::new(BTreeSet::new()),
         };
         (Arc::new(s), rx)
     }
@@ -81,17 +108,12 @@ impl Session {
     }
 
     /// Writes the focus graph's current values as the preset `file` beside the graph;
-    /// returns the path written or why not.
+    /// returns the path written or why not. Only a new file or a preset this session wrote
+    /// is replaced: a page must not be able to overwrite the scene, a graph or a preset of
+    /// the user's.
     pub fn write_preset(&self, file: &str) -> Result<PathBuf, String> {
-        let bad = file.is_empty()
-            || file.len() > 128
-            || file.starts_with('.')
-            || file.contains(['/', '\\', '\0'])
-            || !file.ends_with(".toml");
-        if bad {
-            return Err(format!(
-                "`{file}`: give a file name ending in .toml (it is written beside the graph)"
-            ));
+        if let Some(why) = bad_preset_name(file) {
+            return Err(why);
         }
         let focus = lock(&self.focus).clone().ok_or("no graph has loaded yet")?;
         let graph = focus
@@ -99,9 +121,18 @@ impl Session {
             .ok_or("the built-in graph has no file to name: start the preview with --graph")?;
         let name = graph.file_name().ok_or("the graph has no file name")?;
         let path = crate::graph::folder_of(&graph).join(file);
+        let mut written = lock(&self.written);
+        if path.symlink_metadata().is_ok() && !written.contains(&path) {
+            return Err(format!(
+                "`{}` exists and this preview did not write it; Save replaces only presets it \
+                 saved itself: give a new name",
+                path.display()
+            ));
+        }
         let text = preset_toml(std::path::Path::new(name), &focus.params);
         crate::io::write_atomic(&path, |w| w.write_all(text.as_bytes()))
             .map_err(|e| e.to_string())?;
+        written.insert(path.clone());
         Ok(path)
     }
 
