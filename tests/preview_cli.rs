@@ -122,15 +122,21 @@ fn the_current_values_are_written_as_a_preset_that_renders() {
     ev.final_frame();
     p.request("POST", "/set", &[], r#"{"name":"gain","value":"0.75"}"#);
     ev.until("signature", |s| s["params"][0]["value"] == "0.75");
-    let (status, body) = p.request("POST", "/preset", &[], r#"{"file":"mine.toml"}"#);
+    let (status, body) = p.request("POST", "/preset", &[], r#"{"file":"mine.preset.toml"}"#);
     assert_eq!(status, 200, "{body}");
-    let text = std::fs::read_to_string(p.file("mine.toml")).unwrap();
+    let text = std::fs::read_to_string(p.file("mine.preset.toml")).unwrap();
     assert_eq!(
         text,
         "# Written by `shadetree preview`.\ngraph = \"look.shade\"\n\n[params]\ngain = 0.75\nlit = \"#e0a040\"\n"
     );
     let out = Command::new(BIN)
-        .args(["eval", "mine.toml", "--given", "luminance=1", "--json"])
+        .args([
+            "eval",
+            "mine.preset.toml",
+            "--given",
+            "luminance=1",
+            "--json",
+        ])
         .current_dir(p.dir.path())
         .output()
         .unwrap();
@@ -173,4 +179,146 @@ fn only_the_page_and_its_events_are_served() {
     assert_eq!(status, 403);
     assert_eq!(p.request("POST", "/set", &[], "not json").0, 400);
     assert_eq!(p.request("DELETE", "/", &[], "").0, 405);
+}
+
+/// Save writes only `NAME.preset.toml`, a new file or one this preview wrote: never the
+/// scene, the graph, a name with a line break or a bidi override, a path, or a preset of the
+/// user's; each refusal says why and leaves the file as it was.
+#[test]
+fn save_writes_only_new_presets_or_its_own() {
+    let p = Preview::start(LOOK);
+    p.events().final_frame();
+    std::fs::write(p.file("theirs.preset.toml"), "# the user's\n").unwrap();
+    let files = ["scene.toml", "look.shade", "theirs.preset.toml"];
+    let before: Vec<Vec<u8>> = files
+        .iter()
+        .map(|f| std::fs::read(p.file(f)).unwrap())
+        .collect();
+    let save = |name: &str| {
+        let body = serde_json::json!({ "file": name }).to_string();
+        p.request("POST", "/preset", &[], &body)
+    };
+    let rule = "a preset is saved beside the graph as NAME.preset.toml, NAME of letters, \
+                digits, `_`, `-` and `.` (not first), at most 128 bytes in all";
+    for (name, shown) in [
+        ("scene.toml", "scene.toml"),
+        ("look.shade", "look.shade"),
+        ("x\n.preset.toml", "x\\n.preset.toml"),
+        (
+            "evil\u{202e}lmth.preset.toml",
+            "evil\\u{202e}lmth.preset.toml",
+        ),
+        ("../x.preset.toml", "../x.preset.toml"),
+        (".preset.toml", ".preset.toml"),
+    ] {
+        assert_eq!(save(name), (400, format!("`{shown}`: {rule}")), "{name:?}");
+    }
+    let (status, body) = save("theirs.preset.toml");
+    assert_eq!(status, 400);
+    assert_eq!(
+        body,
+        format!(
+            "`{}` exists and this preview did not write it; Save replaces only presets it saved itself: give a new name",
+            p.file("theirs.preset.toml").display()
+        )
+    );
+    let after: Vec<Vec<u8>> = files
+        .iter()
+        .map(|f| std::fs::read(p.file(f)).unwrap())
+        .collect();
+    assert_eq!(before, after, "nothing was replaced");
+    assert!(!p
+        .dir
+        .path()
+        .parent()
+        .unwrap()
+        .join("x.preset.toml")
+        .exists());
+    assert_eq!(save("mine-2.v1.preset.toml").0, 200);
+    assert!(p.file("mine-2.v1.preset.toml").is_file());
+    assert_eq!(
+        save("mine-2.v1.preset.toml").0,
+        200,
+        "its own preset is replaced"
+    );
+}
+
+/// The page's own default name is one Save takes.
+#[test]
+fn the_page_saves_under_a_name_save_takes() {
+    let page = include_str!("../src/cli/preview/page.html");
+    assert!(page.contains(r#"id="preset-name" type="text" value="preview.preset.toml""#));
+    let p = Preview::start(LOOK);
+    p.events().final_frame();
+    let (status, body) = p.request("POST", "/preset", &[], r#"{"file":"preview.preset.toml"}"#);
+    assert_eq!(status, 200, "{body}");
+}
+
+/// The resident memory of process `pid`, in bytes.
+fn rss(pid: u32) -> u64 {
+    let status = std::fs::read_to_string(format!("/proc/{pid}/status")).unwrap();
+    let kb: u64 = status
+        .lines()
+        .find_map(|l| l.strip_prefix("VmRSS:"))
+        .and_then(|v| v.trim().trim_end_matches("kB").trim().parse().ok())
+        .unwrap();
+    kb * 1024
+}
+
+/// Pages that open the event stream and never read cost the preview a bounded queue each
+/// and are capped in number: past the cap they are refused with 503, the memory stays
+/// bounded while frames keep coming, and a page that reads still gets its frames.
+#[test]
+fn event_streams_that_are_never_read_stay_bounded() {
+    use std::io::{Read, Write};
+    let p = Preview::start(LOOK);
+    let mut page = p.events();
+    page.final_frame();
+    let mut silent = Vec::new();
+    for _ in 0..40 {
+        let mut s = std::net::TcpStream::connect(("127.0.0.1", p.port)).unwrap();
+        let head = format!("GET /events HTTP/1.1\r\nHost: 127.0.0.1:{}\r\n\r\n", p.port);
+        s.write_all(head.as_bytes()).unwrap();
+        silent.push(s);
+    }
+    // Only the status line of each is read: the accepted pages read nothing more.
+    let mut statuses = Vec::new();
+    for s in &mut silent {
+        s.set_read_timeout(Some(preview::PATIENCE)).unwrap();
+        let mut start = [0u8; 12];
+        s.read_exact(&mut start).unwrap();
+        statuses.push(String::from_utf8_lossy(&start[9..]).to_string());
+    }
+    let refused = statuses.iter().filter(|s| *s == "503").count();
+    assert_eq!(
+        refused,
+        40 - 15,
+        "with the page, 16 follow; the others are refused: {statuses:?}"
+    );
+    let rss_start = rss(p.pid());
+    for i in 0..60 {
+        let body = format!(r#"{{"name":"gain","value":"0.{}"}}"#, 10 + i);
+        assert_eq!(p.request("POST", "/set", &[], &body).0, 200);
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    assert_eq!(p.request("GET", "/", &[], "").0, 200);
+    // A page that left frees its place once a write to it fails.
+    drop(silent);
+    let start = std::time::Instant::now();
+    let mut ev = loop {
+        assert!(start.elapsed() < preview::PATIENCE, "no place freed");
+        p.request("POST", "/set", &[], r#"{"name":"gain","value":"0.69"}"#);
+        if let Some(ev) = p.try_events() {
+            break ev;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(100));
+    };
+    let sig = ev.until("signature", |_| true);
+    assert_eq!(sig["params"][0]["value"], "0.69");
+    ev.final_frame();
+    // The page that read all along gets the newest values too.
+    page.until("signature", |s| s["params"][0]["value"] == "0.69");
+    page.final_frame();
+    let grown = rss(p.pid()).saturating_sub(rss_start);
+    assert!(grown < 32 << 20, "the preview grew by {grown} bytes");
 }

@@ -104,6 +104,11 @@ impl Preview {
         }
     }
 
+    /// The preview process's id.
+    pub fn pid(&self) -> u32 {
+        self.child.id()
+    }
+
     pub fn file(&self, name: &str) -> PathBuf {
         self.dir.path().join(name)
     }
@@ -141,6 +146,11 @@ impl Preview {
     }
 
     pub fn events(&self) -> Events {
+        self.try_events().expect("the event stream is served")
+    }
+
+    /// The event stream, or `None` when the preview refuses it (too many pages follow it).
+    pub fn try_events(&self) -> Option<Events> {
         let mut s = TcpStream::connect(("127.0.0.1", self.port)).unwrap();
         write!(
             s,
@@ -151,10 +161,14 @@ impl Preview {
         s.set_read_timeout(Some(PATIENCE)).unwrap();
         let mut r = BufReader::new(s);
         let mut line = String::new();
+        r.read_line(&mut line).unwrap();
+        if !line.starts_with("HTTP/1.1 200") {
+            return None;
+        }
         while r.read_line(&mut line).unwrap() > 0 && line != "\r\n" {
             line.clear();
         }
-        Events(r)
+        Some(Events(r))
     }
 }
 
