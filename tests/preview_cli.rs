@@ -322,3 +322,71 @@ fn event_streams_that_are_never_read_stay_bounded() {
     let grown = rss(p.pid()).saturating_sub(rss_start);
     assert!(grown < 32 << 20, "the preview grew by {grown} bytes");
 }
+
+/// A relative texture file in `--set` on the command line resolves against the working
+/// folder, as every command-line path does, in `render`, `swatch` and `preview` alike: each
+/// shows the working folder's red `t.png`, not the graph folder's green one.
+#[test]
+fn a_relative_set_resolves_against_the_working_folder_everywhere() {
+    let dir = tempfile::tempdir().unwrap();
+    let sub = dir.path().join("sub");
+    std::fs::create_dir(&sub).unwrap();
+    let solid = |path: std::path::PathBuf, rgb: [u8; 3]| {
+        image::RgbImage::from_pixel(4, 4, image::Rgb(rgb))
+            .save(path)
+            .unwrap()
+    };
+    solid(dir.path().join("t.png"), [255, 0, 0]);
+    solid(sub.join("t.png"), [0, 255, 0]);
+    solid(sub.join("none.png"), [0, 0, 255]);
+    std::fs::write(
+        sub.join("g.shade"),
+        "shader g(texture tx = \"none.png\") {\n    out color Ci = image(tx, filter: nearest).outColor\n}\n",
+    )
+    .unwrap();
+    std::fs::write(
+        sub.join("scene.toml"),
+        preview::RECIPE.replace("look.shade", "g.shade"),
+    )
+    .unwrap();
+    let centre = |img: &image::RgbaImage| {
+        let p = img.get_pixel(img.width() / 2, img.height() / 2);
+        [p[0], p[1], p[2]]
+    };
+    let common = ["--set", "tx=t.png", "--allow-path", "."];
+    for (args, out) in [
+        (
+            vec!["render", "sub/scene.toml", "--graph", "sub/g.shade"],
+            "r.png",
+        ),
+        (vec!["swatch", "sub/g.shade"], "s.png"),
+    ] {
+        let out_args = ["-o", out];
+        let all: Vec<&str> = args
+            .iter()
+            .chain(&common)
+            .chain(&out_args)
+            .copied()
+            .collect();
+        let run = Command::new(BIN)
+            .args(&all)
+            .current_dir(dir.path())
+            .output()
+            .unwrap();
+        assert!(
+            run.status.success(),
+            "{all:?}: {}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+        let img = image::open(dir.path().join(out)).unwrap().into_rgba8();
+        assert_eq!(centre(&img), [255, 0, 0], "{all:?}");
+    }
+    let args: Vec<&std::ffi::OsStr> = ["sub/scene.toml", "--graph", "sub/g.shade"]
+        .iter()
+        .chain(&common)
+        .map(std::ffi::OsStr::new)
+        .collect();
+    let p = Preview::run(dir, &args);
+    let frame = p.events().final_frame();
+    assert_eq!(centre(&pixels(&frame)), [255, 0, 0], "preview");
+}

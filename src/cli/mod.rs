@@ -46,7 +46,8 @@ struct Cli {
 /// Options shared by commands that build one graph.
 #[derive(clap::Args, Clone, Debug, Default)]
 pub struct GraphArgs {
-    /// Override a shader parameter: NAME=VALUE (e.g. scale=2.5, chalk=#f4f1ea, tint=rgb(1,0,0))
+    /// Override a shader parameter: NAME=VALUE (e.g. scale=2.5, chalk=#f4f1ea, tint=rgb(1,0,0));
+    /// a relative texture file resolves against the working folder
     #[arg(long = "set", value_name = "PARAM=VALUE")]
     pub set: Vec<String>,
     /// Which shader of the file (default: the first)

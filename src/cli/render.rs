@@ -24,7 +24,8 @@ pub struct RenderArgs {
     /// One .shade graph for every material (default: the recipe's, else the built-in toon)
     #[arg(long)]
     pub graph: Option<PathBuf>,
-    /// Override a graph parameter: NAME=VALUE
+    /// Override a graph parameter: NAME=VALUE (a relative texture file resolves against the
+    /// working folder)
     #[arg(long = "set", value_name = "PARAM=VALUE")]
     pub set: Vec<String>,
     /// Let graphs read textures under DIR too

@@ -159,6 +159,12 @@ fn finish(loaded: &mut Loaded, sets: Sets, env: &BuildEnv) -> Result<(), LoadErr
         }
     }
     loaded.options.env = env;
+    apply_sets(loaded, sets)
+}
+
+/// Applies `sets` after the overrides `loaded` has (a later value of a name wins): for
+/// values of another origin, whose texture files resolve against another folder.
+pub fn apply_sets(loaded: &mut Loaded, sets: Sets) -> Result<(), LoadError> {
     for (name, text) in sets.values {
         let value = set_value(&loaded.graph, name, text, sets.base)?;
         loaded.options.params.push((name.trim().to_string(), value));

@@ -31,7 +31,7 @@ use petgraph::Direction;
 pub use build::build_shader;
 pub use compile::{compile, CompileOptions};
 pub use library::Library;
-pub use load::{folder_of, load, load_text, LoadError, Loaded, Sets};
+pub use load::{apply_sets, folder_of, load, load_text, LoadError, Loaded, Sets};
 pub use validate::validate;
 
 /// The type a port of `ty` has in a node whose generic ports resolved to `generic`.

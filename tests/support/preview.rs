@@ -71,9 +71,15 @@ impl Preview {
         let dir = tempfile::tempdir().unwrap();
         std::fs::write(dir.path().join("scene.toml"), RECIPE).unwrap();
         std::fs::write(dir.path().join("look.shade"), look).unwrap();
+        let scene = dir.path().join("scene.toml");
+        Preview::run(dir, &[scene.as_os_str()])
+    }
+
+    /// `shadetree preview ARGS --port 0` run in `dir`.
+    pub fn run(dir: tempfile::TempDir, args: &[&std::ffi::OsStr]) -> Preview {
         let mut child = Command::new(BIN)
             .arg("preview")
-            .arg(dir.path().join("scene.toml"))
+            .args(args)
             .args(["--port", "0"])
             .current_dir(dir.path())
             .stdout(Stdio::piped())

@@ -35,7 +35,8 @@ pub struct PreviewArgs {
     /// work on it (default: the recipe's first graph, else the built-in one)
     #[arg(long)]
     pub graph: Option<PathBuf>,
-    /// Override a parameter of that graph: NAME=VALUE
+    /// Override a parameter of that graph: NAME=VALUE (a relative texture file resolves
+    /// against the working folder, as in `render`)
     #[arg(long = "set", value_name = "PARAM=VALUE")]
     pub set: Vec<String>,
     /// Let graphs read textures under DIR too

@@ -67,12 +67,14 @@ pub struct Failed {
 
 const BUILT_IN: &str = "<built-in>/default.shade";
 
-/// The graphs of the scene, which one is the focus, and the folder their texture overrides
-/// resolve against.
+/// The graphs of the scene, which one is the focus, the folder the scene's and the page's
+/// texture overrides resolve against, and the command line's overrides of the focus graph
+/// (whose relative texture files resolve against the working folder, as in `render`).
 struct Graphs {
     specs: Vec<GraphSpec>,
     focus: usize,
     dir: PathBuf,
+    cli: Vec<(String, String)>,
 }
 
 enum Source {
@@ -124,15 +126,16 @@ fn load_scene(spec: &Spec, watched: &mut Vec<PathBuf>) -> Result<(Source, Graphs
     let is_recipe = spec.scene.extension().and_then(|e| e.to_str()) == Some("toml");
     let flag = spec.graph.as_ref().map(|g| GraphSpec {
         path: Some(g.clone()),
-        sets: spec.sets.clone(),
+        sets: Vec::new(),
         binding: Binding::Default,
     });
+    let cli = spec.sets.clone();
     if !is_recipe {
         watched.extend(scene_files(&spec.scene));
         let scene = Scene::load(&spec.scene).map_err(|e| e.to_string())?;
         let specs = vec![flag.unwrap_or(GraphSpec {
             path: None,
-            sets: spec.sets.clone(),
+            sets: Vec::new(),
             binding: Binding::Default,
         })];
         let dir = PathBuf::from(".");
@@ -142,6 +145,7 @@ fn load_scene(spec: &Spec, watched: &mut Vec<PathBuf>) -> Result<(Source, Graphs
                 specs,
                 focus: 0,
                 dir,
+                cli,
             },
         ));
     }
@@ -151,18 +155,15 @@ fn load_scene(spec: &Spec, watched: &mut Vec<PathBuf>) -> Result<(Source, Graphs
     let (specs, focus) = match flag {
         Some(f) => (vec![f], 0),
         None => {
-            let mut specs = recipe.graphs.clone();
+            let specs = recipe.graphs.clone();
             let focus = specs.iter().position(|g| g.path.is_some()).unwrap_or(0);
-            if let Some(g) = specs.get_mut(focus) {
-                g.sets.extend(spec.sets.iter().cloned());
-            }
             (specs, focus)
         }
     };
     let specs = if specs.is_empty() {
         vec![GraphSpec {
             path: None,
-            sets: spec.sets.clone(),
+            sets: Vec::new(),
             binding: Binding::Default,
         }]
     } else {
@@ -170,7 +171,12 @@ fn load_scene(spec: &Spec, watched: &mut Vec<PathBuf>) -> Result<(Source, Graphs
     };
     Ok((
         Source::Recipe(Box::new(recipe)),
-        Graphs { specs, focus, dir },
+        Graphs {
+            specs,
+            focus,
+            dir,
+            cli,
+        },
     ))
 }
 
@@ -227,11 +233,11 @@ fn build_shading(
     let mut shading: Option<Shading> = None;
     let mut focus = None;
     for (i, g) in graphs.specs.iter().enumerate() {
-        let mut sets = g.sets.clone();
-        if i == graphs.focus {
-            sets.extend(choice.sets.iter().cloned());
-        }
-        let mut loaded = load(g.path.as_deref(), &sets, &graphs.dir, env, watched)?;
+        let later: [&[(String, String)]; 2] = match i == graphs.focus {
+            true => [&graphs.cli, &choice.sets],
+            false => [&[], &[]],
+        };
+        let mut loaded = load(g, later, &graphs.dir, env, watched)?;
         if i == graphs.focus {
             let (f, viewed) = focus_of(g.path.clone(), &loaded, choice);
             if let Some(v) = viewed {
@@ -264,21 +270,19 @@ fn shown(g: &GraphSpec, e: graph::LoadError) -> String {
 }
 
 /// One graph through the front door, its files (sources, presets, textures) noted for the
-/// watcher even when it fails.
+/// watcher even when it fails. The scene's overrides come first, then `[command line, page]`:
+/// the command line's texture files resolve against the working folder, the others against
+/// `dir`.
 fn load(
-    path: Option<&Path>,
-    sets: &[(String, String)],
+    spec: &GraphSpec,
+    [cli, page]: [&[(String, String)]; 2],
     dir: &Path,
     env: &BuildEnv,
     watched: &mut Vec<PathBuf>,
 ) -> Result<Loaded, String> {
-    let spec = GraphSpec {
-        path: path.map(Path::to_path_buf),
-        sets: sets.to_vec(),
-        binding: Binding::Default,
-    };
+    let path = spec.path.as_deref();
     let sets = Sets {
-        values: sets,
+        values: &spec.sets,
         base: Some(dir),
     };
     let loaded = match path {
@@ -288,6 +292,21 @@ fn load(
         }
         None => graph::load_text(Path::new(BUILT_IN), DEFAULT_GRAPH, sets, env),
     };
+    let loaded = loaded.and_then(|mut l| {
+        let cli = Sets {
+            values: cli,
+            base: Some(Path::new(".")),
+        };
+        graph::apply_sets(&mut l, cli)?;
+        graph::apply_sets(
+            &mut l,
+            Sets {
+                values: page,
+                base: Some(dir),
+            },
+        )?;
+        Ok(l)
+    });
     match loaded {
         Ok(l) => {
             watched.extend(l.dependencies());
@@ -298,7 +317,7 @@ fn load(
                 let (lib, _, _) = graph::load::open(p);
                 watched.extend(lib.sources.iter().map(|f| f.path.clone()));
             }
-            Err(shown(&spec, e))
+            Err(shown(spec, e))
         }
     }
 }
