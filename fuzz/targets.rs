@@ -19,6 +19,8 @@ pub const TARGETS: &[(&str, fn(&[u8]))] = &[
     ("json", json),
     ("recipe", recipe),
     ("gltf", gltf),
+    ("lsp_frames", lsp_frames),
+    ("preview_http", preview_http),
 ];
 
 /// Small limits so one input cannot take seconds or gigabytes (a real job would be refused
@@ -137,5 +139,26 @@ pub fn gltf(data: &[u8]) {
     if let Ok(scene) = shadetree::scene::Scene::load(&p) {
         let _ = scene.frame(0.0);
         let _ = scene.frame(0.75);
+    }
+}
+
+/// The language server's framing: every frame of the bytes, to the end. Each read takes at
+/// least one byte or ends, so more reads than bytes mean a reader that stopped making progress.
+pub fn lsp_frames(data: &[u8]) {
+    use shadetree::lsp::transport::{read, Frame, Wire};
+    let mut wire = Wire::new(data);
+    for _ in 0..=data.len() {
+        match read(&mut wire) {
+            Ok(Frame::End) | Err(_) => return,
+            Ok(_) => {}
+        }
+    }
+    panic!("the LSP reader read more frames than the input has bytes");
+}
+
+/// The preview's HTTP request reader on a request of any bytes.
+pub fn preview_http(data: &[u8]) {
+    if let Ok(r) = shadetree::cli::preview::http::read_request(data) {
+        let _ = (r.header("host"), r.header("content-length"));
     }
 }

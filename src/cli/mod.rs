@@ -18,7 +18,8 @@ mod merge;
 mod nodes;
 mod palette;
 mod pipes;
-mod preview;
+/// Public for the fuzz targets (its HTTP request reader).
+pub mod preview;
 mod render;
 mod swatch;
 mod test;

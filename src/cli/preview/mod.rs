@@ -10,7 +10,8 @@
 //! `http` and `server` (the page's routes).
 
 mod events;
-mod http;
+/// Public for the fuzz targets, which read arbitrary bytes as a request.
+pub mod http;
 pub(super) mod params;
 mod passes;
 mod scene;
