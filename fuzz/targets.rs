@@ -20,6 +20,8 @@ pub const TARGETS: &[(&str, fn(&[u8]))] = &[
     ("recipe", recipe),
     ("gltf", gltf),
     ("manifest", manifest),
+    ("lsp_frames", lsp_frames),
+    ("preview_http", preview_http),
 ];
 
 /// Small limits so one input cannot take seconds or gigabytes (a real job would be refused
@@ -164,5 +166,26 @@ pub fn manifest(data: &[u8]) {
     }
     if let (Some(first), Some(last)) = (m.frames.keys().next(), m.frames.keys().last()) {
         let _ = m.status(&p, FrameRange::new(*first, *last), "the frames", &policy);
+    }
+}
+
+/// The language server's framing: every frame of the bytes, to the end. Each read takes at
+/// least one byte or ends, so more reads than bytes mean a reader that stopped making progress.
+pub fn lsp_frames(data: &[u8]) {
+    use shadetree::lsp::transport::{read, Frame, Wire};
+    let mut wire = Wire::new(data);
+    for _ in 0..=data.len() {
+        match read(&mut wire) {
+            Ok(Frame::End) | Err(_) => return,
+            Ok(_) => {}
+        }
+    }
+    panic!("the LSP reader read more frames than the input has bytes");
+}
+
+/// The preview's HTTP request reader on a request of any bytes.
+pub fn preview_http(data: &[u8]) {
+    if let Ok(r) = shadetree::cli::preview::http::read_request(data) {
+        let _ = (r.header("host"), r.header("content-length"));
     }
 }

@@ -18,7 +18,8 @@ mod merge;
 mod nodes;
 mod palette;
 mod pipes;
-mod preview;
+/// Public for the fuzz targets (its HTTP request reader).
+pub mod preview;
 mod render;
 mod swatch;
 mod test;
@@ -46,7 +47,8 @@ struct Cli {
 /// Options shared by commands that build one graph.
 #[derive(clap::Args, Clone, Debug, Default)]
 pub struct GraphArgs {
-    /// Override a shader parameter: NAME=VALUE (e.g. scale=2.5, chalk=#f4f1ea, tint=rgb(1,0,0))
+    /// Override a shader parameter: NAME=VALUE (e.g. scale=2.5, chalk=#f4f1ea, tint=rgb(1,0,0));
+    /// a relative texture file resolves against the working folder
     #[arg(long = "set", value_name = "PARAM=VALUE")]
     pub set: Vec<String>,
     /// Which shader of the file (default: the first)

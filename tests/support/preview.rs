@@ -71,9 +71,15 @@ impl Preview {
         let dir = tempfile::tempdir().unwrap();
         std::fs::write(dir.path().join("scene.toml"), RECIPE).unwrap();
         std::fs::write(dir.path().join("look.shade"), look).unwrap();
+        let scene = dir.path().join("scene.toml");
+        Preview::run(dir, &[scene.as_os_str()])
+    }
+
+    /// `shadetree preview ARGS --port 0` run in `dir`.
+    pub fn run(dir: tempfile::TempDir, args: &[&std::ffi::OsStr]) -> Preview {
         let mut child = Command::new(BIN)
             .arg("preview")
-            .arg(dir.path().join("scene.toml"))
+            .args(args)
             .args(["--port", "0"])
             .current_dir(dir.path())
             .stdout(Stdio::piped())
@@ -102,6 +108,11 @@ impl Preview {
             port,
             child,
         }
+    }
+
+    /// The preview process's id.
+    pub fn pid(&self) -> u32 {
+        self.child.id()
     }
 
     pub fn file(&self, name: &str) -> PathBuf {
@@ -141,6 +152,11 @@ impl Preview {
     }
 
     pub fn events(&self) -> Events {
+        self.try_events().expect("the event stream is served")
+    }
+
+    /// The event stream, or `None` when the preview refuses it (too many pages follow it).
+    pub fn try_events(&self) -> Option<Events> {
         let mut s = TcpStream::connect(("127.0.0.1", self.port)).unwrap();
         write!(
             s,
@@ -151,10 +167,14 @@ impl Preview {
         s.set_read_timeout(Some(PATIENCE)).unwrap();
         let mut r = BufReader::new(s);
         let mut line = String::new();
+        r.read_line(&mut line).unwrap();
+        if !line.starts_with("HTTP/1.1 200") {
+            return None;
+        }
         while r.read_line(&mut line).unwrap() > 0 && line != "\r\n" {
             line.clear();
         }
-        Events(r)
+        Some(Events(r))
     }
 }
 

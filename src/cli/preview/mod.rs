@@ -10,7 +10,8 @@
 //! `http` and `server` (the page's routes).
 
 mod events;
-mod http;
+/// Public for the fuzz targets, which read arbitrary bytes as a request.
+pub mod http;
 pub(super) mod params;
 mod passes;
 mod scene;
@@ -35,7 +36,8 @@ pub struct PreviewArgs {
     /// work on it (default: the recipe's first graph, else the built-in one)
     #[arg(long)]
     pub graph: Option<PathBuf>,
-    /// Override a parameter of that graph: NAME=VALUE
+    /// Override a parameter of that graph: NAME=VALUE (a relative texture file resolves
+    /// against the working folder, as in `render`)
     #[arg(long = "set", value_name = "PARAM=VALUE")]
     pub set: Vec<String>,
     /// Let graphs read textures under DIR too
