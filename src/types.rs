@@ -208,6 +208,9 @@ impl fmt::Display for Value {
 pub fn fmt_float(x: f32) -> String {
     if x.is_finite() && x == x.trunc() && x.abs() < 1e7 {
         format!("{x:.1}")
+    } else if x.is_finite() && x.abs() >= 1e16 {
+        // `{}` writes every digit of 3.4e38 and no point: an integer literal, out of range.
+        format!("{x:e}")
     } else {
         format!("{x}")
     }
@@ -238,6 +241,9 @@ mod tests {
             Value::Color(Vec3::new(1.0, 0.5, 0.0)).to_string(),
             "rgb(1.0, 0.5, 0.0)"
         );
+        // Past 1e16 the plain form would be an integer literal no integer holds.
+        assert_eq!(Value::Float(3.4e38).to_string(), "3.4e38");
+        assert_eq!(Value::Float(-1.5e20).to_string(), "-1.5e20");
     }
 }
 

@@ -427,10 +427,10 @@ fn material_choice_and_output_forms() {
     let o = run(dir.path(), &["import", "maya", "s.ma", "-o", "mats/"]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(dir.path().join("mats/a.shade").is_file() && dir.path().join("mats/b.shade").is_file());
-    // The scene is never written over.
+    // The scene is never written over (an output that cannot be replaced: a usage error).
     let before = std::fs::read(dir.path().join("s.ma")).unwrap();
     let o = run(dir.path(), &["import", "maya", "s.ma", "-o", "s.ma"]);
-    assert_eq!(o.status.code(), Some(1));
+    assert_eq!(o.status.code(), Some(2));
     assert!(
         stderr(&o).contains("is the scene being imported"),
         "{}",
@@ -1191,4 +1191,289 @@ fn big_networks_stay_shallow() {
     let (_dir, shade) = import(&body);
     close(ci(&shade, "tall", &[]), [0.0, 0.0, 1.0], "400 blue layers");
     close(ci(&shade, "sum", &[]), [2.0, 0.0, 0.0], "2000 x 0.001");
+}
+
+/// A scene of one statement of five million tokens (10 MB): read under an address-space cap of
+/// 4x the file plus a fixed base, whatever the statement is.
+#[test]
+fn one_statement_of_millions_of_tokens_reads_in_a_small_multiple_of_the_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let ones = "1 ".repeat(5_000_000);
+    let material =
+        "createNode lambert -n \"m\";\n\tsetAttr \".c\" -type \"float3\" 0.5 0.25 0.125;\n";
+    let cases = [
+        // Geometry data: read on, nothing kept.
+        (
+            "mesh.ma",
+            format!("createNode mesh -n \"g\";\n\tsetAttr \".vt[0:1666666]\" {ones}1;\n"),
+            0,
+            "imported 1 material: m",
+        ),
+        // A command the importer skips.
+        (
+            "skipped.ma",
+            format!("polyFoo {ones};\n"),
+            0,
+            "imported 1 material: m",
+        ),
+        // On a node it converts: refused at its line.
+        (
+            "shading.ma",
+            format!("\tsetAttr \".c\" -type \"float3\" {ones};\n"),
+            1,
+            "shading.ma:6:2\n",
+        ),
+        (
+            "create.ma",
+            format!("createNode mesh {ones};\n"),
+            1,
+            "this `createNode` has more than 256 words",
+        ),
+        (
+            "connect.ma",
+            format!("connectAttr {ones};\n"),
+            1,
+            "this `connectAttr` has more than 256 words",
+        ),
+    ];
+    for (name, statement, code, message) in cases {
+        let text = format!("{HEAD}{material}{statement}");
+        std::fs::write(dir.path().join(name), &text).unwrap();
+        let cap = 64 * (1 << 20) + 4 * text.len() as u64;
+        let o = limits::run_capped_at(
+            dir.path(),
+            &["import", "maya", name, "-o", "out.shade"],
+            cap,
+        );
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(code), "{name}: {err}");
+        assert!(
+            err.contains(message),
+            "{name}: expected `{message}` in\n{err}"
+        );
+    }
+    let o = limits::run_capped(dir.path(), &["import", "maya", "shading.ma"]);
+    assert!(
+        stderr(&o)
+            .contains("error[M0001]: this `setAttr` on a lambert node has more than 65536 values"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+/// Node names are data: a name that would end the doc comment and write its own `import` and
+/// shader is written as one escaped comment line and an identifier; the terminal sees it on
+/// one line with its control characters escaped.
+#[test]
+fn a_node_name_never_becomes_code_or_terminal_control() {
+    let attack = r#"x`\nimport \"evil_lib.shade\"\nshader injected() {\n    out color Ci = rgb(1, 0, 0)\n}\n/// `"#;
+    let body = format!(
+        "createNode lambert -n \"{attack}\";\n\tsetAttr \".c\" -type \"float3\" 0.5 0.25 0.125;\n\
+         createNode lambert -n \"evil\u{202e}\u{1b}[31m\";\n"
+    );
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("evil_lib.shade"),
+        "shader injected_lib() { out color Ci = rgb(1, 0, 0) }\n",
+    )
+    .unwrap();
+    std::fs::write(dir.path().join("scene.ma"), format!("{HEAD}{body}")).unwrap();
+    let o = limits::run_capped(
+        dir.path(),
+        &["import", "maya", "scene.ma", "-o", "out.shade"],
+    );
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(0), "{err}");
+    let text = std::fs::read_to_string(dir.path().join("out.shade")).unwrap();
+    let shaders: Vec<&str> = text.lines().filter(|l| l.starts_with("shader ")).collect();
+    assert_eq!(
+        shaders,
+        [
+            "shader x__import__evil_lib_shade__shader_injected_________out_color_Ci___rgb_1__0__0_________() {",
+            "shader evil___31m() {",
+        ]
+    );
+    assert!(
+        !text.lines().any(|l| l.trim_start().starts_with("import")),
+        "{text}"
+    );
+    assert!(
+        !text
+            .lines()
+            .any(|l| l.contains("shader injected") && !l.starts_with("///")),
+        "{text}"
+    );
+    assert!(
+        !text.chars().any(|c| c == '\u{202e}' || c == '\u{1b}'),
+        "raw control characters in\n{text}"
+    );
+    assert!(text.starts_with(
+        "/// `x`\\nimport \"evil_lib.shade\"\\nshader injected() {\\n    out color Ci = rgb(1, 0, 0)\\n}\\n/// `` (lambert)"
+    ), "{text}");
+    assert!(
+        text.contains("/// `evil\\u{202e}\\u{1b}[31m` (lambert)"),
+        "{text}"
+    );
+    let check = limits::run_capped(dir.path(), &["check", "out.shade"]);
+    assert!(check.status.success(), "{}", stderr(&check));
+    let test = limits::run_capped(dir.path(), &["test", "out.shade"]);
+    assert!(test.status.success(), "{}", stderr(&test));
+    // One line, every control character written out.
+    assert_eq!(
+        err,
+        "imported 2 materials: x`\\nimport \"evil_lib.shade\"\\nshader injected() {\\n    out color Ci = rgb(1, 0, 0)\\n}\\n/// `, evil\\u{202e}\\u{1b}[31m\n"
+    );
+    // The same names in a warning and an error.
+    let o = limits::run_capped(
+        dir.path(),
+        &["import", "maya", "scene.ma", "--material", "a\u{202e}\nb"],
+    );
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("the scene has no material `a\\u{202e}\\nb`"),
+        "{err}"
+    );
+    assert!(
+        !err.contains('\u{202e}') && !err.contains('\u{1b}'),
+        "{err}"
+    );
+}
+
+/// `-inf`, `inf` and `nan` are values (not flags): each is a warning naming the node and the
+/// attribute, and reads as 0; large finite values are float literals that read back.
+#[test]
+fn non_finite_and_huge_numbers_are_values() {
+    let dir = tempfile::tempdir().unwrap();
+    let body = "createNode surfaceShader -n \"minus\";\n\tsetAttr \".oc\" -type \"float3\" -inf 0.2 0.1;\n\
+        createNode surfaceShader -n \"odd\";\n\tsetAttr \".oc\" -type \"float3\" 0.3 nan inf;\n\
+        createNode surfaceShader -n \"big\";\n\tsetAttr \".oc\" -type \"float3\" 3.4e38 -1.5e20 1e-3;\n\
+        createNode surfaceShader -n \"over\";\n\tsetAttr \".oc\" -type \"float3\" 0.5 1e39 0.5;\n";
+    std::fs::write(dir.path().join("scene.ma"), format!("{HEAD}{body}")).unwrap();
+    let o = limits::run_capped(
+        dir.path(),
+        &["import", "maya", "scene.ma", "-o", "out.shade"],
+    );
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(0), "{err}");
+    for (line, message) in [
+        (5, "warning[M0100]: `minus.outColor`: `-inf` is not a finite number; 0 is used in its place"),
+        (7, "warning[M0100]: `odd.outColor`: `nan` (and 1 more value) is not a finite number; 0 is used in its place"),
+        (11, "warning[M0100]: `over.outColor`: `1e39` is not a finite number; 0 is used in its place"),
+    ] {
+        assert!(err.contains(&format!("{message}\n --> scene.ma:{line}:2")), "{message}\n{err}");
+    }
+    assert_eq!(err.matches("warning[").count(), 3, "{err}");
+    let text = std::fs::read_to_string(dir.path().join("out.shade")).unwrap();
+    assert!(text.contains("out color Ci = rgb(0, 0.2, 0.1)"), "{text}");
+    assert!(text.contains("out color Ci = rgb(0.3, 0, 0)"), "{text}");
+    assert!(
+        text.contains("out color Ci = rgb(3.4e38, -1.5e20, 0.001)"),
+        "{text}"
+    );
+    assert!(
+        text.contains("expect big.Ci == rgb(3.4e38, -1.5e20, 0.001)"),
+        "{text}"
+    );
+    let check = limits::run_capped(dir.path(), &["check", "out.shade"]);
+    assert!(check.status.success(), "{}", stderr(&check));
+    let shade = dir.path().join("out.shade");
+    assert_eq!(ci(&shade, "big", &[]), [3.4e38, -1.5e20, 0.001]);
+    assert_eq!(ci(&shade, "minus", &[]), [0.0, 0.2, 0.1]);
+    // `--strict` refuses them.
+    let o = limits::run_capped(dir.path(), &["import", "maya", "scene.ma", "--strict"]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+}
+
+/// An output that cannot be replaced is a usage error (exit 2), found before any work, as
+/// `render` does; so is an output that is the scene itself, by any name.
+#[test]
+fn outputs_that_cannot_be_replaced_or_are_the_scene_exit_2() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let scene = format!("{HEAD}createNode lambert -n \"m\";\n");
+    std::fs::write(d.join("scene.ma"), &scene).unwrap();
+    std::fs::write(d.join("victim.txt"), "precious").unwrap();
+    std::os::unix::fs::symlink(d.join("victim.txt"), d.join("link.shade")).unwrap();
+    let fifo = std::ffi::CString::new(d.join("fifo.shade").to_str().unwrap()).unwrap();
+    assert_eq!(unsafe { libc::mkfifo(fifo.as_ptr(), 0o644) }, 0);
+    std::fs::write(d.join("ro.shade"), "keep me").unwrap();
+    let mut perm = std::fs::metadata(d.join("ro.shade")).unwrap().permissions();
+    perm.set_readonly(true);
+    std::fs::set_permissions(d.join("ro.shade"), perm).unwrap();
+    std::fs::hard_link(d.join("scene.ma"), d.join("hard.shade")).unwrap();
+    std::fs::create_dir(d.join("dir")).unwrap();
+    std::fs::write(d.join("dir/m.shade"), "keep me too").unwrap();
+    let mut perm = std::fs::metadata(d.join("dir/m.shade"))
+        .unwrap()
+        .permissions();
+    perm.set_readonly(true);
+    std::fs::set_permissions(d.join("dir/m.shade"), perm).unwrap();
+    let cases = [
+        (
+            "link.shade",
+            "`link.shade` is not a regular file (it is a symbolic link)",
+        ),
+        (
+            "/dev/null",
+            "`/dev/null` is not a regular file (it is a device)",
+        ),
+        (
+            "fifo.shade",
+            "`fifo.shade` is not a regular file (it is a pipe)",
+        ),
+        ("ro.shade", "`ro.shade` is read-only; it is not replaced"),
+        (
+            "scene.ma",
+            "`scene.ma` is the scene being imported; it is not replaced",
+        ),
+        (
+            "./scene.ma",
+            "`./scene.ma` is the scene being imported; it is not replaced",
+        ),
+        (
+            "hard.shade",
+            "`hard.shade` is the scene being imported; it is not replaced",
+        ),
+        ("dir/", "`dir/m.shade` is read-only; it is not replaced"),
+    ];
+    for (out, message) in cases {
+        let o = limits::run_capped(d, &["import", "maya", "scene.ma", "-o", out]);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{out}: {err}");
+        assert!(
+            err.contains(message),
+            "{out}: expected `{message}` in\n{err}"
+        );
+    }
+    assert_eq!(
+        std::fs::read_to_string(d.join("victim.txt")).unwrap(),
+        "precious"
+    );
+    assert_eq!(
+        std::fs::read_to_string(d.join("ro.shade")).unwrap(),
+        "keep me"
+    );
+    assert_eq!(std::fs::read_to_string(d.join("scene.ma")).unwrap(), scene);
+    assert_eq!(
+        std::fs::read_to_string(d.join("dir/m.shade")).unwrap(),
+        "keep me too"
+    );
+    let mut names: Vec<String> = std::fs::read_dir(d)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(
+        names,
+        [
+            "dir",
+            "fifo.shade",
+            "hard.shade",
+            "link.shade",
+            "ro.shade",
+            "scene.ma",
+            "victim.txt"
+        ]
+    );
 }

@@ -1,7 +1,9 @@
 //! `shadetree import maya SCENE.ma [-o OUT.shade | -o DIR/] [--material NAME]... [--strict]`
 
 use super::input::{fail, report};
+use super::render::usage;
 use crate::import::maya::{self, Request, Shader};
+use crate::io::text::escape_line;
 use crate::lang::diag::Severity;
 use std::path::{Path, PathBuf};
 
@@ -46,15 +48,15 @@ pub fn run(cmd: &Import) -> u8 {
         Some(o) => crate::io::policy::folder(o),
         None => PathBuf::from("."),
     };
+    // An output that cannot be replaced is a usage error, found before any work.
     if let Some(o) = out.as_ref().filter(|_| !to_dir) {
-        let same = |a: &Path, b: &Path| match (a.canonicalize(), b.canonicalize()) {
-            (Ok(a), Ok(b)) => a == b,
-            _ => false,
-        };
-        if same(o, scene) {
-            return fail(format!(
-                "`{}` is the scene being imported; write the shaders to a .shade file",
-                o.display()
+        if let Err(e) = crate::io::policy::check_output(o) {
+            return usage(e);
+        }
+        if is_input(o, scene) {
+            return usage(format!(
+                "`{}` is the scene being imported; it is not replaced: write the shaders to a .shade file",
+                escape_line(&o.display().to_string())
             ));
         }
     }
@@ -97,7 +99,11 @@ pub fn run(cmd: &Import) -> u8 {
         }
     };
     if code == 0 {
-        let names: Vec<&str> = result.shaders.iter().map(|s| s.material.as_str()).collect();
+        let names: Vec<_> = result
+            .shaders
+            .iter()
+            .map(|s| escape_line(&s.material))
+            .collect();
         eprintln!(
             "imported {} material{}: {}",
             names.len(),
@@ -116,9 +122,26 @@ fn join(shaders: &[Shader]) -> String {
         .join("\n")
 }
 
+/// Whether `out` is the file `scene` by any name (a `./` spelling, a hard link): the same
+/// device and inode where both exist.
+fn is_input(out: &Path, scene: &Path) -> bool {
+    use std::os::unix::fs::MetadataExt;
+    let id = |p: &Path| std::fs::metadata(p).ok().map(|m| (m.dev(), m.ino()));
+    match (id(out), id(scene)) {
+        (Some(a), Some(b)) => a == b,
+        _ => crate::io::policy::same_file(out, scene),
+    }
+}
+
 fn write_each(dir: &Path, shaders: &[Shader]) -> u8 {
     if let Err(e) = std::fs::create_dir_all(dir) {
         return fail(format!("cannot create `{}`: {e}", dir.display()));
+    }
+    // Every file checked before the first is written, so a refusal leaves nothing half done.
+    for s in shaders {
+        if let Err(e) = crate::io::policy::check_output(&dir.join(format!("{}.shade", s.name))) {
+            return usage(e);
+        }
     }
     for s in shaders {
         let code = write(&dir.join(format!("{}.shade", s.name)), &s.text);

@@ -10,6 +10,7 @@ mod exr;
 pub mod lock;
 mod png;
 pub mod policy;
+pub mod text;
 
 pub use atomic::write_atomic;
 pub use decode::{check_header, check_size, decode, read_image, ImageError};

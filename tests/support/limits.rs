@@ -18,15 +18,28 @@ pub fn run_capped(dir: &Path, args: &[&str]) -> Output {
     spawn_capped(cmd)
 }
 
+/// `shadetree ARGS` in `dir` under an address-space cap of `cap` bytes (a test of how much
+/// memory a job takes) and 60 s.
+pub fn run_capped_at(dir: &Path, args: &[&str], cap: u64) -> Output {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_shadetree"));
+    cmd.args(args).current_dir(dir);
+    spawn_capped_at(cmd, cap)
+}
+
 /// Runs `cmd` (stdout and stderr captured unless set) under the caps.
-pub fn spawn_capped(mut cmd: Command) -> Output {
+pub fn spawn_capped(cmd: Command) -> Output {
+    spawn_capped_at(cmd, MEMORY_CAP)
+}
+
+/// [`spawn_capped`] with an address-space cap of `cap` bytes.
+pub fn spawn_capped_at(mut cmd: Command, cap: u64) -> Output {
     cmd.stdin(Stdio::null());
     // SAFETY: setrlimit is async-signal-safe; nothing else runs between fork and exec.
     unsafe {
-        cmd.pre_exec(|| {
+        cmd.pre_exec(move || {
             let lim = libc::rlimit {
-                rlim_cur: MEMORY_CAP,
-                rlim_max: MEMORY_CAP,
+                rlim_cur: cap,
+                rlim_max: cap,
             };
             if libc::setrlimit(libc::RLIMIT_AS, &lim) != 0 {
                 return Err(std::io::Error::last_os_error());

@@ -9,6 +9,7 @@ use super::scene::Scene;
 use super::{Error, Request, Shader, Warning};
 use crate::eval::context::GIVEN_KEYS;
 use crate::eval::GivenContext;
+use crate::io::text::escape_line;
 use crate::types::{parse_literal, Type, Value};
 use std::collections::HashSet;
 use std::path::Path;
@@ -77,7 +78,7 @@ pub fn shaders(scene: &Scene, req: &Request, out: &mut Vec<Shader>) -> Result<Ve
             }
         }
     }
-    let mut warnings = Vec::new();
+    let mut warnings = scene.warnings.clone();
     let mut names = HashSet::new();
     let mut bindings = 0;
     for m in chosen {
@@ -183,8 +184,12 @@ fn shader_text(
     ty: &str,
     absolute: bool,
 ) -> String {
+    // Names are data: escaped so that none can end the comment.
     let mut t = format!(
-        "/// `{material}` ({ty}) from the Maya scene `{scene}`, by `shadetree import maya`.\n"
+        "/// `{}` ({}) from the Maya scene `{}`, by `shadetree import maya`.\n",
+        escape_line(material),
+        escape_line(ty),
+        escape_line(scene)
     );
     if net.params.is_empty() {
         t.push_str(&format!("shader {name}() {{\n"));
@@ -201,7 +206,7 @@ fn shader_text(
     }
     for l in &net.lets {
         for line in &l.note {
-            t.push_str(&format!("    // {line}\n"));
+            t.push_str(&format!("    // {}\n", escape_line(line)));
         }
         t.push_str(&format!("    let {} = {}\n", l.name, l.expr));
     }

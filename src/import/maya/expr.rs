@@ -90,7 +90,32 @@ pub fn num(x: f32) -> String {
         return "0".into();
     }
     let rounded: f32 = format!("{x:.5e}").parse().unwrap_or(x);
+    // From 1e16 on, `{}` writes every digit and no point: an integer literal, which a float
+    // of 3.4e38 overflows. The exponent form reads back as the same float.
+    if rounded.abs() >= 1e16 {
+        return format!("{rounded:e}");
+    }
     format!("{rounded}")
+}
+
+/// `s` as a `.shade` string literal. The language's escapes are `\"`, `\\`, `\n` and `\t`;
+/// any other character that changes how text is shown (a control character, a bidirectional
+/// override) has no escape and becomes U+FFFD, so no written line reads other than it runs.
+pub fn quote(s: &str) -> String {
+    let mut out = String::with_capacity(s.len() + 2);
+    out.push('"');
+    for c in s.chars() {
+        match c {
+            '"' => out.push_str("\\\""),
+            '\\' => out.push_str("\\\\"),
+            '\n' => out.push_str("\\n"),
+            '\t' => out.push_str("\\t"),
+            c if crate::io::text::is_unsafe(c) => out.push('\u{fffd}'),
+            c => out.push(c),
+        }
+    }
+    out.push('"');
+    out
 }
 
 pub fn literal(ty: Ty, v: &[f32]) -> Expr {
@@ -159,6 +184,13 @@ mod tests {
         assert_eq!(num(0.735_483_9), "0.735484");
         assert_eq!(num(3.5527137e-15), "0");
         assert_eq!(num(-141.63112), "-141.631");
+        assert_eq!(num(3.4e38), "3.4e38");
+        assert_eq!(num(-1.234567e20), "-1.23457e20");
+        assert_eq!(num(1e15), "1000000000000000");
+        assert_eq!(
+            quote("a\"b\\c\nd\te\u{202e}f\u{1b}"),
+            "\"a\\\"b\\\\c\\nd\\te\u{fffd}f\u{fffd}\""
+        );
         let c = Expr::new("file1.outColor", Ty::Color);
         assert_eq!(c.to(Ty::Float).text, "split(file1.outColor).r");
         assert_eq!(

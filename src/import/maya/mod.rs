@@ -19,6 +19,7 @@ pub mod scene;
 pub mod textures;
 pub mod utility;
 
+use crate::io::text::escape_line;
 use crate::lang::{Diagnostic, Diagnostics, FileId, Sources, Span};
 use std::path::Path;
 
@@ -46,11 +47,12 @@ impl Error {
         self
     }
 
+    /// The diagnostic, names in it shown with their control characters escaped.
     fn diagnostic(&self, file: FileId) -> Diagnostic {
-        let d = Diagnostic::error("M0001", self.message.clone())
+        let d = Diagnostic::error("M0001", escape_line(&self.message))
             .at(Span::new(file, self.start, self.end), "here");
         match &self.hint {
-            Some(h) => d.hint(h.clone()),
+            Some(h) => d.hint(escape_line(h)),
             None => d,
         }
     }
@@ -94,7 +96,8 @@ pub fn import(req: &Request) -> Result<Import, String> {
     let bytes = policy
         .read(req.scene, crate::io::policy::cap::GLTF, "Maya scenes")
         .map_err(|e| e.to_string())?;
-    let shown = req.scene.display();
+    let shown = req.scene.display().to_string();
+    let shown = escape_line(&shown);
     if bytes.starts_with(b"FOR4") || bytes.starts_with(b"FOR8") {
         return Err(format!(
             "`{shown}` is a binary Maya scene (.mb); save it as Maya ASCII (.ma) to import it"
@@ -105,17 +108,19 @@ pub fn import(req: &Request) -> Result<Import, String> {
             "`{shown}` is not a Maya ASCII scene (it does not start with `//Maya ASCII`)"
         ));
     }
-    let text = String::from_utf8_lossy(&bytes).into_owned();
+    // The text is held once (by `sources`, which diagnostics quote), read where it lies.
+    let text = String::from_utf8(bytes)
+        .unwrap_or_else(|e| String::from_utf8_lossy(e.as_bytes()).into_owned());
     let mut sources = Sources::default();
-    let file = sources.add(req.scene.to_path_buf(), text.clone());
+    let file = sources.add(req.scene.to_path_buf(), text);
+    let text = &sources.get(file).text;
     let mut diagnostics = Diagnostics::default();
     let mut shaders = Vec::new();
-    match read(&text).and_then(|scene| emit::shaders(&scene, req, &mut shaders).map(|w| (scene, w)))
-    {
-        Ok((_, warnings)) => {
+    match read(text).and_then(|scene| emit::shaders(&scene, req, &mut shaders)) {
+        Ok(warnings) => {
             for w in warnings {
                 diagnostics.push(
-                    Diagnostic::warning("M0100", w.message)
+                    Diagnostic::warning("M0100", escape_line(&w.message))
                         .at(Span::new(file, w.at.0, w.at.1), "here"),
                 );
             }
@@ -134,5 +139,5 @@ pub fn import(req: &Request) -> Result<Import, String> {
 
 /// The scene of a Maya ASCII text.
 pub fn read(text: &str) -> Result<scene::Scene, Error> {
-    parse::scene(&lex::tokens(text)?)
+    parse::scene(text)
 }

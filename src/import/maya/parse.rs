@@ -3,39 +3,48 @@
 //! `relationship`, ...) is skipped. Attribute paths are made canonical as they are read.
 
 use super::attrs;
-use super::lex::{Tok, Token};
+use super::lex::{Lexer, Tok, Token};
 use super::scene::{Conn, Scene, Set, Val};
-use super::Error;
+use super::{Error, Warning};
 
 /// The largest multi-attribute index or size accepted (Maya's own indices are 32-bit signed).
 /// Nothing is allocated in proportion to an index: entries are kept by key.
 pub const MAX_INDEX: u64 = (1 << 31) - 1;
 
-pub fn scene(tokens: &[Token]) -> Result<Scene, Error> {
+/// The most values one `setAttr` keeps. Shading attributes hold a few numbers each (a ramp
+/// range of its 1,024 entries, four numbers each, stays far below); geometry data (a mesh's
+/// vertices) can hold millions, which the importer never reads: past this count they are
+/// dropped as they are read, on a node of a type it converts an error.
+pub const MAX_VALUES: usize = 1 << 16;
+
+/// The most words a `createNode` or `connectAttr` statement may have (they need a handful).
+pub const MAX_WORDS: usize = 256;
+
+/// The scene of a Maya ASCII text, read statement by statement from a [`Lexer`]: a statement
+/// is never collected whole, so memory follows what is kept, not the statement's length.
+pub fn scene(text: &str) -> Result<Scene, Error> {
     let mut s = Scene::default();
     let mut current: Option<usize> = None;
-    let mut rest = tokens;
-    while !rest.is_empty() {
-        let Some(end) = rest.iter().position(|t| t.tok == Tok::Semi) else {
-            return Err(Error::new(
-                rest[0].start,
-                rest[0].end,
-                "this statement never ends with `;`",
-            )
-            .hint("the file may be truncated"));
+    let mut lx = Lexer::new(text);
+    while let Some(first) = lx.next_token()? {
+        let mut st = Stmt {
+            lx: &mut lx,
+            first: (first.start, first.end),
+            last_end: first.end,
         };
-        let stmt = &rest[..end];
-        rest = &rest[end + 1..];
-        let Some(first) = stmt.first() else { continue };
         match &first.tok {
-            Tok::Word(w) if w == "createNode" => current = Some(create(&mut s, stmt)?),
-            Tok::Word(w) if w == "select" => {
-                if let Some(t) = stmt.iter().skip(1).find(|t| !is_flag(t)) {
-                    let name = node_name(text(t));
+            Tok::Semi => continue,
+            Tok::Word("createNode") => {
+                let words = st.collect("createNode")?;
+                current = Some(create(&mut s, &first, &words)?);
+            }
+            Tok::Word("select") => {
+                if let Some(t) = st.first_operand()? {
+                    let name = node_name(t.text());
                     current = Some(s.default_node(&name, (t.start, t.end)));
                 }
             }
-            Tok::Word(w) if w == "setAttr" => {
+            Tok::Word("setAttr") => {
                 let Some(node) = current else {
                     return Err(Error::new(
                         first.start,
@@ -43,25 +52,84 @@ pub fn scene(tokens: &[Token]) -> Result<Scene, Error> {
                         "`setAttr` before any `createNode` or `select`",
                     ));
                 };
-                set_attr(&mut s, node, stmt)?;
+                set_attr(&mut s, node, st)?;
             }
-            Tok::Word(w) if w == "connectAttr" => connect(&mut s, stmt)?,
-            _ => {}
+            Tok::Word("connectAttr") => {
+                let words = st.collect("connectAttr")?;
+                connect(&mut s, &first, &words)?;
+            }
+            _ => st.skip()?,
         }
     }
     Ok(s)
 }
 
-fn text(t: &Token) -> &str {
-    match &t.tok {
-        Tok::Word(w) | Tok::Str(w) => w,
-        Tok::Semi => ";",
+/// The rest of one statement, read from the lexer up to its `;`.
+struct Stmt<'l, 'a> {
+    lx: &'l mut Lexer<'a>,
+    /// The statement's first token (what an error about the whole statement points at).
+    first: (usize, usize),
+    last_end: usize,
+}
+
+impl<'a> Stmt<'_, 'a> {
+    /// The next token before the `;`, `None` at the `;`; the end of the text is an error.
+    fn next(&mut self) -> Result<Option<Token<'a>>, Error> {
+        match self.lx.next_token()? {
+            Some(Token { tok: Tok::Semi, .. }) => Ok(None),
+            Some(t) => {
+                self.last_end = t.end;
+                Ok(Some(t))
+            }
+            None => Err(Error::new(
+                self.first.0,
+                self.first.1,
+                "this statement never ends with `;`",
+            )
+            .hint("the file may be truncated")),
+        }
+    }
+
+    fn skip(&mut self) -> Result<(), Error> {
+        while self.next()?.is_some() {}
+        Ok(())
+    }
+
+    /// The statement's words after the command, at most [`MAX_WORDS`].
+    fn collect(&mut self, command: &str) -> Result<Vec<Token<'a>>, Error> {
+        let mut out = Vec::new();
+        while let Some(t) = self.next()? {
+            if out.len() == MAX_WORDS {
+                return Err(Error::new(
+                    self.first.0,
+                    self.first.1,
+                    format!("this `{command}` has more than {MAX_WORDS} words"),
+                )
+                .hint("it names a node and its flags; the file may be damaged"));
+            }
+            out.push(t);
+        }
+        Ok(out)
+    }
+
+    /// The first word that is not a flag (the rest of the statement skipped).
+    fn first_operand(&mut self) -> Result<Option<Token<'a>>, Error> {
+        let mut found = None;
+        while let Some(t) = self.next()? {
+            if found.is_none() && !is_flag(&t) {
+                found = Some(t);
+            }
+        }
+        Ok(found)
     }
 }
 
-/// `-n`, `-type`: a word starting with `-` and a letter (`-0.5` is a number).
+/// `-n`, `-type`: a word starting with `-` and a letter. `-0.5` is a number, and so are
+/// `-inf` and `-nan` (how a non-finite value is written).
 fn is_flag(t: &Token) -> bool {
-    matches!(&t.tok, Tok::Word(w) if w.starts_with('-') && w[1..].starts_with(|c: char| c.is_ascii_alphabetic()))
+    matches!(&t.tok, Tok::Word(w) if w.starts_with('-')
+        && w[1..].starts_with(|c: char| c.is_ascii_alphabetic())
+        && w.parse::<f64>().is_err())
 }
 
 /// A node as named in a statement: the last part of a DAG path, without the root namespace.
@@ -70,27 +138,27 @@ fn node_name(s: &str) -> String {
     leaf.trim_start_matches(':').to_string()
 }
 
-fn create(s: &mut Scene, stmt: &[Token]) -> Result<usize, Error> {
-    let at = (stmt[0].start, stmt[0].end);
-    let ty = stmt
-        .get(1)
+fn create(s: &mut Scene, first: &Token, words: &[Token]) -> Result<usize, Error> {
+    let at = (first.start, first.end);
+    let ty = words
+        .first()
         .filter(|t| !is_flag(t))
         .ok_or_else(|| Error::new(at.0, at.1, "`createNode` without a node type"))?;
     let mut name = None;
-    let mut i = 2;
-    while i < stmt.len() {
-        if is_flag(&stmt[i]) && matches!(text(&stmt[i]), "-n" | "-name") {
-            name = stmt.get(i + 1).map(text);
+    let mut i = 1;
+    while i < words.len() {
+        if is_flag(&words[i]) && matches!(words[i].text(), "-n" | "-name") {
+            name = words.get(i + 1).map(Token::text);
             i += 1;
-        } else if is_flag(&stmt[i]) && matches!(text(&stmt[i]), "-p" | "-parent") {
+        } else if is_flag(&words[i]) && matches!(words[i].text(), "-p" | "-parent") {
             i += 1;
         }
         i += 1;
     }
     let name = name
         .map(node_name)
-        .unwrap_or_else(|| format!("{}1", text(ty)));
-    Ok(s.add(&name, text(ty), (ty.start, ty.end)))
+        .unwrap_or_else(|| format!("{}1", ty.text()));
+    Ok(s.add(&name, ty.text(), (ty.start, ty.end)))
 }
 
 /// A path's segments `name` or `name[i]` or `name[a:b]` (a range, only in `setAttr`).
@@ -99,8 +167,8 @@ struct Segment<'a> {
     range: Option<(u64, u64)>,
 }
 
-fn segments<'a>(path: &'a str, t: &Token) -> Result<Vec<Segment<'a>>, Error> {
-    let bad = |m: String| Error::new(t.start, t.end, m);
+fn segments(path: &str, at: (usize, usize)) -> Result<Vec<Segment<'_>>, Error> {
+    let bad = |m: String| Error::new(at.0, at.1, m);
     path.split('.')
         .filter(|p| !p.is_empty())
         .map(|p| {
@@ -160,59 +228,136 @@ fn key(ty: &str, segs: &[Segment], index: u64) -> String {
     out
 }
 
-fn set_attr(s: &mut Scene, node: usize, stmt: &[Token]) -> Result<(), Error> {
-    let mut path = None;
-    let mut vals = Vec::new();
-    let mut i = 1;
-    while i < stmt.len() {
-        let t = &stmt[i];
-        if is_flag(t) {
-            let flag = text(t);
-            let with_value = matches!(
-                flag,
-                "-s" | "-size"
-                    | "-type"
-                    | "-k"
-                    | "-keyable"
-                    | "-l"
-                    | "-lock"
-                    | "-cb"
-                    | "-channelBox"
-                    | "-ch"
-                    | "-ca"
-                    | "-caching"
-            );
-            if matches!(flag, "-s" | "-size") {
-                if let Some(n) = stmt.get(i + 1).and_then(|v| text(v).parse::<u64>().ok()) {
+/// Flags of `setAttr` that take a value (skipped with it).
+fn takes_value(flag: &str) -> bool {
+    matches!(
+        flag,
+        "-s" | "-size"
+            | "-type"
+            | "-k"
+            | "-keyable"
+            | "-l"
+            | "-lock"
+            | "-cb"
+            | "-channelBox"
+            | "-ch"
+            | "-ca"
+            | "-caching"
+    )
+}
+
+/// Values read as they come: at most [`MAX_VALUES`] kept, and the first value that is not a
+/// finite 32-bit number remembered for a warning.
+#[derive(Default)]
+struct Values {
+    vals: Vec<Val>,
+    seen: usize,
+    /// How many values were not finite, and the first of them as written.
+    not_finite: Option<(String, usize)>,
+}
+
+impl Values {
+    /// Adds `t`'s value; `Err(())` when it is one past [`MAX_VALUES`] (the caller decides).
+    fn push(&mut self, t: &Token) -> Result<(), ()> {
+        self.seen += 1;
+        if self.seen > MAX_VALUES {
+            return Err(());
+        }
+        let v = value(t);
+        let v = match v {
+            Val::Num(x) if !x.is_finite() || x.abs() > f64::from(f32::MAX) => {
+                match &mut self.not_finite {
+                    Some((_, n)) => *n += 1,
+                    None => self.not_finite = Some((t.text().to_string(), 1)),
+                }
+                Val::Num(0.0)
+            }
+            v => v,
+        };
+        self.vals.push(v);
+        Ok(())
+    }
+}
+
+fn set_attr(s: &mut Scene, node: usize, mut st: Stmt) -> Result<(), Error> {
+    let ty = s.nodes[node].ty.clone();
+    let shading = attrs::tables(&ty).is_some();
+    let mut path: Option<(String, (usize, usize))> = None;
+    let mut values = Values::default();
+    // Geometry data past the cap: read on to the `;`, nothing kept.
+    let mut dropped = false;
+    let mut after_flag: Option<Token> = None;
+    while let Some(t) = st.next()? {
+        if let Some(flag) = after_flag.take() {
+            if matches!(flag.text(), "-s" | "-size") {
+                if let Ok(n) = t.text().parse::<u64>() {
                     if n > MAX_INDEX {
                         return Err(Error::new(
-                            t.start,
-                            stmt[i + 1].end,
+                            flag.start,
+                            t.end,
                             format!("size {n} is over the limit of {MAX_INDEX}"),
                         ));
                     }
                 }
             }
-            i += 1 + usize::from(with_value);
             continue;
         }
-        match (&t.tok, path) {
-            (Tok::Str(p), None) => path = Some((p.as_str(), t)),
-            _ => vals.push(value(t)),
+        if is_flag(&t) {
+            if takes_value(t.text()) {
+                after_flag = Some(t);
+            }
+            continue;
         }
-        i += 1;
+        match (&t.tok, &path) {
+            (Tok::Str(p), None) => path = Some((p.to_string(), (t.start, t.end))),
+            _ if dropped => {}
+            _ => {
+                if values.push(&t).is_err() {
+                    if shading {
+                        return Err(Error::new(
+                            st.first.0,
+                            st.first.1,
+                            format!(
+                                "this `setAttr` on a {ty} node has more than {MAX_VALUES} values"
+                            ),
+                        )
+                        .hint("a shading attribute holds a few numbers; the file may be damaged"));
+                    }
+                    dropped = true;
+                    values.vals = Vec::new();
+                }
+            }
+        }
     }
     let Some((path, at)) = path else {
         return Err(Error::new(
-            stmt[0].start,
-            stmt[0].end,
+            st.first.0,
+            st.first.1,
             "`setAttr` without an attribute",
         ));
     };
-    let segs = segments(path, at)?;
-    let ty = s.nodes[node].ty.clone();
-    let span = (stmt[0].start, stmt.last().map_or(stmt[0].end, |t| t.end));
+    if dropped {
+        return Ok(());
+    }
+    let segs = segments(&path, at)?;
+    let span = (st.first.0, st.last_end);
     let range = segs.iter().find_map(|g| g.range.filter(|r| r.0 != r.1));
+    if let Some((written, n)) = &values.not_finite {
+        let attr = key(&ty, &segs, range.map_or(0, |r| r.0));
+        let more = match n - 1 {
+            0 => String::new(),
+            1 => " (and 1 more value)".to_string(),
+            m => format!(" (and {m} more values)"),
+        };
+        s.warnings.push(Warning {
+            at: span,
+            message: format!(
+                "`{}.{attr}`: `{written}`{more} is not a finite number; 0 is used in its place",
+                s.nodes[node].name
+            ),
+        });
+    }
+    let vals = values.vals;
     let Some((a, b)) = range else {
         s.nodes[node]
             .attrs
@@ -224,13 +369,13 @@ fn set_attr(s: &mut Scene, node: usize, stmt: &[Token]) -> Result<(), Error> {
         return Ok(());
     }
     // Geometry data (`-type "polyFaces"`) has its own layout; only shading attributes matter.
-    if vals.len() as u64 % count != 0 && attrs::tables(&ty).is_none() {
+    if vals.len() as u64 % count != 0 && !shading {
         return Ok(());
     }
     if vals.len() as u64 % count != 0 {
         return Err(Error::new(
-            at.start,
-            at.end,
+            at.0,
+            at.1,
             format!("{} values for the {count} elements of `{path}`", vals.len()),
         )
         .hint("each element of a range takes the same number of values"));
@@ -250,30 +395,30 @@ fn set_attr(s: &mut Scene, node: usize, stmt: &[Token]) -> Result<(), Error> {
 
 fn value(t: &Token) -> Val {
     match &t.tok {
-        Tok::Str(x) => Val::Str(x.clone()),
-        Tok::Word(w) => match w.as_str() {
+        Tok::Str(x) => Val::Str(x.to_string()),
+        Tok::Word(w) => match *w {
             "yes" | "on" | "true" => Val::Num(1.0),
             "no" | "off" | "false" => Val::Num(0.0),
             _ => w
                 .parse()
                 .map(Val::Num)
-                .unwrap_or_else(|_| Val::Str(w.clone())),
+                .unwrap_or_else(|_| Val::Str(w.to_string())),
         },
         Tok::Semi => Val::Str(String::new()),
     }
 }
 
-fn connect(s: &mut Scene, stmt: &[Token]) -> Result<(), Error> {
-    let plugs: Vec<&Token> = stmt.iter().skip(1).filter(|t| !is_flag(t)).collect();
+fn connect(s: &mut Scene, first: &Token, words: &[Token]) -> Result<(), Error> {
+    let plugs: Vec<&Token> = words.iter().filter(|t| !is_flag(t)).collect();
     let [src, dst] = plugs[..] else {
         return Err(Error::new(
-            stmt[0].start,
-            stmt[0].end,
+            first.start,
+            first.end,
             "`connectAttr` needs a source and a destination",
         ));
     };
     let plug = |s: &mut Scene, t: &Token| -> Result<(usize, String), Error> {
-        let full = text(t);
+        let full = t.text();
         let Some((node, path)) = full.split_once('.') else {
             return Err(Error::new(
                 t.start,
@@ -295,7 +440,7 @@ fn connect(s: &mut Scene, stmt: &[Token]) -> Result<(), Error> {
                 .hint("create it with `createNode` earlier in the file"))
             }
         };
-        let segs = segments(path, t)?;
+        let segs = segments(path, (t.start, t.end))?;
         if segs.iter().any(|g| g.range.is_some_and(|r| r.0 != r.1)) {
             return Err(Error::new(
                 t.start,
@@ -312,18 +457,17 @@ fn connect(s: &mut Scene, stmt: &[Token]) -> Result<(), Error> {
         src_attr,
         dst: dst_node,
         dst_attr,
-        at: (stmt[0].start, dst.end),
+        at: (first.start, dst.end),
     });
     Ok(())
 }
 
 #[cfg(test)]
 mod tests {
-    use super::super::lex::tokens;
     use super::*;
 
     fn read(text: &str) -> Result<Scene, Error> {
-        scene(&tokens(text)?)
+        scene(text)
     }
 
     #[test]

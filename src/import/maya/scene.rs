@@ -61,6 +61,8 @@ pub struct Conn {
 pub struct Scene {
     pub nodes: Vec<Node>,
     pub conns: Vec<Conn>,
+    /// What the reading changed (a value that is not a finite number read as 0).
+    pub warnings: Vec<super::Warning>,
     by_name: HashMap<String, usize>,
     /// Incoming connections of each node, by destination key.
     incoming: HashMap<usize, BTreeMap<String, usize>>,

@@ -4,7 +4,7 @@
 
 use super::attrs::Ty;
 use super::convert::{Cx, Param};
-use super::expr::{bin, constant, literal, num, Expr};
+use super::expr::{bin, constant, literal, num, quote, Expr};
 use crate::nodes::choices;
 use std::path::{Path, PathBuf};
 
@@ -286,8 +286,8 @@ pub fn file(cx: &mut Cx) {
     match found {
         Ok(found) => {
             let param = format!("{}_file", cx.name);
-            let value = format!("{:?}", relative(&found, cx.net.out_dir));
-            let absolute = Some(format!("{:?}", found.to_string_lossy()));
+            let value = quote(&relative(&found, cx.net.out_dir));
+            let absolute = Some(quote(&found.to_string_lossy()));
             cx.params.push(Param {
                 ty: "texture",
                 name: param.clone(),
@@ -331,7 +331,7 @@ fn missing_file(cx: &mut Cx, path: &str, space: Option<&str>, why: &str) {
     cx.params.push(Param {
         ty: "string",
         name: format!("{}_path", cx.name),
-        value: format!("{path:?}"),
+        value: quote(path),
         absolute: None,
     });
     let dc = cx.get("defaultColor");
@@ -346,7 +346,7 @@ fn missing_file(cx: &mut Cx, path: &str, space: Option<&str>, why: &str) {
         value: dc.text,
         absolute: None,
     });
-    let mut call_args = vec![format!("{:?}", as_written(cx, path))];
+    let mut call_args = vec![quote(&as_written(cx, path))];
     for a in image_args(cx, space) {
         // The placement is written out in full: its binding is not kept for a comment.
         call_args.push(match a.strip_prefix("uv: ") {
