@@ -22,6 +22,7 @@ pub const TARGETS: &[(&str, fn(&[u8]))] = &[
     ("manifest", manifest),
     ("lsp_frames", lsp_frames),
     ("preview_http", preview_http),
+    ("maya", maya),
 ];
 
 /// Small limits so one input cannot take seconds or gigabytes (a real job would be refused
@@ -187,5 +188,38 @@ pub fn lsp_frames(data: &[u8]) {
 pub fn preview_http(data: &[u8]) {
     if let Ok(r) = shadetree::cli::preview::http::read_request(data) {
         let _ = (r.header("host"), r.header("content-length"));
+    }
+}
+
+/// Maya ASCII import: lexer, parser, converter and emitter on a scratch `.ma`; every shader
+/// it writes must be `.shade` text that loads without an error (names are data: nothing in
+/// a scene may write code or break the text).
+pub fn maya(data: &[u8]) {
+    let p = scratch("s.ma", data);
+    let req = shadetree::import::maya::Request {
+        scene: &p,
+        materials: &[],
+        out_dir: setup(),
+    };
+    let Ok(import) = shadetree::import::maya::import(&req) else {
+        return;
+    };
+    let _ = diag::render_all(&import.diagnostics, &import.sources);
+    for shader in &import.shaders {
+        let mut lib = Library::default();
+        let path = setup().join(format!("{}.shade", shader.name));
+        lib.sources.add(path.clone(), shader.text.clone());
+        let (file, mut diags) = lib.load(&path);
+        if let Some(file) = file {
+            diags.extend(lib.validate(file));
+        }
+        let written = file.is_some() && !diags.has_errors();
+        assert!(
+            written,
+            "`{}` was written as text that does not load:\n{}\n{}",
+            shader.material,
+            diag::render_all(&diags, &lib.sources),
+            shader.text
+        );
     }
 }
