@@ -108,6 +108,59 @@ fn palette_writes_a_preset_the_graph_reads() {
     }
 }
 
+/// Paths are data in the preset palette writes: an image name with line breaks cannot end the
+/// comment and add TOML, and a graph folder with both quotes is a TOML string.
+#[test]
+fn palette_writes_paths_into_the_preset_as_data() {
+    let tmp = tempfile::tempdir().unwrap();
+    let img = four_fields(tmp.path());
+    let hostile = tmp
+        .path()
+        .join("f\n[params]\ncolor10 = \"#ff0000\"\n#\u{202e}.png");
+    std::fs::rename(&img, &hostile).unwrap();
+    let folder = tmp.path().join("q\"u'o");
+    std::fs::create_dir(&folder).unwrap();
+    std::fs::copy(
+        root().join("graphs/okeeffe.shade"),
+        folder.join("okeeffe.shade"),
+    )
+    .unwrap();
+    std::fs::create_dir(folder.join("okeeffe")).unwrap();
+    std::fs::copy(
+        root().join("graphs/okeeffe/edges.png"),
+        folder.join("okeeffe/edges.png"),
+    )
+    .unwrap();
+    let out = tmp.path().join("fields.toml");
+    let o = shadetree(&[
+        "palette",
+        hostile.to_str().unwrap(),
+        "--colors",
+        "4",
+        "--preset",
+        folder.join("okeeffe.shade").to_str().unwrap(),
+        "--map",
+        "color10,color11,color12,color13",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&out).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert!(
+        lines[0].starts_with("# Proposed by `shadetree palette ")
+            && lines[0].ends_with(
+                "f\\n[params]\\ncolor10 = \"#ff0000\"\\n#\\u{202e}.png --colors 4 --seed 1`:"
+            ),
+        "{text}"
+    );
+    assert_eq!(lines[2], r#"graph = """q"u'o/okeeffe.shade""""#, "{text}");
+    assert_eq!(lines[5], "color10 = \"#1e143c\"  # 25.0%", "{text}");
+    assert_eq!(lines.len(), 9, "{text}");
+    let o = shadetree(&["eval", out.to_str().unwrap(), "--given", "luminance=1"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+}
+
 #[test]
 fn palette_bad_inputs_exit_with_clear_errors() {
     let tmp = tempfile::tempdir().unwrap();

@@ -432,7 +432,7 @@ fn material_choice_and_output_forms() {
     let o = run(dir.path(), &["import", "maya", "s.ma", "-o", "s.ma"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(
-        stderr(&o).contains("is the scene being imported"),
+        stderr(&o).contains("is also an input of this command"),
         "{}",
         stderr(&o)
     );

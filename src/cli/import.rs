@@ -53,11 +53,8 @@ pub fn run(cmd: &Import) -> u8 {
         if let Err(e) = crate::io::policy::check_output(o) {
             return usage(e);
         }
-        if is_input(o, scene) {
-            return usage(format!(
-                "`{}` is the scene being imported; it is not replaced: write the shaders to a .shade file",
-                escape_line(&o.display().to_string())
-            ));
+        if let Err(e) = crate::io::policy::check_not_input(o, [scene.as_path()]) {
+            return usage(e);
         }
     }
     let req = Request {
@@ -120,17 +117,6 @@ fn join(shaders: &[Shader]) -> String {
         .map(|s| s.text.as_str())
         .collect::<Vec<_>>()
         .join("\n")
-}
-
-/// Whether `out` is the file `scene` by any name (a `./` spelling, a hard link): the same
-/// device and inode where both exist.
-fn is_input(out: &Path, scene: &Path) -> bool {
-    use std::os::unix::fs::MetadataExt;
-    let id = |p: &Path| std::fs::metadata(p).ok().map(|m| (m.dev(), m.ino()));
-    match (id(out), id(scene)) {
-        (Some(a), Some(b)) => a == b,
-        _ => crate::io::policy::same_file(out, scene),
-    }
 }
 
 fn write_each(dir: &Path, shaders: &[Shader]) -> u8 {

@@ -3,6 +3,7 @@
 
 use super::input::{self, fail};
 use super::GraphArgs;
+use crate::io::text::escape_line;
 use crate::io::write_atomic;
 use crate::synth::palette::{extract, PaletteOptions, Region, Swatch};
 use crate::types::Type;
@@ -165,23 +166,44 @@ fn preset_text(
     if let Some(r) = &a.region {
         region = format!(" --region {r}");
     }
-    let mut text = format!(
-        "# Proposed by `shadetree palette {} --colors {}{region} --seed {}`:\n\
-         # the colours dark to light, each with its share of the pixels.\n\
-         graph = \"{}\"\n\n[params]\n",
+    // The command line and the paths are data: the comment stays one line, and the graph's
+    // path and the parameter names are a TOML string and keys whatever they hold.
+    let command = format!(
+        "shadetree palette {} --colors {}{region} --seed {}",
         a.image.display(),
         a.colors,
-        a.seed,
-        relative(graph, out).display()
+        a.seed
+    );
+    let graph = relative(graph, out).to_string_lossy().into_owned();
+    let mut text = format!(
+        "# Proposed by `{}`:\n\
+         # the colours dark to light, each with its share of the pixels.\n\
+         graph = {}\n\n[params]\n",
+        escape_line(&command),
+        toml::Value::String(graph)
     );
     for (name, s) in map.iter().zip(swatches) {
         text.push_str(&format!(
-            "{name} = \"{}\"  # {:.1}%\n",
+            "{} = \"{}\"  # {:.1}%\n",
+            toml_key(name),
             s.hex(),
             100.0 * s.share
         ));
     }
     text
+}
+
+/// `name` as a TOML key: bare when it can be, else quoted.
+fn toml_key(name: &str) -> String {
+    let bare = !name.is_empty()
+        && name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
+    if bare {
+        name.to_string()
+    } else {
+        toml::Value::String(name.to_string()).to_string()
+    }
 }
 
 /// `target` as a path relative to the folder of `from` (a preset names its graph so).
