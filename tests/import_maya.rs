@@ -1425,15 +1425,15 @@ fn outputs_that_cannot_be_replaced_or_are_the_scene_exit_2() {
         ("ro.shade", "`ro.shade` is read-only; it is not replaced"),
         (
             "scene.ma",
-            "`scene.ma` is the scene being imported; it is not replaced",
+            "`scene.ma` is also an input of this command (`scene.ma`); it is not replaced",
         ),
         (
             "./scene.ma",
-            "`./scene.ma` is the scene being imported; it is not replaced",
+            "`./scene.ma` is also an input of this command (`scene.ma`); it is not replaced",
         ),
         (
             "hard.shade",
-            "`hard.shade` is the scene being imported; it is not replaced",
+            "`hard.shade` is also an input of this command (`scene.ma`); it is not replaced",
         ),
         ("dir/", "`dir/m.shade` is read-only; it is not replaced"),
     ];
