@@ -1337,6 +1337,20 @@ fn a_node_name_never_becomes_code_or_terminal_control() {
     assert!(
         !err.contains('\u{202e}') && !err.contains('\u{1b}'),
         "{err}"
+    ); // A quoted line of the scene is shown, never obeyed.
+    let bad = format!("{HEAD}{body}connectAttr \"ghost\u{202e}\u{1b}[2J.oc\" \"evil.c\";\n");
+    std::fs::write(dir.path().join("bad.ma"), bad).unwrap();
+    let o = limits::run_capped(dir.path(), &["import", "maya", "bad.ma"]);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("`connectAttr` names `ghost\\u{202e}\\u{1b}[2J`, a node never created"),
+        "{err}"
+    );
+    assert!(err.contains("connectAttr \"ghost????[2J.oc\""), "{err}");
+    assert!(
+        !err.contains('\u{202e}') && !err.contains('\u{1b}'),
+        "{err}"
     );
 }
 

@@ -279,6 +279,21 @@ fn drawable(mut text: String, spans: &[Option<(usize, usize)>]) -> String {
         // Only ASCII bytes were replaced by ASCII bytes.
         text = String::from_utf8(bytes).unwrap_or_default();
     }
+    // A quoted line is shown, never obeyed: a terminal escape or a bidi override in it becomes
+    // `?`, one per byte, so every span still falls where it did.
+    if text
+        .chars()
+        .any(|c| c != '\n' && c != '\t' && crate::io::text::is_unsafe(c))
+    {
+        text = text
+            .chars()
+            .map(|c| match c {
+                '\n' | '\t' => c.to_string(),
+                c if crate::io::text::is_unsafe(c) => "?".repeat(c.len_utf8()),
+                c => c.to_string(),
+            })
+            .collect();
+    }
     let at_end = spans.iter().flatten().any(|&(s, _)| s >= text.len());
     if text.is_empty() {
         text.push('\n');
