@@ -1261,6 +1261,29 @@ fn one_statement_of_millions_of_tokens_reads_in_a_small_multiple_of_the_file() {
     );
 }
 
+/// A mesh of a million vertices as Maya writes it (166 to a `setAttr` range, 13 MB): geometry
+/// is read on, never kept, so the import stays within 4x the file plus a fixed base.
+#[test]
+fn a_million_vertex_mesh_is_read_without_keeping_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut text = format!("{HEAD}createNode lambert -n \"m\";\ncreateNode mesh -n \"g\";\n");
+    let vertex = "0.5 -0.5 0.5";
+    for a in (0..1_000_000).step_by(166) {
+        let b = (a + 165).min(999_999);
+        let values = vec![vertex; b - a + 1].join(" ");
+        text += &format!("\tsetAttr -s {} \".vt[{a}:{b}]\" {values};\n", b - a + 1);
+    }
+    std::fs::write(dir.path().join("mesh.ma"), &text).unwrap();
+    let cap = 64 * (1 << 20) + 4 * text.len() as u64;
+    let o = limits::run_capped_at(
+        dir.path(),
+        &["import", "maya", "mesh.ma", "-o", "out.shade"],
+        cap,
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_eq!(stderr(&o), "imported 1 material: m\n");
+}
+
 /// Node names are data: a name that would end the doc comment and write its own `import` and
 /// shader is written as one escaped comment line and an identifier; the terminal sees it on
 /// one line with its control characters escaped.

@@ -9,8 +9,11 @@ use super::attrs::{self, AttrDef, Kind, Ty};
 use super::expr::{compose, literal, Expr};
 use super::scene::{Conn, Scene};
 use super::{Error, Warning};
-use std::collections::{BTreeMap, HashMap, HashSet};
+use std::collections::{HashMap, HashSet};
 use std::path::Path;
+
+/// The most unconverted attributes one warning names (the rest are counted).
+pub const MAX_LISTED: usize = 10;
 
 /// `let NAME = EXPR`.
 #[derive(Clone, Debug)]
@@ -479,17 +482,25 @@ impl<'n, 's> Cx<'n, 's> {
     }
 
     /// Warns about what this node has in the file that the conversion did not read.
+    /// At most [`MAX_LISTED`] attributes are named.
     fn leftovers(&mut self) {
         let scene = self.net.scene;
         let node = &scene.nodes[self.node];
         let known = |k: &str| attrs::find(&node.ty, leaf(k)).map(|d| d.0.kind);
         let unread = |k: &&str| !self.read.contains(*k);
-        let mut unknown: BTreeMap<String, ()> = BTreeMap::new();
-        for k in node.attrs.keys().map(String::as_str).filter(unread) {
-            if known(k).is_none() {
-                unknown.insert(k.to_string(), ());
-            }
-        }
+        // The keys come sorted; a few are named, the rest counted (a scene may set millions).
+        let mut unknown = node
+            .attrs
+            .keys()
+            .map(String::as_str)
+            .filter(unread)
+            .filter(|k| known(k).is_none());
+        let list: Vec<String> = unknown
+            .by_ref()
+            .take(MAX_LISTED)
+            .map(|k| format!("`{k}`"))
+            .collect();
+        let more = unknown.count();
         let mut skipped = Vec::new();
         for (k, c) in scene.inputs(self.node).filter(|(k, _)| unread(k)) {
             let src = &scene.nodes[c.src];
@@ -505,16 +516,20 @@ impl<'n, 's> Cx<'n, 's> {
                 )),
             }
         }
-        if !unknown.is_empty() {
-            let list: Vec<String> = unknown.keys().map(|k| format!("`{k}`")).collect();
+        if !list.is_empty() {
+            let more = match more {
+                0 => String::new(),
+                1 => " and 1 more".to_string(),
+                n => format!(" and {n} more"),
+            };
             self.warn(format!(
                 "`{}` ({}): {} not converted; ignored",
                 node.name,
                 node.ty,
-                if list.len() == 1 {
+                if list.len() == 1 && more.is_empty() {
                     format!("attribute {} is", list[0])
                 } else {
-                    format!("attributes {} are", list.join(", "))
+                    format!("attributes {}{more} are", list.join(", "))
                 }
             ));
         }

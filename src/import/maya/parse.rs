@@ -357,19 +357,19 @@ fn set_attr(s: &mut Scene, node: usize, mut st: Stmt) -> Result<(), Error> {
             ),
         });
     }
-    let vals = values.vals;
+    let mut vals = values.vals;
     let Some((a, b)) = range else {
-        s.nodes[node]
-            .attrs
-            .insert(key(&ty, &segs, 0), Set { vals, at: span });
+        // Kept for the whole import, one per attribute set: no spare capacity.
+        vals.shrink_to_fit();
+        let mut k = key(&ty, &segs, 0);
+        k.shrink_to_fit();
+        s.nodes[node].attrs.insert(k, Set { vals, at: span });
         return Ok(());
     };
     let count = b - a + 1;
-    if vals.is_empty() {
-        return Ok(());
-    }
-    // Geometry data (`-type "polyFaces"`) has its own layout; only shading attributes matter.
-    if vals.len() as u64 % count != 0 && !shading {
+    // A range on a node the importer does not convert is geometry data (a mesh's vertices,
+    // `-type "polyFaces"`), never read: kept, it would cost an entry per element.
+    if vals.is_empty() || !shading {
         return Ok(());
     }
     if vals.len() as u64 % count != 0 {
