@@ -1284,6 +1284,27 @@ fn a_million_vertex_mesh_is_read_without_keeping_it() {
     assert_eq!(stderr(&o), "imported 1 material: m\n");
 }
 
+/// Attributes the importer does not convert: ten are named, the rest counted.
+#[test]
+fn unconverted_attributes_are_named_up_to_ten() {
+    let mut body = String::from("createNode lambert -n \"m\";\n");
+    for i in 0..12 {
+        body += &format!("\tsetAttr \".zz[{i}]\" 1;\n");
+    }
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("scene.ma"), format!("{HEAD}{body}")).unwrap();
+    let o = limits::run_capped(dir.path(), &["import", "maya", "scene.ma"]);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(0), "{err}");
+    assert!(
+        err.contains(
+            "warning[M0100]: `m` (lambert): attributes `zz[0]`, `zz[10]`, `zz[11]`, `zz[1]`, `zz[2]`, \
+             `zz[3]`, `zz[4]`, `zz[5]`, `zz[6]`, `zz[7]` and 2 more are not converted; ignored"
+        ),
+        "{err}"
+    );
+}
+
 /// Node names are data: a name that would end the doc comment and write its own `import` and
 /// shader is written as one escaped comment line and an identifier; the terminal sees it on
 /// one line with its control characters escaped.
