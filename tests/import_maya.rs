@@ -1305,6 +1305,34 @@ fn unconverted_attributes_are_named_up_to_ten() {
     );
 }
 
+/// Names that sanitise alike stay apart: shaders, bindings and stand-in parameters each get
+/// a suffix instead of one silently taking the other's place.
+#[test]
+fn names_that_sanitise_alike_get_suffixes() {
+    let body = "createNode checker -n \"t:x\";\ncreateNode checker -n \"t_x\";\n\
+        createNode blendColors -n \"b\";\nconnectAttr \"t:x.oc\" \"b.c1\";\nconnectAttr \"t_x.oc\" \"b.c2\";\n\
+        createNode lambert -n \"a:b\";\nconnectAttr \"b.op\" \"a:b.c\";\ncreateNode lambert -n \"a_b\";\n\
+        createNode mystery -n \"q:q\";\ncreateNode mystery -n \"q_q\";\ncreateNode blendColors -n \"b2\";\n\
+        connectAttr \"q:q.oc\" \"b2.c1\";\nconnectAttr \"q_q.oc\" \"b2.c2\";\nconnectAttr \"b2.op\" \"a_b.c\";\n";
+    let (_dir, shade) = import(body);
+    let text = std::fs::read_to_string(&shade).unwrap();
+    for line in [
+        "shader a_b() {",
+        "    let t_x = lerp(",
+        "    let t_x_2 = lerp(",
+        "    let b = lerp(t_x, t_x_2, 0.5)",
+        "shader a_b_(",
+        "    color q_q = rgb(0.5, 0.5, 0.5),",
+        "    color q_q_2 = rgb(0.5, 0.5, 0.5),",
+        "    let b2 = lerp(q_q_2, q_q, 0.5)",
+    ] {
+        assert!(
+            text.lines().any(|l| l.starts_with(line)),
+            "no `{line}` in\n{text}"
+        );
+    }
+}
+
 /// Node names are data: a name that would end the doc comment and write its own `import` and
 /// shader is written as one escaped comment line and an identifier; the terminal sees it on
 /// one line with its control characters escaped.

@@ -33,6 +33,9 @@ pub struct Param {
     /// For a texture, its absolute path (what the pinned tests are computed with, before the
     /// written file's folder exists).
     pub absolute: Option<String>,
+    /// For a stand-in, the node and plug it stands in for: two nodes whose names sanitise
+    /// alike (`q:q`, `q_q`) get two parameters, a plug read twice one.
+    pub origin: Option<(usize, String)>,
 }
 
 /// Where the conversion happens: the scene, the names given out, what was made so far.
@@ -431,18 +434,31 @@ impl<'n, 's> Cx<'n, 's> {
             c.src_attr.as_str(),
             "outColor" | "oc" | "output" | "outValue"
         );
-        let name = if main {
+        let base = if main {
             sanitize(&src.name)
         } else {
             sanitize(&format!("{}_{}", src.name, c.src_attr))
         };
-        // A plug read again (by another input, another consumer) is the same parameter.
-        let earlier = match self.net.param_index.get(&name) {
-            Some(&k) => Some(self.net.params[k].ty),
-            None => self.params.iter().find(|p| p.name == name).map(|p| p.ty),
-        };
-        if let Some(ty) = earlier.and_then(Ty::from_keyword) {
-            return Expr::new(name, ty).to(want);
+        let origin = Some((c.src, c.src_attr.clone()));
+        let (mut name, mut k) = (base.clone(), 2);
+        loop {
+            let found = match self.net.param_index.get(&name) {
+                Some(&i) => Some(&self.net.params[i]),
+                None => self.params.iter().find(|p| p.name == name),
+            };
+            match found {
+                // A plug read again (by another input, another consumer) is the same parameter.
+                Some(p) if p.origin == origin => {
+                    if let Some(ty) = Ty::from_keyword(p.ty) {
+                        return Expr::new(name, ty).to(want);
+                    }
+                }
+                Some(_) => {}
+                None if !self.net.taken.contains(&name) => break,
+                None => {}
+            }
+            name = format!("{base}_{k}");
+            k += 1;
         }
         let value = match src
             .attrs
@@ -477,6 +493,7 @@ impl<'n, 's> Cx<'n, 's> {
             name: name.clone(),
             value: value.text,
             absolute: None,
+            origin,
         });
         Expr::new(name, want)
     }

@@ -293,6 +293,7 @@ pub fn file(cx: &mut Cx) {
                 name: param.clone(),
                 value,
                 absolute,
+                origin: None,
             });
             let mut a = vec![param.clone()];
             a.extend(image_args(cx, space.as_deref()));
@@ -333,6 +334,7 @@ fn missing_file(cx: &mut Cx, path: &str, space: Option<&str>, why: &str) {
         name: format!("{}_path", cx.name),
         value: quote(path),
         absolute: None,
+        origin: None,
     });
     let dc = cx.get("defaultColor");
     let dc = if dc.text.starts_with("rgb(") {
@@ -345,6 +347,7 @@ fn missing_file(cx: &mut Cx, path: &str, space: Option<&str>, why: &str) {
         name: param.clone(),
         value: dc.text,
         absolute: None,
+        origin: None,
     });
     let mut call_args = vec![quote(&as_written(cx, path))];
     for a in image_args(cx, space) {
