@@ -33,6 +33,8 @@ fn frame(dir: &Path, n: u32) -> Frame {
     let exr = dir.join(format!("h{n}.exr"));
     let frames = format!("{n}..{n}");
     let pattern = dir.join("h####.exr");
+    // The PNG beside the EXR: a sequence's outputs share the folder of its manifest.
+    let png = dir.join("h####.png");
     let o = Command::new(BIN)
         .current_dir(ROOT)
         .args([
@@ -40,6 +42,8 @@ fn frame(dir: &Path, n: u32) -> Frame {
             "examples/harbour/harbour.toml",
             "--frames",
             &frames,
+            "-o",
+            png.to_str().unwrap(),
             "--exr",
             pattern.to_str().unwrap(),
             "--aov",

@@ -783,6 +783,8 @@ fn every_command_exits_2_for_an_output_it_cannot_replace() {
             "-o",
             "link.toml",
         ],
+        &["import", "maya", "m.ma", "-o", "link.shade"],
+        &["import", "maya", "m.ma", "-o", "/dev/null"],
         &["gallery", "t", "-o", "gallery"],
     ];
     for args in cases {

@@ -148,6 +148,19 @@ pub fn canonical_form(path: &Path) -> bool {
             .all(|c| matches!(c, Component::RootDir | Component::Normal(_)))
 }
 
+/// A failed look-up of `path`: missing, or unreadable for the system's reason.
+fn lookup_error(path: &Path, e: std::io::Error) -> PathError {
+    match e.kind() {
+        std::io::ErrorKind::NotFound => PathError::Missing {
+            path: path.to_path_buf(),
+        },
+        _ => PathError::Read {
+            path: path.to_path_buf(),
+            source: e,
+        },
+    }
+}
+
 fn canonical_or_absolute(p: &Path) -> PathBuf {
     std::fs::canonicalize(p)
         .or_else(|_| std::path::absolute(p))
@@ -187,15 +200,7 @@ impl Policy {
 
     /// The canonical path of `path` if it is a regular file inside the roots.
     pub fn check(&self, path: &Path) -> Result<PathBuf, PathError> {
-        let full = std::fs::canonicalize(path).map_err(|e| match e.kind() {
-            std::io::ErrorKind::NotFound => PathError::Missing {
-                path: path.to_path_buf(),
-            },
-            _ => PathError::Read {
-                path: path.to_path_buf(),
-                source: e,
-            },
-        })?;
+        let full = std::fs::canonicalize(path).map_err(|e| lookup_error(path, e))?;
         if self
             .roots
             .as_ref()
@@ -327,27 +332,24 @@ fn kind_of(t: &std::fs::FileType) -> &'static str {
 /// `Ok` if `path` itself, not what a symlink points at, is a regular file: for the files of a
 /// record this process wrote (never symlinks), so a link planted in their place is refused.
 pub fn check_regular(path: &Path) -> Result<(), PathError> {
-    let meta = std::fs::symlink_metadata(path).map_err(|e| match e.kind() {
-        std::io::ErrorKind::NotFound => PathError::Missing {
-            path: path.to_path_buf(),
-        },
-        _ => PathError::Read {
-            path: path.to_path_buf(),
-            source: e,
-        },
-    })?;
-    let t = meta.file_type();
-    match () {
-        _ if t.is_file() => Ok(()),
-        _ if t.is_symlink() => Err(PathError::NotRegular {
-            path: path.to_path_buf(),
-            kind: "a symbolic link",
-        }),
-        _ => Err(PathError::NotRegular {
-            path: path.to_path_buf(),
-            kind: kind_of(&t),
-        }),
+    let meta = std::fs::symlink_metadata(path).map_err(|e| lookup_error(path, e))?;
+    regular(path, &meta.file_type())
+}
+
+/// `Ok` for a regular file; else what `path` is, a symlink named as such (for metadata read
+/// without following links).
+fn regular(path: &Path, t: &std::fs::FileType) -> Result<(), PathError> {
+    if t.is_file() {
+        return Ok(());
     }
+    Err(PathError::NotRegular {
+        path: path.to_path_buf(),
+        kind: if t.is_symlink() {
+            "a symbolic link"
+        } else {
+            kind_of(t)
+        },
+    })
 }
 
 /// `Ok` if writing `path` would replace only a regular, writable file or create a new name.
@@ -355,26 +357,9 @@ pub fn check_output(path: &Path) -> Result<(), PathError> {
     let meta = match std::fs::symlink_metadata(path) {
         Ok(m) => m,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
-        Err(source) => {
-            return Err(PathError::Read {
-                path: path.to_path_buf(),
-                source,
-            })
-        }
+        Err(e) => return Err(lookup_error(path, e)),
     };
-    let t = meta.file_type();
-    if t.is_symlink() {
-        return Err(PathError::NotRegular {
-            path: path.to_path_buf(),
-            kind: "a symbolic link",
-        });
-    }
-    if !t.is_file() {
-        return Err(PathError::NotRegular {
-            path: path.to_path_buf(),
-            kind: kind_of(&t),
-        });
-    }
+    regular(path, &meta.file_type())?;
     if meta.permissions().readonly() {
         return Err(PathError::ReadOnly {
             path: path.to_path_buf(),
