@@ -156,7 +156,7 @@ fn plain_name(file: &Path) -> bool {
 
 /// A name from a manifest (untrusted), for a message: control characters escaped.
 pub fn shown(p: &Path) -> String {
-    p.display().to_string().escape_debug().to_string()
+    crate::io::text::escape_line(&p.display().to_string()).into_owned()
 }
 
 /// The digests of input files read so far (`None`: unreadable), so each is read once however
@@ -299,7 +299,10 @@ impl Manifest {
         for (key, inputs) in &self.inputs {
             if let Some(f) = inputs.files.keys().find(|f| !policy::canonical_form(f)) {
                 let message = format!("`{}` is not a canonical path", shown(f));
-                return Err(bad(format!("inputs.{}.files", key.escape_debug()), message));
+                return Err(bad(
+                    format!("inputs.{}.files", crate::io::text::escape_line(key)),
+                    message,
+                ));
             }
         }
         Ok(())
@@ -325,7 +328,7 @@ impl Manifest {
                 if let Some(source) = refused {
                     return Err(ManifestError::Refused {
                         path: path.to_path_buf(),
-                        field: format!("inputs.{}.files", key.escape_debug()),
+                        field: format!("inputs.{}.files", crate::io::text::escape_line(key)),
                         source,
                     });
                 }
