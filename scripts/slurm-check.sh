@@ -142,6 +142,9 @@ sinfo
 
 # --- the sequence: a recipe whose light and ball move over 12 frames -------------------------
 cd "$WORK"
+# The project file makes this folder the root of the files below it, so `farm status` on
+# farm/ may compare the scene and graph the render read here.
+: >shadetree.toml
 cp "$ROOT/graphs/toon.shade" toon.shade
 cat >scene.toml <<'EOF'
 width = 64

@@ -86,11 +86,17 @@ struct Kernel {
 /// The widest kernel: a region of a million taps.
 const MAX_KERNEL: usize = 1025;
 
+/// An odd width from 1 to [`MAX_KERNEL`], so the region is centred on its pixel.
+fn valid_width(size: usize) -> Result<(), SynthError> {
+    if size == 0 || size % 2 == 0 || size > MAX_KERNEL {
+        return Err(SynthError::InvalidKernel(size));
+    }
+    Ok(())
+}
+
 impl Kernel {
     fn new(size: usize, shape: KernelShape) -> Result<Kernel, SynthError> {
-        if size == 0 || size % 2 == 0 || size > MAX_KERNEL {
-            return Err(SynthError::InvalidKernel(size));
-        }
+        valid_width(size)?;
         let r = (size / 2) as i32;
         let sigma = size as f32 / 6.0;
         let mut taps = Vec::with_capacity(size * size);
@@ -142,9 +148,7 @@ fn step(plane: &[f32], w: usize, h: usize, goal: f32, kernel: &Kernel) -> Vec<f3
 /// at most `kernel`², for every pixel) or with a kernel that is not an odd width up to 1025:
 /// known from the image's header, so checked before it is decoded.
 pub fn check_work(size: (u32, u32), kernel: usize, iterations: u32) -> Result<(), SynthError> {
-    if kernel == 0 || kernel % 2 == 0 || kernel > MAX_KERNEL {
-        return Err(SynthError::InvalidKernel(kernel));
-    }
+    valid_width(kernel)?;
     let pixels = u64::from(size.0) * u64::from(size.1);
     let work = pixels
         .saturating_mul((kernel * kernel) as u64)
