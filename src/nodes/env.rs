@@ -51,7 +51,10 @@ impl BuildEnv {
     /// Loads a texture, or says why not: `(message, hint)`. The path policy decides what may
     /// be read: these roots when set, else the process's installed policy.
     pub fn texture(&self, path: &Path, cs: ColorSpace) -> Result<Arc<Texture>, (String, String)> {
-        let hint = "texture paths are relative to the .shade file that names them".to_string();
+        let hint =
+            "a texture named in a .shade file or preset is relative to that file; one given \
+            with --set on the command line, to the working folder"
+                .to_string();
         let policy = if self.roots.is_empty() {
             crate::io::policy::current()
         } else {
