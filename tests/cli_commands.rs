@@ -52,6 +52,18 @@ fn every_shipped_graph_checks_clean() {
     }
 }
 
+/// A folder checks every .shade file below it, as `test` runs them.
+#[test]
+fn check_takes_a_folder() {
+    let n = shipped().len();
+    let (code, _, stderr) = run(&["check", "graphs/"]);
+    assert_eq!(code, 0, "{stderr}");
+    assert_eq!(stderr, format!("checked {n} files: 0 errors, 0 warnings\n"));
+    let (code, _, stderr) = run(&["check", "tests/bad/no-such-folder"]);
+    assert_eq!(code, 1);
+    assert_eq!(stderr, "error: `tests/bad/no-such-folder` does not exist\n");
+}
+
 #[test]
 fn check_counts_files_and_errors() {
     let (code, _, stderr) = run(&[

@@ -1,14 +1,22 @@
-//! `shadetree check FILE...`: a `.shade` file with every shader and test in it; a preset
-//! `.toml` or a graph `.json` by loading and compiling the graph it gives.
+//! `shadetree check PATH...`: a `.shade` file with every shader and test in it; a preset
+//! `.toml` or a graph `.json` by loading and compiling the graph it gives; a folder by every
+//! `.shade` file below it.
 
-use super::input::{fail_load, report};
+use super::input::{fail_load, report, shade_files};
 use super::render::env_for;
 use crate::graph::{check::check_path, load, Library, Sets};
 use std::path::{Path, PathBuf};
 
-pub fn run(files: &[PathBuf], allow_path: &[PathBuf]) -> u8 {
+pub fn run(paths: &[PathBuf], allow_path: &[PathBuf]) -> u8 {
+    let files = match shade_files(paths) {
+        Ok(f) => f,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return 1;
+        }
+    };
     let (mut errors, mut warnings) = (0, 0);
-    for path in files {
+    for path in &files {
         let (e, w) = match path.extension().and_then(|e| e.to_str()) {
             Some("toml" | "json") => check_graph(path, allow_path),
             _ => check_shade(path),

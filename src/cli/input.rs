@@ -5,7 +5,7 @@ use super::GraphArgs;
 use crate::graph::{self, folder_of, LoadError, Loaded, Sets};
 use crate::lang::{diag, Diagnostics};
 use crate::nodes::BuildEnv;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// Prints diagnostics to stderr; returns whether any was an error.
 pub fn report(diags: &Diagnostics, sources: &crate::lang::Sources) -> bool {
@@ -59,4 +59,38 @@ pub fn load(path: &Path, args: &GraphArgs) -> Result<Loaded, u8> {
     // The graph's own errors first, as they were always reported before a malformed `--set`.
     sets.map_err(fail)?;
     Ok(loaded)
+}
+
+/// The files of `paths` in order, each folder replaced by the `.shade` files below it (sorted,
+/// so the order is stable). Walked with a stack, and a folder reached through a symlink is
+/// not entered, so neither a deep tree nor a link loop drives the walk.
+pub fn shade_files(paths: &[PathBuf]) -> Result<Vec<PathBuf>, String> {
+    let mut out = Vec::new();
+    for p in paths {
+        if !p.is_dir() {
+            if !p.exists() {
+                return Err(format!("`{}` does not exist", p.display()));
+            }
+            out.push(p.clone());
+            continue;
+        }
+        let mut found = Vec::new();
+        let mut folders = vec![p.clone()];
+        while let Some(dir) = folders.pop() {
+            let entries = std::fs::read_dir(&dir)
+                .map_err(|e| format!("cannot read `{}`: {e}", dir.display()))?;
+            for e in entries.flatten() {
+                let Ok(kind) = e.file_type() else { continue };
+                let path = e.path();
+                if kind.is_dir() {
+                    folders.push(path);
+                } else if kind.is_file() && path.extension().is_some_and(|x| x == "shade") {
+                    found.push(path);
+                }
+            }
+        }
+        found.sort();
+        out.extend(found);
+    }
+    Ok(out)
 }

@@ -64,6 +64,7 @@ enum Command {
     /// Check .shade files (syntax, names, types, cycles, imports, tests), presets and JSON
     /// graphs (their chain, graph and overrides compiled). Exit 1 on any error.
     Check {
+        /// .shade, preset .toml or graph .json files, or folders (every .shade file below)
         #[arg(required = true)]
         files: Vec<PathBuf>,
         /// Let the files read imports and textures under DIR too

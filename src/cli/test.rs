@@ -1,17 +1,17 @@
 //! `shadetree test [PATH...]`: runs `test` blocks, ends with `N passed, N failed`.
 
-use super::input::report;
+use super::input::{report, shade_files};
 use crate::graph::{self, test};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 pub fn run(paths: &[PathBuf]) -> u8 {
-    let mut files = Vec::new();
-    for p in paths {
-        if let Err(e) = collect(p, &mut files) {
+    let files = match shade_files(paths) {
+        Ok(f) => f,
+        Err(e) => {
             eprintln!("error: {e}");
             return 1;
         }
-    }
+    };
     let (mut passed, mut failed) = (0usize, 0usize);
     for path in &files {
         let (lib, file, diags) = graph::load::open(path);
@@ -53,26 +53,4 @@ pub fn run(paths: &[PathBuf]) -> u8 {
     }
     println!("{passed} passed, {failed} failed");
     u8::from(failed > 0)
-}
-
-/// `.shade` files under `p` (a file or a folder, recursively), sorted for a stable order.
-fn collect(p: &Path, out: &mut Vec<PathBuf>) -> Result<(), String> {
-    if p.is_dir() {
-        let mut entries: Vec<PathBuf> = std::fs::read_dir(p)
-            .map_err(|e| format!("cannot read `{}`: {e}", p.display()))?
-            .filter_map(|e| e.ok().map(|e| e.path()))
-            .collect();
-        entries.sort();
-        for e in entries {
-            if e.is_dir() || e.extension().is_some_and(|x| x == "shade") {
-                collect(&e, out)?;
-            }
-        }
-        Ok(())
-    } else if p.exists() {
-        out.push(p.to_path_buf());
-        Ok(())
-    } else {
-        Err(format!("`{}` does not exist", p.display()))
-    }
 }
