@@ -52,6 +52,35 @@ fn every_shipped_graph_checks_clean() {
     }
 }
 
+/// `test -v` lists every passing test at its place, then the summary.
+#[test]
+fn test_verbose_lists_each_passing_test() {
+    let (code, stdout, _) = run(&["test", "-v", "graphs/charcoal.shade"]);
+    assert_eq!(code, 0, "{stdout}");
+    let text = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("graphs/charcoal.shade"),
+    )
+    .unwrap();
+    let want: Vec<String> = text
+        .lines()
+        .enumerate()
+        .filter_map(|(i, l)| {
+            let name = l.strip_prefix("test \"")?.split('"').next()?;
+            Some(format!(
+                "ok   graphs/charcoal.shade:{}:1 test \"{name}\"",
+                i + 1
+            ))
+        })
+        .collect();
+    assert!(want.len() >= 7);
+    let mut lines: Vec<&str> = stdout.lines().collect();
+    assert_eq!(
+        lines.pop(),
+        Some(format!("{} passed, 0 failed", want.len()).as_str())
+    );
+    assert_eq!(lines, want);
+}
+
 /// A folder checks every .shade file below it, as `test` runs them.
 #[test]
 fn check_takes_a_folder() {

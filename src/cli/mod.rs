@@ -92,6 +92,9 @@ enum Command {
         /// Let the files read imports and textures under DIR too
         #[arg(long = "allow-path", value_name = "DIR")]
         allow_path: Vec<PathBuf>,
+        /// List every test that passes too, as FILE:LINE:COL and its name
+        #[arg(short, long)]
+        verbose: bool,
     },
     /// Print the graph of a shader as Graphviz dot or as a JSON preset
     Graph {
@@ -213,7 +216,9 @@ fn policy_of(command: &Command) -> crate::io::Policy {
     let named;
     let (files, allowed): (Vec<&PathBuf>, &[PathBuf]) = match command {
         Command::Check { files, allow_path } => (files.iter().collect(), allow_path),
-        Command::Test { paths, allow_path } => (paths.iter().collect(), allow_path),
+        Command::Test {
+            paths, allow_path, ..
+        } => (paths.iter().collect(), allow_path),
         Command::Eval { file, graph, .. } | Command::Graph { file, graph, .. } => {
             (vec![file], &graph.allow_path)
         }
@@ -271,7 +276,7 @@ fn run(command: Command) -> u8 {
             graph,
             json,
         } => eval::run(&file, &given, &graph, json),
-        Command::Test { paths, .. } => test::run(&paths),
+        Command::Test { paths, verbose, .. } => test::run(&paths, verbose),
         Command::Graph {
             file,
             format,

@@ -4,7 +4,8 @@ use super::input::{report, shade_files};
 use crate::graph::{self, test};
 use std::path::PathBuf;
 
-pub fn run(paths: &[PathBuf]) -> u8 {
+/// Runs every test of the `.shade` files under `paths`; `verbose` lists the passing ones too.
+pub fn run(paths: &[PathBuf], verbose: bool) -> u8 {
     let files = match shade_files(paths) {
         Ok(f) => f,
         Err(e) => {
@@ -26,7 +27,18 @@ pub fn run(paths: &[PathBuf]) -> u8 {
         }
         for (t, result) in lib.tests(file).zip(test::run_file(&lib, file)) {
             match result {
-                Ok(o) if o.failures.is_empty() => passed += 1,
+                Ok(o) if o.failures.is_empty() => {
+                    passed += 1;
+                    if verbose {
+                        let src = lib.sources.get(file);
+                        let (line, col) = src.line_col(t.span.start as usize);
+                        println!(
+                            "ok   {}:{line}:{col} test \"{}\"",
+                            src.path.display(),
+                            t.name
+                        );
+                    }
+                }
                 Ok(o) => {
                     failed += 1;
                     for f in &o.failures {
