@@ -208,14 +208,15 @@ fn preflight(args: &CompositeArgs) -> Result<(Vec<Binding>, Frames), u8> {
     Ok((bindings, frames))
 }
 
-/// Frame `n`'s outputs name none of its inputs (the graph and the layer files): exit 2.
+/// Frame `n`'s outputs may be replaced and name none of its inputs (the graph and the layer
+/// files): exit 2.
 fn outputs_apart(args: &CompositeArgs, n: Option<i64>, layers: &[Binding]) -> Result<(), u8> {
     let inputs: Vec<&Path> = std::iter::once(args.graph_file.as_path())
         .chain(layers.iter().map(|b| b.source.file()))
         .collect();
     let outputs = args.output.iter().chain(&args.exr);
     for out in outputs.map(|p| n.map_or_else(|| p.clone(), |n| frame_path(p, n))) {
-        crate::io::policy::check_not_input(&out, inputs.iter().copied()).map_err(usage)?;
+        crate::io::policy::check_output_apart(&out, inputs.iter().copied()).map_err(usage)?;
     }
     Ok(())
 }

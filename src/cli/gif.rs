@@ -74,10 +74,8 @@ pub fn write_gif(frames: &[PathBuf], out: &Path, fps: u32) -> Result<(), GifErro
 /// The `gif` command: 0 on success, 1 on bad frames or a failed write, 2 for an output that
 /// cannot be replaced (a device, a symlink, read-only, one of the frames).
 pub fn run(frames: &[PathBuf], out: &Path, fps: u32) -> u8 {
-    let replaceable = crate::io::policy::check_output(out).and_then(|()| {
-        crate::io::policy::check_not_input(out, frames.iter().map(PathBuf::as_path))
-    });
-    if let Err(e) = replaceable {
+    let inputs = frames.iter().map(PathBuf::as_path);
+    if let Err(e) = crate::io::policy::check_output_apart(out, inputs) {
         eprintln!("error: -o: {e}");
         return 2;
     }

@@ -50,10 +50,7 @@ pub fn run(cmd: &Import) -> u8 {
     };
     // An output that cannot be replaced is a usage error, found before any work.
     if let Some(o) = out.as_ref().filter(|_| !to_dir) {
-        if let Err(e) = crate::io::policy::check_output(o) {
-            return usage(e);
-        }
-        if let Err(e) = crate::io::policy::check_not_input(o, [scene.as_path()]) {
+        if let Err(e) = crate::io::policy::check_output_apart(o, [scene.as_path()]) {
             return usage(e);
         }
     }

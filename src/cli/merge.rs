@@ -54,8 +54,7 @@ fn target<'a>(
             o.display()
         ))),
         (false, Some(o)) => {
-            policy::check_output(o).map_err(usage)?;
-            policy::check_not_input(o, tiles.iter().map(PathBuf::as_path)).map_err(usage)?;
+            policy::check_output_apart(o, tiles.iter().map(PathBuf::as_path)).map_err(usage)?;
             Ok(Some((mine, o)))
         }
     }

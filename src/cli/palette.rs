@@ -81,10 +81,8 @@ pub fn run(a: &PaletteArgs) -> u8 {
         ));
     }
     if let Some(out) = &a.out {
-        let replaceable = crate::io::policy::check_output(out).and_then(|()| {
-            crate::io::policy::check_not_input(out, a.files().into_iter().map(PathBuf::as_path))
-        });
-        if let Err(e) = replaceable {
+        let inputs = a.files().into_iter().map(PathBuf::as_path);
+        if let Err(e) = crate::io::policy::check_output_apart(out, inputs) {
             return usage(format!("-o: {e}"));
         }
     }

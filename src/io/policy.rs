@@ -368,13 +368,14 @@ pub fn check_output(path: &Path) -> Result<(), PathError> {
     Ok(())
 }
 
-/// `Ok` if writing `output` would replace none of `inputs`: the same file by any name (a
-/// relative or `./` spelling, a hard link, a symlink to it), compared by device and inode
-/// where the output exists and by canonical path otherwise.
-pub fn check_not_input<'a>(
+/// `Ok` if writing `output` would replace only what [`check_output`] allows and none of
+/// `inputs`: the same file by any name (a relative or `./` spelling, a hard link, a symlink to
+/// it), compared by device and inode where the output exists and by canonical path otherwise.
+pub fn check_output_apart<'a>(
     output: &Path,
     inputs: impl IntoIterator<Item = &'a Path>,
 ) -> Result<(), PathError> {
+    check_output(output)?;
     use std::os::unix::fs::MetadataExt;
     let id = |p: &Path| std::fs::metadata(p).ok().map(|m| (m.dev(), m.ino()));
     let out_id = id(output);
@@ -555,17 +556,17 @@ mod tests {
         let dotted = dir.path().join("sub/../a.png");
         std::fs::create_dir(dir.path().join("sub")).unwrap();
         for out in [a.clone(), dotted, dir.path().join("hard.png")] {
-            let e = check_not_input(&out, [b.as_path(), a.as_path()]).unwrap_err();
+            let e = check_output_apart(&out, [b.as_path(), a.as_path()]).unwrap_err();
             assert!(
                 matches!(e, PathError::ReplacesInput { .. }),
                 "{}",
                 out.display()
             );
         }
-        assert!(check_not_input(&b, [a.as_path()]).is_ok());
+        assert!(check_output_apart(&b, [a.as_path()]).is_ok());
         // A new name is compared by path: not yet a file, still not an input.
-        assert!(check_not_input(&dir.path().join("new.png"), [b.as_path()]).is_ok());
-        let e = check_not_input(&b, [b.as_path()]).unwrap_err();
+        assert!(check_output_apart(&dir.path().join("new.png"), [b.as_path()]).is_ok());
+        let e = check_output_apart(&b, [b.as_path()]).unwrap_err();
         assert_eq!(
             e.to_string(),
             format!(

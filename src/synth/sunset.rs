@@ -123,9 +123,8 @@ pub fn shift_image(img: &Image, shifts: &[(Shift, Option<Vec<f32>>)]) -> Image {
 
 /// Reads the noon painting and the masks, writes the sunset painting atomically.
 pub fn gen_sunset(input: &Path, output: &Path, shifts: &[Shift]) -> Result<(), SynthError> {
-    crate::io::policy::check_output(output)?;
     let masks = shifts.iter().filter_map(|s| s.mask.as_deref());
-    crate::io::policy::check_not_input(output, std::iter::once(input).chain(masks))?;
+    crate::io::policy::check_output_apart(output, std::iter::once(input).chain(masks))?;
     let img = load_image(input)?;
     let mut resolved = Vec::with_capacity(shifts.len());
     for s in shifts {
