@@ -255,3 +255,129 @@ fn charcoal_marks_keep_their_size_on_screen_as_the_camera_backs_away() {
     println!("world-space marks: {world_near:.2} px at 1.5, {world_far:.2} px at 3");
     assert!(world_near / world_far > 1.3, "{world_near} vs {world_far}");
 }
+
+/// Box blur of radius `r` of a `w x h` plane, edges clamped (a summed-area table).
+fn box_blur(plane: &[f32], w: usize, h: usize, r: usize) -> Vec<f32> {
+    let mut sat = vec![0.0f64; (w + 1) * (h + 1)];
+    for y in 0..h {
+        for x in 0..w {
+            sat[(y + 1) * (w + 1) + x + 1] =
+                plane[y * w + x] as f64 + sat[y * (w + 1) + x + 1] + sat[(y + 1) * (w + 1) + x]
+                    - sat[y * (w + 1) + x];
+        }
+    }
+    let mut out = vec![0.0; w * h];
+    for y in 0..h {
+        for x in 0..w {
+            let (x0, x1) = (x.saturating_sub(r), (x + r + 1).min(w));
+            let (y0, y1) = (y.saturating_sub(r), (y + r + 1).min(h));
+            let s = sat[y1 * (w + 1) + x1] - sat[y0 * (w + 1) + x1] - sat[y1 * (w + 1) + x0]
+                + sat[y0 * (w + 1) + x0];
+            out[y * w + x] = (s / ((x1 - x0) * (y1 - y0)) as f64) as f32;
+        }
+    }
+    out
+}
+
+fn mean_std(values: impl Iterator<Item = f32>) -> (f64, f64, usize) {
+    let v: Vec<f64> = values.map(f64::from).collect();
+    let m = v.iter().sum::<f64>() / v.len().max(1) as f64;
+    let var = v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / v.len().max(1) as f64;
+    (m, var.sqrt(), v.len())
+}
+
+/// The charcoal still life as the README shows it, 960 x 720 at 4 spp: the drawing (8-bit
+/// grey of the PNG, in [0, 1]), the light it depicts (the graph's `lum` output: the light
+/// with the shadow and occlusion layers' share taken out) and its `lines`.
+fn charcoal_still_life_960() -> (usize, usize, Vec<f32>, Vec<f32>, Vec<f32>) {
+    let dir = tempfile::tempdir().unwrap();
+    let (png, exr) = (dir.path().join("c.png"), dir.path().join("c.exr"));
+    shadetree(&[
+        "render",
+        "examples/still-life/charcoal.toml",
+        "--width",
+        "960",
+        "--height",
+        "720",
+        "--spp",
+        "4",
+        "-o",
+        png.to_str().unwrap(),
+        "--exr",
+        exr.to_str().unwrap(),
+    ]);
+    let drawing: Vec<f32> = image::open(&png)
+        .unwrap()
+        .to_luma8()
+        .pixels()
+        .map(|p| f32::from(p.0[0]) / 255.0)
+        .collect();
+    let img = exr::prelude::read_all_flat_layers_from_file(&exr).unwrap();
+    let light = channel(&img, "lum.Y")
+        .iter()
+        .map(|l| l.clamp(0.0, 1.0))
+        .collect();
+    (960, 720, drawing, light, channel(&img, "lines.Y"))
+}
+
+#[test]
+fn charcoal_lights_are_paper_and_the_drawing_follows_the_light() {
+    let (w, h, drawing, light, lines) = charcoal_still_life_960();
+    // The lightest ninth of the light is paper with a little tooth: the fine grain (what a
+    // 9 px box blur removes) stays near a scanned sheet's 0.009.
+    let low9 = box_blur(&drawing, w, h, 4);
+    let (_, grain, n) = mean_std(
+        (0..w * h)
+            .filter(|&i| light[i] >= 8.0 / 9.0)
+            .map(|i| drawing[i] - low9[i]),
+    );
+    assert!(n > w * h / 10, "the lightest ninth covers {n} px");
+    assert!(
+        grain <= 0.04,
+        "fine grain over the lightest ninth {grain:.4}"
+    );
+
+    // At arm's length (13 px blur of both, so a silhouette is not counted as a drawing that
+    // strays from the light) every ninth of the light is drawn in one value: it varies by
+    // at most half a step between ninths. Lines are drawn whatever the light, so the pixels
+    // within 6 px of one are left out.
+    let (drawn, lit) = (box_blur(&drawing, w, h, 6), box_blur(&light, w, h, 6));
+    let near_line = box_blur(
+        &lines
+            .iter()
+            .map(|&l| f32::from(u8::from(l > 0.01)))
+            .collect::<Vec<_>>(),
+        w,
+        h,
+        6,
+    );
+    let keep: Vec<usize> = (0..w * h).filter(|&i| near_line[i] == 0.0).collect();
+    let bin = |i: usize| ((lit[i] * 9.0) as usize).min(8);
+    let bins: Vec<(f64, f64, usize)> = (0..9)
+        .map(|k| mean_std(keep.iter().filter(|&&i| bin(i) == k).map(|&i| drawn[i])))
+        .filter(|&(_, _, n)| n >= 200)
+        .collect();
+    let step = bins
+        .windows(2)
+        .map(|p| (p[1].0 - p[0].0).abs())
+        .sum::<f64>()
+        / (bins.len() - 1) as f64;
+    for (k, (m, sd, n)) in bins.iter().enumerate() {
+        println!("ninth {k}: mean {m:.3} std {sd:.4} ({n} px)");
+        assert!(
+            *sd <= step / 2.0,
+            "ninth {k} varies by {sd:.4}, half a step is {:.4}",
+            step / 2.0
+        );
+    }
+    // And the drawing is a straight function of the light.
+    let (ml, sl, _) = mean_std(keep.iter().map(|&i| lit[i]));
+    let (md, sd, _) = mean_std(keep.iter().map(|&i| drawn[i]));
+    let cov = keep
+        .iter()
+        .map(|&i| (lit[i] as f64 - ml) * (drawn[i] as f64 - md))
+        .sum::<f64>()
+        / keep.len() as f64;
+    let r2 = (cov / (sl * sd)).powi(2);
+    assert!(r2 >= 0.9, "R^2 of the drawing on the light {r2:.3}");
+}

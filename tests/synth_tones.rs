@@ -1,7 +1,8 @@
 //! Generated tone sets: equal brightness steps, seamlessness, stroke uniformity, TAM nesting.
 
 use shadetree::synth::measure::{
-    brightness_plane, mean, mean_brightness, mean_brightness_8bit, seam_report, std_dev,
+    brightness_plane, fine_grain, half_tile_correlation, mean, mean_brightness,
+    mean_brightness_8bit, seam_report, std_dev,
 };
 use shadetree::synth::tones::{CHARCOAL_DARKEST, CHARCOAL_LIGHTEST, STROKE_COVERAGE};
 use shadetree::synth::{
@@ -61,22 +62,48 @@ fn mean_where(img: &Image, paper: &Paper, lo: f32, hi: f32) -> f32 {
 }
 
 #[test]
-fn light_tones_are_grain_on_the_peaks_and_dark_tones_fill_the_valleys() {
+fn the_peaks_take_pigment_first_and_pressure_fills_the_valleys() {
     let tones = generate_charcoal(9, 128, 3, None).expect("generate");
     let paper = Paper::generated(128, 3);
-    let (light, dark) = (&tones[8], &tones[0]);
-    let (peaks, valleys) = (
-        mean_where(light, &paper, 0.8, 1.01),
-        mean_where(light, &paper, 0.0, 0.4),
-    );
-    println!("lightest tone: peaks {peaks:.3}, valleys {valleys:.3}");
-    // Light pressure: pigment on the peaks only, the valleys stay bare paper.
-    assert!(valleys > 0.9, "valleys {valleys}");
-    assert!(peaks < valleys - 0.15, "peaks {peaks} valleys {valleys}");
+    // Valleys minus peaks, tone by tone, as a share of the tone's pigment (paper 0.95 minus
+    // its mean): how much more of it the tooth's tops hold.
+    let shares: Vec<f32> = tones
+        .iter()
+        .map(|t| {
+            let gap = mean_where(t, &paper, 0.0, 0.3) - mean_where(t, &paper, 0.7, 1.01);
+            gap / (0.95 - mean_brightness(t))
+        })
+        .collect();
+    println!("valley - peak over pigment, darkest tone first: {shares:.3?}");
+    // Light and middle pressure: the peaks hold clearly more of the pigment.
+    for (k, share) in shares.iter().enumerate().skip(2) {
+        assert!(
+            *share > 0.25,
+            "tone {k}: valleys only {share} of the pigment lighter"
+        );
+    }
+    // The darkest tone is ground into the valleys: its tooth hardly shows.
+    assert!(shares[0] < 0.15, "darkest tone: {}", shares[0]);
     // Hard pressure reaches the valleys too: the darkest tone is filled, not dotted.
-    let deep = mean_where(dark, &paper, 0.0, 0.2);
+    let deep = mean_where(&tones[0], &paper, 0.0, 0.2);
     println!("darkest tone: valleys {deep:.3}");
-    assert!(deep < 0.3, "valleys of the darkest tone {deep}");
+    assert!(deep < 0.2, "valleys of the darkest tone {deep}");
+}
+
+#[test]
+fn the_lightest_tone_is_paper_with_a_little_tooth_and_no_tone_echoes_in_its_tile() {
+    let tones = generate_charcoal(9, 256, 1, None).expect("generate");
+    for (k, t) in tones.iter().enumerate() {
+        let v = brightness_plane(t);
+        let corr = half_tile_correlation(&v, 256);
+        assert!(
+            corr.abs() <= 0.15,
+            "tone {k}: top and bottom halves correlate {corr}"
+        );
+    }
+    // A scanned sheet of drawing paper measures 0.009 here.
+    let grain = fine_grain(&brightness_plane(&tones[8]), 256);
+    assert!(grain <= 0.03, "fine grain of the lightest tone {grain}");
 }
 
 #[test]
@@ -91,14 +118,16 @@ fn a_scanned_paper_sets_the_grain_and_keeps_the_steps() {
     let means: Vec<f32> = tones.iter().map(mean_brightness).collect();
     assert_equal_steps(&means, "scanned paper");
     let paper = Paper::from_scan(&scan, 64, 1).expect("paper");
-    let light = &tones[8];
+    // A light middle tone, where the grain shows most (the lightest is rubbed into a haze).
+    let light = &tones[6];
     let (peaks, rest) = (
         mean_where(light, &paper, 0.9, 1.01),
         mean_where(light, &paper, 0.0, 0.5),
     );
-    println!("scanned paper, lightest tone: peaks {peaks:.3}, rest {rest:.3}");
+    println!("scanned paper, tone 6: peaks {peaks:.3}, rest {rest:.3}");
     assert!(
-        peaks < rest - 0.15,
+        // One-pixel peaks: the stick's drag spreads their pigment over its neighbours.
+        peaks < rest - 0.04,
         "the scan's peaks take the pigment: {peaks} vs {rest}"
     );
     for (k, t) in tones.iter().enumerate() {

@@ -10,7 +10,7 @@
 //! covered share of a pixel neighbourhood is the pressure itself and the look does not depend
 //! on how contrasty a scan is.
 
-use super::measure::{mean_brightness, remap_to_mean};
+use super::measure::{box_blur as smear, mean_brightness, remap_to_mean};
 use super::noise::{fbm2_periodic, hash2, rand01, NoiseBasis};
 use super::stroke::{best_candidate, InkPlane, Stroke};
 use super::tones::{
@@ -21,38 +21,25 @@ use glam::Vec2;
 use image::Rgba;
 use std::num::NonZeroU32;
 
-/// Half-width of the soft edge of "pigment reaches this height", in height units: grain
-/// edges stay soft at the texture's own resolution.
-const REACH_SOFTNESS: f32 = 0.14;
-
 /// One sheet of paper shared by all tones of a set: tones drawn on the same sheet show the
 /// same tooth, so neighbouring tones on the ramp blend without the grain jumping.
 pub struct Paper {
     size: u32,
     /// Tooth height, rank-equalised to a uniform distribution over `[0, 1]`.
     height: Vec<f32>,
-    /// Paper brightness before any pigment, ~0.92..0.975.
+    /// Paper brightness before any pigment, ~0.94..0.96 (a scanned sheet varies by ~0.01).
     shade: Vec<f32>,
-    /// Low-frequency unevenness of smudged charcoal, `[0, 1]`.
-    smudge: Vec<f32>,
 }
 
-/// Periodic fBm sampled at pixel centres: `cells` lattice cells across the tile, and
-/// `aspect` (an integer, so the tile stays periodic) times as many down it.
-fn tile_noise(size: u32, cells: u32, aspect: f32, seed: u32, octaves: u32) -> Vec<f32> {
+/// Periodic fBm sampled at pixel centres, `cells` lattice cells across the tile in both
+/// directions: one period per tile, so no half of a tile echoes the other.
+fn tile_noise(size: u32, cells: u32, seed: u32, basis: NoiseBasis, octaves: u32) -> Vec<f32> {
     let cells = NonZeroU32::new(cells.max(1)).unwrap_or(NonZeroU32::MIN);
     let k = cells.get() as f32 / size as f32;
     (0..size * size)
         .map(|i| {
             let p = Vec2::new((i % size) as f32 + 0.5, (i / size) as f32 + 0.5) * k;
-            fbm2_periodic(
-                p * Vec2::new(1.0, aspect),
-                cells,
-                seed,
-                NoiseBasis::Value,
-                octaves,
-                0.5,
-            )
+            fbm2_periodic(p, cells, seed, basis, octaves, 0.5)
         })
         .collect()
 }
@@ -71,15 +58,17 @@ fn equalise(values: &[f32]) -> Vec<f32> {
 }
 
 impl Paper {
-    /// A generated tooth: grain elongated along x (~4 x 2 px cells), the way a sheet's tooth
-    /// runs with its fibres, over a faint larger-scale unevenness.
+    /// A generated tooth: band-passed white noise (a difference of two blurs, pitch ~2-6 px,
+    /// the scale of a medium drawing paper at one texel a pixel) with a little finer grit.
+    /// A band-pass has no energy at low frequencies, so at arm's length the sheet is even,
+    /// and no lattice shows as it would through gradient noise.
     pub fn generated(size: u32, seed: u32) -> Paper {
-        let fine = tile_noise(size, (size / 4).max(2), 2.0, seed ^ 0x70, 3);
-        let broad = tile_noise(size, (size / 24).max(1), 1.0, seed ^ 0xf1, 2);
-        let height: Vec<f32> = fine
-            .iter()
-            .zip(&broad)
-            .map(|(f, b)| 0.8 * f + 0.2 * b)
+        let n = size * size;
+        let white: Vec<f32> = (0..n).map(|i| rand01(i, 0x70, seed) - 0.5).collect();
+        let fine = smear(&white, size, 1);
+        let broad = smear(&white, size, 3);
+        let height: Vec<f32> = (0..n as usize)
+            .map(|i| (fine[i] - broad[i]) + 0.15 * (white[i] - fine[i]))
             .collect();
         Paper::from_height(size, seed, &height)
     }
@@ -104,15 +93,18 @@ impl Paper {
     }
 
     fn from_height(size: u32, seed: u32, height: &[f32]) -> Paper {
-        let shade = tile_noise(size, 4, 1.0, seed ^ 0x51, 3)
-            .into_iter()
-            .map(|n| 0.975 - 0.055 * n)
+        let height = equalise(height);
+        // Valleys sit in the sheet's own shadow, so a scan is a little darker there.
+        let broad = tile_noise(size, 4, seed ^ 0x51, NoiseBasis::Perlin, 3);
+        let shade = height
+            .iter()
+            .zip(&broad)
+            .map(|(h, b)| 0.95 + 0.012 * (h - 0.5) + 0.008 * b)
             .collect();
         Paper {
             size,
-            height: equalise(height),
+            height,
             shade,
-            smudge: tile_noise(size, 3, 1.0, seed ^ 0x5d, 3),
         }
     }
 
@@ -122,95 +114,125 @@ impl Paper {
     }
 }
 
+/// The direction of the strokes of layer `layer`: an artist lays a tone in passes at
+/// different angles, the first along the hand's natural ~40 degrees.
+const LAYER_ANGLES: [f32; 4] = [0.70, -0.87, 0.25, -0.45];
+
 /// One long, soft charcoal stroke (a stick dragged on its side), random but index-derived.
 /// Pressure per stroke is low, so strokes build up where they cross and blend into each other
 /// instead of printing as separate dabs.
-fn charcoal_stroke(i: u32, cross: bool, size: u32, seed: u32) -> Stroke {
-    let r = |stream| rand01(i, stream, seed);
-    let base = if cross { -0.87 } else { 0.70 }; // ~40 deg strokes, crossed at ~-50 deg
-    let angle = base + (r(0) - 0.5) * 0.3;
-    let half_width = size as f32 * (0.03 + 0.04 * r(1));
+fn charcoal_stroke(i: u32, layer: usize, size: u32, seed: u32) -> Stroke {
+    let r = |stream| rand01(i, stream + 16 * layer as u32, seed);
+    let angle = LAYER_ANGLES[layer % LAYER_ANGLES.len()] + (r(0) - 0.5) * 0.25;
+    let half_width = size as f32 * (0.025 + 0.03 * r(1));
     Stroke {
         start: Vec2::new(r(2), r(3)),
         dir: Vec2::new(angle.cos(), angle.sin()),
-        length: 0.5 + 0.4 * r(4),
+        length: 0.45 + 0.4 * r(4),
         half_width,
-        softness: half_width * 1.2 + 1.0,
-        wobble: 0.012,
-        pressure: 0.3 + 0.25 * r(5),
-        grain: 0.35,
-        taper: 0.35,
-        seed: hash2(i as i32, 6, seed),
+        softness: half_width + 2.0,
+        wobble: 0.01,
+        pressure: 0.45 + 0.25 * r(5),
+        grain: 0.3,
+        taper: 0.3,
+        seed: hash2(i as i32, 6 + layer as i32, seed),
     }
 }
 
-/// Periodic separable box blur of radius `r`: charcoal dust smeared by the hand.
-fn smear(plane: &[f32], size: u32, r: u32) -> Vec<f32> {
-    let n = size as usize;
-    let r = r as usize;
-    let norm = 1.0 / (2 * r + 1) as f32;
-    let pass = |src: &[f32], horizontal: bool| -> Vec<f32> {
-        let at = |line: usize, k: usize| {
-            if horizontal {
-                src[line * n + k % n]
-            } else {
-                src[(k % n) * n + line]
-            }
-        };
-        let mut out = vec![0.0; n * n];
-        for line in 0..n {
-            for k in 0..n {
-                let sum: f32 = (k + n - r..=k + n + r).map(|j| at(line, j)).sum();
-                let i = if horizontal {
-                    line * n + k
-                } else {
-                    k * n + line
-                };
-                out[i] = sum * norm;
-            }
-        }
-        out
-    };
-    pass(&pass(plane, true), false)
+/// How many passes a tone of `darkness` is laid in: one for the lightest, four for the darkest.
+fn layers(darkness: f32) -> usize {
+    1 + (darkness * 3.0).round().clamp(0.0, 3.0) as usize
 }
 
-/// The pressure field of one tone: strokes (a second, crossing direction past half
-/// darkness, as the tones are drawn by hand), smeared, plus smudge that grows with darkness.
-fn pressure(darkness: f32, paper: &Paper, seed: u32) -> Vec<f32> {
-    let size = paper.size;
-    let count = ((darkness * 60.0).round() as u32).max(3);
+/// The pressure field of one pass at `angle`: strokes drawn until the sheet is evenly covered
+/// (each the best of four candidates at filling gaps), over a base pressure, so the tone is
+/// even at arm's length while the strokes' soft edges show up close.
+fn pass_pressure(layer: usize, size: u32, seed: u32) -> Vec<f32> {
     let mut plane = InkPlane::new(size);
-    for i in 0..count {
-        let cross = darkness > 0.5 && i % 2 == 1;
+    let mut i = 0;
+    while plane.mean() < 0.85 && i < 400 {
         let candidates: Vec<Stroke> = (0..4)
-            .map(|c| charcoal_stroke(i * 4 + c, cross, size, seed))
+            .map(|c| charcoal_stroke(i * 4 + c, layer, size, seed))
             .collect();
         if let Some(s) = best_candidate(std::slice::from_ref(&plane), &candidates) {
             plane.draw(&s);
         }
+        i += 1;
     }
-    let smeared = smear(&plane.ink, size, (size / 128).max(1));
-    let smudge = darkness * darkness * 0.95;
-    smeared
-        .iter()
-        .zip(&paper.smudge)
-        .map(|(&p, &n)| p + (1.0 - p) * smudge * (0.75 + 0.25 * n))
+    smear(&plane.ink, size, 3)
+        .into_iter()
+        .map(|ink| 0.25 + 0.75 * ink)
         .collect()
 }
 
-/// Lays pigment with pressure `q = strength * p`: a pixel takes it where its tooth is above
-/// `1 - q`, and from `q` = 0.6 on into the valleys too (all of them at 1.4), and harder pressure deposits more densely.
-fn deposit(paper: &Paper, p: &[f32], strength: f32) -> Image {
+/// How far (px) a stick drags the pigment it leaves along its stroke.
+const DRAG: i32 = 2;
+
+/// `plane` averaged along `angle` over `2 DRAG + 1` whole-pixel steps on the torus: grain
+/// pulled out into short streaks in the direction of the pass.
+fn drag(plane: &[f32], size: u32, angle: f32) -> Vec<f32> {
+    let n = size as i32;
+    let steps: Vec<(i32, i32)> = (-DRAG..=DRAG)
+        .map(|t| {
+            let (s, c) = angle.sin_cos();
+            ((t as f32 * c).round() as i32, (t as f32 * s).round() as i32)
+        })
+        .collect();
+    let norm = 1.0 / steps.len() as f32;
+    (0..n * n)
+        .map(|i| {
+            let (x, y) = (i % n, i / n);
+            let sum: f32 = steps
+                .iter()
+                .map(|&(dx, dy)| {
+                    plane[((y + dy).rem_euclid(n) * n + (x + dx).rem_euclid(n)) as usize]
+                })
+                .sum();
+            sum * norm
+        })
+        .collect()
+}
+
+/// Share of the pigment a blending stump spreads, by darkness: the lightest tones are
+/// rubbed into a haze and the darkest ground into the sheet; mid tones keep their grain.
+fn smudging(darkness: f32) -> f32 {
+    0.6 * (1.0 - darkness).powi(3) + 0.7 * darkness * darkness
+}
+
+/// The pigment one pass leaves at pressure `q` on tooth height `h` (after Sousa and
+/// Buchanan's graphite model: the peaks catch pigment first). Peaks take up to `1 + a`
+/// times the mean and valleys down to `1 - a`, with `a` falling as pressure pushes the
+/// pigment into the valleys, until the sheet fills.
+fn take(q: f32, h: f32) -> f32 {
+    let q = q.clamp(0.0, 1.0);
+    let a = 2.4 - 1.6 * q;
+    (q * (1.0 + a * (2.0 * h - 1.0))).clamp(0.0, 1.0)
+}
+
+/// Lays the passes `passes` of a tone at pressure `strength` times theirs: each pass's
+/// pigment ([`take`]) dragged along its strokes, the passes layered as transparent films, and
+/// [`smudging`] of the result spread by the stump.
+fn deposit(paper: &Paper, passes: &[Vec<f32>], strength: f32, darkness: f32) -> Image {
     let size = paper.size;
+    let mut bare = vec![1.0f32; (size * size) as usize];
+    for (layer, p) in passes.iter().enumerate() {
+        let pigment: Vec<f32> = p
+            .iter()
+            .zip(&paper.height)
+            .map(|(&p, &h)| take(strength * p, h))
+            .collect();
+        let angle = LAYER_ANGLES[layer % LAYER_ANGLES.len()];
+        for (b, m) in bare.iter_mut().zip(drag(&pigment, size, angle)) {
+            *b *= 1.0 - m;
+        }
+    }
+    let pigment: Vec<f32> = bare.iter().map(|b| 1.0 - b).collect();
+    let spread = smear(&smear(&pigment, size, 2), size, 2);
+    let s = smudging(darkness);
     Image::from_fn(size, size, |x, y| {
         let i = (y * size + x) as usize;
-        let q = strength * p[i];
-        let tooth = ((paper.height[i] - (1.0 - q)) / (2.0 * REACH_SOFTNESS) + 0.5).clamp(0.0, 1.0);
-        // Heavy pressure grinds pigment into the valleys as well: smudged fill.
-        let ground = ((q - 0.6) / 0.8).clamp(0.0, 1.0);
-        let reach = tooth.max(ground);
-        let density = 0.35 + 0.65 * q.min(1.0);
-        let v = paper.shade[i] * (1.0 - 0.94 * reach * density);
+        let m = pigment[i] * (1.0 - s) + spread[i] * s;
+        let v = paper.shade[i] * (1.0 - 0.95 * m);
         Rgba([v, v, v, 1.0])
     })
 }
@@ -222,14 +244,18 @@ fn charcoal_tone(
     paper: &Paper,
     target: f32,
 ) -> Result<Image, SynthError> {
-    let p = pressure(1.0 - target, paper, hash2(k as i32, 0x70e, seed));
+    let darkness = 1.0 - target;
+    let tone_seed = hash2(k as i32, 0x70e, seed);
+    let p: Vec<Vec<f32>> = (0..layers(darkness))
+        .map(|layer| pass_pressure(layer, paper.size, tone_seed))
+        .collect();
     // Mean brightness falls monotonically with the strength, so bisect it; a power-curve
     // remap absorbs whatever the strength range cannot reach.
-    let (mut lo, mut hi) = (-6.0f32, 6.0f32);
-    let mut img = deposit(paper, &p, 1.0);
+    let (mut lo, mut hi) = (-8.0f32, 6.0f32);
+    let mut img = deposit(paper, &p, 1.0, darkness);
     for _ in 0..50 {
         let mid = 0.5 * (lo + hi);
-        img = deposit(paper, &p, mid.exp());
+        img = deposit(paper, &p, mid.exp(), darkness);
         let m = mean_brightness(&img);
         if (m - target).abs() < 2e-6 {
             return Ok(img);
@@ -279,16 +305,5 @@ mod tests {
             equalise(&[0.5, -2.0, 9.0, 0.5]),
             vec![1.0 / 3.0, 0.0, 1.0, 2.0 / 3.0]
         );
-    }
-
-    #[test]
-    fn smear_keeps_the_mean_and_wraps() {
-        let mut plane = vec![0.0; 16];
-        plane[0] = 9.0;
-        let out = smear(&plane, 4, 1);
-        assert!((out.iter().sum::<f32>() - 9.0).abs() < 1e-5);
-        // The corner spreads across both wrapped edges: (3, 3) is a neighbour of (0, 0).
-        assert!((out[15] - 1.0).abs() < 1e-6);
-        assert_eq!(out[2 * 4 + 2], 0.0);
     }
 }

@@ -45,6 +45,67 @@ pub fn std_dev(values: &[f32]) -> f32 {
     var.sqrt() as f32
 }
 
+/// Box blur of radius `r` (a `2r + 1` square) of a `size x size` plane on the torus, as a
+/// seamless tile wraps.
+pub fn box_blur(plane: &[f32], size: u32, r: u32) -> Vec<f32> {
+    let n = size as usize;
+    let r = r as usize;
+    let norm = 1.0 / (2 * r + 1) as f32;
+    let pass = |src: &[f32], horizontal: bool| -> Vec<f32> {
+        let at = |line: usize, k: usize| {
+            if horizontal {
+                src[line * n + k % n]
+            } else {
+                src[(k % n) * n + line]
+            }
+        };
+        let mut out = vec![0.0; n * n];
+        for line in 0..n {
+            for k in 0..n {
+                let sum: f32 = (k + n - r..=k + n + r).map(|j| at(line, j)).sum();
+                let i = if horizontal {
+                    line * n + k
+                } else {
+                    k * n + line
+                };
+                out[i] = sum * norm;
+            }
+        }
+        out
+    };
+    pass(&pass(plane, true), false)
+}
+
+/// Fine grain of a seamless `size x size` tile: the standard deviation of what a 9 px box
+/// blur removes (a scanned sheet of drawing paper measures 0.009).
+pub fn fine_grain(plane: &[f32], size: u32) -> f32 {
+    let high: Vec<f32> = plane
+        .iter()
+        .zip(box_blur(plane, size, 4))
+        .map(|(v, low)| v - low)
+        .collect();
+    std_dev(&high)
+}
+
+/// Pearson correlation of the top and bottom halves of a `size x size` tile: near 1 when the
+/// tile repeats itself inside (an echo), near 0 when it does not.
+pub fn half_tile_correlation(plane: &[f32], size: u32) -> f32 {
+    let half = (size / 2 * size) as usize;
+    let (a, b) = (&plane[..half], &plane[half..2 * half]);
+    let (ma, mb) = (mean(a) as f64, mean(b) as f64);
+    let (mut ab, mut aa, mut bb) = (0.0, 0.0, 0.0);
+    for (&x, &y) in a.iter().zip(b) {
+        let (x, y) = (x as f64 - ma, y as f64 - mb);
+        ab += x * y;
+        aa += x * x;
+        bb += y * y;
+    }
+    if aa == 0.0 || bb == 0.0 {
+        return 0.0;
+    }
+    (ab / (aa * bb).sqrt()) as f32
+}
+
 /// Mean displayed brightness of an image.
 pub fn mean_brightness(img: &Image) -> f32 {
     mean(&brightness_plane(img))
@@ -170,5 +231,34 @@ pub fn seam_report(img: &Image) -> SeamReport {
         seam_y: row(h - 1, 0),
         interior_y_mean: mean(&rows),
         interior_y_max: rows.iter().copied().fold(0.0, f32::max),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn box_blur_keeps_the_mean_and_wraps() {
+        let mut plane = vec![0.0; 16];
+        plane[0] = 9.0;
+        let out = box_blur(&plane, 4, 1);
+        assert!((out.iter().sum::<f32>() - 9.0).abs() < 1e-5);
+        // The corner spreads across both wrapped edges: (3, 3) is a neighbour of (0, 0).
+        assert!((out[15] - 1.0).abs() < 1e-6);
+        assert_eq!(out[2 * 4 + 2], 0.0);
+    }
+
+    #[test]
+    fn a_tile_that_repeats_inside_correlates_one_and_a_flat_one_has_no_grain() {
+        // Rows 0..4 repeat as rows 4..8: the halves are one image.
+        let plane: Vec<f32> = (0..64).map(|i| ((i % 32) * 7 % 11) as f32).collect();
+        assert!((half_tile_correlation(&plane, 8) - 1.0).abs() < 1e-6);
+        let inverted: Vec<f32> = (0..64)
+            .map(|i| if i < 32 { plane[i] } else { -plane[i] })
+            .collect();
+        assert!((half_tile_correlation(&inverted, 8) + 1.0).abs() < 1e-6);
+        assert_eq!(fine_grain(&[0.5; 64], 8), 0.0);
+        assert_eq!(half_tile_correlation(&[0.5; 64], 8), 0.0);
     }
 }
