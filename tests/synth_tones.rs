@@ -327,3 +327,22 @@ fn make_tileable_has_no_seam_and_no_half_tile_echo() {
         assert!(c.abs() < 0.3, "roll ({dx}, {dy}) correlates {c}");
     }
 }
+
+#[test]
+fn a_flat_paper_scan_is_refused_and_alpha_is_ignored() {
+    // A scan whose blue channel is one value has no tooth: ranking it would draw a ramp.
+    let flat = Image::from_fn(64, 64, |x, _| image::Rgba([x as f32 / 64.0, 0.2, 0.6, 1.0]));
+    match generate_charcoal(9, 32, 1, Some(&flat)) {
+        Err(SynthError::FlatPaper(h)) => assert!((h - 0.6).abs() < 1e-6, "{h}"),
+        other => panic!("expected FlatPaper, got {:?}", other.map(|t| t.len())),
+    }
+    // Alpha does not take part: the same heights under any alpha give the same tones.
+    let scan = |alpha: f32| {
+        Image::from_fn(64, 64, |x, y| {
+            image::Rgba([0.5, 0.5, ((x * 5 + y * 11) % 17) as f32 / 17.0, alpha])
+        })
+    };
+    let opaque = generate_charcoal(3, 32, 1, Some(&scan(1.0))).expect("opaque scan");
+    let faint = generate_charcoal(3, 32, 1, Some(&scan(0.1))).expect("translucent scan");
+    assert_eq!(opaque, faint);
+}

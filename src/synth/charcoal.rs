@@ -1,14 +1,15 @@
-//! Charcoal tones drawn on paper (thesis ch. 3): a tooth height field and soft directional
-//! strokes whose pressure sets how deep into the tooth the pigment reaches.
+//! Charcoal tones drawn on paper (thesis ch. 3): a tooth height field and passes of soft
+//! directional strokes whose pressure sets how much pigment the tooth takes.
 //!
-//! Charcoal is a dry medium: a light stroke leaves pigment only on the peaks of the paper's
-//! tooth, so light tones read as grain; pressing harder pushes it into the valleys until the
-//! sheet fills, so dark tones read as smudged fill with the strokes' direction still in it.
-//! The model is exactly that: a pixel takes pigment when its tooth height `h` is above
-//! `1 - q`, where `q` is the local pressure (strokes plus a smudge that grows with darkness)
-//! times one strength per tone. Heights are rank-equalised to a uniform `[0, 1]`, so the
-//! covered share of a pixel neighbourhood is the pressure itself and the look does not depend
-//! on how contrasty a scan is.
+//! Charcoal is a dry medium: a light stroke leaves pigment mostly on the peaks of the paper's
+//! tooth; pressing harder pushes it into the valleys until the sheet fills. The model
+//! (docs/charcoal.md says where it comes from) is that and little more: a band-passed tooth
+//! `h` rank-equalised to `[0, 1]`; per pass a pressure field of soft strokes at the pass's
+//! angle; the pigment a pass leaves is `q (1 + a (2h - 1))`, peaks taking up to `1 + a` times
+//! the mean, with `a` falling as pressure rises; the stick drags it a few pixels along the
+//! stroke; passes layer as transparent films; a stump smudges the lightest tones into a haze
+//! and grinds the darkest into the sheet. One strength per tone is bisected until the tone's
+//! mean brightness is its target, so the nine tones keep equal steps.
 
 use super::measure::{box_blur as smear, mean_brightness, remap_to_mean};
 use super::noise::{fbm2_periodic, hash2, rand01, NoiseBasis};
@@ -73,9 +74,11 @@ impl Paper {
         Paper::from_height(size, seed, &height)
     }
 
-    /// A scanned sheet: its blue channel is the height (the MNPR substrate convention). The
-    /// centre pixels are used at the scan's own resolution, so the grain keeps its photographed
-    /// size, and cross-faded to a seamless `size x size` tile; a smaller scan is enlarged.
+    /// A scanned sheet: its blue channel is the height (the MNPR substrate convention); alpha
+    /// is ignored and a 16-bit scan is read at full precision. The centre pixels are used at
+    /// the scan's own resolution, so the grain keeps its photographed size, and cross-faded
+    /// to a seamless `size x size` tile; a smaller scan is enlarged. A flat blue channel is
+    /// refused ([`SynthError::FlatPaper`]).
     pub fn from_scan(scan: &Image, size: u32, seed: u32) -> Result<Paper, SynthError> {
         let (w, h) = scan.dimensions();
         if w == 0 || h == 0 {
@@ -89,6 +92,10 @@ impl Paper {
         };
         let tiled = make_tileable(&fitted);
         let height: Vec<f32> = tiled.pixels().map(|p| p.0[2]).collect();
+        // Ranking a flat height would turn the ties' order into a ramp across the tile.
+        if super::measure::std_dev(&height) < 0.5 / 255.0 {
+            return Err(SynthError::FlatPaper(super::measure::mean(&height)));
+        }
         Ok(Paper::from_height(size, seed, &height))
     }
 

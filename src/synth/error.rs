@@ -53,6 +53,12 @@ pub enum SynthError {
     /// An input image has no pixels.
     #[error("image {0} is empty (0 pixels)")]
     EmptyImage(String),
+    /// A paper scan whose blue channel (the tooth height) is one value: no tooth to draw on.
+    #[error(
+        "paper scan: its blue channel (the tooth height) is flat, {0:.4} everywhere the tile reads; \
+         a paper scan is a photograph or height map of the sheet, as MNPR's substrates"
+    )]
+    FlatPaper(f32),
     /// A remap could not reach the requested mean brightness (e.g. a pure black-and-white
     /// image, whose mean a tone curve cannot move).
     #[error("{what}: cannot reach mean brightness {target:.4}, got {achieved:.4}")]
