@@ -3,10 +3,10 @@
 
 use super::balance::{FileBalance, FileBalancePorts};
 use super::ports::ports;
-use super::util_texture::{self, COLORSPACE, DEFAULT_COLOR, FILTER};
+use super::util_texture::{self, COLORSPACE, DEFAULT_COLOR, FILTER, SEED, TILING};
 use super::{BuildArgs, BuildError, Default, NodeDef, Output, Port, PortType};
 use crate::eval::{Frame, Kernel};
-use crate::texture::{Filter, Texture, Wrap};
+use crate::texture::{Filter, Texture, Tiling, Wrap};
 use crate::types::Type;
 use glam::Vec2;
 use std::sync::Arc;
@@ -29,6 +29,13 @@ footprint is zero, and trilinear is then bilinear, where none is known). `wrapU`
 `periodic|clamp|mirror|constant` (default periodic: Maya files always tile). `defaultColor`
 (0.5, 0.5, 0.5). Colour balance `colorGain` (1,1,1), `colorOffset` (0,0,0), `alphaGain` 1,
 `alphaOffset` 0, `invert` false, `alphaIsLuminance` false (constant switches), `exposure` 0.
+`tiling` `repeat|stochastic` (constant, default repeat) and `seed` (constant whole number, 0):
+`stochastic` lays the image over the plane as randomly translated patches on a triangle grid
+(about a third of a tile a side), blended so the image's histogram is kept (Heitz & Neyret
+2018), so a tiling texture shows no repeat; patches are only translated, never turned, so
+strokes keep their direction; the layout depends on the uv and `seed` only. It needs both
+wraps periodic, filters (mip level, anisotropic taps) as repeat does, and costs about three
+lookups; the texture's Gaussianised copy is built once, when the first graph asks for it.
 
 **Outputs.** `outColor` (linear colour), `outAlpha` (the file's alpha, 1 without an alpha
 channel). There is no `outTransparency`: it is `1 - outAlpha` (NODES.md §1.5).
@@ -66,6 +73,8 @@ ports! {
         ),
         DEFAULT_COLOR = DEFAULT_COLOR,
         BALANCE: FileBalancePorts,
+        TILING = TILING,
+        SEED = SEED,
     }
 }
 
@@ -96,14 +105,26 @@ pub static IMAGE: NodeDef = NodeDef {
 
 fn build(args: &BuildArgs) -> Result<Box<dyn Kernel>, BuildError> {
     let cs = util_texture::colorspace(args, Image::COLORSPACE)?;
+    let wrap = [
+        util_texture::wrap(args, Image::WRAP_U)?,
+        util_texture::wrap(args, Image::WRAP_V)?,
+    ];
+    let tiling = util_texture::tiling(
+        args,
+        Image::TILING,
+        Image::SEED,
+        &[(Image::WRAP_U, wrap[0]), (Image::WRAP_V, wrap[1])],
+    )?;
+    let texture = args.texture(Image::FILE, cs)?;
+    if tiling != Tiling::Repeat {
+        texture.prepare_stochastic();
+    }
     Ok(Box::new(ImageKernel {
         filter: util_texture::filter(args, Image::FILTER)?,
-        wrap: [
-            util_texture::wrap(args, Image::WRAP_U)?,
-            util_texture::wrap(args, Image::WRAP_V)?,
-        ],
+        wrap,
+        tiling,
         balance: FileBalance::build(args, Image::BALANCE)?,
-        texture: args.texture(Image::FILE, cs)?,
+        texture,
     }))
 }
 
@@ -111,6 +132,7 @@ struct ImageKernel {
     texture: Arc<Texture>,
     filter: Filter,
     wrap: [Wrap; 2],
+    tiling: Tiling,
     balance: FileBalance,
 }
 
@@ -118,7 +140,10 @@ impl Kernel for ImageKernel {
     fn eval(&self, f: &mut Frame<'_>) {
         let r = f.get(Image::UV);
         let (uv, footprint) = (Vec2::new(r.x, r.y), Vec2::new(r.z, r.w));
-        match self.texture.sample(uv, footprint, self.filter, self.wrap) {
+        let texel = self
+            .texture
+            .sample_tiled(uv, footprint, self.filter, self.wrap, self.tiling);
+        match texel {
             Some(t) => {
                 let balanced = self.balance.apply(f, t);
                 util_texture::write(f, balanced);
@@ -153,6 +178,8 @@ mod tests {
             Value::Bool(false).into(),
             Value::Bool(false).into(),
             f(0.0).into(),
+            e("repeat").into(),
+            Value::Int(0).into(),
         ]
     }
 
@@ -331,5 +358,55 @@ mod tests {
         let err = try_run("image", ins, &GivenContext::default()).unwrap_err();
         assert_eq!(err.input, Some(0));
         assert!(err.message.contains("nope.png"), "{}", err.message);
+    }
+
+    #[test]
+    fn stochastic_tiling_keeps_the_histogram_and_needs_periodic_wrap() {
+        let dir = tempfile::tempdir().unwrap();
+        // A single-colour image stays that colour under any layout.
+        let t = png(dir.path(), "one.png", 2, 2, &[[51, 102, 153, 255]; 4]);
+        let mut ins = inputs(
+            t.clone(),
+            Vec4::new(3.7, -2.2, 0.0, 0.0),
+            "linear",
+            "trilinear",
+            "periodic",
+            "periodic",
+        );
+        ins[14] = e("stochastic").into();
+        ins[15] = Value::Int(9).into();
+        let out = run("image", ins, &GivenContext::default());
+        close4(out[0], Vec4::new(0.2, 0.4, 0.6, 0.0), 1e-6);
+        // Clamped axes cannot tile stochastically: an error at the wrap.
+        let mut ins = inputs(t, Vec4::ZERO, "linear", "trilinear", "periodic", "clamp");
+        ins[14] = e("stochastic").into();
+        let err = try_run("image", ins, &GivenContext::default()).unwrap_err();
+        assert_eq!(err.input, Some(5));
+    }
+
+    #[test]
+    fn stochastic_tiling_moves_the_texels_around() {
+        let dir = tempfile::tempdir().unwrap();
+        let t = abcd(dir.path());
+        let look = |tiling: &str, u: f32| {
+            let mut ins = inputs(
+                t.clone(),
+                Vec4::new(u, 0.75, 0.0, 0.0),
+                "linear",
+                "nearest",
+                "periodic",
+                "periodic",
+            );
+            ins[14] = e(tiling).into();
+            run("image", ins, &GivenContext::default())[0]
+        };
+        // Repeat reads texel A at every whole tile; the stochastic layout does not.
+        let stochastic: Vec<Vec4> = (0..16)
+            .map(|k| look("stochastic", 0.25 + k as f32))
+            .collect();
+        assert!((0..16).all(|k| look("repeat", 0.25 + k as f32) == A));
+        assert!(stochastic
+            .iter()
+            .any(|&c| (c - A).abs().max_element() > 0.1));
     }
 }

@@ -2,11 +2,11 @@
 //! normal (MaterialX `triplanarprojection`, NODES.md §9.2). Reference: [`DOC`].
 
 use super::ports::ports;
-use super::util_texture::{self, COLORSPACE, FILTER};
+use super::util_texture::{self, COLORSPACE, FILTER, SEED, TILING};
 use super::{BuildArgs, BuildError, Default, NodeDef, Output, Port, PortType};
 use crate::eval::{Frame, Kernel};
 use crate::math::color::lum_maya;
-use crate::texture::{Filter, Texture, Wrap};
+use crate::texture::{Filter, Texture, Tiling, Wrap};
 use crate::types::Type;
 use glam::{Vec2, Vec3, Vec4};
 use std::sync::Arc;
@@ -41,6 +41,11 @@ strokes can keep one direction on every face. `combine` `sum|patch` (constant, d
 coordinates, seed i), so where projections meet the strokes of one plane or the other show
 in irregular patches and their density never doubles (a weighted sum shows both sets of
 strokes, each at partial strength).
+
+`tiling` `repeat|stochastic` (constant, default repeat) and `seed` (constant, 0), as `image`:
+`stochastic` lays every plane's image as randomly translated patches so no repeat shows (each
+plane with a seed of its own, derived from `seed`); patches are translated, never turned, so
+a `rotate`d stroke direction holds. It needs `wrap` periodic.
 
 **Outputs.** `outColor`, `outAlpha`: the weighted sums of the three lookups' colour and alpha
 (with `patch`, the chosen plane's lookup).
@@ -137,6 +142,8 @@ ports! {
             "how planes meet: sum (weighted sum) or patch (each point shows one plane)",
         )
         .constant(),
+        TILING = TILING,
+        SEED = SEED,
     }
 }
 
@@ -235,13 +242,36 @@ fn build(args: &BuildArgs) -> Result<Box<dyn Kernel>, BuildError> {
         }
     };
     let cs = util_texture::colorspace(args, Triplanar::COLORSPACE)?;
+    let wrap = util_texture::wrap(args, Triplanar::WRAP)?;
+    let tiling = util_texture::tiling(
+        args,
+        Triplanar::TILING,
+        Triplanar::SEED,
+        &[(Triplanar::WRAP, wrap)],
+    )?;
+    let texture = args.texture(Triplanar::FILE, cs)?;
+    if tiling != Tiling::Repeat {
+        texture.prepare_stochastic();
+    }
     Ok(Box::new(TriplanarKernel {
         up,
         patch: args.name(Triplanar::COMBINE) == Some("patch"),
         filter: util_texture::filter(args, Triplanar::FILTER)?,
-        wrap: [util_texture::wrap(args, Triplanar::WRAP)?; 2],
-        texture: args.texture(Triplanar::FILE, cs)?,
+        wrap: [wrap; 2],
+        tilings: plane_tilings(tiling),
+        texture,
     }))
+}
+
+/// The tiling of each plane: stochastic planes get seeds of their own, so two planes that
+/// see the same coordinates (the corner of a box) do not show the same layout.
+fn plane_tilings(tiling: Tiling) -> [Tiling; 3] {
+    std::array::from_fn(|i| match tiling {
+        Tiling::Repeat => Tiling::Repeat,
+        Tiling::Stochastic { seed } => Tiling::Stochastic {
+            seed: seed.wrapping_add(0x9e37_79b9u32.wrapping_mul(i as u32)),
+        },
+    })
 }
 
 struct TriplanarKernel {
@@ -250,6 +280,7 @@ struct TriplanarKernel {
     patch: bool,
     filter: Filter,
     wrap: [Wrap; 2],
+    tilings: [Tiling; 3],
 }
 
 /// The sign of `(e_u x e_v) . axis` of the X, Y and Z images of the table: +1 where the image
@@ -290,7 +321,9 @@ fn patch(w: Vec3, coords: &[Vec2; 3]) -> Vec3 {
             f32::NEG_INFINITY
         }
     };
-    let best = (0..3).max_by(|&a, &b| score(a).total_cmp(&score(b))).unwrap_or(0);
+    let best = (0..3)
+        .max_by(|&a, &b| score(a).total_cmp(&score(b)))
+        .unwrap_or(0);
     Vec3::from_array(std::array::from_fn(|i| if i == best { 1.0 } else { 0.0 }))
 }
 
@@ -319,11 +352,14 @@ impl TriplanarKernel {
         let footprint = Vec2::splat(f.ctx().geom().footprint * scale.abs());
         let mut default = None;
         let mut sum = Vec4::ZERO;
-        for (uv, w) in coords.into_iter().zip(w.to_array()) {
+        for ((uv, w), tiling) in coords.into_iter().zip(w.to_array()).zip(self.tilings) {
             if w == 0.0 {
                 continue;
             }
-            let texel = match self.texture.sample(uv, footprint, self.filter, self.wrap) {
+            let texel = self
+                .texture
+                .sample_tiled(uv, footprint, self.filter, self.wrap, tiling);
+            let texel = match texel {
                 Some(t) => t,
                 None => *default.get_or_insert_with(|| {
                     let c = f.color(Triplanar::DEFAULT_COLOR);
@@ -435,6 +471,8 @@ mod tests {
             Input::Reg(Vec4::ZERO),
             f(0.0).into(),
             e("sum").into(),
+            e("repeat").into(),
+            Value::Int(0).into(),
         ]
     }
 
@@ -543,7 +581,10 @@ mod tests {
             face_coords(p, Vec3::NEG_Y, UpAxis::Z, z)[1],
             Vec2::new(0.25, 0.5)
         );
-        assert_eq!(face_coords(p, Vec3::Y, UpAxis::Z, z)[1], Vec2::new(-0.25, 0.5));
+        assert_eq!(
+            face_coords(p, Vec3::Y, UpAxis::Z, z)[1],
+            Vec2::new(-0.25, 0.5)
+        );
         // upaxis y: X image (P.z, P.y) is unmirrored on -X, Z image (P.x, P.y) on +Z.
         let p = Vec3::new(0.1, 0.2, 0.3);
         let on = |n| face_coords(p, n, UpAxis::Y, z);
@@ -569,14 +610,22 @@ mod tests {
 
     #[test]
     fn patch_shows_one_plane_and_keeps_a_dominant_one() {
-        let coords = [Vec2::new(0.3, 0.7), Vec2::new(1.3, 2.1), Vec2::new(5.5, 0.2)];
+        let coords = [
+            Vec2::new(0.3, 0.7),
+            Vec2::new(1.3, 2.1),
+            Vec2::new(5.5, 0.2),
+        ];
         // A dominant plane (0.8 against 0.2) survives any jitter of +-0.15.
         assert_eq!(patch(Vec3::new(0.8, 0.2, 0.0), &coords), Vec3::X);
         assert_eq!(patch(Vec3::new(0.0, 0.1, 0.9), &coords), Vec3::Z);
         // Where two planes weigh alike each point shows exactly one, and both appear.
         let mut seen = [0; 3];
         for i in 0..400 {
-            let c = [Vec2::new(i as f32 * 0.37, 1.0), Vec2::new(2.0, i as f32 * 0.23), coords[2]];
+            let c = [
+                Vec2::new(i as f32 * 0.37, 1.0),
+                Vec2::new(2.0, i as f32 * 0.23),
+                coords[2],
+            ];
             let w = patch(Vec3::new(0.5, 0.5, 0.0), &c);
             assert_eq!(w.x + w.y + w.z, 1.0);
             assert_eq!(w.z, 0.0);
@@ -598,5 +647,28 @@ mod tests {
         // No footprint, or pixels 0: the world scale.
         assert_eq!(octaves(64.0, 0.0, 9.0)[0], (9.0, 1.0));
         assert_eq!(octaves(0.0, 0.01, 9.0)[0], (9.0, 1.0));
+    }
+
+    #[test]
+    fn stochastic_tiling_keeps_a_flat_image_and_needs_periodic_wrap() {
+        let dir = tempfile::tempdir().unwrap();
+        let t = png(dir.path(), "flat.png", 2, 2, &[[51, 102, 153, 255]; 4]);
+        let ctx = GivenContext::default();
+        let mut ins = inputs(
+            t.clone(),
+            Vec3::new(2.3, -0.4, 7.1),
+            Vec3::new(1.0, 2.0, 0.5),
+            3.0,
+            1.0,
+            "periodic",
+        );
+        ins[13] = e("stochastic").into();
+        ins[14] = Value::Int(4).into();
+        let out = run("triplanar", ins, &ctx);
+        close4(out[0], Vec4::new(0.2, 0.4, 0.6, 0.0), 1e-6);
+        let mut ins = inputs(t, Vec3::ZERO, Vec3::Z, 1.0, 1.0, "mirror");
+        ins[13] = e("stochastic").into();
+        let err = crate::nodes::testing::try_run("triplanar", ins, &ctx).unwrap_err();
+        assert_eq!(err.input, Some(Triplanar::WRAP));
     }
 }

@@ -1,17 +1,18 @@
 //! What the texture-sampling nodes (`image`, `triplanar`, `projection`) share: their constant
-//! sampling options (colour space, filter, wrap), writing their results, and reading constant
+//! sampling options (colour space, filter, wrap, tiling), writing their results, and reading constant
 //! vectors. Their colour balance is [`super::balance::FileBalance`].
 
 use super::{BuildArgs, BuildError, Default, Port, PortType};
 use crate::eval::Frame;
 use crate::math::color::lum_maya;
-use crate::texture::{ColorSpace, Filter, Wrap};
+use crate::texture::{ColorSpace, Filter, Tiling, Wrap};
 use crate::types::{Type, Value};
 use glam::Vec3;
 
 pub(crate) const COLORSPACES: &[&str] = &["auto", "srgb", "linear"];
 pub(crate) const FILTERS: &[&str] = &["nearest", "bilinear", "trilinear"];
 pub(crate) const WRAPS: &[&str] = &["periodic", "clamp", "mirror", "constant"];
+pub(crate) const TILINGS: &[&str] = &["repeat", "stochastic"];
 
 pub(crate) const COLORSPACE: Port = Port::new(
     "colorspace",
@@ -28,6 +29,23 @@ pub(crate) const FILTER: Port = Port::new(
     Default::Enum("trilinear"),
     "nearest, bilinear (level 0) or trilinear (mip-mapped by the pixel footprint, so fine \
      hatching does not moire)",
+)
+.constant();
+
+pub(crate) const TILING: Port = Port::new(
+    "tiling",
+    PortType::Enum(TILINGS),
+    Default::Enum("repeat"),
+    "repeat (the image tiles as wrap says) or stochastic (randomly translated patches blended \
+     so the histogram is kept: no visible repeat; needs periodic wrap)",
+)
+.constant();
+
+pub(crate) const SEED: Port = Port::new(
+    "seed",
+    PortType::Fixed(Type::Int),
+    Default::Int(0),
+    "which stochastic layout (a constant whole number; only with tiling: stochastic)",
 )
 .constant();
 
@@ -92,6 +110,40 @@ pub(crate) fn wrap(args: &BuildArgs, i: usize) -> Result<Wrap, BuildError> {
         "mirror" => Ok(Wrap::Mirror),
         "constant" => Ok(Wrap::Constant),
         other => Err(bad_enum(i, "wrap", other, WRAPS)),
+    }
+}
+
+/// The tiling at constant port `tiling` with its seed at port `seed`; stochastic tiling needs
+/// every `wrap` periodic (the patches are translated copies of a tiling image).
+pub(crate) fn tiling(
+    args: &BuildArgs,
+    tiling: usize,
+    seed: usize,
+    wrap: &[(usize, Wrap)],
+) -> Result<Tiling, BuildError> {
+    match enum_name(args, tiling, "repeat") {
+        "repeat" => Ok(Tiling::Repeat),
+        "stochastic" => {
+            if let Some(&(i, _)) = wrap.iter().find(|(_, w)| *w != Wrap::Periodic) {
+                return Err(BuildError::at(
+                    i,
+                    "`tiling: stochastic` lays translated copies of a tiling image, so it needs \
+                     periodic wrap",
+                )
+                .hint("leave the wrap out (periodic) or use tiling: repeat"));
+            }
+            let seed = match args.consts[seed] {
+                None => 0,
+                Some(_) => args
+                    .int(seed)
+                    .and_then(|s| u32::try_from(s).ok())
+                    .ok_or_else(|| {
+                        BuildError::at(seed, "`seed` must be a whole number from 0 to 4294967295")
+                    })?,
+            };
+            Ok(Tiling::Stochastic { seed })
+        }
+        other => Err(bad_enum(tiling, "tiling", other, TILINGS)),
     }
 }
 

@@ -22,6 +22,8 @@ pub(super) struct Level {
 pub struct Texture {
     pub(super) levels: Vec<Level>,
     pub(super) texels: Vec<Vec4>,
+    /// The Gaussianised copy and tables of stochastic tiling, built on first request only.
+    pub(super) stochastic: std::sync::OnceLock<Box<super::stochastic::Stochastic>>,
 }
 
 impl Texture {
@@ -46,7 +48,7 @@ impl Texture {
     }
 
     /// Appends the mip chain to an already validated level 0.
-    fn with_mips(width: u32, height: u32, base: Vec<Vec4>) -> Texture {
+    pub(super) fn with_mips(width: u32, height: u32, base: Vec<Vec4>) -> Texture {
         let mut levels = vec![level(width, height, 0)];
         let (mut w, mut h) = (width, height);
         let mut total = base.len();
@@ -66,7 +68,11 @@ impl Texture {
             );
             texels.extend_from_slice(&next);
         }
-        Texture { levels, texels }
+        Texture {
+            levels,
+            texels,
+            stochastic: std::sync::OnceLock::new(),
+        }
     }
 
     /// Width of level 0 in texels.

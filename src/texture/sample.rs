@@ -79,7 +79,7 @@ pub enum Filter {
 
 /// `x.floor()` for finite `x`, without the libm call that baseline x86-64 (no SSE4.1) makes.
 #[inline(always)]
-fn floor(x: f32) -> f32 {
+pub(super) fn floor(x: f32) -> f32 {
     // Every f32 of magnitude >= 2^23 is an integer already.
     if x.abs() >= 8_388_608.0 {
         return x;
@@ -132,7 +132,7 @@ impl Texture {
     }
 
     #[inline(always)]
-    fn nearest(&self, l: &Level, p: Vec2, wrap: [Wrap; 2]) -> Vec4 {
+    pub(super) fn nearest(&self, l: &Level, p: Vec2, wrap: [Wrap; 2]) -> Vec4 {
         let x = floor(wrap[0].fold(p.x) * l.size.x) as i32;
         let y = floor(wrap[1].fold(p.y) * l.size.y) as i32;
         let (w, h) = (l.width as i32, l.height as i32);
@@ -140,7 +140,7 @@ impl Texture {
     }
 
     #[inline(always)]
-    fn bilinear(&self, l: &Level, p: Vec2, wrap: [Wrap; 2]) -> Vec4 {
+    pub(super) fn bilinear(&self, l: &Level, p: Vec2, wrap: [Wrap; 2]) -> Vec4 {
         let s = Vec2::new(wrap[0].fold(p.x), wrap[1].fold(p.y)) * l.size - 0.5;
         let s0 = Vec2::new(floor(s.x), floor(s.y));
         let f = s - s0;
@@ -171,6 +171,23 @@ impl Texture {
     }
 
     fn trilinear(&self, p: Vec2, footprint: Vec2, wrap: [Wrap; 2]) -> Vec4 {
+        let plan = self.plan(footprint);
+        if plan.taps == 1 {
+            return self.at_lod(p, plan.lod, wrap);
+        }
+        let mut q = p - 0.5 * plan.extent + 0.5 * plan.step;
+        let mut sum = Vec4::ZERO;
+        for _ in 0..plan.taps {
+            sum += self.at_lod(q, plan.lod, wrap);
+            q += plan.step;
+        }
+        sum / plan.taps as f32
+    }
+
+    /// How a trilinear lookup with `footprint` (uv extent, non-negative) filters: the level of
+    /// detail and the taps along the major axis of an anisotropic footprint.
+    #[inline(always)]
+    pub(super) fn plan(&self, footprint: Vec2) -> Plan {
         // Footprint in level-0 texels; NaN counts as unknown (max/min drop NaN).
         let texels = footprint * self.levels[0].size;
         let (du, dv) = (texels.x.max(0.0), texels.y.max(0.0));
@@ -180,19 +197,20 @@ impl Texture {
             (dv, du, false)
         };
         if major.is_nan() || major <= 0.0 {
-            return self.bilinear(&self.levels[0], p, wrap);
+            return Plan::single(0.0);
         }
         // Filter at the minor axis' level unless that needs more than MAX_ANISOTROPY taps.
         let width = minor.max(major / MAX_ANISOTROPY);
+        let last = (self.levels.len() - 1) as f32;
         if width == f32::INFINITY {
-            return self.bilinear(&self.levels[self.levels.len() - 1], p, wrap);
+            return Plan::single(last);
         }
-        let lod = width.log2().clamp(0.0, (self.levels.len() - 1) as f32);
+        let lod = width.log2().clamp(0.0, last);
         let taps = (major / width - ANISOTROPY_SLACK)
             .ceil()
             .clamp(1.0, MAX_ANISOTROPY);
         if taps <= 1.0 {
-            return self.at_lod(p, lod, wrap);
+            return Plan::single(lod);
         }
         // Taps at the centres of `taps` equal slices of the major axis, in image space.
         let extent = if along_u {
@@ -201,13 +219,63 @@ impl Texture {
             Vec2::new(0.0, footprint.y)
         };
         let step = extent / taps;
-        let mut q = p - 0.5 * extent + 0.5 * step;
-        let mut sum = Vec4::ZERO;
-        for _ in 0..taps as usize {
-            sum += self.at_lod(q, lod, wrap);
-            q += step;
+        Plan {
+            lod,
+            taps: taps as u32,
+            extent,
+            step,
         }
-        sum / taps
+    }
+}
+
+/// The filtering of one trilinear lookup: `taps` bilinear reads at level of detail `lod` at the
+/// centres of `taps` equal slices of `extent` (image space, centred on the point), `step` apart.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Plan {
+    pub(super) lod: f32,
+    pub(super) taps: u32,
+    pub(super) extent: Vec2,
+    pub(super) step: Vec2,
+}
+
+impl Plan {
+    /// One tap at the point itself.
+    pub(super) fn single(lod: f32) -> Plan {
+        Plan {
+            lod,
+            taps: 1,
+            extent: Vec2::ZERO,
+            step: Vec2::ZERO,
+        }
+    }
+}
+
+/// How a lookup covers the plane beyond one image.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum Tiling {
+    /// The image repeats as its wrap modes say ([`Texture::sample`]).
+    #[default]
+    Repeat,
+    /// Histogram-preserving stochastic tiling with this seed ([`Texture::sample_stochastic`]).
+    Stochastic { seed: u32 },
+}
+
+impl Texture {
+    /// [`Texture::sample`] or [`Texture::sample_stochastic`], as `tiling` says (`wrap` applies
+    /// to repeating lookups only).
+    #[inline]
+    pub fn sample_tiled(
+        &self,
+        uv: Vec2,
+        footprint: Vec2,
+        filter: Filter,
+        wrap: [Wrap; 2],
+        tiling: Tiling,
+    ) -> Option<Vec4> {
+        match tiling {
+            Tiling::Repeat => self.sample(uv, footprint, filter, wrap),
+            Tiling::Stochastic { seed } => self.sample_stochastic(uv, footprint, filter, seed),
+        }
     }
 }
 
