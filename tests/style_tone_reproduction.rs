@@ -8,7 +8,10 @@
 //! mean 8-bit value of `graphs/tones/tone_k.png` within 2 % of full scale.
 //! The strips are squares in a 3x3 grid, uv-mapped (`mapping = 1`, `scale = 1`) so that each
 //! shows exactly one whole tile: the tones vary at large scales, and a part of a tile can be
-//! far from the tile's mean.
+//! far from the tile's mean. For the same reason the tones repeat here (`stochasticTiling = 0`):
+//! a stochastic layout shows a random tile-sized piece of the tone, whose mean strays from the
+//! file's by the tone's large-scale variation (up to 0.06 measured); stochastic tiling keeps
+//! the histogram over large areas (`texture::stochastic`'s unit tests).
 
 #[path = "style/common.rs"]
 mod common;
@@ -32,7 +35,7 @@ fn recipe(size: u32, spp: u32) -> String {
         "width = {size}\nheight = {size}\nspp = {spp}\nbackground = [1.0, 0.0, 0.0]\n\
          [shading]\ngraph = \"{ROOT}/graphs/charcoal.shade\"\n\
          set = {{ aoWeight = 0, lineWidth = 0, shadowLight = 1, specularThreshold = 2, \
-         mapping = 1, scale = 1 }}\n"
+         mapping = 1, scale = 1, stochasticTiling = 0 }}\n"
     );
     for k in 0..9 {
         let t = (k as f64 + 0.5) / 9.0;
