@@ -380,4 +380,36 @@ fn charcoal_lights_are_paper_and_the_drawing_follows_the_light() {
         / keep.len() as f64;
     let r2 = (cov / (sl * sd)).powi(2);
     assert!(r2 >= 0.9, "R^2 of the drawing on the light {r2:.3}");
+
+    // No tile shows on the backdrop (the top 40 % of the frame): the grain (a 31 px box
+    // high-pass) does not correlate with itself at any shift of 96..400 px.
+    let top = h * 2 / 5;
+    let low = box_blur(&drawing[..w * top], w, top, 15);
+    let grain: Vec<f64> = (0..w * top)
+        .map(|i| f64::from(drawing[i] - low[i]))
+        .collect();
+    let var = grain.iter().map(|g| g * g).sum::<f64>() / grain.len() as f64;
+    let at = |x: usize, y: usize| grain[y * w + x];
+    let shifted = |dx: usize, dy: usize| {
+        let (xs, ys) = (w - dx, top - dy);
+        let sum: f64 = (0..ys)
+            .flat_map(|y| (0..xs).map(move |x| (x, y)))
+            .map(|(x, y)| at(x, y) * at(x + dx, y + dy))
+            .sum();
+        sum / (xs * ys) as f64 / var
+    };
+    for lag in 96..=400 {
+        let c = shifted(lag, 0);
+        assert!(
+            c < 0.08,
+            "backdrop grain correlates {c:.3} at {lag} px across"
+        );
+        if lag < top - 32 {
+            let c = shifted(0, lag);
+            assert!(
+                c < 0.08,
+                "backdrop grain correlates {c:.3} at {lag} px down"
+            );
+        }
+    }
 }
