@@ -38,7 +38,7 @@
 //!   `58.0 / 255.0`).
 //!
 //! Behaviour under iteration (measured on generated hatching and on the pencil hatching
-//! scans in `shared/assets`, pinned by tests in `tests/synth_filter.rs`): the correction of a
+//! scans in `shared/assets`, pinned by tests in `tests/it/synth_filter.rs`): the correction of a
 //! pass is a local contrast (`max - avg` or `avg - min`), not the distance to the goal, so one
 //! pass moves the mean towards the goal by up to the texture's local contrast and with a 5x5
 //! kernel typically *overshoots* it; the next pass flips branch and the mean oscillates around

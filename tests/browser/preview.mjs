@@ -1,5 +1,5 @@
 // Drives headless Chromium against a running `shadetree preview` the way a user meets it:
-// edit the graph on disk, break it, move a slider, pick a node. Run by tests/preview_browser.rs
+// edit the graph on disk, break it, move a slider, pick a node. Run by tests/it/preview_browser.rs
 // as: node preview.mjs URL LOOK.shade [SCREENSHOT.png]. Prints one line per step; exits 1 on
 // the first failed check.
 import { chromium } from "playwright-core";

@@ -1,6 +1,6 @@
 //! The broken-file corpus: `shadetree check tests/bad/NAME.shade` (the real binary, run from the
 //! package root) must print exactly `tests/bad/NAME.stderr`, whose first line is `exit: CODE`
-//! and the rest the expected stderr. `SHADETREE_BLESS=1 cargo test --test check_corpus` rewrites
+//! and the rest the expected stderr. `SHADETREE_BLESS=1 cargo test --test it check_corpus` rewrites
 //! the snapshots; review them before committing.
 //!
 //! Besides the exact text, every snapshot must have the properties of a good diagnostic, so a
@@ -12,8 +12,7 @@ use std::process::Command;
 
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
 
-#[path = "support/golden.rs"]
-mod golden;
+use crate::support::golden;
 use golden::bless;
 
 /// `shadetree check FILE` from the package root: the exit code and stderr.
@@ -119,7 +118,7 @@ fn compare(name: &str, actual: &str) -> Result<(), String> {
     }
     match std::fs::read_to_string(&path) {
         Err(_) => Err(format!(
-            "tests/bad/{name}.stderr is missing: run `SHADETREE_BLESS=1 cargo test --test check_corpus` to write it, then review it"
+            "tests/bad/{name}.stderr is missing: run `SHADETREE_BLESS=1 cargo test --test it check_corpus` to write it, then review it"
         )),
         Ok(want) if want == actual => Ok(()),
         Ok(want) => Err(format!(

@@ -10,8 +10,7 @@
 //! shows exactly one whole tile: the tones vary at large scales, and a part of a tile can be
 //! far from the tile's mean.
 
-#[path = "style/common.rs"]
-mod common;
+use crate::support::style as common;
 
 use common::{file_mean, render, ROOT};
 

@@ -3,8 +3,7 @@
 //! worked out by hand in Maya's semantics (NODES.md); bad scenes refused with file:line; the
 //! real scenes of `../shared/assets/maya/` swept.
 
-#[path = "support/limits.rs"]
-mod limits;
+use crate::support::limits;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};

@@ -2,8 +2,7 @@
 //! metallic-roughness), KHR_texture_transform, and camera clipping, each on a hand-made file
 //! rendered through the CLI with values worked out by hand.
 
-#[path = "support/gltf_builder.rs"]
-mod builder;
+use crate::support::gltf_builder as builder;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;

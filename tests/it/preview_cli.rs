@@ -2,8 +2,7 @@
 //! save re-renders, a broken graph reports its diagnostics and recovers, parameters and the
 //! node picker re-render, presets are written, and nothing else is served.
 
-#[path = "support/preview.rs"]
-mod preview;
+use crate::support::preview;
 
 use preview::{pixels, save, Preview, BIN, LOOK};
 use std::process::Command;
@@ -246,7 +245,7 @@ fn save_writes_only_new_presets_or_its_own() {
 /// The page's own default name is one Save takes.
 #[test]
 fn the_page_saves_under_a_name_save_takes() {
-    let page = include_str!("../src/cli/preview/page.html");
+    let page = include_str!("../../src/cli/preview/page.html");
     assert!(page.contains(r#"id="preset-name" type="text" value="preview.preset.toml""#));
     let p = Preview::start(LOOK);
     p.events().final_frame();

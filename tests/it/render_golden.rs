@@ -1,14 +1,13 @@
 //! Golden images of small procedural scenes, compared with NVIDIA's FLIP perceptual metric.
 //!
 //! Each case renders the shared `tests/golden/scene.toml` (with a graph flag) and compares with
-//! `tests/golden/render/<case>.png` (see `tests/support/golden.rs` for the metric and what a
+//! `tests/golden/render/<case>.png` (see `tests/it/support/golden.rs` for the metric and what a
 //! failure leaves behind).
 //!
-//! Re-bless (after an intended look change): `SHADETREE_BLESS=1 cargo test --test render_golden`
+//! Re-bless (after an intended look change): `SHADETREE_BLESS=1 cargo test --test it render_golden`
 //! rewrites the golden PNGs; review them before committing.
 
-#[path = "support/golden.rs"]
-mod golden;
+use crate::support::golden;
 
 use std::path::Path;
 

@@ -2,8 +2,7 @@
 //! cap in a job folder beside an `outside` folder, and asserts the exit code, the message,
 //! that nothing outside was touched and that no output was left behind.
 
-#[path = "support/limits.rs"]
-mod limits;
+use crate::support::limits;
 
 use limits::{run_capped, snapshot};
 use std::path::{Path, PathBuf};

@@ -5,8 +5,7 @@
 //! input: one that names files outside its folder, inputs outside the allowed folders, a bad
 //! sequence or a symlink is refused before any frame is read or rendered (under a memory cap).
 
-#[path = "support/limits.rs"]
-mod limits;
+use crate::support::limits;
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};

@@ -4,8 +4,7 @@
 //! npm package are missing (`.ci/run` installs them). `SHADETREE_SCREENSHOT=PATH.png` keeps
 //! the page's screenshot.
 
-#[path = "support/preview.rs"]
-mod preview;
+use crate::support::preview;
 
 use std::path::Path;
 use std::process::Command;

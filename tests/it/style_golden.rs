@@ -1,13 +1,12 @@
 //! Golden images of the thesis looks at small size: `tests/style/still_life.toml` rendered
 //! through `graphs/charcoal.shade`, `graphs/crosshatch.shade` and `graphs/hatching-tam.shade`,
 //! compared with `tests/golden/style/<case>.png` by NVIDIA's FLIP (the same metric and
-//! threshold as tests/render_golden.rs, in `tests/support/golden.rs`).
+//! threshold as tests/it/render_golden.rs, in `tests/it/support/golden.rs`).
 //!
-//! Re-bless after an intended look change: `SHADETREE_BLESS=1 cargo test --test style_golden`,
+//! Re-bless after an intended look change: `SHADETREE_BLESS=1 cargo test --test it style_golden`,
 //! then review the PNGs before committing.
 
-#[path = "support/golden.rs"]
-mod golden;
+use crate::support::golden;
 
 use std::path::Path;
 

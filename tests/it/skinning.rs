@@ -1,8 +1,7 @@
 //! Skinned meshes: a hand-made two-bone glTF with positions worked out by hand, and the
 //! shared rigged models (CesiumMan, RiggedFigure) moving between two times.
 
-#[path = "support/gltf_builder.rs"]
-mod builder;
+use crate::support::gltf_builder as builder;
 
 use std::path::{Path, PathBuf};
 

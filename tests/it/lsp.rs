@@ -1,8 +1,7 @@
 //! `shadetree lsp` driven like an editor drives it: Content-Length framed JSON-RPC over the
 //! real binary's stdin and stdout.
 
-#[path = "support/limits.rs"]
-mod limits;
+use crate::support::limits;
 
 use serde_json::{json, Value};
 use std::io::{BufRead, BufReader, Read, Write};

@@ -11,8 +11,7 @@
 //! one sample per pixel, so only the texture filter averages. Passing: far < 0.5 near. With `--set mipmap=0` the same render
 //! must fail it.
 
-#[path = "style/common.rs"]
-mod common;
+use crate::support::style as common;
 
 use common::{render, ROOT};
 

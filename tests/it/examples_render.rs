@@ -1,14 +1,13 @@
 //! Every example under `examples/` runs through the real CLI, from the repository root as the
 //! README says, at a tiny size; the still lifes also have golden images in
-//! `tests/golden/examples/` (FLIP, as in `tests/render_golden.rs`); the synthesis pipeline of
+//! `tests/golden/examples/` (FLIP, as in `tests/it/render_golden.rs`); the synthesis pipeline of
 //! `examples/synthesis/run.sh` runs at a tiny size in a scratch copy of the repository layout;
 //! and `gif` joins rendered frames.
 //!
 //! Re-bless the still-life goldens (after an intended look change):
-//! `SHADETREE_BLESS=1 cargo test --test examples_render`; review them before committing.
+//! `SHADETREE_BLESS=1 cargo test --test it examples_render`; review them before committing.
 
-#[path = "support/golden.rs"]
-mod golden;
+use crate::support::golden;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};

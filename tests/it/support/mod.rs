@@ -1,0 +1,7 @@
+//! Helpers shared by the test modules.
+
+pub mod gltf_builder;
+pub mod golden;
+pub mod limits;
+pub mod preview;
+pub mod style;
