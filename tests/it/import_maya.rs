@@ -546,13 +546,10 @@ fn cycle_is_reported_at_a_connection() {
     assert!(err.contains("c.ma:7:") || err.contains("c.ma:8:"), "{err}");
 }
 
-/// The Maya corpus: `../shared/assets/maya` from the repository (CI), or from its worktree
-/// folder one level further down.
+/// The Maya corpus, `../shared/assets/maya` (see `support::skip` for where it is looked for
+/// and what its absence does).
 fn shared_maya() -> Option<PathBuf> {
-    ["../shared/assets/maya", "../../shared/assets/maya"]
-        .iter()
-        .map(|p| Path::new(env!("CARGO_MANIFEST_DIR")).join(p))
-        .find(|p| p.is_dir())
+    crate::support::skip::shared_asset("maya")
 }
 
 /// Every real scene converts to `.shade` files that check and pass their own tests, or
@@ -560,7 +557,6 @@ fn shared_maya() -> Option<PathBuf> {
 #[test]
 fn corpus_scenes_convert_or_say_why() {
     let Some(root) = shared_maya() else {
-        eprintln!("skipping: ../shared/assets/maya is absent");
         return;
     };
     let mut scenes: Vec<PathBuf> = std::fs::read_dir(&root)
@@ -677,7 +673,7 @@ fn committed_examples_are_current() {
                 Some("CoronaSurface2"),
             ),
         ]),
-        None => eprintln!("skipping the corpus examples: ../shared/assets/maya is absent"),
+        None => {} // reported by shared_maya; the committed example is checked all the same
     }
     let dir = tempfile::tempdir().unwrap();
     for (scene, name, material) in cases {

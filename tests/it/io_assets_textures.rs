@@ -6,13 +6,7 @@ use glam::Vec4;
 use shadetree::texture::{ColorSpace, TextureCache};
 
 fn assets() -> Option<PathBuf> {
-    let dir = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/assets"));
-    if dir.is_dir() {
-        Some(dir.to_path_buf())
-    } else {
-        println!("skipping: ../shared/assets absent");
-        None
-    }
+    crate::support::skip::shared_assets()
 }
 
 /// The six tones of a TAM set, lightest first (per SOURCES.md).

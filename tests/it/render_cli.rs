@@ -8,13 +8,7 @@ const BIN: &str = env!("CARGO_BIN_EXE_shadetree");
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
 
 fn assets() -> Option<PathBuf> {
-    let p = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/assets"));
-    if p.is_dir() {
-        Some(p)
-    } else {
-        println!("skipping: ../shared/assets absent");
-        None
-    }
+    crate::support::skip::shared_assets()
 }
 
 fn walk(dir: &Path, out: &mut Vec<PathBuf>) {

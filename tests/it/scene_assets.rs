@@ -27,13 +27,7 @@ use std::path::{Path, PathBuf};
 use shadetree::scene::Scene;
 
 fn assets() -> Option<PathBuf> {
-    let p = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/assets"));
-    if p.is_dir() {
-        Some(p)
-    } else {
-        println!("skipping: ../shared/assets absent");
-        None
-    }
+    crate::support::skip::shared_assets()
 }
 
 fn walk(dir: &Path, out: &mut Vec<PathBuf>) {

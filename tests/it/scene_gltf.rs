@@ -6,13 +6,7 @@ use glam::{Mat4, Vec2, Vec3};
 use shadetree::scene::{CameraSelect, LightKind, LightShape, Projection, Scene, SceneError};
 
 fn assets() -> Option<PathBuf> {
-    let p = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/assets"));
-    if p.is_dir() {
-        Some(p.join("gltf"))
-    } else {
-        println!("skipping: ../shared/assets absent");
-        None
-    }
+    crate::support::skip::shared_asset("gltf")
 }
 
 fn close(a: Vec3, b: Vec3) -> bool {

@@ -244,14 +244,7 @@ fn targets_are_parsed_once_into_typed_targets() {
 }
 
 fn morph_gltf() -> Option<PathBuf> {
-    let p = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../shared/assets/gltf/AnimatedMorphCube/glTF/AnimatedMorphCube.gltf");
-    if p.exists() {
-        Some(p)
-    } else {
-        println!("skipping: {} is absent", p.display());
-        None
-    }
+    crate::support::skip::shared_asset("gltf/AnimatedMorphCube/glTF/AnimatedMorphCube.gltf")
 }
 
 #[test]

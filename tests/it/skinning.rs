@@ -241,16 +241,7 @@ fn a_joint_index_beyond_the_skin_is_refused() {
 }
 
 fn assets() -> Option<PathBuf> {
-    let p = PathBuf::from(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../shared/assets/gltf"
-    ));
-    if p.is_dir() {
-        Some(p)
-    } else {
-        println!("skipping: ../shared/assets absent");
-        None
-    }
+    crate::support::skip::shared_asset("gltf")
 }
 
 fn model(name: &str) -> Option<PathBuf> {

@@ -201,12 +201,9 @@ fn commands_write_complete_sets() {
 
 #[test]
 fn real_hatching_scans() {
-    let assets = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/assets");
-    let dir = std::path::Path::new(assets).join("npr/tam-nkihrk-pencil");
-    if !std::path::Path::new(assets).exists() {
-        println!("skipping: ../shared/assets absent");
+    let Some(dir) = crate::support::skip::shared_asset("npr/tam-nkihrk-pencil") else {
         return;
-    }
+    };
     // The filter on a real pencil hatching tile, thesis-style goals (8-bit 58 and 127).
     let img = load_image(&dir.join("hatch2.jpg")).expect("hatch2");
     let m0 = mean_brightness(&img);

@@ -4,4 +4,5 @@ pub mod gltf_builder;
 pub mod golden;
 pub mod limits;
 pub mod preview;
+pub mod skip;
 pub mod style;
