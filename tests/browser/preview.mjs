@@ -47,6 +47,29 @@ try {
     return { src: img.src, data: Array.from(g.getImageData(0, 0, c.width, c.height).data) };
   });
   const differ = (a, b) => a.data.length !== b.data.length || a.data.some((x, i) => x !== b.data[i]);
+  // The share of an image's pixels for which `pred([r, g, b])` holds.
+  const share = (img, pred) => {
+    let n = 0;
+    for (let i = 0; i < img.data.length; i += 4) if (pred(img.data.slice(i, i + 3))) n++;
+    return n / (img.data.length / 4);
+  };
+  // Mean Rec. 709 luma of the 8-bit codes, in [0, 1].
+  const luma = (img) => {
+    let sum = 0;
+    for (let i = 0; i < img.data.length; i += 4) {
+      sum += 0.2126 * img.data[i] + 0.7152 * img.data[i + 1] + 0.0722 * img.data[i + 2];
+    }
+    return sum / (img.data.length / 4) / 255;
+  };
+  // The look lerps from a dark blue (equal red and green) to `lit`, so a pixel's hue says
+  // which `lit` it was mixed from: the original orange #e0a040 has red over green, the edited
+  // #40e0a0 green over red.
+  const greenish = ([r, g, b]) => g > r + 40 && g > b;
+  const orangish = ([r, g, b]) => r > g + 40 && r > b;
+  // Past the tone boundary (tone above 0.5) of the edited look: green 0.05 -> 0.745 (linear)
+  // is 0.40 at the middle of the ramp, 8-bit sRGB 170.
+  const isLit = ([r, g, b]) => g > 170;
+  const pct = (x) => (100 * x).toFixed(1) + "%";
 
   await finalAfter(0);
   const first = await pixels();
@@ -62,6 +85,10 @@ try {
   await finalAfter(s.gen);
   const edited = await pixels();
   check(differ(first, edited), "saving the .shade file changes the image");
+  const [g0, o0, g1, o1] = [share(first, greenish), share(first, orangish),
+                            share(edited, greenish), share(edited, orangish)];
+  check(o0 > 0.3 && g0 < 0.01, `before the edit the lit share is orange (orange ${pct(o0)}, green ${pct(g0)})`);
+  check(g1 > 0.3 && o1 < 0.01, `after it the edited colour shows and the old one is gone (green ${pct(g1)}, orange ${pct(o1)})`);
 
   // 2. A syntax error: the diagnostic shows, the old image stays (dimmed).
   s = await state();
@@ -89,6 +116,10 @@ try {
   await finalAfter(s.gen);
   const slid = await pixels();
   check(differ(edited, slid), "moving the slider changes the image");
+  // gain 0.5 -> 0.1 scales the tone by a fifth: darker, and the lit area shrinks.
+  const [l0, l1, b0, b1] = [luma(edited), luma(slid), share(edited, isLit), share(slid, isLit)];
+  check(l1 < 0.85 * l0, `lowering gain darkens the image (mean luma ${l0.toFixed(3)} -> ${l1.toFixed(3)})`);
+  check(b1 < 0.5 * b0, `lowering gain moves the tone boundary: fewer pixels lit (${pct(b0)} -> ${pct(b1)})`);
 
   // 4. The node picker shows a let binding: a float as grey.
   s = await state();

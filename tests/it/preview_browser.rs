@@ -1,8 +1,9 @@
 //! The preview page in real headless Chromium, driven by playwright-core
 //! (`tests/browser/preview.mjs`): an edit on disk, a syntax error, a slider and the node
-//! picker, each seen in the image's pixels. Skips, saying why, where Chromium, node or the
-//! npm package are missing (`.ci/run` installs them). `SHADETREE_SCREENSHOT=PATH.png` keeps
-//! the page's screenshot.
+//! picker, each seen in the image's pixels: the edited colour appears, the slider darkens the
+//! image and moves the tone boundary. Where Chromium, node or the npm package are missing it
+//! skips visibly, and fails under CI (`support::skip`; `.ci/run` installs them).
+//! `SHADETREE_SCREENSHOT=PATH.png` keeps the page's screenshot.
 
 use crate::support::preview;
 
@@ -29,7 +30,7 @@ fn missing() -> Option<String> {
 #[test]
 fn the_page_follows_edits_errors_sliders_and_the_node_picker() {
     if let Some(why) = missing() {
-        println!("skipping the browser test: {why}");
+        crate::support::skip::cannot_run(&why);
         return;
     }
     let p = preview::Preview::start(preview::LOOK);
