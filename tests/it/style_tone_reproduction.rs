@@ -13,8 +13,7 @@
 //! file's by the tone's large-scale variation (up to 0.06 measured); stochastic tiling keeps
 //! the histogram over large areas (`texture::stochastic`'s unit tests).
 
-#[path = "style/common.rs"]
-mod common;
+use crate::support::style as common;
 
 use common::{file_mean, render, ROOT};
 
