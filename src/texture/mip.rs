@@ -23,7 +23,7 @@ pub struct Texture {
     pub(super) levels: Vec<Level>,
     pub(super) texels: Vec<Vec4>,
     /// The Gaussianised copy and tables of stochastic tiling, built on first request only.
-    pub(super) stochastic: std::sync::OnceLock<Box<super::stochastic::Stochastic>>,
+    pub(super) stochastic: std::sync::OnceLock<Box<Stochastic>>,
 }
 
 impl Texture {
@@ -163,6 +163,22 @@ fn box_weights(n: usize, m: usize) -> Vec<Vec<(usize, f32)>> {
                 .collect()
         })
         .collect()
+}
+
+/// What stochastic lookups of one texture need, built once (on the first request) from it
+/// by `stochastic.rs`; declared here, beside the texture that holds it, so the data layer
+/// does not import the sampling code.
+#[derive(Debug, Clone)]
+pub(super) struct Stochastic {
+    /// The Gaussianised image with its own mip chain.
+    pub(super) gauss: Texture,
+    /// Per channel mean of the Gaussianised values (box filtering keeps it on every level).
+    pub(super) mean: Vec4,
+    /// Per level, per channel `1 / σ_l` of the Gaussianised values (0 for a constant channel).
+    pub(super) inv_sigma: Vec<Vec4>,
+    /// Per level `LUT_SIZE` entries: the source level's quantile at `Φ(z_k)`,
+    /// `z_k = -Z_RANGE + 2 Z_RANGE k / (LUT_SIZE - 1)`.
+    pub(super) lut: Vec<Vec4>,
 }
 
 #[cfg(test)]

@@ -33,6 +33,7 @@
 
 use glam::{Vec2, Vec4};
 
+use super::mip::Stochastic;
 use super::sample::{floor, Filter, Plan};
 use super::Texture;
 use crate::math::noise::{hash2, unit};
@@ -44,20 +45,6 @@ const GRID: f32 = 3.464_101_6;
 /// Entries of each level's inverse table, spanning `z` in `[-Z_RANGE, Z_RANGE]`.
 const LUT_SIZE: usize = 1024;
 const Z_RANGE: f32 = 4.0;
-
-/// What stochastic lookups of one texture need, built once (on the first request) from it.
-#[derive(Debug, Clone)]
-pub(super) struct Stochastic {
-    /// The Gaussianised image with its own mip chain.
-    gauss: Texture,
-    /// Per channel mean of the Gaussianised values (box filtering keeps it on every level).
-    mean: Vec4,
-    /// Per level, per channel `1 / σ_l` of the Gaussianised values (0 for a constant channel).
-    inv_sigma: Vec<Vec4>,
-    /// Per level [`LUT_SIZE`] entries: the source level's quantile at `Φ(z_k)`,
-    /// `z_k = -Z_RANGE + 2 Z_RANGE k / (LUT_SIZE - 1)`.
-    lut: Vec<Vec4>,
-}
 
 impl Stochastic {
     pub(super) fn build(source: &Texture) -> Stochastic {
