@@ -413,3 +413,67 @@ fn charcoal_lights_are_paper_and_the_drawing_follows_the_light() {
         }
     }
 }
+
+/// Frame-to-frame correlation of the fine grain (what a 5 px box blur removes) between
+/// frames 1 and 2 of a mapping turntable, over the flattest 80 % of the frame: silhouettes
+/// and lines move little between frames in either mapping, so they are left out.
+fn turntable_grain_correlation(recipe: &str) -> f64 {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("f_####.png");
+    shadetree(&[
+        "render",
+        recipe,
+        "--frames",
+        "1..2",
+        "-o",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    let frame = |k: u32| -> (usize, usize, Vec<f32>) {
+        let img = image::open(dir.path().join(format!("f_{k:04}.png")))
+            .unwrap()
+            .to_luma8();
+        let (w, h) = (img.width() as usize, img.height() as usize);
+        (
+            w,
+            h,
+            img.pixels().map(|p| f32::from(p.0[0]) / 255.0).collect(),
+        )
+    };
+    let ((w, h, a), (_, _, b)) = (frame(1), frame(2));
+    let grain = |d: &[f32]| -> Vec<f32> {
+        let low = box_blur(d, w, h, 2);
+        d.iter().zip(&low).map(|(v, l)| v - l).collect()
+    };
+    // Local contrast at 9 px, the edges' measure; its 80th percentile splits flat from edge.
+    let contrast = |d: &[f32]| {
+        let low = box_blur(d, w, h, 4);
+        let dev: Vec<f32> = d.iter().zip(&low).map(|(v, l)| (v - l).abs()).collect();
+        box_blur(&dev, w, h, 4)
+    };
+    let (ca, cb) = (contrast(&a), contrast(&b));
+    let mut sorted = ca.clone();
+    sorted.sort_by(f32::total_cmp);
+    let cut = sorted[sorted.len() * 4 / 5];
+    let (ga, gb) = (grain(&a), grain(&b));
+    let keep: Vec<usize> = (0..w * h).filter(|&i| ca[i] < cut && cb[i] < cut).collect();
+    let (ma, sa, _) = mean_std(keep.iter().map(|&i| ga[i]));
+    let (mb, sb, _) = mean_std(keep.iter().map(|&i| gb[i]));
+    let cov = keep
+        .iter()
+        .map(|&i| (f64::from(ga[i]) - ma) * (f64::from(gb[i]) - mb))
+        .sum::<f64>()
+        / keep.len() as f64;
+    cov / (sa * sb)
+}
+
+#[test]
+fn tri_planar_grain_sticks_to_the_turning_scene_and_camera_projection_swims() {
+    // Camera projection keeps the grain on the screen: consecutive frames share it.
+    let camera = turntable_grain_correlation("examples/mapping/camera.toml");
+    // Tri-planar grain rides on the surfaces, which move under the circling camera.
+    let triplanar = turntable_grain_correlation("examples/mapping/triplanar.toml");
+    println!("grain correlation of frames 1 and 2: camera {camera:.3}, tri-planar {triplanar:.3}");
+    assert!(camera > 0.4, "camera projection: {camera:.3}");
+    assert!(triplanar < 0.15, "tri-planar: {triplanar:.3}");
+}
