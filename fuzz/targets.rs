@@ -12,8 +12,11 @@ use shadetree::graph::{self, preset::Preset, CompileOptions, Library};
 use shadetree::lang::{diag, Sources};
 use shadetree::types::Type;
 
+/// A fuzz target: its name and the function that feeds it one input.
+pub type Target = (&'static str, fn(&[u8]));
+
 /// Every target by name, for the replay driver.
-pub const TARGETS: &[(&str, fn(&[u8]))] = &[
+pub const TARGETS: &[Target] = &[
     ("shade", shade),
     ("preset", preset),
     ("json", json),

@@ -185,8 +185,7 @@ fn shader(toks: &[Token], text: &str, raw: &[Token], range: Range<usize>) -> Sha
         }
         i = close;
     }
-    for j in i..toks.len() {
-        let t = &toks[j];
+    for (j, t) in toks.iter().enumerate().skip(i) {
         if t.kind != Tok::Keyword {
             continue;
         }

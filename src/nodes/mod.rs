@@ -406,54 +406,6 @@ pub fn edit_distance(a: &str, b: &str) -> usize {
 #[cfg(test)]
 pub(crate) mod testing;
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn choices_read_enum_ports_and_entry_fields_from_the_registry() {
-        assert_eq!(choices("uvRamp", "type")[7], "fourCorner");
-        assert_eq!(choices("layeredTexture", "mode")[6], "multiply");
-        assert_eq!(choices("ramp", "interpolation")[..2], ["none", "linear"]);
-        assert!(choices("ramp", "position").is_empty());
-        assert!(choices("noSuchNode", "type").is_empty());
-    }
-
-    #[test]
-    fn names_are_unique() {
-        let mut seen = std::collections::HashSet::new();
-        for d in ALL {
-            for n in std::iter::once(d.name).chain(d.aliases.iter().copied()) {
-                assert!(seen.insert(n), "duplicate node name {n}");
-            }
-        }
-    }
-
-    #[test]
-    fn every_node_is_documented() {
-        for d in ALL {
-            assert!(
-                !d.summary.is_empty() && !d.doc.is_empty(),
-                "{} lacks docs",
-                d.name
-            );
-            for p in d.inputs {
-                assert!(!p.doc.is_empty(), "{}.{} lacks a doc", d.name, p.name);
-            }
-        }
-    }
-
-    #[test]
-    fn typo_hints() {
-        assert_eq!(closest("rmap", ["ramp", "lerp", "bezier"]), Some("ramp"));
-        assert_eq!(closest("zzzzzz", ["ramp", "lerp"]), None);
-        assert_eq!(edit_distance("kitten", "sitting"), 3);
-        assert_eq!(edit_distance("rmap", "ramp"), 1);
-        assert_eq!(edit_distance("ca", "abc"), 3);
-        assert_eq!(edit_distance("", "lerp"), 4);
-    }
-}
-
 /// Evaluates one node on constant inputs: constant folding, and unit tests of single nodes.
 /// `inputs` follows the flattened port order.
 pub fn evaluate(
@@ -512,4 +464,52 @@ pub fn run_once(
         .collect();
     kernel.eval(&mut Frame::new(Code::EMPTY, &mut file, ctx, &inputs, out));
     Ok(file[out..].to_vec())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn choices_read_enum_ports_and_entry_fields_from_the_registry() {
+        assert_eq!(choices("uvRamp", "type")[7], "fourCorner");
+        assert_eq!(choices("layeredTexture", "mode")[6], "multiply");
+        assert_eq!(choices("ramp", "interpolation")[..2], ["none", "linear"]);
+        assert!(choices("ramp", "position").is_empty());
+        assert!(choices("noSuchNode", "type").is_empty());
+    }
+
+    #[test]
+    fn names_are_unique() {
+        let mut seen = std::collections::HashSet::new();
+        for d in ALL {
+            for n in std::iter::once(d.name).chain(d.aliases.iter().copied()) {
+                assert!(seen.insert(n), "duplicate node name {n}");
+            }
+        }
+    }
+
+    #[test]
+    fn every_node_is_documented() {
+        for d in ALL {
+            assert!(
+                !d.summary.is_empty() && !d.doc.is_empty(),
+                "{} lacks docs",
+                d.name
+            );
+            for p in d.inputs {
+                assert!(!p.doc.is_empty(), "{}.{} lacks a doc", d.name, p.name);
+            }
+        }
+    }
+
+    #[test]
+    fn typo_hints() {
+        assert_eq!(closest("rmap", ["ramp", "lerp", "bezier"]), Some("ramp"));
+        assert_eq!(closest("zzzzzz", ["ramp", "lerp"]), None);
+        assert_eq!(edit_distance("kitten", "sitting"), 3);
+        assert_eq!(edit_distance("rmap", "ramp"), 1);
+        assert_eq!(edit_distance("ca", "abc"), 3);
+        assert_eq!(edit_distance("", "lerp"), 4);
+    }
 }

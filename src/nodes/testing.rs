@@ -133,6 +133,8 @@ pub fn execute_in(
         out: n,
         node: def.name,
     }];
+    // A list of instruction ranges, one per block; the node's own instruction is the first.
+    #[allow(clippy::single_range_in_vec_init)]
     let mut blocks = vec![0..1];
     let mut args = Vec::new();
     let mut counters = Vec::new();

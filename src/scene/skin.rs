@@ -43,11 +43,14 @@ pub struct SkinWeights {
     pub max_joint: u16,
 }
 
+/// One glTF `JOINTS_n`/`WEIGHTS_n` pair: four joints and four weights per vertex.
+pub type InfluenceSet = (Vec<[u16; 4]>, Vec<[f32; 4]>);
+
 impl SkinWeights {
     /// Influences from `sets` of (joints, weights) per vertex, 4 each. Weights are normalised
     /// per vertex; negative or non-finite weights are an error (returned as the vertex index).
     /// Returns the weights and how many vertices had no influence at all.
-    pub fn new(sets: &[(Vec<[u16; 4]>, Vec<[f32; 4]>)]) -> Result<(SkinWeights, usize), usize> {
+    pub fn new(sets: &[InfluenceSet]) -> Result<(SkinWeights, usize), usize> {
         let vertices = sets.first().map_or(0, |s| s.0.len());
         let per_vertex = 4 * sets.len();
         let mut out = SkinWeights {

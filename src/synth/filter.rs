@@ -88,7 +88,7 @@ const MAX_KERNEL: usize = 1025;
 
 /// An odd width from 1 to [`MAX_KERNEL`], so the region is centred on its pixel.
 fn valid_width(size: usize) -> Result<(), SynthError> {
-    if size == 0 || size % 2 == 0 || size > MAX_KERNEL {
+    if size == 0 || size.is_multiple_of(2) || size > MAX_KERNEL {
         return Err(SynthError::InvalidKernel(size));
     }
     Ok(())

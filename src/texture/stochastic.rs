@@ -440,7 +440,7 @@ mod tests {
             .collect();
         // One sample per texel over 40 x 40 tiles (so about 19 000 patches).
         let side = 64 * 40;
-        let mut got = vec![Vec::with_capacity(side * side); 4];
+        let mut got: Vec<Vec<f32>> = (0..4).map(|_| Vec::with_capacity(side * side)).collect();
         for y in 0..side {
             for x in 0..side {
                 let uv = (Vec2::new(x as f32, y as f32) + 0.5) / 64.0;

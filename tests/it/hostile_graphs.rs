@@ -274,7 +274,7 @@ fn json_graph_mistakes_are_located() {
     let (code, _, err) = run(d, &["eval", "typo.json"]);
     assert_eq!(code, 1);
     let line = typo[..first].lines().count();
-    assert!(err.starts_with(&format!("error[E0292]: node ")), "{err}");
+    assert!(err.starts_with(&"error[E0292]: node ".to_string()), "{err}");
     assert!(err.contains(&format!(" --> typo.json:{line}:")), "{err}");
     assert!(err.contains("help: "), "{err}");
     // A syntax error: line and column, and the line quoted.

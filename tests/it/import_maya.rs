@@ -660,8 +660,9 @@ fn corpus_scenes_convert_or_say_why() {
 fn committed_examples_are_current() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let mut cases = vec![(root.join("examples/maya/toon.ma"), "toon.shade", None)];
-    match shared_maya() {
-        Some(corpus) => cases.extend([
+    // Without the corpus (reported by shared_maya) the committed example is checked all the same.
+    if let Some(corpus) = shared_maya() {
+        cases.extend([
             (
                 corpus.join("appleseedhq__appleseed-maya/batch_render.ma"),
                 "batch_render.shade",
@@ -672,8 +673,7 @@ fn committed_examples_are_current() {
                 "mtco_blendColors.shade",
                 Some("CoronaSurface2"),
             ),
-        ]),
-        None => {} // reported by shared_maya; the committed example is checked all the same
+        ]);
     }
     let dir = tempfile::tempdir().unwrap();
     for (scene, name, material) in cases {

@@ -79,7 +79,7 @@ struct Graphs {
 
 enum Source {
     Recipe(Box<Recipe>),
-    Gltf(Scene),
+    Gltf(Box<Scene>),
 }
 
 pub fn prepare(spec: &Spec, choice: &Choice) -> Result<Prepared, Failed> {
@@ -100,7 +100,7 @@ pub fn prepare(spec: &Spec, choice: &Choice) -> Result<Prepared, Failed> {
             Ok(j) => j,
             Err(e) => return Err(fail(e.to_string(), watched)),
         },
-        Source::Gltf(scene) => Job::new(scene, shading, RenderSettings::default()),
+        Source::Gltf(scene) => Job::new(*scene, shading, RenderSettings::default()),
     };
     // The preview shows one still: keyed parameters would override the page's values.
     job.keyed = None;
@@ -140,7 +140,7 @@ fn load_scene(spec: &Spec, watched: &mut Vec<PathBuf>) -> Result<(Source, Graphs
         })];
         let dir = PathBuf::from(".");
         return Ok((
-            Source::Gltf(scene),
+            Source::Gltf(Box::new(scene)),
             Graphs {
                 specs,
                 focus: 0,

@@ -372,7 +372,7 @@ fn set_attr(s: &mut Scene, node: usize, mut st: Stmt) -> Result<(), Error> {
     if vals.is_empty() || !shading {
         return Ok(());
     }
-    if vals.len() as u64 % count != 0 {
+    if !(vals.len() as u64).is_multiple_of(count) {
         return Err(Error::new(
             at.0,
             at.1,

@@ -34,7 +34,7 @@ pub(super) fn check_glb(bytes: &[u8]) -> Result<(), String> {
             return Err(format!("GLB chunk {chunk} header truncated at byte {at}"));
         };
         let len = len as usize;
-        if len % 4 != 0 {
+        if !len.is_multiple_of(4) {
             return Err(format!(
                 "GLB chunk {chunk} length {len} is not a multiple of 4"
             ));

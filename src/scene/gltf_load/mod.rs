@@ -415,7 +415,7 @@ impl<'a> Loader<'a> {
             }
             _ => {
                 triangles.extend(indices.chunks_exact(3).map(|c| [c[0], c[1], c[2]]));
-                indices.len() % 3 != 0
+                !indices.len().is_multiple_of(3)
             }
         };
         if leftover {

@@ -29,7 +29,7 @@ struct Builder {
 impl Builder {
     /// Appends `bytes` as a buffer view (4-byte aligned); returns the view index.
     fn view(&mut self, bytes: &[u8], target: Option<u32>) -> usize {
-        while self.bin.len() % 4 != 0 {
+        while !self.bin.len().is_multiple_of(4) {
             self.bin.push(0);
         }
         let mut v = json!({ "buffer": 0, "byteOffset": self.bin.len(), "byteLength": bytes.len() });
@@ -194,10 +194,10 @@ pub fn write(spec: &FlowerSpec) -> Vec<u8> {
 /// The GLB container: header, JSON chunk padded with spaces, BIN chunk padded with zeros.
 fn container(doc: &Value, mut bin: Vec<u8>) -> Vec<u8> {
     let mut text = serde_json::to_vec(doc).expect("a JSON value always serialises");
-    while text.len() % 4 != 0 {
+    while !text.len().is_multiple_of(4) {
         text.push(b' ');
     }
-    while bin.len() % 4 != 0 {
+    while !bin.len().is_multiple_of(4) {
         bin.push(0);
     }
     let total = 12 + 8 + text.len() + 8 + bin.len();
