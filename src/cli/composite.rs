@@ -3,6 +3,7 @@
 //! [`crate::render::composite`]). With `--frames`, `####` in layer files and outputs is the
 //! frame number, as for `render`.
 
+use super::exit::{input, usage};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -63,16 +64,6 @@ impl CompositeArgs {
             .chain(layers.map(|b| b.source.file().to_path_buf()))
             .collect()
     }
-}
-
-fn usage(msg: impl std::fmt::Display) -> u8 {
-    eprintln!("error: {msg}");
-    2
-}
-
-fn input(msg: impl std::fmt::Display) -> u8 {
-    eprintln!("error: {msg}");
-    1
 }
 
 /// `NAME=FILE.exr:LAYER` or `NAME=FILE` (any other image).

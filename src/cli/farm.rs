@@ -13,7 +13,8 @@ use std::path::{Path, PathBuf};
 use crate::render::manifest::{manifest_path, shown, Manifest, ManifestError, State};
 use crate::render::split::FrameRange;
 
-use super::render::{job_of, usage, RenderArgs};
+use super::exit::usage;
+use super::render::{job_of, RenderArgs};
 
 // Parsed once per process: the size of the larger variant does not matter.
 #[allow(clippy::large_enum_variant)]

@@ -20,8 +20,9 @@ use crate::render::split::{FrameRange, Slice};
 use crate::render::{Image, MaterialTextures};
 use crate::texture::TextureCache;
 
+use super::exit::usage;
 use super::render::{
-    code_of, frame_path, frames_flag, job_of, slice_flag, usage, ProgressBar, RenderArgs,
+    code_of, frame_path, frames_flag, job_of, slice_flag, ProgressBar, RenderArgs,
 };
 
 /// What one call renders, read from the job and the flags.

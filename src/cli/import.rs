@@ -1,7 +1,7 @@
 //! `shadetree import maya SCENE.ma [-o OUT.shade | -o DIR/] [--material NAME]... [--strict]`
 
+use super::exit::usage;
 use super::input::{fail, report};
-use super::render::usage;
 use crate::import::maya::{self, Request, Shader};
 use crate::io::text::escape_line;
 use crate::lang::diag::Severity;

@@ -2,17 +2,13 @@
 //! (frame size, samples, threads, light samples; the frames of a call are counted where the
 //! sequence is split, in `frames.rs`), finite numbers, and outputs the path policy allows. Every refusal is a usage error (exit 2) naming the limit or the flag.
 
+use super::exit::usage;
 use std::path::Path;
 
 use crate::budget::{check, Limit};
 use crate::io::policy;
 use crate::render::recipe::Job;
 use crate::scene::{CameraChoice, SceneLight};
-
-fn usage(msg: impl std::fmt::Display) -> u8 {
-    eprintln!("error: {msg}");
-    2
-}
 
 /// Checks `job` (with `time`, the `--time` flag) before it starts.
 pub(crate) fn check_job(job: &Job, time: Option<f32>) -> Result<(), u8> {

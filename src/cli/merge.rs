@@ -3,6 +3,7 @@
 //! writes. PNG tiles (each with its `.json` sidecar) make `-o`, EXR tiles (every layer) make
 //! `--exr`; overlapping, missing or mismatched tiles are refused.
 
+use super::exit::usage;
 use std::path::{Path, PathBuf};
 
 use crate::io::{policy, IoError};
@@ -19,11 +20,6 @@ pub struct MergeArgs {
     /// The assembled EXR, every layer of the tiles
     #[arg(long)]
     pub exr: Option<PathBuf>,
-}
-
-fn usage(msg: impl std::fmt::Display) -> u8 {
-    eprintln!("error: {msg}");
-    2
 }
 
 /// The tiles of one kind and where they go, checked before anything is read.

@@ -5,6 +5,7 @@
 mod check;
 mod composite;
 mod eval;
+mod exit;
 mod farm;
 mod frames;
 mod gallery;

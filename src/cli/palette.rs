@@ -1,6 +1,7 @@
 //! `shadetree palette IMAGE --colors N`: the main colours of a painting (or a region of it),
 //! dark to light, and optionally a preset that puts them into a graph's colour parameters.
 
+use super::exit::usage;
 use super::input::{self, fail};
 use super::GraphArgs;
 use crate::io::text::escape_line;
@@ -37,11 +38,6 @@ pub struct PaletteArgs {
         requires = "preset"
     )]
     out: Option<PathBuf>,
-}
-
-fn usage(message: impl std::fmt::Display) -> u8 {
-    eprintln!("error: {message}");
-    2
 }
 
 fn parse_region(text: &str) -> Option<Region> {

@@ -5,6 +5,7 @@
 //! `--chunk`, `--skip-existing` and `--tile` split the work. This file reads the flags and
 //! builds the job; the frame loop that runs it is `frames.rs`.
 
+use super::exit::{input, usage};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
@@ -81,16 +82,6 @@ pub struct RenderArgs {
     /// No progress bar or notes
     #[arg(short, long)]
     pub quiet: bool,
-}
-
-pub(crate) fn usage(msg: impl std::fmt::Display) -> u8 {
-    eprintln!("error: {msg}");
-    2
-}
-
-fn input(msg: impl std::fmt::Display) -> u8 {
-    eprintln!("error: {msg}");
-    1
 }
 
 /// Exit code of an error met while rendering: bad input 1, anything else a render failure 3.

@@ -1,6 +1,7 @@
 //! `shadetree gen charcoal|strokes|tam|flower|edgemap`, `shadetree tones`, `shadetree synth`: the tone
 //! textures of the thesis, made by the project or from the user's own scans.
 
+use super::exit::usage;
 use super::input::fail;
 use crate::io::write_atomic;
 use crate::synth::commands::{self, TextureSummary, ToneSetSummary};
@@ -254,11 +255,6 @@ fn edgemap(file: &Path, petals: u32, size: u32, band: f32) -> u8 {
 }
 
 /// A flag value out of range: exit 2, as clap's own usage errors.
-fn usage(message: impl std::fmt::Display) -> u8 {
-    eprintln!("error: {message}");
-    2
-}
-
 pub fn tones(inputs: &[PathBuf], dir: &std::path::Path, normalize: bool, tileable: bool) -> u8 {
     match commands::tones(&commands::TonesOptions {
         inputs: inputs.to_vec(),

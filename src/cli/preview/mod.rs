@@ -9,6 +9,7 @@
 //! `session` (the queue and the worker), `events` (server-sent events), `watch` (files),
 //! `http` and `server` (the page's routes).
 
+use super::exit::usage;
 mod events;
 /// Public for the fuzz targets, which read arbitrary bytes as a request.
 pub mod http;
@@ -65,11 +66,6 @@ impl PreviewArgs {
             .chain(self.graph.clone())
             .collect()
     }
-}
-
-fn usage(msg: impl std::fmt::Display) -> u8 {
-    eprintln!("error: {msg}");
-    2
 }
 
 pub fn run(args: &PreviewArgs) -> u8 {
