@@ -42,7 +42,7 @@ use crate::math::noise::{hash2, unit};
 const GRID: f32 = 3.464_101_6;
 
 /// Entries of each level's inverse table, spanning `z` in `[-Z_RANGE, Z_RANGE]`.
-const LUT_SIZE: usize = 1024;
+const LUT_SIZE: usize = 256;
 const Z_RANGE: f32 = 4.0;
 
 /// What stochastic lookups of one texture need, built once (on the first request) from it.
@@ -57,6 +57,21 @@ pub(super) struct Stochastic {
     /// Per level [`LUT_SIZE`] entries: the source level's quantile at `Φ(z_k)`,
     /// `z_k = -Z_RANGE + 2 Z_RANGE k / (LUT_SIZE - 1)`.
     lut: Vec<Vec4>,
+    /// Which channels the inversion must read (the rest are copies or constants).
+    channels: Channels,
+}
+
+/// Shortcuts of the inversion, which dominates the cost of a lookup: tones are grey (one
+/// table read gives r, g and b) and usually opaque (alpha constant), strokes are a constant
+/// colour with a varying alpha.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Channels {
+    /// r, g, b and a each vary on their own.
+    All,
+    /// r = g = b on every texel; alpha varies.
+    Grey,
+    /// r = g = b on every texel; alpha is this constant.
+    GreyOpaque(f32),
 }
 
 impl Stochastic {
@@ -131,11 +146,19 @@ impl Stochastic {
                 }
             }
         }
+        let grey = base.iter().all(|t| t.x == t.y && t.y == t.z);
+        let alpha = base[0].w;
+        let channels = match (grey, base.iter().all(|t| t.w == alpha)) {
+            (true, true) => Channels::GreyOpaque(alpha),
+            (true, false) => Channels::Grey,
+            _ => Channels::All,
+        };
         Stochastic {
             gauss,
             mean,
             inv_sigma,
             lut,
+            channels,
         }
     }
 
@@ -146,13 +169,24 @@ impl Stochastic {
         let scale = (LUT_SIZE - 1) as f32 / (2.0 * Z_RANGE);
         let x = ((z + Z_RANGE) * scale).clamp(Vec4::ZERO, Vec4::splat((LUT_SIZE - 1) as f32));
         let table = &self.lut[level * LUT_SIZE..(level + 1) * LUT_SIZE];
-        Vec4::from_array(std::array::from_fn(|c| {
+        let read = |c: usize| {
             let x = x[c];
             let i = (x as usize).min(LUT_SIZE - 2);
             let t = x - i as f32;
             let (a, b) = (table[i][c], table[i + 1][c]);
             a + (b - a) * t
-        }))
+        };
+        match self.channels {
+            Channels::GreyOpaque(alpha) => {
+                let v = read(0);
+                Vec4::new(v, v, v, alpha)
+            }
+            Channels::Grey => {
+                let v = read(0);
+                Vec4::new(v, v, v, read(3))
+            }
+            Channels::All => Vec4::new(read(0), read(1), read(2), read(3)),
+        }
     }
 
     /// The variance-preserving blend of three patch values.
