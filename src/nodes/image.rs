@@ -6,7 +6,7 @@ use super::ports::ports;
 use super::util_texture::{self, COLORSPACE, DEFAULT_COLOR, FILTER, SEED, TILING};
 use super::{BuildArgs, BuildError, Default, NodeDef, Output, Port, PortType};
 use crate::eval::{Frame, Kernel};
-use crate::texture::{Filter, Texture, Tiling, Wrap};
+use crate::texture::{Filter, Stochastic, Texture, Tiling, Wrap};
 use crate::types::Type;
 use glam::Vec2;
 use std::sync::Arc;
@@ -116,13 +116,14 @@ fn build(args: &BuildArgs) -> Result<Box<dyn Kernel>, BuildError> {
         &[(Image::WRAP_U, wrap[0]), (Image::WRAP_V, wrap[1])],
     )?;
     let texture = args.texture(Image::FILE, cs)?;
-    if tiling != Tiling::Repeat {
-        texture.prepare_stochastic();
-    }
+    let stochastic = match tiling {
+        Tiling::Repeat => None,
+        Tiling::Stochastic { seed } => Some((args.stochastic(&texture), seed)),
+    };
     Ok(Box::new(ImageKernel {
         filter: util_texture::filter(args, Image::FILTER)?,
         wrap,
-        tiling,
+        stochastic,
         balance: FileBalance::build(args, Image::BALANCE)?,
         texture,
     }))
@@ -132,7 +133,8 @@ struct ImageKernel {
     texture: Arc<Texture>,
     filter: Filter,
     wrap: [Wrap; 2],
-    tiling: Tiling,
+    /// Set for `tiling: stochastic`, with its seed.
+    stochastic: Option<(Arc<Stochastic>, u32)>,
     balance: FileBalance,
 }
 
@@ -140,9 +142,10 @@ impl Kernel for ImageKernel {
     fn eval(&self, f: &mut Frame<'_>) {
         let r = f.get(Image::UV);
         let (uv, footprint) = (Vec2::new(r.x, r.y), Vec2::new(r.z, r.w));
-        let texel = self
-            .texture
-            .sample_tiled(uv, footprint, self.filter, self.wrap, self.tiling);
+        let texel = match &self.stochastic {
+            None => self.texture.sample(uv, footprint, self.filter, self.wrap),
+            Some((s, seed)) => s.sample(uv, footprint, self.filter, *seed),
+        };
         match texel {
             Some(t) => {
                 let balanced = self.balance.apply(f, t);

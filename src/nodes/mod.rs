@@ -177,6 +177,15 @@ impl BuildArgs<'_> {
         }
     }
 
+    /// `texture` ready for stochastic tiling, built once per texture in the environment's
+    /// cache.
+    pub fn stochastic(
+        &self,
+        texture: &std::sync::Arc<crate::texture::Texture>,
+    ) -> std::sync::Arc<crate::texture::Stochastic> {
+        self.env.cache.stochastic(texture)
+    }
+
     pub fn float(&self, i: usize) -> Option<f32> {
         match self.consts[i].as_ref()?.coerce(Type::Float)? {
             Value::Float(x) => Some(x),

@@ -6,7 +6,7 @@ use super::util_texture::{self, COLORSPACE, FILTER, SEED, TILING};
 use super::{BuildArgs, BuildError, Default, NodeDef, Output, Port, PortType};
 use crate::eval::{Frame, Kernel};
 use crate::math::color::lum_maya;
-use crate::texture::{Filter, Texture, Tiling, Wrap};
+use crate::texture::{Filter, Stochastic, Texture, Tiling, Wrap};
 use crate::types::Type;
 use glam::{Vec2, Vec3, Vec4};
 use std::sync::Arc;
@@ -250,28 +250,24 @@ fn build(args: &BuildArgs) -> Result<Box<dyn Kernel>, BuildError> {
         &[(Triplanar::WRAP, wrap)],
     )?;
     let texture = args.texture(Triplanar::FILE, cs)?;
-    if tiling != Tiling::Repeat {
-        texture.prepare_stochastic();
-    }
+    let stochastic = match tiling {
+        Tiling::Repeat => None,
+        Tiling::Stochastic { seed } => Some((args.stochastic(&texture), plane_seeds(seed))),
+    };
     Ok(Box::new(TriplanarKernel {
         up,
         patch: args.name(Triplanar::COMBINE) == Some("patch"),
         filter: util_texture::filter(args, Triplanar::FILTER)?,
         wrap: [wrap; 2],
-        tilings: plane_tilings(tiling),
+        stochastic,
         texture,
     }))
 }
 
-/// The tiling of each plane: stochastic planes get seeds of their own, so two planes that
-/// see the same coordinates (the corner of a box) do not show the same layout.
-fn plane_tilings(tiling: Tiling) -> [Tiling; 3] {
-    std::array::from_fn(|i| match tiling {
-        Tiling::Repeat => Tiling::Repeat,
-        Tiling::Stochastic { seed } => Tiling::Stochastic {
-            seed: seed.wrapping_add(0x9e37_79b9u32.wrapping_mul(i as u32)),
-        },
-    })
+/// The stochastic seed of each plane: planes get seeds of their own, so two planes that see
+/// the same coordinates (the corner of a box) do not show the same layout.
+fn plane_seeds(seed: u32) -> [u32; 3] {
+    std::array::from_fn(|i| seed.wrapping_add(0x9e37_79b9u32.wrapping_mul(i as u32)))
 }
 
 struct TriplanarKernel {
@@ -280,7 +276,8 @@ struct TriplanarKernel {
     patch: bool,
     filter: Filter,
     wrap: [Wrap; 2],
-    tilings: [Tiling; 3],
+    /// Set for `tiling: stochastic`, with each plane's seed.
+    stochastic: Option<(Arc<Stochastic>, [u32; 3])>,
 }
 
 /// The sign of `(e_u x e_v) . axis` of the X, Y and Z images of the table: +1 where the image
@@ -352,13 +349,14 @@ impl TriplanarKernel {
         let footprint = Vec2::splat(f.ctx().geom().footprint * scale.abs());
         let mut default = None;
         let mut sum = Vec4::ZERO;
-        for ((uv, w), tiling) in coords.into_iter().zip(w.to_array()).zip(self.tilings) {
+        for (i, (uv, w)) in coords.into_iter().zip(w.to_array()).enumerate() {
             if w == 0.0 {
                 continue;
             }
-            let texel = self
-                .texture
-                .sample_tiled(uv, footprint, self.filter, self.wrap, tiling);
+            let texel = match &self.stochastic {
+                None => self.texture.sample(uv, footprint, self.filter, self.wrap),
+                Some((s, seeds)) => s.sample(uv, footprint, self.filter, seeds[i]),
+            };
             let texel = match texel {
                 Some(t) => t,
                 None => *default.get_or_insert_with(|| {

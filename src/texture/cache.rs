@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex, PoisonError};
 
-use super::{ColorSpace, Texture, TextureError};
+use super::{ColorSpace, Stochastic, Texture, TextureError};
 
 type Slot = Arc<Mutex<Option<Arc<Texture>>>>;
 
@@ -18,7 +18,12 @@ type Slot = Arc<Mutex<Option<Arc<Texture>>>>;
 pub struct TextureCache {
     slots: Mutex<HashMap<(PathBuf, ColorSpace), Slot>>,
     loads: AtomicUsize,
+    /// Stochastic-tiling data, keyed by the address of the cached texture it was built from
+    /// (each entry holds that texture, so the address cannot be reused while the entry lives).
+    stochastic: Mutex<HashMap<usize, StochasticSlot>>,
 }
+
+type StochasticSlot = Arc<Mutex<Option<Arc<Stochastic>>>>;
 
 impl TextureCache {
     /// An empty cache.
@@ -50,6 +55,28 @@ impl TextureCache {
         self.loads.fetch_add(1, Ordering::Relaxed);
         *texture = Some(Arc::clone(&loaded));
         Ok(loaded)
+    }
+
+    /// `texture` ready for stochastic tiling: its Gaussianised copy and tables, built on the
+    /// first request for that texture (only textures some node samples stochastically pay
+    /// for them) and shared by every later one.
+    pub fn stochastic(&self, texture: &Arc<Texture>) -> Arc<Stochastic> {
+        let slot = {
+            let mut slots = self
+                .stochastic
+                .lock()
+                .unwrap_or_else(PoisonError::into_inner);
+            Arc::clone(slots.entry(Arc::as_ptr(texture) as usize).or_default())
+        };
+        let mut built = slot.lock().unwrap_or_else(PoisonError::into_inner);
+        match built.as_ref() {
+            Some(s) if Arc::ptr_eq(s.texture(), texture) => Arc::clone(s),
+            _ => {
+                let s = Arc::new(Stochastic::new(Arc::clone(texture)));
+                *built = Some(Arc::clone(&s));
+                s
+            }
+        }
     }
 
     /// How many files this cache has decoded successfully.
@@ -84,6 +111,20 @@ mod tests {
         let raw = cache.get(&path, ColorSpace::Linear).unwrap();
         assert!(!Arc::ptr_eq(&first, &raw));
         assert_eq!(cache.loads(), 2);
+    }
+
+    #[test]
+    fn stochastic_data_is_built_once_per_texture() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("a.png");
+        write_png(&path);
+        let cache = TextureCache::new();
+        let t = cache.get(&path, ColorSpace::Auto).unwrap();
+        let first = cache.stochastic(&t);
+        assert!(Arc::ptr_eq(&first, &cache.stochastic(&t)));
+        assert!(Arc::ptr_eq(first.texture(), &t));
+        let raw = cache.get(&path, ColorSpace::Linear).unwrap();
+        assert!(!Arc::ptr_eq(&first, &cache.stochastic(&raw)));
     }
 
     #[test]

@@ -22,8 +22,6 @@ pub(super) struct Level {
 pub struct Texture {
     pub(super) levels: Vec<Level>,
     pub(super) texels: Vec<Vec4>,
-    /// The Gaussianised copy and tables of stochastic tiling, built on first request only.
-    pub(super) stochastic: std::sync::OnceLock<Box<super::stochastic::Stochastic>>,
 }
 
 impl Texture {
@@ -68,11 +66,7 @@ impl Texture {
             );
             texels.extend_from_slice(&next);
         }
-        Texture {
-            levels,
-            texels,
-            stochastic: std::sync::OnceLock::new(),
-        }
+        Texture { levels, texels }
     }
 
     /// Width of level 0 in texels.

@@ -18,4 +18,5 @@ pub use error::TextureError;
 pub use layers::{read_exr_header, read_exr_layers, ExrLayers, UNNAMED_LAYER};
 pub use load::{check_encoded, ColorSpace};
 pub use mip::Texture;
-pub use sample::{Filter, Tiling, Wrap, MAX_ANISOTROPY};
+pub use sample::{Filter, Wrap, MAX_ANISOTROPY};
+pub use stochastic::{Stochastic, Tiling};

@@ -250,35 +250,6 @@ impl Plan {
     }
 }
 
-/// How a lookup covers the plane beyond one image.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
-pub enum Tiling {
-    /// The image repeats as its wrap modes say ([`Texture::sample`]).
-    #[default]
-    Repeat,
-    /// Histogram-preserving stochastic tiling with this seed ([`Texture::sample_stochastic`]).
-    Stochastic { seed: u32 },
-}
-
-impl Texture {
-    /// [`Texture::sample`] or [`Texture::sample_stochastic`], as `tiling` says (`wrap` applies
-    /// to repeating lookups only).
-    #[inline]
-    pub fn sample_tiled(
-        &self,
-        uv: Vec2,
-        footprint: Vec2,
-        filter: Filter,
-        wrap: [Wrap; 2],
-        tiling: Tiling,
-    ) -> Option<Vec4> {
-        match tiling {
-            Tiling::Repeat => self.sample(uv, footprint, filter, wrap),
-            Tiling::Stochastic { seed } => self.sample_stochastic(uv, footprint, filter, seed),
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

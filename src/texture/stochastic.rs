@@ -31,6 +31,8 @@
 //! (slightly less contrast than the exact filtered result along strongly anisotropic
 //! footprints, the approximation the paper accepts).
 
+use std::sync::Arc;
+
 use glam::{Vec2, Vec4};
 
 use super::sample::{floor, Filter, Plan};
@@ -45,9 +47,22 @@ const GRID: f32 = 3.464_101_6;
 const LUT_SIZE: usize = 256;
 const Z_RANGE: f32 = 4.0;
 
-/// What stochastic lookups of one texture need, built once (on the first request) from it.
-#[derive(Debug, Clone)]
-pub(super) struct Stochastic {
+/// How a lookup covers the plane beyond one image.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum Tiling {
+    /// The image repeats as its wrap modes say ([`Texture::sample`]).
+    #[default]
+    Repeat,
+    /// Histogram-preserving stochastic tiling with this seed ([`Stochastic::sample`]).
+    Stochastic { seed: u32 },
+}
+
+/// A texture ready for stochastic lookups: the texture and what its lookups need, built once
+/// per texture ([`super::TextureCache::stochastic`] keeps one per cached texture).
+#[derive(Debug)]
+pub struct Stochastic {
+    /// The texture itself.
+    source: Arc<Texture>,
     /// The Gaussianised image with its own mip chain.
     gauss: Texture,
     /// Per channel mean of the Gaussianised values (box filtering keeps it on every level).
@@ -75,7 +90,9 @@ enum Channels {
 }
 
 impl Stochastic {
-    pub(super) fn build(source: &Texture) -> Stochastic {
+    /// Builds the Gaussianised copy and inverse tables of `source` (a sort of each channel of
+    /// each level: about a tenth of a second for nine 256x256 tones).
+    pub fn new(source: Arc<Texture>) -> Stochastic {
         let l0 = source.levels[0];
         let base = &source.texels[..(l0.width as usize * l0.height as usize)];
         let mut gauss0 = vec![Vec4::ZERO; base.len()];
@@ -154,6 +171,7 @@ impl Stochastic {
             _ => Channels::All,
         };
         Stochastic {
+            source,
             gauss,
             mean,
             inv_sigma,
@@ -239,17 +257,10 @@ fn patches(p: Vec2, seed: u32) -> ([Vec2; 3], [f32; 3]) {
     ([offset(v[0]), offset(v[1]), offset(v[2])], w)
 }
 
-impl Texture {
-    /// Builds the Gaussianised copy and tables stochastic lookups need, if not built yet.
-    /// Lookups build them on first use too; a node calls this when its graph is built so the
-    /// cost is paid before rendering.
-    pub fn prepare_stochastic(&self) {
-        self.stochastic();
-    }
-
-    fn stochastic(&self) -> &Stochastic {
-        self.stochastic
-            .get_or_init(|| Box::new(Stochastic::build(self)))
+impl Stochastic {
+    /// The texture this samples.
+    pub fn texture(&self) -> &Arc<Texture> {
+        &self.source
     }
 
     /// [`Texture::sample`] with histogram-preserving stochastic tiling instead of repeating:
@@ -257,17 +268,11 @@ impl Texture {
     /// same for the same `uv` and `seed` on every thread and run. Both axes tile (there is no
     /// wrap mode); `footprint` and `filter` act as in [`Texture::sample`]. Returns `None` for a
     /// non-finite `uv`.
-    pub fn sample_stochastic(
-        &self,
-        uv: Vec2,
-        footprint: Vec2,
-        filter: Filter,
-        seed: u32,
-    ) -> Option<Vec4> {
+    pub fn sample(&self, uv: Vec2, footprint: Vec2, filter: Filter, seed: u32) -> Option<Vec4> {
         if !uv.is_finite() {
             return None;
         }
-        let st = self.stochastic();
+        let st = self;
         let p = Vec2::new(uv.x, 1.0 - uv.y);
         let (offsets, w) = patches(p, seed);
         let norm = 1.0 / (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]).sqrt();
@@ -294,8 +299,8 @@ impl Texture {
             }
             Filter::Bilinear => on_level(0, &Plan::single(0.0)),
             Filter::Trilinear => {
-                let plan = self.plan(footprint.abs());
-                let last = self.levels.len() - 1;
+                let plan = self.source.plan(footprint.abs());
+                let last = self.source.levels.len() - 1;
                 let base = floor(plan.lod);
                 let i = base as usize;
                 if i >= last {
@@ -416,6 +421,10 @@ mod tests {
         Texture::from_rgba_f32(n, n, texels).unwrap()
     }
 
+    fn stochastic_tile() -> Stochastic {
+        Stochastic::new(Arc::new(noise_tile()))
+    }
+
     fn mean_std(xs: &[f32]) -> (f64, f64) {
         let n = xs.len() as f64;
         let mean = xs.iter().map(|&x| x as f64).sum::<f64>() / n;
@@ -434,16 +443,17 @@ mod tests {
     }
 
     /// The largest change between neighbouring samples `step` apart on a scan of 10 tiles.
-    fn largest_step(t: &Texture, dir: Vec2, step: f32, stochastic: bool) -> f32 {
+    fn largest_step(t: &Stochastic, dir: Vec2, step: f32, stochastic: bool) -> f32 {
         let start = Vec2::new(0.013, 0.37);
         let mut prev: Option<Vec4> = None;
         let mut worst = 0.0f32;
         for k in 0..(10.0 / step) as usize {
             let uv = start + dir * (k as f32 * step);
             let s = if stochastic {
-                t.sample_stochastic(uv, Vec2::ZERO, Filter::Bilinear, 7)
+                t.sample(uv, Vec2::ZERO, Filter::Bilinear, 7)
             } else {
-                t.sample(uv, Vec2::ZERO, Filter::Bilinear, [Wrap::Periodic; 2])
+                t.texture()
+                    .sample(uv, Vec2::ZERO, Filter::Bilinear, [Wrap::Periodic; 2])
             }
             .unwrap();
             if let Some(p) = prev {
@@ -460,7 +470,7 @@ mod tests {
     /// few times the repeating image's (the blend weights change across each triangle).
     #[test]
     fn no_seam() {
-        let t = noise_tile();
+        let t = stochastic_tile();
         for dir in [
             Vec2::X,
             Vec2::Y,
@@ -480,10 +490,10 @@ mod tests {
 
     #[test]
     fn histogram_is_kept() {
-        let t = noise_tile();
+        let t = stochastic_tile();
         let n = 64 * 64;
         let source: Vec<Vec4> = (0..n)
-            .map(|i| t.texel(0, i % 64, i / 64).unwrap())
+            .map(|i| t.texture().texel(0, i % 64, i / 64).unwrap())
             .collect();
         // One sample per texel over 40 x 40 tiles (so about 19 000 patches).
         let side = 64 * 40;
@@ -491,9 +501,7 @@ mod tests {
         for y in 0..side {
             for x in 0..side {
                 let uv = (Vec2::new(x as f32, y as f32) + 0.5) / 64.0;
-                let s = t
-                    .sample_stochastic(uv, Vec2::ZERO, Filter::Nearest, 3)
-                    .unwrap();
+                let s = t.sample(uv, Vec2::ZERO, Filter::Nearest, 3).unwrap();
                 for (c, g) in got.iter_mut().enumerate() {
                     g.push(s[c]);
                 }
@@ -530,16 +538,17 @@ mod tests {
 
     #[test]
     fn the_repeat_is_gone() {
-        let t = noise_tile();
+        let t = stochastic_tile();
         let side = 64 * 12;
         let plane = |stochastic: bool| -> Vec<f32> {
             (0..side * side)
                 .map(|i| {
                     let uv = Vec2::new((i % side) as f32 + 0.5, (i / side) as f32 + 0.5) / 64.0;
                     let s = if stochastic {
-                        t.sample_stochastic(uv, Vec2::ZERO, Filter::Bilinear, 11)
+                        t.sample(uv, Vec2::ZERO, Filter::Bilinear, 11)
                     } else {
-                        t.sample(uv, Vec2::ZERO, Filter::Bilinear, [Wrap::Periodic; 2])
+                        t.texture()
+                            .sample(uv, Vec2::ZERO, Filter::Bilinear, [Wrap::Periodic; 2])
                     };
                     s.unwrap().x
                 })
@@ -564,13 +573,13 @@ mod tests {
                 .unwrap();
             pool.install(|| {
                 // Built inside the pool, so the Gaussianisation runs there too.
-                let t = noise_tile();
+                let t = stochastic_tile();
                 (0..256 * 256)
                     .into_par_iter()
                     .flat_map_iter(|i| {
                         let uv = Vec2::new((i % 256) as f32, (i / 256) as f32) / 37.0;
                         let fp = Vec2::new(0.05, 0.01) * (i % 7) as f32;
-                        let s = t.sample_stochastic(uv, fp, Filter::Trilinear, 5).unwrap();
+                        let s = t.sample(uv, fp, Filter::Trilinear, 5).unwrap();
                         s.to_array().map(f32::to_bits)
                     })
                     .collect()
@@ -581,10 +590,13 @@ mod tests {
 
     #[test]
     fn distant_lookups_converge_to_the_mean() {
-        let t = noise_tile();
-        let mean = t.texel(t.mip_count() - 1, 0, 0).unwrap();
+        let t = stochastic_tile();
+        let mean = t
+            .texture()
+            .texel(t.texture().mip_count() - 1, 0, 0)
+            .unwrap();
         let far = t
-            .sample_stochastic(Vec2::new(3.3, -1.7), Vec2::splat(1e9), Filter::Trilinear, 0)
+            .sample(Vec2::new(3.3, -1.7), Vec2::splat(1e9), Filter::Trilinear, 0)
             .unwrap();
         assert!((far - mean).abs().max_element() < 1e-4, "{far} vs {mean}");
         // Halfway down the chain (8x8 texels a pixel) the average tone is the source's, not
@@ -594,7 +606,7 @@ mod tests {
         for k in 0..count {
             let uv = Vec2::new(k as f32 * 0.618_034, k as f32 * 0.414_214);
             sum += t
-                .sample_stochastic(uv, Vec2::splat(8.0 / 64.0), Filter::Trilinear, 0)
+                .sample(uv, Vec2::splat(8.0 / 64.0), Filter::Trilinear, 0)
                 .unwrap();
         }
         let got = sum / count as f32;
@@ -603,13 +615,13 @@ mod tests {
 
     #[test]
     fn seeds_differ_and_repeat() {
-        let t = noise_tile();
+        let t = stochastic_tile();
         let uv = Vec2::new(2.31, 0.77);
-        let a = t.sample_stochastic(uv, Vec2::ZERO, Filter::Bilinear, 1);
-        assert_eq!(a, t.sample_stochastic(uv, Vec2::ZERO, Filter::Bilinear, 1));
-        assert_ne!(a, t.sample_stochastic(uv, Vec2::ZERO, Filter::Bilinear, 2));
+        let a = t.sample(uv, Vec2::ZERO, Filter::Bilinear, 1);
+        assert_eq!(a, t.sample(uv, Vec2::ZERO, Filter::Bilinear, 1));
+        assert_ne!(a, t.sample(uv, Vec2::ZERO, Filter::Bilinear, 2));
         assert_eq!(
-            t.sample_stochastic(Vec2::new(f32::NAN, 0.0), Vec2::ZERO, Filter::Bilinear, 1),
+            t.sample(Vec2::new(f32::NAN, 0.0), Vec2::ZERO, Filter::Bilinear, 1),
             None
         );
     }
