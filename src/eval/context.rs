@@ -14,6 +14,9 @@ use glam::{Mat4, Vec2, Vec3, Vec4};
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub struct ServiceSet(u16);
 
+// One bit per service: a service past the mask's width would alias another's bit.
+const _: () = assert!(Service::ALL.len() <= u16::BITS as usize);
+
 impl ServiceSet {
     pub fn insert(&mut self, s: Service) {
         self.0 |= 1 << s as u16;

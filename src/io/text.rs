@@ -5,6 +5,16 @@
 
 use std::borrow::Cow;
 
+/// Names for an error message: each in single quotes, comma-separated, or `none`.
+pub fn listing<'a>(names: impl Iterator<Item = &'a str>) -> String {
+    let v: Vec<String> = names.map(|n| format!("'{n}'")).collect();
+    if v.is_empty() {
+        "none".into()
+    } else {
+        v.join(", ")
+    }
+}
+
 /// Whether `c` changes how the text around it is shown rather than being shown itself:
 /// control characters (C0, DEL, C1; line breaks among them), the Unicode line and paragraph
 /// separators, and the bidirectional marks, embeddings, overrides and isolates.

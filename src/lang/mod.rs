@@ -5,9 +5,11 @@
 
 pub mod ast;
 pub mod diag;
+mod literal;
 pub mod load;
 pub mod parse;
 pub mod source;
 
 pub use diag::{render, render_all, Diagnostic, Diagnostics, Severity};
+pub use literal::{inside_quotes, unescape};
 pub use source::{FileId, SourceFile, Sources, Span};

@@ -7,7 +7,7 @@
 //! line starting with `import`, `shader` or `test`).
 
 use crate::lang::parse::scan::{scan, Tok, Token};
-use crate::lang::FileId;
+use crate::lang::{inside_quotes, unescape, FileId};
 use std::ops::Range;
 
 /// A name and the bytes it was written at.
@@ -284,31 +284,6 @@ fn first_line(text: &str, start: usize) -> String {
         Some((i, _)) => format!("{}...", &line[..i]),
         None => line.to_string(),
     }
-}
-
-/// A string literal without its quotes (an unterminated one has only the first).
-fn inside_quotes(lit: &str) -> &str {
-    let s = lit.strip_prefix('"').unwrap_or(lit);
-    s.strip_suffix('"').unwrap_or(s)
-}
-
-/// A string literal's inside with its escapes decoded.
-fn unescape(s: &str) -> String {
-    let mut out = String::with_capacity(s.len());
-    let mut chars = s.chars();
-    while let Some(c) = chars.next() {
-        if c != '\\' {
-            out.push(c);
-            continue;
-        }
-        match chars.next() {
-            Some('n') => out.push('\n'),
-            Some('t') => out.push('\t'),
-            Some(e) => out.push(e),
-            None => out.push('\\'),
-        }
-    }
-    out
 }
 
 #[cfg(test)]

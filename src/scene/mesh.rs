@@ -112,11 +112,6 @@ impl Primitive {
         }
         sums.into_iter().map(|n| n.normalize_or(Vec3::Z)).collect()
     }
-
-    /// Number of vertices.
-    pub fn vertex_count(&self) -> usize {
-        self.positions.len()
-    }
 }
 
 #[cfg(test)]

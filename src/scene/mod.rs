@@ -128,7 +128,9 @@ impl Scene {
                 self.material_index(m)
                     .ok_or_else(|| SceneError::NoSuchMaterial {
                         name: m.to_string(),
-                        available: list_or_none(self.materials.iter().map(|m| m.name.as_str())),
+                        available: crate::io::text::listing(
+                            self.materials.iter().map(|m| m.name.as_str()),
+                        ),
                     })?,
             ),
             None => None,
@@ -143,44 +145,10 @@ impl Scene {
         Ok(self.push_root(node))
     }
 
-    /// Adds a camera at `world_from_camera` (looking down its -Z); returns the node index.
-    pub fn add_camera(
-        &mut self,
-        name: &str,
-        projection: Projection,
-        world_from_camera: Mat4,
-    ) -> u32 {
-        self.cameras.push(CameraDef {
-            name: name.to_string(),
-            projection,
-        });
-        let mut node = Node::new(name, Transform::Matrix(world_from_camera));
-        node.camera = Some((self.cameras.len() - 1) as u32);
-        self.push_root(node)
-    }
-
-    /// Adds a light placed by `transform` (it shines along the transform's -Z); returns the
-    /// node index.
-    pub fn add_light(&mut self, light: LightDef, transform: Mat4) -> u32 {
-        let mut node = Node::new(light.name.clone(), Transform::Matrix(transform));
-        self.lights.push(light);
-        node.light = Some((self.lights.len() - 1) as u32);
-        self.push_root(node)
-    }
-
     fn push_root(&mut self, node: Node) -> u32 {
         self.nodes.push(node);
         let i = (self.nodes.len() - 1) as u32;
         self.roots.push(i);
         i
-    }
-}
-
-fn list_or_none<'a>(names: impl Iterator<Item = &'a str>) -> String {
-    let v: Vec<String> = names.map(|n| format!("'{n}'")).collect();
-    if v.is_empty() {
-        "none".into()
-    } else {
-        v.join(", ")
     }
 }

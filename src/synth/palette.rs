@@ -8,6 +8,7 @@
 //! user's seed, and the best of a few restarts (least squared error) is kept. Colours come out
 //! sorted dark to light by Oklab lightness.
 
+use crate::math::color::{linear_to_srgb, srgb_to_linear};
 use glam::Vec3;
 use image::RgbaImage;
 use std::collections::BTreeMap;
@@ -69,26 +70,15 @@ pub struct PaletteOptions {
     pub seed: u64,
 }
 
-fn decode(c: f32) -> f32 {
-    if c <= 0.04045 {
-        c / 12.92
-    } else {
-        ((c + 0.055) / 1.055).powf(2.4)
-    }
-}
-
+/// Oklab is defined on linear light; the palette works on encoded colours, clamped so an
+/// out-of-gamut mean encodes to a displayable one.
 fn encode(c: f32) -> f32 {
-    let c = c.clamp(0.0, 1.0);
-    if c <= 0.003_130_8 {
-        12.92 * c
-    } else {
-        1.055 * c.powf(1.0 / 2.4) - 0.055
-    }
+    linear_to_srgb(c.clamp(0.0, 1.0))
 }
 
 /// sRGB-encoded colour to Oklab (Ottosson 2020).
 pub fn oklab(srgb: Vec3) -> Vec3 {
-    let [r, g, b] = srgb.to_array().map(decode);
+    let [r, g, b] = srgb.to_array().map(srgb_to_linear);
     let l = 0.412_221_47 * r + 0.536_332_55 * g + 0.051_445_99 * b;
     let m = 0.211_903_5 * r + 0.680_699_5 * g + 0.107_396_96 * b;
     let s = 0.088_302_46 * r + 0.281_718_85 * g + 0.629_978_7 * b;

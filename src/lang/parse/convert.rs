@@ -10,6 +10,7 @@ use super::Rule;
 use crate::lang::ast::*;
 use crate::lang::diag::Diagnostic;
 use crate::lang::source::{FileId, Span};
+use crate::lang::unescape;
 
 /// The deepest expression tree accepted (operators, calls, members and parentheses all count).
 pub const MAX_EXPR_DEPTH: usize = 1024;
@@ -47,7 +48,7 @@ impl Convert {
             Rule::import => {
                 let s = p.into_inner().nth(1)?;
                 Some(Item::Import(Import {
-                    path: unescape(s.as_str()),
+                    path: literal(s.as_str()),
                     span: self.span(&s),
                 }))
             }
@@ -162,7 +163,7 @@ impl Convert {
 
     pub fn test_head(&mut self, p: Pair<Rule>) -> Option<(String, Span)> {
         let s = p.into_inner().nth(1)?;
-        Some((unescape(s.as_str()), self.span(&s)))
+        Some((literal(s.as_str()), self.span(&s)))
     }
 
     /// Adds a `given` or `expect` line to `test` (other rules are ignored).
@@ -348,7 +349,7 @@ impl Convert {
         let leaf = |kind| Some((Expr { kind, span }, 1));
         match p.as_rule() {
             Rule::number => self.number(p.as_str(), span).and_then(leaf),
-            Rule::string => leaf(ExprKind::Str(unescape(p.into_inner().next()?.as_str()))),
+            Rule::string => leaf(ExprKind::Str(literal(p.into_inner().next()?.as_str()))),
             Rule::hex => leaf(ExprKind::Hex(hex(&p.as_str()[1..])?)),
             Rule::boolean => leaf(ExprKind::Bool(p.as_str() == "true")),
             Rule::ident => leaf(ExprKind::Ident(self.ident(p))),
@@ -493,25 +494,12 @@ fn hex(digits: &str) -> Option<[u8; 3]> {
     }
 }
 
-/// The value of a string literal's inside (escapes already validated by the grammar).
-fn unescape(s: &str) -> String {
-    let s = s
-        .strip_prefix('"')
-        .and_then(|s| s.strip_suffix('"'))
-        .unwrap_or(s);
-    let mut out = String::with_capacity(s.len());
-    let mut chars = s.chars();
-    while let Some(c) = chars.next() {
-        if c != '\\' {
-            out.push(c);
-            continue;
-        }
-        match chars.next() {
-            Some('n') => out.push('\n'),
-            Some('t') => out.push('\t'),
-            Some(other) => out.push(other),
-            None => {}
-        }
-    }
-    out
+/// The value of a string literal, quoted or its inside (the grammar has validated its escapes;
+/// quotes are stripped only as a pair, so an inside ending in `\"` keeps its quote).
+fn literal(s: &str) -> String {
+    unescape(
+        s.strip_prefix('"')
+            .and_then(|s| s.strip_suffix('"'))
+            .unwrap_or(s),
+    )
 }

@@ -79,13 +79,3 @@ impl Source {
         self.file.parent().unwrap_or(Path::new(""))
     }
 }
-
-/// `names` quoted and comma separated, or "none".
-pub(crate) fn listing<'a>(names: impl Iterator<Item = &'a str>) -> String {
-    let v: Vec<String> = names.map(|n| format!("'{n}'")).collect();
-    if v.is_empty() {
-        "none".into()
-    } else {
-        v.join(", ")
-    }
-}

@@ -11,7 +11,6 @@ mod target;
 
 use std::path::{Path, PathBuf};
 
-pub(crate) use error::listing;
 pub use error::{RecipeError, Source};
 pub use target::{
     apply_light_or_camera, euler_degrees, sampler, CameraProperty, FrameState, LightProperty,
