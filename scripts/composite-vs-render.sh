@@ -20,5 +20,5 @@ for round in $(seq "${ROUNDS:-2}"); do
     /usr/bin/time -f "round $round composite: %e s wall, %U s CPU" \
         "$BIN" composite examples/harbour/retime.shade --layer T00="$L:T00" --layer T01="$L:T01" \
         --layer T10="$L:T10" --layer T11="$L:T11" --layer S="$L:sunlight" --frames 0..47 \
-        --fps 23.5 -o "$OUT/retimed_####.png"
+        --fps 23.5 -o "$OUT/retimed_####.png" --quiet
 done
