@@ -32,13 +32,16 @@ pub struct RenderArgs {
     /// Let graphs read textures under DIR too
     #[arg(long = "allow-path", value_name = "DIR")]
     pub allow_path: Vec<PathBuf>,
+    /// Image width in pixels (default: the recipe's, else 640)
     #[arg(long)]
     pub width: Option<u32>,
+    /// Image height in pixels (default: the recipe's, else 480)
     #[arg(long)]
     pub height: Option<u32>,
     /// Samples per pixel (rounded to a perfect square)
     #[arg(long)]
     pub spp: Option<u32>,
+    /// Sampling seed: the same seed gives the same bytes (default: the recipe's, else 0)
     #[arg(long)]
     pub seed: Option<u32>,
     /// Worker threads (default: every core); the image is identical for any count
@@ -71,6 +74,7 @@ pub struct RenderArgs {
     /// (`shadetree merge` joins them)
     #[arg(long, value_name = "I/N")]
     pub tile: Option<String>,
+    /// Frames per second of --frames: frame F is at time F / fps (default: the recipe's, else 24)
     #[arg(long)]
     pub fps: Option<f32>,
     /// Reflection depth limit
