@@ -121,13 +121,12 @@ impl Paper {
     }
 }
 
-/// The direction of the strokes of layer `layer`: an artist lays a tone in passes at
+/// The direction (radians) of the strokes of each pass: an artist lays a tone in passes at
 /// different angles, the first along the hand's natural ~40 degrees.
 const LAYER_ANGLES: [f32; 4] = [0.70, -0.87, 0.25, -0.45];
 
-/// One long, soft charcoal stroke (a stick dragged on its side), random but index-derived.
-/// Pressure per stroke is low, so strokes build up where they cross and blend into each other
-/// instead of printing as separate dabs.
+/// One long, soft charcoal stroke of pass `layer` (a stick dragged on its side), random but
+/// index-derived. Its soft edges are what the pass's pressure field shows of it.
 fn charcoal_stroke(i: u32, layer: usize, size: u32, seed: u32) -> Stroke {
     let r = |stream| rand01(i, stream + 16 * layer as u32, seed);
     let angle = LAYER_ANGLES[layer % LAYER_ANGLES.len()] + (r(0) - 0.5) * 0.25;
@@ -151,8 +150,8 @@ fn layers(darkness: f32) -> usize {
     1 + (darkness * 3.0).round().clamp(0.0, 3.0) as usize
 }
 
-/// The pressure field of one pass at `angle`: strokes drawn until the sheet is evenly covered
-/// (each the best of four candidates at filling gaps), over a base pressure, so the tone is
+/// The pressure field of pass `layer`: strokes drawn until the sheet is evenly covered (each
+/// the best of four candidates at filling gaps), over a base pressure of 1/4, so the tone is
 /// even at arm's length while the strokes' soft edges show up close.
 fn pass_pressure(layer: usize, size: u32, seed: u32) -> Vec<f32> {
     let mut plane = InkPlane::new(size);
