@@ -353,16 +353,21 @@ fn charcoal_lights_are_paper_and_the_drawing_follows_the_light() {
     );
     let keep: Vec<usize> = (0..w * h).filter(|&i| near_line[i] == 0.0).collect();
     let bin = |i: usize| ((lit[i] * 9.0) as usize).min(8);
-    let bins: Vec<(f64, f64, usize)> = (0..9)
-        .map(|k| mean_std(keep.iter().filter(|&&i| bin(i) == k).map(|&i| drawn[i])))
-        .filter(|&(_, _, n)| n >= 200)
+    // Ninths with too few pixels to measure (the scene has little of the darkest light) are
+    // left out; the step is the mean between neighbouring measured ninths.
+    let bins: Vec<(usize, f64, f64, usize)> = (0..9)
+        .map(|k| {
+            let (m, sd, n) = mean_std(keep.iter().filter(|&&i| bin(i) == k).map(|&i| drawn[i]));
+            (k, m, sd, n)
+        })
+        .filter(|&(_, _, _, n)| n >= 200)
         .collect();
     let step = bins
         .windows(2)
-        .map(|p| (p[1].0 - p[0].0).abs())
+        .map(|p| (p[1].1 - p[0].1).abs())
         .sum::<f64>()
         / (bins.len() - 1) as f64;
-    for (k, (m, sd, n)) in bins.iter().enumerate() {
+    for (k, m, sd, n) in &bins {
         println!("ninth {k}: mean {m:.3} std {sd:.4} ({n} px)");
         assert!(
             *sd <= step / 2.0,
