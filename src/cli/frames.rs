@@ -65,6 +65,7 @@ fn run_plan(job: &Job, args: &RenderArgs, command: &str) -> Result<(), u8> {
         return Err(usage("no output: give -o OUT.png and/or --exr OUT.exr"));
     }
     super::limits::check_job(job, args.time)?;
+    make_output_folders(job)?;
     let plan = plan(job, args)?;
     for w in job.scene.warnings.iter().filter(|_| !args.quiet) {
         eprintln!("warning: {w}");
@@ -96,6 +97,27 @@ fn run_plan(job: &Job, args: &RenderArgs, command: &str) -> Result<(), u8> {
     }
     for number in frames {
         one_frame(job, args, &plan, record.as_ref(), number, &cache)?;
+    }
+    Ok(())
+}
+
+/// Makes the missing folders of `-o` and `--exr` (as `mkdir -p`), so a render into
+/// `renders/still.png` works on a fresh checkout. A folder that names the frame (`####`) is
+/// left to fail at its first frame: one folder per frame is not made silently.
+fn make_output_folders(job: &Job) -> Result<(), u8> {
+    for p in [&job.output, &job.exr].into_iter().flatten() {
+        let Some(dir) = p.parent().filter(|d| !d.as_os_str().is_empty()) else {
+            continue;
+        };
+        if dir.exists() || dir.to_string_lossy().contains("####") {
+            continue;
+        }
+        std::fs::create_dir_all(dir).map_err(|e| {
+            usage(format!(
+                "cannot make the output folder `{}`: {e}",
+                dir.display()
+            ))
+        })?;
     }
     Ok(())
 }

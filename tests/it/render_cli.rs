@@ -383,3 +383,21 @@ fn flags_a_command_would_ignore_are_refused() {
         assert!(!out.exists());
     }
 }
+
+#[test]
+fn render_makes_its_missing_output_folders() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = Path::new(ROOT).join("examples/vase/scene.toml");
+    let (png, exr) = (
+        dir.path().join("renders/still/vase.png"),
+        dir.path().join("layers/vase.exr"),
+    );
+    let o = render(&scene, &png, &["--exr", exr.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(png.is_file() && exr.is_file());
+    // A folder that names the frame is not made: one folder per frame would be a surprise.
+    let per_frame = dir.path().join("f_####/x.png");
+    let o = render(&scene, &per_frame, &["--frames", "1..2"]);
+    assert_ne!(o.status.code(), Some(0));
+    assert!(!dir.path().join("f_0001").exists() && !dir.path().join("f_####").exists());
+}
