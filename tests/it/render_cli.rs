@@ -219,12 +219,10 @@ fn bad_inputs_have_their_exit_codes() {
     let o = render(Path::new("/nonexistent/scene.gltf"), &out, &[]);
     assert_eq!(o.status.code(), Some(1));
     assert!(stderr(&o).contains("scene.gltf"));
-    // an output that cannot be written: 3
-    let o = render(
-        &box_scene(),
-        Path::new("/nonexistent/dir/o.png"),
-        &["--frames", "2..2"],
-    );
+    // an output that cannot be written: 3 (render makes a missing output folder, but not one
+    // that names the frame, so frame 2's folder is missing when its file is written)
+    let per_frame = dir.path().join("f_####/o.png");
+    let o = render(&box_scene(), &per_frame, &["--frames", "2..2"]);
     assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
     // unknown recipe key: 1, naming key and file
     let r = dir.path().join("r.toml");
