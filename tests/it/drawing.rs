@@ -256,27 +256,16 @@ fn charcoal_marks_keep_their_size_on_screen_as_the_camera_backs_away() {
     assert!(world_near / world_far > 1.3, "{world_near} vs {world_far}");
 }
 
-/// Box blur of radius `r` of a `w x h` plane, edges clamped (a summed-area table).
+/// Box blur of radius `r` of a `w x h` plane, edges clamped.
 fn box_blur(plane: &[f32], w: usize, h: usize, r: usize) -> Vec<f32> {
-    let mut sat = vec![0.0f64; (w + 1) * (h + 1)];
-    for y in 0..h {
-        for x in 0..w {
-            sat[(y + 1) * (w + 1) + x + 1] =
-                plane[y * w + x] as f64 + sat[y * (w + 1) + x + 1] + sat[(y + 1) * (w + 1) + x]
-                    - sat[y * (w + 1) + x];
-        }
-    }
-    let mut out = vec![0.0; w * h];
-    for y in 0..h {
-        for x in 0..w {
-            let (x0, x1) = (x.saturating_sub(r), (x + r + 1).min(w));
-            let (y0, y1) = (y.saturating_sub(r), (y + r + 1).min(h));
-            let s = sat[y1 * (w + 1) + x1] - sat[y0 * (w + 1) + x1] - sat[y1 * (w + 1) + x0]
-                + sat[y0 * (w + 1) + x0];
-            out[y * w + x] = (s / ((x1 - x0) * (y1 - y0)) as f64) as f32;
-        }
-    }
-    out
+    let sums = crate::support::plane::SummedArea::new(plane, w, h);
+    (0..w * h)
+        .map(|i| {
+            let (x, y) = (i % w, i / w);
+            let (x0, y0) = (x.saturating_sub(r), y.saturating_sub(r));
+            sums.mean(x0, y0, (x + r + 1).min(w), (y + r + 1).min(h)) as f32
+        })
+        .collect()
 }
 
 fn mean_std(values: impl Iterator<Item = f32>) -> (f64, f64, usize) {

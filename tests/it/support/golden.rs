@@ -128,21 +128,11 @@ pub fn score(want: &image::RgbImage, got: &image::RgbImage) -> Result<Flip, Stri
 fn worst_block(map: &[f32], w: u32, h: u32, n: u32) -> (f32, u32, u32) {
     let (w, h) = (w as usize, h as usize);
     let (bw, bh) = (n.min(w as u32) as usize, n.min(h as u32) as usize);
-    // Summed-area table with a zero first row and column.
-    let mut sat = vec![0f64; (w + 1) * (h + 1)];
-    for y in 0..h {
-        let mut row = 0f64;
-        for x in 0..w {
-            row += map[y * w + x] as f64;
-            sat[(y + 1) * (w + 1) + x + 1] = sat[y * (w + 1) + x + 1] + row;
-        }
-    }
-    let at = |x: usize, y: usize| sat[y * (w + 1) + x];
+    let sums = super::plane::SummedArea::new(map, w, h);
     let mut worst = (0f32, 0, 0);
     for y in 0..=h.saturating_sub(bh) {
         for x in 0..=w.saturating_sub(bw) {
-            let sum = at(x + bw, y + bh) - at(x, y + bh) - at(x + bw, y) + at(x, y);
-            let m = (sum / (bw * bh).max(1) as f64) as f32;
+            let m = sums.mean(x, y, x + bw, y + bh) as f32;
             if m > worst.0 {
                 worst = (m, x as u32, y as u32);
             }

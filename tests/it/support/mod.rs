@@ -3,6 +3,7 @@
 pub mod gltf_builder;
 pub mod golden;
 pub mod limits;
+pub mod plane;
 pub mod preview;
 pub mod skip;
 pub mod style;
