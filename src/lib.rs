@@ -11,6 +11,7 @@ pub mod graph;
 pub mod import;
 pub mod io;
 pub mod lang;
+pub mod lines;
 pub mod lsp;
 pub mod math;
 pub mod nodes;
