@@ -11,7 +11,8 @@ use std::time::Instant;
 
 use crate::budget::{check, Limit};
 use crate::eval::ServiceSet;
-use crate::io::{policy, IoError};
+use crate::io::{policy, write_atomic, IoError};
+use crate::lines::{svg, Stroke};
 use crate::render::manifest::{self, Entry, Inputs, Manifest, Output};
 use crate::render::merge::{tile_path, write_exr_tile, write_png_tile};
 use crate::render::output::{write_exr, write_png};
@@ -91,7 +92,12 @@ fn run_plan(job: &Job, args: &RenderArgs, command: &str) -> Result<(), u8> {
     // Each frame's files are checked as they are written too; checked here, a symlink or a
     // folder in a frame's place stops the call before its first frame.
     for &number in &frames {
-        for p in outputs_of(job, &plan, number).into_iter().flatten() {
+        let svg = svg_of(job, &plan, number);
+        for p in outputs_of(job, &plan, number)
+            .into_iter()
+            .chain([svg])
+            .flatten()
+        {
             policy::check_output(&p).map_err(usage)?;
         }
     }
@@ -105,7 +111,7 @@ fn run_plan(job: &Job, args: &RenderArgs, command: &str) -> Result<(), u8> {
 /// `renders/still.png` works on a fresh checkout. A folder that names the frame (`####`) is
 /// left to fail at its first frame: one folder per frame is not made silently.
 fn make_output_folders(job: &Job) -> Result<(), u8> {
-    for p in [&job.output, &job.exr].into_iter().flatten() {
+    for p in [&job.output, &job.exr, &job.svg].into_iter().flatten() {
         let Some(dir) = p.parent().filter(|d| !d.as_os_str().is_empty()) else {
             continue;
         };
@@ -184,6 +190,7 @@ fn patterns(job: &Job, args: &RenderArgs, seq: FrameRange) -> Result<(), u8> {
     let named = [
         (&job.output, args.output.is_some(), "-o", "output"),
         (&job.exr, args.exr.is_some(), "--exr", "exr"),
+        (&job.svg, args.svg.is_some(), "--svg", "svg"),
     ];
     for (path, flag_given, flag, key) in named {
         let Some(p) = path.as_ref().filter(|p| !p.to_string_lossy().contains('#')) else {
@@ -329,6 +336,7 @@ fn one_frame(
         eprintln!("note: {w}");
     }
     let (png, exr) = write(job, args, plan, number, &rendered.image, start)?;
+    write_svg(job, args, plan, number, &rendered.lines)?;
     let (Some(r), Some(n), Some(seq)) = (record, number, plan.sequence) else {
         return Ok(());
     };
@@ -358,6 +366,38 @@ fn outputs_of(job: &Job, plan: &Plan, number: Option<i64>) -> [Option<PathBuf>; 
         job.output.as_deref().map(name),
         job.exr.as_deref().map(name),
     ]
+}
+
+/// The SVG name of a frame; none for a tile (a tile's lines are the whole frame's).
+fn svg_of(job: &Job, plan: &Plan, number: Option<i64>) -> Option<PathBuf> {
+    let p = job.svg.as_deref().filter(|_| plan.tile.is_none())?;
+    Some(number.map_or_else(|| p.to_path_buf(), |n| frame_path(p, n)))
+}
+
+/// Writes a frame's visible strokes as SVG, when asked for.
+fn write_svg(
+    job: &Job,
+    args: &RenderArgs,
+    plan: &Plan,
+    number: Option<i64>,
+    lines: &[(String, Vec<Stroke>)],
+) -> Result<(), u8> {
+    let Some(p) = svg_of(job, plan, number) else {
+        return Ok(());
+    };
+    let groups: Vec<svg::Group> = lines
+        .iter()
+        .map(|(name, strokes)| svg::Group { name, strokes })
+        .collect();
+    let doc = svg::write(job.settings.width, job.settings.height, &groups);
+    write_atomic(&p, |w| w.write_all(doc.as_bytes())).map_err(|e| {
+        eprintln!("error: {e}");
+        3
+    })?;
+    if !args.quiet {
+        eprintln!("wrote {}", p.display());
+    }
+    Ok(())
 }
 
 /// Writes a rendered frame (or tile) to its PNG and EXR names; returns them.

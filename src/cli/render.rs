@@ -53,6 +53,10 @@ pub struct RenderArgs {
     /// Also write a linear EXR with every graph output and the AOVs
     #[arg(long)]
     pub exr: Option<PathBuf>,
+    /// Also write the visible strokes of the graphs' `strokes(...)` as SVG, one group per
+    /// line style (`####` in the name for --frames)
+    #[arg(long)]
+    pub svg: Option<PathBuf>,
     /// Extra EXR layers: depth, normal, objectid, luminance, shadow, ao
     #[arg(long, value_delimiter = ',')]
     pub aov: Vec<String>,
@@ -223,6 +227,9 @@ pub(crate) fn apply_flags(job: &mut Job, args: &RenderArgs) -> Result<(), u8> {
     }
     if args.exr.is_some() {
         job.exr = args.exr.clone();
+    }
+    if args.svg.is_some() {
+        job.svg = args.svg.clone();
     }
     if !args.aov.is_empty() && job.exr.is_none() {
         return Err(usage(

@@ -6,6 +6,7 @@
 //! graph uses ([`ServiceSet`]) so a render traces only those rays. A render backs the trait
 //! with the tracer; tests and `shadetree eval` back it with given values ([`GivenContext`]).
 
+pub use crate::lines::style::Style;
 pub use crate::math::shading::SpecularModel;
 use crate::types::{Type, Value};
 use glam::{Mat4, Vec2, Vec3, Vec4};
@@ -233,6 +234,10 @@ services! {
         /// 1 on a silhouette, crease or object-boundary line of `width` pixels, else 0.
         Outline: fn outline(width: f32) -> f32,
             given 0.0, "1 on an outline, 0 elsewhere";
+        /// Ink coverage (0..1) of the strokes `style` draws at the pixel: the frame's lines as
+        /// the camera sees them, or, inside a reflection, as the mirror shows them.
+        Strokes: fn strokes(style: &Style) -> f32,
+            given 0.0, "stroke coverage (0 paper, 1 ink)";
         /// Visibility of a disk light of `radius` at the eye (NODES.md §15).
         Border: fn border(radius: f32, samples: u32) -> f32,
             given 1.0, "visibility of the eye light (1 visible)";

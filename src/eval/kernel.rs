@@ -66,6 +66,12 @@ impl Code<'_> {
 /// run once per hit. Implementations must not allocate in `eval`.
 pub trait Kernel: Send + Sync {
     fn eval(&self, f: &mut Frame<'_>);
+
+    /// The line set a `strokes` kernel draws: the renderer draws every program's styles once
+    /// per frame, before any hit asks for them.
+    fn style(&self) -> Option<&crate::lines::style::Style> {
+        None
+    }
 }
 
 /// What one instruction sees while it runs: its inputs (in the order of the node's ports,

@@ -7,6 +7,6 @@ pub mod context;
 pub mod kernel;
 pub mod program;
 
-pub use context::{Geom, GivenContext, Service, ServiceSet, ShadingContext, SpecularModel};
+pub use context::{Geom, GivenContext, Service, ServiceSet, ShadingContext, SpecularModel, Style};
 pub use kernel::{Arg, Code, Frame, Instr, Kernel, NO_BLOCK};
 pub use program::{Machine, Program, ProgramInput, ProgramOutput};

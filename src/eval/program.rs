@@ -67,6 +67,17 @@ impl Program {
         self.outputs.iter().position(|o| o.name == name)
     }
 
+    /// The line styles of the program's `strokes` nodes, each once.
+    pub fn styles(&self) -> Vec<&crate::lines::style::Style> {
+        let mut out: Vec<&crate::lines::style::Style> = Vec::new();
+        for style in self.instrs.iter().filter_map(|i| i.kernel.style()) {
+            if !out.contains(&style) {
+                out.push(style);
+            }
+        }
+        out
+    }
+
     /// Number of instructions (nodes that run per hit, after folding).
     pub fn len(&self) -> usize {
         self.instrs.len()

@@ -7,9 +7,12 @@
 //! graphs' `strokes(...)` nodes.
 
 pub mod chain;
+pub mod draw;
 pub mod edges;
 pub mod raster;
+pub mod style;
 pub mod svg;
+pub mod visibility;
 
 use glam::Vec2;
 

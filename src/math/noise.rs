@@ -1,4 +1,4 @@
-//! Seeded 2-D lattice noise: value noise, gradient (Perlin) noise, their periodic variants and
+//! Seeded lattice noise (2-D, and one 3-D value noise): value noise, gradient (Perlin) noise, their periodic variants and
 //! fBm sums.
 //!
 //! Every lattice value is a hash of its integer coordinates and the seed, so a sample depends
@@ -10,7 +10,7 @@
 //! texture that samples them at `p = (pixel + 0.5) / size * period` tiles without a seam because
 //! the last column's right neighbour on the torus is exactly the first column.
 
-use glam::Vec2;
+use glam::{Vec2, Vec3};
 use std::num::NonZeroU32;
 
 /// Which lattice noise an fBm sum is built from.
@@ -109,6 +109,30 @@ fn perlin_impl(p: Vec2, seed: u32, period: Option<NonZeroU32>) -> f32 {
 /// Value noise in `[0, 1]`: hashed lattice values, quintic interpolation.
 pub fn value2(p: Vec2, seed: u32) -> f32 {
     value_impl(p, seed, None)
+}
+
+/// Value noise in `[0, 1]` over 3-D space (trilinear over hashed lattice values, quintic fade):
+/// what sticks a stroke's wobble to the surface it is drawn on rather than to the screen.
+pub fn value3(p: Vec3, seed: u32) -> f32 {
+    let cell = p.floor();
+    let f = p - cell;
+    let (x, y, z) = (cell.x as i32, cell.y as i32, cell.z as i32);
+    let v = |i: i32, j: i32, k: i32| {
+        unit(hash2(
+            x.wrapping_add(i),
+            y.wrapping_add(j),
+            mix(seed ^ z.wrapping_add(k) as u32),
+        ))
+    };
+    let (u, w, t) = (fade(f.x), fade(f.y), fade(f.z));
+    let layer = |k| {
+        lerp(
+            lerp(v(0, 0, k), v(1, 0, k), u),
+            lerp(v(0, 1, k), v(1, 1, k), u),
+            w,
+        )
+    };
+    lerp(layer(0), layer(1), t)
 }
 
 /// Gradient (Perlin) noise in `[-1, 1]`; zero at every lattice point.
@@ -297,5 +321,17 @@ mod tests {
             fbm2(p, 4, NoiseBasis::Value, 0, 0.5),
             value2(p, octave_seed(4, 0))
         );
+    }
+
+    #[test]
+    fn value3_is_continuous_bounded_and_seeded() {
+        let p = Vec3::new(1.3, -2.7, 0.45);
+        let a = value3(p, 7);
+        assert!((0.0..=1.0).contains(&a));
+        assert!((value3(p + Vec3::splat(1e-4), 7) - a).abs() < 1e-3);
+        assert_ne!(value3(p, 8), a);
+        // Continuous across a lattice point, where the cells change.
+        let q = Vec3::new(2.0, -1.0, 5.0);
+        assert!((value3(q - Vec3::splat(1e-5), 3) - value3(q, 3)).abs() < 1e-3);
     }
 }

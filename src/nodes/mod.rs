@@ -341,6 +341,7 @@ nodes! {
     ao: [AO],
     reflect: [REFLECT],
     outline: [OUTLINE],
+    strokes: [STROKES],
     border: [BORDER],
     specular: [SPECULAR],
     material_normal: [MATERIAL_NORMAL],

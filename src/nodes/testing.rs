@@ -296,6 +296,10 @@ impl ShadingContext for Probe {
     fn outline(&self, width: f32) -> f32 {
         width
     }
+    /// The style's width.
+    fn strokes(&self, style: &crate::eval::Style) -> f32 {
+        style.width
+    }
     fn border(&self, radius: f32, samples: u32) -> f32 {
         samples as f32 + radius
     }

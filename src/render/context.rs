@@ -5,7 +5,7 @@ use std::cell::{Cell, RefCell};
 
 use glam::{Vec2, Vec3, Vec4};
 
-use crate::eval::{Geom, Machine, ShadingContext, SpecularModel};
+use crate::eval::{Geom, Machine, ShadingContext, SpecularModel, Style};
 use crate::math::color::lum_maya;
 use crate::math::shading::{specular_term, surface_luminance, IncidentLight};
 use crate::scene::LightKind;
@@ -172,8 +172,8 @@ pub struct TraceContext<'r, 'a> {
     pub(crate) dpdy: Vec3,
     pub(crate) depth: u32,
     pub(crate) id: SampleId,
-    /// `Some(v)`: `outline()` returns `v` without tracing (background samples next to a
-    /// silhouette are shaded as the line of the object beside them).
+    /// `Some(v)`: `outline()` and `strokes()` return `v` without tracing (background samples
+    /// next to a line are shaded as the line of the object beside them).
     pub(crate) forced_outline: Option<f32>,
     shadows: RefCell<[f32; CACHED_LIGHTS]>,
     ao: Cell<Option<(u32, f32, f32)>>,
@@ -550,6 +550,20 @@ impl ShadingContext for TraceContext<'_, '_> {
         let v = self.trace_outline(width);
         self.outline.set(Some((width, v)));
         v
+    }
+
+    fn strokes(&self, style: &Style) -> f32 {
+        if let Some(v) = self.forced_outline {
+            return v;
+        }
+        let Some(strokes) = &self.r.strokes else {
+            return 0.0;
+        };
+        // Mirrors show the lines once: what a mirror in a mirror shows is not drawn.
+        if self.depth > 1 {
+            return 0.0;
+        }
+        strokes.at(style, self.id.raster, self.depth == 1)
     }
 
     fn border(&self, radius: f32, samples: u32) -> f32 {

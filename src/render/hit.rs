@@ -197,4 +197,52 @@ impl<'a> Renderer<'a> {
         };
         Some(self.shade_hit(&shifted, &hit, 0, id, machines, Some(1.0), f))
     }
+
+    /// A background sample under a stroke: the nearest object within the widest stroke's
+    /// reach, shaded as full ink, and the stroke's coverage at the pixel (the caller blends
+    /// the ink over the background by it, so the fringe of a line is never the object's own
+    /// colour).
+    pub(super) fn background_stroke<R>(
+        &self,
+        ray: &RayDiff,
+        id: SampleId,
+        machines: &Machines<'a>,
+        f: impl FnOnce(&TraceContext<'_, 'a>, &Machine<'a>, Option<usize>) -> R,
+    ) -> Option<(R, f32)> {
+        let strokes = self.strokes.as_ref()?;
+        let reach = strokes.reach();
+        let mut radius = 1.0f32;
+        let found = loop {
+            let hits = (0..8).filter_map(|k| {
+                let (s, c) = (k as f32 * std::f32::consts::FRAC_PI_4).sin_cos();
+                let (o, d) = ray.shifted(radius * c, radius * s);
+                self.accel
+                    .closest(&self.camera.clipped(o, d))
+                    .map(|h| (h, o, d))
+            });
+            if let Some(found) = hits.min_by(|a, b| a.0.t.total_cmp(&b.0.t)) {
+                break found;
+            }
+            if radius >= reach {
+                return None;
+            }
+            radius = (radius * 2.0).min(reach);
+        };
+        let (hit, o, d) = found;
+        let object = self.frame.triangle_object[hit.triangle as usize];
+        let program = self.shading.program(self.object_program[object as usize]);
+        let c = strokes.most(program, id.raster);
+        if c <= 0.0 {
+            return None;
+        }
+        let shifted = RayDiff {
+            origin: o,
+            dir: d,
+            ..*ray
+        };
+        Some((
+            self.shade_hit(&shifted, &hit, 0, id, machines, Some(1.0), f),
+            c,
+        ))
+    }
 }

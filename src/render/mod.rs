@@ -28,6 +28,7 @@ mod settings;
 mod shading;
 pub mod shared_bvh;
 pub mod split;
+mod strokes;
 mod surface;
 mod textures;
 mod tiles;

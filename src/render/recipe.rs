@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
 use std::sync::{Arc, Mutex, OnceLock};
 
+use crate::lines::Stroke;
 use crate::nodes::BuildEnv;
 use crate::scene::procedural::Water;
 use crate::scene::recipe::{Binding, FrameState, GraphSpec, Recipe, Target, Track};
@@ -39,6 +40,8 @@ pub struct Job {
     pub fps: f32,
     pub output: Option<PathBuf>,
     pub exr: Option<PathBuf>,
+    /// Where the visible strokes go as SVG (`render --svg`).
+    pub svg: Option<PathBuf>,
     /// Animated water surfaces: mesh index and waves.
     pub water: Vec<(u32, Water)>,
     /// The graphs again, for frames whose keyed parameters need them recompiled.
@@ -137,6 +140,7 @@ impl Job {
             fps: 24.0,
             output: None,
             exr: None,
+            svg: None,
             water: Vec::new(),
             keyed: None,
             bvh: SharedBvh::default(),
@@ -182,6 +186,7 @@ impl Job {
             fps: recipe.fps.unwrap_or(24.0),
             output: recipe.output,
             exr: recipe.exr,
+            svg: None,
             water: recipe.water,
             keyed: keys_params.then(|| KeyedGraphs::new(recipe.graphs, dir, env.clone())),
             bvh: SharedBvh::default(),
@@ -256,6 +261,7 @@ impl Job {
         let image = r.render_cancellable(progress, cancel)?;
         Ok(Rendered {
             image,
+            lines: r.strokes.map(|s| s.groups()).unwrap_or_default(),
             warnings: r.warnings,
             bvh,
         })
@@ -301,6 +307,8 @@ impl Job {
 /// One rendered frame.
 pub struct Rendered {
     pub image: Image,
+    /// The visible strokes of each line style the graphs draw, named (for `--svg`).
+    pub lines: Vec<(String, Vec<Stroke>)>,
     /// Things the renderer ignored (unreadable textures), one line each.
     pub warnings: Vec<String>,
     /// How the frame got its BVH.

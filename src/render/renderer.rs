@@ -16,6 +16,7 @@ use super::camera::RasterCamera;
 use super::lights::SceneLight;
 use super::settings::RenderSettings;
 use super::shading::{beauty_output, Shading};
+use super::strokes::{FrameStrokes, Setup};
 use super::textures::MaterialTextures;
 use super::RenderError;
 
@@ -46,6 +47,8 @@ pub struct Renderer<'a> {
     /// has tangents (only then does a hit pay for the lookup).
     pub(super) normal_mapped: Vec<bool>,
     pub(super) ao_radius: f32,
+    /// The frame's strokes, when a graph draws any.
+    pub strokes: Option<FrameStrokes>,
     /// Things that were ignored (unreadable textures), one line each.
     pub warnings: Vec<String>,
 }
@@ -140,8 +143,17 @@ impl<'a> Renderer<'a> {
                     && shading.program(p).services.contains(Service::NormalMap)
             })
             .collect();
+        let camera = RasterCamera::new(camera, settings.width, settings.height);
+        let strokes = FrameStrokes::draw(&Setup {
+            frame: &frame,
+            accel: &accel,
+            camera: &camera,
+            lights: &lights,
+            programs: object_program.iter().map(|&p| shading.program(p)).collect(),
+        });
         Ok(Renderer {
-            camera: RasterCamera::new(camera, settings.width, settings.height),
+            camera,
+            strokes,
             spp: settings.effective_spp(),
             frame,
             accel,

@@ -189,7 +189,9 @@ impl<'a> Renderer<'a> {
                         None if self.outline_anywhere => {
                             self.background_line(ray, id, machines, shade)
                         }
-                        None => None,
+                        None => self.background_stroke(ray, id, machines, shade).map(
+                            |((ink, object), c)| (ink * c + self.background() * (1.0 - c), object),
+                        ),
                     };
                     match result {
                         Some((colour, object)) => {

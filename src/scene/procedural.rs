@@ -171,7 +171,9 @@ pub fn lathe(profile: &[Vec2], segments: u32) -> Primitive {
     for i in 0..m {
         for s in 0..=segs {
             let u = s as f32 / segs as f32;
-            let a = std::f32::consts::TAU * u;
+            // The seam's second copy takes the first's exact position (sin 2pi is not 0 in
+            // f32), so the surface is closed there for anything that welds by position.
+            let a = std::f32::consts::TAU * (s % segs) as f32 / segs as f32;
             // Angle measured from +Z towards +X, so u increases counter-clockwise seen from +Y.
             let (sin, cos) = a.sin_cos();
             let r = profile[i].x;

@@ -1,0 +1,367 @@
+//! The frame's strokes for the graphs' `strokes(...)` nodes: every style any program asks for
+//! is drawn once, before the first hit is shaded, as the camera sees the lines and as each
+//! flat mirror in the frame shows them.
+
+use glam::{Vec2, Vec3};
+
+use crate::eval::{Program, Service, Style};
+use crate::lines::draw::Lines;
+use crate::lines::edges::{Mesh, Viewer};
+use crate::lines::raster::Coverage;
+use crate::lines::style::Scales;
+use crate::lines::visibility::{clear, Lens};
+use crate::lines::Stroke;
+use crate::math::shading::{surface_luminance, IncidentLight};
+use crate::scene::Frame;
+use crate::trace::{Accel, Ray};
+
+use super::camera::RasterCamera;
+use super::lights::SceneLight;
+
+/// Most mirrors whose reflected lines are drawn (each is one more extraction).
+const MAX_MIRRORS: usize = 4;
+
+/// Every style's coverage, direct and in the mirrors, and the direct strokes (for `--svg`).
+pub struct FrameStrokes {
+    pub styles: Vec<Style>,
+    direct: Vec<Coverage>,
+    mirrored: Vec<Coverage>,
+    pub strokes: Vec<Vec<Stroke>>,
+    reach: f32,
+}
+
+/// What the drawing needs from the renderer being set up.
+pub struct Setup<'r> {
+    pub frame: &'r Frame,
+    pub accel: &'r Accel,
+    pub camera: &'r RasterCamera,
+    pub lights: &'r [SceneLight],
+    /// The program of each object.
+    pub programs: Vec<&'r Program>,
+}
+
+impl FrameStrokes {
+    /// The frame's strokes, or `None` when no program asks for any.
+    pub fn draw(s: &Setup) -> Option<FrameStrokes> {
+        let mut styles: Vec<Style> = Vec::new();
+        for p in &s.programs {
+            for style in p.styles() {
+                if !styles.contains(style) {
+                    styles.push(style.clone());
+                }
+            }
+        }
+        if styles.is_empty() {
+            return None;
+        }
+        let frame = s.frame;
+        let object: Vec<u32> = frame
+            .triangle_object
+            .iter()
+            .map(|&o| frame.objects[o as usize].node)
+            .collect();
+        let material: Vec<u32> = frame
+            .triangle_object
+            .iter()
+            .map(|&o| frame.objects[o as usize].material.unwrap_or(u32::MAX))
+            .collect();
+        let mesh = Mesh {
+            positions: &frame.positions,
+            triangles: &frame.triangles,
+            object: &object,
+            material: &material,
+        };
+        let lines = Lines::new(mesh, &styles);
+        let cam = s.camera;
+        let size = (cam.width, cam.height);
+        let (centre, _) = frame.bounds.sphere();
+        let depth = cam.depth(centre).max(cam.clip.0.max(1e-6));
+        let scales = Scales {
+            depth,
+            pixel: cam.pixel(depth),
+        };
+        let light = |p: Vec3, n: Vec3| light_at(s.accel, s.lights, p, n);
+        let lens = CameraLens { cam };
+        let direct = lines.draw(&lens, s.accel, size, scales, &light);
+        let mut mirrored: Vec<Coverage> = styles
+            .iter()
+            .map(|_| Coverage::new(size.0, size.1))
+            .collect();
+        for mirror in mirrors(s).into_iter().take(MAX_MIRRORS) {
+            let lens = MirrorLens { cam, mirror, frame };
+            let seen = lines.draw(&lens, s.accel, size, scales, &light);
+            for (into, from) in mirrored.iter_mut().zip(&seen.coverage) {
+                for (a, b) in into.data.iter_mut().zip(&from.data) {
+                    *a = a.max(*b);
+                }
+            }
+        }
+        let reach = direct
+            .strokes
+            .iter()
+            .flatten()
+            .flatten()
+            .map(|p| 0.5 * p.width + 1.0)
+            .fold(1.0, f32::max);
+        Some(FrameStrokes {
+            reach,
+            styles,
+            direct: direct.coverage,
+            mirrored,
+            strokes: direct.strokes,
+        })
+    }
+
+    /// Coverage of `style` at raster pixel `(x, y)` (row 0 at the top); `reflected` reads the
+    /// lines as the mirrors show them.
+    pub fn at(&self, style: &Style, (x, y): (u32, u32), reflected: bool) -> f32 {
+        let Some(i) = self.styles.iter().position(|s| s == style) else {
+            return 0.0;
+        };
+        let layer = if reflected {
+            &self.mirrored
+        } else {
+            &self.direct
+        };
+        layer[i].at(x, y)
+    }
+
+    /// Each style's direct strokes under a name saying what it draws (`lines-1-silhouette-
+    /// crease`), for the SVG's groups.
+    pub fn groups(self) -> Vec<(String, Vec<Stroke>)> {
+        self.styles
+            .iter()
+            .zip(self.strokes)
+            .enumerate()
+            .map(|(i, (style, strokes))| {
+                let mut name = format!("lines-{}", i + 1);
+                for k in style.kinds.iter() {
+                    name.push('-');
+                    name.push_str(k.name());
+                }
+                if style.hidden {
+                    name.push_str("-hidden");
+                }
+                (name, strokes)
+            })
+            .collect()
+    }
+
+    /// How far from a line's centre its ink reaches, in pixels: half the widest stroke
+    /// point plus a pixel of filter.
+    pub fn reach(&self) -> f32 {
+        self.reach
+    }
+
+    /// The most coverage any of `program`'s styles has at the pixel, direct.
+    pub fn most(&self, program: &Program, pixel: (u32, u32)) -> f32 {
+        if !program.services.contains(Service::Strokes) {
+            return 0.0;
+        }
+        program
+            .styles()
+            .into_iter()
+            .map(|s| self.at(s, pixel, false))
+            .fold(0.0, f32::max)
+    }
+}
+
+/// Light at a line: the lights' summed luminance, each blocked or not by one shadow ray,
+/// clamped to 0..1.
+fn light_at(accel: &Accel, lights: &[SceneLight], p: Vec3, n: Vec3) -> f32 {
+    let o = p + n * 1e-4;
+    let incident = lights.iter().map(|l| {
+        let inc = l.incident(p);
+        let blocked = match l.sample_point(Vec2::splat(0.5)) {
+            Some(at) => !clear(accel, o, at, [u32::MAX; 2]),
+            None => accel.occluded(&Ray::new(o, inc.to_light)),
+        };
+        IncidentLight {
+            intensity: inc.intensity,
+            to_light: inc.to_light,
+            shadow: if blocked { 1.0 } else { 0.0 },
+            ambient: false,
+            diffuse: true,
+        }
+    });
+    surface_luminance(incident, n, true).clamp(0.0, 1.0)
+}
+
+struct CameraLens<'c> {
+    cam: &'c RasterCamera,
+}
+
+impl Lens for CameraLens<'_> {
+    fn viewer(&self) -> Viewer {
+        if self.cam.orthographic {
+            Viewer::Direction(self.cam.forward)
+        } else {
+            Viewer::Eye(self.cam.eye)
+        }
+    }
+
+    fn project(&self, p: Vec3) -> Option<(Vec2, f32)> {
+        self.cam.project(p)
+    }
+
+    fn pixel(&self, depth: f32) -> f32 {
+        self.cam.pixel(depth)
+    }
+
+    fn sees(&self, accel: &Accel, p: Vec3, own: [u32; 2]) -> bool {
+        clear(accel, self.cam.origin_towards(p), p, own)
+    }
+}
+
+/// A flat mirror: an object whose graph reflects, all of whose triangles lie in one plane.
+struct Mirror {
+    object: u32,
+    /// A point of the plane and its unit normal, on the camera's side.
+    point: Vec3,
+    normal: Vec3,
+}
+
+impl Mirror {
+    fn reflect(&self, p: Vec3) -> Vec3 {
+        p - 2.0 * (p - self.point).dot(self.normal) * self.normal
+    }
+}
+
+/// The frame's flat mirrors, in object order.
+fn mirrors(s: &Setup) -> Vec<Mirror> {
+    let frame = s.frame;
+    let eye = s.camera.eye;
+    let scale = frame.bounds.sphere().1.max(1e-6);
+    (0..frame.objects.len() as u32)
+        .filter(|&o| s.programs[o as usize].services.contains(Service::Reflect))
+        .filter_map(|o| {
+            let tris = frame
+                .triangles
+                .iter()
+                .zip(&frame.triangle_object)
+                .filter(|(_, &t)| t == o)
+                .map(|(t, _)| t.map(|i| frame.positions[i as usize]));
+            let mut plane: Option<(Vec3, Vec3)> = None;
+            for [a, b, c] in tris {
+                let n = (b - a).cross(c - a);
+                let (q, m) = *plane.get_or_insert_with(|| (a, n.normalize_or_zero()));
+                if m == Vec3::ZERO {
+                    plane = None;
+                    continue;
+                }
+                let off = |p: Vec3| (p - q).dot(m).abs() > 1e-4 * scale;
+                if off(a) || off(b) || off(c) {
+                    return None;
+                }
+            }
+            let (point, m) = plane?;
+            let normal = if (eye - point).dot(m) >= 0.0 { m } else { -m };
+            Some(Mirror {
+                object: o,
+                point,
+                normal,
+            })
+        })
+        .collect()
+}
+
+/// The camera looking through a mirror: lines in front of the mirror, projected where their
+/// reflections fall, seen when the ray to the reflection meets the mirror first and the way
+/// from the mirror to the line is clear.
+struct MirrorLens<'c> {
+    cam: &'c RasterCamera,
+    mirror: Mirror,
+    frame: &'c Frame,
+}
+
+impl Lens for MirrorLens<'_> {
+    fn viewer(&self) -> Viewer {
+        if self.cam.orthographic {
+            let d = self.cam.forward;
+            Viewer::Direction(d - 2.0 * d.dot(self.mirror.normal) * self.mirror.normal)
+        } else {
+            Viewer::Eye(self.mirror.reflect(self.cam.eye))
+        }
+    }
+
+    fn project(&self, p: Vec3) -> Option<(Vec2, f32)> {
+        if (p - self.mirror.point).dot(self.mirror.normal) <= 0.0 {
+            return None;
+        }
+        self.cam.project(self.mirror.reflect(p))
+    }
+
+    fn pixel(&self, depth: f32) -> f32 {
+        self.cam.pixel(depth)
+    }
+
+    fn sees(&self, accel: &Accel, p: Vec3, own: [u32; 2]) -> bool {
+        let image = self.mirror.reflect(p);
+        let from = self.cam.origin_towards(image);
+        let d = image - from;
+        let length = d.length();
+        if length <= 0.0 || !length.is_finite() {
+            return false;
+        }
+        let ray = Ray {
+            origin: from,
+            dir: d / length,
+            tmin: 0.0,
+            tmax: length,
+        };
+        let Some(hit) = accel.closest(&ray) else {
+            return false;
+        };
+        if self.frame.triangle_object[hit.triangle as usize] != self.mirror.object {
+            return false;
+        }
+        let on_mirror = ray.at(hit.t) + self.mirror.normal * (1e-4 * length);
+        clear(accel, on_mirror, p, own)
+    }
+}
+
+impl RasterCamera {
+    /// Raster position (y down) and view depth of world point `p`; `None` in front of the
+    /// near plane or behind the eye.
+    pub fn project(&self, p: Vec3) -> Option<(Vec2, f32)> {
+        let c = self.world_to_camera.transform_point3(p);
+        let depth = -c.z;
+        if !(depth > self.clip.0) || !depth.is_finite() {
+            return None;
+        }
+        let (x, y) = if self.orthographic {
+            (c.x / self.half.0, c.y / self.half.1)
+        } else {
+            (c.x / (depth * self.half.0), c.y / (depth * self.half.1))
+        };
+        let (w, h) = (self.width as f32, self.height as f32);
+        let raster = Vec2::new(0.5 * (x + 1.0) * w, 0.5 * (1.0 - y) * h);
+        raster.is_finite().then_some((raster, depth))
+    }
+
+    /// View depth of world point `p` (along the view axis).
+    pub fn depth(&self, p: Vec3) -> f32 {
+        -self.world_to_camera.transform_point3(p).z
+    }
+
+    /// World size of one pixel at view depth `depth`.
+    pub fn pixel(&self, depth: f32) -> f32 {
+        let span = 2.0 * self.half.1 / self.height.max(1) as f32;
+        if self.orthographic {
+            span
+        } else {
+            span * depth
+        }
+    }
+
+    /// Where the camera ray that ends at `p` starts: the eye, or for an orthographic camera
+    /// the image plane.
+    pub fn origin_towards(&self, p: Vec3) -> Vec3 {
+        if self.orthographic {
+            let behind = (p - self.eye).dot(self.forward);
+            p - self.forward * behind
+        } else {
+            self.eye
+        }
+    }
+}
