@@ -253,3 +253,146 @@ fn lift_direction(mesh: &Mesh, edge: &Edge) -> Vec3 {
         .sum::<Vec3>()
         .normalize_or_zero()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::lines::edges::Edge;
+    use crate::lines::Kind;
+
+    const EYE: Vec3 = Vec3::new(0.0, 0.0, 10.0);
+    /// Focal length in pixels of the test pinhole, and its image centre.
+    const FOCAL: f32 = 1000.0;
+    const CENTRE: Vec2 = Vec2::new(320.0, 240.0);
+
+    /// A pinhole at `EYE` looking down -Z.
+    struct Pinhole;
+
+    impl Lens for Pinhole {
+        fn viewer(&self) -> Viewer {
+            Viewer::Eye(EYE)
+        }
+        fn project(&self, p: Vec3) -> Option<(Vec2, f32)> {
+            let depth = EYE.z - p.z;
+            (depth > 0.0).then(|| (CENTRE + Vec2::new(p.x, -p.y) * (FOCAL / depth), depth))
+        }
+        fn pixel(&self, depth: f32) -> f32 {
+            depth / FOCAL
+        }
+        fn sees(&self, accel: &Accel, p: Vec3, own: [u32; 2]) -> bool {
+            clear(accel, EYE, p, own)
+        }
+    }
+
+    /// A 4-unit edge along x at z = 0 (400 px on screen), and a quad at z = 5 whose shadow
+    /// from the eye covers x in [-1, 1] of it: from x = -2 to -1 and 1 to 2 it is seen.
+    fn scene() -> (Vec<Vec3>, Vec<[u32; 3]>, Edges) {
+        let occluder = vec![
+            Vec3::new(-0.5, -1.0, 5.0),
+            Vec3::new(0.5, -1.0, 5.0),
+            Vec3::new(0.5, 1.0, 5.0),
+            Vec3::new(-0.5, 1.0, 5.0),
+        ];
+        let edges = Edges {
+            points: vec![Vec3::new(-2.0, 0.0, 0.0), Vec3::new(2.0, 0.0, 0.0)],
+            edges: vec![Edge {
+                a: 0,
+                b: 1,
+                kind: Kind::Border,
+                faces: [u32::MAX; 2],
+            }],
+        };
+        (occluder, vec![[0, 1, 2], [0, 2, 3]], edges)
+    }
+
+    #[test]
+    fn an_occluder_hides_what_it_covers_and_no_more() {
+        let (positions, triangles, edges) = scene();
+        let accel = Accel::build(&positions, &triangles);
+        let (object, material) = (vec![0; 2], vec![0; 2]);
+        let mesh = Mesh {
+            positions: &positions,
+            triangles: &triangles,
+            object: &object,
+            material: &material,
+        };
+        let runs = runs(
+            &mesh,
+            &edges,
+            &[0],
+            &Pinhole,
+            &accel,
+            Vec2::new(640.0, 480.0),
+        );
+        let seen: Vec<bool> = runs.iter().map(|r| r.visible).collect();
+        assert_eq!(seen, vec![true, false, true]);
+        assert_eq!(runs[0].ends, [Some(0), None]);
+        assert_eq!(runs[1].ends, [None, None]);
+        assert_eq!(runs[2].ends, [None, Some(1)]);
+        // The cuts fall at x = -1 and 1 (screen 220 and 420, 100 px a unit) to within a
+        // sixteenth of a step.
+        let first_cut = runs[0].samples.last().expect("samples").screen.x;
+        let second_cut = runs[2].samples[0].screen.x;
+        assert!(
+            (first_cut - 220.0).abs() <= 1.0 / 16.0 + 1e-3,
+            "{first_cut}"
+        );
+        assert!(
+            (second_cut - 420.0).abs() <= 1.0 / 16.0 + 1e-3,
+            "{second_cut}"
+        );
+        // About one sample per pixel: 100 px seen on each side, 200 hidden.
+        assert!(
+            (100..=103).contains(&runs[0].samples.len()),
+            "{}",
+            runs[0].samples.len()
+        );
+        assert!(
+            (200..=203).contains(&runs[1].samples.len()),
+            "{}",
+            runs[1].samples.len()
+        );
+    }
+
+    #[test]
+    fn a_point_on_its_own_faces_is_seen() {
+        // A ray ending on a triangle it lies on is not blocked by that triangle.
+        let positions = vec![
+            Vec3::new(-1.0, -1.0, 0.0),
+            Vec3::new(1.0, -1.0, 0.0),
+            Vec3::new(0.0, 1.0, 0.0),
+        ];
+        let accel = Accel::build(&positions, &[[0, 1, 2]]);
+        let p = Vec3::new(0.0, 0.0, 0.0);
+        assert!(clear(&accel, Vec3::new(0.3, 0.2, 10.0), p, [0, u32::MAX]));
+        assert!(!clear(
+            &accel,
+            Vec3::new(0.0, 0.0, 10.0),
+            Vec3::new(0.0, 0.0, -1.0),
+            [u32::MAX; 2]
+        ));
+    }
+
+    #[test]
+    fn an_edge_behind_the_eye_is_not_drawn_and_one_through_it_is_cut() {
+        let (positions, triangles, mut edges) = scene();
+        let accel = Accel::build(&positions, &triangles);
+        let (object, material) = (vec![0; 2], vec![0; 2]);
+        let mesh = Mesh {
+            positions: &positions,
+            triangles: &triangles,
+            object: &object,
+            material: &material,
+        };
+        let image = Vec2::new(640.0, 480.0);
+        edges.points = vec![Vec3::new(0.0, 3.0, 20.0), Vec3::new(0.0, 3.0, 30.0)];
+        assert!(runs(&mesh, &edges, &[0], &Pinhole, &accel, image).is_empty());
+        // From in front of the eye to behind it: only the front part, ending inside the edge.
+        edges.points = vec![Vec3::new(0.0, 3.0, 0.0), Vec3::new(0.0, 3.0, 20.0)];
+        let r = runs(&mesh, &edges, &[0], &Pinhole, &accel, image);
+        assert!(!r.is_empty() && r.iter().all(|r| r.visible));
+        assert_eq!(r[0].ends[0], Some(0));
+        assert_eq!(r.last().expect("a run").ends[1], None);
+        assert!(r.iter().flat_map(|r| &r.samples).all(|s| s.depth > 0.0));
+    }
+}
