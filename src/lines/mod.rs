@@ -11,6 +11,9 @@ pub mod edges;
 pub mod raster;
 pub mod svg;
 
+pub use raster::{Brush, Coverage};
+pub use svg::SvgError;
+
 use glam::Vec2;
 
 /// What makes an edge a line.
