@@ -14,6 +14,9 @@ pub mod style;
 pub mod svg;
 pub mod visibility;
 
+pub use raster::{Brush, Coverage};
+pub use svg::SvgError;
+
 use glam::Vec2;
 
 /// What makes an edge a line.
