@@ -53,9 +53,9 @@ impl<F: Fn(f32, f32) -> f32 + Sync> Brush for F {
     }
 }
 
-/// Rows per band: small enough that a 1080p frame has dozens of bands to balance over the
-/// threads, large enough that most segments fall in one band.
-const BAND_ROWS: u32 = 16;
+/// Rows per band: few enough that a 1920 px band's cells stay in a core's L2 cache (strokes
+/// land at random places in it), many enough that most segments fall in one or two bands.
+const BAND_ROWS: u32 = 8;
 
 /// How far past a shape's outline a pixel centre can still see it: half the pixel's diagonal.
 const FILTER_REACH: f32 = 0.7072;
@@ -67,20 +67,19 @@ pub fn draw(cov: &mut Coverage, strokes: &[Stroke], brush: &dyn Brush) {
     if w == 0 || h == 0 {
         return;
     }
-    let segs = segments(strokes, w, h);
-    let bins = bin(&segs, h);
+    let bins = bin(&segments(strokes, w, h), h);
     let band_len = w as usize * BAND_ROWS as usize;
     cov.data
         .par_chunks_mut(band_len)
         .zip(bins.par_iter())
         .enumerate()
-        .for_each(|(b, (rows, idx))| {
+        .for_each_init(Scratch::default, |scratch, (b, (rows, segs))| {
             let band = Band {
                 width: w,
                 y0: b as u32 * BAND_ROWS,
                 rows: (rows.len() / w as usize) as u32,
             };
-            band.draw(rows, &segs, idx, brush);
+            band.draw(rows, scratch, segs, brush);
         });
 }
 
@@ -93,11 +92,15 @@ struct Seg {
     /// Unit direction from `a` to the far end (any unit vector for a disc).
     d: Vec2,
     len: f32,
+    /// 1 / len, or 0 for a disc.
+    inv_len: f32,
     ra: f32,
     rb: f32,
     /// Cosine and sine of the outline's slope against the axis (taper).
     cos: f32,
     sin: f32,
+    /// The box filter on the flanks, whose normal is fixed.
+    flank: Filter,
     /// Ink scale at each end: a line thinner than a pixel is drawn 1 px wide and this faint.
     ka: f32,
     kb: f32,
@@ -190,6 +193,7 @@ fn push_seg(out: &mut Vec<Seg>, id: u32, p: StrokePoint, q: StrokePoint, s0: f32
         a,
         d,
         len,
+        inv_len: if len > 0.0 { 1.0 / len } else { 0.0 },
         ra,
         rb,
         cos,
@@ -197,6 +201,7 @@ fn push_seg(out: &mut Vec<Seg>, id: u32, p: StrokePoint, q: StrokePoint, s0: f32
         ka,
         kb,
         s0,
+        flank: Filter::new(Vec2::new(d.y, -d.x) * cos + d * sin),
     };
     if !(seg.len.is_finite() && seg.ra.is_finite() && seg.rb.is_finite() && seg.s0.is_finite()) {
         return;
@@ -208,16 +213,17 @@ fn push_seg(out: &mut Vec<Seg>, id: u32, p: StrokePoint, q: StrokePoint, s0: f32
     out.push(seg);
 }
 
-/// For each band, the indices of the segments whose bounds reach its rows, in order.
-fn bin(segs: &[Seg], h: u32) -> Vec<Vec<u32>> {
+/// For each band, the segments whose bounds reach its rows, in order: copies, so that a band
+/// reads its segments from contiguous memory.
+fn bin(segs: &[Seg], h: u32) -> Vec<Vec<Seg>> {
     let bands = h.div_ceil(BAND_ROWS) as usize;
     let mut bins = vec![Vec::new(); bands];
-    for (i, s) in segs.iter().enumerate() {
+    for s in segs {
         let (lo, hi) = s.bounds();
         let first = (lo.y.max(0.0) / BAND_ROWS as f32) as usize;
         let last = ((hi.y.max(0.0) / BAND_ROWS as f32) as usize).min(bands - 1);
         for b in &mut bins[first.min(bands)..=last] {
-            b.push(i as u32);
+            b.push(*s);
         }
     }
     bins
@@ -248,25 +254,34 @@ impl Seg {
         (self.a.min(b) - r, self.a.max(b) + r)
     }
 
-    /// The x range of pixel centres in the row centred at `yc` it can touch.
+    /// The x range of pixel centres in the row centred at `yc` it can touch: the row's cut
+    /// through the (convex) capsule of radius `reach` around the axis, the hull of its cuts
+    /// through the two end discs and the band between them.
     fn span(&self, yc: f32) -> Option<(f32, f32)> {
         let r = self.reach();
-        let dy = self.d.y * self.len;
-        let (t0, t1) = if dy.abs() < 1e-6 {
-            if (self.a.y - yc).abs() > r {
-                return None;
+        let mut hull: Option<(f32, f32)> = None;
+        let mut add = |lo: f32, hi: f32| {
+            if lo <= hi {
+                hull = Some(hull.map_or((lo, hi), |(l, h)| (l.min(lo), h.max(hi))));
             }
-            (0.0, 1.0)
-        } else {
-            let u = ((yc - r - self.a.y) / dy, (yc + r - self.a.y) / dy);
-            (u.0.min(u.1).max(0.0), u.0.max(u.1).min(1.0))
         };
-        if t0 > t1 {
-            return None;
+        for e in [self.a, self.b()] {
+            let dy = yc - e.y;
+            if dy.abs() <= r {
+                let h = (r * r - dy * dy).sqrt();
+                add(e.x - h, e.x + h);
+            }
         }
-        let dx = self.d.x * self.len;
-        let (x0, x1) = (self.a.x + dx * t0, self.a.x + dx * t1);
-        Some((x0.min(x1) - r, x0.max(x1) + r))
+        if self.len > 0.0 {
+            // Along and across the axis are linear in x on the row.
+            let y = yc - self.a.y;
+            let along = cut(y * self.d.y, self.d.x, 0.0, self.len);
+            let across = cut(-y * self.d.x, self.d.y, -r, r);
+            if let (Some(u), Some(v)) = (along, across) {
+                add(self.a.x + u.0.max(v.0), self.a.x + u.1.min(v.1));
+            }
+        }
+        hull
     }
 
     /// The uneven capsule's signed distance at `c` (after Inigo Quilez's `sdUnevenCapsule`),
@@ -278,33 +293,26 @@ impl Seg {
         let left = p.dot(Vec2::new(self.d.y, -self.d.x));
         let across = left.abs();
         let k = self.cos * along - self.sin * across;
-        let (dist, n) = if k < 0.0 {
-            let l = p.length();
-            (l - self.ra, radial(p, l, self.d))
+        let (dist, filter) = if k < 0.0 {
+            self.cap(p, self.ra)?
         } else if k > self.cos * self.len {
-            let q = p - self.d * self.len;
-            let l = q.length();
-            (l - self.rb, radial(q, l, self.d))
+            self.cap(p - self.d * self.len, self.rb)?
         } else {
             // On a flank the outline is straight, tilted by the taper.
-            let perp = Vec2::new(self.d.y, -self.d.x);
             let dist = self.cos * across + self.sin * along - self.ra;
-            (dist, perp * self.cos + self.d * self.sin)
+            if dist >= self.flank.h2 {
+                return None;
+            }
+            (dist, self.flank)
         };
-        // The box filter needs the normal's components only up to sign.
-        let (nx, ny) = (n.x.abs(), n.y.abs());
-        let half = 0.5 * (nx + ny);
-        if dist >= half {
-            return None;
-        }
         let t = if self.len > 0.0 {
-            (along / self.len).clamp(0.0, 1.0)
+            (along * self.inv_len).clamp(0.0, 1.0)
         } else {
             0.0
         };
         let r = self.ra + (self.rb - self.ra) * t;
         let k_ink = self.ka + (self.kb - self.ka) * t;
-        let inside = box_area(-dist, nx, ny) - box_area(-dist - 2.0 * r, nx, ny);
+        let inside = filter.area(-dist) - filter.area(-dist - 2.0 * r);
         let coverage = (inside * k_ink).clamp(0.0, 1.0);
         if coverage <= 0.0 {
             return None;
@@ -318,6 +326,34 @@ impl Seg {
     }
 }
 
+impl Seg {
+    /// Distance and filter at `q` from the centre of an end disc of radius `r`, or `None`
+    /// where the disc cannot reach (checked before the square root).
+    fn cap(&self, q: Vec2, r: f32) -> Option<(f32, Filter)> {
+        let l2 = q.length_squared();
+        let reach = r + FILTER_REACH;
+        if l2 >= reach * reach {
+            return None;
+        }
+        let l = l2.sqrt();
+        let n = radial(q, l, self.d);
+        let filter = Filter::new(n);
+        let dist = l - r;
+        (dist < filter.h2).then_some((dist, filter))
+    }
+}
+
+/// The `x` where `c0 + c1 x` lies in `[lo, hi]`, as an interval (unbounded if `c1` is 0).
+fn cut(c0: f32, c1: f32, lo: f32, hi: f32) -> Option<(f32, f32)> {
+    if c1.abs() < 1e-6 {
+        return (lo..=hi)
+            .contains(&c0)
+            .then_some((f32::NEG_INFINITY, f32::INFINITY));
+    }
+    let (u, v) = ((lo - c0) / c1, (hi - c0) / c1);
+    Some((u.min(v), u.max(v)))
+}
+
 /// The unit vector along `p` of length `l`, or `fallback` at the centre.
 fn radial(p: Vec2, l: f32, fallback: Vec2) -> Vec2 {
     if l > 1e-6 {
@@ -327,29 +363,54 @@ fn radial(p: Vec2, l: f32, fallback: Vec2) -> Vec2 {
     }
 }
 
-/// The fraction of a unit pixel (centred at 0) on the inner side of a straight edge at
-/// distance `x` from its centre (`x > 0`: the centre is inside), for an edge normal with
-/// absolute components `nx`, `ny`. Exact: the projection of a uniform square on the normal
-/// has a trapezoid density, and this is its distribution function.
-fn box_area(x: f32, nx: f32, ny: f32) -> f32 {
-    let (a, b) = if nx >= ny { (nx, ny) } else { (ny, nx) };
-    let h2 = 0.5 * (a + b);
-    if x <= -h2 {
-        return 0.0;
+/// The box filter of a unit pixel against a straight edge of a given normal.
+#[derive(Clone, Copy, Debug)]
+struct Filter {
+    h1: f32,
+    /// How far from the edge a pixel centre still sees it.
+    h2: f32,
+    inv_a: f32,
+    inv_2ab: f32,
+}
+
+impl Filter {
+    fn new(n: Vec2) -> Filter {
+        let (x, y) = (n.x.abs(), n.y.abs());
+        let (a, b) = if x >= y { (x, y) } else { (y, x) };
+        let a = a.max(1e-6);
+        Filter {
+            h1: 0.5 * (a - b),
+            h2: 0.5 * (a + b),
+            inv_a: 1.0 / a,
+            // With b = 0 the corner ramps are empty and this is never used.
+            inv_2ab: if b > 0.0 { 0.5 / (a * b) } else { 0.0 },
+        }
     }
-    if x >= h2 {
-        return 1.0;
+
+    /// The fraction of a unit pixel (centred at 0) on the inner side of the edge at distance
+    /// `x` from its centre (`x > 0`: the centre is inside). Exact: the projection of a uniform
+    /// square on the normal has a trapezoid density, and this is its distribution function.
+    fn area(&self, x: f32) -> f32 {
+        if x <= -self.h2 {
+            0.0
+        } else if x >= self.h2 {
+            1.0
+        } else if x < -self.h1 {
+            let e = x + self.h2;
+            e * e * self.inv_2ab
+        } else if x > self.h1 {
+            let e = self.h2 - x;
+            1.0 - e * e * self.inv_2ab
+        } else {
+            0.5 + x * self.inv_a
+        }
     }
-    let h1 = 0.5 * (a - b);
-    if x < -h1 {
-        let e = x + h2;
-        e * e / (2.0 * a * b)
-    } else if x > h1 {
-        let e = h2 - x;
-        1.0 - e * e / (2.0 * a * b)
-    } else {
-        0.5 + x / a
-    }
+}
+
+/// `floor(x)` for `x >= 0` (0 below, saturating above): a cast, where `f32::floor` is a libm
+/// call on baseline x86-64.
+fn floor_u32(x: f32) -> u32 {
+    x.max(0.0) as u32
 }
 
 /// A band of rows being drawn.
@@ -361,40 +422,57 @@ struct Band {
 
 /// Per pixel of a band, the stroke now being drawn there: coverage and ink are combined
 /// within one stroke (ink from its nearest segment) before the union with other strokes.
-struct Scratch {
-    /// The stroke (index + 1) that last touched the pixel; 0 for none.
-    stamp: Vec<u32>,
+#[derive(Clone, Copy, Default)]
+struct Cell {
+    /// Which stroke visit last touched the pixel ([`Scratch::visit`]); 0 for none.
+    stamp: u32,
     /// The pixel's value before that stroke.
-    base: Vec<f32>,
-    nearest: Vec<f32>,
-    coverage: Vec<f32>,
-    ink: Vec<f32>,
+    base: f32,
+    nearest: f32,
+    coverage: f32,
+    ink: f32,
+}
+
+/// One thread's cells, reused band after band without clearing: each run of a stroke's
+/// segments in a band is a new visit number, never seen before by these cells.
+#[derive(Default)]
+struct Scratch {
+    cells: Vec<Cell>,
+    visit: u32,
 }
 
 impl Band {
-    fn draw(&self, out: &mut [f32], segs: &[Seg], idx: &[u32], brush: &dyn Brush) {
-        if idx.is_empty() {
+    fn draw(&self, out: &mut [f32], sc: &mut Scratch, segs: &[Seg], brush: &dyn Brush) {
+        if segs.is_empty() {
             return;
         }
-        let n = out.len();
-        let mut sc = Scratch {
-            stamp: vec![0; n],
-            base: vec![0.0; n],
-            nearest: vec![0.0; n],
-            coverage: vec![0.0; n],
-            ink: vec![0.0; n],
-        };
-        for &i in idx {
-            if let Some(seg) = segs.get(i as usize) {
-                self.seg(out, &mut sc, seg, brush);
+        if sc.cells.len() < out.len() {
+            sc.cells.resize(out.len(), Cell::default());
+        }
+        let mut stroke = None;
+        for seg in segs {
+            if stroke != Some(seg.stroke) {
+                stroke = Some(seg.stroke);
+                sc.visit = match sc.visit.checked_add(1) {
+                    Some(v) => v,
+                    None => {
+                        // After 4 billion visits numbers would repeat: start the cells afresh.
+                        sc.cells.fill(Cell::default());
+                        1
+                    }
+                };
             }
+            self.seg(out, &mut sc.cells, seg, sc.visit, brush);
         }
     }
 
-    fn seg(&self, out: &mut [f32], sc: &mut Scratch, seg: &Seg, brush: &dyn Brush) {
-        let stamp = seg.stroke + 1;
+    fn seg(&self, out: &mut [f32], cells: &mut [Cell], seg: &Seg, stamp: u32, brush: &dyn Brush) {
         let wf = self.width as f32;
-        for row in 0..self.rows {
+        let (lo, hi) = seg.bounds();
+        let y0 = self.y0 as f32;
+        let first_row = floor_u32(lo.y - y0 - 0.5);
+        let end_row = (floor_u32((hi.y - y0 + 0.5).min(self.rows as f32)) + 1).min(self.rows);
+        for row in first_row..end_row {
             let yc = (self.y0 + row) as f32 + 0.5;
             let Some((x0, x1)) = seg.span(yc) else {
                 continue;
@@ -403,31 +481,35 @@ impl Band {
                 continue;
             }
             // Pixel x has its centre at x + 0.5.
-            let first = (x0 - 0.5).max(0.0).floor() as u32;
-            let last = ((x1 - 0.5).ceil().max(0.0) as u32).min(self.width - 1);
+            let first = floor_u32(x0 - 0.5);
+            let last = (floor_u32((x1 - 0.5).min(wf)) + 1).min(self.width - 1);
             let line = (row * self.width) as usize;
             for x in first..=last {
                 let Some(hit) = seg.hit(Vec2::new(x as f32 + 0.5, yc)) else {
                     continue;
                 };
                 let i = line + x as usize;
-                if sc.stamp[i] != stamp {
-                    sc.stamp[i] = stamp;
-                    sc.base[i] = out[i];
-                    sc.nearest[i] = f32::INFINITY;
-                    sc.coverage[i] = 0.0;
+                let c = &mut cells[i];
+                if c.stamp != stamp {
+                    *c = Cell {
+                        stamp,
+                        base: out[i],
+                        nearest: f32::INFINITY,
+                        coverage: 0.0,
+                        ink: 0.0,
+                    };
                 }
-                sc.coverage[i] = sc.coverage[i].max(hit.coverage);
-                if hit.dist < sc.nearest[i] {
-                    sc.nearest[i] = hit.dist;
+                c.coverage = c.coverage.max(hit.coverage);
+                if hit.dist < c.nearest {
+                    c.nearest = hit.dist;
                     let ink = brush.ink(hit.s, hit.v);
-                    sc.ink[i] = if ink.is_nan() {
+                    c.ink = if ink.is_nan() {
                         0.0
                     } else {
                         ink.clamp(0.0, 1.0)
                     };
                 }
-                out[i] = sc.base[i].max(sc.coverage[i] * sc.ink[i]);
+                out[i] = c.base.max(c.coverage * c.ink);
             }
         }
     }
@@ -680,18 +762,34 @@ mod tests {
         let mut cov = Coverage::new(1920, 1080);
         draw(&mut cov, &strokes, &plain);
         let runs = 10;
+        let cpu0 = cpu_seconds();
         let start = std::time::Instant::now();
         for _ in 0..runs {
             let mut cov = Coverage::new(1920, 1080);
             draw(&mut cov, &strokes, &plain);
         }
         let per = start.elapsed().as_secs_f64() / runs as f64;
+        let cpu = (cpu_seconds() - cpu0) / runs as f64;
         let segs: usize = strokes.iter().map(|s| s.len() - 1).sum();
         println!(
-            "{} strokes, {segs} segments at 1920x1080 on {} threads: {:.1} ms per frame",
+            "{} strokes, {segs} segments at 1920x1080 on {} threads: {:.1} ms per frame \
+             (wall), {:.1} ms of CPU",
             strokes.len(),
             rayon::current_num_threads(),
-            per * 1e3
+            per * 1e3,
+            cpu * 1e3
         );
+    }
+
+    /// CPU time of the whole process: on a shared machine, wall time says more about the
+    /// neighbours than about the drawing.
+    fn cpu_seconds() -> f64 {
+        let mut t = libc::timespec {
+            tv_sec: 0,
+            tv_nsec: 0,
+        };
+        // SAFETY: `t` is a valid timespec for the call to fill.
+        unsafe { libc::clock_gettime(libc::CLOCK_PROCESS_CPUTIME_ID, &mut t) };
+        t.tv_sec as f64 + t.tv_nsec as f64 * 1e-9
     }
 }
