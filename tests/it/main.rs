@@ -38,6 +38,7 @@ mod render_cli;
 mod render_golden;
 mod scene_assets;
 mod scene_gltf;
+mod strokes;
 mod scene_procedural;
 mod scene_recipe_animation;
 mod skinning;
