@@ -337,12 +337,12 @@ pub(crate) fn octaves(pixels: f32, footprint: f32, scale: f32) -> [(f32, f32); 2
 }
 
 impl TriplanarKernel {
-    /// The blended lookups of the three planes at world `scale`.
-    fn lookup(&self, f: &mut Frame<'_>, scale: f32) -> Vec4 {
+    /// The blended lookups of the three planes at world `scale`; `w` is [`weights`] of the
+    /// normal (the same at every scale, so computed once per evaluation).
+    fn lookup(&self, f: &mut Frame<'_>, scale: f32, mut w: Vec3) -> Vec4 {
         let p = f.get(Triplanar::POSITION).truncate() * scale;
         let n = f.get(Triplanar::NORMAL).truncate();
         let coords = face_coords(p, n, self.up, f.get(Triplanar::ROTATE).truncate());
-        let mut w = weights(n, f.float(Triplanar::BLEND));
         if self.patch {
             w = patch(w, &coords);
         }
@@ -374,10 +374,12 @@ impl Kernel for TriplanarKernel {
     fn eval(&self, f: &mut Frame<'_>) {
         let scale = f.float(Triplanar::SCALE);
         let footprint = f.ctx().geom().footprint;
+        let n = f.get(Triplanar::NORMAL).truncate();
+        let weights = weights(n, f.float(Triplanar::BLEND));
         let mut sum = Vec4::ZERO;
         for (s, w) in octaves(f.float(Triplanar::PIXELS), footprint, scale) {
             if w > 0.0 {
-                sum += self.lookup(f, s) * w;
+                sum += self.lookup(f, s, weights) * w;
             }
         }
         f.set_color(0, sum.truncate());

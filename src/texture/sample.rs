@@ -80,15 +80,16 @@ pub enum Filter {
 /// `x.floor()` for finite `x`, without the libm call that baseline x86-64 (no SSE4.1) makes.
 #[inline(always)]
 pub(super) fn floor(x: f32) -> f32 {
+    let t = x as i32 as f32;
+    // Truncation rounds negative non-integers up: take 1 off there. Written as a subtraction of
+    // the comparison (not a branch), as texture coordinates' signs do not follow a pattern the
+    // branch predictor could learn; `t - 0.0` is `t` (never -0.0, it came from an integer).
+    let down = t - (t > x) as i32 as f32;
     // Every f32 of magnitude >= 2^23 is an integer already.
     if x.abs() >= 8_388_608.0 {
-        return x;
-    }
-    let t = x as i32 as f32;
-    if t > x {
-        t - 1.0
+        x
     } else {
-        t
+        down
     }
 }
 

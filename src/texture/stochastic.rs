@@ -282,6 +282,10 @@ impl Stochastic {
             let l = &g.levels[level];
             let vals = offsets.map(|o| {
                 let mut q = p + o - 0.5 * plan.extent + 0.5 * plan.step;
+                if plan.taps == 1 {
+                    // The loop's one tap without its division by 1 (the same bits).
+                    return Vec4::ZERO + g.bilinear(l, q, wrap);
+                }
                 let mut sum = Vec4::ZERO;
                 for _ in 0..plan.taps {
                     sum += g.bilinear(l, q, wrap);
