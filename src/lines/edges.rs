@@ -21,7 +21,39 @@
 use super::{Kind, KindSet};
 use glam::Vec3;
 use rayon::prelude::*;
-use std::collections::{HashMap, HashSet};
+use std::collections::{BTreeMap, HashMap, HashSet};
+use std::hash::{BuildHasherDefault, Hasher};
+
+/// A multiply-rotate hasher (as rustc's Fx): the keys here are position bits, not attacker
+/// chosen strings, and SipHash made welding the slowest step. Maps are only looked up, never
+/// iterated, so the hash does not reach the output.
+#[derive(Default)]
+struct FastHasher(u64);
+
+impl Hasher for FastHasher {
+    fn write(&mut self, bytes: &[u8]) {
+        for chunk in bytes.chunks(8) {
+            let mut word = [0u8; 8];
+            word[..chunk.len()].copy_from_slice(chunk);
+            self.write_u64(u64::from_le_bytes(word));
+        }
+    }
+
+    fn write_u32(&mut self, v: u32) {
+        self.write_u64(u64::from(v));
+    }
+
+    fn write_u64(&mut self, v: u64) {
+        self.0 = (self.0.rotate_left(5) ^ v).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+    }
+
+    fn finish(&self) -> u64 {
+        self.0
+    }
+}
+
+type FastMap<K, V> = HashMap<K, V, BuildHasherDefault<FastHasher>>;
+type FastSet<K> = HashSet<K, BuildHasherDefault<FastHasher>>;
 
 /// Freestyle's default crease angle, in degrees.
 pub const DEFAULT_CREASE_ANGLE: f32 = 134.43;
@@ -218,7 +250,8 @@ fn position_key(p: Vec3) -> [u32; 3] {
 /// Every distinct finite position in order of first use, and each vertex's point
 /// (`u32::MAX` for a non-finite vertex).
 fn weld(positions: &[Vec3]) -> (Vec<Vec3>, Vec<u32>) {
-    let mut index: HashMap<[u32; 3], u32> = HashMap::with_capacity(positions.len());
+    let mut index: FastMap<[u32; 3], u32> =
+        FastMap::with_capacity_and_hasher(positions.len(), Default::default());
     let mut points = Vec::new();
     let vertex_point = positions
         .iter()
@@ -279,7 +312,9 @@ fn surface_edges(
     vertex_point: &[u32],
     planes: &[Option<(Vec3, f32)>],
 ) -> (Vec<SurfaceEdge>, Vec<u32>) {
-    let mut sides: Vec<(u32, u32, u32, u32)> = Vec::with_capacity(planes.len() * 3);
+    // (object, lower point, higher point, triangle) packed high to low: sorting integers is
+    // much faster than sorting tuples.
+    let mut sides: Vec<u128> = Vec::with_capacity(planes.len() * 3);
     for (t, tri) in mesh.triangles.iter().enumerate() {
         if planes[t].is_none() {
             continue;
@@ -289,18 +324,20 @@ fn surface_edges(
         };
         let obj = object_of(mesh, t as u32);
         for (p, q) in [(c[0], c[1]), (c[1], c[2]), (c[2], c[0])] {
-            sides.push((obj, p.min(q), p.max(q), t as u32));
+            let key = [obj, p.min(q), p.max(q), t as u32];
+            sides.push(key.iter().fold(0u128, |k, &x| (k << 32) | u128::from(x)));
         }
     }
     // Keys are unique (a triangle has each edge once), so the unstable sort is deterministic.
     sides.par_sort_unstable();
     let mut surface = Vec::new();
-    let face_list: Vec<u32> = sides.iter().map(|s| s.3).collect();
+    let face_list: Vec<u32> = sides.iter().map(|&s| s as u32).collect();
     let mut i = 0;
     while i < sides.len() {
-        let (obj, a, b, _) = sides[i];
+        let edge = sides[i] >> 32;
+        let (a, b) = ((edge >> 32) as u32, edge as u32);
         let mut j = i + 1;
-        while j < sides.len() && (sides[j].0, sides[j].1, sides[j].2) == (obj, a, b) {
+        while j < sides.len() && sides[j] >> 32 == edge {
             j += 1;
         }
         surface.push(SurfaceEdge {
@@ -391,9 +428,40 @@ fn intersections(
     if !(diag.is_finite() && diag > 0.0) {
         return Vec::new();
     }
+    let solids = near_other_objects(solids);
+    if solids.is_empty() {
+        return Vec::new();
+    }
     let grid = Grid::new(&solids, lo, hi);
     let segments = grid.crossings(&solids, diag * 1e-6);
     weld_segments(&segments, diag * 1e-5, points)
+}
+
+/// Objects at most for [`near_other_objects`]'s filter: it tests each triangle against every
+/// other object's box.
+const FILTER_OBJECTS: usize = 64;
+
+/// The triangles whose box meets the box of another object: a few objects touching at a
+/// small region is the common case, and the grid then holds only that region's triangles.
+/// With many objects, all triangles.
+fn near_other_objects(solids: Vec<Solid>) -> Vec<Solid> {
+    let mut boxes: BTreeMap<u32, (Vec3, Vec3)> = BTreeMap::new();
+    for s in &solids {
+        let b = boxes.entry(s.object).or_insert((s.lo, s.hi));
+        *b = (b.0.min(s.lo), b.1.max(s.hi));
+        if boxes.len() > FILTER_OBJECTS {
+            return solids;
+        }
+    }
+    let boxes: Vec<(u32, Vec3, Vec3)> = boxes.into_iter().map(|(o, (l, h))| (o, l, h)).collect();
+    solids
+        .into_par_iter()
+        .filter(|s| {
+            boxes.iter().any(|&(o, lo, hi)| {
+                o != s.object && !(s.lo.cmpgt(hi).any() || lo.cmpgt(s.hi).any())
+            })
+        })
+        .collect()
 }
 
 /// One crossing found: its two ends and the two triangles.
@@ -608,8 +676,8 @@ fn crossing(a: &Solid, b: &Solid, eps: f32) -> Option<[Vec3; 2]> {
 /// point twice, slightly differently), appending new points; drops segments that collapse
 /// and repeats.
 fn weld_segments(segments: &[Segment], tol: f32, points: &mut Vec<Vec3>) -> Vec<Edge> {
-    let mut cells: HashMap<[i64; 3], Vec<u32>> = HashMap::new();
-    let mut seen: HashSet<(u32, u32)> = HashSet::new();
+    let mut cells: FastMap<[i64; 3], Vec<u32>> = FastMap::default();
+    let mut seen: FastSet<(u32, u32)> = FastSet::default();
     let key = |p: Vec3| [p.x, p.y, p.z].map(|v| (v / tol).floor() as i64);
     let mut out = Vec::new();
     for s in segments {
@@ -638,7 +706,7 @@ fn weld_segments(segments: &[Segment], tol: f32, points: &mut Vec<Vec3>) -> Vec<
 
 /// The first point within `tol` of `p` in its cell or the neighbouring ones.
 fn near(
-    cells: &HashMap<[i64; 3], Vec<u32>>,
+    cells: &FastMap<[i64; 3], Vec<u32>>,
     k: [i64; 3],
     p: Vec3,
     tol: f32,
@@ -910,6 +978,73 @@ mod tests {
             let local = rot.transpose() * (q - Vec3::Z);
             assert!((local.abs().max_element() - 0.5).abs() < 1e-5, "{local}");
         }
+    }
+
+    /// The box [-h, h]^3 with each face split into `k` x `k` quads, wound outwards.
+    fn tessellated_box(h: f32, k: u32) -> (Vec<Vec3>, Vec<[u32; 3]>) {
+        let (mut p, mut t) = (Vec::new(), Vec::new());
+        for axis in 0..3 {
+            for side in [-1.0f32, 1.0] {
+                let base = p.len() as u32;
+                for i in 0..=k {
+                    for j in 0..=k {
+                        let (u, v) = (
+                            h * (2.0 * i as f32 / k as f32 - 1.0),
+                            h * (2.0 * j as f32 / k as f32 - 1.0),
+                        );
+                        let mut q = [0.0; 3];
+                        q[axis] = side * h;
+                        q[(axis + 1) % 3] = u;
+                        q[(axis + 2) % 3] = v;
+                        p.push(Vec3::from_array(q));
+                    }
+                }
+                for i in 0..k {
+                    for j in 0..k {
+                        let v = base + i * (k + 1) + j;
+                        let quad = [v, v + k + 1, v + k + 2, v + 1];
+                        let [a, b, c, d] = if side > 0.0 {
+                            quad
+                        } else {
+                            [quad[3], quad[2], quad[1], quad[0]]
+                        };
+                        t.push([a, b, c]);
+                        t.push([a, c, d]);
+                    }
+                }
+            }
+        }
+        (p, t)
+    }
+
+    #[test]
+    fn tessellated_boxes_weld_into_one_loop_quickly() {
+        let (mut p, mut t) = tessellated_box(1.0, 9);
+        let half = t.len();
+        let rot = Mat3::from_quat(Quat::from_euler(glam::EulerRot::XYZ, 0.4, 0.7, 0.2));
+        let (q, u) = tessellated_box(0.5, 9);
+        let base = p.len() as u32;
+        p.extend(q.iter().map(|&v| rot * v + Vec3::Z));
+        t.extend(u.iter().map(|tri| tri.map(|v| v + base)));
+        let object: Vec<u32> = (0..t.len()).map(|i| u32::from(i >= half)).collect();
+        let start = std::time::Instant::now();
+        let top = topo(&p, &t, &object, &[]);
+        let e = top.edges(&Viewer::Eye(Vec3::new(3.0, 2.0, 5.0)), all());
+        eprintln!("{} triangles: {:?}", t.len(), start.elapsed());
+        // Each box: 12 creases along its edges, none inside its flat faces.
+        assert_eq!(count(&e, Kind::Crease), 2 * 12 * 9);
+        let cut: Vec<&Edge> = e
+            .edges
+            .iter()
+            .filter(|x| x.kind == Kind::Intersection)
+            .collect();
+        assert!(cut.len() > 20, "{}", cut.len());
+        let mut degree = vec![0; e.points.len()];
+        for x in &cut {
+            degree[x.a as usize] += 1;
+            degree[x.b as usize] += 1;
+        }
+        assert!(degree.iter().all(|&d| d == 0 || d == 2), "{degree:?}");
     }
 
     #[test]
