@@ -502,7 +502,10 @@ impl Grid {
                 dims: [0, 1, 2].map(|i| (((hi[i] - lo[i]) / cell) as u64 + 1).min(MAX_DIM)),
                 entries: Vec::new(),
             };
-            let count: u64 = solids.iter().map(|s| g.cells_of(s).2).sum();
+            // Saturating: a fine grid could count 2^60 cells for one huge triangle.
+            let count = solids
+                .iter()
+                .fold(0u64, |n, s| n.saturating_add(g.cells_of(s).2));
             if count <= cap || g.dims == [1, 1, 1] {
                 break g;
             }
@@ -1045,6 +1048,33 @@ mod tests {
             degree[x.b as usize] += 1;
         }
         assert!(degree.iter().all(|&d| d == 0 || d == 2), "{degree:?}");
+    }
+
+    #[test]
+    fn a_huge_triangle_through_small_ones_stays_bounded() {
+        // Tiny triangles make a fine grid; the huge one would fill it without coarsening.
+        // (Not much further apart: distances under 1e-6 of the scene read as 0 and ends
+        // closer than 1e-5 of it weld.)
+        let (mut p, mut t) = tessellated_box(0.01, 30);
+        let half = t.len();
+        let base = p.len() as u32;
+        p.extend([
+            Vec3::new(-1.0, -1.0, 0.001),
+            Vec3::new(1.0, -1.0, 0.002),
+            Vec3::new(0.0, 1.0, 0.0015),
+        ]);
+        t.push([base, base + 1, base + 2]);
+        let object: Vec<u32> = (0..t.len()).map(|i| u32::from(i >= half)).collect();
+        let top = topo(&p, &t, &object, &[]);
+        let e = top.edges(&Viewer::Direction(Vec3::NEG_Z), all());
+        let cut = count(&e, Kind::Intersection);
+        assert!(cut >= 4 * 30, "{cut}");
+        let mut degree = vec![0; e.points.len()];
+        for x in e.edges.iter().filter(|x| x.kind == Kind::Intersection) {
+            degree[x.a as usize] += 1;
+            degree[x.b as usize] += 1;
+        }
+        assert!(degree.iter().all(|&d| d == 0 || d == 2));
     }
 
     #[test]
