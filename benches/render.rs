@@ -4,12 +4,18 @@
 //! scene radius per hit) rays on a 100k+ triangle procedural mesh and on
 //! `../shared/assets/gltf/TransmissionTest`, then the frame time of a 1920x1080 charcoal-like
 //! render (luminance with shadows from one light, `ao(samples: 8)` per pixel, `outline()`,
-//! 4 spp). Raw query variants (obvhs BVH2/CWBVH) are compared in `benches/trace.rs`.
+//! 4 spp) and the same frame with `strokes()` in place of `outline()`, then the time to
+//! extract, ray cast, chain and draw the lines of a 400k-triangle mesh at 1920x1080. Raw
+//! query variants (obvhs BVH2/CWBVH) are compared in `benches/trace.rs`.
 
 use std::time::Instant;
 
 use glam::{Mat4, Vec2, Vec3, Vec4};
 use rayon::prelude::*;
+use shadetree::lines::draw::Lines;
+use shadetree::lines::edges::{Mesh, Viewer};
+use shadetree::lines::style::{Scales, Style};
+use shadetree::lines::visibility::{clear, Lens};
 use shadetree::nodes::BuildEnv;
 use shadetree::render::recipe::Job;
 use shadetree::render::{load_graph, RasterCamera, RenderSettings, Shading};
@@ -28,16 +34,97 @@ shader charcoal(float lineWidth = 1.5) {
 }
 ";
 
-fn bumpy_scene() -> Scene {
-    let mut s = Scene::new();
-    s.add_material(Material::new("m", Vec4::ONE));
-    let mut sphere = procedural::uv_sphere(1.0, 320, 160);
+fn bumpy_sphere(segments: u32, rings: u32) -> shadetree::scene::Primitive {
+    let mut sphere = procedural::uv_sphere(1.0, segments, rings);
     for p in sphere.positions.iter_mut() {
         let d = p.normalize_or_zero();
         *p = d * (1.0 + 0.05 * (13.0 * d.x).sin() * (11.0 * d.y).sin());
     }
     sphere.normals = None;
-    s.add_object("bumpy", sphere, Mat4::IDENTITY, Some("m"))
+    sphere
+}
+
+/// The bench camera as the lines see it.
+struct BenchLens(RasterCamera);
+
+impl Lens for BenchLens {
+    fn viewer(&self) -> Viewer {
+        Viewer::Eye(self.0.eye)
+    }
+    fn project(&self, p: Vec3) -> Option<(Vec2, f32)> {
+        self.0.project(p)
+    }
+    fn pixel(&self, depth: f32) -> f32 {
+        self.0.pixel(depth)
+    }
+    fn sees(&self, accel: &Accel, p: Vec3, own: [u32; 2]) -> bool {
+        clear(accel, self.0.eye, p, own)
+    }
+}
+
+/// Lines of the 400k-triangle bumpy sphere on its ground at 1920x1080: silhouettes, creases,
+/// borders, every edge ray cast, chained, weighted and drawn (median of 3 after a warm-up).
+fn lines_bench() {
+    let mut scene = Scene::new();
+    scene.add_material(Material::new("m", Vec4::ONE));
+    scene
+        .add_object("bumpy", bumpy_sphere(640, 320), Mat4::IDENTITY, Some("m"))
+        .unwrap();
+    let frame = scene.frame(0.0);
+    let accel = Accel::build(&frame.positions, &frame.triangles);
+    let camera = Camera::look_at(
+        Vec3::new(2.2, 1.2, 2.8),
+        Vec3::new(0.0, -0.2, 0.0),
+        Vec3::Y,
+        40f32.to_radians(),
+    );
+    let lens = BenchLens(RasterCamera::new(&camera, 1920, 1080));
+    let object = vec![0; frame.triangles.len()];
+    let material = object.clone();
+    let style = Style {
+        taper: 6.0,
+        ..Style::default()
+    };
+    let depth = lens.0.depth(Vec3::ZERO);
+    let scales = Scales {
+        depth,
+        pixel: lens.0.pixel(depth),
+    };
+    let mut strokes = 0;
+    let times: Vec<f64> = (0..4)
+        .map(|_| {
+            let t = Instant::now();
+            let mesh = Mesh {
+                positions: &frame.positions,
+                triangles: &frame.triangles,
+                object: &object,
+                material: &material,
+            };
+            let lines = Lines::new(mesh, std::slice::from_ref(&style));
+            let drawn = lines.draw(&lens, &accel, (1920, 1080), scales, &|_, _| 0.5);
+            strokes = drawn.strokes[0].len();
+            std::hint::black_box(drawn);
+            t.elapsed().as_secs_f64()
+        })
+        .skip(1)
+        .collect();
+    println!();
+    println!(
+        "| lines | triangles | strokes | wall s (median of 3), {} threads |",
+        rayon::current_num_threads()
+    );
+    println!("| --- | --- | --- | --- |");
+    println!(
+        "| bumpy sphere, 1920x1080, silhouette+crease+border | {} | {strokes} | {:.3} |",
+        frame.triangles.len(),
+        median(times)
+    );
+}
+
+fn bumpy_scene() -> Scene {
+    let mut s = Scene::new();
+    s.add_material(Material::new("m", Vec4::ONE));
+    s.add_object("bumpy", bumpy_sphere(320, 160), Mat4::IDENTITY, Some("m"))
         .unwrap();
     s.add_object(
         "ground",
@@ -178,9 +265,27 @@ fn main() {
 
     let dir = std::env::temp_dir().join(format!("shadetree-bench-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
+    let threads = rayon::current_num_threads();
+    println!();
+    println!("| frame | wall s (median of 3) | CPU s / {threads} threads (median of 3) |");
+    println!("| --- | --- | --- |");
+    let strokes = CHARCOAL.replace("outline(width: lineWidth)", "strokes(width: lineWidth)");
+    for (lines, source) in [("outline", CHARCOAL), ("strokes", strokes.as_str())] {
+        let (wall, cpu) = frame_bench(&dir, source);
+        println!(
+            "| 1920x1080 charcoal (luminance+shadows, ao 8/px, {lines}, 4 spp), {threads} threads | {wall:.2} | {:.2} |",
+            cpu / threads as f64
+        );
+    }
+    lines_bench();
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Wall and CPU seconds (medians of 3) of the 1920x1080 bench frame shaded by `source`.
+fn frame_bench(dir: &std::path::Path, source: &str) -> (f64, f64) {
     let graph = dir.join("charcoal.shade");
-    std::fs::write(&graph, CHARCOAL).unwrap();
-    let program = load_graph(Some(&graph), &[], &dir, BuildEnv::unrestricted()).unwrap();
+    std::fs::write(&graph, source).unwrap();
+    let program = load_graph(Some(&graph), &[], dir, BuildEnv::unrestricted()).unwrap();
     let settings = RenderSettings {
         width: 1920,
         height: 1080,
@@ -214,14 +319,5 @@ fn main() {
             (t.elapsed().as_secs_f64(), cpu)
         })
         .unzip();
-    let threads = rayon::current_num_threads();
-    println!();
-    println!("| frame | wall s (median of 3) | CPU s / {threads} threads (median of 3) |");
-    println!("| --- | --- | --- |");
-    println!(
-        "| 1920x1080 charcoal (luminance+shadows, ao 8/px, outline, 4 spp), {threads} threads | {:.2} | {:.2} |",
-        median(times),
-        median(cpu) / threads as f64
-    );
-    let _ = std::fs::remove_dir_all(&dir);
+    (median(times), median(cpu))
 }

@@ -12,7 +12,7 @@ use super::edges::{Edges, Mesh, Topology};
 use super::raster::{self, Brush, Coverage};
 use super::style::{Sample, Scales, Style};
 use super::visibility::{runs, Lens, Run};
-use super::{KindSet, Stroke};
+use super::{Kind, KindSet, Stroke};
 use crate::math::noise::value2;
 use crate::trace::Accel;
 
@@ -39,7 +39,12 @@ impl<'m> Lines<'m> {
         angles.dedup();
         let topologies = angles
             .into_iter()
-            .map(|a| (a, Topology::new(&mesh, a)))
+            .map(|a| {
+                let intersect = styles
+                    .iter()
+                    .any(|s| s.crease_angle == a && s.kinds.contains(Kind::Intersection));
+                (a, Topology::new(&mesh, a, intersect))
+            })
             .collect();
         Lines {
             mesh,

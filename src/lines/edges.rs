@@ -135,8 +135,9 @@ pub struct Topology {
 impl Topology {
     /// Welds the mesh, finds each edge's faces, creases (`crease_angle_degrees` is Freestyle's
     /// dihedral angle: 180 for a flat surface, 90 on a cube's edge), borders, material borders
-    /// and intersections.
-    pub fn new(mesh: &Mesh, crease_angle_degrees: f32) -> Topology {
+    /// and, when `intersect`, intersections (the one costly part: a broad phase over every
+    /// triangle).
+    pub fn new(mesh: &Mesh, crease_angle_degrees: f32, intersect: bool) -> Topology {
         let (mut points, vertex_point) = weld(mesh.positions);
         let planes = face_planes(mesh, &vertex_point);
         let (surface, face_list) = surface_edges(mesh, &vertex_point, &planes);
@@ -151,7 +152,11 @@ impl Topology {
                 e
             })
             .collect();
-        let intersections = intersections(mesh, &vertex_point, &planes, &mut points);
+        let intersections = if intersect {
+            intersections(mesh, &vertex_point, &planes, &mut points)
+        } else {
+            Vec::new()
+        };
         Topology {
             points,
             planes,
@@ -798,7 +803,7 @@ mod tests {
             object,
             material,
         };
-        Topology::new(&mesh, DEFAULT_CREASE_ANGLE)
+        Topology::new(&mesh, DEFAULT_CREASE_ANGLE, true)
     }
 
     const CUBE: (Vec3, Vec3) = (Vec3::splat(-1.0), Vec3::splat(1.0));

@@ -67,11 +67,23 @@ fn a_cube_from_a_corner_is_one_closed_silhouette_stroke_in_the_svg() {
     )
     .unwrap();
     let out = Command::new(env!("CARGO_BIN_EXE_shadetree"))
-        .args(["render", "cube.toml", "-o", "cube.png", "--svg", "lines/cube.svg", "--quiet"])
+        .args([
+            "render",
+            "cube.toml",
+            "-o",
+            "cube.png",
+            "--svg",
+            "lines/cube.svg",
+            "--quiet",
+        ])
         .current_dir(d)
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let text = std::fs::read_to_string(d.join("lines/cube.svg")).unwrap();
     assert!(text.contains("width=\"160\" height=\"120\""), "{text:.300}");
     let groups = svg::read(&text).unwrap();
@@ -101,7 +113,10 @@ fn a_cube_from_a_corner_is_one_closed_silhouette_stroke_in_the_svg() {
     for (x, y, p) in png.enumerate_pixels() {
         if p.0[0] < 128 {
             dark += 1;
-            assert!(near(x as f32 + 0.5, y as f32 + 0.5), "ink at ({x}, {y}) off the stroke");
+            assert!(
+                near(x as f32 + 0.5, y as f32 + 0.5),
+                "ink at ({x}, {y}) off the stroke"
+            );
         }
     }
     assert!(dark > 200, "{dark} dark pixels");
@@ -161,7 +176,10 @@ fn lines_show_in_a_flat_mirror() {
 /// Ink of the leftmost line at row `y`: its coverage-weighted centre, in pixels.
 fn left_edge(ink: &[f32], width: usize, y: usize) -> f32 {
     let row = &ink[y * width..(y + 1) * width];
-    let start = row.iter().position(|&v| v > 0.05).expect("a line on the row");
+    let start = row
+        .iter()
+        .position(|&v| v > 0.05)
+        .expect("a line on the row");
     let (mut sum, mut weight) = (0.0, 0.0);
     for (x, &v) in row.iter().enumerate().skip(start.saturating_sub(1)).take(8) {
         if v > 0.05 || weight == 0.0 {
@@ -180,11 +198,19 @@ fn turntable(style: &str) -> (Vec<f32>, Vec<f32>) {
     let dir = tempfile::tempdir().unwrap();
     let mut scene = Scene::new();
     scene.add_material(Material::new("m", Vec4::ONE));
-    let profile: Vec<Vec2> = [(0.0, 0.0), (0.5, 0.05), (0.7, 0.6), (0.35, 1.3), (0.45, 1.8)]
-        .map(|(r, h)| Vec2::new(r, h))
-        .to_vec();
+    let profile: Vec<Vec2> = [
+        (0.0, 0.0),
+        (0.5, 0.05),
+        (0.7, 0.6),
+        (0.35, 1.3),
+        (0.45, 1.8),
+    ]
+    .map(|(r, h)| Vec2::new(r, h))
+    .to_vec();
     let vase = procedural::lathe(&procedural::smooth_profile(&profile, 12), 96);
-    scene.add_object("vase", vase, Mat4::IDENTITY, Some("m")).unwrap();
+    scene
+        .add_object("vase", vase, Mat4::IDENTITY, Some("m"))
+        .unwrap();
     let shading = Shading::single(ink(dir.path(), style));
     let mut job = Job::new(scene, shading, settings(160, 160));
     let cache = TextureCache::default();
@@ -202,7 +228,9 @@ fn turntable(style: &str) -> (Vec<f32>, Vec<f32>) {
 }
 
 fn spread(v: &[f32]) -> f32 {
-    let (lo, hi) = v.iter().fold((f32::MAX, f32::MIN), |(lo, hi), &e| (lo.min(e), hi.max(e)));
+    let (lo, hi) = v
+        .iter()
+        .fold((f32::MAX, f32::MIN), |(lo, hi), &e| (lo.min(e), hi.max(e)));
     hi - lo
 }
 
@@ -213,7 +241,10 @@ fn a_turntable_of_a_lathed_vase_keeps_its_lines_still() {
     for t in &totals {
         assert!((t - mean).abs() <= 0.03 * mean, "ink per frame {totals:?}");
     }
-    assert!(spread(&edges) <= 0.5, "silhouette at the median row {edges:?}");
+    assert!(
+        spread(&edges) <= 0.5,
+        "silhouette at the median row {edges:?}"
+    );
 }
 
 #[test]
@@ -225,6 +256,9 @@ fn a_wobbling_line_drifts_with_the_surface_and_never_flickers() {
     let mean = totals.iter().sum::<f32>() / totals.len() as f32;
     assert!(spread(&totals) <= 0.06 * mean, "ink per frame {totals:?}");
     for w in edges.windows(2) {
-        assert!((w[1] - w[0]).abs() <= 0.2, "silhouette at the median row {edges:?}");
+        assert!(
+            (w[1] - w[0]).abs() <= 0.2,
+            "silhouette at the median row {edges:?}"
+        );
     }
 }
