@@ -73,7 +73,9 @@ fn still_life(reflectivity: f32, lines_on_top: bool) -> Vec<([f32; 3], f32)> {
 fn outlines_on_reflective_objects_stay_black_with_lines_on_top() {
     let (matte, mirror) = (still_life(0.0, true), still_life(0.8, true));
     let on_line: Vec<usize> = (0..matte.len()).filter(|&i| mirror[i].1 >= 1.0).collect();
-    assert!(on_line.len() > 200, "only {} line pixels", on_line.len());
+    // Strokes are anti-aliased and taper: fewer pixels are fully inked than the binary
+    // outline gave.
+    assert!(on_line.len() > 80, "only {} line pixels", on_line.len());
     // The line is the darkest charcoal tone whatever the mirror shows beneath it.
     for &i in &on_line {
         assert_eq!(mirror[i].0, matte[i].0, "pixel {i}");
