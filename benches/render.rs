@@ -76,7 +76,7 @@ fn lines_bench() {
         Vec3::new(2.2, 1.2, 2.8),
         Vec3::new(0.0, -0.2, 0.0),
         Vec3::Y,
-        40f32.to_radians(),
+        40.0,
     );
     let lens = BenchLens(RasterCamera::new(&camera, 1920, 1080));
     let object = vec![0; frame.triangles.len()];

@@ -210,6 +210,10 @@ impl<'a> Renderer<'a> {
         f: impl FnOnce(&TraceContext<'_, 'a>, &Machine<'a>, Option<usize>) -> R,
     ) -> Option<(R, f32)> {
         let strokes = self.strokes.as_ref()?;
+        // Most background pixels are under no stroke: nothing to probe for.
+        if !strokes.inked(id.raster) {
+            return None;
+        }
         let reach = strokes.reach();
         let mut radius = 1.0f32;
         let found = loop {

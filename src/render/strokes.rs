@@ -153,6 +153,11 @@ impl FrameStrokes {
         self.reach
     }
 
+    /// Whether any style has ink at the pixel, direct.
+    pub fn inked(&self, pixel: (u32, u32)) -> bool {
+        self.direct.iter().any(|c| c.at(pixel.0, pixel.1) > 0.0)
+    }
+
     /// The most coverage any of `program`'s styles has at the pixel, direct.
     pub fn most(&self, program: &Program, pixel: (u32, u32)) -> f32 {
         if !program.services.contains(Service::Strokes) {
