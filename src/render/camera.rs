@@ -1,7 +1,7 @@
 //! Camera rays with ray differentials (Igehy 1999): every ray carries how its origin and unit
 //! direction change per pixel in x and y, so hits know their pixel footprint.
 
-use glam::{Mat4, Vec3};
+use glam::{Mat4, Vec2, Vec3};
 
 use crate::scene::{Camera, Projection};
 use crate::trace::Ray;
@@ -154,6 +154,53 @@ impl RasterCamera {
     }
 }
 
+/// The other way: world points to raster positions, for the lines drawn before shading.
+impl RasterCamera {
+    /// Raster position (y down) and view depth of world point `p`; `None` in front of the
+    /// near plane or behind the eye.
+    pub fn project(&self, p: Vec3) -> Option<(Vec2, f32)> {
+        let c = self.world_to_camera.transform_point3(p);
+        let depth = -c.z;
+        if !depth.is_finite() || depth <= self.clip.0 {
+            return None;
+        }
+        let (x, y) = if self.orthographic {
+            (c.x / self.half.0, c.y / self.half.1)
+        } else {
+            (c.x / (depth * self.half.0), c.y / (depth * self.half.1))
+        };
+        let (w, h) = (self.width as f32, self.height as f32);
+        let raster = Vec2::new(0.5 * (x + 1.0) * w, 0.5 * (1.0 - y) * h);
+        raster.is_finite().then_some((raster, depth))
+    }
+
+    /// View depth of world point `p` (along the view axis).
+    pub fn depth(&self, p: Vec3) -> f32 {
+        -self.world_to_camera.transform_point3(p).z
+    }
+
+    /// World size of one pixel at view depth `depth`.
+    pub fn pixel(&self, depth: f32) -> f32 {
+        let span = 2.0 * self.half.1 / self.height.max(1) as f32;
+        if self.orthographic {
+            span
+        } else {
+            span * depth
+        }
+    }
+
+    /// Where the camera ray that ends at `p` starts: the eye, or for an orthographic camera
+    /// the image plane.
+    pub fn origin_towards(&self, p: Vec3) -> Vec3 {
+        if self.orthographic {
+            let behind = (p - self.eye).dot(self.forward);
+            p - self.forward * behind
+        } else {
+            self.eye
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -206,6 +253,41 @@ mod tests {
             zfar: 10.0,
         });
         assert_eq!(RasterCamera::new(&ortho, 64, 64).half, (3.0, 3.0));
+    }
+
+    #[test]
+    fn projecting_a_point_on_a_camera_ray_gives_its_raster_position() {
+        let turned = Mat4::from_rotation_translation(
+            glam::Quat::from_rotation_y(0.4) * glam::Quat::from_rotation_x(-0.2),
+            Vec3::new(1.0, 2.0, 3.0),
+        );
+        let ortho = Projection::Orthographic {
+            xmag: 2.0,
+            ymag: 1.5,
+            znear: 0.0,
+            zfar: 100.0,
+        };
+        for projection in [perspective(None).projection, ortho] {
+            let c = RasterCamera::new(
+                &Camera {
+                    world_from_camera: turned,
+                    ..camera(projection)
+                },
+                160,
+                90,
+            );
+            for (x, y) in [(0.5, 0.5), (80.0, 45.0), (151.25, 12.75)] {
+                let r = c.ray(x, y);
+                let (p, depth) = c.project(r.origin + r.dir * 7.0).expect("in front");
+                assert!((p - Vec2::new(x, y)).length() < 1e-3, "{p} for ({x}, {y})");
+                assert!((depth - c.depth(r.origin + r.dir * 7.0)).abs() < 1e-6);
+            }
+        }
+        // Behind the eye: no position.
+        let c = RasterCamera::new(&perspective(None), 100, 100);
+        assert_eq!(c.project(Vec3::new(0.0, 0.0, 1.0)), None);
+        // One pixel at depth 2 of a 90-degree, 100-pixel-high view: 2 * 2 / 100.
+        assert!((c.pixel(2.0) - 0.04).abs() < 1e-7);
     }
 
     #[test]
