@@ -46,8 +46,8 @@ overshoot (px, >= 0, default 0); wavelength (px, > 0, default 40); profileStart,
 profileEnd (>= 0, default 1); byDistance (default 0); byLight (0..1, default 0); byCurvature
 (>= 0, default 0); passes (1..8, default 1); grain (0..1, default 0); seed (int).
 A graph may use several `strokes(...)` with different sets and styles: `lerp(paper, ink,
-strokes(crease: false, width: 2.5))`. `render --svg OUT.svg` writes every style's strokes as
-vectors. In tests: `given strokes = ...`.";
+strokes(crease: false, width: 2.5))`. `render --svg OUT.svg` writes the strokes of every style but
+the hidden-line ones as vectors. In tests: `given strokes = ...`.";
 
 const B: PortType = PortType::Fixed(Type::Bool);
 const F: PortType = PortType::Fixed(Type::Float);

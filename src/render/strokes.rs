@@ -28,6 +28,8 @@ pub struct FrameStrokes {
     mirrored: Vec<Coverage>,
     pub strokes: Vec<Vec<Stroke>>,
     reach: f32,
+    /// The frame's size in pixels.
+    size: (f32, f32),
 }
 
 /// What the drawing needs from the renderer being set up.
@@ -105,6 +107,7 @@ impl FrameStrokes {
             .fold(1.0, f32::max);
         Some(FrameStrokes {
             reach,
+            size: (size.0 as f32, size.1 as f32),
             styles,
             direct: direct.coverage,
             mirrored,
@@ -128,19 +131,28 @@ impl FrameStrokes {
 
     /// Each style's direct strokes under a name saying what it draws (`lines-1-silhouette-
     /// crease`), for the SVG's groups.
+    /// Hidden-line styles and strokes wholly outside the frame are left out.
     pub fn groups(self) -> Vec<(String, Vec<Stroke>)> {
+        let (w, h) = self.size;
+        let inside = |s: &Stroke| {
+            s.iter().any(|p| {
+                let r = 0.5 * p.width;
+                p.p.x + r >= 0.0 && p.p.y + r >= 0.0 && p.p.x - r <= w && p.p.y - r <= h
+            })
+        };
         self.styles
             .iter()
-            .zip(self.strokes)
+            .zip(self.strokes.into_iter().map(|mut s| {
+                s.retain(inside);
+                s
+            }))
             .enumerate()
+            .filter(|(_, (style, _))| !style.hidden)
             .map(|(i, (style, strokes))| {
                 let mut name = format!("lines-{}", i + 1);
                 for k in style.kinds.iter() {
                     name.push('-');
                     name.push_str(k.name());
-                }
-                if style.hidden {
-                    name.push_str("-hidden");
                 }
                 (name, strokes)
             })
