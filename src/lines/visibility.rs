@@ -286,14 +286,8 @@ mod tests {
 
     /// A 4-unit edge along x at z = 0 (400 px on screen), and a quad at z = 5 whose shadow
     /// from the eye covers x in [-1, 1] of it: from x = -2 to -1 and 1 to 2 it is seen.
-    fn scene() -> (Vec<Vec3>, Vec<[u32; 3]>, Edges) {
-        let occluder = vec![
-            Vec3::new(-0.5, -1.0, 5.0),
-            Vec3::new(0.5, -1.0, 5.0),
-            Vec3::new(0.5, 1.0, 5.0),
-            Vec3::new(-0.5, 1.0, 5.0),
-        ];
-        let edges = Edges {
+    fn edge() -> Edges {
+        Edges {
             points: vec![Vec3::new(-2.0, 0.0, 0.0), Vec3::new(2.0, 0.0, 0.0)],
             edges: vec![Edge {
                 a: 0,
@@ -301,29 +295,27 @@ mod tests {
                 kind: Kind::Border,
                 faces: [u32::MAX; 2],
             }],
+        }
+    }
+
+    /// The runs of `edges` seen by the pinhole past the occluding quad.
+    fn seen(edges: &Edges) -> Vec<Run> {
+        let positions = [(-0.5, -1.0), (0.5, -1.0), (0.5, 1.0), (-0.5, 1.0)]
+            .map(|(x, y)| Vec3::new(x, y, 5.0));
+        let triangles = [[0, 1, 2], [0, 2, 3]];
+        let accel = Accel::build(&positions, &triangles);
+        let mesh = Mesh {
+            positions: &positions,
+            triangles: &triangles,
+            object: &[0; 2],
+            material: &[0; 2],
         };
-        (occluder, vec![[0, 1, 2], [0, 2, 3]], edges)
+        runs(&mesh, edges, &[0], &Pinhole, &accel, Vec2::new(640.0, 480.0))
     }
 
     #[test]
     fn an_occluder_hides_what_it_covers_and_no_more() {
-        let (positions, triangles, edges) = scene();
-        let accel = Accel::build(&positions, &triangles);
-        let (object, material) = (vec![0; 2], vec![0; 2]);
-        let mesh = Mesh {
-            positions: &positions,
-            triangles: &triangles,
-            object: &object,
-            material: &material,
-        };
-        let runs = runs(
-            &mesh,
-            &edges,
-            &[0],
-            &Pinhole,
-            &accel,
-            Vec2::new(640.0, 480.0),
-        );
+        let runs = seen(&edge());
         let seen: Vec<bool> = runs.iter().map(|r| r.visible).collect();
         assert_eq!(seen, vec![true, false, true]);
         assert_eq!(runs[0].ends, [Some(0), None]);
@@ -375,21 +367,12 @@ mod tests {
 
     #[test]
     fn an_edge_behind_the_eye_is_not_drawn_and_one_through_it_is_cut() {
-        let (positions, triangles, mut edges) = scene();
-        let accel = Accel::build(&positions, &triangles);
-        let (object, material) = (vec![0; 2], vec![0; 2]);
-        let mesh = Mesh {
-            positions: &positions,
-            triangles: &triangles,
-            object: &object,
-            material: &material,
-        };
-        let image = Vec2::new(640.0, 480.0);
+        let mut edges = edge();
         edges.points = vec![Vec3::new(0.0, 3.0, 20.0), Vec3::new(0.0, 3.0, 30.0)];
-        assert!(runs(&mesh, &edges, &[0], &Pinhole, &accel, image).is_empty());
+        assert!(seen(&edges).is_empty());
         // From in front of the eye to behind it: only the front part, ending inside the edge.
         edges.points = vec![Vec3::new(0.0, 3.0, 0.0), Vec3::new(0.0, 3.0, 20.0)];
-        let r = runs(&mesh, &edges, &[0], &Pinhole, &accel, image);
+        let r = seen(&edges);
         assert!(!r.is_empty() && r.iter().all(|r| r.visible));
         assert_eq!(r[0].ends[0], Some(0));
         assert_eq!(r.last().expect("a run").ends[1], None);
