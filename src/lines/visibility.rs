@@ -300,8 +300,8 @@ mod tests {
 
     /// The runs of `edges` seen by the pinhole past the occluding quad.
     fn seen(edges: &Edges) -> Vec<Run> {
-        let positions = [(-0.5, -1.0), (0.5, -1.0), (0.5, 1.0), (-0.5, 1.0)]
-            .map(|(x, y)| Vec3::new(x, y, 5.0));
+        let positions =
+            [(-0.5, -1.0), (0.5, -1.0), (0.5, 1.0), (-0.5, 1.0)].map(|(x, y)| Vec3::new(x, y, 5.0));
         let triangles = [[0, 1, 2], [0, 2, 3]];
         let accel = Accel::build(&positions, &triangles);
         let mesh = Mesh {
@@ -310,7 +310,14 @@ mod tests {
             object: &[0; 2],
             material: &[0; 2],
         };
-        runs(&mesh, edges, &[0], &Pinhole, &accel, Vec2::new(640.0, 480.0))
+        runs(
+            &mesh,
+            edges,
+            &[0],
+            &Pinhole,
+            &accel,
+            Vec2::new(640.0, 480.0),
+        )
     }
 
     #[test]
