@@ -69,7 +69,7 @@ pub trait Kernel: Send + Sync {
 
     /// The line set a `strokes` kernel draws: the renderer draws every program's styles once
     /// per frame, before any hit asks for them.
-    fn style(&self) -> Option<&crate::lines::style::Style> {
+    fn style(&self) -> Option<&super::context::Style> {
         None
     }
 }

@@ -6,7 +6,7 @@
 //! ([`Frame::get`](super::Frame::get)); nodes shared with other consumers are hoisted out of
 //! the block by the compiler, so a block never reads a register that another block writes.
 
-use super::context::{ServiceSet, ShadingContext};
+use super::context::{ServiceSet, ShadingContext, Style};
 use super::kernel::{Arg, Code, Instr};
 use crate::types::Type;
 use glam::Vec4;
@@ -67,15 +67,9 @@ impl Program {
         self.outputs.iter().position(|o| o.name == name)
     }
 
-    /// The line styles of the program's `strokes` nodes, each once.
-    pub fn styles(&self) -> Vec<&crate::lines::style::Style> {
-        let mut out: Vec<&crate::lines::style::Style> = Vec::new();
-        for style in self.instrs.iter().filter_map(|i| i.kernel.style()) {
-            if !out.contains(&style) {
-                out.push(style);
-            }
-        }
-        out
+    /// The line styles of the program's `strokes` nodes.
+    pub fn styles(&self) -> impl Iterator<Item = &Style> {
+        self.instrs.iter().filter_map(|i| i.kernel.style())
     }
 
     /// Number of instructions (nodes that run per hit, after folding).

@@ -117,16 +117,17 @@ struct Seen {
 impl Seen {
     fn new(mesh: &Mesh, edges: Edges, lens: &dyn Lens, accel: &Accel, image: Vec2) -> Seen {
         // An edge that is a crease and a silhouette is drawn once, by any style wanting either.
-        let mut unique: BTreeMap<(u32, u32), (u32, KindSet)> = BTreeMap::new();
+        let mut first: BTreeMap<(u32, u32), u32> = BTreeMap::new();
+        let mut kind_of = vec![KindSet::default(); edges.edges.len()];
         for (i, e) in edges.edges.iter().enumerate() {
-            let key = (e.a.min(e.b), e.a.max(e.b));
-            let entry = unique.entry(key).or_insert((i as u32, KindSet::default()));
-            entry.1.insert(e.kind);
+            let f = *first
+                .entry((e.a.min(e.b), e.a.max(e.b)))
+                .or_insert(i as u32);
+            kind_of[f as usize].insert(e.kind);
         }
-        let pick: Vec<u32> = unique.values().map(|(i, _)| *i).collect();
-        let kind_of: BTreeMap<u32, KindSet> = unique.values().copied().collect();
+        let pick: Vec<u32> = first.into_values().collect();
         let runs = runs(mesh, &edges, &pick, lens, accel, image);
-        let kinds = runs.iter().map(|r| kind_of[&r.edge]).collect();
+        let kinds = runs.iter().map(|r| kind_of[r.edge as usize]).collect();
         Seen { runs, kinds }
     }
 
@@ -171,12 +172,8 @@ fn joined(runs: &[&Run], chain: &[(u32, bool)]) -> Vec<Sample> {
     let mut out: Vec<Sample> = Vec::new();
     for &(piece, reversed) in chain {
         let s = &runs[piece as usize].samples;
-        let ordered: Box<dyn Iterator<Item = &Sample>> = if reversed {
-            Box::new(s.iter().rev())
-        } else {
-            Box::new(s.iter())
-        };
-        for sample in ordered {
+        for k in 0..s.len() {
+            let sample = &s[if reversed { s.len() - 1 - k } else { k }];
             if out.last().is_some_and(|l| l.world == sample.world) {
                 continue;
             }

@@ -190,21 +190,14 @@ fn edge_runs(
             (Some((_, was)), Some(run)) if was == seen => run.samples.push(sample),
             (Some((pt, was)), Some(run)) => {
                 // Visibility changed between pt and t: both runs end at the change.
-                let cut = bisect(&probe, pt, t, was);
-                if let Some((s, _)) = probe(cut) {
-                    run.samples.push(s);
-                }
-                let mut next = Run {
+                let cut = probe(bisect(&probe, pt, t, was)).map(|(s, _)| s);
+                run.samples.extend(cut);
+                runs.push(Run {
                     edge: e,
                     visible: seen,
                     ends: [None, None],
-                    samples: Vec::new(),
-                };
-                if let Some((s, _)) = probe(cut) {
-                    next.samples.push(s);
-                }
-                next.samples.push(sample);
-                runs.push(next);
+                    samples: cut.into_iter().chain([sample]).collect(),
+                });
             }
             _ => runs.push(Run {
                 edge: e,

@@ -85,13 +85,15 @@ impl FrameStrokes {
         let light = |p: Vec3, n: Vec3| light_at(s.accel, s.lights, p, n);
         let lens = CameraLens { cam };
         let direct = lines.draw(&lens, s.accel, size, scales, &light);
-        let mut mirrored: Vec<Coverage> = styles
-            .iter()
-            .map(|_| Coverage::new(size.0, size.1))
-            .collect();
+        // Empty without a mirror: a reflection then reads no lines.
+        let mut mirrored: Vec<Coverage> = Vec::new();
         for mirror in mirrors(s).into_iter().take(MAX_MIRRORS) {
             let lens = MirrorLens { cam, mirror, frame };
             let seen = lines.draw(&lens, s.accel, size, scales, &light);
+            if mirrored.is_empty() {
+                mirrored = seen.coverage;
+                continue;
+            }
             for (into, from) in mirrored.iter_mut().zip(&seen.coverage) {
                 for (a, b) in into.data.iter_mut().zip(&from.data) {
                     *a = a.max(*b);
@@ -126,7 +128,7 @@ impl FrameStrokes {
         } else {
             &self.direct
         };
-        layer[i].at(x, y)
+        layer.get(i).map_or(0.0, |c| c.at(x, y))
     }
 
     /// Each style's direct strokes under a name saying what it draws (`lines-1-silhouette-
@@ -177,7 +179,6 @@ impl FrameStrokes {
         }
         program
             .styles()
-            .into_iter()
             .map(|s| self.at(s, pixel, false))
             .fold(0.0, f32::max)
     }
@@ -244,37 +245,48 @@ impl Mirror {
     }
 }
 
-/// The frame's flat mirrors, in object order.
+/// The frame's flat mirrors, in object order: one pass over the triangles.
 fn mirrors(s: &Setup) -> Vec<Mirror> {
     let frame = s.frame;
-    let eye = s.camera.eye;
-    let scale = frame.bounds.sphere().1.max(1e-6);
-    (0..frame.objects.len() as u32)
-        .filter(|&o| s.programs[o as usize].services.contains(Service::Reflect))
-        .filter_map(|o| {
-            let tris = frame
-                .triangles
-                .iter()
-                .zip(&frame.triangle_object)
-                .filter(|(_, &t)| t == o)
-                .map(|(t, _)| t.map(|i| frame.positions[i as usize]));
-            let mut plane: Option<(Vec3, Vec3)> = None;
-            for [a, b, c] in tris {
-                let n = (b - a).cross(c - a);
-                let (q, m) = *plane.get_or_insert_with(|| (a, n.normalize_or_zero()));
-                if m == Vec3::ZERO {
-                    plane = None;
-                    continue;
-                }
-                let off = |p: Vec3| (p - q).dot(m).abs() > 1e-4 * scale;
-                if off(a) || off(b) || off(c) {
-                    return None;
+    let tolerance = 1e-4 * frame.bounds.sphere().1.max(1e-6);
+    // Per object: `None` once it cannot be a mirror (it does not reflect, or it is not flat),
+    // else the plane of its first triangle with an area.
+    let mut planes: Vec<Option<Option<(Vec3, Vec3)>>> = s
+        .programs
+        .iter()
+        .map(|p| p.services.contains(Service::Reflect).then_some(None))
+        .collect();
+    for (t, &o) in frame.triangles.iter().zip(&frame.triangle_object) {
+        let Some(plane) = planes.get_mut(o as usize) else {
+            continue;
+        };
+        let Some(found) = plane else {
+            continue;
+        };
+        let [a, b, c] = t.map(|i| frame.positions[i as usize]);
+        match *found {
+            None => {
+                let m = (b - a).cross(c - a).normalize_or_zero();
+                if m != Vec3::ZERO {
+                    *found = Some((a, m));
                 }
             }
-            let (point, m) = plane?;
+            Some((q, m)) => {
+                if [a, b, c].iter().any(|p| (*p - q).dot(m).abs() > tolerance) {
+                    *plane = None;
+                }
+            }
+        }
+    }
+    let eye = s.camera.eye;
+    planes
+        .into_iter()
+        .enumerate()
+        .filter_map(|(o, plane)| {
+            let (point, m) = plane??;
             let normal = if (eye - point).dot(m) >= 0.0 { m } else { -m };
             Some(Mirror {
-                object: o,
+                object: o as u32,
                 point,
                 normal,
             })
