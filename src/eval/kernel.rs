@@ -27,13 +27,16 @@ pub struct Instr {
     pub node: &'static str,
 }
 
-/// A view of compiled code: the instructions, the argument table they index and the
-/// instruction ranges of the blocks (block 0 is the main body).
+/// A view of compiled code: the instructions, the argument table they index, the
+/// instruction ranges of the blocks (block 0 is the main body) and, per block, the register
+/// that marks a *shared* block as done for this run ([`NO_BLOCK`] for a block that runs at
+/// every request).
 #[derive(Clone, Copy)]
 pub struct Code<'a> {
     pub instrs: &'a [Instr],
     pub args: &'a [Arg],
     pub blocks: &'a [Range<u32>],
+    pub done: &'a [u32],
 }
 
 impl Code<'_> {
@@ -42,7 +45,23 @@ impl Code<'_> {
         instrs: &[],
         args: &[],
         blocks: &[],
+        done: &[],
     };
+
+    /// Runs a block on request: a shared block (one whose value several lazy blocks read)
+    /// only the first time in a run, the others every time. Kept out of line, as
+    /// `run_block` is, so [`Frame::get`] stays small enough to inline into every kernel.
+    #[inline(never)]
+    pub(crate) fn enter(self, block: u32, regs: &mut [Vec4], ctx: &dyn ShadingContext) {
+        let flag = self.done[block as usize];
+        if flag != NO_BLOCK {
+            if regs[flag as usize].x != 0.0 {
+                return;
+            }
+            regs[flag as usize].x = 1.0;
+        }
+        self.run_block(block, regs, ctx);
+    }
 
     /// Runs one block's instructions in order.
     pub(crate) fn run_block(self, block: u32, regs: &mut [Vec4], ctx: &dyn ShadingContext) {
@@ -118,7 +137,7 @@ impl<'a> Frame<'a> {
     pub fn get(&mut self, i: usize) -> Vec4 {
         let a = self.args[i];
         if a.block != NO_BLOCK {
-            self.code.run_block(a.block, self.regs, self.ctx);
+            self.code.enter(a.block, self.regs, self.ctx);
         }
         self.regs[a.reg as usize]
     }
@@ -176,5 +195,70 @@ impl<'a> Frame<'a> {
     #[inline]
     pub fn ctx(&self) -> &'a dyn ShadingContext {
         self.ctx
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::eval::GivenContext;
+
+    /// Adds one to its output register each time it runs.
+    struct Tally;
+
+    impl Kernel for Tally {
+        fn eval(&self, f: &mut Frame<'_>) {
+            let n = f.regs[f.out].x;
+            f.set_float(0, n + 1.0);
+        }
+    }
+
+    /// Reads its one input.
+    struct Read;
+
+    impl Kernel for Read {
+        fn eval(&self, f: &mut Frame<'_>) {
+            let v = f.get(0);
+            f.set(0, v);
+        }
+    }
+
+    fn instr(kernel: Box<dyn Kernel>, args: Range<u32>, out: u32) -> Instr {
+        Instr {
+            kernel,
+            args,
+            out,
+            node: "test",
+        }
+    }
+
+    #[test]
+    fn a_shared_block_runs_once_per_run_and_a_plain_block_at_every_request() {
+        // Block 0 reads register 0 twice, through block 1 (the tally), then reads register 3
+        // twice through block 2 (another tally). Block 1 is shared (flag in register 5),
+        // block 2 is not: the first tally ends at 1, the second at 2.
+        let instrs = [
+            instr(Box::new(Read), 0..1, 1),
+            instr(Box::new(Read), 1..2, 2),
+            instr(Box::new(Read), 2..3, 4),
+            instr(Box::new(Read), 3..4, 4),
+            instr(Box::new(Tally), 4..4, 0),
+            instr(Box::new(Tally), 4..4, 3),
+        ];
+        let args = [
+            Arg { reg: 0, block: 1 },
+            Arg { reg: 0, block: 1 },
+            Arg { reg: 3, block: 2 },
+            Arg { reg: 3, block: 2 },
+        ];
+        let code = Code {
+            instrs: &instrs,
+            args: &args,
+            blocks: &[0..4, 4..5, 5..6],
+            done: &[NO_BLOCK, 5, NO_BLOCK],
+        };
+        let mut regs = [Vec4::ZERO; 6];
+        code.run_block(0, &mut regs, &GivenContext::default());
+        assert_eq!([regs[0].x, regs[3].x, regs[5].x], [1.0, 2.0, 1.0]);
     }
 }

@@ -3,11 +3,13 @@
 //! Laziness without graph walking: an input port marked lazy (a ramp entry, a chain term)
 //! owns a *block*, the contiguous run of instructions whose results only that input needs.
 //! The block runs when the consuming kernel asks for the input
-//! ([`Frame::get`](super::Frame::get)); nodes shared with other consumers are hoisted out of
-//! the block by the compiler, so a block never reads a register that another block writes.
+//! ([`Frame::get`](super::Frame::get)). A node that several lazy blocks read lives in a
+//! *shared* block of its own, which runs the first time one of them asks and is then marked
+//! done until the next run, so a value two ramps share costs nothing when neither needs it
+//! and is computed once when both do.
 
 use super::context::{ServiceSet, ShadingContext, Style};
-use super::kernel::{Arg, Code, Instr};
+use super::kernel::{Arg, Code, Instr, NO_BLOCK};
 use crate::types::Type;
 use glam::Vec4;
 use std::ops::Range;
@@ -35,6 +37,9 @@ pub struct Program {
     pub args: Vec<Arg>,
     /// Instruction ranges; block 0 is the main body.
     pub blocks: Vec<Range<u32>>,
+    /// Per block, the register marking a shared block done in this run, or
+    /// [`NO_BLOCK`] (see [`Code::done`]).
+    pub done: Vec<u32>,
     /// The register file before evaluation: constants in place, everything else zero.
     pub init: Vec<Vec4>,
     pub outputs: Vec<ProgramOutput>,
@@ -51,6 +56,7 @@ impl Program {
             instrs: &self.instrs,
             args: &self.args,
             blocks: &self.blocks,
+            done: &self.done,
         }
     }
 
@@ -59,6 +65,12 @@ impl Program {
         Machine {
             program: self,
             regs: self.init.clone(),
+            flags: self
+                .done
+                .iter()
+                .copied()
+                .filter(|&f| f != NO_BLOCK)
+                .collect(),
         }
     }
 
@@ -86,10 +98,15 @@ impl Program {
 pub struct Machine<'p> {
     program: &'p Program,
     regs: Vec<Vec4>,
+    /// The shared blocks' done flags, cleared before each run.
+    flags: Vec<u32>,
 }
 
 impl Machine<'_> {
     pub fn run(&mut self, ctx: &dyn ShadingContext) {
+        for &flag in &self.flags {
+            self.regs[flag as usize].x = 0.0;
+        }
         self.program.code().run_block(0, &mut self.regs, ctx);
     }
 

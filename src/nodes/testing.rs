@@ -161,6 +161,7 @@ pub fn execute_in(
     let program = Program {
         instrs,
         args,
+        done: vec![NO_BLOCK; blocks.len()],
         blocks,
         init,
         outputs: (0..def.outputs.len() as u32)

@@ -1,6 +1,9 @@
 //! Pass 4: lazy blocks. A lazy input owns a block that runs only when its consumer asks; a
-//! node lives in the innermost block that contains all of its uses, so a node shared by two
-//! blocks is hoisted to their common ancestor and no block reads a register another writes.
+//! node lives in the innermost block that contains all of its uses. A node read from two
+//! blocks neither of which encloses the other would land in their common ancestor and run
+//! whether or not either block is asked for (nine charcoal tones shared by a lit and a
+//! shadowed ramp would all run at every hit); it gets a *shared* block of its own under that
+//! ancestor instead, which the first asking block runs and the others find done.
 
 use super::port_mode;
 use crate::eval::NO_BLOCK;
@@ -18,6 +21,8 @@ pub(super) struct Blocks {
     pub lazy: HashMap<(NodeIndex, usize), u32>,
     /// The block each needed node lives in.
     pub of: HashMap<NodeIndex, u32>,
+    /// The shared block of each node that has one (the block it lives in), read through it.
+    pub shared: HashMap<NodeIndex, u32>,
 }
 
 impl Blocks {
@@ -63,24 +68,37 @@ pub(super) fn place(g: &Graph, order: &[NodeIndex], needed: &HashSet<NodeIndex>)
             .outputs
             .iter()
             .any(|o| matches!(o.source, Source::Node(m, _) if m == n));
-        let mut b: Option<u32> = used_by_output.then_some(0);
+        let mut uses: Vec<u32> = used_by_output.then_some(0).into_iter().collect();
         let consumers: Vec<(NodeIndex, usize)> = g
             .dag
             .edges_directed(n, petgraph::Direction::Outgoing)
             .map(|e| (e.target(), e.weight().input as usize))
             .collect();
         for (c, input) in consumers {
-            let Some(use_block) = use_block(g, &mut blocks, c, input) else {
-                continue; // consumer folded or not needed
-            };
-            b = Some(match b {
-                None => use_block,
-                Some(prev) => blocks.common(prev, use_block),
-            });
+            // None: the consumer was folded or is not needed.
+            uses.extend(use_block(g, &mut blocks, c, input));
         }
-        blocks.of.insert(n, b.unwrap_or(0));
+        let block = blocks.home(n, &uses);
+        blocks.of.insert(n, block);
     }
     blocks
+}
+
+impl Blocks {
+    /// The block node `n` lives in, given the blocks that read it.
+    fn home(&mut self, n: NodeIndex, uses: &[u32]) -> u32 {
+        let Some((&first, rest)) = uses.split_first() else {
+            return 0;
+        };
+        let common = rest.iter().fold(first, |a, &b| self.common(a, b));
+        if uses.contains(&common) {
+            return common; // read where it is computed anyway
+        }
+        self.parent.push(common);
+        let shared = self.parent.len() as u32 - 1;
+        self.shared.insert(n, shared);
+        shared
+    }
 }
 
 /// The block in which input `input` of `c` is read: the block of its own lazy input, or the
@@ -114,20 +132,35 @@ mod tests {
     }
 
     #[test]
-    fn a_node_shared_by_two_lazy_blocks_is_hoisted_to_their_common_ancestor() {
+    fn a_node_shared_by_two_lazy_blocks_gets_a_shared_block_under_their_common_ancestor() {
         // `lerp`'s a and b are lazy: `ea` and `eb` each get a block under main; `shared`,
-        // read by both, belongs to neither and lands in main (their common ancestor).
+        // read by both, belongs to neither: it gets block 3, under main (their common
+        // ancestor), and `x`, read only by it, lives there too.
         let (g, b) = placed(
-            "shader s() { let shared = uv().x; let ea = shared * 2.0; let eb = shared + 1.0;
-             let t = uv().y; out float o = lerp(ea, eb, t); }",
+            "shader s() { let x = uv().x; let shared = x * x; let ea = shared * 2.0;
+             let eb = shared + 1.0; let t = uv().y; out float o = lerp(ea, eb, t); }",
         );
         let of = |l: &str| b.of[&labelled(&g, l)];
-        assert_eq!(b.parent, vec![NO_BLOCK, 0, 0]);
+        assert_eq!(b.parent, vec![NO_BLOCK, 0, 0, 0]);
         let mut own = [of("ea"), of("eb")];
         own.sort_unstable();
         assert_eq!(own, [1, 2]);
-        assert_eq!(of("shared"), 0);
+        assert_eq!(of("shared"), 3);
+        assert_eq!(b.shared, HashMap::from([(labelled(&g, "shared"), 3)]));
+        assert_eq!(of("x"), 3);
         assert_eq!(of("t"), 0);
+    }
+
+    #[test]
+    fn a_node_read_by_a_block_and_its_ancestor_lives_in_the_ancestor() {
+        // `shared` is read by main (the lerp's eager `t`) and by the lazy `a` block: main runs
+        // it anyway, so it needs no block of its own.
+        let (g, b) = placed(
+            "shader s() { let shared = uv().x; let ea = shared * 2.0;
+             out float o = lerp(ea, 1.0, shared); }",
+        );
+        assert_eq!(b.of[&labelled(&g, "shared")], 0);
+        assert!(b.shared.is_empty());
     }
 
     #[test]

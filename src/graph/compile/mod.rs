@@ -1,10 +1,12 @@
 //! [`Graph`] to [`Program`], in passes of one job each: [`params`] (parameter values),
-//! [`fold`] (constant folding), [`live`] (dead-node removal), [`blocks`] (lazy blocks and
-//! hoisting), [`regs`] (register allocation), then kernels are built and instructions
+//! [`cse`] (repeated nodes merged), [`fold`] (constant folding), [`live`] (dead-node
+//! removal), [`blocks`] (lazy and shared blocks), [`regs`] (register allocation), then
+//! kernels are built and instructions
 //! emitted here. The graph is valid ([`validate`](super::validate)), so every pass may rely on
 //! its invariants.
 
 mod blocks;
+mod cse;
 mod fold;
 mod live;
 mod params;
@@ -35,9 +37,9 @@ pub struct CompileOptions {
 
 pub fn compile(g: &Graph, opts: &CompileOptions) -> Result<Program, Diagnostics> {
     let values = params::values(g, &opts.params, &opts.inputs)?;
-    // Iterative (petgraph's toposort keeps its own stack), so a deep graph cannot overflow.
-    let order = petgraph::algo::toposort(&g.dag, None)
-        .expect("graphs are acyclic (checked by graph::validate)");
+    let merged = cse::merged(g, &topological(g));
+    let g = &*merged;
+    let order = topological(g);
     let mut diags = Diagnostics::default();
     let done = fold::fold(g, &order, &values, &opts.env, &mut diags);
     let needed = live::live(g, &done);
@@ -71,6 +73,7 @@ pub fn compile(g: &Graph, opts: &CompileOptions) -> Result<Program, Diagnostics>
     }
     let mut regs = vec![Vec4::ZERO; layout.base as usize];
     regs.extend(std::mem::take(&mut e.init));
+    let done_regs = done_flags(&blocks, &mut regs);
     let outputs = g
         .outputs
         .iter()
@@ -89,11 +92,30 @@ pub fn compile(g: &Graph, opts: &CompileOptions) -> Result<Program, Diagnostics>
         instrs: e.instrs,
         args: e.args,
         blocks: ranges,
+        done: done_regs,
         init: regs,
         outputs,
         inputs,
         services: e.services,
     })
+}
+
+/// Iterative (petgraph's toposort keeps its own stack), so a deep graph cannot overflow.
+fn topological(g: &Graph) -> Vec<NodeIndex> {
+    petgraph::algo::toposort(&g.dag, None).expect("graphs are acyclic (checked by graph::validate)")
+}
+
+/// A register per shared block marking it done in a run (zero before each run), after
+/// everything else in the file.
+fn done_flags(blocks: &Blocks, regs: &mut Vec<Vec4>) -> Vec<u32> {
+    let mut done = vec![NO_BLOCK; blocks.parent.len()];
+    let mut shared: Vec<u32> = blocks.shared.values().copied().collect();
+    shared.sort_unstable();
+    for b in shared {
+        regs.push(Vec4::ZERO);
+        done[b as usize] = regs.len() as u32 - 1;
+    }
+    done
 }
 
 /// The registers of the input parameter `name`: one per node of it that some output reads
@@ -211,13 +233,13 @@ impl Emitter<'_> {
         }
     }
 
-    /// A runtime input: the register of the output it reads, and its lazy block if any.
+    /// A runtime input: the register of the output it reads, and the block to run first:
+    /// the source's shared block, or the input's own lazy block (empty when the source
+    /// lives in a shared block, which is then the block to run).
     fn runtime_arg(&self, n: NodeIndex, i: usize) -> Arg {
         let (src, o) = self.g.source(n, i).expect("runtime inputs are connected");
-        let block = self
-            .blocks
-            .lazy
-            .get(&(n, i))
+        let block = (self.blocks.shared.get(&src))
+            .or_else(|| self.blocks.lazy.get(&(n, i)))
             .copied()
             .filter(|b| !self.layout.per_block[*b as usize].is_empty())
             .unwrap_or(NO_BLOCK);
@@ -295,6 +317,34 @@ pub(super) mod tests {
             .node_indices()
             .find(|&n| g.dag[n].label.as_deref() == Some(label))
             .unwrap_or_else(|| panic!("no node labelled `{label}`"))
+    }
+
+    #[test]
+    fn both_readers_of_a_shared_value_run_its_block_and_each_run_starts_it_afresh() {
+        use crate::eval::{GivenContext, NO_BLOCK};
+        use crate::graph::{compile, CompileOptions};
+        // o = lerp(2s, s + 1, v) with s = u * u shared by the lerp's two lazy inputs.
+        let g = graph_of(
+            "shader s() { let s = uv().x * uv().x; out float o = lerp(s * 2.0, s + 1.0, uv().y); }",
+        );
+        let p = compile(&g, &CompileOptions::default()).unwrap();
+        let shared: Vec<usize> = (0..p.blocks.len())
+            .filter(|&b| p.done[b] != NO_BLOCK)
+            .collect();
+        assert_eq!(shared.len(), 1);
+        let via_shared = p
+            .args
+            .iter()
+            .filter(|a| a.block as usize == shared[0])
+            .count();
+        assert_eq!(via_shared, 2, "the multiply and the add both ask for it");
+        let mut m = p.machine();
+        let mut ctx = GivenContext::default();
+        for (u, v, want) in [(0.5, 0.0, 0.5), (0.5, 1.0, 1.25), (0.25, 0.5, 0.59375)] {
+            ctx.geom.uv = glam::Vec2::new(u, v);
+            m.run(&ctx);
+            assert_eq!(m.output(0).x, want, "u {u} v {v}");
+        }
     }
 
     #[test]
