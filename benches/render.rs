@@ -12,12 +12,12 @@ use std::time::Instant;
 
 use glam::{Mat4, Vec2, Vec3, Vec4};
 use rayon::prelude::*;
+use shadetree::job::recipe::Job;
 use shadetree::lines::draw::Lines;
 use shadetree::lines::edges::{Mesh, Viewer};
 use shadetree::lines::style::{Scales, Style};
 use shadetree::lines::visibility::{clear, Lens};
 use shadetree::nodes::BuildEnv;
-use shadetree::render::recipe::Job;
 use shadetree::render::{load_graph, RasterCamera, RenderSettings, Shading};
 use shadetree::scene::{procedural, Camera, Frame, Material, Scene};
 use shadetree::scene::{CameraChoice, Light, LightKind, SceneLight};

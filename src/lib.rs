@@ -10,6 +10,7 @@ pub mod eval;
 pub mod graph;
 pub mod import;
 pub mod io;
+pub mod job;
 pub mod lang;
 pub mod lines;
 pub mod lsp;

@@ -1,6 +1,6 @@
 //! `shadetree composite GRAPH --layer NAME=FILE.exr:LAYER ... -o OUT.png [--exr OUT.exr]
 //! [--frames A..B]`: evaluates a graph per pixel with parameters bound to image layers (see
-//! [`crate::render::composite`]). With `--frames`, `####` in layer files and outputs is the
+//! [`crate::job::composite`]). With `--frames`, `####` in layer files and outputs is the
 //! frame number, as for `render`.
 
 use super::exit::{input, usage};
@@ -10,8 +10,8 @@ use std::time::Instant;
 use super::render::{frame_path, parse_frames};
 use super::GraphArgs;
 use crate::budget::{check, Limit};
-use crate::render::composite::{self, Binding, CompositeError, Moment, Source};
-use crate::render::output::{write_exr, write_png};
+use crate::job::composite::{self, Binding, CompositeError, Moment, Source};
+use crate::job::output::{write_exr, write_png};
 
 /// Flags of `composite`.
 #[derive(clap::Args, Clone, Debug)]

@@ -5,12 +5,12 @@
 //! --skip-existing` (a requeued task finishes only what its first run left). `farm status
 //! PATTERN` reads the sequence's manifest: done, stale or missing per frame; exit 0 only when
 //! every frame is done. The manifest is untrusted input: it is checked whole before any frame
-//! is reported (see `render::manifest`). See `docs/farm.md`.
+//! is reported (see `job::manifest`). See `docs/farm.md`.
 
 use std::ffi::OsString;
 use std::path::{Path, PathBuf};
 
-use crate::render::manifest::{manifest_path, shown, Manifest, ManifestError, State};
+use crate::job::manifest::{manifest_path, shown, Manifest, ManifestError, State};
 use crate::render::split::FrameRange;
 
 use super::exit::usage;
@@ -277,7 +277,7 @@ fn status(pattern: &Path, frames: Option<&str>) -> u8 {
 }
 
 fn line(frame: i64, s: &State<'_>) -> String {
-    let file = |e: &crate::render::manifest::Entry| {
+    let file = |e: &crate::job::manifest::Entry| {
         e.png
             .as_ref()
             .or(e.exr.as_ref())

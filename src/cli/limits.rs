@@ -7,7 +7,7 @@ use std::path::Path;
 
 use crate::budget::{check, Limit};
 use crate::io::policy;
-use crate::render::recipe::Job;
+use crate::job::recipe::Job;
 use crate::scene::{CameraChoice, SceneLight};
 
 /// Checks `job` (with `time`, the `--time` flag) before it starts.

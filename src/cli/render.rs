@@ -9,8 +9,8 @@ use super::exit::{input, usage};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
+use crate::job::recipe::{Job, KeyedGraphs};
 use crate::nodes::BuildEnv;
-use crate::render::recipe::{Job, KeyedGraphs};
 use crate::render::split::{FrameRange, Slice, Window};
 use crate::render::{load_graph, Aov, RenderError, RenderSettings, Shading};
 use crate::scene::recipe::{Binding, GraphSpec, Target};

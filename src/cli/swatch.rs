@@ -6,7 +6,7 @@ use std::path::Path;
 use glam::{Mat4, Vec3, Vec4};
 
 use super::render::{apply_flags, env_for, RenderArgs};
-use crate::render::recipe::Job;
+use crate::job::recipe::Job;
 use crate::render::{load_graph, RenderSettings, Shading};
 use crate::scene::{procedural, Material, Scene};
 use crate::scene::{CameraChoice, Light, LightKind, SceneLight};

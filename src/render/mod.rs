@@ -3,7 +3,7 @@
 //! [`Renderer::new`] takes a [`Frame`](crate::scene::Frame) (the scene at one time), a
 //! [`Shading`] table (which compiled graph shades which material or object) and
 //! [`RenderSettings`]; [`Renderer::render`] returns an [`Image`] with the beauty, one layer per
-//! graph output and the requested [`Aov`]s, which [`output`] writes as PNG and EXR.
+//! graph output and the requested [`Aov`]s, which [`crate::job`] writes as PNG and EXR.
 //!
 //! Determinism: every random number is a hash of (pixel, sample, dimension, seed) and every
 //! sample stays inside its pixel (filter importance sampling), so tiles are independent and
@@ -11,22 +11,16 @@
 
 mod aov;
 mod camera;
-pub mod composite;
 mod context;
 mod error;
 mod film;
 mod hit;
 mod lights;
-pub mod manifest;
-pub mod merge;
 mod outline;
-pub mod output;
 mod pixel_ao;
-pub mod recipe;
 mod renderer;
 mod settings;
 mod shading;
-pub mod shared_bvh;
 pub mod split;
 mod strokes;
 mod surface;
@@ -41,6 +35,6 @@ pub use film::{film_offset, Image, Layer};
 pub use lights::{AreaLight, AreaShape, SceneLight};
 pub use renderer::{Renderer, View};
 pub use settings::RenderSettings;
-pub use shading::{load_graph, Shading, DEFAULT_GRAPH};
+pub use shading::{beauty_output, load_graph, Shading, DEFAULT_GRAPH};
 pub use textures::{texture_from_encoded, MaterialTextures, Uvs};
 pub use tiles::Progress;

@@ -139,7 +139,7 @@ impl Shading {
 }
 
 /// The output a program's beauty comes from: its first colour output, else its first output.
-pub(crate) fn beauty_output(p: &Program) -> Option<usize> {
+pub fn beauty_output(p: &Program) -> Option<usize> {
     p.outputs
         .iter()
         .position(|o| o.ty == Type::Color)

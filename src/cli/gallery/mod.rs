@@ -15,7 +15,7 @@ use std::path::{Path, PathBuf};
 use rayon::prelude::*;
 
 use crate::eval::Program;
-use crate::render::output::write_png;
+use crate::job::output::write_png;
 use crate::texture::TextureCache;
 
 use entry::Entry;

@@ -6,8 +6,8 @@ use std::path::{Path, PathBuf};
 
 use crate::graph::view::{view, viewables, Viewable};
 use crate::graph::{self, Graph, Loaded, Sets};
+use crate::job::recipe::{height_image, Job};
 use crate::nodes::BuildEnv;
-use crate::render::recipe::{height_image, Job};
 use crate::render::{RenderSettings, Shading, DEFAULT_GRAPH};
 use crate::scene::recipe::{Binding, GraphSpec, Recipe};
 use crate::scene::Scene;

@@ -13,9 +13,9 @@ use std::path::{Path, PathBuf};
 
 use crate::io::{self, ExrLayer, ExrWindow, IoError, PngLayout};
 
-use super::film::Image;
 use super::output::exr_layers;
-use super::split::{Slice, Window};
+use crate::render::split::{Slice, Window};
+use crate::render::Image;
 
 /// Why tiles could not be assembled; every variant names the files.
 #[derive(Debug, thiserror::Error)]

@@ -17,14 +17,14 @@ use glam::Vec4;
 
 use crate::texture::{ColorSpace, Texture, TextureCache};
 
-use super::aov::Aov;
-use super::film::Image;
-use super::renderer::{Renderer, View};
-use super::settings::RenderSettings;
-use super::shading::{load_graph, Shading};
 use super::shared_bvh::{BvhUse, SharedBvh};
-use super::tiles::Progress;
-use super::RenderError;
+use crate::render::Aov;
+use crate::render::Image;
+use crate::render::Progress;
+use crate::render::RenderError;
+use crate::render::RenderSettings;
+use crate::render::{load_graph, Shading};
+use crate::render::{Renderer, View};
 
 /// Everything one render (or animation) needs, from a recipe or from a glTF plus flags.
 pub struct Job {

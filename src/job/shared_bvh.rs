@@ -20,7 +20,7 @@ use glam::Vec3;
 use crate::scene::Frame;
 use crate::trace::Accel;
 
-use super::RenderError;
+use crate::render::RenderError;
 
 /// A refit tree whose surface-area cost exceeds the reference's by more than this factor is
 /// rebuilt instead: its rays would visit that many more boxes.

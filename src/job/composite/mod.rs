@@ -25,8 +25,8 @@ use crate::graph::{LoadError, Loaded};
 use crate::texture::TextureError;
 use crate::types::Type;
 
-use super::film::{Image, Layer};
-use super::shading::beauty_output;
+use crate::render::beauty_output;
+use crate::render::{Image, Layer};
 
 /// Where a bound parameter's values come from.
 #[derive(Clone, Debug, PartialEq)]

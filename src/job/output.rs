@@ -6,7 +6,7 @@ use std::path::Path;
 use crate::io::{write_exr as write_exr_layers, write_png as write_png_pixels, ExrLayer, IoError};
 use crate::types::Type;
 
-use super::film::{Image, Layer};
+use crate::render::{Image, Layer};
 
 /// Writes the beauty as an 8-bit sRGB PNG, with alpha when `alpha` (transparent background).
 pub fn write_png(path: &Path, image: &Image, alpha: bool) -> Result<(), IoError> {
