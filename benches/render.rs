@@ -12,7 +12,7 @@ use std::time::Instant;
 
 use glam::{Mat4, Vec2, Vec3, Vec4};
 use rayon::prelude::*;
-use shadetree::job::recipe::Job;
+use shadetree::job::Job;
 use shadetree::lines::draw::Lines;
 use shadetree::lines::edges::{Mesh, Viewer};
 use shadetree::lines::style::{Scales, Style};

@@ -130,7 +130,7 @@ pub fn json(data: &[u8]) {
 pub fn recipe(data: &[u8]) {
     let p = scratch("r.toml", data);
     let env = shadetree::nodes::BuildEnv::allowing([setup().to_path_buf()]);
-    let _ = shadetree::job::recipe::Job::from_recipe(&p, &env);
+    let _ = shadetree::job::Job::from_recipe(&p, &env);
 }
 
 /// glTF loading (JSON or GLB), then the scene at two times (animation sampling).
@@ -152,8 +152,8 @@ pub fn gltf(data: &[u8]) {
 /// in the input stands for the scratch folder, which holds `f0000.png` (the 8 bytes
 /// `frame 0\n`) and `f0001.png`, a symlink to it, so entries can be intact, changed or links.
 pub fn manifest(data: &[u8]) {
-    use shadetree::job::manifest::Manifest;
-    use shadetree::render::split::FrameRange;
+    use shadetree::job::FrameRange;
+    use shadetree::job::Manifest;
     let dir = setup();
     static FRAMES: OnceLock<()> = OnceLock::new();
     FRAMES.get_or_init(|| {

@@ -2,8 +2,8 @@
 //! `.toml` or a graph `.json` by loading and compiling the graph it gives; a folder by every
 //! `.shade` file below it.
 
+use super::flags::env_for;
 use super::input::{fail_load, report, shade_files};
-use super::render::env_for;
 use crate::graph::{check::check_path, load, Library, Sets};
 use std::path::{Path, PathBuf};
 

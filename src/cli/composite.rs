@@ -7,11 +7,10 @@ use super::exit::{input, usage};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use super::render::{frame_path, parse_frames};
 use super::GraphArgs;
 use crate::budget::{check, Limit};
 use crate::job::composite::{self, Binding, CompositeError, Moment, Source};
-use crate::job::output::{write_exr, write_png};
+use crate::job::{frame_path, write_exr, write_png};
 
 /// Flags of `composite`.
 #[derive(clap::Args, Clone, Debug)]
@@ -174,7 +173,7 @@ fn preflight(args: &CompositeArgs) -> Result<(Vec<Binding>, Frames), u8> {
             return Err(usage(format!("--layer binds `{}` twice", b.param)));
         }
         let set = |s: &String| s.split_once('=').is_some_and(|(n, _)| n.trim() == b.param);
-        if args.graph.set.iter().any(set) {
+        if args.graph.sets.set.iter().any(set) {
             return Err(usage(format!(
                 "`{}` is given by --set and bound by --layer; give it one way",
                 b.param
@@ -190,12 +189,12 @@ fn preflight(args: &CompositeArgs) -> Result<(Vec<Binding>, Frames), u8> {
         None => {}
     }
     let frames = frames(args)?;
-    super::limits::outputs(args.output.as_deref(), args.exr.as_deref()).map_err(usage)?;
+    crate::job::outputs(args.output.as_deref(), args.exr.as_deref()).map_err(usage)?;
     let outputs = [
         (args.output.as_deref(), "-o"),
         (args.exr.as_deref(), "--exr"),
     ];
-    super::limits::frame_names(args.frames.as_deref(), outputs)?;
+    crate::job::frame_names(args.frames.as_deref(), outputs).map_err(usage)?;
     Ok((bindings, frames))
 }
 
@@ -274,6 +273,13 @@ pub fn run(args: &CompositeArgs) -> u8 {
         }
     }
     0
+}
+
+/// `A..B` with A <= B (the frames of `--frames`, without a step).
+fn parse_frames(s: &str) -> Option<(i64, i64)> {
+    let (a, b) = s.split_once("..")?;
+    let (a, b) = (a.trim().parse().ok()?, b.trim().parse().ok()?);
+    (a <= b).then_some((a, b))
 }
 
 #[cfg(test)]

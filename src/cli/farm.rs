@@ -10,10 +10,9 @@
 use std::ffi::OsString;
 use std::path::{Path, PathBuf};
 
-use crate::job::manifest::{manifest_path, shown, Manifest, ManifestError, State};
-use crate::render::split::FrameRange;
+use crate::job::{manifest_path, shown, Entry, FrameRange, Manifest, ManifestError, State};
 
-use super::exit::usage;
+use super::exit::{bad_usage, usage, CliError};
 use super::render::{job_of, RenderArgs};
 
 // Parsed once per process: the size of the larger variant does not matter.
@@ -30,9 +29,8 @@ pub enum Farm {
         /// The frames to report (default: the sequence last rendered)
         #[arg(long, value_name = "A..B[:STEP]")]
         frames: Option<String>,
-        /// Let the manifest's input files under DIR be read too (as `render --allow-path`)
-        #[arg(long = "allow-path", value_name = "DIR")]
-        allow_path: Vec<PathBuf>,
+        #[command(flatten)]
+        allow: super::flags::PathArgs,
     },
 }
 
@@ -57,7 +55,7 @@ pub fn run(farm: &Farm) -> u8 {
                 print!("{script}");
                 0
             }
-            Err(c) => c,
+            Err(e) => e.exit(),
         },
         Farm::Status {
             pattern, frames, ..
@@ -67,28 +65,28 @@ pub fn run(farm: &Farm) -> u8 {
 
 /// The sbatch script, after loading the job as every task will (so a bad scene, graph or
 /// flag is found at submission, not on the cluster).
-fn slurm(a: &SlurmArgs) -> Result<String, u8> {
+fn slurm(a: &SlurmArgs) -> Result<String, CliError> {
     if a.render.chunk.is_some() || a.render.tile.is_some() {
-        return Err(usage(
+        return Err(bad_usage(
             "farm slurm gives each task its --chunk itself, and does not split frames into --tile bands",
         ));
     }
     let job = job_of(&a.scene, &a.render)?;
     let seq = super::frames::sequence_of(&job, &a.render)?.ok_or_else(|| {
-        usage("farm slurm splits a frame sequence: add --frames A..B (or a recipe's `frames`)")
+        bad_usage("farm slurm splits a frame sequence: add --frames A..B (or a recipe's `frames`)")
     })?;
     if job.output.is_none() && job.exr.is_none() {
-        return Err(usage("no output: give -o OUT.png and/or --exr OUT.exr"));
+        return Err(bad_usage("no output: give -o OUT.png and/or --exr OUT.exr"));
     }
     let n = a.chunks;
     if n == 0 || u64::from(n) > seq.count() {
-        return Err(usage(format!(
+        return Err(bad_usage(format!(
             "--chunks {n}: frames {seq} split into 1 to {} chunks",
             seq.count()
         )));
     }
-    let cwd = std::env::current_dir().map_err(|e| usage(format!("no working folder: {e}")))?;
-    let bin = std::env::current_exe().map_err(|e| usage(format!("no program path: {e}")))?;
+    let cwd = std::env::current_dir().map_err(|e| bad_usage(format!("no working folder: {e}")))?;
+    let bin = std::env::current_exe().map_err(|e| bad_usage(format!("no program path: {e}")))?;
     let passed = passthrough(std::env::args_os().collect())?;
     let pattern = job.output.as_ref().or(job.exr.as_ref()).cloned();
     Ok(script(&Script {
@@ -108,12 +106,12 @@ fn slurm(a: &SlurmArgs) -> Result<String, u8> {
 }
 
 /// The command line after `farm slurm`, less the options only `farm slurm` reads, as given.
-fn passthrough(argv: Vec<OsString>) -> Result<Vec<String>, u8> {
+fn passthrough(argv: Vec<OsString>) -> Result<Vec<String>, CliError> {
     let argv: Vec<String> = argv
         .into_iter()
         .map(|a| {
             a.into_string()
-                .map_err(|a| usage(format!("{a:?} is not UTF-8")))
+                .map_err(|a| bad_usage(format!("{a:?} is not UTF-8")))
         })
         .collect::<Result<_, _>>()?;
     let farm = argv.iter().position(|a| a == "farm").unwrap_or(0);
@@ -277,7 +275,7 @@ fn status(pattern: &Path, frames: Option<&str>) -> u8 {
 }
 
 fn line(frame: i64, s: &State<'_>) -> String {
-    let file = |e: &crate::job::manifest::Entry| {
+    let file = |e: &Entry| {
         e.png
             .as_ref()
             .or(e.exr.as_ref())

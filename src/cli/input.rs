@@ -36,17 +36,10 @@ pub fn fail_load(e: &LoadError) -> u8 {
 /// Loads the graph of `path` with the command's overrides. Errors are printed; `Err` carries
 /// the exit code. Textures may come from the file's folder and every `--allow-path`.
 pub fn load(path: &Path, args: &GraphArgs) -> Result<Loaded, u8> {
-    let sets: Result<Vec<(String, String)>, String> = args
-        .set
-        .iter()
-        .map(|s| {
-            s.split_once('=')
-                .map(|(n, v)| (n.to_string(), v.to_string()))
-                .ok_or_else(|| format!("--set `{s}`: write NAME=VALUE"))
-        })
-        .collect();
-    let env =
-        BuildEnv::allowing(std::iter::once(folder_of(path)).chain(args.allow_path.iter().cloned()));
+    let sets = args.sets.pairs();
+    let env = BuildEnv::allowing(
+        std::iter::once(folder_of(path)).chain(args.paths.allow_path.iter().cloned()),
+    );
     let values = sets.as_deref().unwrap_or_default();
     let loaded = graph::load(
         path,
@@ -57,7 +50,7 @@ pub fn load(path: &Path, args: &GraphArgs) -> Result<Loaded, u8> {
     .map_err(|e| fail_load(&e))?;
     eprint!("{}", loaded.warnings);
     // The graph's own errors first, as they were always reported before a malformed `--set`.
-    sets.map_err(fail)?;
+    sets.map_err(|e| fail(e.message()))?;
     Ok(loaded)
 }
 

@@ -1,13 +1,9 @@
 //! `shadetree lsp`: the language server on stdin/stdout ([`crate::lsp`]).
 
-use std::path::PathBuf;
-
 #[derive(clap::Args, Debug)]
 pub struct LspArgs {
-    /// Let the documents read imports and textures under DIR too (besides the root of each
-    /// open document, which a closed one no longer grants)
-    #[arg(long = "allow-path", value_name = "DIR")]
-    pub allow_path: Vec<PathBuf>,
+    #[command(flatten)]
+    pub allow: super::flags::PathArgs,
 }
 
 /// Exit 0 after `shutdown` and `exit`, 1 when the editor left without `shutdown` or the

@@ -7,7 +7,7 @@ use super::exit::usage;
 use std::path::{Path, PathBuf};
 
 use crate::io::{policy, IoError};
-use crate::job::merge::{merge_exr, merge_png, MergeError};
+use crate::job::{merge_exr, merge_png, MergeError};
 
 #[derive(clap::Args, Debug)]
 pub struct MergeArgs {

@@ -7,13 +7,13 @@ mod composite;
 mod eval;
 mod exit;
 mod farm;
+mod flags;
 mod frames;
 mod gallery;
 mod gif;
 mod graph;
 mod import;
 mod input;
-mod limits;
 mod lsp;
 mod merge;
 mod nodes;
@@ -21,6 +21,7 @@ mod palette;
 mod pipes;
 /// Public for the fuzz targets (its HTTP request reader).
 pub mod preview;
+mod progress;
 mod render;
 mod swatch;
 mod test;
@@ -48,16 +49,13 @@ struct Cli {
 /// Options shared by commands that build one graph.
 #[derive(clap::Args, Clone, Debug, Default)]
 pub struct GraphArgs {
-    /// Override a shader parameter: NAME=VALUE (e.g. scale=2.5, chalk=#f4f1ea, tint=rgb(1,0,0));
-    /// a relative texture file resolves against the working folder
-    #[arg(long = "set", value_name = "PARAM=VALUE")]
-    pub set: Vec<String>,
+    #[command(flatten)]
+    pub sets: flags::SetArgs,
     /// Which shader of the file (default: the first)
     #[arg(long)]
     pub shader: Option<String>,
-    /// Let the graph read textures under DIR too (by default only under its own folder)
-    #[arg(long = "allow-path", value_name = "DIR")]
-    pub allow_path: Vec<PathBuf>,
+    #[command(flatten)]
+    pub paths: flags::PathArgs,
 }
 
 #[derive(Subcommand)]
@@ -68,9 +66,8 @@ enum Command {
         /// .shade, preset .toml or graph .json files, or folders (every .shade file below)
         #[arg(required = true)]
         files: Vec<PathBuf>,
-        /// Let the files read imports and textures under DIR too
-        #[arg(long = "allow-path", value_name = "DIR")]
-        allow_path: Vec<PathBuf>,
+        #[command(flatten)]
+        allow: flags::PathArgs,
     },
     /// Evaluate a shader once with given context values and print every output
     Eval {
@@ -90,9 +87,8 @@ enum Command {
         /// Files or folders to search for .shade files
         #[arg(default_value = "graphs")]
         paths: Vec<PathBuf>,
-        /// Let the files read imports and textures under DIR too
-        #[arg(long = "allow-path", value_name = "DIR")]
-        allow_path: Vec<PathBuf>,
+        #[command(flatten)]
+        allow: flags::PathArgs,
         /// List every test that passes too, as FILE:LINE:COL and its name
         #[arg(short, long)]
         verbose: bool,
@@ -216,12 +212,10 @@ pub fn main() -> ExitCode {
 fn policy_of(command: &Command) -> crate::io::Policy {
     let named;
     let (files, allowed): (Vec<&PathBuf>, &[PathBuf]) = match command {
-        Command::Check { files, allow_path } => (files.iter().collect(), allow_path),
-        Command::Test {
-            paths, allow_path, ..
-        } => (paths.iter().collect(), allow_path),
+        Command::Check { files, allow } => (files.iter().collect(), &allow.allow_path),
+        Command::Test { paths, allow, .. } => (paths.iter().collect(), &allow.allow_path),
         Command::Eval { file, graph, .. } | Command::Graph { file, graph, .. } => {
-            (vec![file], &graph.allow_path)
+            (vec![file], &graph.paths.allow_path)
         }
         Command::Render { scene: file, args }
         | Command::Swatch { file, args }
@@ -231,25 +225,23 @@ fn policy_of(command: &Command) -> crate::io::Policy {
             ..
         })) => (
             std::iter::once(file).chain(&args.graph).collect(),
-            &args.allow_path,
+            &args.paths.allow_path,
         ),
         // The manifest's inputs are read under the same rule as the render that wrote them.
-        Command::Farm(farm::Farm::Status {
-            pattern,
-            allow_path,
-            ..
-        }) => (vec![pattern], allow_path),
+        Command::Farm(farm::Farm::Status { pattern, allow, .. }) => {
+            (vec![pattern], &allow.allow_path)
+        }
         Command::Import(i) => (vec![i.scene()], &[]),
         Command::Composite(args) => {
             named = args.files();
-            (named.iter().collect(), &args.graph.allow_path)
+            (named.iter().collect(), &args.graph.paths.allow_path)
         }
-        Command::Lsp(args) => (Vec::new(), &args.allow_path),
+        Command::Lsp(args) => (Vec::new(), &args.allow.allow_path),
         Command::Preview(args) => {
             named = args.files();
-            (named.iter().collect(), &args.allow_path)
+            (named.iter().collect(), &args.allow.allow_path)
         }
-        Command::Gallery(args) => (args.dirs.iter().collect(), &args.allow_path),
+        Command::Gallery(args) => (args.dirs.iter().collect(), &args.allow.allow_path),
         Command::Gen(g) => {
             named = g.files();
             (named.iter().collect(), &[])
@@ -270,7 +262,7 @@ fn policy_of(command: &Command) -> crate::io::Policy {
 
 fn run(command: Command) -> u8 {
     match command {
-        Command::Check { files, allow_path } => check::run(&files, &allow_path),
+        Command::Check { files, allow } => check::run(&files, &allow.allow_path),
         Command::Eval {
             file,
             given,

@@ -2,19 +2,16 @@
 //!
 //! Flags override the recipe. `--frames A..B[:STEP]` renders frames A to B inclusive (time =
 //! frame / fps) into outputs whose `####` is replaced by the zero-padded frame number;
-//! `--chunk`, `--skip-existing` and `--tile` split the work. This file reads the flags and
-//! builds the job; the frame loop that runs it is `frames.rs`.
+//! `--chunk`, `--skip-existing` and `--tile` split the work. This file reads the flags into a
+//! job and a request; the frame loop that runs them is the job's (`crate::job`).
 
-use super::exit::{input, usage};
-use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
-use crate::job::recipe::{Job, KeyedGraphs};
-use crate::nodes::BuildEnv;
-use crate::render::split::{FrameRange, Slice, Window};
-use crate::render::{load_graph, Aov, RenderError, RenderSettings, Shading};
-use crate::scene::recipe::{Binding, GraphSpec, Target};
-use crate::scene::{CameraChoice, CameraSelect, Scene};
+use super::exit::{bad_usage, CliError};
+use super::flags::{PathArgs, SetArgs, SizeArgs};
+use crate::job::{recipe_outputs, FrameRange, Job, Open, Request, Slice};
+use crate::render::Aov;
+use crate::scene::{CameraChoice, CameraSelect};
 
 /// Flags of `render` (and the shared part of `swatch`).
 #[derive(clap::Args, Clone, Debug, Default)]
@@ -25,22 +22,12 @@ pub struct RenderArgs {
     /// One .shade graph for every material (default: the recipe's, else the built-in toon)
     #[arg(long)]
     pub graph: Option<PathBuf>,
-    /// Override a graph parameter: NAME=VALUE (a relative texture file resolves against the
-    /// working folder)
-    #[arg(long = "set", value_name = "PARAM=VALUE")]
-    pub set: Vec<String>,
-    /// Let graphs read textures under DIR too
-    #[arg(long = "allow-path", value_name = "DIR")]
-    pub allow_path: Vec<PathBuf>,
-    /// Image width in pixels (default: the recipe's, else 640)
-    #[arg(long)]
-    pub width: Option<u32>,
-    /// Image height in pixels (default: the recipe's, else 480)
-    #[arg(long)]
-    pub height: Option<u32>,
-    /// Samples per pixel (rounded to a perfect square)
-    #[arg(long)]
-    pub spp: Option<u32>,
+    #[command(flatten)]
+    pub sets: SetArgs,
+    #[command(flatten)]
+    pub paths: PathArgs,
+    #[command(flatten)]
+    pub size: SizeArgs,
     /// Sampling seed: the same seed gives the same bytes (default: the recipe's, else 0)
     #[arg(long)]
     pub seed: Option<u32>,
@@ -92,83 +79,77 @@ pub struct RenderArgs {
     pub quiet: bool,
 }
 
-/// Exit code of an error met while rendering: bad input 1, anything else a render failure 3.
-pub(crate) fn code_of(e: &RenderError) -> u8 {
-    match e {
-        RenderError::Scene(_) | RenderError::Graph { .. } | RenderError::Recipe(_) => 1,
-        RenderError::Settings(_) | RenderError::Io(_) | RenderError::Cancelled => 3,
-        RenderError::Budget(_) => 2,
-    }
-}
-
 /// `--frames`, read.
-pub(crate) fn frames_flag(args: &RenderArgs) -> Result<Option<FrameRange>, u8> {
+pub(crate) fn frames_flag(args: &RenderArgs) -> Result<Option<FrameRange>, CliError> {
     args.frames
         .as_deref()
         .map(FrameRange::parse)
         .transpose()
-        .map_err(|e| usage(format!("--frames {e}")))
+        .map_err(|e| bad_usage(format!("--frames {e}")))
 }
 
 /// A `I/N` flag, read.
-pub(crate) fn slice_flag(text: Option<&str>, flag: &str) -> Result<Option<Slice>, u8> {
+pub(crate) fn slice_flag(text: Option<&str>, flag: &str) -> Result<Option<Slice>, CliError> {
     text.map(Slice::parse)
         .transpose()
-        .map_err(|e| usage(format!("{flag} {e}")))
+        .map_err(|e| bad_usage(format!("{flag} {e}")))
 }
 
-/// `A..B` with A <= B (the `composite` command's frames, without a step).
-pub(crate) fn parse_frames(s: &str) -> Option<(i64, i64)> {
-    let (a, b) = s.split_once("..")?;
-    let (a, b) = (a.trim().parse().ok()?, b.trim().parse().ok()?);
-    (a <= b).then_some((a, b))
+/// What `command` asks of its job: the frames, chunk, tile and the settings digest.
+pub(crate) fn request(args: &RenderArgs, command: &str) -> Result<Request, CliError> {
+    Ok(Request {
+        time: args.time,
+        frames: frames_flag(args)?,
+        chunk: slice_flag(args.chunk.as_deref(), "--chunk")?,
+        tile: slice_flag(args.tile.as_deref(), "--tile")?,
+        skip_existing: args.skip_existing,
+        named: [
+            args.output.is_some(),
+            args.exr.is_some(),
+            args.svg.is_some(),
+        ],
+        settings: settings_digest(args, command),
+    })
 }
 
-/// `path` with its run of `#` replaced by `frame`, zero-padded to the run's length.
-pub fn frame_path(path: &Path, frame: i64) -> PathBuf {
-    let s = path.to_string_lossy();
-    let Some(start) = s.find('#') else {
-        return path.to_path_buf();
-    };
-    let len = s[start..].chars().take_while(|&c| c == '#').count();
-    let n = format!("{frame:0len$}");
-    PathBuf::from(format!("{}{}{}", &s[..start], n, &s[start + len..]))
-}
-
-pub(crate) fn env_for(graph: Option<&Path>, extra: &[PathBuf], scene: &Path) -> BuildEnv {
-    let folder = |p: &Path| match p.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let roots = graph
-        .map(folder)
-        .into_iter()
-        .chain(std::iter::once(folder(scene)))
-        .chain(extra.iter().cloned());
-    BuildEnv::allowing(roots)
-}
-
-fn sets(args: &RenderArgs) -> Result<Vec<(String, String)>, u8> {
-    args.set
-        .iter()
-        .map(|s| {
-            s.split_once('=')
-                .map(|(k, v)| (k.trim().to_string(), v.trim().to_string()))
-                .ok_or_else(|| usage(format!("--set `{s}`: write NAME=VALUE")))
-        })
-        .collect()
+/// The digest of what decides the pixels besides the files: the program's version, the
+/// command and its flags, less those that only say where, how fast or which frames. Written
+/// out flag by flag (as the flags' debug text was when each was its own field), so a
+/// sequence's manifest keeps its key however the flags are grouped.
+fn settings_digest(a: &RenderArgs, command: &str) -> String {
+    let flags = format!(
+        "RenderArgs {{ output: None, graph: {:?}, set: {:?}, allow_path: [], width: {:?}, \
+         height: {:?}, spp: {:?}, seed: {:?}, threads: None, camera: {:?}, exr: None, \
+         svg: {:?}, aov: {:?}, time: {:?}, frames: None, chunk: None, skip_existing: false, \
+         tile: None, fps: {:?}, depth: {:?}, background: {:?}, quiet: false }}",
+        a.graph,
+        a.sets.set,
+        a.size.width,
+        a.size.height,
+        a.size.spp,
+        a.seed,
+        a.camera,
+        a.svg,
+        a.aov,
+        a.time,
+        a.fps,
+        a.depth,
+        a.background,
+    );
+    let version = env!("CARGO_PKG_VERSION");
+    crate::io::digest::sha256(format!("shadetree {version}\n{command}\n{flags}").as_bytes())
 }
 
 /// Applies the command-line flags over a job's settings.
-pub(crate) fn apply_flags(job: &mut Job, args: &RenderArgs) -> Result<(), u8> {
+pub(crate) fn apply_flags(job: &mut Job, args: &RenderArgs) -> Result<(), CliError> {
     let s = &mut job.settings;
-    if let Some(v) = args.width {
+    if let Some(v) = args.size.width {
         s.width = v;
     }
-    if let Some(v) = args.height {
+    if let Some(v) = args.size.height {
         s.height = v;
     }
-    if let Some(v) = args.spp {
+    if let Some(v) = args.size.spp {
         s.spp = v;
     }
     if let Some(v) = args.seed {
@@ -178,23 +159,23 @@ pub(crate) fn apply_flags(job: &mut Job, args: &RenderArgs) -> Result<(), u8> {
         s.max_depth = v;
     }
     if args.threads == Some(0) {
-        return Err(usage("--threads must be at least 1"));
+        return Err(bad_usage("--threads must be at least 1"));
     }
     s.threads = args.threads.or(s.threads);
     if s.width == 0 || s.height == 0 {
-        return Err(usage("--width and --height must be at least 1"));
+        return Err(bad_usage("--width and --height must be at least 1"));
     }
     if let Some(bg) = &args.background {
         let v = crate::types::parse_literal(bg, Some(crate::types::Type::Color))
-            .map_err(|e| usage(format!("--background: {e}")))?;
+            .map_err(|e| bad_usage(format!("--background: {e}")))?;
         let r = v
             .to_register()
-            .ok_or_else(|| usage("--background takes a colour"))?;
+            .ok_or_else(|| bad_usage("--background takes a colour"))?;
         s.background = Some(r.truncate());
     }
     for a in &args.aov {
         let aov = Aov::from_name(a.trim()).ok_or_else(|| {
-            usage(format!(
+            bad_usage(format!(
                 "--aov: unknown `{a}`; known: depth, normal, objectid, luminance, shadow, ao"
             ))
         })?;
@@ -209,7 +190,7 @@ pub(crate) fn apply_flags(job: &mut Job, args: &RenderArgs) -> Result<(), u8> {
         });
     }
     if args.frames.is_some() && args.time.is_some() {
-        return Err(usage(
+        return Err(bad_usage(
             "--time and --frames both set the scene time; give one (frame N is at N / fps seconds)",
         ));
     }
@@ -218,7 +199,7 @@ pub(crate) fn apply_flags(job: &mut Job, args: &RenderArgs) -> Result<(), u8> {
     }
     if let Some(fps) = args.fps {
         if fps.is_nan() || fps <= 0.0 {
-            return Err(usage("--fps must be positive"));
+            return Err(bad_usage("--fps must be positive"));
         }
         job.fps = fps;
     }
@@ -232,7 +213,7 @@ pub(crate) fn apply_flags(job: &mut Job, args: &RenderArgs) -> Result<(), u8> {
         job.svg = args.svg.clone();
     }
     if !args.aov.is_empty() && job.exr.is_none() {
-        return Err(usage(
+        return Err(bad_usage(
             "--aov layers are written to the EXR: add --exr OUT.exr",
         ));
     }
@@ -240,11 +221,11 @@ pub(crate) fn apply_flags(job: &mut Job, args: &RenderArgs) -> Result<(), u8> {
 }
 
 /// `--tile I/N`: only that band of rows is rendered.
-fn tile_flag(job: &mut Job, args: &RenderArgs) -> Result<(), u8> {
+fn tile_flag(job: &mut Job, args: &RenderArgs) -> Result<(), CliError> {
     if let Some(t) = slice_flag(args.tile.as_deref(), "--tile")? {
         let (w, h) = (job.settings.width, job.settings.height);
-        let band = Window::band(t, w, h).ok_or_else(|| {
-            usage(format!(
+        let band = t.band(w, h).ok_or_else(|| {
+            bad_usage(format!(
                 "--tile {t}: a frame {h} rows high splits into at most {h} bands"
             ))
         })?;
@@ -253,100 +234,20 @@ fn tile_flag(job: &mut Job, args: &RenderArgs) -> Result<(), u8> {
     Ok(())
 }
 
-/// `--graph` replaces the recipe's graphs: keyed `param.NAME` tracks then key it, and a
-/// track keying a graph it replaced is refused.
-fn keyed_graph_flag(
-    job: &mut Job,
-    args: &RenderArgs,
-    sets: &[(String, String)],
-    env: &BuildEnv,
-) -> Result<(), u8> {
-    let Some(k) = &mut job.keyed else {
-        return Ok(());
-    };
-    let replaced = job
-        .tracks
-        .iter()
-        .any(|t| matches!(t.target, Target::Param { graph, .. } if graph > 0));
-    if replaced {
-        return Err(usage(
-            "--graph replaces the recipe's graphs, but a param.WHO.NAME track keys one of them",
-        ));
-    }
-    *k = KeyedGraphs::new(
-        vec![GraphSpec {
-            path: args.graph.clone(),
-            sets: sets.to_vec(),
-            binding: Binding::Default,
-        }],
-        PathBuf::from("."),
-        env.clone(),
-    );
-    Ok(())
-}
-
-/// A tile progress bar on stderr, only when it is a terminal and not `--quiet`.
-pub(crate) struct ProgressBar(Option<indicatif::ProgressBar>);
-
-impl ProgressBar {
-    pub(crate) fn new(quiet: bool) -> ProgressBar {
-        ProgressBar((!quiet && std::io::stderr().is_terminal()).then(|| {
-            let b = indicatif::ProgressBar::new(0);
-            if let Ok(style) = indicatif::ProgressStyle::with_template(
-                "{bar:40.cyan/blue} {pos}/{len} tiles  {elapsed_precise}  ETA {eta}",
-            ) {
-                b.set_style(style);
-            }
-            b
-        }))
-    }
-
-    pub(crate) fn show(&self, done: u64, total: u64) {
-        if let Some(b) = &self.0 {
-            b.set_length(total);
-            b.set_position(done);
-        }
-    }
-
-    pub(crate) fn finish(&self) {
-        if let Some(b) = &self.0 {
-            b.finish_and_clear();
-        }
-    }
-}
-
 /// The job `render SCENE [flags]` runs: the scene and graphs loaded, the flags applied.
-pub(crate) fn job_of(scene_path: &Path, args: &RenderArgs) -> Result<Job, u8> {
-    let sets = sets(args)?;
-    let env = env_for(args.graph.as_deref(), &args.allow_path, scene_path);
-    let is_recipe = scene_path.extension().and_then(|e| e.to_str()) == Some("toml");
-    let mut job = if is_recipe {
-        let mut j = Job::from_recipe(scene_path, &env).map_err(|e| {
-            eprintln!("error: {e}");
-            code_of(&e)
-        })?;
-        if args.graph.is_none() && !sets.is_empty() {
-            return Err(usage(
-                "--set with a recipe needs --graph; to tune the recipe's own graphs, \
-                 put the values in its `set = { ... }` tables",
-            ));
-        }
-        if args.graph.is_some() {
-            let p =
-                load_graph(args.graph.as_deref(), &sets, Path::new("."), &env).map_err(input)?;
-            j.shading = Shading::single(p);
-            keyed_graph_flag(&mut j, args, &sets, &env)?;
-        }
-        j
-    } else {
-        let scene = Scene::load(scene_path).map_err(input)?;
-        let program =
-            load_graph(args.graph.as_deref(), &sets, Path::new("."), &env).map_err(input)?;
-        Job::new(scene, Shading::single(program), RenderSettings::default())
+pub(crate) fn job_of(scene: &Path, args: &RenderArgs) -> Result<Job, CliError> {
+    let sets = args.sets.pairs()?;
+    let env = args.paths.env(args.graph.as_deref(), scene);
+    let open = Open {
+        scene,
+        graph: args.graph.as_deref(),
+        sets: &sets,
+        env: &env,
     };
-    if is_recipe {
+    let mut job = Job::open(&open)?;
+    if open.is_recipe() {
         let overridden = [args.output.is_some(), args.exr.is_some()];
-        super::limits::recipe_outputs(scene_path, &job, overridden)?;
+        recipe_outputs(scene, &job, overridden)?;
     }
     apply_flags(&mut job, args)?;
     Ok(job)

@@ -5,8 +5,10 @@ use std::path::Path;
 
 use glam::{Mat4, Vec3, Vec4};
 
-use super::render::{apply_flags, env_for, RenderArgs};
-use crate::job::recipe::Job;
+use super::flags::env_for;
+use super::render::{apply_flags, RenderArgs};
+use crate::io::Reads;
+use crate::job::Job;
 use crate::render::{load_graph, RenderSettings, Shading};
 use crate::scene::{procedural, Material, Scene};
 use crate::scene::{CameraChoice, Light, LightKind, SceneLight};
@@ -40,19 +42,13 @@ pub fn run(graph: &Path, args: &RenderArgs) -> u8 {
         eprintln!("error: the swatch scene has no cameras of its own; --camera is not used here");
         return 2;
     }
-    let sets: Vec<(String, String)> = args
-        .set
-        .iter()
-        .filter_map(|s| {
-            s.split_once('=')
-                .map(|(k, v)| (k.trim().into(), v.trim().into()))
-        })
-        .collect();
-    if sets.len() != args.set.len() {
-        eprintln!("error: --set: write NAME=VALUE");
-        return 2;
-    }
-    let env = env_for(Some(graph), &args.allow_path, graph);
+    let sets = match args.sets.pairs() {
+        Ok(s) => s,
+        Err(e) => return e.exit(),
+    };
+    // Started before the graph loads, so a swatch sequence's manifest digests it.
+    let reads = Reads::start();
+    let env = env_for(Some(graph), &args.paths.allow_path, graph);
     let program = match load_graph(Some(graph), &sets, Path::new("."), &env) {
         Ok(p) => p,
         Err(e) => {
@@ -61,8 +57,9 @@ pub fn run(graph: &Path, args: &RenderArgs) -> u8 {
         }
     };
     let mut job = swatch_job(program, 256);
-    if let Err(c) = apply_flags(&mut job, args) {
-        return c;
+    job.reads = reads;
+    if let Err(e) = apply_flags(&mut job, args) {
+        return e.exit();
     }
     super::frames::run(&job, args, "swatch")
 }

@@ -17,4 +17,4 @@ pub use decode::{check_header, check_size, decode, read_image, ImageError};
 pub use error::IoError;
 pub use exr::{decode_flat, read_exr, write_exr, write_exr_window, ExrLayer, ExrPart, ExrWindow};
 pub use png::{png_bytes, read_png8, write_png, write_png8, PngLayout};
-pub use policy::{PathError, Policy};
+pub use policy::{PathError, Policy, Reads};

@@ -19,7 +19,7 @@ use std::collections::BTreeSet;
 use std::fs::File;
 use std::io::Read;
 use std::path::{Component, Path, PathBuf};
-use std::sync::{Mutex, RwLock};
+use std::sync::{Arc, Mutex, RwLock, Weak};
 
 /// Why a path may not be read or written.
 #[derive(Debug, thiserror::Error)]
@@ -87,14 +87,61 @@ pub const PROJECT_FILE: &str = "shadetree.toml";
 
 static CURRENT: RwLock<Option<Policy>> = RwLock::new(None);
 
-/// Every file a check let through in this process, by canonical path.
-static OPENED: Mutex<BTreeSet<PathBuf>> = Mutex::new(BTreeSet::new());
+/// The recorders of the jobs in progress (a dropped [`Reads`] leaves a dead entry, cleared at
+/// the next start).
+static RECORDERS: Mutex<Vec<Weak<Mutex<Noted>>>> = Mutex::new(Vec::new());
 
-/// The canonical path of every file this process was allowed to read so far (the inputs of a
-/// job, for its record: scene, graphs and their imports, presets, textures, buffers).
-pub fn files_read() -> Vec<PathBuf> {
-    let opened = OPENED.lock().unwrap_or_else(|e| e.into_inner());
-    opened.iter().cloned().collect()
+#[derive(Debug, Default)]
+struct Noted {
+    /// Files a check let through, by canonical path.
+    read: BTreeSet<PathBuf>,
+    /// Files a check refused or could not find, as named: a fix to them (the file written,
+    /// its folder made) is worth watching for.
+    tried: BTreeSet<PathBuf>,
+}
+
+/// The files one job reads: started before the job loads anything, it notes every file the
+/// policy checks from then on, on any thread, until it is dropped. A job's record digests
+/// [`Reads::files`]; a live preview watches [`Reads::watched`]. Jobs that overlap in one
+/// process (a gallery's swatches) each note the other's reads too: a superset, never less.
+#[derive(Clone, Debug)]
+pub struct Reads(Arc<Mutex<Noted>>);
+
+impl Reads {
+    pub fn start() -> Reads {
+        let noted = Arc::new(Mutex::new(Noted::default()));
+        let mut all = RECORDERS.lock().unwrap_or_else(|e| e.into_inner());
+        all.retain(|w| w.strong_count() > 0);
+        all.push(Arc::downgrade(&noted));
+        Reads(noted)
+    }
+
+    /// The canonical path of every file the job was allowed to read so far (its inputs:
+    /// scene, graphs and their imports, presets, textures, buffers), sorted.
+    pub fn files(&self) -> Vec<PathBuf> {
+        let noted = self.0.lock().unwrap_or_else(|e| e.into_inner());
+        noted.read.iter().cloned().collect()
+    }
+
+    /// The files read and the files the job tried to read but could not, sorted, once each.
+    pub fn watched(&self) -> Vec<PathBuf> {
+        let noted = self.0.lock().unwrap_or_else(|e| e.into_inner());
+        let all: BTreeSet<&PathBuf> = noted.read.iter().chain(&noted.tried).collect();
+        all.into_iter().cloned().collect()
+    }
+}
+
+/// Notes a checked file in every recorder in progress: `Ok` its canonical path, `Err` the
+/// path as named.
+fn note(checked: Result<&Path, &Path>) {
+    let all = RECORDERS.lock().unwrap_or_else(|e| e.into_inner());
+    for noted in all.iter().filter_map(Weak::upgrade) {
+        let mut n = noted.lock().unwrap_or_else(|e| e.into_inner());
+        match checked {
+            Ok(p) => n.read.insert(p.to_path_buf()),
+            Err(p) => n.tried.insert(p.to_path_buf()),
+        };
+    }
 }
 
 /// Makes `policy` the one every reader of this process checks.
@@ -198,8 +245,15 @@ impl Policy {
         self.roots.as_deref().unwrap_or_default()
     }
 
-    /// The canonical path of `path` if it is a regular file inside the roots.
+    /// The canonical path of `path` if it is a regular file inside the roots; noted, either
+    /// way, by the [`Reads`] in progress.
     pub fn check(&self, path: &Path) -> Result<PathBuf, PathError> {
+        let checked = self.check_unnoted(path);
+        note(checked.as_deref().map_err(|_| path));
+        checked
+    }
+
+    fn check_unnoted(&self, path: &Path) -> Result<PathBuf, PathError> {
         let full = std::fs::canonicalize(path).map_err(|e| lookup_error(path, e))?;
         if self
             .roots
@@ -221,10 +275,6 @@ impl Policy {
                 kind: kind_of(&meta.file_type()),
             });
         }
-        OPENED
-            .lock()
-            .unwrap_or_else(|e| e.into_inner())
-            .insert(full.clone());
         Ok(full)
     }
 

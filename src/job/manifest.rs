@@ -24,7 +24,7 @@ use crate::io::digest::{sha256, sha256_file};
 use crate::io::policy::{self, PathError, Policy};
 use crate::io::{self, IoError};
 
-use crate::render::split::FrameRange;
+use super::split::FrameRange;
 
 /// The format of the file; a file of another version is refused, never guessed at.
 pub const VERSION: u32 = 1;

@@ -1,6 +1,6 @@
 //! Tiles of a split frame: writing one (`--tile I/N`) and assembling them again (`merge`).
 //!
-//! A tile is a band of rows ([`Window::band`]) rendered with the frame's own camera and
+//! A tile is a band of rows ([`Slice::band`](super::split::Slice::band)) rendered with the frame's own camera and
 //! sampling: every sample is hashed from its full-frame pixel index, so a tile's pixels are
 //! the whole frame's, bit for bit, and the assembled files equal a whole-frame render's bytes.
 //!
@@ -14,8 +14,9 @@ use std::path::{Path, PathBuf};
 use crate::io::{self, ExrLayer, ExrWindow, IoError, PngLayout};
 
 use super::output::exr_layers;
-use crate::render::split::{Slice, Window};
+use super::split::Slice;
 use crate::render::Image;
+use crate::render::Window;
 
 /// Why tiles could not be assembled; every variant names the files.
 #[derive(Debug, thiserror::Error)]

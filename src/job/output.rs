@@ -1,7 +1,7 @@
 //! Writing a rendered [`Image`]: PNG (8-bit sRGB beauty) and EXR (linear f32, the beauty
 //! first, then one layer per graph output and AOV). Both are written atomically.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use crate::io::{write_exr as write_exr_layers, write_png as write_png_pixels, ExrLayer, IoError};
 use crate::types::Type;
@@ -67,4 +67,15 @@ pub(super) fn exr_layers(image: &Image) -> Vec<ExrLayer> {
             .map(exr_layer),
     );
     layers
+}
+
+/// `path` with its run of `#` replaced by `frame`, zero-padded to the run's length.
+pub fn frame_path(path: &Path, frame: i64) -> PathBuf {
+    let s = path.to_string_lossy();
+    let Some(start) = s.find('#') else {
+        return path.to_path_buf();
+    };
+    let len = s[start..].chars().take_while(|&c| c == '#').count();
+    let n = format!("{frame:0len$}");
+    PathBuf::from(format!("{}{}{}", &s[..start], n, &s[start + len..]))
 }

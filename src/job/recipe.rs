@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
 use std::sync::{Arc, Mutex, OnceLock};
 
+use crate::io::Reads;
 use crate::lines::Stroke;
 use crate::nodes::BuildEnv;
 use crate::scene::procedural::Water;
@@ -18,13 +19,9 @@ use glam::Vec4;
 use crate::texture::{ColorSpace, Texture, TextureCache};
 
 use super::shared_bvh::{BvhUse, SharedBvh};
-use crate::render::Aov;
-use crate::render::Image;
-use crate::render::Progress;
-use crate::render::RenderError;
-use crate::render::RenderSettings;
-use crate::render::{load_graph, Shading};
-use crate::render::{Renderer, View};
+use crate::render::{
+    load_graph, Aov, Image, Progress, RenderError, RenderSettings, Renderer, Shading, View,
+};
 
 /// Everything one render (or animation) needs, from a recipe or from a glTF plus flags.
 pub struct Job {
@@ -50,6 +47,9 @@ pub struct Job {
     pub bvh: SharedBvh,
     /// The recipe's projectors (graphs loaded for this job resolve `camera:` against them).
     pub projectors: Projectors,
+    /// The files the job read (started before it loaded anything when made by
+    /// [`Job::open`]): the inputs its manifest digests.
+    pub reads: Reads,
     /// What the framing camera of a scene without cameras frames: every pose of the job.
     framing: OnceLock<Bounds>,
 }
@@ -144,6 +144,7 @@ impl Job {
             water: Vec::new(),
             keyed: None,
             bvh: SharedBvh::default(),
+            reads: Reads::start(),
             framing: OnceLock::new(),
             projectors: Projectors::default(),
         }
@@ -190,6 +191,7 @@ impl Job {
             water: recipe.water,
             keyed: keys_params.then(|| KeyedGraphs::new(recipe.graphs, dir, env.clone())),
             bvh: SharedBvh::default(),
+            reads: Reads::start(),
             framing: OnceLock::new(),
             projectors: recipe.projectors,
         })

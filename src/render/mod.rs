@@ -21,11 +21,11 @@ mod pixel_ao;
 mod renderer;
 mod settings;
 mod shading;
-pub mod split;
 mod strokes;
 mod surface;
 mod textures;
 mod tiles;
+mod window;
 
 pub use aov::Aov;
 pub use camera::{RasterCamera, RayDiff};
@@ -38,3 +38,4 @@ pub use settings::RenderSettings;
 pub use shading::{beauty_output, load_graph, Shading, DEFAULT_GRAPH};
 pub use textures::{texture_from_encoded, MaterialTextures, Uvs};
 pub use tiles::Progress;
+pub use window::Window;

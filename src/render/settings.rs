@@ -3,7 +3,7 @@
 use glam::Vec3;
 
 use super::aov::Aov;
-use super::split::Window;
+use super::window::Window;
 
 /// How to render: image size, sampling, depth, background, extras.
 #[derive(Clone, Debug, PartialEq)]

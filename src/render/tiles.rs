@@ -13,7 +13,7 @@ use super::aov::Aov;
 use super::context::{Machines, SampleId, TraceContext};
 use super::film::{pixel_offsets, Image, Layer};
 use super::renderer::Renderer;
-use super::split::Window;
+use super::window::Window;
 use super::RenderError;
 
 const TILE: u32 = 16;

@@ -5,9 +5,9 @@
 //! window: no pixel before it, so no guess) must equal the same pixel of the whole frame.
 
 use glam::{Mat4, Vec3, Vec4};
-use shadetree::job::recipe::Job;
+use shadetree::job::Job;
 use shadetree::nodes::BuildEnv;
-use shadetree::render::split::Window;
+use shadetree::render::Window;
 use shadetree::render::{load_graph, RenderSettings, Shading};
 use shadetree::scene::{procedural, CameraChoice, Material, Scene};
 use shadetree::texture::TextureCache;

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use glam::{Quat, Vec2, Vec3, Vec4};
-use shadetree::job::recipe::height_image;
+use shadetree::job::height_image;
 use shadetree::scene::procedural::{Water, Wave};
 use shadetree::scene::recipe::schema::Interp;
 use shadetree::scene::recipe::{sampler, FrameState, Recipe, Target};

@@ -5,7 +5,7 @@ use std::path::Path;
 use std::process::Command;
 
 use glam::{Mat4, Vec2, Vec3, Vec4};
-use shadetree::job::recipe::Job;
+use shadetree::job::Job;
 use shadetree::lines::svg;
 use shadetree::nodes::BuildEnv;
 use shadetree::render::{load_graph, Image, RenderSettings, Shading};

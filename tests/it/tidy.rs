@@ -5,7 +5,10 @@
 //!    top-level module into another must go to a lower layer of the order written in
 //!    `ARCHITECTURE.md` (its `layers` block), never along a forbidden edge, and into the node
 //!    library only through its registry.
-//! 2. No import loops between files. A module's `mod.rs` naming its own children (declaring,
+//! 2. One door: outside `cli`, `job` and `render`, a path names only what the module's
+//!    `mod.rs` re-exports, never one of its child modules (bar the API submodules listed in
+//!    [`ONE_DOOR`]).
+//! 3. No import loops between files. A module's `mod.rs` naming its own children (declaring,
 //!    re-exporting, listing them in a registry) is the module's facade and does not count; any
 //!    other cycle of files importing each other does.
 //!
@@ -27,6 +30,10 @@ const FORBIDDEN: &[(&str, &str, &str)] = &[(
 /// registry (`nodes/mod.rs`) and build environment; node files are private to it, so shared
 /// math lives below (`math`), not in a node file.
 const FACADES: &[(&str, &[&str])] = &[("nodes", &["nodes/mod.rs", "nodes/env.rs"])];
+
+/// Modules entered only through their `mod.rs`: outside them, no path names a child module,
+/// except the API submodules listed (whose names read best qualified: `composite::check`).
+const ONE_DOOR: &[(&str, &[&str])] = &[("cli", &[]), ("job", &["composite"]), ("render", &[])];
 
 /// Known violations, each being fixed by a change in flight; the lead empties this list when
 /// those changes merge. An entry is an import (`from.rs -> to.rs`) or an import loop (its
@@ -542,6 +549,53 @@ fn layer_violations(files: &[File], edges: &Edges) -> Vec<(String, String)> {
     out
 }
 
+/// Paths that enter a one-door module through a child (`crate::render::tiles::Progress` from
+/// outside `render`), as `from.rs -> module::child` with the sites.
+fn door_violations(files: &[File]) -> Vec<(String, String)> {
+    let src = root().join("src");
+    let mut found: BTreeMap<String, Vec<String>> = BTreeMap::new();
+    for f in files {
+        let Some(top) = f.top() else {
+            continue;
+        };
+        for (at, path) in paths(&f.code) {
+            let segs: Vec<&str> = path.split("::").collect();
+            let [first, module, child, ..] = segs[..] else {
+                continue;
+            };
+            if first != "crate" || module == top {
+                continue;
+            }
+            let Some((_, api)) = ONE_DOOR.iter().find(|d| d.0 == module) else {
+                continue;
+            };
+            let child_path = [module.to_string(), child.to_string()];
+            if api.contains(&child) || module_file(&src, &child_path).is_none() {
+                continue;
+            }
+            let line = f.code[..at].matches('\n').count() + 1;
+            found
+                .entry(format!("{} -> {module}::{child}", f.rel))
+                .or_default()
+                .push(format!("src/{}:{line}: {path}", f.rel));
+        }
+    }
+    found
+        .into_iter()
+        .map(|(key, sites)| {
+            let module = key
+                .rsplit(" -> ")
+                .next()
+                .unwrap_or("")
+                .split("::")
+                .next()
+                .unwrap_or("");
+            let why = format!("outside `{module}`, use what `{module}/mod.rs` re-exports");
+            (key, format!("{why}\n    {}", sites.join("\n    ")))
+        })
+        .collect()
+}
+
 fn open_to(files: &[&str], to: &str) -> bool {
     files.contains(&to)
 }
@@ -635,6 +689,7 @@ fn imports_follow_the_layers_and_make_no_loops() {
     let (files, edges) = load();
     let found: Vec<(String, String)> = layer_violations(&files, &edges)
         .into_iter()
+        .chain(door_violations(&files))
         .chain(loops(&files, &edges))
         .collect();
     let new: Vec<String> = found
@@ -649,7 +704,7 @@ fn imports_follow_the_layers_and_make_no_loops() {
         .collect();
     assert!(
         new.is_empty(),
-        "imports against the layers of ARCHITECTURE.md (or import loops):\n{}",
+        "imports against the layers of ARCHITECTURE.md, through a side door, or in loops:\n{}",
         new.join("\n")
     );
     assert!(
@@ -673,6 +728,36 @@ fn the_parser_sees_through_comments_strings_and_use_trees() {
         .map(|(_, p)| p)
         .collect();
     assert_eq!(found, ["super::x", "super::y::Z", "crate::m::n"]);
+}
+
+#[test]
+fn a_path_into_a_child_of_a_one_door_module_is_found() {
+    let file = |rel: &str, code: &str| File {
+        rel: rel.into(),
+        module: rel
+            .trim_end_matches(".rs")
+            .split('/')
+            .map(str::to_string)
+            .collect(),
+        code: code.into(),
+    };
+    let found = door_violations(&[
+        file(
+            "cli/x.rs",
+            "use crate::render::tiles::Progress;\nuse crate::render::Image;",
+        ),
+        file("cli/y.rs", "fn f() { crate::job::composite::check(); }"),
+        file("render/z.rs", "use crate::render::tiles::Progress;"),
+    ]);
+    let keys: Vec<&str> = found.iter().map(|(k, _)| k.as_str()).collect();
+    assert_eq!(keys, ["cli/x.rs -> render::tiles"]);
+    assert!(
+        found[0]
+            .1
+            .contains("src/cli/x.rs:1: crate::render::tiles::Progress"),
+        "{}",
+        found[0].1
+    );
 }
 
 #[test]

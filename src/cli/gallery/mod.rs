@@ -15,7 +15,7 @@ use std::path::{Path, PathBuf};
 use rayon::prelude::*;
 
 use crate::eval::Program;
-use crate::job::output::write_png;
+use crate::job::write_png;
 use crate::texture::TextureCache;
 
 use entry::Entry;
@@ -31,9 +31,8 @@ pub struct GalleryArgs {
     /// Swatch width and height in pixels
     #[arg(long, default_value_t = 160)]
     pub size: u32,
-    /// Let graphs read textures under DIR too
-    #[arg(long = "allow-path", value_name = "DIR")]
-    pub allow_path: Vec<PathBuf>,
+    #[command(flatten)]
+    pub allow: crate::cli::flags::PathArgs,
 }
 
 /// Swatch files are the hash and `.png`; nothing else in `swatches/` is touched.
@@ -58,7 +57,8 @@ pub fn run(args: &GalleryArgs) -> u8 {
         eprintln!("error: -o: {e}");
         return 2;
     }
-    let env = crate::nodes::BuildEnv::allowing(args.dirs.iter().chain(&args.allow_path).cloned());
+    let env =
+        crate::nodes::BuildEnv::allowing(args.dirs.iter().chain(&args.allow.allow_path).cloned());
     let swatches = args.out.join("swatches");
     if let Err(e) = std::fs::create_dir_all(&swatches) {
         eprintln!("error: cannot make `{}`: {e}", swatches.display());

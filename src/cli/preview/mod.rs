@@ -37,26 +37,18 @@ pub struct PreviewArgs {
     /// work on it (default: the recipe's first graph, else the built-in one)
     #[arg(long)]
     pub graph: Option<PathBuf>,
-    /// Override a parameter of that graph: NAME=VALUE (a relative texture file resolves
-    /// against the working folder, as in `render`)
-    #[arg(long = "set", value_name = "PARAM=VALUE")]
-    pub set: Vec<String>,
-    /// Let graphs read textures under DIR too
-    #[arg(long = "allow-path", value_name = "DIR")]
-    pub allow_path: Vec<PathBuf>,
+    #[command(flatten)]
+    pub sets: crate::cli::flags::SetArgs,
+    #[command(flatten)]
+    pub allow: crate::cli::flags::PathArgs,
     /// Port to serve on (0: any free port; the address is printed)
     #[arg(long, default_value_t = 8737)]
     pub port: u16,
     /// Address to bind; the default serves only this machine
     #[arg(long, default_value = "127.0.0.1")]
     pub host: IpAddr,
-    #[arg(long)]
-    pub width: Option<u32>,
-    #[arg(long)]
-    pub height: Option<u32>,
-    /// Samples per pixel of the last pass
-    #[arg(long)]
-    pub spp: Option<u32>,
+    #[command(flatten)]
+    pub size: crate::cli::flags::SizeArgs,
 }
 
 impl PreviewArgs {
@@ -69,16 +61,9 @@ impl PreviewArgs {
 }
 
 pub fn run(args: &PreviewArgs) -> u8 {
-    let sets: Option<Vec<(String, String)>> = args
-        .set
-        .iter()
-        .map(|s| {
-            s.split_once('=')
-                .map(|(k, v)| (k.trim().to_string(), v.trim().to_string()))
-        })
-        .collect();
-    let Some(sets) = sets else {
-        return usage("--set: write NAME=VALUE");
+    let sets = match args.sets.pairs() {
+        Ok(s) => s,
+        Err(e) => return e.exit(),
     };
     let addr = SocketAddr::new(args.host, args.port);
     let listener = match TcpListener::bind(addr) {
@@ -99,10 +84,10 @@ pub fn run(args: &PreviewArgs) -> u8 {
         scene: args.scene.clone(),
         graph: args.graph.clone(),
         sets,
-        env: super::render::env_for(args.graph.as_deref(), &args.allow_path, &args.scene),
-        width: args.width,
-        height: args.height,
-        spp: args.spp,
+        env: args.allow.env(args.graph.as_deref(), &args.scene),
+        width: args.size.width,
+        height: args.size.height,
+        spp: args.size.spp,
     };
     let (session, tasks) = Session::new(spec);
     let s = session.clone();

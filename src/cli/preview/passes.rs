@@ -6,7 +6,7 @@ use std::sync::atomic::AtomicBool;
 use std::time::{Duration, Instant};
 
 use crate::io::png_bytes;
-use crate::job::recipe::Job;
+use crate::job::Job;
 use crate::render::{Image, RenderError, RenderSettings};
 use crate::texture::TextureCache;
 use crate::types::Type;

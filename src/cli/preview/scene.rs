@@ -6,11 +6,11 @@ use std::path::{Path, PathBuf};
 
 use crate::graph::view::{view, viewables, Viewable};
 use crate::graph::{self, Graph, Loaded, Sets};
-use crate::job::recipe::{height_image, Job};
+use crate::io::Reads;
+use crate::job::{Job, Source};
 use crate::nodes::BuildEnv;
-use crate::render::{RenderSettings, Shading, DEFAULT_GRAPH};
-use crate::scene::recipe::{Binding, GraphSpec, Recipe};
-use crate::scene::Scene;
+use crate::render::{Shading, DEFAULT_GRAPH};
+use crate::scene::recipe::{Binding, GraphSpec};
 use crate::types::Type;
 
 use super::params::{param_infos, ParamInfo};
@@ -56,7 +56,16 @@ pub struct Focus {
 pub struct Prepared {
     pub job: Job,
     pub focus: Focus,
-    pub watched: Vec<PathBuf>,
+    /// The files named on the command line, watched even while they are missing.
+    named: Vec<PathBuf>,
+}
+
+impl Prepared {
+    /// The files to watch: those named and every file the job read or tried to read so far
+    /// (asked again after a render, which reads the material textures).
+    pub fn watched(&self) -> Vec<PathBuf> {
+        watched(&self.named, &self.job.reads)
+    }
 }
 
 /// Why nothing can be rendered, and the files to watch for a fix.
@@ -77,149 +86,48 @@ struct Graphs {
     cli: Vec<(String, String)>,
 }
 
-enum Source {
-    Recipe(Box<Recipe>),
-    Gltf(Box<Scene>),
+fn watched(named: &[PathBuf], reads: &Reads) -> Vec<PathBuf> {
+    let mut all: Vec<PathBuf> = named.iter().cloned().chain(reads.watched()).collect();
+    all.sort();
+    all.dedup();
+    all
 }
 
+/// The job the page shows: loaded as `render` loads it ([`Source`]), the focus graph with the
+/// page's overrides and viewed value; every file it read noted for the watcher.
 pub fn prepare(spec: &Spec, choice: &Choice) -> Result<Prepared, Failed> {
-    let mut watched: Vec<PathBuf> = std::iter::once(spec.scene.clone())
+    let reads = Reads::start();
+    let named: Vec<PathBuf> = std::iter::once(spec.scene.clone())
         .chain(spec.graph.clone())
         .collect();
-    let fail = |text: String, watched: Vec<PathBuf>| Failed { text, watched };
-    let (source, graphs) = match load_scene(spec, &mut watched) {
-        Ok(s) => s,
-        Err(text) => return Err(fail(text, watched)),
+    let fail = |text: String| Failed {
+        text,
+        watched: watched(&named, &reads),
     };
-    let (shading, focus) = match build_shading(&graphs, choice, &spec.env, &mut watched) {
-        Ok(s) => s,
-        Err(text) => return Err(fail(text, watched)),
+    let source = Source::load(&spec.scene).map_err(|e| fail(e.to_string()))?;
+    let (specs, dir) = source.graphs(spec.graph.as_deref());
+    let graphs = Graphs {
+        focus: specs.iter().position(|g| g.path.is_some()).unwrap_or(0),
+        specs,
+        dir,
+        cli: spec.sets.clone(),
     };
-    let mut job = match source {
-        Source::Recipe(r) => match Job::from_parts(*r, shading, &spec.env) {
-            Ok(j) => j,
-            Err(e) => return Err(fail(e.to_string(), watched)),
-        },
-        Source::Gltf(scene) => Job::new(*scene, shading, RenderSettings::default()),
-    };
+    let env = source.env(&spec.env);
+    let (shading, focus) = build_shading(&graphs, choice, &env).map_err(fail)?;
+    let mut job = source
+        .into_job(shading, &env)
+        .map_err(|e| fail(e.to_string()))?;
+    job.reads = reads.clone();
     // The preview shows one still: keyed parameters would override the page's values.
     job.keyed = None;
     let s = &mut job.settings;
     s.width = spec.width.unwrap_or(s.width).max(1);
     s.height = spec.height.unwrap_or(s.height).max(1);
     s.spp = spec.spp.unwrap_or(s.spp);
-    if let Err(e) = super::super::limits::budget(&job) {
-        return Err(fail(format!("error: {e}"), watched));
+    if let Err(e) = crate::job::budget(&job) {
+        return Err(fail(format!("error: {e}")));
     }
-    watched.sort();
-    watched.dedup();
-    Ok(Prepared {
-        job,
-        focus,
-        watched,
-    })
-}
-
-/// The scene (recipe or glTF) and its graphs, the focus graph with the command line's
-/// overrides.
-fn load_scene(spec: &Spec, watched: &mut Vec<PathBuf>) -> Result<(Source, Graphs), String> {
-    let is_recipe = spec.scene.extension().and_then(|e| e.to_str()) == Some("toml");
-    let flag = spec.graph.as_ref().map(|g| GraphSpec {
-        path: Some(g.clone()),
-        sets: Vec::new(),
-        binding: Binding::Default,
-    });
-    let cli = spec.sets.clone();
-    if !is_recipe {
-        watched.extend(scene_files(&spec.scene));
-        let scene = Scene::load(&spec.scene).map_err(|e| e.to_string())?;
-        let specs = vec![flag.unwrap_or(GraphSpec {
-            path: None,
-            sets: Vec::new(),
-            binding: Binding::Default,
-        })];
-        let dir = PathBuf::from(".");
-        return Ok((
-            Source::Gltf(Box::new(scene)),
-            Graphs {
-                specs,
-                focus: 0,
-                dir,
-                cli,
-            },
-        ));
-    }
-    watched.extend(recipe_files(&spec.scene));
-    let recipe = Recipe::load(&spec.scene, &height_image).map_err(|e| e.to_string())?;
-    let dir = recipe.source.dir().to_path_buf();
-    let (specs, focus) = match flag {
-        Some(f) => (vec![f], 0),
-        None => {
-            let specs = recipe.graphs.clone();
-            let focus = specs.iter().position(|g| g.path.is_some()).unwrap_or(0);
-            (specs, focus)
-        }
-    };
-    let specs = if specs.is_empty() {
-        vec![GraphSpec {
-            path: None,
-            sets: Vec::new(),
-            binding: Binding::Default,
-        }]
-    } else {
-        specs
-    };
-    Ok((
-        Source::Recipe(Box::new(recipe)),
-        Graphs {
-            specs,
-            focus,
-            dir,
-            cli,
-        },
-    ))
-}
-
-/// Files a glTF names beside itself (buffers, images): watched, not read here.
-fn scene_files(path: &Path) -> Vec<PathBuf> {
-    let dir = graph::folder_of(path);
-    let Ok(text) = std::fs::read_to_string(path) else {
-        return Vec::new();
-    };
-    let Ok(json) = serde_json::from_str::<serde_json::Value>(&text) else {
-        return Vec::new();
-    };
-    ["buffers", "images"]
-        .iter()
-        .filter_map(|k| json.get(k)?.as_array())
-        .flatten()
-        .filter_map(|b| b.get("uri")?.as_str())
-        .filter(|u| !u.starts_with("data:"))
-        .map(|u| dir.join(u))
-        .collect()
-}
-
-/// Files a recipe names (its glTF, height-field images): watched, not read here.
-fn recipe_files(path: &Path) -> Vec<PathBuf> {
-    let dir = graph::folder_of(path);
-    let Ok(text) = std::fs::read_to_string(path) else {
-        return Vec::new();
-    };
-    let Ok(table) = text.parse::<toml::Table>() else {
-        return Vec::new();
-    };
-    let gltf = table
-        .get("gltf")
-        .and_then(|v| v.as_str())
-        .map(|g| dir.join(g));
-    let images = table
-        .get("object")
-        .and_then(|o| o.as_array())
-        .into_iter()
-        .flatten()
-        .filter_map(|o| o.get("image")?.as_str())
-        .map(|i| dir.join(i));
-    gltf.into_iter().chain(images).collect()
+    Ok(Prepared { job, focus, named })
 }
 
 /// Every graph loaded and compiled, bound as the scene says; the focus graph with the page's
@@ -228,7 +136,6 @@ fn build_shading(
     graphs: &Graphs,
     choice: &Choice,
     env: &BuildEnv,
-    watched: &mut Vec<PathBuf>,
 ) -> Result<(Shading, Focus), String> {
     let mut shading: Option<Shading> = None;
     let mut focus = None;
@@ -237,7 +144,7 @@ fn build_shading(
             true => [&graphs.cli, &choice.sets],
             false => [&[], &[]],
         };
-        let mut loaded = load(g, later, &graphs.dir, env, watched)?;
+        let mut loaded = load(g, later, &graphs.dir, env)?;
         if i == graphs.focus {
             let (f, viewed) = focus_of(g.path.clone(), &loaded, choice);
             if let Some(v) = viewed {
@@ -269,8 +176,8 @@ fn shown(g: &GraphSpec, e: graph::LoadError) -> String {
     format!("{file}: the graph has errors:\n{e}")
 }
 
-/// One graph through the front door, its files (sources, presets, textures) noted for the
-/// watcher even when it fails. The scene's overrides come first, then `[command line, page]`:
+/// One graph through the front door (its files, sources, presets and textures, noted by the
+/// job's recorder even when it fails). The scene's overrides come first, then `[command line, page]`:
 /// the command line's texture files resolve against the working folder, the others against
 /// `dir`.
 fn load(
@@ -278,7 +185,6 @@ fn load(
     [cli, page]: [&[(String, String)]; 2],
     dir: &Path,
     env: &BuildEnv,
-    watched: &mut Vec<PathBuf>,
 ) -> Result<Loaded, String> {
     let path = spec.path.as_deref();
     let sets = Sets {
@@ -286,10 +192,7 @@ fn load(
         base: Some(dir),
     };
     let loaded = match path {
-        Some(p) => {
-            watched.push(p.to_path_buf());
-            graph::load(p, None, sets, env)
-        }
+        Some(p) => graph::load(p, None, sets, env),
         None => graph::load_text(Path::new(BUILT_IN), DEFAULT_GRAPH, sets, env),
     };
     let loaded = loaded.and_then(|mut l| {
@@ -307,19 +210,7 @@ fn load(
         )?;
         Ok(l)
     });
-    match loaded {
-        Ok(l) => {
-            watched.extend(l.dependencies());
-            Ok(l)
-        }
-        Err(e) => {
-            if let Some(p) = path.filter(|p| p.extension().is_some_and(|e| e == "shade")) {
-                let (lib, _, _) = graph::load::open(p);
-                watched.extend(lib.sources.iter().map(|f| f.path.clone()));
-            }
-            Err(shown(spec, e))
-        }
-    }
+    loaded.map_err(|e| shown(spec, e))
 }
 
 /// The page's view of the focus graph, and the graph retargeted to the viewed value.

@@ -151,15 +151,17 @@ impl Session {
                     on_watched(&f.watched);
                     self.failure(task.gen, &f.text);
                 }
-                Ok(p) => {
-                    on_watched(&p.watched);
-                    self.render(&task, p);
+                Ok(mut p) => {
+                    on_watched(&p.watched());
+                    self.render(&task, &mut p);
+                    // The render read the material textures: watched from now on too.
+                    on_watched(&p.watched());
                 }
             }
         }
     }
 
-    fn render(&self, task: &Task, mut p: Prepared) {
+    fn render(&self, task: &Task, p: &mut Prepared) {
         // The focus first: a page that saw the signature may save a preset from it at once.
         *lock(&self.focus) = Some(p.focus.clone());
         self.hub.signature(&signature(&p.focus));

@@ -1,12 +1,14 @@
 //! Splitting work between processes: a frame range with a step (`A..B:STEP`), the I-th of N
 //! equal contiguous slices of a list (`I/N`: a chunk of frames, a band of rows) and the pixel
-//! window a band covers.
+//! window ([`Window`]) a band covers.
 //!
 //! Slices are computed from counts alone, so every process of a farm agrees on them without
 //! talking to the others: slice `I` of `N` over `len` items is `[(I-1)*len/N, I*len/N)`.
 
 use std::fmt;
 use std::ops::Range;
+
+use crate::render::Window;
 
 /// Why a range or a slice was refused; the message says what to write instead.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
@@ -147,41 +149,14 @@ impl Slice {
         let at = |k: u32| (k as u128 * len as u128 / self.count as u128) as u64;
         at(self.index - 1)..at(self.index)
     }
-}
 
-impl fmt::Display for Slice {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}/{}", self.index, self.count)
-    }
-}
-
-/// A rectangle of pixels of a frame, `(x, y)` its top-left corner, row 0 at the top.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-pub struct Window {
-    pub x: u32,
-    pub y: u32,
-    pub width: u32,
-    pub height: u32,
-}
-
-impl Window {
-    /// The whole of a `width x height` frame.
-    pub fn full(width: u32, height: u32) -> Window {
-        Window {
-            x: 0,
-            y: 0,
-            width,
-            height,
-        }
-    }
-
-    /// The band of rows `slice` picks from a `width x height` frame, or `None` when the
+    /// The band of rows this slice picks from a `width x height` frame, or `None` when the
     /// frame has fewer rows than slices (a band would be empty).
-    pub fn band(slice: Slice, width: u32, height: u32) -> Option<Window> {
-        if slice.count > height {
+    pub fn band(&self, width: u32, height: u32) -> Option<Window> {
+        if self.count > height {
             return None;
         }
-        let rows = slice.of(height.into());
+        let rows = self.of(height.into());
         Some(Window {
             x: 0,
             y: rows.start as u32,
@@ -189,42 +164,11 @@ impl Window {
             height: (rows.end - rows.start) as u32,
         })
     }
-
-    pub fn area(&self) -> u64 {
-        u64::from(self.width) * u64::from(self.height)
-    }
-
-    /// The rectangle both windows cover, if any.
-    pub fn overlap(&self, o: &Window) -> Option<Window> {
-        let x = self.x.max(o.x);
-        let y = self.y.max(o.y);
-        let x1 = (self.x + self.width).min(o.x + o.width);
-        let y1 = (self.y + self.height).min(o.y + o.height);
-        (x < x1 && y < y1).then(|| Window {
-            x,
-            y,
-            width: x1 - x,
-            height: y1 - y,
-        })
-    }
-
-    /// Whether the window lies inside a `width x height` frame.
-    pub fn inside(&self, width: u32, height: u32) -> bool {
-        u64::from(self.x) + u64::from(self.width) <= u64::from(width)
-            && u64::from(self.y) + u64::from(self.height) <= u64::from(height)
-    }
 }
 
-impl fmt::Display for Window {
+impl fmt::Display for Slice {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "columns {}..{}, rows {}..{}",
-            self.x,
-            self.x + self.width,
-            self.y,
-            self.y + self.height
-        )
+        write!(f, "{}/{}", self.index, self.count)
     }
 }
 
@@ -316,7 +260,12 @@ mod tests {
 
     #[test]
     fn bands_split_rows_and_overlaps_are_found() {
-        let b = |i: u32| Window::band(Slice::parse(&format!("{i}/3")).unwrap(), 8, 10).unwrap();
+        let b = |i: u32| {
+            Slice::parse(&format!("{i}/3"))
+                .unwrap()
+                .band(8, 10)
+                .unwrap()
+        };
         assert_eq!((b(1).y, b(1).height), (0, 3));
         assert_eq!((b(2).y, b(2).height), (3, 3));
         assert_eq!((b(3).y, b(3).height), (6, 4));
@@ -336,7 +285,7 @@ mod tests {
                 height: 1
             })
         );
-        assert!(Window::band(Slice::parse("3/3").unwrap(), 8, 2).is_none());
+        assert!(Slice::parse("3/3").unwrap().band(8, 2).is_none());
         assert!(b(3).inside(8, 10) && !b(3).inside(8, 9));
     }
 }

@@ -1,24 +1,26 @@
 //! What a render job asks for, checked before anything is allocated: the resource budget
 //! (frame size, samples, threads, light samples; the frames of a call are counted where the
-//! sequence is split, in `frames.rs`), finite numbers, and outputs the path policy allows. Every refusal is a usage error (exit 2) naming the limit or the flag.
+//! sequence is split, in `sequence.rs`), finite numbers, and outputs the path policy allows.
+//! Every refusal names the limit or the flag.
 
-use super::exit::usage;
 use std::path::Path;
 
 use crate::budget::{check, Limit};
 use crate::io::policy;
-use crate::job::recipe::Job;
 use crate::scene::{CameraChoice, SceneLight};
 
+use super::error::JobError;
+use super::recipe::Job;
+
 /// Checks `job` (with `time`, the `--time` flag) before it starts.
-pub(crate) fn check_job(job: &Job, time: Option<f32>) -> Result<(), u8> {
-    budget(job).map_err(usage)?;
-    numbers(job, time).map_err(usage)?;
-    outputs(job.output.as_deref(), job.exr.as_deref()).map_err(usage)
+pub(crate) fn check_job(job: &Job, time: Option<f32>) -> Result<(), JobError> {
+    budget(job).map_err(JobError::budget)?;
+    numbers(job, time).map_err(JobError::usage)?;
+    outputs(job.output.as_deref(), job.exr.as_deref()).map_err(JobError::usage)
 }
 
 /// The job's frame size, samples, threads, frames and light samples against the budget.
-pub(crate) fn budget(job: &Job) -> Result<(), String> {
+pub fn budget(job: &Job) -> Result<(), String> {
     let s = &job.settings;
     if s.spp == 0 {
         return Err("samples per pixel (--spp or `spp =`) must be at least 1".into());
@@ -72,7 +74,7 @@ fn numbers(job: &Job, time: Option<f32>) -> Result<(), String> {
 
 /// Outputs (`-o`, `--exr`): the right extension, distinct files, and targets the policy may
 /// replace.
-pub(crate) fn outputs(output: Option<&Path>, exr: Option<&Path>) -> Result<(), String> {
+pub fn outputs(output: Option<&Path>, exr: Option<&Path>) -> Result<(), String> {
     if let (Some(png), Some(exr)) = (output, exr) {
         if policy::same_file(png, exr) {
             return Err(format!(
@@ -104,10 +106,10 @@ pub(crate) fn outputs(output: Option<&Path>, exr: Option<&Path>) -> Result<(), S
 
 /// A recipe's own `output`/`exr` must stay under the recipe's folder, unless `-o`/`--exr`
 /// (`overridden`: png, exr) replace them.
-pub(crate) fn recipe_outputs(recipe: &Path, job: &Job, overridden: [bool; 2]) -> Result<(), u8> {
+pub fn recipe_outputs(recipe: &Path, job: &Job, overridden: [bool; 2]) -> Result<(), JobError> {
     for (p, over) in [&job.output, &job.exr].into_iter().zip(overridden) {
         if let (Some(p), false) = (p, over) {
-            policy::output_within(recipe, p).map_err(usage)?;
+            policy::output_within(recipe, p).map_err(JobError::usage)?;
         }
     }
     Ok(())
@@ -115,11 +117,11 @@ pub(crate) fn recipe_outputs(recipe: &Path, job: &Job, overridden: [bool; 2]) ->
 
 /// `--frames A..B` over several frames needs `####` in `-o`/`--exr`, else one file would be
 /// overwritten frame after frame (the `composite` command's outputs; `render` checks its
-/// own in `frames.rs`).
-pub(crate) fn frame_names(
+/// own in `sequence.rs`).
+pub fn frame_names(
     frames: Option<&str>,
     outputs: [(Option<&Path>, &str); 2],
-) -> Result<(), u8> {
+) -> Result<(), JobError> {
     let Some((a, b)) = frames.and_then(|f| f.split_once("..")) else {
         return Ok(());
     };
@@ -128,7 +130,7 @@ pub(crate) fn frame_names(
     }
     for (path, flag) in outputs {
         if let Some(p) = path.filter(|p| !p.to_string_lossy().contains('#')) {
-            return Err(usage(format!(
+            return Err(JobError::usage(format!(
                 "{flag} `{}`: several frames need `####` in the name (replaced by the frame number)",
                 p.display()
             )));
