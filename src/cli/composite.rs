@@ -3,7 +3,7 @@
 //! [`crate::job::composite`]). With `--frames`, `####` in layer files and outputs is the
 //! frame number, as for `render`.
 
-use super::exit::{input, usage};
+use super::exit::{bad_usage, input, CliError};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -118,19 +118,19 @@ fn at_frame(bindings: &[Binding], n: Option<i64>) -> Vec<Binding> {
 /// The frames to composite: `(frame number for ####, moment)`.
 type Frames = Vec<(Option<i64>, Moment)>;
 
-fn frames(args: &CompositeArgs) -> Result<Frames, u8> {
+fn frames(args: &CompositeArgs) -> Result<Frames, CliError> {
     if !(args.fps.is_finite() && args.fps > 0.0) {
-        return Err(usage("--fps must be a positive number"));
+        return Err(bad_usage("--fps must be a positive number"));
     }
     match (&args.frames, args.time) {
-        (Some(_), Some(_)) => Err(usage(
+        (Some(_), Some(_)) => Err(bad_usage(
             "--time and --frames both set the time; give one (frame N is at N / fps seconds)",
         )),
         (Some(f), None) => {
             let (a, b) = parse_frames(f)
-                .ok_or_else(|| usage(format!("--frames `{f}`: write A..B with A <= B")))?;
+                .ok_or_else(|| bad_usage(format!("--frames `{f}`: write A..B with A <= B")))?;
             let n = (b as i128 - a as i128 + 1).clamp(0, u64::MAX as i128) as u64;
-            check(Limit::Frames, n, format!("frames {a}..{b}")).map_err(usage)?;
+            check(Limit::Frames, n, format!("frames {a}..{b}")).map_err(bad_usage)?;
             Ok((a..=b)
                 .map(|f| {
                     let at = Moment {
@@ -144,7 +144,7 @@ fn frames(args: &CompositeArgs) -> Result<Frames, u8> {
         (None, t) => {
             let time = t.unwrap_or(0.0);
             if !time.is_finite() {
-                return Err(usage(format!(
+                return Err(bad_usage(format!(
                     "--time must be a finite number of seconds, not {time}"
                 )));
             }
@@ -158,55 +158,56 @@ fn frames(args: &CompositeArgs) -> Result<Frames, u8> {
 }
 
 /// Checks of the command line before any file is read: exit 2 on a bad one.
-fn preflight(args: &CompositeArgs) -> Result<(Vec<Binding>, Frames), u8> {
+fn preflight(args: &CompositeArgs) -> Result<(Vec<Binding>, Frames), CliError> {
     let bindings: Vec<Binding> = args
         .layers
         .iter()
         .map(|l| parse_layer(l))
         .collect::<Result<_, _>>()
-        .map_err(usage)?;
+        .map_err(bad_usage)?;
+    // A malformed --set is reported where the graph loads, after the graph's own errors.
+    let sets = args.graph.sets.pairs().unwrap_or_default();
     if bindings.is_empty() {
-        return Err(usage(CompositeError::NoLayers));
+        return Err(bad_usage(CompositeError::NoLayers));
     }
     for (i, b) in bindings.iter().enumerate() {
         if bindings[..i].iter().any(|a| a.param == b.param) {
-            return Err(usage(format!("--layer binds `{}` twice", b.param)));
+            return Err(bad_usage(format!("--layer binds `{}` twice", b.param)));
         }
-        let set = |s: &String| s.split_once('=').is_some_and(|(n, _)| n.trim() == b.param);
-        if args.graph.sets.set.iter().any(set) {
-            return Err(usage(format!(
+        if sets.iter().any(|(n, _)| *n == b.param) {
+            return Err(bad_usage(format!(
                 "`{}` is given by --set and bound by --layer; give it one way",
                 b.param
             )));
         }
     }
     if args.output.is_none() && args.exr.is_none() {
-        return Err(usage("no output: give -o OUT.png and/or --exr OUT.exr"));
+        return Err(bad_usage("no output: give -o OUT.png and/or --exr OUT.exr"));
     }
     match args.threads {
-        Some(0) => return Err(usage("--threads must be at least 1")),
-        Some(t) => check(Limit::Threads, t as u64, "--threads").map_err(usage)?,
+        Some(0) => return Err(bad_usage("--threads must be at least 1")),
+        Some(t) => check(Limit::Threads, t as u64, "--threads").map_err(bad_usage)?,
         None => {}
     }
     let frames = frames(args)?;
-    crate::job::outputs(args.output.as_deref(), args.exr.as_deref()).map_err(usage)?;
+    crate::job::outputs(args.output.as_deref(), args.exr.as_deref()).map_err(bad_usage)?;
     let outputs = [
         (args.output.as_deref(), "-o"),
         (args.exr.as_deref(), "--exr"),
     ];
-    crate::job::frame_names(args.frames.as_deref(), outputs).map_err(usage)?;
+    crate::job::frame_names(args.frames.as_deref(), outputs)?;
     Ok((bindings, frames))
 }
 
 /// Frame `n`'s outputs may be replaced and name none of its inputs (the graph and the layer
 /// files): exit 2.
-fn outputs_apart(args: &CompositeArgs, n: Option<i64>, layers: &[Binding]) -> Result<(), u8> {
+fn outputs_apart(args: &CompositeArgs, n: Option<i64>, layers: &[Binding]) -> Result<(), CliError> {
     let inputs: Vec<&Path> = std::iter::once(args.graph_file.as_path())
         .chain(layers.iter().map(|b| b.source.file()))
         .collect();
     let outputs = args.output.iter().chain(&args.exr);
     for out in outputs.map(|p| n.map_or_else(|| p.clone(), |n| frame_path(p, n))) {
-        crate::io::policy::check_output_apart(&out, inputs.iter().copied()).map_err(usage)?;
+        crate::io::policy::check_output_apart(&out, inputs.iter().copied()).map_err(bad_usage)?;
     }
     Ok(())
 }
@@ -214,7 +215,7 @@ fn outputs_apart(args: &CompositeArgs, n: Option<i64>, layers: &[Binding]) -> Re
 pub fn run(args: &CompositeArgs) -> u8 {
     let (bindings, frames) = match preflight(args) {
         Ok(p) => p,
-        Err(code) => return code,
+        Err(e) => return e.exit(),
     };
     let mut loaded = match super::input::load(&args.graph_file, &args.graph) {
         Ok(l) => l,
@@ -229,8 +230,8 @@ pub fn run(args: &CompositeArgs) -> u8 {
     // output is written.
     for (n, _) in &frames {
         let layers = at_frame(&bindings, *n);
-        if let Err(code) = outputs_apart(args, *n, &layers) {
-            return code;
+        if let Err(e) = outputs_apart(args, *n, &layers) {
+            return e.exit();
         }
         if let Err(e) = composite::check(&program, &layers) {
             return input(e);

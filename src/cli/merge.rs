@@ -3,7 +3,7 @@
 //! writes. PNG tiles (each with its `.json` sidecar) make `-o`, EXR tiles (every layer) make
 //! `--exr`; overlapping, missing or mismatched tiles are refused.
 
-use super::exit::usage;
+use super::exit::{bad_usage, usage, CliError};
 use std::path::{Path, PathBuf};
 
 use crate::io::{policy, IoError};
@@ -28,7 +28,7 @@ fn target<'a>(
     out: Option<&'a Path>,
     ext: &str,
     flag: &str,
-) -> Result<Option<(Vec<PathBuf>, &'a Path)>, u8> {
+) -> Result<Option<(Vec<PathBuf>, &'a Path)>, CliError> {
     let has = |p: &Path| {
         p.extension()
             .and_then(|e| e.to_str())
@@ -37,20 +37,20 @@ fn target<'a>(
     let mine: Vec<PathBuf> = tiles.iter().filter(|p| has(p)).cloned().collect();
     match (mine.is_empty(), out) {
         (true, None) => Ok(None),
-        (true, Some(o)) => Err(usage(format!(
+        (true, Some(o)) => Err(bad_usage(format!(
             "{flag} `{}` is made of .{ext} tiles, and none is given",
             o.display()
         ))),
-        (false, None) => Err(usage(format!(
+        (false, None) => Err(bad_usage(format!(
             "{} .{ext} tiles given: add {flag} OUT.{ext} for them",
             mine.len()
         ))),
-        (false, Some(o)) if !has(o) => Err(usage(format!(
+        (false, Some(o)) if !has(o) => Err(bad_usage(format!(
             "{flag} `{}`: the file name must end in .{ext}",
             o.display()
         ))),
         (false, Some(o)) => {
-            policy::check_output_apart(o, tiles.iter().map(PathBuf::as_path)).map_err(usage)?;
+            policy::check_output_apart(o, tiles.iter().map(PathBuf::as_path)).map_err(bad_usage)?;
             Ok(Some((mine, o)))
         }
     }
@@ -87,7 +87,7 @@ pub fn run(args: &MergeArgs) -> u8 {
     let exr = target(&args.tiles, args.exr.as_deref(), "exr", "--exr");
     let (png, exr) = match (png, exr) {
         (Ok(p), Ok(e)) => (p, e),
-        (Err(c), _) | (_, Err(c)) => return c,
+        (Err(e), _) | (_, Err(e)) => return e.exit(),
     };
     let merged = png
         .map(|(tiles, out)| (merge_png(&tiles, out), out))
