@@ -491,6 +491,59 @@ mod tests {
     use super::*;
 
     #[test]
+    fn a_recorder_notes_the_checks_made_while_it_lives() {
+        let dir = tempfile::tempdir().unwrap();
+        let (inside, outside) = (dir.path().join("in"), dir.path().join("out"));
+        std::fs::create_dir_all(&inside).unwrap();
+        std::fs::create_dir_all(&outside).unwrap();
+        for f in [
+            inside.join("a.txt"),
+            inside.join("b.txt"),
+            outside.join("c.txt"),
+        ] {
+            std::fs::write(f, "x").unwrap();
+        }
+        let p = Policy::within([inside.clone()]);
+        let early = Reads::start();
+        p.check(&inside.join("a.txt")).unwrap();
+        let late = Reads::start();
+        p.check(&inside.join("b.txt")).unwrap();
+        let _ = p.check(&outside.join("c.txt")).unwrap_err();
+        let _ = p.check(&inside.join("missing.txt")).unwrap_err();
+        drop(late.clone());
+        let canonical = |f: &str| std::fs::canonicalize(inside.join(f)).unwrap();
+        // Other tests' recorders and checks may run meanwhile: only this folder is asserted.
+        let mine = |files: Vec<PathBuf>| -> Vec<PathBuf> {
+            files
+                .into_iter()
+                .filter(|f| {
+                    f.starts_with(dir.path())
+                        || f.starts_with(std::fs::canonicalize(dir.path()).unwrap())
+                })
+                .collect()
+        };
+        assert_eq!(
+            mine(early.files()),
+            [canonical("a.txt"), canonical("b.txt")]
+        );
+        assert_eq!(mine(late.files()), [canonical("b.txt")]);
+        // A recorder also keeps the files it could not read, as named: worth watching.
+        let mut watched = vec![
+            canonical("b.txt"),
+            inside.join("missing.txt"),
+            outside.join("c.txt"),
+        ];
+        watched.sort();
+        assert_eq!(mine(late.watched()), watched);
+        drop(late);
+        p.check(&inside.join("a.txt")).unwrap();
+        assert_eq!(
+            mine(early.files()),
+            [canonical("a.txt"), canonical("b.txt")]
+        );
+    }
+
+    #[test]
     fn reads_inside_the_roots_and_refuses_outside() {
         let dir = tempfile::tempdir().unwrap();
         let (inside, outside) = (dir.path().join("in"), dir.path().join("out"));
