@@ -11,24 +11,46 @@ pub use crate::math::shading::SpecularModel;
 use crate::types::{Type, Value};
 use glam::{Mat4, Vec2, Vec3, Vec4};
 
-/// A set of [`Service`]s, as a bit mask.
+/// A set of [`Service`]s, as a bit mask of one bit per entry of the `services!` table.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
-pub struct ServiceSet(u16);
+pub struct ServiceSet([u32; SERVICE_WORDS]);
 
-// One bit per service: a service past the mask's width would alias another's bit.
-const _: () = assert!(Service::ALL.len() <= u16::BITS as usize);
+/// The words of a [`ServiceSet`]: as many as the table needs.
+const SERVICE_WORDS: usize = Service::ALL.len().div_ceil(u32::BITS as usize);
+
+// A service's bit is its discriminant: every variant must be its own index in `ALL`, and every
+// index must fit the mask, or two services would share a bit.
+const _: () = {
+    let mut i = 0;
+    while i < Service::ALL.len() {
+        assert!(Service::ALL[i] as usize == i);
+        i += 1;
+    }
+    assert!(Service::ALL.len() <= SERVICE_WORDS * u32::BITS as usize);
+};
 
 impl ServiceSet {
+    fn bit(s: Service) -> (usize, u32) {
+        let i = s as usize;
+        (i / u32::BITS as usize, 1 << (i % u32::BITS as usize))
+    }
+
     pub fn insert(&mut self, s: Service) {
-        self.0 |= 1 << s as u16;
+        let (w, b) = Self::bit(s);
+        self.0[w] |= b;
     }
 
     pub fn contains(self, s: Service) -> bool {
-        self.0 & (1 << s as u16) != 0
+        let (w, b) = Self::bit(s);
+        self.0[w] & b != 0
     }
 
     pub fn union(self, other: ServiceSet) -> ServiceSet {
-        ServiceSet(self.0 | other.0)
+        let mut u = self;
+        for (a, b) in u.0.iter_mut().zip(other.0) {
+            *a |= b;
+        }
+        u
     }
 
     pub fn iter(self) -> impl Iterator<Item = Service> {
@@ -127,14 +149,43 @@ impl GivenValue for Vec3 {
 }
 
 /// Declares the ray-traced services from one table (see its one use below): the [`Service`]
-/// enum and names, the [`ShadingContext`] methods, and the [`GivenContext`] field, default and
-/// `given` key of each.
+/// enum and names, the [`ShadingContext`] methods, the [`Tracer`] methods the renderer
+/// implements and the [`ServiceCache`] of a hit, the [`GivenContext`] field, default and `given`
+/// key of each, and the test context [`Probe`].
+///
+/// Each entry says how its value is kept for a hit: `cached` asks the tracer once per hit and
+/// argument list (the arguments are the key, so they must be `Copy + PartialEq`); `fresh` asks
+/// it every time (a lookup as cheap as a cache, arguments that are references, or a cache of
+/// another shape kept by the tracer itself).
 macro_rules! services {
+    (@slot cached ($($argty:ty),*) $ty:ty) => {
+        std::cell::Cell<Option<(($($argty,)*), $ty)>>
+    };
+    (@slot fresh ($($argty:ty),*) $ty:ty) => {
+        ()
+    };
+    (@ask cached $slot:expr, $trace:expr, ($($arg:ident),*)) => {{
+        let key = ($($arg,)*);
+        let slot = &$slot;
+        match slot.get() {
+            Some((k, v)) if k == key => v,
+            _ => {
+                let v = $trace;
+                slot.set(Some((key, v)));
+                v
+            }
+        }
+    }};
+    (@ask fresh $slot:expr, $trace:expr, ($($arg:ident),*)) => {
+        $trace
+    };
     (
         services {$(
             $(#[$doc:meta])*
             $variant:ident: fn $name:ident($($arg:ident: $argty:ty),*) -> $ty:ty,
-                given $default:expr, $given_doc:literal;
+                traced by $trace:ident, $keep:ident,
+                given $default:expr, $given_doc:literal,
+                probe $probe:expr;
         )*}
         geometry [$($geom_key:tt)*]
     ) => {
@@ -165,6 +216,35 @@ macro_rules! services {
         pub trait ShadingContext {
             fn geom(&self) -> &Geom;
             $($(#[$doc])* fn $name(&self, $($arg: $argty),*) -> $ty;)*
+        }
+
+        /// What the renderer computes for each service, uncached. Every `Tracer` is a
+        /// [`ShadingContext`]: a `cached` service asks its `trace_` method once per argument
+        /// list and keeps the value in the tracer's [`ServiceCache`] (one per hit); a `fresh`
+        /// one asks every time.
+        pub trait Tracer {
+            fn geom(&self) -> &Geom;
+            /// The values this hit's `cached` services have traced.
+            fn cache(&self) -> &ServiceCache;
+            $($(#[$doc])* fn $trace(&self, $($arg: $argty),*) -> $ty;)*
+        }
+
+        /// The values of a hit's `cached` services, keyed by their arguments (a graph that asks
+        /// `ao(8, 1.0)` twice traces once). A `fresh` service's slot is `()`.
+        #[derive(Default)]
+        #[allow(dead_code)]
+        pub struct ServiceCache {
+            $($name: services!(@slot $keep ($($argty),*) $ty),)*
+        }
+
+        impl<T: Tracer> ShadingContext for T {
+            fn geom(&self) -> &Geom {
+                Tracer::geom(self)
+            }
+            $(fn $name(&self, $($arg: $argty),*) -> $ty {
+                services!(@ask $keep Tracer::cache(self).$name,
+                    Tracer::$trace(self, $($arg),*), ($($arg),*))
+            })*
         }
 
         /// A context of fixed values: `given luminance = 0.3` in a test, `--given` on the CLI.
@@ -201,7 +281,6 @@ macro_rules! services {
             }
         }
 
-
         impl ShadingContext for GivenContext {
             fn geom(&self) -> &Geom {
                 &self.geom
@@ -210,60 +289,108 @@ macro_rules! services {
                 self.$name
             })*
         }
+
+        /// A context whose services echo their parameters (each entry's `probe`), so node tests
+        /// see what a node asked for.
+        #[cfg(test)]
+        pub struct Probe(pub Geom);
+
+        #[cfg(test)]
+        impl ShadingContext for Probe {
+            fn geom(&self) -> &Geom {
+                &self.0
+            }
+            $(fn $name(&self, $($arg: $argty),*) -> $ty {
+                $probe
+            })*
+        }
     };
 }
 
-// The one table of ray-traced services. A new service is one entry here plus its
-// implementation in the renderer's tracing context (and its node file).
+// The one table of ray-traced services. A new service is one entry here, the `trace_` method
+// the compiler then asks the renderer's `Tracer` for (`render/context.rs`), and its node file.
 services! {
     services {
         /// Maya surfaceLuminance: `lumMaya` of the incident light, unclamped (NODES.md §11).
         /// `light = None` sums every light.
         Luminance: fn luminance(shadows: bool, light: Option<u32>) -> f32,
-            given 0.0, "surface luminance of the lights (0 dark .. 1 lit, may exceed 1)";
+            traced by trace_luminance, fresh,
+            given 0.0, "surface luminance of the lights (0 dark .. 1 lit, may exceed 1)",
+            probe 10.0 * light.map_or(-1.0, |l| l as f32) + f32::from(u8::from(shadows));
         /// Fraction of the light(s) blocked at the hit (0 lit, 1 in full shadow).
         Shadow: fn shadow(light: Option<u32>) -> f32,
-            given 0.0, "fraction in shadow (0 lit, 1 fully shadowed)";
+            traced by trace_shadow, fresh,
+            given 0.0, "fraction in shadow (0 lit, 1 fully shadowed)",
+            probe light.map_or(-1.0, |l| l as f32);
         /// Fraction of the hemisphere occluded within `radius` (cosine-weighted).
         Ao: fn ao(samples: u32, radius: f32) -> f32,
-            given 0.0, "ambient occlusion (0 open, 1 occluded)";
+            traced by trace_ao, cached,
+            given 0.0, "ambient occlusion (0 open, 1 occluded)",
+            probe samples as f32 + radius;
         /// Colour of the mirror-reflected hit, shaded by its own graph: its output called
         /// `output` (`None`: its beauty, the first colour output).
         Reflect: fn reflect(output: Option<&str>) -> Vec3,
-            given Vec3::ZERO, "colour seen in the mirror direction";
+            traced by trace_reflect, fresh,
+            given Vec3::ZERO, "colour seen in the mirror direction",
+            probe output.map_or(Vec3::new(1.0, 2.0, 3.0), |o| Vec3::new(o.len() as f32, 0.0, 0.0));
         /// 1 on a silhouette, crease or object-boundary line of `width` pixels, else 0.
         Outline: fn outline(width: f32) -> f32,
-            given 0.0, "1 on an outline, 0 elsewhere";
+            traced by trace_outline, cached,
+            given 0.0, "1 on an outline, 0 elsewhere",
+            probe width;
         /// Ink coverage (0..1) of the strokes `style` draws at the pixel: the frame's lines as
         /// the camera sees them, or, inside a reflection, as the mirror shows them.
         Strokes: fn strokes(style: &Style) -> f32,
-            given 0.0, "stroke coverage (0 paper, 1 ink)";
+            traced by trace_strokes, fresh,
+            given 0.0, "stroke coverage (0 paper, 1 ink)",
+            probe style.width;
         /// Visibility of a disk light of `radius` at the eye (NODES.md §15).
         Border: fn border(radius: f32, samples: u32) -> f32,
-            given 1.0, "visibility of the eye light (1 visible)";
+            traced by trace_border, cached,
+            given 1.0, "visibility of the eye light (1 visible)",
+            probe samples as f32 + radius;
         /// Strongest specular term over the lights (NODES.md §13), in [0, 1].
         Specular: fn specular(model: SpecularModel, exponent: f32) -> f32,
-            given 0.0, "specular term (0..1)";
+            traced by trace_specular, fresh,
+            given 0.0, "specular term (0..1)",
+            // phong 0, blinnphong 100, blinn 200, plus the exponent
+            probe exponent + match model {
+                SpecularModel::Phong => 0.0,
+                SpecularModel::BlinnPhong => 100.0,
+                SpecularModel::Blinn => 200.0,
+            };
         /// The material's normal-mapped shading normal (world, face-forwarded). A graph that
         /// uses it is shaded with that normal everywhere (`luminance`, `normal`, ...).
         NormalMap: fn normalmap() -> Vec3,
-            given Vec3::Z, "normal-mapped shading normal (world)";
+            traced by trace_normalmap, fresh,
+            given Vec3::Z, "normal-mapped shading normal (world)",
+            probe Vec3::new(0.0, 0.6, 0.8);
         /// The material's occlusion texture: `1 + strength * (red - 1)`, 1 without one.
         Occlusion: fn occlusion() -> f32,
-            given 1.0, "material occlusion (1 open, 0 occluded)";
+            traced by trace_occlusion, fresh,
+            given 1.0, "material occlusion (1 open, 0 occluded)",
+            probe 0.25;
         /// The material's emissive factor times its emissive texture.
         Emissive: fn emissive() -> Vec3,
-            given Vec3::ZERO, "material emissive colour";
+            traced by trace_emissive, fresh,
+            given Vec3::ZERO, "material emissive colour",
+            probe Vec3::new(4.0, 5.0, 6.0);
         /// The material's metallic factor times its metallic-roughness texture's blue.
         Metallic: fn metallic() -> f32,
-            given 1.0, "material metalness (0 dielectric, 1 metal)";
+            traced by trace_metallic, fresh,
+            given 1.0, "material metalness (0 dielectric, 1 metal)",
+            probe 0.5;
         /// The material's roughness factor times its metallic-roughness texture's green.
         Roughness: fn roughness() -> f32,
-            given 1.0, "material roughness (0 smooth, 1 rough)";
+            traced by trace_roughness, fresh,
+            given 1.0, "material roughness (0 smooth, 1 rough)",
+            probe 0.75;
         /// 1 where nothing blocks the segment from the hit to world point `from` (a
         /// projector's eye) and the hit faces it, else 0.
         Seen: fn seen(from: Vec3) -> f32,
-            given 1.0, "1 where a projector sees the hit, 0 where it is hidden";
+            traced by trace_seen, cached,
+            given 1.0, "1 where a projector sees the hit, 0 where it is hidden",
+            probe from.x + 10.0 * from.y + 100.0 * from.z;
     }
     geometry [
     ("facing", Type::Float, "facing ratio abs(N.V)"),

@@ -7,6 +7,11 @@ pub mod context;
 pub mod kernel;
 pub mod program;
 
-pub use context::{Geom, GivenContext, Service, ServiceSet, ShadingContext, SpecularModel, Style};
+#[cfg(test)]
+pub use context::Probe;
+pub use context::{
+    Geom, GivenContext, Service, ServiceCache, ServiceSet, ShadingContext, SpecularModel, Style,
+    Tracer,
+};
 pub use kernel::{Arg, Code, Frame, Instr, Kernel, NO_BLOCK};
 pub use program::{Machine, Program, ProgramInput, ProgramOutput};

@@ -9,8 +9,7 @@
 
 use super::{find, BuildArgs, BuildEnv, BuildError, NodeDef, Port, PortType};
 use crate::eval::{
-    Arg, Frame, Geom, GivenContext, Instr, Kernel, Program, ProgramOutput, ShadingContext,
-    SpecularModel, NO_BLOCK,
+    Arg, Frame, Geom, GivenContext, Instr, Kernel, Program, ProgramOutput, ShadingContext, NO_BLOCK,
 };
 use crate::io::{write_png8, PngLayout};
 use crate::types::{Type, Value};
@@ -270,68 +269,8 @@ pub fn counted(
     (o.outputs, o.runs)
 }
 
-/// A context whose services echo their parameters, so tests see what a node asked for.
-pub struct Probe(pub Geom);
-
-impl ShadingContext for Probe {
-    fn geom(&self) -> &Geom {
-        &self.0
-    }
-    /// `10·light + shadows` (light -1 for all).
-    fn luminance(&self, shadows: bool, light: Option<u32>) -> f32 {
-        10.0 * light.map_or(-1.0, |l| l as f32) + f32::from(u8::from(shadows))
-    }
-    fn shadow(&self, light: Option<u32>) -> f32 {
-        light.map_or(-1.0, |l| l as f32)
-    }
-    fn ao(&self, samples: u32, radius: f32) -> f32 {
-        samples as f32 + radius
-    }
-    /// `(1, 2, 3)` for the beauty, `(len(output), 0, 0)` for a named output.
-    fn reflect(&self, output: Option<&str>) -> Vec3 {
-        output.map_or(Vec3::new(1.0, 2.0, 3.0), |o| {
-            Vec3::new(o.len() as f32, 0.0, 0.0)
-        })
-    }
-    fn outline(&self, width: f32) -> f32 {
-        width
-    }
-    /// The style's width.
-    fn strokes(&self, style: &crate::eval::Style) -> f32 {
-        style.width
-    }
-    fn border(&self, radius: f32, samples: u32) -> f32 {
-        samples as f32 + radius
-    }
-    /// `100·model + exponent` with phong 0, blinnphong 1, blinn 2.
-    fn specular(&self, model: SpecularModel, exponent: f32) -> f32 {
-        let m = match model {
-            SpecularModel::Phong => 0.0,
-            SpecularModel::BlinnPhong => 1.0,
-            SpecularModel::Blinn => 2.0,
-        };
-        100.0 * m + exponent
-    }
-    fn normalmap(&self) -> Vec3 {
-        Vec3::new(0.0, 0.6, 0.8)
-    }
-    fn occlusion(&self) -> f32 {
-        0.25
-    }
-    fn emissive(&self) -> Vec3 {
-        Vec3::new(4.0, 5.0, 6.0)
-    }
-    fn metallic(&self) -> f32 {
-        0.5
-    }
-    fn roughness(&self) -> f32 {
-        0.75
-    }
-    /// `from.x + 10 from.y + 100 from.z`.
-    fn seen(&self, from: Vec3) -> f32 {
-        from.x + 10.0 * from.y + 100.0 * from.z
-    }
-}
+/// A context whose services echo their parameters (generated from the `services!` table).
+pub use crate::eval::Probe;
 
 /// Evaluates node `name` on constant `inputs` in the [`Probe`] context.
 pub fn eval_probe(name: &str, inputs: &[Value]) -> Vec<Vec4> {

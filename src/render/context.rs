@@ -1,11 +1,16 @@
 //! The tracer-backed [`ShadingContext`] of one hit: services trace only when a graph asks,
 //! and each value is cached for the hit (a graph that calls `shadow()` twice traces once).
+//!
+//! The context is a [`Tracer`]: one `trace_` method per entry of the `services!` table, and
+//! the table's [`ServiceCache`] keeps the values of its `cached` entries. Two caches of another
+//! shape stay here: the shadow fraction per light (shared by `luminance`, `shadow` and
+//! `specular`) and the reflected hit (every `reflect(output: ...)` of a hit reads one ray).
 
 use std::cell::{Cell, RefCell};
 
 use glam::{Vec2, Vec3, Vec4};
 
-use crate::eval::{Geom, Machine, ShadingContext, SpecularModel, Style};
+use crate::eval::{Geom, Machine, ServiceCache, ShadingContext, SpecularModel, Style, Tracer};
 use crate::math::color::lum_maya;
 use crate::math::shading::{specular_term, surface_luminance, IncidentLight};
 use crate::scene::LightKind;
@@ -176,11 +181,8 @@ pub struct TraceContext<'r, 'a> {
     /// next to a line are shaded as the line of the object beside them).
     pub(crate) forced_outline: Option<f32>,
     shadows: RefCell<[f32; CACHED_LIGHTS]>,
-    ao: Cell<Option<(u32, f32, f32)>>,
-    outline: Cell<Option<(f32, f32)>>,
-    border: Cell<Option<(f32, u32, f32)>>,
     reflected: Cell<Option<Reflected>>,
-    seen: Cell<Option<(Vec3, f32)>>,
+    cache: ServiceCache,
 }
 
 impl<'r, 'a> TraceContext<'r, 'a> {
@@ -206,11 +208,8 @@ impl<'r, 'a> TraceContext<'r, 'a> {
             id,
             forced_outline,
             shadows: RefCell::new([f32::NAN; CACHED_LIGHTS]),
-            ao: Cell::new(None),
-            outline: Cell::new(None),
-            border: Cell::new(None),
             reflected: Cell::new(None),
-            seen: Cell::new(None),
+            cache: ServiceCache::default(),
         }
     }
 
@@ -261,14 +260,14 @@ impl<'r, 'a> TraceContext<'r, 'a> {
                 return v;
             }
         }
-        let v = self.trace_shadow(index);
+        let v = self.trace_light_shadow(index);
         if index < CACHED_LIGHTS {
             self.shadows.borrow_mut()[index] = v;
         }
         v
     }
 
-    fn trace_shadow(&self, index: usize) -> f32 {
+    fn trace_light_shadow(&self, index: usize) -> f32 {
         let light = &self.r.lights[index];
         let inc = self.incident(light);
         let g = &self.geom;
@@ -326,7 +325,7 @@ impl<'r, 'a> TraceContext<'r, 'a> {
         }
     }
 
-    fn trace_ao(&self, samples: u32, radius: f32) -> f32 {
+    fn occluded(&self, samples: u32, radius: f32) -> f32 {
         let g = &self.geom;
         let o = self.origin();
         let hemisphere = CosineHemisphere::new(g.n);
@@ -356,7 +355,7 @@ impl<'r, 'a> TraceContext<'r, 'a> {
         (below + blocked) as f32 / local.len() as f32
     }
 
-    fn trace_border(&self, radius: f32, samples: u32) -> f32 {
+    fn eye_visible(&self, radius: f32, samples: u32) -> f32 {
         let cam = &self.r.camera;
         let o = self.origin();
         let (first, k) = self.share(samples);
@@ -371,7 +370,17 @@ impl<'r, 'a> TraceContext<'r, 'a> {
         visible as f32 / k as f32
     }
 
-    fn trace_reflect(&self) -> Reflected {
+    /// The reflected hit, traced on the first ask.
+    fn reflected(&self) -> Reflected {
+        if let Some(r) = self.reflected.get() {
+            return r;
+        }
+        let r = self.trace_mirror();
+        self.reflected.set(Some(r));
+        r
+    }
+
+    fn trace_mirror(&self) -> Reflected {
         if self.depth >= self.r.settings.max_depth {
             return Reflected::MISS;
         }
@@ -416,7 +425,7 @@ impl<'r, 'a> TraceContext<'r, 'a> {
             .unwrap_or(Reflected::MISS)
     }
 
-    fn trace_seen(&self, from: Vec3) -> f32 {
+    fn sees(&self, from: Vec3) -> f32 {
         let g = &self.geom;
         if g.ng.dot(from - g.p) <= 0.0 || g.n.dot(from - g.p) <= 0.0 {
             return 0.0;
@@ -424,7 +433,7 @@ impl<'r, 'a> TraceContext<'r, 'a> {
         !self.segment_blocked(self.origin(), from) as u32 as f32
     }
 
-    fn trace_outline(&self, width: f32) -> f32 {
+    fn on_line(&self, width: f32) -> f32 {
         let radius = outline::stencil_radius(width);
         let centre = outline::Centre {
             object: self.geom.object_id,
@@ -460,12 +469,16 @@ impl<'r, 'a> TraceContext<'r, 'a> {
     }
 }
 
-impl ShadingContext for TraceContext<'_, '_> {
+impl Tracer for TraceContext<'_, '_> {
     fn geom(&self) -> &Geom {
         &self.geom
     }
 
-    fn luminance(&self, shadows: bool, light: Option<u32>) -> f32 {
+    fn cache(&self) -> &ServiceCache {
+        &self.cache
+    }
+
+    fn trace_luminance(&self, shadows: bool, light: Option<u32>) -> f32 {
         let n = self.geom.n;
         let lights = self.lights_in(light).map(|i| {
             let inc = self.incident(&self.r.lights[i]);
@@ -480,7 +493,7 @@ impl ShadingContext for TraceContext<'_, '_> {
         surface_luminance(lights, n, shadows)
     }
 
-    fn shadow(&self, light: Option<u32>) -> f32 {
+    fn trace_shadow(&self, light: Option<u32>) -> f32 {
         let n = self.geom.n;
         let (mut sum, mut weight) = (0.0, 0.0);
         for i in self.lights_in(light) {
@@ -498,29 +511,15 @@ impl ShadingContext for TraceContext<'_, '_> {
         }
     }
 
-    fn ao(&self, samples: u32, radius: f32) -> f32 {
+    fn trace_ao(&self, samples: u32, radius: f32) -> f32 {
         if samples == 0 {
             return 0.0;
         }
-        if let Some((s, r, v)) = self.ao.get() {
-            if s == samples && r == radius {
-                return v;
-            }
-        }
-        let v = self.trace_ao(samples, radius);
-        self.ao.set(Some((samples, radius, v)));
-        v
+        self.occluded(samples, radius)
     }
 
-    fn reflect(&self, output: Option<&str>) -> Vec3 {
-        let r = match self.reflected.get() {
-            Some(r) => r,
-            None => {
-                let r = self.trace_reflect();
-                self.reflected.set(Some(r));
-                r
-            }
-        };
+    fn trace_reflect(&self, output: Option<&str>) -> Vec3 {
+        let r = self.reflected();
         let Some(program) = r.program else {
             return self.r.background();
         };
@@ -535,24 +534,17 @@ impl ShadingContext for TraceContext<'_, '_> {
         index.map_or(Vec3::ZERO, |i| r.values[i].truncate())
     }
 
-    fn outline(&self, width: f32) -> f32 {
+    fn trace_outline(&self, width: f32) -> f32 {
         if let Some(v) = self.forced_outline {
             return v;
         }
         if width <= 0.0 {
             return 0.0;
         }
-        if let Some((w, v)) = self.outline.get() {
-            if w == width {
-                return v;
-            }
-        }
-        let v = self.trace_outline(width);
-        self.outline.set(Some((width, v)));
-        v
+        self.on_line(width)
     }
 
-    fn strokes(&self, style: &Style) -> f32 {
+    fn trace_strokes(&self, style: &Style) -> f32 {
         if let Some(v) = self.forced_outline {
             return v;
         }
@@ -566,48 +558,41 @@ impl ShadingContext for TraceContext<'_, '_> {
         strokes.at(style, self.id.raster, self.depth == 1)
     }
 
-    fn border(&self, radius: f32, samples: u32) -> f32 {
+    fn trace_border(&self, radius: f32, samples: u32) -> f32 {
         if samples == 0 {
             return 1.0;
         }
-        if let Some((r, s, v)) = self.border.get() {
-            if r == radius && s == samples {
-                return v;
-            }
-        }
-        let v = self.trace_border(radius, samples);
-        self.border.set(Some((radius, samples, v)));
-        v
+        self.eye_visible(radius, samples)
     }
 
-    fn normalmap(&self) -> Vec3 {
+    fn trace_normalmap(&self) -> Vec3 {
         // The renderer already bent `n` for graphs that use this service (surface.rs).
         self.geom.n
     }
 
-    fn occlusion(&self) -> f32 {
+    fn trace_occlusion(&self) -> f32 {
         self.r.textures.occlusion(self.material(), &self.uvs())
     }
 
-    fn emissive(&self) -> Vec3 {
+    fn trace_emissive(&self) -> Vec3 {
         self.r.textures.emissive(self.material(), &self.uvs())
     }
 
-    fn metallic(&self) -> f32 {
+    fn trace_metallic(&self) -> f32 {
         self.r
             .textures
             .metallic_roughness(self.material(), &self.uvs())
             .0
     }
 
-    fn roughness(&self) -> f32 {
+    fn trace_roughness(&self) -> f32 {
         self.r
             .textures
             .metallic_roughness(self.material(), &self.uvs())
             .1
     }
 
-    fn specular(&self, model: SpecularModel, exponent: f32) -> f32 {
+    fn trace_specular(&self, model: SpecularModel, exponent: f32) -> f32 {
         let g = &self.geom;
         let mut best = 0.0f32;
         for i in 0..self.r.lights.len() {
@@ -623,14 +608,7 @@ impl ShadingContext for TraceContext<'_, '_> {
         best.clamp(0.0, 1.0)
     }
 
-    fn seen(&self, from: Vec3) -> f32 {
-        if let Some((at, v)) = self.seen.get() {
-            if at == from {
-                return v;
-            }
-        }
-        let v = self.trace_seen(from);
-        self.seen.set(Some((from, v)));
-        v
+    fn trace_seen(&self, from: Vec3) -> f32 {
+        self.sees(from)
     }
 }
