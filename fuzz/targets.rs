@@ -9,7 +9,8 @@ use std::sync::OnceLock;
 
 use shadetree::budget::{self, Limits};
 use shadetree::graph::{self, preset::Preset, CompileOptions, Library};
-use shadetree::lang::{diag, Sources};
+use shadetree::lang::ast::Item;
+use shadetree::lang::{diag, FileId, Sources};
 use shadetree::types::Type;
 
 /// A fuzz target: its name and the function that feeds it one input.
@@ -63,6 +64,16 @@ fn scratch(name: &str, data: &[u8]) -> PathBuf {
 pub fn shade(data: &[u8]) {
     setup();
     let text = String::from_utf8_lossy(data).into_owned();
+    // Any text is a tree: its broken items lie within it, in order.
+    let (module, _) = shadetree::lang::parse::parse(FileId(0), &text);
+    let mut end = 0;
+    for item in &module.items {
+        if let Item::Error(e) = item {
+            assert!(end <= e.span.start && e.span.start <= e.span.end);
+            assert!(e.span.end as usize <= text.len());
+            end = e.span.end;
+        }
+    }
     let mut lib = Library::default();
     let path = PathBuf::from("fuzz.shade");
     lib.sources.add(path.clone(), text);

@@ -2,6 +2,12 @@
 //!
 //! Every node carries the [`Span`] it was parsed from, so errors found later still point at
 //! `file.shade:12:9`.
+//!
+//! The tree has every item of the text, whole or not: an item with a syntax error is an
+//! [`Item::Error`] holding what could be read of it, with [`Stmt::Error`] for a statement that
+//! could not be read and [`ExprKind::Error`] where an expression is missing. The mistakes
+//! themselves are the parser's diagnostics, beside the tree; only the editor reads broken items
+//! (the graph builder sees whole ones: [`Module::items`] of the other kinds).
 
 use super::source::Span;
 
@@ -23,6 +29,17 @@ pub enum Item {
     Import(Import),
     Shader(Shader),
     Test(Test),
+    /// An item with a syntax error, or text at the top level that starts no item.
+    Error(ErrorItem),
+}
+
+/// A broken item: its extent (to the next item) and what could be read of it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ErrorItem {
+    /// The item as far as it could be read (an import, shader or test, never an error), or
+    /// `None` when nothing of it could be.
+    pub partial: Option<Box<Item>>,
+    pub span: Span,
 }
 
 /// `import "lib/paper.shade"` — the shaders of that file become usable as nodes here.
@@ -37,6 +54,8 @@ pub struct Import {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Shader {
     pub name: Ident,
+    /// The `( ... )` of the parameter list.
+    pub parens: Span,
     pub params: Vec<Param>,
     pub body: Vec<Stmt>,
     pub span: Span,
@@ -69,6 +88,8 @@ pub enum Stmt {
         value: Expr,
         span: Span,
     },
+    /// A statement of a broken item that could not be read at all.
+    Error { span: Span },
 }
 
 /// `test "name" { given k = v, ...; expect a == b within tol; ... }`
@@ -123,6 +144,9 @@ pub enum ExprKind {
     /// `node(args) { stops }`; `rgb(..)`, `vec2(..)`, `vec3(..)` are calls too.
     Call {
         callee: Ident,
+        /// The `( ... )` of the arguments (`None` for `ramp { ... }`); in a broken item an
+        /// unclosed list runs to the end of its statement.
+        parens: Option<Span>,
         args: Vec<Arg>,
         /// The trailing `{ position: value, ... }` block of a ramp-like node, if written.
         stops: Option<Vec<Stop>>,
@@ -136,6 +160,8 @@ pub enum ExprKind {
         lhs: Box<Expr>,
         rhs: Box<Expr>,
     },
+    /// Where a broken item misses an expression (`let x = ramp(lit, |`); its span is empty.
+    Error,
 }
 
 /// A call argument: positional (`name: None`) or named.

@@ -1,11 +1,4 @@
-//! String literals: the one decoder of their escapes, for the parser and the editor's
-//! lexical outline alike.
-
-/// A string literal without its quotes (either may be missing in text being typed).
-pub fn inside_quotes(lit: &str) -> &str {
-    let s = lit.strip_prefix('"').unwrap_or(lit);
-    s.strip_suffix('"').unwrap_or(s)
-}
+//! String literals: the one decoder of their escapes.
 
 /// A string literal's inside with its escapes decoded: `\n`, `\t`, and `\c` for any other
 /// `c`. The grammar accepts no trailing backslash; text being typed may end in one, and it
@@ -36,7 +29,5 @@ mod tests {
     fn escapes_decode_and_a_trailing_backslash_stays() {
         assert_eq!(unescape(r#"a\"b\\c\nd\te"#), "a\"b\\c\nd\te");
         assert_eq!(unescape(r"tones\"), r"tones\");
-        assert_eq!(inside_quotes("\"x.png\""), "x.png");
-        assert_eq!(inside_quotes("\"x.pn"), "x.pn");
     }
 }

@@ -11,5 +11,5 @@ pub mod parse;
 pub mod source;
 
 pub use diag::{render, render_all, Diagnostic, Diagnostics, Severity};
-pub use literal::{inside_quotes, unescape};
+pub use literal::unescape;
 pub use source::{FileId, SourceFile, Sources, Span};

@@ -33,11 +33,12 @@
 //! | E0021 | a file that is not UTF-8 ([`load`](super::load))               |
 
 mod convert;
+mod recover;
 pub mod scan;
 
 use pest::Parser as _;
 
-use super::ast::Module;
+use super::ast::{Item, Module};
 use super::diag::{Diagnostic, Diagnostics};
 use super::source::{FileId, Span};
 use convert::Convert;
@@ -50,8 +51,9 @@ pub use scan::MAX_NESTING;
 #[grammar = "grammar/shade.pest"]
 struct ShadeParser;
 
-/// Parses one file. Returns what could be built plus every error found (never panics, never
-/// overflows the stack, whatever the input). Items with a mistake are left out of the module.
+/// Parses one file into a tree of every item, plus every error found (never panics, never
+/// overflows the stack, whatever the input). An item with a mistake is an
+/// [`Item::Error`](super::ast::Item::Error) holding what could be read of it ([`recover`]).
 pub fn parse(file: FileId, text: &str) -> (Module, Diagnostics) {
     let scan = scan::scan(file, text);
     let mut p = Parse {
@@ -212,6 +214,7 @@ impl Parse<'_> {
                     self.diags.extend(conv.diags);
                     match item {
                         Some(item) if !failed => self.module.items.push(item),
+                        _ if failed => self.push_broken(c),
                         _ => {}
                     }
                     return;
@@ -240,6 +243,12 @@ impl Parse<'_> {
             let report_syntax = failed_at.is_none_or(|at| piece.start > at);
             self.piece(c.kind, &piece, report_syntax);
         }
+        self.push_broken(c);
+    }
+
+    fn push_broken(&mut self, c: &Chunk) {
+        let item = self.broken(c);
+        self.module.items.push(Item::Error(item));
     }
 
     /// The header and statement pieces of a shader or test chunk (none for other chunks).
@@ -334,6 +343,7 @@ impl Parse<'_> {
             file: self.file,
             base,
             diags: Vec::new(),
+            added: None,
         }
     }
 

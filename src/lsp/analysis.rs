@@ -3,6 +3,7 @@
 //! completion and definitions ask.
 
 use super::documents::{Doc, Documents};
+use super::outline;
 use super::position::LineIndex;
 use super::uri::from_path;
 use crate::graph::reference::{port_default, port_entry, port_type};
@@ -126,20 +127,26 @@ impl Callee {
     }
 }
 
-/// The shader `name` as `doc` sees it: its own (from the outline, so a shader with a mistake
-/// is still found) or one of its imports'.
+/// The shader `name` as `doc` sees it: its own (from the tree, so a shader with a mistake is
+/// still found) or one of its imports'.
 pub fn shader(docs: &Documents, doc: &Doc, name: &str) -> Option<ShaderSig> {
-    if let Some(s) = doc.outline.shader(name) {
-        let n = s.name.as_ref()?;
+    if let Some(s) = outline::shader(&doc.module, name) {
         return Some(ShaderSig {
-            name: n.text.clone(),
+            name: s.name.name.clone(),
             params: s
                 .params
                 .iter()
-                .map(|p| (p.ty.text.clone(), p.name.text.clone(), p.text.clone()))
+                .filter(|p| !p.name.name.is_empty())
+                .map(|p| {
+                    let text = outline::written(&doc.text, p.span);
+                    (p.ty.name.clone(), p.name.name.clone(), text)
+                })
                 .collect(),
             doc: s.doc.clone(),
-            at: Some(Location::new(doc.uri.clone(), doc.range(n.range.clone()))),
+            at: Some(Location::new(
+                doc.uri.clone(),
+                doc.range(s.name.span.range()),
+            )),
         });
     }
     let (lib, file) = docs.load(doc);

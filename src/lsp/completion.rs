@@ -3,10 +3,10 @@
 //! parameter list or after `out`, and the keywords that start a line.
 
 use super::analysis::{self, PortInfo};
-use super::cursor::{call_at, token_at, CallSite};
+use super::cursor::{call_at, CallSite};
 use super::documents::{Doc, Documents};
+use super::outline;
 use crate::graph::build::signature;
-use crate::lang::parse::scan::Tok;
 use crate::nodes;
 use crate::types::Type;
 use lsp_types::{
@@ -29,21 +29,21 @@ pub fn complete(docs: &Documents, doc: &Doc, offset: usize) -> Vec<CompletionIte
     let text = doc.text.as_str();
     let line_start = text[..offset].rfind(['\n', '\r']).map_or(0, |i| i + 1);
     let line = &text[line_start..offset];
-    if line.contains("//") || in_string(doc, offset) {
+    if line.contains("//") || in_string(line) {
         return Vec::new();
     }
     let typed = line
         .trim_end_matches(|c: char| c.is_ascii_alphanumeric() || c == '_')
         .trim();
-    if let Some(site) = call_at(&doc.outline.code, text, offset) {
+    if let Some(site) = call_at(&doc.module, text, offset) {
         return in_call(docs, doc, offset, &site);
     }
-    if !doc.outline.in_item(offset) {
+    if !outline::in_item(&doc.module, offset) {
         return keywords(&["shader", "import", "test"]);
     }
     if typed.is_empty() {
         // A line starts a statement, or continues an expression after an operator.
-        let mut items = match doc.outline.shader_at(offset) {
+        let mut items = match outline::shader_at(&doc.module, offset) {
             Some(_) => keywords(&["let", "out"]),
             None => keywords(&["given", "expect"]),
         };
@@ -56,23 +56,27 @@ pub fn complete(docs: &Documents, doc: &Doc, offset: usize) -> Vec<CompletionIte
     expression(docs, doc, offset)
 }
 
-/// Whether `offset` is inside a string literal (a closed one, or one left open).
-fn in_string(doc: &Doc, offset: usize) -> bool {
-    let code = &doc.outline.code;
-    let Some(t) = token_at(code, offset).map(|k| code[k]) else {
-        return false;
-    };
-    let closed = t.end - t.start >= 2 && doc.text[..t.end].ends_with('"');
-    t.kind == Tok::Str && t.start < offset && (offset < t.end || !closed)
+/// Whether the end of `line` is inside a string literal (strings do not span lines).
+fn in_string(line: &str) -> bool {
+    let mut inside = false;
+    let mut chars = line.chars();
+    while let Some(c) = chars.next() {
+        match c {
+            '"' => inside = !inside,
+            '\\' if inside => {
+                chars.next();
+            }
+            _ => {}
+        }
+    }
+    inside
 }
 
 fn in_call(docs: &Documents, doc: &Doc, offset: usize, site: &CallSite) -> Vec<CompletionItem> {
-    let (code, text) = (&doc.outline.code, doc.text.as_str());
     if site.header {
         return if site.at_start { types() } else { Vec::new() };
     }
-    let outer = site.outer.map(|o| code[o].text(text));
-    let callee = analysis::callee(docs, doc, code[site.callee].text(text), outer);
+    let callee = analysis::callee(docs, doc, &site.callee, site.outer.as_deref());
     let Some(callee) = callee else {
         return expression(docs, doc, offset);
     };
@@ -135,9 +139,12 @@ fn expression(docs: &Documents, doc: &Doc, offset: usize) -> Vec<CompletionItem>
         sort_text: Some(format!("1{label}")),
         ..CompletionItem::default()
     };
-    if let Some(sh) = doc.outline.shader_at(offset) {
-        items.extend(sh.params.iter().map(|p| variable(&p.name.text, &p.text)));
-        items.extend(sh.bindings.iter().map(|b| variable(&b.name.text, &b.text)));
+    if let Some(sh) = outline::shader_at(&doc.module, offset) {
+        let (params, stmts): (Vec<_>, Vec<_>) =
+            outline::bindings(sh).partition(|b| b.param.is_some());
+        for b in params.iter().chain(&stmts) {
+            items.push(variable(&b.name.name, &outline::written(&doc.text, b.span)));
+        }
     }
     let shader = |name: &str, detail: String| CompletionItem {
         label: name.to_string(),
@@ -146,10 +153,8 @@ fn expression(docs: &Documents, doc: &Doc, offset: usize) -> Vec<CompletionItem>
         sort_text: Some(format!("2{name}")),
         ..CompletionItem::default()
     };
-    for s in &doc.outline.shaders {
-        if let Some(n) = &s.name {
-            items.push(shader(&n.text, "shader".into()));
-        }
+    for s in outline::shaders(&doc.module) {
+        items.push(shader(&s.name.name, "shader".into()));
     }
     let (lib, file) = docs.load(doc);
     if let Some(file) = file {

@@ -2,36 +2,29 @@
 //! file or of an import, and an import's path (resolved and checked as the loader does).
 
 use super::analysis;
-use super::cursor::token_at;
+use super::cursor::{name_at, Role};
 use super::documents::{Doc, Documents};
+use super::outline;
 use super::uri::from_path;
-use crate::lang::parse::scan::Tok;
 use lsp_types::{Location, Range};
 
 pub fn definition(docs: &Documents, doc: &Doc, offset: usize) -> Option<Location> {
-    let (code, text) = (&doc.outline.code, doc.text.as_str());
-    let t = code[token_at(code, offset)?];
-    if t.kind == Tok::Str {
-        let imp = doc
-            .outline
-            .imports
-            .iter()
-            .find(|i| i.literal.start == t.start)?;
+    let m = &doc.module;
+    let on = |s: crate::lang::Span| s.start as usize <= offset && offset <= s.end as usize;
+    if let Some(imp) = outline::imports(m).find(|i| on(i.span)) {
         return import_target(doc, &imp.path);
     }
-    if t.kind != Tok::Ident {
+    let at = name_at(m, offset)?;
+    if let Role::Member { .. } = at.role {
         return None;
     }
-    let word = t.text(text);
-    let k = code.partition_point(|c| c.start < t.start);
-    if k > 0 && code[k - 1].is(text, ".") {
-        return None;
-    }
-    if let Some(sh) = doc.outline.shader_at(t.start) {
-        let binding = sh.bindings.iter().map(|b| &b.name);
-        let param = sh.params.iter().map(|p| &p.name);
-        if let Some(n) = binding.chain(param).find(|n| n.text == word) {
-            return Some(Location::new(doc.uri.clone(), doc.range(n.range.clone())));
+    let word = at.ident.name.as_str();
+    if let Some(sh) = outline::shader_at(m, at.ident.span.start as usize) {
+        if let Some(b) = outline::bindings(sh).find(|b| b.name.name == word) {
+            return Some(Location::new(
+                doc.uri.clone(),
+                doc.range(b.name.span.range()),
+            ));
         }
     }
     analysis::shader(docs, doc, word)?.at

@@ -45,7 +45,7 @@ pub fn of(docs: &Documents, doc: &Doc) -> Vec<LspDiagnostic> {
 
 /// A document over the loader's size cap is not checked (as a file that size is not read).
 fn too_large(doc: &Doc) -> Option<LspDiagnostic> {
-    let cap = crate::io::policy::cap::TEXT.min(crate::budget::current().file_bytes);
+    let cap = super::documents::text_cap();
     let len = doc.text.len() as u64;
     (len > cap).then(|| LspDiagnostic {
         severity: Some(DiagnosticSeverity::ERROR),
@@ -141,10 +141,10 @@ impl Converter<'_> {
     /// through further imports); the start of the document if none is found.
     fn import_leading_to(&self, file: FileId) -> Range {
         let folder = crate::io::policy::folder(&self.doc.path);
-        for imp in &self.doc.outline.imports {
+        for imp in super::outline::imports(&self.doc.module) {
             let first = self.lib.file_of(&folder.join(&imp.path));
             if first.is_some_and(|f| self.reaches(f, file)) {
-                return self.doc.range(imp.literal.clone());
+                return self.doc.range(imp.span.range());
             }
         }
         Range::default()

@@ -2,11 +2,11 @@
 //! file on disk), and the library they load with, in which every open document's text stands
 //! in for its file.
 
-use super::outline::Outline;
 use super::position::LineIndex;
 use super::uri::doc_path;
 use crate::graph::{check::check_path, Library};
-use crate::lang::{Diagnostics, FileId};
+use crate::lang::ast::Module;
+use crate::lang::{parse::parse, Diagnostics, FileId};
 use lsp_types::Uri;
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -17,7 +17,8 @@ pub struct Doc {
     pub path: PathBuf,
     pub text: String,
     pub lines: LineIndex,
-    pub outline: Outline,
+    /// The syntax tree of the text, broken items included: what every feature asks.
+    pub module: Module,
 }
 
 impl Doc {
@@ -25,7 +26,12 @@ impl Doc {
         Doc {
             path: doc_path(&uri),
             lines: LineIndex::new(&text),
-            outline: Outline::new(&text),
+            // A text over the size cap is not read (see `diagnostics`).
+            module: if text.len() as u64 > text_cap() {
+                Module::default()
+            } else {
+                parse(FileId(0), &text).0
+            },
             uri,
             text,
         }
@@ -39,6 +45,11 @@ impl Doc {
     pub fn range(&self, bytes: std::ops::Range<usize>) -> lsp_types::Range {
         self.lines.range(&self.text, bytes)
     }
+}
+
+/// The most bytes a document may have to be read, as a `.shade` file on disk.
+pub fn text_cap() -> u64 {
+    crate::io::policy::cap::TEXT.min(crate::budget::current().file_bytes)
 }
 
 #[derive(Default)]

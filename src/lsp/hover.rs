@@ -2,27 +2,23 @@
 //! shader's signature and doc comment, a `let` or parameter as written, an enum value's port.
 
 use super::analysis::{self, Callee};
-use super::cursor::{call_at, token_at, CallSite};
+use super::cursor::{call_at, name_at, CallSite, NameAt, Role};
 use super::documents::{Doc, Documents};
+use super::outline;
 use crate::graph::reference::reference_head;
-use crate::lang::parse::scan::Tok;
+use crate::lang::ast::{Expr, ExprKind, Stmt};
 use crate::nodes::{self, NodeDef, PortType};
 use lsp_types::{Hover, HoverContents, MarkupContent, MarkupKind};
 
 pub fn hover(docs: &Documents, doc: &Doc, offset: usize) -> Option<Hover> {
-    let code = &doc.outline.code;
-    let k = token_at(code, offset)?;
-    let t = code[k];
-    if t.kind != Tok::Ident {
-        return None;
-    }
-    let markdown = text_for(docs, doc, k)?;
+    let at = name_at(&doc.module, offset)?;
+    let markdown = text_for(docs, doc, &at)?;
     Some(Hover {
         contents: HoverContents::Markup(MarkupContent {
             kind: MarkupKind::Markdown,
             value: markdown,
         }),
-        range: Some(doc.range(t.start..t.end)),
+        range: Some(doc.range(at.ident.span.range())),
     })
 }
 
@@ -31,28 +27,27 @@ pub fn node_markdown(d: &NodeDef) -> String {
     format!("```text\n{}```\n\n{}\n", reference_head(d), d.doc.trim())
 }
 
-fn text_for(docs: &Documents, doc: &Doc, k: usize) -> Option<String> {
-    let (code, text) = (&doc.outline.code, doc.text.as_str());
-    let t = code[k];
-    let word = t.text(text);
-    let next = code.get(k + 1).map(|n| n.text(text));
-    let prev = k.checked_sub(1).map(|p| code[p].text(text));
-    let site = call_at(code, text, t.start).filter(|s| !s.header);
-    if prev == Some(".") {
-        return member(docs, doc, k);
+fn text_for(docs: &Documents, doc: &Doc, at: &NameAt) -> Option<String> {
+    let word = at.ident.name.as_str();
+    let start = at.ident.span.start as usize;
+    match at.role {
+        Role::Member { base } => return member(docs, doc, base, word),
+        Role::Callee { outer } => {
+            let outer = outer.map(|o| o.name.as_str());
+            return analysis::callee(docs, doc, word, outer).map(|c| callee_markdown(&c));
+        }
+        Role::Shader => return analysis::callee(docs, doc, word, None).map(|c| callee_markdown(&c)),
+        Role::Port | Role::Other => {}
     }
-    if matches!(next, Some("(" | "{")) || prev == Some("shader") {
-        let outer = site.as_ref().map(|s| code[s.callee].text(text));
-        return analysis::callee(docs, doc, word, outer).map(|c| callee_markdown(&c));
-    }
+    let site = call_at(&doc.module, &doc.text, start).filter(|s| !s.header);
     let in_call = |f: fn(&Callee, &CallSite, &str) -> Option<String>| {
         let s = site.as_ref()?;
         f(&site_callee(docs, doc, s)?, s, word)
     };
-    let port = (next == Some(":"))
+    let port = matches!(at.role, Role::Port)
         .then(|| in_call(port_markdown))
         .flatten();
-    port.or_else(|| binding_markdown(doc, t.start, word))
+    port.or_else(|| binding_markdown(doc, start, word))
         .or_else(|| in_call(enum_value_markdown))
         .or_else(|| nodes::find(word).map(node_markdown))
         .or_else(|| analysis::shader(docs, doc, word).map(|s| s.markdown()))
@@ -60,9 +55,7 @@ fn text_for(docs: &Documents, doc: &Doc, k: usize) -> Option<String> {
 
 /// What the call at `s` calls.
 fn site_callee(docs: &Documents, doc: &Doc, s: &CallSite) -> Option<Callee> {
-    let (code, text) = (&doc.outline.code, doc.text.as_str());
-    let outer = s.outer.map(|o| code[o].text(text));
-    analysis::callee(docs, doc, code[s.callee].text(text), outer)
+    analysis::callee(docs, doc, &s.callee, s.outer.as_deref())
 }
 
 /// `interpolation` in `ramp(t, interpolation: none)`.
@@ -73,13 +66,16 @@ fn port_markdown(c: &Callee, s: &CallSite, word: &str) -> Option<String> {
 
 /// A `let`, `out` or parameter of the shader at `offset`, as written.
 fn binding_markdown(doc: &Doc, offset: usize, word: &str) -> Option<String> {
-    let sh = doc.outline.shader_at(offset)?;
-    if let Some(b) = sh.bindings.iter().find(|b| b.name.text == word) {
-        return Some(format!("```shade\n{}\n```\n", b.text));
-    }
-    let p = sh.params.iter().find(|p| p.name.text == word)?;
-    let of = sh.name.as_ref().map_or("", |n| n.text.as_str());
-    Some(format!("```shade\n{}\n```\nparameter of `{of}`\n", p.text))
+    let sh = outline::shader_at(&doc.module, offset)?;
+    let b = outline::bindings(sh).find(|b| b.name.name == word)?;
+    let text = outline::written(&doc.text, b.span);
+    Some(match b.param {
+        None => format!("```shade\n{text}\n```\n"),
+        Some(_) => format!(
+            "```shade\n{text}\n```\nparameter of `{}`\n",
+            sh.name.name
+        ),
+    })
 }
 
 /// `none` given to an enum port.
@@ -113,26 +109,30 @@ fn callee_markdown(c: &Callee) -> String {
 }
 
 /// `base.outAlpha`: the output's entry, when the base is a node call or a `let` bound to one.
-fn member(docs: &Documents, doc: &Doc, k: usize) -> Option<String> {
-    let (code, text) = (&doc.outline.code, doc.text.as_str());
-    let word = code[k].text(text);
-    let base = k.checked_sub(2)?;
-    let name = if code[base].is(text, ")") {
-        let open = open_of(code, text, base)?;
-        code[open.checked_sub(1)?].text(text).to_string()
-    } else {
-        let b = code[base].text(text);
-        // A `let` bound to a call: the called name is the first token of its value.
-        let sh = doc.outline.shader_at(code[base].start);
-        let bound = sh.and_then(|s| s.bindings.iter().find(|x| x.name.text == b));
-        match bound.and_then(|x| x.text.split_once('=')) {
-            Some((_, value)) => value
-                .trim_start()
-                .split(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
-                .next()?
-                .to_string(),
-            None => b.to_string(),
+fn member(docs: &Documents, doc: &Doc, base: &Expr, word: &str) -> Option<String> {
+    let name = match &base.kind {
+        ExprKind::Call { callee, .. } => callee.name.clone(),
+        ExprKind::Ident(b) => {
+            // A name bound to a call: the called name.
+            let sh = outline::shader_at(&doc.module, base.span.start as usize);
+            let bound = sh.and_then(|s| {
+                s.body.iter().find_map(|st| match st {
+                    Stmt::Let { name, value, .. } | Stmt::Out { name, value, .. }
+                        if name.name == b.name =>
+                    {
+                        Some(value)
+                    }
+                    _ => None,
+                })
+            });
+            match bound.map(|v| &v.kind) {
+                Some(ExprKind::Call { callee, .. }) => callee.name.clone(),
+                Some(ExprKind::Ident(i)) => i.name.clone(),
+                Some(_) => return None,
+                None => b.name.clone(),
+            }
         }
+        _ => return None,
     };
     match analysis::callee(docs, doc, &name, None)? {
         Callee::Node(d) => {
@@ -149,22 +149,4 @@ fn member(docs: &Documents, doc: &Doc, k: usize) -> Option<String> {
         Callee::Shader(s) => Some(s.markdown()),
         Callee::Record(..) => None,
     }
-}
-
-/// The `(` matching the `)` at `close`.
-fn open_of(code: &[crate::lang::parse::scan::Token], text: &str, close: usize) -> Option<usize> {
-    let mut depth = 0usize;
-    for j in (0..=close).rev() {
-        match code[j].text(text) {
-            ")" | "}" if code[j].kind == Tok::Punct => depth += 1,
-            "(" | "{" if code[j].kind == Tok::Punct => {
-                depth -= 1;
-                if depth == 0 {
-                    return Some(j);
-                }
-            }
-            _ => {}
-        }
-    }
-    None
 }

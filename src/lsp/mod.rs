@@ -7,8 +7,9 @@
 //!
 //! One job per file: [`transport`] (frames on the wire), [`server`] (the session and its
 //! dispatch), [`documents`] (open texts and the library they load with), [`position`] (byte
-//! offsets and UTF-16 positions), [`uri`] (file URIs), [`outline`] (the names of a text from
-//! its tokens, mistakes or not), [`cursor`] (the call and argument at a position),
+//! offsets and UTF-16 positions), [`uri`] (file URIs), [`outline`] (the items of a text's
+//! syntax tree, broken ones as far as they read), [`cursor`] (the name and the call at a
+//! position, from the same tree),
 //! [`analysis`] (what a called name is), and one file per feature: [`diagnostics`],
 //! [`hover`], [`completion`], [`definition`], [`symbols`].
 

@@ -1,72 +1,63 @@
 //! Document symbols: imports, shaders (with their parameters, `let` and `out` bindings) and
-//! tests, from the outline (so a shader with a mistake is still listed).
+//! tests, from the syntax tree (so a shader with a mistake is still listed).
 
 use super::documents::Doc;
+use super::outline;
 use lsp_types::{DocumentSymbol, SymbolKind};
 
 pub fn symbols(doc: &Doc) -> Vec<DocumentSymbol> {
-    let o = &doc.outline;
+    let m = &doc.module;
     let mut out = Vec::new();
-    for i in &o.imports {
-        out.push(symbol(
-            doc,
-            &i.path,
-            None,
-            SymbolKind::FILE,
-            i.range.clone(),
-            i.literal.clone(),
-        ));
+    for i in outline::imports(m) {
+        let r = i.span.range();
+        out.push(symbol(doc, &i.path, None, SymbolKind::FILE, r.clone(), r));
     }
-    for s in &o.shaders {
-        let Some(name) = &s.name else { continue };
+    for s in outline::shaders(m) {
         let mut children = Vec::new();
-        for p in &s.params {
-            let range = p.ty.range.start..p.name.range.end;
-            let kind = SymbolKind::VARIABLE;
+        for b in outline::bindings(s) {
+            let (kind, detail, range) = match (b.param, b.out) {
+                (Some(ty), _) => (
+                    SymbolKind::VARIABLE,
+                    ty.name.clone(),
+                    ty.span.start as usize..b.name.span.end as usize,
+                ),
+                (None, Some(ty)) => (
+                    SymbolKind::PROPERTY,
+                    format!("out {}", ty.name),
+                    b.name.span.range(),
+                ),
+                (None, None) => (SymbolKind::VARIABLE, "let".into(), b.name.span.range()),
+            };
             children.push(symbol(
                 doc,
-                &p.name.text,
-                Some(&p.ty.text),
+                &b.name.name,
+                Some(&detail),
                 kind,
                 range,
-                p.name.range.clone(),
+                b.name.span.range(),
             ));
         }
-        for b in &s.bindings {
-            let (kind, detail) = match &b.out {
-                Some(ty) => (SymbolKind::PROPERTY, Some(format!("out {}", ty.text))),
-                None => (SymbolKind::VARIABLE, Some("let".to_string())),
-            };
-            let r = b.name.range.clone();
-            children.push(symbol(
-                doc,
-                &b.name.text,
-                detail.as_deref(),
-                kind,
-                r.clone(),
-                r,
-            ));
-        }
+        // Parameters first, as they are written.
+        children.rotate_right(s.params.iter().filter(|p| !p.name.name.is_empty()).count());
         let mut sym = symbol(
             doc,
-            &name.text,
+            &s.name.name,
             Some("shader"),
             SymbolKind::FUNCTION,
-            s.range.clone(),
-            name.range.clone(),
+            s.span.range(),
+            s.name.span.range(),
         );
         sym.children = Some(children);
         out.push(sym);
     }
-    for t in &o.tests {
-        let Some(name) = &t.name else { continue };
+    for t in outline::tests(m) {
         out.push(symbol(
             doc,
-            &name.text,
+            &t.name,
             Some("test"),
             SymbolKind::EVENT,
-            t.range.clone(),
-            name.range.clone(),
+            t.span.range(),
+            t.name_span.range(),
         ));
     }
     out

@@ -74,3 +74,95 @@ fn completion_fits_the_place() {
         .collect();
     assert_eq!(fields[..expected.len()], expected[..]);
 }
+
+/// A file whose shader being edited is broken (an unclosed call, a `let` without a value),
+/// between two whole items.
+const EDITING: &str = "shader paper(float grain = 1.0) {\n    out color Ci = rgb(grain, grain, grain)\n}\n/// Tones.\nshader toon(float scale = 2.0) {\n    let lit = clamp(luminance())\n    let tone = ramp(lit, interpolation: \n    let half =\n    out color Ci = tone * scale + paper(0.5)\n}\ntest \"t\" {\n    expect toon.Ci == #000000\n}\n";
+
+fn editing() -> (Documents, Uri) {
+    let mut docs = Documents::default();
+    let uri = Uri::from_str("file:///nonexistent/editing.shade").unwrap();
+    docs.set(uri.clone(), EDITING.to_string());
+    (docs, uri)
+}
+
+/// The byte offset `d` bytes after the `n`th (0-based) `word` of `EDITING`.
+fn at(word: &str, n: usize, d: usize) -> usize {
+    EDITING.match_indices(word).nth(n).unwrap().0 + d
+}
+
+#[test]
+fn a_broken_shader_answers_from_the_tree() {
+    let (docs, uri) = editing();
+    let doc = docs.get(&uri).unwrap();
+    assert!(matches!(
+        &doc.module.items[..],
+        [
+            crate::lang::ast::Item::Shader(_),
+            crate::lang::ast::Item::Error(_),
+            crate::lang::ast::Item::Test(_)
+        ]
+    ));
+    // Completion: the enum's values right after `interpolation: ` of the unclosed `ramp(`.
+    let labels = |offset: usize| -> Vec<String> {
+        completion::complete(&docs, doc, offset)
+            .into_iter()
+            .map(|i| i.label)
+            .collect()
+    };
+    let values = labels(at("interpolation: ", 0, 15));
+    assert_eq!(values[..3], ["none", "linear", "exponentialUp"]);
+    // A new argument of the unclosed call: the ports not given yet, then what a value can be
+    // (the broken shader's own names among them, and the shader after it).
+    let ports = labels(at("lit, ", 0, 5));
+    for port in ["t", "interpolation", "colorGain", "lit", "scale"] {
+        assert!(ports.contains(&port.to_string()), "{port} in {ports:?}");
+    }
+    // A value of the `let` without one: every name the broken shader binds, the shaders, nodes.
+    let value = labels(at("let half =", 0, 10));
+    for name in ["scale", "lit", "tone", "half", "Ci", "paper", "toon", "ramp"] {
+        assert!(value.contains(&name.to_string()), "{name}");
+    }
+
+    // Hover: the node of the unclosed call, and a binding of the broken shader as written.
+    let hover = |offset: usize| {
+        hover::hover(&docs, doc, offset).map(|h| match h.contents {
+            lsp_types::HoverContents::Markup(m) => m.value,
+            _ => String::new(),
+        })
+    };
+    assert!(hover(at("ramp", 0, 1)).unwrap().starts_with("```text\nramp — "));
+    assert_eq!(
+        hover(at("tone", 1, 2)).unwrap(),
+        "```shade\nlet tone = ramp(lit, interpolation:\n```\n"
+    );
+    assert_eq!(
+        hover(at("scale", 1, 0)).unwrap(),
+        "```shade\nfloat scale = 2.0\n```\nparameter of `toon`\n"
+    );
+    assert_eq!(
+        hover(at("paper(0.5)", 0, 0)).unwrap(),
+        "```shade\nshader paper(float grain = 1.0)\n```\n"
+    );
+
+    // Definition: a name of the broken shader, a shader above it, from the test below it.
+    let line_col = |offset: usize| {
+        let l = definition::definition(&docs, doc, offset).unwrap().range.start;
+        (l.line, l.character)
+    };
+    assert_eq!(line_col(at("tone", 1, 0)), (6, 8));
+    assert_eq!(line_col(at("paper(0.5)", 0, 2)), (0, 7));
+    assert_eq!(line_col(at("toon.Ci", 0, 1)), (4, 7));
+
+    // Symbols: the broken shader with every name it binds, between the whole items.
+    let syms = symbols::symbols(doc);
+    let names: Vec<&str> = syms.iter().map(|s| s.name.as_str()).collect();
+    assert_eq!(names, ["paper", "toon", "t"]);
+    let children: Vec<&str> = syms[1]
+        .children
+        .iter()
+        .flatten()
+        .map(|s| s.name.as_str())
+        .collect();
+    assert_eq!(children, ["scale", "lit", "tone", "half", "Ci"]);
+}

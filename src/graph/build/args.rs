@@ -213,6 +213,7 @@ impl Builder<'_> {
                 callee,
                 args,
                 stops: None,
+                ..
             } if callee.name == record => args,
             _ => {
                 self.diags.push(
@@ -329,6 +330,7 @@ impl Builder<'_> {
             callee,
             args,
             stops: None,
+            ..
         } = &e.kind
         else {
             return Some(e);

@@ -44,7 +44,10 @@ impl Builder<'_> {
                 callee,
                 args,
                 stops,
+                ..
             } => self.call(file, callee, args, stops.as_deref(), e.span, scope),
+            // Only broken items hold one, and the builder is given whole items only.
+            ExprKind::Error => Val::Error,
             ExprKind::Unary { op, operand } => {
                 self.operator(file, op.node_name(), &[&**operand], e.span, scope)
             }

@@ -22,6 +22,17 @@ pub struct Convert {
     /// Offset of the parsed piece in the file.
     pub base: usize,
     pub diags: Vec<Diagnostic>,
+    /// For a piece completed by recovery ([`super::recover`]): what follows file offset `from`
+    /// was added, and its nodes are placed at offset `at` (the end of the statement), a name
+    /// added there being an empty name and an expression an [`ExprKind::Error`].
+    pub added: Option<Added>,
+}
+
+/// Where recovery's added text starts and where its nodes are placed (file offsets).
+#[derive(Clone, Copy, Debug)]
+pub struct Added {
+    pub from: usize,
+    pub at: usize,
 }
 
 /// An expression with the depth of its tree.
@@ -31,14 +42,36 @@ type Deep = (Expr, usize);
 type Flat = (Vec<Deep>, Vec<(BinaryOp, Span)>);
 
 impl Convert {
-    fn span(&self, p: &Pair<Rule>) -> Span {
+    pub fn span(&self, p: &Pair<Rule>) -> Span {
         let s = p.as_span();
-        Span::new(self.file, self.base + s.start(), self.base + s.end())
+        Span::new(
+            self.file,
+            self.place(self.base + s.start()),
+            self.place(self.base + s.end()),
+        )
+    }
+
+    /// Where file offset `at` of the parsed text is in the tree (see [`Convert::added`]).
+    fn place(&self, at: usize) -> usize {
+        match self.added {
+            Some(a) if at > a.from => a.at,
+            _ => at,
+        }
+    }
+
+    /// Whether `p` is text recovery added.
+    fn is_added(&self, p: &Pair<Rule>) -> bool {
+        self.added
+            .is_some_and(|a| self.base + p.as_span().start() > a.from)
     }
 
     fn ident(&self, p: Pair<Rule>) -> Ident {
         Ident {
-            name: p.as_str().to_string(),
+            name: if self.is_added(&p) {
+                String::new()
+            } else {
+                p.as_str().to_string()
+            },
             span: self.span(&p),
         }
     }
@@ -61,20 +94,26 @@ impl Convert {
     fn shader(&mut self, p: Pair<Rule>, doc: &[String]) -> Option<Shader> {
         let span = self.span(&p);
         let mut inner = p.into_inner();
-        let (name, params) = self.shader_head(inner.next()?)?;
+        let (name, parens, params) = self.shader_head(inner.next()?)?;
         let mut body = Vec::new();
         let mut ok = true;
         for s in inner {
             match s.as_rule() {
-                Rule::let_stmt | Rule::out_stmt => match self.stmt(s) {
-                    Some(s) => body.push(s),
-                    None => ok = false,
-                },
+                Rule::let_stmt | Rule::out_stmt => {
+                    let span = self.span(&s);
+                    match self.stmt(s) {
+                        Some(s) => body.push(s),
+                        // Recovery keeps the shader, with the statement an error.
+                        None if self.added.is_some() => body.push(Stmt::Error { span }),
+                        None => ok = false,
+                    }
+                }
                 _ => {}
             }
         }
         ok.then(|| Shader {
             name,
+            parens,
             params,
             body,
             span,
@@ -82,17 +121,15 @@ impl Convert {
         })
     }
 
-    pub fn shader_head(&mut self, p: Pair<Rule>) -> Option<(Ident, Vec<Param>)> {
+    pub fn shader_head(&mut self, p: Pair<Rule>) -> Option<(Ident, Span, Vec<Param>)> {
         let mut inner = p.into_inner();
         inner.next(); // `shader`
         let name = self.ident(inner.next()?);
         let mut params = Vec::new();
         let mut ok = true;
-        for param in inner
-            .next()?
-            .into_inner()
-            .filter(|q| q.as_rule() == Rule::param)
-        {
+        let list = inner.next()?;
+        let parens = self.span(&list);
+        for param in list.into_inner().filter(|q| q.as_rule() == Rule::param) {
             let span = self.span(&param);
             let mut q = param.into_inner();
             let ty = self.ident(q.next()?);
@@ -114,7 +151,7 @@ impl Convert {
                 span,
             });
         }
-        ok.then_some((name, params))
+        ok.then_some((name, parens, params))
     }
 
     /// A `let` or `out` statement (other rules: `None`).
@@ -158,7 +195,8 @@ impl Convert {
         for line in inner {
             ok &= self.test_line(line, &mut test).is_some();
         }
-        ok.then_some(test)
+        // Recovery keeps the test with the lines that read.
+        (ok || self.added.is_some()).then_some(test)
     }
 
     pub fn test_head(&mut self, p: Pair<Rule>) -> Option<(String, Span)> {
@@ -352,6 +390,7 @@ impl Convert {
             Rule::string => leaf(ExprKind::Str(literal(p.into_inner().next()?.as_str()))),
             Rule::hex => leaf(ExprKind::Hex(hex(&p.as_str()[1..])?)),
             Rule::boolean => leaf(ExprKind::Bool(p.as_str() == "true")),
+            Rule::ident if self.is_added(&p) => leaf(ExprKind::Error),
             Rule::ident => leaf(ExprKind::Ident(self.ident(p))),
             Rule::paren => {
                 let (inner, depth) = self.deep_expr(p.into_inner().nth(1)?)?;
@@ -374,10 +413,12 @@ impl Convert {
         let callee = self.ident(inner.next()?);
         let mut args = Vec::new();
         let mut stops = None;
+        let mut parens = None;
         let mut depth = 0;
         for part in inner {
             match part.as_rule() {
                 Rule::args => {
+                    parens = Some(self.span(&part));
                     for a in part.into_inner().filter(|a| a.as_rule() == Rule::arg) {
                         let a = a.into_inner().next()?;
                         let span = self.span(&a);
@@ -420,6 +461,7 @@ impl Convert {
             Expr {
                 kind: ExprKind::Call {
                     callee,
+                    parens,
                     args,
                     stops,
                 },

@@ -61,6 +61,7 @@ fn show(e: &Expr) -> String {
             callee,
             args,
             stops,
+            ..
         } => {
             let args: Vec<String> = args
                 .iter()
@@ -79,6 +80,7 @@ fn show(e: &Expr) -> String {
             }
             s
         }
+        ExprKind::Error => "?".into(),
     }
 }
 
@@ -374,9 +376,12 @@ fn three_mistakes_three_diagnostics() {
             ("E0011", 11, 12),
         ]
     );
-    // The good items still come back.
+    // The good items still come back whole, the bad one broken between them.
     let (m, _) = parse(F, "shader ok() {}\nshader bad( {}\nshader ok2() {}\n");
-    assert_eq!(m.items.len(), 2);
+    assert!(matches!(
+        &m.items[..],
+        [Item::Shader(_), Item::Error(_), Item::Shader(_)]
+    ));
 }
 
 #[test]
@@ -409,7 +414,16 @@ fn nesting_is_bounded_before_pest() {
 fn long_operator_chains_are_bounded() {
     let src = format!("shader s() {{ let x = 1{} }}", " + 1".repeat(5000));
     let (m, d) = parse(F, &src);
-    assert!(m.items.is_empty());
+    // Broken, with its too-deep statement an error.
+    let [Item::Error(ErrorItem {
+        partial: Some(item),
+        ..
+    })] = &m.items[..]
+    else {
+        panic!("{:?}", m.items.len())
+    };
+    let Item::Shader(s) = &**item else { panic!() };
+    assert!(matches!(&s.body[..], [Stmt::Error { .. }]));
     assert_eq!(d.0.len(), 1);
     assert_eq!(d.0[0].code, "E0005");
     let ok_src = format!(
@@ -437,4 +451,187 @@ fn garbage_never_panics() {
         }
         let _ = parse(F, &s);
     }
+}
+
+/// The broken items of `src`, as far as they could be read.
+fn partial(src: &str) -> Vec<Item> {
+    let (m, d) = parse(F, src);
+    assert!(d.has_errors(), "{src}");
+    m.items
+        .into_iter()
+        .filter_map(|i| match i {
+            Item::Error(e) => e.partial.map(|p| *p),
+            _ => None,
+        })
+        .collect()
+}
+
+/// A statement as `let NAME = EXPR`, `out TYPE NAME = EXPR` or `error`.
+fn stmt(s: &Stmt) -> String {
+    match s {
+        Stmt::Let { name, value, .. } => format!("let {} = {}", name.name, show(value)),
+        Stmt::Out {
+            ty, name, value, ..
+        } => format!("out {} {} = {}", ty.name, name.name, show(value)),
+        Stmt::Error { .. } => "error".into(),
+    }
+}
+
+#[test]
+fn a_broken_item_is_in_the_tree_as_far_as_it_reads() {
+    let src = "shader ok() { out float f = 1 }\n/// Tones.\nshader toon(float scale = 3.0, color ink = #000) {\n    let lit = clamp(luminance())\n    let bad = ramp(lit, interpolation: \n    let x = \"open\n    let (\n    out color Ci = lerp(ink, #fff, lit)\n}\ntest \"t\" {\n    given a = 1, b = \n    expect a == 1 within\n}\n";
+    let (m, _) = parse(F, src);
+    assert!(matches!(m.items[0], Item::Shader(_)));
+    let [Item::Shader(s), Item::Test(t)] = &partial(src)[..] else {
+        panic!("{:#?}", m.items)
+    };
+    assert_eq!(s.name.name, "toon");
+    assert_eq!(s.doc, ["Tones."]);
+    let params: Vec<String> = s
+        .params
+        .iter()
+        .map(|p| format!("{} {}", p.ty.name, p.name.name))
+        .collect();
+    assert_eq!(params, ["float scale", "color ink"]);
+    let body: Vec<String> = s.body.iter().map(stmt).collect();
+    assert_eq!(
+        body,
+        [
+            "let lit = clamp(luminance())",
+            "let bad = ramp(lit, interpolation: ?)",
+            // The unterminated string is cut: what is left is a `let` without a value.
+            "let x = ?",
+            // A keyword-less `let (`: a `let` of no name and no value.
+            "let  = ?",
+            "out color Ci = lerp(ink, #ffffff, lit)"
+        ]
+    );
+    // The unclosed call runs to the next statement; the missing value is an empty error there.
+    let Stmt::Let { value, .. } = &s.body[1] else {
+        panic!()
+    };
+    let next = src.find("let x = ").unwrap();
+    let ExprKind::Call { parens, args, .. } = &value.kind else {
+        panic!()
+    };
+    let open = src.find("ramp(").unwrap() + 4;
+    assert_eq!(parens.map(|p| p.range()), Some(open..next));
+    assert_eq!(args[1].value.span.range(), next..next);
+    assert_eq!(&src[s.span.range()], &src[src.find("shader toon").unwrap()..src.find("\ntest").unwrap()]);
+    assert_eq!(t.name, "t");
+    let givens: Vec<&str> = t.givens.iter().map(|g| g.name.name.as_str()).collect();
+    assert_eq!(givens, ["a", "b"]);
+    assert_eq!(t.expects.len(), 1);
+    assert_eq!(t.expects[0].within.as_ref().map(|w| &w.kind), Some(&ExprKind::Error));
+}
+
+#[test]
+fn a_head_being_typed_is_completed() {
+    let names = |src: &str| -> Vec<String> {
+        partial(src)
+            .iter()
+            .map(|i| match i {
+                Item::Shader(s) => {
+                    let p: Vec<String> = s
+                        .params
+                        .iter()
+                        .map(|p| format!("{} {}", p.ty.name, p.name.name))
+                        .collect();
+                    format!("shader {}({})", s.name.name, p.join(", "))
+                }
+                Item::Test(t) => format!("test {}", t.name),
+                Item::Import(i) => format!("import {}", i.path),
+                Item::Error(_) => "error".into(),
+            })
+            .collect()
+    };
+    assert_eq!(names("shader"), ["shader ()"]);
+    assert_eq!(names("shader toon(float a, "), ["shader toon(float a)"]);
+    assert_eq!(names("shader toon(float a, fl"), ["shader toon(float a, fl )"]);
+    assert_eq!(names("shader s() {\n  let x = 1\n"), ["shader s()"]);
+    assert_eq!(names("import "), ["import "]);
+    assert_eq!(names("test \"t\" {"), ["test t"]);
+    // Text that starts no item is an error with nothing in it.
+    let (m, _) = parse(F, "let x = 1\n");
+    assert!(matches!(&m.items[..], [Item::Error(ErrorItem { partial: None, .. })]));
+}
+
+/// Every shipped `.shade` file (graphs, examples, presets) with its text.
+fn shipped() -> Vec<(std::path::PathBuf, String)> {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut out = Vec::new();
+    let mut dirs = vec![root.join("graphs"), root.join("examples"), root.join("presets")];
+    while let Some(d) = dirs.pop() {
+        let Ok(entries) = std::fs::read_dir(&d) else {
+            continue;
+        };
+        for e in entries.flatten() {
+            let p = e.path();
+            if p.is_dir() {
+                dirs.push(p);
+            } else if p.extension().is_some_and(|x| x == "shade") {
+                out.push((p.clone(), std::fs::read_to_string(&p).unwrap()));
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+/// The start of an item.
+fn item_start(i: &Item) -> usize {
+    match i {
+        Item::Import(i) => i.span.start as usize,
+        Item::Shader(s) => s.span.start as usize,
+        Item::Test(t) => t.span.start as usize,
+        Item::Error(e) => e.span.start as usize,
+    }
+}
+
+/// `text` parses to a tree, and when it has a mistake the tree holds its broken item.
+fn parses_to_a_tree(text: &str, what: &str) {
+    let (m, d) = parse(F, text);
+    if d.has_errors() {
+        assert!(
+            m.items.iter().any(|i| matches!(i, Item::Error(_))),
+            "{what}: {text:?}"
+        );
+    }
+}
+
+/// Prefixes of every shipped file, as the parser sees them: items are cut apart and parsed on
+/// their own, so prefixes of every item (from its first line) ending at `cuts` points of it
+/// (every byte when `cuts` is at least its length), and the whole file cut at every line end.
+fn shipped_prefixes_parse_to_trees(cuts: usize) {
+    let files = shipped();
+    assert!(files.len() >= 20, "{}", files.len());
+    for (path, text) in &files {
+        let what = path.display().to_string();
+        let (whole, d) = parse(F, text);
+        assert!(d.is_empty(), "{what}: {d:?}");
+        let starts: Vec<usize> = whole.items.iter().map(item_start).collect();
+        for (n, &start) in starts.iter().enumerate() {
+            let next = starts.get(n + 1).copied().unwrap_or(text.len());
+            let step = (next - start).div_ceil(cuts).max(1);
+            for end in (start..next).step_by(step) {
+                let end = (end..=next).find(|&e| text.is_char_boundary(e)).unwrap_or(next);
+                parses_to_a_tree(&text[start..end], &what);
+            }
+        }
+        for (end, _) in text.match_indices('\n') {
+            parses_to_a_tree(&text[..end], &what);
+        }
+    }
+}
+
+#[test]
+fn prefixes_of_every_shipped_file_parse_to_trees() {
+    shipped_prefixes_parse_to_trees(200);
+}
+
+/// Every byte (about 25 s of one core): `cargo test --lib -- --ignored every_prefix`.
+#[test]
+#[ignore]
+fn every_prefix_of_every_shipped_file_parses_to_a_tree() {
+    shipped_prefixes_parse_to_trees(usize::MAX);
 }
