@@ -122,7 +122,9 @@ fn names(m: &Module) -> Vec<NameAt<'_>> {
                 ident: member,
                 role: Role::Member { base },
             }),
-            ExprKind::Call { callee: c, args, .. } => {
+            ExprKind::Call {
+                callee: c, args, ..
+            } => {
                 out.push(NameAt {
                     ident: c,
                     role: Role::Callee {
@@ -324,7 +326,10 @@ mod tests {
         // The statement being typed is broken; the one after it is whole, and no call.
         let s = site("shader a() {\n  let x = ramp(lit, |\n  let y = 1\n}").unwrap();
         assert_eq!((s.callee.as_str(), s.positional), ("ramp", 1));
-        assert_eq!(site("shader a() {\n  let x = ramp(lit,\n  let y = |1\n}"), None);
+        assert_eq!(
+            site("shader a() {\n  let x = ramp(lit,\n  let y = |1\n}"),
+            None
+        );
     }
 
     #[test]
@@ -342,13 +347,23 @@ mod tests {
         let (m, _) = parse(FileId(0), text);
         let at = |w: &str, d: usize| {
             let n = name_at(&m, text.find(w).unwrap() + d).unwrap();
-            (n.ident.name.clone(), format!("{:?}", n.role).split([' ', '{']).next().unwrap().to_string())
+            (
+                n.ident.name.clone(),
+                format!("{:?}", n.role)
+                    .split([' ', '{'])
+                    .next()
+                    .unwrap()
+                    .to_string(),
+            )
         };
         assert_eq!(at("ramp", 0), ("ramp".into(), "Callee".into()));
         assert_eq!(at("ramp", 4), ("ramp".into(), "Callee".into()));
         assert_eq!(at("lit", 0), ("lit".into(), "Other".into()));
         assert_eq!(at("lit", 3), ("lit".into(), "Other".into()));
-        assert_eq!(at("interpolation", 2), ("interpolation".into(), "Port".into()));
+        assert_eq!(
+            at("interpolation", 2),
+            ("interpolation".into(), "Port".into())
+        );
         assert_eq!(at("outAlpha", 1), ("outAlpha".into(), "Member".into()));
         assert_eq!(at("shader s", 7), ("s".into(), "Shader".into()));
         assert!(name_at(&m, text.find("= ramp").unwrap()).is_none());

@@ -36,7 +36,9 @@ fn text_for(docs: &Documents, doc: &Doc, at: &NameAt) -> Option<String> {
             let outer = outer.map(|o| o.name.as_str());
             return analysis::callee(docs, doc, word, outer).map(|c| callee_markdown(&c));
         }
-        Role::Shader => return analysis::callee(docs, doc, word, None).map(|c| callee_markdown(&c)),
+        Role::Shader => {
+            return analysis::callee(docs, doc, word, None).map(|c| callee_markdown(&c))
+        }
         Role::Port | Role::Other => {}
     }
     let site = call_at(&doc.module, &doc.text, start).filter(|s| !s.header);
@@ -71,10 +73,7 @@ fn binding_markdown(doc: &Doc, offset: usize, word: &str) -> Option<String> {
     let text = outline::written(&doc.text, b.span);
     Some(match b.param {
         None => format!("```shade\n{text}\n```\n"),
-        Some(_) => format!(
-            "```shade\n{text}\n```\nparameter of `{}`\n",
-            sh.name.name
-        ),
+        Some(_) => format!("```shade\n{text}\n```\nparameter of `{}`\n", sh.name.name),
     })
 }
 

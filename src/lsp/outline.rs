@@ -136,7 +136,13 @@ mod tests {
         let params: Vec<(&str, &str, String)> = s
             .params
             .iter()
-            .map(|p| (p.ty.name.as_str(), p.name.name.as_str(), written(text, p.span)))
+            .map(|p| {
+                (
+                    p.ty.name.as_str(),
+                    p.name.name.as_str(),
+                    written(text, p.span),
+                )
+            })
             .collect();
         assert_eq!(
             params,

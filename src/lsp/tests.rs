@@ -120,7 +120,9 @@ fn a_broken_shader_answers_from_the_tree() {
     }
     // A value of the `let` without one: every name the broken shader binds, the shaders, nodes.
     let value = labels(at("let half =", 0, 10));
-    for name in ["scale", "lit", "tone", "half", "Ci", "paper", "toon", "ramp"] {
+    for name in [
+        "scale", "lit", "tone", "half", "Ci", "paper", "toon", "ramp",
+    ] {
         assert!(value.contains(&name.to_string()), "{name}");
     }
 
@@ -131,7 +133,9 @@ fn a_broken_shader_answers_from_the_tree() {
             _ => String::new(),
         })
     };
-    assert!(hover(at("ramp", 0, 1)).unwrap().starts_with("```text\nramp — "));
+    assert!(hover(at("ramp", 0, 1))
+        .unwrap()
+        .starts_with("```text\nramp — "));
     assert_eq!(
         hover(at("tone", 1, 2)).unwrap(),
         "```shade\nlet tone = ramp(lit, interpolation:\n```\n"
@@ -147,7 +151,10 @@ fn a_broken_shader_answers_from_the_tree() {
 
     // Definition: a name of the broken shader, a shader above it, from the test below it.
     let line_col = |offset: usize| {
-        let l = definition::definition(&docs, doc, offset).unwrap().range.start;
+        let l = definition::definition(&docs, doc, offset)
+            .unwrap()
+            .range
+            .start;
         (l.line, l.character)
     };
     assert_eq!(line_col(at("tone", 1, 0)), (6, 8));

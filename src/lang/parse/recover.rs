@@ -212,8 +212,7 @@ fn addition(wanted: &[Rule]) -> Option<&'static str> {
         " ="
     } else if has(Rule::colon) {
         " :"
-    } else if any(&[Rule::ident, Rule::out_type, Rule::param, Rule::assign]) || any(&EXPRESSION)
-    {
+    } else if any(&[Rule::ident, Rule::out_type, Rule::param, Rule::assign]) || any(&EXPRESSION) {
         " _"
     } else if has(Rule::string) {
         " \"\""

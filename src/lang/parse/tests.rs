@@ -517,12 +517,18 @@ fn a_broken_item_is_in_the_tree_as_far_as_it_reads() {
     let open = src.find("ramp(").unwrap() + 4;
     assert_eq!(parens.map(|p| p.range()), Some(open..next));
     assert_eq!(args[1].value.span.range(), next..next);
-    assert_eq!(&src[s.span.range()], &src[src.find("shader toon").unwrap()..src.find("\ntest").unwrap()]);
+    assert_eq!(
+        &src[s.span.range()],
+        &src[src.find("shader toon").unwrap()..src.find("\ntest").unwrap()]
+    );
     assert_eq!(t.name, "t");
     let givens: Vec<&str> = t.givens.iter().map(|g| g.name.name.as_str()).collect();
     assert_eq!(givens, ["a", "b"]);
     assert_eq!(t.expects.len(), 1);
-    assert_eq!(t.expects[0].within.as_ref().map(|w| &w.kind), Some(&ExprKind::Error));
+    assert_eq!(
+        t.expects[0].within.as_ref().map(|w| &w.kind),
+        Some(&ExprKind::Error)
+    );
 }
 
 #[test]
@@ -547,20 +553,30 @@ fn a_head_being_typed_is_completed() {
     };
     assert_eq!(names("shader"), ["shader ()"]);
     assert_eq!(names("shader toon(float a, "), ["shader toon(float a)"]);
-    assert_eq!(names("shader toon(float a, fl"), ["shader toon(float a, fl )"]);
+    assert_eq!(
+        names("shader toon(float a, fl"),
+        ["shader toon(float a, fl )"]
+    );
     assert_eq!(names("shader s() {\n  let x = 1\n"), ["shader s()"]);
     assert_eq!(names("import "), ["import "]);
     assert_eq!(names("test \"t\" {"), ["test t"]);
     // Text that starts no item is an error with nothing in it.
     let (m, _) = parse(F, "let x = 1\n");
-    assert!(matches!(&m.items[..], [Item::Error(ErrorItem { partial: None, .. })]));
+    assert!(matches!(
+        &m.items[..],
+        [Item::Error(ErrorItem { partial: None, .. })]
+    ));
 }
 
 /// Every shipped `.shade` file (graphs, examples, presets) with its text.
 fn shipped() -> Vec<(std::path::PathBuf, String)> {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
     let mut out = Vec::new();
-    let mut dirs = vec![root.join("graphs"), root.join("examples"), root.join("presets")];
+    let mut dirs = vec![
+        root.join("graphs"),
+        root.join("examples"),
+        root.join("presets"),
+    ];
     while let Some(d) = dirs.pop() {
         let Ok(entries) = std::fs::read_dir(&d) else {
             continue;
@@ -614,7 +630,9 @@ fn shipped_prefixes_parse_to_trees(cuts: usize) {
             let next = starts.get(n + 1).copied().unwrap_or(text.len());
             let step = (next - start).div_ceil(cuts).max(1);
             for end in (start..next).step_by(step) {
-                let end = (end..=next).find(|&e| text.is_char_boundary(e)).unwrap_or(next);
+                let end = (end..=next)
+                    .find(|&e| text.is_char_boundary(e))
+                    .unwrap_or(next);
                 parses_to_a_tree(&text[start..end], &what);
             }
         }
