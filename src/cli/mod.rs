@@ -25,6 +25,7 @@ mod render;
 mod swatch;
 mod test;
 mod textures;
+mod video;
 
 use clap::{Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
@@ -157,6 +158,8 @@ enum Command {
         #[arg(long, default_value_t = 12)]
         fps: u32,
     },
+    /// Join rendered frames (PNG, in order) into an MP4 (H.264) or WebM (VP9) through ffmpeg
+    Video(video::VideoArgs),
     /// The main colours of a painting, dark to light (k-means in Oklab); optionally a preset
     Palette(palette::PaletteArgs),
     /// Turn another tool's shading networks into .shade files
@@ -257,6 +260,7 @@ fn policy_of(command: &Command) -> crate::io::Policy {
         Command::Tones { files, .. } => (files.iter().collect(), &[]),
         Command::Synth { input, .. } => (vec![input], &[]),
         Command::Gif { frames, .. } => (frames.iter().collect(), &[]),
+        Command::Video(args) => (args.frames.iter().collect(), &[]),
         Command::Palette(args) => (args.files(), &[]),
         Command::Merge(args) => (args.tiles.iter().collect(), &[]),
         Command::Nodes { .. } => (Vec::new(), &[]),
@@ -313,6 +317,7 @@ fn run(command: Command) -> u8 {
             output,
             fps,
         } => gif::run(&frames, &output, fps),
+        Command::Video(args) => video::run(&args),
         Command::Palette(args) => palette::run(&args),
         Command::Import(i) => import::run(&i),
         Command::Farm(f) => farm::run(&f),

@@ -1,5 +1,6 @@
 //! `shadetree palette IMAGE --colors N`: the main colours of a painting (or a region of it),
-//! dark to light, and optionally a preset that puts them into a graph's colour parameters.
+//! dark to light, and optionally a preset that puts them into a graph's colour parameters:
+//! the `--map`'s, or without one every colour role the graph declares (`synth::roles`).
 
 use super::exit::usage;
 use super::input::{self, fail};
@@ -10,26 +11,33 @@ use crate::synth::palette::{extract, PaletteOptions, Region, Swatch};
 use crate::types::Type;
 use std::path::{Component, Path, PathBuf};
 
+mod roles;
+
 /// The command's flags.
 #[derive(clap::Args, Debug)]
 pub struct PaletteArgs {
     /// The painting (PNG or JPEG)
     image: PathBuf,
-    /// How many colours
+    /// How many colours (not with --preset and no --map: the graph's roles say)
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=32))]
-    colors: u32,
+    colors: Option<u32>,
     /// Only the pixels of this rectangle: left,top,width,height in pixels
     #[arg(long, value_name = "X,Y,W,H")]
     region: Option<String>,
     /// Seed of the k-means seeding; the same seed gives the same palette
     #[arg(long, default_value_t = 1)]
     seed: u64,
-    /// Write a preset for this graph, the colours (dark to light) going to --map's parameters
-    #[arg(long, value_name = "GRAPH.shade", requires_all = ["map", "out"])]
+    /// Write a preset for this graph (or preset): the colours (dark to light) go to --map's
+    /// parameters, or without --map every colour role the graph's doc declares is filled
+    #[arg(long, value_name = "GRAPH.shade", requires = "out")]
     preset: Option<PathBuf>,
     /// Colour parameters of the graph, one per colour, dark to light
     #[arg(long, value_delimiter = ',', value_name = "A,B,C", requires = "preset")]
     map: Vec<String>,
+    /// With roles: which pixels are the background, left out: `auto` (the largest colour on
+    /// the image border), `none`, or a colour #rrggbb
+    #[arg(long, value_name = "auto|none|#rrggbb")]
+    background: Option<String>,
     /// Where the preset goes
     #[arg(
         short = 'o',
@@ -69,11 +77,31 @@ pub fn run(a: &PaletteArgs) -> u8 {
         Some(r) => r,
         None => None,
     };
-    if a.preset.is_some() && a.map.len() != a.colors as usize {
+    let by_roles = a.preset.is_some() && a.map.is_empty();
+    let colors = match (a.colors, by_roles) {
+        (Some(_), true) => {
+            return usage(
+                "--colors with --preset and no --map: the graph's roles say how many colours; \
+                 drop --colors, or name the parameters with --map"
+                    .to_string(),
+            )
+        }
+        (None, true) => 0,
+        (Some(c), false) => c,
+        (None, false) => return usage("--colors N: say how many colours".to_string()),
+    };
+    if a.background.is_some() && !by_roles {
+        return usage(
+            "--background works with the roles of --preset (no --map); --region picks the \
+             subject of a plain palette"
+                .to_string(),
+        );
+    }
+    if a.preset.is_some() && !by_roles && a.map.len() != colors as usize {
         return usage(format!(
             "--map names {} parameter(s) for {} colour(s); give one per colour",
             a.map.len(),
-            a.colors
+            colors
         ));
     }
     if let Some(out) = &a.out {
@@ -82,12 +110,22 @@ pub fn run(a: &PaletteArgs) -> u8 {
             return usage(format!("-o: {e}"));
         }
     }
+    let background = match roles::background(a.background.as_deref()) {
+        Ok(b) => b,
+        Err(e) => return usage(e),
+    };
     let img = match crate::io::read_image(&a.image) {
         Ok(i) => i.to_rgba8(),
         Err(e) => return fail(e),
     };
+    if by_roles {
+        let (Some(graph), Some(out)) = (&a.preset, &a.out) else {
+            unreachable!("clap requires -o with --preset");
+        };
+        return roles::run(&img, region, background, graph, out, a);
+    }
     let opts = PaletteOptions {
-        colors: a.colors as usize,
+        colors: colors as usize,
         region,
         seed: a.seed,
     };
@@ -116,30 +154,42 @@ fn write_preset(
         Ok(l) => l,
         Err(code) => return code,
     };
-    let g = &loaded.graph;
+    if let Err(code) = check_colours(graph, &loaded.graph, map.iter().map(String::as_str)) {
+        return code;
+    }
+    write_text(out, &preset_text(graph, map, swatches, out, a))
+}
+
+/// Every name in `names` is a colour parameter of `g` (the graph of the file `graph`), or
+/// the error is printed and `Err` carries the exit code.
+pub(super) fn check_colours<'a>(
+    graph: &Path,
+    g: &crate::graph::Graph,
+    names: impl Iterator<Item = &'a str>,
+) -> Result<(), u8> {
     let colours: Vec<&str> = g
         .params
         .iter()
         .filter(|p| p.ty == Type::Color)
         .map(|p| p.name.as_str())
         .collect();
-    let bad: Vec<&str> = map
-        .iter()
-        .map(String::as_str)
-        .filter(|m| !colours.contains(m))
-        .collect();
-    if !bad.is_empty() {
-        return fail(format!(
-            "`{}` has no colour parameter {}; its colour parameters are {}",
-            graph.display(),
-            bad.iter()
-                .map(|b| format!("`{b}`"))
-                .collect::<Vec<_>>()
-                .join(", "),
-            colours.join(", ")
-        ));
+    let bad: Vec<&str> = names.filter(|m| !colours.contains(m)).collect();
+    if bad.is_empty() {
+        return Ok(());
     }
-    let text = preset_text(graph, map, swatches, out, a);
+    Err(fail(format!(
+        "`{}` has no colour parameter {}; its colour parameters are {}",
+        graph.display(),
+        bad.iter()
+            .map(|b| format!("`{b}`"))
+            .collect::<Vec<_>>()
+            .join(", "),
+        colours.join(", ")
+    )))
+}
+
+/// Writes the preset atomically and says so.
+pub(super) fn write_text(out: &Path, text: &str) -> u8 {
     match write_atomic(out, |w| w.write_all(text.as_bytes())) {
         Ok(()) => {
             println!("wrote {}", out.display());
@@ -160,21 +210,17 @@ fn preset_text(
     if let Some(r) = &a.region {
         region = format!(" --region {r}");
     }
-    // The command line and the paths are data: the comment stays one line, and the graph's
-    // path and the parameter names are a TOML string and keys whatever they hold.
     let command = format!(
         "shadetree palette {} --colors {}{region} --seed {}",
         a.image.display(),
-        a.colors,
+        a.colors.unwrap_or_default(),
         a.seed
     );
-    let graph = relative(graph, out).to_string_lossy().into_owned();
-    let mut text = format!(
-        "# Proposed by `{}`:\n\
-         # the colours dark to light, each with its share of the pixels.\n\
-         graph = {}\n\n[params]\n",
-        escape_line(&command),
-        toml::Value::String(graph)
+    let mut text = preset_head(
+        &command,
+        "the colours dark to light, each with its share of the pixels",
+        graph,
+        out,
     );
     for (name, s) in map.iter().zip(swatches) {
         text.push_str(&format!(
@@ -187,8 +233,20 @@ fn preset_text(
     text
 }
 
+/// A preset's opening comment (the command that made it, one line) and its `graph` line.
+pub(super) fn preset_head(command: &str, what: &str, graph: &Path, out: &Path) -> String {
+    // The command line and the paths are data: the comment stays one line, and the graph's
+    // path and the parameter names are a TOML string and keys whatever they hold.
+    let graph = relative(graph, out).to_string_lossy().into_owned();
+    format!(
+        "# Proposed by `{}`:\n# {what}.\ngraph = {}\n\n[params]\n",
+        escape_line(command),
+        toml::Value::String(graph)
+    )
+}
+
 /// `name` as a TOML key: bare when it can be, else quoted.
-fn toml_key(name: &str) -> String {
+pub(super) fn toml_key(name: &str) -> String {
     let bare = !name.is_empty()
         && name
             .chars()

@@ -79,16 +79,18 @@ pub enum Gen {
         #[arg(long, default_value_t = 0.08)]
         band: f32,
     },
-    /// A sunset control painting from a noon one: hue/saturation/value shifts, each over the
-    /// region a mask selects (`--mask M.png --hue H --saturation S --value V`, repeatable; a
-    /// shift before any --mask covers the whole image)
+    /// A sunset control painting from a noon one: hue/saturation/value shifts and glazes, each
+    /// over the region a mask selects (`--mask M.png --sun|--shade SUNLIT.png --hue H
+    /// --saturation S --value V --glaze #rrggbb`, repeatable; a shift before any --mask covers
+    /// the whole image)
     Sunset {
         /// The noon painting (PNG/JPEG)
         input: PathBuf,
         #[arg(short = 'o', long = "out", value_name = "OUT.png")]
         output: PathBuf,
-        /// Shift groups, in order: --mask FILE, --hue DEGREES, --saturation S, --value V
-        /// (S and V scale by 1 + S, 1 + V)
+        /// Shift groups, in order: --mask FILE, --sun|--shade SUNLIT.png (the group covers the
+        /// sunlit or the shaded part), --hue DEGREES, --saturation S, --value V (S and V scale
+        /// by 1 + S, 1 + V), --glaze #rrggbb (multiplies by a light's colour)
         #[arg(trailing_var_arg = true, allow_hyphen_values = true, num_args = 0..)]
         shifts: Vec<String>,
     },
@@ -104,7 +106,7 @@ impl Gen {
                     sunset::parse_shifts(shifts)
                         .iter()
                         .flatten()
-                        .filter_map(|s| s.mask.clone()),
+                        .flat_map(|s| s.files().cloned()),
                 )
                 .collect(),
             Gen::Strokes { .. } | Gen::Tam { .. } | Gen::Flower { .. } | Gen::Edgemap { .. } => {

@@ -23,6 +23,7 @@ pub mod flower;
 pub mod measure;
 pub mod noise;
 pub mod palette;
+pub mod roles;
 mod stroke;
 pub mod sunset;
 pub mod tam;

@@ -103,7 +103,7 @@ pub fn srgb_from_oklab(lab: Vec3) -> Vec3 {
 }
 
 /// The opaque pixels of `region` as `(Oklab colour, count)`, sorted by their 8-bit colour.
-fn histogram(img: &RgbaImage, region: Region) -> Vec<(Vec3, f32)> {
+pub fn histogram(img: &RgbaImage, region: Region) -> Vec<(Vec3, f32)> {
     let mut counts: BTreeMap<[u8; 3], u32> = BTreeMap::new();
     for y in region.y..region.y + region.h {
         for x in region.x..region.x + region.w {
@@ -212,13 +212,30 @@ fn lloyd(points: &[(Vec3, f32)], mut centres: Vec<Vec3>) -> (Vec<Vec3>, Vec<f32>
 /// Restarts of the seeding; the one with the least squared error wins.
 const RESTARTS: u64 = 4;
 
-/// The `colors` main colours of the image (or of `region`), dark to light.
-pub fn extract(img: &RgbaImage, opts: &PaletteOptions) -> Result<Vec<Swatch>, PaletteError> {
-    if !(1..=32).contains(&opts.colors) {
-        return Err(PaletteError::Colors(opts.colors));
+/// `k` clusters of weighted Oklab `points` (at least one point, `k` >= 1): the best of a few
+/// seeded k-means++ restarts, as (centre, share of the total weight).
+pub fn kmeans(points: &[(Vec3, f32)], k: usize, seed: u64) -> Vec<(Vec3, f32)> {
+    let mut best: Option<(Vec<Vec3>, Vec<f32>, f64)> = None;
+    for r in 0..RESTARTS {
+        let mut rng = Rng(seed.wrapping_mul(RESTARTS).wrapping_add(r));
+        let run = lloyd(points, seed_centres(points, k, &mut rng));
+        if best.as_ref().is_none_or(|b| run.2 < b.2) {
+            best = Some(run);
+        }
     }
+    let (centres, shares, _) = best.expect("at least one restart ran");
+    centres.into_iter().zip(shares).collect()
+}
+
+/// The index of the centre nearest `p` (Oklab).
+pub fn nearest_centre(p: Vec3, centres: &[Vec3]) -> usize {
+    nearest(p, centres).0
+}
+
+/// `region` (or the whole image) checked to lie inside `img`.
+pub fn checked_region(img: &RgbaImage, region: Option<Region>) -> Result<Region, PaletteError> {
     let (width, height) = img.dimensions();
-    let region = opts.region.unwrap_or(Region {
+    let region = region.unwrap_or(Region {
         x: 0,
         y: 0,
         w: width,
@@ -239,6 +256,15 @@ pub fn extract(img: &RgbaImage, opts: &PaletteOptions) -> Result<Vec<Swatch>, Pa
             height,
         });
     }
+    Ok(region)
+}
+
+/// The `colors` main colours of the image (or of `region`), dark to light.
+pub fn extract(img: &RgbaImage, opts: &PaletteOptions) -> Result<Vec<Swatch>, PaletteError> {
+    if !(1..=32).contains(&opts.colors) {
+        return Err(PaletteError::Colors(opts.colors));
+    }
+    let region = checked_region(img, opts.region)?;
     let points = histogram(img, region);
     if points.is_empty() {
         return Err(PaletteError::Empty);
@@ -246,16 +272,7 @@ pub fn extract(img: &RgbaImage, opts: &PaletteOptions) -> Result<Vec<Swatch>, Pa
     if points.len() < opts.colors {
         return Err(PaletteError::TooFewColours { have: points.len() });
     }
-    let mut best: Option<(Vec<Vec3>, Vec<f32>, f64)> = None;
-    for r in 0..RESTARTS {
-        let mut rng = Rng(opts.seed.wrapping_mul(RESTARTS).wrapping_add(r));
-        let run = lloyd(&points, seed_centres(&points, opts.colors, &mut rng));
-        if best.as_ref().is_none_or(|b| run.2 < b.2) {
-            best = Some(run);
-        }
-    }
-    let (centres, shares, _) = best.expect("at least one restart ran");
-    let mut out: Vec<(Vec3, f32)> = centres.into_iter().zip(shares).collect();
+    let mut out = kmeans(&points, opts.colors, opts.seed);
     out.sort_by(|a, b| {
         a.0.x
             .total_cmp(&b.0.x)

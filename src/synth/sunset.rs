@@ -1,16 +1,25 @@
 //! `shadetree gen sunset`: a sunset control painting derived from a noon one by per-mask hue,
-//! saturation and value shifts — the Photoshop step of the time-lapse paintings (seed 001),
-//! where the artist paints noon once and moves colours towards evening region by region.
+//! saturation and value shifts and glazes — the Photoshop step of the time-lapse paintings
+//! (seed 001), where the artist paints noon once and moves colours towards evening region by
+//! region ("it is better to change colours of each individual object in slightly different
+//! way").
 //!
 //! Shifts act on the file's encoded sRGB values (what the artist sees, as Photoshop's
 //! Hue/Saturation does), in the hexcone HSV model: the hue turns by `hue` degrees and wraps,
 //! saturation and value are scaled by `1 + saturation` and `1 + value` and clamped to [0, 1].
+//! A glaze (`--glaze #rrggbb`) then multiplies the colour by a light's colour, as a
+//! transparent glaze over the paint does: a golden glaze warms every hue towards the sunset
+//! light (a blue wall greys and warms, where turning its hue would only make it another blue).
 //! A mask's weight is its luma times its alpha: white takes the whole shift, black none, grey
-//! blends the shifted colour with the unshifted one. Shifts apply in the order given, each to
-//! the result of the one before; a shift without a mask covers the whole image. Alpha is kept.
+//! blends the shifted colour with the unshifted one. `--sun S.png` in a group multiplies the
+//! weight by the sunlit mask S (the noon render's `sunlight` layer, or a painted one) and
+//! `--shade S.png` by 1 - S, so one painting can be warmed where the sun falls and cooled in
+//! the shade, region by region. Shifts apply in the order given, each to the result of the one
+//! before; a shift without a mask covers the whole image. Alpha is kept.
 
 use super::{load_image, save_png, Image, SynthError};
-use crate::math::color::{hsv_to_rgb, rgb_to_hsv};
+use crate::math::color::{hsv_to_rgb, linear_to_srgb, rgb_to_hsv};
+use crate::types::{parse_literal, Type, Value};
 use glam::Vec3;
 use std::path::{Path, PathBuf};
 
@@ -25,6 +34,19 @@ pub struct Shift {
     pub saturation: f32,
     /// Value is multiplied by `1 + value` (−1 is black).
     pub value: f32,
+    /// The colour is then multiplied by this one (encoded sRGB), when given.
+    pub glaze: Option<Vec3>,
+    /// A sunlit mask and which side of it the shift covers.
+    pub light: Option<(PathBuf, Side)>,
+}
+
+/// Which part of a sunlit mask a shift covers.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Side {
+    /// Weight times the mask: where the sun falls.
+    Sun,
+    /// Weight times one minus the mask: the shade.
+    Shade,
 }
 
 impl Shift {
@@ -34,7 +56,35 @@ impl Shift {
             hue: 0.0,
             saturation: 0.0,
             value: 0.0,
+            glaze: None,
+            light: None,
         }
+    }
+
+    /// The golden light of a low sun on a sunlit colour: a little more saturated, glazed
+    /// with a warm orange (the colour `palette` gives a `sunset-sun` role).
+    pub fn sunset_sun() -> Shift {
+        Shift {
+            saturation: 0.15,
+            glaze: Some(Vec3::new(1.0, 0.72, 0.45)),
+            ..Shift::whole()
+        }
+    }
+
+    /// The evening shade: darker, a little greyer, glazed with a cool violet (the colour
+    /// `palette` gives a `sunset-shade` role).
+    pub fn sunset_shade() -> Shift {
+        Shift {
+            saturation: -0.1,
+            value: -0.3,
+            glaze: Some(Vec3::new(0.75, 0.7, 1.0)),
+            ..Shift::whole()
+        }
+    }
+
+    /// The files this shift reads: its mask and its sunlit mask.
+    pub fn files(&self) -> impl Iterator<Item = &PathBuf> {
+        self.mask.iter().chain(self.light.as_ref().map(|l| &l.0))
     }
 
     /// `rgb` (encoded, [0, 1]) with the full shift applied.
@@ -42,11 +92,23 @@ impl Shift {
         let hsv = rgb_to_hsv(rgb);
         let s = (hsv.y * (1.0 + self.saturation)).clamp(0.0, 1.0);
         let v = (hsv.z * (1.0 + self.value)).clamp(0.0, 1.0);
-        hsv_to_rgb(Vec3::new(hsv.x + self.hue, s, v))
+        let c = hsv_to_rgb(Vec3::new(hsv.x + self.hue, s, v));
+        self.glaze.map_or(c, |g| c * g)
     }
 }
 
-const SHIFT_SYNTAX: &str = "a shift is --mask FILE --hue DEGREES --saturation S --value V";
+const SHIFT_SYNTAX: &str = "a shift is --mask FILE --sun|--shade SUNLIT.png --hue DEGREES \
+                            --saturation S --value V --glaze #rrggbb";
+
+/// `--glaze`'s colour, encoded sRGB.
+fn glaze(value: &str) -> Result<Vec3, String> {
+    match parse_literal(value, Some(Type::Color)) {
+        Ok(Value::Color(c)) => Ok(c.to_array().map(linear_to_srgb).into()),
+        _ => Err(format!(
+            "`--glaze {value}`: give a colour, #rrggbb (the light's colour)"
+        )),
+    }
+}
 
 /// Reads `--mask M --hue H --saturation S --value V` groups: each `--mask` opens a group, the
 /// numbers set the open group's shift (before any `--mask` they shift the whole image).
@@ -62,15 +124,33 @@ pub fn parse_shifts(tokens: &[String]) -> Result<Vec<Shift>, String> {
             });
             continue;
         }
+        if shifts.is_empty() {
+            shifts.push(Shift::whole());
+        }
+        let open = shifts.last_mut().expect("a group is open");
+        if let Some(side) = match flag.as_str() {
+            "--sun" => Some(Side::Sun),
+            "--shade" => Some(Side::Shade),
+            _ => None,
+        } {
+            if open.light.is_some() {
+                return Err(format!(
+                    "`{flag} {value}`: this group already has a sunlit mask; open another \
+                     group with --mask"
+                ));
+            }
+            open.light = Some((PathBuf::from(value), side));
+            continue;
+        }
+        if flag == "--glaze" {
+            open.glaze = Some(glaze(value)?);
+            continue;
+        }
         let n: f32 = value
             .parse()
             .ok()
             .filter(|n: &f32| n.is_finite())
             .ok_or_else(|| format!("`{flag} {value}`: give a finite number"))?;
-        if shifts.is_empty() {
-            shifts.push(Shift::whole());
-        }
-        let open = shifts.last_mut().expect("a group is open");
         match flag.as_str() {
             "--hue" => open.hue = n,
             "--saturation" if n >= -1.0 => open.saturation = n,
@@ -123,25 +203,31 @@ pub fn shift_image(img: &Image, shifts: &[(Shift, Option<Vec<f32>>)]) -> Image {
 
 /// Reads the noon painting and the masks, writes the sunset painting atomically.
 pub fn gen_sunset(input: &Path, output: &Path, shifts: &[Shift]) -> Result<(), SynthError> {
-    let masks = shifts.iter().filter_map(|s| s.mask.as_deref());
+    let masks = shifts.iter().flat_map(|s| s.files()).map(PathBuf::as_path);
     crate::io::policy::check_output_apart(output, std::iter::once(input).chain(masks))?;
     let img = load_image(input)?;
+    let weights_of = |m: &PathBuf| -> Result<Vec<f32>, SynthError> {
+        let mask = load_image(m)?;
+        if mask.dimensions() != img.dimensions() {
+            return Err(SynthError::SizeMismatch {
+                path: m.clone(),
+                got: mask.dimensions(),
+                want: img.dimensions(),
+            });
+        }
+        Ok(mask_weights(&mask))
+    };
     let mut resolved = Vec::with_capacity(shifts.len());
     for s in shifts {
-        let weights = match &s.mask {
-            None => None,
-            Some(m) => {
-                let mask = load_image(m)?;
-                if mask.dimensions() != img.dimensions() {
-                    return Err(SynthError::SizeMismatch {
-                        path: m.clone(),
-                        got: mask.dimensions(),
-                        want: img.dimensions(),
-                    });
-                }
-                Some(mask_weights(&mask))
+        let mut weights = s.mask.as_ref().map(weights_of).transpose()?;
+        if let Some((m, side)) = &s.light {
+            let lit = weights_of(m)?;
+            let on = |l: f32| if *side == Side::Sun { l } else { 1.0 - l };
+            let w = weights.get_or_insert_with(|| vec![1.0; lit.len()]);
+            for (w, l) in w.iter_mut().zip(lit) {
+                *w *= on(l);
             }
-        };
+        }
         resolved.push((s.clone(), weights));
     }
     save_png(output, &shift_image(&img, &resolved))
@@ -157,10 +243,10 @@ mod tests {
 
     fn shift(hue: f32, saturation: f32, value: f32) -> Shift {
         Shift {
-            mask: None,
             hue,
             saturation,
             value,
+            ..Shift::whole()
         }
     }
 

@@ -76,3 +76,50 @@ fn a_missing_frame_and_a_bad_rate_exit_1() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("--fps 0"));
     assert!(!out.exists());
 }
+
+/// A slow fade over more colours than a GIF frame holds: with one palette per frame the same
+/// pixel colour would be quantised differently frame to frame (shimmer). One global palette,
+/// no local ones, and an unchanged pixel keeps its decoded colour across frames.
+#[test]
+fn all_frames_share_one_global_palette() {
+    let tmp = tempfile::tempdir().unwrap();
+    let frames: Vec<String> = (0..4u32)
+        .map(|i| {
+            let p = tmp.path().join(format!("f{i}.png"));
+            // The left half is the same 32x32 gradient (1024 colours) in every frame; the
+            // right half brightens a little each frame.
+            RgbImage::from_fn(64, 32, |x, y| {
+                if x < 32 {
+                    Rgb([(x * 8) as u8, (y * 8) as u8, 96])
+                } else {
+                    Rgb([(x * 4) as u8, 40 + (i * 10) as u8, (y * 8) as u8])
+                }
+            })
+            .save(&p)
+            .unwrap();
+            p.to_str().unwrap().to_string()
+        })
+        .collect();
+    let out = tmp.path().join("out.gif");
+    let mut args = vec!["gif"];
+    args.extend(frames.iter().map(String::as_str));
+    args.extend(["-o", out.to_str().unwrap()]);
+    let o = shadetree(&args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let mut opts = gif::DecodeOptions::new();
+    opts.set_color_output(gif::ColorOutput::Indexed);
+    let mut d = opts.read_info(std::fs::File::open(&out).unwrap()).unwrap();
+    let global = d.global_palette().map(<[u8]>::len);
+    assert_eq!(global, Some(256 * 3), "a full global palette");
+    let mut left_halves = Vec::new();
+    while let Some(f) = d.read_next_frame().unwrap() {
+        assert!(f.palette.is_none(), "a frame carries its own palette");
+        let idx: Vec<u8> = (0..32)
+            .flat_map(|y| (0..32).map(move |x| (x, y)))
+            .map(|(x, y)| f.buffer[y * 64 + x])
+            .collect();
+        left_halves.push(idx);
+    }
+    assert_eq!(left_halves.len(), 4);
+    assert!(left_halves.windows(2).all(|w| w[0] == w[1]));
+}

@@ -416,3 +416,298 @@ fn the_example_opens_the_flower_and_moves_the_camera() {
         .count();
     assert!(differing > 48 * 48 / 4, "{differing} pixels differ");
 }
+
+/// The synthetic painting of the roles tests: a flower disc on a plain grey ground, every role
+/// a known colour (a little deterministic jitter, as paint has), and a green stem of an
+/// unrelated hue that must fill no role.
+const GROUND: [u8; 3] = [0xc8, 0xc0, 0xb8];
+const ROLES: [(&str, [u8; 3]); 9] = [
+    ("color10", [0x7a, 0x1c, 0x14]),
+    ("color11", [0xa8, 0x30, 0x1c]),
+    ("color12", [0xd0, 0x4c, 0x22]),
+    ("color13", [0xf0, 0x80, 0x40]),
+    ("color21", [0xff, 0xf4, 0xdc]),
+    ("shadowColor1", [0x2a, 0x0a, 0x1c]),
+    ("shadowColor2", [0x4a, 0x18, 0x36]),
+    ("borderColor", [0x14, 0x04, 0x08]),
+    ("colorEdge", [0xf8, 0xc0, 0x40]),
+];
+
+fn known_roles_painting(dir: &Path) -> String {
+    let img = RgbaImage::from_fn(200, 160, |x, y| {
+        let (dx, dy) = (x as f32 - 100.0, y as f32 - 70.0);
+        let r = dx.hypot(dy);
+        let role = |i: usize| Some(ROLES[i].1);
+        let c = if r < 10.0 {
+            role(4)
+        } else if r < 44.0 {
+            // The four diffuse shades in quadrants.
+            role(((dy.atan2(dx).to_degrees() + 180.0) / 90.0).min(3.0) as usize)
+        } else if r < 50.0 {
+            role(if dx < 0.0 { 5 } else { 6 })
+        } else if r < 55.0 {
+            role(8)
+        } else if r < 58.0 {
+            role(7)
+        } else if (96..104).contains(&x) && y >= 128 {
+            Some([0x3c, 0x8c, 0x3c])
+        } else {
+            None
+        };
+        let c = c.unwrap_or(GROUND);
+        let j = ((x * 7 + y * 13) % 7) as i32 - 3;
+        Rgba(
+            c.map(|v| (v as i32 + j).clamp(0, 255) as u8)
+                .into_iter()
+                .chain([255])
+                .collect::<Vec<_>>()
+                .try_into()
+                .unwrap(),
+        )
+    });
+    let p = dir.join("known.png");
+    img.save(&p).unwrap();
+    p.to_str().unwrap().to_string()
+}
+
+/// `name = "#rrggbb"` lines of a preset.
+fn preset_colours(text: &str) -> Vec<(String, [u8; 3])> {
+    text.lines()
+        .filter_map(|l| {
+            let (k, v) = l.split_once(" = \"#")?;
+            let hex = v.get(..6)?;
+            let c = [0, 2, 4].map(|i| u8::from_str_radix(&hex[i..i + 2], 16).unwrap());
+            Some((k.trim().to_string(), c))
+        })
+        .collect()
+}
+
+fn far(a: [u8; 3], b: [u8; 3]) -> f32 {
+    (0..3)
+        .map(|i| (a[i] as f32 - b[i] as f32).abs() / 255.0)
+        .fold(0.0, f32::max)
+}
+
+#[test]
+fn palette_fills_every_role_of_the_graph_from_a_painting() {
+    let tmp = tempfile::tempdir().unwrap();
+    let img = known_roles_painting(tmp.path());
+    let out = tmp.path().join("roles.toml");
+    let o = shadetree(&[
+        "palette",
+        &img,
+        "--preset",
+        "graphs/okeeffe.shade",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let shown = String::from_utf8_lossy(&o.stdout);
+    assert!(shown.contains("(background)"), "{shown}");
+    // Not a terminal: no escape codes.
+    assert!(!shown.contains('\x1b'), "{shown}");
+    let got = preset_colours(&std::fs::read_to_string(&out).unwrap());
+    assert_eq!(got.len(), ROLES.len(), "{got:?}");
+    for (name, want) in ROLES {
+        let c = got
+            .iter()
+            .find(|g| g.0 == name)
+            .unwrap_or_else(|| panic!("{name}: {got:?}"))
+            .1;
+        assert!(far(c, want) <= 0.06, "{name}: {c:?} vs {want:?}\n{shown}");
+        assert!(far(c, GROUND) > 0.06, "{name} is the background");
+        assert!(
+            far(c, [0x3c, 0x8c, 0x3c]) > 0.06,
+            "{name} took the stem's green"
+        );
+    }
+    assert!(shown.contains("an unrelated hue, not used"), "{shown}");
+    // --map still overrides: the four named parameters only, dark to light.
+    let o = shadetree(&[
+        "palette",
+        &img,
+        "--colors",
+        "2",
+        "--preset",
+        "graphs/okeeffe.shade",
+        "--map",
+        "color10,color13",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(
+        preset_colours(&std::fs::read_to_string(&out).unwrap()).len(),
+        2
+    );
+    // An explicit background that is not in the painting leaves the ground in: the ground's
+    // grey is then a colour of the painting (a neutral fills a role).
+    let o = shadetree(&[
+        "palette",
+        &img,
+        "--preset",
+        "graphs/okeeffe.shade",
+        "--background",
+        "none",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("(no background left out)"));
+}
+
+#[test]
+fn palette_fills_the_timelapse_constants_and_their_sunset() {
+    let tmp = tempfile::tempdir().unwrap();
+    let img = known_roles_painting(tmp.path());
+    let out = tmp.path().join("tl.toml");
+    let o = shadetree(&[
+        "palette",
+        &img,
+        "--preset",
+        "presets/timelapse/constants.toml",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&out).unwrap();
+    // The preset follows the constants preset (projector = "" kept) and sets its colours.
+    assert!(text.contains("constants.toml\""), "{text}");
+    let got = preset_colours(&text);
+    let names: Vec<&str> = got.iter().map(|g| g.0.as_str()).collect();
+    assert_eq!(names, ["sunNoon", "shadeNoon", "sunSunset", "shadeSunset"]);
+    let c = |n: &str| got.iter().find(|g| g.0 == n).unwrap().1;
+    let warmth = |c: [u8; 3]| c[0] as i32 - c[2] as i32;
+    // The sunset sun is the noon sun warmer; the sunset shade darker than the noon shade.
+    assert!(warmth(c("sunSunset")) > warmth(c("sunNoon")), "{got:?}");
+    let sum = |c: [u8; 3]| c.iter().map(|&v| v as u32).sum::<u32>();
+    assert!(sum(c("shadeSunset")) < sum(c("shadeNoon")), "{got:?}");
+    for (_, v) in &got {
+        assert!(
+            far(*v, GROUND) > 0.06 && far(*v, [0x3c, 0x8c, 0x3c]) > 0.06,
+            "{got:?}"
+        );
+    }
+    // It loads: the time-lapse graph with these constants evaluates.
+    let o = shadetree(&[
+        "eval",
+        out.to_str().unwrap(),
+        "--given",
+        "luminance=1",
+        "--json",
+        "--allow-path",
+        root().to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+}
+
+#[test]
+fn palette_roles_on_the_canna_still_leave_out_its_background() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("canna.toml");
+    let o = shadetree(&[
+        "palette",
+        "docs/images/flower-canna.png",
+        "--preset",
+        "graphs/okeeffe.shade",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let shown = String::from_utf8_lossy(&o.stdout).into_owned();
+    let bg_line = shown
+        .lines()
+        .find(|l| l.starts_with("(background)"))
+        .unwrap();
+    let hex = bg_line.split_whitespace().nth(1).unwrap();
+    let bg = [1, 3, 5].map(|i| u8::from_str_radix(&hex[i..i + 2], 16).unwrap());
+    let got = preset_colours(&std::fs::read_to_string(&out).unwrap());
+    assert_eq!(got.len(), 9, "{shown}");
+    for (name, c) in got {
+        assert!(
+            far(c, bg) > 0.1,
+            "{name} {c:?} is the background {hex}\n{shown}"
+        );
+    }
+}
+
+#[test]
+fn palette_roles_refuse_bad_presets_and_flat_images() {
+    let tmp = tempfile::tempdir().unwrap();
+    let img = known_roles_painting(tmp.path());
+    let out = tmp.path().join("x.toml");
+    let out_s = out.to_str().unwrap();
+    // A preset that is not a graph: a PNG.
+    let o = shadetree(&["palette", &img, "--preset", &img, "-o", out_s]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("known.png"), "{}", stderr(&o));
+    // A graph that declares no roles.
+    let plain = tmp.path().join("plain.shade");
+    std::fs::write(
+        &plain,
+        "shader plain(color a = rgb(1, 0, 0)) {\n    out color Ci = a\n}\n",
+    )
+    .unwrap();
+    let o = shadetree(&[
+        "palette",
+        &img,
+        "--preset",
+        plain.to_str().unwrap(),
+        "-o",
+        out_s,
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("declares no colour roles") && stderr(&o).contains("--map"));
+    // A painting of one colour.
+    let flat = tmp.path().join("flat.png");
+    RgbaImage::from_pixel(16, 16, Rgba([200, 40, 30, 255]))
+        .save(&flat)
+        .unwrap();
+    let o = shadetree(&[
+        "palette",
+        flat.to_str().unwrap(),
+        "--preset",
+        "graphs/okeeffe.shade",
+        "--background",
+        "none",
+        "-o",
+        out_s,
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("1 distinct colour"), "{}", stderr(&o));
+    let o = shadetree(&[
+        "palette",
+        flat.to_str().unwrap(),
+        "--preset",
+        "graphs/okeeffe.shade",
+        "-o",
+        out_s,
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("flat.png"), "{}", stderr(&o));
+    // Flags that do not go together, and a bad background.
+    let o = shadetree(&[
+        "palette",
+        &img,
+        "--preset",
+        "graphs/okeeffe.shade",
+        "--colors",
+        "4",
+        "-o",
+        out_s,
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let o = shadetree(&[
+        "palette",
+        &img,
+        "--preset",
+        "graphs/okeeffe.shade",
+        "--background",
+        "teal",
+        "-o",
+        out_s,
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--background `teal`"));
+    assert!(!out.exists());
+}

@@ -48,3 +48,4 @@ mod style_tone_reproduction;
 mod synth_filter;
 mod synth_tones;
 mod tidy;
+mod video;
