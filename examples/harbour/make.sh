@@ -22,22 +22,30 @@ $B render $H/harbour.toml --graph $H/paint.shade --frames 0..0 --width 480 --hei
     --spp 4 -o $P/noon_####.png --quiet
 mv $P/noon_0000.png $P/noon_sun.png
 
-# 2. Masks of the sky (object 0) and the sea (object 3), for per-object colour shifts.
-for m in sky:0 sea:3; do
-    $B render $H/harbour.toml --graph $H/mask.shade --set object=${m##*:} --frames 0..0 \
-        --width 480 --height 300 --spp 4 -o $P/mask_${m%%:*}_####.png --quiet
-    mv $P/mask_${m%%:*}_0000.png $P/mask_${m%%:*}.png
+# 2. Masks for per-region colour shifts: the sky (object 0), the sea (3), the land and the
+#    quay (1..2), and the town: houses, roofs, doors, windows, boats and masts (4..57).
+for m in sky:0:0 sea:3:3 land:1:2 town:4:57; do
+    name=${m%%:*}; range=${m#*:}
+    $B render $H/harbour.toml --graph $H/mask.shade --set object=${range%%:*} \
+        --set upTo=${range##*:} --frames 0..0 --width 480 --height 300 --spp 4 \
+        -o $P/mask_${name}_####.png --quiet
+    mv $P/mask_${name}_0000.png $P/mask_$name.png
 done
 
-# 3. The other three control paintings, by hue/saturation/value shifts (the paper's
-#    Photoshop step): shade at noon, sun at sunset (an orange sky), shade at sunset.
+# 3. The other three control paintings, by hue/saturation/value shifts and glazes (the
+#    paper's Photoshop step, region by region): shade at noon; sun at sunset, where the town
+#    takes a golden glaze (warmer and more saturated: the sunlit walls glow), the land a paler
+#    one, the sky turns orange and the sea violet; shade at sunset, darker under a cool violet
+#    glaze.
 $B gen sunset $P/noon_sun.png -o $P/noon_shade.png --hue -15 --saturation -0.1 --value -0.45 \
     --mask $P/mask_sea.png --hue 15
-$B gen sunset $P/noon_sun.png -o $P/sunset_sun.png --hue -12 --saturation 0.2 \
+$B gen sunset $P/noon_sun.png -o $P/sunset_sun.png \
+    --mask $P/mask_town.png --saturation 0.3 --value 0.05 --glaze "#ffc080" \
+    --mask $P/mask_land.png --saturation 0.1 --glaze "#ffd8a0" \
     --mask $P/mask_sky.png --hue 175 --saturation 0.1 --value -0.05 \
     --mask $P/mask_sea.png --hue 50 --value -0.1
 $B gen sunset $P/noon_sun.png -o $P/sunset_shade.png --hue -30 --saturation 0.1 --value -0.6 \
-    --mask $P/mask_sea.png --hue 60
+    --glaze "#d8d0ff" --mask $P/mask_sea.png --hue 60
 
 # 4. The time-lapse: 48 frames from noon to sunset with every layer of each in an EXR, and
 #    the GIF.

@@ -25,6 +25,7 @@ mod gallery_cli;
 mod gen_sunset;
 mod gltf_materials;
 mod harbour;
+mod harbour_motion;
 mod hostile;
 mod hostile_graphs;
 mod import_maya;
