@@ -32,6 +32,9 @@ for m in sky:0:0 sea:3:3 land:1:2 town:4:57; do
     mv $P/mask_${name}_0000.png $P/mask_$name.png
 done
 
+# The single-frame renders' manifests are not part of the paintings.
+rm -f $P/*.frames.json $P/.*.frames.json.lock
+
 # 3. The other three control paintings, by hue/saturation/value shifts and glazes (the
 #    paper's Photoshop step, region by region): shade at noon; sun at sunset, where the town
 #    takes a golden glaze (warmer and more saturated: the sunlit walls glow), the land a paler

@@ -297,7 +297,7 @@ impl Job {
         let mut state = FrameState::new(&self.lights, &self.camera);
         state.apply(&self.tracks, frame, &self.scene);
         for (mesh, water) in &self.water {
-            state.edits.primitives.push((*mesh, water.primitive(time)));
+            water.pose(*mesh, time, &mut state.edits);
         }
         let f = self.scene.frame_edited(time, &state.edits);
         (state, f)

@@ -3,8 +3,9 @@
 //! All generators produce counter-clockwise outward triangles, unit normals and UVs with a
 //! bottom-left origin; they have no material (set one with `Scene::add_object`).
 
-use glam::{Vec2, Vec3};
+use glam::{Mat4, Quat, Vec2, Vec3};
 
+use super::frame::FrameEdits;
 use super::mesh::Primitive;
 
 fn primitive(
@@ -304,14 +305,55 @@ impl Wave {
 /// facing +Y, `resolution` quads per side) raised by a sum of travelling waves. Heights and
 /// normals are analytic functions of position and time, so any time gives the same surface on
 /// any machine run.
+///
+/// *Painted reflections.* `smear` (0 to 1) takes that fraction of the slope across the line of
+/// sight out of the shading normals (the heights are kept): a wave tilting the surface towards
+/// or away from the eye stretches a reflection up and down, one tilting it sideways only
+/// scatters it into a mosaic. Without the sideways part a reflection is a vertical smear, as
+/// painters paint it, and it changes far less from frame to frame. The line of sight runs to
+/// `eye` (object space; none: no smear).
+///
+/// *Floating.* Each [`Floater`] (an object with `float_on` naming this water) rides the
+/// surface: raised by the height under it and tilted by the slope there, about that point.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Water {
     pub size: Vec2,
     pub resolution: u32,
     pub waves: Vec<Wave>,
+    /// Fraction of the sideways slope left out of the normals.
+    pub smear: f32,
+    /// Where the reflections are seen from, in the water's object space.
+    pub eye: Option<Vec3>,
+    /// The water object's placement (object to world).
+    pub placement: Mat4,
+    pub floaters: Vec<Floater>,
+}
+
+/// An object riding a [`Water`]: its node and its placement at rest.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Floater {
+    pub node: u32,
+    pub translation: Vec3,
+    pub rotation: Quat,
+    /// How much of the water's slope tilts it (1: it lies on the surface).
+    pub tilt: f32,
 }
 
 impl Water {
+    /// Still water of `size` with `resolution` quads per side and these waves; no smear, no
+    /// floaters, placed at the origin.
+    pub fn new(size: Vec2, resolution: u32, waves: Vec<Wave>) -> Water {
+        Water {
+            size,
+            resolution,
+            waves,
+            smear: 0.0,
+            eye: None,
+            placement: Mat4::IDENTITY,
+            floaters: Vec::new(),
+        }
+    }
+
     /// Height at `(x, z)` (object space) and time `t` seconds.
     pub fn height(&self, x: f32, z: f32, t: f32) -> f32 {
         self.waves
@@ -337,8 +379,67 @@ impl Water {
         Vec3::new(-g.x, 1.0, -g.y).normalize()
     }
 
+    /// The shading normal at `(x, z)`: the analytic one with `smear` of its sideways slope
+    /// (across the line of sight to `eye`) taken out.
+    pub fn shading_normal(&self, x: f32, z: f32, t: f32) -> Vec3 {
+        let g = self.gradient(x, z, t);
+        let sight = self
+            .eye
+            .map(|e| Vec2::new(e.x - x, e.z - z).normalize_or_zero())
+            .unwrap_or(Vec2::ZERO);
+        let g = if sight == Vec2::ZERO || self.smear == 0.0 {
+            g
+        } else {
+            let along = sight * g.dot(sight);
+            along + (g - along) * (1.0 - self.smear.clamp(0.0, 1.0))
+        };
+        Vec3::new(-g.x, 1.0, -g.y).normalize()
+    }
+
+    /// The surface at time `t` into `edits` as mesh `mesh`'s primitive, and every floater's
+    /// placement on it.
+    pub fn pose(&self, mesh: u32, t: f32, edits: &mut FrameEdits) {
+        edits.primitives.push((mesh, self.primitive(t)));
+        for f in &self.floaters {
+            let e = edits.trs_mut(f.node);
+            // A keyed placement (a boat's drift) floats from where its track puts it.
+            let (p, r) = (
+                e.translation.unwrap_or(f.translation),
+                e.rotation.unwrap_or(f.rotation),
+            );
+            let (translation, rotation) = self.ride(p, r, f.tilt, t);
+            e.translation = Some(translation);
+            e.rotation = Some(rotation);
+        }
+    }
+
+    /// Where an object placed at `p` with rotation `r` (world, at rest) lies at time `t`:
+    /// raised by the height under it, tilted by `tilt` times the slope about that point.
+    pub fn ride(&self, p: Vec3, r: Quat, tilt: f32, t: f32) -> (Vec3, Quat) {
+        let local = self.placement.inverse().transform_point3(p);
+        let rest = self
+            .placement
+            .transform_point3(Vec3::new(local.x, 0.0, local.z));
+        let surface = self.placement.transform_point3(Vec3::new(
+            local.x,
+            self.height(local.x, local.z, t),
+            local.z,
+        ));
+        let up = self.placement.transform_vector3(Vec3::Y).normalize();
+        let normal = self
+            .placement
+            .inverse()
+            .transpose()
+            .transform_vector3(self.normal(local.x, local.z, t))
+            .normalize();
+        let q = Quat::from_rotation_arc(up, normal);
+        let q = Quat::IDENTITY.slerp(q, tilt);
+        let raised = p + (surface - rest);
+        (surface + q * (raised - surface), q * r)
+    }
+
     /// The surface at time `t`: the vertex layout and uvs of [`plane`], displaced along +Y,
-    /// with analytic normals.
+    /// with analytic normals (smeared, see the type).
     pub fn primitive(&self, t: f32) -> Primitive {
         let n = self.resolution.max(1);
         let count = ((n + 1) * (n + 1)) as usize;
@@ -352,7 +453,7 @@ impl Water {
                 let (u, v) = (c as f32 / n as f32, r as f32 / n as f32);
                 let (x, z) = ((u - 0.5) * self.size.x, (0.5 - v) * self.size.y);
                 p.push(Vec3::new(x, self.height(x, z, t), z));
-                normals.push(self.normal(x, z, t));
+                normals.push(self.shading_normal(x, z, t));
                 uv.push(Vec2::new(u, v));
             }
         }

@@ -91,3 +91,77 @@ fn bad_sunset_inputs_are_clear_errors() {
         assert!(!out.exists(), "{args:?} left an output");
     }
 }
+
+/// Sun and shade: a golden glaze where the sunlit mask is white, a darkening in the shade of
+/// the left half only (a region and a side of the sunlit mask at once).
+#[test]
+fn the_sunlit_mask_warms_the_sun_and_darkens_the_shade() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = |n: &str| dir.path().join(n);
+    // (204, 153, 51) = (0.8, 0.6, 0.2).
+    save(&p("noon.png"), 4, 1, |_, _| [204, 153, 51]);
+    save(&p("lit.png"), 4, 1, |x, _| {
+        if x % 2 == 0 {
+            [255; 3]
+        } else {
+            [0; 3]
+        }
+    });
+    save(
+        &p("left.png"),
+        4,
+        1,
+        |x, _| if x < 2 { [255; 3] } else { [0; 3] },
+    );
+    let s = |n: &str| p(n).to_str().unwrap().to_string();
+    let o = run(&[
+        "gen",
+        "sunset",
+        &s("noon.png"),
+        "-o",
+        &s("out.png"),
+        "--sun",
+        &s("lit.png"),
+        "--glaze",
+        "#ff8040",
+        "--mask",
+        &s("left.png"),
+        "--shade",
+        &s("lit.png"),
+        "--value",
+        "-0.25",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let img = image::open(p("out.png")).unwrap().to_rgba8();
+    // Sunlit: times the glaze (1, 128/255, 64/255) -> (0.8, 0.30118, 0.050196) = (204, 77, 13).
+    // Shaded and left: value x 0.75 -> (153, 115, 38). Shaded and right: unchanged.
+    let want = [
+        [204, 77, 13, 255],
+        [153, 115, 38, 255],
+        [204, 77, 13, 255],
+        [204, 153, 51, 255],
+    ];
+    for (x, w) in want.iter().enumerate() {
+        assert_eq!(&img.get_pixel(x as u32, 0).0, w, "pixel {x}");
+    }
+    // A glaze that is not a colour, and two sunlit masks in one group.
+    for (args, says) in [
+        (vec!["--glaze", "warm"], "`--glaze warm`"),
+        (
+            vec!["--sun", "a.png", "--shade", "b.png"],
+            "already has a sunlit mask",
+        ),
+    ] {
+        let (noon, out) = (s("noon.png"), s("bad.png"));
+        let mut all = vec!["gen", "sunset", &noon, "-o", &out];
+        all.extend(args);
+        let o = run(&all);
+        assert_eq!(o.status.code(), Some(2), "{says}");
+        assert!(
+            String::from_utf8_lossy(&o.stderr).contains(says),
+            "{}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        assert!(!p("bad.png").exists());
+    }
+}

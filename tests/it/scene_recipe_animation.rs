@@ -270,17 +270,17 @@ fn morph_weights_of_a_gltf_mesh_are_keyed() {
 }
 
 fn one_wave() -> Water {
-    Water {
-        size: Vec2::new(4.0, 4.0),
-        resolution: 8,
-        waves: vec![Wave {
+    Water::new(
+        Vec2::new(4.0, 4.0),
+        8,
+        vec![Wave {
             amplitude: 0.1,
             wavelength: 2.0,
             direction: Vec2::new(1.0, 0.0),
             speed: 0.5,
             phase: 0.0,
         }],
-    }
+    )
 }
 
 #[test]
@@ -560,4 +560,106 @@ keys = [[0, [0, 0.5, 0]], [10, [0, 4, 0]]]
     );
     // And the block did move: its pixels differ.
     assert_ne!(d0, d10);
+}
+
+/// A boat on a travelling sea (`float_on`), posed as a render poses a frame: its height follows
+/// the water under it exactly (well inside 1 % of its size), it tilts with the slope, a mast at
+/// the same place rides with it rigidly, and a keyed drift floats from where its track puts it.
+#[test]
+fn a_floating_boat_rides_the_water_height_and_slope() {
+    let (_d, r) = recipe(
+        r#"
+[[object]]
+name = "sea"
+shape = "water"
+size = [8, 8]
+resolution = 8
+translate = [0, 0.5, 1]
+waves = [{ amplitude = 0.1, wavelength = 3.0, direction = [1, 0.2], speed = 0.7 }]
+speed = 0.5
+amplitude = 0.5
+
+[[object]]
+name = "boat"
+shape = "box"
+size = [1.5, 0.3, 0.5]
+translate = [0.4, 0.6, 1.5]
+float_on = "sea"
+
+[[object]]
+name = "mast"
+shape = "box"
+size = [0.06, 1.5, 0.06]
+translate = [0.4, 1.4, 1.5]
+float_on = "sea"
+
+[[animate]]
+target = "object.boat.translate"
+keys = [[0, [0.4, 0.6, 1.5]], [10, [1.4, 0.6, 1.5]]]
+"#,
+    );
+    let (mesh, water) = &r.water[0];
+    // The factors scale every wave: amplitude 0.1 * 0.5, speed 0.7 * 0.5.
+    assert_eq!(water.waves[0].amplitude, 0.05);
+    assert_eq!(water.waves[0].speed, 0.35);
+    let node = |name: &str| r.scene.nodes.iter().position(|n| n.name == name).unwrap() as u32;
+    let (boat, mast) = (node("boat"), node("mast"));
+    let mut heights = Vec::new();
+    for frame in [0.0f32, 3.0, 7.0, 10.0] {
+        let t = frame / 24.0 * 10.0;
+        let mut s = state_at(&r, frame);
+        water.pose(*mesh, t, &mut s.edits);
+        let trs = |n: u32| s.edits.trs.iter().find(|e| e.0 == n).unwrap().1;
+        let (b, m) = (trs(boat), trs(mast));
+        let (bp, mp) = (b.translation.unwrap(), m.translation.unwrap());
+        // Where the track puts the boat in x this frame, in the water's object space.
+        let x = 0.4 + frame / 10.0;
+        let h = water.height(x, 0.5, t);
+        let q = b.rotation.unwrap();
+        // The surface point under the boat is the pivot: the boat's centre sits 0.1 above it
+        // along the tilted up axis.
+        let pivot = Vec3::new(x, 0.5 + h, 1.5);
+        let want = pivot + q * Vec3::new(0.0, 0.1, 0.0);
+        assert!((bp - want).length() < 1e-5, "{bp} vs {want}");
+        assert!(
+            (bp.y - 0.1 - (0.5 + h)).abs() < 0.01 * 1.5,
+            "{} vs {}",
+            bp.y,
+            h
+        );
+        // Tilted by the slope: the boat's up is the water's normal there.
+        let n = water.normal(x, 0.5, t);
+        assert!((q * Vec3::Y - n).length() < 1e-5, "{} vs {n}", q * Vec3::Y);
+        heights.push(bp.y);
+        if frame == 0.0 {
+            // The mast (same x, z at rest) rides rigidly with the boat: same rotation, and its
+            // offset from the boat is the rest offset turned by it.
+            assert!((m.rotation.unwrap() - q).length() < 1e-6);
+            let off = mp - bp;
+            assert!(
+                (off - q * Vec3::new(0.0, 0.8, 0.0)).length() < 1e-5,
+                "{off}"
+            );
+        }
+    }
+    assert!(heights.windows(2).any(|w| w[0] != w[1]), "{heights:?}");
+}
+
+#[test]
+fn float_on_must_name_a_water_object() {
+    let dir = tempfile::tempdir().unwrap();
+    write(dir.path(), "g.shade", GRAPH);
+    let text =
+        format!("{SCENE}\n[[object]]\nname = \"boat\"\nshape = \"box\"\nfloat_on = \"see\"\n");
+    let p = write(dir.path(), "r.toml", &text);
+    let e = Recipe::load(&p, &height_image)
+        .err()
+        .expect("an error")
+        .to_string();
+    assert!(
+        e.contains("`float_on = \"see\"`") && e.contains("no `shape = \"water\"`"),
+        "{e}"
+    );
+    let line = text.lines().position(|l| l.contains("float_on")).unwrap() + 1;
+    assert!(e.contains(&format!("r.toml:{line}:")), "{e}");
 }

@@ -12,7 +12,7 @@ use super::schema::{
 };
 use super::target::{euler_degrees, track, Names};
 use super::{Binding, GraphSpec, HeightImage, Recipe, Settings};
-use crate::scene::procedural::{Water, Wave};
+use crate::scene::procedural::{Floater, Water, Wave};
 use crate::scene::projector::{depth_mesh, DepthRange};
 use crate::scene::{
     procedural, AreaLight, AreaShape, CameraChoice, CameraSelect, Light, LightKind, Material,
@@ -145,7 +145,8 @@ fn materials(spec: &RecipeFile, scene: &mut Scene, src: &Source) -> Result<(), R
     Ok(())
 }
 
-/// Adds the recipe's objects; returns the water surfaces among them (mesh index, waves).
+/// Adds the recipe's objects; returns the water surfaces among them (mesh index, waves, the
+/// objects floating on each).
 fn objects(
     spec: &RecipeFile,
     scene: &mut Scene,
@@ -153,6 +154,14 @@ fn objects(
     src: &Source,
 ) -> Result<Vec<(u32, Water)>, RecipeError> {
     let mut water = Vec::new();
+    // Per water: its object name, for `float_on`.
+    let mut water_names = Vec::new();
+    let eye = spec
+        .camera
+        .as_ref()
+        .and_then(|c| c.get_ref().position)
+        .map(Vec3::from);
+    let mut nodes = Vec::with_capacity(spec.object.len());
     for (i, o) in spec.object.iter().enumerate() {
         let (span, o) = (o.span(), o.get_ref());
         let name = o.name.clone().unwrap_or_else(|| format!("object_{i}"));
@@ -177,14 +186,55 @@ fn objects(
                 let at = material.map_or(span.clone(), |m| m.span());
                 src.error(at, format!("object '{name}': {e}"))
             })?;
+        nodes.push(node);
         // Kept as translation/rotation/scale so tracks can key each part.
         let node = &mut scene.nodes[node as usize];
         node.transform = object_transform(o);
-        if let Some(w) = waves {
+        if let Some(mut w) = waves {
+            w.placement = object_matrix(o);
+            w.eye = eye.map(|e| w.placement.inverse().transform_point3(e));
             water.push((node.mesh.unwrap_or(0), w));
+            water_names.push(name);
         }
     }
+    for (o, &node) in spec.object.iter().zip(&nodes) {
+        let (span, o) = (o.span(), o.get_ref());
+        let Some(on) = &o.float_on else { continue };
+        let Some(k) = water_names.iter().position(|n| n == on.get_ref()) else {
+            let waters = if water_names.is_empty() {
+                "the recipe has no `shape = \"water\"` object".to_string()
+            } else {
+                format!("its water objects are {}", water_names.join(", "))
+            };
+            return Err(src.error(
+                on.span(),
+                format!(
+                    "`float_on = \"{}\"`: no water object of that name; {waters}",
+                    on.get_ref()
+                ),
+            ));
+        };
+        let tilt = o.float_tilt.unwrap_or(1.0);
+        if !tilt.is_finite() {
+            return Err(src.error(span, "`float_tilt` must be a finite number".to_string()));
+        }
+        water[k].1.floaters.push(Floater {
+            node,
+            translation: Vec3::from(o.translate.unwrap_or([0.0; 3])),
+            rotation: euler_degrees(Vec3::from(o.rotate.unwrap_or([0.0; 3]))),
+            tilt,
+        });
+    }
     Ok(water)
+}
+
+/// The object's placement as a matrix (what [`object_transform`] composes to).
+fn object_matrix(o: &ObjectSpec) -> Mat4 {
+    Mat4::from_scale_rotation_translation(
+        Vec3::from(o.scale.unwrap_or([1.0; 3])),
+        euler_degrees(Vec3::from(o.rotate.unwrap_or([0.0; 3]))),
+        Vec3::from(o.translate.unwrap_or([0.0; 3])),
+    )
 }
 
 /// Errors of a field checked with its table (shapes, light types) come with the table's span;
@@ -224,6 +274,21 @@ fn object_transform(o: &ObjectSpec) -> Transform {
 }
 
 fn water_of(w: &WaterSpec) -> Result<Water, String> {
+    let factor = |v: Option<f32>, name: &str| match v {
+        Some(x) if !x.is_finite() || x < 0.0 => {
+            Err(format!("`{name}` must be a number of at least 0"))
+        }
+        v => Ok(v.unwrap_or(1.0)),
+    };
+    let (speed, amplitude) = (factor(w.speed, "speed")?, factor(w.amplitude, "amplitude")?);
+    let scale = factor(w.wavelength, "wavelength")?;
+    if scale == 0.0 {
+        return Err("`wavelength` must be positive".into());
+    }
+    let smear = w.smear.unwrap_or(0.0);
+    if !(0.0..=1.0).contains(&smear) {
+        return Err("`smear` must be between 0 and 1".into());
+    }
     let mut waves = Vec::with_capacity(w.waves.len());
     for (i, v) in w.waves.iter().enumerate() {
         let d = Vec2::from(v.direction);
@@ -234,10 +299,10 @@ fn water_of(w: &WaterSpec) -> Result<Water, String> {
             return Err(format!("wave {}: `direction` is zero", i + 1));
         }
         waves.push(Wave {
-            amplitude: v.amplitude,
-            wavelength: v.wavelength,
+            amplitude: v.amplitude * amplitude,
+            wavelength: v.wavelength * scale,
             direction: d.normalize(),
-            speed: v.speed,
+            speed: v.speed * speed,
             phase: v.phase,
         });
     }
@@ -248,9 +313,8 @@ fn water_of(w: &WaterSpec) -> Result<Water, String> {
     procedural::check_budget("water", Some(resolution), None, None, 0)
         .map_err(|e| e.to_string())?;
     Ok(Water {
-        size: Vec2::from(w.size.unwrap_or([4.0, 4.0])),
-        resolution,
-        waves,
+        smear,
+        ..Water::new(Vec2::from(w.size.unwrap_or([4.0, 4.0])), resolution, waves)
     })
 }
 

@@ -30,6 +30,15 @@
 //! size = [8, 8]                       # x and z extent; resolution = quads per side
 //! resolution = 64
 //! waves = [{ amplitude = 0.05, wavelength = 1.5, direction = [1, 0.3], speed = 0.8 }]
+//! speed = 0.5                         # every wave's speed, amplitude, wavelength times these
+//! amplitude = 0.5                     # (default 1); wavelength = 2 broadens the swell
+//! smear = 0.8                         # reflections smeared up and down like painted ones
+//!
+//! [[object]]
+//! name = "boat"
+//! shape = "box"
+//! size = [1.5, 0.3, 0.55]
+//! float_on = "sea"                    # rides the water's height and slope (float_tilt = 1)
 //!
 //! [[projector]]                       # a camera fixed in the scene that projects images
 //! name = "painting"                   # projection(img, camera: "painting") in a graph
@@ -70,7 +79,8 @@
 //! `plane` size (one number), subdivisions; `box` size = [x, y, z]; `sphere` radius, segments,
 //! rings; `lathe` profile, segments, smooth (default true: a centripetal Catmull-Rom spline
 //! through the profile points), profile_segments (points per span when smooth, default 16);
-//! `heightfield` image, size = [x, z], depth; `water` size, resolution, waves; `depthmesh`
+//! `heightfield` image, size = [x, z], depth; `water` size, resolution, waves, speed,
+//! amplitude, wavelength, smear; `depthmesh`
 //! image, projector, near (1), far (10), discontinuity (0.1).
 //!
 //! # Projectors
@@ -179,6 +189,10 @@ fn white() -> Spanned<Vec<f32>> {
 pub struct ObjectSpec {
     pub name: Option<String>,
     pub material: Option<Spanned<String>>,
+    /// The `water` object this one rides (raised by its height, tilted by its slope).
+    pub float_on: Option<Spanned<String>>,
+    /// How much of the water's slope tilts a floating object (default 1).
+    pub float_tilt: Option<f32>,
     pub translate: Option<[f32; 3]>,
     pub rotate: Option<[f32; 3]>,
     pub scale: Option<[f32; 3]>,
@@ -272,6 +286,15 @@ pub struct WaterSpec {
     pub resolution: Option<u32>,
     #[serde(default)]
     pub waves: Vec<WaveSpec>,
+    /// Every wave's speed times this (default 1).
+    pub speed: Option<f32>,
+    /// Every wave's amplitude times this (default 1).
+    pub amplitude: Option<f32>,
+    /// Every wave's wavelength times this (default 1): larger is broader swell.
+    pub wavelength: Option<f32>,
+    /// Fraction (0 to 1) of the sideways slope left out of the shading normals, so
+    /// reflections smear up and down as painted ones do (default 0).
+    pub smear: Option<f32>,
 }
 
 #[derive(Debug, Deserialize, Clone, Copy)]
