@@ -110,6 +110,19 @@ pub fn run(a: &PaletteArgs) -> u8 {
             return usage(format!("-o: {e}"));
         }
     }
+    if let Some(graph) = &a.preset {
+        let ext = graph
+            .extension()
+            .and_then(|e| e.to_str())
+            .unwrap_or_default();
+        if !["shade", "toml", "json"].contains(&ext.to_ascii_lowercase().as_str()) {
+            return fail(format!(
+                "--preset `{}` is not a graph\n  hint: name a .shade file, a preset .toml or a \
+                 graph .json",
+                graph.display()
+            ));
+        }
+    }
     let background = match roles::background(a.background.as_deref()) {
         Ok(b) => b,
         Err(e) => return usage(e),

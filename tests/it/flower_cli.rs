@@ -640,7 +640,24 @@ fn palette_roles_refuse_bad_presets_and_flat_images() {
     // A preset that is not a graph: a PNG.
     let o = shadetree(&["palette", &img, "--preset", &img, "-o", out_s]);
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
-    assert!(stderr(&o).contains("known.png"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("known.png` is not a graph"),
+        "{}",
+        stderr(&o)
+    );
+    // A text file that is no shader.
+    let text = tmp.path().join("notes.shade");
+    std::fs::write(&text, "hello\n").unwrap();
+    let o = shadetree(&[
+        "palette",
+        &img,
+        "--preset",
+        text.to_str().unwrap(),
+        "-o",
+        out_s,
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("defines no shader"), "{}", stderr(&o));
     // A graph that declares no roles.
     let plain = tmp.path().join("plain.shade");
     std::fs::write(
