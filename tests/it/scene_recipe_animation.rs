@@ -663,3 +663,42 @@ fn float_on_must_name_a_water_object() {
     let line = text.lines().position(|l| l.contains("float_on")).unwrap() + 1;
     assert!(e.contains(&format!("r.toml:{line}:")), "{e}");
 }
+
+/// The harbour example's boats ride its sea: over the 48 frames each boat's centre stays its
+/// rest height above the water under it (along the tilted up axis), well within 1 % of the
+/// boat's size (1.5), and the boats do move.
+#[test]
+fn the_harbour_boats_follow_the_water_height() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/harbour/harbour.toml");
+    let r = Recipe::load(&path, &height_image).unwrap_or_else(|e| panic!("{e}"));
+    let (mesh, water) = r.water.iter().find(|w| !w.1.floaters.is_empty()).unwrap();
+    assert_eq!(water.floaters.len(), 6, "three boats and three masts");
+    let fps = r.fps.unwrap();
+    for f in water.floaters.iter().filter(|f| f.translation.y < 0.5) {
+        let mut ys = Vec::new();
+        for frame in 0..48 {
+            let t = frame as f32 / fps;
+            let mut s = state_at(&r, frame as f32);
+            water.pose(*mesh, t, &mut s.edits);
+            let e = s.edits.trs.iter().find(|e| e.0 == f.node).unwrap().1;
+            let (p, q) = (e.translation.unwrap(), e.rotation.unwrap());
+            // The water point under the boat's rest position, in world space.
+            let local = water.placement.inverse().transform_point3(f.translation);
+            let h = water.height(local.x, local.z, t);
+            let surface = water
+                .placement
+                .transform_point3(Vec3::new(local.x, h, local.z));
+            let rest = f.translation.y - water.placement.transform_point3(Vec3::ZERO).y;
+            let want = surface + q * Vec3::new(0.0, rest, 0.0);
+            assert!(
+                (p - want).length() <= 0.01 * 1.5,
+                "frame {frame}: {p} vs {want}"
+            );
+            ys.push(p.y);
+        }
+        let (lo, hi) = ys
+            .iter()
+            .fold((f32::MAX, f32::MIN), |a, &y| (a.0.min(y), a.1.max(y)));
+        assert!(hi - lo > 1e-3, "a boat bobs: {lo}..{hi}");
+    }
+}
