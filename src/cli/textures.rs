@@ -6,7 +6,7 @@ use super::input::fail;
 use crate::io::write_atomic;
 use crate::synth::commands::{self, TextureSummary, ToneSetSummary};
 use crate::synth::edgemap::{edge_map, EdgeMapSpec};
-use crate::synth::flower::{self, FlowerSpec};
+use crate::scene::procedural::flower::{self, FlowerSpec};
 use crate::synth::{sunset, KernelShape};
 use clap::{Subcommand, ValueEnum};
 use std::path::{Path, PathBuf};

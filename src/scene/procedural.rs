@@ -3,6 +3,8 @@
 //! All generators produce counter-clockwise outward triangles, unit normals and UVs with a
 //! bottom-left origin; they have no material (set one with `Scene::add_object`).
 
+pub mod flower;
+
 use glam::{Vec2, Vec3};
 
 use super::mesh::Primitive;

@@ -10,7 +10,7 @@
 //! `smoothstep(1 - edgeWidth, 1, v)` is wide at the tip and thin at the sides. Values are
 //! stored linear (grey): read them with `colorspace: linear`.
 
-use super::flower::flat_petal;
+use crate::scene::procedural::flower::flat_petal;
 use super::Image;
 use crate::budget::Limit;
 use glam::Vec2;

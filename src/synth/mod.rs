@@ -19,7 +19,6 @@ pub mod edgemap;
 mod error;
 mod file;
 pub mod filter;
-pub mod flower;
 pub mod measure;
 pub mod noise;
 pub mod palette;
