@@ -4,9 +4,9 @@
 use super::exit::usage;
 use super::input::fail;
 use crate::io::write_atomic;
+use crate::scene::procedural::flower::{self, FlowerSpec};
 use crate::synth::commands::{self, TextureSummary, ToneSetSummary};
 use crate::synth::edgemap::{edge_map, EdgeMapSpec};
-use crate::scene::procedural::flower::{self, FlowerSpec};
 use crate::synth::{sunset, KernelShape};
 use clap::{Subcommand, ValueEnum};
 use std::path::{Path, PathBuf};

@@ -10,9 +10,9 @@
 //! `smoothstep(1 - edgeWidth, 1, v)` is wide at the tip and thin at the sides. Values are
 //! stored linear (grey): read them with `colorspace: linear`.
 
-use crate::scene::procedural::flower::flat_petal;
 use super::Image;
 use crate::budget::Limit;
+use crate::scene::procedural::flower::flat_petal;
 use glam::Vec2;
 use image::Rgba;
 
