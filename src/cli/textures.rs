@@ -4,7 +4,7 @@
 use super::exit::usage;
 use super::input::fail;
 use crate::io::write_atomic;
-use crate::scene::procedural::flower::{self, FlowerSpec};
+use crate::scene::procedural::flower::{self, FlowerSpec, Style};
 use crate::synth::commands::{self, TextureSummary, ToneSetSummary};
 use crate::synth::edgemap::{edge_map, EdgeMapSpec};
 use crate::synth::{sunset, KernelShape};
@@ -52,12 +52,16 @@ pub enum Gen {
     Flower {
         #[arg(short = 'o', long = "out", value_name = "FILE.glb")]
         file: PathBuf,
-        /// Petals per whorl
-        #[arg(long, default_value_t = 6)]
-        petals: u32,
-        /// Rings of petals, the inner ones smaller and later to open
-        #[arg(long, default_value_t = 2)]
-        whorls: u32,
+        /// The painting the forms follow: canna (Red Canna), iris (Black Iris), jimson (Jimson
+        /// Weed), poppy (Oriental Poppies), or plain (smooth fan petals)
+        #[arg(long, default_value = "canna", value_parser = parse_style)]
+        style: Style,
+        /// Petals per whorl [default: the style's]
+        #[arg(long)]
+        petals: Option<u32>,
+        /// Rings of petals, the inner ones smaller and later to open [default: the style's]
+        #[arg(long)]
+        whorls: Option<u32>,
         /// Seconds from bud to open flower
         #[arg(long, default_value_t = 2.0)]
         seconds: f32,
@@ -169,11 +173,17 @@ pub fn gen(g: &Gen) -> u8 {
         }),
         Gen::Flower {
             file,
+            style,
             petals,
             whorls,
             seconds,
             resolution,
-        } => return flower(file, *petals, *whorls, *seconds, *resolution),
+        } => {
+            let form = style.form();
+            let petals = petals.unwrap_or(form.petals);
+            let whorls = whorls.unwrap_or(form.whorls);
+            return flower(file, *style, (petals, whorls), *seconds, *resolution);
+        }
         Gen::Edgemap {
             file,
             petals,
@@ -214,9 +224,27 @@ fn failed(e: crate::synth::SynthError) -> u8 {
     code
 }
 
-fn flower(file: &Path, petals: u32, whorls: u32, seconds: f32, resolution: u32) -> u8 {
+/// `--style NAME`: one of [`Style::ALL`].
+fn parse_style(name: &str) -> Result<Style, String> {
+    Style::ALL
+        .iter()
+        .find(|(_, n)| *n == name)
+        .map(|(s, _)| *s)
+        .ok_or_else(|| {
+            let names: Vec<&str> = Style::ALL.iter().map(|(_, n)| *n).collect();
+            format!("no flower style `{name}`: give one of {}", names.join(", "))
+        })
+}
+
+fn flower(
+    file: &Path,
+    style: Style,
+    (petals, whorls): (u32, u32),
+    seconds: f32,
+    resolution: u32,
+) -> u8 {
     let spec = match FlowerSpec::new(petals, whorls, resolution, seconds) {
-        Ok(s) => s,
+        Ok(s) => s.with_style(style),
         Err(e) => return usage(e),
     };
     let bytes = flower::glb::write(&spec);
@@ -226,8 +254,9 @@ fn flower(file: &Path, petals: u32, whorls: u32, seconds: f32, resolution: u32) 
     match write_atomic(file, |w| w.write_all(&bytes)) {
         Ok(()) => {
             println!(
-                "{}: {} petals in {} whorl(s), bloom over {}s ({} bytes)",
+                "{}: {} flower, {} petals in {} whorl(s), bloom over {}s ({} bytes)",
                 file.display(),
+                style.name(),
                 petals,
                 whorls,
                 seconds,

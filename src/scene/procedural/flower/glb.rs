@@ -1,6 +1,7 @@
 //! The flower as a binary glTF 2.0 file: the bud as the base mesh, the half-open and open
 //! flowers as morph targets (positions and normals), and one animation that blooms it.
-//! The document is built with the `gltf` crate's typed JSON.
+//! `TEXCOORD_0` is the petal layout the edge term reads, `TEXCOORD_1` the veins and throat
+//! (see the parent module). The document is built with the `gltf` crate's typed JSON.
 //!
 //! The bloom animation is a CUBICSPLINE channel on the petal node's weights whose keys and
 //! tangents are the exact values and time derivatives of [`super::bloom_weights`] of
@@ -129,6 +130,7 @@ impl Builder {
         attributes.insert(Valid(Semantic::Positions), self.vec3(&s.positions, true));
         attributes.insert(Valid(Semantic::Normals), self.vec3(&s.normals, false));
         attributes.insert(Valid(Semantic::TexCoords(0)), self.vec2(&flip(&s.uvs)));
+        attributes.insert(Valid(Semantic::TexCoords(1)), self.vec2(&flip(&s.uv1)));
         json::mesh::Primitive {
             attributes,
             extensions: None,

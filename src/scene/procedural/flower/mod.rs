@@ -13,10 +13,35 @@
 //! the inner whorls open later than the outer. The glTF the generator writes ([`glb`]) stores
 //! the bud as the base mesh and the half-open and open flowers as morph targets, blended by
 //! [`bloom_weights`] (the quadratic through the three shapes) and animated by a smooth ease.
+//!
+//! **Forms.** A [`Style`] gives the shape numbers ([`Form`]) after one painting: the outline's
+//! breadth and point, ruffles (waves of the rim out of the petal's surface, partly regular,
+//! partly crumpled noise, and the same waves in the outline so they show in the silhouette),
+//! a smooth V-fold along the mid-rib, side edges rolled back, tips turned back, and per-petal
+//! variation of length and azimuth. Every displacement is a smooth function of `(u, v)`, so the
+//! petals stay free of creases at a fine grid.
+//!
+//! **Rim band.** `uv.y` is `v` warped near the rim, `1 - (1 - v)^e(u)` with `e` a smooth noise
+//! along the rim, so the shader's edge band (`smoothstep(1 - edgeWidth, 1, uv.y)`) changes width
+//! along each petal; `uv.y` stays 0 at the heart and 1 on the outline.
+//!
+//! **Veins and throat** (`TEXCOORD_1`, the graphs' `uv1()`): `uv1.x = (u - 1/2) * veins`, so
+//! veins lie on the integers of `uv1.x` (the mid-rib at 0) and fan out from the base along the
+//! petal, as `1 - smoothstep(0, w, abs(fract(uv1.x + 0.5) - 0.5))` draws them; `uv1.y = v`, the
+//! unwarped distance out from the heart (0 at the throat, 1 on the rim). The heart, stamens
+//! and pistil have `uv1 = (0, 0)`: all throat, no vein.
+//!
+//! **Inner structure.** [`heart`] is the dome under the petals' bases with the style's stamens
+//! (a ring of slender ellipsoids tilted outwards) and pistil (one on the axis), each a welded
+//! lathe whose rows are spaced evenly in the normal's angle, so even slender beads are smooth.
 
 pub mod glb;
+mod style;
 
-use glam::{Vec2, Vec3};
+pub use style::{Bead, Form, Inner, Style};
+
+use crate::math::noise::{perlin2, rand01};
+use glam::{Quat, Vec2, Vec3};
 use std::collections::HashMap;
 use std::f32::consts::{PI, TAU};
 
@@ -27,6 +52,8 @@ pub struct FlowerSpec {
     whorls: u32,
     resolution: u32,
     seconds: f32,
+    style: Style,
+    form: Form,
 }
 
 /// A spec outside the ranges the generator builds.
@@ -68,7 +95,26 @@ impl FlowerSpec {
             whorls,
             resolution,
             seconds,
+            style: Style::Plain,
+            form: *Style::Plain.form(),
         })
+    }
+
+    /// The same spec shaped after `style`.
+    pub fn with_style(self, style: Style) -> FlowerSpec {
+        FlowerSpec {
+            style,
+            form: *style.form(),
+            ..self
+        }
+    }
+
+    /// The same spec with its form numbers edited (for measuring what one of them does).
+    #[cfg(test)]
+    fn with_form(self, edit: impl FnOnce(&mut Form)) -> FlowerSpec {
+        let mut form = self.form;
+        edit(&mut form);
+        FlowerSpec { form, ..self }
     }
 
     pub fn petals(&self) -> u32 {
@@ -83,6 +129,12 @@ impl FlowerSpec {
     pub fn seconds(&self) -> f32 {
         self.seconds
     }
+    pub fn style(&self) -> Style {
+        self.style
+    }
+    pub fn form(&self) -> &Form {
+        &self.form
+    }
 }
 
 /// A triangle mesh with per-vertex normals and uvs (bottom-left uv origin, as the renderer).
@@ -91,25 +143,57 @@ pub struct Surface {
     pub positions: Vec<Vec3>,
     pub normals: Vec<Vec3>,
     pub uvs: Vec<Vec2>,
+    /// The second uv set: veins across, distance out from the heart (see the module docs).
+    pub uv1: Vec<Vec2>,
     /// Counter-clockwise seen from the side the normals point to.
     pub triangles: Vec<[u32; 3]>,
 }
 
-/// Half the opening angle of a petal's fan outline (the rays from the base to the rim).
-const FAN: f32 = 70.0 * PI / 180.0;
-/// Width of the flat petal relative to its length.
-const WIDTH: f32 = 0.55;
-/// Half the width of the petal's base, where it meets the heart (petal lengths).
-const BASE: f32 = 0.04;
+impl Surface {
+    /// The surface as a scene primitive (no material), for a scene built in memory.
+    pub fn into_primitive(self) -> crate::scene::Primitive {
+        crate::scene::Primitive {
+            positions: self.positions,
+            normals: Some(self.normals),
+            uv0: Some(self.uvs),
+            uv1: Some(self.uv1),
+            triangles: self.triangles,
+            ..Default::default()
+        }
+    }
 
-/// The flat petal at `(u, v)` in petal lengths: `x` across (0 on the mid-rib), `y` along the
-/// mid-rib from the base. `v = 1` is the outline: a rounded fan from the base corners round
-/// the tip at `(0, 1)`.
+    /// Adds `other`'s vertices and triangles after this surface's.
+    fn append(&mut self, other: Surface) {
+        let offset = self.positions.len() as u32;
+        self.positions.extend(other.positions);
+        self.normals.extend(other.normals);
+        self.uvs.extend(other.uvs);
+        self.uv1.extend(other.uv1);
+        self.triangles
+            .extend(other.triangles.iter().map(|t| t.map(|i| i + offset)));
+    }
+}
+
+/// The flat petal of the `plain` style at `(u, v)` in petal lengths: `x` across (0 on the
+/// mid-rib), `y` along the mid-rib from the base. `v = 1` is the outline: a rounded fan from
+/// the base corners round the tip at `(0, 1)`. The edge map (`gen edgemap`) is drawn on it.
 pub fn flat_petal(u: f32, v: f32) -> Vec2 {
-    let a = (2.0 * u - 1.0) * FAN;
-    let rho = a.cos().powf(0.6);
-    let rim = Vec2::new(WIDTH * rho * a.sin(), rho * a.cos());
-    let base = Vec2::new(BASE * (2.0 * u - 1.0), 0.0);
+    outline(Style::Plain.form(), u, v, 0.0)
+}
+
+/// The flat petal of `form`: the fan outline `cos(a)^roundness`, a point at the tip, and the
+/// ruffles' waves in the outline (phase `phase`) so they reach the silhouette.
+fn outline(form: &Form, u: f32, v: f32, phase: f32) -> Vec2 {
+    let a = (2.0 * u - 1.0) * form.fan.to_radians();
+    let mut rho = a.cos().powf(form.roundness);
+    if form.point != 0.0 {
+        rho *= 1.0 + form.point * (-(a / 0.3).powi(2)).exp();
+    }
+    if form.scallop != 0.0 {
+        rho *= 1.0 + form.scallop * (TAU * form.ruffle_waves * u + phase + 0.5 * PI).sin();
+    }
+    let rim = Vec2::new(form.width * rho * a.sin(), rho * a.cos());
+    let base = Vec2::new(form.base * (2.0 * u - 1.0), 0.0);
     base.lerp(rim, v)
 }
 
@@ -129,26 +213,54 @@ struct Whorl {
     height: f32,
     /// Azimuth of the first petal (inner whorls sit between the outer petals).
     phase: f32,
+    /// This whorl's own bloom (inner whorls lag), 0 closed to 1 open.
+    bloom: f32,
     pose: Pose,
 }
 
 fn whorl(spec: &FlowerSpec, w: u32, bloom: f32) -> Whorl {
+    let f = spec.form();
     let wf = w as f32;
     // Inner whorls lag: bloom^(1 + 0.6 w) is 0 and 1 at the ends and smaller in between.
     let b = bloom.clamp(0.0, 1.0).powf(1.0 + 0.6 * wf);
-    let deg = |d: f32| d.to_radians();
     let lerp = |a: f32, z: f32| a + (z - a) * b;
+    let angle = |i: usize| {
+        lerp(
+            (f.bud[i] + f.bud_step[i] * wf).to_radians(),
+            (f.open[i] + f.open_step[i] * wf).to_radians(),
+        )
+    };
     Whorl {
-        length: 1.0 - 0.2 * wf,
+        length: 1.0 - f.length_step * wf,
         radius: 0.1 * (1.0 - 0.25 * wf),
         height: 0.03 + 0.04 * wf,
         phase: wf * PI / spec.petals as f32,
+        bloom: b,
         pose: Pose {
-            theta0: lerp(deg(18.0 - 6.0 * wf), deg(75.0 - 22.0 * wf)),
-            theta1: lerp(deg(-15.0 - 5.0 * wf), deg(100.0 - 22.0 * wf)),
-            curl: lerp(4.0, 0.6),
-            twist: lerp(0.35, 0.05),
+            theta0: angle(0),
+            theta1: angle(1),
+            curl: lerp(f.curl[0], f.curl[1]),
+            twist: lerp(f.twist[0], f.twist[1]),
         },
+    }
+}
+
+/// What makes one petal unlike its neighbours: its length, azimuth and ruffle phase (hashes of
+/// its index, so the same petal at every bloom).
+struct Petal {
+    index: u32,
+    scale: f32,
+    turn: f32,
+    phase: f32,
+}
+
+fn petal(form: &Form, index: u32, petals: u32) -> Petal {
+    let r = |stream: u32| 2.0 * rand01(index, stream, 0x0f10_3e45) - 1.0;
+    Petal {
+        index,
+        scale: 1.0 + form.jitter * r(1),
+        turn: form.jitter * 0.6 * r(2) * PI / petals as f32,
+        phase: PI * (r(3) + 1.0),
     }
 }
 
@@ -164,30 +276,68 @@ fn spine(a: f32, c: f32, y: f32) -> Vec2 {
     )
 }
 
+/// Half the width of the mid-rib's fold, in widths of the petal: the fold is the smooth
+/// `sqrt(x² + E²) - E`, so it bends over a band rather than at a crease.
+const FOLD_ROUND: f32 = 0.15;
+
 /// The point of petal `(u, v)` of whorl `wh` at azimuth `phi`: the flat petal laid along a
 /// spine that turns from `theta0` to `theta1`, its cross-section curled (and twisted, so
-/// neighbouring petals overlap like shingles in the bud) towards the inner side.
-fn petal_point(wh: &Whorl, phi: f32, u: f32, v: f32) -> Vec3 {
+/// neighbouring petals overlap like shingles in the bud) towards the inner side, then
+/// displaced along the inner side by the form's folds, rolls and ruffles.
+fn petal_point(form: &Form, wh: &Whorl, pt: &Petal, phi: f32, u: f32, v: f32) -> Vec3 {
     let p = &wh.pose;
-    let flat = flat_petal(u, v);
+    let flat = outline(form, u, v, pt.phase);
+    let length = wh.length * pt.scale;
     let c = p.theta1 - p.theta0;
     let theta = p.theta0 + c * flat.y;
-    let rise = spine(p.theta0, c, flat.y) * wh.length;
+    let rise = spine(p.theta0, c, flat.y) * length;
     let radial = Vec3::new(phi.cos(), 0.0, phi.sin());
     let t = radial * theta.sin() + Vec3::Y * theta.cos();
     let inner = -radial * theta.cos() + Vec3::Y * theta.sin();
     let side = t.cross(inner);
-    let x = flat.x * wh.length;
-    let k = p.curl / wh.length;
+    let x = flat.x * length;
+    let k = p.curl / length;
     let (across, inward) = if k.abs() < 1e-5 {
         (x, 0.0)
     } else {
         ((k * x).sin() / k, (1.0 - (k * x).cos()) / k)
     };
     // A low wave along the rim, so the open petals are not mechanically flat.
-    let wave = 0.025 * wh.length * v * v * (TAU * 2.0 * u).sin();
+    let wave = form.wave * length * v * v * (TAU * 2.0 * u).sin();
+    let shape = length * relief(form, pt, wh.bloom, u, v, flat);
     let base = radial * (wh.radius + rise.x) + Vec3::Y * (wh.height + rise.y);
-    base + side * across + inner * (inward - p.twist * x + wave)
+    base + side * across + inner * (inward - p.twist * x + wave + shape)
+}
+
+/// The form's displacement along the petal's inner side, in petal lengths: the V-fold about
+/// the mid-rib, the side edges rolled back and the tip turned back (both growing as the petal
+/// opens), and the ruffles of the rim (partly there in the bud already).
+fn relief(form: &Form, pt: &Petal, open: f32, u: f32, v: f32, flat: Vec2) -> f32 {
+    let xn = flat.x / form.width;
+    let fold = form.fold * ((xn * xn + FOLD_ROUND * FOLD_ROUND).sqrt() - FOLD_ROUND);
+    let roll = -form.roll * xn.powi(4) * v * open;
+    let s = ((flat.y - 0.5) / 0.5).clamp(0.0, 1.0);
+    let tip = -form.tip_curl * (s * s * (3.0 - 2.0 * s)).powi(2) * open;
+    let ruffle = if form.ruffle == 0.0 {
+        0.0
+    } else {
+        let regular = (TAU * form.ruffle_waves * u + pt.phase).sin();
+        let at = Vec2::new(1.3 * form.ruffle_waves * u, 2.0 * v + 5.3 * pt.index as f32);
+        let crumpled = perlin2(at, 0x5eed_f10e);
+        form.ruffle * v * v * v * (0.35 + 0.65 * open) * (regular + form.crumple * crumpled)
+    };
+    fold + roll + tip + ruffle
+}
+
+/// `uv.y` of petal `pt` at `(u, v)`: `v` warped near the rim so the shader's edge band changes
+/// width along the rim (see the module docs); 0 and 1 stay where they are.
+fn band_v(form: &Form, pt: &Petal, u: f32, v: f32) -> f32 {
+    if form.band == 0.0 {
+        return v;
+    }
+    let n = perlin2(Vec2::new(2.5 * u, 3.7 * pt.index as f32 + 0.5), 0xba2d);
+    let e = (form.band * (1.5 * n).clamp(-1.0, 1.0)).exp();
+    1.0 - (1.0 - v).powf(e)
 }
 
 /// A `(res+1) x (res+1)` grid over `(u, v)` in `[0, 1]²`: vertex `i + j (res+1)` at
@@ -211,17 +361,23 @@ fn grid(res: u32, offset: u32) -> Vec<[u32; 3]> {
 pub fn petals(spec: &FlowerSpec, bloom: f32) -> Surface {
     let res = spec.resolution;
     let n = spec.petals;
+    let form = spec.form();
     let mut s = Surface::default();
     for w in 0..spec.whorls {
         let wh = whorl(spec, w, bloom);
         for k in 0..n {
-            let phi = wh.phase + TAU * k as f32 / n as f32;
+            let pt = petal(form, w * n + k, n);
+            let phi = wh.phase + TAU * k as f32 / n as f32 + pt.turn;
             let offset = s.positions.len() as u32;
             for j in 0..=res {
                 for i in 0..=res {
                     let (u, v) = (i as f32 / res as f32, j as f32 / res as f32);
-                    s.positions.push(petal_point(&wh, phi, u, v));
-                    s.uvs.push(Vec2::new((k as f32 + u) / n as f32, v));
+                    s.positions.push(petal_point(form, &wh, &pt, phi, u, v));
+                    s.uvs.push(Vec2::new(
+                        (k as f32 + u) / n as f32,
+                        band_v(form, &pt, u, v),
+                    ));
+                    s.uv1.push(Vec2::new((u - 0.5) * form.veins, v));
                 }
             }
             s.triangles.extend(grid(res, offset));
@@ -243,19 +399,35 @@ fn heart_profile(b: f32) -> Vec2 {
     Vec2::new(HEART_RADIUS * b.cos(), h * b.sin())
 }
 
-/// The heart: a lathe of [`heart_profile`] with `4 res` segments and `2 res` rows, seam and
-/// poles welded so its normals are smooth everywhere; uv `v = 0` (no petal edge).
+/// The heart: a lathe of [`heart_profile`] with `4 res` segments and `2 res` rows, then the
+/// style's stamens and pistil; all with uv `v = 0` (no petal edge) and `uv1 = (0, 0)`.
 pub fn heart(spec: &FlowerSpec) -> Surface {
-    let seg = 4 * spec.resolution;
-    let rows = 2 * spec.resolution;
+    let mut s = lathe(heart_profile, 4 * spec.resolution, 2 * spec.resolution);
+    if let Some(inner) = spec.form().inner {
+        let seg = spec.resolution.max(8);
+        let rows = (spec.resolution / 2).max(8);
+        for k in 0..inner.stamens {
+            let a = TAU * (k as f32 + 0.5) / inner.stamens as f32;
+            s.append(bead(&inner.stamen, a, seg, rows));
+        }
+        if let Some(p) = &inner.pistil {
+            s.append(bead(p, 0.0, seg, rows));
+        }
+    }
+    s
+}
+
+/// A lathe of `profile(b)` (radius, height) over latitudes `b` in `[-π/2, π/2]` with `seg`
+/// segments and `rows` rows, seam and poles welded so its normals are smooth everywhere.
+fn lathe(profile: impl Fn(f32) -> Vec2, seg: u32, rows: u32) -> Surface {
     let mut s = Surface::default();
     for j in 0..=rows {
         let b = PI * (j as f32 / rows as f32 - 0.5);
         // The poles are points: radius exactly 0, so their vertices weld.
         let p = if j == 0 || j == rows {
-            Vec2::new(0.0, heart_profile(b).y)
+            Vec2::new(0.0, profile(b).y)
         } else {
-            heart_profile(b)
+            profile(b)
         };
         for i in 0..=seg {
             // The seam column repeats the first exactly, so welding finds it.
@@ -263,6 +435,7 @@ pub fn heart(spec: &FlowerSpec) -> Surface {
             s.positions
                 .push(Vec3::new(p.x * a.cos(), p.y, -p.x * a.sin()));
             s.uvs.push(Vec2::new(i as f32 / seg as f32, 0.0));
+            s.uv1.push(Vec2::ZERO);
         }
     }
     let n = seg + 1;
@@ -281,6 +454,34 @@ pub fn heart(spec: &FlowerSpec) -> Surface {
         (b - a).cross(c - a).length_squared() > 0.0
     });
     s.normals = welded(&s.positions, &smooth_normals(&s.positions, &s.triangles));
+    s
+}
+
+/// The ellipse of half axes `r` (across) and `h` (along) at normal angle `b`: the point whose
+/// normal makes the angle `b` with the equator, so rows evenly spaced in `b` turn the normal
+/// by equal steps even at the tips of a slender bead.
+fn ellipse_by_normal(r: f32, h: f32, b: f32) -> Vec2 {
+    let (c, s) = (b.cos(), b.sin());
+    let d = (r * r * c * c + h * h * s * s).sqrt();
+    Vec2::new(r * r * c / d, h * h * s / d)
+}
+
+/// A stamen or pistil: an ellipsoid whose lower end sits at the bead's place at azimuth `a`,
+/// its long axis tilted outwards.
+fn bead(b: &Bead, a: f32, seg: u32, rows: u32) -> Surface {
+    let (r, h) = (0.5 * b.thickness, 0.5 * b.length);
+    let mut s = lathe(|t| ellipse_by_normal(r, h, t), seg, rows);
+    let radial = Vec3::new(a.cos(), 0.0, a.sin());
+    let tilt = b.tilt.to_radians();
+    let axis = radial * tilt.sin() + Vec3::Y * tilt.cos();
+    let turn = Quat::from_rotation_arc(Vec3::Y, axis);
+    let centre = radial * b.radius + Vec3::Y * b.height + axis * h;
+    for p in &mut s.positions {
+        *p = centre + turn * *p;
+    }
+    for n in &mut s.normals {
+        *n = turn * *n;
+    }
     s
 }
 

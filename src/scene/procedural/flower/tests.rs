@@ -271,3 +271,193 @@ fn the_file_is_the_same_bytes_every_time() {
     let s = spec(7, 3, 5);
     assert_eq!(glb::write(&s), glb::write(&s));
 }
+
+fn styled(style: Style, res: u32) -> FlowerSpec {
+    let f = style.form();
+    FlowerSpec::new(f.petals, f.whorls, res, 2.0)
+        .unwrap()
+        .with_style(style)
+}
+
+const STYLES: [Style; 4] = [Style::Canna, Style::Iris, Style::Jimson, Style::Poppy];
+
+#[test]
+fn every_style_is_smooth_at_a_fine_grid() {
+    for style in STYLES {
+        let s = styled(style, 48);
+        for b in [0.0, 0.5, 1.0] {
+            let worst = max_adjacent_angle(&petals(&s, b));
+            assert!(
+                worst < 12.0,
+                "{style:?} bloom {b}: faces meet at {worst} degrees"
+            );
+        }
+        let worst = max_adjacent_angle(&heart(&s));
+        assert!(
+            worst < 12.0,
+            "{style:?} heart: faces meet at {worst} degrees"
+        );
+    }
+}
+
+#[test]
+fn every_style_keeps_the_uv_layout_and_lays_out_veins() {
+    for style in STYLES {
+        let s = styled(style, 8);
+        let n = s.petals() as usize;
+        let p = petals(&s, 0.6);
+        assert_eq!(p.uv1.len(), p.positions.len());
+        for w in 0..s.whorls() {
+            for k in 0..s.petals() {
+                let r = petal_range(&s, w, k);
+                let (uv, uv1) = (&p.uvs[r.clone()], &p.uv1[r]);
+                for i in 0..9 {
+                    // The heart row is v = 0 and the rim row v = 1 whatever the band's warp.
+                    assert_eq!(uv[i].y, 0.0, "{style:?}");
+                    assert_eq!(uv[i + 8 * 9].y, 1.0, "{style:?}");
+                    let want = (k as f32 + i as f32 / 8.0) / n as f32;
+                    assert!((uv[i].x - want).abs() < 1e-6);
+                    // uv1: veins across (the mid-rib at 0), distance out unwarped.
+                    let across = (i as f32 / 8.0 - 0.5) * s.form().veins;
+                    assert!((uv1[i + 4 * 9].x - across).abs() < 1e-5);
+                    assert_eq!(uv1[i + 4 * 9].y, 0.5);
+                }
+                // The band warp keeps v increasing from the heart to the rim.
+                for i in 0..9 {
+                    for j in 0..8 {
+                        assert!(uv[i + (j + 1) * 9].y > uv[i + j * 9].y, "{style:?}");
+                    }
+                }
+            }
+        }
+        let h = heart(&s);
+        assert!(h.uv1.iter().all(|t| *t == Vec2::ZERO));
+        assert!(h.uvs.iter().all(|t| t.y == 0.0));
+    }
+}
+
+/// The rim row (v = 1) of every petal of the open flower.
+fn rim(s: &FlowerSpec) -> Vec<Vec3> {
+    let open = petals(s, 1.0);
+    let res = s.resolution() as usize;
+    let mut out = Vec::new();
+    for w in 0..s.whorls() {
+        for k in 0..s.petals() {
+            let r = petal_range(s, w, k);
+            out.extend_from_slice(&open.positions[r][res * (res + 1)..]);
+        }
+    }
+    out
+}
+
+/// The top view's outline of the open flower: the largest distance from the axis of any
+/// petal point in each of `bins` sectors round it.
+fn outline_radii(s: &FlowerSpec, bins: usize) -> Vec<f32> {
+    let mut r = vec![0.0f32; bins];
+    for p in petals(s, 1.0).positions {
+        let a = p.z.atan2(p.x).rem_euclid(TAU);
+        let i = ((a / TAU * bins as f32) as usize).min(bins - 1);
+        r[i] = r[i].max(Vec2::new(p.x, p.z).length());
+    }
+    r
+}
+
+#[test]
+fn ruffles_change_the_rim_and_the_silhouette() {
+    let s = styled(Style::Canna, 48);
+    let smooth = s.with_form(|f| {
+        f.ruffle = 0.0;
+        f.scallop = 0.0;
+    });
+    // Out of the petal: the rim points move by up to a tenth of a petal length, and the
+    // height along one outer petal's rim rises and falls round the smooth rim's several times.
+    let (a, b) = (rim(&s), rim(&smooth));
+    let moved = max_distance(&a, &b);
+    assert!(moved > 0.05 && moved < 0.2, "rim moved {moved}");
+    let dy: Vec<f32> = a[..49]
+        .iter()
+        .zip(&b[..49])
+        .map(|(p, q)| p.y - q.y)
+        .collect();
+    let crossings = dy.windows(2).filter(|w| w[0] * w[1] < 0.0).count();
+    assert!(
+        crossings >= 5,
+        "the rim crosses its smooth self {crossings} times"
+    );
+    // In the silhouette seen from above: the outline's radius differs sector by sector, by
+    // several hundredths of a petal length, and wobbles more (total variation round it).
+    let (ro, rs) = (outline_radii(&s, 360), outline_radii(&smooth, 360));
+    let most = ro
+        .iter()
+        .zip(&rs)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f32::max);
+    assert!(most > 0.04, "the outline moved at most {most}");
+    let variation = |r: &[f32]| -> f32 {
+        (0..r.len())
+            .map(|i| (r[(i + 1) % r.len()] - r[i]).abs())
+            .sum()
+    };
+    let (vo, vs) = (variation(&ro), variation(&rs));
+    assert!(
+        vo > 1.3 * vs,
+        "outline variation {vo} ruffled vs {vs} smooth"
+    );
+}
+
+#[test]
+fn the_plain_style_is_the_first_flower() {
+    // No ruffle, fold or roll: the plain petals are the formula of the first proxy flower
+    // (the hand-computed tests above), every style differs from it.
+    let plain = spec(6, 2, 8);
+    assert_eq!(plain.style(), Style::Plain);
+    for style in STYLES {
+        let other = FlowerSpec::new(6, 2, 8, 2.0).unwrap().with_style(style);
+        assert!(
+            max_distance(
+                &petals(&plain, 1.0).positions,
+                &petals(&other, 1.0).positions
+            ) > 0.1
+        );
+    }
+}
+
+#[test]
+fn every_style_writes_the_same_bytes_every_time_and_loads_back() {
+    for style in STYLES {
+        let s = styled(style, 6);
+        let bytes = glb::write(&s);
+        assert_eq!(bytes, glb::write(&s), "{style:?}");
+        let (_dir, scene) = load(&s);
+        assert!(scene.warnings.is_empty(), "{style:?}: {:?}", scene.warnings);
+        let prim = &scene.meshes[0].primitives[0];
+        let uv1 = prim.uv1.as_ref().unwrap();
+        for (a, b) in uv1.iter().zip(&petals(&s, 0.0).uv1) {
+            assert!((*a - *b).length() < 1e-5);
+        }
+        assert_eq!(scene.meshes[1].primitives[0].positions, heart(&s).positions);
+    }
+}
+
+#[test]
+fn the_stamens_and_pistil_stand_in_the_heart() {
+    let s = styled(Style::Poppy, 8);
+    let h = heart(&s);
+    // The dome (17 x 33 vertices at res 8), then 24 stamens and the pistil of 9 x 9 each.
+    let dome = 17 * 33;
+    let bead = 9 * 9;
+    assert_eq!(h.positions.len(), dome + 25 * bead);
+    // Every stamen tip stands above the dome and inside the open petals' reach.
+    for k in 0..24 {
+        let tip = h.positions[dome + k * bead + 8 * 9];
+        let r = Vec2::new(tip.x, tip.z).length();
+        assert!(tip.y > 0.15 && r > 0.1 && r < 0.3, "stamen {k} tip {tip}");
+    }
+    // The bead's rows turn the normal by equal steps: its tip's normal is its axis.
+    let top = h.normals[dome + 24 * bead + 8 * 9];
+    assert!((top - Vec3::Y).length() < 1e-4, "{top}");
+    assert!(
+        heart(&spec(6, 2, 8)).positions.len() == dome,
+        "plain: no stamens"
+    );
+}
