@@ -274,29 +274,33 @@ fn gen_flower_and_edgemap_write_their_files_and_refuse_bad_flags() {
     );
 }
 
+/// The example flowers, each with its recipe and the style it is generated in.
+const EXAMPLES: [(&str, &str); 3] = [("canna", "canna"), ("iris", "iris"), ("jimson", "jimson")];
+
 #[test]
-fn the_shipped_flower_and_edge_map_are_what_the_generators_make() {
+fn the_shipped_flowers_and_edge_map_are_what_the_generators_make() {
     let tmp = tempfile::tempdir().unwrap();
-    let glb = tmp.path().join("f.glb");
-    let o = shadetree(&[
-        "gen",
-        "flower",
-        "-o",
-        glb.to_str().unwrap(),
-        "--petals",
-        "6",
-        "--whorls",
-        "2",
-        "--seconds",
-        "1.9",
-        "--resolution",
-        "16",
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    assert!(
-        std::fs::read(&glb).unwrap()
-            == std::fs::read(root().join("examples/flower/flower.glb")).unwrap()
-    );
+    for (name, style) in EXAMPLES {
+        let glb = tmp.path().join(format!("{name}.glb"));
+        let o = shadetree(&[
+            "gen",
+            "flower",
+            "-o",
+            glb.to_str().unwrap(),
+            "--style",
+            style,
+            "--seconds",
+            "1.9",
+            "--resolution",
+            "24",
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        assert!(
+            std::fs::read(&glb).unwrap()
+                == std::fs::read(root().join(format!("examples/flower/{name}.glb"))).unwrap(),
+            "examples/flower/{name}.glb is stale: regenerate it with the command in {name}.toml"
+        );
+    }
     let png = tmp.path().join("e.png");
     let o = shadetree(&[
         "gen",
@@ -340,7 +344,11 @@ fn table(path: &Path, keys: &[&str]) -> Vec<(String, String)> {
 
 #[test]
 fn the_example_recipes_use_their_presets_colours() {
-    for (recipe, preset) in [("canna", "red-canna"), ("iris", "black-iris")] {
+    for (recipe, preset) in [
+        ("canna", "red-canna"),
+        ("iris", "black-iris"),
+        ("jimson", "jimson-weed"),
+    ] {
         let r = table(
             &root().join(format!("examples/flower/{recipe}.toml")),
             &["shading", "set"],
@@ -415,4 +423,123 @@ fn the_example_opens_the_flower_and_moves_the_camera() {
         .filter(|(a, b)| a != b)
         .count();
     assert!(differing > 48 * 48 / 4, "{differing} pixels differ");
+}
+
+#[test]
+fn gen_flower_refuses_an_unknown_style_and_no_petals() {
+    let tmp = tempfile::tempdir().unwrap();
+    let glb = tmp.path().join("f.glb");
+    let o = shadetree(&[
+        "gen",
+        "flower",
+        "-o",
+        glb.to_str().unwrap(),
+        "--style",
+        "tulip",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o)
+            .contains("no flower style `tulip`: give one of plain, canna, iris, jimson, poppy"),
+        "{}",
+        stderr(&o)
+    );
+    let o = shadetree(&[
+        "gen",
+        "flower",
+        "-o",
+        glb.to_str().unwrap(),
+        "--petals",
+        "0",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("--petals 0: a whorl takes 3 to 32 petals"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!glb.exists());
+    // A style gives its own petal count: the iris has three per whorl.
+    let o = shadetree(&[
+        "gen",
+        "flower",
+        "-o",
+        glb.to_str().unwrap(),
+        "--style",
+        "iris",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        String::from_utf8_lossy(&o.stdout).contains("iris flower, 3 petals in 2 whorl(s)"),
+        "{}",
+        String::from_utf8_lossy(&o.stdout)
+    );
+}
+
+/// The object id AOV of `recipe`'s frame `frame` at `size` pixels square.
+fn object_ids(recipe: &str, frame: u32, size: u32) -> Vec<f32> {
+    let tmp = tempfile::tempdir().unwrap();
+    let exr = tmp.path().join("f.exr");
+    let size = size.to_string();
+    let frames = format!("{frame}..{frame}");
+    let o = shadetree(&[
+        "render",
+        recipe,
+        "--frames",
+        &frames,
+        "-o",
+        tmp.path().join("f_####.png").to_str().unwrap(),
+        "--exr",
+        exr.to_str().unwrap(),
+        "--aov",
+        "objectid",
+        "--width",
+        &size,
+        "--height",
+        &size,
+        "--spp",
+        "1",
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let file = if exr.exists() {
+        exr
+    } else {
+        tmp.path().join(format!("f_{frame:04}.exr"))
+    };
+    let img = exr::prelude::read_all_flat_layers_from_file(&file).unwrap();
+    let ch = img.layer_data[0]
+        .channel_data
+        .list
+        .iter()
+        .find(|c| c.name.to_string() == "objectid.id")
+        .expect("an objectid layer");
+    ch.sample_data.values_as_f32().collect()
+}
+
+/// Share of the frame the flower covers, and how many of the four edges it crosses.
+fn coverage(ids: &[f32], size: usize) -> (f32, usize) {
+    let on = |x: usize, y: usize| ids[y * size + x] >= 0.0;
+    let covered = ids.iter().filter(|&&i| i >= 0.0).count() as f32 / ids.len() as f32;
+    let last = size - 1;
+    let edges = [
+        (0..size).any(|x| on(x, 0)),
+        (0..size).any(|x| on(x, last)),
+        (0..size).any(|y| on(0, y)),
+        (0..size).any(|y| on(last, y)),
+    ];
+    (covered, edges.iter().filter(|&&e| e).count())
+}
+
+#[test]
+fn the_examples_close_up_on_the_open_flower() {
+    for (name, _) in EXAMPLES {
+        let recipe = format!("examples/flower/{name}.toml");
+        let (covered, edges) = coverage(&object_ids(&recipe, 47, 64), 64);
+        assert!(
+            covered >= 0.85 && edges >= 2,
+            "{name}: the open flower covers {:.1} % of the last frame and crosses {edges} edges",
+            100.0 * covered
+        );
+    }
 }

@@ -5,10 +5,11 @@ use std::path::{Path, PathBuf};
 
 use glam::{Mat4, Vec2, Vec3, Vec4};
 
+use super::closeup;
 use super::error::{RecipeError, Source};
 use super::schema::{
-    Aim, CameraSpec, DepthmeshSpec, LatheSpec, LightKindSpec, LightSpec, ObjectSpec, RecipeFile,
-    Sets, ShapeSpec, WaterSpec,
+    Aim, CameraSpec, DepthmeshSpec, Framing, LatheSpec, LightKindSpec, LightSpec, ObjectSpec,
+    RecipeFile, Sets, ShapeSpec, WaterSpec,
 };
 use super::target::{euler_degrees, track, Names};
 use super::{Binding, GraphSpec, HeightImage, Recipe, Settings};
@@ -49,19 +50,27 @@ pub(super) fn assemble(src: Source, images: HeightImage) -> Result<Recipe, Recip
             light(l).map_err(|p| src.error(span, format!("light '{}': {p}", l.name)))
         })
         .collect::<Result<Vec<_>, _>>()?;
-    let camera = camera(spec.camera.as_ref(), &src)?;
+    let mut camera = camera(spec.camera.as_ref(), &src)?;
     let names = Names {
         lights: &lights,
         camera: &camera,
         scene: &scene,
         graphs: &graphs,
     };
-    let tracks = spec
+    let mut tracks = spec
         .animate
         .iter()
         .map(|a| track(a, &names, &src))
         .collect::<Result<Vec<_>, _>>()?;
     let track_spans = spec.animate.iter().map(|a| a.target.span()).collect();
+    if let Some(fill) = closeup_fill(spec.camera.as_ref(), &camera, &src)? {
+        // The recipe's own frame; a square one when it does not give both sides.
+        let aspect = match (spec.width, spec.height) {
+            (Some(w), Some(h)) if h > 0 => w as f32 / h as f32,
+            _ => 1.0,
+        };
+        closeup::apply(&scene, &mut camera, &mut tracks, fill, aspect);
+    }
     Ok(Recipe {
         settings: Settings {
             width: spec.width,
@@ -313,6 +322,8 @@ fn camera(
             look_at: None,
             up: None,
             fov: None,
+            frame: None,
+            fill: None,
         } => CameraChoice::Scene(CameraSelect::Name(n)),
         CameraSpec { name: Some(_), .. } => {
             return Err(src.error(
@@ -332,6 +343,45 @@ fn camera(
             fov: c.fov.unwrap_or(40.0),
         },
     })
+}
+
+/// The `fill` of a `frame = "closeup"` camera (checked), `None` for any other framing.
+fn closeup_fill(
+    spec: Option<&toml::Spanned<CameraSpec>>,
+    camera: &CameraChoice,
+    src: &Source,
+) -> Result<Option<f32>, RecipeError> {
+    let Some(spec) = spec else {
+        return Ok(None);
+    };
+    let c = spec.get_ref();
+    if c.frame != Some(Framing::Closeup) {
+        if c.fill.is_some() {
+            return Err(src.error(
+                spec.span(),
+                "[camera]: `fill` is the overflow of a close-up: add frame = \"closeup\"",
+            ));
+        }
+        return Ok(None);
+    }
+    if !matches!(camera, CameraChoice::LookAt { .. }) {
+        return Err(src.error(
+            spec.span(),
+            "[camera]: frame = \"closeup\" moves a look-at camera: give position and look_at",
+        ));
+    }
+    let fill = c.fill.unwrap_or(closeup::DEFAULT_FILL);
+    if !closeup::FILL_RANGE.contains(&fill) {
+        return Err(src.error(
+            spec.span(),
+            format!(
+                "[camera]: fill = {fill}: give {} to {} frames",
+                closeup::FILL_RANGE.start(),
+                closeup::FILL_RANGE.end()
+            ),
+        ));
+    }
+    Ok(Some(fill))
 }
 
 /// A light's unit direction: `direction`, else from `position` towards `look_at`, else down.

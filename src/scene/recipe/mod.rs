@@ -5,6 +5,7 @@
 //! overrides ([`GraphSpec`]), and the renderer's job runner loads them.
 
 mod assemble;
+mod closeup;
 mod error;
 pub mod schema;
 mod target;

@@ -56,6 +56,9 @@
 //! position = [3, 2, 4]
 //! look_at = [0, 0.5, 0]
 //! fov = 40
+//! frame = "closeup"                   # optional: the last pose overflows the frame, the eye
+//! fill = 1.3                          # moved along its direction (keys too); fill: its span
+//!                                     # across the frame's narrower side, in frames
 //!
 //! [animation]
 //! frames = [1, 24]
@@ -376,6 +379,20 @@ pub struct CameraSpec {
     pub look_at: Option<[f32; 3]>,
     pub up: Option<[f32; 3]>,
     pub fov: Option<f32>,
+    /// `"closeup"`: the scene's last pose fills and overflows the frame (`super::closeup`).
+    pub frame: Option<Framing>,
+    /// How far a close-up overflows: the span across the frame's narrower side, in frames.
+    pub fill: Option<f32>,
+}
+
+/// How a look-at camera frames the scene.
+#[derive(Debug, Deserialize, Clone, Copy, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum Framing {
+    /// As the recipe places it.
+    Free,
+    /// Moved along its direction until the last pose overflows the frame.
+    Closeup,
 }
 
 /// One `[[projector]]`: a camera fixed in the scene that projects images (vertical `fov` in
