@@ -18,6 +18,7 @@ use super::outline;
 use super::pixel_ao::{share, Draw, PixelAo};
 use super::renderer::Renderer;
 use super::shading::Shading;
+use super::surface::ShadowOrigin;
 use super::textures::Uvs;
 
 /// Per-thread register files, one set per reflection depth, so a reflected hit can run its
@@ -175,6 +176,8 @@ pub struct TraceContext<'r, 'a> {
     /// `Some(v)`: `outline()` and `strokes()` return `v` without tracing (background samples
     /// next to a line are shaded as the line of the object beside them).
     pub(crate) forced_outline: Option<f32>,
+    /// Where shadow and border rays start (the hit on its smooth surface).
+    pub(crate) shadow_origin: ShadowOrigin,
     shadows: RefCell<[f32; CACHED_LIGHTS]>,
     ao: Cell<Option<(u32, f32, f32)>>,
     outline: Cell<Option<(f32, f32)>>,
@@ -195,6 +198,11 @@ impl<'r, 'a> TraceContext<'r, 'a> {
         id: SampleId,
         forced_outline: Option<f32>,
     ) -> Self {
+        // Until the hit's triangle says otherwise (`Renderer::surface`): the flat hit point.
+        let shadow_origin = ShadowOrigin {
+            origin: offset_origin(geom.p, geom.ng),
+            lifted: false,
+        };
         TraceContext {
             r,
             machines,
@@ -205,6 +213,7 @@ impl<'r, 'a> TraceContext<'r, 'a> {
             depth,
             id,
             forced_outline,
+            shadow_origin,
             shadows: RefCell::new([f32::NAN; CACHED_LIGHTS]),
             ao: Cell::new(None),
             outline: Cell::new(None),
@@ -275,11 +284,12 @@ impl<'r, 'a> TraceContext<'r, 'a> {
         if inc.intensity == Vec3::ZERO || g.n.dot(inc.to_light) <= 0.0 {
             return 0.0;
         }
-        if g.ng.dot(inc.to_light) <= 0.0 {
-            // The light is behind the true surface: the surface itself blocks it.
+        if g.ng.dot(inc.to_light) <= 0.0 && !self.shadow_origin.lifted {
+            // The light is behind the flat triangle and no curved surface rises above it:
+            // the surface itself blocks it.
             return 1.0;
         }
-        let o = self.origin();
+        let o = self.shadow_origin.origin;
         let accel = &self.r.accel;
         if let SceneLight::Punctual(p) = light {
             if let LightKind::Directional { .. } = p.kind {
@@ -358,7 +368,7 @@ impl<'r, 'a> TraceContext<'r, 'a> {
 
     fn trace_border(&self, radius: f32, samples: u32) -> f32 {
         let cam = &self.r.camera;
-        let o = self.origin();
+        let o = self.shadow_origin.origin;
         let (first, k) = self.share(samples);
         let strata = Strata::new(samples);
         let mut visible = 0;

@@ -139,9 +139,10 @@ impl<'a> Renderer<'a> {
         forced_outline: Option<f32>,
         f: impl FnOnce(&TraceContext<'_, 'a>, &Machine<'a>, Option<usize>) -> R,
     ) -> R {
-        let (geom, dp) = self.surface(ray, hit, id.raster);
+        let (geom, dp, shadow) = self.surface(ray, hit, id.raster);
         let program = self.object_program[geom.object_id as usize];
-        let ctx = TraceContext::new(self, machines, geom, *ray, dp, depth, id, forced_outline);
+        let mut ctx = TraceContext::new(self, machines, geom, *ray, dp, depth, id, forced_outline);
+        ctx.shadow_origin = shadow;
         machines.run(depth, program, &ctx, |m| f(&ctx, m, self.beauty[program]))
     }
 

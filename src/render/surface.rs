@@ -4,14 +4,26 @@
 use glam::{Mat3, Vec2, Vec3, Vec4};
 
 use crate::eval::Geom;
-use crate::trace::Hit;
+use crate::trace::{curved_origin, offset_origin, Hit};
 
 use super::camera::RayDiff;
 use super::renderer::Renderer;
 use super::textures::Uvs;
 
+/// Where a hit's shadow rays start.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct ShadowOrigin {
+    /// The hit moved onto the smooth surface of its vertex normals, then off it by the
+    /// rounding error.
+    pub origin: Vec3,
+    /// The smooth surface lies above the flat triangle here: a light below the triangle's
+    /// plane may still be seen from it.
+    pub lifted: bool,
+}
+
 impl Renderer<'_> {
-    /// The hit's shading data, and its surface derivatives per pixel.
+    /// The hit's shading data, its surface derivatives per pixel, and the origin of its
+    /// shadow rays (on the curved surface the vertex normals describe, see [`curved_origin`]).
     // Inlined into its one caller so the `Geom` is built where the shading context keeps it,
     // not copied there (a memmove of the whole record per hit, 2-3 % of the bench frame).
     #[inline(always)]
@@ -20,7 +32,7 @@ impl Renderer<'_> {
         ray: &RayDiff,
         hit: &Hit,
         raster: (u32, u32),
-    ) -> (Geom, (Vec3, Vec3)) {
+    ) -> (Geom, (Vec3, Vec3), ShadowOrigin) {
         let f = &self.frame;
         let tri = hit.triangle as usize;
         let [i0, i1, i2] = f.triangles[tri].map(|i| i as usize);
@@ -40,6 +52,12 @@ impl Renderer<'_> {
             n_object = -n_object;
         }
         let p = p0 * w + p1 * u + p2 * v;
+        let normals = [f.normals[i0], f.normals[i1], f.normals[i2]];
+        let curved = curved_origin(p, [p0, p1, p2], normals, [w, u, v], ng);
+        let shadow = ShadowOrigin {
+            origin: offset_origin(curved, ng),
+            lifted: curved != p,
+        };
         let view = -ray.dir;
         // Ray differentials transferred to the hit plane (Igehy 1999).
         let transfer = |dod: Vec3, ddd: Vec3| {
@@ -132,7 +150,7 @@ impl Renderer<'_> {
                 Vec4::ONE
             },
         };
-        (geom, (dpdx, dpdy))
+        (geom, (dpdx, dpdy), shadow)
     }
 }
 

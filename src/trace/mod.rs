@@ -23,7 +23,7 @@ mod triangle;
 
 pub use accel::{Accel, BuildPreset};
 pub use isa::Isa;
-pub use offset::offset_origin;
+pub use offset::{curved_origin, offset_origin};
 
 use glam::Vec3;
 

@@ -31,3 +31,32 @@ pub fn offset_origin(p: Vec3, ng: Vec3) -> Vec3 {
         offset_axis(p.z, n.z),
     )
 }
+
+/// The shadow-ray origin of a hit on a triangle with smooth vertex normals: the hit point
+/// moved off the flat triangle onto the curved surface the normals describe, so that the lit
+/// side of a coarse mesh does not shadow itself along the facets ("the shadow terminator
+/// problem").
+///
+/// Hanika, "Hacking the Shadow Terminator", Ray Tracing Gems II ch. 4: for each corner `i`,
+/// project `p` onto the tangent plane of corner `i` (through `corners[i]`, normal
+/// `normals[i]`) if `p` lies below that plane, and blend the three projections with the
+/// barycentrics `bary` of `p`. Above every plane (a saddle or a flat triangle) `p` stays put.
+/// The normals are turned to the side of `ng` (the face-forwarded geometric normal, the side
+/// the ray leaves from), so the point moves out of the surface on the side that is shaded.
+/// Pass the result to [`offset_origin`] for the rounding error of the hit point.
+pub fn curved_origin(
+    p: Vec3,
+    corners: [Vec3; 3],
+    normals: [Vec3; 3],
+    bary: [f32; 3],
+    ng: Vec3,
+) -> Vec3 {
+    let mut shift = Vec3::ZERO;
+    for i in 0..3 {
+        let n = normals[i].normalize_or_zero();
+        let n = if n.dot(ng) < 0.0 { -n } else { n };
+        let below = (p - corners[i]).dot(n).min(0.0);
+        shift -= bary[i] * below * n;
+    }
+    p + shift
+}

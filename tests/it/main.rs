@@ -47,4 +47,5 @@ mod style_golden;
 mod style_tone_reproduction;
 mod synth_filter;
 mod synth_tones;
+mod terminator;
 mod tidy;
