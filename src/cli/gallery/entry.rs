@@ -16,7 +16,7 @@ use super::super::preview::params::text_of;
 use super::find::Kind;
 
 /// Changes whenever the swatch scene or its settings change, so old swatches are not reused.
-const SWATCH_VERSION: &str = "swatch scene 1";
+const SWATCH_VERSION: &str = "swatch scene 2";
 
 pub struct Entry {
     pub path: PathBuf,
@@ -78,12 +78,7 @@ fn describe(e: &mut Entry, l: &Loaded) {
     if e.kind == Kind::Shader {
         e.title = g.name.clone();
     }
-    let file = l.files.first().and_then(|f| l.lib.sources.find(f));
-    if let Some(f) = file {
-        if let Some(s) = l.lib.shaders(f).find(|s| s.name.name == g.name) {
-            e.doc = s.doc.iter().map(|d| d.trim().to_string()).collect();
-        }
-    }
+    e.doc = super::super::swatch::graph_doc(l);
     e.params = g
         .params
         .iter()

@@ -130,7 +130,8 @@ fn render(
     let Ok(s) = &e.body else {
         return Ok(());
     };
-    let job = super::swatch::swatch_job(program, size);
+    let surface = super::swatch::Surface::of_doc(&e.doc)?;
+    let job = super::swatch::swatch_job_on(program, size, surface);
     let (image, _) = job
         .render(0.0, 0.0, cache, &|_, _| {})
         .map_err(|e| e.to_string())?;
