@@ -100,11 +100,12 @@ fn fit(points: &[(f64, f64)], degree: usize) -> Vec<f64> {
             .max_by(|&i, &j| a[i][col].abs().total_cmp(&a[j][col].abs()))
             .unwrap();
         a.swap(col, pivot);
-        for r in 0..n {
+        let top = a[col].clone();
+        for (r, row) in a.iter_mut().enumerate() {
             if r != col {
-                let f = a[r][col] / a[col][col];
-                for c in col..=n {
-                    a[r][c] -= f * a[col][c];
+                let f = row[col] / top[col];
+                for (x, p) in row.iter_mut().zip(&top).skip(col) {
+                    *x -= f * p;
                 }
             }
         }
@@ -141,21 +142,23 @@ fn a_coarse_toon_sphere_has_a_clean_terminator() {
         shadowed.len(),
         &shadowed[..shadowed.len().min(5)]
     );
-    // The toon boundary (lum crosses the 0.25 threshold): in each row through the sphere's
-    // middle, the first lit pixel from the dark (left) side; a smooth curve fits it within a
-    // pixel.
+    // The toon boundary (lum crosses the 0.25 threshold): in each of the 110 rows through the
+    // sphere's middle, where lum first rises through 0.25 from the dark (left) side, to a
+    // fraction of a pixel (linear between the two pixel centres); a smooth curve (a quartic
+    // in the row) fits it within a pixel.
     let mut boundary = Vec::new();
-    for y in SIZE / 2 - 40..SIZE / 2 + 40 {
+    for y in SIZE / 2 - 55..SIZE / 2 + 55 {
         let row = &lum[y * SIZE..(y + 1) * SIZE];
-        let on: Vec<usize> = (0..SIZE)
-            .filter(|&x| normals[y * SIZE + x] != [0.0; 3])
-            .collect();
-        let Some(&first) = on.first() else { continue };
-        if let Some(x) = (first..SIZE).find(|&x| row[x] > 0.25) {
-            boundary.push((y as f64, x as f64));
+        let Some(first) = (0..SIZE).find(|&x| normals[y * SIZE + x] != [0.0; 3]) else {
+            continue;
+        };
+        if let Some(x) = (first..SIZE - 1).find(|&x| row[x] <= 0.25 && row[x + 1] > 0.25) {
+            let t = (0.25 - row[x]) / (row[x + 1] - row[x]);
+            let centred = (y as f64 - SIZE as f64 / 2.0) / 55.0;
+            boundary.push((centred, x as f64 + t as f64));
         }
     }
-    assert!(boundary.len() > 70, "{} rows", boundary.len());
+    assert_eq!(boundary.len(), 110);
     let smooth = fit(&boundary, 4);
     let worst = boundary
         .iter()

@@ -310,11 +310,12 @@ fn petal_point(form: &Form, wh: &Whorl, pt: &Petal, phi: f32, u: f32, v: f32) ->
 }
 
 /// The form's displacement along the petal's inner side, in petal lengths: the V-fold about
-/// the mid-rib, the side edges rolled back and the tip turned back (both growing as the petal
-/// opens), and the ruffles of the rim (partly there in the bud already).
+/// the mid-rib, the side edges rolled back and the tip turned back (all three growing as the
+/// petal opens: in the bud the curl alone rolls it, and a fold on top would crease it), and
+/// the ruffles of the rim (growing as it opens too, for the same reason).
 fn relief(form: &Form, pt: &Petal, open: f32, u: f32, v: f32, flat: Vec2) -> f32 {
     let xn = flat.x / form.width;
-    let fold = form.fold * ((xn * xn + FOLD_ROUND * FOLD_ROUND).sqrt() - FOLD_ROUND);
+    let fold = form.fold * ((xn * xn + FOLD_ROUND * FOLD_ROUND).sqrt() - FOLD_ROUND) * open;
     let roll = -form.roll * xn.powi(4) * v * open;
     let s = ((flat.y - 0.5) / 0.5).clamp(0.0, 1.0);
     let tip = -form.tip_curl * (s * s * (3.0 - 2.0 * s)).powi(2) * open;
@@ -324,7 +325,7 @@ fn relief(form: &Form, pt: &Petal, open: f32, u: f32, v: f32, flat: Vec2) -> f32
         let regular = (TAU * form.ruffle_waves * u + pt.phase).sin();
         let at = Vec2::new(1.3 * form.ruffle_waves * u, 2.0 * v + 5.3 * pt.index as f32);
         let crumpled = perlin2(at, 0x5eed_f10e);
-        form.ruffle * v * v * v * (0.35 + 0.65 * open) * (regular + form.crumple * crumpled)
+        form.ruffle * v * v * v * open * (regular + form.crumple * crumpled)
     };
     fold + roll + tip + ruffle
 }

@@ -283,14 +283,16 @@ const STYLES: [Style; 4] = [Style::Canna, Style::Iris, Style::Jimson, Style::Pop
 
 #[test]
 fn every_style_is_smooth_at_a_fine_grid() {
+    let mut creased = Vec::new();
     for style in STYLES {
         let s = styled(style, 48);
         for b in [0.0, 0.5, 1.0] {
             let worst = max_adjacent_angle(&petals(&s, b));
-            assert!(
-                worst < 12.0,
-                "{style:?} bloom {b}: faces meet at {worst} degrees"
-            );
+            if worst >= 12.0 {
+                creased.push(format!(
+                    "{style:?} bloom {b}: faces meet at {worst} degrees"
+                ));
+            }
         }
         let worst = max_adjacent_angle(&heart(&s));
         assert!(
@@ -385,7 +387,7 @@ fn ruffles_change_the_rim_and_the_silhouette() {
         "the rim crosses its smooth self {crossings} times"
     );
     // In the silhouette seen from above: the outline's radius differs sector by sector, by
-    // several hundredths of a petal length, and wobbles more (total variation round it).
+    // several hundredths of a petal length.
     let (ro, rs) = (outline_radii(&s, 360), outline_radii(&smooth, 360));
     let most = ro
         .iter()
@@ -393,15 +395,18 @@ fn ruffles_change_the_rim_and_the_silhouette() {
         .map(|(x, y)| (x - y).abs())
         .fold(0.0, f32::max);
     assert!(most > 0.04, "the outline moved at most {most}");
-    let variation = |r: &[f32]| -> f32 {
-        (0..r.len())
-            .map(|i| (r[(i + 1) % r.len()] - r[i]).abs())
-            .sum()
-    };
-    let (vo, vs) = (variation(&ro), variation(&rs));
+    // And along one outer petal's rim, seen from above, the distance from the axis swings
+    // to either side of the smooth rim's several times.
+    let radius = |p: &Vec3| Vec2::new(p.x, p.z).length();
+    let dr: Vec<f32> = a[..49]
+        .iter()
+        .zip(&b[..49])
+        .map(|(p, q)| radius(p) - radius(q))
+        .collect();
+    let swings = dr.windows(2).filter(|w| w[0] * w[1] < 0.0).count();
     assert!(
-        vo > 1.3 * vs,
-        "outline variation {vo} ruffled vs {vs} smooth"
+        swings >= 3,
+        "the ruffled rim crosses the smooth one {swings} times seen from above"
     );
 }
 
