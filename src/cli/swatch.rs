@@ -181,3 +181,35 @@ pub fn swatch_job_on(program: crate::eval::Program, size: u32, surface: Surface)
     })];
     job
 }
+
+#[cfg(test)]
+mod tests {
+    use super::Surface;
+
+    fn doc(lines: &[&str]) -> Vec<String> {
+        lines.iter().map(|l| l.to_string()).collect()
+    }
+
+    #[test]
+    fn the_doc_comment_names_the_swatch_surface() {
+        assert_eq!(
+            Surface::of_doc(&doc(&["A toon shader."])),
+            Ok(Surface::Sphere)
+        );
+        assert_eq!(
+            Surface::of_doc(&doc(&["Petals.", "swatch: flower"])),
+            Ok(Surface::Flower)
+        );
+        assert_eq!(
+            Surface::of_doc(&doc(&[" swatch:  sphere "])),
+            Ok(Surface::Sphere)
+        );
+        assert_eq!(
+            Surface::of_doc(&doc(&["swatch: teapot"])),
+            Err(
+                "the doc comment asks for the swatch surface `teapot`: give sphere or flower"
+                    .into()
+            )
+        );
+    }
+}

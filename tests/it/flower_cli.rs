@@ -543,3 +543,66 @@ fn the_examples_close_up_on_the_open_flower() {
         );
     }
 }
+
+/// A copy of the O'Keeffe graph (with its edge map) whose `swatch:` doc line is `line`.
+fn okeeffe_with(dir: &Path, line: &str) -> PathBuf {
+    let text = std::fs::read_to_string(root().join("graphs/okeeffe.shade")).unwrap();
+    assert!(text.contains("/// swatch: flower\n"));
+    let path = dir.join("okeeffe.shade");
+    std::fs::write(&path, text.replace("/// swatch: flower\n", line)).unwrap();
+    std::fs::create_dir_all(dir.join("okeeffe")).unwrap();
+    std::fs::copy(
+        root().join("graphs/okeeffe/edges.png"),
+        dir.join("okeeffe/edges.png"),
+    )
+    .unwrap();
+    path
+}
+
+#[test]
+fn the_okeeffe_swatch_is_a_flower_and_a_bad_surface_is_refused() {
+    let tmp = tempfile::tempdir().unwrap();
+    let flower = tmp.path().join("flower.png");
+    let o = shadetree(&[
+        "swatch",
+        "graphs/okeeffe.shade",
+        "-o",
+        flower.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let plain = tmp.path().join("sphere");
+    std::fs::create_dir(&plain).unwrap();
+    let graph = okeeffe_with(&plain, "");
+    let sphere = tmp.path().join("sphere.png");
+    let o = shadetree(&[
+        "swatch",
+        graph.to_str().unwrap(),
+        "-o",
+        sphere.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    // Without the doc line the same graph shows on the sphere: another picture.
+    let (a, b) = (
+        image::open(&flower).unwrap().to_rgb8(),
+        image::open(&sphere).unwrap().to_rgb8(),
+    );
+    let differing = a.pixels().zip(b.pixels()).filter(|(p, q)| p != q).count();
+    assert!(differing > 256 * 256 / 4, "{differing} pixels differ");
+    let bad = tmp.path().join("bad");
+    std::fs::create_dir(&bad).unwrap();
+    let graph = okeeffe_with(&bad, "/// swatch: teapot\n");
+    let o = shadetree(&[
+        "swatch",
+        graph.to_str().unwrap(),
+        "-o",
+        sphere.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).contains(
+            "the doc comment asks for the swatch surface `teapot`: give sphere or flower"
+        ),
+        "{}",
+        stderr(&o)
+    );
+}
