@@ -34,8 +34,8 @@ pub struct PaletteArgs {
     /// Colour parameters of the graph, one per colour, dark to light
     #[arg(long, value_delimiter = ',', value_name = "A,B,C", requires = "preset")]
     map: Vec<String>,
-    /// With roles: which pixels are the background, left out: `auto` (the largest colour on
-    /// the image border), `none`, or a colour #rrggbb
+    /// With roles: which pixels are the background, left out: `auto` (the colour the image
+    /// border holds most of, over its share of the picture), `none`, or a colour #rrggbb
     #[arg(long, value_name = "auto|none|#rrggbb")]
     background: Option<String>,
     /// Where the preset goes

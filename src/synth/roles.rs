@@ -18,9 +18,10 @@
 //! The analysis, in Oklab:
 //! 1. Clusters: k-means (12) over the painting's colours, then centres closer than
 //!    [`MERGE`] merged (so a flat colour split by k-means is one colour again).
-//! 2. Background: `auto` is the largest cluster holding at least a quarter of the pixels on the
-//!    image border (none when no cluster does); its pixels are dropped and step 1 runs again
-//!    on the rest. A given colour drops the pixels within [`MERGE`] of it; `none` drops nothing.
+//! 2. Background: `auto` is, of the clusters holding a quarter of the pixels on the image
+//!    border and a quarter more than their share of the picture, or a twentieth and four
+//!    times their share, the one most over-represented on the border (none when no cluster qualifies); its pixels are
+//!    dropped and step 1 runs again on the rest. A given colour drops the pixels within [`MERGE`] of it; `none` drops nothing.
 //! 3. The dominant hue: the hue with the most chromatic weight within 30 degrees. Clusters more
 //!    than [`RELATED`] degrees from it are an unrelated hue and fill no role (greys, with no hue
 //!    to clash, are related to every hue).
@@ -152,7 +153,7 @@ pub fn parse_roles(doc: &[String]) -> Result<Option<Vec<RoleGroup>>, RoleError> 
 /// Which pixels are the background.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Background {
-    /// The largest cluster covering a quarter of the image border, if any.
+    /// The cluster the image border holds most of (see [`analyse`]), if any.
     Auto,
     None,
     /// Pixels near this sRGB colour.
@@ -251,16 +252,28 @@ fn border_pixels(img: &RgbaImage, r: Region) -> Vec<Vec3> {
     out
 }
 
-/// The background cluster of `auto`: the largest holding a quarter of the border's pixels.
+/// The background cluster of `auto`: of the clusters holding a quarter of the border's
+/// pixels and a quarter more than their share of the whole picture, or a twentieth and four
+/// times their share (the corners a close-up leaves), the one the border holds most over its
+/// share of the picture. A subject that overflows the frame touches the border too, but no
+/// more than it fills the picture.
 fn auto_background(cs: &[Colour], border: &[Vec3]) -> Option<usize> {
+    if border.is_empty() {
+        return None;
+    }
     let centres: Vec<Vec3> = cs.iter().map(|c| c.lab).collect();
     let mut on_border = vec![0usize; cs.len()];
     for p in border {
         on_border[nearest_centre(*p, &centres)] += 1;
     }
+    let border_share = |i: usize| on_border[i] as f32 / border.len() as f32;
+    let over = |i: usize| border_share(i) / cs[i].share.max(f32::MIN_POSITIVE);
     (0..cs.len())
-        .filter(|&i| on_border[i] * 4 >= border.len() && !border.is_empty())
-        .max_by(|&a, &b| cs[a].share.total_cmp(&cs[b].share))
+        .filter(|&i| {
+            (border_share(i) >= 0.25 && over(i) >= 1.25)
+                || (border_share(i) >= 0.05 && over(i) >= 4.0)
+        })
+        .max_by(|&a, &b| over(a).total_cmp(&over(b)))
 }
 
 /// The dominant hue: the chromatic cluster whose 30-degree neighbourhood holds the most
@@ -570,5 +583,38 @@ mod tests {
     fn hue_distance_wraps() {
         assert_eq!(hue_distance(350.0, 10.0), 20.0);
         assert_eq!(hue_distance(10.0, 190.0), 180.0);
+    }
+
+    #[test]
+    fn the_background_is_what_the_border_holds_more_of_than_the_picture() {
+        let (petal, throat, ground) = (
+            Vec3::new(0.6, 0.15, 0.1),
+            Vec3::new(0.3, 0.1, 0.0),
+            Vec3::new(0.8, 0.0, 0.0),
+        );
+        let cs = |shares: [f32; 3]| -> Vec<Colour> {
+            [petal, throat, ground]
+                .iter()
+                .zip(shares)
+                .map(|(&lab, share)| Colour { lab, share })
+                .collect()
+        };
+        let border = |n: [usize; 3]| -> Vec<Vec3> {
+            [petal, throat, ground]
+                .iter()
+                .zip(n)
+                .flat_map(|(&c, k)| std::iter::repeat_n(c, k))
+                .collect()
+        };
+        // A close-up: the petals fill the border as they fill the picture, the ground is 1 %
+        // of the picture and a tenth of the border (the corners).
+        let close = auto_background(&cs([0.6, 0.39, 0.01]), &border([30, 60, 10]));
+        assert_eq!(close, Some(2));
+        // A flower on a plain ground: the ground is most of both.
+        let plain = auto_background(&cs([0.2, 0.13, 0.67]), &border([0, 0, 100]));
+        assert_eq!(plain, Some(2));
+        // A subject cropped on every side: nothing is over-represented on the border.
+        let cropped = auto_background(&cs([0.6, 0.4, 0.0]), &border([60, 40, 0]));
+        assert_eq!(cropped, None);
     }
 }
