@@ -4,6 +4,7 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+use crate::support::exr::channel_of as channel;
 use shadetree::io::{write_exr, ExrLayer};
 
 const BIN: &str = env!("CARGO_BIN_EXE_shadetree");
@@ -33,18 +34,6 @@ fn fixture(name: &str) -> String {
 fn rgba(p: &Path) -> Vec<[u8; 4]> {
     let img = image::open(p).unwrap().to_rgba8();
     img.pixels().map(|p| p.0).collect()
-}
-
-/// Every channel of an EXR by full name (`R`, `sunlight.Y`).
-fn channel(p: &Path, name: &str) -> Vec<f32> {
-    let img = exr::prelude::read_all_flat_layers_from_file(p).unwrap();
-    let ch = img.layer_data[0]
-        .channel_data
-        .list
-        .iter()
-        .find(|c| c.name.to_string() == name)
-        .unwrap_or_else(|| panic!("{} has no channel {name}", p.display()));
-    ch.sample_data.values_as_f32().collect()
 }
 
 /// Renders the fixture scene (a frame filled by geometry, shadows from a low sun) at `time`.

@@ -1,6 +1,7 @@
 //! Drawings that read as drawings: lines that hold over reflections, on the real still life
 //! through the real CLI.
 
+use crate::support::exr::channel;
 use std::process::Command;
 
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
@@ -16,16 +17,6 @@ fn shadetree(args: &[&str]) {
         "{args:?}: {}",
         String::from_utf8_lossy(&out.stderr)
     );
-}
-
-fn channel(img: &exr::prelude::FlatImage, name: &str) -> Vec<f32> {
-    let ch = img.layer_data[0]
-        .channel_data
-        .list
-        .iter()
-        .find(|c| c.name.to_string() == name)
-        .unwrap_or_else(|| panic!("no channel {name}"));
-    ch.sample_data.values_as_f32().collect()
 }
 
 /// The still life in charcoal at 200 x 150, 1 spp, with `reflectivity` on every object and
@@ -61,7 +52,7 @@ fn still_life(reflectivity: f32, lines_on_top: bool) -> Vec<([f32; 3], f32)> {
         "--exr",
         exr.to_str().unwrap(),
     ]);
-    let img = exr::prelude::read_all_flat_layers_from_file(&exr).unwrap();
+    let img = crate::support::exr::read(&exr);
     let (r, g, b) = (channel(&img, "R"), channel(&img, "G"), channel(&img, "B"));
     let lines = channel(&img, "lines.Y");
     (0..r.len())
@@ -175,7 +166,7 @@ fn tri_planar_hatching_runs_the_same_way_on_every_face_of_a_cube() {
         "--exr",
         exr.to_str().unwrap(),
     ]);
-    let img = exr::prelude::read_all_flat_layers_from_file(&exr).unwrap();
+    let img = crate::support::exr::read(&exr);
     let nx = channel(&img, "normal.X");
     let (w, lum) = grey(&png);
     let left = stroke_angle(w, &lum, |i| nx[i] < -0.6);
@@ -303,7 +294,7 @@ fn charcoal_still_life_960() -> (usize, usize, Vec<f32>, Vec<f32>, Vec<f32>) {
         .pixels()
         .map(|p| f32::from(p.0[0]) / 255.0)
         .collect();
-    let img = exr::prelude::read_all_flat_layers_from_file(&exr).unwrap();
+    let img = crate::support::exr::read(&exr);
     let light = channel(&img, "lum.Y")
         .iter()
         .map(|l| l.clamp(0.0, 1.0))

@@ -819,14 +819,7 @@ fn object_ids(recipe: &str, frame: u32, size: u32) -> Vec<f32> {
     } else {
         tmp.path().join(format!("f_{frame:04}.exr"))
     };
-    let img = exr::prelude::read_all_flat_layers_from_file(&file).unwrap();
-    let ch = img.layer_data[0]
-        .channel_data
-        .list
-        .iter()
-        .find(|c| c.name.to_string() == "objectid.id")
-        .expect("an objectid layer");
-    ch.sample_data.values_as_f32().collect()
+    crate::support::exr::channel_of(&file, "objectid.id")
 }
 
 /// Share of the frame the flower covers, and how many of the four edges it crosses.

@@ -90,14 +90,7 @@ fn render(dir: &Path, scene: &Path, graph: &str, channel: &str) -> Vec<f32> {
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let img = exr::prelude::read_all_flat_layers_from_file(&exr).unwrap();
-    let ch = img.layer_data[0]
-        .channel_data
-        .list
-        .iter()
-        .find(|c| c.name.to_string() == channel)
-        .unwrap_or_else(|| panic!("no channel {channel}"));
-    ch.sample_data.values_as_f32().collect()
+    crate::support::exr::channel_of(&exr, channel)
 }
 
 /// Pixel (x, y) of an 8-wide channel, row 0 at the top.

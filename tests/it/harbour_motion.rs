@@ -57,20 +57,8 @@ fn frames(dir: &Path, a: u32, b: u32) -> Vec<Frame> {
                 .unwrap()
                 .to_rgb8();
             let rgb = png.pixels().map(|p| p.0.map(|v| v as f32)).collect();
-            let exr =
-                exr::prelude::read_all_flat_layers_from_file(dir.join(format!("h{n:04}.exr")))
-                    .unwrap();
-            let channel = |name: &str| -> Vec<f32> {
-                exr.layer_data[0]
-                    .channel_data
-                    .list
-                    .iter()
-                    .find(|c| c.name.to_string() == name)
-                    .unwrap_or_else(|| panic!("no {name}"))
-                    .sample_data
-                    .values_as_f32()
-                    .collect()
-            };
+            let exr = crate::support::exr::read(&dir.join(format!("h{n:04}.exr")));
+            let channel = |name: &str| crate::support::exr::channel(&exr, name);
             Frame {
                 rgb,
                 id: channel("objectid.id"),

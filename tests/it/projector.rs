@@ -2,6 +2,7 @@
 //! wall where the projector sees it, stays there when the render camera moves a little, and
 //! leaves what the projector cannot see with the fallback colour; depth meshes; bad names.
 
+use crate::support::exr::channel_of as exr_channel;
 use std::path::Path;
 use std::process::{Command, Output};
 
@@ -148,17 +149,6 @@ fn occluded_points_get_the_fallback() {
     for (x, y) in [(31, 31), (32, 32), (31, 32), (32, 31)] {
         assert_eq!(at(&lit, x, y), GREEN, "pixel {x},{y}");
     }
-}
-
-fn exr_channel(path: &Path, name: &str) -> Vec<f32> {
-    let img = exr::prelude::read_all_flat_layers_from_file(path).unwrap();
-    let ch = img.layer_data[0]
-        .channel_data
-        .list
-        .iter()
-        .find(|c| c.name.to_string() == name)
-        .unwrap_or_else(|| panic!("no channel {name}"));
-    ch.sample_data.values_as_f32().collect()
 }
 
 /// A flat grey depth image through the projector: grey 0.5 between near 2 and far 6 is depth

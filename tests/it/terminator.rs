@@ -62,16 +62,8 @@ fov = 32
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let img = exr::prelude::read_all_flat_layers_from_file(&exr).unwrap();
-    let channel = |name: &str| -> Vec<f32> {
-        let ch = img.layer_data[0]
-            .channel_data
-            .list
-            .iter()
-            .find(|c| c.name.to_string() == name)
-            .unwrap_or_else(|| panic!("no channel {name}"));
-        ch.sample_data.values_as_f32().collect()
-    };
+    let img = crate::support::exr::read(&exr);
+    let channel = |name: &str| crate::support::exr::channel(&img, name);
     let (nx, ny, nz) = (
         channel("normal.X"),
         channel("normal.Y"),

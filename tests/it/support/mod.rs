@@ -1,5 +1,6 @@
 //! Helpers shared by the test modules.
 
+pub mod exr;
 pub mod gltf_builder;
 pub mod golden;
 pub mod limits;
