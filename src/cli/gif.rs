@@ -62,10 +62,12 @@ impl Palette {
 
     fn index(&self, p: [u8; 4]) -> u8 {
         match self {
-            Palette::Exact(c) => c
-                .binary_search(&[p[0], p[1], p[2]])
-                .expect("every colour of the sequence is in its exact palette")
-                as u8,
+            // Every colour of the sequence is in its exact palette, unless a frame changed
+            // between the palette pass and this one: then a neighbour in the sorted list.
+            Palette::Exact(c) => match c.binary_search(&[p[0], p[1], p[2]]) {
+                Ok(i) => i as u8,
+                Err(i) => i.min(c.len().saturating_sub(1)) as u8,
+            },
             Palette::Quantised(q) => q.index_of(&[p[0], p[1], p[2], 255]) as u8,
         }
     }
