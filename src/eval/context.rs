@@ -94,6 +94,8 @@ pub struct Geom {
     pub time: f32,
     pub frame: f32,
     pub object_id: u32,
+    /// Index of the hit triangle in the frame (for services that read the mesh around it).
+    pub triangle: u32,
     /// Vertex colour (COLOR_0), white when the mesh has none.
     pub vertex_color: Vec4,
     /// The material's base colour factor times its texture, white when absent.
@@ -122,6 +124,7 @@ impl Default for Geom {
             time: 0.0,
             frame: 0.0,
             object_id: 0,
+            triangle: 0,
             vertex_color: Vec4::ONE,
             base_color: Vec4::ONE,
         }
@@ -385,6 +388,13 @@ services! {
             traced by trace_roughness, fresh,
             given 1.0, "material roughness (0 smooth, 1 rough)",
             probe 0.75;
+        /// Unit direction towards the lights, each weighted by its brightness at the hit
+        /// (unshadowed): world space, or (`object`) its part along the surface carried into
+        /// the object's own space, so a direction field sticks to a moving object.
+        LightDir: fn lightdir(object: bool) -> Vec3,
+            traced by trace_lightdir, cached,
+            given Vec3::Y, "unit direction towards the lights",
+            probe if object { Vec3::X } else { Vec3::Y };
         /// 1 where nothing blocks the segment from the hit to world point `from` (a
         /// projector's eye) and the hit faces it, else 0.
         Seen: fn seen(from: Vec3) -> f32,

@@ -344,6 +344,7 @@ nodes! {
     strokes: [STROKES],
     border: [BORDER],
     specular: [SPECULAR],
+    light_direction: [LIGHT_DIRECTION],
     material_normal: [MATERIAL_NORMAL],
     material_occlusion: [MATERIAL_OCCLUSION],
     emissive: [EMISSIVE],

@@ -7,7 +7,7 @@ use super::{BuildArgs, BuildError, Default, NodeDef, Output, Port, PortType};
 use crate::eval::{Frame, Kernel};
 use crate::math::color::lum_maya;
 use crate::texture::{Filter, Stochastic, Texture, Tiling, Wrap};
-use crate::types::Type;
+use crate::types::{Type, Value};
 use glam::{Vec2, Vec3, Vec4};
 use std::sync::Arc;
 
@@ -46,6 +46,21 @@ strokes, each at partial strength).
 `stochastic` lays every plane's image as randomly translated patches so no repeat shows (each
 plane with a seed of its own, derived from `seed`); patches are translated, never turned, so
 a `rotate`d stroke direction holds. It needs `wrap` periodic.
+
+`direction` vec3 (0, 0, 0: off) turns every plane's image so its u axis (the strokes of a
+`gen strokes` image) follows a direction field along the surface, in the space of `position`
+(`lightDirection()` is one: hatching that wraps around the form), instead of holding one
+direction per plane. The field's part along the surface, `t = d - (d·N̂) N̂`, is read in each
+plane's (u, v) as the position is (mirroring included), `t_i`; the image then turns by
+`θ_i = rotate_i - atan2(t_i.v, t_i.u)` (so `rotate` turns the strokes away from the field:
+90 draws them across it). A turn that changes from pixel to pixel would bend the image about
+the plane's origin and tear it, so `θ_i` is taken in steps of `angleStep` degrees (constant,
+default 15, rounded so a whole number of steps makes 180: strokes have no head or tail): the
+two copies turned to the steps either side of `θ_i` are each a rigid turn of the image, and
+they are blended by where `θ_i` lies between them, cross-fading over the middle half of the
+step (each copy alone over the outer quarters). Where the surface faces along the field
+(`|t| < 0.02`) the turn eases back to the planes' own; where the field is (0, 0, 0) the point
+is drawn as without one.
 
 **Outputs.** `outColor`, `outAlpha`: the weighted sums of the three lookups' colour and alpha
 (with `patch`, the chosen plane's lookup).
@@ -144,6 +159,19 @@ ports! {
         .constant(),
         TILING = TILING,
         SEED = SEED,
+        DIRECTION = Port::new(
+            "direction",
+            PortType::Fixed(Type::Vec3),
+            Default::Vec3(0.0, 0.0, 0.0),
+            "a direction field the image's u axis follows along the surface (0: the planes')",
+        ),
+        ANGLE_STEP = Port::new(
+            "angleStep",
+            PortType::Fixed(Type::Float),
+            Default::Float(15.0),
+            "degrees between the turned copies a `direction` blends (1..90)",
+        )
+        .constant(),
     }
 }
 
@@ -256,12 +284,31 @@ fn build(args: &BuildArgs) -> Result<Box<dyn Kernel>, BuildError> {
     };
     Ok(Box::new(TriplanarKernel {
         up,
+        follow: follow(args)?,
         patch: args.name(Triplanar::COMBINE) == Some("patch"),
         filter: util_texture::filter(args, Triplanar::FILTER)?,
         wrap: [wrap; 2],
         stochastic,
         texture,
     }))
+}
+
+/// The angle step of a `direction` field in degrees, or `None` where the field is the
+/// constant zero (off).
+fn follow(args: &BuildArgs) -> Result<Option<f32>, BuildError> {
+    if let Some(Value::Vec3(d)) = &args.consts[Triplanar::DIRECTION] {
+        if *d == Vec3::ZERO {
+            return Ok(None);
+        }
+    }
+    match args.float(Triplanar::ANGLE_STEP) {
+        Some(step) if (1.0..=90.0).contains(&step) => Ok(Some(180.0 / (180.0 / step).round())),
+        _ => Err(BuildError::at(
+            Triplanar::ANGLE_STEP,
+            "`angleStep` must be a constant from 1 to 90 degrees",
+        )
+        .hint("15 turns the strokes in 12 steps over a half turn")),
+    }
 }
 
 /// The stochastic seed of each plane: planes get seeds of their own, so two planes that see
@@ -273,6 +320,8 @@ fn plane_seeds(seed: u32) -> [u32; 3] {
 struct TriplanarKernel {
     texture: Arc<Texture>,
     up: UpAxis,
+    /// The angle step (degrees) of a `direction` field; `None` without one.
+    follow: Option<f32>,
     patch: bool,
     filter: Filter,
     wrap: [Wrap; 2],
@@ -303,6 +352,35 @@ pub(crate) fn face_coords(p: Vec3, n: Vec3, up: UpAxis, degrees: Vec3) -> [Vec2;
         }
     }
     c
+}
+
+/// Where the surface faces along the field, the part of it along the surface below which
+/// the turn eases back to the plane's own.
+const FLAT_FIELD: f32 = 0.02;
+
+/// The turn in degrees of each plane's image that lays its u axis along the field `d` at a
+/// point of normal `n` (both in the space of the position), plus the planes' own `rotate`.
+pub(crate) fn field_turns(d: Vec3, n: Vec3, up: UpAxis, degrees: Vec3) -> [f32; 3] {
+    let n = n.normalize_or_zero();
+    let d = d.normalize_or_zero();
+    let along = d - n * n.dot(d);
+    let t = face_coords(along, n, up, Vec3::ZERO);
+    std::array::from_fn(|i| {
+        let t = t[i] + Vec2::new(FLAT_FIELD, 0.0);
+        degrees[i] - t.y.atan2(t.x).to_degrees()
+    })
+}
+
+/// The two copies a turn of `theta` degrees is drawn with: the turns of the steps either side
+/// (whole multiples of `step`, modulo 180) and their weights, which cross-fade over the middle
+/// half of the step. A weight of 0 needs no lookup.
+pub(crate) fn step_turns(theta: f32, step: f32) -> [(f32, f32); 2] {
+    let x = theta.rem_euclid(180.0) / step;
+    let (k, t) = (x.floor(), x - x.floor());
+    let w = ((t - 0.25) * 2.0).clamp(0.0, 1.0);
+    let steps = (180.0 / step).round();
+    let next = if k + 1.0 >= steps { 0.0 } else { k + 1.0 };
+    [(k * step, 1.0 - w), (next * step, w)]
 }
 
 /// `patch`: every weight but the one of the plane chosen at these coordinates set to 0.
@@ -342,7 +420,18 @@ impl TriplanarKernel {
     fn lookup(&self, f: &mut Frame<'_>, scale: f32, mut w: Vec3) -> Vec4 {
         let p = f.get(Triplanar::POSITION).truncate() * scale;
         let n = f.get(Triplanar::NORMAL).truncate();
-        let coords = face_coords(p, n, self.up, f.get(Triplanar::ROTATE).truncate());
+        let rotate = f.get(Triplanar::ROTATE).truncate();
+        let field = self
+            .follow
+            .map(|step| (f.get(Triplanar::DIRECTION).truncate(), step));
+        // A zero field at this point (a graph's switch set to 0) draws as without one.
+        let (coords, turns) = match field.filter(|(d, _)| *d != Vec3::ZERO) {
+            None => (face_coords(p, n, self.up, rotate), None),
+            Some((d, step)) => {
+                let turns = field_turns(d, n, self.up, rotate);
+                (face_coords(p, n, self.up, Vec3::ZERO), Some((turns, step)))
+            }
+        };
         if self.patch {
             w = patch(w, &coords);
         }
@@ -353,18 +442,28 @@ impl TriplanarKernel {
             if w == 0.0 {
                 continue;
             }
-            let texel = match &self.stochastic {
-                None => self.texture.sample(uv, footprint, self.filter, self.wrap),
-                Some((s, seeds)) => s.sample(uv, footprint, self.filter, seeds[i]),
+            let copies = match turns {
+                None => [(uv, 1.0), (uv, 0.0)],
+                Some((turns, step)) => step_turns(turns[i], step)
+                    .map(|(deg, cw)| (Vec2::from_angle(deg.to_radians()).rotate(uv), cw)),
             };
-            let texel = match texel {
-                Some(t) => t,
-                None => *default.get_or_insert_with(|| {
-                    let c = f.color(Triplanar::DEFAULT_COLOR);
-                    c.extend(lum_maya(c))
-                }),
-            };
-            sum += texel * w;
+            for (uv, cw) in copies {
+                if cw == 0.0 {
+                    continue;
+                }
+                let texel = match &self.stochastic {
+                    None => self.texture.sample(uv, footprint, self.filter, self.wrap),
+                    Some((s, seeds)) => s.sample(uv, footprint, self.filter, seeds[i]),
+                };
+                let texel = match texel {
+                    Some(t) => t,
+                    None => *default.get_or_insert_with(|| {
+                        let c = f.color(Triplanar::DEFAULT_COLOR);
+                        c.extend(lum_maya(c))
+                    }),
+                };
+                sum += texel * (w * cw);
+            }
         }
         sum
     }
@@ -473,6 +572,8 @@ mod tests {
             e("sum").into(),
             e("repeat").into(),
             Value::Int(0).into(),
+            Input::Reg(Vec4::ZERO),
+            f(15.0).into(),
         ]
     }
 
@@ -670,5 +771,69 @@ mod tests {
         ins[13] = e("stochastic").into();
         let err = crate::nodes::testing::try_run("triplanar", ins, &ctx).unwrap_err();
         assert_eq!(err.input, Some(Triplanar::WRAP));
+    }
+
+    #[test]
+    fn a_field_turns_each_plane_so_u_runs_along_it() {
+        let close = |a: f32, b: f32| assert!((a - b).abs() < 1e-3, "{a} != {b}");
+        // +Z face (upaxis z, Z image (P.x, P.y)): a field along +Y is 90 degrees from u, so the
+        // image turns by -90; with rotate 90 (across the field) it is not turned at all.
+        let t = field_turns(Vec3::Y, Vec3::Z, UpAxis::Z, Vec3::ZERO);
+        close(t[2], -90.0 + FLAT_FIELD.atan2(1.0).to_degrees());
+        let t = field_turns(Vec3::new(1.0, 1.0, 0.0), Vec3::Z, UpAxis::Z, Vec3::splat(45.0));
+        close(t[2], 45.0 - (1.0f32).atan2(1.0 + FLAT_FIELD * 2f32.sqrt()).to_degrees());
+        // Only the field's part along the surface counts: the unit field (0.36, 0.48, 0.8)
+        // lies (0.36, 0.48) along the +Z face, eased by FLAT_FIELD along u.
+        let t = field_turns(Vec3::new(0.36, 0.48, 0.8), Vec3::Z, UpAxis::Z, Vec3::ZERO);
+        close(t[2], -(0.48f32).atan2(0.36 + FLAT_FIELD).to_degrees());
+        // A field along the normal (or none) leaves the plane's own turn.
+        close(field_turns(Vec3::Z, Vec3::Z, UpAxis::Z, Vec3::splat(30.0))[2], 30.0);
+        close(field_turns(Vec3::ZERO, Vec3::Z, UpAxis::Z, Vec3::ZERO)[2], 0.0);
+    }
+
+    #[test]
+    fn a_turn_is_drawn_by_the_two_steps_beside_it() {
+        // 15 degree steps: 30 alone, 37.5 half and half, 41.25 and beyond the next alone.
+        assert_eq!(step_turns(30.0, 15.0), [(30.0, 1.0), (45.0, 0.0)]);
+        assert_eq!(step_turns(33.0, 15.0), [(30.0, 1.0), (45.0, 0.0)]);
+        assert_eq!(step_turns(37.5, 15.0), [(30.0, 0.5), (45.0, 0.5)]);
+        assert_eq!(step_turns(42.0, 15.0), [(30.0, 0.0), (45.0, 1.0)]);
+        // Strokes have no head or tail: -10 is 170, and past 165 the next step is 0 again.
+        let [(a, wa), (b, wb)] = step_turns(-10.0, 15.0);
+        assert_eq!((a, b), (165.0, 0.0));
+        assert!((wa - 5.0 / 6.0).abs() < 1e-5 && (wa + wb - 1.0).abs() < 1e-6);
+        assert_eq!(step_turns(179.0, 15.0)[1].0, 0.0);
+    }
+
+    #[test]
+    fn a_field_picks_the_turned_copies_of_the_image() {
+        // A 2x1 image, left texel black (alpha 1), right white (alpha 0); nearest lookups.
+        let dir = tempfile::tempdir().unwrap();
+        let t = halves(dir.path());
+        let ctx = GivenContext::default();
+        // +Z face at P = (0.25, 0.25): unturned, u = 0.25 reads black.
+        let p = Vec3::new(0.25, 0.25, 0.0);
+        let run_with = |d: Vec3, step: f32| {
+            let mut ins = inputs(t.clone(), p, Vec3::Z, 1.0, 1.0, "periodic");
+            ins[15] = Input::Reg(d.extend(0.0));
+            ins[16] = f(step).into();
+            run("triplanar", ins, &ctx)[1].x
+        };
+        assert_eq!(run_with(Vec3::X, 15.0), 1.0);
+        // Along -Y the image turns by +90 (modulo 180): (0.25, 0.25) -> (-0.25, 0.25),
+        // u = 0.75 in the periodic image, white.
+        assert_eq!(run_with(Vec3::NEG_Y, 15.0), 0.0);
+        // A field 45 degrees off u with 90 degree steps sits between the unturned copy (black)
+        // and the quarter turn (white): the turn is atan(0.7071 / 0.7271) = 44.20 degrees
+        // (the field eased by FLAT_FIELD), 0.4911 of the step, so the quarter turn weighs
+        // (0.4911 - 0.25) * 2 = 0.4822 and the alpha is 0.5178.
+        let a = run_with(Vec3::new(1.0, -1.0, 0.0), 90.0);
+        assert!((a - 0.5178).abs() < 5e-4, "{a}");
+        // A bad step is refused at its port.
+        let mut ins = inputs(t.clone(), p, Vec3::Z, 1.0, 1.0, "periodic");
+        ins[15] = Input::Reg(Vec4::X);
+        ins[16] = f(0.0).into();
+        let err = crate::nodes::testing::try_run("triplanar", ins, &ctx).unwrap_err();
+        assert_eq!(err.input, Some(Triplanar::ANGLE_STEP));
     }
 }

@@ -618,6 +618,26 @@ impl Tracer for TraceContext<'_, '_> {
         best.clamp(0.0, 1.0)
     }
 
+    fn trace_lightdir(&self, object: bool) -> Vec3 {
+        let g = &self.geom;
+        let sum: Vec3 = self
+            .r
+            .lights
+            .iter()
+            .map(|l| {
+                let inc = self.incident(l);
+                inc.to_light * lum_maya(inc.intensity)
+            })
+            .sum();
+        let d = sum.normalize_or_zero();
+        if !object || d == Vec3::ZERO {
+            return d;
+        }
+        self.r
+            .to_object(g.triangle, d, g.n, g.n_object)
+            .normalize_or_zero()
+    }
+
     fn trace_seen(&self, from: Vec3) -> f32 {
         self.sees(from)
     }

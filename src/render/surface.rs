@@ -143,6 +143,7 @@ impl Renderer<'_> {
             time: f.time,
             frame: self.settings.frame_number,
             object_id: object,
+            triangle: hit.triangle,
             vertex_color,
             base_color: if base_color.is_finite() {
                 base_color
@@ -152,6 +153,35 @@ impl Renderer<'_> {
         };
         (geom, (dpdx, dpdy), shadow)
     }
+}
+
+impl Renderer<'_> {
+    /// World direction `d` at a hit on triangle `tri` in the object's own space: its part
+    /// along the triangle, written in the triangle's edges (which the object's transform,
+    /// skinning included, carries exactly), and its part along the shading normal `n`, which
+    /// becomes the object normal `n_object`.
+    pub(super) fn to_object(&self, tri: u32, d: Vec3, n: Vec3, n_object: Vec3) -> Vec3 {
+        let f = &self.frame;
+        let [i0, i1, i2] = f.triangles[tri as usize].map(|i| i as usize);
+        let p = &f.positions;
+        let o = &f.positions_object;
+        let (e1, e2) = (p[i1] - p[i0], p[i2] - p[i0]);
+        let along = d - n * n.dot(d);
+        let (a, b) = edge_weights(e1, e2, along);
+        (o[i1] - o[i0]) * a + (o[i2] - o[i0]) * b + n_object * n.dot(d)
+    }
+}
+
+/// The `(a, b)` of `a e1 + b e2` nearest to `v` (least squares); zeros for a degenerate
+/// triangle.
+fn edge_weights(e1: Vec3, e2: Vec3, v: Vec3) -> (f32, f32) {
+    let (g11, g12, g22) = (e1.dot(e1), e1.dot(e2), e2.dot(e2));
+    let det = g11 * g22 - g12 * g12;
+    if det.abs() <= 1e-30 {
+        return (0.0, 0.0);
+    }
+    let (r1, r2) = (e1.dot(v), e2.dot(v));
+    ((g22 * r1 - g12 * r2) / det, (g11 * r2 - g12 * r1) / det)
 }
 
 /// The shading normal bent by a tangent-space normal `t` (glTF: `(2 texel - 1) * (scale,
@@ -172,6 +202,14 @@ pub(super) fn perturb(n: Vec3, tangent: Vec4, t: Vec3) -> Vec3 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn edge_weights_recover_a_vector_in_the_plane() {
+        let (e1, e2) = (Vec3::new(2.0, 0.0, 0.0), Vec3::new(1.0, 1.0, 0.0));
+        // v = 0.5 e1 + 2 e2 = (3, 2, 0); the z part is out of the plane and ignored
+        assert_eq!(edge_weights(e1, e2, Vec3::new(3.0, 2.0, 5.0)), (0.5, 2.0));
+        assert_eq!(edge_weights(e1, e1, Vec3::X), (0.0, 0.0));
+    }
 
     #[test]
     fn perturb_tilts_towards_the_tangent_and_bitangent() {

@@ -464,3 +464,82 @@ fn tri_planar_grain_sticks_to_the_turning_scene_and_camera_projection_swims() {
     assert!(camera > 0.4, "camera projection: {camera:.3}");
     assert!(triplanar < 0.15, "tri-planar: {triplanar:.3}");
 }
+
+/// The dominant stroke direction (as [`stroke_angle`]) over the middle of a ball under one
+/// directional light shining from `towards` (on the screen plane), drawn with only the first
+/// cross-hatching layer, `follow` 0 (tri-planar planes) or 1 (the light's field), the ball
+/// turned `spin` degrees about the view axis.
+fn ball_strokes(towards: [f32; 2], follow: u8, spin: f32) -> f32 {
+    let dir = tempfile::tempdir().unwrap();
+    let profile: Vec<String> = (0..=24)
+        .map(|i| {
+            let a = std::f32::consts::PI * i as f32 / 24.0;
+            format!("[{:.5}, {:.5}]", a.sin(), 1.0 - a.cos())
+        })
+        .collect();
+    let [x, y] = towards;
+    let recipe = format!(
+        "width = 160\nheight = 160\nspp = 1\nbackground = [1, 1, 1]\n\
+         [shading]\ngraph = \"{ROOT}/graphs/crosshatch.shade\"\n\
+         set = {{ repeat = \"3.0\", tone1 = \"2\", tone2 = \"-1\", tone3 = \"-1\", tone4 = \"-1\", \
+         tone5 = \"-1\", tone6 = \"-1\", lift = \"0\", lineWidth = \"0\", follow = \"{follow}\", \
+         paper = \"#ffffff\", ink = \"#000000\" }}\n\
+         [[object]]\nshape = \"lathe\"\nprofile = [{}]\ntranslate = [0, -1, 0]\n\
+         rotate = [0, 0, {spin}]\n\
+         [[light]]\nname = \"sun\"\ntype = \"directional\"\ndirection = [{}, {}, -0.3]\nintensity = 1\n\
+         [camera]\nposition = [0, 0, 6]\nlook_at = [0, 0, 0]\nfov = 25\n",
+        profile.join(", "),
+        -x,
+        -y,
+    );
+    let path = dir.path().join("ball.toml");
+    std::fs::write(&path, recipe).unwrap();
+    let png = dir.path().join("ball.png");
+    shadetree(&[
+        "render",
+        path.to_str().unwrap(),
+        "--allow-path",
+        &format!("{ROOT}/graphs"),
+        "-o",
+        png.to_str().unwrap(),
+    ]);
+    let (w, lum) = grey(&png);
+    // The middle third of the frame lies on the ball, facing the camera within 25 degrees.
+    stroke_angle(w, &lum, |i| {
+        (53..107).contains(&(i % w)) && (53..107).contains(&(i / w))
+    })
+}
+
+/// The gap between two stroke directions, in degrees (strokes have no head or tail).
+fn turn_between(a: f32, b: f32) -> f32 {
+    let d = (a - b).rem_euclid(180.0);
+    d.min(180.0 - d)
+}
+
+#[test]
+fn hatching_that_follows_the_light_runs_round_the_form_and_stays_with_the_light() {
+    // On the planes the first layer runs along the Z image's u: level on the screen.
+    let planes = ball_strokes([1.0, 1.0], 0, 0.0);
+    assert!(turn_between(planes, 0.0) < 10.0, "planes {planes}");
+    // Following the light from the upper right, the strokes run across its fall, round the
+    // ball: down to the right (-45); from the upper left, up to the right (45).
+    let right = ball_strokes([1.0, 1.0], 1, 0.0);
+    let left = ball_strokes([-1.0, 1.0], 1, 0.0);
+    assert!(
+        turn_between(right, -45.0) < 10.0,
+        "upper-right light {right}"
+    );
+    assert!(turn_between(left, 45.0) < 10.0, "upper-left light {left}");
+    // Turning the ball turns strokes held by its planes, but not strokes that follow the
+    // light: the field is carried into the ball's own space and back.
+    let spun_planes = ball_strokes([1.0, 1.0], 0, 30.0);
+    let spun = ball_strokes([1.0, 1.0], 1, 30.0);
+    assert!(
+        turn_between(spun_planes, 30.0) < 10.0,
+        "spun planes {spun_planes}"
+    );
+    assert!(
+        turn_between(spun, right) < 6.0,
+        "spun {spun} against {right}"
+    );
+}
