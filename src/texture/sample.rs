@@ -93,6 +93,51 @@ pub(super) fn floor(x: f32) -> f32 {
     }
 }
 
+/// A texel of one to four channels: the filters read [`Texture`]'s RGBA texels and the
+/// narrower planes stochastic tiling keeps (a grey tone's lookups read one channel of four).
+pub(super) trait Texel:
+    Copy
+    + std::ops::Add<Output = Self>
+    + std::ops::Sub<Output = Self>
+    + std::ops::Mul<f32, Output = Self>
+    + std::ops::Div<f32, Output = Self>
+{
+    /// `a (1 - s) + b s`, glam's `lerp`, so every width gives the same bits per channel.
+    #[inline(always)]
+    fn lerp(self, b: Self, s: f32) -> Self {
+        self * (1.0 - s) + b * s
+    }
+}
+
+impl Texel for f32 {}
+impl Texel for Vec2 {}
+impl Texel for Vec4 {}
+
+/// The texel of level `l` containing image-space point `p`.
+#[inline(always)]
+pub(super) fn nearest_in<T: Texel>(texels: &[T], l: &Level, p: Vec2, wrap: [Wrap; 2]) -> T {
+    let x = floor(wrap[0].fold(p.x) * l.size.x) as i32;
+    let y = floor(wrap[1].fold(p.y) * l.size.y) as i32;
+    let (w, h) = (l.width as i32, l.height as i32);
+    texels[l.offset + wrap[1].index(y, h) * l.width as usize + wrap[0].index(x, w)]
+}
+
+/// Bilinear interpolation of the four texel centres of level `l` around image-space `p`.
+#[inline(always)]
+pub(super) fn bilinear_in<T: Texel>(texels: &[T], l: &Level, p: Vec2, wrap: [Wrap; 2]) -> T {
+    let s = Vec2::new(wrap[0].fold(p.x), wrap[1].fold(p.y)) * l.size - 0.5;
+    let s0 = Vec2::new(floor(s.x), floor(s.y));
+    let f = s - s0;
+    let (x0, y0) = (s0.x as i32, s0.y as i32);
+    let (w, h) = (l.width as i32, l.height as i32);
+    let (xa, xb) = (wrap[0].index(x0, w), wrap[0].index(x0 + 1, w));
+    let (ya, yb) = (wrap[1].index(y0, h), wrap[1].index(y0 + 1, h));
+    let at = |x: usize, y: usize| texels[l.offset + y * l.width as usize + x];
+    let top = at(xa, ya).lerp(at(xb, ya), f.x);
+    let bottom = at(xa, yb).lerp(at(xb, yb), f.x);
+    top.lerp(bottom, f.y)
+}
+
 /// Most trilinear taps one anisotropic lookup takes; beyond this ratio the level is raised.
 pub const MAX_ANISOTROPY: f32 = 8.0;
 
@@ -134,24 +179,12 @@ impl Texture {
 
     #[inline(always)]
     pub(super) fn nearest(&self, l: &Level, p: Vec2, wrap: [Wrap; 2]) -> Vec4 {
-        let x = floor(wrap[0].fold(p.x) * l.size.x) as i32;
-        let y = floor(wrap[1].fold(p.y) * l.size.y) as i32;
-        let (w, h) = (l.width as i32, l.height as i32);
-        self.at(l, wrap[0].index(x, w), wrap[1].index(y, h))
+        nearest_in(&self.texels, l, p, wrap)
     }
 
     #[inline(always)]
     pub(super) fn bilinear(&self, l: &Level, p: Vec2, wrap: [Wrap; 2]) -> Vec4 {
-        let s = Vec2::new(wrap[0].fold(p.x), wrap[1].fold(p.y)) * l.size - 0.5;
-        let s0 = Vec2::new(floor(s.x), floor(s.y));
-        let f = s - s0;
-        let (x0, y0) = (s0.x as i32, s0.y as i32);
-        let (w, h) = (l.width as i32, l.height as i32);
-        let (xa, xb) = (wrap[0].index(x0, w), wrap[0].index(x0 + 1, w));
-        let (ya, yb) = (wrap[1].index(y0, h), wrap[1].index(y0 + 1, h));
-        let top = self.at(l, xa, ya).lerp(self.at(l, xb, ya), f.x);
-        let bottom = self.at(l, xa, yb).lerp(self.at(l, xb, yb), f.x);
-        top.lerp(bottom, f.y)
+        bilinear_in(&self.texels, l, p, wrap)
     }
 
     /// Bilinear at a fractional level of detail, blending the two nearest levels.

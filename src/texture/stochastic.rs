@@ -35,7 +35,8 @@ use std::sync::Arc;
 
 use glam::{Vec2, Vec4};
 
-use super::sample::{floor, Filter, Plan};
+use super::mip::Level;
+use super::sample::{bilinear_in, floor, nearest_in, Filter, Plan, Texel};
 use super::Texture;
 use crate::math::noise::{hash2, unit};
 
@@ -63,8 +64,9 @@ pub enum Tiling {
 pub struct Stochastic {
     /// The texture itself.
     source: Arc<Texture>,
-    /// The Gaussianised image with its own mip chain.
-    gauss: Texture,
+    /// The Gaussianised image's mip chain (the source's layout) and its texels.
+    levels: Vec<Level>,
+    gauss: Planes,
     /// Per channel mean of the Gaussianised values (box filtering keeps it on every level).
     mean: Vec4,
     /// Per level, per channel `1 / σ_l` of the Gaussianised values (0 for a constant channel).
@@ -74,6 +76,16 @@ pub struct Stochastic {
     lut: Vec<Vec4>,
     /// Which channels the inversion must read (the rest are copies or constants).
     channels: Channels,
+}
+
+/// The Gaussianised texels in only the channels the inversion reads: a lookup's cost is
+/// mostly its texel reads, and a grey tone needs one channel of four.
+#[derive(Debug)]
+enum Planes {
+    All(Vec<Vec4>),
+    /// (grey, alpha).
+    Grey(Vec<Vec2>),
+    GreyOpaque(Vec<f32>),
 }
 
 /// Shortcuts of the inversion, which dominates the cost of a lookup: tones are grey (one
@@ -124,6 +136,7 @@ impl Stochastic {
         let mut inv_sigma = Vec::with_capacity(source.levels.len());
         let mut lut = vec![Vec4::ZERO; LUT_SIZE * source.levels.len()];
         let (mut sorted, mut knots) = (Vec::new(), Vec::new());
+        let gauss_levels = gauss.levels.clone();
         for (l, (src, g)) in source.levels.iter().zip(&gauss.levels).enumerate() {
             let n = src.width as usize * src.height as usize;
             let g_texels = &gauss.texels[g.offset..g.offset + n];
@@ -170,8 +183,15 @@ impl Stochastic {
             (true, false) => Channels::Grey,
             _ => Channels::All,
         };
+        let texels = gauss.texels;
+        let gauss = match channels {
+            Channels::All => Planes::All(texels),
+            Channels::Grey => Planes::Grey(texels.iter().map(|t| Vec2::new(t.x, t.w)).collect()),
+            Channels::GreyOpaque(_) => Planes::GreyOpaque(texels.iter().map(|t| t.x).collect()),
+        };
         Stochastic {
             source,
+            levels: gauss_levels,
             gauss,
             mean,
             inv_sigma,
@@ -206,13 +226,50 @@ impl Stochastic {
             Channels::All => Vec4::new(read(0), read(1), read(2), read(3)),
         }
     }
+}
 
-    /// The variance-preserving blend of three patch values.
+/// The variance-preserving blend of three patch values about the mean `m`.
+#[inline(always)]
+fn blend<T: Texel>(m: T, g: [T; 3], w: [f32; 3], norm: f32) -> T {
+    m + ((g[0] - m) * w[0] + (g[1] - m) * w[1] + (g[2] - m) * w[2]) * norm
+}
+
+/// A plane's texel type with its way to and from the four channels the tables hold.
+trait Plane: Texel {
+    fn narrow(v: Vec4) -> Self;
+    fn widen(self) -> Vec4;
+}
+
+impl Plane for Vec4 {
     #[inline(always)]
-    fn blend(&self, g: [Vec4; 3], w: [f32; 3], norm: f32) -> Vec4 {
-        self.mean
-            + ((g[0] - self.mean) * w[0] + (g[1] - self.mean) * w[1] + (g[2] - self.mean) * w[2])
-                * norm
+    fn narrow(v: Vec4) -> Vec4 {
+        v
+    }
+    #[inline(always)]
+    fn widen(self) -> Vec4 {
+        self
+    }
+}
+
+impl Plane for Vec2 {
+    #[inline(always)]
+    fn narrow(v: Vec4) -> Vec2 {
+        Vec2::new(v.x, v.w)
+    }
+    #[inline(always)]
+    fn widen(self) -> Vec4 {
+        Vec4::new(self.x, self.x, self.x, self.y)
+    }
+}
+
+impl Plane for f32 {
+    #[inline(always)]
+    fn narrow(v: Vec4) -> f32 {
+        v.x
+    }
+    #[inline(always)]
+    fn widen(self) -> Vec4 {
+        Vec4::splat(self)
     }
 }
 
@@ -272,34 +329,49 @@ impl Stochastic {
         if !uv.is_finite() {
             return None;
         }
-        let st = self;
+        Some(match &self.gauss {
+            Planes::All(t) => self.sample_in(t, uv, footprint, filter, seed),
+            Planes::Grey(t) => self.sample_in(t, uv, footprint, filter, seed),
+            Planes::GreyOpaque(t) => self.sample_in(t, uv, footprint, filter, seed),
+        })
+    }
+
+    #[inline(always)]
+    fn sample_in<T: Plane>(
+        &self,
+        texels: &[T],
+        uv: Vec2,
+        footprint: Vec2,
+        filter: Filter,
+        seed: u32,
+    ) -> Vec4 {
         let p = Vec2::new(uv.x, 1.0 - uv.y);
         let (offsets, w) = patches(p, seed);
         let norm = 1.0 / (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]).sqrt();
-        let g = &st.gauss;
+        let (mean, zero) = (T::narrow(self.mean), T::narrow(Vec4::ZERO));
         let wrap = [super::Wrap::Periodic; 2];
         let on_level = |level: usize, plan: &Plan| {
-            let l = &g.levels[level];
+            let l = &self.levels[level];
             let vals = offsets.map(|o| {
                 let mut q = p + o - 0.5 * plan.extent + 0.5 * plan.step;
                 if plan.taps == 1 {
                     // The loop's one tap without its division by 1 (the same bits).
-                    return Vec4::ZERO + g.bilinear(l, q, wrap);
+                    return zero + bilinear_in(texels, l, q, wrap);
                 }
-                let mut sum = Vec4::ZERO;
+                let mut sum = zero;
                 for _ in 0..plan.taps {
-                    sum += g.bilinear(l, q, wrap);
+                    sum = sum + bilinear_in(texels, l, q, wrap);
                     q += plan.step;
                 }
                 sum / plan.taps as f32
             });
-            st.invert(level, st.blend(vals, w, norm))
+            self.invert(level, blend(mean, vals, w, norm).widen())
         };
-        Some(match filter {
+        match filter {
             Filter::Nearest => {
-                let l = &g.levels[0];
-                let vals = offsets.map(|o| g.nearest(l, p + o, wrap));
-                st.invert(0, st.blend(vals, w, norm))
+                let l = &self.levels[0];
+                let vals = offsets.map(|o| nearest_in(texels, l, p + o, wrap));
+                self.invert(0, blend(mean, vals, w, norm).widen())
             }
             Filter::Bilinear => on_level(0, &Plan::single(0.0)),
             Filter::Trilinear => {
@@ -319,7 +391,7 @@ impl Stochastic {
                     }
                 }
             }
-        })
+        }
     }
 }
 
