@@ -4,7 +4,8 @@
 
 use super::flags::env_for;
 use super::input::{fail_load, report, shade_files};
-use crate::graph::{check::check_path, load, Library, Sets};
+use crate::graph::check::{check_graph_file, check_path};
+use crate::graph::Library;
 use std::path::{Path, PathBuf};
 
 pub fn run(paths: &[PathBuf], allow_path: &[PathBuf]) -> u8 {
@@ -46,10 +47,10 @@ fn check_shade(path: &Path) -> (usize, usize) {
 /// A load stops at its first error, so that counts as one.
 fn check_graph(path: &Path, allow_path: &[PathBuf]) -> (usize, usize) {
     let env = env_for(None, allow_path, path);
-    match load(path, None, Sets::default(), &env).and_then(|l| l.program().map(|_| l)) {
-        Ok(loaded) => {
-            eprint!("{}", loaded.warnings);
-            (0, usize::from(!loaded.warnings.is_empty()))
+    match check_graph_file(path, &env) {
+        Ok(warnings) => {
+            eprint!("{warnings}");
+            (0, usize::from(!warnings.is_empty()))
         }
         Err(e) => {
             fail_load(&e);

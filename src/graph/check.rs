@@ -1,9 +1,19 @@
 //! Everything `shadetree check` reports about one loaded file: the file-level rules, every
 //! shader built and compiled, every test run. The language server reports the same list.
 
-use super::{build_shader, compile, test, CompileOptions, Library};
+use super::{build_shader, compile, load, test, CompileOptions, Library, LoadError, Sets};
 use crate::lang::{Diagnostics, FileId};
+use crate::nodes::BuildEnv;
 use std::path::Path;
+
+/// A preset `.toml` or a graph `.json` checked as a render would use it: its chain, its graph
+/// and its overrides loaded and compiled in `env`. The rendered warnings, or the first error
+/// (a load stops at it).
+pub fn check_graph_file(path: &Path, env: &BuildEnv) -> Result<String, LoadError> {
+    let loaded = load(path, None, Sets::default(), env)?;
+    loaded.program()?;
+    Ok(loaded.warnings)
+}
 
 /// Reads `path` (or the text [`Library::overlay`] gave it) with its imports and checks it:
 /// the library, the file's id (if it could be read) and every diagnostic.

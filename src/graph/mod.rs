@@ -11,6 +11,7 @@ pub mod build;
 pub mod check;
 pub mod compile;
 pub mod dot;
+pub mod given;
 pub mod json;
 pub mod library;
 pub mod load;

@@ -26,7 +26,7 @@ pub use limits::{budget, frame_names, outputs, recipe_outputs};
 pub use manifest::{manifest_path, shown, Entry, Manifest, ManifestError, State};
 pub use merge::{merge_exr, merge_png, MergeError};
 pub use open::{Open, Source};
-pub use output::{frame_path, write_exr, write_png};
+pub use output::{frame_path, layer_channels, write_exr, write_png};
 pub use recipe::{height_image, Job, KeyedGraphs, Rendered};
 pub use sequence::{FrameProgress, Report, Request};
 pub use shared_bvh::{BvhUse, SharedBvh};

@@ -19,6 +19,12 @@ pub fn write_png(path: &Path, image: &Image, alpha: bool) -> Result<(), IoError>
     )
 }
 
+/// The channels of `layer` as the EXR names them (`Z` of depth, `R`, `G`, `B` of a colour...):
+/// how many of a pixel's four values it holds, in order.
+pub fn layer_channels(layer: &Layer) -> &'static [&'static str] {
+    channel_names(layer.ty, &layer.name)
+}
+
 fn channel_names(ty: Type, name: &str) -> &'static [&'static str] {
     match (ty, name) {
         (_, "depth") => &["Z"],
@@ -31,7 +37,7 @@ fn channel_names(ty: Type, name: &str) -> &'static [&'static str] {
 }
 
 fn exr_layer(layer: &Layer) -> ExrLayer {
-    let names = channel_names(layer.ty, &layer.name);
+    let names = layer_channels(layer);
     ExrLayer {
         name: layer.name.clone(),
         channels: names

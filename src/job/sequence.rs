@@ -13,14 +13,14 @@ use crate::budget::{check, Limit};
 use crate::eval::ServiceSet;
 use crate::io::{policy, write_atomic, IoError};
 use crate::lines::{svg, Stroke};
-use crate::render::{Image, MaterialTextures};
+use crate::render::{Image, MaterialTextures, Progress, RenderError};
 use crate::texture::TextureCache;
 
 use super::error::JobError;
 use super::manifest::{self, Entry, Inputs, Manifest, Output};
 use super::merge::{tile_path, write_exr_tile, write_png_tile};
 use super::output::{frame_path, write_exr, write_png};
-use super::recipe::Job;
+use super::recipe::{Job, Rendered};
 use super::split::{FrameRange, Slice};
 
 /// What one call asks of a job besides the job itself (a command's flags, read).
@@ -92,6 +92,40 @@ impl Job {
             report,
         };
         call.run()
+    }
+
+    /// Renders a still at `time` seconds (0 when `None`), checked as [`Job::run`] checks a
+    /// job before it starts (budget, finite numbers), and returns it instead of writing it:
+    /// for callers that keep the pixels (the Python module). Stops with
+    /// [`RenderError::Cancelled`](crate::render::RenderError::Cancelled) once `cancel` is set.
+    pub fn render_still(
+        &self,
+        time: Option<f32>,
+        progress: Progress<'_>,
+        cancel: &AtomicBool,
+    ) -> Result<Rendered, JobError> {
+        super::limits::check_job(self, time)?;
+        let cache = TextureCache::new();
+        let t = time.unwrap_or(0.0);
+        Ok(self.render_numbered(None, t, &cache, progress, cancel)?)
+    }
+
+    /// Renders frame `number` of a sequence (at `number / fps` seconds), else the still at
+    /// `time` seconds: each frame [`Job::run`] writes and each still [`Job::render_still`]
+    /// returns.
+    pub fn render_numbered(
+        &self,
+        number: Option<i64>,
+        time: f32,
+        cache: &TextureCache,
+        progress: Progress<'_>,
+        cancel: &AtomicBool,
+    ) -> Result<Rendered, RenderError> {
+        let (frame, t) = match number {
+            Some(f) => (f as f32, f as f32 / self.fps),
+            None => (time * self.fps, time),
+        };
+        self.render_frame(frame, t, cache, progress, cancel)
     }
 
     /// The frame sequence this job renders for `req`: the request's, else the recipe's
@@ -200,15 +234,11 @@ impl Call<'_> {
     ) -> Result<(), JobError> {
         let job = self.job;
         let time = self.req.time.unwrap_or(0.0);
-        let (frame, t) = match number {
-            Some(f) => (f as f32, f as f32 / job.fps),
-            None => (time * job.fps, time),
-        };
         let start = Instant::now();
         let bar = self.report.frame();
-        let rendered = job.render_frame(
-            frame,
-            t,
+        let rendered = job.render_numbered(
+            number,
+            time,
             cache,
             &|done, total| bar.tiles(done, total),
             &AtomicBool::new(false),
