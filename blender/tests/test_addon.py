@@ -34,10 +34,13 @@ def material(name, rgb):
 
 
 @pytest.fixture
-def scene(addon, tmp_path):
+def scene(addon):
+    return build_scene()
+
+
+def build_scene(width=W, height=H, spp=SPP):
     """A cube, a sphere, a camera and a sun, rendered by shadetree at a small size."""
     bpy.ops.wm.read_factory_settings(use_empty=True)
-    addon.register() if not hasattr(bpy.types.Material, "shadetree") else None
     sc = bpy.context.scene
     bpy.ops.mesh.primitive_cube_add(size=1.0, location=(-0.8, 0.0, 0.5))
     cube = bpy.context.active_object
@@ -50,7 +53,7 @@ def scene(addon, tmp_path):
     sphere.data.materials.append(material("Glaze", (0.2, 0.4, 0.8)))
     cam = bpy.data.objects.new("Camera", bpy.data.cameras.new("Camera"))
     sc.collection.objects.link(cam)
-    cam.location = (0.0, -4.0, 2.0)
+    cam.location = (0.0, -5.5, 2.2)
     look_at(cam, (0.0, 0.0, 0.4))
     sc.camera = cam
     sun = bpy.data.objects.new("Sun", bpy.data.lights.new("Sun", "SUN"))
@@ -58,10 +61,10 @@ def scene(addon, tmp_path):
     sc.collection.objects.link(sun)
     sun.rotation_euler = (math.radians(40), math.radians(20), math.radians(30))
     sc.render.engine = "SHADETREE"
-    sc.render.resolution_x, sc.render.resolution_y = W, H
+    sc.render.resolution_x, sc.render.resolution_y = width, height
     sc.render.resolution_percentage = 100
     sc.render.film_transparent = True
-    sc.shadetree.spp = SPP
+    sc.shadetree.spp = spp
     return sc
 
 
@@ -89,7 +92,7 @@ def shadetree_of(tmp_path, graph=None):
 
 
 def test_the_engine_is_registered(addon):
-    assert "SHADETREE" in {e.bl_idname for e in bpy.types.RenderEngine.__subclasses__()}
+    assert "SHADETREE" in {getattr(e, "bl_idname", None) for e in bpy.types.RenderEngine.__subclasses__()}
     assert hasattr(bpy.types.Material, "shadetree")
 
 
@@ -158,7 +161,7 @@ def test_the_zip_installs_with_the_module_inside(tmp_path):
         f"bpy.ops.preferences.addon_install(filepath={str(zip_path)!r})\n"
         "bpy.ops.preferences.addon_enable(module='shadetree_blender')\n"
         "import shadetree\n"
-        "print('engine', 'SHADETREE' in {e.bl_idname for e in bpy.types.RenderEngine.__subclasses__()})\n"
+        "print('engine', 'SHADETREE' in {getattr(e, 'bl_idname', None) for e in bpy.types.RenderEngine.__subclasses__()})\n"
         "print('module', shadetree.__file__)\n"
     )
     env = dict(os.environ, BLENDER_USER_RESOURCES=str(tmp_path / "user"), BLENDER_USER_SCRIPTS=str(tmp_path / "user" / "scripts"))
