@@ -138,12 +138,21 @@ def test_a_wrong_graph_path_is_a_blender_error_report(scene, tmp_path):
 
 
 def test_aovs_come_back_as_passes(scene, tmp_path):
+    from shadetree_blender import export
+
     scene.shadetree.aov_depth = True
     scene.shadetree.aov_normal = True
-    engine = bpy.types.RenderEngine.__subclasses__()
-    assert f12(scene, tmp_path / "aov.exr").shape == (H, W, 4)
-    exr = tmp_path / "aov.exr"
-    assert exr.exists() and engine
+    scene.render.image_settings.file_format = "OPEN_EXR_MULTILAYER"
+    scene.render.image_settings.color_depth = "32"
+    scene.render.filepath = str(tmp_path / "passes.exr")
+    bpy.ops.render.render(write_still=True)
+    got = shadetree.read_exr(tmp_path / "passes.exr", allow_paths=[tmp_path])
+    glb = tmp_path / "by-hand.glb"
+    export.gltf(str(glb))
+    want = shadetree.render(glb, camera="Camera", width=W, height=H, spp=SPP, aovs=["depth", "normal"])
+    assert sorted(got) == ["ViewLayer.Combined", "ViewLayer.Depth", "ViewLayer.Normal"]
+    np.testing.assert_allclose(got["ViewLayer.Depth"], want["depth"], rtol=0, atol=1e-5)
+    np.testing.assert_allclose(got["ViewLayer.Normal"], want["normal"], rtol=0, atol=1e-5)
 
 
 def test_the_zip_installs_with_the_module_inside(tmp_path):
