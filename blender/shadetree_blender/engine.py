@@ -104,29 +104,39 @@ class ShadetreeRenderEngine(bpy.types.RenderEngine):
             self.update_stats("", f"shadetree: {done} of {total} tiles")
         return self.test_break()
 
-    # The viewport's rendered mode: the view's own eye at 1/N of the region's size.
+    # The viewport's rendered mode: the view's own eye at 1/N of the region's size. Exporting
+    # runs an operator, which a draw callback may not, so an edit schedules the render on a
+    # timer (the main loop) and the draw callback only draws what the last one made.
     def view_update(self, context, depsgraph):
-        self._texture = None
+        self._pixels = None
+        region, rv3d = context.region, context.region_data
+        scene = depsgraph.scene
+        n = scene.shadetree.preview_scale
+        w, h = max(1, region.width // n), max(1, region.height // n)
+        camera = {} if rv3d.view_perspective == "CAMERA" else export.view_camera(rv3d, w / h)
+
+        def later():
+            arrays = self.shade(scene, w, h, scene.shadetree.preview_spp, camera)
+            if arrays is not None:
+                self._pixels = (w, h, np.ascontiguousarray(arrays["Ci"][::-1], dtype=np.float32).ravel())
+                self.tag_redraw()
+            return None
+
+        bpy.app.timers.register(later, first_interval=0.0)
 
     def view_draw(self, context, depsgraph):
         import gpu
         from gpu_extras.presets import draw_texture_2d
 
-        region, scene = context.region, depsgraph.scene
-        if getattr(self, "_texture", None) is None:
-            n = scene.shadetree.preview_scale
-            w, h = max(1, region.width // n), max(1, region.height // n)
-            rv3d = context.region_data
-            camera = None if rv3d.view_perspective == "CAMERA" else export.view_camera(rv3d, w / h)
-            arrays = self.shade(scene, w, h, scene.shadetree.preview_spp, camera or {})
-            if arrays is None:
-                return
-            ci = np.ascontiguousarray(arrays["Ci"][::-1], dtype=np.float32).ravel()
-            buf = gpu.types.Buffer("FLOAT", ci.size, ci)
-            self._texture = gpu.types.GPUTexture((w, h), format="RGBA16F", data=buf)
+        pixels = getattr(self, "_pixels", None)
+        if pixels is None:
+            return
+        w, h, ci = pixels
+        texture = gpu.types.GPUTexture((w, h), format="RGBA16F", data=gpu.types.Buffer("FLOAT", ci.size, ci))
+        region = context.region
         gpu.state.blend_set("ALPHA_PREMULT")
-        self.bind_display_space_shader(scene)
-        draw_texture_2d(self._texture, (0, 0), region.width, region.height)
+        self.bind_display_space_shader(depsgraph.scene)
+        draw_texture_2d(texture, (0, 0), region.width, region.height)
         self.unbind_display_space_shader()
         gpu.state.blend_set("NONE")
 

@@ -177,3 +177,25 @@ def test_the_zip_installs_with_the_module_inside(tmp_path):
     p = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, env=env)
     assert "engine True" in p.stdout, p.stdout + p.stderr
     assert f"{tmp_path / 'user'}" in p.stdout.split("module ")[1], p.stdout
+
+
+def test_the_viewports_eye_is_the_cameras_when_they_agree(scene, tmp_path):
+    """The viewport renders through a recipe camera made from the view's matrices; seen from
+    the scene camera's place with its lens, it draws what F12 draws."""
+    from shadetree_blender import export
+
+    cam = scene.camera
+    depsgraph = bpy.context.evaluated_depsgraph_get()
+
+    class View:
+        view_matrix = cam.matrix_world.inverted()
+        window_matrix = cam.calc_matrix_camera(depsgraph, x=W, y=H)
+
+    eye = export.view_camera(View, W / H)
+    assert eye["position"] == pytest.approx(export.to_gltf(cam.location), abs=1e-5)
+    folder = tmp_path / "view"
+    folder.mkdir()
+    exported = export.write(scene, str(folder), eye)
+    seen = shadetree.render(exported.recipe, width=W, height=H, spp=SPP)["Ci"]
+    f12_ci = f12(scene, tmp_path / "f12.exr")
+    assert np.abs(seen - f12_ci).mean() < 0.01
