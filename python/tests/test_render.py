@@ -23,8 +23,10 @@ def test_render_equals_the_clis_exr(cli, tmp_path):
     assert got["depth"].shape == (48, 64)
     assert got["normal"].shape == (48, 64, 3)
     for name in want:
-        # Depth is infinite where no surface is: equal there too.
+        # Within 1e-6 as the issue asks; in fact bit for bit (depth is infinite where no
+        # surface is: equal there too), so the same bytes once encoded.
         np.testing.assert_allclose(got[name], want[name], rtol=0, atol=1e-6, err_msg=name)
+        np.testing.assert_array_equal(got[name], want[name], err_msg=name)
     # The background is opaque and the vase is not the table: a picture, not a blank.
     assert got["Ci"][..., 3].min() == 1.0
     assert got["Ci"][..., :3].std() > 0.05
