@@ -8,6 +8,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 target="${CARGO_TARGET_DIR:-target}"
+begin=$(date +%s)
 python=$(command -v python3.11 || command -v python3) \
     || { echo "python3 is required for the Python module's tests"; exit 1; }
 venv="$target/py-venv"
@@ -21,5 +22,6 @@ rm -rf "$target/wheels"
 "$venv/bin/maturin" build --profile dev -m python/Cargo.toml -i "$venv/bin/python" -o "$target/wheels"
 "${pip[@]}" --force-reinstall --no-deps "$target"/wheels/shadetree-*.whl
 echo "python: wheel built and installed in $(( $(date +%s) - start )) s"
-SHADETREE="$target/debug/shadetree" CARGO_TARGET_DIR="$target" \
+SHADETREE="$(cd "$target" && pwd)/debug/shadetree" CARGO_TARGET_DIR="$(cd "$target" && pwd)" \
     "$venv/bin/python" -m pytest -q -rs -p no:cacheprovider python/tests blender/tests
+echo "python: the Python part of CI took $(( $(date +%s) - begin )) s"
