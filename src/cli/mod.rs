@@ -8,6 +8,7 @@ mod eval;
 mod exit;
 mod farm;
 mod flags;
+mod fmt;
 mod frames;
 mod gallery;
 mod gif;
@@ -93,6 +94,16 @@ enum Command {
         /// List every test that passes too, as FILE:LINE:COL and its name
         #[arg(short, long)]
         verbose: bool,
+    },
+    /// Rewrite .shade files in the one canonical layout (comments kept, what they compile to
+    /// unchanged); files with syntax errors are reported and left alone
+    Fmt {
+        /// .shade files or folders (every .shade file below); `-` formats stdin to stdout
+        #[arg(required = true)]
+        paths: Vec<PathBuf>,
+        /// Write nothing: list the files not in the layout and exit 1 if there are any
+        #[arg(long)]
+        check: bool,
     },
     /// Print the graph of a shader as Graphviz dot or as a JSON preset
     Graph {
@@ -217,6 +228,7 @@ fn policy_of(command: &Command) -> crate::io::Policy {
     let (files, allowed): (Vec<&PathBuf>, &[PathBuf]) = match command {
         Command::Check { files, allow } => (files.iter().collect(), &allow.allow_path),
         Command::Test { paths, allow, .. } => (paths.iter().collect(), &allow.allow_path),
+        Command::Fmt { paths, .. } => (paths.iter().collect(), &[]),
         Command::Eval { file, graph, .. } | Command::Graph { file, graph, .. } => {
             (vec![file], &graph.paths.allow_path)
         }
@@ -274,6 +286,7 @@ fn run(command: Command) -> u8 {
             json,
         } => eval::run(&file, &given, &graph, json),
         Command::Test { paths, verbose, .. } => test::run(&paths, verbose),
+        Command::Fmt { paths, check } => fmt::run(&paths, check),
         Command::Graph {
             file,
             format,

@@ -5,6 +5,7 @@
 
 pub mod ast;
 pub mod diag;
+pub mod format;
 mod literal;
 pub mod load;
 pub mod parse;

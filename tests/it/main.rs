@@ -21,6 +21,7 @@ mod examples_gif;
 mod examples_render;
 mod farm;
 mod flower_cli;
+mod fmt_cli;
 mod gallery_cli;
 mod gen_sunset;
 mod gltf_materials;

@@ -289,7 +289,7 @@ impl Convert {
         for (op, op_span) in ops {
             while pending
                 .last()
-                .is_some_and(|(top, _)| precedence(*top) >= precedence(op))
+                .is_some_and(|(top, _)| top.precedence() >= op.precedence())
             {
                 self.reduce(&mut values, &mut pending)?;
             }
@@ -509,18 +509,6 @@ fn binary_op(rule: Rule) -> Option<BinaryOp> {
         Rule::div => BinaryOp::Div,
         _ => return None,
     })
-}
-
-/// Binding strength: `* /` > `+ -` > `< <= > >=` > `== !=` > `&&` > `||`.
-fn precedence(op: BinaryOp) -> u8 {
-    match op {
-        BinaryOp::Mul | BinaryOp::Div => 6,
-        BinaryOp::Add | BinaryOp::Sub => 5,
-        BinaryOp::Lt | BinaryOp::Le | BinaryOp::Gt | BinaryOp::Ge => 4,
-        BinaryOp::Eq | BinaryOp::Ne => 3,
-        BinaryOp::And => 2,
-        BinaryOp::Or => 1,
-    }
 }
 
 /// The bytes of `rrggbb` or `rgb` (each digit doubled).
