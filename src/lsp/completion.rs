@@ -142,7 +142,17 @@ fn expression(docs: &Documents, doc: &Doc, offset: usize) -> Vec<CompletionItem>
     if let Some(sh) = outline::shader_at(&doc.module, offset) {
         let (params, stmts): (Vec<_>, Vec<_>) =
             outline::bindings(sh).partition(|b| b.param.is_some());
+        // The statement the cursor is in: the last one starting before it.
+        let current = stmts
+            .iter()
+            .filter(|b| b.span.start as usize <= offset)
+            .max_by_key(|b| b.span.start)
+            .filter(|b| defining(&doc.text, b.span, offset))
+            .map(|b| b.span);
         for b in params.iter().chain(&stmts) {
+            if b.param.is_none() && Some(b.span) == current {
+                continue;
+            }
             items.push(variable(&b.name.name, &outline::written(&doc.text, b.span)));
         }
     }
@@ -177,6 +187,17 @@ fn expression(docs: &Documents, doc: &Doc, offset: usize) -> Vec<CompletionItem>
     }
     items.extend(keywords(&["true", "false"]));
     items
+}
+
+/// Whether `offset` is in the statement at `span` (or after it on its line): the binding it
+/// defines cannot be its own value.
+fn defining(text: &str, span: crate::lang::Span, offset: usize) -> bool {
+    let (start, end) = (span.start as usize, span.end as usize);
+    start <= offset
+        && (offset <= end
+            || text
+                .get(end..offset)
+                .is_some_and(|s| !s.contains(['\n', ';'])))
 }
 
 fn types() -> Vec<CompletionItem> {

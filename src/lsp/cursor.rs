@@ -31,11 +31,11 @@ pub struct NameAt<'m> {
 }
 
 /// An expression with the call it is an argument of (inside its parentheses).
-type Placed<'m> = (&'m Expr, Option<&'m Expr>);
+pub type Placed<'m> = (&'m Expr, Option<&'m Expr>);
 
 /// Every expression of the shaders and tests, each with the call whose argument it is part
 /// of. The walk keeps its own stack: no input size drives recursion.
-fn expressions(m: &Module) -> Vec<Placed<'_>> {
+pub fn expressions(m: &Module) -> Vec<Placed<'_>> {
     use crate::lang::ast::{Item, Stmt};
     let mut roots: Vec<&Expr> = Vec::new();
     for item in outline::items(m) {

@@ -73,6 +73,11 @@ impl Documents {
         self.docs.get(uri.as_str())
     }
 
+    /// The open documents, in URI order.
+    pub fn all(&self) -> impl Iterator<Item = &Doc> {
+        self.docs.values()
+    }
+
     pub fn uris(&self) -> Vec<Uri> {
         self.docs.values().map(|d| d.uri.clone()).collect()
     }

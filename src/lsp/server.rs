@@ -7,7 +7,9 @@ use super::documents::Documents;
 use super::error::LspError;
 use super::transport::{self, Frame, Wire};
 use super::uri::to_path;
-use super::{completion, definition, diagnostics, hover, symbols};
+use super::{
+    actions, completion, definition, diagnostics, formatting, hover, references, signature, symbols,
+};
 use crate::io::policy::{self, Policy};
 use lsp_server::{Message, Notification, Request, Response};
 use lsp_types::notification::{
@@ -15,13 +17,14 @@ use lsp_types::notification::{
     LogMessage, Notification as _, PublishDiagnostics,
 };
 use lsp_types::request::{
-    Completion, DocumentSymbolRequest, GotoDefinition, HoverRequest, Initialize, Request as _,
-    Shutdown,
+    CodeActionRequest, Completion, DocumentSymbolRequest, Formatting, GotoDefinition, HoverRequest,
+    Initialize, References, Rename, Request as _, Shutdown, SignatureHelpRequest,
 };
 use lsp_types::{
-    CompletionOptions, CompletionResponse, DocumentSymbolResponse, GotoDefinitionResponse,
-    HoverProviderCapability, InitializeResult, LogMessageParams, MessageType, OneOf,
-    PositionEncodingKind, PublishDiagnosticsParams, ServerCapabilities, ServerInfo,
+    CodeActionKind, CodeActionOptions, CodeActionProviderCapability, CompletionOptions,
+    CompletionResponse, DocumentSymbolResponse, GotoDefinitionResponse, HoverProviderCapability,
+    InitializeResult, LogMessageParams, MessageType, OneOf, PositionEncodingKind,
+    PublishDiagnosticsParams, ServerCapabilities, ServerInfo, SignatureHelpOptions,
     TextDocumentPositionParams, TextDocumentSyncCapability, TextDocumentSyncKind,
     TextDocumentSyncOptions, TextDocumentSyncSaveOptions, Uri,
 };
@@ -168,6 +171,48 @@ impl<W: Write> Server<W> {
                         )
                     }),
                 )
+            }
+            (_, SignatureHelpRequest::METHOD) => {
+                let q: lsp_types::SignatureHelpParams = params(method, p)?;
+                Ok(
+                    self.at(&q.text_document_position_params, |docs, doc, offset| {
+                        json(signature::signature_help(docs, doc, offset))
+                    }),
+                )
+            }
+            (_, References::METHOD) => {
+                let q: lsp_types::ReferenceParams = params(method, p)?;
+                Ok(self.at(&q.text_document_position, |docs, doc, offset| {
+                    json(references::references(docs, doc, offset))
+                }))
+            }
+            (_, Rename::METHOD) => {
+                let q: lsp_types::RenameParams = params(method, p)?;
+                let at = &q.text_document_position;
+                let Some(doc) = self.docs.get(&at.text_document.uri) else {
+                    return Ok(Value::Null);
+                };
+                let offset = doc.offset(at.position);
+                references::rename(&self.docs, doc, offset, &q.new_name)
+                    .map(json)
+                    .map_err(|message| LspError::BadParams {
+                        method: method.into(),
+                        message,
+                    })
+            }
+            (_, CodeActionRequest::METHOD) => {
+                let q: lsp_types::CodeActionParams = params(method, p)?;
+                Ok(match self.docs.get(&q.text_document.uri) {
+                    Some(doc) => json(actions::code_actions(&self.docs, doc, q.range)),
+                    None => Value::Null,
+                })
+            }
+            (_, Formatting::METHOD) => {
+                let q: lsp_types::DocumentFormattingParams = params(method, p)?;
+                Ok(match self.docs.get(&q.text_document.uri) {
+                    Some(doc) => json(formatting::formatting(doc)),
+                    None => Value::Null,
+                })
             }
             (_, DocumentSymbolRequest::METHOD) => {
                 let q: lsp_types::DocumentSymbolParams = params(method, p)?;
@@ -364,8 +409,94 @@ fn capabilities() -> ServerCapabilities {
             trigger_characters: Some(vec!["(".into(), ",".into(), ":".into()]),
             ..CompletionOptions::default()
         }),
+        signature_help_provider: Some(SignatureHelpOptions {
+            trigger_characters: Some(vec!["(".into(), ",".into()]),
+            ..SignatureHelpOptions::default()
+        }),
         definition_provider: Some(OneOf::Left(true)),
+        references_provider: Some(OneOf::Left(true)),
+        rename_provider: Some(OneOf::Left(true)),
+        code_action_provider: Some(CodeActionProviderCapability::Options(CodeActionOptions {
+            code_action_kinds: Some(vec![CodeActionKind::QUICKFIX]),
+            ..CodeActionOptions::default()
+        })),
+        document_formatting_provider: Some(OneOf::Left(true)),
         document_symbol_provider: Some(OneOf::Left(true)),
         ..ServerCapabilities::default()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde_json::json;
+    use std::str::FromStr;
+
+    /// A running session with `text` open at `uri` (no policy installed: the process's is
+    /// shared by the other tests).
+    fn session(uri: &str, text: &str) -> Server<Vec<u8>> {
+        let mut s = Server {
+            out: Vec::new(),
+            docs: Documents::default(),
+            base: Policy::default(),
+            policy: Policy::default(),
+            state: State::Running,
+            dirty: BTreeSet::new(),
+        };
+        s.docs.set(Uri::from_str(uri).unwrap(), text.to_string());
+        s
+    }
+
+    #[test]
+    fn the_new_requests_are_advertised_and_answered() {
+        let caps = json(capabilities());
+        for key in [
+            "signatureHelpProvider",
+            "referencesProvider",
+            "renameProvider",
+            "codeActionProvider",
+            "documentFormattingProvider",
+        ] {
+            assert!(!caps[key].is_null(), "{key} in {caps}");
+        }
+        let uri = "file:///nonexistent/s.shade";
+        let text = "shader s(float a=1) {\n    out float f = lumnance() * a\n}\n";
+        let mut s = session(uri, text);
+        let doc = json!({"uri": uri});
+        let at = |line: u32, character: u32| json!({"textDocument": doc, "position": {"line": line, "character": character}});
+        let r = s
+            .request(
+                "textDocument/formatting",
+                json!({"textDocument": doc, "options": {"tabSize": 4, "insertSpaces": true}}),
+            )
+            .unwrap();
+        assert_eq!(
+            r[0]["newText"],
+            "shader s(float a = 1) {\n    out float f = lumnance() * a\n}\n"
+        );
+        // Inside `lumnance(`: no such node, so no signature.
+        let r = s.request("textDocument/signatureHelp", at(1, 27)).unwrap();
+        assert!(r.is_null(), "{r}");
+        let mut rename = at(1, 32);
+        rename["newName"] = json!("amount");
+        let r = s.request("textDocument/rename", rename).unwrap();
+        assert_eq!(r["changes"][uri].as_array().unwrap().len(), 2, "{r}");
+        let mut refs = at(0, 15);
+        refs["context"] = json!({"includeDeclaration": true});
+        let r = s.request("textDocument/references", refs).unwrap();
+        assert_eq!(r.as_array().unwrap().len(), 2, "{r}");
+        let r = s
+            .request(
+                "textDocument/codeAction",
+                json!({"textDocument": doc, "range": {"start": {"line": 1, "character": 20}, "end": {"line": 1, "character": 20}}, "context": {"diagnostics": []}}),
+            )
+            .unwrap();
+        assert_eq!(r[0]["title"], "Replace `lumnance` with `luminance`", "{r}");
+        let mut bad = at(1, 32);
+        bad["newName"] = json!("let");
+        assert!(matches!(
+            s.request("textDocument/rename", bad),
+            Err(LspError::BadParams { .. })
+        ));
     }
 }

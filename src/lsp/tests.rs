@@ -1,7 +1,9 @@
 //! Every request at every position of broken and half-typed texts answers without a panic.
 
 use super::documents::Documents;
-use super::{completion, definition, diagnostics, hover, symbols};
+use super::{
+    actions, completion, definition, diagnostics, formatting, hover, references, signature, symbols,
+};
 use lsp_types::Uri;
 use std::str::FromStr;
 
@@ -27,7 +29,16 @@ fn no_position_of_a_broken_text_makes_a_handler_fail() {
         completion::complete(&docs, doc, offset);
         hover::hover(&docs, doc, offset);
         definition::definition(&docs, doc, offset);
+        signature::signature_help(&docs, doc, offset);
+        references::references(&docs, doc, offset);
+        let _ = references::rename(&docs, doc, offset, "renamed");
     }
+    let whole = lsp_types::Range::new(
+        doc.lines.position(TEXT, 0),
+        doc.lines.position(TEXT, TEXT.len()),
+    );
+    actions::code_actions(&docs, doc, whole);
+    assert_eq!(formatting::formatting(doc), None);
 }
 
 /// The labels completion offers at the `|` of `text`.
@@ -118,13 +129,15 @@ fn a_broken_shader_answers_from_the_tree() {
     for port in ["t", "interpolation", "colorGain", "lit", "scale"] {
         assert!(ports.contains(&port.to_string()), "{port} in {ports:?}");
     }
-    // A value of the `let` without one: every name the broken shader binds, the shaders, nodes.
+    // A value of the `let` without one: every other name the broken shader binds, the
+    // shaders, nodes; not the binding being defined.
     let value = labels(at("let half =", 0, 10));
-    for name in [
-        "scale", "lit", "tone", "half", "Ci", "paper", "toon", "ramp",
-    ] {
+    for name in ["scale", "lit", "tone", "Ci", "paper", "toon", "ramp"] {
         assert!(value.contains(&name.to_string()), "{name}");
     }
+    assert!(!value.contains(&"half".to_string()), "{value:?}");
+    let inside = labels(at("clamp(", 0, 6));
+    assert!(!inside.contains(&"lit".to_string()) && inside.contains(&"tone".to_string()));
 
     // Hover: the node of the unclosed call, and a binding of the broken shader as written.
     let hover = |offset: usize| {
@@ -172,4 +185,182 @@ fn a_broken_shader_answers_from_the_tree() {
         .map(|s| s.name.as_str())
         .collect();
     assert_eq!(children, ["scale", "lit", "tone", "half", "Ci"]);
+}
+
+/// Documents opened from `(uri, text)` pairs.
+fn open(files: &[(&str, &str)]) -> Documents {
+    let mut docs = Documents::default();
+    for (uri, text) in files {
+        docs.set(Uri::from_str(uri).unwrap(), text.to_string());
+    }
+    docs
+}
+
+const TOON: &str = "shader toon(float scale = 2.0) {\n    let lit = clamp(luminance()) * scale\n    out color Ci = rgb(lit, lit, scale)\n}\n";
+
+/// (line, character) of each location's start, sorted, with its file name.
+fn starts(found: &[lsp_types::Location]) -> Vec<(String, u32, u32)> {
+    let mut v: Vec<(String, u32, u32)> = found
+        .iter()
+        .map(|l| {
+            let name = l.uri.as_str().rsplit('/').next().unwrap().to_string();
+            (name, l.range.start.line, l.range.start.character)
+        })
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn signature_help_marks_the_port_the_argument_fills() {
+    let text = "shader s() {\n    let x = ramp(lit, interpolation: none)\n}\n";
+    let docs = open(&[("file:///nonexistent/s.shade", text)]);
+    let doc = docs.all().next().unwrap();
+    let active = |offset: usize| {
+        let h = signature::signature_help(&docs, doc, offset).unwrap();
+        let sig = &h.signatures[0];
+        let k = h.active_parameter.unwrap() as usize;
+        match &sig.parameters.as_ref().unwrap()[k].label {
+            lsp_types::ParameterLabel::Simple(l) => (sig.label.clone(), l.clone()),
+            _ => panic!(),
+        }
+    };
+    let (label, first) = active(text.find("lit").unwrap());
+    assert!(label.starts_with("ramp(t: "), "{label}");
+    assert!(first.starts_with("t: "), "{first}");
+    let (_, named) = active(text.find("none").unwrap());
+    assert!(named.starts_with("interpolation: "), "{named}");
+    assert!(signature::signature_help(&docs, doc, text.find("let").unwrap()).is_none());
+}
+
+#[test]
+fn references_and_rename_of_a_binding_stay_in_its_shader() {
+    let docs = open(&[("file:///nonexistent/toon.shade", TOON)]);
+    let doc = docs.all().next().unwrap();
+    let lit = TOON.find("lit").unwrap();
+    let found = references::references(&docs, doc, lit + 1).unwrap();
+    let f = |l, c| ("toon.shade".to_string(), l, c);
+    assert_eq!(starts(&found), [f(1, 8), f(2, 23), f(2, 28)]);
+    let scale = TOON.rfind("scale").unwrap();
+    let found = references::references(&docs, doc, scale).unwrap();
+    assert_eq!(starts(&found), [f(0, 18), f(1, 35), f(2, 33)]);
+
+    let edit = references::rename(&docs, doc, lit, "light")
+        .unwrap()
+        .unwrap();
+    let edits = &edit.changes.unwrap()[&doc.uri];
+    assert_eq!(edits.len(), 3);
+    assert!(edits.iter().all(|e| e.new_text == "light"));
+    assert!(references::rename(&docs, doc, lit, "let").is_err());
+    assert!(references::rename(&docs, doc, lit, "2x").is_err());
+    assert_eq!(
+        references::rename(&docs, doc, lit, "scale").unwrap_err(),
+        "`scale` is already bound in shader `toon`"
+    );
+}
+
+#[test]
+#[allow(clippy::mutable_key_type)] // lsp-types' `WorkspaceEdit::changes`, keyed by `Uri`
+fn rename_of_a_shader_reaches_the_files_importing_it() {
+    let lib = "shader paper(float grain = 1.0) {\n    out color Ci = rgb(grain, grain, grain)\n}\n";
+    let main =
+        "import \"lib.shade\"\n\nshader toon() {\n    out color Ci = paper(0.5).Ci * paper\n}\n";
+    // A file with its own `paper` is not touched.
+    let other = "shader paper() {\n    out color Ci = #fff\n}\n";
+    let docs = open(&[
+        ("file:///nonexistent/dir/lib.shade", lib),
+        ("file:///nonexistent/dir/main.shade", main),
+        ("file:///nonexistent/dir/other.shade", other),
+    ]);
+    let doc = docs
+        .all()
+        .find(|d| d.uri.as_str().ends_with("main.shade"))
+        .unwrap();
+    let at = main.find("paper").unwrap();
+    let found = references::references(&docs, doc, at).unwrap();
+    let f = |n: &str, l, c| (n.to_string(), l, c);
+    assert_eq!(
+        starts(&found),
+        [
+            f("lib.shade", 0, 7),
+            f("main.shade", 3, 19),
+            f("main.shade", 3, 35)
+        ]
+    );
+    // From the definition too.
+    let lib_doc = docs
+        .all()
+        .find(|d| d.uri.as_str().ends_with("lib.shade"))
+        .unwrap();
+    let again = references::references(&docs, lib_doc, 8).unwrap();
+    assert_eq!(starts(&again), starts(&found));
+    let edit = references::rename(&docs, doc, at, "sheet")
+        .unwrap()
+        .unwrap();
+    let changes = edit.changes.unwrap();
+    assert_eq!(changes.len(), 2);
+    assert_eq!(changes[&lib_doc.uri].len(), 1);
+    assert_eq!(changes[&doc.uri].len(), 2);
+}
+
+#[test]
+fn a_did_you_mean_hint_is_a_quick_fix() {
+    let text = "shader s() {\n    out float f = lumnance()\n}\n";
+    let docs = open(&[("file:///nonexistent/s.shade", text)]);
+    let doc = docs.all().next().unwrap();
+    let line = lsp_types::Range::new(
+        lsp_types::Position::new(1, 0),
+        lsp_types::Position::new(1, 4),
+    );
+    let everything = lsp_types::Range::new(
+        lsp_types::Position::new(0, 0),
+        lsp_types::Position::new(3, 0),
+    );
+    assert!(actions::code_actions(&docs, doc, line).is_empty());
+    let found = actions::code_actions(&docs, doc, everything);
+    let [lsp_types::CodeActionOrCommand::CodeAction(a)] = &found[..] else {
+        panic!("{found:?}");
+    };
+    assert_eq!(a.title, "Replace `lumnance` with `luminance`");
+    let edits = &a.edit.as_ref().unwrap().changes.as_ref().unwrap()[&doc.uri];
+    assert_eq!(edits[0].new_text, "luminance");
+    assert_eq!(
+        edits[0].range,
+        lsp_types::Range::new(
+            lsp_types::Position::new(1, 18),
+            lsp_types::Position::new(1, 26)
+        )
+    );
+}
+
+#[test]
+fn formatting_is_the_layout_of_fmt() {
+    let text = "shader s(float a=1){\nlet x=a*2\nout float f=x // why\n}\n";
+    let docs = open(&[
+        ("file:///nonexistent/a.shade", text),
+        ("file:///nonexistent/b.shade", TOON),
+        (
+            "file:///nonexistent/c.shade",
+            "shader s() {\n    let x = ramp(\n}\n",
+        ),
+    ]);
+    let mut all = docs.all();
+    let edits = formatting::formatting(all.next().unwrap()).unwrap();
+    assert_eq!(edits.len(), 1);
+    assert_eq!(
+        edits[0].new_text,
+        "shader s(float a = 1) {\n    let x = a * 2\n    out float f = x // why\n}\n"
+    );
+    assert_eq!(
+        edits[0].range,
+        lsp_types::Range::new(
+            lsp_types::Position::new(0, 0),
+            lsp_types::Position::new(4, 0)
+        )
+    );
+    assert_eq!(
+        formatting::formatting(all.next().unwrap()),
+        Some(Vec::new())
+    );
+    assert_eq!(formatting::formatting(all.next().unwrap()), None);
 }
