@@ -148,10 +148,23 @@ struct Out {
     text: String,
     /// Column of the end of `text`.
     col: usize,
+    /// Line breaks written so far.
+    line: usize,
     /// Indentation owed to the current line, written with its first text.
     owed: Option<usize>,
     /// Trailing comments held back to the end of the line.
     suffix: String,
+    /// The trailing comments of the lines written, placed by [`Out::finish`].
+    trails: Vec<Trail>,
+}
+
+/// A trailing comment: it follows the code ending at byte `at` of the text (column `col`) on
+/// line `line`.
+struct Trail {
+    at: usize,
+    col: usize,
+    line: usize,
+    text: String,
 }
 
 impl Out {
@@ -164,26 +177,69 @@ impl Out {
             self.col = n;
         }
         self.text.push_str(s);
+        self.line += s.matches('\n').count();
         self.col = match s.rfind('\n') {
             Some(i) => s[i + 1..].chars().count(),
             None => self.col + s.chars().count(),
         };
     }
 
-    fn newline(&mut self, indent: usize) {
-        let suffix = std::mem::take(&mut self.suffix);
-        self.text(&suffix);
+    /// Ends the line's code, noting its trailing comments.
+    fn end_code(&mut self) {
         let kept = self.text.trim_end_matches([' ', '\t']).len();
+        self.col -= self.text.len() - kept;
         self.text.truncate(kept);
+        let suffix = std::mem::take(&mut self.suffix);
+        if suffix.is_empty() {
+            return;
+        }
+        if self.owed.is_some() {
+            // No code on the line: nothing to align with.
+            self.text(&suffix);
+            return;
+        }
+        self.trails.push(Trail {
+            at: self.text.len(),
+            col: self.col,
+            line: self.line,
+            text: suffix,
+        });
+    }
+
+    fn newline(&mut self, indent: usize) {
+        self.end_code();
         self.text.push('\n');
+        self.line += 1;
         self.col = 0;
         self.owed = Some(indent);
     }
 
+    /// The text with its trailing comments, those of consecutive lines aligned one column
+    /// apart from the longest code among them (as gofmt aligns them).
     fn finish(mut self) -> String {
-        let suffix = std::mem::take(&mut self.suffix);
-        self.text(&suffix);
-        self.text
+        self.end_code();
+        let mut out = String::with_capacity(self.text.len());
+        let mut copied = 0;
+        let mut run_start = 0;
+        while run_start < self.trails.len() {
+            let mut run_end = run_start + 1;
+            while run_end < self.trails.len()
+                && self.trails[run_end].line == self.trails[run_end - 1].line + 1
+            {
+                run_end += 1;
+            }
+            let run = &self.trails[run_start..run_end];
+            let column = run.iter().map(|t| t.col).max().unwrap_or(0);
+            for t in run {
+                out.push_str(&self.text[copied..t.at]);
+                out.push_str(&" ".repeat(column - t.col));
+                out.push_str(&t.text);
+                copied = t.at;
+            }
+            run_start = run_end;
+        }
+        out.push_str(&self.text[copied..]);
+        out
     }
 }
 
@@ -238,5 +294,25 @@ mod tests {
     fn blank_lines_carry_no_indentation() {
         let doc = Doc::Indent(vec![Doc::HardLine, Doc::HardLine, Doc::text("x")]);
         assert_eq!(layout(&doc, 80), "\n\n    x");
+    }
+
+    #[test]
+    fn trailing_comments_of_consecutive_lines_line_up() {
+        let line = |code: &str, c: &str| {
+            vec![
+                Doc::text(code),
+                Doc::LineSuffix(format!(" // {c}")),
+                Doc::HardLine,
+            ]
+        };
+        let mut docs = Vec::new();
+        docs.extend(line("a = 1", "one"));
+        docs.extend(line("bbb = 22", "two"));
+        docs.push(Doc::HardLine);
+        docs.extend(line("c = 3", "three"));
+        assert_eq!(
+            layout(&Doc::Concat(docs), 80),
+            "a = 1    // one\nbbb = 22 // two\n\nc = 3 // three\n"
+        );
     }
 }
