@@ -155,7 +155,9 @@ fn every_shade_file_of_the_repository_formats_idempotently_and_compiles_alike() 
         .zip(&after_bytes)
         .filter(|(b, a)| b != a)
         .count();
-    assert!(changed > 20, "{changed} files changed");
+    // The fuzz corpus keeps copies of the graphs as they were; the importer's examples keep
+    // its own layout.
+    assert!(changed >= 10, "{changed} files changed");
 
     // Idempotent: the formatted files are formatted.
     let check = shadetree(dir, &["fmt", "--check", "."]);

@@ -272,9 +272,11 @@ fn diagnostics_hover_completion_definition_like_an_editor() {
         ]
     );
     let labels: Vec<&str> = items.iter().map(|i| i["label"].as_str().unwrap()).collect();
-    for name in ["lit", "tone", "more", "scale", "clamp", "toon"] {
+    for name in ["lit", "tone", "scale", "clamp", "toon"] {
         assert!(labels.contains(&name), "{name} in {labels:?}");
     }
+    // Not the binding being written: `more` cannot be its own value.
+    assert!(!labels.contains(&"more"), "{labels:?}");
 
     // Definition of `tone` (used on the `out` line) is its `let`, two lines up.
     let r = ed.request("textDocument/definition", at(&uri, 4, 20));
