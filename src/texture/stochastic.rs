@@ -107,9 +107,18 @@ impl Stochastic {
     pub fn new(source: Arc<Texture>) -> Stochastic {
         let l0 = source.levels[0];
         let base = &source.texels[..(l0.width as usize * l0.height as usize)];
+        let grey = base.iter().all(|t| t.x == t.y && t.y == t.z);
+        let alpha = base[0].w;
+        let channels = match (grey, base.iter().all(|t| t.w == alpha)) {
+            (true, true) => Channels::GreyOpaque(alpha),
+            (true, false) => Channels::Grey,
+            _ => Channels::All,
+        };
+        // Green and blue of a grey image rank as red does: their sorts are copies.
+        let sorted_channels: &[usize] = if grey { &[0, 3] } else { &[0, 1, 2, 3] };
         let mut gauss0 = vec![Vec4::ZERO; base.len()];
         let mut order: Vec<u32> = (0..base.len() as u32).collect();
-        for c in 0..4 {
+        for &c in sorted_channels {
             order.sort_unstable_by(|&a, &b| base[a as usize][c].total_cmp(&base[b as usize][c]));
             let n = order.len() as f64;
             let mut start = 0;
@@ -125,6 +134,11 @@ impl Stochastic {
                     gauss0[i as usize][c] = z;
                 }
                 start = end;
+            }
+        }
+        if grey {
+            for g in &mut gauss0 {
+                (g.y, g.z) = (g.x, g.x);
             }
         }
         let mean = gauss0.iter().copied().sum::<Vec4>() / gauss0.len() as f32;
@@ -154,7 +168,7 @@ impl Stochastic {
                 }
             })));
             let s_texels = &source.texels[src.offset..src.offset + n];
-            for c in 0..4 {
+            for &c in sorted_channels {
                 sorted.clear();
                 sorted.extend(s_texels.iter().map(|t| t[c]));
                 sorted.sort_unstable_by(f32::total_cmp);
@@ -175,14 +189,12 @@ impl Stochastic {
                     lut[l * LUT_SIZE + k][c] = value;
                 }
             }
+            if grey {
+                for e in &mut lut[l * LUT_SIZE..(l + 1) * LUT_SIZE] {
+                    (e.y, e.z) = (e.x, e.x);
+                }
+            }
         }
-        let grey = base.iter().all(|t| t.x == t.y && t.y == t.z);
-        let alpha = base[0].w;
-        let channels = match (grey, base.iter().all(|t| t.w == alpha)) {
-            (true, true) => Channels::GreyOpaque(alpha),
-            (true, false) => Channels::Grey,
-            _ => Channels::All,
-        };
         let texels = gauss.texels;
         let gauss = match channels {
             Channels::All => Planes::All(texels),
