@@ -11,6 +11,7 @@ use std::path::{Path, PathBuf};
 pub enum Import {
     /// Maya ASCII (.ma): one shader per material, with its network upstream of the colour
     Maya {
+        /// The Maya ASCII scene (.ma)
         scene: PathBuf,
         /// A .shade file (every material in it) or a folder ending in `/` (one file per
         /// material); default: print to stdout

@@ -13,9 +13,11 @@ mod gallery;
 mod gif;
 mod graph;
 mod import;
+mod info;
 mod input;
 mod lsp;
 mod merge;
+mod meta;
 mod nodes;
 mod palette;
 mod pipes;
@@ -23,6 +25,7 @@ mod pipes;
 pub mod preview;
 mod progress;
 mod render;
+mod shell;
 mod swatch;
 mod test;
 mod textures;
@@ -96,21 +99,28 @@ enum Command {
     },
     /// Print the graph of a shader as Graphviz dot or as a JSON preset
     Graph {
+        /// A .shade file, a preset .toml or a graph .json
         file: PathBuf,
+        /// dot (Graphviz) or json (reads back to the same graph)
         #[arg(long, value_enum, default_value_t = GraphFormat::Dot)]
         format: GraphFormat,
         #[command(flatten)]
         graph: GraphArgs,
     },
     /// The node reference: every node, or the full entry of one
-    Nodes { name: Option<String> },
+    Nodes {
+        /// A node name (e.g. ramp); without it, every node by category with its summary
+        name: Option<String>,
+    },
     /// Make tone textures: charcoal tones, a stroke texture, a tonal art map
     #[command(subcommand)]
     Gen(textures::Gen),
     /// Turn your own scans into a tone set: sort by brightness, equalise steps, make tileable
     Tones {
+        /// The scans (PNG/JPEG), in any order: they are sorted by brightness
         #[arg(required = true)]
         files: Vec<PathBuf>,
+        /// Folder for tone_0.png ... (made if missing)
         #[arg(short = 'o', long = "out", value_name = "DIR")]
         dir: PathBuf,
         /// Equalise the mean-brightness steps between the darkest and lightest scan
@@ -123,7 +133,9 @@ enum Command {
     },
     /// The texture-synthesis filter of the thesis (ch. 5): move an image's grain towards a goal brightness
     Synth {
+        /// The image to filter (PNG/JPEG, read as grey)
         input: PathBuf,
+        /// Output PNG
         #[arg(short = 'o', long = "out")]
         output: PathBuf,
         /// Goal brightness, 0..1 or an 8-bit level (58, 127)
@@ -132,22 +144,27 @@ enum Command {
         /// Odd kernel width in pixels
         #[arg(long, default_value_t = 5)]
         kernel: usize,
+        /// Passes of the filter; each moves the mean further towards the goal
         #[arg(long, default_value_t = 1)]
         iterations: u32,
+        /// The kernel's footprint: box, disk or gauss
         #[arg(long = "kernel-shape", value_enum, default_value_t = textures::Shape::Box)]
         shape: textures::Shape,
     },
     /// Render a glTF (.gltf/.glb) or a recipe (.toml) with shade-tree graphs
     #[command(args_override_self = true)]
     Render {
+        /// A .gltf/.glb scene or a recipe .toml
         scene: PathBuf,
         #[command(flatten)]
         args: render::RenderArgs,
     },
     /// Join rendered frames (PNG, in the order given) into a looping animated GIF
     Gif {
+        /// The frames (PNG, one size), in the order given
         #[arg(required = true)]
         frames: Vec<PathBuf>,
+        /// Output GIF
         #[arg(short = 'o', long = "out", value_name = "OUT.gif")]
         output: PathBuf,
         /// Frames per second (1 to 100)
@@ -184,6 +201,21 @@ enum Command {
         #[command(flatten)]
         args: render::RenderArgs,
     },
+    /// Print a shell completion script: `source <(shadetree completions bash)`, or save it
+    /// where the shell loads completions from
+    Completions {
+        /// The shell to complete for
+        #[arg(value_enum)]
+        shell: shell::Shell,
+    },
+    /// Print the man page (roff): `shadetree man > shadetree.1; man ./shadetree.1`
+    Man,
+    /// What a PNG says about itself: size, channels, bit depth, sRGB, and the version,
+    /// command line and graph hash shadetree wrote into it
+    Info {
+        /// The PNG file
+        image: PathBuf,
+    },
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
@@ -201,10 +233,15 @@ pub fn main() -> ExitCode {
         crate::budget::install(crate::budget::Limits::NONE);
     }
     crate::io::policy::install(policy_of(&cli.command));
+    // Started before anything is read, so the PNGs written name every graph the command read.
+    let reads = crate::io::Reads::start();
+    let argv: Vec<std::ffi::OsString> = std::env::args_os().collect();
+    crate::io::install_text(meta::recorded(&argv), reads.clone());
     let mut code = run(cli.command);
     if code == 1 && crate::budget::exceeded() {
         code = 2;
     }
+    drop(reads);
     drop(pipes);
     ExitCode::from(code)
 }
@@ -255,7 +292,8 @@ fn policy_of(command: &Command) -> crate::io::Policy {
         Command::Video(args) => (args.frames.iter().collect(), &[]),
         Command::Palette(args) => (args.files(), &[]),
         Command::Merge(args) => (args.tiles.iter().collect(), &[]),
-        Command::Nodes { .. } => (Vec::new(), &[]),
+        Command::Info { image } => (vec![image], &[]),
+        Command::Nodes { .. } | Command::Completions { .. } | Command::Man => (Vec::new(), &[]),
     };
     let mut policy = crate::io::Policy::within(allowed.iter().cloned());
     for f in files {
@@ -318,5 +356,8 @@ fn run(command: Command) -> u8 {
         Command::Lsp(_) => lsp::run(),
         Command::Preview(args) => preview::run(&args),
         Command::Gallery(args) => gallery::run(&args),
+        Command::Completions { shell } => shell::completions(shell),
+        Command::Man => shell::man(),
+        Command::Info { image } => info::run(&image),
     }
 }

@@ -15,12 +15,16 @@ use std::path::{Path, PathBuf};
 pub enum Gen {
     /// Seamless charcoal-grain tones with equal mean-brightness steps (tone_0 darkest)
     Charcoal {
+        /// Folder for tone_0.png ... (made if missing)
         #[arg(short = 'o', long = "out", value_name = "DIR")]
         dir: PathBuf,
+        /// How many tones, darkest to lightest
         #[arg(long, default_value_t = 9)]
         tones: usize,
+        /// Side of each square tone in pixels
         #[arg(long, default_value_t = 512)]
         size: u32,
+        /// Noise seed: the same seed gives the same bytes
         #[arg(long, default_value_t = 1)]
         seed: u32,
         /// A paper scan whose blue channel is the tooth height (default: a generated tooth)
@@ -29,27 +33,35 @@ pub enum Gen {
     },
     /// One seamless transparent stroke texture for layered cross-hatching
     Strokes {
+        /// Output PNG (RGBA: ink in alpha)
         #[arg(short = 'o', long = "out", value_name = "FILE")]
         file: PathBuf,
+        /// Side of the square texture in pixels
         #[arg(long, default_value_t = 512)]
         size: u32,
+        /// Noise seed: the same seed gives the same bytes
         #[arg(long, default_value_t = 1)]
         seed: u32,
     },
     /// A tonal art map (Praun et al. 2001): nested strokes, consistent across mip levels
     Tam {
+        /// Folder for tone_K.png and its tone_K_mipL.png levels
         #[arg(short = 'o', long = "out", value_name = "DIR")]
         dir: PathBuf,
+        /// How many tones
         #[arg(long, default_value_t = 6)]
         tones: usize,
+        /// Side of the largest level in pixels
         #[arg(long, default_value_t = 256)]
         size: u32,
+        /// Stroke seed: the same seed gives the same bytes
         #[arg(long, default_value_t = 1)]
         seed: u32,
     },
     /// A blooming flower as a glTF binary: the bud with half-open and open morph targets and
     /// an animation of their weights (the O'Keeffe proxy flower)
     Flower {
+        /// Output glTF binary
         #[arg(short = 'o', long = "out", value_name = "FILE.glb")]
         file: PathBuf,
         /// The painting the forms follow: canna (Red Canna), iris (Black Iris), jimson (Jimson
@@ -71,6 +83,7 @@ pub enum Gen {
     },
     /// The petal-edge map T(u,v) of the O'Keeffe shader, one strip per petal of a whorl
     Edgemap {
+        /// Output PNG (grey)
         #[arg(short = 'o', long = "out", value_name = "FILE.png")]
         file: PathBuf,
         /// Petals per whorl (as `gen flower --petals`)
@@ -90,6 +103,7 @@ pub enum Gen {
     Sunset {
         /// The noon painting (PNG/JPEG)
         input: PathBuf,
+        /// The sunset painting to write (PNG)
         #[arg(short = 'o', long = "out", value_name = "OUT.png")]
         output: PathBuf,
         /// Shift groups, in order: --mask FILE, --sun|--shade SUNLIT.png (the group covers the

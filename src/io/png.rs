@@ -1,12 +1,67 @@
-//! 8-bit PNG output.
+//! 8-bit PNG output: every PNG the product writes carries an sRGB chunk and the text of what
+//! made it ([`install_text`]: the version, the command line, the graphs' content hash).
 
 use std::path::Path;
+use std::sync::RwLock;
 
-use image::codecs::png::PngEncoder;
-use image::{ExtendedColorType, ImageEncoder};
-
-use super::{write_atomic, IoError};
+use super::{write_atomic, IoError, Reads};
 use crate::math::color::linear_to_srgb;
+
+/// The tEXt keywords of the metadata (the PNG spec's `Software`, and two of our own).
+pub const KEY_SOFTWARE: &str = "Software";
+pub const KEY_COMMAND: &str = "shadetree command";
+pub const KEY_GRAPH: &str = "shadetree graph";
+
+/// What the process's PNGs say made them.
+struct Text {
+    command: String,
+    /// The files the command read, of which the graphs (`.shade`, graph `.json`) are hashed.
+    reads: Reads,
+}
+
+static TEXT: RwLock<Option<Text>> = RwLock::new(None);
+
+/// Makes every PNG this process writes from now on carry `command` (the command line that
+/// made it, as the caller wants it recorded) and the content hash of the graph files `reads`
+/// has seen by the time of the write. Without it a PNG carries only the version.
+pub fn install_text(command: String, reads: Reads) {
+    *TEXT.write().unwrap_or_else(|e| e.into_inner()) = Some(Text { command, reads });
+}
+
+/// The text chunks of a PNG written now, in order: version, command, graph hash.
+pub fn text_chunks() -> Vec<(&'static str, String)> {
+    let mut out = vec![(
+        KEY_SOFTWARE,
+        format!("shadetree {}", env!("CARGO_PKG_VERSION")),
+    )];
+    let text = TEXT.read().unwrap_or_else(|e| e.into_inner());
+    if let Some(t) = text.as_ref() {
+        out.push((KEY_COMMAND, t.command.clone()));
+        if let Some(hash) = graph_hash(&t.reads) {
+            out.push((KEY_GRAPH, hash));
+        }
+    }
+    out
+}
+
+/// SHA-256 over the sorted digests of the graph files read (`.shade`, `.json`): the graphs'
+/// content, whatever their names or folders. `None` when no graph file was read.
+fn graph_hash(reads: &Reads) -> Option<String> {
+    let mut digests: Vec<String> = reads
+        .files()
+        .iter()
+        .filter(|p| p.extension().is_some_and(|e| e == "shade" || e == "json"))
+        .filter_map(|p| super::digest::sha256_file(p).ok().map(|(_, d)| d))
+        .collect();
+    if digests.is_empty() {
+        return None;
+    }
+    digests.sort();
+    Some(format!(
+        "sha256:{}",
+        super::digest::sha256(digests.join("\n").as_bytes())
+    ))
+}
 
 /// Channel layout of the bytes given to [`write_png8`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -32,12 +87,12 @@ impl PngLayout {
         }
     }
 
-    fn color_type(self) -> ExtendedColorType {
+    fn color_type(self) -> ::png::ColorType {
         match self {
-            PngLayout::Gray => ExtendedColorType::L8,
-            PngLayout::GrayAlpha => ExtendedColorType::La8,
-            PngLayout::Rgb => ExtendedColorType::Rgb8,
-            PngLayout::Rgba => ExtendedColorType::Rgba8,
+            PngLayout::Gray => ::png::ColorType::Grayscale,
+            PngLayout::GrayAlpha => ::png::ColorType::GrayscaleAlpha,
+            PngLayout::Rgb => ::png::ColorType::Rgb,
+            PngLayout::Rgba => ::png::ColorType::Rgba,
         }
     }
 }
@@ -88,10 +143,57 @@ pub fn write_png8(
 ) -> Result<(), IoError> {
     check_len(path, width, height, layout.channels(), bytes.len())?;
     write_atomic(path, |w| {
-        PngEncoder::new(w)
-            .write_image(bytes, width, height, layout.color_type())
-            .map_err(std::io::Error::other)
+        encode(w, width, height, layout, bytes).map_err(std::io::Error::other)
     })
+}
+
+/// Already-encoded 8-bit samples as the bytes of a PNG, as [`write_png8`] writes them (for a
+/// writer that stages its files itself).
+pub fn png8_bytes(
+    width: u32,
+    height: u32,
+    layout: PngLayout,
+    bytes: &[u8],
+) -> Result<Vec<u8>, IoError> {
+    check_len(
+        Path::new("<memory>"),
+        width,
+        height,
+        layout.channels(),
+        bytes.len(),
+    )?;
+    let mut out = Vec::new();
+    encode(&mut out, width, height, layout, bytes).map_err(|e| IoError::InvalidImage {
+        path: "<memory>".into(),
+        reason: e.to_string(),
+    })?;
+    Ok(out)
+}
+
+/// The one PNG encoder: 8-bit samples, an sRGB chunk (perceptual intent) and the
+/// [`text_chunks`] (tEXt when Latin-1 can hold them, else iTXt).
+fn encode(
+    w: impl std::io::Write,
+    width: u32,
+    height: u32,
+    layout: PngLayout,
+    bytes: &[u8],
+) -> Result<(), ::png::EncodingError> {
+    let mut enc = ::png::Encoder::new(w, width, height);
+    enc.set_color(layout.color_type());
+    enc.set_depth(::png::BitDepth::Eight);
+    enc.set_source_srgb(::png::SrgbRenderingIntent::Perceptual);
+    for (key, text) in text_chunks() {
+        let text = crate::io::text::escape_line(&text).into_owned();
+        if text.is_ascii() {
+            enc.add_text_chunk(key.to_string(), text)?;
+        } else {
+            enc.add_itxt_chunk(key.to_string(), text)?;
+        }
+    }
+    let mut writer = enc.write_header()?;
+    writer.write_image_data(bytes)?;
+    writer.finish()
 }
 
 /// Linear RGBA pixels as the bytes of an 8-bit sRGB PNG, encoded as [`write_png`] writes them
@@ -104,14 +206,7 @@ pub fn png_bytes(
 ) -> Result<Vec<u8>, IoError> {
     check_len(Path::new("<memory>"), width, height, 1, pixels.len())?;
     let (layout, bytes) = srgb8(pixels, alpha);
-    let mut out = Vec::new();
-    PngEncoder::new(&mut out)
-        .write_image(&bytes, width, height, layout.color_type())
-        .map_err(|e| IoError::InvalidImage {
-            path: "<memory>".into(),
-            reason: e.to_string(),
-        })?;
-    Ok(out)
+    png8_bytes(width, height, layout, &bytes)
 }
 
 /// Reads an 8-bit PNG back as stored: `(width, height, layout, bytes)`, through the one
@@ -133,6 +228,83 @@ pub fn read_png8(path: &Path) -> Result<(u32, u32, PngLayout, Vec<u8>), IoError>
         }
     };
     Ok((w, h, layout, image.into_bytes()))
+}
+
+/// What a PNG's header and chunks say (`shadetree info`).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct PngInfo {
+    pub width: u32,
+    pub height: u32,
+    /// Samples per pixel (1 grey, 2 grey + alpha, 3 RGB, 4 RGBA; 1 for a palette).
+    pub channels: usize,
+    /// Bits per sample.
+    pub bit_depth: u8,
+    /// The colour type's name: `grey`, `grey+alpha`, `rgb`, `rgba` or `palette`.
+    pub color: &'static str,
+    /// The sRGB chunk's rendering intent, if the file has one.
+    pub srgb: Option<&'static str>,
+    /// Every text chunk (tEXt, zTXt, iTXt), keyword and text, in file order by kind.
+    pub text: Vec<(String, String)>,
+}
+
+/// Reads a PNG's header and every chunk (a file named on the command line: any folder,
+/// under the image cap and, for its pixels, the budget).
+pub fn read_png_info(path: &Path) -> Result<PngInfo, IoError> {
+    let bytes =
+        super::policy::Policy::anywhere().read(path, super::policy::cap::IMAGE, "an image")?;
+    let bad = |message: String| IoError::Decode {
+        path: path.to_path_buf(),
+        message,
+    };
+    if !bytes.starts_with(b"\x89PNG\r\n\x1a\n") {
+        return Err(bad("not a PNG file (no PNG signature)".into()));
+    }
+    super::decode::check_header(path, &bytes)?;
+    let mut reader = ::png::Decoder::new(std::io::Cursor::new(&bytes[..]))
+        .read_info()
+        .map_err(|e| bad(e.to_string()))?;
+    // The whole image is read so that text chunks after the image data are seen too.
+    let mut pixels = vec![0; reader.output_buffer_size().unwrap_or(0)];
+    reader
+        .next_frame(&mut pixels)
+        .and_then(|_| reader.finish())
+        .map_err(|e| bad(e.to_string()))?;
+    let info = reader.info();
+    use ::png::ColorType as C;
+    let color = match info.color_type {
+        C::Grayscale => "grey",
+        C::GrayscaleAlpha => "grey+alpha",
+        C::Rgb => "rgb",
+        C::Rgba => "rgba",
+        C::Indexed => "palette",
+    };
+    use ::png::SrgbRenderingIntent as I;
+    let srgb = info.srgb.map(|i| match i {
+        I::Perceptual => "perceptual",
+        I::RelativeColorimetric => "relative colorimetric",
+        I::Saturation => "saturation",
+        I::AbsoluteColorimetric => "absolute colorimetric",
+    });
+    let mut text: Vec<(String, String)> = info
+        .uncompressed_latin1_text
+        .iter()
+        .map(|t| (t.keyword.clone(), t.text.clone()))
+        .collect();
+    for t in &info.compressed_latin1_text {
+        text.push((t.keyword.clone(), t.get_text().unwrap_or_default()));
+    }
+    for t in &info.utf8_text {
+        text.push((t.keyword.clone(), t.get_text().unwrap_or_default()));
+    }
+    Ok(PngInfo {
+        width: info.width,
+        height: info.height,
+        channels: info.color_type.samples(),
+        bit_depth: info.bit_depth as u8,
+        color,
+        srgb,
+        text,
+    })
 }
 
 /// Maps `[0, 1]` to the nearest byte; NaN saturates to 0.
@@ -226,5 +398,35 @@ mod tests {
         let err = write_png8(&path, 0, 1, PngLayout::Rgba, &[]).unwrap_err();
         assert!(matches!(err, IoError::InvalidImage { .. }));
         assert!(!path.exists());
+    }
+    #[test]
+    fn every_png_has_an_srgb_chunk_and_the_version() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("meta.png");
+        write_png8(&path, 2, 1, PngLayout::Gray, &[0, 255]).unwrap();
+        let info = read_png_info(&path).unwrap();
+        assert_eq!(
+            (info.width, info.height, info.channels, info.bit_depth),
+            (2, 1, 1, 8)
+        );
+        assert_eq!((info.color, info.srgb), ("grey", Some("perceptual")));
+        let version = format!("shadetree {}", env!("CARGO_PKG_VERSION"));
+        assert!(
+            info.text.contains(&(KEY_SOFTWARE.to_string(), version)),
+            "{:?}",
+            info.text
+        );
+    }
+
+    #[test]
+    fn a_file_that_is_not_a_png_is_refused_by_name() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("fake.png");
+        std::fs::write(&path, b"GIF89a").unwrap();
+        let err = read_png_info(&path).unwrap_err().to_string();
+        assert!(
+            err.contains("fake.png") && err.contains("not a PNG"),
+            "{err}"
+        );
     }
 }

@@ -4,7 +4,7 @@
 //! encoding (no decode), because brightness is equalised on the encoded values.
 
 use super::{Image, SynthError};
-use image::{DynamicImage, ImageBuffer, Luma, Rgba};
+use crate::io::PngLayout;
 use std::fs;
 use std::path::{Path, PathBuf};
 
@@ -21,26 +21,20 @@ fn encode_png(img: &Image, path: &Path) -> Result<Vec<u8>, SynthError> {
         .pixels()
         .all(|p| p.0[3] >= 1.0 && p.0[0] == p.0[1] && p.0[1] == p.0[2]);
     let (w, h) = img.dimensions();
-    let dynamic = if grey {
-        DynamicImage::ImageLuma8(ImageBuffer::from_fn(w, h, |x, y| {
-            Luma([q(img.get_pixel(x, y).0[0])])
-        }))
+    let (layout, samples): (_, Vec<u8>) = if grey {
+        (PngLayout::Gray, img.pixels().map(|p| q(p.0[0])).collect())
     } else {
-        DynamicImage::ImageRgba8(ImageBuffer::from_fn(w, h, |x, y| {
-            Rgba(img.get_pixel(x, y).0.map(q))
-        }))
+        let samples = img.pixels().flat_map(|p| p.0.map(q)).collect();
+        (PngLayout::Rgba, samples)
     };
-    let mut bytes = Vec::new();
-    dynamic
-        .write_to(
-            &mut std::io::Cursor::new(&mut bytes),
-            image::ImageFormat::Png,
-        )
-        .map_err(|source| SynthError::Encode {
-            path: path.to_path_buf(),
-            source,
-        })?;
-    Ok(bytes)
+    // Through the product's one PNG encoder, so tones carry its sRGB chunk and metadata.
+    crate::io::png8_bytes(w, h, layout, &samples).map_err(|e| SynthError::Encode {
+        path: path.to_path_buf(),
+        source: image::ImageError::Encoding(image::error::EncodingError::new(
+            image::ImageFormat::Png.into(),
+            e.to_string(),
+        )),
+    })
 }
 
 /// Temp name beside the target, so the final rename never crosses a file system.
@@ -125,6 +119,7 @@ pub(crate) fn save_all(files: &[(PathBuf, &Image)]) -> Result<(), SynthError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use image::Rgba;
 
     #[test]
     fn grey_round_trip_is_8bit_exact() {
