@@ -11,7 +11,7 @@ pub fn run(paths: &[PathBuf], allow_path: &[PathBuf]) -> u8 {
     let files = match shade_files(paths) {
         Ok(f) => f,
         Err(e) => {
-            eprintln!("error: {e}");
+            super::colour::eprint_error(&e);
             return 1;
         }
     };
@@ -48,7 +48,7 @@ fn check_graph(path: &Path, allow_path: &[PathBuf]) -> (usize, usize) {
     let env = env_for(None, allow_path, path);
     match load(path, None, Sets::default(), &env).and_then(|l| l.program().map(|_| l)) {
         Ok(loaded) => {
-            eprint!("{}", loaded.warnings);
+            super::colour::eprint_diagnostics(&loaded.warnings);
             (0, usize::from(!loaded.warnings.is_empty()))
         }
         Err(e) => {

@@ -243,7 +243,7 @@ pub fn run(args: &CompositeArgs) -> u8 {
         {
             Ok(i) => i,
             Err(e @ CompositeError::Threads(..)) => {
-                eprintln!("error: {e}");
+                crate::cli::colour::eprint_error(&e.to_string());
                 return 3;
             }
             Err(e) => return input(e),
@@ -261,7 +261,7 @@ pub fn run(args: &CompositeArgs) -> u8 {
             );
         for (p, result) in written {
             if let Err(e) = result {
-                eprintln!("error: {e}");
+                crate::cli::colour::eprint_error(&e.to_string());
                 return 3;
             }
             if !args.quiet {

@@ -39,7 +39,7 @@ impl CliError {
 
     /// Prints the error and returns its exit code.
     pub(crate) fn exit(&self) -> u8 {
-        eprintln!("error: {}", self.message());
+        super::colour::eprint_error(self.message());
         self.code()
     }
 }

@@ -220,7 +220,7 @@ fn status(pattern: &Path, frames: Option<&str>) -> u8 {
     let m = match Manifest::load(&path) {
         Ok(m) => m,
         Err(e) => {
-            eprintln!("error: {e}");
+            crate::cli::colour::eprint_error(&e.to_string());
             return 1;
         }
     };
@@ -228,11 +228,11 @@ fn status(pattern: &Path, frames: Option<&str>) -> u8 {
         (Some(f), _) => (f, format!("--frames {}", frames.unwrap_or_default())),
         (None, Some(s)) => (s, format!("the sequence {s} of `{}`", path.display())),
         (None, None) => {
-            eprintln!(
-                "error: no frame of `{}` is recorded (no manifest `{}`); give --frames to list the frames",
+            crate::cli::colour::eprint_error(&format!(
+                "no frame of `{}` is recorded (no manifest `{}`); give --frames to list the frames",
                 pattern.display(),
                 path.display()
-            );
+            ));
             return 1;
         }
     };
@@ -240,7 +240,7 @@ fn status(pattern: &Path, frames: Option<&str>) -> u8 {
         Ok(states) => states,
         Err(ManifestError::Budget(e)) => return usage(e),
         Err(e) => {
-            eprintln!("error: {e}");
+            crate::cli::colour::eprint_error(&e.to_string());
             return 1;
         }
     };

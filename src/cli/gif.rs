@@ -190,7 +190,7 @@ pub fn write_gif(frames: &[PathBuf], out: &Path, fps: u32) -> Result<(), GifErro
 pub fn run(frames: &[PathBuf], out: &Path, fps: u32) -> u8 {
     let inputs = frames.iter().map(PathBuf::as_path);
     if let Err(e) = crate::io::policy::check_output_apart(out, inputs) {
-        eprintln!("error: -o: {e}");
+        crate::cli::colour::eprint_error(&format!("-o: {e}"));
         return 2;
     }
     match write_gif(frames, out, fps) {
@@ -203,7 +203,7 @@ pub fn run(frames: &[PathBuf], out: &Path, fps: u32) -> u8 {
             0
         }
         Err(e) => {
-            eprintln!("error: {e}");
+            crate::cli::colour::eprint_error(&e.to_string());
             1
         }
     }

@@ -140,7 +140,7 @@ fn write(path: &Path, text: &str) -> u8 {
     match crate::io::write_atomic(path, |w| w.write_all(text.as_bytes())) {
         Ok(()) => 0,
         Err(e) => {
-            eprintln!("error: {e}");
+            crate::cli::colour::eprint_error(&e.to_string());
             3
         }
     }

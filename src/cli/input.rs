@@ -1,6 +1,7 @@
 //! Reading the graph a command works on (a `.shade` file, a preset `.toml` or a graph `.json`)
 //! through [`graph::load`], and printing what went wrong.
 
+use super::colour::eprint_diagnostics;
 use super::GraphArgs;
 use crate::graph::{self, folder_of, LoadError, Loaded, Sets};
 use crate::lang::{diag, Diagnostics};
@@ -9,22 +10,22 @@ use std::path::{Path, PathBuf};
 
 /// Prints diagnostics to stderr; returns whether any was an error.
 pub fn report(diags: &Diagnostics, sources: &crate::lang::Sources) -> bool {
-    eprint!("{}", diag::render_all(diags, sources));
+    eprint_diagnostics(&diag::render_all(diags, sources));
     diags.has_errors()
 }
 
 /// Prints a plain error (no source location) to stderr.
 pub fn fail(message: impl std::fmt::Display) -> u8 {
-    eprintln!("error: {message}");
+    super::colour::eprint_error(&message.to_string());
     1
 }
 
 /// Prints a load error as the commands always have; returns the exit code (1).
 pub fn fail_load(e: &LoadError) -> u8 {
     match e {
-        LoadError::Diagnostics(text) => eprint!("{text}"),
+        LoadError::Diagnostics(text) => eprint_diagnostics(text),
         LoadError::NoShader { path, diagnostics } => {
-            eprint!("{diagnostics}");
+            eprint_diagnostics(diagnostics);
             return fail(format!("`{}` defines no shader", path.display()));
         }
         LoadError::Set { name, message, .. } => return fail(format!("--set {name}: {message}")),
@@ -48,7 +49,7 @@ pub fn load(path: &Path, args: &GraphArgs) -> Result<Loaded, u8> {
         &env,
     )
     .map_err(|e| fail_load(&e))?;
-    eprint!("{}", loaded.warnings);
+    eprint_diagnostics(&loaded.warnings);
     // The graph's own errors first, as they were always reported before a malformed `--set`.
     sets.map_err(|e| fail(e.message()))?;
     Ok(loaded)

@@ -14,7 +14,7 @@ pub fn run() -> u8 {
     match crate::lsp::serve(stdin.lock(), stdout.lock(), crate::io::policy::current()) {
         Ok(clean) => u8::from(!clean),
         Err(e) => {
-            eprintln!("error: shadetree lsp: {e}");
+            crate::cli::colour::eprint_error(&format!("shadetree lsp: {e}"));
             1
         }
     }

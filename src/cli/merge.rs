@@ -95,7 +95,7 @@ pub fn run(args: &MergeArgs) -> u8 {
         .chain(exr.map(|(tiles, out)| (merge_exr(&tiles, out), out)));
     for (result, out) in merged {
         if let Err(e) = result {
-            eprintln!("error: {e}");
+            crate::cli::colour::eprint_error(&e.to_string());
             return code_of(&e);
         }
         eprintln!("wrote {}", out.display());

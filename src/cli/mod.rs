@@ -3,6 +3,7 @@
 //! 2 usage error (clap) or a request over the resource budget, 3 render failure.
 
 mod check;
+mod colour;
 mod composite;
 mod eval;
 mod exit;

@@ -31,7 +31,7 @@ pub fn run(name: Option<&str>) -> u8 {
                 let hint = did_you_mean(n, node_names())
                     .map(|s| format!("; {s}"))
                     .unwrap_or_default();
-                eprintln!("error: no node `{n}`{hint}");
+                crate::cli::colour::eprint_error(&format!("no node `{n}`{hint}"));
                 1
             }
         },

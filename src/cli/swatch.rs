@@ -104,11 +104,15 @@ pub fn swatch_scene_on(surface: Surface) -> Scene {
 
 pub fn run(graph: &Path, args: &RenderArgs) -> u8 {
     if args.graph.is_some() {
-        eprintln!("error: swatch takes its graph as the FILE argument; --graph is not used here");
+        crate::cli::colour::eprint_error(&format!(
+            "swatch takes its graph as the FILE argument; --graph is not used here"
+        ));
         return 2;
     }
     if args.camera.is_some() {
-        eprintln!("error: the swatch scene has no cameras of its own; --camera is not used here");
+        crate::cli::colour::eprint_error(&format!(
+            "the swatch scene has no cameras of its own; --camera is not used here"
+        ));
         return 2;
     }
     let sets = match args.sets.pairs() {
@@ -121,14 +125,14 @@ pub fn run(graph: &Path, args: &RenderArgs) -> u8 {
     let program = match load_graph(Some(graph), &sets, Path::new("."), &env) {
         Ok(p) => p,
         Err(e) => {
-            eprintln!("error: {e}");
+            crate::cli::colour::eprint_error(&e.to_string());
             return 1;
         }
     };
     let surface = match surface_of(graph, &env) {
         Ok(s) => s,
         Err(e) => {
-            eprintln!("error: {}: {e}", graph.display());
+            crate::cli::colour::eprint_error(&format!("{}: {e}", graph.display()));
             return 1;
         }
     };

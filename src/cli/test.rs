@@ -9,7 +9,7 @@ pub fn run(paths: &[PathBuf], verbose: bool) -> u8 {
     let files = match shade_files(paths) {
         Ok(f) => f,
         Err(e) => {
-            eprintln!("error: {e}");
+            super::colour::eprint_error(&e);
             return 1;
         }
     };

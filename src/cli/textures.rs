@@ -214,7 +214,7 @@ pub fn gen(g: &Gen) -> u8 {
             let shifts = match sunset::parse_shifts(shifts) {
                 Ok(s) => s,
                 Err(e) => {
-                    eprintln!("error: gen sunset: {e}");
+                    crate::cli::colour::eprint_error(&format!("gen sunset: {e}"));
                     return 2;
                 }
             };
@@ -236,7 +236,7 @@ fn failed(e: crate::synth::SynthError) -> u8 {
         E::Refused(_) | E::Budget(_) | E::InvalidKernel(_) | E::InvalidGoal(_) => 2,
         _ => 1,
     };
-    eprintln!("error: {e}");
+    crate::cli::colour::eprint_error(&e.to_string());
     code
 }
 

@@ -234,15 +234,15 @@ fn write_video(a: &VideoArgs, format: &str, args: &[&str]) -> Result<(), VideoEr
 /// `.webm` or cannot be replaced, 3 when ffmpeg is missing or fails.
 pub fn run(a: &VideoArgs) -> u8 {
     let Some((format, args)) = codec(&a.output) else {
-        eprintln!(
-            "error: -o `{}`: name an .mp4 (H.264) or a .webm (VP9) file",
+        crate::cli::colour::eprint_error(&format!(
+            "-o `{}`: name an .mp4 (H.264) or a .webm (VP9) file",
             a.output.display()
-        );
+        ));
         return 2;
     };
     let inputs = a.frames.iter().map(PathBuf::as_path);
     if let Err(e) = crate::io::policy::check_output_apart(&a.output, inputs) {
-        eprintln!("error: -o: {e}");
+        crate::cli::colour::eprint_error(&format!("-o: {e}"));
         return 2;
     }
     match write_video(a, format, args) {
@@ -256,7 +256,7 @@ pub fn run(a: &VideoArgs) -> u8 {
             0
         }
         Err(e) => {
-            eprintln!("error: {e}");
+            crate::cli::colour::eprint_error(&e.to_string());
             e.code()
         }
     }

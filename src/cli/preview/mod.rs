@@ -94,7 +94,7 @@ pub fn run(args: &PreviewArgs) -> u8 {
     let watch = match watch::Watch::start(move || s.request()) {
         Ok(w) => w,
         Err(e) => {
-            eprintln!("error: {e}");
+            crate::cli::colour::eprint_error(&e.to_string());
             return 3;
         }
     };
