@@ -40,14 +40,14 @@ rm -f $P/*.frames.json $P/.*.frames.json.lock
 #    takes a golden glaze (warmer and more saturated: the sunlit walls glow), the land a paler
 #    one, the sky turns orange and the sea violet; shade at sunset, darker under a cool violet
 #    glaze.
-$B gen sunset $P/noon_sun.png -o $P/noon_shade.png --hue -15 --saturation -0.1 --value -0.45 \
+$B gen sunset $P/noon_sun.png -o $P/noon_shade.png --hue -15 --saturation -10% --value -45% \
     --mask $P/mask_sea.png --hue 15
 $B gen sunset $P/noon_sun.png -o $P/sunset_sun.png \
-    --mask $P/mask_town.png --saturation 0.3 --value 0.05 --glaze "#ffc080" \
-    --mask $P/mask_land.png --saturation 0.1 --glaze "#ffd8a0" \
-    --mask $P/mask_sky.png --hue 175 --saturation 0.1 --value -0.05 \
-    --mask $P/mask_sea.png --hue 50 --value -0.1
-$B gen sunset $P/noon_sun.png -o $P/sunset_shade.png --hue -30 --saturation 0.1 --value -0.6 \
+    --mask $P/mask_town.png --saturation +30% --value +5% --glaze "#ffc080" \
+    --mask $P/mask_land.png --saturation +10% --glaze "#ffd8a0" \
+    --mask $P/mask_sky.png --hue 175 --saturation +10% --value -5% \
+    --mask $P/mask_sea.png --hue 50 --value -10%
+$B gen sunset $P/noon_sun.png -o $P/sunset_shade.png --hue -30 --saturation +10% --value -60% \
     --glaze "#d8d0ff" --mask $P/mask_sea.png --hue 60
 
 # 4. The time-lapse: 48 frames from noon to sunset with every layer of each in an EXR, and

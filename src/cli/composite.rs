@@ -199,6 +199,29 @@ fn preflight(args: &CompositeArgs) -> Result<(Vec<Binding>, Frames), CliError> {
     Ok((bindings, frames))
 }
 
+/// The graph's float and colour parameters no `--layer` binds and no `--set` gives: each is
+/// its default at every pixel, which is worth a word (a layer left off the command line).
+fn unbound(
+    graph: &crate::graph::Graph,
+    bindings: &[Binding],
+    sets: &super::flags::SetArgs,
+) -> Vec<String> {
+    let set = sets.pairs().unwrap_or_default();
+    graph
+        .params
+        .iter()
+        .filter(|p| matches!(p.ty, crate::types::Type::Float | crate::types::Type::Color))
+        .filter(|p| !bindings.iter().any(|b| b.param == p.name))
+        .filter(|p| !set.iter().any(|(n, _)| *n == p.name))
+        .map(|p| {
+            format!(
+                "`{}` is bound to no layer: its default {} is used at every pixel (bind it with --layer {}=FILE.exr:LAYER, or fix it with --set)",
+                p.name, p.default, p.name
+            )
+        })
+        .collect()
+}
+
 /// Frame `n`'s outputs may be replaced and name none of its inputs (the graph and the layer
 /// files): exit 2.
 fn outputs_apart(args: &CompositeArgs, n: Option<i64>, layers: &[Binding]) -> Result<(), CliError> {
@@ -226,6 +249,9 @@ pub fn run(args: &CompositeArgs) -> u8 {
         Err(CompositeError::Graph(e)) => return super::input::fail_load(&e),
         Err(e) => return input(e),
     };
+    for w in unbound(&loaded.graph, &bindings, &args.graph.sets) {
+        crate::cli::colour::eprint_diagnostics(&format!("warning: {w}\n"));
+    }
     // Every frame's layers are there and fit, and no output replaces one of them, before any
     // output is written.
     for (n, _) in &frames {

@@ -89,6 +89,7 @@ fn slurm(a: &SlurmArgs) -> Result<String, CliError> {
     let bin = std::env::current_exe().map_err(|e| bad_usage(format!("no program path: {e}")))?;
     let passed = passthrough(std::env::args_os().collect())?;
     let pattern = job.output.as_ref().or(job.exr.as_ref()).cloned();
+    let log_dir = output_folder(pattern.as_deref().unwrap_or(Path::new("")))?;
     Ok(script(&Script {
         name: a
             .scene
@@ -102,7 +103,47 @@ fn slurm(a: &SlurmArgs) -> Result<String, CliError> {
         bin: &bin,
         args: &passed,
         pattern: pattern.as_deref().unwrap_or(Path::new("")),
+        log_dir: &log_dir,
     }))
+}
+
+/// The folder of the sequence's outputs, checked at submission: every task writes its frames
+/// and Slurm its log there, and a missing or read-only folder would fail every array task
+/// (Slurm does not make the folder of `--output`). `cli::outputs` has made a missing one.
+fn output_folder(pattern: &Path) -> Result<PathBuf, CliError> {
+    let dir = match pattern.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    if dir.to_string_lossy().contains("####") {
+        return Err(bad_usage(format!(
+            "-o `{}`: `####` names the frame in the file name, not in its folder",
+            pattern.display()
+        )));
+    }
+    if !dir.is_dir() {
+        return Err(bad_usage(format!(
+            "the output folder `{}` is not a folder: every array task would fail",
+            dir.display()
+        )));
+    }
+    if !writable(&dir) {
+        return Err(bad_usage(format!(
+            "the output folder `{}` is not writable: every array task would fail (check its permissions)",
+            dir.display()
+        )));
+    }
+    Ok(dir)
+}
+
+/// Whether this user may create files in `dir` (`access(2)` with write and search).
+fn writable(dir: &Path) -> bool {
+    use std::os::unix::ffi::OsStrExt;
+    let Ok(c) = std::ffi::CString::new(dir.as_os_str().as_bytes()) else {
+        return false;
+    };
+    // SAFETY: `c` is a valid NUL-terminated path for the duration of the call.
+    unsafe { libc::access(c.as_ptr(), libc::W_OK | libc::X_OK) == 0 }
 }
 
 /// The command line after `farm slurm`, less the options only `farm slurm` reads, as given.
@@ -151,6 +192,8 @@ struct Script<'a> {
     bin: &'a Path,
     args: &'a [String],
     pattern: &'a Path,
+    /// Where Slurm writes each task's log.
+    log_dir: &'a Path,
 }
 
 fn script(s: &Script<'_>) -> String {
@@ -173,11 +216,17 @@ fn script(s: &Script<'_>) -> String {
          # Each task passes --skip-existing: a task run again renders only what is not finished.\n\
          #SBATCH --job-name=shadetree-{name}\n\
          #SBATCH --array=1-{n}\n\
-         #SBATCH --chdir={cwd}\n",
+         #SBATCH --chdir={cwd}\n\
+         #SBATCH --output={log}\n",
         seq = s.seq,
         scene = s.name,
         n = s.chunks,
         pattern = quote(&s.pattern.to_string_lossy()),
+        log = quote(
+            &s.log_dir
+                .join(format!("shadetree-{name}-%A_%a.log"))
+                .to_string_lossy()
+        ),
     );
     if let Some(p) = s.partition {
         out.push_str(&format!("#SBATCH --partition={}\n", quote(p)));

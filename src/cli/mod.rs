@@ -20,6 +20,7 @@ mod lsp;
 mod merge;
 mod meta;
 mod nodes;
+mod outputs;
 mod palette;
 mod pipes;
 /// Public for the fuzz targets (its HTTP request reader).
@@ -238,7 +239,10 @@ pub fn main() -> ExitCode {
     let reads = crate::io::Reads::start();
     let argv: Vec<std::ffi::OsString> = std::env::args_os().collect();
     crate::io::install_text(meta::recorded(&argv), reads.clone());
-    let mut code = run(cli.command);
+    let mut code = match outputs::make_folders(&cli.command) {
+        Ok(()) => run(cli.command),
+        Err(code) => code,
+    };
     if code == 1 && crate::budget::exceeded() {
         code = 2;
     }

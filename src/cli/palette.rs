@@ -45,7 +45,7 @@ pub struct PaletteArgs {
         value_name = "OUT.toml",
         requires = "preset"
     )]
-    out: Option<PathBuf>,
+    pub out: Option<PathBuf>,
 }
 
 fn parse_region(text: &str) -> Option<Region> {

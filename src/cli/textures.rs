@@ -107,14 +107,26 @@ pub enum Gen {
         #[arg(short = 'o', long = "out", value_name = "OUT.png")]
         output: PathBuf,
         /// Shift groups, in order: --mask FILE, --sun|--shade SUNLIT.png (the group covers the
-        /// sunlit or the shaded part), --hue DEGREES, --saturation S, --value V (S and V scale
-        /// by 1 + S, 1 + V), --glaze #rrggbb (multiplies by a light's colour)
+        /// sunlit or the shaded part), --hue DEGREES, --saturation S, --value V (each a factor,
+        /// 1.2 for 20% more, or a change in percent, +20% or -45%), --glaze #rrggbb
+        /// (multiplies by a light's colour)
         #[arg(trailing_var_arg = true, allow_hyphen_values = true, num_args = 0..)]
         shifts: Vec<String>,
     },
 }
 
 impl Gen {
+    /// The files it writes that are named on the command line (not its output folders).
+    pub fn outputs(&self) -> Vec<&PathBuf> {
+        match self {
+            Gen::Strokes { file, .. } | Gen::Flower { file, .. } | Gen::Edgemap { file, .. } => {
+                vec![file]
+            }
+            Gen::Sunset { output, .. } => vec![output],
+            Gen::Charcoal { .. } | Gen::Tam { .. } => Vec::new(),
+        }
+    }
+
     /// The files named on the command line: a paper scan, a noon painting and its masks.
     pub fn files(&self) -> Vec<PathBuf> {
         match self {
@@ -334,6 +346,12 @@ pub fn synth(a: &SynthArgs) -> u8 {
         Shape::Gauss => KernelShape::Gauss,
     };
     // Goals above 1 are read as 8-bit levels, as the thesis writes them (58, 127).
+    if !(a.goal.is_finite() && (0.0..=255.0).contains(&a.goal)) {
+        return usage(format!(
+            "--goal {}: give a brightness in 0..1 or an 8-bit level in 0..255 (58, 127)",
+            a.goal
+        ));
+    }
     let goal = if a.goal > 1.0 { a.goal / 255.0 } else { a.goal };
     match commands::synth(&commands::SynthOptions {
         input: a.input.to_path_buf(),

@@ -20,7 +20,7 @@ pub struct VideoArgs {
     pub frames: Vec<PathBuf>,
     /// The video: `.mp4` (H.264) or `.webm` (VP9)
     #[arg(short = 'o', long = "out", value_name = "OUT.mp4")]
-    output: PathBuf,
+    pub output: PathBuf,
     /// Frames per second (1 to 240)
     #[arg(long, default_value_t = 24, value_parser = clap::value_parser!(u32).range(1..=240))]
     fps: u32,

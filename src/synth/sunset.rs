@@ -6,7 +6,8 @@
 //!
 //! Shifts act on the file's encoded sRGB values (what the artist sees, as Photoshop's
 //! Hue/Saturation does), in the hexcone HSV model: the hue turns by `hue` degrees and wraps,
-//! saturation and value are scaled by `1 + saturation` and `1 + value` and clamped to [0, 1].
+//! saturation and value are scaled by a factor (`--saturation 1.2`) or a change in percent
+//! (`--value -45%`), held as `1 + saturation` and `1 + value`, and clamped to [0, 1].
 //! A glaze (`--glaze #rrggbb`) then multiplies the colour by a light's colour, as a
 //! transparent glaze over the paint does: a golden glaze warms every hue towards the sunset
 //! light (a blue wall greys and warms, where turning its hue would only make it another blue).
@@ -98,7 +99,7 @@ impl Shift {
 }
 
 const SHIFT_SYNTAX: &str = "a shift is --mask FILE --sun|--shade SUNLIT.png --hue DEGREES \
-                            --saturation S --value V --glaze #rrggbb";
+                            --saturation FACTOR|+P% --value FACTOR|+P% --glaze #rrggbb";
 
 /// `--glaze`'s colour, encoded sRGB.
 fn glaze(value: &str) -> Result<Vec3, String> {
@@ -108,6 +109,40 @@ fn glaze(value: &str) -> Result<Vec3, String> {
             "`--glaze {value}`: give a colour, #rrggbb (the light's colour)"
         )),
     }
+}
+
+/// `--saturation` or `--value` as the change `c` the shift multiplies by `1 + c`: a factor
+/// (`1.2`: times 1.2; `1` keeps it) or a signed percentage (`+20%`, `-45%`). A negative
+/// bare number is the old reading (times 1 + S) and is refused with its two spellings now.
+fn scale(
+    flag: &str,
+    value: &str,
+    number: impl Fn(&str) -> Result<f32, String>,
+) -> Result<f32, String> {
+    if let Some(percent) = value.strip_suffix('%') {
+        let p = number(percent)?;
+        if p < -100.0 {
+            return Err(format!("`{flag} {value}`: below -100% would go negative"));
+        }
+        return Ok(p / 100.0);
+    }
+    let factor = number(value)?;
+    if factor < 0.0 {
+        // Shown to four places: the old value as a decimal, not its float's digits.
+        let short = |x: f64| {
+            let t = format!("{x:.4}");
+            t.trim_end_matches('0').trim_end_matches('.').to_string()
+        };
+        let old = f64::from(factor);
+        return Err(format!(
+            "`{flag} {value}`: {flag} is a factor (1 keeps it, 1.2 is 20% more) or a change in \
+             percent (+20%, -45%); the old reading, times 1 + ({value}), is `{flag} {}` or \
+             `{flag} {}%`",
+            short(1.0 + old),
+            short(old * 100.0)
+        ));
+    }
+    Ok(factor - 1.0)
 }
 
 /// Reads `--mask M --hue H --saturation S --value V` groups: each `--mask` opens a group, the
@@ -146,20 +181,16 @@ pub fn parse_shifts(tokens: &[String]) -> Result<Vec<Shift>, String> {
             open.glaze = Some(glaze(value)?);
             continue;
         }
-        let n: f32 = value
-            .parse()
-            .ok()
-            .filter(|n: &f32| n.is_finite())
-            .ok_or_else(|| format!("`{flag} {value}`: give a finite number"))?;
+        let number = |text: &str| -> Result<f32, String> {
+            text.parse()
+                .ok()
+                .filter(|n: &f32| n.is_finite())
+                .ok_or_else(|| format!("`{flag} {value}`: give a finite number"))
+        };
         match flag.as_str() {
-            "--hue" => open.hue = n,
-            "--saturation" if n >= -1.0 => open.saturation = n,
-            "--value" if n >= -1.0 => open.value = n,
-            "--saturation" | "--value" => {
-                return Err(format!(
-                    "`{flag} {value}`: a scale below -1 would go negative"
-                ))
-            }
+            "--hue" => open.hue = number(value)?,
+            "--saturation" => open.saturation = scale(flag, value, number)?,
+            "--value" => open.value = scale(flag, value, number)?,
             _ => return Err(format!("unknown `{flag}`; {SHIFT_SYNTAX}")),
         }
     }
@@ -318,13 +349,13 @@ mod tests {
     #[test]
     fn groups_open_at_each_mask() {
         let got = parse_shifts(&words(
-            "--value -0.2 --mask sky.png --hue -25 --saturation 0.3",
+            "--value 0.8 --mask sky.png --hue -25 --saturation +30%",
         ))
         .unwrap();
         assert_eq!(
             got,
             vec![
-                shift(0.0, 0.0, -0.2),
+                shift(0.0, 0.0, 0.8 - 1.0),
                 Shift {
                     mask: Some("sky.png".into()),
                     ..shift(-25.0, 0.3, 0.0)
@@ -339,7 +370,9 @@ mod tests {
             ("", "no shift"),
             ("--hue", "needs a value"),
             ("--hue nan", "finite"),
-            ("--value -2", "below -1"),
+            ("--value -0.25", "`--value 0.75` or `--value -25%`"),
+            ("--value -101%", "below -100%"),
+            ("--saturation x%", "finite"),
             ("--gamma 2", "unknown `--gamma`"),
         ] {
             let e = parse_shifts(&words(args)).unwrap_err();

@@ -33,7 +33,7 @@ fn a_masked_shift_turns_only_the_masked_half() {
         "-o",
         out.to_str().unwrap(),
         "--value",
-        "-0.25",
+        "-25%",
         "--mask",
         mask.to_str().unwrap(),
         "--hue",
@@ -129,7 +129,7 @@ fn the_sunlit_mask_warms_the_sun_and_darkens_the_shade() {
         "--shade",
         &s("lit.png"),
         "--value",
-        "-0.25",
+        "-25%",
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let img = image::open(p("out.png")).unwrap().to_rgba8();
