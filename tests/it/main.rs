@@ -13,6 +13,8 @@ mod check_corpus;
 mod cli_commands;
 mod cli_eval;
 mod cli_graph_json;
+mod cli_newcomer;
+mod cli_readme;
 mod composite;
 mod crosshatch_textures;
 mod drawing;
