@@ -89,6 +89,14 @@ pub fn run(args: &MergeArgs) -> u8 {
         (Ok(p), Ok(e)) => (p, e),
         (Err(e), _) | (_, Err(e)) => return e.exit(),
     };
+    // The whole frame says what its tiles say (they agree: `--tile` is not recorded), so a
+    // merged frame has the bytes of the same frame rendered whole. A tile that cannot be read
+    // is the merge's to report.
+    if let Some(first) = png.as_ref().and_then(|(tiles, _)| tiles.first()) {
+        if let Ok(info) = crate::io::read_png_info(first) {
+            crate::io::install_copied_text(info.text);
+        }
+    }
     let merged = png
         .map(|(tiles, out)| (merge_png(&tiles, out), out))
         .into_iter()

@@ -13,10 +13,11 @@ pub const KEY_COMMAND: &str = "shadetree command";
 pub const KEY_GRAPH: &str = "shadetree graph";
 
 /// What the process's PNGs say made them.
-struct Text {
-    command: String,
-    /// The files the command read, of which the graphs (`.shade`, graph `.json`) are hashed.
-    reads: Reads,
+enum Text {
+    /// This command: its line and the files it read, of which the graphs are hashed.
+    Live { command: String, reads: Reads },
+    /// The chunks of the files a command assembles (`merge`'s tiles), as they are.
+    Copied(Vec<(String, String)>),
 }
 
 static TEXT: RwLock<Option<Text>> = RwLock::new(None);
@@ -25,23 +26,54 @@ static TEXT: RwLock<Option<Text>> = RwLock::new(None);
 /// made it, as the caller wants it recorded) and the content hash of the graph files `reads`
 /// has seen by the time of the write. Without it a PNG carries only the version.
 pub fn install_text(command: String, reads: Reads) {
-    *TEXT.write().unwrap_or_else(|e| e.into_inner()) = Some(Text { command, reads });
+    *TEXT.write().unwrap_or_else(|e| e.into_inner()) = Some(Text::Live { command, reads });
+}
+
+/// Makes every PNG this process writes from now on carry `chunks` as they are: an assembled
+/// frame says what its pieces say, so it has the bytes the whole render would have.
+pub fn install_copied_text(chunks: Vec<(String, String)>) {
+    *TEXT.write().unwrap_or_else(|e| e.into_inner()) = Some(Text::Copied(chunks));
 }
 
 /// The text chunks of a PNG written now, in order: version, command, graph hash.
-pub fn text_chunks() -> Vec<(&'static str, String)> {
+pub fn text_chunks() -> Vec<(String, String)> {
+    let text = TEXT.read().unwrap_or_else(|e| e.into_inner());
+    if let Some(Text::Copied(chunks)) = text.as_ref() {
+        return chunks.clone();
+    }
     let mut out = vec![(
-        KEY_SOFTWARE,
+        KEY_SOFTWARE.to_string(),
         format!("shadetree {}", env!("CARGO_PKG_VERSION")),
     )];
-    let text = TEXT.read().unwrap_or_else(|e| e.into_inner());
-    if let Some(t) = text.as_ref() {
-        out.push((KEY_COMMAND, t.command.clone()));
-        if let Some(hash) = graph_hash(&t.reads) {
-            out.push((KEY_GRAPH, hash));
+    if let Some(Text::Live { command, reads }) = text.as_ref() {
+        out.push((KEY_COMMAND.into(), command.clone()));
+        if let Some(hash) = graph_hash(reads) {
+            out.push((KEY_GRAPH.into(), hash));
         }
     }
     out
+}
+
+/// Whether `path` is a graph file: a `.shade`, or a `.json` that is not a sequence's manifest
+/// (`OUT.frames.json`) or a tile's sidecar (`OUT.tileIofN.json`), which change from run to run.
+fn is_graph_file(path: &Path) -> bool {
+    let name = path
+        .file_name()
+        .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
+    if name.ends_with(".shade") {
+        return true;
+    }
+    let Some(stem) = name.strip_suffix(".json") else {
+        return false;
+    };
+    let tile = stem.rsplit_once(".tile").is_some_and(|(_, t)| {
+        t.split_once("of").is_some_and(|(i, n)| {
+            [i, n]
+                .iter()
+                .all(|x| !x.is_empty() && x.bytes().all(|b| b.is_ascii_digit()))
+        })
+    });
+    !stem.ends_with(".frames") && !tile
 }
 
 /// SHA-256 over the sorted digests of the graph files read (`.shade`, `.json`): the graphs'
@@ -50,7 +82,7 @@ fn graph_hash(reads: &Reads) -> Option<String> {
     let mut digests: Vec<String> = reads
         .files()
         .iter()
-        .filter(|p| p.extension().is_some_and(|e| e == "shade" || e == "json"))
+        .filter(|p| is_graph_file(p))
         .filter_map(|p| super::digest::sha256_file(p).ok().map(|(_, d)| d))
         .collect();
     if digests.is_empty() {
@@ -186,9 +218,9 @@ fn encode(
     for (key, text) in text_chunks() {
         let text = crate::io::text::escape_line(&text).into_owned();
         if text.is_ascii() {
-            enc.add_text_chunk(key.to_string(), text)?;
+            enc.add_text_chunk(key, text)?;
         } else {
-            enc.add_itxt_chunk(key.to_string(), text)?;
+            enc.add_itxt_chunk(key, text)?;
         }
     }
     let mut writer = enc.write_header()?;
@@ -416,6 +448,20 @@ mod tests {
             "{:?}",
             info.text
         );
+    }
+
+    #[test]
+    fn manifests_and_tile_sidecars_are_not_graphs() {
+        for (name, graph) in [
+            ("look.shade", true),
+            ("look.json", true),
+            ("f####.frames.json", false),
+            ("f.tile2of3.json", false),
+            ("my.tile.json", true),
+            ("scene.toml", false),
+        ] {
+            assert_eq!(is_graph_file(Path::new(name)), graph, "{name}");
+        }
     }
 
     #[test]
