@@ -104,15 +104,15 @@ pub fn swatch_scene_on(surface: Surface) -> Scene {
 
 pub fn run(graph: &Path, args: &RenderArgs) -> u8 {
     if args.graph.is_some() {
-        crate::cli::colour::eprint_error(&format!(
-            "swatch takes its graph as the FILE argument; --graph is not used here"
-        ));
+        crate::cli::colour::eprint_error(
+            "swatch takes its graph as the FILE argument; --graph is not used here",
+        );
         return 2;
     }
     if args.camera.is_some() {
-        crate::cli::colour::eprint_error(&format!(
-            "the swatch scene has no cameras of its own; --camera is not used here"
-        ));
+        crate::cli::colour::eprint_error(
+            "the swatch scene has no cameras of its own; --camera is not used here",
+        );
         return 2;
     }
     let sets = match args.sets.pairs() {
