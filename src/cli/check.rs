@@ -12,7 +12,7 @@ pub fn run(paths: &[PathBuf], allow_path: &[PathBuf]) -> u8 {
     let files = match shade_files(paths) {
         Ok(f) => f,
         Err(e) => {
-            eprintln!("error: {e}");
+            super::colour::eprint_error(&e);
             return 1;
         }
     };
@@ -49,7 +49,7 @@ fn check_graph(path: &Path, allow_path: &[PathBuf]) -> (usize, usize) {
     let env = env_for(None, allow_path, path);
     match check_graph_file(path, &env) {
         Ok(warnings) => {
-            eprint!("{warnings}");
+            super::colour::eprint_diagnostics(&warnings);
             (0, usize::from(!warnings.is_empty()))
         }
         Err(e) => {

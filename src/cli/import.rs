@@ -11,6 +11,7 @@ use std::path::{Path, PathBuf};
 pub enum Import {
     /// Maya ASCII (.ma): one shader per material, with its network upstream of the colour
     Maya {
+        /// The Maya ASCII scene (.ma)
         scene: PathBuf,
         /// A .shade file (every material in it) or a folder ending in `/` (one file per
         /// material); default: print to stdout
@@ -139,7 +140,7 @@ fn write(path: &Path, text: &str) -> u8 {
     match crate::io::write_atomic(path, |w| w.write_all(text.as_bytes())) {
         Ok(()) => 0,
         Err(e) => {
-            eprintln!("error: {e}");
+            crate::cli::colour::eprint_error(&e.to_string());
             3
         }
     }

@@ -15,12 +15,16 @@ use std::path::{Path, PathBuf};
 pub enum Gen {
     /// Seamless charcoal-grain tones with equal mean-brightness steps (tone_0 darkest)
     Charcoal {
+        /// Folder for tone_0.png ... (made if missing)
         #[arg(short = 'o', long = "out", value_name = "DIR")]
         dir: PathBuf,
+        /// How many tones, darkest to lightest
         #[arg(long, default_value_t = 9)]
         tones: usize,
+        /// Side of each square tone in pixels
         #[arg(long, default_value_t = 512)]
         size: u32,
+        /// Noise seed: the same seed gives the same bytes
         #[arg(long, default_value_t = 1)]
         seed: u32,
         /// A paper scan whose blue channel is the tooth height (default: a generated tooth)
@@ -29,27 +33,35 @@ pub enum Gen {
     },
     /// One seamless transparent stroke texture for layered cross-hatching
     Strokes {
+        /// Output PNG (RGBA: ink in alpha)
         #[arg(short = 'o', long = "out", value_name = "FILE")]
         file: PathBuf,
+        /// Side of the square texture in pixels
         #[arg(long, default_value_t = 512)]
         size: u32,
+        /// Noise seed: the same seed gives the same bytes
         #[arg(long, default_value_t = 1)]
         seed: u32,
     },
     /// A tonal art map (Praun et al. 2001): nested strokes, consistent across mip levels
     Tam {
+        /// Folder for tone_K.png and its tone_K_mipL.png levels
         #[arg(short = 'o', long = "out", value_name = "DIR")]
         dir: PathBuf,
+        /// How many tones
         #[arg(long, default_value_t = 6)]
         tones: usize,
+        /// Side of the largest level in pixels
         #[arg(long, default_value_t = 256)]
         size: u32,
+        /// Stroke seed: the same seed gives the same bytes
         #[arg(long, default_value_t = 1)]
         seed: u32,
     },
     /// A blooming flower as a glTF binary: the bud with half-open and open morph targets and
     /// an animation of their weights (the O'Keeffe proxy flower)
     Flower {
+        /// Output glTF binary
         #[arg(short = 'o', long = "out", value_name = "FILE.glb")]
         file: PathBuf,
         /// The painting the forms follow: canna (Red Canna), iris (Black Iris), jimson (Jimson
@@ -71,6 +83,7 @@ pub enum Gen {
     },
     /// The petal-edge map T(u,v) of the O'Keeffe shader, one strip per petal of a whorl
     Edgemap {
+        /// Output PNG (grey)
         #[arg(short = 'o', long = "out", value_name = "FILE.png")]
         file: PathBuf,
         /// Petals per whorl (as `gen flower --petals`)
@@ -90,17 +103,30 @@ pub enum Gen {
     Sunset {
         /// The noon painting (PNG/JPEG)
         input: PathBuf,
+        /// The sunset painting to write (PNG)
         #[arg(short = 'o', long = "out", value_name = "OUT.png")]
         output: PathBuf,
         /// Shift groups, in order: --mask FILE, --sun|--shade SUNLIT.png (the group covers the
-        /// sunlit or the shaded part), --hue DEGREES, --saturation S, --value V (S and V scale
-        /// by 1 + S, 1 + V), --glaze #rrggbb (multiplies by a light's colour)
+        /// sunlit or the shaded part), --hue DEGREES, --saturation S, --value V (each a factor,
+        /// 1.2 for 20% more, or a change in percent, +20% or -45%), --glaze #rrggbb
+        /// (multiplies by a light's colour)
         #[arg(trailing_var_arg = true, allow_hyphen_values = true, num_args = 0..)]
         shifts: Vec<String>,
     },
 }
 
 impl Gen {
+    /// The files it writes that are named on the command line (not its output folders).
+    pub fn outputs(&self) -> Vec<&PathBuf> {
+        match self {
+            Gen::Strokes { file, .. } | Gen::Flower { file, .. } | Gen::Edgemap { file, .. } => {
+                vec![file]
+            }
+            Gen::Sunset { output, .. } => vec![output],
+            Gen::Charcoal { .. } | Gen::Tam { .. } => Vec::new(),
+        }
+    }
+
     /// The files named on the command line: a paper scan, a noon painting and its masks.
     pub fn files(&self) -> Vec<PathBuf> {
         match self {
@@ -200,7 +226,7 @@ pub fn gen(g: &Gen) -> u8 {
             let shifts = match sunset::parse_shifts(shifts) {
                 Ok(s) => s,
                 Err(e) => {
-                    eprintln!("error: gen sunset: {e}");
+                    crate::cli::colour::eprint_error(&format!("gen sunset: {e}"));
                     return 2;
                 }
             };
@@ -222,7 +248,7 @@ fn failed(e: crate::synth::SynthError) -> u8 {
         E::Refused(_) | E::Budget(_) | E::InvalidKernel(_) | E::InvalidGoal(_) => 2,
         _ => 1,
     };
-    eprintln!("error: {e}");
+    crate::cli::colour::eprint_error(&e.to_string());
     code
 }
 
@@ -320,6 +346,12 @@ pub fn synth(a: &SynthArgs) -> u8 {
         Shape::Gauss => KernelShape::Gauss,
     };
     // Goals above 1 are read as 8-bit levels, as the thesis writes them (58, 127).
+    if !(a.goal.is_finite() && (0.0..=255.0).contains(&a.goal)) {
+        return usage(format!(
+            "--goal {}: give a brightness in 0..1 or an 8-bit level in 0..255 (58, 127)",
+            a.goal
+        ));
+    }
     let goal = if a.goal > 1.0 { a.goal / 255.0 } else { a.goal };
     match commands::synth(&commands::SynthOptions {
         input: a.input.to_path_buf(),
