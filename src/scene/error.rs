@@ -52,6 +52,26 @@ pub enum SceneError {
         /// What is wrong.
         problem: String,
     },
+    /// A line of a text scene (an OBJ or its MTL) that cannot be used: an index out of range,
+    /// a number that is not finite, a file it names that cannot be read.
+    #[error("{}:{line}: {problem}{}", file.display(), hint.as_ref().map_or(String::new(), |h| format!("\n  hint: {h}")))]
+    Line {
+        /// The OBJ or MTL file.
+        file: PathBuf,
+        /// The 1-based line.
+        line: usize,
+        /// What is wrong.
+        problem: String,
+        /// What to do about it.
+        hint: Option<String>,
+    },
+    /// The file asks for more than the budget allows (counted before anything is allocated).
+    #[error("{}: {source}", file.display())]
+    Budget {
+        /// The scene file.
+        file: PathBuf,
+        source: crate::budget::OverBudget,
+    },
     /// The `gltf` crate panicked on this file; the panic was caught and turned into this error.
     #[error("{file}: malformed glTF (the glTF parser failed: {message})")]
     ParserPanic {

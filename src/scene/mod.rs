@@ -21,6 +21,7 @@ mod light;
 mod material;
 mod mesh;
 mod node;
+mod obj_load;
 pub mod procedural;
 pub mod projector;
 pub mod recipe;
@@ -42,9 +43,15 @@ pub use node::{Node, Transform};
 pub use projector::{Projector, Projectors};
 pub use skin::{Skin, SkinWeights};
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use glam::Mat4;
+
+/// Whether `path` names a Wavefront OBJ (by its extension, in any case).
+pub fn is_obj(path: &Path) -> bool {
+    path.extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("obj"))
+}
 
 /// A loaded (or assembled) scene, independent of time.
 ///
@@ -78,6 +85,19 @@ pub struct Scene {
 }
 
 impl Scene {
+    /// Loads a scene file: a Wavefront OBJ (`.obj`, with its `.mtl` libraries) by its
+    /// extension, else glTF 2.0 (`.gltf`, `.glb`). Warnings about ignored or repaired content
+    /// go to [`Scene::warnings`]; anything unusable is one [`SceneError`] naming the file (and
+    /// the line, for an OBJ). Never panics, whatever the file holds.
+    pub fn load(path: impl AsRef<Path>) -> Result<Scene, SceneError> {
+        let path = path.as_ref();
+        if is_obj(path) {
+            obj_load::load(path)
+        } else {
+            gltf_load::load(path)
+        }
+    }
+
     /// An empty scene to assemble procedural objects into.
     pub fn new() -> Scene {
         Scene::default()

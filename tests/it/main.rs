@@ -39,6 +39,7 @@ mod render_cli;
 mod render_golden;
 mod scene_assets;
 mod scene_gltf;
+mod scene_obj;
 mod scene_procedural;
 mod scene_recipe_animation;
 mod skinning;

@@ -71,12 +71,11 @@ const SUPPORTED: &[&str] = &[
 /// A problem at a location inside the document; the file name is added at the top.
 type Problem = (String, String);
 
-impl Scene {
-    /// Loads the default scene (or scene 0) of a glTF 2.0 file. Warnings about ignored or
-    /// repaired content go to [`Scene::warnings`]; anything unusable is one [`SceneError`]
-    /// naming the file. Never panics, whatever the file holds.
-    pub fn load(path: impl AsRef<Path>) -> Result<Scene, SceneError> {
-        let path = path.as_ref();
+/// Loads the default scene (or scene 0) of a glTF 2.0 file. Warnings about ignored or
+/// repaired content go to [`Scene::warnings`]; anything unusable is one [`SceneError`]
+/// naming the file. Never panics, whatever the file holds.
+pub(super) fn load(path: &Path) -> Result<Scene, SceneError> {
+    {
         std::fs::metadata(path).map_err(|source| SceneError::Io {
             file: path.to_path_buf(),
             what: "the file".into(),
