@@ -1,7 +1,9 @@
-//! `shadetree import maya SCENE.ma [-o OUT.shade | -o DIR/] [--material NAME]... [--strict]`
+//! `shadetree import maya SCENE.ma [-o OUT.shade | -o DIR/] [--material NAME]... [--strict]
+//! [--scene]`
 
 use super::exit::usage;
 use super::input::{fail, report};
+use crate::import::maya::stage::{self, Staged};
 use crate::import::maya::{self, Request, Shader};
 use crate::io::text::escape_line;
 use crate::lang::diag::Severity;
@@ -22,6 +24,10 @@ pub enum Import {
         /// Treat every warning as an error
         #[arg(long)]
         strict: bool,
+        /// Also the scene's meshes, camera and lights: `scene.toml` (and `scene.obj`) beside
+        /// the shaders, in the folder -o names
+        #[arg(long = "scene")]
+        with_scene: bool,
     },
 }
 
@@ -39,6 +45,7 @@ pub fn run(cmd: &Import) -> u8 {
         out,
         material,
         strict,
+        with_scene: stage,
     } = cmd;
     let to_dir = out
         .as_ref()
@@ -48,6 +55,11 @@ pub fn run(cmd: &Import) -> u8 {
         Some(o) => crate::io::policy::folder(o),
         None => PathBuf::from("."),
     };
+    if *stage && !to_dir {
+        return usage(
+            "--scene writes a folder (the shaders, scene.toml and scene.obj): give -o DIR/",
+        );
+    }
     // An output that cannot be replaced is a usage error, found before any work.
     if let Some(o) = out.as_ref().filter(|_| !to_dir) {
         if let Err(e) = crate::io::policy::check_output_apart(o, [scene.as_path()]) {
@@ -58,6 +70,7 @@ pub fn run(cmd: &Import) -> u8 {
         scene,
         materials: material,
         out_dir: &out_dir,
+        stage: *stage,
     };
     let mut result = match maya::import(&req) {
         Ok(r) => r,
@@ -71,7 +84,7 @@ pub fn run(cmd: &Import) -> u8 {
     if report(&result.diagnostics, &result.sources) {
         return 1;
     }
-    if result.shaders.is_empty() {
+    if result.shaders.is_empty() && result.staged.is_none() {
         return fail(format!(
             "`{}` has no material the importer can convert",
             scene.display()
@@ -83,7 +96,7 @@ pub fn run(cmd: &Import) -> u8 {
             print!("{}", texts.join("\n"));
             0
         }
-        Some(_) if to_dir => write_each(&out_dir, &result.shaders),
+        Some(_) if to_dir => write_each(&out_dir, &result.shaders, result.staged.as_ref()),
         Some(o) => {
             let dir = crate::io::policy::folder(o);
             if let Err(e) = std::fs::create_dir_all(&dir) {
@@ -116,24 +129,49 @@ fn join(shaders: &[Shader]) -> String {
         .join("\n")
 }
 
-fn write_each(dir: &Path, shaders: &[Shader]) -> u8 {
+fn write_each(dir: &Path, shaders: &[Shader], staged: Option<&Staged>) -> u8 {
     if let Err(e) = std::fs::create_dir_all(dir) {
         return fail(format!("cannot create `{}`: {e}", dir.display()));
     }
+    let mut files: Vec<(PathBuf, &str)> = shaders
+        .iter()
+        .map(|s| (dir.join(format!("{}.shade", s.name)), s.text.as_str()))
+        .collect();
+    if let Some(st) = staged {
+        files.push((dir.join(SCENE_RECIPE), st.recipe.as_str()));
+        if let Some(obj) = &st.obj {
+            files.push((dir.join(stage::OBJ_NAME), obj.as_str()));
+        }
+    }
     // Every file checked before the first is written, so a refusal leaves nothing half done.
-    for s in shaders {
-        if let Err(e) = crate::io::policy::check_output(&dir.join(format!("{}.shade", s.name))) {
+    for (path, _) in &files {
+        if let Err(e) = crate::io::policy::check_output(path) {
             return usage(e);
         }
     }
-    for s in shaders {
-        let code = write(&dir.join(format!("{}.shade", s.name)), &s.text);
+    for (path, text) in &files {
+        let code = write(path, text);
         if code != 0 {
             return code;
         }
     }
+    if let Some(st) = staged {
+        eprintln!(
+            "wrote {}{}: shadetree render {} -o scene.png",
+            SCENE_RECIPE,
+            if st.obj.is_some() {
+                " and scene.obj"
+            } else {
+                ""
+            },
+            dir.join(SCENE_RECIPE).display()
+        );
+    }
     0
 }
+
+/// The recipe `--scene` writes beside the shaders.
+const SCENE_RECIPE: &str = "scene.toml";
 
 fn write(path: &Path, text: &str) -> u8 {
     match crate::io::write_atomic(path, |w| w.write_all(text.as_bytes())) {

@@ -16,6 +16,7 @@ pub mod materials;
 pub mod nodes;
 pub mod parse;
 pub mod scene;
+pub mod stage;
 pub mod textures;
 pub mod utility;
 
@@ -76,6 +77,8 @@ pub struct Shader {
 /// The result of an import: the shaders, and every diagnostic against the scene text.
 pub struct Import {
     pub shaders: Vec<Shader>,
+    /// The recipe (and OBJ) of the scene, when [`Request::stage`] asked for it.
+    pub staged: Option<stage::Staged>,
     pub diagnostics: Diagnostics,
     pub sources: Sources,
 }
@@ -86,6 +89,8 @@ pub struct Request<'a> {
     pub scene: &'a Path,
     pub materials: &'a [String],
     pub out_dir: &'a Path,
+    /// Also the meshes, camera and lights, as a recipe (`--scene`).
+    pub stage: bool,
 }
 
 /// Reads the scene and converts its materials. A scene that cannot be read at all is an
@@ -116,7 +121,17 @@ pub fn import(req: &Request) -> Result<Import, String> {
     let text = &sources.get(file).text;
     let mut diagnostics = Diagnostics::default();
     let mut shaders = Vec::new();
-    match read(text).and_then(|scene| emit::shaders(&scene, req, &mut shaders)) {
+    let mut staged = None;
+    let converted = parse::scene_of(text, req.stage).and_then(|scene| {
+        let mut warnings = emit::shaders(&scene, req, &mut shaders)?;
+        if req.stage {
+            let s = stage::stage(&scene, &shaders, &shown)?;
+            warnings.extend(s.warnings.iter().cloned());
+            staged = Some(s);
+        }
+        Ok(warnings)
+    });
+    match converted {
         Ok(warnings) => {
             for w in warnings {
                 diagnostics.push(
@@ -127,11 +142,13 @@ pub fn import(req: &Request) -> Result<Import, String> {
         }
         Err(e) => {
             shaders.clear();
+            staged = None;
             diagnostics.push(e.diagnostic(file));
         }
     }
     Ok(Import {
         shaders,
+        staged,
         diagnostics,
         sources,
     })

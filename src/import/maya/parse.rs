@@ -17,13 +17,23 @@ pub const MAX_INDEX: u64 = (1 << 31) - 1;
 /// dropped as they are read, on a node of a type it converts an error.
 pub const MAX_VALUES: usize = 1 << 16;
 
+/// The most values one range of mesh geometry keeps when a scene is imported: 4M vertices.
+pub const MAX_GEOMETRY_VALUES: usize = 3 << 22;
+
 /// The most words a `createNode` or `connectAttr` statement may have (they need a handful).
 pub const MAX_WORDS: usize = 256;
 
 /// The scene of a Maya ASCII text, read statement by statement from a [`Lexer`]: a statement
 /// is never collected whole, so memory follows what is kept, not the statement's length.
 pub fn scene(text: &str) -> Result<Scene, Error> {
+    scene_of(text, false)
+}
+
+/// [`scene`], keeping the geometry of `mesh` nodes too when `geometry` is set (at most
+/// [`MAX_GEOMETRY_VALUES`] values a range; more is an error there).
+pub fn scene_of(text: &str, geometry: bool) -> Result<Scene, Error> {
     let mut s = Scene::default();
+    s.keep_geometry = geometry;
     let mut current: Option<usize> = None;
     let mut lx = Lexer::new(text);
     while let Some(first) = lx.next_token()? {
@@ -145,12 +155,14 @@ fn create(s: &mut Scene, first: &Token, words: &[Token]) -> Result<usize, Error>
         .filter(|t| !is_flag(t))
         .ok_or_else(|| Error::new(at.0, at.1, "`createNode` without a node type"))?;
     let mut name = None;
+    let mut parent = None;
     let mut i = 1;
     while i < words.len() {
         if is_flag(&words[i]) && matches!(words[i].text(), "-n" | "-name") {
             name = words.get(i + 1).map(Token::text);
             i += 1;
         } else if is_flag(&words[i]) && matches!(words[i].text(), "-p" | "-parent") {
+            parent = words.get(i + 1).and_then(|p| s.find(&node_name(p.text())));
             i += 1;
         }
         i += 1;
@@ -158,7 +170,9 @@ fn create(s: &mut Scene, first: &Token, words: &[Token]) -> Result<usize, Error>
     let name = name
         .map(node_name)
         .unwrap_or_else(|| format!("{}1", ty.text()));
-    Ok(s.add(&name, ty.text(), (ty.start, ty.end)))
+    let id = s.add(&name, ty.text(), (ty.start, ty.end));
+    s.nodes[id].parent = parent;
+    Ok(id)
 }
 
 /// A path's segments `name` or `name[i]` or `name[a:b]` (a range, only in `setAttr`).
@@ -257,10 +271,10 @@ struct Values {
 }
 
 impl Values {
-    /// Adds `t`'s value; `Err(())` when it is one past [`MAX_VALUES`] (the caller decides).
-    fn push(&mut self, t: &Token) -> Result<(), ()> {
+    /// Adds `t`'s value; `Err(())` when it is one past `cap` (the caller decides).
+    fn push(&mut self, t: &Token, cap: usize) -> Result<(), ()> {
         self.seen += 1;
-        if self.seen > MAX_VALUES {
+        if self.seen > cap {
             return Err(());
         }
         let v = value(t);
@@ -282,6 +296,12 @@ impl Values {
 fn set_attr(s: &mut Scene, node: usize, mut st: Stmt) -> Result<(), Error> {
     let ty = s.nodes[node].ty.clone();
     let shading = attrs::tables(&ty).is_some();
+    let geometry = s.keep_geometry && ty == "mesh";
+    let cap = if geometry {
+        MAX_GEOMETRY_VALUES
+    } else {
+        MAX_VALUES
+    };
     let mut path: Option<(String, (usize, usize))> = None;
     let mut values = Values::default();
     // Geometry data past the cap: read on to the `;`, nothing kept.
@@ -312,14 +332,12 @@ fn set_attr(s: &mut Scene, node: usize, mut st: Stmt) -> Result<(), Error> {
             (Tok::Str(p), None) => path = Some((p.to_string(), (t.start, t.end))),
             _ if dropped => {}
             _ => {
-                if values.push(&t).is_err() {
-                    if shading {
+                if values.push(&t, cap).is_err() {
+                    if shading || geometry {
                         return Err(Error::new(
                             st.first.0,
                             st.first.1,
-                            format!(
-                                "this `setAttr` on a {ty} node has more than {MAX_VALUES} values"
-                            ),
+                            format!("this `setAttr` on a {ty} node has more than {cap} values"),
                         )
                         .hint("a shading attribute holds a few numbers; the file may be damaged"));
                     }
@@ -358,6 +376,11 @@ fn set_attr(s: &mut Scene, node: usize, mut st: Stmt) -> Result<(), Error> {
         });
     }
     let mut vals = values.vals;
+    // Mesh geometry keeps its range whole, one element (`.fc[0]`) included.
+    if let Some((a, b)) = segs.iter().rev().find_map(|g| g.range).filter(|_| geometry) {
+        keep_geometry(s, node, &segs, (a, b - a + 1), vals, span);
+        return Ok(());
+    }
     let Some((a, b)) = range else {
         // Kept for the whole import, one per attribute set: no spare capacity.
         vals.shrink_to_fit();
@@ -391,6 +414,41 @@ fn set_attr(s: &mut Scene, node: usize, mut st: Stmt) -> Result<(), Error> {
             .insert(key(&ty, &segs, a + k as u64), set);
     }
     Ok(())
+}
+
+/// A mesh range kept whole (one entry, not one per element): the vertices, edges, faces,
+/// tweaks and the first uv set's coordinates; the other uv sets and per-vertex data are not.
+fn keep_geometry(
+    s: &mut Scene,
+    node: usize,
+    segs: &[Segment],
+    (start, count): (u64, u64),
+    mut vals: Vec<Val>,
+    at: (usize, usize),
+) {
+    let names: Vec<&str> = segs.iter().map(|g| g.name).collect();
+    let attr = match names.as_slice() {
+        [a @ ("vt" | "vrts" | "ed" | "edge" | "fc" | "face" | "pt" | "pnts")] => *a,
+        ["uvst" | "uvSet", b @ ("uvsp" | "uvSetPoints")] if segs[0].range == Some((0, 0)) => *b,
+        _ => return,
+    };
+    let attr = match attr {
+        "vrts" => "vt",
+        "edge" => "ed",
+        "face" => "fc",
+        "pnts" => "pt",
+        "uvSetPoints" => "uvsp",
+        a => a,
+    };
+    vals.shrink_to_fit();
+    s.geometry.push(super::scene::Geometry {
+        node,
+        attr: attr.to_string(),
+        start,
+        count,
+        vals,
+        at,
+    });
 }
 
 fn value(t: &Token) -> Val {

@@ -45,6 +45,22 @@ pub struct Node {
     pub attrs: BTreeMap<String, Set>,
     /// A Maya default node the file only selects or names (`:lambert1`).
     pub implicit: bool,
+    /// The DAG parent (`createNode ... -p PARENT`), as it was when this node was created.
+    pub parent: Option<usize>,
+}
+
+/// One range of a `mesh` node's geometry (`.vt[0:7]`, `.ed[0:11]`, `.fc[0:5]`,
+/// `.uvst[0].uvsp[0:13]`, `.pt[0:7]`), kept only when a scene is imported.
+#[derive(Clone, Debug)]
+pub struct Geometry {
+    pub node: usize,
+    /// The attribute's short name as written (`vt`, `ed`, `fc`, `uvsp`, `pt`).
+    pub attr: String,
+    /// The first element and the element count of the range.
+    pub start: u64,
+    pub count: u64,
+    pub vals: Vec<Val>,
+    pub at: (usize, usize),
 }
 
 /// `connectAttr src dst`.
@@ -63,6 +79,9 @@ pub struct Scene {
     pub conns: Vec<Conn>,
     /// What the reading changed (a value that is not a finite number read as 0).
     pub warnings: Vec<super::Warning>,
+    /// Whether mesh geometry is kept (`import maya --scene`), and what was kept.
+    pub keep_geometry: bool,
+    pub geometry: Vec<Geometry>,
     by_name: HashMap<String, usize>,
     /// Incoming connections of each node, by destination key.
     incoming: HashMap<usize, BTreeMap<String, usize>>,
@@ -91,6 +110,7 @@ impl Scene {
             at,
             attrs: BTreeMap::new(),
             implicit: false,
+            parent: None,
         });
         self.by_name.insert(name.to_string(), id);
         id
