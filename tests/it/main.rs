@@ -29,6 +29,7 @@ mod harbour_motion;
 mod hostile;
 mod hostile_graphs;
 mod import_maya;
+mod import_maya_scene;
 mod io_assets_textures;
 mod lsp;
 mod outline_gate;

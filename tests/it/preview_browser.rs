@@ -51,3 +51,62 @@ fn the_page_follows_edits_errors_sliders_and_the_node_picker() {
     );
     assert!(stdout.contains("browser: all checks passed"));
 }
+
+/// Two shaders in one file (the second reading `facing`, the first with a formula laid out
+/// in its doc) and two presets of the first.
+const LOOKS: &str = "/// Two tones on the light:
+///     tone = clamp(L * gain * 2)
+shader look(float gain = 0.5, color lit = #e0a040) {
+    let tone = clamp(luminance() * gain * 2.0)
+    out color Ci = lerp(rgb(0.05, 0.05, 0.3), lit, tone)
+}
+
+/// A rim where the surface turns away.
+shader rim(float width = 0.3) {
+    out color Ci = rgb(1, 1, 1) * smoothstep(0.0, width, 1.0 - facing())
+}
+";
+
+#[test]
+fn the_gallery_narrows_as_a_search_is_typed_and_filters_by_node_and_tag() {
+    if let Some(why) = missing() {
+        crate::support::skip::cannot_run(&why);
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let looks = dir.path().join("looks");
+    std::fs::create_dir_all(looks.join("presets")).unwrap();
+    std::fs::write(looks.join("look.shade"), LOOKS).unwrap();
+    for (name, lit) in [("warm", "#ff6020"), ("cool", "#2060ff")] {
+        std::fs::write(
+            looks.join(format!("presets/{name}.toml")),
+            format!("graph = \"../look.shade\"\n[params]\nlit = \"{lit}\"\n"),
+        )
+        .unwrap();
+    }
+    let out = Command::new(env!("CARGO_BIN_EXE_shadetree"))
+        .args(["gallery", "looks", "-o", "site", "--size", "24"])
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let mut cmd = Command::new("node");
+    cmd.arg(Path::new(ROOT).join("tests/browser/gallery.mjs"))
+        .arg(dir.path().join("site/index.html"));
+    if let Ok(shot) = std::env::var("SHADETREE_SCREENSHOT") {
+        cmd.arg(shot.replace(".png", "-gallery.png"));
+    }
+    let out = cmd.output().expect("node runs");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    println!("{stdout}");
+    assert!(
+        out.status.success(),
+        "{stdout}\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(stdout.contains("gallery: all checks passed"));
+}

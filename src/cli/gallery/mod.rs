@@ -1,11 +1,14 @@
-//! `shadetree gallery DIR... -o OUT/`: a swatch of every shader and preset under the folders,
+//! `shadetree gallery DIR... -o OUT/`: a swatch of every shader (each of a file's) and preset
+//! under the folders,
 //! rendered in parallel into `OUT/swatches/HASH.png` and listed in `OUT/index.html`. The hash
 //! covers everything a swatch depends on (its files' bytes, the swatch scene and size), so a
 //! second run re-renders only what changed; swatches no entry names any more are removed.
 //!
-//! One job per file: `find` (the entries), `entry` (loading one, its description and cache
-//! key), `html` (the page).
+//! One job per file: `find` (the files), `entry` (loading every shader of a file or the
+//! preset, its description and cache key, titles made unique), `doc` (a doc comment as HTML,
+//! its maths laid out), `html` (the page: a dense grid of swatches with search and filters).
 
+mod doc;
 mod entry;
 mod find;
 mod html;
@@ -64,10 +67,13 @@ pub fn run(args: &GalleryArgs) -> u8 {
         eprintln!("error: cannot make `{}`: {e}", swatches.display());
         return 3;
     }
-    let (entries, programs): (Vec<Entry>, Vec<Option<Program>>) = found
+    let loaded: Vec<Vec<(Entry, Option<Program>)>> = found
         .par_iter()
-        .map(|(p, k)| entry::load(p, *k, args.size, &env))
-        .unzip();
+        .map(|(p, k)| entry::load_all(p, *k, args.size, &env))
+        .collect();
+    let (mut entries, programs): (Vec<Entry>, Vec<Option<Program>>) =
+        loaded.into_iter().flatten().unzip();
+    entry::unique_titles(&mut entries);
     let file = |key: &str| swatches.join(format!("{key}.png"));
     let todo: Vec<(&Entry, Program)> = entries
         .iter()
