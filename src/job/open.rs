@@ -14,7 +14,7 @@ use super::recipe::{height_image, Job, KeyedGraphs};
 
 /// What a job is opened from.
 pub struct Open<'a> {
-    /// A recipe (`.toml`) or a glTF (`.gltf`, `.glb`).
+    /// A recipe (`.toml`), a glTF (`.gltf`, `.glb`) or an OBJ (`.obj`).
     pub scene: &'a Path,
     /// One graph for every material, replacing a recipe's (`--graph`).
     pub graph: Option<&'a Path>,
@@ -65,11 +65,13 @@ impl Job {
 /// compile the graphs themselves (a live preview, with its page's overrides).
 pub enum Source {
     Recipe(Box<Recipe>),
+    /// A glTF or an OBJ, as `Scene::load` read it.
     Gltf(Box<Scene>),
 }
 
 impl Source {
-    /// A recipe (`.toml`, with everything it names) or a glTF.
+    /// A recipe (`.toml`, with everything it names), or a glTF or OBJ (`Scene::load` picks
+    /// by the extension).
     pub fn load(path: &Path) -> Result<Source, JobError> {
         if path.extension().and_then(|e| e.to_str()) != Some("toml") {
             let scene = Scene::load(path).map_err(JobError::input)?;
