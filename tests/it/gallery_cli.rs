@@ -63,13 +63,14 @@ fn two_presets_are_listed_with_working_images_and_a_second_run_renders_nothing()
     );
     let html = std::fs::read_to_string(dir.path().join("site/index.html")).unwrap();
     for text in [
-        "<h2>cool</h2>",
-        "<h2>warm</h2>",
-        "<h2>look</h2>",
+        "<h2 title=\"cool\">cool</h2>",
+        "<h2 title=\"warm\">warm</h2>",
+        "<h2 title=\"look\">look</h2>",
         "<p>Two tones on the light.</p>",
-        "<code>shadetree swatch looks/presets/cool.toml -o cool.png</code>",
+        "<code class=\"cmd\">shadetree swatch looks/presets/cool.toml -o cool.png</code>",
+        "<button data-copy=\"shadetree swatch looks/presets/cool.toml -o cool.png\">copy command</button>",
         "<tr><td>gain</td><td class=\"kind\">float</td><td>0.8 <span class=\"kind\">(default 0.5)</span></td></tr>",
-        "<tr><td>lit</td><td class=\"kind\">color</td><td>#e0a040</td></tr>",
+        "<tr><td>lit</td><td class=\"kind\">color</td><td><span class=\"chip\" style=\"background:#e0a040\" title=\"#e0a040\"></span> #e0a040</td></tr>",
     ] {
         assert!(html.contains(text), "{text} missing from\n{html}");
     }
@@ -146,8 +147,35 @@ fn a_broken_shader_is_shown_with_its_diagnostic_and_the_rest_render() {
     assert!(err.contains("broken.shade:2:20"), "{err}");
     let html = std::fs::read_to_string(dir.path().join("site/index.html")).unwrap();
     assert!(
-        html.contains("<pre>") && html.contains("broken.shade:2:20"),
+        html.contains("<pre class=\"error\">") && html.contains("broken.shade:2:20"),
         "{html}"
     );
+    assert_eq!(images(&html).len(), 3);
+}
+
+#[test]
+fn every_shader_of_a_file_gets_a_card_and_no_two_cards_share_a_name() {
+    let dir = tempfile::tempdir().unwrap();
+    let looks = dir.path().join("looks");
+    std::fs::create_dir_all(&looks).unwrap();
+    let two = format!("{LOOK}\nshader rim() {{\n    out color Ci = rgb(1, 1, 1) * facing()\n}}\n");
+    std::fs::write(looks.join("a.shade"), &two).unwrap();
+    std::fs::write(looks.join("b.shade"), LOOK).unwrap();
+    let (code, out, err) = gallery(dir.path());
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(
+        out,
+        "gallery: 3 entries, 3 rendered, 0 cached, 0 failed -> site/index.html"
+    );
+    let html = std::fs::read_to_string(dir.path().join("site/index.html")).unwrap();
+    for text in [
+        "<h2 title=\"look (a.shade)\">look (a.shade)</h2>",
+        "<h2 title=\"look (b.shade)\">look (b.shade)</h2>",
+        "<h2 title=\"rim\">rim</h2>",
+        "data-nodes=\"facingRatio mul rgb\"",
+        "<button data-copy=\"shadetree eval looks/a.shade --shader rim\">copy command</button>",
+    ] {
+        assert!(html.contains(text), "{text} missing from\n{html}");
+    }
     assert_eq!(images(&html).len(), 3);
 }

@@ -12,7 +12,7 @@ const HEAD: &str = "//Maya ASCII 2024 scene\nrequires maya \"2024\";\n";
 
 /// A red lambert on a cube of width 2 moved up 1 and turned 90 degrees about Y, a triangle
 /// of mesh data under a transform moved +3 in X, a camera at z = 10 looking down -Z with a
-/// 50 mm lens, and a sun pointing down.
+/// 50 mm lens, and a sun pointing down and away from it.
 const SCENE: &str = r#"createNode transform -n "box";
 	setAttr ".t" -type "double3" 0 1 0 ;
 	setAttr ".r" -type "double3" 0 90 0 ;
@@ -30,7 +30,7 @@ createNode camera -n "shotShape" -p "shot";
 	setAttr ".fl" 50;
 	setAttr ".coi" 10;
 createNode transform -n "sun";
-	setAttr ".r" -type "double3" -90 0 0 ;
+	setAttr ".r" -type "double3" -45 0 0 ;
 createNode directionalLight -n "sunShape" -p "sun";
 	setAttr ".in" 2;
 createNode polyCube -n "polyCube1";
@@ -74,7 +74,7 @@ fn meshes_camera_and_light_become_a_recipe_beside_the_shaders_that_renders() {
         "[camera]  # \"shot\"\nposition = [0, 0, 10]\nlook_at = [0, 0, 0]\nup = [0, 1, 0]\nfov = 26.9947\n",
         "[[object]]\nname = \"box\"\nshape = \"box\"\nsize = [2, 1, 1]\ntranslate = [0, 1, 0]\nrotate = [0, 90, 0]\nscale = [1, 1, 1]\n",
         "[[shading.assign]]\nobject = \"box\"\ngraph = \"red.shade\"\n",
-        "[[light]]\nname = \"sun\"\ntype = \"directional\"\ncolor = [1, 1, 1]\nintensity = 2\ndirection = [0, -1, 0]\n",
+        "[[light]]\nname = \"sun\"\ntype = \"directional\"\ncolor = [1, 1, 1]\nintensity = 2\ndirection = [0, -0.7071, -0.7071]\n",
     ] {
         assert!(recipe.contains(want), "`{want}` missing from\n{recipe}");
     }
@@ -98,10 +98,11 @@ fn meshes_camera_and_light_become_a_recipe_beside_the_shaders_that_renders() {
         ],
     );
     assert!(o.status.success(), "{}", stderr(&o));
-    // The red cube fills the middle of the frame.
+    // The red cube, its front face lit by the sun, above the middle of the frame: its centre
+    // (0, 1, 1) is 1 / (9 tan 13.5 degrees) = 0.46 of the half height up, row 13.
     let img = image::open(d.join("out.png")).unwrap().to_rgb8();
-    let [r, g, b] = img.get_pixel(32, 24).0;
-    assert!(r > 100 && g < 40 && b < 40, "{:?}", [r, g, b]);
+    let [r, g, b] = img.get_pixel(32, 13).0;
+    assert!(r > 60 && g < 20 && b < 20, "{:?}", [r, g, b]);
 }
 
 #[test]

@@ -130,6 +130,12 @@ impl Stage<'_> {
         let name = s.nodes[holder].name.clone();
         let world = dag::world(s, holder);
         if let Some(data) = mesh::gather(s, node)? {
+            // Names are data: a control character (a newline) would end the `o` line early.
+            let name: String = name
+                .trim()
+                .chars()
+                .map(|c| if c.is_control() { '_' } else { c })
+                .collect();
             let (text, tris, base) = mesh::obj(&data, &name, world, self.base);
             self.obj.push_str(&text);
             self.base = base;
