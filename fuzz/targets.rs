@@ -215,10 +215,16 @@ pub fn maya(data: &[u8]) {
         scene: &p,
         materials: &[],
         out_dir: setup(),
+        stage: true,
     };
     let Ok(import) = shadetree::import::maya::import(&req) else {
         return;
     };
+    // The staged recipe is TOML whatever the scene names hold.
+    if let Some(st) = &import.staged {
+        let parsed = st.recipe.parse::<toml::Table>();
+        assert!(parsed.is_ok(), "the recipe does not parse:\n{}", st.recipe);
+    }
     let _ = diag::render_all(&import.diagnostics, &import.sources);
     for shader in &import.shaders {
         let mut lib = Library::default();
