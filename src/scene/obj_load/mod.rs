@@ -266,10 +266,7 @@ fn primitive(
             .map(|c| Vec3::from_slice(c).normalize_or_zero())
             .collect()
     });
-    if normals
-        .as_ref()
-        .is_some_and(|ns| ns.iter().any(|v| *v == Vec3::ZERO))
-    {
+    if normals.as_ref().is_some_and(|ns| ns.contains(&Vec3::ZERO)) {
         warnings.push(format!(
             "object `{}`: a normal of zero length; smooth normals are generated instead",
             crate::io::text::escape_line(name)
