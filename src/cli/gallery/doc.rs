@@ -1,9 +1,23 @@
-//! A doc comment as HTML with its maths laid out: paragraphs split at blank lines, lines
+//! Text as HTML (`escape`), and a doc comment as HTML with its maths laid out: paragraphs split at blank lines, lines
 //! indented past the paragraph's (a table of terms, a formula on its own) kept as they are
 //! in a `<pre>`, `code` spans in `<code>`, and outside code the subscripts and superscripts
 //! of names (`B_i`, `Y_{k-1}`, `x^2`) set as `<sub>` and `<sup>`.
 
-use super::html::escape;
+/// Text safe inside HTML elements and attribute values.
+pub fn escape(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    for c in s.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&#39;"),
+            c => out.push(c),
+        }
+    }
+    out
+}
 
 /// The HTML of `lines` (each without its `///`, leading spaces kept).
 pub fn html(lines: &[String]) -> String {
@@ -123,6 +137,14 @@ mod tests {
 
     fn lines(s: &str) -> Vec<String> {
         s.lines().map(String::from).collect()
+    }
+
+    #[test]
+    fn markup_is_escaped() {
+        assert_eq!(
+            escape("<a href=\"x\">&'"),
+            "&lt;a href=&quot;x&quot;&gt;&amp;&#39;"
+        );
     }
 
     #[test]

@@ -6,24 +6,9 @@
 use std::collections::BTreeSet;
 use std::fmt::Write;
 
+use super::doc::escape;
 use super::entry::Entry;
 use super::find::Kind;
-
-/// Text safe inside HTML elements and attribute values.
-pub fn escape(s: &str) -> String {
-    let mut out = String::with_capacity(s.len());
-    for c in s.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            '\'' => out.push_str("&#39;"),
-            c => out.push(c),
-        }
-    }
-    out
-}
 
 const STYLE: &str = "body{margin:0;font:13px/1.4 system-ui,sans-serif;background:#1e1e22;color:#ddd}
 header{position:sticky;top:0;z-index:1;display:flex;flex-wrap:wrap;gap:8px;align-items:center;
@@ -223,18 +208,5 @@ fn chip_if(ty: &str, value: &str) -> String {
         chip(value)
     } else {
         String::new()
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn markup_is_escaped() {
-        assert_eq!(
-            escape("<a href=\"x\">&'"),
-            "&lt;a href=&quot;x&quot;&gt;&amp;&#39;"
-        );
     }
 }
