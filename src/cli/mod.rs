@@ -164,10 +164,10 @@ enum Command {
         #[arg(long = "kernel-shape", value_enum, default_value_t = textures::Shape::Box)]
         shape: textures::Shape,
     },
-    /// Render a glTF (.gltf/.glb) or a recipe (.toml) with shade-tree graphs
+    /// Render a glTF (.gltf/.glb), an OBJ (.obj) or a recipe (.toml) with shade-tree graphs
     #[command(args_override_self = true)]
     Render {
-        /// A .gltf/.glb scene or a recipe .toml
+        /// A .gltf/.glb or .obj scene, or a recipe .toml
         scene: PathBuf,
         #[command(flatten)]
         args: render::RenderArgs,
