@@ -216,11 +216,12 @@ run_job() {
     echo "$states"
     if [ "$(echo "$states" | grep -c COMPLETED)" -ne 4 ]; then
         echo "FAIL: not every task completed"
-        cat slurm-"$job"_*.out 2>/dev/null || true
+        cat farm/shadetree-scene-"$job"_*.log 2>/dev/null || true
         exit 1
     fi
     echo "== task logs:"
-    for f in slurm-"$job"_*.out; do
+    # `farm slurm` sends each task's log beside the frames (#SBATCH --output).
+    for f in farm/shadetree-scene-"$job"_*.log; do
         echo "-- $f"
         cat "$f"
     done
@@ -242,7 +243,7 @@ run_job
 for task in 1 2 3 4; do
     want='skip-existing: 3 of 3 frames finished, rendering 0'
     [ "$task" = 2 ] && want='skip-existing: 2 of 3 frames finished, rendering 1'
-    if ! grep -qF "$want" "slurm-${JOB}_$task.out"; then
+    if ! grep -qF "$want" "farm/shadetree-scene-${JOB}_$task.log"; then
         echo "FAIL: task $task of the resubmission did not print: $want"
         exit 1
     fi

@@ -98,6 +98,23 @@ impl Scene {
         }
     }
 
+    /// The bytes of scene file `path` (`what` it is, for the message), read through the path
+    /// policy with the scene-file cap.
+    fn read_file(path: &Path, what: &'static str) -> Result<Vec<u8>, SceneError> {
+        std::fs::metadata(path).map_err(|source| SceneError::Io {
+            file: path.to_path_buf(),
+            what: "the file".into(),
+            source,
+        })?;
+        crate::io::policy::current()
+            .read(path, crate::io::policy::cap::GLTF, what)
+            .map_err(|e| SceneError::Refused {
+                file: path.to_path_buf(),
+                what: "the file".into(),
+                problem: e,
+            })
+    }
+
     /// An empty scene to assemble procedural objects into.
     pub fn new() -> Scene {
         Scene::default()

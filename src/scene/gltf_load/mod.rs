@@ -76,18 +76,7 @@ type Problem = (String, String);
 /// naming the file. Never panics, whatever the file holds.
 pub(super) fn load(path: &Path) -> Result<Scene, SceneError> {
     {
-        std::fs::metadata(path).map_err(|source| SceneError::Io {
-            file: path.to_path_buf(),
-            what: "the file".into(),
-            source,
-        })?;
-        let bytes = crate::io::policy::current()
-            .read(path, crate::io::policy::cap::GLTF, "a glTF file")
-            .map_err(|e| SceneError::Refused {
-                file: path.to_path_buf(),
-                what: "the file".into(),
-                problem: e,
-            })?;
+        let bytes = Scene::read_file(path, "a glTF file")?;
         // The crate has panicked on malformed input before (GLTF.md); keep a panic inside
         // this file's load from taking the whole program down.
         match catch_unwind(AssertUnwindSafe(|| load_bytes(path, &bytes))) {

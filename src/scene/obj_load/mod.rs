@@ -74,18 +74,7 @@ impl From<At> for SceneError {
 
 /// Loads an OBJ file. Never panics, whatever the files hold.
 pub fn load(path: &Path) -> Result<Scene, SceneError> {
-    std::fs::metadata(path).map_err(|source| SceneError::Io {
-        file: path.to_path_buf(),
-        what: "the file".into(),
-        source,
-    })?;
-    let bytes = crate::io::policy::current()
-        .read(path, crate::io::policy::cap::GLTF, "an OBJ file")
-        .map_err(|e| SceneError::Refused {
-            file: path.to_path_buf(),
-            what: "the file".into(),
-            problem: e,
-        })?;
+    let bytes = Scene::read_file(path, "an OBJ file")?;
     let text = String::from_utf8(bytes).map_err(|e| {
         At::new(
             path,
