@@ -102,8 +102,8 @@ enum Channels {
 }
 
 impl Stochastic {
-    /// Builds the Gaussianised copy and inverse tables of `source` (a sort of each channel of
-    /// each level: about a tenth of a second for nine 256x256 tones).
+    /// Builds the Gaussianised copy and inverse tables of `source` (a sort of each distinct
+    /// channel of each level: red and alpha of a grey image).
     pub fn new(source: Arc<Texture>) -> Stochastic {
         let l0 = source.levels[0];
         let base = &source.texels[..(l0.width as usize * l0.height as usize)];
