@@ -415,22 +415,32 @@ pub(crate) fn octaves(pixels: f32, footprint: f32, scale: f32) -> [(f32, f32); 2
 }
 
 impl TriplanarKernel {
+    /// Each plane's turn along the `direction` field at normal `n` and the angle step; `None`
+    /// without a field, or where it is zero at this point (a graph's switch set to 0), which
+    /// draws as without one. The same at every octave, so found once per evaluation.
+    fn turns(&self, f: &mut Frame<'_>, n: Vec3) -> Option<([f32; 3], f32)> {
+        let step = self.follow?;
+        let d = f.get(Triplanar::DIRECTION).truncate();
+        (d != Vec3::ZERO).then(|| {
+            let rotate = f.get(Triplanar::ROTATE).truncate();
+            (field_turns(d, n, self.up, rotate), step)
+        })
+    }
+
     /// The blended lookups of the three planes at world `scale`; `w` is [`weights`] of the
     /// normal (the same at every scale, so computed once per evaluation).
-    fn lookup(&self, f: &mut Frame<'_>, scale: f32, mut w: Vec3) -> Vec4 {
+    fn lookup(
+        &self,
+        f: &mut Frame<'_>,
+        scale: f32,
+        mut w: Vec3,
+        turns: Option<([f32; 3], f32)>,
+    ) -> Vec4 {
         let p = f.get(Triplanar::POSITION).truncate() * scale;
         let n = f.get(Triplanar::NORMAL).truncate();
-        let rotate = f.get(Triplanar::ROTATE).truncate();
-        let field = self
-            .follow
-            .map(|step| (f.get(Triplanar::DIRECTION).truncate(), step));
-        // A zero field at this point (a graph's switch set to 0) draws as without one.
-        let (coords, turns) = match field.filter(|(d, _)| *d != Vec3::ZERO) {
-            None => (face_coords(p, n, self.up, rotate), None),
-            Some((d, step)) => {
-                let turns = field_turns(d, n, self.up, rotate);
-                (face_coords(p, n, self.up, Vec3::ZERO), Some((turns, step)))
-            }
+        let coords = match turns {
+            None => face_coords(p, n, self.up, f.get(Triplanar::ROTATE).truncate()),
+            Some(_) => face_coords(p, n, self.up, Vec3::ZERO),
         };
         if self.patch {
             w = patch(w, &coords);
@@ -475,10 +485,11 @@ impl Kernel for TriplanarKernel {
         let footprint = f.ctx().geom().footprint;
         let n = f.get(Triplanar::NORMAL).truncate();
         let weights = weights(n, f.float(Triplanar::BLEND));
+        let turns = self.turns(f, n);
         let mut sum = Vec4::ZERO;
         for (s, w) in octaves(f.float(Triplanar::PIXELS), footprint, scale) {
             if w > 0.0 {
-                sum += self.lookup(f, s, weights) * w;
+                sum += self.lookup(f, s, weights, turns) * w;
             }
         }
         f.set_color(0, sum.truncate());

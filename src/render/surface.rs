@@ -72,21 +72,8 @@ impl Renderer<'_> {
         };
         let dpdx = transfer(ray.dodx, ray.dddx);
         let dpdy = transfer(ray.dody, ray.dddy);
-        // Barycentric derivatives: least squares of dp = a e1 + b e2.
-        let gram = Mat3::from_cols(
-            Vec3::new(e1.dot(e1), e1.dot(e2), 0.0),
-            Vec3::new(e1.dot(e2), e2.dot(e2), 0.0),
-            Vec3::Z,
-        );
-        let inv = if gram.determinant().abs() > 1e-30 {
-            gram.inverse()
-        } else {
-            Mat3::ZERO
-        };
-        let bary = |dp: Vec3| {
-            let ab = inv * Vec3::new(e1.dot(dp), e2.dot(dp), 0.0);
-            (ab.x, ab.y)
-        };
+        // Barycentric derivatives.
+        let bary = edge_weights(e1, e2);
         let (bx, by) = (bary(dpdx), bary(dpdy));
         let footprint_of = |uv: &[Vec2]| {
             let (d1, d2) = (uv[i1] - uv[i0], uv[i2] - uv[i0]);
@@ -167,21 +154,28 @@ impl Renderer<'_> {
         let o = &f.positions_object;
         let (e1, e2) = (p[i1] - p[i0], p[i2] - p[i0]);
         let along = d - n * n.dot(d);
-        let (a, b) = edge_weights(e1, e2, along);
+        let (a, b) = edge_weights(e1, e2)(along);
         (o[i1] - o[i0]) * a + (o[i2] - o[i0]) * b + n_object * n.dot(d)
     }
 }
 
-/// The `(a, b)` of `a e1 + b e2` nearest to `v` (least squares); zeros for a degenerate
-/// triangle.
-fn edge_weights(e1: Vec3, e2: Vec3, v: Vec3) -> (f32, f32) {
-    let (g11, g12, g22) = (e1.dot(e1), e1.dot(e2), e2.dot(e2));
-    let det = g11 * g22 - g12 * g12;
-    if det.abs() <= 1e-30 {
-        return (0.0, 0.0);
+/// For a triangle of edges `e1`, `e2`: the `(a, b)` of `a e1 + b e2` nearest to a vector
+/// (least squares); zeros for a degenerate triangle.
+fn edge_weights(e1: Vec3, e2: Vec3) -> impl Fn(Vec3) -> (f32, f32) {
+    let gram = Mat3::from_cols(
+        Vec3::new(e1.dot(e1), e1.dot(e2), 0.0),
+        Vec3::new(e1.dot(e2), e2.dot(e2), 0.0),
+        Vec3::Z,
+    );
+    let inv = if gram.determinant().abs() > 1e-30 {
+        gram.inverse()
+    } else {
+        Mat3::ZERO
+    };
+    move |v: Vec3| {
+        let ab = inv * Vec3::new(e1.dot(v), e2.dot(v), 0.0);
+        (ab.x, ab.y)
     }
-    let (r1, r2) = (e1.dot(v), e2.dot(v));
-    ((g22 * r1 - g12 * r2) / det, (g11 * r2 - g12 * r1) / det)
 }
 
 /// The shading normal bent by a tangent-space normal `t` (glTF: `(2 texel - 1) * (scale,
@@ -207,8 +201,8 @@ mod tests {
     fn edge_weights_recover_a_vector_in_the_plane() {
         let (e1, e2) = (Vec3::new(2.0, 0.0, 0.0), Vec3::new(1.0, 1.0, 0.0));
         // v = 0.5 e1 + 2 e2 = (3, 2, 0); the z part is out of the plane and ignored
-        assert_eq!(edge_weights(e1, e2, Vec3::new(3.0, 2.0, 5.0)), (0.5, 2.0));
-        assert_eq!(edge_weights(e1, e1, Vec3::X), (0.0, 0.0));
+        assert_eq!(edge_weights(e1, e2)(Vec3::new(3.0, 2.0, 5.0)), (0.5, 2.0));
+        assert_eq!(edge_weights(e1, e1)(Vec3::X), (0.0, 0.0));
     }
 
     #[test]
