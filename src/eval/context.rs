@@ -6,6 +6,7 @@
 //! graph uses ([`ServiceSet`]) so a render traces only those rays. A render backs the trait
 //! with the tracer; tests and `shadetree eval` back it with given values ([`GivenContext`]).
 
+use super::PixelMemo;
 pub use crate::lines::style::Style;
 pub use crate::math::shading::SpecularModel;
 use crate::types::{Type, Value};
@@ -218,6 +219,11 @@ macro_rules! services {
         /// §15).
         pub trait ShadingContext {
             fn geom(&self) -> &Geom;
+            /// Where a lookup node shares its value among the camera samples of a pixel, with
+            /// the pixel's key; `None` outside a render's camera samples (each call computes).
+            fn pixel_memo(&self) -> Option<(&PixelMemo, u32)> {
+                None
+            }
             $($(#[$doc])* fn $name(&self, $($arg: $argty),*) -> $ty;)*
         }
 
@@ -229,6 +235,10 @@ macro_rules! services {
             fn geom(&self) -> &Geom;
             /// The values this hit's `cached` services have traced.
             fn cache(&self) -> &ServiceCache;
+            /// As [`ShadingContext::pixel_memo`].
+            fn pixel_memo(&self) -> Option<(&PixelMemo, u32)> {
+                None
+            }
             $($(#[$doc])* fn $trace(&self, $($arg: $argty),*) -> $ty;)*
         }
 
@@ -243,6 +253,9 @@ macro_rules! services {
         impl<T: Tracer> ShadingContext for T {
             fn geom(&self) -> &Geom {
                 Tracer::geom(self)
+            }
+            fn pixel_memo(&self) -> Option<(&PixelMemo, u32)> {
+                Tracer::pixel_memo(self)
             }
             $(fn $name(&self, $($arg: $argty),*) -> $ty {
                 services!(@ask $keep Tracer::cache(self).$name,

@@ -5,6 +5,7 @@
 
 pub mod context;
 pub mod kernel;
+mod memo;
 pub mod program;
 
 #[cfg(test)]
@@ -14,4 +15,5 @@ pub use context::{
     Tracer,
 };
 pub use kernel::{Arg, Code, Frame, Instr, Kernel, NO_BLOCK};
+pub use memo::PixelMemo;
 pub use program::{Machine, Program, ProgramInput, ProgramOutput};

@@ -87,7 +87,10 @@ NaN blend reads as 1). Weights below 1e-4 skip their lookup and the others are r
 `footprint` is the world-space width of the pixel at the hit: the plane coordinates are scaled
 positions, and projecting a surface patch onto an axis plane never enlarges it, so this is the
 largest extent the pixel can cover on any plane. (With object-space positions on a scaled
-object the footprint is off by the object's scale.)";
+object the footprint is off by the object's scale.) In a render the lookup is made once per
+pixel and object, at the first camera sample that asks for it, and the pixel's other samples
+reuse it (as MSAA shades once per pixel): the filter already averages over the pixel, so the
+extra samples would add cost, not detail; edges, shadows and lines stay per sample.";
 
 const UPAXES: &[&str] = &["x", "y", "z"];
 
@@ -481,6 +484,22 @@ impl TriplanarKernel {
 
 impl Kernel for TriplanarKernel {
     fn eval(&self, f: &mut Frame<'_>) {
+        let ctx = f.ctx();
+        let sum = match ctx.pixel_memo() {
+            Some((memo, pixel)) => {
+                let node = self as *const Self as usize;
+                memo.get_or(pixel, ctx.geom().object_id, node, || self.blend(f))
+            }
+            None => self.blend(f),
+        };
+        f.set_color(0, sum.truncate());
+        f.set_float(1, sum.w);
+    }
+}
+
+impl TriplanarKernel {
+    /// Colour and alpha: the octaves' blended plane lookups.
+    fn blend(&self, f: &mut Frame<'_>) -> Vec4 {
         let scale = f.float(Triplanar::SCALE);
         let footprint = f.ctx().geom().footprint;
         let n = f.get(Triplanar::NORMAL).truncate();
@@ -492,8 +511,7 @@ impl Kernel for TriplanarKernel {
                 sum += self.lookup(f, s, weights, turns) * w;
             }
         }
-        f.set_color(0, sum.truncate());
-        f.set_float(1, sum.w);
+        sum
     }
 }
 

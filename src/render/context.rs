@@ -10,7 +10,9 @@ use std::cell::{Cell, RefCell};
 
 use glam::{Vec2, Vec3, Vec4};
 
-use crate::eval::{Geom, Machine, ServiceCache, ShadingContext, SpecularModel, Style, Tracer};
+use crate::eval::{
+    Geom, Machine, PixelMemo, ServiceCache, ShadingContext, SpecularModel, Style, Tracer,
+};
 use crate::math::color::lum_maya;
 use crate::math::shading::{specular_term, surface_luminance, IncidentLight};
 use crate::scene::LightKind;
@@ -35,6 +37,8 @@ pub struct Machines<'a> {
     pub(crate) probes: RefCell<PixelProbes>,
     /// The AO directions of the pixel being rendered, per depth.
     ao: Vec<RefCell<PixelAo>>,
+    /// The texture lookups of the pixel being rendered (camera samples only).
+    memo: PixelMemo,
 }
 
 /// One outline probe ray and its closest hit.
@@ -103,6 +107,7 @@ impl<'a> Machines<'a> {
                 .collect(),
             probes: RefCell::new(PixelProbes::default()),
             ao: (0..=max_depth).map(|_| RefCell::default()).collect(),
+            memo: PixelMemo::default(),
         }
     }
 
@@ -482,6 +487,11 @@ impl<'r, 'a> TraceContext<'r, 'a> {
 impl Tracer for TraceContext<'_, '_> {
     fn geom(&self) -> &Geom {
         &self.geom
+    }
+
+    fn pixel_memo(&self) -> Option<(&PixelMemo, u32)> {
+        // A reflection's lookups belong to the reflected point, which moves with the sample.
+        (self.depth == 0).then_some((&self.machines.memo, self.id.pixel))
     }
 
     fn cache(&self) -> &ServiceCache {
