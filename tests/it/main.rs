@@ -27,6 +27,7 @@ mod fmt_cli;
 mod gallery_cli;
 mod gen_sunset;
 mod gltf_materials;
+mod gltf_validator;
 mod harbour;
 mod harbour_motion;
 mod hostile;
