@@ -66,7 +66,7 @@ pub enum Gen {
         file: PathBuf,
         /// The painting the forms follow: canna (Red Canna), iris (Black Iris), jimson (Jimson
         /// Weed), poppy (Oriental Poppies), or plain (smooth fan petals)
-        #[arg(long, default_value = "canna", value_parser = parse_style)]
+        #[arg(long, default_value = "canna", value_parser = Style::parse)]
         style: Style,
         /// Petals per whorl [default: the style's]
         #[arg(long)]
@@ -253,17 +253,6 @@ fn failed(e: crate::synth::SynthError) -> u8 {
 }
 
 /// `--style NAME`: one of [`Style::ALL`].
-fn parse_style(name: &str) -> Result<Style, String> {
-    Style::ALL
-        .iter()
-        .find(|(_, n)| *n == name)
-        .map(|(s, _)| *s)
-        .ok_or_else(|| {
-            let names: Vec<&str> = Style::ALL.iter().map(|(_, n)| *n).collect();
-            format!("no flower style `{name}`: give one of {}", names.join(", "))
-        })
-}
-
 fn flower(
     file: &Path,
     style: Style,

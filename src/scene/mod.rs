@@ -98,6 +98,11 @@ impl Scene {
         }
     }
 
+    /// A scene from glTF binary `bytes` made in memory (a generator's), named `name` in messages.
+    pub fn from_glb(name: &Path, bytes: &[u8]) -> Result<Scene, SceneError> {
+        gltf_load::load_bytes(name, bytes)
+    }
+
     /// The bytes of scene file `path` (`what` it is, for the message), read through the path
     /// policy with the scene-file cap.
     fn read_file(path: &Path, what: &'static str) -> Result<Vec<u8>, SceneError> {

@@ -278,29 +278,78 @@ fn gen_flower_and_edgemap_write_their_files_and_refuse_bad_flags() {
 const EXAMPLES: [(&str, &str); 3] = [("canna", "canna"), ("iris", "iris"), ("jimson", "jimson")];
 
 #[test]
-fn the_shipped_flowers_and_edge_map_are_what_the_generators_make() {
+fn a_recipe_flower_is_the_flower_gen_flower_writes() {
     let tmp = tempfile::tempdir().unwrap();
-    for (name, style) in EXAMPLES {
-        let glb = tmp.path().join(format!("{name}.glb"));
+    let glb = tmp.path().join("iris.glb");
+    let o = shadetree(&[
+        "gen",
+        "flower",
+        "-o",
+        glb.to_str().unwrap(),
+        "--style",
+        "iris",
+        "--seconds",
+        "1.9",
+        "--resolution",
+        "12",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let rest = "width = 48\nheight = 48\nspp = 1\n";
+    let flower = "[flower]\nstyle = \"iris\"\nseconds = 1.9\nresolution = 12\n";
+    let recipes = [
+        ("file.toml", format!("gltf = \"iris.glb\"\n{rest}")),
+        ("made.toml", format!("{rest}{flower}")),
+    ];
+    let mut pixels = Vec::new();
+    for (name, text) in &recipes {
+        let recipe = tmp.path().join(name);
+        std::fs::write(&recipe, text).unwrap();
+        let png = tmp.path().join(format!("{name}.png"));
         let o = shadetree(&[
-            "gen",
-            "flower",
+            "render",
+            recipe.to_str().unwrap(),
             "-o",
-            glb.to_str().unwrap(),
-            "--style",
-            style,
-            "--seconds",
-            "1.9",
-            "--resolution",
-            "24",
+            png.to_str().unwrap(),
         ]);
-        assert!(o.status.success(), "{}", stderr(&o));
-        assert!(
-            std::fs::read(&glb).unwrap()
-                == std::fs::read(root().join(format!("examples/flower/{name}.glb"))).unwrap(),
-            "examples/flower/{name}.glb is stale: regenerate it with the command in {name}.toml"
-        );
+        assert!(o.status.success(), "{name}: {}", stderr(&o));
+        pixels.push(image::open(&png).unwrap().to_rgba8());
     }
+    assert!(
+        pixels[0] == pixels[1],
+        "the [flower] scene differs from gen flower's file"
+    );
+
+    // Bad tables: both sources, an unknown style, a resolution out of range; each names the
+    // line of `[flower]` and exits 1.
+    let bad = [
+        (
+            format!("gltf = \"iris.glb\"\n{rest}{flower}"),
+            "give `gltf` or `[flower]`, not both",
+        ),
+        (
+            format!("{rest}[flower]\nstyle = \"rose\"\n"),
+            "no flower style `rose`: give one of",
+        ),
+        (
+            format!("{rest}[flower]\nresolution = 500\n"),
+            "resolution 500: give 2 to 128",
+        ),
+    ];
+    for (text, want) in bad {
+        let recipe = tmp.path().join("bad.toml");
+        std::fs::write(&recipe, &text).unwrap();
+        let o = shadetree(&["render", recipe.to_str().unwrap(), "-o", "/dev/null/x.png"]);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(1), "{text}: {err}");
+        let line = text.lines().position(|l| l == "[flower]").unwrap() + 1;
+        let at = format!("bad.toml:{line}:");
+        assert!(err.contains(want) && err.contains(&at), "{text}: {err}");
+    }
+}
+
+#[test]
+fn the_shipped_edge_map_is_what_the_generator_makes() {
+    let tmp = tempfile::tempdir().unwrap();
     let png = tmp.path().join("e.png");
     let o = shadetree(&[
         "gen",

@@ -111,7 +111,7 @@ fn invalid(path: &Path, (location, problem): Problem) -> SceneError {
     }
 }
 
-fn load_bytes(path: &Path, bytes: &[u8]) -> Result<Scene, SceneError> {
+pub(super) fn load_bytes(path: &Path, bytes: &[u8]) -> Result<Scene, SceneError> {
     if bytes.is_empty() {
         return Err(parse_error(path, "the file is empty"));
     }

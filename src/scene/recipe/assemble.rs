@@ -8,11 +8,12 @@ use glam::{Mat4, Vec2, Vec3, Vec4};
 use super::closeup;
 use super::error::{RecipeError, Source};
 use super::schema::{
-    Aim, CameraSpec, DepthmeshSpec, Framing, LatheSpec, LightKindSpec, LightSpec, ObjectSpec,
-    RecipeFile, Sets, ShapeSpec, WaterSpec,
+    Aim, CameraSpec, DepthmeshSpec, FlowerRecipe, Framing, LatheSpec, LightKindSpec, LightSpec,
+    ObjectSpec, RecipeFile, Sets, ShapeSpec, WaterSpec,
 };
 use super::target::{euler_degrees, track, Names};
 use super::{Binding, GraphSpec, HeightImage, Recipe, Settings};
+use crate::scene::procedural::flower::{self, FlowerSpec, Style};
 use crate::scene::procedural::{Floater, Water, Wave};
 use crate::scene::projector::{depth_mesh, DepthRange};
 use crate::scene::{
@@ -20,6 +21,19 @@ use crate::scene::{
     Primitive, Scene, SceneLight, Transform,
 };
 use crate::scene::{Projector, Projectors};
+
+/// The `[flower]` table's scene, made as `gen flower` makes it (the same bytes).
+fn flower(f: &FlowerRecipe) -> Result<Scene, String> {
+    let style = Style::parse(&f.style)?;
+    let form = style.form();
+    let petals = f.petals.unwrap_or(form.petals);
+    let whorls = f.whorls.unwrap_or(form.whorls);
+    let spec = FlowerSpec::new(petals, whorls, f.resolution, f.seconds)
+        .map_err(|e| e.to_string().replace("--", ""))?
+        .with_style(style);
+    let name = format!("the generated {} flower", style.name());
+    Scene::from_glb(Path::new(&name), &flower::glb::write(&spec)).map_err(|e| e.to_string())
+}
 
 pub(super) fn assemble(src: Source, images: HeightImage) -> Result<Recipe, RecipeError> {
     let spec: RecipeFile = toml::from_str(&src.text).map_err(|e| {
@@ -29,9 +43,14 @@ pub(super) fn assemble(src: Source, images: HeightImage) -> Result<Recipe, Recip
     })?;
     let dir = src.dir().to_path_buf();
     let rel = |p: &Path| dir.join(p);
-    let mut scene = match &spec.gltf {
-        Some(g) => Scene::load(rel(g.get_ref()))?,
-        None => Scene::new(),
+    let mut scene = match (&spec.gltf, &spec.flower) {
+        (Some(_), Some(f)) => {
+            let message = "give `gltf` or `[flower]`, not both: the flower is the scene";
+            return Err(src.error(f.span(), message));
+        }
+        (Some(g), None) => Scene::load(rel(g.get_ref()))?,
+        (None, Some(f)) => flower(f.get_ref()).map_err(|e| src.error(f.span(), e))?,
+        (None, None) => Scene::new(),
     };
     materials(&spec, &mut scene, &src)?;
     let projectors = projectors(&spec, &src)?;

@@ -6,6 +6,9 @@
 //! background = [1.0, 1.0, 1.0]        # linear RGB; absent = transparent
 //! output = "out.png"                  # and/or exr = "out.exr", aov = ["depth", "ao"]
 //!
+//! [flower]                            # instead of gltf: the flower `gen flower` makes
+//! style = "canna"                     # also petals, whorls, seconds (2), resolution (24)
+//!
 //! [shading]                           # the default graph (else the built-in one)
 //! graph = "toon.shade"
 //! set = { lineWidth = "2" }           # parameter overrides, values as in --set
@@ -394,6 +397,33 @@ fn sixteen() -> u32 {
     16
 }
 
+/// `[flower]`: the scene is a blooming flower made as `gen flower` makes it (instead of a
+/// `gltf` file), so a recipe can ask for any resolution without a file to ship.
+#[derive(Debug, Deserialize, Clone)]
+#[serde(deny_unknown_fields)]
+pub struct FlowerRecipe {
+    #[serde(default = "FlowerRecipe::default_style")]
+    pub style: String,
+    pub petals: Option<u32>,
+    pub whorls: Option<u32>,
+    #[serde(default = "FlowerRecipe::default_seconds")]
+    pub seconds: f32,
+    #[serde(default = "FlowerRecipe::default_resolution")]
+    pub resolution: u32,
+}
+
+impl FlowerRecipe {
+    fn default_style() -> String {
+        "canna".into()
+    }
+    fn default_seconds() -> f32 {
+        2.0
+    }
+    fn default_resolution() -> u32 {
+        24
+    }
+}
+
 #[derive(Debug, Deserialize, Clone, Default)]
 #[serde(deny_unknown_fields)]
 pub struct CameraSpec {
@@ -478,6 +508,7 @@ pub struct AnimateSpec {
 #[serde(deny_unknown_fields)]
 pub struct RecipeFile {
     pub gltf: Option<Spanned<PathBuf>>,
+    pub flower: Option<Spanned<FlowerRecipe>>,
     pub width: Option<u32>,
     pub height: Option<u32>,
     pub spp: Option<u32>,

@@ -304,6 +304,18 @@ impl Style {
         }
     }
 
+    /// The style called `name`, or a message listing the names.
+    pub fn parse(name: &str) -> Result<Style, String> {
+        Style::ALL
+            .iter()
+            .find(|(_, n)| *n == name)
+            .map(|(s, _)| *s)
+            .ok_or_else(|| {
+                let names: Vec<&str> = Style::ALL.iter().map(|(_, n)| *n).collect();
+                format!("no flower style `{name}`: give one of {}", names.join(", "))
+            })
+    }
+
     pub fn name(self) -> &'static str {
         Style::ALL
             .iter()
