@@ -20,7 +20,8 @@ use crate::texture::{ColorSpace, Texture, TextureCache};
 
 use super::shared_bvh::{BvhUse, SharedBvh};
 use crate::render::{
-    load_graph, Aov, Image, Progress, RenderError, RenderSettings, Renderer, Shading, View,
+    load_graph, Aov, Image, Progress, RayCounts, RenderError, RenderSettings, Renderer, Shading,
+    Stale, TracedFrame, View,
 };
 
 /// Everything one render (or animation) needs, from a recipe or from a glTF plus flags.
@@ -221,6 +222,20 @@ impl Job {
         progress: Progress<'_>,
         cancel: &AtomicBool,
     ) -> Result<Rendered, RenderError> {
+        self.render_frame_traced(frame, time, cache, progress, cancel, None)
+    }
+
+    /// [`Job::render_frame`], reading and filling `traced` (a live preview's cache of what it
+    /// traced, and what changed since it was filled): the same image.
+    pub fn render_frame_traced(
+        &self,
+        frame: f32,
+        time: f32,
+        cache: &TextureCache,
+        progress: Progress<'_>,
+        cancel: &AtomicBool,
+        traced: Option<(&mut TracedFrame, Stale)>,
+    ) -> Result<Rendered, RenderError> {
         let (state, f) = self.pose(frame, time);
         let (accel, bvh) = self.bvh.for_frame(&f, || Ok(self.pose(0.0, 0.0).1))?;
         let (lights, camera) = (state.lights, state.camera);
@@ -260,10 +275,15 @@ impl Job {
             settings,
         };
         let r = Renderer::with_accel(f, accel, materials, view, shading, cache)?;
-        let image = r.render_cancellable(progress, cancel)?;
+        let image = match traced {
+            Some((t, stale)) => r.render_traced(t, stale, progress, cancel)?,
+            None => r.render_cancellable(progress, cancel)?,
+        };
+        let rays = r.rays();
         Ok(Rendered {
             image,
             lines: r.strokes.map(|s| s.groups()).unwrap_or_default(),
+            rays,
             warnings: r.warnings,
             bvh,
         })
@@ -315,6 +335,8 @@ pub struct Rendered {
     pub warnings: Vec<String>,
     /// How the frame got its BVH.
     pub bvh: BvhUse,
+    /// The rays its shading traced, by kind.
+    pub rays: RayCounts,
 }
 
 /// Each keyed graph parameter compiles with its first key's value; a failure is reported at

@@ -22,6 +22,7 @@ use super::lights::{Incident, SceneLight};
 use super::outline;
 use super::pixel_ao::{share, Draw, PixelAo};
 use super::renderer::Renderer;
+use super::reshade::{Key, RayKind, RayTally, TileTape, NONE};
 use super::shading::Shading;
 use super::surface::ShadowOrigin;
 use super::textures::Uvs;
@@ -35,6 +36,10 @@ pub struct Machines<'a> {
     pub(crate) probes: RefCell<PixelProbes>,
     /// The AO directions of the pixel being rendered, per depth.
     ao: Vec<RefCell<PixelAo>>,
+    /// The record of the tile being rendered, when the render keeps one (`reshade`).
+    pub(crate) tape: RefCell<Option<TileTape>>,
+    /// The rays this thread traced since its counts were last taken.
+    pub(crate) rays: RayTally,
 }
 
 /// One outline probe ray and its closest hit.
@@ -55,6 +60,8 @@ pub(crate) struct PixelProbes {
     probes: [Option<Probe>; outline::PROBES as usize],
     /// The radius the last pixel asked for, until the next pixel takes it as its guess.
     asked: Option<f32>,
+    /// Stencils traced since the count was last taken.
+    pub(crate) traced: u64,
 }
 
 impl PixelProbes {
@@ -68,6 +75,7 @@ impl PixelProbes {
         self.asked = Some(radius);
         let key = Some((pixel, radius.to_bits()));
         if self.key != key {
+            self.traced += 1;
             self.probes = trace().map(Some);
             self.key = key;
         }
@@ -87,6 +95,7 @@ impl PixelProbes {
         radius: f32,
         probes: [Probe; outline::PROBES as usize],
     ) {
+        self.traced += 1;
         self.probes = probes.map(Some);
         self.key = Some((pixel, radius.to_bits()));
     }
@@ -103,6 +112,8 @@ impl<'a> Machines<'a> {
                 .collect(),
             probes: RefCell::new(PixelProbes::default()),
             ao: (0..=max_depth).map(|_| RefCell::default()).collect(),
+            tape: RefCell::new(None),
+            rays: RayTally::default(),
         }
     }
 
@@ -183,6 +194,8 @@ pub struct TraceContext<'r, 'a> {
     pub(crate) forced_outline: Option<f32>,
     /// Where shadow and border rays start (the hit on its smooth surface).
     pub(crate) shadow_origin: ShadowOrigin,
+    /// The hit's node in the tile's record ([`NONE`]: not recorded).
+    pub(crate) node: u32,
     shadows: RefCell<[f32; CACHED_LIGHTS]>,
     reflected: Cell<Option<Reflected>>,
     cache: ServiceCache,
@@ -216,6 +229,7 @@ impl<'r, 'a> TraceContext<'r, 'a> {
             id,
             forced_outline,
             shadow_origin,
+            node: NONE,
             shadows: RefCell::new([f32::NAN; CACHED_LIGHTS]),
             reflected: Cell::new(None),
             cache: ServiceCache::default(),
@@ -269,7 +283,11 @@ impl<'r, 'a> TraceContext<'r, 'a> {
                 return v;
             }
         }
-        let v = self.trace_light_shadow(index);
+        let v = self
+            .machines
+            .remember(self.node, Key::LightShadow(index as u32), || {
+                self.trace_light_shadow(index)
+            });
         if index < CACHED_LIGHTS {
             self.shadows.borrow_mut()[index] = v;
         }
@@ -292,6 +310,7 @@ impl<'r, 'a> TraceContext<'r, 'a> {
         let accel = &self.r.accel;
         if let SceneLight::Punctual(p) = light {
             if let LightKind::Directional { .. } = p.kind {
+                self.machines.rays.add(RayKind::Shadow, 1);
                 return accel.occluded(&Ray::new(o, inc.to_light)) as u32 as f32;
             }
         }
@@ -300,6 +319,7 @@ impl<'r, 'a> TraceContext<'r, 'a> {
             let Some(q) = light.sample_point(Vec2::splat(0.5)) else {
                 return 0.0;
             };
+            self.machines.rays.add(RayKind::Shadow, 1);
             return self.segment_blocked(o, q) as u32 as f32;
         }
         let (first, k) = self.share(total);
@@ -310,6 +330,7 @@ impl<'r, 'a> TraceContext<'r, 'a> {
             let jitter = self.rand2(base + 2 * j);
             let u = strata.point(first + j, jitter);
             if let Some(q) = light.sample_point(u) {
+                self.machines.rays.add(RayKind::Shadow, 1);
                 blocked += self.segment_blocked(o, q) as u32;
             }
         }
@@ -361,7 +382,12 @@ impl<'r, 'a> TraceContext<'r, 'a> {
                 tmax: radius,
             })
         });
-        let blocked = rays.filter(|r| self.r.accel.occluded(r)).count();
+        let blocked = rays
+            .filter(|r| {
+                self.machines.rays.add(RayKind::Ao, 1);
+                self.r.accel.occluded(r)
+            })
+            .count();
         (below + blocked) as f32 / local.len() as f32
     }
 
@@ -375,6 +401,7 @@ impl<'r, 'a> TraceContext<'r, 'a> {
             let jitter = self.rand2(dim::BORDER + 2 * j);
             let d = concentric_disk(strata.point(first + j, jitter)) * radius;
             let x = cam.eye + cam.right * d.x + cam.up * d.y;
+            self.machines.rays.add(RayKind::Visibility, 1);
             visible += !self.segment_blocked(o, x) as u32;
         }
         visible as f32 / k as f32
@@ -414,7 +441,7 @@ impl<'r, 'a> TraceContext<'r, 'a> {
         self.r
             .shade_ray(
                 &ray,
-                self.depth + 1,
+                (self.depth + 1, self.node),
                 self.id,
                 self.machines,
                 None,
@@ -440,6 +467,7 @@ impl<'r, 'a> TraceContext<'r, 'a> {
         if g.ng.dot(from - g.p) <= 0.0 || g.n.dot(from - g.p) <= 0.0 {
             return 0.0;
         }
+        self.machines.rays.add(RayKind::Visibility, 1);
         !self.segment_blocked(self.origin(), from) as u32 as f32
     }
 
@@ -471,6 +499,7 @@ impl<'r, 'a> TraceContext<'r, 'a> {
                 self.r.settings.seed,
             );
             outline::probes(&self.ray, radius, spin).any(|(o, d)| {
+                self.machines.rays.add(RayKind::Outline, 1);
                 let hit = self.r.probe(o, d, self.depth == 0);
                 outline::differs(&centre, o, d, hit.as_ref())
             })
@@ -525,7 +554,9 @@ impl Tracer for TraceContext<'_, '_> {
         if samples == 0 {
             return 0.0;
         }
-        self.occluded(samples, radius)
+        let key = Key::Ao(samples, radius.to_bits());
+        self.machines
+            .remember(self.node, key, || self.occluded(samples, radius))
     }
 
     fn trace_reflect(&self, output: Option<&str>) -> Vec3 {
@@ -551,7 +582,9 @@ impl Tracer for TraceContext<'_, '_> {
         if width <= 0.0 {
             return 0.0;
         }
-        self.on_line(width)
+        let key = Key::Outline(width.to_bits());
+        self.machines
+            .remember(self.node, key, || self.on_line(width))
     }
 
     fn trace_strokes(&self, style: &Style) -> f32 {
@@ -572,7 +605,9 @@ impl Tracer for TraceContext<'_, '_> {
         if samples == 0 {
             return 1.0;
         }
-        self.eye_visible(radius, samples)
+        let key = Key::Border(radius.to_bits(), samples);
+        self.machines
+            .remember(self.node, key, || self.eye_visible(radius, samples))
     }
 
     fn trace_normalmap(&self) -> Vec3 {
@@ -639,6 +674,7 @@ impl Tracer for TraceContext<'_, '_> {
     }
 
     fn trace_seen(&self, from: Vec3) -> f32 {
-        self.sees(from)
+        let key = Key::Seen(from.to_array().map(f32::to_bits));
+        self.machines.remember(self.node, key, || self.sees(from))
     }
 }

@@ -9,6 +9,7 @@ use super::camera::RayDiff;
 use super::context::{Machines, PixelProbes, Probe, SampleId, TraceContext};
 use super::outline::{self, ProbeHit};
 use super::renderer::Renderer;
+use super::reshade::{Found, Key, RayKind};
 
 impl<'a> Renderer<'a> {
     /// The closest hit of an outline probe; `camera`: a probe beside a camera ray, which
@@ -50,12 +51,20 @@ impl<'a> Renderer<'a> {
         hits: &mut Vec<Option<Hit>>,
     ) {
         hits.clear();
+        // A recorded pixel has its hits, and its shading its traced values: no gate ahead.
+        let recorded = machines.recorded_pixel(rays.len(), hits);
+        let mut cache = machines.probes.borrow_mut();
+        let guess = cache.guess();
+        if recorded {
+            return;
+        }
         hits.extend(
             rays.iter()
                 .map(|r| self.accel.closest(&self.camera.clipped(r.origin, r.dir))),
         );
-        let mut cache = machines.probes.borrow_mut();
-        if let Some(radius) = cache.guess() {
+        machines.rays.add(RayKind::Camera, rays.len() as u64);
+        machines.record_pixel(hits);
+        if let Some(radius) = guess {
             cache.put(pixel, radius, self.trace_gate(pixel, raster, radius));
         }
     }
@@ -113,18 +122,22 @@ impl<'a> Renderer<'a> {
         }
     }
 
-    /// Traces `ray`; on a hit, runs the hit object's graph at `depth` and hands the context,
-    /// the machine and the program's beauty output to `f`. `None` on a miss.
+    /// Traces `ray` (the reflection of the hit at record node `parent`); on a hit, runs the
+    /// hit object's graph at `depth` and hands the context, the machine and the program's
+    /// beauty output to `f`. `None` on a miss.
     pub(crate) fn shade_ray<R>(
         &self,
         ray: &RayDiff,
-        depth: u32,
+        (depth, parent): (u32, u32),
         id: SampleId,
         machines: &Machines<'a>,
         forced_outline: Option<f32>,
         f: impl FnOnce(&TraceContext<'_, 'a>, &Machine<'a>, Option<usize>) -> R,
     ) -> Option<R> {
-        let hit = self.accel.closest(&Ray::new(ray.origin, ray.dir))?;
+        let hit = machines.mirror(parent, || {
+            machines.rays.add(RayKind::Mirror, 1);
+            self.accel.closest(&Ray::new(ray.origin, ray.dir))
+        })?;
         Some(self.shade_hit(ray, &hit, depth, id, machines, forced_outline, f))
     }
 
@@ -143,6 +156,7 @@ impl<'a> Renderer<'a> {
         let program = self.object_program[geom.object_id as usize];
         let mut ctx = TraceContext::new(self, machines, geom, *ray, dp, depth, id, forced_outline);
         ctx.shadow_origin = shadow;
+        ctx.node = machines.open(depth, id.sample);
         machines.run(depth, program, &ctx, |m| f(&ctx, m, self.beauty[program]))
     }
 
@@ -155,32 +169,8 @@ impl<'a> Renderer<'a> {
         machines: &Machines<'a>,
         f: impl FnOnce(&TraceContext<'_, 'a>, &Machine<'a>, Option<usize>) -> R,
     ) -> Option<R> {
-        // Width of the widest line any program asks for is not known before it runs; the
-        // default width (1.5 px) is the stencil for background samples.
-        let radius = outline::stencil_radius(outline::DEFAULT_WIDTH);
-        // Most background pixels are far from any object: the pixel's shared stencil (wide
-        // enough to cover every sample's) misses everything and no sample probes on its own.
-        let near = {
-            let mut cache = machines.probes.borrow_mut();
-            let probes = self.pixel_probes(&mut cache, id, outline::gate_radius(radius));
-            probes.iter().flatten().any(|p| p.hit.is_some())
-        };
-        if !near {
-            return None;
-        }
-        let spin = crate::trace::sampling::hash_rand(
-            id.pixel,
-            id.sample,
-            outline::SPIN_DIMENSION,
-            self.settings.seed,
-        );
-        let (hit, o, d) = outline::probes(ray, radius, spin)
-            .filter_map(|(o, d)| {
-                self.accel
-                    .closest(&self.camera.clipped(o, d))
-                    .map(|h| (h, o, d))
-            })
-            .min_by(|a, b| a.0.t.total_cmp(&b.0.t))?;
+        let node = machines.open(0, id.sample);
+        let (hit, o, d) = machines.probe(node, Key::Line, || self.line_probe(ray, id, machines))?;
         let object = self.frame.triangle_object[hit.triangle as usize];
         let program = self.object_program[object as usize];
         if !self
@@ -216,24 +206,10 @@ impl<'a> Renderer<'a> {
             return None;
         }
         let reach = strokes.reach();
-        let mut radius = 1.0f32;
-        let found = loop {
-            let hits = (0..8).filter_map(|k| {
-                let (s, c) = (k as f32 * std::f32::consts::FRAC_PI_4).sin_cos();
-                let (o, d) = ray.shifted(radius * c, radius * s);
-                self.accel
-                    .closest(&self.camera.clipped(o, d))
-                    .map(|h| (h, o, d))
-            });
-            if let Some(found) = hits.min_by(|a, b| a.0.t.total_cmp(&b.0.t)) {
-                break found;
-            }
-            if radius >= reach {
-                return None;
-            }
-            radius = (radius * 2.0).min(reach);
-        };
-        let (hit, o, d) = found;
+        let node = machines.open(0, id.sample);
+        let (hit, o, d) = machines.probe(node, Key::Stroke(reach.to_bits()), || {
+            self.stroke_probe(ray, reach, machines)
+        })?;
         let object = self.frame.triangle_object[hit.triangle as usize];
         let program = self.shading.program(self.object_program[object as usize]);
         let c = strokes.most(program, id.raster);
@@ -249,5 +225,60 @@ impl<'a> Renderer<'a> {
             self.shade_hit(&shifted, &hit, 0, id, machines, Some(1.0), f),
             c,
         ))
+    }
+
+    /// The closest object a background sample's outline probes find, when its pixel's
+    /// shared stencil sees one, with the probe ray (origin, direction) that found it.
+    fn line_probe(&self, ray: &RayDiff, id: SampleId, machines: &Machines<'a>) -> Found {
+        // Width of the widest line any program asks for is not known before it runs; the
+        // default width (1.5 px) is the stencil for background samples.
+        let radius = outline::stencil_radius(outline::DEFAULT_WIDTH);
+        // Most background pixels are far from any object: the pixel's shared stencil (wide
+        // enough to cover every sample's) misses everything and no sample probes on its own.
+        let near = {
+            let mut cache = machines.probes.borrow_mut();
+            let probes = self.pixel_probes(&mut cache, id, outline::gate_radius(radius));
+            probes.iter().flatten().any(|p| p.hit.is_some())
+        };
+        if !near {
+            return None;
+        }
+        let spin = crate::trace::sampling::hash_rand(
+            id.pixel,
+            id.sample,
+            outline::SPIN_DIMENSION,
+            self.settings.seed,
+        );
+        outline::probes(ray, radius, spin)
+            .filter_map(|(o, d)| {
+                machines.rays.add(RayKind::Background, 1);
+                self.accel
+                    .closest(&self.camera.clipped(o, d))
+                    .map(|h| (h, o, d))
+            })
+            .min_by(|a, b| a.0.t.total_cmp(&b.0.t))
+    }
+
+    /// The nearest object within `reach` pixels of a background sample under a stroke: rings
+    /// of 8 probes at radii doubling from one pixel, the first ring that hits anything.
+    fn stroke_probe(&self, ray: &RayDiff, reach: f32, machines: &Machines<'a>) -> Found {
+        let mut radius = 1.0f32;
+        loop {
+            let hits = (0..8).filter_map(|k| {
+                let (s, c) = (k as f32 * std::f32::consts::FRAC_PI_4).sin_cos();
+                let (o, d) = ray.shifted(radius * c, radius * s);
+                machines.rays.add(RayKind::Background, 1);
+                self.accel
+                    .closest(&self.camera.clipped(o, d))
+                    .map(|h| (h, o, d))
+            });
+            if let Some(found) = hits.min_by(|a, b| a.0.t.total_cmp(&b.0.t)) {
+                return Some(found);
+            }
+            if radius >= reach {
+                return None;
+            }
+            radius = (radius * 2.0).min(reach);
+        }
     }
 }

@@ -14,6 +14,7 @@ use crate::types::Type;
 
 use super::camera::RasterCamera;
 use super::lights::SceneLight;
+use super::reshade::{RayCounts, RayTotals};
 use super::settings::RenderSettings;
 use super::shading::{beauty_output, Shading};
 use super::strokes::{FrameStrokes, Setup};
@@ -47,6 +48,8 @@ pub struct Renderer<'a> {
     /// has tangents (only then does a hit pay for the lookup).
     pub(super) normal_mapped: Vec<bool>,
     pub(super) ao_radius: f32,
+    /// The rays traced so far, by kind.
+    pub(super) rays: RayTotals,
     /// The frame's strokes, when a graph draws any.
     pub strokes: Option<FrameStrokes>,
     /// Things that were ignored (unreadable textures), one line each.
@@ -168,8 +171,14 @@ impl<'a> Renderer<'a> {
             outline_anywhere,
             normal_mapped,
             ao_radius,
+            rays: RayTotals::default(),
             warnings,
         })
+    }
+
+    /// The rays its renders traced so far, by kind.
+    pub fn rays(&self) -> RayCounts {
+        self.rays.counts()
     }
 
     pub(crate) fn background(&self) -> Vec3 {

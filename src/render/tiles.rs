@@ -1,6 +1,7 @@
 //! The tiled sample loop: tiles over rayon, samples per pixel, layers and AOVs.
 
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::Mutex;
 
 use glam::{Vec3, Vec4};
 use rayon::prelude::*;
@@ -13,6 +14,7 @@ use super::aov::Aov;
 use super::context::{Machines, SampleId, TraceContext};
 use super::film::{pixel_offsets, Image, Layer};
 use super::renderer::Renderer;
+use super::reshade::{give_back, take_tape, RayKind, TileTape};
 use super::window::Window;
 use super::RenderError;
 
@@ -44,24 +46,47 @@ impl<'a> Renderer<'a> {
         progress: Progress<'_>,
         cancel: &AtomicBool,
     ) -> Result<Image, RenderError> {
-        let image = match self.settings.threads {
+        let image = self.in_pool(|| self.render_tiles(progress, cancel, None))?;
+        image.ok_or(RenderError::Cancelled)
+    }
+
+    /// Runs `f` on the render's threads (`settings.threads`, else rayon's pool).
+    pub(super) fn in_pool<T: Send>(&self, f: impl FnOnce() -> T + Send) -> Result<T, RenderError> {
+        match self.settings.threads {
             Some(n) => {
                 let pool = rayon::ThreadPoolBuilder::new()
                     .num_threads(n)
                     .build()
                     .map_err(|e| RenderError::Settings(format!("cannot start {n} threads: {e}")))?;
-                pool.install(|| self.render_tiles(progress, cancel))
+                Ok(pool.install(f))
             }
-            None => self.render_tiles(progress, cancel),
-        };
-        image.ok_or(RenderError::Cancelled)
+            None => Ok(f()),
+        }
     }
 
-    fn render_tiles(&self, progress: Progress<'_>, cancel: &AtomicBool) -> Option<Image> {
+    /// The pixels rendered: the window, or the whole frame.
+    fn window(&self) -> Window {
         let (w, h) = (self.settings.width, self.settings.height);
+        self.settings.window.unwrap_or(Window::full(w, h))
+    }
+
+    /// The tiles of the render, in the order `render_tiles` numbers them.
+    pub(super) fn tile_count(&self) -> usize {
+        let win = self.window();
+        (win.width.div_ceil(TILE) * win.height.div_ceil(TILE)) as usize
+    }
+
+    /// The tiles over rayon; with `tapes` (one per tile), each tile's record is read and
+    /// filled (`reshade`).
+    pub(super) fn render_tiles(
+        &self,
+        progress: Progress<'_>,
+        cancel: &AtomicBool,
+        tapes: Option<&[Mutex<TileTape>]>,
+    ) -> Option<Image> {
         // A window renders the same pixels as the whole frame would there: samples are
         // hashed from full-frame pixel indices, never from the tile grid.
-        let win = self.settings.window.unwrap_or(Window::full(w, h));
+        let win = self.window();
         let (tx, ty) = (win.width.div_ceil(TILE), win.height.div_ceil(TILE));
         let total = (tx * ty) as u64;
         let done = AtomicU64::new(0);
@@ -82,7 +107,12 @@ impl<'a> Renderer<'a> {
                         width: TILE.min(win.width - x0),
                         height: TILE.min(win.height - y0),
                     };
+                    machines.load_tape(tapes.map(|tapes| take_tape(tapes, t as usize)));
                     let pixels = self.render_tile(machines, tile, nlayers);
+                    if let (Some(tapes), Some(tape)) = (tapes, machines.unload_tape()) {
+                        give_back(tapes, t as usize, tape);
+                    }
+                    self.count_rays(machines);
                     progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
                     Some((tile, pixels))
                 },
@@ -223,6 +253,14 @@ impl<'a> Renderer<'a> {
             }
         }
         (beauty, layers)
+    }
+
+    /// Adds the thread's ray counts to the render's.
+    fn count_rays(&self, machines: &Machines<'a>) {
+        let stencils = std::mem::take(&mut machines.probes.borrow_mut().traced);
+        let probes = u64::from(super::outline::PROBES) * stencils;
+        machines.rays.add(RayKind::Outline, probes);
+        self.rays.take(&machines.rays);
     }
 
     fn aov(&self, aov: Aov, ctx: &TraceContext<'_, 'a>) -> Vec4 {

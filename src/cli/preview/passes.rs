@@ -1,13 +1,17 @@
 //! Progressive rendering: a quarter-size image at one sample per pixel first (it arrives
 //! fast), then the full size at one sample, then the full size at the requested samples.
 //! Every pass checks the cancel flag between tiles, so a newer edit stops a stale render.
+//!
+//! Each pass keeps what it traced ([`Reshader`]): after a change of parameters the passes
+//! re-shade without a ray, after a change of the lights they trace only shadow rays, and
+//! once the last pass is kept they go straight to it (it is then as fast as a coarse pass).
 
 use std::sync::atomic::AtomicBool;
 use std::time::{Duration, Instant};
 
 use crate::io::png_bytes;
 use crate::job::Job;
-use crate::render::{Image, RenderError, RenderSettings};
+use crate::render::{Image, RenderError, RenderSettings, Stale, TracedFrame};
 use crate::texture::TextureCache;
 use crate::types::Type;
 
@@ -24,6 +28,47 @@ pub struct Frame {
     pub png: Vec<u8>,
 }
 
+/// What changed since the last render of the session.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+// The session's requests do not say yet what they change: it passes `Reload` for now.
+#[allow(dead_code)]
+pub enum Change {
+    /// Graph parameters (or the viewed value): re-shaded from what was traced.
+    Params,
+    /// A light: only the shadow rays are traced again.
+    Light,
+    /// The camera, the time or the files: everything is traced again.
+    Camera,
+    Time,
+    Reload,
+}
+
+impl Change {
+    fn stale(self) -> Stale {
+        match self {
+            Change::Params => Stale::Nothing,
+            Change::Light => Stale::Lights,
+            Change::Camera | Change::Time | Change::Reload => Stale::All,
+        }
+    }
+}
+
+/// What the passes traced, one cache per pass, kept by the session between renders.
+#[derive(Default)]
+pub struct Reshader {
+    passes: Vec<TracedFrame>,
+}
+
+impl Reshader {
+    /// The cache of each of `n` passes (a new plan starts empty).
+    fn for_passes(&mut self, n: usize) -> &mut [TracedFrame] {
+        if self.passes.len() != n {
+            self.passes = (0..n).map(|_| TracedFrame::default()).collect();
+        }
+        &mut self.passes
+    }
+}
+
 /// The sizes and sample counts of the passes for `s`: coarse to final, no pass twice.
 pub fn passes(s: &RenderSettings) -> Vec<(u32, u32, u32)> {
     let (w, h, spp) = (s.width, s.height, s.effective_spp());
@@ -33,10 +78,13 @@ pub fn passes(s: &RenderSettings) -> Vec<(u32, u32, u32)> {
 }
 
 /// Renders the passes of `job`, handing each to `send`; stops with `Cancelled` as soon as
-/// `cancel` is set. `view` is the viewed value's output (shown instead of the beauty).
+/// `cancel` is set. `view` is the viewed value's output (shown instead of the beauty);
+/// `change` is what changed since the render `reshader` kept.
 pub fn render(
     job: &mut Job,
     view: Option<&(String, Type)>,
+    change: Change,
+    reshader: &mut Reshader,
     cancel: &AtomicBool,
     send: &mut dyn FnMut(Frame),
 ) -> Result<(), RenderError> {
@@ -44,7 +92,14 @@ pub fn render(
     let full = job.settings.clone();
     let cache = TextureCache::new();
     let start = Instant::now();
-    for (i, &(w, h, spp)) in plan.iter().enumerate() {
+    let stale = change.stale();
+    let traced = reshader.for_passes(plan.len());
+    // A kept last pass re-shades as fast as a coarse one would render: show it at once.
+    let first = match traced.last() {
+        Some(t) if t.is_kept() && stale != Stale::All => plan.len() - 1,
+        _ => 0,
+    };
+    for (i, &(w, h, spp)) in plan.iter().enumerate().skip(first) {
         job.settings = RenderSettings {
             width: w,
             height: h,
@@ -58,7 +113,8 @@ pub fn render(
             },
             ..full.clone()
         };
-        let rendered = job.render_frame(0.0, 0.0, &cache, &|_, _| {}, cancel);
+        let keep = Some((&mut traced[i], stale));
+        let rendered = job.render_frame_traced(0.0, 0.0, &cache, &|_, _| {}, cancel, keep);
         job.settings = full.clone();
         let image = rendered?.image;
         let pixels = match view {
@@ -131,10 +187,18 @@ mod tests {
     #[test]
     fn every_pass_is_sent_coarse_to_fine() {
         let mut sizes = Vec::new();
-        render(&mut job(), None, &AtomicBool::new(false), &mut |f| {
-            sizes.push((f.pass, f.width, f.spp, f.full));
-            assert!(image::load_from_memory(&f.png).is_ok());
-        })
+        let (mut job, mut reshader) = (job(), Reshader::default());
+        render(
+            &mut job,
+            None,
+            Change::Reload,
+            &mut reshader,
+            &AtomicBool::new(false),
+            &mut |f| {
+                sizes.push((f.pass, f.width, f.spp, f.full));
+                assert!(image::load_from_memory(&f.png).is_ok());
+            },
+        )
         .unwrap();
         assert_eq!(
             sizes,
@@ -149,9 +213,46 @@ mod tests {
     #[test]
     fn a_cancelled_render_sends_nothing() {
         let mut sent = 0;
-        let r = render(&mut job(), None, &AtomicBool::new(true), &mut |_| sent += 1);
+        let cancel = AtomicBool::new(true);
+        let mut reshader = Reshader::default();
+        let r = render(
+            &mut job(),
+            None,
+            Change::Reload,
+            &mut reshader,
+            &cancel,
+            &mut |_| sent += 1,
+        );
         assert!(matches!(r, Err(RenderError::Cancelled)));
         assert_eq!(sent, 0);
+    }
+
+    #[test]
+    fn after_a_parameter_change_only_the_kept_last_pass_is_sent_the_same_png() {
+        let (mut job, mut reshader) = (job(), Reshader::default());
+        let no = AtomicBool::new(false);
+        let mut last = Vec::new();
+        render(
+            &mut job,
+            None,
+            Change::Reload,
+            &mut reshader,
+            &no,
+            &mut |f| {
+                last = f.png;
+            },
+        )
+        .unwrap();
+        for change in [Change::Params, Change::Light] {
+            let mut sent = Vec::new();
+            render(&mut job, None, change, &mut reshader, &no, &mut |f| {
+                sent.push((f.pass, f.width, f.spp, f.png))
+            })
+            .unwrap();
+            assert_eq!(sent.len(), 1, "{change:?}");
+            assert_eq!((sent[0].0, sent[0].1, sent[0].2), (3, 16, 4), "{change:?}");
+            assert!(sent[0].3 == last, "{change:?}: the re-shade differs");
+        }
     }
 
     #[test]

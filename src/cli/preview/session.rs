@@ -16,7 +16,7 @@ use crate::render::RenderError;
 
 use super::events::Hub;
 use super::params::{preset_toml, to_json};
-use super::passes::{self, Frame};
+use super::passes::{self, Change, Frame, Reshader};
 use super::scene::{prepare, Choice, Focus, Prepared, Spec};
 
 /// One queued render: its generation and the flag a newer request sets.
@@ -138,6 +138,7 @@ impl Session {
 
     /// The render worker: runs until the session's queue closes.
     pub fn work(&self, tasks: Receiver<Task>, on_watched: OnWatched) {
+        let mut reshader = Reshader::default();
         while let Ok(mut task) = tasks.recv() {
             while let Ok(newer) = tasks.try_recv() {
                 task = newer;
@@ -153,7 +154,7 @@ impl Session {
                 }
                 Ok(mut p) => {
                     on_watched(&p.watched());
-                    self.render(&task, &mut p);
+                    self.render(&task, &mut p, &mut reshader);
                     // The render read the material textures: watched from now on too.
                     on_watched(&p.watched());
                 }
@@ -161,14 +162,23 @@ impl Session {
         }
     }
 
-    fn render(&self, task: &Task, p: &mut Prepared) {
+    fn render(&self, task: &Task, p: &mut Prepared, reshader: &mut Reshader) {
         // The focus first: a page that saw the signature may save a preset from it at once.
         *lock(&self.focus) = Some(p.focus.clone());
         self.hub.signature(&signature(&p.focus));
         let view = p.focus.view.clone();
         let gen = task.gen;
         let mut send = |f: Frame| self.hub.frame(&frame_json(gen, &f, view.as_ref()));
-        match passes::render(&mut p.job, view.as_ref(), &task.cancel, &mut send) {
+        // Until requests say what they change, every render traces anew.
+        let change = Change::Reload;
+        match passes::render(
+            &mut p.job,
+            view.as_ref(),
+            change,
+            reshader,
+            &task.cancel,
+            &mut send,
+        ) {
             Ok(()) | Err(RenderError::Cancelled) => {}
             Err(e) => self.failure(gen, &format!("error: {e}")),
         }
