@@ -279,3 +279,54 @@ fn the_toon_vase_reshades_byte_for_byte_through_its_strokes() {
         assert_same_files(&again, &fresh(&job), &format!("{threads} threads"));
     }
 }
+
+/// What the preview's last pass costs on the vase with `graphs/toon.shade` at 480x320 and the
+/// scene's 9 spp on every core, each the median of 5 renders (frame set-up, BVH, strokes'
+/// drawing and the tiles; no PNG): fresh, re-shaded after a parameter change, and after a
+/// light change. `cargo test --release --test it -- --ignored --nocapture reshade::time`
+#[test]
+#[ignore]
+fn time_a_reshade_against_a_fresh_render() {
+    use std::time::Instant;
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let env = BuildEnv::unrestricted();
+    let mut job = Job::from_recipe(&root.join("examples/vase/scene.toml"), env).unwrap();
+    let toon = root.join("graphs/toon.shade");
+    job.shading = shading(&toon, &[]);
+    let median = |mut ms: Vec<f64>| {
+        ms.sort_by(f64::total_cmp);
+        ms[ms.len() / 2]
+    };
+    let time = |f: &mut dyn FnMut()| {
+        let t = Instant::now();
+        f();
+        t.elapsed().as_secs_f64() * 1000.0
+    };
+    let fresh_ms = median((0..5).map(|_| time(&mut || drop(fresh(&job)))).collect());
+    let mut cache = TracedFrame::default();
+    let fill_ms = time(&mut || drop(traced(&job, &mut cache, Stale::All)));
+    let thresholds = ["0.3", "0.5"];
+    let params_ms = median(
+        (0..5)
+            .map(|i| {
+                job.shading = shading(&toon, &[("threshold", thresholds[i % 2])]);
+                time(&mut || drop(traced(&job, &mut cache, Stale::Nothing)))
+            })
+            .collect(),
+    );
+    let light_ms = median(
+        (0..5)
+            .map(|i| {
+                let by = if i % 2 == 0 { 0.5 } else { -0.5 };
+                move_light(&mut job, Vec3::new(by, 0.0, 0.0));
+                time(&mut || drop(traced(&job, &mut cache, Stale::Lights)))
+            })
+            .collect(),
+    );
+    println!(
+        "vase toon 480x320 9 spp: fresh {fresh_ms:.1} ms, filling {fill_ms:.1} ms, \
+         re-shade after a parameter {params_ms:.1} ms, after a light {light_ms:.1} ms, \
+         cache {:.1} MiB",
+        cache.bytes() as f64 / (1 << 20) as f64
+    );
+}
