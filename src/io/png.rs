@@ -4,6 +4,8 @@
 use std::path::Path;
 use std::sync::RwLock;
 
+use rayon::prelude::*;
+
 use super::{write_atomic, IoError, Reads};
 use crate::math::color::linear_to_srgb;
 
@@ -152,13 +154,24 @@ fn srgb8(pixels: &[[f32; 4]], alpha: bool) -> (PngLayout, Vec<u8>) {
     } else {
         PngLayout::Rgb
     };
-    let mut bytes = Vec::with_capacity(pixels.len() * layout.channels());
-    for &[r, g, b, a] in pixels {
-        bytes.extend([r, g, b].map(|c| quantize(linear_to_srgb(c.clamp(0.0, 1.0)))));
-        if alpha {
-            bytes.push(quantize(a.clamp(0.0, 1.0)));
-        }
-    }
+    // Over the cores in runs of rows' worth of pixels: a 1024x1024 frame is three million
+    // `powf`s, the larger part of writing its PNG.
+    const RUN: usize = 4096;
+    let ch = layout.channels();
+    let mut bytes = vec![0u8; pixels.len() * ch];
+    bytes
+        .par_chunks_mut(RUN * ch)
+        .zip(pixels.par_chunks(RUN))
+        .for_each(|(out, run)| {
+            for (o, &[r, g, b, a]) in out.chunks_exact_mut(ch).zip(run) {
+                for (o, c) in o.iter_mut().zip([r, g, b]) {
+                    *o = quantize(linear_to_srgb(c.clamp(0.0, 1.0)));
+                }
+                if alpha {
+                    o[3] = quantize(a.clamp(0.0, 1.0));
+                }
+            }
+        });
     (layout, bytes)
 }
 

@@ -6,9 +6,12 @@
 //! samples, so tiles are independent and the result does not depend on tile order.
 
 use glam::Vec2;
+use rayon::prelude::*;
 
-use crate::trace::sampling::{hash_rand, hash_rand_lanes, vectorised, Strata, LANES};
+use crate::trace::sampling::{hash_rand, hash_rand_pixels, vectorised, Strata, LANES};
 use crate::types::Type;
+
+use super::window::Window;
 
 /// Inverse CDF of the tent filter on `[-1, 1]`: `sqrt(2u) - 1` below the middle,
 /// `1 - sqrt(2 - 2u)` above. The half is a coin flip per sample, so it is chosen without a
@@ -33,27 +36,57 @@ pub fn film_offset(pixel: u32, sample: u32, strata: Strata, seed: u32) -> Vec2 {
     Vec2::new(tent(u.x), tent(u.y))
 }
 
-/// [`film_offset`] of every sample `0..spp` of `pixel`, into `out`: made [`LANES`] at a
-/// time in vector code, the same bits.
-pub(crate) fn pixel_offsets(pixel: u32, spp: u32, strata: Strata, seed: u32, out: &mut Vec<Vec2>) {
+/// [`film_offset`] of every sample of every pixel of `tile` (row-major pixels, each pixel's
+/// samples in order), into `out`; `width` is the frame's, whose pixel indices key the
+/// samples. One lane per (pixel, sample), so a tile at 1 spp fills whole vectors instead of
+/// one lane in [`LANES`], and each sample's stratum cell is found once per tile rather than
+/// once per pixel (a division per lane). The same bits as [`film_offset`].
+pub(crate) fn tile_offsets(
+    tile: Window,
+    width: u32,
+    spp: u32,
+    strata: Strata,
+    seed: u32,
+    out: &mut Vec<Vec2>,
+) {
     out.clear();
-    for base in (0..spp).step_by(LANES) {
-        let sample: [u32; LANES] = std::array::from_fn(|i| base + i as u32);
-        let offsets = vectorised(
-            #[inline(always)]
-            || {
-                let jitter_x = hash_rand_lanes(pixel, &sample, &[0; LANES], seed);
-                let jitter_y = hash_rand_lanes(pixel, &sample, &[1; LANES], seed);
-                let (mut x, mut y) = strata.point_lanes(&sample, &jitter_x, &jitter_y);
-                for i in 0..LANES {
-                    (x[i], y[i]) = (tent(x[i]), tent(y[i]));
+    let cells: Vec<(f32, f32)> = (0..spp).map(|s| strata.cell(s)).collect();
+    let total = tile.area() as usize * spp as usize;
+    out.reserve(total);
+    vectorised(
+        #[inline(always)]
+        || {
+            let (mut i, mut j, mut s) = (0u32, 0u32, 0u32);
+            let mut pixel = [0u32; LANES];
+            let mut sample = [0u32; LANES];
+            let mut cell = [(0.0f32, 0.0f32); LANES];
+            let mut left = total;
+            while left > 0 {
+                let n = LANES.min(left);
+                for lane in 0..n {
+                    pixel[lane] = (tile.y + j) * width + tile.x + i;
+                    sample[lane] = s;
+                    cell[lane] = cells[s as usize];
+                    s += 1;
+                    if s == spp {
+                        s = 0;
+                        i += 1;
+                        if i == tile.width {
+                            (i, j) = (0, j + 1);
+                        }
+                    }
                 }
-                (x, y)
-            },
-        );
-        let n = LANES.min((spp - base) as usize);
-        out.extend((0..n).map(|i| Vec2::new(offsets.0[i], offsets.1[i])));
-    }
+                let jitter_x = hash_rand_pixels(&pixel, &sample, 0, seed);
+                let jitter_y = hash_rand_pixels(&pixel, &sample, 1, seed);
+                let (mut x, mut y) = strata.in_cells(&cell, &jitter_x, &jitter_y);
+                for k in 0..LANES {
+                    (x[k], y[k]) = (tent(x[k]), tent(y[k]));
+                }
+                out.extend((0..n).map(|k| Vec2::new(x[k], y[k])));
+                left -= n;
+            }
+        },
+    );
 }
 
 /// One named image plane: RGBA-sized pixels (unused channels zero), row 0 at the top.
@@ -81,7 +114,7 @@ impl Image {
     /// The beauty with straight (un-premultiplied) alpha, as PNG stores it.
     pub fn beauty_straight(&self) -> Vec<[f32; 4]> {
         self.beauty
-            .iter()
+            .par_iter()
             .map(|&[r, g, b, a]| {
                 if a > 0.0 {
                     [r / a, g / a, b / a, a]
@@ -119,20 +152,30 @@ mod tests {
     }
 
     #[test]
-    fn a_pixels_offsets_made_together_are_each_samples_own() {
+    fn a_tiles_offsets_are_each_samples_own() {
         let mut out = Vec::new();
-        for spp in [1, 4, 9, 16, 25] {
+        for spp in [1, 4, 9] {
             let strata = Strata::new(spp);
-            for pixel in [0, 7, 1 << 20] {
-                pixel_offsets(pixel, spp, strata, 3, &mut out);
-                let alone: Vec<Vec2> = (0..spp).map(|s| film_offset(pixel, s, strata, 3)).collect();
-                let bits = |v: &[Vec2]| {
-                    v.iter()
-                        .map(|o| (o.x.to_bits(), o.y.to_bits()))
-                        .collect::<Vec<_>>()
-                };
-                assert_eq!(bits(&out), bits(&alone), "spp {spp}, pixel {pixel}");
+            // A tile with a ragged lane count, off the frame's corner.
+            let tile = Window {
+                x: 5,
+                y: 3,
+                width: 3,
+                height: 5,
+            };
+            tile_offsets(tile, 40, spp, strata, 11, &mut out);
+            let mut alone = Vec::new();
+            for y in tile.y..tile.y + tile.height {
+                for x in tile.x..tile.x + tile.width {
+                    alone.extend((0..spp).map(|s| film_offset(y * 40 + x, s, strata, 11)));
+                }
             }
+            let bits = |v: &[Vec2]| {
+                v.iter()
+                    .map(|o| (o.x.to_bits(), o.y.to_bits()))
+                    .collect::<Vec<_>>()
+            };
+            assert_eq!(bits(&out), bits(&alone), "spp {spp}");
         }
     }
 }

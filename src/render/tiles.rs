@@ -2,24 +2,24 @@
 
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 
-use glam::{Vec3, Vec4};
+use glam::{Vec2, Vec3, Vec4};
 use rayon::prelude::*;
 
 use crate::eval::{Machine, ShadingContext};
 use crate::trace::sampling::Strata;
+use crate::trace::Hit;
 use crate::types::Type;
 
 use super::aov::Aov;
+use super::camera::RayDiff;
 use super::context::{Machines, SampleId, TraceContext};
-use super::film::{pixel_offsets, Image, Layer};
+use super::film::{tile_offsets, Image, Layer};
 use super::renderer::Renderer;
+use super::shading::Shading;
 use super::window::Window;
 use super::RenderError;
 
 const TILE: u32 = 16;
-
-/// A tile's beauty and its other layers, row-major within the tile.
-type TilePixels = (Vec<[f32; 4]>, Vec<Vec<[f32; 4]>>);
 
 /// Where a render reports `(tiles done, tiles in all)`; called from worker threads.
 pub type Progress<'p> = &'p (dyn Fn(u64, u64) + Sync);
@@ -67,43 +67,23 @@ impl<'a> Renderer<'a> {
         let done = AtomicU64::new(0);
         progress(0, total);
         let nlayers = self.layers.len() + self.settings.aovs.len();
-        let tiles: Option<Vec<(Window, TilePixels)>> = (0..tx * ty)
-            .into_par_iter()
-            .map_init(
-                || Machines::new(self.shading, self.settings.max_depth),
-                |machines, t| {
-                    if cancel.load(Ordering::Relaxed) {
-                        return None;
-                    }
-                    let (x0, y0) = ((t % tx) * TILE, (t / tx) * TILE);
-                    let tile = Window {
-                        x: win.x + x0,
-                        y: win.y + y0,
-                        width: TILE.min(win.width - x0),
-                        height: TILE.min(win.height - y0),
-                    };
-                    let pixels = self.render_tile(machines, tile, nlayers);
-                    progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
-                    Some((tile, pixels))
-                },
-            )
-            .collect();
-        let tiles = tiles?;
+        // Tiles write straight into the image: no tile buffers to fill, keep and copy (at
+        // 1024x1024 they were 32 MB of fresh pages per layer pair, faulted in one by one).
         let area = win.area() as usize;
         let mut beauty = vec![[0.0; 4]; area];
-        let mut planes = vec![vec![[0.0; 4]; area]; nlayers];
-        for (tile, (tb, tl)) in tiles {
-            for j in 0..tile.height {
-                for i in 0..tile.width {
-                    let src = (j * tile.width + i) as usize;
-                    let dst = ((tile.y - win.y + j) * win.width + tile.x - win.x + i) as usize;
-                    beauty[dst] = tb[src];
-                    for (plane, pixels) in planes.iter_mut().zip(&tl) {
-                        plane[dst] = pixels[src];
-                    }
+        let mut planes: Vec<Vec<[f32; 4]>> = (0..nlayers).map(|_| vec![[0.0; 4]; area]).collect();
+        let outs = tile_outs(win, &mut beauty, &mut planes);
+        outs.into_par_iter().try_for_each_init(
+            || Worker::new(self.shading, self.settings.max_depth),
+            |worker, mut out| {
+                if cancel.load(Ordering::Relaxed) {
+                    return None;
                 }
-            }
-        }
+                self.render_tile(worker, &mut out);
+                progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
+                Some(())
+            },
+        )?;
         let mut names: Vec<(String, Type)> = self.layers.clone();
         names.extend(
             self.settings
@@ -131,21 +111,27 @@ impl<'a> Renderer<'a> {
         })
     }
 
-    fn render_tile(&self, machines: &Machines<'a>, tile: Window, nlayers: usize) -> TilePixels {
+    fn render_tile(&self, worker: &mut Worker<'a>, out: &mut TileOut<'_>) {
         let w = self.settings.width;
+        let tile = out.window;
         let (x0, y0, tw, th) = (tile.x, tile.y, tile.width, tile.height);
-        let n = (tw * th) as usize;
-        let mut beauty = vec![[0.0f32; 4]; n];
-        let mut layers = vec![vec![[0.0f32; 4]; n]; nlayers];
         let spp = self.spp;
         let inv = 1.0 / spp as f32;
         let strata = Strata::new(spp);
         let nl = self.layers.len();
-        let mut aov_sum = vec![Vec4::ZERO; self.settings.aovs.len()];
-        let mut outs = vec![Vec4::ZERO; nl];
-        let mut offsets = Vec::with_capacity(spp as usize);
-        let mut rays = Vec::with_capacity(spp as usize);
-        let mut camera_hits = Vec::with_capacity(spp as usize);
+        let Worker {
+            machines,
+            offsets,
+            rays,
+            camera_hits,
+            outs,
+            aov_sum,
+        } = worker;
+        outs.clear();
+        outs.resize(nl, Vec4::ZERO);
+        aov_sum.clear();
+        aov_sum.resize(self.settings.aovs.len(), Vec4::ZERO);
+        tile_offsets(tile, w, spp, strata, self.settings.seed, offsets);
         for j in 0..th {
             for i in 0..tw {
                 let (x, y) = (x0 + i, y0 + j);
@@ -155,20 +141,23 @@ impl<'a> Renderer<'a> {
                 let mut hits = 0u32;
                 aov_sum.iter_mut().for_each(|a| *a = Vec4::ZERO);
                 let mut first_object: Option<u32> = None;
-                pixel_offsets(pixel, spp, strata, self.settings.seed, &mut offsets);
                 rays.clear();
-                rays.extend(offsets.iter().map(|off| {
-                    self.camera
-                        .ray(x as f32 + 0.5 + off.x, y as f32 + 0.5 + off.y)
-                }));
-                self.camera_hits(machines, (pixel, (x, y)), &rays, &mut camera_hits);
-                for (s, (ray, hit)) in (0..spp).zip(rays.iter().zip(&camera_hits)) {
+                rays.extend(
+                    offsets[k * spp as usize..][..spp as usize]
+                        .iter()
+                        .map(|off| {
+                            self.camera
+                                .ray(x as f32 + 0.5 + off.x, y as f32 + 0.5 + off.y)
+                        }),
+                );
+                self.camera_hits(machines, (pixel, (x, y)), rays, camera_hits);
+                for (s, (ray, hit)) in (0..spp).zip(rays.iter().zip(camera_hits.iter())) {
                     let id = SampleId {
                         pixel,
                         sample: s,
                         raster: (x, y),
                     };
-                    let (outs_ref, aovs_ref) = (&mut outs, &mut aov_sum);
+                    let (outs_ref, aovs_ref) = (&mut *outs, &mut *aov_sum);
                     let shade = |ctx: &TraceContext<'_, 'a>, m: &Machine<'a>, b: Option<usize>| {
                         let prog = m.program();
                         let index = self.object_program[ctx.geom.object_id as usize];
@@ -206,14 +195,15 @@ impl<'a> Renderer<'a> {
                         }
                     }
                 }
-                beauty[k] = (acc * inv).to_array();
+                let (row, col) = (j as usize, i as usize);
+                out.beauty[row][col] = (acc * inv).to_array();
                 for (l, sum) in outs.iter_mut().enumerate() {
-                    layers[l][k] = (*sum * inv).to_array();
+                    out.layers[l][row][col] = (*sum * inv).to_array();
                     *sum = Vec4::ZERO;
                 }
                 for (a, aov) in self.settings.aovs.iter().enumerate() {
                     let sum = aov_sum[a];
-                    layers[nl + a][k] = match aov {
+                    out.layers[nl + a][row][col] = match aov {
                         Aov::Depth if hits == 0 => [f32::INFINITY, 0.0, 0.0, 0.0],
                         Aov::Depth | Aov::Normal => (sum / hits.max(1) as f32).to_array(),
                         Aov::ObjectId => [first_object.map_or(-1.0, |o| o as f32), 0.0, 0.0, 0.0],
@@ -222,7 +212,6 @@ impl<'a> Renderer<'a> {
                 }
             }
         }
-        (beauty, layers)
     }
 
     fn aov(&self, aov: Aov, ctx: &TraceContext<'_, 'a>) -> Vec4 {
@@ -235,4 +224,78 @@ impl<'a> Renderer<'a> {
             Aov::Ao => Vec4::new(ctx.ao(8, self.ao_radius), 0.0, 0.0, 0.0),
         }
     }
+}
+
+/// What a worker thread keeps from tile to tile: its register files and the buffers of a
+/// pixel's samples, so a tile allocates nothing.
+struct Worker<'a> {
+    machines: Machines<'a>,
+    offsets: Vec<Vec2>,
+    rays: Vec<RayDiff>,
+    camera_hits: Vec<Option<Hit>>,
+    outs: Vec<Vec4>,
+    aov_sum: Vec<Vec4>,
+}
+
+impl<'a> Worker<'a> {
+    fn new(shading: &'a Shading, max_depth: u32) -> Worker<'a> {
+        Worker {
+            machines: Machines::new(shading, max_depth),
+            offsets: Vec::new(),
+            rays: Vec::new(),
+            camera_hits: Vec::new(),
+            outs: Vec::new(),
+            aov_sum: Vec::new(),
+        }
+    }
+}
+
+/// Where one tile's pixels go: its window, and its rows of the beauty and of each layer
+/// (`layers[l][row]`), each `window.width` pixels long.
+struct TileOut<'i> {
+    window: Window,
+    beauty: Vec<&'i mut [[f32; 4]]>,
+    layers: Vec<Vec<&'i mut [[f32; 4]]>>,
+}
+
+/// The image's planes (each `win.width x win.height`, row-major) cut into the tiles of
+/// [`TILE`] pixels square that cover `win`, row-major; tiles at the right and bottom edges
+/// are cut short.
+fn tile_outs<'i>(
+    win: Window,
+    beauty: &'i mut [[f32; 4]],
+    planes: &'i mut [Vec<[f32; 4]>],
+) -> Vec<TileOut<'i>> {
+    let (tx, ty) = (win.width.div_ceil(TILE), win.height.div_ceil(TILE));
+    let rows = |t: u32| TILE.min(win.height - (t / tx) * TILE) as usize;
+    let mut outs: Vec<TileOut<'i>> = (0..tx * ty)
+        .map(|t| {
+            let (x0, y0) = ((t % tx) * TILE, (t / tx) * TILE);
+            TileOut {
+                window: Window {
+                    x: win.x + x0,
+                    y: win.y + y0,
+                    width: TILE.min(win.width - x0),
+                    height: TILE.min(win.height - y0),
+                },
+                beauty: Vec::with_capacity(rows(t)),
+                layers: planes.iter().map(|_| Vec::with_capacity(rows(t))).collect(),
+            }
+        })
+        .collect();
+    let width = win.width as usize;
+    let tile_row = |row: usize| row / TILE as usize * tx as usize;
+    for (row, line) in beauty.chunks_mut(width).enumerate() {
+        for (t, part) in line.chunks_mut(TILE as usize).enumerate() {
+            outs[tile_row(row) + t].beauty.push(part);
+        }
+    }
+    for (l, plane) in planes.iter_mut().enumerate() {
+        for (row, line) in plane.chunks_mut(width).enumerate() {
+            for (t, part) in line.chunks_mut(TILE as usize).enumerate() {
+                outs[tile_row(row) + t].layers[l].push(part);
+            }
+        }
+    }
+    outs
 }

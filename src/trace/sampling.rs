@@ -77,9 +77,28 @@ impl Strata {
         // Cells first: integer division has no vector form.
         let mut cell = [(0.0, 0.0); LANES];
         for (c, &index) in cell.iter_mut().zip(index) {
-            let i = index % self.count;
-            *c = ((i % self.cols) as f32, (i / self.cols) as f32);
+            *c = self.cell(index);
         }
+        self.in_cells(&cell, jitter_x, jitter_y)
+    }
+
+    /// The cell `(column, row)` sample `index` (modulo the count) takes, as floats: made once
+    /// per sample index by callers that place many points in the same cells.
+    #[inline(always)]
+    pub fn cell(self, index: u32) -> (f32, f32) {
+        let i = index % self.count;
+        ((i % self.cols) as f32, (i / self.cols) as f32)
+    }
+
+    /// Each lane's point placed in its `cell` (see [`Strata::cell`]) by its jitter: the bits
+    /// of [`Strata::point`].
+    #[inline(always)]
+    pub fn in_cells(
+        self,
+        cell: &[(f32, f32); LANES],
+        jitter_x: &[f32; LANES],
+        jitter_y: &[f32; LANES],
+    ) -> ([f32; LANES], [f32; LANES]) {
         let (cols, rows) = (self.cols as f32, self.rows as f32);
         let (mut x, mut y) = ([0.0; LANES], [0.0; LANES]);
         for i in 0..LANES {
@@ -236,6 +255,22 @@ pub fn hash_rand_lanes(
     let mut out = [0.0; LANES];
     for i in 0..LANES {
         out[i] = rand_hashed(pixel, sample[i], dimension[i], hashed);
+    }
+    out
+}
+
+/// [`hash_rand`] of each lane, each with its own pixel and sample, the same bits.
+#[inline(always)]
+pub fn hash_rand_pixels(
+    pixel: &[u32; LANES],
+    sample: &[u32; LANES],
+    dimension: u32,
+    seed: u32,
+) -> [f32; LANES] {
+    let hashed = pcg_hash(seed);
+    let mut out = [0.0; LANES];
+    for i in 0..LANES {
+        out[i] = rand_hashed(pixel[i], sample[i], dimension, hashed);
     }
     out
 }
