@@ -110,3 +110,46 @@ fn the_gallery_narrows_as_a_search_is_typed_and_filters_by_node_and_tag() {
     );
     assert!(stdout.contains("gallery: all checks passed"));
 }
+
+/// The vase with `graphs/toon.shade` at 480x320, a slider, a light and the camera each
+/// dragged at 60 Hz (`tests/browser/rates.mjs`): prints images per second, the longest wait
+/// for an image and the latencies (the README's numbers). Rates depend on the machine, so
+/// only that every drag shows images is checked; `SHADETREE_DRAG_SECONDS` sets each drag's
+/// length (default 4).
+#[test]
+fn the_hand_drags_a_slider_a_light_and_the_camera_at_60_hz() {
+    if let Some(why) = missing() {
+        crate::support::skip::cannot_run(&why);
+        return;
+    }
+    let root = Path::new(ROOT);
+    let args = [
+        root.join("examples/vase/scene.toml").into_os_string(),
+        "--graph".into(),
+        root.join("graphs/toon.shade").into_os_string(),
+        "--width".into(),
+        "480".into(),
+        "--height".into(),
+        "320".into(),
+    ];
+    let args: Vec<&std::ffi::OsStr> = args.iter().map(|a| a.as_os_str()).collect();
+    let p = preview::Preview::run(tempfile::tempdir().unwrap(), &args);
+    let seconds = std::env::var("SHADETREE_DRAG_SECONDS").unwrap_or_else(|_| "4".into());
+    let mut cmd = Command::new("node");
+    cmd.arg(root.join("tests/browser/rates.mjs"))
+        .arg(&p.url)
+        .arg("threshold")
+        .arg(seconds);
+    if let Ok(shot) = std::env::var("SHADETREE_SCREENSHOT") {
+        cmd.arg(shot.replace(".png", "-hand.png"));
+    }
+    let out = cmd.output().expect("node runs");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    println!("{stdout}");
+    assert!(
+        out.status.success(),
+        "{stdout}\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(stdout.contains("rates: all drags measured"));
+}

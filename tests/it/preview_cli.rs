@@ -389,3 +389,203 @@ fn a_relative_set_resolves_against_the_working_folder_everywhere() {
     let frame = p.events().final_frame();
     assert_eq!(centre(&pixels(&frame)), [255, 0, 0], "preview");
 }
+
+/// Each bad edit is a 400 saying what is wrong, and the preview goes on serving.
+#[test]
+fn bad_light_camera_and_time_edits_are_refused_with_a_message() {
+    let p = Preview::start(LOOK);
+    let mut ev = p.events();
+    ev.final_frame();
+    let bad = [
+        ("/light", r#"{"name":"moon","direction":[0,-1,0]}"#, "no light `moon` in the scene; its lights: `sun`"),
+        ("/light", r#"{"name":"sun","position":[0,5,0]}"#, "`sun` is a directional light: it has no position; give its `direction` (the way its light travels)"),
+        ("/light", r#"{"name":"sun","direction":[0,0,1e300]}"#, "`direction`: 1e300 is past 1e6: coordinates must be finite and within 1e6 of the origin"),
+        ("/light", r#"{"name":"sun","direction":[0,0,0]}"#, "`direction` has no length: give the way the light travels"),
+        ("/light", r#"{"name":"sun"}"#, "give `light sun` a `position` or a `direction` ([x, y, z])"),
+        ("/light", r#"{"name":"sun","direction":[NaN,0,0]}"#, "the body is not JSON: expected value at line 1 column 28"),
+        ("/light", r#"{"name":"sun","direction":[0,"inf",0]}"#, "`direction` must be three numbers, [x, y, z]"),
+        ("/camera", r#"{"position":[1e39,0,0],"look_at":[0,0,0]}"#, "`position`: 1000000000000000000000000000000000000000 is past 1e6: coordinates must be finite and within 1e6 of the origin"),
+        ("/camera", r#"{"position":[0,1,4],"look_at":[0,1,4]}"#, "`position` and `look_at` are the same point: the camera would look nowhere"),
+        ("/camera", r#"{"position":[0,1,4],"look_at":[0,1,0],"fov":500}"#, "`fov` 500 is outside 1..170 degrees"),
+        ("/camera", r#"{"position":[0,1,4]}"#, "`look_at` is needed: three numbers, [x, y, z]"),
+        ("/camera", r#"{"position": [0, 1, 4]"#, "the body is not JSON: EOF while parsing an object at line 1 column 22"),
+        ("/time", r#"{"frame":3}"#, "the scene has no animation to scrub"),
+        ("/graph", r#"{"index":5}"#, "no graph 5: the scene has 1 (0 to 0)"),
+    ];
+    for (path, body, want) in bad {
+        let (status, got) = p.request("POST", path, &[], body);
+        assert_eq!((status, got.as_str()), (400, want), "{path} {body}");
+    }
+    // Still serving: a good edit renders.
+    let (status, body) = p.request(
+        "POST",
+        "/light",
+        &[],
+        r#"{"name":"sun","direction":[0.5,-1,0.6]}"#,
+    );
+    assert_eq!(status, 200, "{body}");
+    let f = ev.until("frame", |f| f["change"] == "light");
+    assert_eq!(f["pass"], 1);
+}
+
+#[test]
+fn a_light_and_the_camera_move_in_memory_and_reset_view_restores_the_scene() {
+    let p = Preview::start(LOOK);
+    let mut ev = p.events();
+    let sig = ev.until("signature", |_| true);
+    assert_eq!(
+        sig["lights"],
+        serde_json::json!([{"name": "sun", "kind": "directional", "position": null,
+            "direction": [-0.5f32 / 1.252_996, -1.0f32 / 1.252_996, -0.6f32 / 1.252_996]}])
+    );
+    assert_eq!(
+        sig["camera"],
+        serde_json::json!({"position": [0.0, 1.5, 4.5], "look_at": [0.0, 0.8, 0.0], "fov": 40.0})
+    );
+    let base = ev.final_frame();
+    assert_eq!(base["change"], "reload");
+    // The sun from the other side: the ball's lit side and its shadow swap.
+    let (status, _) = p.request(
+        "POST",
+        "/light",
+        &[],
+        r#"{"name":"sun","direction":[0.5,-1,0.6]}"#,
+    );
+    assert_eq!(status, 200);
+    let lit = ev.until("frame", |f| {
+        f["change"] == "light" && f["pass"] == f["passes"]
+    });
+    assert_ne!(pixels(&lit), pixels(&base), "the light moved");
+    let sig = ev.until("signature", |_| true);
+    assert_eq!(
+        sig["lights"][0]["direction"][0]
+            .as_f64()
+            .map(|x| (x * 1e4).round()),
+        Some(3990.0)
+    );
+    // A camera inside the ball renders (its inner faces), as a camera passing through would.
+    let inside = r#"{"position":[0,1,0.2],"look_at":[0,1,-1],"fov":60}"#;
+    let (status, body) = p.request("POST", "/camera", &[], inside);
+    assert_eq!(
+        (status, body.as_str()),
+        (
+            200,
+            r#"{"fov":60.0,"gen":3,"look_at":[0.0,1.0,-1.0],"position":[0.0,1.0,0.2]}"#
+        )
+    );
+    let inner = ev.until("frame", |f| {
+        f["change"] == "camera" && f["pass"] == f["passes"]
+    });
+    assert_ne!(pixels(&inner), pixels(&lit));
+    // A save reloads from disk and keeps the hand's light and camera.
+    save(&p.file("look.shade"), &LOOK.replace("#e0a040", "#e0a041"));
+    let reloaded = ev.until("frame", |f| {
+        f["change"] == "reload" && f["pass"] == f["passes"]
+    });
+    assert_eq!(
+        pixels(&reloaded),
+        pixels(&inner),
+        "the edits outlive a reload"
+    );
+    let (status, _) = p.request("POST", "/camera", &[], r#"{"reset":true}"#);
+    assert_eq!(status, 200);
+    let back = ev.until("frame", |f| {
+        f["change"] == "camera" && f["pass"] == f["passes"]
+    });
+    assert_eq!(
+        pixels(&back),
+        pixels(&base),
+        "Reset view: the scene's own camera and light"
+    );
+}
+
+/// The ball rising over ten frames at 10 fps, the graph reading `time()` too.
+const RISING: &str = "
+[animation]
+frames = [0, 10]
+fps = 10
+[[animate]]
+target = \"ball.translate\"
+keys = [[0, [0.0, 1.0, 0.0]], [10, [0.0, 2.0, 0.0]]]
+";
+
+const TIMED: &str = "shader timed(float gain = 0.5) {
+    out color Ci = rgb(clamp(luminance() * gain * 2.0), time(), 0.2)
+}
+";
+
+fn animated() -> Preview {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("scene.toml"),
+        format!("{}{RISING}", preview::RECIPE),
+    )
+    .unwrap();
+    std::fs::write(dir.path().join("look.shade"), TIMED).unwrap();
+    Preview::run(dir, &[std::ffi::OsStr::new("scene.toml")])
+}
+
+#[test]
+fn the_time_scrubs_through_the_recipes_frames() {
+    let p = animated();
+    let mut ev = p.events();
+    let sig = ev.until("signature", |_| true);
+    assert_eq!(
+        sig["timing"],
+        serde_json::json!({"first": 0.0, "last": 10.0, "fps": 10.0})
+    );
+    let first = ev.final_frame();
+    let (status, body) = p.request("POST", "/time", &[], r#"{"frame":99}"#);
+    assert_eq!(
+        (status, body.as_str()),
+        (200, r#"{"frame":10.0,"gen":2}"#),
+        "clamped to the range"
+    );
+    let last = ev.until("frame", |f| {
+        f["change"] == "time" && f["pass"] == f["passes"]
+    });
+    assert_eq!(last["frame"], 10.0);
+    let img = pixels(&last);
+    // time() is 1 s at frame 10: green is full wherever the background is not.
+    assert_eq!(img.get_pixel(24, 16)[1], 255, "the graph sees the time");
+    assert_ne!(img, pixels(&first));
+    p.request("POST", "/time", &[], r#"{"frame":0}"#);
+    let again = ev.until("frame", |f| {
+        f["change"] == "time" && f["pass"] == f["passes"]
+    });
+    assert_eq!(
+        pixels(&again),
+        pixels(&first),
+        "frame 0 again, the same bytes"
+    );
+    let (status, body) = p.request("POST", "/time", &[], r#"{"frame":"x"}"#);
+    assert_eq!((status, body.as_str()), (400, "`frame` must be a number"));
+}
+
+#[test]
+fn the_clock_runs_the_animation_by_itself() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("scene.toml"),
+        format!("{}{RISING}", preview::RECIPE),
+    )
+    .unwrap();
+    std::fs::write(dir.path().join("look.shade"), TIMED).unwrap();
+    let args = ["scene.toml", "--clock", "--day", "2"].map(std::ffi::OsStr::new);
+    let p = Preview::run(dir, &args);
+    let mut ev = p.events();
+    let sig = ev.until("signature", |s| s["clock"] == 2.0);
+    let frame = sig["frame"].as_f64().unwrap();
+    // No request: the clock moves the time on by itself.
+    ev.until("frame", |f| {
+        f["change"] == "time" && f["frame"].as_f64() != Some(frame)
+    });
+    let (status, _) = p.request("POST", "/clock", &[], r#"{"on":false}"#);
+    assert_eq!(status, 200);
+    ev.until("signature", |s| s["clock"].is_null());
+    let (status, body) = p.request("POST", "/clock", &[], r#"{"on":true,"day":-1}"#);
+    assert_eq!(
+        (status, body.as_str()),
+        (400, "`day` must be a number of seconds, at least 0.1")
+    );
+}

@@ -10,6 +10,8 @@
 //! `http` and `server` (the page's routes).
 
 use super::exit::usage;
+mod clock;
+mod edits;
 mod events;
 /// Public for the fuzz targets, which read arbitrary bytes as a request.
 pub mod http;
@@ -49,6 +51,13 @@ pub struct PreviewArgs {
     pub host: IpAddr,
     #[command(flatten)]
     pub size: crate::cli::flags::SizeArgs,
+    /// The time shown follows the wall clock: the scene's animation is one day (UTC midnight
+    /// to midnight), or one `--day`
+    #[arg(long)]
+    pub clock: bool,
+    /// With --clock: the day's length in seconds (the animation plays once per day)
+    #[arg(long, value_name = "SECONDS", requires = "clock")]
+    pub day: Option<f64>,
 }
 
 impl PreviewArgs {
@@ -65,6 +74,11 @@ pub fn run(args: &PreviewArgs) -> u8 {
         Ok(s) => s,
         Err(e) => return e.exit(),
     };
+    if let Some(day) = args.day.filter(|d| !(d.is_finite() && *d >= 0.1)) {
+        return usage(format!(
+            "--day {day}: a day lasts a positive number of seconds, at least 0.1"
+        ));
+    }
     let addr = SocketAddr::new(args.host, args.port);
     let listener = match TcpListener::bind(addr) {
         Ok(l) => l,
@@ -91,7 +105,9 @@ pub fn run(args: &PreviewArgs) -> u8 {
     };
     let (session, tasks) = Session::new(spec);
     let s = session.clone();
-    let watch = match watch::Watch::start(move || s.request()) {
+    let watch = match watch::Watch::start(move || {
+        s.request(passes::Change::Reload);
+    }) {
         Ok(w) => w,
         Err(e) => {
             crate::cli::colour::eprint_error(&e.to_string());
@@ -100,7 +116,11 @@ pub fn run(args: &PreviewArgs) -> u8 {
     };
     let worker = session.clone();
     std::thread::spawn(move || worker.work(tasks, Box::new(move |f| watch.follow(f))));
-    session.request();
+    if args.clock {
+        session.set_clock(Some(args.day.unwrap_or(clock::REAL_DAY)));
+    }
+    clock::start(session.clone());
+    session.request(passes::Change::Reload);
     println!("preview: http://{bound}/");
     let _ = std::io::stdout().flush();
     server::serve(listener, session, Arc::new(origin_of(bound)));

@@ -11,6 +11,16 @@ use crate::render::{Image, RenderError, RenderSettings};
 use crate::texture::TextureCache;
 use crate::types::Type;
 
+/// What changed since the last render: what the renderer may keep of what it traced.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Change {
+    Params,
+    Light,
+    Camera,
+    Time,
+    Reload,
+}
+
 /// One finished pass, ready to send.
 pub struct Frame {
     pub pass: usize,
@@ -37,6 +47,7 @@ pub fn passes(s: &RenderSettings) -> Vec<(u32, u32, u32)> {
 pub fn render(
     job: &mut Job,
     view: Option<&(String, Type)>,
+    _change: Change,
     cancel: &AtomicBool,
     send: &mut dyn FnMut(Frame),
 ) -> Result<(), RenderError> {
@@ -58,7 +69,8 @@ pub fn render(
             },
             ..full.clone()
         };
-        let rendered = job.render_frame(0.0, 0.0, &cache, &|_, _| {}, cancel);
+        let (frame, fps) = (full.frame_number, job.fps.max(f32::MIN_POSITIVE));
+        let rendered = job.render_frame(frame, frame / fps, &cache, &|_, _| {}, cancel);
         job.settings = full.clone();
         let image = rendered?.image;
         let pixels = match view {
@@ -131,10 +143,16 @@ mod tests {
     #[test]
     fn every_pass_is_sent_coarse_to_fine() {
         let mut sizes = Vec::new();
-        render(&mut job(), None, &AtomicBool::new(false), &mut |f| {
-            sizes.push((f.pass, f.width, f.spp, f.full));
-            assert!(image::load_from_memory(&f.png).is_ok());
-        })
+        render(
+            &mut job(),
+            None,
+            Change::Reload,
+            &AtomicBool::new(false),
+            &mut |f| {
+                sizes.push((f.pass, f.width, f.spp, f.full));
+                assert!(image::load_from_memory(&f.png).is_ok());
+            },
+        )
         .unwrap();
         assert_eq!(
             sizes,
@@ -149,7 +167,13 @@ mod tests {
     #[test]
     fn a_cancelled_render_sends_nothing() {
         let mut sent = 0;
-        let r = render(&mut job(), None, &AtomicBool::new(true), &mut |_| sent += 1);
+        let r = render(
+            &mut job(),
+            None,
+            Change::Reload,
+            &AtomicBool::new(true),
+            &mut |_| sent += 1,
+        );
         assert!(matches!(r, Err(RenderError::Cancelled)));
         assert_eq!(sent, 0);
     }

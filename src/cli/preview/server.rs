@@ -13,6 +13,7 @@ use serde_json::{json, Value as Json};
 use super::events::MAX_CLIENTS;
 use super::http::{read_request, respond, start_events, Request};
 use super::session::Session;
+use super::{clock, edits};
 
 const PAGE: &str = include_str!("page.html");
 
@@ -66,8 +67,7 @@ fn handle(mut stream: TcpStream, session: &Session, origin: &Origin) {
         ("POST", "/set") => post(&req, |v| {
             let name = v["name"].as_str().ok_or("name")?;
             let value = v["value"].as_str().ok_or("value")?;
-            session.set(name, value);
-            Ok(json!({}))
+            Ok(json!({"gen": session.set(name, value)}))
         }),
         ("POST", "/reset") => post(&req, |_| {
             session.reset();
@@ -82,9 +82,55 @@ fn handle(mut stream: TcpStream, session: &Session, origin: &Origin) {
             let path = session.write_preset(file)?;
             Ok(json!({"path": path.display().to_string()}))
         }),
-        (_, "/" | "/events" | "/set" | "/reset" | "/view" | "/preset") => {
-            Err((405, "method not allowed".to_string()))
-        }
+        ("POST", "/light") => post(&req, |v| {
+            let (e, gen) = session.light(v)?;
+            Ok(json!({
+                "gen": gen,
+                "name": e.name,
+                "position": e.position.map(|p| p.to_array()),
+                "direction": e.direction.map(|d| d.to_array()),
+            }))
+        }),
+        ("POST", "/camera") => post(&req, |v| {
+            if v.get("reset").and_then(Json::as_bool) == Some(true) {
+                return Ok(json!({"gen": session.camera(None)}));
+            }
+            let e = edits::camera_edit(v)?;
+            let gen = session.camera(Some(e));
+            Ok(
+                json!({"gen": gen, "position": e.position.to_array(), "look_at": e.look_at.to_array(), "fov": e.fov}),
+            )
+        }),
+        ("POST", "/time") => post(&req, |v| {
+            let frame = v["frame"].as_f64().ok_or("`frame` must be a number")?;
+            let (frame, gen) = session.time(frame)?;
+            Ok(json!({"gen": gen, "frame": frame}))
+        }),
+        ("POST", "/clock") => post(&req, |v| {
+            let day = match (v["on"].as_bool(), &v["day"]) {
+                (Some(false), _) => None,
+                (Some(true), Json::Null) => Some(clock::REAL_DAY),
+                (Some(true), d) => match d.as_f64() {
+                    Some(d) if d.is_finite() && d >= 0.1 => Some(d),
+                    _ => return Err("`day` must be a number of seconds, at least 0.1".into()),
+                },
+                (None, _) => return Err("`on` must be true or false".into()),
+            };
+            session.set_clock(day);
+            Ok(json!({"day": day}))
+        }),
+        ("POST", "/graph") => post(&req, |v| {
+            let index = v["index"]
+                .as_u64()
+                .ok_or("`index` must be a graph's number in the scene (from 0)")?;
+            session.pick_graph(usize::try_from(index).unwrap_or(usize::MAX))?;
+            Ok(json!({}))
+        }),
+        (
+            _,
+            "/" | "/events" | "/set" | "/reset" | "/view" | "/preset" | "/light" | "/camera"
+            | "/time" | "/clock" | "/graph",
+        ) => Err((405, "method not allowed".to_string())),
         _ => Err((404, format!("no such page: {path}"))),
     };
     let _ = match answer {

@@ -1,40 +1,111 @@
 //! One preview session: the command line's scene, the page's choices, and the render worker.
-//! Every request (a file changed, a slider moved, a value picked) cancels the render in
-//! progress and queues a new one; the worker skips to the newest request it has.
+//! Every request (a file changed, a control moved, a light or the camera dragged, the time
+//! scrubbed) queues a render saying what changed; the worker skips to the newest request it
+//! has, reloads from disk only when a file changed, and otherwise applies the change to the
+//! loaded job in memory. A newer request does not throw away a one-sample pass already
+//! started: that pass is shown, then the render stops (so a hand that keeps moving sees
+//! images at the rate they render); a many-sample refinement is cancelled at once.
 
 use std::collections::BTreeSet;
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
 use std::sync::mpsc::{channel, Receiver, Sender};
 use std::sync::{Arc, Mutex};
 
 use base64::Engine;
-use serde_json::json;
+use serde_json::{json, Value as Json};
 
 use crate::graph::view::ViewKind;
 use crate::render::RenderError;
+use crate::scene::recipe::Binding;
+use crate::scene::SceneLight;
 
+use super::edits::{self, CameraEdit, LightEdit};
 use super::events::Hub;
 use super::params::{preset_toml, to_json};
-use super::passes::{self, Frame};
+use super::passes::{self, Change, Frame};
 use super::scene::{prepare, Choice, Focus, Prepared, Spec};
 
-/// One queued render: its generation and the flag a newer request sets.
+/// One queued render: its generation, what changed, and its stop flags.
 pub struct Task {
     gen: u64,
-    cancel: Arc<AtomicBool>,
+    change: Change,
+    flags: Arc<Flags>,
+}
+
+/// How a render learns it is superseded: `cancel` stops it at the next tile; `superseded`
+/// with a one-sample pass in progress lets that pass finish and be shown first.
+#[derive(Default)]
+struct Flags {
+    cancel: AtomicBool,
+    superseded: AtomicBool,
+    /// Passes sent so far.
+    sent: AtomicUsize,
+    /// How many of the render's passes are one-sample passes (set when it starts).
+    quick: AtomicUsize,
+}
+
+impl Flags {
+    /// A newer request came: stop now, or after the one-sample pass in progress.
+    fn supersede(&self) {
+        self.superseded.store(true, Ordering::SeqCst);
+        if self.sent.load(Ordering::SeqCst) >= self.quick.load(Ordering::SeqCst) {
+            self.cancel.store(true, Ordering::SeqCst);
+        }
+    }
+
+    /// A pass was sent: a superseded render stops here.
+    fn sent_one(&self) {
+        self.sent.fetch_add(1, Ordering::SeqCst);
+        if self.superseded.load(Ordering::SeqCst) {
+            self.cancel.store(true, Ordering::SeqCst);
+        }
+    }
+}
+
+/// How much of the loaded state a change invalidates; the worker keeps the largest of the
+/// changes it skipped over.
+fn rank(c: Change) -> u8 {
+    match c {
+        Change::Params => 0,
+        Change::Light => 1,
+        Change::Camera => 2,
+        Change::Time => 3,
+        Change::Reload => 4,
+    }
+}
+
+fn wider(a: Change, b: Change) -> Change {
+    if rank(b) > rank(a) {
+        b
+    } else {
+        a
+    }
 }
 
 /// Called with every file the latest load read (the watcher follows them).
 pub type OnWatched = Box<dyn Fn(&[PathBuf]) + Send>;
+
+/// The animation the page may scrub: inclusive frame range and frames per second.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Timing {
+    pub first: f32,
+    pub last: f32,
+    pub fps: f32,
+}
 
 pub struct Session {
     spec: Spec,
     pub hub: Hub,
     choice: Mutex<Choice>,
     focus: Mutex<Option<Focus>>,
+    /// The scene's own lights as last loaded (what `/light` may name).
+    lights: Mutex<Option<Vec<SceneLight>>>,
+    timing: Mutex<Option<Timing>>,
+    /// The day length (seconds) the time follows, when the clock runs.
+    clock: Mutex<Option<f64>>,
     tasks: Mutex<Sender<Task>>,
-    cancel: Mutex<Arc<AtomicBool>>,
+    current: Mutex<Arc<Flags>>,
     gen: AtomicU64,
     /// The presets this session saved: the only existing files Save may replace.
     written: Mutex<BTreeSet<PathBuf>>,
@@ -72,39 +143,145 @@ impl Session {
             hub: Hub::default(),
             choice: Mutex::new(Choice::default()),
             focus: Mutex::new(None),
+            lights: Mutex::new(None),
+            timing: Mutex::new(None),
+            clock: Mutex::new(None),
             tasks: Mutex::new(tx),
-            cancel: Mutex::new(Arc::new(AtomicBool::new(false))),
+            current: Mutex::new(Arc::new(Flags::default())),
             gen: AtomicU64::new(0),
             written: Mutex::new(BTreeSet::new()),
         };
         (Arc::new(s), rx)
     }
 
-    /// Cancels the render in progress and queues a new one.
-    pub fn request(&self) {
+    /// Supersedes the render in progress and queues a new one for `change`; returns its
+    /// generation (the frames it renders carry it).
+    pub fn request(&self, change: Change) -> u64 {
         let gen = self.gen.fetch_add(1, Ordering::SeqCst) + 1;
-        let fresh = Arc::new(AtomicBool::new(false));
-        let old = std::mem::replace(&mut *lock(&self.cancel), fresh.clone());
-        old.store(true, Ordering::SeqCst);
-        let _ = lock(&self.tasks).send(Task { gen, cancel: fresh });
+        let fresh = Arc::new(Flags::default());
+        let old = std::mem::replace(&mut *lock(&self.current), fresh.clone());
+        old.supersede();
+        let _ = lock(&self.tasks).send(Task {
+            gen,
+            change,
+            flags: fresh,
+        });
+        gen
     }
 
-    /// A parameter value from the page.
-    pub fn set(&self, name: &str, value: &str) {
-        lock(&self.choice).set(name, value);
-        self.request();
+    /// A parameter value from the page, for the graph the controls drive.
+    pub fn set(&self, name: &str, value: &str) -> u64 {
+        let mut c = lock(&self.choice);
+        let graph = self.focus_index(&c);
+        c.set(graph, name, value);
+        drop(c);
+        self.request(Change::Params)
+    }
+
+    fn focus_index(&self, c: &Choice) -> usize {
+        c.focus
+            .or_else(|| lock(&self.focus).as_ref().map(|f| f.index))
+            .unwrap_or(0)
     }
 
     /// Back to the command line's values.
     pub fn reset(&self) {
         lock(&self.choice).sets.clear();
-        self.request();
+        self.request(Change::Params);
     }
 
     /// Shows the value `name` (an output or `let` binding) instead of the beauty.
     pub fn view(&self, name: Option<String>) {
         lock(&self.choice).view = name;
-        self.request();
+        self.request(Change::Params);
+    }
+
+    /// The controls drive graph `index` of the scene's (see the signature's `graphs`).
+    pub fn pick_graph(&self, index: usize) -> Result<(), String> {
+        let count = lock(&self.focus).as_ref().map(|f| f.graphs.len());
+        match count {
+            None => return Err("no graph has loaded yet".into()),
+            Some(n) if index >= n => {
+                return Err(format!(
+                    "no graph {index}: the scene has {n} (0 to {})",
+                    n.saturating_sub(1)
+                ))
+            }
+            Some(_) => {}
+        }
+        let mut c = lock(&self.choice);
+        c.focus = Some(index);
+        c.view = None;
+        drop(c);
+        self.request(Change::Params);
+        Ok(())
+    }
+
+    /// Moves or turns a light of the scene (checked against its lights).
+    pub fn light(&self, body: &Json) -> Result<(LightEdit, u64), String> {
+        let lights = lock(&self.lights)
+            .clone()
+            .ok_or("the scene has not loaded yet")?;
+        let e = edits::light_edit(body, &lights)?;
+        lock(&self.choice).edits.light(e.clone());
+        Ok((e, self.request(Change::Light)))
+    }
+
+    /// Sets the camera (`None`: back to the scene's, and its lights too: Reset view).
+    pub fn camera(&self, edit: Option<CameraEdit>) -> u64 {
+        let mut c = lock(&self.choice);
+        c.edits.camera = edit;
+        if edit.is_none() {
+            c.edits.lights.clear();
+        }
+        drop(c);
+        self.request(Change::Camera)
+    }
+
+    /// Shows frame `frame` (clamped to the animation's range).
+    pub fn time(&self, frame: f64) -> Result<(f32, u64), String> {
+        let t = (*lock(&self.timing)).ok_or("the scene has no animation to scrub")?;
+        if !frame.is_finite() {
+            return Err("`frame` must be a finite number".into());
+        }
+        let f = (frame as f32).clamp(t.first, t.last);
+        lock(&self.choice).frame = Some(f);
+        Ok((f, self.request(Change::Time)))
+    }
+
+    /// Runs the clock (the time follows the wall clock over a day of `day` seconds) or
+    /// stops it (`None`).
+    pub fn set_clock(&self, day: Option<f64>) {
+        *lock(&self.clock) = day;
+        self.tick();
+    }
+
+    /// The clock's frame now, if the clock runs and the scene is animated: the recipe's range
+    /// is one day, and the wall clock (UTC) says how far into the day it is.
+    fn clock_frame(&self) -> Option<f32> {
+        let day = (*lock(&self.clock))?;
+        let t = (*lock(&self.timing))?;
+        let now = std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .ok()?
+            .as_secs_f64();
+        Some(super::clock::frame_at(now, day, t))
+    }
+
+    /// Follows the clock: a new render when its frame moved enough to show.
+    pub fn tick(&self) {
+        let Some(f) = self.clock_frame() else {
+            return;
+        };
+        let mut c = lock(&self.choice);
+        if c.frame
+            .is_some_and(|old| (old - f).abs() < super::clock::STEP)
+        {
+            return;
+        }
+        c.frame = Some(f);
+        drop(c);
+        self.request(Change::Time);
     }
 
     /// Writes the focus graph's current values as the preset `file` beside the graph;
@@ -138,37 +315,102 @@ impl Session {
 
     /// The render worker: runs until the session's queue closes.
     pub fn work(&self, tasks: Receiver<Task>, on_watched: OnWatched) {
+        let mut live: Option<Prepared> = None;
+        // What changed since the last render began (the skipped requests' too).
+        let mut pending: Option<Change> = None;
         while let Ok(mut task) = tasks.recv() {
+            let mut change = task.change;
             while let Ok(newer) = tasks.try_recv() {
+                change = wider(change, newer.change);
                 task = newer;
             }
-            if task.cancel.load(Ordering::SeqCst) {
+            let change = pending.map_or(change, |p| wider(p, change));
+            if task.flags.cancel.load(Ordering::SeqCst) {
+                pending = Some(change);
                 continue;
             }
+            pending = None;
             let choice = lock(&self.choice).clone();
-            match prepare(&self.spec, &choice) {
-                Err(f) => {
-                    on_watched(&f.watched);
-                    self.failure(task.gen, &f.text);
-                }
-                Ok(mut p) => {
-                    on_watched(&p.watched());
-                    self.render(&task, &mut p);
-                    // The render read the material textures: watched from now on too.
-                    on_watched(&p.watched());
-                }
+            let change = match live.as_mut() {
+                Some(p) if change != Change::Reload => match self.update(p, change, &choice) {
+                    Ok(()) => change,
+                    Err(text) => {
+                        self.failure(task.gen, &text);
+                        continue;
+                    }
+                },
+                _ => Change::Reload,
+            };
+            if change == Change::Reload {
+                live = match prepare(&self.spec, &choice) {
+                    Err(f) => {
+                        on_watched(&f.watched);
+                        self.failure(task.gen, &f.text);
+                        None
+                    }
+                    Ok(mut p) => {
+                        on_watched(&p.watched());
+                        self.loaded(&mut p, &choice);
+                        Some(p)
+                    }
+                };
+            }
+            if let Some(p) = live.as_mut() {
+                self.render(&task, change, p);
+                // The render read the material textures: watched from now on too.
+                on_watched(&p.watched());
             }
         }
     }
 
-    fn render(&self, task: &Task, p: &mut Prepared) {
+    /// A fresh load: what the page may edit, and the frame shown.
+    fn loaded(&self, p: &mut Prepared, choice: &Choice) {
+        *lock(&self.lights) = Some(p.own_lights().to_vec());
+        *lock(&self.timing) = timing(&p.job);
+        p.job.settings.frame_number = choice.frame.unwrap_or(0.0);
+    }
+
+    /// `change` applied to the loaded job in memory.
+    fn update(&self, p: &mut Prepared, change: Change, choice: &Choice) -> Result<(), String> {
+        match change {
+            Change::Params => p.shade(choice),
+            Change::Light | Change::Camera => {
+                p.edit(&choice.edits);
+                Ok(())
+            }
+            Change::Time => {
+                p.job.settings.frame_number = choice.frame.unwrap_or(0.0);
+                Ok(())
+            }
+            Change::Reload => unreachable!("a reload loads afresh"),
+        }
+    }
+
+    fn render(&self, task: &Task, change: Change, p: &mut Prepared) {
         // The focus first: a page that saw the signature may save a preset from it at once.
-        *lock(&self.focus) = Some(p.focus.clone());
-        self.hub.signature(&signature(&p.focus));
+        let frame = p.job.settings.frame_number;
+        let time = frame / p.job.fps.max(f32::MIN_POSITIVE);
+        let focus = p.focus.clone();
+        *lock(&self.focus) = Some(focus.clone());
+        let posed = edits::posed(&p.job, frame, time);
+        let timing = *lock(&self.timing);
+        let clock = *lock(&self.clock);
+        self.hub
+            .signature(&signature(&focus, posed, timing, frame, clock));
         let view = p.focus.view.clone();
         let gen = task.gen;
-        let mut send = |f: Frame| self.hub.frame(&frame_json(gen, &f, view.as_ref()));
-        match passes::render(&mut p.job, view.as_ref(), &task.cancel, &mut send) {
+        let flags = &task.flags;
+        let quick = passes::passes(&p.job.settings)
+            .iter()
+            .filter(|(_, _, spp)| *spp == 1)
+            .count();
+        flags.quick.store(quick, Ordering::SeqCst);
+        let mut send = |f: Frame| {
+            self.hub
+                .frame(&frame_json(gen, &f, view.as_ref(), change, frame));
+            flags.sent_one();
+        };
+        match passes::render(&mut p.job, view.as_ref(), change, &flags.cancel, &mut send) {
             Ok(()) | Err(RenderError::Cancelled) => {}
             Err(e) => self.failure(gen, &format!("error: {e}")),
         }
@@ -180,12 +422,32 @@ impl Session {
     }
 }
 
+/// The frames a job's animation spans: the recipe's range, else the scene's own animation
+/// at the job's frame rate; `None` for a still.
+fn timing(job: &crate::job::Job) -> Option<Timing> {
+    let fps = job.fps;
+    if !(fps.is_finite() && fps > 0.0) {
+        return None;
+    }
+    let (first, last) = match job.frames {
+        Some((a, b)) => (a as f32, b as f32),
+        None => (0.0, (job.scene.duration() * fps).ceil()),
+    };
+    (last > first).then_some(Timing { first, last, fps })
+}
+
 fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
     m.lock().unwrap_or_else(|e| e.into_inner())
 }
 
-fn signature(f: &Focus) -> serde_json::Value {
-    let views: Vec<serde_json::Value> = f
+fn signature(
+    f: &Focus,
+    posed: Json,
+    timing: Option<Timing>,
+    frame: f32,
+    clock: Option<f64>,
+) -> Json {
+    let views: Vec<Json> = f
         .views
         .iter()
         .map(|v| {
@@ -196,11 +458,31 @@ fn signature(f: &Focus) -> serde_json::Value {
             json!({"name": v.name, "type": v.ty.to_string(), "kind": kind})
         })
         .collect();
+    let graphs: Vec<Json> = f
+        .graphs
+        .iter()
+        .map(|(path, binding)| {
+            let shades = match binding {
+                Binding::Default => "everything else".to_string(),
+                Binding::Material(m) => format!("material {m}"),
+                Binding::Object(o) => format!("object {o}"),
+            };
+            let file = path.as_ref().map(|p| p.display().to_string());
+            json!({"graph": file, "shades": shades})
+        })
+        .collect();
     json!({
         "graph": f.path.as_ref().map(|p| p.display().to_string()),
+        "graphs": graphs,
+        "focus": f.index,
         "params": to_json(&f.params),
         "views": views,
         "view": f.view.as_ref().map(|v| &v.0),
+        "lights": posed["lights"],
+        "camera": posed["camera"],
+        "timing": timing.map(|t| json!({"first": t.first, "last": t.last, "fps": t.fps})),
+        "frame": frame,
+        "clock": clock,
     })
 }
 
@@ -208,9 +490,13 @@ fn frame_json(
     gen: u64,
     f: &Frame,
     view: Option<&(String, crate::types::Type)>,
-) -> serde_json::Value {
+    change: Change,
+    frame: f32,
+) -> Json {
     json!({
         "gen": gen,
+        "change": format!("{change:?}").to_lowercase(),
+        "frame": frame,
         "pass": f.pass,
         "passes": f.passes,
         "width": f.width,
@@ -222,4 +508,42 @@ fn frame_json(
         "view": view.map(|v| &v.0),
         "png": base64::engine::general_purpose::STANDARD.encode(&f.png),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_superseded_one_sample_pass_is_shown_then_the_render_stops() {
+        let f = Flags::default();
+        f.quick.store(2, Ordering::SeqCst);
+        f.supersede();
+        assert!(
+            !f.cancel.load(Ordering::SeqCst),
+            "the coarse pass in progress goes on"
+        );
+        f.sent_one();
+        assert!(f.cancel.load(Ordering::SeqCst), "and stops once it is sent");
+    }
+
+    #[test]
+    fn a_many_sample_pass_or_a_queued_render_is_cancelled_at_once() {
+        let refining = Flags::default();
+        refining.quick.store(2, Ordering::SeqCst);
+        refining.sent_one();
+        refining.sent_one();
+        refining.supersede();
+        assert!(refining.cancel.load(Ordering::SeqCst));
+        let queued = Flags::default();
+        queued.supersede();
+        assert!(queued.cancel.load(Ordering::SeqCst));
+    }
+
+    #[test]
+    fn skipped_changes_widen_to_the_largest() {
+        assert_eq!(wider(Change::Params, Change::Light), Change::Light);
+        assert_eq!(wider(Change::Camera, Change::Params), Change::Camera);
+        assert_eq!(wider(Change::Time, Change::Reload), Change::Reload);
+    }
 }
