@@ -404,7 +404,7 @@ fn bad_light_camera_and_time_edits_are_refused_with_a_message() {
         ("/light", r#"{"name":"sun"}"#, "give `light sun` a `position` or a `direction` ([x, y, z])"),
         ("/light", r#"{"name":"sun","direction":[NaN,0,0]}"#, "the body is not JSON: expected value at line 1 column 28"),
         ("/light", r#"{"name":"sun","direction":[0,"inf",0]}"#, "`direction` must be three numbers, [x, y, z]"),
-        ("/camera", r#"{"position":[1e39,0,0],"look_at":[0,0,0]}"#, "`position`: 1000000000000000000000000000000000000000 is past 1e6: coordinates must be finite and within 1e6 of the origin"),
+        ("/camera", r#"{"position":[1e39,0,0],"look_at":[0,0,0]}"#, "`position`: 1e39 is past 1e6: coordinates must be finite and within 1e6 of the origin"),
         ("/camera", r#"{"position":[0,1,4],"look_at":[0,1,4]}"#, "`position` and `look_at` are the same point: the camera would look nowhere"),
         ("/camera", r#"{"position":[0,1,4],"look_at":[0,1,0],"fov":500}"#, "`fov` 500 is outside 1..170 degrees"),
         ("/camera", r#"{"position":[0,1,4]}"#, "`look_at` is needed: three numbers, [x, y, z]"),
@@ -433,15 +433,24 @@ fn a_light_and_the_camera_move_in_memory_and_reset_view_restores_the_scene() {
     let p = Preview::start(LOOK);
     let mut ev = p.events();
     let sig = ev.until("signature", |_| true);
+    let light = &sig["lights"][0];
     assert_eq!(
-        sig["lights"],
-        serde_json::json!([{"name": "sun", "kind": "directional", "position": null,
-            "direction": [-0.5f32 / 1.252_996, -1.0f32 / 1.252_996, -0.6f32 / 1.252_996]}])
+        (&light["name"], &light["kind"], &light["position"]),
+        (
+            &"sun".into(),
+            &"directional".into(),
+            &serde_json::Value::Null
+        )
     );
     assert_eq!(
-        sig["camera"],
-        serde_json::json!({"position": [0.0, 1.5, 4.5], "look_at": [0.0, 0.8, 0.0], "fov": 40.0})
+        rounded(&light["direction"]),
+        [-0.3941, -0.7881, -0.4729],
+        "unit"
     );
+    let camera = &sig["camera"];
+    assert_eq!(rounded(&camera["position"]), [0.0, 1.5, 4.5]);
+    assert_eq!(rounded(&camera["look_at"]), [0.0, 0.8, 0.0]);
+    assert_eq!(camera["fov"], 40.0);
     let base = ev.final_frame();
     assert_eq!(base["change"], "reload");
     // The sun from the other side: the ball's lit side and its shadow swap.
@@ -452,17 +461,15 @@ fn a_light_and_the_camera_move_in_memory_and_reset_view_restores_the_scene() {
         r#"{"name":"sun","direction":[0.5,-1,0.6]}"#,
     );
     assert_eq!(status, 200);
+    let sig = ev.until("signature", |_| true);
+    assert_eq!(
+        rounded(&sig["lights"][0]["direction"]),
+        [0.3941, -0.7881, 0.4729]
+    );
     let lit = ev.until("frame", |f| {
         f["change"] == "light" && f["pass"] == f["passes"]
     });
     assert_ne!(pixels(&lit), pixels(&base), "the light moved");
-    let sig = ev.until("signature", |_| true);
-    assert_eq!(
-        sig["lights"][0]["direction"][0]
-            .as_f64()
-            .map(|x| (x * 1e4).round()),
-        Some(3990.0)
-    );
     // A camera inside the ball renders (its inner faces), as a camera passing through would.
     let inside = r#"{"position":[0,1,0.2],"look_at":[0,1,-1],"fov":60}"#;
     let (status, body) = p.request("POST", "/camera", &[], inside);
@@ -497,6 +504,15 @@ fn a_light_and_the_camera_move_in_memory_and_reset_view_restores_the_scene() {
         pixels(&base),
         "Reset view: the scene's own camera and light"
     );
+}
+
+/// A JSON array of numbers to four decimals.
+fn rounded(v: &serde_json::Value) -> Vec<f64> {
+    let items = v.as_array().expect("an array");
+    items
+        .iter()
+        .map(|x| (x.as_f64().unwrap() * 1e4).round() / 1e4)
+        .collect()
 }
 
 /// The ball rising over ten frames at 10 fps, the graph reading `time()` too.

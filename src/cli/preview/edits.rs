@@ -50,7 +50,7 @@ fn vec3_field(v: &Json, key: &str) -> Result<Option<Vec3>, String> {
         let x = item.as_f64().ok_or_else(bad)?;
         if !x.is_finite() || x.abs() > f64::from(MAX_COORD) {
             return Err(format!(
-                "`{key}`: {x} is past {MAX_COORD:e}: coordinates must be finite and within \
+                "`{key}`: {x:e} is past {MAX_COORD:e}: coordinates must be finite and within \
                  {MAX_COORD:e} of the origin"
             ));
         }
