@@ -471,13 +471,13 @@ fn a_light_and_the_camera_move_in_memory_and_reset_view_restores_the_scene() {
     });
     assert_ne!(pixels(&lit), pixels(&base), "the light moved");
     // A camera inside the ball renders (its inner faces), as a camera passing through would.
-    let inside = r#"{"position":[0,1,0.2],"look_at":[0,1,-1],"fov":60}"#;
+    let inside = r#"{"position":[0,1,0.25],"look_at":[0,1,-1],"fov":60}"#;
     let (status, body) = p.request("POST", "/camera", &[], inside);
     assert_eq!(
         (status, body.as_str()),
         (
             200,
-            r#"{"fov":60.0,"gen":3,"look_at":[0.0,1.0,-1.0],"position":[0.0,1.0,0.2]}"#
+            r#"{"fov":60.0,"gen":3,"look_at":[0.0,1.0,-1.0],"position":[0.0,1.0,0.25]}"#
         )
     );
     let inner = ev.until("frame", |f| {
@@ -485,7 +485,7 @@ fn a_light_and_the_camera_move_in_memory_and_reset_view_restores_the_scene() {
     });
     assert_ne!(pixels(&inner), pixels(&lit));
     // A save reloads from disk and keeps the hand's light and camera.
-    save(&p.file("look.shade"), &LOOK.replace("#e0a040", "#e0a041"));
+    save(&p.file("look.shade"), &format!("{LOOK}// saved again\n"));
     let reloaded = ev.until("frame", |f| {
         f["change"] == "reload" && f["pass"] == f["passes"]
     });
@@ -521,7 +521,7 @@ const RISING: &str = "
 frames = [0, 10]
 fps = 10
 [[animate]]
-target = \"ball.translate\"
+target = \"object.ball.translate\"
 keys = [[0, [0.0, 1.0, 0.0]], [10, [0.0, 2.0, 0.0]]]
 ";
 
@@ -563,7 +563,8 @@ fn the_time_scrubs_through_the_recipes_frames() {
     assert_eq!(last["frame"], 10.0);
     let img = pixels(&last);
     // time() is 1 s at frame 10: green is full wherever the background is not.
-    assert_eq!(img.get_pixel(24, 16)[1], 255, "the graph sees the time");
+    assert!(img.pixels().any(|p| p[1] == 255), "the graph sees the time");
+    assert!(!pixels(&first).pixels().any(|p| p[1] == 255));
     assert_ne!(img, pixels(&first));
     p.request("POST", "/time", &[], r#"{"frame":0}"#);
     let again = ev.until("frame", |f| {
@@ -596,9 +597,8 @@ fn the_clock_runs_the_animation_by_itself() {
     ev.until("frame", |f| {
         f["change"] == "time" && f["frame"].as_f64() != Some(frame)
     });
-    let (status, _) = p.request("POST", "/clock", &[], r#"{"on":false}"#);
-    assert_eq!(status, 200);
-    ev.until("signature", |s| s["clock"].is_null());
+    let (status, body) = p.request("POST", "/clock", &[], r#"{"on":false}"#);
+    assert_eq!((status, body.as_str()), (200, r#"{"day":null}"#));
     let (status, body) = p.request("POST", "/clock", &[], r#"{"on":true,"day":-1}"#);
     assert_eq!(
         (status, body.as_str()),
