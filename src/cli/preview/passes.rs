@@ -30,8 +30,6 @@ pub struct Frame {
 
 /// What changed since the last render of the session.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-// The session's requests do not say yet what they change: it passes `Reload` for now.
-#[allow(dead_code)]
 pub enum Change {
     /// Graph parameters (or the viewed value): re-shaded from what was traced.
     Params,
@@ -114,7 +112,9 @@ pub fn render(
             ..full.clone()
         };
         let keep = Some((&mut traced[i], stale));
-        let rendered = job.render_frame_traced(0.0, 0.0, &cache, &|_, _| {}, cancel, keep);
+        let (frame, fps) = (full.frame_number, job.fps.max(f32::MIN_POSITIVE));
+        let rendered =
+            job.render_frame_traced(frame, frame / fps, &cache, &|_, _| {}, cancel, keep);
         job.settings = full.clone();
         let image = rendered?.image;
         let pixels = match view {
