@@ -28,6 +28,7 @@ mod pipes;
 pub mod preview;
 mod progress;
 mod render;
+mod rig;
 mod shell;
 mod swatch;
 mod test;
@@ -188,6 +189,10 @@ enum Command {
     Video(video::VideoArgs),
     /// The main colours of a painting, dark to light (k-means in Oklab); optionally a preset
     Palette(palette::PaletteArgs),
+    /// From a painting and its depth to a moving painting: a folder with the recipe (a
+    /// projector at the painting's viewpoint, a depthmesh proxy, water, a sun from noon to
+    /// sunset), the four control paintings and a script that renders and composites it
+    Rig(rig::RigArgs),
     /// Turn another tool's shading networks into .shade files
     #[command(subcommand)]
     Import(import::Import),
@@ -308,6 +313,10 @@ fn policy_of(command: &Command) -> crate::io::Policy {
         Command::Gif { frames, .. } => (frames.iter().collect(), &[]),
         Command::Video(args) => (args.frames.iter().collect(), &[]),
         Command::Palette(args) => (args.files(), &[]),
+        Command::Rig(args) => {
+            named = args.files();
+            (named.iter().collect(), &[])
+        }
         Command::Merge(args) => (args.tiles.iter().collect(), &[]),
         Command::Info { image } => (vec![image], &[]),
         Command::Nodes { .. } | Command::Completions { .. } | Command::Man => (Vec::new(), &[]),
@@ -367,6 +376,7 @@ fn run(command: Command) -> u8 {
         } => gif::run(&frames, &output, fps),
         Command::Video(args) => video::run(&args),
         Command::Palette(args) => palette::run(&args),
+        Command::Rig(args) => rig::run(&args),
         Command::Import(i) => import::run(&i),
         Command::Farm(f) => farm::run(&f),
         Command::Merge(m) => merge::run(&m),

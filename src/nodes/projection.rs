@@ -6,7 +6,7 @@ use super::ports::ports;
 use super::util_texture::{self, COLORSPACE, DEFAULT_COLOR, FILTER};
 use super::{BuildArgs, BuildError, Default, NodeDef, Output, Port, PortType};
 use crate::eval::{Frame, Kernel, Service};
-use crate::scene::Projector;
+use crate::scene::{DepthMap, Projector};
 use crate::texture::{Filter, Texture, Wrap};
 use crate::types::Type;
 use glam::{Mat4, Vec2, Vec3};
@@ -43,7 +43,12 @@ render camera, with the projector's vertical `fov` and `aspect` (absent: the ima
 `type` must be left out or `perspective`, and `fov` is not read. `occlusion` (bool,
 constant, default false): a ray from the hit to the projector's eye decides whether the
 projector sees the point; where it does not (something in between, or the surface faces
-away) the result is `defaultColor`. A name the recipe has no projector for is a build error
+away) the result is `defaultColor`. A projector with a `depth` image (what it saw when the
+image was made) keeps a texel on the surface it was painted on: a hit outside the depths of
+the 2 x 2 texels around its uv (give or take the projector's `tolerance`, a fraction of the
+distance) takes the nearest texel within 8 that agrees with its distance, else
+`defaultColor` (a boat that bobbed off its painted place, a proxy edge that misses the
+painted one). A name the recipe has no projector for is a build error
 naming the recipe and the name. Where there is no recipe (check, test, eval, swatch, a glTF
 render) there are no projectors and the node gives `defaultColor`; `given seen = 0` makes
 `occlusion` hide the point in tests.
@@ -194,15 +199,17 @@ pub static PROJECTION: NodeDef = NodeDef {
 };
 
 /// Where the projected point is seen from.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 enum Eye {
     /// The mapping works on the point as given (or the render camera's view, `perspective`).
     Own,
-    /// A recipe projector: world to projector space, its eye, whether to test occlusion.
+    /// A recipe projector: world to projector space, its eye, whether to test occlusion,
+    /// and what it saw when the image was made (`[[projector]] depth`).
     Projector {
         world_to_projector: Mat4,
         position: Vec3,
         occlusion: bool,
+        depth: Option<Arc<DepthMap>>,
     },
     /// `camera` names a projector but the build has no scene: always `defaultColor`.
     Nowhere,
@@ -344,6 +351,7 @@ fn build(args: &BuildArgs) -> Result<Box<dyn Kernel>, BuildError> {
                 world_to_projector: p.world_to_projector,
                 position: p.position,
                 occlusion: args.bool(Projection::OCCLUSION).unwrap_or(false),
+                depth: p.depth.clone(),
             }
         }
         Some(None) => Eye::Nowhere,
@@ -417,16 +425,19 @@ impl Kernel for ProjectionKernel {
             _ if matches!(self.eye, Eye::Nowhere) => (Vec2::NAN, Vec2::ZERO),
             projection => {
                 let mut p = f.get(Projection::POINT).truncate();
+                let mut depth = None;
                 if let Eye::Projector {
                     world_to_projector,
                     position,
                     occlusion,
-                } = self.eye
+                    depth: map,
+                } = &self.eye
                 {
-                    if occlusion && f.ctx().seen(position) < 0.5 {
+                    if *occlusion && f.ctx().seen(*position) < 0.5 {
                         return util_texture::write_default(f, Projection::DEFAULT_COLOR);
                     }
                     p = world_to_projector.transform_point3(p);
+                    depth = map.as_deref();
                 } else if let Mapping::Perspective { .. } = projection {
                     p = f.ctx().geom().world_to_camera.transform_point3(p);
                 }
@@ -437,7 +448,15 @@ impl Kernel for ProjectionKernel {
                 };
                 let angles = Vec2::new(f.float(Projection::U_ANGLE), f.float(Projection::V_ANGLE))
                     * (std::f32::consts::PI / 180.0);
-                let (uv, rate) = projection.uv(p, n, angles);
+                let (mut uv, rate) = projection.uv(p, n, angles);
+                if let Some(map) = depth {
+                    // A texel painted on another surface than the hit is not smeared onto
+                    // it: the nearest texel painted at the hit's distance, else the default.
+                    match map.consistent(uv, -p.z) {
+                        Some(agrees) => uv = agrees,
+                        None => return util_texture::write_default(f, Projection::DEFAULT_COLOR),
+                    }
+                }
                 let world = geom.footprint * f.float(Projection::FOOTPRINT_SCALE);
                 (uv, (rate * world).abs())
             }

@@ -40,7 +40,7 @@ pub use light::{DEFAULT_FILL_LUX, DEFAULT_KEY_LUX};
 pub use material::{ImageSource, Material, TextureRef, UvTransform, Wrap};
 pub use mesh::{Mesh, MorphTarget, Primitive};
 pub use node::{Node, Transform};
-pub use projector::{Projector, Projectors};
+pub use projector::{DepthMap, Projector, Projectors};
 pub use skin::{Skin, SkinWeights};
 
 use std::path::{Path, PathBuf};

@@ -7,6 +7,7 @@
 //! placed where the render camera is maps an image made from that view pixel for pixel.
 
 use std::path::PathBuf;
+use std::sync::Arc;
 
 use glam::{Mat4, Vec2, Vec3};
 
@@ -24,6 +25,9 @@ pub struct Projector {
     pub tan_v: f32,
     /// Width over height; `None`: the aspect of the image projected.
     pub aspect: Option<f32>,
+    /// What the projector saw when its paintings were made (`depth = "..."`): a hit the map
+    /// disagrees with is not given the texel in front of it.
+    pub depth: Option<Arc<DepthMap>>,
 }
 
 /// The projectors of a recipe and the file they come from (for errors naming it).
@@ -81,6 +85,7 @@ impl Projector {
             world_to_projector: world_from.inverse(),
             tan_v: (fov.to_radians() * 0.5).tan(),
             aspect,
+            depth: None,
         })
     }
 
@@ -111,6 +116,120 @@ pub struct DepthRange {
     pub near: f32,
     pub far: f32,
     pub discontinuity: f32,
+}
+
+/// What a projector saw when its paintings were made: the distance along its axis behind each
+/// texel of a depth image (row 0 = the top row), so a lookup can tell a texel painted on this
+/// surface from one painted on a neighbour the geometry has since moved off, or that the proxy
+/// does not match (the ghosts of issue 39: a mast's strip left on the houses, the houses'
+/// colours on the mast, contour fragments inside the hill).
+#[derive(Debug, Clone, PartialEq)]
+pub struct DepthMap {
+    pub width: usize,
+    pub height: usize,
+    pub depths: Vec<f32>,
+    /// The slack of a comparison, a fraction of the hit's distance.
+    pub tolerance: f32,
+    /// The slack every comparison has besides: half a grey step of an 8-bit image.
+    pub quantum: f32,
+}
+
+/// How far (in texels of the depth map) a lookup looks for a texel that agrees with the hit.
+pub const FALLBACK_RADIUS: i64 = 8;
+
+impl DepthMap {
+    /// The map of a grey depth image read as a depth mesh reads it (white `near`, black
+    /// `far`). `None` when the sizes disagree, the image is empty or a grey is not finite.
+    pub fn from_greys(
+        greys: &[f32],
+        width: usize,
+        height: usize,
+        range: DepthRange,
+        tolerance: f32,
+    ) -> Option<DepthMap> {
+        if width == 0 || height == 0 || greys.len() != width * height {
+            return None;
+        }
+        if !greys.iter().all(|g| g.is_finite()) {
+            return None;
+        }
+        let depths = greys
+            .iter()
+            .map(|g| range.far + (range.near - range.far) * g)
+            .collect();
+        Some(DepthMap {
+            width,
+            height,
+            depths,
+            tolerance,
+            quantum: (range.far - range.near).abs() / 510.0,
+        })
+    }
+
+    fn at(&self, col: i64, row: i64) -> f32 {
+        let c = col.clamp(0, self.width as i64 - 1) as usize;
+        let r = row.clamp(0, self.height as i64 - 1) as usize;
+        self.depths[r * self.width + c]
+    }
+
+    fn slack(&self, distance: f32) -> f32 {
+        self.tolerance * distance + self.quantum
+    }
+
+    /// The uv a hit at projector uv `uv` (bottom-left origin), `distance` along the axis,
+    /// should be painted from: `uv` itself when the texels around it (those of the 2 x 2 a
+    /// bilinear lookup gives weight) span that distance within the slack; else the centre of the nearest
+    /// texel within [`FALLBACK_RADIUS`] whose depth agrees (nearest by ring, then by
+    /// distance, then row-major: deterministic); else `None`, and the caller falls back to
+    /// the surface's own colour. A NaN distance or uv agrees with nothing.
+    pub fn consistent(&self, uv: Vec2, distance: f32) -> Option<Vec2> {
+        if !(uv.is_finite() && distance.is_finite()) {
+            return None;
+        }
+        let x = uv.x * self.width as f32 - 0.5;
+        let y = (1.0 - uv.y) * self.height as f32 - 0.5;
+        let (c0, r0) = (x.floor() as i64, y.floor() as i64);
+        let (fx, fy) = (x - c0 as f32, y - r0 as f32);
+        // Only the texels the bilinear lookup gives weight (at a texel's centre, that one).
+        let cols = [(c0, fx < 0.99), (c0 + 1, fx > 0.01)];
+        let rows = [(r0, fy < 0.99), (r0 + 1, fy > 0.01)];
+        let (mut lo, mut hi) = (f32::MAX, f32::MIN);
+        for &(r, _) in rows.iter().filter(|r| r.1) {
+            for &(c, _) in cols.iter().filter(|c| c.1) {
+                let d = self.at(c, r);
+                (lo, hi) = (lo.min(d), hi.max(d));
+            }
+        }
+        let slack = self.slack(distance);
+        if distance >= lo - slack && distance <= hi + slack {
+            return Some(uv);
+        }
+        let (cx, cy) = (x.round() as i64, y.round() as i64);
+        for ring in 1..=FALLBACK_RADIUS {
+            let mut best: Option<(i64, i64, i64)> = None;
+            for r in cy - ring..=cy + ring {
+                for c in cx - ring..=cx + ring {
+                    let on_ring = (r - cy).abs() == ring || (c - cx).abs() == ring;
+                    let inside =
+                        (0..self.width as i64).contains(&c) && (0..self.height as i64).contains(&r);
+                    if !on_ring || !inside || (self.at(c, r) - distance).abs() > slack {
+                        continue;
+                    }
+                    let d2 = (c - cx).pow(2) + (r - cy).pow(2);
+                    if best.is_none_or(|b| d2 < b.0) {
+                        best = Some((d2, c, r));
+                    }
+                }
+            }
+            if let Some((_, c, r)) = best {
+                return Some(Vec2::new(
+                    (c as f32 + 0.5) / self.width as f32,
+                    1.0 - (r as f32 + 0.5) / self.height as f32,
+                ));
+            }
+        }
+        None
+    }
 }
 
 /// The proxy mesh of a `width` x `height` grey depth image `greys` (row 0 = the top row)
@@ -271,5 +390,62 @@ mod tests {
         let flat = depth_mesh(&[0.5, 0.5, 0.4, 0.5], 2, 2, &p, range).unwrap();
         assert_eq!(flat.triangles.len(), 2);
         assert!(depth_mesh(&[0.5; 3], 3, 1, &p, range).is_none());
+    }
+
+    /// A 4 x 1 map: a mast at distance 2 in column 1, houses at 10 elsewhere.
+    fn mast() -> DepthMap {
+        let range = DepthRange {
+            near: 2.0,
+            far: 10.0,
+            discontinuity: 0.0,
+        };
+        DepthMap::from_greys(&[0.0, 1.0, 0.0, 0.0], 4, 1, range, 0.05).unwrap()
+    }
+
+    #[test]
+    fn a_hit_the_depth_map_agrees_with_keeps_its_uv() {
+        let m = mast();
+        assert_eq!(m.depths, vec![10.0, 2.0, 10.0, 10.0]);
+        // Column 3's centre, at the houses' distance: its own texel.
+        let uv = Vec2::new(0.875, 0.5);
+        assert_eq!(m.consistent(uv, 10.0), Some(uv));
+        // Within the slack: 5 % of 10.5 plus half an 8-bit step of 8 (0.0157) = 0.54.
+        assert_eq!(m.consistent(uv, 10.5), Some(uv));
+        // Between the mast's and a house's texel both distances are the painting's.
+        let edge = Vec2::new(0.5, 0.5);
+        assert_eq!(m.consistent(edge, 2.0), Some(edge));
+        assert_eq!(m.consistent(edge, 10.0), Some(edge));
+    }
+
+    #[test]
+    fn a_hit_the_map_disagrees_with_takes_the_nearest_texel_that_agrees() {
+        let m = mast();
+        // The mast moved over column 3: its own texel shows a house; column 1 (two away) is
+        // the nearest texel painted at distance 2, at uv 0.375.
+        assert_eq!(
+            m.consistent(Vec2::new(0.875, 0.5), 2.0),
+            Some(Vec2::new(0.375, 0.5))
+        );
+        // A house where the mast was painted: the nearest house texel, column 0 (a tie with
+        // column 2 goes to the first in row-major order).
+        assert_eq!(
+            m.consistent(Vec2::new(0.375, 0.5), 10.0),
+            Some(Vec2::new(0.125, 0.5))
+        );
+        // Nothing at distance 5 anywhere: the caller falls back to its own colour.
+        assert_eq!(m.consistent(Vec2::new(0.375, 0.5), 5.0), None);
+        assert_eq!(m.consistent(Vec2::NAN, 2.0), None);
+        assert!(DepthMap::from_greys(
+            &[f32::NAN],
+            1,
+            1,
+            DepthRange {
+                near: 1.0,
+                far: 2.0,
+                discontinuity: 0.0,
+            },
+            0.05
+        )
+        .is_none());
     }
 }

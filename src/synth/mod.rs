@@ -22,6 +22,7 @@ pub mod filter;
 pub mod measure;
 pub mod noise;
 pub mod palette;
+pub mod rig;
 pub mod roles;
 mod stroke;
 pub mod sunset;

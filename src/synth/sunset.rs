@@ -205,7 +205,7 @@ pub fn parse_shifts(tokens: &[String]) -> Result<Vec<Shift>, String> {
 }
 
 /// The weight of each pixel of a mask: luma times alpha.
-fn mask_weights(mask: &Image) -> Vec<f32> {
+pub(crate) fn mask_weights(mask: &Image) -> Vec<f32> {
     mask.pixels()
         .map(|p| {
             let [r, g, b, a] = p.0;

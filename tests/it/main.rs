@@ -41,6 +41,7 @@ mod preview_cli;
 mod projector;
 mod render_cli;
 mod render_golden;
+mod rig;
 mod scene_assets;
 mod scene_gltf;
 mod scene_obj;

@@ -9,7 +9,7 @@ use super::closeup;
 use super::error::{RecipeError, Source};
 use super::schema::{
     Aim, CameraSpec, DepthmeshSpec, Framing, LatheSpec, LightKindSpec, LightSpec, ObjectSpec,
-    RecipeFile, Sets, ShapeSpec, WaterSpec,
+    ProjectorSpec, RecipeFile, Sets, ShapeSpec, WaterSpec,
 };
 use super::target::{euler_degrees, track, Names};
 use super::{Binding, GraphSpec, HeightImage, Recipe, Settings};
@@ -19,7 +19,7 @@ use crate::scene::{
     procedural, AreaLight, AreaShape, CameraChoice, CameraSelect, Light, LightKind, Material,
     Primitive, Scene, SceneLight, Transform,
 };
-use crate::scene::{Projector, Projectors};
+use crate::scene::{DepthMap, Projector, Projectors};
 
 pub(super) fn assemble(src: Source, images: HeightImage) -> Result<Recipe, RecipeError> {
     let spec: RecipeFile = toml::from_str(&src.text).map_err(|e| {
@@ -34,7 +34,7 @@ pub(super) fn assemble(src: Source, images: HeightImage) -> Result<Recipe, Recip
         None => Scene::new(),
     };
     materials(&spec, &mut scene, &src)?;
-    let projectors = projectors(&spec, &src)?;
+    let projectors = projectors(&spec, &src, images)?;
     let shapes = Shapes {
         rel: &rel,
         images,
@@ -102,14 +102,18 @@ pub(super) fn assemble(src: Source, images: HeightImage) -> Result<Recipe, Recip
 }
 
 /// The recipe's `[[projector]]`s, each checked where it is written.
-fn projectors(spec: &RecipeFile, src: &Source) -> Result<Projectors, RecipeError> {
+fn projectors(
+    spec: &RecipeFile,
+    src: &Source,
+    images: HeightImage,
+) -> Result<Projectors, RecipeError> {
     let mut list: Vec<Projector> = Vec::new();
     for p in &spec.projector {
         let (span, p) = (p.span(), p.get_ref());
         if list.iter().any(|q| q.name == p.name) {
             return Err(src.error(span, format!("projector '{}' is defined twice", p.name)));
         }
-        let made = Projector::look_at(
+        let mut made = Projector::look_at(
             &p.name,
             Vec3::from(p.position),
             Vec3::from(p.look_at),
@@ -117,12 +121,42 @@ fn projectors(spec: &RecipeFile, src: &Source) -> Result<Projectors, RecipeError
             p.fov.unwrap_or(40.0),
             p.aspect,
         )
-        .map_err(|e| src.error(span, format!("projector '{}': {e}", p.name)))?;
+        .map_err(|e| src.error(span.clone(), format!("projector '{}': {e}", p.name)))?;
+        if let Some(image) = &p.depth {
+            let map = depth_map(p, &src.dir().join(image), images)
+                .map_err(|e| src.error(span, format!("projector '{}': {e}", p.name)))?;
+            made.depth = Some(std::sync::Arc::new(map));
+        }
         list.push(made);
     }
     Ok(Projectors {
         recipe: src.file.clone(),
         list,
+    })
+}
+
+/// The depth image a projector saw its paintings' scene as.
+fn depth_map(p: &ProjectorSpec, path: &Path, images: HeightImage) -> Result<DepthMap, String> {
+    let range = DepthRange {
+        near: p.near.unwrap_or(1.0),
+        far: p.far.unwrap_or(10.0),
+        discontinuity: 0.0,
+    };
+    if !(range.near > 0.0 && range.far > 0.0 && range.near.is_finite() && range.far.is_finite()) {
+        return Err("`near` and `far` must be positive distances".into());
+    }
+    let tolerance = p.tolerance.unwrap_or(0.05);
+    if !(tolerance >= 0.0 && tolerance.is_finite()) {
+        return Err(format!(
+            "`tolerance` is {tolerance}; give a fraction of the distance, e.g. 0.05"
+        ));
+    }
+    let (greys, w, h) = images(path)?;
+    DepthMap::from_greys(&greys, w, h, range, tolerance).ok_or_else(|| {
+        format!(
+            "`{}` has no pixels or a grey that is not a number",
+            path.display()
+        )
     })
 }
 

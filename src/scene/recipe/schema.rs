@@ -46,6 +46,9 @@
 //! look_at = [0, 0.5, 0]
 //! fov = 40                            # vertical, degrees (as [camera]); up = [0, 1, 0]
 //! aspect = 1.6                        # width / height; absent: the projected image's
+//! depth = "depth.png"                 # optional: what it saw when the paintings were made
+//! near = 2                            # (grey as a depthmesh reads it); far = 10, and
+//! tolerance = 0.05                    # the slack of a hit's distance, a fraction of it
 //!
 //! [[object]]
 //! name = "proxy"
@@ -97,6 +100,13 @@
 //! uv, and no triangle across a grey step larger than `discontinuity`. Its triangles,
 //! `2 (w - 1)(h - 1)`, count against the procedural-shape budget. A name no projector has is an
 //! error naming the recipe and the name.
+//!
+//! A projector with a `depth` image does not smear a painting across boundaries the geometry
+//! no longer keeps (a boat that bobbed, a proxy edge that misses the painted one): a hit
+//! whose distance along the projector's axis is outside the depths of the 2 x 2 texels
+//! around its uv (give or take `tolerance` of the distance and half an 8-bit grey step) takes
+//! the nearest texel within 8 that agrees with it, and where none does, the graph's
+//! `defaultColor`, as a point the projector cannot see does (`occlusion` is tested first).
 //!
 //! # Animation
 //!
@@ -429,6 +439,13 @@ pub struct ProjectorSpec {
     pub up: Option<[f32; 3]>,
     pub fov: Option<f32>,
     pub aspect: Option<f32>,
+    /// What the projector saw when the paintings were made: a grey depth image read as a
+    /// `depthmesh` reads it (white `near`, black `far`).
+    pub depth: Option<PathBuf>,
+    pub near: Option<f32>,
+    pub far: Option<f32>,
+    /// How far a hit may be from the depth image's distance, a fraction of its own (0.05).
+    pub tolerance: Option<f32>,
 }
 
 #[derive(Debug, Deserialize, Default)]

@@ -1,0 +1,299 @@
+//! `shadetree rig` through the real CLI: the calanque example (a copy of the shipped painting,
+//! depth and masks at a small size) rigs, renders its frames with their layers and composites
+//! them; at noon the render is the painting (projection exact at spp 1); the derived
+//! paintings differ only inside their masks; every bad input is refused with its reason and
+//! writes nothing.
+
+use crate::support::exr::channel_of;
+use image::{GrayImage, ImageBuffer, Luma, Rgba, RgbaImage};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+const BIN: &str = env!("CARGO_BIN_EXE_shadetree");
+
+fn shadetree(dir: &Path, args: &[&str]) -> Output {
+    Command::new(BIN)
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .unwrap()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn example() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/calanque")
+}
+
+/// The example's painting, depth (16-bit) and masks scaled to `w` x `h` into `dir`.
+fn small_inputs(dir: &Path, w: u32, h: u32) {
+    use image::imageops::{resize, FilterType::Triangle};
+    let e = example();
+    let painting = image::open(e.join("painting.jpg")).unwrap().to_rgb8();
+    resize(&painting, w, h, Triangle)
+        .save(dir.join("painting.png"))
+        .unwrap();
+    let depth = image::open(e.join("depth.png")).unwrap().to_luma16();
+    resize(&depth, w, h, Triangle)
+        .save(dir.join("depth.png"))
+        .unwrap();
+    std::fs::create_dir_all(dir.join("masks")).unwrap();
+    for m in ["sky", "water", "sunlit"] {
+        let mask = image::open(e.join(format!("masks/{m}.png")))
+            .unwrap()
+            .to_luma8();
+        resize(&mask, w, h, Triangle)
+            .save(dir.join(format!("masks/{m}.png")))
+            .unwrap();
+    }
+}
+
+fn rgb_of(path: &Path) -> Vec<[f32; 3]> {
+    image::open(path)
+        .unwrap()
+        .to_rgb8()
+        .pixels()
+        .map(|p| p.0.map(|c| c as f32))
+        .collect()
+}
+
+fn srgb_to_linear(c: f32) -> f32 {
+    if c <= 0.04045 {
+        c / 12.92
+    } else {
+        ((c + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+/// The calanque at 128 x 100, 4 frames: rigged, rendered with its layers, composited. At noon
+/// (frame 0) the T11 layer is the painting wherever the proxy is (all but the water, which
+/// mixes in its reflection), and the picture is too where the sun is full (S = 1).
+#[test]
+fn the_calanque_rigs_renders_and_composites_with_noon_the_painting() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    small_inputs(d, 128, 100);
+    let o = shadetree(
+        d,
+        &[
+            "rig", "painting.png", "--depth", "depth.png", "--masks", "masks", "-o", "rig",
+            "--frames", "4",
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let rig = d.join("rig");
+    for f in [
+        "rig.toml",
+        "painting.png",
+        "noon_shade.png",
+        "sunset_sun.png",
+        "sunset_shade.png",
+        "depth.png",
+        "proxy.png",
+        "backdrop.png",
+        "timelapse.shade",
+        "composite.shade",
+        "make.sh",
+    ] {
+        assert!(rig.join(f).is_file(), "{f} missing");
+    }
+    std::fs::create_dir_all(rig.join("frames")).unwrap();
+    let o = shadetree(
+        &rig,
+        &["render", "rig.toml", "--exr", "frames/layers_####.exr", "--quiet"],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    for n in 0..4 {
+        assert!(rig.join(format!("frames/rig_{n:04}.png")).is_file());
+    }
+    let l = "frames/layers_####.exr";
+    let layer = |name: &str| format!("{name}={l}:{name}");
+    let (t00, t01, t10, t11) = (layer("T00"), layer("T01"), layer("T10"), layer("T11"));
+    let s = format!("S={l}:sunlight");
+    let o = shadetree(
+        &rig,
+        &[
+            "composite", "composite.shade", "--layer", &t00, "--layer", &t01, "--layer", &t10,
+            "--layer", &t11, "--layer", &s, "--frames", "0..3", "--fps", "1.5", "-o",
+            "frames/composite_####.png", "--quiet",
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+
+    let painting = rgb_of(&rig.join("painting.png"));
+    let water = image::open(d.join("masks/water.png")).unwrap().to_luma8();
+    let exr = rig.join("frames/layers_0000.exr");
+    let t11: Vec<[f32; 3]> = {
+        let [r, g, b] = ["T11.R", "T11.G", "T11.B"].map(|c| channel_of(&exr, c));
+        (0..r.len()).map(|i| [r[i], g[i], b[i]]).collect()
+    };
+    let sun = channel_of(&exr, "sunlight.Y");
+    let noon = rgb_of(&rig.join("frames/rig_0000.png"));
+    let (mut projected, mut pictured, mut lit) = (0.0f32, 0.0f32, 0);
+    for (i, w) in water.pixels().enumerate() {
+        if w.0[0] != 0 {
+            continue;
+        }
+        for c in 0..3 {
+            let want = srgb_to_linear(painting[i][c] / 255.0);
+            projected = projected.max((t11[i][c] - want).abs());
+        }
+        if sun[i] >= 1.0 {
+            lit += 1;
+            for c in 0..3 {
+                pictured = pictured.max((noon[i][c] - painting[i][c]).abs());
+            }
+        }
+    }
+    // Measured: T11 differs from the painting by at most 4e-7 (linear), the picture by 0
+    // levels of 255 over the sunlit land.
+    assert!(projected < 1e-4, "T11 differs from the painting by {projected}");
+    assert!(lit > 128 * 100 / 3, "only {lit} pixels in full sun at noon");
+    assert!(pictured <= 1.0, "noon differs from the painting by {pictured} levels");
+    // The composite of frame 0 is the render's frame 0 (same equation, same layers).
+    let composite = rgb_of(&rig.join("frames/composite_0000.png"));
+    let worst = composite
+        .iter()
+        .zip(&noon)
+        .flat_map(|(a, b)| (0..3).map(move |c| (a[c] - b[c]).abs()))
+        .fold(0.0f32, f32::max);
+    assert!(worst <= 1.0, "composite differs from the render by {worst} levels");
+}
+
+fn grey(w: u32, h: u32, v: u8) -> GrayImage {
+    GrayImage::from_pixel(w, h, Luma([v]))
+}
+
+/// A 6 x 4 painting with masks that cover rows 0 (sky), 3 (water) and columns 0..2 of rows
+/// 1..2 (land, sunlit); columns 3..5 of rows 1..2 are in no mask.
+fn tiny(dir: &Path) {
+    RgbaImage::from_pixel(6, 4, Rgba([200, 150, 60, 255]))
+        .save(dir.join("painting.png"))
+        .unwrap();
+    grey(6, 4, 128).save(dir.join("depth.png")).unwrap();
+    std::fs::create_dir_all(dir.join("masks")).unwrap();
+    let band = |f: &dyn Fn(u32, u32) -> bool| {
+        ImageBuffer::from_fn(6, 4, |x, y| Luma([if f(x, y) { 255u8 } else { 0 }]))
+    };
+    band(&|_, y| y == 0).save(dir.join("masks/sky.png")).unwrap();
+    band(&|_, y| y == 3).save(dir.join("masks/water.png")).unwrap();
+    let land = |x: u32, y: u32| (1..=2).contains(&y) && x < 3;
+    band(&land).save(dir.join("masks/land.png")).unwrap();
+    band(&land).save(dir.join("masks/sunlit.png")).unwrap();
+}
+
+#[test]
+fn the_derived_paintings_differ_only_inside_their_masks() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    tiny(d);
+    let o = shadetree(
+        d,
+        &["rig", "painting.png", "--depth", "depth.png", "--masks", "masks", "-o", "out"],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let painting = image::open(d.join("out/painting.png")).unwrap().to_rgb8();
+    assert_eq!(painting.get_pixel(0, 0).0, [200, 150, 60]);
+    for name in ["noon_shade", "sunset_sun", "sunset_shade"] {
+        let img = image::open(d.join(format!("out/{name}.png")))
+            .unwrap()
+            .to_rgb8();
+        for (x, y, p) in img.enumerate_pixels() {
+            let outside = (1..=2).contains(&y) && x >= 3;
+            // The noon shade shifts only the sunlit land (and sunlit water: none here).
+            let shifted = match name {
+                "noon_shade" => (1..=2).contains(&y) && x < 3,
+                _ => !outside,
+            };
+            let same = p.0 == painting.get_pixel(x, y).0;
+            assert_eq!(same, !shifted, "{name} at {x},{y}: {:?}", p.0);
+        }
+    }
+}
+
+/// Runs `rig` in `dir` with `args` after the painting; it must fail with `code`, say `says`,
+/// and leave no `out` folder and no temporary folder behind.
+#[track_caller]
+fn refused(dir: &Path, args: &[&str], code: i32, says: &str) {
+    let mut all = vec!["rig", "painting.png"];
+    all.extend_from_slice(args);
+    let o = shadetree(dir, &all);
+    assert_eq!(o.status.code(), Some(code), "{args:?}: {}", stderr(&o));
+    assert!(stderr(&o).contains(says), "{args:?}: {}", stderr(&o));
+    let left: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with('.') || n == "out")
+        .collect();
+    assert!(left.is_empty(), "{args:?} left {left:?}");
+}
+
+#[test]
+fn bad_inputs_are_refused_and_write_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    tiny(d);
+    grey(5, 4, 128).save(d.join("small.png")).unwrap();
+    RgbaImage::from_pixel(6, 4, Rgba([128, 128, 128, 100]))
+        .save(d.join("alpha.png"))
+        .unwrap();
+    RgbaImage::from_pixel(6, 4, Rgba([128, 128, 128, 255]))
+        .save(d.join("opaque.png"))
+        .unwrap();
+    RgbaImage::from_pixel(6, 4, Rgba([255, 0, 0, 255]))
+        .save(d.join("colour.png"))
+        .unwrap();
+    let nan = vec![(f32::NAN, f32::NAN, f32::NAN, 1.0f32); 24];
+    exr::prelude::write_rgba_file(d.join("nan.exr"), 6, 4, |x, y| nan[y * 6 + x]).unwrap();
+    std::fs::create_dir_all(d.join("bigmask")).unwrap();
+    grey(7, 4, 255).save(d.join("bigmask/sky.png")).unwrap();
+    std::fs::create_dir_all(d.join("typo")).unwrap();
+    grey(6, 4, 255).save(d.join("typo/sea.png")).unwrap();
+
+    refused(d, &["--depth", "small.png", "-o", "out"], 1, "is 5x4 px but the painting is 6x4");
+    refused(d, &["--depth", "alpha.png", "-o", "out"], 1, "24 pixels are not opaque");
+    refused(d, &["--depth", "colour.png", "-o", "out"], 1, "is a colour image");
+    refused(d, &["--depth", "nan.exr", "-o", "out"], 1, "pixel 0,0 is NaN");
+    refused(
+        d,
+        &["--depth", "depth.png", "--masks", "bigmask", "-o", "out"],
+        1,
+        "mask `bigmask/sky.png` is 7x4 px",
+    );
+    refused(
+        d,
+        &["--depth", "depth.png", "--masks", "typo", "-o", "out"],
+        1,
+        "is not a mask a rig reads",
+    );
+    refused(d, &["--depth", "depth.png", "--near", "5", "--far", "2", "-o", "out"], 2, "0 < near < far");
+
+    // An opaque alpha channel is ignored, and 16-bit grey is read at its own precision.
+    let o = shadetree(d, &["rig", "painting.png", "--depth", "opaque.png", "-o", "out"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    std::fs::remove_dir_all(d.join("out")).unwrap();
+    ImageBuffer::<Luma<u16>, Vec<u16>>::from_pixel(6, 4, Luma([40000]))
+        .save(d.join("deep.png"))
+        .unwrap();
+    let o = shadetree(d, &["rig", "painting.png", "--depth", "deep.png", "-o", "out"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let proxy = image::open(d.join("out/proxy.png")).unwrap().to_luma16();
+    assert_eq!(proxy.get_pixel(0, 0).0, [40000]);
+
+    // A folder that is not empty is kept unless --force.
+    let before = std::fs::read(d.join("out/rig.toml")).unwrap();
+    let o = shadetree(d, &["rig", "painting.png", "--depth", "depth.png", "-o", "out"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("is not empty"), "{}", stderr(&o));
+    assert_eq!(std::fs::read(d.join("out/rig.toml")).unwrap(), before);
+    let o = shadetree(
+        d,
+        &["rig", "painting.png", "--depth", "depth.png", "-o", "out", "--force"],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let proxy = image::open(d.join("out/proxy.png")).unwrap().to_luma16();
+    assert_eq!(proxy.get_pixel(0, 0).0, [32896]); // 128 * 257: 8 bits widened exactly
+}
