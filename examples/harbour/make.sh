@@ -15,6 +15,8 @@ $B render $H/hills.toml --quiet
 for f in noon_sun noon_shade sunset_sun sunset_shade; do
     [ -f $P/$f.png ] || cp graphs/textures/unpainted.png $P/$f.png
 done
+# So does the projector's depth (the renders before step 2b use graphs that do not read it).
+[ -f $P/depth.png ] || cp graphs/textures/unpainted.png $P/depth.png
 
 # 1. The noon painting: the proxy scene through the projector (where the camera starts), in
 #    flat strokes with dark contours and no light.
@@ -31,6 +33,12 @@ for m in sky:0:0 sea:3:3 land:1:2 town:4:57; do
         -o $P/mask_${name}_####.png --quiet
     mv $P/mask_${name}_0000.png $P/mask_$name.png
 done
+
+# 2b. What the projector saw: the distance along its axis (white 4, black 30), so a texel
+#     stays on the surface it was painted on when the boats bob.
+$B render $H/harbour.toml --graph $H/depth.shade --frames 0..0 --width 480 --height 300 \
+    --spp 1 -o $P/depth_####.png --quiet
+mv $P/depth_0000.png $P/depth.png
 
 # The single-frame renders' manifests are not part of the paintings.
 rm -f $P/*.frames.json $P/.*.frames.json.lock

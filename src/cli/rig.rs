@@ -45,7 +45,9 @@ pub struct RigArgs {
 /// A side of the painting.
 #[derive(Clone, Copy, Debug, clap::ValueEnum)]
 pub enum Side {
+    /// The sun goes down on the left: its light travels to the right
     Left,
+    /// The sun goes down on the right
     Right,
 }
 

@@ -538,9 +538,10 @@ fn sun_keys(frames: u32, left: bool) -> String {
     )
 }
 
-/// The project's time-lapse graph, its projections sampled bilinear: the paintings are the
-/// render's size and seen from their own viewpoint, so level 0 is the right texel, where a
-/// mip level chosen by the footprint would blur each texel into its neighbours.
+/// The project's time-lapse graph, its projections sampled nearest: the paintings are the
+/// render's size and seen from their own viewpoint, so a pixel's sample, wherever it falls
+/// in the pixel, lies in the pixel's own texel, where a bilinear lookup would blend in the
+/// neighbours by the sample's offset and a mip level blur them all.
 fn timelapse_graph() -> String {
     include_str!("../../graphs/timelapse.shade").replace(
         "wrap: constant,",
@@ -600,9 +601,9 @@ fn recipe(r: &RigRequest, size: (u32, u32), means: &[String; 4], sea: Option<&Se
     if sea.is_some() {
         let _ = write!(
             t,
-            "# The water mixes in what it mirrors (the painting's land and sky, Schlick weighting).\n\
+            "# The water mixes a little of what it mirrors into the painted water (the hill and sky).\n\
              [[shading.assign]]\nobject = \"sea\"\ngraph = \"timelapse.shade\"\nset = {}\n\n",
-            paintings(", mirror = 0.2, fresnel = 1.0")
+            paintings(", mirror = 0.15")
         );
     }
     let _ = write!(
@@ -781,6 +782,22 @@ fn make(r: &RigRequest) -> Result<Files, RigError> {
     })
 }
 
+/// Writes every file into `dir`.
+fn fill(dir: &Path, files: &Files) -> Result<(), RigError> {
+    for (file, img) in &files.images {
+        super::save_png(&dir.join(file), img)?;
+    }
+    for (file, bytes) in &files.bytes {
+        let path = dir.join(file);
+        crate::io::write_atomic(&path, |w| w.write_all(bytes)).map_err(|e| RigError::Io {
+            action: "write",
+            path: path.clone(),
+            source: std::io::Error::other(e),
+        })?;
+    }
+    Ok(())
+}
+
 /// Writes the files into a temporary folder beside `out`, then puts it in `out`'s place.
 fn write(out: &Path, force: bool, files: &Files) -> Result<Vec<String>, RigError> {
     let io = |action: &'static str, path: &Path| {
@@ -804,20 +821,7 @@ fn write(out: &Path, force: bool, files: &Files) -> Result<Vec<String>, RigError
     let tmp = parent.join(format!(".{name}.rig-{}.tmp", std::process::id()));
     let _ = std::fs::remove_dir_all(&tmp);
     std::fs::create_dir(&tmp).map_err(io("make the folder", &tmp))?;
-    let filled = (|| {
-        for (file, img) in &files.images {
-            super::save_png(&tmp.join(file), img)?;
-        }
-        for (file, bytes) in &files.bytes {
-            let path = tmp.join(file);
-            crate::io::write_atomic(&path, |w| w.write_all(bytes)).map_err(|e| RigError::Io {
-                action: "write",
-                path: path.clone(),
-                source: std::io::Error::other(e),
-            })?;
-        }
-        Ok::<(), RigError>(())
-    })();
+    let filled = fill(&tmp, files);
     if let Err(e) = filled {
         let _ = std::fs::remove_dir_all(&tmp);
         return Err(e);

@@ -69,7 +69,8 @@ fn srgb_to_linear(c: f32) -> f32 {
 
 /// The calanque at 128 x 100, 4 frames: rigged, rendered with its layers, composited. At noon
 /// (frame 0) the T11 layer is the painting wherever the proxy is (all but the water, which
-/// mixes in its reflection), and the picture is too where the sun is full (S = 1).
+/// mixes in its reflection), and the picture is too where the sun is full (S = 1): each
+/// sample takes the very texel it lands in.
 #[test]
 fn the_calanque_rigs_renders_and_composites_with_noon_the_painting() {
     let dir = tempfile::tempdir().unwrap();
@@ -78,8 +79,16 @@ fn the_calanque_rigs_renders_and_composites_with_noon_the_painting() {
     let o = shadetree(
         d,
         &[
-            "rig", "painting.png", "--depth", "depth.png", "--masks", "masks", "-o", "rig",
-            "--frames", "4",
+            "rig",
+            "painting.png",
+            "--depth",
+            "depth.png",
+            "--masks",
+            "masks",
+            "-o",
+            "rig",
+            "--frames",
+            "4",
         ],
     );
     assert!(o.status.success(), "{}", stderr(&o));
@@ -102,7 +111,13 @@ fn the_calanque_rigs_renders_and_composites_with_noon_the_painting() {
     std::fs::create_dir_all(rig.join("frames")).unwrap();
     let o = shadetree(
         &rig,
-        &["render", "rig.toml", "--exr", "frames/layers_####.exr", "--quiet"],
+        &[
+            "render",
+            "rig.toml",
+            "--exr",
+            "frames/layers_####.exr",
+            "--quiet",
+        ],
     );
     assert!(o.status.success(), "{}", stderr(&o));
     for n in 0..4 {
@@ -115,9 +130,25 @@ fn the_calanque_rigs_renders_and_composites_with_noon_the_painting() {
     let o = shadetree(
         &rig,
         &[
-            "composite", "composite.shade", "--layer", &t00, "--layer", &t01, "--layer", &t10,
-            "--layer", &t11, "--layer", &s, "--frames", "0..3", "--fps", "1.5", "-o",
-            "frames/composite_####.png", "--quiet",
+            "composite",
+            "composite.shade",
+            "--layer",
+            &t00,
+            "--layer",
+            &t01,
+            "--layer",
+            &t10,
+            "--layer",
+            &t11,
+            "--layer",
+            &s,
+            "--frames",
+            "0..3",
+            "--fps",
+            "1.5",
+            "-o",
+            "frames/composite_####.png",
+            "--quiet",
         ],
     );
     assert!(o.status.success(), "{}", stderr(&o));
@@ -131,27 +162,58 @@ fn the_calanque_rigs_renders_and_composites_with_noon_the_painting() {
     };
     let sun = channel_of(&exr, "sunlight.Y");
     let noon = rgb_of(&rig.join("frames/rig_0000.png"));
-    let (mut projected, mut pictured, mut lit) = (0.0f32, 0.0f32, 0);
-    for (i, w) in water.pixels().enumerate() {
-        if w.0[0] != 0 {
+    // The film draws each sample from a tent of radius one pixel, so a pixel's one sample at
+    // spp 1 may fall in a neighbour: exact projection is the texel under the sample, one of
+    // the 3 x 3 around the pixel, to the bit.
+    let (w, h) = (128i64, 100i64);
+    let around = |i: usize| {
+        let (x, y) = (i as i64 % w, i as i64 / w);
+        (-1..=1)
+            .flat_map(move |dy| (-1..=1).map(move |dx| (x + dx, y + dy)))
+            .filter(|&(x, y)| (0..w).contains(&x) && (0..h).contains(&y))
+            .map(move |(x, y)| (y * w + x) as usize)
+    };
+    let (mut projected, mut pictured, mut lit, mut own) = (0.0f32, 0.0f32, 0, 0);
+    for (i, m) in water.pixels().enumerate() {
+        if m.0[0] != 0 {
             continue;
         }
-        for c in 0..3 {
-            let want = srgb_to_linear(painting[i][c] / 255.0);
-            projected = projected.max((t11[i][c] - want).abs());
-        }
+        let linear = |j: usize, c: usize| srgb_to_linear(painting[j][c] / 255.0);
+        let off = |j: usize| {
+            (0..3)
+                .map(|c| (t11[i][c] - linear(j, c)).abs())
+                .fold(0.0, f32::max)
+        };
+        projected = projected.max(around(i).map(off).fold(f32::MAX, f32::min));
+        own += usize::from(off(i) < 1e-4);
         if sun[i] >= 1.0 {
             lit += 1;
-            for c in 0..3 {
-                pictured = pictured.max((noon[i][c] - painting[i][c]).abs());
-            }
+            let off8 = |j: usize| {
+                (0..3)
+                    .map(|c| (noon[i][c] - painting[j][c]).abs())
+                    .fold(0.0, f32::max)
+            };
+            pictured = pictured.max(around(i).map(off8).fold(f32::MAX, f32::min));
         }
     }
-    // Measured: T11 differs from the painting by at most 4e-7 (linear), the picture by 0
-    // levels of 255 over the sunlit land.
-    assert!(projected < 1e-4, "T11 differs from the painting by {projected}");
+    let dry = water.pixels().filter(|m| m.0[0] == 0).count();
+    eprintln!(
+        "rig noon: T11 off its texel by {projected}, the picture by {pictured} levels over {lit} \
+         sunlit pixels; {own} of {dry} pixels show their own texel"
+    );
+    assert!(
+        projected < 1e-4,
+        "T11 differs from every texel under it by {projected}"
+    );
     assert!(lit > 128 * 100 / 3, "only {lit} pixels in full sun at noon");
-    assert!(pictured <= 1.0, "noon differs from the painting by {pictured} levels");
+    assert!(
+        pictured <= 1.0,
+        "noon differs from the painting by {pictured} levels"
+    );
+    assert!(
+        own * 2 > dry,
+        "only {own} of {dry} pixels show their own texel"
+    );
     // The composite of frame 0 is the render's frame 0 (same equation, same layers).
     let composite = rgb_of(&rig.join("frames/composite_0000.png"));
     let worst = composite
@@ -159,7 +221,10 @@ fn the_calanque_rigs_renders_and_composites_with_noon_the_painting() {
         .zip(&noon)
         .flat_map(|(a, b)| (0..3).map(move |c| (a[c] - b[c]).abs()))
         .fold(0.0f32, f32::max);
-    assert!(worst <= 1.0, "composite differs from the render by {worst} levels");
+    assert!(
+        worst <= 1.0,
+        "composite differs from the render by {worst} levels"
+    );
 }
 
 fn grey(w: u32, h: u32, v: u8) -> GrayImage {
@@ -177,8 +242,12 @@ fn tiny(dir: &Path) {
     let band = |f: &dyn Fn(u32, u32) -> bool| {
         ImageBuffer::from_fn(6, 4, |x, y| Luma([if f(x, y) { 255u8 } else { 0 }]))
     };
-    band(&|_, y| y == 0).save(dir.join("masks/sky.png")).unwrap();
-    band(&|_, y| y == 3).save(dir.join("masks/water.png")).unwrap();
+    band(&|_, y| y == 0)
+        .save(dir.join("masks/sky.png"))
+        .unwrap();
+    band(&|_, y| y == 3)
+        .save(dir.join("masks/water.png"))
+        .unwrap();
     let land = |x: u32, y: u32| (1..=2).contains(&y) && x < 3;
     band(&land).save(dir.join("masks/land.png")).unwrap();
     band(&land).save(dir.join("masks/sunlit.png")).unwrap();
@@ -191,7 +260,16 @@ fn the_derived_paintings_differ_only_inside_their_masks() {
     tiny(d);
     let o = shadetree(
         d,
-        &["rig", "painting.png", "--depth", "depth.png", "--masks", "masks", "-o", "out"],
+        &[
+            "rig",
+            "painting.png",
+            "--depth",
+            "depth.png",
+            "--masks",
+            "masks",
+            "-o",
+            "out",
+        ],
     );
     assert!(o.status.success(), "{}", stderr(&o));
     let painting = image::open(d.join("out/painting.png")).unwrap().to_rgb8();
@@ -253,10 +331,30 @@ fn bad_inputs_are_refused_and_write_nothing() {
     std::fs::create_dir_all(d.join("typo")).unwrap();
     grey(6, 4, 255).save(d.join("typo/sea.png")).unwrap();
 
-    refused(d, &["--depth", "small.png", "-o", "out"], 1, "is 5x4 px but the painting is 6x4");
-    refused(d, &["--depth", "alpha.png", "-o", "out"], 1, "24 pixels are not opaque");
-    refused(d, &["--depth", "colour.png", "-o", "out"], 1, "is a colour image");
-    refused(d, &["--depth", "nan.exr", "-o", "out"], 1, "pixel 0,0 is NaN");
+    refused(
+        d,
+        &["--depth", "small.png", "-o", "out"],
+        1,
+        "is 5x4 px but the painting is 6x4",
+    );
+    refused(
+        d,
+        &["--depth", "alpha.png", "-o", "out"],
+        1,
+        "24 pixels are not opaque",
+    );
+    refused(
+        d,
+        &["--depth", "colour.png", "-o", "out"],
+        1,
+        "is a colour image",
+    );
+    refused(
+        d,
+        &["--depth", "nan.exr", "-o", "out"],
+        1,
+        "pixel 0,0 is NaN",
+    );
     refused(
         d,
         &["--depth", "depth.png", "--masks", "bigmask", "-o", "out"],
@@ -269,29 +367,60 @@ fn bad_inputs_are_refused_and_write_nothing() {
         1,
         "is not a mask a rig reads",
     );
-    refused(d, &["--depth", "depth.png", "--near", "5", "--far", "2", "-o", "out"], 2, "0 < near < far");
+    refused(
+        d,
+        &[
+            "--depth",
+            "depth.png",
+            "--near",
+            "5",
+            "--far",
+            "2",
+            "-o",
+            "out",
+        ],
+        2,
+        "0 < near < far",
+    );
 
     // An opaque alpha channel is ignored, and 16-bit grey is read at its own precision.
-    let o = shadetree(d, &["rig", "painting.png", "--depth", "opaque.png", "-o", "out"]);
+    let o = shadetree(
+        d,
+        &["rig", "painting.png", "--depth", "opaque.png", "-o", "out"],
+    );
     assert!(o.status.success(), "{}", stderr(&o));
     std::fs::remove_dir_all(d.join("out")).unwrap();
     ImageBuffer::<Luma<u16>, Vec<u16>>::from_pixel(6, 4, Luma([40000]))
         .save(d.join("deep.png"))
         .unwrap();
-    let o = shadetree(d, &["rig", "painting.png", "--depth", "deep.png", "-o", "out"]);
+    let o = shadetree(
+        d,
+        &["rig", "painting.png", "--depth", "deep.png", "-o", "out"],
+    );
     assert!(o.status.success(), "{}", stderr(&o));
     let proxy = image::open(d.join("out/proxy.png")).unwrap().to_luma16();
     assert_eq!(proxy.get_pixel(0, 0).0, [40000]);
 
     // A folder that is not empty is kept unless --force.
     let before = std::fs::read(d.join("out/rig.toml")).unwrap();
-    let o = shadetree(d, &["rig", "painting.png", "--depth", "depth.png", "-o", "out"]);
+    let o = shadetree(
+        d,
+        &["rig", "painting.png", "--depth", "depth.png", "-o", "out"],
+    );
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("is not empty"), "{}", stderr(&o));
     assert_eq!(std::fs::read(d.join("out/rig.toml")).unwrap(), before);
     let o = shadetree(
         d,
-        &["rig", "painting.png", "--depth", "depth.png", "-o", "out", "--force"],
+        &[
+            "rig",
+            "painting.png",
+            "--depth",
+            "depth.png",
+            "-o",
+            "out",
+            "--force",
+        ],
     );
     assert!(o.status.success(), "{}", stderr(&o));
     let proxy = image::open(d.join("out/proxy.png")).unwrap().to_luma16();
