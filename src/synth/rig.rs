@@ -545,7 +545,7 @@ fn sun_keys(frames: u32, left: bool) -> String {
 fn timelapse_graph() -> String {
     include_str!("../../graphs/timelapse.shade").replace(
         "wrap: constant,",
-        "wrap: constant,\n        filter: bilinear,",
+        "wrap: constant,\n        filter: nearest,",
     )
 }
 

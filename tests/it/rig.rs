@@ -154,7 +154,7 @@ fn the_calanque_rigs_renders_and_composites_with_noon_the_painting() {
     assert!(o.status.success(), "{}", stderr(&o));
 
     // The composite of frame 0 is the render's frame 0 (same equation, same layers) but
-    // for a few pixels on the water (measured: 12497 of 12800 within 1 level).
+    // for a few pixels (measured: 12497 of 12800 within 1 level, the worst 171 levels off).
     let composite = rgb_of(&rig.join("frames/composite_0000.png"));
     let rendered = rgb_of(&rig.join("frames/rig_0000.png"));
     let off: Vec<f32> = composite
