@@ -248,12 +248,12 @@ fn the_calanque_rigs_renders_and_composites_with_noon_the_painting() {
     // The rest sit on depth steps (the depth test sends a sample to the nearest texel painted
     // at its distance, or to the fallback colour) or, in the picture, in the proxy's shade.
     assert!(
-        exact * 100 >= dry * 90,
+        exact * 100 >= dry * 99,
         "only {exact} of {dry} pixels are exact"
     );
     assert!(lit > 640 * 503 / 3, "only {lit} pixels in full sun at noon");
     assert!(
-        pictured * 100 >= lit * 90,
+        pictured * 100 >= lit * 99,
         "only {pictured} of {lit} sunlit pixels are exact"
     );
     assert!(
