@@ -43,6 +43,7 @@ mod projector;
 mod render_cli;
 mod render_golden;
 mod reshade;
+mod rig;
 mod scene_assets;
 mod scene_gltf;
 mod scene_obj;

@@ -3,31 +3,28 @@
 //! seconds of wall time (a real day by default): the harbour goes from noon to sunset, a
 //! flower opens, and the keyed sun follows, all from the recipe's own animation time.
 
-use std::sync::Arc;
 use std::time::Duration;
-
-use super::session::{Session, Timing};
 
 /// The length of a day when none is given: the wall clock's own.
 pub const REAL_DAY: f64 = 86_400.0;
 /// The smallest move of the time (in frames) worth a new render.
 pub const STEP: f32 = 0.01;
 /// How often the clock looks at the time.
-const TICK: Duration = Duration::from_millis(40);
+pub const TICK: Duration = Duration::from_millis(40);
+
+/// The animation the page may scrub: inclusive frame range and frames per second.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Timing {
+    pub first: f32,
+    pub last: f32,
+    pub fps: f32,
+}
 
 /// The frame at `now` (seconds since the epoch, UTC): how far `now` is into its day of
 /// `day` seconds, as that far into the frame range.
 pub fn frame_at(now: f64, day: f64, t: Timing) -> f32 {
     let phase = now.rem_euclid(day) / day;
     t.first + (f64::from(t.last - t.first) * phase) as f32
-}
-
-/// Ticks the session's clock for as long as the process runs.
-pub fn start(session: Arc<Session>) {
-    std::thread::spawn(move || loop {
-        std::thread::sleep(TICK);
-        session.tick();
-    });
 }
 
 #[cfg(test)]

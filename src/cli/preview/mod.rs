@@ -119,7 +119,12 @@ pub fn run(args: &PreviewArgs) -> u8 {
     if args.clock {
         session.set_clock(Some(args.day.unwrap_or(clock::REAL_DAY)));
     }
-    clock::start(session.clone());
+    // The clock's ticks, for as long as the process runs.
+    let ticked = session.clone();
+    std::thread::spawn(move || loop {
+        std::thread::sleep(clock::TICK);
+        ticked.tick();
+    });
     session.request(passes::Change::Reload);
     println!("preview: http://{bound}/");
     let _ = std::io::stdout().flush();

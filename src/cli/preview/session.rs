@@ -20,6 +20,7 @@ use crate::render::RenderError;
 use crate::scene::recipe::Binding;
 use crate::scene::SceneLight;
 
+use super::clock::{self, Timing};
 use super::edits::{self, CameraEdit, LightEdit};
 use super::events::Hub;
 use super::params::{preset_toml, to_json};
@@ -85,14 +86,6 @@ fn wider(a: Change, b: Change) -> Change {
 
 /// Called with every file the latest load read (the watcher follows them).
 pub type OnWatched = Box<dyn Fn(&[PathBuf]) + Send>;
-
-/// The animation the page may scrub: inclusive frame range and frames per second.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Timing {
-    pub first: f32,
-    pub last: f32,
-    pub fps: f32,
-}
 
 pub struct Session {
     spec: Spec,
@@ -265,7 +258,7 @@ impl Session {
             .duration_since(std::time::UNIX_EPOCH)
             .ok()?
             .as_secs_f64();
-        Some(super::clock::frame_at(now, day, t))
+        Some(clock::frame_at(now, day, t))
     }
 
     /// Follows the clock: a new render when its frame moved enough to show.
@@ -274,9 +267,7 @@ impl Session {
             return;
         };
         let mut c = lock(&self.choice);
-        if c.frame
-            .is_some_and(|old| (old - f).abs() < super::clock::STEP)
-        {
+        if c.frame.is_some_and(|old| (old - f).abs() < clock::STEP) {
             return;
         }
         c.frame = Some(f);
