@@ -1,9 +1,10 @@
 //! Ray-query throughput of `shadetree::trace` (and plain obvhs traversal for comparison).
 //!
-//! `CARGO_TARGET_DIR=/work/main/target cargo bench --bench trace` prints, per mesh: build time
-//! and bytes per triangle for each variant, then Mrays/s (median of several repetitions) for
-//! primary (closest), shadow (occluded, to a point light) and AO (occluded, 8 cosine rays per
-//! hit, length 10% of the diagonal) rays. All variants trace the same pre-generated rays.
+//! `cargo bench --bench trace --features compare` (the obvhs presets are comparison-only
+//! code, see `Cargo.toml`) prints, per mesh: build time and bytes per triangle for each
+//! variant, then Mrays/s (median of several repetitions) for primary (closest), shadow
+//! (occluded, to a point light) and AO (occluded, 8 cosine rays per hit, length 10% of the
+//! diagonal) rays. All variants trace the same pre-generated rays.
 
 use std::path::Path;
 use std::time::{Duration, Instant};

@@ -18,6 +18,10 @@ P="$W/packets"
 mkdir -p "$P/src"
 cp "$W/harness/Cargo.toml" "$W/harness/Cargo.lock" "$P/"
 cp "$W"/harness/src/*.rs "$P/src/"
+# Packets are comparison-only code: the copy's shadetree dependency turns the feature on.
+sed -i 's|^shadetree = { path = \(.*\) }$|shadetree = { path = \1, features = ["compare"] }|' "$P/Cargo.toml"
+grep -q '^shadetree = .*"compare"' "$P/Cargo.toml" ||
+  { echo "packet-compare: the harness's shadetree dependency has another form: update this script" >&2; exit 2; }
 N="${PACKET:-8}"
 python3 - "$P/src" "$N" <<'EOF'
 import pathlib, sys

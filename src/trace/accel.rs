@@ -1,18 +1,25 @@
 //! The public acceleration structure: build from plain geometry, answer ray queries.
 
+#[cfg(feature = "compare")]
 use std::time::Duration;
 
 use glam::Vec3;
+#[cfg(feature = "compare")]
 use obvhs::bvh2::builder::build_bvh2_from_tris;
+#[cfg(feature = "compare")]
 use obvhs::triangle::Triangle;
+#[cfg(feature = "compare")]
 use obvhs::BvhBuildParams;
 use rayon::prelude::*;
 
 use super::build::build;
 use super::bvh::FlatBvh;
+#[cfg(feature = "compare")]
 use super::collapse::collapse;
 use super::isa::{self, Isa};
-use super::triangle::{PreparedTriangle, TriangleHit};
+#[cfg(feature = "compare")]
+use super::triangle::PreparedTriangle;
+use super::triangle::TriangleHit;
 use super::{Hit, Ray};
 
 /// How the tree is built, cheapest obvhs build first. `Binned` is ours; the others are obvhs
@@ -23,17 +30,24 @@ use super::{Hit, Ray};
 pub enum BuildPreset {
     /// The default: binned SAH straight into BVH8 nodes, in parallel. Against `Medium`
     /// (the previous default) it builds 1.5-2x faster and its trees trace 6-11 % more rays
-    /// per second (`cargo bench --bench trace`, `scripts/trace-ab.sh`).
+    /// per second (`cargo bench --bench trace --features compare`, `scripts/trace-ab.sh`).
     #[default]
     Binned,
+    #[cfg(feature = "compare")]
     Fastest,
+    #[cfg(feature = "compare")]
     VeryFast,
+    #[cfg(feature = "compare")]
     Fast,
+    #[cfg(feature = "compare")]
     Medium,
+    #[cfg(feature = "compare")]
     Slow,
+    #[cfg(feature = "compare")]
     VerySlow,
 }
 
+#[cfg(feature = "compare")]
 impl BuildPreset {
     /// All presets, ours first, then obvhs's cheapest build first.
     pub const ALL: [BuildPreset; 7] = [
@@ -83,9 +97,15 @@ impl Accel {
 
     /// Builds with an explicit preset (see [`Accel::build`] for skipped triangles).
     pub fn build_with(positions: &[Vec3], triangles: &[[u32; 3]], preset: BuildPreset) -> Accel {
+        #[cfg(feature = "compare")]
         let built = match preset.params() {
             None => build(positions, triangles),
             Some(params) => build_obvhs(positions, triangles, params),
+        };
+        // Without the comparison builders every preset is ours.
+        #[cfg(not(feature = "compare"))]
+        let built = match preset {
+            BuildPreset::Binned => build(positions, triangles),
         };
         // A tree too large to address (over half a billion triangles) is reported as skipped.
         let (bvh, valid) = built.unwrap_or_default();
@@ -129,6 +149,7 @@ impl Accel {
         isa::occluded(self.isa, &self.bvh, ray)
     }
 
+    #[cfg(feature = "compare")]
     /// [`Accel::closest`] of each of `N` rays (1 to 16), traced together. Not faster than
     /// one ray at a time, even for coherent rays (see the `packet` module), so the renderer
     /// traces single rays.
@@ -136,6 +157,7 @@ impl Accel {
         isa::closest_packet(self.isa, &self.bvh, rays).map(|found| found.map(|f| self.hit(f)))
     }
 
+    #[cfg(feature = "compare")]
     /// [`Accel::occluded`] of each of `N` rays (1 to 16), traced together (see
     /// [`Accel::closest_packet`]).
     pub fn occluded_packet<const N: usize>(&self, rays: &[Ray; N]) -> [bool; N] {
@@ -168,7 +190,7 @@ impl Accel {
     }
 
     /// Triangle copies in leaves (more than the valid triangles when a split preset split).
-    #[cfg(test)]
+    #[cfg(all(test, feature = "compare"))]
     pub(crate) fn leaf_references(&self) -> usize {
         self.bvh.original.iter().filter(|&&i| i != u32::MAX).count()
     }
@@ -179,6 +201,7 @@ impl Accel {
     }
 }
 
+#[cfg(feature = "compare")]
 /// An obvhs binary tree collapsed into ours, with how many triangles it holds; `None` when too
 /// large to address.
 fn build_obvhs(

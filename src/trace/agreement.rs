@@ -257,8 +257,11 @@ fn every_preset_agrees_with_the_reference() {
         );
         for preset in [
             BuildPreset::Binned,
+            #[cfg(feature = "compare")]
             BuildPreset::Fastest,
+            #[cfg(feature = "compare")]
             BuildPreset::Medium,
+            #[cfg(feature = "compare")]
             BuildPreset::VerySlow,
         ] {
             let mut accel = Accel::build_with(&m.p, &m.t, preset);
@@ -318,6 +321,7 @@ fn a_ray_in_the_plane_of_a_box_face_hits() {
     assert!((hit.t - 1.0 / 2.25).abs() < 1e-6, "t {}", hit.t);
 }
 
+#[cfg(feature = "compare")]
 /// Packets of `rays`: as they come (unrelated rays, each of a different awkward kind), a
 /// stencil of near-parallel rays around each (a pixel's samples, outline probes), and rays
 /// from one origin in scattered directions (ambient occlusion).
@@ -340,6 +344,7 @@ fn packets<const N: usize>(rays: &[Ray]) -> Vec<[Ray; N]> {
     unrelated.chain(stencil).chain(fan).collect()
 }
 
+#[cfg(feature = "compare")]
 /// Every packet of `N` rays answers each of its rays bit for bit as that ray alone, on
 /// every set.
 fn check_packets<const N: usize>() {
@@ -370,6 +375,7 @@ fn check_packets<const N: usize>() {
     }
 }
 
+#[cfg(feature = "compare")]
 #[test]
 fn packets_of_every_size_answer_as_single_rays() {
     check_packets::<1>();

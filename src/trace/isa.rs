@@ -16,6 +16,7 @@
 //! by slot, not by the visit order the rounded entry distances decide.
 
 use super::bvh::FlatBvh;
+#[cfg(feature = "compare")]
 use super::packet;
 use super::traverse::{self, Portable};
 use super::triangle::TriangleHit;
@@ -96,6 +97,7 @@ pub(crate) fn occluded(isa: Isa, bvh: &FlatBvh, ray: &Ray) -> bool {
     }
 }
 
+#[cfg(feature = "compare")]
 /// Closest hits of a packet on `isa`, which must be one [`Isa::available`] returned.
 #[inline]
 pub(crate) fn closest_packet<const N: usize>(
@@ -115,6 +117,7 @@ pub(crate) fn closest_packet<const N: usize>(
     }
 }
 
+#[cfg(feature = "compare")]
 /// Occlusion of a packet on `isa`, which must be one [`Isa::available`] returned.
 #[inline]
 pub(crate) fn occluded_packet<const N: usize>(
@@ -139,6 +142,7 @@ mod x86 {
     use std::arch::x86_64::*;
 
     use super::super::bvh::{Node, WIDTH};
+    #[cfg(feature = "compare")]
     use super::super::packet;
     use super::super::traverse::{self, NodeTest, SlabRay, Splat, FAR_SCALE};
     use super::super::triangle::{avx, PackRay, TrianglePack};
@@ -214,6 +218,7 @@ mod x86 {
                 traverse::occluded::<Avx2>(bvh, ray)
             }
 
+            #[cfg(feature = "compare")]
             #[target_feature(enable = $features)]
             pub(super) unsafe fn $closest_packet<const N: usize>(
                 bvh: &FlatBvh,
@@ -222,6 +227,7 @@ mod x86 {
                 packet::closest::<Avx2, N>(bvh, rays)
             }
 
+            #[cfg(feature = "compare")]
             #[target_feature(enable = $features)]
             pub(super) unsafe fn $occluded_packet<const N: usize>(
                 bvh: &FlatBvh,

@@ -12,9 +12,11 @@ mod aabb;
 mod accel;
 mod build;
 mod bvh;
+#[cfg(feature = "compare")]
 mod collapse;
 mod isa;
 mod offset;
+#[cfg(feature = "compare")]
 mod packet;
 mod refit;
 pub mod sampling;

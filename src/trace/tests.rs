@@ -183,6 +183,7 @@ fn brute_force(p: &[Vec3], t: &[[u32; 3]], ray: &Ray) -> Option<Hit> {
     best
 }
 
+#[cfg(feature = "compare")]
 #[test]
 fn every_preset_agrees_with_brute_force_and_reports_original_indices() {
     let (p, t) = terrain(12);
@@ -227,6 +228,7 @@ fn every_preset_agrees_with_brute_force_and_reports_original_indices() {
     }
 }
 
+#[cfg(feature = "compare")]
 #[test]
 fn split_builds_duplicate_triangles_but_report_original_indices() {
     let (p, t) = terrain(12);
