@@ -47,7 +47,7 @@ fn setup() -> &'static Path {
         });
         let dir = std::env::temp_dir().join(format!("shadetree-fuzz-{}", std::process::id()));
         std::fs::create_dir_all(&dir).expect("scratch folder");
-        shadetree::io::policy::install(shadetree::io::Policy::within([dir.clone()]));
+        shadetree::io::install(shadetree::io::Policy::within([dir.clone()]));
         dir
     })
 }
@@ -176,7 +176,7 @@ pub fn manifest(data: &[u8]) {
     let Ok(m) = Manifest::load(&p) else {
         return;
     };
-    let policy = shadetree::io::policy::current();
+    let policy = shadetree::io::current();
     if let Some(seq) = m.sequence {
         let _ = m.status(&p, seq, "the sequence", &policy);
     }

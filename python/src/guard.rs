@@ -9,8 +9,8 @@ use std::sync::Mutex;
 use pyo3::prelude::*;
 
 use shadetree::budget::{self, Limits};
-use shadetree::io::policy::{self, root_of};
 use shadetree::io::Policy;
+use shadetree::io::{self, root_of};
 
 use crate::errors::Failure;
 
@@ -35,7 +35,7 @@ impl Scope<'_> {
         for f in &self.files {
             p.add_root(&root_of(f));
         }
-        policy::install(p);
+        io::install(p);
     }
 }
 

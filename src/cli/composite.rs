@@ -230,7 +230,7 @@ fn outputs_apart(args: &CompositeArgs, n: Option<i64>, layers: &[Binding]) -> Re
         .collect();
     let outputs = args.output.iter().chain(&args.exr);
     for out in outputs.map(|p| n.map_or_else(|| p.clone(), |n| frame_path(p, n))) {
-        crate::io::policy::check_output_apart(&out, inputs.iter().copied()).map_err(bad_usage)?;
+        crate::io::check_output_apart(&out, inputs.iter().copied()).map_err(bad_usage)?;
     }
     Ok(())
 }

@@ -285,7 +285,7 @@ fn status(pattern: &Path, frames: Option<&str>) -> u8 {
             return 1;
         }
     };
-    let states = match m.status(&path, seq, &what, &crate::io::policy::current()) {
+    let states = match m.status(&path, seq, &what, &crate::io::current()) {
         Ok(states) => states,
         Err(ManifestError::Budget(e)) => return usage(e),
         Err(e) => {

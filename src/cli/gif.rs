@@ -189,7 +189,7 @@ pub fn write_gif(frames: &[PathBuf], out: &Path, fps: u32) -> Result<(), GifErro
 /// cannot be replaced (a device, a symlink, read-only, one of the frames).
 pub fn run(frames: &[PathBuf], out: &Path, fps: u32) -> u8 {
     let inputs = frames.iter().map(PathBuf::as_path);
-    if let Err(e) = crate::io::policy::check_output_apart(out, inputs) {
+    if let Err(e) = crate::io::check_output_apart(out, inputs) {
         crate::cli::colour::eprint_error(&format!("-o: {e}"));
         return 2;
     }

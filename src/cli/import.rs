@@ -5,7 +5,7 @@ use super::exit::usage;
 use super::input::{fail, report};
 use crate::import::maya::stage::{self, Staged};
 use crate::import::maya::{self, Request, Shader};
-use crate::io::text::escape_line;
+use crate::io::escape_line;
 use crate::lang::diag::Severity;
 use std::path::{Path, PathBuf};
 
@@ -53,7 +53,7 @@ pub fn run(cmd: &Import) -> u8 {
         .is_some_and(|o| o.to_string_lossy().ends_with('/') || o.is_dir());
     let out_dir = match out {
         Some(o) if to_dir => o.clone(),
-        Some(o) => crate::io::policy::folder(o),
+        Some(o) => crate::io::folder(o),
         None => PathBuf::from("."),
     };
     if *stage && !to_dir {
@@ -63,7 +63,7 @@ pub fn run(cmd: &Import) -> u8 {
     }
     // An output that cannot be replaced is a usage error, found before any work.
     if let Some(o) = out.as_ref().filter(|_| !to_dir) {
-        if let Err(e) = crate::io::policy::check_output_apart(o, [scene.as_path()]) {
+        if let Err(e) = crate::io::check_output_apart(o, [scene.as_path()]) {
             return usage(e);
         }
     }
@@ -99,7 +99,7 @@ pub fn run(cmd: &Import) -> u8 {
         }
         Some(_) if to_dir => write_each(&out_dir, &result.shaders, result.staged.as_ref()),
         Some(o) => {
-            let dir = crate::io::policy::folder(o);
+            let dir = crate::io::folder(o);
             if let Err(e) = std::fs::create_dir_all(&dir) {
                 return fail(format!("cannot create `{}`: {e}", dir.display()));
             }
@@ -146,7 +146,7 @@ fn write_each(dir: &Path, shaders: &[Shader], staged: Option<&Staged>) -> u8 {
     }
     // Every file checked before the first is written, so a refusal leaves nothing half done.
     for (path, _) in &files {
-        if let Err(e) = crate::io::policy::check_output(path) {
+        if let Err(e) = crate::io::check_output(path) {
             return usage(e);
         }
     }

@@ -20,7 +20,7 @@ pub fn run(path: &Path) -> u8 {
             .map_or("no sRGB chunk".into(), |i| format!("yes ({i} intent)"))
     );
     for (key, text) in &info.text {
-        let shown = crate::io::text::escape_line(text);
+        let shown = crate::io::escape_line(text);
         println!("  {key}: {shown}");
     }
     0

@@ -11,7 +11,7 @@ pub struct LspArgs {
 pub fn run() -> u8 {
     let stdin = std::io::stdin();
     let stdout = std::io::stdout();
-    match crate::lsp::serve(stdin.lock(), stdout.lock(), crate::io::policy::current()) {
+    match crate::lsp::serve(stdin.lock(), stdout.lock(), crate::io::current()) {
         Ok(clean) => u8::from(!clean),
         Err(e) => {
             crate::cli::colour::eprint_error(&format!("shadetree lsp: {e}"));

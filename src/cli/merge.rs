@@ -6,7 +6,7 @@
 use super::exit::{bad_usage, usage, CliError};
 use std::path::{Path, PathBuf};
 
-use crate::io::{policy, IoError};
+use crate::io::{self, IoError};
 use crate::job::{merge_exr, merge_png, MergeError};
 
 #[derive(clap::Args, Debug)]
@@ -50,7 +50,7 @@ fn target<'a>(
             o.display()
         ))),
         (false, Some(o)) => {
-            policy::check_output_apart(o, tiles.iter().map(PathBuf::as_path)).map_err(bad_usage)?;
+            io::check_output_apart(o, tiles.iter().map(PathBuf::as_path)).map_err(bad_usage)?;
             Ok(Some((mine, o)))
         }
     }

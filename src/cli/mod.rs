@@ -245,7 +245,7 @@ pub fn main() -> ExitCode {
     if cli.no_limits {
         crate::budget::install(crate::budget::Limits::NONE);
     }
-    crate::io::policy::install(policy_of(&cli.command));
+    crate::io::install(policy_of(&cli.command));
     // Started before anything is read, so the PNGs written name every graph the command read.
     let reads = crate::io::Reads::start();
     let argv: Vec<std::ffi::OsString> = std::env::args_os().collect();
@@ -263,7 +263,7 @@ pub fn main() -> ExitCode {
 }
 
 /// The path policy of a command: reads under the root of every file named on the command line
-/// (its project's folder, else its own; see [`crate::io::policy::root_of`]) and every
+/// (its project's folder, else its own; see [`crate::io::root_of`]) and every
 /// `--allow-path` folder. Every command is listed, so a new one must say what it reads.
 fn policy_of(command: &Command) -> crate::io::Policy {
     let named;
@@ -314,7 +314,7 @@ fn policy_of(command: &Command) -> crate::io::Policy {
     };
     let mut policy = crate::io::Policy::within(allowed.iter().cloned());
     for f in files {
-        policy.add_root(&crate::io::policy::root_of(f));
+        policy.add_root(&crate::io::root_of(f));
     }
     policy
 }

@@ -5,7 +5,7 @@
 use super::exit::usage;
 use super::input::{self, fail};
 use super::GraphArgs;
-use crate::io::text::escape_line;
+use crate::io::escape_line;
 use crate::io::write_atomic;
 use crate::synth::palette::{extract, PaletteOptions, Region, Swatch};
 use crate::types::Type;
@@ -106,7 +106,7 @@ pub fn run(a: &PaletteArgs) -> u8 {
     }
     if let Some(out) = &a.out {
         let inputs = a.files().into_iter().map(PathBuf::as_path);
-        if let Err(e) = crate::io::policy::check_output_apart(out, inputs) {
+        if let Err(e) = crate::io::check_output_apart(out, inputs) {
             return usage(format!("-o: {e}"));
         }
     }

@@ -137,7 +137,7 @@ fn settings_digest(a: &RenderArgs, command: &str) -> String {
         a.background,
     );
     let version = env!("CARGO_PKG_VERSION");
-    crate::io::digest::sha256(format!("shadetree {version}\n{command}\n{flags}").as_bytes())
+    crate::io::sha256(format!("shadetree {version}\n{command}\n{flags}").as_bytes())
 }
 
 /// Applies the command-line flags over a job's settings.

@@ -276,7 +276,7 @@ fn flower(
         Err(e) => return usage(e),
     };
     let bytes = flower::glb::write(&spec);
-    if let Err(e) = crate::io::policy::check_output(file) {
+    if let Err(e) = crate::io::check_output(file) {
         return usage(e);
     }
     match write_atomic(file, |w| w.write_all(&bytes)) {

@@ -202,7 +202,7 @@ fn encode(
     let log = log.join().unwrap_or_default();
     fed?;
     if !status.success() {
-        let log = crate::io::text::escape_line(log.trim());
+        let log = crate::io::escape_line(log.trim());
         return Err(VideoError::Failed {
             ffmpeg: a.ffmpeg.clone(),
             status: status.to_string(),
@@ -241,7 +241,7 @@ pub fn run(a: &VideoArgs) -> u8 {
         return 2;
     };
     let inputs = a.frames.iter().map(PathBuf::as_path);
-    if let Err(e) = crate::io::policy::check_output_apart(&a.output, inputs) {
+    if let Err(e) = crate::io::check_output_apart(&a.output, inputs) {
         crate::cli::colour::eprint_error(&format!("-o: {e}"));
         return 2;
     }

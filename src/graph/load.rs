@@ -205,7 +205,7 @@ fn load_any(mut lib: Library, path: &Path, shader: Option<&str>) -> Result<Loade
     match path.extension().and_then(|e| e.to_str()) {
         Some("toml") => load_presets(lib, path, shader),
         Some("json") => {
-            let text = crate::io::policy::current()
+            let text = crate::io::current()
                 .read_text(path, "a JSON graph")
                 .map_err(|e| LoadError::Read(format!("cannot read `{}`: {e}", path.display())))?;
             let graph = json::read(&mut lib.sources, path, text)
@@ -249,7 +249,7 @@ fn load_presets(mut lib: Library, path: &Path, shader: Option<&str>) -> Result<L
             return Err(LoadError::Diagnostics(render_all(&one(d), &lib.sources)));
         }
         chain.push(key);
-        let text = crate::io::policy::current()
+        let text = crate::io::current()
             .read_text(&at, "a preset")
             .map_err(|e| LoadError::Read(format!("cannot read preset `{}`: {e}", at.display())))?;
         let p = Preset::read(&mut lib.sources, &at, text)

@@ -6,7 +6,7 @@
 use std::path::Path;
 
 use crate::budget::{check, Limit};
-use crate::io::policy;
+use crate::io;
 use crate::scene::{CameraChoice, SceneLight};
 
 use super::error::JobError;
@@ -76,7 +76,7 @@ fn numbers(job: &Job, time: Option<f32>) -> Result<(), String> {
 /// replace.
 pub fn outputs(output: Option<&Path>, exr: Option<&Path>) -> Result<(), String> {
     if let (Some(png), Some(exr)) = (output, exr) {
-        if policy::same_file(png, exr) {
+        if io::same_file(png, exr) {
             return Err(format!(
                 "-o and --exr name the same file `{}`",
                 png.display()
@@ -98,7 +98,7 @@ pub fn outputs(output: Option<&Path>, exr: Option<&Path>) -> Result<(), String> 
         }
         // A frame pattern names files of its own; each is checked again as it is written.
         if !p.to_string_lossy().contains('#') {
-            policy::check_output(p).map_err(|e| e.to_string())?;
+            io::check_output(p).map_err(|e| e.to_string())?;
         }
     }
     Ok(())
@@ -109,7 +109,7 @@ pub fn outputs(output: Option<&Path>, exr: Option<&Path>) -> Result<(), String> 
 pub fn recipe_outputs(recipe: &Path, job: &Job, overridden: [bool; 2]) -> Result<(), JobError> {
     for (p, over) in [&job.output, &job.exr].into_iter().zip(overridden) {
         if let (Some(p), false) = (p, over) {
-            policy::output_within(recipe, p).map_err(JobError::usage)?;
+            io::output_within(recipe, p).map_err(JobError::usage)?;
         }
     }
     Ok(())

@@ -20,9 +20,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use crate::budget::{self, Limit, OverBudget};
-use crate::io::digest::{sha256, sha256_file};
-use crate::io::policy::{self, PathError, Policy};
-use crate::io::{self, IoError};
+use crate::io::{self, sha256, sha256_file, IoError, PathError, Policy};
 
 use super::split::FrameRange;
 
@@ -139,13 +137,13 @@ fn lock_path(manifest: &Path) -> PathBuf {
 /// `Ok` if every frame may update the manifest at `path`: the manifest and its lock file are
 /// regular, writable files or new names (so a render finds out before its first frame).
 pub fn check_replaceable(path: &Path) -> Result<(), PathError> {
-    policy::check_output(path)?;
-    policy::check_output(&lock_path(path))
+    io::check_output(path)?;
+    io::check_output(&lock_path(path))
 }
 
 /// Whether `file` lies in the folder `dir` (a manifest records only files beside it).
 pub fn in_folder(file: &Path, dir: &Path) -> bool {
-    policy::same_file(&policy::folder(file).join("x"), &dir.join("x"))
+    io::same_file(&io::folder(file).join("x"), &dir.join("x"))
 }
 
 /// Whether `file` is one plain name, as [`Output::of`] records a file beside the manifest.
@@ -156,7 +154,7 @@ fn plain_name(file: &Path) -> bool {
 
 /// A name from a manifest (untrusted), for a message: control characters escaped.
 pub fn shown(p: &Path) -> String {
-    crate::io::text::escape_line(&p.display().to_string()).into_owned()
+    crate::io::escape_line(&p.display().to_string()).into_owned()
 }
 
 /// The digests of input files read so far (`None`: unreadable), so each is read once however
@@ -236,7 +234,7 @@ impl Output {
 
     /// Whether this records the file `path` (the same name from `dir`) intact.
     fn is(&self, path: &Path, dir: &Path) -> bool {
-        policy::same_file(&dir.join(&self.file), path) && self.intact(dir)
+        io::same_file(&dir.join(&self.file), path) && self.intact(dir)
     }
 }
 
@@ -244,7 +242,7 @@ impl Manifest {
     /// Reads and checks `path` (a regular file, never a symlink); a missing file is an empty
     /// record.
     pub fn load(path: &Path) -> Result<Manifest, ManifestError> {
-        match policy::check_regular(path) {
+        match io::check_regular(path) {
             Err(PathError::Missing { .. }) => return Ok(Manifest::default()),
             other => other?,
         }
@@ -297,10 +295,10 @@ impl Manifest {
             }
         }
         for (key, inputs) in &self.inputs {
-            if let Some(f) = inputs.files.keys().find(|f| !policy::canonical_form(f)) {
+            if let Some(f) = inputs.files.keys().find(|f| !io::canonical_form(f)) {
                 let message = format!("`{}` is not a canonical path", shown(f));
                 return Err(bad(
-                    format!("inputs.{}.files", crate::io::text::escape_line(key)),
+                    format!("inputs.{}.files", crate::io::escape_line(key)),
                     message,
                 ));
             }
@@ -317,7 +315,7 @@ impl Manifest {
                 let refused = if !policy.names_within(f) {
                     Some(PathError::Outside {
                         path: f.clone(),
-                        dir: policy::folder(f),
+                        dir: io::folder(f),
                     })
                 } else {
                     match policy.check(f) {
@@ -328,7 +326,7 @@ impl Manifest {
                 if let Some(source) = refused {
                     return Err(ManifestError::Refused {
                         path: path.to_path_buf(),
-                        field: format!("inputs.{}.files", crate::io::text::escape_line(key)),
+                        field: format!("inputs.{}.files", crate::io::escape_line(key)),
                         source,
                     });
                 }
@@ -350,7 +348,7 @@ impl Manifest {
     ) -> Result<Vec<(i64, State<'_>)>, ManifestError> {
         budget::check(Limit::Frames, seq.count(), what)?;
         self.check_inputs(path, policy)?;
-        Ok(self.states(seq.frames(0..seq.count()), &policy::folder(path)))
+        Ok(self.states(seq.frames(0..seq.count()), &io::folder(path)))
     }
 
     /// Whether `frame` is finished from `inputs` (a key) with every file of `want` (png, exr:
@@ -413,7 +411,7 @@ pub fn record(
     frame: i64,
     entry: Entry,
 ) -> Result<(), ManifestError> {
-    let _lock = io::lock::lock(&lock_path(path))?;
+    let _lock = io::lock(&lock_path(path))?;
     let mut m = Manifest::load(path)?;
     m.version = VERSION;
     m.sequence = Some(sequence);

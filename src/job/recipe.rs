@@ -348,7 +348,7 @@ fn check_params(recipe: &Recipe, dir: &Path, env: &BuildEnv) -> Result<(), Rende
 
 /// A height field's grey image: the mean of each texel's linear RGB, row by row from the top.
 pub fn height_image(path: &Path) -> Result<(Vec<f32>, usize, usize), String> {
-    crate::io::policy::current()
+    crate::io::current()
         .check(path)
         .map_err(|e| e.to_string())?;
     let t = Texture::load(path, ColorSpace::Linear).map_err(|e| e.to_string())?;

@@ -11,7 +11,7 @@ use std::time::Instant;
 
 use crate::budget::{check, Limit};
 use crate::eval::ServiceSet;
-use crate::io::{policy, write_atomic, IoError};
+use crate::io::{self, write_atomic, IoError};
 use crate::lines::{svg, Stroke};
 use crate::render::{Image, MaterialTextures, Progress, RenderError};
 use crate::texture::TextureCache;
@@ -190,7 +190,7 @@ impl Call<'_> {
                 .chain([svg])
                 .flatten()
             {
-                policy::check_output(&p).map_err(JobError::usage)?;
+                io::check_output(&p).map_err(JobError::usage)?;
             }
         }
         for number in frames {
@@ -427,7 +427,7 @@ fn record(job: &Job, cache: &TextureCache, settings: &str) -> Result<Record, Job
     let inputs = Inputs::collect(settings, &files).map_err(JobError::input)?;
     let pattern = job.output.as_ref().or(job.exr.as_ref());
     let path = manifest::manifest_path(pattern.map_or(Path::new("out"), |p| p.as_path()));
-    let dir = policy::folder(&path);
+    let dir = io::folder(&path);
     // The manifest names only files beside it (a file elsewhere would be a path it must refuse).
     let named = [(&job.output, "-o"), (&job.exr, "--exr")];
     for (p, flag) in named.iter().filter_map(|(p, f)| Some((p.as_ref()?, f))) {

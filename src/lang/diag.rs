@@ -283,13 +283,13 @@ fn drawable(mut text: String, spans: &[Option<(usize, usize)>]) -> String {
     // `?`, one per byte, so every span still falls where it did.
     if text
         .chars()
-        .any(|c| c != '\n' && c != '\t' && crate::io::text::is_unsafe(c))
+        .any(|c| c != '\n' && c != '\t' && crate::io::is_unsafe(c))
     {
         text = text
             .chars()
             .map(|c| match c {
                 '\n' | '\t' => c.to_string(),
-                c if crate::io::text::is_unsafe(c) => "?".repeat(c.len_utf8()),
+                c if crate::io::is_unsafe(c) => "?".repeat(c.len_utf8()),
                 c => c.to_string(),
             })
             .collect();

@@ -21,8 +21,8 @@ pub fn load(sources: &mut Sources, path: &Path) -> Result<FileId, Diagnostic> {
         .map_err(|e| unreadable(format!("cannot read `{}`: {e}", path.display())))?;
     // Confined, regular files only, size-capped: an import of `/dev/zero` or of a file outside
     // the job's folders is refused before a byte is read (so none is ever quoted).
-    let bytes = crate::io::policy::current()
-        .read(path, crate::io::policy::cap::TEXT, "a .shade file")
+    let bytes = crate::io::current()
+        .read(path, crate::io::cap::TEXT, "a .shade file")
         .map_err(|e| match e {
             crate::io::PathError::Outside { .. } => Diagnostic::error("E0020", e.to_string()).hint(
                 "a file reads below its project root (the nearest folder above it holding a \

@@ -32,7 +32,7 @@ pub fn definition(docs: &Documents, doc: &Doc, offset: usize) -> Option<Location
 
 /// The file an import names, if the path policy lets it be read.
 fn import_target(doc: &Doc, name: &str) -> Option<Location> {
-    let path = crate::io::policy::resolve(&doc.path, std::path::Path::new(name));
-    let full = crate::io::policy::current().check(&path).ok()?;
+    let path = crate::io::resolve(&doc.path, std::path::Path::new(name));
+    let full = crate::io::current().check(&path).ok()?;
     Some(Location::new(from_path(&full)?, Range::default()))
 }

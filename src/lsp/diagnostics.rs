@@ -140,7 +140,7 @@ impl Converter<'_> {
     /// The string of the document's `import` through which `file` was loaded (directly or
     /// through further imports); the start of the document if none is found.
     fn import_leading_to(&self, file: FileId) -> Range {
-        let folder = crate::io::policy::folder(&self.doc.path);
+        let folder = crate::io::folder(&self.doc.path);
         for imp in super::outline::imports(&self.doc.module) {
             let first = self.lib.file_of(&folder.join(&imp.path));
             if first.is_some_and(|f| self.reaches(f, file)) {

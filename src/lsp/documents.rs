@@ -49,7 +49,7 @@ impl Doc {
 
 /// The most bytes a document may have to be read, as a `.shade` file on disk.
 pub fn text_cap() -> u64 {
-    crate::io::policy::cap::TEXT.min(crate::budget::current().file_bytes)
+    crate::io::cap::TEXT.min(crate::budget::current().file_bytes)
 }
 
 #[derive(Default)]

@@ -172,7 +172,7 @@ fn shader_locations(docs: &Documents, doc: &Doc, name: &str) -> Option<Vec<Locat
     }
     if !def_open {
         // The defining file is not open: as it is on disk.
-        let text = crate::io::policy::current()
+        let text = crate::io::current()
             .read_text(&def_path, "a .shade file")
             .ok()?;
         let (m, _) = parse(FileId(0), &text);
@@ -195,5 +195,5 @@ fn sees(docs: &Documents, d: &Doc, name: &str, def_path: &Path) -> bool {
 }
 
 fn same(a: &Path, b: &Path) -> bool {
-    a == b || crate::io::policy::same_file(a, b)
+    a == b || crate::io::same_file(a, b)
 }

@@ -10,7 +10,7 @@ use super::uri::to_path;
 use super::{
     actions, completion, definition, diagnostics, formatting, hover, references, signature, symbols,
 };
-use crate::io::policy::{self, Policy};
+use crate::io::{self, Policy};
 use lsp_server::{Message, Notification, Request, Response};
 use lsp_types::notification::{
     DidChangeTextDocument, DidCloseTextDocument, DidOpenTextDocument, DidSaveTextDocument,
@@ -54,7 +54,7 @@ struct Server<W: Write> {
 }
 
 /// Serves one session from `input` to `output`, reading files under `policy` and the root of
-/// each open document ([`policy::root_of`]; a closed document's root is dropped again).
+/// each open document ([`io::root_of`]; a closed document's root is dropped again).
 /// Returns whether the editor ended it properly (`shutdown` before `exit`).
 pub fn serve(input: impl Read, output: impl Write, policy: Policy) -> Result<bool, LspError> {
     let mut input = Wire::new(input);
@@ -242,7 +242,7 @@ impl<W: Write> Server<W> {
     /// for the others.
     fn initialize(&mut self, p: Value) -> Result<Value, LspError> {
         let _: lsp_types::InitializeParams = params(Initialize::METHOD, p)?;
-        policy::install(self.policy.clone());
+        io::install(self.policy.clone());
         self.state = State::Running;
         Ok(json(InitializeResult {
             capabilities: capabilities(),
@@ -330,12 +330,12 @@ impl<W: Write> Server<W> {
         let mut now = self.base.clone();
         for uri in self.docs.uris() {
             if let Some(path) = to_path(&uri) {
-                now.add_root(&policy::root_of(&path));
+                now.add_root(&io::root_of(&path));
             }
         }
         if now != self.policy {
             self.policy = now;
-            policy::install(self.policy.clone());
+            io::install(self.policy.clone());
         }
     }
 

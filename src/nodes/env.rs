@@ -56,7 +56,7 @@ impl BuildEnv {
             with --set on the command line, to the working folder"
                 .to_string();
         let policy = if self.roots.is_empty() {
-            crate::io::policy::current()
+            crate::io::current()
         } else {
             crate::io::Policy::within(self.roots.iter().cloned())
         };

@@ -389,7 +389,7 @@ fn projector(args: &BuildArgs, projection: Mapping) -> Result<Option<Option<Proj
             format!(
                 "no projector '{name}' in recipe `{}` (it has {})",
                 all.recipe.display(),
-                crate::io::text::listing(all.list.iter().map(|p| p.name.as_str()))
+                crate::io::listing(all.list.iter().map(|p| p.name.as_str()))
             ),
         )
         .hint(format!(

@@ -106,8 +106,8 @@ impl Scene {
             what: "the file".into(),
             source,
         })?;
-        crate::io::policy::current()
-            .read(path, crate::io::policy::cap::GLTF, what)
+        crate::io::current()
+            .read(path, crate::io::cap::GLTF, what)
             .map_err(|e| SceneError::Refused {
                 file: path.to_path_buf(),
                 what: "the file".into(),
@@ -165,7 +165,7 @@ impl Scene {
                 self.material_index(m)
                     .ok_or_else(|| SceneError::NoSuchMaterial {
                         name: m.to_string(),
-                        available: crate::io::text::listing(
+                        available: crate::io::listing(
                             self.materials.iter().map(|m| m.name.as_str()),
                         ),
                     })?,

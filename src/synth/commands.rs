@@ -97,7 +97,7 @@ fn outputs_apart<'a>(
 ) -> Result<(), SynthError> {
     for k in 0..n {
         let inputs = inputs.clone().map(PathBuf::as_path);
-        crate::io::policy::check_output_apart(&tone_path(dir, k), inputs)?;
+        crate::io::check_output_apart(&tone_path(dir, k), inputs)?;
     }
     Ok(())
 }
@@ -279,7 +279,7 @@ pub struct SynthOptions {
 /// `synth`: filters IN towards the goal brightness and writes OUT; the report's
 /// `iteration_means[0]` is the input's mean.
 pub fn synth(opts: &SynthOptions) -> Result<SynthReport, SynthError> {
-    crate::io::policy::check_output_apart(&opts.output, [opts.input.as_path()])?;
+    crate::io::check_output_apart(&opts.output, [opts.input.as_path()])?;
     if let Some(size) = header_size(&opts.input)? {
         filter::check_work(size, opts.kernel, opts.iterations)?;
     }

@@ -74,7 +74,7 @@ impl StagedFile {
 
 /// Encodes and writes `img` to a temp file beside `path`.
 pub(crate) fn stage_png(path: &Path, img: &Image) -> Result<StagedFile, SynthError> {
-    crate::io::policy::check_output(path)?;
+    crate::io::check_output(path)?;
     let bytes = encode_png(img, path)?;
     let temp = temp_path(path);
     fs::write(&temp, &bytes).map_err(|source| {

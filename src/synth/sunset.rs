@@ -235,7 +235,7 @@ pub fn shift_image(img: &Image, shifts: &[(Shift, Option<Vec<f32>>)]) -> Image {
 /// Reads the noon painting and the masks, writes the sunset painting atomically.
 pub fn gen_sunset(input: &Path, output: &Path, shifts: &[Shift]) -> Result<(), SynthError> {
     let masks = shifts.iter().flat_map(|s| s.files()).map(PathBuf::as_path);
-    crate::io::policy::check_output_apart(output, std::iter::once(input).chain(masks))?;
+    crate::io::check_output_apart(output, std::iter::once(input).chain(masks))?;
     let img = load_image(input)?;
     let weights_of = |m: &PathBuf| -> Result<Vec<f32>, SynthError> {
         let mask = load_image(m)?;

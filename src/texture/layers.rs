@@ -25,8 +25,8 @@ pub const UNNAMED_LAYER: &str = "beauty";
 /// Reads every channel of `path` (through the path policy, size-capped, its pixel count checked
 /// against the budget before decoding). All parts of a multi-part file must have one size.
 pub fn read_exr_layers(path: &Path) -> Result<ExrLayers, TextureError> {
-    let bytes = crate::io::policy::current()
-        .read(path, crate::io::policy::cap::IMAGE, "an image")
+    let bytes = crate::io::current()
+        .read(path, crate::io::cap::IMAGE, "an image")
         .map_err(|e| refused(path, e))?;
     let meta = exr::meta::MetaData::read_from_buffered(Cursor::new(&bytes), false)
         .map_err(|e| undecodable(path, e))?;
@@ -46,7 +46,7 @@ pub fn read_exr_layers(path: &Path) -> Result<ExrLayers, TextureError> {
 /// The layers of `path` as [`read_exr_layers`] gives them, from the header alone: every
 /// channel named, none with samples. Cheap, for checking a sequence before it starts.
 pub fn read_exr_header(path: &Path) -> Result<ExrLayers, TextureError> {
-    let full = crate::io::policy::current()
+    let full = crate::io::current()
         .check(path)
         .map_err(|e| refused(path, e))?;
     let meta =

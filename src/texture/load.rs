@@ -38,8 +38,8 @@ impl Texture {
     ///
     /// Prefer [`super::TextureCache::get`], which loads each file once.
     pub fn load(path: &Path, cs: ColorSpace) -> Result<Texture, TextureError> {
-        let bytes = crate::io::policy::Policy::anywhere()
-            .read(path, crate::io::policy::cap::IMAGE, "an image")
+        let bytes = crate::io::Policy::anywhere()
+            .read(path, crate::io::cap::IMAGE, "an image")
             .map_err(|e| refused(path, e))?;
         let (width, height, texels) = if bytes.starts_with(&EXR_MAGIC) {
             decode_exr(path, bytes, cs)?

@@ -209,11 +209,7 @@ pub fn unique_titles(entries: &mut [Entry]) {
         .collect();
     for (e, rep) in entries.iter_mut().zip(repeated) {
         if rep {
-            e.title = format!(
-                "{} in {}",
-                e.title,
-                crate::io::policy::folder(&e.path).display()
-            );
+            e.title = format!("{} in {}", e.title, crate::io::folder(&e.path).display());
         }
     }
 }

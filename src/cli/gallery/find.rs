@@ -57,7 +57,7 @@ fn kind_of(p: &Path) -> Option<Kind> {
 }
 
 fn names_a_graph(p: &Path) -> bool {
-    crate::io::policy::current()
+    crate::io::current()
         .read_text(p, "a preset")
         .ok()
         .and_then(|t| t.parse::<toml::Table>().ok())

@@ -56,7 +56,7 @@ pub fn run(args: &GalleryArgs) -> u8 {
             return 1;
         }
     };
-    if let Err(e) = crate::io::policy::check_output(&args.out.join("index.html")) {
+    if let Err(e) = crate::io::check_output(&args.out.join("index.html")) {
         eprintln!("error: -o: {e}");
         return 2;
     }

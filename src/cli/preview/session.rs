@@ -58,7 +58,7 @@ fn bad_preset_name(file: &str) -> Option<String> {
         format!(
             "`{}`: a preset is saved beside the graph as NAME{PRESET_SUFFIX}, NAME of letters, \
              digits, `_`, `-` and `.` (not first), at most {MAX_PRESET_NAME} bytes in all",
-            crate::io::text::escape_line(file)
+            crate::io::escape_line(file)
         )
     })
 }

@@ -9,7 +9,7 @@ use super::scene::Scene;
 use super::{Error, Request, Shader, Warning};
 use crate::eval::context::GIVEN_KEYS;
 use crate::eval::GivenContext;
-use crate::io::text::escape_line;
+use crate::io::escape_line;
 use crate::types::{parse_literal, Type, Value};
 use std::collections::HashSet;
 use std::path::Path;

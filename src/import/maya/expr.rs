@@ -110,7 +110,7 @@ pub fn quote(s: &str) -> String {
             '\\' => out.push_str("\\\\"),
             '\n' => out.push_str("\\n"),
             '\t' => out.push_str("\\t"),
-            c if crate::io::text::is_unsafe(c) => out.push('\u{fffd}'),
+            c if crate::io::is_unsafe(c) => out.push('\u{fffd}'),
             c => out.push(c),
         }
     }

@@ -20,7 +20,7 @@ pub mod stage;
 pub mod textures;
 pub mod utility;
 
-use crate::io::text::escape_line;
+use crate::io::escape_line;
 use crate::lang::{Diagnostic, Diagnostics, FileId, Sources, Span};
 use std::path::Path;
 
@@ -97,9 +97,9 @@ pub struct Request<'a> {
 /// `Err` with the message; a scene with errors comes back with them in `diagnostics` and no
 /// shaders.
 pub fn import(req: &Request) -> Result<Import, String> {
-    let policy = crate::io::policy::current();
+    let policy = crate::io::current();
     let bytes = policy
-        .read(req.scene, crate::io::policy::cap::GLTF, "Maya scenes")
+        .read(req.scene, crate::io::cap::GLTF, "Maya scenes")
         .map_err(|e| e.to_string())?;
     let shown = req.scene.display().to_string();
     let shown = escape_line(&shown);

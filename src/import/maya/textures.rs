@@ -229,10 +229,8 @@ pub fn ramp(cx: &mut Cx) {
 
 /// A path named in the scene, resolved against it: the path as found, or why not.
 fn resolve(scene_path: &Path, name: &str) -> Result<PathBuf, String> {
-    let p = crate::io::policy::resolve(scene_path, Path::new(name));
-    crate::io::policy::current()
-        .check(&p)
-        .map_err(|e| e.to_string())
+    let p = crate::io::resolve(scene_path, Path::new(name));
+    crate::io::current().check(&p).map_err(|e| e.to_string())
 }
 
 /// `path` (canonical) as written in a `.shade` file in `dir`: relative to `dir` (`../` where
@@ -313,7 +311,7 @@ fn as_written(cx: &Cx, path: &str) -> String {
     if windows || Path::new(path).is_absolute() {
         return path.to_string();
     }
-    let p = crate::io::policy::resolve(cx.net.scene_path, Path::new(path));
+    let p = crate::io::resolve(cx.net.scene_path, Path::new(path));
     let p = std::path::absolute(&p).unwrap_or(p);
     relative(&p, cx.net.out_dir)
 }

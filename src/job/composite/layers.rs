@@ -125,7 +125,7 @@ fn image_plane(files: &mut Files, file: &Path, ty: Type) -> Result<Plane, Compos
     let key = (file.to_path_buf(), cs);
     if !files.images.contains_key(&key) {
         // The texture loader reads anywhere; a layer file is confined like every input.
-        crate::io::policy::current()
+        crate::io::current()
             .check(file)
             .map_err(|e| file_error(file)(TextureError::Refused(e)))?;
         let t = Texture::load(file, cs).map_err(file_error(file))?;

@@ -93,7 +93,7 @@ impl Loader<'_> {
                         mime_type: mime.or(mime_type.map(str::to_string)),
                     },
                     Resource::File(file) => {
-                        crate::io::policy::current()
+                        crate::io::current()
                             .check(&file)
                             .map_err(|e| (at(), e.to_string()))?;
                         ImageSource::File(file)

@@ -171,7 +171,7 @@ fn load_buffers(
                     .map_err(|r| invalid(path, (here.clone(), r)))?
                 {
                     Resource::Data(bytes, _) => bytes,
-                    Resource::File(file) => crate::io::policy::current()
+                    Resource::File(file) => crate::io::current()
                         .read_first(&file, buffer.length() as u64)
                         .map_err(|e| SceneError::Refused {
                             file: path.to_path_buf(),

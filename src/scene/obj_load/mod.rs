@@ -66,7 +66,7 @@ impl From<At> for SceneError {
         SceneError::Line {
             file: a.file,
             line: a.line,
-            problem: crate::io::text::escape_line(&a.problem).into_owned(),
+            problem: crate::io::escape_line(&a.problem).into_owned(),
             hint: a.hint,
         }
     }
@@ -226,7 +226,7 @@ fn unknown_materials(
             warnings.push(format!(
                 "{}:{line}: usemtl `{}`: no material library defines it; the default material is used",
                 path.display(),
-                crate::io::text::escape_line(name)
+                crate::io::escape_line(name)
             ));
         }
     }
@@ -258,7 +258,7 @@ fn primitive(
     if normals.as_ref().is_some_and(|ns| ns.contains(&Vec3::ZERO)) {
         warnings.push(format!(
             "object `{}`: a normal of zero length; smooth normals are generated instead",
-            crate::io::text::escape_line(name)
+            crate::io::escape_line(name)
         ));
         normals = None;
     }

@@ -24,8 +24,8 @@ pub struct Library {
 
 /// Reads the library `name` that `obj` names at `line`.
 pub fn read(obj: &Path, line: usize, name: &str) -> Result<Library, At> {
-    let path = crate::io::policy::resolve(obj, Path::new(name));
-    let text = crate::io::policy::current()
+    let path = crate::io::resolve(obj, Path::new(name));
+    let text = crate::io::current()
         .read_text(&path, "a material library")
         .map_err(|e| {
             At::new(obj, line, format!("mtllib `{name}`: {e}")).hint(
@@ -89,8 +89,8 @@ impl Library {
         // Options (`-s 1 1 1 file.png`) come first; the file is the last word.
         let name = spec.split_whitespace().last().unwrap_or(spec);
         let line = self.line_of(keyword, name);
-        let path = crate::io::policy::resolve(&self.path, Path::new(name));
-        crate::io::policy::current().check(&path).map_err(|e| {
+        let path = crate::io::resolve(&self.path, Path::new(name));
+        crate::io::current().check(&path).map_err(|e| {
             At::new(&self.path, line, format!("{keyword} `{name}`: {e}"))
                 .hint("textures are read from beside the MTL file (or an --allow-path folder)")
         })?;

@@ -603,7 +603,7 @@ fn depthmesh(d: &DepthmeshSpec, shapes: &Shapes) -> Result<Primitive, String> {
             "no projector '{}' in {}; projectors there: {}",
             d.projector,
             shapes.projectors.recipe.display(),
-            crate::io::text::listing(shapes.projectors.list.iter().map(|p| p.name.as_str()))
+            crate::io::listing(shapes.projectors.list.iter().map(|p| p.name.as_str()))
         )
     })?;
     let range = DepthRange {

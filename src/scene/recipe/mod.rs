@@ -85,7 +85,7 @@ pub struct Recipe {
 impl Recipe {
     /// Reads and assembles the recipe at `path`; height-field images are read by `images`.
     pub fn load(path: &Path, images: HeightImage) -> Result<Recipe, RecipeError> {
-        let text = crate::io::policy::current()
+        let text = crate::io::current()
             .read_text(path, "a recipe")
             .map_err(|e| RecipeError::Read {
                 file: path.to_path_buf(),

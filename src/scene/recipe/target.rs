@@ -7,7 +7,7 @@ use glam::{Quat, Vec4};
 use super::error::{RecipeError, Source};
 use super::schema::{AnimateSpec, Interp};
 use super::{Binding, GraphSpec};
-use crate::io::text::listing;
+use crate::io::listing;
 use crate::scene::animation::{Interpolation, Sampler};
 use crate::scene::{CameraChoice, FrameEdits, LightKind, Material, Scene, SceneLight, Transform};
 

@@ -71,7 +71,7 @@ pub fn stage(scene: &Scene, shaders: &[Shader], source: &str) -> Result<Staged, 
     let _ = writeln!(
         st.recipe,
         "# The scene of {} (shadetree import maya --scene): its meshes, camera and lights.",
-        crate::io::text::escape_line(source)
+        crate::io::escape_line(source)
     );
     for (i, n) in scene.nodes.iter().enumerate() {
         if n.ty == "mesh" {
