@@ -307,7 +307,7 @@ fn parse_literal_raw(t: &str) -> Result<Value, String> {
             _ => return Err(format!("`{t}` is not a colour: write #rrggbb or #rgb")),
         }
         .map_err(|_| format!("`{t}` is not a colour: write #rrggbb or #rgb"))?;
-        let lin = crate::math::color::srgb_byte_to_linear;
+        let lin = crate::math::srgb_byte_to_linear;
         return Ok(Value::Color(Vec3::new(
             lin(bytes[0]),
             lin(bytes[1]),

@@ -7,7 +7,7 @@
 //! with the tracer; tests and `shadetree eval` back it with given values ([`GivenContext`]).
 
 pub use crate::lines::style::Style;
-pub use crate::math::shading::SpecularModel;
+pub use crate::math::SpecularModel;
 use crate::types::{Type, Value};
 use glam::{Mat4, Vec2, Vec3, Vec4};
 

@@ -5,7 +5,7 @@ use std::path::Path;
 use std::sync::RwLock;
 
 use super::{write_atomic, IoError, Reads};
-use crate::math::color::linear_to_srgb;
+use crate::math::linear_to_srgb;
 
 /// The tEXt keywords of the metadata (the PNG spec's `Software`, and two of our own).
 pub const KEY_SOFTWARE: &str = "Software";

@@ -13,7 +13,7 @@ use super::raster::{self, Brush, Coverage};
 use super::style::{Sample, Scales, Style};
 use super::visibility::{runs, Lens, Run};
 use super::{Kind, KindSet, Stroke};
-use crate::math::noise::value2;
+use crate::math::value2;
 use crate::trace::Accel;
 
 /// What the frame's styles drew: per style, its coverage and its strokes (for the SVG).

@@ -8,7 +8,7 @@
 use glam::{Vec2, Vec3};
 
 use super::{KindSet, Stroke, StrokePoint};
-use crate::math::noise::value3;
+use crate::math::value3;
 
 /// Widest line a style may ask for, in pixels: past this a typo, not a look, and the cost of
 /// drawing grows with the square of the width.

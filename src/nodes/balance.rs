@@ -6,7 +6,7 @@
 use super::ports::ports;
 use super::{BuildArgs, BuildError, Default, Port, PortType};
 use crate::eval::Frame;
-use crate::math::color::lum_maya;
+use crate::math::lum_maya;
 use crate::types::Type;
 use glam::{Vec3, Vec4};
 

@@ -6,7 +6,7 @@
 use super::ports::ports;
 use super::{BuildArgs, BuildError, Default, NodeDef, Output, Port, PortType};
 use crate::eval::{Frame, Kernel};
-use crate::math::color::{hsv_to_rgb, rgb_to_hsv};
+use crate::math::{hsv_to_rgb, rgb_to_hsv};
 use crate::types::Type;
 use glam::Vec3;
 

@@ -6,7 +6,7 @@ use super::{
     BuildArgs, BuildError, Default, NodeDef, Output, Port, PortType, Variadic, VariadicSyntax,
 };
 use crate::eval::{Frame, Kernel};
-use crate::math::color::lum_maya;
+use crate::math::lum_maya;
 use crate::types::Type;
 use glam::Vec3;
 

@@ -4,7 +4,7 @@
 
 use super::ports::ports;
 use super::{BuildArgs, BuildError, Default, Output, Port, PortType, Variadic, VariadicSyntax};
-use crate::math::color::lum_maya;
+use crate::math::lum_maya;
 use crate::types::Type;
 use glam::Vec4;
 use std::f32::consts::{FRAC_PI_2, PI};

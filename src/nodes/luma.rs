@@ -1,5 +1,5 @@
 //! `luma(c, weights)`: Maya's Luminance utility node, MaterialX `luminance`.
-//! Its `maya` weights are [`crate::math::color::lum_maya`], the weighting every
+//! Its `maya` weights are [`crate::math::lum_maya`], the weighting every
 //! luminance-driven parameter uses. Reference: [`DOC`].
 
 use super::ports::ports;
@@ -138,7 +138,7 @@ mod tests {
 
     #[test]
     fn nodes_md_vectors() {
-        let maya = |c: Vec3| crate::math::color::lum_maya(c);
+        let maya = |c: Vec3| crate::math::lum_maya(c);
         close(maya(Vec3::new(1.0, 0.5, 0.25)), 0.6225, 1e-6);
         close(maya(Vec3::new(0.5, 0.0, 0.0)), 0.15, 1e-6);
         // The node's `maya` weights are the shared lumMaya, bit for bit.

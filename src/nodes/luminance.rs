@@ -1,6 +1,6 @@
 //! `luminance(shadows, light)` (alias `surfaceLuminance`): Maya's surfaceLuminance, the light
 //! arriving at the surface. The sum the ray tracer evaluates is
-//! [`crate::math::shading::surface_luminance`].
+//! [`crate::math::surface_luminance`].
 //! Reference text: [`DOC`].
 
 use super::ports::ports;

@@ -5,7 +5,7 @@
 use super::ports::ports;
 use super::{BuildArgs, BuildError, Default, NodeDef, Output, Port, PortType};
 use crate::eval::{Frame, Kernel};
-use crate::math::noise::{fbm2, NoiseBasis};
+use crate::math::{fbm2, NoiseBasis};
 use crate::types::Type;
 
 const DOC: &str = "\

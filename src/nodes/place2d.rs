@@ -5,7 +5,7 @@
 use super::ports::ports;
 use super::{BuildArgs, BuildError, Default, NodeDef, Output, Port, PortType};
 use crate::eval::{Frame, Kernel};
-use crate::math::noise::perlin2;
+use crate::math::perlin2;
 use crate::types::Type;
 use glam::{Mat2, Vec2};
 

@@ -112,7 +112,7 @@ impl Kernel for RampKernel {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::math::color::lum_maya;
+    use crate::math::lum_maya;
     use crate::nodes::lookup::INTERPOLATIONS;
     use crate::nodes::testing::{c, close, close3, e, eval, f};
     use crate::nodes::testing::{counted, Input};

@@ -3,7 +3,7 @@
 
 use super::{BuildArgs, BuildError, Default, NodeDef, Output, Port, PortType};
 use crate::eval::{Frame, Kernel};
-use crate::math::color;
+use crate::math;
 use crate::types::Type;
 use glam::Vec3;
 
@@ -43,7 +43,7 @@ pub fn srgb_to_linear(x: f32) -> f32 {
     if x.is_nan() {
         0.0
     } else {
-        color::srgb_to_linear(x)
+        math::srgb_to_linear(x)
     }
 }
 
@@ -53,7 +53,7 @@ pub fn linear_to_srgb(y: f32) -> f32 {
     if y.is_nan() {
         0.0
     } else {
-        color::linear_to_srgb(y)
+        math::linear_to_srgb(y)
     }
 }
 

@@ -5,7 +5,7 @@ use super::ports::ports;
 use super::util_texture::{self, COLORSPACE, FILTER, SEED, TILING};
 use super::{BuildArgs, BuildError, Default, NodeDef, Output, Port, PortType};
 use crate::eval::{Frame, Kernel};
-use crate::math::color::lum_maya;
+use crate::math::lum_maya;
 use crate::texture::{Filter, Stochastic, Texture, Tiling, Wrap};
 use crate::types::{Type, Value};
 use glam::{Vec2, Vec3, Vec4};
@@ -389,7 +389,7 @@ fn patch(w: Vec3, coords: &[Vec2; 3]) -> Vec3 {
         return w;
     }
     let score = |i: usize| {
-        let jitter = crate::math::noise::value2(coords[i], i as u32) - 0.5;
+        let jitter = crate::math::value2(coords[i], i as u32) - 0.5;
         if w[i] > 0.0 {
             w[i] + 0.3 * jitter
         } else {

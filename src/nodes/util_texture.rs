@@ -4,7 +4,7 @@
 
 use super::{BuildArgs, BuildError, Default, Port, PortType};
 use crate::eval::Frame;
-use crate::math::color::lum_maya;
+use crate::math::lum_maya;
 use crate::texture::{ColorSpace, Filter, Tiling, Wrap};
 use crate::types::{Type, Value};
 use glam::Vec3;

@@ -6,7 +6,7 @@ use super::lookup::{unit, weighted_sum, Lookup, ENTRIES, INTERPOLATION, OUTPUTS}
 use super::ports::ports;
 use super::{BuildArgs, BuildError, Default, NodeDef, Port, PortType};
 use crate::eval::{Frame, Kernel};
-use crate::math::color::lum_maya;
+use crate::math::lum_maya;
 use crate::types::Type;
 use glam::{Vec3, Vec4};
 use std::f32::consts::{SQRT_2, TAU};

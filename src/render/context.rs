@@ -11,8 +11,8 @@ use std::cell::{Cell, RefCell};
 use glam::{Vec2, Vec3, Vec4};
 
 use crate::eval::{Geom, Machine, ServiceCache, ShadingContext, SpecularModel, Style, Tracer};
-use crate::math::color::lum_maya;
-use crate::math::shading::{specular_term, surface_luminance, IncidentLight};
+use crate::math::lum_maya;
+use crate::math::{specular_term, surface_luminance, IncidentLight};
 use crate::scene::LightKind;
 use crate::trace::sampling::{concentric_disk, hash_rand, CosineHemisphere, Strata};
 use crate::trace::{offset_origin, Ray};

@@ -11,7 +11,7 @@ use crate::lines::raster::Coverage;
 use crate::lines::style::Scales;
 use crate::lines::visibility::{clear, Lens};
 use crate::lines::Stroke;
-use crate::math::shading::{surface_luminance, IncidentLight};
+use crate::math::{surface_luminance, IncidentLight};
 use crate::scene::Frame;
 use crate::trace::{Accel, Ray};
 

@@ -8,7 +8,7 @@
 //! user's seed, and the best of a few restarts (least squared error) is kept. Colours come out
 //! sorted dark to light by Oklab lightness.
 
-use crate::math::color::{linear_to_srgb, srgb_to_linear};
+use crate::math::{linear_to_srgb, srgb_to_linear};
 use glam::Vec3;
 use image::RgbaImage;
 use std::collections::BTreeMap;

@@ -19,7 +19,7 @@
 //! before; a shift without a mask covers the whole image. Alpha is kept.
 
 use super::{load_image, save_png, Image, SynthError};
-use crate::math::color::{hsv_to_rgb, linear_to_srgb, rgb_to_hsv};
+use crate::math::{hsv_to_rgb, linear_to_srgb, rgb_to_hsv};
 use crate::types::{parse_literal, Type, Value};
 use glam::Vec3;
 use std::path::{Path, PathBuf};

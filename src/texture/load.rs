@@ -6,7 +6,7 @@ use std::path::Path;
 use image::DynamicImage;
 
 use super::{Texture, TextureError};
-use crate::math::color::srgb_to_linear;
+use crate::math::srgb_to_linear;
 
 /// How the colour channels of a file are encoded; alpha is always linear.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]

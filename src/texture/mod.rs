@@ -12,7 +12,7 @@ mod mip;
 mod sample;
 mod stochastic;
 
-pub use crate::math::color::{linear_to_srgb, srgb_to_linear};
+pub use crate::math::{linear_to_srgb, srgb_to_linear};
 pub use cache::TextureCache;
 pub use error::TextureError;
 pub use layers::{read_exr_header, read_exr_layers, ExrLayers, UNNAMED_LAYER};

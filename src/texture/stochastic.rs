@@ -38,7 +38,7 @@ use glam::{Vec2, Vec4};
 use super::mip::Level;
 use super::sample::{bilinear_in, floor, nearest_in, Filter, Plan, Texel};
 use super::Texture;
-use crate::math::noise::{hash2, unit};
+use crate::math::{hash2, unit};
 
 /// Triangle rows per image tile: `2 sqrt(3)`, the paper's value, so a triangle side is about
 /// a third of the tile and each patch shows a region well inside one tile.
@@ -487,7 +487,7 @@ fn inverse_phi(p: f64) -> f64 {
 mod tests {
     use super::super::Wrap;
     use super::*;
-    use crate::math::noise::value2_periodic;
+    use crate::math::value2_periodic;
     use std::num::NonZeroU32;
 
     /// A tileable 64x64 test image: red and green seamless value noise (8 texels a cell), blue a

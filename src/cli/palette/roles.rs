@@ -20,7 +20,7 @@ pub fn background(text: Option<&str>) -> Result<Background, String> {
         Some("none") => Ok(Background::None),
         Some(t) => match parse_literal(t, Some(Type::Color)) {
             Ok(Value::Color(c)) if t.starts_with('#') => Ok(Background::Colour(
-                c.to_array().map(crate::math::color::linear_to_srgb).into(),
+                c.to_array().map(crate::math::linear_to_srgb).into(),
             )),
             _ => Err(format!(
                 "--background `{t}`: write auto, none or a colour #rrggbb"

@@ -7,7 +7,7 @@ use std::path::Path;
 use serde_json::{json, Value as Json};
 
 use crate::graph::{port_at, Graph, NodeKind};
-use crate::math::color::linear_to_srgb;
+use crate::math::linear_to_srgb;
 use crate::nodes::PortType;
 use crate::types::{fmt_float, Type, Value};
 

@@ -7,7 +7,7 @@ use super::{Builder, Val};
 use crate::graph::{Edge, Input, Node, NodeKind, Source};
 use crate::lang::ast::{Arg, Expr, ExprKind, Ident, Stop};
 use crate::lang::{Diagnostic, FileId, Span};
-use crate::math::color::srgb_byte_to_linear;
+use crate::math::srgb_byte_to_linear;
 use crate::nodes::{self, Default as PortDefault, PortType};
 use crate::types::{Type, Value};
 use glam::Vec3;

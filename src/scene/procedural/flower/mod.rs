@@ -40,7 +40,7 @@ mod style;
 
 pub use style::{Bead, Form, Inner, Style};
 
-use crate::math::noise::{perlin2, rand01};
+use crate::math::{perlin2, rand01};
 use glam::{Quat, Vec2, Vec3};
 use std::collections::HashMap;
 use std::f32::consts::{PI, TAU};
