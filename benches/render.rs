@@ -22,7 +22,7 @@ use shadetree::render::{load_graph, RasterCamera, RenderSettings, Shading};
 use shadetree::scene::{procedural, Camera, Frame, Material, Scene};
 use shadetree::scene::{CameraChoice, Light, LightKind, SceneLight};
 use shadetree::texture::TextureCache;
-use shadetree::trace::sampling::{cosine_hemisphere, hash_rand};
+use shadetree::trace::{cosine_hemisphere, hash_rand};
 use shadetree::trace::{offset_origin, Accel, Ray};
 
 const CHARCOAL: &str = "\

@@ -17,7 +17,7 @@ use obvhs::rt_triangle::RtTriangle;
 use obvhs::triangle::Triangle;
 use obvhs::BvhBuildParams;
 use rayon::prelude::*;
-use shadetree::trace::sampling::{cosine_hemisphere, hash_rand};
+use shadetree::trace::{cosine_hemisphere, hash_rand};
 use shadetree::trace::{offset_origin, Accel, BuildPreset, Isa, Ray};
 
 const RES: u32 = 1024;

@@ -14,7 +14,7 @@ use crate::eval::{Geom, Machine, ServiceCache, ShadingContext, SpecularModel, St
 use crate::math::lum_maya;
 use crate::math::{specular_term, surface_luminance, IncidentLight};
 use crate::scene::LightKind;
-use crate::trace::sampling::{concentric_disk, hash_rand, CosineHemisphere, Strata};
+use crate::trace::{concentric_disk, hash_rand, CosineHemisphere, Strata};
 use crate::trace::{offset_origin, Ray};
 
 use super::camera::RayDiff;

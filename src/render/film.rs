@@ -7,7 +7,7 @@
 
 use glam::Vec2;
 
-use crate::trace::sampling::{hash_rand, hash_rand_lanes, vectorised, Strata, LANES};
+use crate::trace::{hash_rand, hash_rand_lanes, vectorised, Strata, LANES};
 use crate::types::Type;
 
 /// Inverse CDF of the tent filter on `[-1, 1]`: `sqrt(2u) - 1` below the middle,

@@ -68,12 +68,7 @@ impl<'a> Renderer<'a> {
         radius: f32,
     ) -> [(Vec3, Vec3); outline::PROBES as usize] {
         let ray = self.camera.ray(x as f32 + 0.5, y as f32 + 0.5);
-        let spin = crate::trace::sampling::hash_rand(
-            pixel,
-            0,
-            outline::SPIN_DIMENSION,
-            self.settings.seed,
-        );
+        let spin = crate::trace::hash_rand(pixel, 0, outline::SPIN_DIMENSION, self.settings.seed);
         let mut it = outline::probes(&ray, radius, spin);
         std::array::from_fn(|_| it.next().unwrap_or((ray.origin, ray.dir)))
     }
@@ -168,7 +163,7 @@ impl<'a> Renderer<'a> {
         if !near {
             return None;
         }
-        let spin = crate::trace::sampling::hash_rand(
+        let spin = crate::trace::hash_rand(
             id.pixel,
             id.sample,
             outline::SPIN_DIMENSION,

@@ -5,7 +5,7 @@ use glam::{Vec2, Vec3};
 
 use crate::scene::LightKind;
 pub use crate::scene::{AreaLight, AreaShape, SceneLight};
-use crate::trace::sampling::{concentric_disk, orthonormal_basis};
+use crate::trace::{concentric_disk, orthonormal_basis};
 
 /// A light as seen from one point: pre-shadow intensity, unit direction to it, distance.
 #[derive(Clone, Copy, Debug, PartialEq)]

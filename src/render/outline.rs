@@ -8,7 +8,7 @@
 use glam::Vec3;
 
 use super::camera::RayDiff;
-use crate::trace::sampling::sin_cos_quarter;
+use crate::trace::sin_cos_quarter;
 
 /// Probe rays per sample; the stencil is rotated per sample, so a pixel's samples together
 /// cover more directions.

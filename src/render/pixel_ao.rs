@@ -9,7 +9,7 @@
 
 use glam::Vec3;
 
-use crate::trace::sampling::{lift_lanes, LaneDraws, Strata, LANES};
+use crate::trace::{lift_lanes, LaneDraws, Strata, LANES};
 
 /// Rays a camera sample traces for a service asking for `total` samples per pixel: the
 /// pixel's `spp` samples share the strata, so `ao(samples: 8)` at 4 spp traces 2 rays per
@@ -81,7 +81,7 @@ mod tests {
     use glam::Vec2;
 
     use super::*;
-    use crate::trace::sampling::{hash_rand, lift};
+    use crate::trace::{hash_rand, lift};
 
     #[test]
     fn a_pixels_samples_share_the_strata() {

@@ -6,7 +6,7 @@ use glam::{Vec3, Vec4};
 use rayon::prelude::*;
 
 use crate::eval::{Machine, ShadingContext};
-use crate::trace::sampling::Strata;
+use crate::trace::Strata;
 use crate::types::Type;
 
 use super::aov::Aov;

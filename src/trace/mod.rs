@@ -6,7 +6,7 @@
 //! Entry points: [`Accel::build`], [`Accel::refit`] (same triangles, moved vertices),
 //! [`Accel::closest`], [`Accel::occluded`] (early exit, for shadow and AO rays), their
 //! packet forms for a few rays traced together, [`offset_origin`] for every secondary ray,
-//! and [`sampling`] for deterministic random numbers and sample warps.
+//! and the [`sampling`] functions for deterministic random numbers and sample warps.
 
 mod aabb;
 mod accel;
@@ -19,13 +19,17 @@ mod offset;
 #[cfg(feature = "compare")]
 mod packet;
 mod refit;
-pub mod sampling;
+mod sampling;
 mod traverse;
 mod triangle;
 
 pub use accel::{Accel, BuildPreset};
 pub use isa::Isa;
 pub use offset::{curved_origin, offset_origin};
+pub use sampling::{
+    concentric_disk, cosine_hemisphere, disk_point, hash_rand, hash_rand_lanes, lift, lift_lanes,
+    orthonormal_basis, sin_cos_quarter, vectorised, CosineHemisphere, LaneDraws, Strata, LANES,
+};
 
 use glam::Vec3;
 
