@@ -10,7 +10,7 @@ use std::sync::OnceLock;
 use shadetree::budget::{self, Limits};
 use shadetree::graph::{self, preset::Preset, CompileOptions, Library};
 use shadetree::lang::ast::Item;
-use shadetree::lang::{diag, FileId, Sources};
+use shadetree::lang::{self, FileId, Sources};
 use shadetree::types::Type;
 
 /// A fuzz target: its name and the function that feeds it one input.
@@ -65,7 +65,7 @@ pub fn shade(data: &[u8]) {
     setup();
     let text = String::from_utf8_lossy(data).into_owned();
     // Any text is a tree: its broken items lie within it, in order.
-    let (module, _) = shadetree::lang::parse::parse(FileId(0), &text);
+    let (module, _) = shadetree::lang::parse(FileId(0), &text);
     let mut end = 0;
     for item in &module.items {
         if let Item::Error(e) = item {
@@ -92,7 +92,7 @@ pub fn shade(data: &[u8]) {
             }
         }
     }
-    let _ = diag::render_all(&diags, &lib.sources);
+    let _ = lang::render_all(&diags, &lib.sources);
 }
 
 /// Presets: the TOML schema and the typed parameter values.
@@ -105,7 +105,7 @@ pub fn preset(data: &[u8]) {
     let p = match Preset::read(&mut sources, Path::new("fuzz.toml"), text.to_string()) {
         Ok(p) => p,
         Err(d) => {
-            let _ = diag::render(&d, &sources);
+            let _ = lang::render(&d, &sources);
             return;
         }
     };
@@ -132,7 +132,7 @@ pub fn json(data: &[u8]) {
             let _ = graph::compile(&g, &CompileOptions::default());
         }
         Err(d) => {
-            let _ = diag::render_all(&d, &sources);
+            let _ = lang::render_all(&d, &sources);
         }
     }
 }
@@ -225,7 +225,7 @@ pub fn maya(data: &[u8]) {
         let parsed = st.recipe.parse::<toml::Table>();
         assert!(parsed.is_ok(), "the recipe does not parse:\n{}", st.recipe);
     }
-    let _ = diag::render_all(&import.diagnostics, &import.sources);
+    let _ = lang::render_all(&import.diagnostics, &import.sources);
     for shader in &import.shaders {
         let mut lib = Library::default();
         let path = setup().join(format!("{}.shade", shader.name));
@@ -239,7 +239,7 @@ pub fn maya(data: &[u8]) {
             written,
             "`{}` was written as text that does not load:\n{}\n{}",
             shader.material,
-            diag::render_all(&diags, &lib.sources),
+            lang::render_all(&diags, &lib.sources),
             shader.text
         );
     }

@@ -5,7 +5,7 @@
 //! diagnostics and left as it is (exit 1).
 
 use super::input::{report, shade_files};
-use crate::lang::format::{format, FormatError};
+use crate::lang::{format, FormatError};
 use crate::lang::{load, FileId, Sources};
 use std::io::Read;
 use std::path::{Path, PathBuf};
@@ -54,7 +54,7 @@ pub fn run(paths: &[PathBuf], check: bool) -> u8 {
 
 fn one(path: &Path, check: bool) -> Outcome {
     let mut sources = Sources::default();
-    let id = match load::load(&mut sources, path) {
+    let id = match load(&mut sources, path) {
         Ok(id) => id,
         Err(d) => {
             report(&crate::lang::Diagnostics(vec![d]), &sources);

@@ -6,7 +6,7 @@ use super::input::{fail, report};
 use crate::import::maya::stage::{self, Staged};
 use crate::import::maya::{self, Request, Shader};
 use crate::io::escape_line;
-use crate::lang::diag::Severity;
+use crate::lang::Severity;
 use std::path::{Path, PathBuf};
 
 #[derive(clap::Subcommand)]

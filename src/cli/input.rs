@@ -4,13 +4,13 @@
 use super::colour::eprint_diagnostics;
 use super::GraphArgs;
 use crate::graph::{self, folder_of, LoadError, Loaded, Sets};
-use crate::lang::{diag, Diagnostics};
+use crate::lang::{render_all, Diagnostics};
 use crate::nodes::BuildEnv;
 use std::path::{Path, PathBuf};
 
 /// Prints diagnostics to stderr; returns whether any was an error.
 pub fn report(diags: &Diagnostics, sources: &crate::lang::Sources) -> bool {
-    eprint_diagnostics(&diag::render_all(diags, sources));
+    eprint_diagnostics(&render_all(diags, sources));
     diags.has_errors()
 }
 

@@ -5,7 +5,7 @@
 //! importing file; loops are reported with the whole chain.
 
 use crate::lang::ast::{Item, Module, Shader, Test};
-use crate::lang::{parse::parse, Diagnostic, Diagnostics, FileId, Sources, Span};
+use crate::lang::{parse, Diagnostic, Diagnostics, FileId, Sources, Span};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
@@ -128,7 +128,7 @@ impl Library {
         if let Some(text) = self.overlay.remove(&key) {
             self.sources.add(path.to_path_buf(), text);
         }
-        let id = match crate::lang::load::load(&mut self.sources, path) {
+        let id = match crate::lang::load(&mut self.sources, path) {
             Ok(id) => id,
             Err(mut d) => {
                 if let Some(span) = from {

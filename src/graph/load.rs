@@ -8,7 +8,7 @@
 use super::preset::Preset;
 use super::{build_shader, compile, json, CompileOptions, Graph, Input, Library};
 use crate::eval::Program;
-use crate::lang::diag::render_all;
+use crate::lang::render_all;
 use crate::lang::{Diagnostic, Diagnostics, FileId};
 use crate::nodes::BuildEnv;
 use crate::types::{parse_literal, Value};

@@ -3,14 +3,21 @@
 //! Invariant: nothing here knows about node definitions, graphs or scenes; the parser accepts
 //! any well-formed call `foo(...)` and leaves "is `foo` a node?" to [`crate::graph`].
 
+// The syntax tree's types read best qualified (`ast::Expr`, `ast::Item`), so `ast` is the
+// one child other modules name.
 pub mod ast;
-pub mod diag;
-pub mod format;
+mod diag;
+mod format;
 mod literal;
-pub mod load;
-pub mod parse;
-pub mod source;
+mod load;
+mod parse;
+mod source;
 
-pub use diag::{render, render_all, Diagnostic, Diagnostics, Severity};
+pub use diag::{
+    more_line, render, render_all, shorten, Diagnostic, Diagnostics, Severity, MAX_SHOWN,
+};
+pub use format::{format, FormatError};
 pub use literal::unescape;
+pub use load::load;
+pub use parse::{parse, KEYWORDS, MAX_EXPR_DEPTH};
 pub use source::{FileId, SourceFile, Sources, Span};

@@ -34,7 +34,7 @@
 
 mod convert;
 mod recover;
-pub mod scan;
+pub(super) mod scan;
 
 use pest::Parser as _;
 
@@ -45,7 +45,7 @@ use convert::Convert;
 use scan::{Tok, Token};
 
 pub use convert::MAX_EXPR_DEPTH;
-pub use scan::MAX_NESTING;
+pub use scan::{KEYWORDS, MAX_NESTING};
 
 #[derive(pest_derive::Parser)]
 #[grammar = "grammar/shade.pest"]

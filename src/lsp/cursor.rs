@@ -292,7 +292,7 @@ fn header(s: &Shader, text: &str, offset: usize) -> CallSite {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::lang::{parse::parse, FileId};
+    use crate::lang::{parse, FileId};
 
     fn site(text_with_cursor: &str) -> Option<CallSite> {
         let offset = text_with_cursor.find('|').unwrap();

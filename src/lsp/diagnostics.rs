@@ -6,7 +6,7 @@ use super::documents::{Doc, Documents};
 use super::position::LineIndex;
 use super::uri::from_path;
 use crate::graph::Library;
-use crate::lang::diag::{more_line, shorten, MAX_SHOWN};
+use crate::lang::{more_line, shorten, MAX_SHOWN};
 use crate::lang::{Diagnostic, FileId, Severity, Span};
 use lsp_types::{
     Diagnostic as LspDiagnostic, DiagnosticRelatedInformation, DiagnosticSeverity, Location,

@@ -6,7 +6,7 @@ use super::position::LineIndex;
 use super::uri::doc_path;
 use crate::graph::{check::check_path, Library};
 use crate::lang::ast::Module;
-use crate::lang::{parse::parse, Diagnostics, FileId};
+use crate::lang::{parse, Diagnostics, FileId};
 use lsp_types::Uri;
 use std::collections::BTreeMap;
 use std::path::PathBuf;

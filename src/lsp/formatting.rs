@@ -3,7 +3,7 @@
 //! the command refuses such a file.
 
 use super::documents::Doc;
-use crate::lang::format::format;
+use crate::lang::format;
 use crate::lang::FileId;
 use lsp_types::TextEdit;
 

@@ -120,7 +120,7 @@ pub fn written(text: &str, span: Span) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::lang::{parse::parse, FileId};
+    use crate::lang::{parse, FileId};
 
     #[test]
     fn a_shader_with_a_mistake_still_has_its_names() {

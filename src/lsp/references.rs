@@ -10,7 +10,7 @@ use super::outline;
 use super::position::LineIndex;
 use super::uri::to_path;
 use crate::lang::ast::{ExprKind, Module, Shader};
-use crate::lang::parse::{parse, scan::KEYWORDS};
+use crate::lang::{parse, KEYWORDS};
 use crate::lang::{FileId, Span};
 use lsp_types::{Location, TextEdit, Uri, WorkspaceEdit};
 use std::collections::HashMap;

@@ -43,7 +43,7 @@ fn the_grammar_knows_the_keywords_and_types() {
     let mut keywords = words(repo["keywords"]["patterns"][0]["match"].as_str().unwrap());
     keywords.extend(words(repo["booleans"]["match"].as_str().unwrap()));
     keywords.sort();
-    let mut expected: Vec<String> = shadetree::lang::parse::scan::KEYWORDS
+    let mut expected: Vec<String> = shadetree::lang::KEYWORDS
         .iter()
         .map(|k| k.to_string())
         .collect();
