@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
 use shadetree::budget::{self, Limits};
-use shadetree::graph::{self, preset::Preset, CompileOptions, Library};
+use shadetree::graph::{self, CompileOptions, Library, Preset};
 use shadetree::lang::ast::Item;
 use shadetree::lang::{self, FileId, Sources};
 use shadetree::types::Type;
@@ -127,7 +127,7 @@ pub fn json(data: &[u8]) {
         return;
     };
     let mut sources = Sources::default();
-    match graph::json::read(&mut sources, Path::new("fuzz.json"), text.to_string()) {
+    match graph::read_json(&mut sources, Path::new("fuzz.json"), text.to_string()) {
         Ok(g) => {
             let _ = graph::compile(&g, &CompileOptions::default());
         }

@@ -6,8 +6,8 @@ use std::path::{Path, PathBuf};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
-use shadetree::graph::check::{check_graph_file, check_path};
 use shadetree::graph::{self, folder_of, test, Library};
+use shadetree::graph::{check_graph_file, check_path};
 use shadetree::lang::{diag, Diagnostic, Diagnostics, Severity, Sources};
 use shadetree::nodes::BuildEnv;
 
@@ -146,7 +146,7 @@ struct Ran {
 }
 
 fn test_file(path: &Path) -> Vec<Ran> {
-    let (lib, file, diags) = graph::load::open(path);
+    let (lib, file, diags) = graph::open(path);
     let shown = path.display().to_string();
     let broken = |name: String| Ran {
         file: shown.clone(),

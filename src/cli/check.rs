@@ -4,8 +4,8 @@
 
 use super::flags::env_for;
 use super::input::{fail_load, report, shade_files};
-use crate::graph::check::{check_graph_file, check_path};
 use crate::graph::Library;
+use crate::graph::{check_graph_file, check_path};
 use std::path::{Path, PathBuf};
 
 pub fn run(paths: &[PathBuf], allow_path: &[PathBuf]) -> u8 {

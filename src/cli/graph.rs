@@ -2,7 +2,7 @@
 
 use super::input::load;
 use super::GraphArgs;
-use crate::graph::{dot, json};
+use crate::graph::{to_dot, to_json};
 use std::path::Path;
 
 pub fn run(path: &Path, as_json: bool, args: &GraphArgs) -> u8 {
@@ -19,9 +19,9 @@ pub fn run(path: &Path, as_json: bool, args: &GraphArgs) -> u8 {
         }
     }
     if as_json {
-        print!("{}", json::to_json(&loaded.graph));
+        print!("{}", to_json(&loaded.graph));
     } else {
-        print!("{}", dot::to_dot(&loaded.graph));
+        print!("{}", to_dot(&loaded.graph));
     }
     0
 }

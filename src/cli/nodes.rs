@@ -1,7 +1,7 @@
 //! `shadetree nodes [NAME]`: the node reference, generated from the registry.
 
-use crate::graph::build::{did_you_mean, node_names, signature};
 use crate::graph::reference::reference;
+use crate::graph::{did_you_mean, node_names, signature};
 use crate::nodes;
 
 pub fn run(name: Option<&str>) -> u8 {

@@ -15,7 +15,7 @@ pub fn run(paths: &[PathBuf], verbose: bool) -> u8 {
     };
     let (mut passed, mut failed) = (0usize, 0usize);
     for path in &files {
-        let (lib, file, diags) = graph::load::open(path);
+        let (lib, file, diags) = graph::open(path);
         let Some(file) = file else {
             report(&diags, &lib.sources);
             failed += 1;

@@ -7,20 +7,22 @@
 //! Invariant: a `Graph` is well typed. Every input is either a constant of the port's type or
 //! connected by exactly one edge from an output whose type coerces to it.
 
-pub mod build;
-pub mod check;
-pub mod compile;
-pub mod dot;
+mod build;
+mod check;
+mod compile;
+mod dot;
+// `given`, `reference` and `test` are named by callers: their functions read best qualified
+// (`given::context`, `reference::port_type` beside this module's `port_type`, `test::run_file`).
 pub mod given;
-pub mod json;
-pub mod library;
-pub mod load;
+mod json;
+mod library;
+mod load;
 mod order;
-pub mod preset;
+mod preset;
 pub mod reference;
 pub mod test;
-pub mod validate;
-pub mod view;
+mod validate;
+mod view;
 
 use crate::lang::Span;
 use crate::nodes::{NodeDef, Port, PortType};
@@ -29,11 +31,16 @@ use petgraph::stable_graph::{NodeIndex, StableDiGraph};
 use petgraph::visit::{EdgeRef, IntoEdgeReferences};
 use petgraph::Direction;
 
-pub use build::build_shader;
+pub use build::{build_shader, did_you_mean, node_names, signature};
+pub use check::{check_graph_file, check_path};
 pub use compile::{compile, CompileOptions};
+pub use dot::to_dot;
+pub use json::{from_json, read as read_json, to_json};
 pub use library::Library;
-pub use load::{apply_sets, folder_of, load, load_text, LoadError, Loaded, Sets};
+pub use load::{apply_sets, folder_of, load, load_text, open, LoadError, Loaded, Sets};
+pub use preset::Preset;
 pub use validate::validate;
+pub use view::{view, viewables, ViewKind, Viewable};
 
 /// The type a port of `ty` has in a node whose generic ports resolved to `generic`.
 pub fn port_type(ty: PortType, generic: Type) -> Type {

@@ -6,7 +6,7 @@ use super::analysis::{self, PortInfo};
 use super::cursor::{call_at, CallSite};
 use super::documents::{Doc, Documents};
 use super::outline;
-use crate::graph::build::signature;
+use crate::graph::signature;
 use crate::nodes;
 use crate::types::Type;
 use lsp_types::{

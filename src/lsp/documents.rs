@@ -4,7 +4,7 @@
 
 use super::position::LineIndex;
 use super::uri::doc_path;
-use crate::graph::{check::check_path, Library};
+use crate::graph::{check_path, Library};
 use crate::lang::ast::Module;
 use crate::lang::{parse, Diagnostics, FileId};
 use lsp_types::Uri;

@@ -1,7 +1,7 @@
 //! The JSON form of a graph: exported by `shadetree graph --format json`, it reads back to the
 //! same graph (library level) and evaluates to the same outputs (`shadetree eval graph.json`).
 
-use shadetree::graph::{self, json, Library};
+use shadetree::graph::{self, from_json, to_json, Library};
 use std::path::Path;
 use std::process::Command;
 
@@ -99,7 +99,7 @@ fn set_changes_the_exported_defaults() {
         "threshold=0.9",
     ]);
     assert_eq!(code, 0);
-    let g = json::from_json(&text).expect("reads back");
+    let g = from_json(&text).expect("reads back");
     let p = &g.params[g.param("threshold").expect("threshold")];
     assert_eq!(p.default, shadetree::types::Value::Float(0.9));
 }
@@ -120,11 +120,11 @@ fn json_reads_back_to_the_same_graph() {
             .clone();
         let (built, diags) = graph::build_shader(&lib, file, &name);
         assert!(!diags.has_errors(), "{g}");
-        let text = json::to_json(&built);
-        let back = json::from_json(&text).unwrap_or_else(|e| panic!("{g}: {e}"));
+        let text = to_json(&built);
+        let back = from_json(&text).unwrap_or_else(|e| panic!("{g}: {e}"));
         assert!(back == built, "{g}: the graph read back differs");
         // And it is stable: writing the read-back graph gives the same text.
-        assert_eq!(json::to_json(&back), text, "{g}");
+        assert_eq!(to_json(&back), text, "{g}");
     }
 }
 

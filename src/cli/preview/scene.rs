@@ -4,8 +4,8 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::graph::view::{view, viewables, Viewable};
 use crate::graph::{self, Graph, Loaded, Sets};
+use crate::graph::{view, viewables, Viewable};
 use crate::io::Reads;
 use crate::job::{Job, Source};
 use crate::nodes::BuildEnv;

@@ -11,7 +11,7 @@ use std::sync::{Arc, Mutex};
 use base64::Engine;
 use serde_json::json;
 
-use crate::graph::view::ViewKind;
+use crate::graph::ViewKind;
 use crate::render::RenderError;
 
 use super::events::Hub;
