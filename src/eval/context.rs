@@ -6,7 +6,7 @@
 //! graph uses ([`ServiceSet`]) so a render traces only those rays. A render backs the trait
 //! with the tracer; tests and `shadetree eval` back it with given values ([`GivenContext`]).
 
-pub use crate::lines::style::Style;
+pub use crate::lines::Style;
 pub use crate::math::SpecularModel;
 use crate::types::{Type, Value};
 use glam::{Mat4, Vec2, Vec3, Vec4};

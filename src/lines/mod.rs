@@ -6,16 +6,21 @@
 //! Everything here is once per frame, before shading; the renderer hands the coverage to the
 //! graphs' `strokes(...)` nodes.
 
-pub mod chain;
-pub mod draw;
-pub mod edges;
-pub mod raster;
-pub mod style;
+mod chain;
+mod draw;
+mod edges;
+mod raster;
+mod style;
+// A file format, named at the call site (`svg::write`, `svg::read`, `svg::Group`).
 pub mod svg;
-pub mod visibility;
+mod visibility;
 
+pub use draw::Lines;
+pub use edges::{Mesh, Topology, Viewer, DEFAULT_CREASE_ANGLE};
 pub use raster::{Brush, Coverage};
+pub use style::{Scales, Style, MAX_PASSES, MAX_WIDTH};
 pub use svg::SvgError;
+pub use visibility::{clear, Lens};
 
 use glam::Vec2;
 

@@ -4,7 +4,7 @@ use super::ports::ports;
 use super::util_ports::{non_negative, positive};
 use super::{BuildArgs, BuildError, Default, NodeDef, Output, Port, PortType};
 use crate::eval::{Frame, Kernel, Service, Style};
-use crate::lines::style::{MAX_PASSES, MAX_WIDTH};
+use crate::lines::{MAX_PASSES, MAX_WIDTH};
 use crate::lines::{Kind, KindSet};
 use crate::types::Type;
 

@@ -5,12 +5,12 @@
 use glam::{Vec2, Vec3};
 
 use crate::eval::{Program, Service, Style};
-use crate::lines::draw::Lines;
-use crate::lines::edges::{Mesh, Viewer};
-use crate::lines::raster::Coverage;
-use crate::lines::style::Scales;
-use crate::lines::visibility::{clear, Lens};
+use crate::lines::Coverage;
+use crate::lines::Lines;
+use crate::lines::Scales;
 use crate::lines::Stroke;
+use crate::lines::{clear, Lens};
+use crate::lines::{Mesh, Viewer};
 use crate::math::{surface_luminance, IncidentLight};
 use crate::scene::Frame;
 use crate::trace::{Accel, Ray};
