@@ -3,15 +3,15 @@
 //! Invariant: evaluating a program walks a flat instruction list and allocates nothing; the
 //! register file is allocated once per thread ([`Machine`]) and reused for every hit.
 
-pub mod context;
-pub mod kernel;
-pub mod program;
+mod context;
+mod kernel;
+mod program;
 
 #[cfg(test)]
 pub use context::Probe;
 pub use context::{
     Geom, GivenContext, Service, ServiceCache, ServiceSet, ShadingContext, SpecularModel, Style,
-    Tracer,
+    Tracer, GIVEN_KEYS,
 };
 pub use kernel::{Arg, Code, Frame, Instr, Kernel, NO_BLOCK};
 pub use program::{Machine, Program, ProgramInput, ProgramOutput};

@@ -2,7 +2,7 @@
 //! context read from `NAME=VALUE` pairs ([`context`]) and a program's outputs evaluated in it
 //! ([`evaluate`]), each number as the shortest decimal of its f32 ([`decimal`]).
 
-use crate::eval::{context::GIVEN_KEYS, GivenContext, Program};
+use crate::eval::{GivenContext, Program, GIVEN_KEYS};
 use crate::types::{parse_literal, Value};
 
 /// The context `--given NAME=VALUE` pairs describe; an error says which pair is wrong and why,

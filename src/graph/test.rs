@@ -5,7 +5,7 @@ use super::build::Builder;
 use super::compile::{compile, CompileOptions};
 use super::library::Library;
 use super::GraphOutput;
-use crate::eval::{context::GIVEN_KEYS, GivenContext};
+use crate::eval::{GivenContext, GIVEN_KEYS};
 use crate::lang::ast::Test;
 use crate::lang::{Diagnostic, Diagnostics, FileId, Span};
 use crate::nodes;
