@@ -1,6 +1,10 @@
 # Submodules reached from outside their top-level module, by path as written in src/:
-# `crate::M::child...` (use trees expanded) from a file outside M, child a module file of M.
-# Usage: python3 scripts/doors.py src   (a line per submodule with how many paths reach it, then the total)
+# `crate::M::child::...` (use trees expanded) from a file outside M, child a module file of M,
+# or `crate::M::child` itself while M/mod.rs declares the child `pub` (a path ending at a
+# private child names the item M re-exports under that name, as `crate::io::decode`).
+# The API children of tests/it/tidy.rs (`API_CHILDREN`, each with its reason) are listed
+# apart and not counted; the target is a total of 0, which the tidy test enforces.
+# Usage: python3 scripts/doors.py src   (a line per submodule with how many files reach it, then the total)
 import os, re, sys
 src = sys.argv[1]
 def files():
@@ -36,6 +40,15 @@ def expand(tree):
 def ismod(parts):
     p = os.path.join(src, *parts)
     return os.path.isfile(p + '.rs') or os.path.isfile(os.path.join(p, 'mod.rs'))
+def declared_public(m, child):
+    p = os.path.join(src, m, 'mod.rs')
+    text = open(p).read() if os.path.isfile(p) else ''
+    return any(l.strip().startswith('pub') and l.strip().endswith(f' mod {child};') for l in text.splitlines())
+tidy = os.path.join(os.path.dirname(os.path.abspath(src)), 'tests', 'it', 'tidy.rs')
+api = set()
+if os.path.isfile(tidy):
+    block = open(tidy).read().split('const API_CHILDREN', 1)[-1].split('];', 1)[0]
+    api = {f'{a}::{b}' for a, b in re.findall(r'\(\s*"(\w+)",\s*"(\w+)"', block)}
 reached = {}
 for f in files():
     rel = os.path.relpath(f, src)
@@ -50,7 +63,7 @@ for f in files():
         if seg[0] != 'crate' or len(seg) < 3: continue
         m, child = seg[1], seg[2]
         if m == top or not ismod([m]): continue
-        if ismod([m, child]):
+        if ismod([m, child]) and (len(seg) > 3 or declared_public(m, child)):
             reached.setdefault(f'{m}::{child}', set()).add(rel)
-for k in sorted(reached): print(k, len(reached[k]))
-print('total', len(reached))
+for k in sorted(reached): print(k, len(reached[k]), '(API child)' if k in api else '')
+print('total', sum(1 for k in reached if k not in api))

@@ -5,9 +5,10 @@
 //!    top-level module into another must go to a lower layer of the order written in
 //!    `ARCHITECTURE.md` (its `layers` block), never along a forbidden edge, and into the node
 //!    library only through its registry.
-//! 2. One door: outside `cli`, `job` and `render`, a path names only what the module's
-//!    `mod.rs` re-exports, never one of its child modules (bar the API submodules listed in
-//!    [`ONE_DOOR`]).
+//! 2. One door: outside a top-level module, a path names only what the module's `mod.rs`
+//!    re-exports, never one of its child modules (bar the API submodules listed in
+//!    [`API_CHILDREN`]): no `crate::io::policy::check_output`, and no `use crate::io::policy;`
+//!    while `policy` is public. A private child (`mod policy;`) the compiler already guards.
 //! 3. No import loops between files. A module's `mod.rs` naming its own children (declaring,
 //!    re-exporting, listing them in a registry) is the module's facade and does not count; any
 //!    other cycle of files importing each other does.
@@ -31,14 +32,73 @@ const FORBIDDEN: &[(&str, &str, &str)] = &[(
 /// math lives below (`math`), not in a node file.
 const FACADES: &[(&str, &[&str])] = &[("nodes", &["nodes/mod.rs", "nodes/env.rs"])];
 
-/// Modules entered only through their `mod.rs`: outside them, no path names a child module,
-/// except the API submodules listed (whose names read best qualified: `composite::check`).
-const ONE_DOOR: &[(&str, &[&str])] = &[("cli", &[]), ("job", &["composite"]), ("render", &[])];
+/// The child modules other modules may name, each with why: names that read best qualified.
+/// Every other child of a top-level module is entered through its parent's `mod.rs`.
+const API_CHILDREN: &[(&str, &str, &str)] = &[
+    (
+        "job",
+        "composite",
+        "its checks and bindings read as `composite::check`",
+    ),
+    (
+        "lang",
+        "ast",
+        "the syntax tree's types read as `ast::Expr`, `ast::Item`",
+    ),
+    (
+        "graph",
+        "given",
+        "eval's context from the command line: `given::context`",
+    ),
+    (
+        "graph",
+        "reference",
+        "a node's reference text: `reference::port_type` (a type as text)",
+    ),
+    (
+        "graph",
+        "test",
+        "the `test` block runner: `test::run_file`, `test::Outcome`",
+    ),
+    (
+        "lines",
+        "svg",
+        "a file format: `svg::write`, `svg::read`, `svg::Group`",
+    ),
+    (
+        "import",
+        "maya",
+        "one child per foreign format: `maya::Request`",
+    ),
+    (
+        "nodes",
+        "env",
+        "the build environment nodes are made in (see `FACADES`)",
+    ),
+];
 
 /// Known violations, each being fixed by a change in flight; the lead empties this list when
 /// those changes merge. An entry is an import (`from.rs -> to.rs`) or an import loop (its
 /// files, sorted, joined by ` <-> `).
-const ALLOWED: &[&str] = &[];
+const ALLOWED: &[&str] = &[
+    // One door for `scene` and `synth` (issue 33, item 2) is not made yet: their children
+    // `procedural`, `recipe`, `commands`, `edgemap`, `palette`, `roles` and `sunset` are
+    // still public and named from outside.
+    "cli/swatch.rs -> scene::procedural",
+    "cli/textures.rs -> scene::procedural",
+    "job/recipe.rs -> scene::procedural",
+    "synth/edgemap.rs -> scene::procedural",
+    "cli/preview/scene.rs -> scene::recipe",
+    "job/open.rs -> scene::recipe",
+    "job/recipe.rs -> scene::recipe",
+    "render/error.rs -> scene::recipe",
+    "cli/textures.rs -> synth::commands",
+    "cli/textures.rs -> synth::edgemap",
+    "cli/palette.rs -> synth::palette",
+    "cli/palette/roles.rs -> synth::palette",
+    "cli/palette/roles.rs -> synth::roles",
+    "cli/textures.rs -> synth::sunset",
+];
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -566,11 +626,14 @@ fn door_violations(files: &[File]) -> Vec<(String, String)> {
             if first != "crate" || module == top {
                 continue;
             }
-            let Some((_, api)) = ONE_DOOR.iter().find(|d| d.0 == module) else {
-                continue;
-            };
+            let api = API_CHILDREN.iter().any(|a| a.0 == module && a.1 == child);
             let child_path = [module.to_string(), child.to_string()];
-            if api.contains(&child) || module_file(&src, &child_path).is_none() {
+            if api || module_file(&src, &child_path).is_none() {
+                continue;
+            }
+            // A path ending at a private child names the item its parent re-exports under
+            // the child's name (`crate::io::decode`, a function); a public child is a door.
+            if segs.len() == 3 && !declared_public(&src, module, child) {
                 continue;
             }
             let line = f.code[..at].matches('\n').count() + 1;
@@ -594,6 +657,15 @@ fn door_violations(files: &[File]) -> Vec<(String, String)> {
             (key, format!("{why}\n    {}", sites.join("\n    ")))
         })
         .collect()
+}
+
+/// Whether `module/mod.rs` declares `child` visible outside it (`pub mod child;`).
+fn declared_public(src: &Path, module: &str, child: &str) -> bool {
+    let text = fs::read_to_string(src.join(module).join("mod.rs")).unwrap_or_default();
+    text.lines().any(|l| {
+        let l = l.trim();
+        l.starts_with("pub") && l.ends_with(&format!(" mod {child};"))
+    })
 }
 
 fn open_to(files: &[&str], to: &str) -> bool {
@@ -731,7 +803,7 @@ fn the_parser_sees_through_comments_strings_and_use_trees() {
 }
 
 #[test]
-fn a_path_into_a_child_of_a_one_door_module_is_found() {
+fn a_path_into_a_child_module_is_found() {
     let file = |rel: &str, code: &str| File {
         rel: rel.into(),
         module: rel
@@ -748,9 +820,16 @@ fn a_path_into_a_child_of_a_one_door_module_is_found() {
         ),
         file("cli/y.rs", "fn f() { crate::job::composite::check(); }"),
         file("render/z.rs", "use crate::render::tiles::Progress;"),
+        file(
+            "job/w.rs",
+            "use crate::io::policy::check_output;\nfn f() { crate::io::decode(p, b); }",
+        ),
     ]);
     let keys: Vec<&str> = found.iter().map(|(k, _)| k.as_str()).collect();
-    assert_eq!(keys, ["cli/x.rs -> render::tiles"]);
+    assert_eq!(
+        keys,
+        ["cli/x.rs -> render::tiles", "job/w.rs -> io::policy"]
+    );
     assert!(
         found[0]
             .1
