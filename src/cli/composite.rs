@@ -242,7 +242,7 @@ pub fn run(args: &CompositeArgs) -> u8 {
     };
     let mut loaded = match super::input::load(&args.graph_file, &args.graph) {
         Ok(l) => l,
-        Err(code) => return code,
+        Err(e) => return e.exit(),
     };
     let program = match composite::compile(&mut loaded, &args.graph_file, &bindings) {
         Ok(p) => p,

@@ -19,7 +19,7 @@ pub fn run(path: &Path, given: &[String], args: &GraphArgs, json: bool) -> u8 {
     };
     let loaded = match load(path, args) {
         Ok(l) => l,
-        Err(code) => return code,
+        Err(e) => return e.exit(),
     };
     let program = match loaded.program() {
         Ok(p) => p,

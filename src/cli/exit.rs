@@ -18,12 +18,15 @@ pub(crate) enum CliError {
     Budget(String),
     /// The render or writing its outputs failed (exit 3).
     Render(String),
+    /// An input failed to load and its diagnostics (with their source lines) are printed
+    /// already, where they were found (exit 1).
+    Diagnosed,
 }
 
 impl CliError {
     pub(crate) fn code(&self) -> u8 {
         match self {
-            CliError::Input(_) => 1,
+            CliError::Input(_) | CliError::Diagnosed => 1,
             CliError::Usage(_) | CliError::Budget(_) => 2,
             CliError::Render(_) => 3,
         }
@@ -34,12 +37,15 @@ impl CliError {
             CliError::Usage(m) | CliError::Input(m) | CliError::Budget(m) | CliError::Render(m) => {
                 m
             }
+            CliError::Diagnosed => "",
         }
     }
 
-    /// Prints the error and returns its exit code.
+    /// Prints the error (unless printed already) and returns its exit code.
     pub(crate) fn exit(&self) -> u8 {
-        super::colour::eprint_error(self.message());
+        if !matches!(self, CliError::Diagnosed) {
+            super::colour::eprint_error(self.message());
+        }
         self.code()
     }
 }

@@ -12,7 +12,7 @@ use std::path::{Path, PathBuf};
 
 use crate::job::{manifest_path, shown, Entry, FrameRange, Manifest, ManifestError, State};
 
-use super::exit::{bad_usage, usage, CliError};
+use super::exit::{bad_input, bad_usage, CliError};
 use super::render::{job_of, RenderArgs};
 
 // Parsed once per process: the size of the larger variant does not matter.
@@ -59,7 +59,10 @@ pub fn run(farm: &Farm) -> u8 {
         },
         Farm::Status {
             pattern, frames, ..
-        } => status(pattern, frames.as_deref()),
+        } => match status(pattern, frames.as_deref()) {
+            Ok(all_done) => u8::from(!all_done),
+            Err(e) => e.exit(),
+        },
     }
 }
 
@@ -254,45 +257,37 @@ fn quote(word: &str) -> String {
     }
 }
 
-/// Prints each frame's state and a summary; exit 0 when every frame is done, else 1. A bad
-/// manifest exits 1, frames over the budget 2, before any frame is listed.
-fn status(pattern: &Path, frames: Option<&str>) -> u8 {
+/// Prints each frame's state and a summary; returns whether every frame is done (exit 0, else
+/// 1). A bad manifest is an input error (exit 1), frames over the budget a usage error (2),
+/// found before any frame is listed.
+fn status(pattern: &Path, frames: Option<&str>) -> Result<bool, CliError> {
     let path = if pattern.to_string_lossy().ends_with(".frames.json") {
         pattern.to_path_buf()
     } else {
         manifest_path(pattern)
     };
-    let flag = match frames.map(FrameRange::parse).transpose() {
-        Ok(f) => f,
-        Err(e) => return usage(format!("--frames {e}")),
-    };
-    let m = match Manifest::load(&path) {
-        Ok(m) => m,
-        Err(e) => {
-            crate::cli::colour::eprint_error(&e.to_string());
-            return 1;
-        }
-    };
+    let flag = frames
+        .map(FrameRange::parse)
+        .transpose()
+        .map_err(|e| bad_usage(format!("--frames {e}")))?;
+    let m = Manifest::load(&path).map_err(bad_input)?;
     let (seq, what) = match (flag, m.sequence) {
         (Some(f), _) => (f, format!("--frames {}", frames.unwrap_or_default())),
         (None, Some(s)) => (s, format!("the sequence {s} of `{}`", path.display())),
         (None, None) => {
-            crate::cli::colour::eprint_error(&format!(
+            return Err(bad_input(format!(
                 "no frame of `{}` is recorded (no manifest `{}`); give --frames to list the frames",
                 pattern.display(),
                 path.display()
-            ));
-            return 1;
+            )))
         }
     };
-    let states = match m.status(&path, seq, &what, &crate::io::current()) {
-        Ok(states) => states,
-        Err(ManifestError::Budget(e)) => return usage(e),
-        Err(e) => {
-            crate::cli::colour::eprint_error(&e.to_string());
-            return 1;
-        }
-    };
+    let states = m
+        .status(&path, seq, &what, &crate::io::current())
+        .map_err(|e| match e {
+            ManifestError::Budget(e) => bad_usage(e),
+            e => bad_input(e),
+        })?;
     let mut counts = [0usize; 3];
     let mut settings = std::collections::BTreeSet::new();
     for (f, s) in &states {
@@ -320,7 +315,7 @@ fn status(pattern: &Path, frames: Option<&str>) -> u8 {
             settings.len()
         );
     }
-    u8::from(counts[0] != states.len())
+    Ok(counts[0] == states.len())
 }
 
 fn line(frame: i64, s: &State<'_>) -> String {

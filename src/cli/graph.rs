@@ -8,7 +8,7 @@ use std::path::Path;
 pub fn run(path: &Path, as_json: bool, args: &GraphArgs) -> u8 {
     let mut loaded = match load(path, args) {
         Ok(l) => l,
-        Err(code) => return code,
+        Err(e) => return e.exit(),
     };
     // `--set` changes the exported defaults, so a tweaked look can be saved as a new preset.
     for (name, v) in &loaded.options.params {

@@ -1,8 +1,8 @@
 //! `shadetree import maya SCENE.ma [-o OUT.shade | -o DIR/] [--material NAME]... [--strict]
 //! [--scene]`
 
-use super::exit::usage;
-use super::input::{fail, report};
+use super::exit::{bad_input, bad_usage, CliError};
+use super::input::report;
 use crate::import::maya::stage::{self, Staged};
 use crate::import::maya::{self, Request, Shader};
 use crate::io::escape_line;
@@ -40,7 +40,7 @@ impl Import {
     }
 }
 
-pub fn run(cmd: &Import) -> u8 {
+pub fn run(cmd: &Import) -> Result<(), CliError> {
     let Import::Maya {
         scene,
         out,
@@ -57,15 +57,13 @@ pub fn run(cmd: &Import) -> u8 {
         None => PathBuf::from("."),
     };
     if *stage && !to_dir {
-        return usage(
+        return Err(bad_usage(
             "--scene writes a folder (the shaders, scene.toml and scene.obj): give -o DIR/",
-        );
+        ));
     }
     // An output that cannot be replaced is a usage error, found before any work.
     if let Some(o) = out.as_ref().filter(|_| !to_dir) {
-        if let Err(e) = crate::io::check_output_apart(o, [scene.as_path()]) {
-            return usage(e);
-        }
+        crate::io::check_output_apart(o, [scene.as_path()]).map_err(bad_usage)?;
     }
     let req = Request {
         scene,
@@ -73,53 +71,46 @@ pub fn run(cmd: &Import) -> u8 {
         out_dir: &out_dir,
         stage: *stage,
     };
-    let mut result = match maya::import(&req) {
-        Ok(r) => r,
-        Err(message) => return fail(message),
-    };
+    let mut result = maya::import(&req).map_err(bad_input)?;
     if *strict {
         for d in &mut result.diagnostics.0 {
             d.severity = Severity::Error;
         }
     }
     if report(&result.diagnostics, &result.sources) {
-        return 1;
+        return Err(CliError::Diagnosed);
     }
     if result.shaders.is_empty() && result.staged.is_none() {
-        return fail(format!(
+        return Err(bad_input(format!(
             "`{}` has no material the importer can convert",
             scene.display()
-        ));
+        )));
     }
-    let code = match out {
+    match out {
         None => {
             let texts: Vec<&str> = result.shaders.iter().map(|s| s.text.as_str()).collect();
             print!("{}", texts.join("\n"));
-            0
         }
-        Some(_) if to_dir => write_each(&out_dir, &result.shaders, result.staged.as_ref()),
+        Some(_) if to_dir => write_each(&out_dir, &result.shaders, result.staged.as_ref())?,
         Some(o) => {
             let dir = crate::io::folder(o);
-            if let Err(e) = std::fs::create_dir_all(&dir) {
-                return fail(format!("cannot create `{}`: {e}", dir.display()));
-            }
-            write(o, &join(&result.shaders))
+            std::fs::create_dir_all(&dir)
+                .map_err(|e| bad_input(format!("cannot create `{}`: {e}", dir.display())))?;
+            write(o, &join(&result.shaders))?;
         }
-    };
-    if code == 0 {
-        let names: Vec<_> = result
-            .shaders
-            .iter()
-            .map(|s| escape_line(&s.material))
-            .collect();
-        eprintln!(
-            "imported {} material{}: {}",
-            names.len(),
-            if names.len() == 1 { "" } else { "s" },
-            names.join(", ")
-        );
     }
-    code
+    let names: Vec<_> = result
+        .shaders
+        .iter()
+        .map(|s| escape_line(&s.material))
+        .collect();
+    eprintln!(
+        "imported {} material{}: {}",
+        names.len(),
+        if names.len() == 1 { "" } else { "s" },
+        names.join(", ")
+    );
+    Ok(())
 }
 
 fn join(shaders: &[Shader]) -> String {
@@ -130,10 +121,9 @@ fn join(shaders: &[Shader]) -> String {
         .join("\n")
 }
 
-fn write_each(dir: &Path, shaders: &[Shader], staged: Option<&Staged>) -> u8 {
-    if let Err(e) = std::fs::create_dir_all(dir) {
-        return fail(format!("cannot create `{}`: {e}", dir.display()));
-    }
+fn write_each(dir: &Path, shaders: &[Shader], staged: Option<&Staged>) -> Result<(), CliError> {
+    std::fs::create_dir_all(dir)
+        .map_err(|e| bad_input(format!("cannot create `{}`: {e}", dir.display())))?;
     let mut files: Vec<(PathBuf, &str)> = shaders
         .iter()
         .map(|s| (dir.join(format!("{}.shade", s.name)), s.text.as_str()))
@@ -146,15 +136,10 @@ fn write_each(dir: &Path, shaders: &[Shader], staged: Option<&Staged>) -> u8 {
     }
     // Every file checked before the first is written, so a refusal leaves nothing half done.
     for (path, _) in &files {
-        if let Err(e) = crate::io::check_output(path) {
-            return usage(e);
-        }
+        crate::io::check_output(path).map_err(bad_usage)?;
     }
     for (path, text) in &files {
-        let code = write(path, text);
-        if code != 0 {
-            return code;
-        }
+        write(path, text)?;
     }
     if let Some(st) = staged {
         eprintln!(
@@ -168,18 +153,13 @@ fn write_each(dir: &Path, shaders: &[Shader], staged: Option<&Staged>) -> u8 {
             dir.join(SCENE_RECIPE).display()
         );
     }
-    0
+    Ok(())
 }
 
 /// The recipe `--scene` writes beside the shaders.
 const SCENE_RECIPE: &str = "scene.toml";
 
-fn write(path: &Path, text: &str) -> u8 {
-    match crate::io::write_atomic(path, |w| w.write_all(text.as_bytes())) {
-        Ok(()) => 0,
-        Err(e) => {
-            crate::cli::colour::eprint_error(&e.to_string());
-            3
-        }
-    }
+fn write(path: &Path, text: &str) -> Result<(), CliError> {
+    crate::io::write_atomic(path, |w| w.write_all(text.as_bytes()))
+        .map_err(|e| CliError::Render(e.to_string()))
 }

@@ -2,6 +2,7 @@
 //! through [`graph::load`], and printing what went wrong.
 
 use super::colour::eprint_diagnostics;
+use super::exit::{bad_input, CliError};
 use super::GraphArgs;
 use crate::graph::{self, folder_of, LoadError, Loaded, Sets};
 use crate::lang::{render_all, Diagnostics};
@@ -22,21 +23,30 @@ pub fn fail(message: impl std::fmt::Display) -> u8 {
 
 /// Prints a load error as the commands always have; returns the exit code (1).
 pub fn fail_load(e: &LoadError) -> u8 {
-    match e {
-        LoadError::Diagnostics(text) => eprint_diagnostics(text),
-        LoadError::NoShader { path, diagnostics } => {
-            eprint_diagnostics(diagnostics);
-            return fail(format!("`{}` defines no shader", path.display()));
-        }
-        LoadError::Set { name, message, .. } => return fail(format!("--set {name}: {message}")),
-        LoadError::Read(message) => return fail(message),
-    }
-    1
+    load_error(e).exit()
 }
 
-/// Loads the graph of `path` with the command's overrides. Errors are printed; `Err` carries
-/// the exit code. Textures may come from the file's folder and every `--allow-path`.
-pub fn load(path: &Path, args: &GraphArgs) -> Result<Loaded, u8> {
+/// A load error as a command's error: diagnostics with source lines are printed here, as they
+/// were found ([`CliError::Diagnosed`]); a one-line message is left for [`CliError::exit`].
+pub(crate) fn load_error(e: &LoadError) -> CliError {
+    match e {
+        LoadError::Diagnostics(text) => {
+            eprint_diagnostics(text);
+            CliError::Diagnosed
+        }
+        LoadError::NoShader { path, diagnostics } => {
+            eprint_diagnostics(diagnostics);
+            bad_input(format!("`{}` defines no shader", path.display()))
+        }
+        LoadError::Set { name, message, .. } => bad_input(format!("--set {name}: {message}")),
+        LoadError::Read(message) => bad_input(message),
+    }
+}
+
+/// Loads the graph of `path` with the command's overrides. Diagnostics and warnings are
+/// printed here; a one-line error is left to the caller's [`CliError::exit`]. Textures may
+/// come from the file's folder and every `--allow-path`.
+pub fn load(path: &Path, args: &GraphArgs) -> Result<Loaded, CliError> {
     let sets = args.sets.pairs();
     let env = BuildEnv::allowing(
         std::iter::once(folder_of(path)).chain(args.paths.allow_path.iter().cloned()),
@@ -48,10 +58,10 @@ pub fn load(path: &Path, args: &GraphArgs) -> Result<Loaded, u8> {
         Sets { values, base: None },
         &env,
     )
-    .map_err(|e| fail_load(&e))?;
+    .map_err(|e| load_error(&e))?;
     eprint_diagnostics(&loaded.warnings);
     // The graph's own errors first, as they were always reported before a malformed `--set`.
-    sets.map_err(|e| fail(e.message()))?;
+    sets.map_err(|e| bad_input(e.message()))?;
     Ok(loaded)
 }
 

@@ -367,7 +367,7 @@ fn run(command: Command) -> u8 {
         } => gif::run(&frames, &output, fps),
         Command::Video(args) => video::run(&args),
         Command::Palette(args) => palette::run(&args),
-        Command::Import(i) => import::run(&i),
+        Command::Import(i) => exit::code(import::run(&i)),
         Command::Farm(f) => farm::run(&f),
         Command::Merge(m) => merge::run(&m),
         Command::Composite(args) => composite::run(&args),

@@ -165,7 +165,7 @@ fn write_preset(
 ) -> u8 {
     let loaded = match input::load(graph, &GraphArgs::default()) {
         Ok(l) => l,
-        Err(code) => return code,
+        Err(e) => return e.exit(),
     };
     if let Err(code) = check_colours(graph, &loaded.graph, map.iter().map(String::as_str)) {
         return code;

@@ -54,7 +54,7 @@ pub fn run(
 ) -> u8 {
     let loaded = match input::load(graph, &GraphArgs::default()) {
         Ok(l) => l,
-        Err(code) => return code,
+        Err(e) => return e.exit(),
     };
     let groups = match declared(&loaded) {
         Ok(Some(g)) => g,
