@@ -8,7 +8,7 @@ use pyo3::types::{PyDict, PyList};
 
 use shadetree::graph::{self, folder_of, test, Library};
 use shadetree::graph::{check_graph_file, check_path};
-use shadetree::lang::{diag, Diagnostic, Diagnostics, Severity, Sources};
+use shadetree::lang::{render, render_all, Diagnostic, Diagnostics, Severity, Sources};
 use shadetree::nodes::BuildEnv;
 
 use crate::errors::printed;
@@ -45,7 +45,7 @@ impl Found {
             code: Some(d.code),
             message: d.message.clone(),
             hint: d.hint.clone(),
-            rendered: diag::render(d, sources),
+            rendered: render(d, sources),
         }
     }
 
@@ -153,7 +153,7 @@ fn test_file(path: &Path) -> Vec<Ran> {
         line: None,
         name,
         failures: Vec::new(),
-        error: Some(diag::render_all(&diags, &lib.sources)),
+        error: Some(render_all(&diags, &lib.sources)),
     };
     let Some(file) = file else {
         return vec![broken(String::new())];
@@ -193,7 +193,7 @@ fn test_file(path: &Path) -> Vec<Ran> {
                         ));
                     }
                 }
-                Err(d) => ran.error = Some(diag::render_all(&d, &lib.sources)),
+                Err(d) => ran.error = Some(render_all(&d, &lib.sources)),
             }
             ran
         })
