@@ -13,16 +13,16 @@ use std::time::Instant;
 use glam::{Mat4, Vec2, Vec3, Vec4};
 use rayon::prelude::*;
 use shadetree::job::Job;
-use shadetree::lines::draw::Lines;
-use shadetree::lines::edges::{Mesh, Viewer};
-use shadetree::lines::style::{Scales, Style};
-use shadetree::lines::visibility::{clear, Lens};
+use shadetree::lines::Lines;
+use shadetree::lines::{clear, Lens};
+use shadetree::lines::{Mesh, Viewer};
+use shadetree::lines::{Scales, Style};
 use shadetree::nodes::BuildEnv;
 use shadetree::render::{load_graph, RasterCamera, RenderSettings, Shading};
 use shadetree::scene::{procedural, Camera, Frame, Material, Scene};
 use shadetree::scene::{CameraChoice, Light, LightKind, SceneLight};
 use shadetree::texture::TextureCache;
-use shadetree::trace::sampling::{cosine_hemisphere, hash_rand};
+use shadetree::trace::{cosine_hemisphere, hash_rand};
 use shadetree::trace::{offset_origin, Accel, Ray};
 
 const CHARCOAL: &str = "\

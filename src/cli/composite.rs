@@ -230,7 +230,7 @@ fn outputs_apart(args: &CompositeArgs, n: Option<i64>, layers: &[Binding]) -> Re
         .collect();
     let outputs = args.output.iter().chain(&args.exr);
     for out in outputs.map(|p| n.map_or_else(|| p.clone(), |n| frame_path(p, n))) {
-        crate::io::policy::check_output_apart(&out, inputs.iter().copied()).map_err(bad_usage)?;
+        crate::io::check_output_apart(&out, inputs.iter().copied()).map_err(bad_usage)?;
     }
     Ok(())
 }
@@ -242,7 +242,7 @@ pub fn run(args: &CompositeArgs) -> u8 {
     };
     let mut loaded = match super::input::load(&args.graph_file, &args.graph) {
         Ok(l) => l,
-        Err(code) => return code,
+        Err(e) => return e.exit(),
     };
     let program = match composite::compile(&mut loaded, &args.graph_file, &bindings) {
         Ok(p) => p,

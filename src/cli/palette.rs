@@ -5,7 +5,7 @@
 use super::exit::usage;
 use super::input::{self, fail};
 use super::GraphArgs;
-use crate::io::text::escape_line;
+use crate::io::escape_line;
 use crate::io::write_atomic;
 use crate::synth::palette::{extract, PaletteOptions, Region, Swatch};
 use crate::types::Type;
@@ -106,7 +106,7 @@ pub fn run(a: &PaletteArgs) -> u8 {
     }
     if let Some(out) = &a.out {
         let inputs = a.files().into_iter().map(PathBuf::as_path);
-        if let Err(e) = crate::io::policy::check_output_apart(out, inputs) {
+        if let Err(e) = crate::io::check_output_apart(out, inputs) {
             return usage(format!("-o: {e}"));
         }
     }
@@ -165,7 +165,7 @@ fn write_preset(
 ) -> u8 {
     let loaded = match input::load(graph, &GraphArgs::default()) {
         Ok(l) => l,
-        Err(code) => return code,
+        Err(e) => return e.exit(),
     };
     if let Err(code) = check_colours(graph, &loaded.graph, map.iter().map(String::as_str)) {
         return code;

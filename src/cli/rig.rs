@@ -4,7 +4,7 @@
 
 use std::path::PathBuf;
 
-use crate::synth::rig::{rig, RigRequest};
+use crate::synth::{rig, RigRequest};
 
 /// `shadetree rig`'s arguments.
 #[derive(clap::Args, Debug)]

@@ -7,8 +7,8 @@
 //! with the tracer; tests and `shadetree eval` back it with given values ([`GivenContext`]).
 
 use super::PixelMemo;
-pub use crate::lines::style::Style;
-pub use crate::math::shading::SpecularModel;
+pub use crate::lines::Style;
+pub use crate::math::SpecularModel;
 use crate::types::{Type, Value};
 use glam::{Mat4, Vec2, Vec3, Vec4};
 

@@ -3,16 +3,16 @@
 //! Invariant: evaluating a program walks a flat instruction list and allocates nothing; the
 //! register file is allocated once per thread ([`Machine`]) and reused for every hit.
 
-pub mod context;
-pub mod kernel;
+mod context;
+mod kernel;
 mod memo;
-pub mod program;
+mod program;
 
 #[cfg(test)]
 pub use context::Probe;
 pub use context::{
     Geom, GivenContext, Service, ServiceCache, ServiceSet, ShadingContext, SpecularModel, Style,
-    Tracer,
+    Tracer, GIVEN_KEYS,
 };
 pub use kernel::{Arg, Code, Frame, Instr, Kernel, NO_BLOCK};
 pub use memo::PixelMemo;

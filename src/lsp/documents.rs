@@ -4,9 +4,9 @@
 
 use super::position::LineIndex;
 use super::uri::doc_path;
-use crate::graph::{check::check_path, Library};
+use crate::graph::{check_path, Library};
 use crate::lang::ast::Module;
-use crate::lang::{parse::parse, Diagnostics, FileId};
+use crate::lang::{parse, Diagnostics, FileId};
 use lsp_types::Uri;
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -49,7 +49,7 @@ impl Doc {
 
 /// The most bytes a document may have to be read, as a `.shade` file on disk.
 pub fn text_cap() -> u64 {
-    crate::io::policy::cap::TEXT.min(crate::budget::current().file_bytes)
+    crate::io::cap::TEXT.min(crate::budget::current().file_bytes)
 }
 
 #[derive(Default)]

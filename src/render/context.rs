@@ -13,10 +13,10 @@ use glam::{Vec2, Vec3, Vec4};
 use crate::eval::{
     Geom, Machine, PixelMemo, ServiceCache, ShadingContext, SpecularModel, Style, Tracer,
 };
-use crate::math::color::lum_maya;
-use crate::math::shading::{specular_term, surface_luminance, IncidentLight};
+use crate::math::lum_maya;
+use crate::math::{specular_term, surface_luminance, IncidentLight};
 use crate::scene::LightKind;
-use crate::trace::sampling::{concentric_disk, hash_rand, CosineHemisphere, Strata};
+use crate::trace::{concentric_disk, hash_rand, CosineHemisphere, Strata};
 use crate::trace::{offset_origin, Ray};
 
 use super::camera::RayDiff;

@@ -8,7 +8,7 @@
 use glam::Vec2;
 use rayon::prelude::*;
 
-use crate::trace::sampling::{hash_rand, hash_rand_pixels, vectorised, Strata, LANES};
+use crate::trace::{hash_rand, hash_rand_pixels, vectorised, Strata, LANES};
 use crate::types::Type;
 
 use super::window::Window;

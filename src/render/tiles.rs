@@ -7,8 +7,7 @@ use glam::{Vec2, Vec3, Vec4};
 use rayon::prelude::*;
 
 use crate::eval::{Machine, ShadingContext};
-use crate::trace::sampling::Strata;
-use crate::trace::Hit;
+use crate::trace::{Hit, Strata};
 use crate::types::Type;
 
 use super::aov::Aov;

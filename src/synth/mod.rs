@@ -22,7 +22,7 @@ pub mod filter;
 pub mod measure;
 pub mod noise;
 pub mod palette;
-pub mod rig;
+mod rig;
 pub mod roles;
 mod stroke;
 pub mod sunset;
@@ -36,6 +36,7 @@ pub use charcoal::{generate_charcoal, Paper};
 pub use error::SynthError;
 pub use file::{load_image, save_png};
 pub use filter::{synth, KernelShape, SynthReport};
+pub use rig::{rig, RigRequest};
 pub use tam::{generate_tam, TamTone};
 pub use tones::{
     generate_strokes, make_tileable, normalize_tones, tileable_source, tone_targets, ToneSet,

@@ -510,7 +510,7 @@ fn mean_literal(img: &Image) -> String {
     let mut sum = [0.0f64; 3];
     for p in img.pixels() {
         for (s, c) in sum.iter_mut().zip(p.0) {
-            *s += f64::from(crate::math::color::srgb_to_linear(c));
+            *s += f64::from(crate::math::srgb_to_linear(c));
         }
     }
     let n = f64::from(img.width() * img.height()).max(1.0);

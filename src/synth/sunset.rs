@@ -19,7 +19,7 @@
 //! before; a shift without a mask covers the whole image. Alpha is kept.
 
 use super::{load_image, save_png, Image, SynthError};
-use crate::math::color::{hsv_to_rgb, linear_to_srgb, rgb_to_hsv};
+use crate::math::{hsv_to_rgb, linear_to_srgb, rgb_to_hsv};
 use crate::types::{parse_literal, Type, Value};
 use glam::Vec3;
 use std::path::{Path, PathBuf};
@@ -235,7 +235,7 @@ pub fn shift_image(img: &Image, shifts: &[(Shift, Option<Vec<f32>>)]) -> Image {
 /// Reads the noon painting and the masks, writes the sunset painting atomically.
 pub fn gen_sunset(input: &Path, output: &Path, shifts: &[Shift]) -> Result<(), SynthError> {
     let masks = shifts.iter().flat_map(|s| s.files()).map(PathBuf::as_path);
-    crate::io::policy::check_output_apart(output, std::iter::once(input).chain(masks))?;
+    crate::io::check_output_apart(output, std::iter::once(input).chain(masks))?;
     let img = load_image(input)?;
     let weights_of = |m: &PathBuf| -> Result<Vec<f32>, SynthError> {
         let mask = load_image(m)?;

@@ -6,7 +6,7 @@ use std::path::Path;
 use image::DynamicImage;
 
 use super::{Texture, TextureError};
-use crate::math::color::srgb_to_linear;
+use crate::math::srgb_to_linear;
 
 /// How the colour channels of a file are encoded; alpha is always linear.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
@@ -38,8 +38,8 @@ impl Texture {
     ///
     /// Prefer [`super::TextureCache::get`], which loads each file once.
     pub fn load(path: &Path, cs: ColorSpace) -> Result<Texture, TextureError> {
-        let bytes = crate::io::policy::Policy::anywhere()
-            .read(path, crate::io::policy::cap::IMAGE, "an image")
+        let bytes = crate::io::Policy::anywhere()
+            .read(path, crate::io::cap::IMAGE, "an image")
             .map_err(|e| refused(path, e))?;
         let (width, height, texels) = if bytes.starts_with(&EXR_MAGIC) {
             decode_exr(path, bytes, cs)?

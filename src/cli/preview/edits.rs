@@ -106,7 +106,7 @@ fn is_directional(l: &SceneLight) -> bool {
 
 fn unknown_light(name: &str, lights: &[SceneLight]) -> String {
     let names: Vec<String> = lights.iter().map(|l| format!("`{}`", l.name())).collect();
-    let shown = crate::io::text::escape_line(name);
+    let shown = crate::io::escape_line(name);
     if names.is_empty() {
         format!("no light `{shown}`: this scene has no lights of its own to move (the preview moves the lights a recipe names)")
     } else {

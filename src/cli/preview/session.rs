@@ -15,7 +15,7 @@ use std::sync::{Arc, Mutex};
 use base64::Engine;
 use serde_json::{json, Value as Json};
 
-use crate::graph::view::ViewKind;
+use crate::graph::ViewKind;
 use crate::render::RenderError;
 use crate::scene::recipe::Binding;
 use crate::scene::SceneLight;
@@ -122,7 +122,7 @@ fn bad_preset_name(file: &str) -> Option<String> {
         format!(
             "`{}`: a preset is saved beside the graph as NAME{PRESET_SUFFIX}, NAME of letters, \
              digits, `_`, `-` and `.` (not first), at most {MAX_PRESET_NAME} bytes in all",
-            crate::io::text::escape_line(file)
+            crate::io::escape_line(file)
         )
     })
 }
