@@ -262,7 +262,8 @@ fn flower(
 ) -> u8 {
     let spec = match FlowerSpec::new(petals, whorls, resolution, seconds) {
         Ok(s) => s.with_style(style),
-        Err(e) => return usage(e),
+        // Each message starts with the setting's name, which is its flag here.
+        Err(e) => return usage(format!("--{e}")),
     };
     let bytes = flower::glb::write(&spec);
     if let Err(e) = crate::io::check_output(file) {

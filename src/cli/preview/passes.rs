@@ -28,8 +28,9 @@ pub struct Frame {
     pub png: Vec<u8>,
 }
 
-/// What changed since the last render of the session.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// What changed since the last render of the session, ordered by how much of the loaded
+/// state it invalidates (the session keeps the largest of the changes it skipped over).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 pub enum Change {
     /// Graph parameters (or the viewed value): re-shaded from what was traced.
     Params,

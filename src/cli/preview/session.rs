@@ -64,26 +64,6 @@ impl Flags {
     }
 }
 
-/// How much of the loaded state a change invalidates; the worker keeps the largest of the
-/// changes it skipped over.
-fn rank(c: Change) -> u8 {
-    match c {
-        Change::Params => 0,
-        Change::Light => 1,
-        Change::Camera => 2,
-        Change::Time => 3,
-        Change::Reload => 4,
-    }
-}
-
-fn wider(a: Change, b: Change) -> Change {
-    if rank(b) > rank(a) {
-        b
-    } else {
-        a
-    }
-}
-
 /// Called with every file the latest load read (the watcher follows them).
 pub type OnWatched = Box<dyn Fn(&[PathBuf]) + Send>;
 
@@ -313,10 +293,10 @@ impl Session {
         while let Ok(mut task) = tasks.recv() {
             let mut change = task.change;
             while let Ok(newer) = tasks.try_recv() {
-                change = wider(change, newer.change);
+                change = change.max(newer.change);
                 task = newer;
             }
-            let change = pending.map_or(change, |p| wider(p, change));
+            let change = pending.map_or(change, |p| p.max(change));
             if task.flags.cancel.load(Ordering::SeqCst) {
                 pending = Some(change);
                 continue;
@@ -541,8 +521,8 @@ mod tests {
 
     #[test]
     fn skipped_changes_widen_to_the_largest() {
-        assert_eq!(wider(Change::Params, Change::Light), Change::Light);
-        assert_eq!(wider(Change::Camera, Change::Params), Change::Camera);
-        assert_eq!(wider(Change::Time, Change::Reload), Change::Reload);
+        assert_eq!(Change::Params.max(Change::Light), Change::Light);
+        assert_eq!(Change::Camera.max(Change::Params), Change::Camera);
+        assert_eq!(Change::Time.max(Change::Reload), Change::Reload);
     }
 }

@@ -29,7 +29,7 @@ fn flower(f: &FlowerRecipe) -> Result<Scene, String> {
     let petals = f.petals.unwrap_or(form.petals);
     let whorls = f.whorls.unwrap_or(form.whorls);
     let spec = FlowerSpec::new(petals, whorls, f.resolution, f.seconds)
-        .map_err(|e| e.to_string().replace("--", ""))?
+        .map_err(|e| e.to_string())?
         .with_style(style);
     let name = format!("the generated {} flower", style.name());
     Scene::from_glb(Path::new(&name), &flower::glb::write(&spec)).map_err(|e| e.to_string())

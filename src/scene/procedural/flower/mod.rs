@@ -59,13 +59,13 @@ pub struct FlowerSpec {
 /// A spec outside the ranges the generator builds.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum FlowerError {
-    #[error("--petals {0}: a whorl takes 3 to 32 petals")]
+    #[error("petals {0}: a whorl takes 3 to 32 petals")]
     Petals(u32),
-    #[error("--whorls {0}: give 1 to 4 whorls")]
+    #[error("whorls {0}: give 1 to 4 whorls")]
     Whorls(u32),
-    #[error("--resolution {0}: give 2 to 128 grid steps along and across a petal")]
+    #[error("resolution {0}: give 2 to 128 grid steps along and across a petal")]
     Resolution(u32),
-    #[error("--seconds {0}: the bloom lasts a positive, finite number of seconds")]
+    #[error("seconds {0}: the bloom lasts a positive, finite number of seconds")]
     Seconds(f32),
 }
 
